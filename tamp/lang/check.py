@@ -1,0 +1,256 @@
+"""Name resolution and type checking of parsed expressions.
+
+Turns ``Call``/``Name`` nodes into ``Atom``/``FTerm``/``Builtin``/``Obj``/
+``Num`` and checks arity, argument types, bound variables and whether a
+formula or a number is expected where each piece stands. Errors are collected
+(not raised) so that one run reports every mistake in a file.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Callable, Iterable, Mapping
+
+from tamp.errors import InputError, Location
+from tamp.lang import expr as E
+from tamp.lang.model import INT_TYPE, ROOT_TYPE, Signature
+
+BOOL = "bool"
+
+
+def suggest(name: str, candidates: Iterable[str]) -> str:
+    """A 'did you mean' hint, or a list of what is known."""
+    cands = sorted(set(candidates))
+    close = difflib.get_close_matches(name, cands, n=1)
+    if close:
+        return f"did you mean '{close[0]}'?"
+    if not cands:
+        return "none are declared"
+    shown = ", ".join(cands[:8]) + (", ..." if len(cands) > 8 else "")
+    return f"known: {shown}"
+
+
+class Resolver:
+    """Resolves expressions against a signature; records errors through ``report``."""
+
+    def __init__(
+        self,
+        types: Mapping[str, str | None],
+        predicates: Mapping[str, Signature],
+        functions: Mapping[str, Signature],
+        numbers: Iterable[str],
+        objects: Mapping[str, str],
+        report: Callable[[str, str, int], None],
+    ):
+        self.types = types
+        self.predicates = predicates
+        self.functions = functions
+        self.numbers = set(numbers)
+        self.objects = objects
+        self.report = report  # (message, hint, offset)
+        self.ok = True
+
+    # -- helpers
+    def _err(self, msg: str, hint: str, e: E.Expr) -> None:
+        self.ok = False
+        self.report(msg, hint, e.pos)
+
+    def is_subtype(self, sub: str, sup: str) -> bool:
+        if sup == ROOT_TYPE and sub != INT_TYPE:
+            return True
+        t: str | None = sub
+        while t is not None:
+            if t == sup:
+                return True
+            t = self.types.get(t)
+        return False
+
+    # -- entry points
+    def formula(self, e: E.Expr, scope: Mapping[str, str | E.TypeRange]) -> E.Expr:
+        out, kind = self._resolve(e, scope)
+        if kind != BOOL and kind is not None:
+            self._err(f"expected a formula, got the {_kind_name(kind)} '{E.unparse(e)}'",
+                      "compare it, e.g. 'f(?x) > 0'", e)
+        return out
+
+    def term(self, e: E.Expr, scope: Mapping[str, str | E.TypeRange], want: str = INT_TYPE) -> E.Expr:
+        out, kind = self._resolve(e, scope)
+        if kind is None:
+            return out
+        if want == INT_TYPE and kind != INT_TYPE:
+            self._err(f"expected a number, got the {_kind_name(kind)} '{E.unparse(e)}'", "", e)
+        return out
+
+    def type_range(self, r: E.TypeRange, scope) -> E.TypeRange:
+        return E.TypeRange(self.term(r.low, scope), self.term(r.high, scope), pos=r.pos)
+
+    def check_type_name(self, name: str, e: E.Expr) -> bool:
+        if name in self.types or name == ROOT_TYPE:
+            return True
+        self._err(f"unknown type '{name}'", suggest(name, self.types), e)
+        return False
+
+    # -- the walk; returns (resolved, kind) with kind None after an error
+    def _resolve(self, e: E.Expr, scope) -> tuple[E.Expr, str | None]:
+        m = getattr(self, f"_r_{type(e).__name__}", None)
+        if m is None:  # pragma: no cover - parser produced a node we do not know
+            self._err(f"unexpected {type(e).__name__}", "", e)
+            return e, None
+        return m(e, scope)
+
+    def _r_Int(self, e, scope):
+        return e, INT_TYPE
+
+    def _r_BoolConst(self, e, scope):
+        return e, BOOL
+
+    def _r_Var(self, e, scope):
+        if e.name not in scope:
+            hint = "declare it as an action parameter or with exists/forall"
+            if "-" in e.name:
+                hint = f"write '?{e.name.split('-')[0]} - ...' with spaces for a subtraction"
+            self._err(f"unbound variable '?{e.name}'", hint, e)
+            return e, None
+        t = scope[e.name]
+        return e, INT_TYPE if isinstance(t, E.TypeRange) else t
+
+    def _r_Name(self, e, scope):
+        n = e.name
+        if n in E.KEYWORDS:
+            self._err(f"'{n}' is a keyword and cannot stand here", "check the expression's syntax", e)
+            return e, None
+        if n in self.predicates:
+            return self._atom(e, n, (), scope)
+        if n in self.objects:
+            return E.Obj(n, pos=e.pos), self.objects[n]
+        if n in self.numbers:
+            return E.Num(n, pos=e.pos), INT_TYPE
+        if n in self.functions:
+            return self._fterm(e, n, (), scope)
+        if n in scope:
+            self._err(f"unknown name '{n}'", f"variables start with '?': write '?{n}'", e)
+            return e, None
+        known = list(self.objects) + list(self.numbers) + list(self.predicates)
+        self._err(f"unknown name '{n}'", suggest(n, known) + " (objects, numbers and predicates)", e)
+        return e, None
+
+    def _r_Call(self, e, scope):
+        if e.name in self.predicates:
+            return self._atom(e, e.name, e.args, scope)
+        if e.name in self.functions:
+            return self._fterm(e, e.name, e.args, scope)
+        if e.name in E.BUILTINS:
+            lo, hi = E.BUILTINS[e.name]
+            args = tuple(self.term(a, scope) for a in e.args)
+            if len(args) < lo or (hi is not None and len(args) > hi):
+                want = f"{lo}" if lo == hi else f"at least {lo}"
+                self._err(f"{e.name}() takes {want} argument(s), got {len(args)}", "", e)
+                return e, None
+            return E.Builtin(e.name, args, pos=e.pos), INT_TYPE
+        known = list(self.predicates) + list(self.functions) + list(E.BUILTINS)
+        self._err(f"unknown predicate or function '{e.name}'", suggest(e.name, known), e)
+        for a in e.args:  # still report errors inside the arguments
+            self._resolve(a, scope)
+        return e, None
+
+    def _args(self, e, sig: Signature, args, scope, what: str):
+        if len(args) != sig.arity:
+            self._err(f"wrong arity: {what} '{sig.name}' takes {sig.arity} argument(s), got {len(args)}",
+                      f"declared as {sig.name}({', '.join(sig.arg_types)})", e)
+            return None
+        out = []
+        good = True
+        for i, (a, want) in enumerate(zip(args, sig.arg_types), 1):
+            ra, kind = self._resolve(a, scope)
+            out.append(ra)
+            if kind is None:
+                good = False
+                continue
+            if kind == BOOL or not self.is_subtype(kind, want):
+                self._err(f"type mismatch: argument {i} of '{sig.name}' is '{E.unparse(a)}' of type {_kind_name(kind)}",
+                          f"expected {want}", a)
+                good = False
+        return tuple(out) if good else None
+
+    def _atom(self, e, name, args, scope):
+        sig = self.predicates[name]
+        ra = self._args(e, sig, args, scope, "predicate")
+        return (E.Atom(name, ra, pos=e.pos), BOOL) if ra is not None else (e, None)
+
+    def _fterm(self, e, name, args, scope):
+        sig = self.functions[name]
+        ra = self._args(e, sig, args, scope, "function")
+        return (E.FTerm(name, ra, pos=e.pos), INT_TYPE) if ra is not None else (e, None)
+
+    def _r_Arith(self, e, scope):
+        left = self.term(e.left, scope)
+        right = self.term(e.right, scope)
+        return E.Arith(e.op, left, right, pos=e.pos), INT_TYPE
+
+    def _r_Negate(self, e, scope):
+        return E.Negate(self.term(e.operand, scope), pos=e.pos), INT_TYPE
+
+    def _r_Compare(self, e, scope):
+        left, lk = self._resolve(e.left, scope)
+        right, rk = self._resolve(e.right, scope)
+        out = E.Compare(e.op, left, right, pos=e.pos)
+        if lk is None or rk is None:
+            return out, BOOL
+        if BOOL in (lk, rk):
+            self._err(f"cannot compare a formula with '{e.op}'", "use 'and', 'or', 'implies' to combine formulas", e)
+        elif (lk == INT_TYPE) != (rk == INT_TYPE):
+            self._err(f"cannot compare the {_kind_name(lk)} '{E.unparse(e.left)}' with the "
+                      f"{_kind_name(rk)} '{E.unparse(e.right)}'", "both sides must be numbers or both objects", e)
+        elif lk != INT_TYPE and e.op not in ("=", "!="):
+            self._err(f"objects can only be compared with = and !=, not '{e.op}'", "", e)
+        return out, BOOL
+
+    def _bool(self, e, scope):
+        return self.formula(e, scope)
+
+    def _r_Not(self, e, scope):
+        return E.Not(self._bool(e.operand, scope), pos=e.pos), BOOL
+
+    def _r_And(self, e, scope):
+        return E.And(tuple(self._bool(o, scope) for o in e.operands), pos=e.pos), BOOL
+
+    def _r_Or(self, e, scope):
+        return E.Or(tuple(self._bool(o, scope) for o in e.operands), pos=e.pos), BOOL
+
+    def _r_Implies(self, e, scope):
+        return E.Implies(self._bool(e.left, scope), self._bool(e.right, scope), pos=e.pos), BOOL
+
+    def _r_Quantified(self, e, scope):
+        inner = dict(scope)
+        decls = []
+        seen = set()
+        for d in e.variables:
+            if d.name in seen:
+                self._err(f"duplicate variable '?{d.name}' in {e.kind}", "give each variable its own name", d)
+            seen.add(d.name)
+            if isinstance(d.type, E.TypeRange):
+                t = self.type_range(d.type, scope)
+            else:
+                t = d.type
+                self.check_type_name(t, d)
+            decls.append(E.VarDecl(d.name, t, pos=d.pos))
+            inner[d.name] = t
+        body = self.formula(e.body, inner)
+        return E.Quantified(e.kind, tuple(decls), body, pos=e.pos), BOOL
+
+
+def _kind_name(kind: str) -> str:
+    if kind == BOOL:
+        return "formula"
+    if kind == INT_TYPE:
+        return "number"
+    return f"object of type {kind}"
+
+
+def located_reporter(errors: list[InputError], locate: Callable[[int], Location]):
+    """A ``report`` callback for Resolver that appends located InputErrors."""
+
+    def report(msg: str, hint: str, offset: int) -> None:
+        errors.append(InputError(msg, hint, locate(offset)))
+
+    return report

@@ -1,0 +1,501 @@
+"""The expression grammar: formulas, terms, effects, init entries, skills.
+
+Puzzle files are data, so expressions are parsed by a lark LALR grammar into
+a small immutable AST, never evaluated as Python. Name resolution (is
+``at(...)`` a predicate or a function?) happens later, in ``check.py``,
+because the grammar cannot know the domain's signature.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+from lark import Lark, Token, Transformer, v_args
+from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+
+GRAMMAR = r"""
+start_formula: formula
+start_effect: effect
+start_init: init_entry
+start_skill: call
+start_range: sum ".." sum
+start_constraint: cmode formula
+start_term: formula
+
+!cmode: "forbid" | "always"
+
+?formula: implication
+?implication: disjunction
+            | disjunction "implies" formula       -> implies
+?disjunction: conjunction
+            | disjunction "or" conjunction        -> or_
+?conjunction: negation
+            | conjunction "and" negation          -> and_
+?negation: "not" negation                         -> not_
+         | comparison
+         | quantified
+quantified: quant vardecls ":" formula
+!quant: "exists" | "forall"
+vardecls: vargroup ("," vargroup)*
+vargroup: VAR+ "-" typespec
+?typespec: NAME                                   -> type_name
+         | sum ".." sum                           -> type_range
+?comparison: sum
+           | sum cmp sum                          -> compare
+
+!cmp: "==" | "!=" | "<=" | ">=" | "<" | ">" | "="
+
+?sum: product
+    | sum addop product                           -> arith
+?product: unary
+        | product mulop unary                     -> arith
+?unary: "-" unary                                 -> negate
+      | atom
+?atom: INT                                        -> int_
+     | VAR                                        -> var
+     | "true"                                     -> true_
+     | "false"                                    -> false_
+     | call
+     | NAME                                       -> bare_name
+     | "(" formula ")"
+!addop: "+" | "-"
+!mulop: "*"
+
+call: NAME "(" [arg ("," arg)*] ")"
+?arg: formula
+
+effect: "not" call                               -> del_effect
+      | call                                     -> add_effect
+      | call assignop formula                    -> num_effect
+!assignop: "+=" | "-=" | ":=" | "="
+
+init_entry: call                                 -> init_fact
+          | call "=" formula                     -> init_value
+
+VAR: /\?[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*/
+NAME: /[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*/
+INT: /[0-9]+/
+
+%import common.WS
+%ignore WS
+"""
+
+KEYWORDS = frozenset({"and", "or", "not", "implies", "exists", "forall", "true", "false", "forbid", "always"})
+
+
+# --------------------------------------------------------------------- AST
+# ``pos`` is the 0-based character offset in the source string; it is left
+# out of equality so that equal expressions compare equal wherever written.
+
+
+@dataclass(frozen=True)
+class Expr:
+    pos: int = field(default=0, compare=False, repr=False, kw_only=True)
+
+
+@dataclass(frozen=True)
+class Int(Expr):
+    value: int
+
+
+@dataclass(frozen=True)
+class Var(Expr):
+    name: str  # without the leading '?'
+
+
+@dataclass(frozen=True)
+class Name(Expr):
+    """A bare name: an object, a domain constant, a problem number, or a 0-ary predicate."""
+
+    name: str
+
+
+@dataclass(frozen=True)
+class Call(Expr):
+    """``name(args)``: a predicate atom, a numeric function term or a builtin."""
+
+    name: str
+    args: tuple[Expr, ...]
+
+
+@dataclass(frozen=True)
+class Arith(Expr):
+    op: str  # + - *
+    left: Expr
+    right: Expr
+
+
+@dataclass(frozen=True)
+class Negate(Expr):
+    operand: Expr
+
+
+@dataclass(frozen=True)
+class Compare(Expr):
+    op: str  # = != < <= > >=
+    left: Expr
+    right: Expr
+
+
+@dataclass(frozen=True)
+class BoolConst(Expr):
+    value: bool
+
+
+@dataclass(frozen=True)
+class Not(Expr):
+    operand: Expr
+
+
+@dataclass(frozen=True)
+class And(Expr):
+    operands: tuple[Expr, ...]
+
+
+@dataclass(frozen=True)
+class Or(Expr):
+    operands: tuple[Expr, ...]
+
+
+@dataclass(frozen=True)
+class Implies(Expr):
+    left: Expr
+    right: Expr
+
+
+@dataclass(frozen=True)
+class TypeRange(Expr):
+    """An integer range ``low..high`` used as a parameter or quantifier type."""
+
+    low: Expr
+    high: Expr
+
+
+@dataclass(frozen=True)
+class VarDecl(Expr):
+    name: str
+    type: str | TypeRange  # a type name, or an integer range
+
+
+@dataclass(frozen=True)
+class Quantified(Expr):
+    kind: str  # exists | forall
+    variables: tuple[VarDecl, ...]
+    body: Expr
+
+
+@dataclass(frozen=True)
+class Effect(Expr):
+    """``kind`` is add, del, assign, increase or decrease."""
+
+    kind: str
+    target: Call
+    value: Expr | None = None
+
+
+@dataclass(frozen=True)
+class InitEntry(Expr):
+    target: Call
+    value: Expr | None = None  # None: a fact; else a function value
+
+
+@dataclass(frozen=True)
+class ConstraintExpr(Expr):
+    mode: str  # forbid | always
+    formula: Expr
+
+
+# ------------------------------------------------------- resolved nodes
+# The checker (check.py) replaces Call and Name by these, so later stages
+# never look a name up again.
+
+
+@dataclass(frozen=True)
+class Atom(Expr):
+    """A predicate applied to terms."""
+
+    pred: str
+    args: tuple[Expr, ...]
+
+
+@dataclass(frozen=True)
+class FTerm(Expr):
+    """A numeric function (state variable or static) applied to terms."""
+
+    func: str
+    args: tuple[Expr, ...]
+
+
+@dataclass(frozen=True)
+class Builtin(Expr):
+    """max, min or abs of integer terms."""
+
+    func: str
+    args: tuple[Expr, ...]
+
+
+@dataclass(frozen=True)
+class Obj(Expr):
+    """An object or domain constant."""
+
+    name: str
+
+
+@dataclass(frozen=True)
+class Num(Expr):
+    """A problem-level number such as a boat's capacity."""
+
+    name: str
+
+
+BUILTINS: dict[str, tuple[int, int | None]] = {"max": (1, None), "min": (1, None), "abs": (1, 1)}
+
+
+_ASSIGN_KINDS = {"+=": "increase", "-=": "decrease", ":=": "assign", "=": "assign"}
+
+
+def _pos(tok) -> int:
+    return getattr(tok, "start_pos", 0) or 0
+
+
+@v_args(inline=True)
+class _ToAst(Transformer):
+    def start_formula(self, f):
+        return f
+
+    start_effect = start_init = start_skill = start_term = start_formula
+
+    def start_range(self, low, high):
+        return TypeRange(low, high, pos=low.pos)
+
+    def start_constraint(self, mode, f):
+        return ConstraintExpr(str(mode.children[0]), f, pos=_pos(mode.children[0]))
+
+    def implies(self, a, b):
+        return Implies(a, b, pos=a.pos)
+
+    def or_(self, a, b):
+        ops = (a.operands if isinstance(a, Or) else (a,)) + (b,)
+        return Or(ops, pos=a.pos)
+
+    def and_(self, a, b):
+        ops = (a.operands if isinstance(a, And) else (a,)) + (b,)
+        return And(ops, pos=a.pos)
+
+    def not_(self, a):
+        return Not(a, pos=max(a.pos - 4, 0))
+
+    def quantified(self, kind, decls, body):
+        tok = kind.children[0]
+        return Quantified(str(tok), decls, body, pos=_pos(tok))
+
+    def vardecls(self, *groups):
+        return tuple(d for g in groups for d in g)
+
+    def vargroup(self, *items):
+        *names, typ = items
+        return tuple(VarDecl(str(n)[1:], typ, pos=_pos(n)) for n in names)
+
+    def type_name(self, tok):
+        return str(tok)
+
+    def type_range(self, low, high):
+        return TypeRange(low, high, pos=low.pos)
+
+    def compare(self, a, op, b):
+        o = str(op.children[0])
+        o = "=" if o == "==" else o
+        return Compare(o, a, b, pos=a.pos)
+
+    def true_(self):
+        return BoolConst(True)
+
+    def false_(self):
+        return BoolConst(False)
+
+    def bare_name(self, tok):
+        return Name(str(tok), pos=_pos(tok))
+
+    def arith(self, a, op, b):
+        return Arith(str(op.children[0]), a, b, pos=a.pos)
+
+    def negate(self, a):
+        if isinstance(a, Int):
+            return Int(-a.value, pos=max(a.pos - 1, 0))
+        return Negate(a, pos=max(a.pos - 1, 0))
+
+    def int_(self, tok):
+        return Int(int(tok), pos=_pos(tok))
+
+    def var(self, tok):
+        return Var(str(tok)[1:], pos=_pos(tok))
+
+    def call(self, name, *args):
+        args = tuple(a for a in args if a is not None)
+        return Call(str(name), args, pos=_pos(name))
+
+    def del_effect(self, c):
+        return Effect("del", c, pos=max(c.pos - 4, 0))
+
+    def add_effect(self, c):
+        return Effect("add", c, pos=c.pos)
+
+    def num_effect(self, c, op, value):
+        return Effect(_ASSIGN_KINDS[str(op.children[0])], c, value, pos=c.pos)
+
+    def init_fact(self, c):
+        return InitEntry(c, pos=c.pos)
+
+    def init_value(self, c, value):
+        return InitEntry(c, value, pos=c.pos)
+
+
+class ExprSyntaxError(Exception):
+    """A malformed expression; ``offset`` is 0-based within the source text."""
+
+    def __init__(self, message: str, offset: int, hint: str = ""):
+        super().__init__(message)
+        self.message = message
+        self.offset = offset
+        self.hint = hint
+
+
+_STARTS = ("formula", "effect", "init", "skill", "range", "constraint", "term")
+
+
+@lru_cache(maxsize=1)
+def _parser() -> Lark:
+    return Lark(GRAMMAR, start=[f"start_{s}" for s in _STARTS], parser="lalr", propagate_positions=False)
+
+
+_HINTS = {
+    "formula": "a formula such as 'at(?x, ?b) and not farmer-at(?b)'",
+    "effect": "an effect such as 'at(?x, ?to)', 'not at(?x, ?from)' or 'count(?b) += 1'",
+    "init": "a fact such as 'at(wolf, left)' or a value such as 'missionaries(left) = 3'",
+    "skill": "a skill call such as 'transfer(?x, ?from, ?to)'",
+    "range": "an integer range such as '0..capacity'",
+    "constraint": "'forbid <formula>' or 'always <formula>'",
+    "term": "a number or an arithmetic expression such as 'max(time(?a), time(?b))'",
+}
+
+
+def _describe(tok: Token) -> str:
+    if tok.type == "$END":
+        return "end of expression"
+    return repr(str(tok))
+
+
+def parse(text: str, kind: str = "formula") -> Expr:
+    """Parse ``text`` as one of ``_STARTS``; raise ExprSyntaxError with an offset."""
+    if kind not in _STARTS:
+        raise ValueError(f"unknown expression kind {kind!r}")
+    try:
+        tree = _parser().parse(text, start=f"start_{kind}")
+    except UnexpectedToken as e:
+        tok = e.token
+        offset = len(text) if tok.type == "$END" else (tok.start_pos or 0)
+        msg = f"unexpected {_describe(tok)} in {kind}"
+        raise ExprSyntaxError(msg, offset, f"expected {_HINTS[kind]}") from None
+    except UnexpectedCharacters as e:
+        ch = text[e.pos_in_stream] if e.pos_in_stream < len(text) else "?"
+        raise ExprSyntaxError(f"unexpected character {ch!r} in {kind}", e.pos_in_stream,
+                              f"expected {_HINTS[kind]}") from None
+    except UnexpectedInput as e:  # pragma: no cover - other lark input errors
+        raise ExprSyntaxError(f"malformed {kind}", getattr(e, "pos_in_stream", 0) or 0,
+                              f"expected {_HINTS[kind]}") from None
+    except LarkError as e:  # pragma: no cover
+        raise ExprSyntaxError(f"malformed {kind}: {e}", 0, f"expected {_HINTS[kind]}") from None
+    return _ToAst().transform(tree)
+
+
+def free_vars(e: Expr) -> set[str]:
+    """Variables used in ``e`` and not bound by a quantifier inside it."""
+    if isinstance(e, Var):
+        return {e.name}
+    if isinstance(e, Quantified):
+        inner = free_vars(e.body)
+        for d in e.variables:
+            if isinstance(d.type, TypeRange):
+                inner |= free_vars(d.type.low) | free_vars(d.type.high)
+        return inner - {d.name for d in e.variables}
+    out: set[str] = set()
+    for child in children(e):
+        out |= free_vars(child)
+    return out
+
+
+def children(e: Expr) -> tuple[Expr, ...]:
+    """Direct sub-expressions, for generic walks."""
+    if isinstance(e, (Call, Atom, FTerm, Builtin)):
+        return e.args
+    if isinstance(e, (Arith, Compare, Implies)):
+        return (e.left, e.right)
+    if isinstance(e, (Negate, Not)):
+        return (e.operand,)
+    if isinstance(e, (And, Or)):
+        return e.operands
+    if isinstance(e, Quantified):
+        return (e.body,)
+    if isinstance(e, TypeRange):
+        return (e.low, e.high)
+    if isinstance(e, Effect):
+        return (e.target,) + ((e.value,) if e.value is not None else ())
+    if isinstance(e, InitEntry):
+        return (e.target,) + ((e.value,) if e.value is not None else ())
+    if isinstance(e, ConstraintExpr):
+        return (e.formula,)
+    return ()
+
+
+def unparse(e: Expr) -> str:
+    """Readable text for an expression (used in messages and displays)."""
+    if isinstance(e, Int):
+        return str(e.value)
+    if isinstance(e, Var):
+        return f"?{e.name}"
+    if isinstance(e, (Name, Obj, Num)):
+        return e.name
+    if isinstance(e, Atom) and not e.args:
+        return e.pred
+    if isinstance(e, (Call, Atom, FTerm, Builtin)):
+        name = e.name if isinstance(e, Call) else e.pred if isinstance(e, Atom) else e.func
+        return f"{name}({', '.join(unparse(a) for a in e.args)})"
+    if isinstance(e, Arith):
+        return f"({unparse(e.left)} {e.op} {unparse(e.right)})"
+    if isinstance(e, Negate):
+        return f"-{unparse(e.operand)}"
+    if isinstance(e, Compare):
+        return f"{unparse(e.left)} {e.op} {unparse(e.right)}"
+    if isinstance(e, BoolConst):
+        return "true" if e.value else "false"
+    if isinstance(e, Not):
+        return f"not {unparse(e.operand)}"
+    if isinstance(e, And):
+        return " and ".join(_paren(o) for o in e.operands)
+    if isinstance(e, Or):
+        return " or ".join(_paren(o) for o in e.operands)
+    if isinstance(e, Implies):
+        return f"{_paren(e.left)} implies {_paren(e.right)}"
+    if isinstance(e, Quantified):
+        decls = ", ".join(f"?{d.name} - {d.type if isinstance(d.type, str) else unparse(d.type)}"
+                          for d in e.variables)
+        return f"{e.kind} {decls}: {unparse(e.body)}"
+    if isinstance(e, TypeRange):
+        return f"{unparse(e.low)}..{unparse(e.high)}"
+    if isinstance(e, Effect):
+        if e.kind == "add":
+            return unparse(e.target)
+        if e.kind == "del":
+            return f"not {unparse(e.target)}"
+        op = {"increase": "+=", "decrease": "-=", "assign": ":="}[e.kind]
+        return f"{unparse(e.target)} {op} {unparse(e.value)}"
+    if isinstance(e, ConstraintExpr):
+        return f"{e.mode} {unparse(e.formula)}"
+    return repr(e)
+
+
+def _paren(e: Expr) -> str:
+    s = unparse(e)
+    return f"({s})" if isinstance(e, (And, Or, Implies, Quantified)) else s
+

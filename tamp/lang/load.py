@@ -1,0 +1,504 @@
+"""YAML domain and problem files -> checked model.
+
+All checks on user input live here. Each reader collects every error it can
+find in a file and raises them together as an ``ErrorList``; later stages
+can then trust the model.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from tamp.errors import ErrorList, InputError, Location
+from tamp.lang import expr as E
+from tamp.lang.check import Resolver, located_reporter, suggest
+from tamp.lang.model import (
+    INT_TYPE,
+    ROOT_TYPE,
+    Action,
+    Constraint,
+    Domain,
+    Parameter,
+    Problem,
+    Signature,
+    SkillCall,
+)
+from tamp.lang.yamlio import Y, read_yaml
+
+DOMAIN_KEYS = {"domain", "description", "types", "constants", "predicates", "functions", "numbers",
+               "actions", "constraints"}
+ACTION_KEYS = {"parameters", "precondition", "effect", "cost", "skill", "description"}
+PROBLEM_KEYS = {"problem", "domain", "description", "objects", "numbers", "init", "goal", "scene"}
+
+
+class _Reader:
+    """Shared helpers: typed access to Y values with error collection."""
+
+    def __init__(self, file: str):
+        self.file = file
+        self.errors: list[InputError] = []
+
+    def err(self, msg: str, hint: str, loc: Location) -> None:
+        self.errors.append(InputError(msg, hint, loc))
+
+    def keys(self, y: Y, allowed: set[str], required: tuple[str, ...], what: str) -> None:
+        for k, kloc in y.keys.items():
+            if k not in allowed:
+                self.err(f"unknown key '{k}' in {what}", suggest(k, allowed), kloc)
+        for k in required:
+            if k not in y.value:
+                self.err(f"missing field '{k}' in {what}", f"add '{k}: ...'", y.loc)
+
+    def mapping(self, y: Y | None, what: str, allow_none: bool = True) -> dict[str, Y]:
+        if y is None or (allow_none and y.value is None):
+            return {}
+        if not y.is_map:
+            self.err(f"{what} must be a mapping", f"got {_describe(y)}; write 'name: value' lines", y.loc)
+            return {}
+        return y.value
+
+    def seq(self, y: Y | None, what: str, allow_scalar: bool = False) -> list[Y]:
+        if y is None or y.value is None:
+            return []
+        if y.is_list:
+            return y.value
+        if allow_scalar and y.is_scalar:
+            return [y]
+        self.err(f"{what} must be a list", f"got {_describe(y)}; write '[a, b]' or '- a' lines", y.loc)
+        return []
+
+    def name(self, y: Y, what: str) -> str | None:
+        if not isinstance(y.value, str) or not y.value.strip():
+            self.err(f"{what} must be a name", f"got {_describe(y)}", y.loc)
+            return None
+        n = y.value.strip()
+        if n in E.KEYWORDS:
+            self.err(f"'{n}' is a keyword and cannot be used as {what}", "choose another name", y.loc)
+            return None
+        try:
+            parsed = E.parse(n, "term")
+        except E.ExprSyntaxError:
+            parsed = None
+        if not isinstance(parsed, E.Name):
+            self.err(f"'{n}' is not a valid {what}", "use letters, digits, '_' and inner '-'", y.loc)
+            return None
+        return n
+
+    def name_list(self, y: Y | None, what: str) -> list[tuple[str, Y]]:
+        out = []
+        for item in self.seq(y, f"the {what} list", allow_scalar=True):
+            n = self.name(item, what)
+            if n is not None:
+                out.append((n, item))
+        return out
+
+    def expression(self, y: Y, kind: str) -> E.Expr | None:
+        """Parse a scalar as an expression of ``kind``; ints are accepted as terms."""
+        if isinstance(y.value, bool) or y.value is None or not isinstance(y.value, (str, int)):
+            self.err(f"expected {kind} text", f"got {_describe(y)}", y.loc)
+            return None
+        if isinstance(y.value, int):
+            if kind == "term":
+                return E.Int(y.value)
+            self.err(f"expected {kind} text, got the number {y.value}", "", y.loc)
+            return None
+        try:
+            return E.parse(y.value, kind)
+        except E.ExprSyntaxError as e:
+            hint = e.hint
+            if y.value.count("(") > y.value.count(")") or y.value.count(")") > y.value.count("("):
+                hint = "YAML splits a '[a, b]' list at every comma: write one '- item' line per expression"
+            self.err(e.message, hint, y.offset_loc(e.offset))
+            return None
+
+    def resolver(self, y: Y, domain_like: dict, objects: dict[str, str]) -> Resolver:
+        return Resolver(domain_like["types"], domain_like["predicates"], domain_like["functions"],
+                        domain_like["numbers"], objects, located_reporter(self.errors, y.offset_loc))
+
+    def objects(self, y: Y | None, types: dict, what: str, into: dict[str, str],
+                locs: dict[str, Location]) -> None:
+        """Read ``type: [names]`` into ``into`` (object -> type)."""
+        for tname, items in self.mapping(y, what).items():
+            tloc = y.keys[tname]
+            if tname not in types and tname != ROOT_TYPE:
+                self.err(f"unknown type '{tname}' in {what}", suggest(tname, types), tloc)
+                continue
+            for n, item in self.name_list(items, "object name"):
+                if n in into:
+                    prev = locs[n]
+                    self.err(f"duplicate object '{n}'", f"first declared at {prev}", item.loc)
+                    continue
+                into[n] = tname
+                locs[n] = item.loc
+
+    def finish(self) -> None:
+        if self.errors:
+            self.errors.sort(key=lambda e: (e.location.line, e.location.col) if e.location else (0, 0))
+            raise ErrorList(self.errors)
+
+
+def _describe(y: Y) -> str:
+    v = y.value
+    if y.is_map:
+        return "a mapping"
+    if y.is_list:
+        return "a list"
+    if v is None:
+        return "nothing"
+    if isinstance(v, bool):
+        return f"the boolean {str(v).lower()}"
+    if isinstance(v, (int, float)):
+        return f"the number {v}"
+    return f"'{v}'"
+
+
+# ------------------------------------------------------------------ domain
+
+
+class _DomainReader(_Reader):
+    def read(self, y: Y) -> Domain:
+        if not y.is_map:
+            self.err("a domain file must be a mapping", "start with 'domain: NAME'", y.loc)
+            self.finish()
+        self.keys(y, DOMAIN_KEYS, ("domain",), "the domain")
+        name = self.name(y.get("domain"), "domain name") if y.get("domain") else "unnamed"
+        types = self.types(y.get("types"))
+        constants: dict[str, str] = {}
+        self.objects(y.get("constants"), types, "constants", constants, {})
+        predicates = self.signatures(y.get("predicates"), types, "predicate")
+        functions = self.signatures(y.get("functions"), types, "function")
+        for n in set(predicates) & set(functions):
+            self.err(f"'{n}' is declared both as a predicate and as a function", "rename one",
+                     functions[n].loc)
+        numbers = self.numbers(y.get("numbers"))
+        for n in set(numbers) & set(constants):
+            self.err(f"'{n}' is both a number and a constant", "rename one", y.loc)
+        sig = {"types": types, "predicates": predicates, "functions": functions, "numbers": numbers}
+        actions = {}
+        ymap = self.mapping(y.get("actions"), "actions")
+        for aname, ay in ymap.items():
+            a = self.action(aname, ay, y.get("actions").keys[aname], sig, constants)
+            if a is not None:
+                actions[aname] = a
+        constraints = {}
+        cy = y.get("constraints")
+        for cname, c in self.mapping(cy, "constraints").items():
+            parsed = self.expression(c, "constraint")
+            if parsed is None:
+                continue
+            res = self.resolver(c, sig, constants)
+            formula = res.formula(parsed.formula, {})
+            if res.ok:
+                constraints[cname] = Constraint(cname, E.ConstraintExpr(parsed.mode, formula, pos=parsed.pos),
+                                                cy.keys[cname])
+        self.finish()
+        return Domain(name or "unnamed", types, constants, predicates, functions, numbers, actions,
+                      constraints, self.file)
+
+    def types(self, y: Y | None) -> dict[str, str | None]:
+        types: dict[str, str | None] = {ROOT_TYPE: None}
+        if y is None or y.value is None:
+            return types
+        if y.is_list or y.is_scalar:
+            for n, item in self.name_list(y, "type name"):
+                if n in types and n != ROOT_TYPE:
+                    self.err(f"duplicate type '{n}'", "", item.loc)
+                if n == INT_TYPE:
+                    self.err("'int' is built in and cannot be declared", "use a range such as 0..capacity", item.loc)
+                    continue
+                if n != ROOT_TYPE:
+                    types[n] = ROOT_TYPE
+            return types
+        declared = self.mapping(y, "types")
+        for n, parent in declared.items():
+            if n == INT_TYPE:
+                self.err("'int' is built in and cannot be declared", "", y.keys[n])
+                continue
+            p = ROOT_TYPE if parent.value is None else self.name(parent, "parent type")
+            if n != ROOT_TYPE:
+                types[n] = p or ROOT_TYPE
+        for n, p in list(types.items()):
+            if p is not None and p not in types:
+                self.err(f"unknown parent type '{p}' of '{n}'", suggest(p, types), declared[n].loc)
+                types[n] = ROOT_TYPE
+        for n in types:  # cycles
+            seen, t = set(), n
+            while t is not None and t not in seen:
+                seen.add(t)
+                t = types.get(t)
+            if t is not None:
+                self.err(f"type '{n}' is its own ancestor", "types must form a tree", declared[n].loc)
+                types[n] = ROOT_TYPE
+        return types
+
+    def signatures(self, y: Y | None, types, what: str) -> dict[str, Signature]:
+        out = {}
+        for n, args in self.mapping(y, f"{what}s").items():
+            loc = y.keys[n]
+            if n in E.KEYWORDS or n in E.BUILTINS:
+                self.err(f"'{n}' is reserved and cannot name a {what}", "choose another name", loc)
+                continue
+            arg_types = []
+            for tname, item in self.name_list(args, "argument type"):
+                if tname not in types and tname != INT_TYPE:
+                    self.err(f"unknown type '{tname}' in {what} '{n}'", suggest(tname, list(types) + [INT_TYPE]),
+                             item.loc)
+                    tname = ROOT_TYPE
+                arg_types.append(tname)
+            out[n] = Signature(n, tuple(arg_types), loc)
+        return out
+
+    def numbers(self, y: Y | None) -> dict[str, int | None]:
+        if y is None or y.value is None:
+            return {}
+        if y.is_list:
+            return {n: None for n, _ in self.name_list(y, "number name")}
+        out: dict[str, int | None] = {}
+        for n, v in self.mapping(y, "numbers").items():
+            if v.value is not None and (not isinstance(v.value, int) or isinstance(v.value, bool)):
+                self.err(f"the default of number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
+                continue
+            out[n] = v.value
+        return out
+
+    def action(self, name: str, y: Y, loc: Location, sig: dict, constants: dict) -> Action | None:
+        if not y.is_map:
+            self.err(f"action '{name}' must be a mapping", "give parameters, precondition, effect", y.loc)
+            return None
+        n_errors = len(self.errors)
+        self.keys(y, ACTION_KEYS, ("effect",), f"action '{name}'")
+        scope: dict[str, str | E.TypeRange] = {}
+        params = []
+        py = y.get("parameters")
+        for pname, ptype in self.mapping(py, f"the parameters of '{name}'").items():
+            pn = pname[1:] if pname.startswith("?") else pname
+            if not isinstance(ptype.value, str):
+                self.err(f"parameter '{pname}' of '{name}' needs a type", "write 'x: item' or 'm: 0..capacity'",
+                         ptype.loc)
+                continue
+            if ".." in ptype.value:
+                r = self.expression(ptype, "range")
+                if r is None:
+                    continue
+                t: str | E.TypeRange = self.resolver(ptype, sig, constants).type_range(r, {})
+            else:
+                t = ptype.value.strip()
+                if t not in sig["types"]:
+                    self.err(f"unknown type '{t}' for parameter '{pname}'", suggest(t, sig["types"]), ptype.loc)
+                    continue
+            scope[pn] = t
+            params.append(Parameter(pn, t))
+        pre_parts = []
+        for item in self.seq(y.get("precondition"), "a precondition", allow_scalar=True):
+            parsed = self.expression(item, "formula")
+            if parsed is not None:
+                pre_parts.append(self.resolver(item, sig, constants).formula(parsed, scope))
+        precondition = pre_parts[0] if len(pre_parts) == 1 else E.And(tuple(pre_parts)) if pre_parts \
+            else E.BoolConst(True)
+        effects = []
+        for item in self.seq(y.get("effect"), "an effect", allow_scalar=True):
+            eff = self.effect(item, sig, constants, scope)
+            if eff is not None:
+                effects.append(eff)
+        cost: E.Expr = E.Int(1)
+        cy = y.get("cost")
+        if cy is not None:
+            if isinstance(cy.value, float) and not isinstance(cy.value, bool):
+                self.err("an action cost must be an integer or an expression", f"got {cy.value}", cy.loc)
+            else:
+                parsed = self.expression(cy, "term")
+                if parsed is not None:
+                    cost = self.resolver(cy, sig, constants).term(parsed, scope)
+                    if isinstance(cost, E.Int) and cost.value < 0:
+                        self.err(f"action '{name}' has a negative cost", "costs must be >= 0", cy.loc)
+        skill = None
+        sy = y.get("skill")
+        if sy is not None and sy.value is not None:
+            parsed = self.expression(sy, "skill")
+            if parsed is not None:
+                res = self.resolver(sy, sig, constants)
+                args = []
+                for a in parsed.args:
+                    if not isinstance(a, (E.Var, E.Name, E.Int)):
+                        self.err(f"skill arguments must be parameters or constants, not '{E.unparse(a)}'", "",
+                                 sy.offset_loc(a.pos))
+                        continue
+                    args.append(res.term(a, scope, want="any"))
+                skill = SkillCall(parsed.name, tuple(args), sy.loc)
+        if len(self.errors) > n_errors:
+            return None
+        return Action(name, tuple(params), precondition, tuple(effects), cost, skill, loc)
+
+    def effect(self, item: Y, sig, constants, scope) -> E.Effect | None:
+        parsed = self.expression(item, "effect")
+        if parsed is None:
+            return None
+        res = self.resolver(item, sig, constants)
+        target = parsed.target
+        if parsed.kind in ("add", "del"):
+            if target.name not in sig["predicates"]:
+                hint = "numeric effects use +=, -= or :=" if target.name in sig["functions"] else \
+                    suggest(target.name, sig["predicates"])
+                self.err(f"unknown predicate '{target.name}' in effect", hint, item.offset_loc(target.pos))
+                return None
+            return E.Effect(parsed.kind, res.formula(target, scope), pos=parsed.pos)
+        if target.name not in sig["functions"]:
+            self.err(f"unknown function '{target.name}' in numeric effect", suggest(target.name, sig["functions"]),
+                     item.offset_loc(target.pos))
+            return None
+        return E.Effect(parsed.kind, res.term(target, scope), res.term(parsed.value, scope), pos=parsed.pos)
+
+
+# ----------------------------------------------------------------- problem
+
+
+def static_int(e: E.Expr, numbers: dict[str, int]) -> int | None:
+    """Value of an expression made of integers and problem numbers, else None."""
+    if isinstance(e, E.Int):
+        return e.value
+    if isinstance(e, E.Num):
+        return numbers.get(e.name)
+    if isinstance(e, E.Negate):
+        v = static_int(e.operand, numbers)
+        return None if v is None else -v
+    if isinstance(e, E.Arith):
+        a, b = static_int(e.left, numbers), static_int(e.right, numbers)
+        if a is None or b is None:
+            return None
+        return a + b if e.op == "+" else a - b if e.op == "-" else a * b
+    if isinstance(e, E.Builtin):
+        vals = [static_int(a, numbers) for a in e.args]
+        if any(v is None for v in vals):
+            return None
+        return max(vals) if e.func == "max" else min(vals) if e.func == "min" else abs(vals[0])
+    return None
+
+
+class _ProblemReader(_Reader):
+    def __init__(self, file: str, domain: Domain):
+        super().__init__(file)
+        self.domain = domain
+
+    def read(self, y: Y) -> Problem:
+        d = self.domain
+        if not y.is_map:
+            self.err("a problem file must be a mapping", "start with 'problem: NAME'", y.loc)
+            self.finish()
+        self.keys(y, PROBLEM_KEYS, ("problem", "goal"), "the problem")
+        name = self.name(y.get("problem"), "problem name") if y.get("problem") else "unnamed"
+        dy = y.get("domain")
+        if dy is not None and dy.value != d.name:
+            self.err(f"this problem is for domain '{dy.value}', not '{d.name}'", "check the two file names", dy.loc)
+        objects = dict(d.constants)
+        locs = {n: Location(d.file) for n in objects}
+        self.objects(y.get("objects"), d.types, "objects", objects, locs)
+        numbers = self.numbers(y.get("numbers"))
+        for n in set(numbers) & set(objects):
+            self.err(f"'{n}' is both a number and an object", "rename one", locs[n])
+        sig = {"types": d.types, "predicates": d.predicates, "functions": d.functions, "numbers": d.numbers}
+        facts, values = self.init(y.get("init"), sig, objects, numbers)
+        goal_parts = []
+        gy = y.get("goal")
+        for item in self.seq(gy, "the goal", allow_scalar=True):
+            parsed = self.expression(item, "formula")
+            if parsed is not None:
+                goal_parts.append(self.resolver(item, sig, objects).formula(parsed, {}))
+        goal = goal_parts[0] if len(goal_parts) == 1 else E.And(tuple(goal_parts)) if goal_parts \
+            else E.BoolConst(True)
+        scene = y.get("scene")
+        if scene is not None and scene.value is not None and not scene.is_map:
+            self.err("the scene must be a mapping", "see docs/language.md, 'The scene'", scene.loc)
+        self.finish()
+        return Problem(name or "unnamed", d.name, objects, numbers, frozenset(facts), values, goal,
+                       scene if scene is not None and scene.value is not None else None, self.file)
+
+    def numbers(self, y: Y | None) -> dict[str, int]:
+        d = self.domain
+        out: dict[str, int] = {}
+        given = self.mapping(y, "numbers")
+        for n, v in given.items():
+            if n not in d.numbers:
+                self.err(f"unknown number '{n}'", suggest(n, d.numbers) + " (declare it under 'numbers' in the domain)",
+                         y.keys[n])
+                continue
+            if not isinstance(v.value, int) or isinstance(v.value, bool):
+                self.err(f"number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
+                continue
+            out[n] = v.value
+        for n, default in d.numbers.items():
+            if n not in out and n not in given:
+                if default is None:
+                    loc = y.loc if y is not None else Location(self.file, 1, 1)
+                    self.err(f"number '{n}' is not set", f"add 'numbers: {{{n}: ...}}' to the problem", loc)
+                else:
+                    out[n] = default
+        return out
+
+    def init(self, y: Y | None, sig, objects, numbers):
+        facts: set[tuple] = set()
+        values: dict[tuple, int] = {}
+        for item in self.seq(y, "init"):
+            parsed = self.expression(item, "init")
+            if parsed is None:
+                continue
+            res = self.resolver(item, sig, objects)
+            if parsed.value is None:
+                atom = res.formula(parsed.target, {})
+                if not isinstance(atom, E.Atom):
+                    if res.ok:
+                        self.err("an init fact must be a predicate atom", "such as 'at(wolf, left)'", item.loc)
+                    continue
+                key = self.ground(atom, numbers, item)
+                if key is not None:
+                    facts.add(key)
+            else:
+                term = res.term(parsed.target, {})
+                value = res.term(parsed.value, {})
+                if not res.ok:
+                    continue
+                if not isinstance(term, E.FTerm):
+                    self.err("only a function can be given a value in init", "such as 'missionaries(left) = 3'",
+                             item.loc)
+                    continue
+                key = self.ground(term, numbers, item)
+                v = static_int(value, numbers)
+                if v is None:
+                    self.err(f"the value of '{E.unparse(term)}' must be a constant integer",
+                             "use numbers and integers only", item.offset_loc(value.pos))
+                    continue
+                if key is not None:
+                    if key in values and values[key] != v:
+                        self.err(f"'{E.unparse(term)}' is given two values", "keep one", item.loc)
+                    values[key] = v
+        return facts, values
+
+    def ground(self, e: E.Atom | E.FTerm, numbers, item: Y) -> tuple | None:
+        args = []
+        for a in e.args:
+            if isinstance(a, E.Obj):
+                args.append(a.name)
+                continue
+            v = static_int(a, numbers)
+            if v is None:
+                self.err(f"'{E.unparse(a)}' in init must be an object or a constant number", "",
+                         item.offset_loc(a.pos))
+                return None
+            args.append(v)
+        name = e.pred if isinstance(e, E.Atom) else e.func
+        return (name, *args)
+
+
+def load_domain(path: str | Path) -> Domain:
+    """Read and check a domain file."""
+    return _DomainReader(str(path)).read(read_yaml(path))
+
+
+def load_problem(path: str | Path, domain: Domain) -> Problem:
+    """Read and check a problem file against its domain."""
+    return _ProblemReader(str(path), domain).read(read_yaml(path))
+
+
+def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Problem]:
+    domain = load_domain(domain_path)
+    return domain, load_problem(problem_path, domain)
+

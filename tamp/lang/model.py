@@ -1,0 +1,115 @@
+"""The typed model a domain and a problem load into.
+
+Everything here is immutable and fully checked by ``load.py``: later stages
+(grounding, validation, refinement) trust names, arities and types.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from tamp.errors import Location
+from tamp.lang.expr import ConstraintExpr, Effect, Expr, TypeRange
+
+ROOT_TYPE = "object"
+
+# A ground atom or function term: (name, arg, ...), args are objects or ints.
+GroundAtom = tuple
+INT_TYPE = "int"
+
+
+@dataclass(frozen=True)
+class Signature:
+    """A predicate or numeric function: name and argument types."""
+
+    name: str
+    arg_types: tuple[str, ...]
+    loc: Location | None = field(default=None, compare=False)
+
+    @property
+    def arity(self) -> int:
+        return len(self.arg_types)
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """An action parameter: over objects of a type, or over an integer range."""
+
+    name: str
+    type: str | TypeRange
+
+
+@dataclass(frozen=True)
+class SkillCall:
+    """The motion skill an action binds to and the parameters it passes."""
+
+    name: str
+    args: tuple[Expr, ...]
+    loc: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class Action:
+    name: str
+    parameters: tuple[Parameter, ...]
+    precondition: Expr
+    effects: tuple[Effect, ...]
+    cost: Expr
+    skill: SkillCall | None = None
+    loc: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """A named safety constraint: states where it is violated are forbidden."""
+
+    name: str
+    expr: ConstraintExpr
+    loc: Location | None = field(default=None, compare=False)
+
+    @property
+    def mode(self) -> str:
+        return self.expr.mode
+
+    @property
+    def formula(self) -> Expr:
+        return self.expr.formula
+
+
+@dataclass(frozen=True)
+class Domain:
+    name: str
+    types: dict[str, str | None]  # type -> parent (None for the root)
+    constants: dict[str, str]  # object -> type
+    predicates: dict[str, Signature]
+    functions: dict[str, Signature]
+    numbers: dict[str, int | None]  # problem-level numbers, with optional defaults
+    actions: dict[str, Action]
+    constraints: dict[str, Constraint]
+    file: str = ""
+
+    def is_subtype(self, sub: str, sup: str) -> bool:
+        t: str | None = sub
+        while t is not None:
+            if t == sup:
+                return True
+            t = self.types.get(t)
+        return False
+
+
+@dataclass(frozen=True)
+class Problem:
+    name: str
+    domain_name: str
+    objects: dict[str, str]  # object -> type, domain constants included
+    numbers: dict[str, int]
+    init_facts: frozenset[GroundAtom]
+    init_values: dict[GroundAtom, int]
+    goal: Expr
+    scene: Any = None  # raw mapping; interpreted by the scene loader
+    file: str = ""
+
+    def objects_of(self, domain: Domain, type_name: str) -> list[str]:
+        """Objects of a type (subtypes included), in declaration order."""
+        return [o for o, t in self.objects.items() if domain.is_subtype(t, type_name)]

@@ -1,0 +1,154 @@
+"""YAML with line numbers, and no object tags.
+
+PyYAML's composer gives every node a position; we turn the node tree into
+``Y`` values that remember where they came from, so that every later error can
+name the file, line and column. Only the plain YAML types are accepted: a tag
+such as ``!!python/object`` is an error, not an instruction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from tamp.errors import InputError, Location
+
+_SAFE_TAGS = {
+    "tag:yaml.org,2002:str": str,
+    "tag:yaml.org,2002:int": int,
+    "tag:yaml.org,2002:float": float,
+    "tag:yaml.org,2002:bool": bool,
+    "tag:yaml.org,2002:null": type(None),
+}
+
+
+@dataclass
+class Y:
+    """A YAML value with its location; mappings and lists hold ``Y`` values."""
+
+    value: Any
+    loc: Location
+    style: str | None = None  # scalar style: None (plain), "'", '"', "|", ">"
+    keys: dict[str, Location] = field(default_factory=dict)  # mapping key positions
+
+    @property
+    def is_map(self) -> bool:
+        return isinstance(self.value, dict)
+
+    @property
+    def is_list(self) -> bool:
+        return isinstance(self.value, list)
+
+    @property
+    def is_scalar(self) -> bool:
+        return not (self.is_map or self.is_list)
+
+    def get(self, key: str) -> "Y | None":
+        return self.value.get(key) if self.is_map else None
+
+    def plain(self) -> Any:
+        """The value without locations (for scenes and other free-form data)."""
+        if self.is_map:
+            return {k: v.plain() for k, v in self.value.items()}
+        if self.is_list:
+            return [v.plain() for v in self.value]
+        return self.value
+
+    def offset_loc(self, offset: int) -> Location:
+        """Location of character ``offset`` inside this scalar's text."""
+        if self.style in ("|", ">") or self.style is None and "\n" in str(self.value):
+            return self.loc
+        shift = 1 if self.style in ("'", '"') else 0
+        return Location(self.loc.file, self.loc.line, self.loc.col + shift + offset)
+
+
+def _loc(file: str, mark) -> Location:
+    return Location(file, mark.line + 1, mark.column + 1)
+
+
+class _Converter:
+    def __init__(self, file: str):
+        self.file = file
+        self.errors: list[InputError] = []
+        self._constructor = yaml.SafeLoader("")
+
+    def convert(self, node: yaml.Node) -> Y:
+        loc = _loc(self.file, node.start_mark)
+        if isinstance(node, yaml.MappingNode):
+            if node.tag != "tag:yaml.org,2002:map":
+                self._tag_error(node, loc)
+            out: dict[str, Y] = {}
+            keys: dict[str, Location] = {}
+            for knode, vnode in node.value:
+                kloc = _loc(self.file, knode.start_mark)
+                if knode.tag == "tag:yaml.org,2002:merge":
+                    self.errors.append(InputError("YAML merge keys ('<<') are not supported", "write the keys out", kloc))
+                    continue
+                if not isinstance(knode, yaml.ScalarNode):
+                    self.errors.append(InputError("a mapping key must be a plain name", "", kloc))
+                    continue
+                key = str(knode.value)
+                if key in out:
+                    self.errors.append(InputError(f"duplicate key '{key}'",
+                                                  f"first given at line {keys[key].line}", kloc))
+                    continue
+                keys[key] = kloc
+                out[key] = self.convert(vnode)
+            return Y(out, loc, keys=keys)
+        if isinstance(node, yaml.SequenceNode):
+            if node.tag != "tag:yaml.org,2002:seq":
+                self._tag_error(node, loc)
+            return Y([self.convert(n) for n in node.value], loc)
+        if node.tag not in _SAFE_TAGS:
+            self._tag_error(node, loc)
+            return Y(str(node.value), loc, node.style)
+        try:
+            value = self._constructor.construct_object(node)
+        except yaml.YAMLError:  # e.g. a malformed timestamp-like scalar
+            value = str(node.value)
+        return Y(value, loc, node.style)
+
+    def _tag_error(self, node: yaml.Node, loc: Location) -> None:
+        self.errors.append(InputError(f"YAML tag '{node.tag}' is not allowed",
+                                      "puzzle files are plain data: remove the tag", loc))
+
+
+def read_yaml(path: str | Path) -> Y:
+    """Read one YAML document; raise InputError (syntax) or ErrorList (tags, duplicates)."""
+    from tamp.errors import ErrorList
+
+    file = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError("no such file", "check the path", Location(file)) from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(f"cannot read file: {e.__class__.__name__}", "is it a UTF-8 text file?",
+                         Location(file)) from None
+    return parse_yaml(text, file)
+
+
+def parse_yaml(text: str, file: str) -> Y:
+    """Parse YAML text (see ``read_yaml``)."""
+    from tamp.errors import ErrorList
+
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as e:
+        mark = e.problem_mark or e.context_mark
+        loc = _loc(file, mark) if mark else Location(file)
+        problem = (e.problem or "syntax error").strip()
+        context = f"{e.context}" if e.context else "YAML syntax error"
+        raise InputError(f"YAML syntax error: {problem}", context, loc) from None
+    except yaml.YAMLError as e:
+        raise InputError(f"YAML error: {e}", "", Location(file)) from None
+    if node is None:
+        raise InputError("the file is empty", "expected a YAML mapping", Location(file, 1, 1))
+    conv = _Converter(file)
+    y = conv.convert(node)
+    if conv.errors:
+        raise ErrorList(conv.errors)
+    return y

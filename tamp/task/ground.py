@@ -1,0 +1,320 @@
+"""Lifted model -> grounded task.
+
+Grounding enumerates every action's parameter bindings, pruning with static
+facts as soon as the variables of a static precondition are bound, and
+partially evaluates every formula: what is left depends only on the state
+and is compiled (``vec.py``) for the graph builder.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tamp.errors import InputError, Location
+from tamp.lang import expr as E
+from tamp.lang.load import static_int
+from tamp.lang.model import Action, Domain, Problem
+from tamp.task import vec as V
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class GroundAction:
+    """One action with its parameters bound; hashable, usable as an edge key."""
+
+    index: int
+    name: str
+    args: tuple  # objects (str) and integers
+    pos: tuple[int, ...]
+    neg: tuple[int, ...]
+    condition: V.GExpr  # the non-literal rest of the precondition (True if none)
+    add: tuple[int, ...]
+    delete: tuple[int, ...]
+    assign: tuple[tuple[int, V.GExpr], ...]  # (variable, value) set from the pre-state
+    change: tuple[tuple[int, V.GExpr], ...]  # (variable, delta) added, from the pre-state
+    cost: V.GExpr  # a number, or an expression of the pre-state
+    skill: tuple | None = None  # (skill name, bound args)
+
+    @property
+    def label(self) -> str:
+        return f"{self.name}({', '.join(str(a) for a in self.args)})"
+
+    @property
+    def static_cost(self) -> float | None:
+        return float(self.cost) if V._const(self.cost) else None
+
+
+@dataclass
+class Task:
+    """A grounded problem: fluent facts, numeric variables, actions, goal, constraints."""
+
+    domain: Domain
+    problem: Problem
+    facts: list[tuple]
+    variables: list[tuple]
+    init_facts: tuple[int, ...]
+    init_values: tuple[int, ...]
+    actions: list[GroundAction]
+    goal: V.GExpr
+    constraints: list[tuple[str, V.GExpr]]  # (name, formula true in violating states)
+    fact_index: dict[tuple, int] = field(default_factory=dict)
+    var_index: dict[tuple, int] = field(default_factory=dict)
+
+    @property
+    def words(self) -> int:
+        return max(1, (len(self.facts) + 63) // 64)
+
+    def describe(self, words: np.ndarray, values: np.ndarray) -> str:
+        """A state in readable form: the true fluent facts, then the numeric values."""
+        true = [self.facts[i] for i in range(len(self.facts)) if int(words[i // 64]) >> (i % 64) & 1]
+        parts = [_fmt(f) for f in sorted(true, key=_sort_key)]
+        parts += [f"{_fmt(v)}={int(values[j])}" for j, v in enumerate(self.variables)]
+        return ", ".join(parts) if parts else "(empty)"
+
+
+def _fmt(atom: tuple) -> str:
+    return f"{atom[0]}({', '.join(str(a) for a in atom[1:])})" if len(atom) > 1 else str(atom[0])
+
+
+def _sort_key(atom: tuple):
+    return tuple((0, a) if isinstance(a, int) else (1, str(a)) for a in atom)
+
+
+class _Grounder:
+    def __init__(self, domain: Domain, problem: Problem):
+        self.d, self.p = domain, problem
+        self.fluent_preds = {eff.target.pred for a in domain.actions.values() for eff in a.effects
+                             if eff.kind in ("add", "del")}
+        self.fluent_funcs = {eff.target.func for a in domain.actions.values() for eff in a.effects
+                             if eff.kind not in ("add", "del")}
+        self.static_facts = frozenset(f for f in problem.init_facts if f[0] not in self.fluent_preds)
+        self.facts: dict[tuple, int] | None = None  # None until the universe is known
+        self.variables: dict[tuple, int] = {}
+        for key in sorted(problem.init_values, key=_sort_key):
+            if key[0] in self.fluent_funcs:
+                self.variables[key] = len(self.variables)
+
+    # ----------------------------------------------------------- domains
+    def values_of(self, t: str | E.TypeRange, where: str) -> list:
+        if isinstance(t, E.TypeRange):
+            lo, hi = static_int(t.low, self.p.numbers), static_int(t.high, self.p.numbers)
+            if lo is None or hi is None:
+                raise InputError(f"the range {E.unparse(t)} in {where} is not constant",
+                                 "bounds may use integers and problem numbers only")
+            return list(range(lo, hi + 1))
+        return self.p.objects_of(self.d, t)
+
+    # ----------------------------------------------------------- simplify
+    def simp(self, e: E.Expr, env: dict) -> V.GExpr:
+        """Partially evaluate ``e`` under ``env``; fluent parts stay symbolic."""
+        if isinstance(e, E.Int):
+            return e.value
+        if isinstance(e, E.BoolConst):
+            return e.value
+        if isinstance(e, E.Var):
+            return env[e.name]
+        if isinstance(e, E.Obj):
+            return e.name
+        if isinstance(e, E.Num):
+            return self.p.numbers[e.name]
+        if isinstance(e, E.Atom):
+            key = (e.pred, *self.ground_args(e, env))
+            if e.pred not in self.fluent_preds:
+                return key in self.static_facts
+            if self.facts is None:
+                return _UNKNOWN
+            idx = self.facts.get(key)
+            return False if idx is None else V.Fact(idx)
+        if isinstance(e, E.FTerm):
+            key = (e.func, *self.ground_args(e, env))
+            if e.func not in self.fluent_funcs:
+                if key not in self.p.init_values:
+                    raise InputError(f"'{_fmt(key)}' has no value", f"add '{_fmt(key)} = ...' to the problem's init")
+                return self.p.init_values[key]
+            if key not in self.variables:
+                raise InputError(f"'{_fmt(key)}' has no initial value",
+                                 f"add '{_fmt(key)} = ...' to the problem's init")
+            return V.Value(self.variables[key])
+        if isinstance(e, E.Compare):
+            return V.g_cmp(e.op, self.simp(e.left, env), self.simp(e.right, env))
+        if isinstance(e, E.Arith):
+            return V.g_arith(e.op, (self.simp(e.left, env), self.simp(e.right, env)))
+        if isinstance(e, E.Negate):
+            return V.g_arith("neg", (self.simp(e.operand, env),))
+        if isinstance(e, E.Builtin):
+            return V.g_arith(e.func, tuple(self.simp(a, env) for a in e.args))
+        if isinstance(e, E.Not):
+            return V.g_not(self.simp(e.operand, env))
+        if isinstance(e, E.And):
+            return V.g_and(self.simp(o, env) for o in e.operands)
+        if isinstance(e, E.Or):
+            return V.g_or(self.simp(o, env) for o in e.operands)
+        if isinstance(e, E.Implies):
+            return V.g_or((V.g_not(self.simp(e.left, env)), self.simp(e.right, env)))
+        if isinstance(e, E.Quantified):
+            names = [d.name for d in e.variables]
+            domains = [self.values_of(d.type if isinstance(d.type, str) else
+                                      E.TypeRange(_const_expr(self.simp(d.type.low, env)),
+                                                  _const_expr(self.simp(d.type.high, env))),
+                                      f"'{e.kind}'") for d in e.variables]
+            parts = (self.simp(e.body, {**env, **dict(zip(names, combo))}) for combo in itertools.product(*domains))
+            return V.g_or(parts) if e.kind == "exists" else V.g_and(parts)
+        raise TypeError(f"cannot ground {e!r}")  # pragma: no cover
+
+    def ground_args(self, e, env) -> tuple:
+        out = []
+        for a in e.args:
+            v = self.simp(a, env)
+            if not V._const(v):
+                raise InputError(f"the argument '{E.unparse(a)}' of '{E.unparse(e)}' depends on the state",
+                                 "arguments must be objects, parameters or constant numbers")
+            out.append(v)
+        return tuple(out)
+
+    # ----------------------------------------------------------- bindings
+    def bindings(self, action: Action):
+        """Parameter bindings whose static preconditions hold, in declaration order."""
+        params = action.parameters
+        conj = action.precondition.operands if isinstance(action.precondition, E.And) else (action.precondition,)
+        # check each conjunct as soon as its last free variable is bound
+        order = [p.name for p in params]
+        checks: dict[int, list[E.Expr]] = {}
+        for c in conj:
+            fv = E.free_vars(c)
+            depth = max((order.index(v) for v in fv), default=-1)
+            checks.setdefault(depth, []).append(c)
+        domains = [self.values_of(p.type, f"parameter '{p.name}' of '{action.name}'") for p in params]
+
+        def ok(depth: int, env: dict) -> bool:
+            return all(self.simp(c, env) is not False for c in checks.get(depth, ()))
+
+        if not ok(-1, {}):
+            return
+
+        def rec(i: int, env: dict):
+            if i == len(params):
+                yield dict(env)
+                return
+            for v in domains[i]:
+                env[params[i].name] = v
+                if ok(i, env):
+                    yield from rec(i + 1, env)
+            env.pop(params[i].name, None)
+
+        yield from rec(0, {})
+
+    # ----------------------------------------------------------- ground
+    def run(self) -> Task:
+        raw = []  # (action, env, adds) for the first pass
+        universe: dict[tuple, None] = {}
+        for f in sorted(self.p.init_facts, key=_sort_key):
+            if f[0] in self.fluent_preds:
+                universe[f] = None
+        for action in self.d.actions.values():
+            with _located(action.loc):
+                for env in self.bindings(action):
+                    adds = [(eff.target.pred, *self.ground_args(eff.target, env)) for eff in action.effects
+                            if eff.kind == "add"]
+                    raw.append((action, env))
+                    for a in adds:
+                        universe.setdefault(a)
+        self.facts = {f: i for i, f in enumerate(universe)}
+        actions: list[GroundAction] = []
+        for action, env in raw:
+            with _located(action.loc):
+                ga = self.ground_action(action, env, len(actions))
+            if ga is not None:
+                actions.append(ga)
+        with _located(Location(self.p.file)):
+            goal = self.simp(self.p.goal, {})
+        constraints = []
+        for name, c in self.d.constraints.items():
+            with _located(c.loc):
+                f = self.simp(c.formula, {})
+            constraints.append((name, f if c.mode == "forbid" else V.g_not(f)))
+        init_facts = tuple(self.facts[f] for f in self.p.init_facts if f in self.facts)
+        init_values = tuple(self.p.init_values[k] for k in self.variables)
+        log.info("grounded %d actions over %d fluent facts and %d numeric variables",
+                 len(actions), len(self.facts), len(self.variables))
+        return Task(self.d, self.p, list(self.facts), list(self.variables), tuple(sorted(init_facts)),
+                    init_values, actions, goal, constraints, dict(self.facts), dict(self.variables))
+
+    def ground_action(self, action: Action, env: dict, index: int) -> GroundAction | None:
+        pre = self.simp(action.precondition, env)
+        if pre is False:
+            return None
+        pos, neg, rest = V.literals(pre)
+        if set(pos) & set(neg):
+            return None
+        add, delete, assign, change = [], [], {}, {}
+        args = tuple(env[p.name] for p in action.parameters)
+        label = f"{action.name}({', '.join(map(str, args))})"
+        for eff in action.effects:
+            if eff.kind in ("add", "del"):
+                key = (eff.target.pred, *self.ground_args(eff.target, env))
+                idx = self.facts.get(key)
+                if idx is not None:
+                    (add if eff.kind == "add" else delete).append(idx)
+                continue
+            target = self.simp(eff.target, env)
+            value = self.simp(eff.value, env)
+            j = target.index
+            if eff.kind == "assign":
+                if j in change or j in assign:
+                    raise InputError(f"{label} changes '{E.unparse(eff.target)}' twice",
+                                     "an action may assign a variable, or increase/decrease it, not both")
+                assign[j] = value
+            else:
+                if j in assign:
+                    raise InputError(f"{label} both assigns and changes '{E.unparse(eff.target)}'",
+                                     "an action may assign a variable, or increase/decrease it, not both")
+                delta = value if eff.kind == "increase" else V.g_arith("neg", (value,))
+                change[j] = delta if j not in change else V.g_arith("+", (change[j], delta))
+        cost = self.simp(action.cost, env)
+        if V._const(cost) and cost < 0:
+            raise InputError(f"{label} has a negative cost ({cost})", "costs must be >= 0")
+        skill = None
+        if action.skill is not None:
+            skill = (action.skill.name, tuple(self.simp(a, env) for a in action.skill.args))
+        delete = [i for i in delete if i not in add]  # add wins, as in PDDL
+        return GroundAction(index, action.name, args, tuple(sorted(set(pos))), tuple(sorted(set(neg))), rest,
+                            tuple(sorted(set(add))), tuple(sorted(set(delete))), tuple(sorted(assign.items())),
+                            tuple(sorted(change.items())), cost, skill)
+
+
+@contextmanager
+def _located(loc: Location | None):
+    """Give grounding errors the location of what was being grounded."""
+    try:
+        yield
+    except InputError as e:
+        if e.location is None:
+            e.location = loc
+        raise
+
+
+class _Unknown:
+    """Stands for a fluent atom while the fact universe is not yet known."""
+
+    def __repr__(self) -> str:
+        return "<unknown>"
+
+
+_UNKNOWN = _Unknown()
+
+
+def _const_expr(v) -> E.Expr:
+    if V._const(v) and isinstance(v, int):
+        return E.Int(v)
+    raise InputError("a quantifier range depends on the state", "range bounds must be constant")
+
+
+def ground(domain: Domain, problem: Problem) -> Task:
+    """Ground ``problem``; errors in values only known now raise InputError."""
+    return _Grounder(domain, problem).run()

@@ -1,0 +1,183 @@
+"""Ground expressions and their compilation to vectorised numpy functions.
+
+Grounding leaves only the parts of a formula that depend on the state:
+fluent facts, numeric state variables and the arithmetic and logic around
+them. These are compiled into closures over a batch of packed states
+``(W, N)`` — ``W`` the fact bits as uint64 words, ``N`` the numeric values —
+so that the graph builder tests a condition on thousands of states with a
+few numpy operations instead of a Python loop per state.
+"""
+
+from __future__ import annotations
+
+import operator
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import reduce
+
+import numpy as np
+
+Vec = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class Fact:
+    """A fluent ground atom, by index."""
+
+    index: int
+
+
+@dataclass(frozen=True)
+class Value:
+    """A numeric state variable, by index."""
+
+    index: int
+
+
+@dataclass(frozen=True)
+class GNot:
+    operand: object
+
+
+@dataclass(frozen=True)
+class GAnd:
+    operands: tuple
+
+
+@dataclass(frozen=True)
+class GOr:
+    operands: tuple
+
+
+@dataclass(frozen=True)
+class GCmp:
+    op: str
+    left: object
+    right: object
+
+
+@dataclass(frozen=True)
+class GArith:
+    op: str  # + - * neg max min abs
+    args: tuple
+
+
+# A ground expression is a Python bool or int (a constant) or one of the above.
+GExpr = object
+
+CMP_OPS = {"=": operator.eq, "!=": operator.ne, "<": operator.lt, "<=": operator.le,
+           ">": operator.gt, ">=": operator.ge}
+
+
+def g_not(a: GExpr) -> GExpr:
+    if isinstance(a, bool):
+        return not a
+    if isinstance(a, GNot):
+        return a.operand
+    return GNot(a)
+
+
+def g_and(parts) -> GExpr:
+    out = []
+    for p in parts:
+        if p is False:
+            return False
+        if p is True:
+            continue
+        out.extend(p.operands if isinstance(p, GAnd) else (p,))
+    if not out:
+        return True
+    return out[0] if len(out) == 1 else GAnd(tuple(dict.fromkeys(out)))
+
+
+def g_or(parts) -> GExpr:
+    out = []
+    for p in parts:
+        if p is True:
+            return True
+        if p is False:
+            continue
+        out.extend(p.operands if isinstance(p, GOr) else (p,))
+    if not out:
+        return False
+    return out[0] if len(out) == 1 else GOr(tuple(dict.fromkeys(out)))
+
+
+def g_cmp(op: str, a: GExpr, b: GExpr) -> GExpr:
+    if _const(a) and _const(b):
+        return bool(CMP_OPS[op](a, b))
+    return GCmp(op, a, b)
+
+
+def g_arith(op: str, args: tuple) -> GExpr:
+    if all(_const(a) for a in args):
+        return _ARITH[op](*args)
+    return GArith(op, tuple(args))
+
+
+def _const(a) -> bool:
+    return isinstance(a, (int, str)) and not isinstance(a, bool)
+
+
+_ARITH: dict[str, Callable] = {
+    "+": operator.add, "-": operator.sub, "*": operator.mul, "neg": operator.neg,
+    "max": max, "min": min, "abs": abs,
+}
+
+
+def compile_vec(g: GExpr) -> Vec:
+    """A numpy closure computing ``g`` on every row of a state batch."""
+    if isinstance(g, bool) or _const(g):
+        const = g
+        return lambda W, N: np.full(W.shape[0], const)
+    if isinstance(g, Fact):
+        word, bit = divmod(g.index, 64)
+        mask = np.uint64(1 << bit)
+        return lambda W, N: (W[:, word] & mask) != 0
+    if isinstance(g, Value):
+        j = g.index
+        return lambda W, N: N[:, j]
+    if isinstance(g, GNot):
+        f = compile_vec(g.operand)
+        return lambda W, N: ~f(W, N)
+    if isinstance(g, (GAnd, GOr)):
+        fs = [compile_vec(o) for o in g.operands]
+        op = np.logical_and if isinstance(g, GAnd) else np.logical_or
+        return lambda W, N: reduce(op, (f(W, N) for f in fs))
+    if isinstance(g, GCmp):
+        a, b, op = compile_vec(g.left), compile_vec(g.right), CMP_OPS[g.op]
+        return lambda W, N: op(a(W, N), b(W, N))
+    if isinstance(g, GArith):
+        fs = [compile_vec(x) for x in g.args]
+        if g.op == "neg":
+            return lambda W, N: -fs[0](W, N)
+        if g.op == "abs":
+            return lambda W, N: np.abs(fs[0](W, N))
+        if g.op in ("max", "min"):
+            red = np.maximum if g.op == "max" else np.minimum
+            return lambda W, N: reduce(red, (f(W, N) for f in fs))
+        binop = _ARITH[g.op]
+        return lambda W, N: reduce(binop, (f(W, N) for f in fs))
+    raise TypeError(f"cannot compile {g!r}")  # pragma: no cover - grounding emits only the above
+
+
+def literals(g: GExpr) -> tuple[list[int], list[int], GExpr]:
+    """Split a conjunction into positive facts, negative facts and the rest."""
+    parts = g.operands if isinstance(g, GAnd) else (g,)
+    pos, neg, rest = [], [], []
+    for p in parts:
+        if isinstance(p, Fact):
+            pos.append(p.index)
+        elif isinstance(p, GNot) and isinstance(p.operand, Fact):
+            neg.append(p.operand.index)
+        else:
+            rest.append(p)
+    return pos, neg, g_and(rest)
+
+
+def fact_mask(indices, words: int) -> np.ndarray:
+    """Pack fact indices into a row of uint64 words."""
+    row = np.zeros(words, dtype=np.uint64)
+    for i in indices:
+        row[i // 64] |= np.uint64(1 << (i % 64))
+    return row
