@@ -43,14 +43,11 @@ class StateGraph:
     init_violations: list[str] = field(default_factory=list)
     pruned: Counter = field(default_factory=Counter)  # unsafe transitions per constraint
     seconds: float = 0.0
+    num_edges: int = 0  # transitions between states (the sink's edges not counted)
 
     @property
     def num_states(self) -> int:
         return self.rows.shape[0]
-
-    @property
-    def num_edges(self) -> int:
-        return self.graph.number_of_edges() - len(self.goals)
 
     def words(self, node: int) -> np.ndarray:
         return self.rows[node, : self.task.words]
@@ -204,10 +201,12 @@ def build_graph(task: Task, max_states: int = DEFAULT_MAX_STATES) -> StateGraph:
     graph.add_nodes_from(range(n))
     if us:
         U, Vv, K, C = (np.concatenate(x) for x in (us, vs, ks, costs))
-        graph.add_edges_from(zip(U.tolist(), Vv.tolist(), K.tolist(), ({"cost": x} for x in C.tolist())))
+        add_edge = graph.add_edge  # a direct loop is about twice as fast as add_edges_from
+        for a, b, key, x in zip(U.tolist(), Vv.tolist(), K.tolist(), C.tolist()):
+            add_edge(a, b, key, cost=x)
     graph.add_node(GOAL)
     graph.add_edges_from((g, GOAL, -1, {"cost": 0.0}) for g in goals)
-    sg = StateGraph(task, graph, rows, goals, [], pruned, time.perf_counter() - t0)
+    sg = StateGraph(task, graph, rows, goals, [], pruned, time.perf_counter() - t0, sum(map(len, ks)))
     log.info("state graph: %d states, %d edges, %d goal states in %.3f s", n, sg.num_edges, len(goals), sg.seconds)
     return sg
 

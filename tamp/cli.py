@@ -1,0 +1,214 @@
+"""The ``tamp`` command: run, validate, graph.
+
+Exit codes: 0 solved / valid, 1 unsolvable, 2 bad input or a limit hit
+(one ``tamp: error: FILE:LINE:COL: message (hint)`` line per error on stderr,
+never a traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from pathlib import Path
+
+from tamp import __version__
+from tamp.errors import ErrorList, TampError
+from tamp.lang.load import load, load_domain
+from tamp.task.export import FORMATS
+from tamp.task.graph import DEFAULT_MAX_STATES
+from tamp.task.heuristics import HEURISTICS
+from tamp.task.search import SEARCHES
+from tamp.task.solve import TaskSolution, solve_task
+
+EPILOG = """\
+examples:
+  tamp run domains/river.yaml problems/default.yaml
+  tamp run domains/hanoi.yaml problems/hanoi-4.yaml --search astar --heuristic hmax --json
+  tamp validate domains/missionaries.yaml problems/missionaries-3-3.yaml
+  tamp graph domains/river.yaml problems/default.yaml --format dot -o river.dot
+
+exit codes: 0 solved or valid, 1 no plan exists, 2 bad input or a limit was hit.
+The language is documented in docs/language.md."""
+
+
+def _positive(text: str) -> int:
+    try:
+        v = int(text.replace("_", "").replace(",", ""))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError("must be at least 1")
+    return v
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="tamp", formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EPILOG,
+        description="Task-and-motion planning from declarative YAML puzzles: ground a PDDL-style domain, "
+                    "build the reachable safe state graph, search it, and print the plan.")
+    p.add_argument("--version", action="version", version=f"tamp {__version__}")
+    p.add_argument("-v", "--verbose", action="count", default=0, help="log each stage to stderr (-vv: debug)")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    run = sub.add_parser("run", help="solve a problem and print the plan",
+                         description="Solve PROBLEM in DOMAIN: print the numbered plan, the state after each "
+                                     "step and the total cost.",
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    _files(run)
+    run.add_argument("--search", default="dijkstra", choices=list(SEARCHES),
+                     help="; ".join(f"{s.name}: {s.description}" for s in SEARCHES.values())
+                     + " (default: %(default)s)")
+    run.add_argument("--heuristic", default="hmax", choices=list(HEURISTICS),
+                     help="for astar; " + "; ".join(
+                         f"{h.name}: {h.description}{'' if h.admissible else ' (not admissible)'}"
+                         for h in HEURISTICS.values()) + " (default: %(default)s)")
+    run.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of text")
+    _max_states(run)
+
+    val = sub.add_parser("validate", help="check a domain (and a problem) without solving",
+                         description="Load and check DOMAIN and, if given, PROBLEM; report every error found.")
+    val.add_argument("domain", metavar="DOMAIN", help="domain file (YAML)")
+    val.add_argument("problem", metavar="PROBLEM", nargs="?", help="problem file (YAML)")
+
+    gr = sub.add_parser("graph", help="export the reachable safe state graph",
+                        description="Write the state graph: nodes are safe reachable states (label, init, goal), "
+                                    "edges are grounded actions (action, cost).")
+    _files(gr)
+    gr.add_argument("--format", default="dot", choices=list(FORMATS), help="output format (default: %(default)s)")
+    gr.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
+    _max_states(gr)
+    return p
+
+
+def _files(p: argparse.ArgumentParser) -> None:
+    p.add_argument("domain", metavar="DOMAIN", help="domain file (YAML)")
+    p.add_argument("problem", metavar="PROBLEM", help="problem file (YAML)")
+
+
+def _max_states(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--max-states", type=_positive, default=DEFAULT_MAX_STATES, metavar="N",
+                   help="stop with an error if the graph would exceed N states (default: %(default)s)")
+
+
+# ------------------------------------------------------------------ commands
+
+
+def _cmd_run(args) -> int:
+    domain, problem = load(args.domain, args.problem)
+    if problem.scene is not None:
+        logging.getLogger("tamp").warning("the problem has a scene; this version plans at the task level only")
+    sol = solve_task(domain, problem, args.search, args.heuristic, args.max_states)
+    if args.json:
+        print(json.dumps(_solution_json(domain.name, problem.name, sol, args), indent=1))
+    else:
+        _print_solution(domain.name, problem.name, sol)
+    return 0 if sol else 1
+
+
+def _solution_json(dname: str, pname: str, sol: TaskSolution, args) -> dict:
+    sg = sol.graph
+    out = {
+        "status": sol.status,
+        "domain": dname,
+        "problem": pname,
+        "search": sol.result.search,
+        "heuristic": sol.result.heuristic,
+        "plan": [{"action": s.action, "args": list(s.args), "cost": _num(s.cost)} for s in sol.steps],
+        "cost": _num(sol.cost) if sol else None,
+        "states": sg.num_states,
+        "edges": sg.num_edges,
+        "goal_states": len(sg.goals),
+        "pruned_transitions": dict(sg.pruned),
+        "trace": [sg.describe(n) for n in sol.result.nodes],
+        "seconds": {k: round(v, 6) for k, v in sol.seconds.items()},
+    }
+    if not sol:
+        out["reason"] = sol.result.reason
+    return out
+
+
+def _num(x: float) -> int | float:
+    return int(x) if float(x).is_integer() else x
+
+
+def _print_solution(dname: str, pname: str, sol: TaskSolution) -> None:
+    sg = sol.graph
+    pruned = ""
+    if sg.pruned:
+        pruned = "; unsafe transitions pruned: " + ", ".join(f"{k} {v}" for k, v in sorted(sg.pruned.items()))
+    print(f"{dname} / {pname}: {sg.num_states:,} safe states, {sg.num_edges:,} transitions, "
+          f"{len(sg.goals):,} goal state{'' if len(sg.goals) == 1 else 's'}{pruned}")
+    if not sol:
+        print(f"No plan: {sol.result.reason}.")
+        return
+    what = sol.result.search + (f" + {sol.result.heuristic}" if sol.result.heuristic else "")
+    print(f"Plan ({what}): {len(sol.steps)} steps, cost {sol.cost:g}")
+    print(f"   0. initial state\n        {sg.describe(0)}")
+    width = len(str(len(sol.steps)))
+    for i, s in enumerate(sol.steps, 1):
+        print(f"  {i:>{max(width, 2)}}. {s.label}   [cost {s.cost:g}]")
+        print(f"        {sg.describe(s.target)}")
+    print(f"Total cost: {sol.cost:g}")
+
+
+def _cmd_validate(args) -> int:
+    if args.problem:
+        domain, problem = load(args.domain, args.problem)
+        from tamp.task.ground import ground
+
+        task = ground(domain, problem)
+        print(f"ok: domain '{domain.name}' ({len(domain.actions)} actions, {len(domain.constraints)} constraints), "
+              f"problem '{problem.name}' ({len(problem.objects)} objects, {len(task.actions)} grounded actions)")
+    else:
+        domain = load_domain(args.domain)
+        print(f"ok: domain '{domain.name}' ({len(domain.actions)} actions, {len(domain.constraints)} constraints)")
+    return 0
+
+
+def _cmd_graph(args) -> int:
+    from tamp.task.graph import build_graph
+    from tamp.task.ground import ground
+
+    domain, problem = load(args.domain, args.problem)
+    sg = build_graph(ground(domain, problem), args.max_states)
+    text = FORMATS[args.format](sg)
+    if args.output:
+        try:
+            Path(args.output).write_text(text, encoding="utf-8")
+        except OSError as e:
+            print(f"tamp: error: {args.output}: cannot write: {e.strerror}", file=sys.stderr)
+            return 2
+        print(f"wrote {sg.num_states} states and {sg.num_edges} transitions to {args.output}", file=sys.stderr)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+COMMANDS = {"run": _cmd_run, "validate": _cmd_validate, "graph": _cmd_graph}
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    level = logging.WARNING if args.verbose == 0 else logging.INFO if args.verbose == 1 else logging.DEBUG
+    logging.basicConfig(level=level, format="tamp: %(levelname)s: %(name)s: %(message)s", stream=sys.stderr)
+    try:
+        return COMMANDS[args.command](args)
+    except ErrorList as e:
+        for err in e.errors:
+            print(f"tamp: error: {err.render()}", file=sys.stderr)
+        return 2
+    except TampError as e:
+        print(f"tamp: error: {e.render()}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # e.g. piped into head: the reader has gone
+        sys.stderr.close()
+        return 0
+    except KeyboardInterrupt:
+        print("tamp: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

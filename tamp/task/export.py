@@ -1,0 +1,50 @@
+"""The state graph in exchange formats: Graphviz dot, GraphML, JSON (node-link)."""
+
+from __future__ import annotations
+
+import json
+
+import networkx as nx
+
+from tamp.task.graph import StateGraph
+
+
+def export_graph(sg: StateGraph) -> nx.MultiDiGraph:
+    """A plain copy without the search sink, with readable labels."""
+    g = nx.MultiDiGraph(name=f"{sg.task.domain.name}/{sg.task.problem.name}")
+    goals = set(sg.goals)
+    for n in range(sg.num_states):
+        g.add_node(n, label=sg.describe(n), init=(n == 0), goal=(n in goals))
+    for u, v, k, cost in sg.state_edges():
+        g.add_edge(u, v, key=k, action=sg.action(k).label, cost=cost)
+    return g
+
+
+def _dot_quote(s: str) -> str:
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def to_dot(sg: StateGraph) -> str:
+    g = export_graph(sg)
+    lines = [f"digraph {_dot_quote(g.graph['name'])} {{", "  node [shape=box, fontsize=10];"]
+    for n, d in g.nodes(data=True):
+        style = ", style=bold" if d["init"] else ""
+        style += ", peripheries=2" if d["goal"] else ""
+        lines.append(f"  {n} [label={_dot_quote(d['label'].replace('), ', ')' + chr(10)))}{style}];")
+    for u, v, d in g.edges(data=True):
+        label = _dot_quote(f"{d['action']} [{d['cost']:g}]")
+        lines.append(f"  {u} -> {v} [label={label}];")
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def to_graphml(sg: StateGraph) -> str:
+    return "\n".join(nx.generate_graphml(export_graph(sg))) + "\n"
+
+
+def to_json(sg: StateGraph) -> str:
+    data = nx.node_link_data(export_graph(sg), edges="edges")
+    return json.dumps(data, indent=1) + "\n"
+
+
+FORMATS = {"dot": to_dot, "graphml": to_graphml, "json": to_json}
