@@ -1,0 +1,271 @@
+"""The one interface every motion planner implements, and what it returns.
+
+``Planner.plan(query, budget, rng) -> MotionResult`` is a template: it checks
+the start and goals, runs the planner's ``_solve``, shortcuts the path and
+fills in the statistics, so planners only grow trees.
+"""
+
+from __future__ import annotations
+
+import enum
+import logging
+import math
+import time
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from tamp.errors import InputError
+from tamp.motion.smooth import shortcut
+from tamp.motion.spaceinfo import SpaceInfo
+
+__all__ = [
+    "Budget", "Capabilities", "MotionQuery", "MotionResult", "Param", "Planner", "Solution", "Status",
+    "FINE_FACTOR",
+]
+
+log = logging.getLogger(__name__)
+
+FINE_FACTOR = 4  # returned paths are verified at resolution / FINE_FACTOR
+
+
+class Status(enum.Enum):
+    """Why a planner stopped. Only SOLVED is a success."""
+
+    SOLVED = "solved"
+    ITERATION_BUDGET = "iteration budget exhausted"
+    TIME_BUDGET = "time budget exhausted"
+    INVALID_START = "start configuration invalid"
+    INVALID_GOAL = "no valid goal configuration"
+
+    def __bool__(self) -> bool:
+        return self is Status.SOLVED
+
+
+class Budget:
+    """Iterations and/or seconds, whichever runs out first; shared across calls.
+
+    A caller hands what is left of its budget to the next motion with
+    ``remaining()``. Iteration budgets are deterministic, time budgets not.
+    """
+
+    def __init__(self, max_iterations: int | None = None, max_seconds: float | None = None) -> None:
+        if max_iterations is None and max_seconds is None:
+            raise InputError("a budget needs max_iterations or max_seconds", hint="e.g. Budget(max_iterations=5000)")
+        if max_iterations is not None and max_iterations < 0:
+            raise InputError(f"max_iterations must be >= 0, got {max_iterations}")
+        if max_seconds is not None and max_seconds < 0:
+            raise InputError(f"max_seconds must be >= 0, got {max_seconds}")
+        self.max_iterations = max_iterations
+        self.max_seconds = max_seconds
+        self.iterations = 0
+        self._t0: float | None = None
+
+    def start(self) -> None:
+        if self._t0 is None:
+            self._t0 = time.perf_counter()
+
+    @property
+    def elapsed(self) -> float:
+        return 0.0 if self._t0 is None else time.perf_counter() - self._t0
+
+    def exhausted(self) -> Status | None:
+        """The status to stop with, or None while budget is left."""
+        if self.max_iterations is not None and self.iterations >= self.max_iterations:
+            return Status.ITERATION_BUDGET
+        if self.max_seconds is not None and self.elapsed >= self.max_seconds:
+            return Status.TIME_BUDGET
+        return None
+
+    def remaining(self) -> "Budget":
+        its = None if self.max_iterations is None else max(0, self.max_iterations - self.iterations)
+        secs = None if self.max_seconds is None else max(0.0, self.max_seconds - self.elapsed)
+        return Budget(its, secs)
+
+    def __repr__(self) -> str:
+        return f"Budget(max_iterations={self.max_iterations}, max_seconds={self.max_seconds}, used={self.iterations})"
+
+
+@dataclass
+class MotionQuery:
+    """Start, a goal set (e.g. every IK solution of a pose) and the space to plan in."""
+
+    si: SpaceInfo
+    start: np.ndarray
+    goals: np.ndarray
+
+    def __post_init__(self) -> None:
+        self.start = np.asarray(self.start, dtype=float)
+        goals = np.asarray(self.goals, dtype=float)
+        if goals.ndim == 1:
+            goals = goals[None, :]
+        self.goals = goals
+        d = self.si.dim
+        if self.start.shape != (d,):
+            raise InputError(f"start has {self.start.size} joints, the space has {d}")
+        if goals.ndim != 2 or goals.shape[1] != d or len(goals) == 0:
+            raise InputError(f"goals must be one or more configurations of {d} joints, got shape {goals.shape}")
+
+
+@dataclass
+class MotionResult:
+    """A planner's answer; truthy only when solved. Lengths use the space's metric."""
+
+    status: Status
+    planner: str
+    path: np.ndarray
+    nodes: int = 0
+    iterations: int = 0
+    checks: int = 0
+    seconds: float = 0.0  # planning, until the planner stopped
+    first_seconds: float | None = None  # until the first solution
+    smooth_seconds: float = 0.0
+    length_raw: float | None = None  # before shortcutting
+    length: float | None = None  # after shortcutting
+    first_cost: float | None = None  # length of the first solution found
+    final_cost: float | None = None  # length of the best solution when the planner stopped
+    goal_index: int | None = None  # which configuration of the goal set the path ends in
+    reason: str = ""  # why it failed, in words (which link hit what)
+    metric: str = "euclidean on the torus (rad)"
+
+    def __bool__(self) -> bool:
+        return self.status is Status.SOLVED
+
+
+@dataclass(frozen=True)
+class Param:
+    """A declared planner parameter: tools list these instead of special-casing planners."""
+
+    name: str
+    default: float | int | bool
+    low: float | None = None
+    high: float | None = None
+    doc: str = ""
+
+
+@dataclass(frozen=True)
+class Capabilities:
+    optimal: bool = False  # converges to the shortest path with more budget
+    anytime: bool = False  # keeps improving after the first solution
+    bidirectional: bool = False
+
+
+@dataclass
+class Solution:
+    """What ``_solve`` hands back to the template."""
+
+    status: Status
+    path: np.ndarray | None = None
+    goal_index: int | None = None
+    nodes: int = 0
+    first_cost: float | None = None
+    first_seconds: float | None = None
+
+
+COMMON_PARAMS = (
+    Param("range", 0.0, 0.0, None, "step size (rad); 0 means 0.2 x the space's max extent, as OMPL"),
+    Param("shortcut", True, doc="shortcut the path after planning"),
+    Param("shortcut_attempts", 40, 0, 100000, "random shortcut attempts after the greedy pass"),
+)
+
+
+class Planner:
+    """Base of every planner. Subclasses set NAME, PARAMS, CAPABILITIES and ``_solve``."""
+
+    NAME: ClassVar[str] = ""
+    PARAMS: ClassVar[tuple[Param, ...]] = ()
+    CAPABILITIES: ClassVar[Capabilities] = Capabilities()
+
+    def __init__(self, **params: Any) -> None:
+        declared = {p.name: p for p in (*COMMON_PARAMS, *self.PARAMS)}
+        unknown = sorted(set(params) - set(declared))
+        if unknown:
+            raise InputError(
+                f"planner {self.NAME!r} has no parameter {', '.join(unknown)}",
+                hint=f"its parameters: {', '.join(sorted(declared))}",
+            )
+        values: dict[str, Any] = {}
+        for name, p in declared.items():
+            v = params.get(name, p.default)
+            if isinstance(p.default, bool):
+                v = bool(v)
+            elif isinstance(p.default, int):
+                if float(v) != int(v):
+                    raise InputError(f"planner {self.NAME!r}: {name} must be an integer, got {v}")
+                v = int(v)
+            else:
+                v = float(v)
+            if not isinstance(v, bool) and ((p.low is not None and v < p.low) or (p.high is not None and v > p.high)):
+                raise InputError(f"planner {self.NAME!r}: {name}={v} is outside [{p.low}, {p.high}]")
+            values[name] = v
+        self.params = values
+
+    @classmethod
+    def declared_params(cls) -> tuple[Param, ...]:
+        return (*COMMON_PARAMS, *cls.PARAMS)
+
+    def step_size(self, si: SpaceInfo) -> float:
+        r = self.params["range"]
+        return r if r > 0 else 0.2 * si.space.max_extent
+
+    def plan(self, query: MotionQuery, budget: Budget, rng: np.random.Generator) -> MotionResult:
+        """Plan from query.start to any configuration of query.goals within budget."""
+        si = query.si
+        checks0 = si.checks
+        t0 = time.perf_counter()
+        budget.start()
+
+        def result(status: Status, **kw: Any) -> MotionResult:
+            r = MotionResult(status, self.NAME, kw.pop("path", np.empty((0, si.dim))),
+                             checks=si.checks - checks0, **kw)
+            log.info("%s: %s after %d iterations, %d nodes, %d checks, %.4f s",
+                     self.NAME, status.value, r.iterations, r.nodes, r.checks, r.seconds)
+            return r
+
+        if not si.is_valid(query.start):
+            why = si.why(query.start)
+            return result(Status.INVALID_START, reason=f"start {np.round(query.start, 4).tolist()} is invalid: {why}",
+                          seconds=time.perf_counter() - t0)
+        valid = [i for i, g in enumerate(query.goals) if si.is_valid(g)]
+        if not valid:
+            whys = "; ".join(f"{np.round(g, 4).tolist()}: {si.why(g)}" for g in query.goals)
+            return result(Status.INVALID_GOAL, reason=f"every goal configuration is invalid ({whys})",
+                          seconds=time.perf_counter() - t0)
+        its0 = budget.iterations
+        sol = self._solve(si, query.start, query.goals[valid], budget, rng)
+        seconds = time.perf_counter() - t0
+        iterations = budget.iterations - its0
+        if sol.status is not Status.SOLVED or sol.path is None:
+            return result(sol.status, nodes=sol.nodes, iterations=iterations, seconds=seconds,
+                          reason=f"{sol.status.value} ({budget!r})")
+        raw = np.asarray(sol.path, dtype=float)
+        length_raw = si.space.path_length(raw)
+        t1 = time.perf_counter()
+        path = raw
+        if self.params["shortcut"]:
+            path = shortcut(si, raw, rng, attempts=self.params["shortcut_attempts"], fine_factor=FINE_FACTOR)
+        smooth_seconds = time.perf_counter() - t1
+        first_cost = sol.first_cost if sol.first_cost is not None else length_raw
+        first_seconds = sol.first_seconds if sol.first_seconds is not None else seconds
+        return result(
+            Status.SOLVED, path=path, nodes=sol.nodes, iterations=iterations, seconds=seconds,
+            first_seconds=first_seconds, smooth_seconds=smooth_seconds, length_raw=length_raw,
+            length=si.space.path_length(path), first_cost=first_cost, final_cost=length_raw,
+            goal_index=valid[sol.goal_index] if sol.goal_index is not None else None,
+        )
+
+    def _solve(self, si: SpaceInfo, start: np.ndarray, goals: np.ndarray, budget: Budget,
+               rng: np.random.Generator) -> Solution:
+        raise NotImplementedError
+
+
+def fine_resolution(si: SpaceInfo) -> float:
+    return si.resolution / FINE_FACTOR
+
+
+def rewire_gamma(si: SpaceInfo, factor: float = 1.1) -> float:
+    """Karaman & Frazzoli's gamma* times ``factor`` (OMPL's rewire factor), free space taken as all."""
+    d = si.dim
+    unit_ball = math.pi ** (d / 2) / math.gamma(d / 2 + 1)
+    return factor * 2.0 * (1.0 + 1.0 / d) ** (1.0 / d) * (si.space.measure / unit_ball) ** (1.0 / d)

@@ -1,0 +1,102 @@
+"""RRT-Connect (Kuffner & LaValle 2000): two trees, EXTEND one, CONNECT the other.
+
+The goal tree is rooted at every valid goal configuration. CONNECT checks
+the whole straight motion towards the target in one batched pass and adds a
+node every ``range`` along its valid prefix, which is what repeated EXTEND
+steps would add.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+
+import numpy as np
+
+from tamp.motion.planners.base import Budget, Capabilities, Planner, Solution, Status, fine_resolution
+from tamp.motion.planners.tree import Tree
+from tamp.motion.spaceinfo import SpaceInfo
+
+__all__ = ["RRTConnect", "Growth"]
+
+
+class Growth(enum.Enum):
+    TRAPPED = 0
+    ADVANCED = 1
+    REACHED = 2
+
+
+def extend(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float) -> tuple[Growth, int]:
+    """One step of at most ``step`` from the nearest node towards target."""
+    near = tree.nearest(target)
+    q_new, reached = si.steer(tree.q[near], target, step)
+    if not si.check_motion(tree.q[near], q_new):
+        return Growth.TRAPPED, -1
+    i = tree.add(q_new, near)
+    return (Growth.REACHED if reached else Growth.ADVANCED), i
+
+
+def connect(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float) -> tuple[Growth, int]:
+    """Repeated EXTEND towards target until it is reached or the motion is blocked."""
+    near = tree.nearest(target)
+    q_near = tree.q[near].copy()
+    dist = si.distance(q_near, target)
+    frac, whole = si.motion_prefix(q_near, target)
+    reach = dist if whole else frac * dist
+    last, status = near, Growth.TRAPPED
+    k = 1
+    while k * step < reach - 1e-12:  # intermediate nodes every step
+        last = tree.add(si.interpolate(q_near, target, k * step / dist), last)
+        status = Growth.ADVANCED
+        k += 1
+    if whole:
+        last = tree.add(np.array(target, dtype=float), last)
+        status = Growth.REACHED
+    return status, last
+
+
+class RRTConnect(Planner):
+    NAME = "rrt-connect"
+    PARAMS = ()
+    CAPABILITIES = Capabilities(bidirectional=True)
+
+    def _solve(self, si: SpaceInfo, start: np.ndarray, goals: np.ndarray, budget: Budget,
+               rng: np.random.Generator) -> Solution:
+        step = self.step_size(si)
+        fine = fine_resolution(si)
+        start_tree, goal_tree = Tree(si.space), Tree(si.space)
+        start_tree.add(start)
+        for g in goals:
+            goal_tree.add(g)
+        a, b = start_tree, goal_tree
+        while (stop := budget.exhausted()) is None:
+            budget.iterations += 1
+            status, ia = extend(si, a, si.sample(rng), step)
+            if status is not Growth.TRAPPED:
+                status, ib = connect(si, b, a.q[ia], step)
+                if status is Growth.REACHED:
+                    i_start, i_goal = (ia, ib) if a is start_tree else (ib, ia)
+                    sol = self._joined(si, start_tree, i_start, goal_tree, i_goal, fine)
+                    if sol is not None:
+                        sol.nodes = start_tree.n + goal_tree.n
+                        return sol
+            a, b = b, a
+        return Solution(stop, nodes=start_tree.n + goal_tree.n)
+
+    @staticmethod
+    def _joined(si: SpaceInfo, st: Tree, i_start: int, gt: Tree, i_goal: int, fine: float) -> Solution | None:
+        """The path through both trees, verified at the fine resolution.
+
+        A clipping edge is dropped with the subtree below it, and None says
+        to keep growing.
+        """
+        up = st.path_to_root(i_start)
+        down = gt.path_to_root(i_goal)[::-1]  # from the meeting node to a goal root
+        segments = [(st, j) for j in up[1:]] + [(gt, j) for j in down[:-1]]  # (tree, child) per edge
+        points = [st.q[j] for j in up] + [gt.q[j] for j in down[1:]]
+        bad = si.check_path(np.array(points), fine)
+        if bad < 0:
+            return Solution(Status.SOLVED, np.array(points), int(down[-1]))
+        tree, child = segments[bad]
+        tree.kill_subtree(child)
+        return None

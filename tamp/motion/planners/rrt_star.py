@@ -1,0 +1,137 @@
+"""RRT* (Karaman & Frazzoli 2011): RRT that chooses the cheapest parent and rewires.
+
+The rewiring radius is gamma (log n / n)^(1/d), capped by ``range``, with
+gamma = rewire_factor x gamma* computed from the space's volume. It keeps
+improving until its budget ends; its own ``max_iterations`` (default 1500)
+bounds it when the caller's budget is larger, so a pipeline always moves on.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from tamp.motion.planners.base import (
+    Budget, Capabilities, Param, Planner, Solution, Status, fine_resolution, rewire_gamma,
+)
+from tamp.motion.planners.tree import Tree
+from tamp.motion.spaceinfo import SpaceInfo
+
+__all__ = ["RRTStar"]
+
+
+class RRTStar(Planner):
+    NAME = "rrt-star"
+    PARAMS = (
+        Param("goal_bias", 0.05, 0.0, 1.0, "probability of steering towards a goal"),
+        Param("rewire_factor", 1.1, 1.0, 10.0, "gamma = rewire_factor x gamma* (as OMPL)"),
+        Param("max_iterations", 1500, 1, 10_000_000, "own iteration cap, on top of the caller's budget"),
+    )
+    CAPABILITIES = Capabilities(optimal=True, anytime=True)
+
+    def _solve(self, si: SpaceInfo, start: np.ndarray, goals: np.ndarray, budget: Budget,
+               rng: np.random.Generator) -> Solution:
+        t0 = time.perf_counter()
+        step = self.step_size(si)
+        bias = self.params["goal_bias"]
+        gamma = rewire_gamma(si, self.params["rewire_factor"])
+        d = si.dim
+        fine = fine_resolution(si)
+        space = si.space
+        tree = Tree(space)
+        tree.add(start)
+        children: list[list[int]] = [[]]
+        links: list[tuple[int, int, float]] = []  # (node, goal, edge length): node joins goal g
+        first_cost = first_seconds = None
+        own = 0
+        stop: Status | None = None
+        while True:
+            stop = budget.exhausted()
+            if stop is None and own >= self.params["max_iterations"]:
+                stop = Status.ITERATION_BUDGET
+            if stop is not None:
+                break
+            budget.iterations += 1
+            own += 1
+            if bias > 0.0 and rng.random() < bias:
+                target = goals[int(rng.integers(len(goals)))]
+            else:
+                target = si.sample(rng)
+            nearest = tree.nearest(target)
+            q_new, _ = si.steer(tree.q[nearest], target, step)
+            if not si.check_motion(tree.q[nearest], q_new):
+                continue
+            n = tree.alive + 1
+            radius = min(step, gamma * (math.log(n) / n) ** (1.0 / d)) if n > 1 else step
+            near = tree.near(q_new, radius)
+            if nearest not in near:
+                near = np.append(near, nearest)
+            dists = space.distances(q_new, tree.q[near])
+            through = tree.cost[near] + dists
+            order = np.argsort(through, kind="stable")
+            parent, parent_cost, checked_ok = nearest, 0.0, {}
+            for k in order:  # cheapest valid parent; the nearest node's motion is known valid
+                j = int(near[k])
+                ok = True if j == nearest else si.check_motion(tree.q[j], q_new)
+                checked_ok[j] = ok
+                if ok:
+                    parent, parent_cost = j, float(through[k])
+                    break
+            i = tree.add(q_new, parent, parent_cost)
+            children.append([])
+            children[parent].append(i)
+            self._rewire(si, tree, children, i, near, dists, checked_ok)
+            dg = space.distances(q_new, goals)
+            for g in np.flatnonzero(dg <= step):
+                if dg[g] == 0.0 or si.check_motion(q_new, goals[g]):
+                    links.append((i, int(g), float(dg[g])))
+            if first_cost is None and links:
+                best = self._best(tree, links)
+                if best is not None:
+                    first_cost, first_seconds = best[0], time.perf_counter() - t0
+        while True:
+            best = self._best(tree, links)
+            if best is None:
+                return Solution(stop, nodes=tree.n)
+            _, node, g, edge = best
+            idx = tree.path_to_root(node)
+            points = [tree.q[j] for j in idx] + ([goals[g]] if edge > 0.0 else [])
+            bad = si.check_path(np.array(points), fine)
+            if bad < 0:
+                return Solution(Status.SOLVED, np.array(points), g, nodes=tree.n,
+                                first_cost=first_cost, first_seconds=first_seconds)
+            if bad < len(idx) - 1:  # a tree edge clips at the fine resolution
+                tree.kill_subtree(idx[bad + 1])
+            else:  # the edge into the goal does
+                links.remove((node, g, edge))
+
+    @staticmethod
+    def _best(tree: Tree, links: list[tuple[int, int, float]]) -> tuple[float, int, int, float] | None:
+        live = [(float(tree.cost[i] + e), i, g, e) for i, g, e in links if not tree.is_dead(i)]
+        return min(live) if live else None
+
+    @staticmethod
+    def _rewire(si: SpaceInfo, tree: Tree, children: list[list[int]], i: int, near: np.ndarray,
+                dists: np.ndarray, checked_ok: dict[int, bool]) -> None:
+        """Give near nodes the new node as parent where that is cheaper, and update subtree costs."""
+        ci = tree.cost[i]
+        for j, dj in zip(near.tolist(), dists.tolist()):
+            if j == tree.parent[i] or ci + dj >= tree.cost[j] - 1e-12:
+                continue
+            ok = checked_ok.get(j)
+            if ok is None:
+                ok = si.check_motion(tree.q[i], tree.q[j])
+            if not ok:
+                continue
+            old = int(tree.parent[j])
+            children[old].remove(j)
+            children[i].append(j)
+            tree.parent[j] = i
+            delta = ci + dj - tree.cost[j]
+            stack = [j]
+            while stack:
+                k = stack.pop()
+                tree.cost[k] += delta
+                stack.extend(children[k])

@@ -1,0 +1,73 @@
+"""From a scene to a motion query: "go from A to the IK solutions of pose P holding O".
+
+This is the seam the task level uses: it maps problem YAML to an
+``ArmSpec``, a ``World`` and poses, and calls these.
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+
+from tamp.errors import InputError
+from tamp.motion.arm import ArmSpec, ik
+from tamp.motion.planners.base import MotionQuery
+from tamp.motion.space import JointSpace
+from tamp.motion.spaceinfo import DEFAULT_RESOLUTION, SpaceInfo
+from tamp.motion.world import Box, World
+
+__all__ = ["build_world", "space_info", "goal_configurations", "motion_query"]
+
+
+def build_world(
+    arm: ArmSpec,
+    obstacles: Mapping[str, Box] = {},
+    resting: Mapping[str, Box] = {},
+    *,
+    self_collision: bool = True,
+) -> World:
+    """A world with named obstacles and resting objects."""
+    world = World(arm, obstacles, self_collision=self_collision)
+    for name, box in resting.items():
+        world.place(name, box)
+    return world
+
+
+def space_info(world: World, resolution: float = DEFAULT_RESOLUTION) -> SpaceInfo:
+    """The arm's joint space with the world as its validity checker."""
+    return SpaceInfo(JointSpace.for_arm(world.arm), world, resolution)
+
+
+def goal_configurations(arm: ArmSpec, pose: tuple[float, ...], *, seeds: int = 32,
+                        rng: np.random.Generator | None = None) -> np.ndarray:
+    """Every IK solution of an end-effector pose (x, y) or (x, y, theta), as rows."""
+    if len(pose) not in (2, 3):
+        raise InputError(f"a pose is (x, y) or (x, y, theta), got {list(pose)}")
+    theta = pose[2] if len(pose) == 3 else None
+    return np.array(ik(arm, pose[0], pose[1], theta, rng=rng, seeds=seeds))
+
+
+def motion_query(
+    world: World,
+    start: np.ndarray,
+    pose: tuple[float, ...],
+    *,
+    holding: str | None = None,
+    resolution: float = DEFAULT_RESOLUTION,
+    seeds: int = 32,
+    rng: np.random.Generator | None = None,
+) -> MotionQuery:
+    """Query from ``start`` to every IK solution of ``pose``.
+
+    With ``holding``, that object must be resting in the world; it is picked
+    up at ``start`` (it then moves with the end effector). The world is
+    changed in place, which is what the following motions expect.
+    """
+    if holding is not None:
+        if world.held is not None and world.held[0] == holding:
+            pass
+        else:
+            world.pick(holding, start)
+    goals = goal_configurations(world.arm, pose, seeds=seeds, rng=rng)
+    return MotionQuery(space_info(world, resolution), np.asarray(start, dtype=float), goals)

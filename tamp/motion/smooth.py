@@ -1,0 +1,60 @@
+"""Shortcutting: make a planner's path shorter without ever clipping an obstacle.
+
+Every new segment is validated at the planner's resolution (cheap, rejects
+most bad shortcuts) and then at ``resolution / fine_factor``; only segments
+that pass both enter the path. The segments kept from the input must already
+be valid at the fine resolution (the planners verify their paths so), hence
+every segment of the output is, with exactly the discretisation a re-check
+at that resolution uses.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tamp.motion.spaceinfo import SpaceInfo
+
+__all__ = ["shortcut"]
+
+
+def shortcut(
+    si: SpaceInfo,
+    path: np.ndarray,
+    rng: np.random.Generator,
+    *,
+    attempts: int = 40,
+    fine_factor: int = 4,
+) -> np.ndarray:
+    """Greedy vertex shortcuts, then ``attempts`` random point-to-point shortcuts."""
+    fine = si.resolution / fine_factor
+    space = si.space
+
+    def ok(a: np.ndarray, b: np.ndarray) -> bool:
+        return si.check_motion(a, b) and si.check_motion(a, b, fine)
+
+    pts = [np.asarray(p, dtype=float) for p in path]
+    # Greedy: from each kept vertex jump to the farthest vertex it sees.
+    out = [pts[0]]
+    i = 0
+    while i < len(pts) - 1:
+        j = len(pts) - 1
+        while j > i + 1 and not ok(pts[i], pts[j]):
+            j -= 1
+        out.append(pts[j])
+        i = j
+    # Random: join two points inside segments, which cuts corners at vertices.
+    for _ in range(attempts):
+        nseg = len(out) - 1
+        if nseg < 2:
+            break
+        s1, s2 = sorted(rng.choice(nseg, size=2, replace=False).tolist())
+        t1, t2 = rng.random(2)
+        a = space.interpolate(out[s1], out[s1 + 1], t1)
+        b = space.interpolate(out[s2], out[s2 + 1], t2)
+        old = (space.distance(a, out[s1 + 1]) + space.path_length(np.array(out[s1 + 1:s2 + 1]))
+               + space.distance(out[s2], b))
+        if space.distance(a, b) >= old - 1e-9:
+            continue
+        if ok(a, b) and si.check_motion(out[s1], a, fine) and si.check_motion(b, out[s2 + 1], fine):
+            out = out[:s1 + 1] + [a, b] + out[s2 + 1:]
+    return np.array(out)

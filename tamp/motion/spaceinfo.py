@@ -1,0 +1,161 @@
+"""What a planner may know about the problem: a space, a validity checker, a resolution.
+
+Like OMPL's SpaceInformation: planners call ``sample``, ``distance``,
+``steer``, ``is_valid`` and ``check_motion`` and never see the geometry.
+Every configuration handed to the checker is counted in ``checks``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Protocol
+
+import numpy as np
+
+from tamp.errors import InputError
+from tamp.motion.space import JointSpace
+
+__all__ = ["Checker", "SpaceInfo", "DEFAULT_RESOLUTION"]
+
+DEFAULT_RESOLUTION = 0.02  # rad, max-norm over joints between checked configurations
+_FIRST_CHUNK = 16  # batched checks stop at the first chunk holding a collision
+_CHUNK = 64
+
+
+class Checker(Protocol):
+    def is_valid(self, q: np.ndarray) -> bool: ...
+
+
+class SpaceInfo:
+    """Space + checker + motion validator. ``first_invalid`` on the checker is optional."""
+
+    def __init__(self, space: JointSpace, checker: Checker, resolution: float = DEFAULT_RESOLUTION) -> None:
+        if not resolution > 0:
+            raise InputError(f"collision checking resolution must be positive, got {resolution}")
+        self.space = space
+        self.checker = checker
+        self.resolution = float(resolution)
+        self.checks = 0
+        batch = getattr(checker, "first_invalid", None)
+        self._first_invalid = batch if batch is not None else self._first_invalid_loop
+        self._uncertified = getattr(checker, "uncertified", None)
+
+    # --- space pass-throughs ------------------------------------------------
+
+    @property
+    def dim(self) -> int:
+        return self.space.dim
+
+    def distance(self, a: np.ndarray, b: np.ndarray) -> float:
+        return self.space.distance(a, b)
+
+    def interpolate(self, a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
+        return self.space.interpolate(a, b, t)
+
+    def sample(self, rng: np.random.Generator) -> np.ndarray:
+        return self.space.sample(rng)
+
+    def steer(self, a: np.ndarray, b: np.ndarray, step: float) -> tuple[np.ndarray, bool]:
+        return self.space.steer(a, b, step)
+
+    # --- validity -----------------------------------------------------------
+
+    def _first_invalid_loop(self, qs: np.ndarray) -> int:
+        for i, q in enumerate(qs):
+            if not self.checker.is_valid(q):
+                return i
+        return -1
+
+    def is_valid(self, q: np.ndarray) -> bool:
+        """Inside the joint limits and collision-free."""
+        self.checks += 1
+        return self.space.contains(q) and bool(self.checker.is_valid(np.asarray(q, dtype=float)))
+
+    def why(self, q: np.ndarray) -> str:
+        """Why q is invalid, for failure messages ('' when the checker cannot say)."""
+        if not self.space.contains(q):
+            return f"configuration {np.round(q, 4).tolist()} is outside the joint limits"
+        explain = getattr(self.checker, "why", None)
+        return explain(q) if explain is not None else ""
+
+    def steps(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> int:
+        """Number of segments so consecutive checked configurations are within resolution."""
+        res = self.resolution if resolution is None else resolution
+        d = self.space.difference(a, b)
+        return max(1, math.ceil(float(np.max(np.abs(d))) / res - 1e-9))
+
+    def _rows(self, a: np.ndarray, d: np.ndarray, n: int, lo: int, hi: int) -> np.ndarray:
+        """Configurations a + (i/n) d for i in [lo, hi)."""
+        ts = np.arange(lo, hi, dtype=float) / n
+        return self.space.wrap(a + ts[:, None] * d)
+
+    def motion_prefix(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> tuple[float, bool]:
+        """How far along a -> b the motion stays valid: (fraction, whole motion valid).
+
+        a is assumed valid. The configurations a + (i/n)(b - a), i = 1..n, are
+        checked in order, in growing chunks; the fraction is that of the last
+        valid one. Checks count the configurations up to the first invalid.
+        """
+        n = self.steps(a, b, resolution)
+        a = np.asarray(a, dtype=float)
+        d = self.space.difference(a, b)
+        lo, size = 1, _FIRST_CHUNK
+        while lo <= n:
+            hi = min(n + 1, lo + size)
+            bad = self._first_invalid(self._rows(a, d, n, lo, hi))
+            if bad >= 0:
+                self.checks += bad + 1
+                return (lo + bad - 1) / n, False
+            self.checks += hi - lo
+            lo, size = hi, _CHUNK
+        return 1.0, True
+
+    def check_motion(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> bool:
+        """OMPL's checkMotion: every configuration along a -> b at the resolution is valid.
+
+        The end is checked first (a motion towards an invalid configuration
+        fails with one check, as in OMPL), then the rest in batches. For a
+        resolution finer than the planner's, a checker that offers
+        ``uncertified`` first proves stretches of the motion free from the
+        planner-resolution configurations; only the fine configurations
+        outside those stretches are checked.
+        """
+        a = np.asarray(a, dtype=float)
+        d = self.space.difference(a, b)
+        n = self.steps(a, b, resolution)
+        if resolution is not None and resolution < self.resolution and self._uncertified is not None:
+            return self._check_fine(a, d, n)
+        self.checks += 1
+        if not self.checker.is_valid(self.space.wrap(a + d)):
+            return False
+        for lo in range(1, n, _CHUNK):
+            hi = min(n, lo + _CHUNK)
+            bad = self._first_invalid(self._rows(a, d, n, lo, hi))
+            if bad >= 0:
+                self.checks += bad + 1
+                return False
+            self.checks += hi - lo
+        return True
+
+    def _check_fine(self, a: np.ndarray, d: np.ndarray, n: int) -> bool:
+        """Fine check that skips the stretches the checker proves free from coarse rows."""
+        nc = max(1, math.ceil(float(np.max(np.abs(d))) / self.resolution - 1e-9))
+        coarse = self._rows(a, d, nc, 0, nc + 1)
+        self.checks += nc + 1
+        unproven = self._uncertified(coarse, float(np.max(np.abs(d))) / nc)
+        if not unproven.any():
+            return True
+        idx = np.arange(1, n + 1)
+        need = idx[unproven[np.rint(idx * (nc / n)).astype(int)]]
+        if need.size == 0:
+            return True
+        ts = need.astype(float) / n
+        self.checks += need.size
+        return self._first_invalid(self.space.wrap(a + ts[:, None] * d)) < 0
+
+    def check_path(self, path: np.ndarray, resolution: float | None = None) -> int:
+        """Index of the first segment of path that fails at resolution, or -1."""
+        for i in range(len(path) - 1):
+            if not self.check_motion(path[i], path[i + 1], resolution):
+                return i
+        return -1

@@ -1,0 +1,467 @@
+"""The collision scene: arm links, a held object, resting objects and obstacles.
+
+Everything is a box in the plane (FCL boxes of unit z thickness at z = 0).
+A configuration check computes every moving box's pose with plain floats,
+tests axis-aligned bounding boxes against the fixed boxes (whose bounds are
+precomputed), and calls FCL only for the pairs whose bounds overlap, stopping
+at the first collision. Collision objects are built once per scene change and
+their transforms are updated in place.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable, Mapping
+
+import fcl
+import numpy as np
+
+from tamp.errors import InputError
+from tamp.motion.arm import ArmSpec, wrap_angles
+
+__all__ = ["Box", "Contact", "World"]
+
+_Z = 1.0  # thickness of every box; all sit at z = 0, so z always overlaps
+
+
+@dataclass(frozen=True)
+class Box:
+    """A rectangle: center (x, y), size (width, height), rotation angle (rad)."""
+
+    center: tuple[float, float]
+    size: tuple[float, float]
+    angle: float = 0.0
+
+    def __post_init__(self) -> None:
+        center = tuple(float(v) for v in self.center)
+        size = tuple(float(v) for v in self.size)
+        if len(center) != 2 or len(size) != 2:
+            raise InputError(f"a box needs center (x, y) and size (w, h), got {self}")
+        if min(size) <= 0:
+            raise InputError(f"box size must be positive, got {list(size)}")
+        object.__setattr__(self, "center", center)
+        object.__setattr__(self, "size", size)
+        object.__setattr__(self, "angle", float(self.angle))
+
+    @classmethod
+    def square(cls, side: float, center: tuple[float, float] = (0.0, 0.0), angle: float = 0.0) -> "Box":
+        return cls(center, (side, side), angle)
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Which moving part (``"link 1"``, ``"held 'goat'"``) touches what."""
+
+    part: str
+    other: str
+
+    def __str__(self) -> str:
+        return f"{self.part} hits {self.other}"
+
+
+def _compose(frame: tuple[float, float, float], local: tuple[float, float, float]) -> tuple[float, float, float]:
+    x, y, th = frame
+    lx, ly, lth = local
+    c, s = math.cos(th), math.sin(th)
+    return x + c * lx - s * ly, y + s * lx + c * ly, th + lth
+
+
+def _relative(frame: tuple[float, float, float], pose: tuple[float, float, float]) -> tuple[float, float, float]:
+    x, y, th = frame
+    px, py, pth = pose
+    c, s = math.cos(th), math.sin(th)
+    dx, dy = px - x, py - y
+    return c * dx + s * dy, -s * dx + c * dy, float(wrap_angles(pth - th))
+
+
+def _fcl_box(box_size: tuple[float, float]) -> fcl.CollisionObject:
+    return fcl.CollisionObject(fcl.Box(box_size[0], box_size[1], _Z), fcl.Transform())
+
+
+def _place(obj: fcl.CollisionObject, x: float, y: float, c: float, s: float) -> None:
+    obj.setRotation(np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]))
+    obj.setTranslation(np.array([x, y, 0.0]))
+
+
+class World:
+    """A planar arm among boxes. Implements the validity checker planners use.
+
+    ``is_valid(q)`` checks one configuration; ``first_invalid(qs)`` checks a
+    batch in order (vectorised bounds, FCL on overlapping pairs) and returns
+    the index of the first colliding row, or -1.
+    """
+
+    def __init__(
+        self,
+        arm: ArmSpec,
+        obstacles: Mapping[str, Box] | Iterable[Box] = (),
+        *,
+        self_collision: bool = True,
+    ) -> None:
+        self.arm = arm
+        self.self_collision = self_collision
+        self.obstacles: dict[str, Box] = {}
+        self.resting: dict[str, Box] = {}
+        self.held: tuple[str, tuple[float, float], tuple[float, float, float]] | None = None
+        items = obstacles.items() if isinstance(obstacles, Mapping) else (
+            (f"obstacle{i}", b) for i, b in enumerate(obstacles)
+        )
+        for name, box in items:
+            self.add_obstacle(name, box)
+        self._compile()
+
+    # --- scene edits -------------------------------------------------------
+
+    def _check_free_name(self, name: str) -> None:
+        taken = set(self.obstacles) | set(self.resting) | ({self.held[0]} if self.held else set())
+        if name in taken:
+            raise InputError(f"the scene already has something named {name!r}")
+
+    def add_obstacle(self, name: str, box: Box) -> None:
+        self._check_free_name(name)
+        self.obstacles[name] = box
+        self._compile()
+
+    def place(self, name: str, box: Box) -> None:
+        """Put an object at rest: an obstacle for the arm and what it holds."""
+        self._check_free_name(name)
+        self.resting[name] = box
+        self._compile()
+
+    def remove(self, name: str) -> Box:
+        for table in (self.resting, self.obstacles):
+            if name in table:
+                box = table.pop(name)
+                self._compile()
+                return box
+        raise InputError(f"nothing named {name!r} in the scene", hint=f"known: {sorted(self.resting) + sorted(self.obstacles)}")
+
+    def attach(self, name: str, size: tuple[float, float], grasp: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
+        """Hold an object rigidly; ``grasp`` is its pose (x, y, theta) in the end-effector frame."""
+        if self.held is not None:
+            raise InputError(f"the arm already holds {self.held[0]!r}", hint="detach it first")
+        self._check_free_name(name)
+        size = tuple(float(v) for v in size)
+        if len(size) != 2 or min(size) <= 0:
+            raise InputError(f"held object {name!r}: size must be two positive numbers, got {list(size)}")
+        self.held = (name, size, tuple(float(v) for v in grasp))
+        self._compile()
+
+    def detach(self) -> str | None:
+        name = self.held[0] if self.held else None
+        self.held = None
+        self._compile()
+        return name
+
+    def pick(self, name: str, q: np.ndarray) -> None:
+        """Grasp a resting object where it is, with the arm at q."""
+        if name not in self.resting:
+            raise InputError(f"no resting object named {name!r}", hint=f"resting: {sorted(self.resting)}")
+        box = self.resting.pop(name)
+        ee = self.end_effector(q)
+        grasp = _relative(ee, (box.center[0], box.center[1], box.angle))
+        self.held = None
+        try:
+            self.attach(name, box.size, grasp)
+        except InputError:
+            self.resting[name] = box
+            self._compile()
+            raise
+
+    def release(self, q: np.ndarray) -> str:
+        """Put the held object down where the arm at q holds it."""
+        if self.held is None:
+            raise InputError("the arm holds nothing to release")
+        name, size, grasp = self.held
+        x, y, th = _compose(self.end_effector(q), grasp)
+        self.held = None
+        self.resting[name] = Box((x, y), size, float(wrap_angles(th)))
+        self._compile()
+        return name
+
+    def end_effector(self, q: np.ndarray) -> tuple[float, float, float]:
+        frames = self._frames([float(v) for v in q])
+        x, y, c, s = frames[-1]
+        return x, y, math.atan2(s, c)
+
+    def held_box(self, q: np.ndarray) -> Box | None:
+        """Where the held object is with the arm at q."""
+        if self.held is None:
+            return None
+        name, size, grasp = self.held
+        x, y, th = _compose(self.end_effector(q), grasp)
+        return Box((x, y), size, float(wrap_angles(th)))
+
+    # --- compiled form -----------------------------------------------------
+
+    def _compile(self) -> None:
+        """Precompute per-part constants and FCL objects after any scene change."""
+        arm = self.arm
+        n = arm.dof
+        # Moving parts: (label, frame index, local x, local y, cos, sin of local angle, half w, half h, fcl object)
+        moving = [(f"link {i}", i, length / 2, 0.0, 1.0, 0.0, length / 2, width / 2, _fcl_box((length, width)))
+                  for i, (length, width) in enumerate(zip(arm.lengths, arm.widths))]
+        if self.held is not None:
+            name, size, (gx, gy, gth) = self.held
+            moving.append((f"held {name!r}", n, gx, gy, math.cos(gth), math.sin(gth),
+                           size[0] / 2, size[1] / 2, _fcl_box(size)))
+        # Fixed parts: (label, x, y, cos, sin, half w, half h, AABB half x, AABB half y, fcl object)
+        fixed = []
+        for kind, table in (("obstacle", self.obstacles), ("object", self.resting)):
+            for name, box in table.items():
+                c, s = math.cos(box.angle), math.sin(box.angle)
+                hx, hy = box.size[0] / 2, box.size[1] / 2
+                obj = _fcl_box(box.size)
+                _place(obj, box.center[0], box.center[1], c, s)
+                fixed.append((f"{kind} {name!r}", box.center[0], box.center[1], c, s, hx, hy,
+                              abs(c) * hx + abs(s) * hy, abs(s) * hx + abs(c) * hy, obj))
+        pairs = []
+        if self.self_collision:
+            for a in range(len(moving)):
+                for b in range(a + 1, len(moving)):
+                    if moving[b][1] - moving[a][1] >= 2:  # skip parts on adjacent frames
+                        pairs.append((a, b))
+        self._moving, self._fixed, self._pairs = moving, fixed, pairs
+        self._request = fcl.CollisionRequest()
+        self._buffers = [(np.eye(3), np.zeros(3)) for _ in moving]
+        self._base = tuple(arm.base)
+        self._lengths = [float(v) for v in arm.lengths]
+        self._link_consts = [(float(length), m[6], m[7]) for length, m in zip(arm.lengths, moving)]
+        self._held_consts = tuple(moving[n][2:8]) if self.held is not None else None
+        self._half = [(m[6], m[7]) for m in moving]
+        # Arrays for the batched check.
+        mv = np.array([m[1:8] for m in moving], dtype=float)
+        self._m_frame = mv[:, 0].astype(int)
+        self._m_rot_frame = np.minimum(self._m_frame, n - 1)  # the end effector turns with the last link
+        self._m_lpos = mv[:, 1] + 1j * mv[:, 2]
+        self._m_lrot = mv[:, 3] + 1j * mv[:, 4]
+        self._m_hx, self._m_hy = mv[:, 5].copy(), mv[:, 6].copy()
+        self._m_lever = np.array([self._lever(m) for m in moving])
+        fx = np.array([(f[1], f[2], f[7], f[8]) for f in fixed], dtype=float).reshape(-1, 4)
+        self._f_z = fx[:, 0] + 1j * fx[:, 1]
+        self._f_ex = fx[:, 2] + 1e-9  # slack: the scalar check decides borderline rows
+        self._f_ey = fx[:, 3] + 1e-9
+        self._pa = np.array([p[0] for p in pairs], dtype=int)
+        self._pb = np.array([p[1] for p in pairs], dtype=int)
+
+    def _lever(self, part) -> float:
+        """Sum over the joints that move a part of the farthest any point of it can be from that joint.
+
+        Turning joint j by a moves a point at most a x its distance from
+        joint j, so a part moves at most (max joint change) x this sum.
+        """
+        _, frame, lcx, lcy, _, _, hx, hy, _ = part
+        local = math.hypot(lcx, lcy) + math.hypot(hx, hy)
+        joints = min(frame, self.arm.dof - 1)
+        return sum(sum(self._lengths[j:frame]) + local for j in range(joints + 1))
+
+    def _frames(self, q) -> list[tuple[float, float, float, float]]:
+        """Origin and (cos, sin) of every link frame and the end effector."""
+        x, y, th = self._base
+        frames = []
+        c = s = 0.0
+        for qi, length in zip(q, self._lengths):
+            th += qi
+            c, s = math.cos(th), math.sin(th)
+            frames.append((x, y, c, s))
+            x += length * c
+            y += length * s
+        frames.append((x, y, c, s))
+        return frames
+
+    def _poses(self, q) -> list[tuple[float, float, float, float, float, float]]:
+        """Per moving part: center x, y, cos, sin, AABB half extents."""
+        frames = self._frames(q)
+        out = []
+        for _, k, lcx, lcy, lca, lsa, hx, hy, _obj in self._moving:
+            fx, fy, c, s = frames[k]
+            cc = c * lca - s * lsa
+            ss = s * lca + c * lsa
+            out.append((fx + c * lcx - s * lcy, fy + s * lcx + c * lcy, cc, ss,
+                        abs(cc) * hx + abs(ss) * hy, abs(ss) * hx + abs(cc) * hy))
+        return out
+
+    def _put(self, i: int, pose) -> fcl.CollisionObject:
+        """Move part i's FCL object to pose, reusing its rotation/translation buffers."""
+        rot, trans = self._buffers[i]
+        x, y, c, s = pose[:4]
+        rot[0, 0] = c
+        rot[0, 1] = -s
+        rot[1, 0] = s
+        rot[1, 1] = c
+        trans[0] = x
+        trans[1] = y
+        obj = self._moving[i][8]
+        obj.setRotation(rot)
+        obj.setTranslation(trans)
+        return obj
+
+    def _collide(self, a: fcl.CollisionObject, b: fcl.CollisionObject) -> bool:
+        return fcl.collide(a, b, self._request, fcl.CollisionResult()) > 0
+
+    def _hits(self, poses, stop_at_first: bool) -> list[Contact]:
+        """FCL contacts among the pairs whose bounding boxes overlap."""
+        moving = self._moving
+        found: list[Contact] = []
+        for i, pose in enumerate(poses):
+            x, y, _c, _s, ex, ey = pose
+            for label, fx, fy, _fc, _fs, _fhx, _fhy, fex, fey, fobj in self._fixed:
+                if abs(x - fx) <= ex + fex and abs(y - fy) <= ey + fey and self._collide(self._put(i, pose), fobj):
+                    found.append(Contact(moving[i][0], label))
+                    if stop_at_first:
+                        return found
+        for a, b in self._pairs:
+            if _aabb(poses[a], poses[b]) and self._collide(self._put(a, poses[a]), self._put(b, poses[b])):
+                found.append(Contact(moving[a][0], moving[b][0]))
+                if stop_at_first:
+                    return found
+        return found
+
+    def _free(self, q) -> bool:
+        """The hot path: one configuration in plain floats, with early exit.
+
+        Per moving part: AABB against each fixed box, then the exact
+        separating-axis test, then FCL for the pairs that survive.
+        """
+        x, y, th = self._base
+        poses = []
+        cos, sin = math.cos, math.sin
+        i = 0
+        c = s = 0.0
+        for qi, (length, hl, hw) in zip(q, self._link_consts):
+            th += qi
+            c = cos(th)
+            s = sin(th)
+            pose = (x + hl * c, y + hl * s, c, s, abs(c) * hl + abs(s) * hw, abs(s) * hl + abs(c) * hw)
+            if self._touches_fixed(i, pose, hl, hw):
+                return False
+            poses.append(pose)
+            x += length * c
+            y += length * s
+            i += 1
+        if self._held_consts is not None:
+            lcx, lcy, lca, lsa, hx, hy = self._held_consts
+            cc = c * lca - s * lsa
+            ss = s * lca + c * lsa
+            ac, as_ = abs(cc), abs(ss)
+            pose = (x + c * lcx - s * lcy, y + s * lcx + c * lcy, cc, ss, ac * hx + as_ * hy, as_ * hx + ac * hy)
+            if self._touches_fixed(i, pose, hx, hy):
+                return False
+            poses.append(pose)
+        for a, b in self._pairs:
+            pa, pb = poses[a], poses[b]
+            if (_aabb(pa, pb) and _sat(pa, self._half[a], pb, self._half[b])
+                    and self._collide(self._put(a, pa), self._put(b, pb))):
+                return False
+        return True
+
+    def _touches_fixed(self, i: int, pose, hx: float, hy: float) -> bool:
+        x, y, c, s, ex, ey = pose
+        for _label, fx, fy, fc, fs, fhx, fhy, fex, fey, fobj in self._fixed:
+            dx = fx - x
+            dy = fy - y
+            if -ex - fex <= dx <= ex + fex and -ey - fey <= dy <= ey + fey:
+                if _sat(pose, (hx, hy), (fx, fy, fc, fs), (fhx, fhy)) and self._collide(self._put(i, pose), fobj):
+                    return True
+        return False
+
+    # --- checker interface -------------------------------------------------
+
+    def is_valid(self, q: np.ndarray) -> bool:
+        """True when no part of the arm or its load touches anything."""
+        return self._free(q.tolist() if isinstance(q, np.ndarray) else q)
+
+    def contacts(self, q: np.ndarray) -> list[Contact]:
+        return self._hits(self._poses([float(v) for v in q]), False)
+
+    def first_contact(self, q: np.ndarray) -> Contact | None:
+        hits = self._hits(self._poses([float(v) for v in q]), True)
+        return hits[0] if hits else None
+
+    def why(self, q: np.ndarray) -> str:
+        """A sentence for failure messages: what collides at q, or '' if nothing."""
+        return "; ".join(str(h) for h in self.contacts(q))
+
+    def _flag_rows(self, qs: np.ndarray, spacing: float) -> np.ndarray:
+        """Rows of qs where some bounding box, inflated for ``spacing``, overlaps another.
+
+        Poses are complex numbers (position x + iy, rotation e^{i theta}),
+        which keeps this to a few numpy calls. With spacing > 0 each part's
+        box grows by spacing/2 x its lever arm, the farthest a part can move
+        while every joint moves at most spacing/2.
+        """
+        k, n = qs.shape
+        bx, by, bth = self._base
+        rot = np.exp(1j * np.cumsum(qs, axis=1))
+        if bth:
+            rot *= complex(math.cos(bth), math.sin(bth))
+        origin = np.empty((k, n + 1), dtype=complex)
+        origin[:, 0] = complex(bx, by)
+        np.cumsum(rot * self._lengths, axis=1, out=origin[:, 1:])
+        if bx or by:
+            origin[:, 1:] += complex(bx, by)
+        part_rot = rot[:, self._m_rot_frame] * self._m_lrot
+        center = origin[:, self._m_frame] + rot[:, self._m_rot_frame] * self._m_lpos
+        ac, as_ = np.abs(part_rot.real), np.abs(part_rot.imag)
+        ex = ac * self._m_hx + as_ * self._m_hy
+        ey = as_ * self._m_hx + ac * self._m_hy
+        if spacing > 0.0:
+            grow = (spacing / 2.0) * self._m_lever
+            ex += grow
+            ey += grow
+        flagged = np.zeros(k, dtype=bool)
+        if self._f_z.size:
+            d = center[:, :, None] - self._f_z
+            over = np.abs(d.real) <= ex[:, :, None] + self._f_ex
+            over &= np.abs(d.imag) <= ey[:, :, None] + self._f_ey
+            flagged |= over.reshape(k, -1).any(axis=1)
+        if self._pa.size:
+            pa, pb = self._pa, self._pb
+            d = center[:, pa] - center[:, pb]
+            over = np.abs(d.real) <= ex[:, pa] + ex[:, pb] + 1e-9
+            over &= np.abs(d.imag) <= ey[:, pa] + ey[:, pb] + 1e-9
+            flagged |= over.any(axis=1)
+        return flagged
+
+    def first_invalid(self, qs: np.ndarray) -> int:
+        """Index of the first colliding row of qs, or -1 if all are free.
+
+        A vectorised bounding-box pass; rows it flags go through the scalar
+        check, which decides.
+        """
+        qs = np.asarray(qs, dtype=float)
+        for row in np.flatnonzero(self._flag_rows(qs, 0.0)).tolist():
+            if not self._free(qs[row].tolist()):
+                return row
+        return -1
+
+    def uncertified(self, qs: np.ndarray, spacing: float) -> np.ndarray:
+        """Mask of the rows around which freedom could not be proven.
+
+        For an unmasked row, every configuration within spacing/2 of it (in
+        each joint) is collision-free. Rows of a straight motion spaced at
+        most ``spacing`` apart (max-norm) thus prove the stretches between
+        unmasked rows free at any resolution.
+        """
+        return self._flag_rows(np.asarray(qs, dtype=float), float(spacing))
+
+
+def _aabb(pa, pb) -> bool:
+    return abs(pa[0] - pb[0]) <= pa[4] + pb[4] and abs(pa[1] - pb[1]) <= pa[5] + pb[5]
+
+
+def _sat(pa, ha, pb, hb) -> bool:
+    """Separating-axis test of two rectangles: True when they overlap (touching counts)."""
+    x, y, c, s = pa[:4]
+    X, Y, C, S = pb[:4]
+    hx, hy = ha
+    HX, HY = hb
+    tx, ty = X - x, Y - y
+    rc = abs(c * C + s * S)  # |cos| of the relative angle
+    rs = abs(c * S - s * C)  # |sin|
+    eps = 1e-9  # lean towards overlap; FCL decides
+    return (abs(tx * c + ty * s) <= hx + HX * rc + HY * rs + eps
+            and abs(ty * c - tx * s) <= hy + HX * rs + HY * rc + eps
+            and abs(tx * C + ty * S) <= HX + hx * rc + hy * rs + eps
+            and abs(ty * C - tx * S) <= HY + hx * rs + hy * rc + eps)
