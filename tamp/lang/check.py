@@ -25,7 +25,7 @@ def suggest(name: str, candidates: Iterable[str]) -> str:
     if close:
         return f"did you mean '{close[0]}'?"
     if not cands:
-        return "none are declared"
+        return "none is declared"
     shown = ", ".join(cands[:8]) + (", ..." if len(cands) > 8 else "")
     return f"known: {shown}"
 
@@ -41,6 +41,7 @@ class Resolver:
         numbers: Iterable[str],
         objects: Mapping[str, str],
         report: Callable[[str, str, int], None],
+        permissive_types: bool = False,
     ):
         self.types = types
         self.predicates = predicates
@@ -48,6 +49,7 @@ class Resolver:
         self.numbers = set(numbers)
         self.objects = objects
         self.report = report  # (message, hint, offset)
+        self.permissive_types = permissive_types  # the types were malformed: already reported
         self.ok = True
 
     # -- helpers
@@ -87,6 +89,8 @@ class Resolver:
     def check_type_name(self, name: str, e: E.Expr) -> bool:
         if name in self.types or name == ROOT_TYPE:
             return True
+        if self.permissive_types:
+            return False
         self._err(f"unknown type '{name}'", suggest(name, self.types), e)
         return False
 
@@ -112,6 +116,8 @@ class Resolver:
             self._err(f"unbound variable '?{e.name}'", hint, e)
             return e, None
         t = scope[e.name]
+        if t is None:  # declared with an unknown type, reported where declared
+            return e, None
         return e, INT_TYPE if isinstance(t, E.TypeRange) else t
 
     def _r_Name(self, e, scope):
@@ -131,7 +137,7 @@ class Resolver:
             self._err(f"unknown name '{n}'", f"variables start with '?': write '?{n}'", e)
             return e, None
         known = list(self.objects) + list(self.numbers) + list(self.predicates)
-        self._err(f"unknown name '{n}'", suggest(n, known) + " (objects, numbers and predicates)", e)
+        self._err(f"unknown name '{n}'", suggest(n, known), e)
         return e, None
 
     def _r_Call(self, e, scope):
@@ -167,8 +173,8 @@ class Resolver:
                 good = False
                 continue
             if kind == BOOL or not self.is_subtype(kind, want):
-                self._err(f"type mismatch: argument {i} of '{sig.name}' is '{E.unparse(a)}' of type {_kind_name(kind)}",
-                          f"expected {want}", a)
+                self._err(f"type mismatch: argument {i} of '{sig.name}' is '{E.unparse(a)}', {_a_kind(kind)}",
+                          f"expected {'a number' if want == INT_TYPE else 'an object of type ' + want}", a)
                 good = False
         return tuple(out) if good else None
 
@@ -231,8 +237,7 @@ class Resolver:
             if isinstance(d.type, E.TypeRange):
                 t = self.type_range(d.type, scope)
             else:
-                t = d.type
-                self.check_type_name(t, d)
+                t = d.type if self.check_type_name(d.type, d) else None
             decls.append(E.VarDecl(d.name, t, pos=d.pos))
             inner[d.name] = t
         body = self.formula(e.body, inner)
@@ -245,6 +250,10 @@ def _kind_name(kind: str) -> str:
     if kind == INT_TYPE:
         return "number"
     return f"object of type {kind}"
+
+
+def _a_kind(kind: str) -> str:
+    return "a formula" if kind == BOOL else "a number" if kind == INT_TYPE else f"an object of type {kind}"
 
 
 def located_reporter(errors: list[InputError], locate: Callable[[int], Location]):

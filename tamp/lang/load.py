@@ -37,6 +37,7 @@ class _Reader:
     def __init__(self, file: str):
         self.file = file
         self.errors: list[InputError] = []
+        self.types_broken = False  # after a malformed 'types', unknown types are not reported again
 
     def err(self, msg: str, hint: str, loc: Location) -> None:
         self.errors.append(InputError(msg, hint, loc))
@@ -113,7 +114,8 @@ class _Reader:
 
     def resolver(self, y: Y, domain_like: dict, objects: dict[str, str]) -> Resolver:
         return Resolver(domain_like["types"], domain_like["predicates"], domain_like["functions"],
-                        domain_like["numbers"], objects, located_reporter(self.errors, y.offset_loc))
+                        domain_like["numbers"], objects, located_reporter(self.errors, y.offset_loc),
+                        self.types_broken)
 
     def objects(self, y: Y | None, types: dict, what: str, into: dict[str, str],
                 locs: dict[str, Location]) -> None:
@@ -121,7 +123,8 @@ class _Reader:
         for tname, items in self.mapping(y, what).items():
             tloc = y.keys[tname]
             if tname not in types and tname != ROOT_TYPE:
-                self.err(f"unknown type '{tname}' in {what}", suggest(tname, types), tloc)
+                if not self.types_broken:
+                    self.err(f"unknown type '{tname}' in {what}", suggest(tname, types), tloc)
                 continue
             for n, item in self.name_list(items, "object name"):
                 if n in into:
@@ -156,6 +159,10 @@ def _describe(y: Y) -> str:
 
 
 class _DomainReader(_Reader):
+    def unknown_type(self, msg: str, hint: str, loc: Location) -> None:
+        if not self.types_broken:
+            self.err(msg, hint, loc)
+
     def read(self, y: Y) -> Domain:
         if not y.is_map:
             self.err("a domain file must be a mapping", "start with 'domain: NAME'", y.loc)
@@ -199,7 +206,12 @@ class _DomainReader(_Reader):
         types: dict[str, str | None] = {ROOT_TYPE: None}
         if y is None or y.value is None:
             return types
-        if y.is_list or y.is_scalar:
+        if y.is_scalar and not isinstance(y.value, str):
+            self.err("types must be a list of names or a mapping from type to parent type",
+                     f"got {_describe(y)}; write 'types: [item, bank]'", y.loc)
+            self.types_broken = True
+            return types
+        if not y.is_map:
             for n, item in self.name_list(y, "type name"):
                 if n in types and n != ROOT_TYPE:
                     self.err(f"duplicate type '{n}'", "", item.loc)
@@ -241,8 +253,8 @@ class _DomainReader(_Reader):
             arg_types = []
             for tname, item in self.name_list(args, "argument type"):
                 if tname not in types and tname != INT_TYPE:
-                    self.err(f"unknown type '{tname}' in {what} '{n}'", suggest(tname, list(types) + [INT_TYPE]),
-                             item.loc)
+                    self.unknown_type(f"unknown type '{tname}' in {what} '{n}'",
+                                      suggest(tname, list(types) + [INT_TYPE]), item.loc)
                     tname = ROOT_TYPE
                 arg_types.append(tname)
             out[n] = Signature(n, tuple(arg_types), loc)
@@ -284,10 +296,13 @@ class _DomainReader(_Reader):
             else:
                 t = ptype.value.strip()
                 if t not in sig["types"]:
-                    self.err(f"unknown type '{t}' for parameter '{pname}'", suggest(t, sig["types"]), ptype.loc)
-                    continue
+                    self.unknown_type(f"unknown type '{t}' for parameter '{pname}'", suggest(t, sig["types"]),
+                                      ptype.loc)
+                    t = None  # keep the parameter bound: no cascade of 'unbound variable'
+            if pn in scope:
+                self.err(f"duplicate parameter '{pname}' of '{name}'", "give each parameter its own name", ptype.loc)
             scope[pn] = t
-            params.append(Parameter(pn, t))
+            params.append(Parameter(pn, t or ROOT_TYPE))
         pre_parts = []
         for item in self.seq(y.get("precondition"), "a precondition", allow_scalar=True):
             parsed = self.expression(item, "formula")
@@ -418,7 +433,7 @@ class _ProblemReader(_Reader):
         given = self.mapping(y, "numbers")
         for n, v in given.items():
             if n not in d.numbers:
-                self.err(f"unknown number '{n}'", suggest(n, d.numbers) + " (declare it under 'numbers' in the domain)",
+                self.err(f"unknown number '{n}'", "declare it under 'numbers' in the domain; " + suggest(n, d.numbers),
                          y.keys[n])
                 continue
             if not isinstance(v.value, int) or isinstance(v.value, bool):
@@ -488,14 +503,30 @@ class _ProblemReader(_Reader):
         return (name, *args)
 
 
+def read_domain(y: Y, file: str, yaml_errors: list[InputError] = ()) -> Domain:
+    """Check a parsed domain document."""
+    r = _DomainReader(file)
+    r.errors.extend(yaml_errors)
+    return r.read(y)
+
+
+def read_problem(y: Y, file: str, domain: Domain, yaml_errors: list[InputError] = ()) -> Problem:
+    """Check a parsed problem document against its domain."""
+    r = _ProblemReader(file, domain)
+    r.errors.extend(yaml_errors)
+    return r.read(y)
+
+
 def load_domain(path: str | Path) -> Domain:
     """Read and check a domain file."""
-    return _DomainReader(str(path)).read(read_yaml(path))
+    y, errors = read_yaml(path)
+    return read_domain(y, str(path), errors)
 
 
 def load_problem(path: str | Path, domain: Domain) -> Problem:
     """Read and check a problem file against its domain."""
-    return _ProblemReader(str(path), domain).read(read_yaml(path))
+    y, errors = read_yaml(path)
+    return read_problem(y, str(path), domain, errors)
 
 
 def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Problem]:

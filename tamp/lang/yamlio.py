@@ -116,10 +116,11 @@ class _Converter:
                                       "puzzle files are plain data: remove the tag", loc))
 
 
-def read_yaml(path: str | Path) -> Y:
-    """Read one YAML document; raise InputError (syntax) or ErrorList (tags, duplicates)."""
-    from tamp.errors import ErrorList
+def read_yaml(path: str | Path) -> tuple[Y, list[InputError]]:
+    """Read one YAML document: the value and the errors found (tags, duplicate keys).
 
+    A syntax error raises InputError: nothing after it can be trusted.
+    """
     file = str(path)
     try:
         text = Path(path).read_text(encoding="utf-8")
@@ -131,24 +132,22 @@ def read_yaml(path: str | Path) -> Y:
     return parse_yaml(text, file)
 
 
-def parse_yaml(text: str, file: str) -> Y:
+def parse_yaml(text: str, file: str) -> tuple[Y, list[InputError]]:
     """Parse YAML text (see ``read_yaml``)."""
-    from tamp.errors import ErrorList
-
     try:
         node = yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.MarkedYAMLError as e:
         mark = e.problem_mark or e.context_mark
         loc = _loc(file, mark) if mark else Location(file)
         problem = (e.problem or "syntax error").strip()
-        context = f"{e.context}" if e.context else "YAML syntax error"
+        context = f"{e.context}" if e.context else "check the indentation and quoting"
+        if "flow" in context:
+            context += "; inside [...] YAML splits at every comma and '?' starts a key: " \
+                       "write one '- item' line per expression, or quote each item"
         raise InputError(f"YAML syntax error: {problem}", context, loc) from None
     except yaml.YAMLError as e:
         raise InputError(f"YAML error: {e}", "", Location(file)) from None
     if node is None:
         raise InputError("the file is empty", "expected a YAML mapping", Location(file, 1, 1))
     conv = _Converter(file)
-    y = conv.convert(node)
-    if conv.errors:
-        raise ErrorList(conv.errors)
-    return y
+    return conv.convert(node), conv.errors

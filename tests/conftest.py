@@ -1,0 +1,50 @@
+"""Shared fixtures: paths to the shipped puzzles and a solve-and-validate helper."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from tamp.lang.load import load, read_domain, read_problem
+from tamp.lang.yamlio import parse_yaml
+from tamp.task.solve import solve_task
+from tamp.task.validate import validate
+
+ROOT = Path(__file__).resolve().parent.parent
+DOMAINS = ROOT / "domains"
+PROBLEMS = ROOT / "problems"
+
+
+def solve_files(domain: str, problem: str, search: str = "dijkstra", heuristic: str = "hmax"):
+    """Solve shipped files and re-check the plan with the independent validator."""
+    d, p = load(DOMAINS / domain, PROBLEMS / problem)
+    sol = solve_task(d, p, search, heuristic)
+    if sol:
+        v = validate(d, p, sol.plan, sol.cost)
+        assert v.ok, v.errors
+    return d, p, sol
+
+
+def load_text(domain_text: str, problem_text: str | None = None):
+    """Load a domain (and problem) from strings, for tiny hand-written fixtures."""
+    y, errors = parse_yaml(domain_text, "domain.yaml")
+    d = read_domain(y, "domain.yaml", errors)
+    if problem_text is None:
+        return d
+    y, errors = parse_yaml(problem_text, "problem.yaml")
+    return d, read_problem(y, "problem.yaml", d, errors)
+
+
+def solve_text(domain_text: str, problem_text: str, search: str = "dijkstra", heuristic: str = "hmax"):
+    d, p = load_text(domain_text, problem_text)
+    sol = solve_task(d, p, search, heuristic)
+    if sol:
+        v = validate(d, p, sol.plan, sol.cost)
+        assert v.ok, v.errors
+    return sol
+
+
+@pytest.fixture
+def river():
+    return load(DOMAINS / "river.yaml", PROBLEMS / "default.yaml")

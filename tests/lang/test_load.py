@@ -1,0 +1,188 @@
+"""Loading: every kind of mistake gives a located error, all of them at once."""
+
+from __future__ import annotations
+
+import pytest
+
+from tamp.errors import ErrorList, InputError
+from tests.conftest import DOMAINS, load_text
+
+RIVER = (DOMAINS / "river.yaml").read_text()
+
+PROBLEM = """\
+problem: p
+domain: river-crossing
+objects:
+  item: [wolf, goat, cabbage]
+  bank: [left, right]
+init:
+  - farmer-at(left)
+  - opposite(left, right)
+goal: at(wolf, right)
+"""
+
+
+def errors_of(domain: str, problem: str | None = None) -> list[InputError]:
+    with pytest.raises((ErrorList, InputError)) as info:
+        load_text(domain, problem)
+    e = info.value
+    return e.errors if isinstance(e, ErrorList) else [e]
+
+
+def one(domain: str, problem: str | None = None) -> InputError:
+    errs = errors_of(domain, problem)
+    assert len(errs) == 1, [x.render() for x in errs]
+    return errs[0]
+
+
+def test_shipped_river_loads():
+    d, p = load_text(RIVER, PROBLEM)
+    assert set(d.actions) == {"carry", "cross"}
+    assert "unattended-meal" in d.constraints
+    assert p.objects["wolf"] == "item"
+
+
+@pytest.mark.parametrize("old,new,message,line", [
+    ("at(?x, ?from)\n", "att(?x, ?from)\n", "unknown predicate or function 'att'", 15),
+    ("at(?x, ?from)\n", "at(?x)\n", "wrong arity: predicate 'at' takes 2", 15),
+    ("at(?x, ?from)\n", "at(?x, ?bank)\n", "unbound variable '?bank'", 15),
+    ("at(?x, ?from)\n", "at(?y, ?from)\n", "unbound variable '?y'", 15),
+    ("at(?x, ?from)\n", "at(?x, ?from\n", "unexpected end of expression", 15),
+    ("at(?x, ?from)\n", "at(?x, ?from) and or\n", "'or' is a keyword", 15),
+    ("at(?x, ?from)\n", "at(?x, ?from) ?x\n", "unexpected '?x'", 15),
+    ("{x: item, from: bank, to: bank}", "{x: itm, from: bank, to: bank}", "unknown type 'itm'", 12),
+    ("types: [item, bank]", "types: [item, bank, item]", "duplicate type 'item'", 4),
+    ("  farmer-at: [bank]\n", "  farmer-at: [bank]\n  at: [bank]\n", "duplicate key 'at'", 8),
+    ("    skill: transfer(?x, ?from, ?to)\n", "    skill: transfer(?x, ?from, ?too)\n", "unbound variable '?too'", 22),
+    ("domain: river-crossing\n", "domain: river-crossing\ndomian: x\n", "unknown key 'domian'", 4),
+    ("  carry:\n", "  carry:\n    cots: 3\n", "unknown key 'cots'", 12),
+    ("precondition: farmer-at(?from) and opposite(?from, ?to)", "precondition: 3", "expected formula text", 25),
+    ("precondition: farmer-at(?from) and opposite(?from, ?to)", "precondition: {a: b}",
+     "a precondition must be a list", 25),
+    ("at(?x, ?from)\n", "at(?x, ?from) and ?x < 3\n", "cannot compare", 15),
+    ("forbid exists", "forbids exists", "unexpected", 31),  # a folded block: its first line
+])
+def test_domain_mistakes_are_located(old, new, message, line):
+    assert old in RIVER
+    err = one(RIVER.replace(old, new, 1))
+    assert message in err.message, err.render()
+    assert err.location.file == "domain.yaml"
+    assert err.location.line == line, err.render()
+    assert err.location.col >= 1
+
+
+def test_swapped_arguments_report_both_mismatches():
+    errs = errors_of(RIVER.replace("- at(?x, ?from)\n", "- at(?from, ?x)\n", 1))
+    assert [e.message.split(" is ")[0] for e in errs] == ["type mismatch: argument 1 of 'at'",
+                                                          "type mismatch: argument 2 of 'at'"]
+    assert "expected an object of type item" in errs[0].hint
+
+
+def test_missing_field():
+    text = RIVER.replace("    effect:\n      - not farmer-at(?from)\n      - farmer-at(?to)\n      - not at",
+                         "    effct:\n      - not farmer-at(?from)\n      - farmer-at(?to)\n      - not at", 1)
+    errs = errors_of(text)
+    assert [e.message for e in errs] == ["missing field 'effect' in action 'carry'",
+                                         "unknown key 'effct' in action 'carry'"]
+    assert "did you mean 'effect'" in errs[1].hint
+
+
+def test_all_errors_of_a_file_are_reported():
+    text = RIVER.replace("at(?x, ?from)\n", "att(?x, ?from)\n", 1).replace("farmer-at(?to)\n", "farmer-at(?t)\n", 1)
+    errs = errors_of(text)
+    assert len(errs) == 2
+    assert errs[0].location.line < errs[1].location.line
+
+
+def test_column_points_into_the_expression():
+    err = one(RIVER.replace("- at(?x, ?from)\n", "- at(?x, ?frm)\n", 1))
+    line = RIVER.splitlines()[err.location.line - 1]
+    assert line.startswith("      - at(")
+    assert err.location.col == line.index("?x") + 1 + len("?x, ")
+
+
+def test_yaml_syntax_error():
+    err = one("domain: x\ntypes: [a, b\n")
+    assert "YAML syntax error" in err.message
+    assert err.location.line >= 2
+
+
+def test_object_tags_are_refused_not_run(tmp_path):
+    marker = tmp_path / "pwned"
+    errs = errors_of(f"domain: !!python/object/apply:os.system ['touch {marker}']\n")
+    assert "not allowed" in errs[0].message
+    assert not marker.exists()
+
+
+def test_wrong_value_type():
+    err = one(RIVER.replace("types: [item, bank]", "types: 42"))
+    assert "types must be a list of names or a mapping" in err.message
+
+
+def test_flow_list_comma_pitfall_gets_a_hint():
+    text = RIVER.replace("    precondition: farmer-at(?from) and opposite(?from, ?to)",
+                         "    precondition: [farmer-at(?from), opposite(?from, ?to)]")
+    err = one(text)
+    assert "YAML syntax error" in err.message
+    assert "'- item' line" in err.hint
+    text = RIVER.replace("    precondition: farmer-at(?from) and opposite(?from, ?to)",
+                         "    precondition: [farmer-at(?from), opposite(?from,to)]")
+    err = one(text)
+    assert "'- item' line" in err.hint
+
+
+@pytest.mark.parametrize("old,new,message", [
+    ("  item: [wolf, goat, cabbage]", "  item: [wolf, goat, wolf]", "duplicate object 'wolf'"),
+    ("  item: [wolf, goat, cabbage]", "  itme: [wolf, goat, cabbage]", "unknown type 'itme'"),
+    ("goal: at(wolf, right)", "goal: at(wolf, rigth)", "unknown name 'rigth'"),
+    ("  - farmer-at(left)", "  - farmer-at(left, right)", "wrong arity"),
+    ("  - farmer-at(left)", "  - farmer-at(?b)", "unbound variable"),
+    ("domain: river-crossing", "domain: rivers", "this problem is for domain 'rivers'"),
+    ("goal: at(wolf, right)", "goals: at(wolf, right)", "unknown key 'goals'"),
+])
+def test_problem_mistakes(old, new, message):
+    assert old in PROBLEM
+    errs = errors_of(RIVER, PROBLEM.replace(old, new))
+    assert any(message in e.message for e in errs), [e.render() for e in errs]
+    assert all(e.location.file == "problem.yaml" for e in errs)
+
+
+NUMERIC = """\
+domain: counters
+types: [box]
+functions:
+  n: [box]
+numbers:
+  cap: null
+actions:
+  inc:
+    parameters: {b: box, k: 1..cap}
+    precondition: n(?b) + ?k <= cap
+    effect: n(?b) += ?k
+"""
+
+
+def test_numbers_must_be_set_by_the_problem():
+    problem = "problem: p\nobjects: {box: [a]}\ninit: [n(a) = 0]\ngoal: n(a) = 2\n"
+    errs = errors_of(NUMERIC, problem)
+    assert any("number 'cap' is not set" in e.message for e in errs)
+    d, p = load_text(NUMERIC, problem + "numbers: {cap: 2}\n")
+    assert p.numbers == {"cap": 2}
+
+
+def test_init_value_must_be_constant():
+    problem = "problem: p\nobjects: {box: [a]}\nnumbers: {cap: 2}\ninit: [n(a) = n(a)]\ngoal: n(a) = 2\n"
+    errs = errors_of(NUMERIC, problem)
+    assert any("must be a constant integer" in e.message for e in errs)
+
+
+def test_formula_where_number_expected_and_back():
+    errs = errors_of(NUMERIC.replace("n(?b) + ?k <= cap", "n(?b) + ?k"))
+    assert any("expected a formula" in e.message for e in errs)
+    errs = errors_of(NUMERIC.replace("effect: n(?b) += ?k", "effect: n(?b) += n(?b) > 1"))
+    assert any("expected a number" in e.message for e in errs)
+
+
+def test_objects_compare_only_for_equality():
+    errs = errors_of(RIVER.replace("farmer-at(?from) and opposite", "?from < ?to and opposite"))
+    assert any("only be compared with = and !=" in e.message for e in errs)
