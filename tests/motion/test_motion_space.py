@@ -1,0 +1,78 @@
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from tamp.errors import InputError
+from tamp.motion import ArmSpec, JointSpace, SpaceInfo
+
+angles = st.floats(-math.pi, math.pi, exclude_max=True)
+
+
+def test_continuous_difference_goes_the_short_way():
+    sp = JointSpace.torus(1)
+    assert sp.distance(np.array([3.1]), np.array([-3.1])) == pytest.approx(2 * math.pi - 6.2)
+    mid = sp.interpolate(np.array([3.1]), np.array([-3.1]), 0.5)
+    assert abs(abs(mid[0]) - math.pi) < 1e-9
+
+
+def test_two_link_torus_has_four_ways_and_takes_the_shortest():
+    sp = JointSpace.torus(2)
+    a, b = np.array([3.0, -3.0]), np.array([-3.0, 3.0])
+    assert sp.distance(a, b) == pytest.approx(math.hypot(2 * math.pi - 6.0, 2 * math.pi - 6.0))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(angles, min_size=3, max_size=3), st.lists(angles, min_size=3, max_size=3), st.floats(0, 1))
+def test_metric_properties(a, b, t):
+    sp = JointSpace.torus(3)
+    a, b = np.array(a), np.array(b)
+    d = sp.distance(a, b)
+    assert d == pytest.approx(sp.distance(b, a), abs=1e-9)
+    assert d <= sp.max_extent + 1e-9
+    m = sp.interpolate(a, b, t)
+    assert sp.distance(a, m) + sp.distance(m, b) == pytest.approx(d, abs=1e-7)
+
+
+def test_bounded_joint_interpolates_inside_limits():
+    sp = JointSpace.for_arm(ArmSpec((1.0,), limits=((-3.1, 3.1),)))
+    a, b = np.array([3.0]), np.array([-3.0])
+    assert sp.distance(a, b) == pytest.approx(6.0)  # no wrap on a bounded joint
+    pts = sp.interpolate(a, b, np.linspace(0, 1, 50))
+    assert np.all(np.abs(pts) <= 3.0 + 1e-12)
+    assert not sp.contains(np.array([3.2]))
+
+
+def test_sampling_is_reproducible_and_in_bounds():
+    sp = JointSpace(np.array([-1.0, -math.pi]), np.array([2.0, math.pi]), np.array([False, True]))
+    xs = np.array([sp.sample(np.random.default_rng(1)) for _ in range(3)])
+    assert np.array_equal(xs[0], xs[1])
+    rng = np.random.default_rng(2)
+    s = np.array([sp.sample(rng) for _ in range(500)])
+    assert s[:, 0].min() >= -1.0 and s[:, 0].max() <= 2.0
+
+
+def test_motion_validator_resolution_and_counting():
+    seen = []
+
+    class Recorder:
+        def is_valid(self, q):
+            seen.append(np.array(q))
+            return True
+
+    si = SpaceInfo(JointSpace.torus(2), Recorder(), resolution=0.02)
+    assert si.check_motion(np.array([3.1, 0.0]), np.array([-3.1, 0.05]))
+    pts = np.array(seen)
+    assert si.checks == len(pts)
+    # every checked configuration lies on the short way and consecutive ones are within 0.02
+    order = np.argsort((pts[:, 1]))
+    steps = np.abs(np.diff(pts[order], axis=0))
+    steps = np.minimum(steps, 2 * math.pi - steps)
+    assert np.max(steps) <= 0.02 + 1e-12
+    assert np.all((np.abs(pts[:, 0]) >= 3.1 - 1e-12))
+
+
+def test_invalid_resolution_is_an_input_error():
+    with pytest.raises(InputError):
+        SpaceInfo(JointSpace.torus(1), None, resolution=0.0)

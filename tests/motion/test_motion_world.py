@@ -1,0 +1,109 @@
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from tamp.errors import InputError
+from tamp.motion import ArmSpec, Box, World
+
+from tamp.motion.scenes import report_world
+
+
+def test_report_start_and_goal_free_straight_swings_blocked(world):
+    assert world.is_valid(np.array([0.0, 0.0]))
+    assert world.is_valid(np.array([math.pi, 0.0]))
+    assert not world.is_valid(np.array([math.pi / 2, 0.0]))
+    assert not world.is_valid(np.array([-math.pi / 2, 0.0]))
+
+
+def test_first_contact_names_part_and_obstacle(world):
+    hit = world.first_contact(np.array([math.pi / 2, 0.0]))
+    assert hit is not None and hit.other == "obstacle 'top'" and hit.part in ("link 1", "held 'block'")
+    assert "held 'block' hits obstacle 'top'" in world.why(np.array([math.pi / 2, 0.0]))
+    assert world.first_contact(np.zeros(2)) is None and world.why(np.zeros(2)) == ""
+
+
+def test_rotated_obstacle_is_exact():
+    arm = ArmSpec((1.0,), (0.1,))
+    # a thin diamond whose axis-aligned bounds cover the link, but which does not touch it
+    diamond = Box((0.5, 0.5), (0.3, 0.3), math.pi / 4)
+    world = World(arm, {"d": diamond})
+    assert world.is_valid(np.array([0.0]))
+    assert world.first_invalid(np.array([[0.0]])) == -1
+    assert not world.is_valid(np.array([math.pi / 4]))
+
+
+def test_held_object_moves_with_the_end_effector():
+    arm = ArmSpec((1.0, 1.0), (0.1, 0.1))
+    world = World(arm, {"post": Box((2.4, 0.0), (0.2, 0.2))})
+    assert world.is_valid(np.zeros(2))
+    world.attach("long", (1.0, 0.2), grasp=(0.3, 0.0, 0.0))  # sticks out 0.8 past the tip
+    assert not world.is_valid(np.zeros(2))
+    assert world.first_contact(np.zeros(2)).part == "held 'long'"
+    assert world.is_valid(np.array([0.5, 0.0]))
+    world.detach()
+    assert world.is_valid(np.zeros(2))
+
+
+def test_pick_and_release_keep_the_object_where_it_is():
+    arm = ArmSpec((1.0, 1.0), (0.1, 0.1))
+    world = World(arm)
+    world.place("goat", Box.square(0.5, (2.0, 0.0)))
+    world.pick("goat", np.zeros(2))
+    assert world.held[0] == "goat" and "goat" not in world.resting
+    world.release(np.array([math.pi, 0.0]))
+    box = world.resting["goat"]
+    np.testing.assert_allclose(box.center, (-2.0, 0.0), atol=1e-9)
+    assert world.held is None
+    # now resting at (-2, 0) it blocks the arm going there
+    assert not world.is_valid(np.array([math.pi, 0.0]))
+    with pytest.raises(InputError):
+        world.place("goat", Box.square(0.5, (0, 0)))
+
+
+def test_self_collision_folded_back_three_links():
+    arm = ArmSpec((1.0, 1.0, 1.0), (0.1, 0.1, 0.1))
+    world = World(arm)
+    assert world.is_valid(np.array([0.0, 0.5, 0.5]))
+    folded = np.array([0.0, math.pi, math.pi])
+    assert not world.is_valid(folded)
+    assert world.first_contact(folded).part == "link 0" and world.first_contact(folded).other == "link 2"
+    assert World(arm, self_collision=False).is_valid(folded)
+
+
+def test_held_object_against_non_adjacent_link():
+    arm = ArmSpec((1.0, 1.0), (0.1, 0.1))
+    world = World(arm)
+    world.attach("block", (0.5, 0.5))
+    folded = np.array([0.0, math.pi])  # the block sits on link 0
+    assert not world.is_valid(folded)
+    assert str(world.first_contact(folded)) == "link 0 hits held 'block'"
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 10_000))
+def test_batched_check_agrees_with_single_checks(seed):
+    world = report_world()
+    world.add_obstacle("tilted", Box((-1.2, 1.0), (0.6, 0.3), 0.7))
+    qs = np.random.default_rng(seed).uniform(-math.pi, math.pi, (40, 2))
+    single = [world.is_valid(q) for q in qs]
+    exact = [not world.contacts(q) for q in qs]
+    assert single == exact
+    first = world.first_invalid(qs)
+    assert first == (single.index(False) if False in single else -1)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 10_000))
+def test_certified_neighbourhoods_are_free(seed):
+    """The claim behind fast fine checks: an unmasked row's whole box of radius spacing/2 is free."""
+    world = report_world()
+    world.add_obstacle("tilted", Box((-1.2, 1.0), (0.6, 0.3), 0.7))
+    rng = np.random.default_rng(seed)
+    spacing = 0.1
+    rows = rng.uniform(-math.pi, math.pi, (30, 2))
+    mask = world.uncertified(rows, spacing)
+    for q in rows[~mask]:
+        for dq in rng.uniform(-spacing / 2, spacing / 2, (20, 2)):
+            assert not world.contacts(q + dq)
