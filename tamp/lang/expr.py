@@ -65,13 +65,15 @@ vargroup: VAR+ "-" typespec
 call: NAME "(" [arg ("," arg)*] ")"
 ?arg: formula
 
-effect: "not" call                               -> del_effect
-      | call                                     -> add_effect
-      | call assignop formula                    -> num_effect
+effect: "not" target                             -> del_effect
+      | target                                   -> add_effect
+      | target assignop formula                  -> num_effect
 !assignop: "+=" | "-=" | ":=" | "="
+?target: call
+       | NAME                                    -> bare_call
 
-init_entry: call                                 -> init_fact
-          | call "=" formula                     -> init_value
+init_entry: target                               -> init_fact
+          | target "=" formula                   -> init_value
 
 VAR: /\?[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*/
 NAME: /[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*/
@@ -334,6 +336,9 @@ class _ToAst(Transformer):
     def call(self, name, *args):
         args = tuple(a for a in args if a is not None)
         return Call(str(name), args, pos=_pos(name))
+
+    def bare_call(self, tok):
+        return Call(str(tok), (), pos=_pos(tok))
 
     def del_effect(self, c):
         return Effect("del", c, pos=max(c.pos - 4, 0))

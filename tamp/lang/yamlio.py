@@ -141,6 +141,8 @@ def parse_yaml(text: str, file: str) -> tuple[Y, list[InputError]]:
         loc = _loc(file, mark) if mark else Location(file)
         problem = (e.problem or "syntax error").strip()
         context = f"{e.context}" if e.context else "check the indentation and quoting"
+        if "mapping values are not allowed" in problem:
+            context = "a ': ' inside a value starts a mapping: quote the expression, or write it as a '>' block"
         if "flow" in context:
             context += "; inside [...] YAML splits at every comma and '?' starts a key: " \
                        "write one '- item' line per expression, or quote each item"

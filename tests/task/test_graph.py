@@ -1,0 +1,169 @@
+"""Grounding and the state graph on tiny hand-written tasks."""
+
+import pytest
+
+from tamp.errors import InputError, LimitExceeded
+from tamp.task.graph import GOAL, build_graph
+from tamp.task.ground import ground
+from tests.conftest import load_text, solve_text
+
+COUNTER = """\
+domain: counter
+types: [box]
+predicates:
+  locked: [box]
+functions:
+  n: [box]
+numbers:
+  cap: 5
+actions:
+  add:
+    parameters: {b: box, k: 1..2}
+    precondition: not locked(?b) and n(?b) + ?k <= cap
+    effect: n(?b) += ?k
+  lock:
+    parameters: {b: box}
+    precondition: n(?b) = cap
+    effect: locked(?b)
+  reset:
+    parameters: {b: box}
+    precondition: locked(?b)
+    effect:
+      - n(?b) := 0
+      - not locked(?b)
+    cost: 10
+"""
+
+PROBLEM = "problem: p\nobjects: {box: [a]}\ninit: [n(a) = 0]\ngoal: locked(a)\n"
+
+
+def test_already_at_the_goal_is_an_empty_plan():
+    sol = solve_text(COUNTER, PROBLEM.replace("goal: locked(a)", "goal: n(a) = 0"))
+    assert sol.status == "solved" and sol.steps == [] and sol.cost == 0
+
+
+def test_numeric_state_and_integer_ranges():
+    sol = solve_text(COUNTER, PROBLEM)
+    assert sol.status == "solved"
+    assert [s.action for s in sol.steps][-1] == "lock"
+    assert sol.cost == 4  # 2 + 2 + 1, then lock
+    # states: n = 0..5 unlocked, plus n = 5 locked
+    assert sol.graph.num_states == 7
+
+
+def test_assignment_effect_and_expression_cost():
+    d, p = load_text(COUNTER, PROBLEM)
+    sg = build_graph(ground(d, p))
+    resets = [(u, v, c) for u, v, k, c in sg.state_edges() if sg.action(k).name == "reset"]
+    assert len(resets) == 1
+    u, v, c = resets[0]
+    assert v == 0 and c == 10  # back to the initial state
+
+
+def test_unreachable_goal_is_unsolvable():
+    sol = solve_text(COUNTER, PROBLEM.replace("goal: locked(a)", "goal: n(a) = 9"))
+    assert sol.status == "unsolvable"
+    assert "no goal state is reachable" in sol.result.reason
+
+
+def test_unsafe_initial_state_is_reported():
+    domain = COUNTER + "constraints:\n  small: always n(a) < 0\n"
+    sol = solve_text(domain.replace("types: [box]", "types: [box]\nconstants: {box: [a]}"),
+                     PROBLEM.replace("objects: {box: [a]}", "objects: {}"))
+    assert sol.status == "unsolvable"
+    assert "initial state violates" in sol.result.reason and "small" in sol.result.reason
+    assert sol.graph.num_states == 0
+
+
+def test_constraint_prunes_states_and_counts_transitions():
+    domain = COUNTER.replace("types: [box]", "types: [box]\nconstants: {box: [a]}") + \
+        "constraints:\n  no-three: forbid n(a) = 3\n"
+    sol = solve_text(domain, PROBLEM.replace("objects: {box: [a]}", "objects: {}"))
+    sg = sol.graph
+    assert all("n(a)=3" not in sg.describe(n) for n in range(sg.num_states))
+    assert sg.pruned["no-three"] == 2  # from 1 (+2) and from 2 (+1)
+    assert sol.cost == 4  # 0 -> 2 -> 4 -> 5 -> lock
+
+
+def test_max_states_stops_with_a_clear_error():
+    d, p = load_text(COUNTER, PROBLEM)
+    with pytest.raises(LimitExceeded) as info:
+        build_graph(ground(d, p), max_states=3)
+    assert "more than 3 states" in str(info.value)
+    assert "--max-states" in info.value.hint
+
+
+def test_unbounded_growth_is_caught_by_max_states():
+    domain = COUNTER.replace("precondition: not locked(?b) and n(?b) + ?k <= cap", "precondition: not locked(?b)")
+    d, p = load_text(domain, PROBLEM.replace("goal: locked(a)", "goal: n(a) < 0"))
+    with pytest.raises(LimitExceeded):
+        build_graph(ground(d, p), max_states=500)
+
+
+def test_static_facts_prune_grounding(river):
+    d, p = river
+    task = ground(d, p)
+    labels = {a.label for a in task.actions}
+    assert "carry(goat, left, right)" in labels
+    assert "carry(goat, left, left)" not in labels  # opposite(left, left) is false: pruned
+    assert len(task.actions) == 8
+    # static predicates never become state facts
+    assert all(f[0] in ("at", "farmer-at") for f in task.facts)
+
+
+def test_graph_is_a_multigraph_with_action_keys_and_a_goal_sink(river):
+    d, p = river
+    sg = build_graph(ground(d, p))
+    assert sg.graph.is_multigraph() and sg.graph.is_directed()
+    assert set(sg.graph.predecessors(GOAL)) == set(sg.goals)
+    for u, v, k, cost in sg.state_edges():
+        assert sg.action(k).index == k and cost == 1
+
+
+def test_parallel_edges_when_two_actions_join_the_same_states():
+    domain = """\
+domain: two-ways
+predicates: {here: [], there: []}
+actions:
+  walk: {effect: [not here, there], precondition: here, cost: 3}
+  run: {effect: [not here, there], precondition: here, cost: 1}
+  # (flow lists are fine without '?' and without commas inside an item)
+"""
+    sol = solve_text(domain, "problem: p\ninit: [here]\ngoal: there\n")
+    assert sol.graph.graph.number_of_edges(0, 1) == 2
+    assert [s.action for s in sol.steps] == ["run"] and sol.cost == 1
+
+
+def test_missing_initial_value_is_an_error_at_grounding():
+    d, p = load_text(COUNTER, "problem: p\nobjects: {box: [a, b]}\ninit: [n(a) = 0]\ngoal: locked(a)\n")
+    with pytest.raises(InputError) as info:
+        ground(d, p)
+    assert "n(b)" in info.value.message and "has no initial value" in info.value.message
+    assert info.value.location is not None
+
+
+def test_assign_and_increase_of_one_variable_is_rejected():
+    domain = COUNTER.replace("      - not locked(?b)", "      - n(?b) += 1")
+    d, p = load_text(domain, PROBLEM)
+    with pytest.raises(InputError, match="both assigns and changes|changes"):
+        ground(d, p)
+
+
+def test_exists_forall_implies_or_in_conditions():
+    domain = """\
+domain: lights
+types: [lamp]
+predicates: {on: [lamp], broken: [lamp]}
+actions:
+  switch:
+    parameters: {l: lamp}
+    precondition: "not on(?l) and (not broken(?l) or forall ?m - lamp: ?m = ?l or on(?m))"
+    effect: on(?l)
+constraints:
+  never-all-broken-on: >
+    forbid exists ?l - lamp: on(?l) and broken(?l) and not (forall ?m - lamp: on(?m))
+"""
+    problem = "problem: p\nobjects: {lamp: [a, b, c]}\ninit: [broken(b)]\ngoal: 'forall ?l - lamp: on(?l)'\n"
+    sol = solve_text(domain, problem)
+    assert sol.status == "solved" and sol.cost == 3
+    assert [s.args[0] for s in sol.steps][-1] == "b"  # the broken lamp may only go on last
