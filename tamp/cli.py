@@ -18,6 +18,7 @@ from tamp.errors import ErrorList, TampError
 from tamp.lang.load import load, load_domain
 from tamp.task.export import FORMATS
 from tamp.task.graph import DEFAULT_MAX_STATES
+from tamp.task.ground import DEFAULT_MAX_BINDINGS
 from tamp.task.heuristics import HEURISTICS
 from tamp.task.search import SEARCHES
 from tamp.task.solve import TaskSolution, solve_task
@@ -71,6 +72,7 @@ def build_parser() -> argparse.ArgumentParser:
                          description="Load and check DOMAIN and, if given, PROBLEM; report every error found.")
     val.add_argument("domain", metavar="DOMAIN", help="domain file (YAML)")
     val.add_argument("problem", metavar="PROBLEM", nargs="?", help="problem file (YAML)")
+    _max_bindings(val)
 
     gr = sub.add_parser("graph", help="export the reachable safe state graph",
                         description="Write the state graph: nodes are safe reachable states (label, init, goal), "
@@ -90,6 +92,13 @@ def _files(p: argparse.ArgumentParser) -> None:
 def _max_states(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-states", type=_positive, default=DEFAULT_MAX_STATES, metavar="N",
                    help="stop with an error if the graph would exceed N states (default: %(default)s)")
+    _max_bindings(p)
+
+
+def _max_bindings(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--max-bindings", type=_positive, default=DEFAULT_MAX_BINDINGS, metavar="N",
+                   help="stop with an error if grounding would try more than N parameter bindings "
+                        "(default: %(default)s)")
 
 
 # ------------------------------------------------------------------ commands
@@ -99,7 +108,7 @@ def _cmd_run(args) -> int:
     domain, problem = load(args.domain, args.problem)
     if problem.scene is not None:
         logging.getLogger("tamp").warning("the problem has a scene; this version plans at the task level only")
-    sol = solve_task(domain, problem, args.search, args.heuristic, args.max_states)
+    sol = solve_task(domain, problem, args.search, args.heuristic, args.max_states, args.max_bindings)
     if args.json:
         print(json.dumps(_solution_json(domain.name, problem.name, sol, args), indent=1))
     else:
@@ -158,7 +167,7 @@ def _cmd_validate(args) -> int:
         domain, problem = load(args.domain, args.problem)
         from tamp.task.ground import ground
 
-        task = ground(domain, problem)
+        task = ground(domain, problem, args.max_bindings)
         print(f"ok: domain '{domain.name}' ({len(domain.actions)} actions, {len(domain.constraints)} constraints), "
               f"problem '{problem.name}' ({len(problem.objects)} objects, {len(task.actions)} grounded actions)")
     else:
@@ -172,7 +181,7 @@ def _cmd_graph(args) -> int:
     from tamp.task.ground import ground
 
     domain, problem = load(args.domain, args.problem)
-    sg = build_graph(ground(domain, problem), args.max_states)
+    sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states)
     text = FORMATS[args.format](sg)
     if args.output:
         try:

@@ -38,7 +38,7 @@ class TampError(Exception):
         """The one line the CLI prints (without the ``tamp: error:`` prefix)."""
         where = f"{self.location}: " if self.location else ""
         hint = f" ({self.hint})" if self.hint else ""
-        return f"{where}{self.message}{hint}"
+        return " ".join(f"{where}{self.message}{hint}".split())  # always one line
 
     def __str__(self) -> str:
         return self.render()

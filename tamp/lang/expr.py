@@ -411,7 +411,12 @@ def parse(text: str, kind: str = "formula") -> Expr:
                               f"expected {_HINTS[kind]}") from None
     except LarkError as e:  # pragma: no cover
         raise ExprSyntaxError(f"malformed {kind}: {e}", 0, f"expected {_HINTS[kind]}") from None
-    return _ToAst().transform(tree)
+    except RecursionError:
+        raise ExprSyntaxError(f"the {kind} is nested too deeply", 0, "simplify the expression") from None
+    try:
+        return _ToAst().transform(tree)
+    except RecursionError:
+        raise ExprSyntaxError(f"the {kind} is nested too deeply", 0, "simplify the expression") from None
 
 
 def free_vars(e: Expr) -> set[str]:

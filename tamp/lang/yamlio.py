@@ -147,9 +147,21 @@ def parse_yaml(text: str, file: str) -> tuple[Y, list[InputError]]:
             context += "; inside [...] YAML splits at every comma and '?' starts a key: " \
                        "write one '- item' line per expression, or quote each item"
         raise InputError(f"YAML syntax error: {problem}", context, loc) from None
+    except yaml.reader.ReaderError as e:
+        before = text[: e.position]
+        loc = Location(file, before.count("\n") + 1, e.position - (before.rfind("\n") + 1) + 1)
+        raise InputError(f"the character {chr(e.character)!r} is not allowed in YAML",
+                         "remove it; puzzle files are plain UTF-8 text", loc) from None
     except yaml.YAMLError as e:
         raise InputError(f"YAML error: {e}", "", Location(file)) from None
+    except RecursionError:
+        raise InputError("the YAML is nested too deeply", "puzzle files need only a few levels",
+                         Location(file)) from None
     if node is None:
         raise InputError("the file is empty", "expected a YAML mapping", Location(file, 1, 1))
     conv = _Converter(file)
-    return conv.convert(node), conv.errors
+    try:
+        return conv.convert(node), conv.errors
+    except RecursionError:
+        raise InputError("the YAML is nested too deeply", "puzzle files need only a few levels",
+                         Location(file)) from None

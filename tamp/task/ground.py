@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tamp.errors import InputError, Location
+from tamp.errors import InputError, LimitExceeded, Location
 from tamp.lang import expr as E
 from tamp.lang.load import static_int
 from tamp.lang.model import Action, Domain, Problem
@@ -86,9 +86,14 @@ def _sort_key(atom: tuple):
     return tuple((0, a) if isinstance(a, int) else (1, str(a)) for a in atom)
 
 
+DEFAULT_MAX_BINDINGS = 1_000_000
+
+
 class _Grounder:
-    def __init__(self, domain: Domain, problem: Problem):
+    def __init__(self, domain: Domain, problem: Problem, max_bindings: int = DEFAULT_MAX_BINDINGS):
         self.d, self.p = domain, problem
+        self.max_bindings = max_bindings
+        self.tried = 0  # candidate bindings enumerated, pruned ones included
         self.fluent_preds = {eff.target.pred for a in domain.actions.values() for eff in a.effects
                              if eff.kind in ("add", "del")}
         self.fluent_funcs = {eff.target.func for a in domain.actions.values() for eff in a.effects
@@ -107,6 +112,9 @@ class _Grounder:
             if lo is None or hi is None:
                 raise InputError(f"the range {E.unparse(t)} in {where} is not constant",
                                  "bounds may use integers and problem numbers only")
+            if hi - lo + 1 > self.max_bindings:
+                raise LimitExceeded(f"the range {lo}..{hi} in {where} has more than {self.max_bindings:,} values",
+                                    "narrow the range, or raise --max-bindings")
             return list(range(lo, hi + 1))
         return self.p.objects_of(self.d, t)
 
@@ -163,6 +171,12 @@ class _Grounder:
                                       E.TypeRange(_const_expr(self.simp(d.type.low, env)),
                                                   _const_expr(self.simp(d.type.high, env))),
                                       f"'{e.kind}'") for d in e.variables]
+            size = 1
+            for dom in domains:
+                size *= len(dom)
+            if size > self.max_bindings:
+                raise LimitExceeded(f"'{e.kind}' over {size:,} combinations is too large to expand",
+                                    "narrow the quantified types or ranges, or raise --max-bindings")
             parts = (self.simp(e.body, {**env, **dict(zip(names, combo))}) for combo in itertools.product(*domains))
             return V.g_or(parts) if e.kind == "exists" else V.g_and(parts)
         raise TypeError(f"cannot ground {e!r}")  # pragma: no cover
@@ -202,6 +216,11 @@ class _Grounder:
                 yield dict(env)
                 return
             for v in domains[i]:
+                self.tried += 1
+                if self.tried > self.max_bindings:
+                    raise LimitExceeded(f"grounding '{action.name}' tried more than {self.max_bindings:,} "
+                                        "parameter bindings", "narrow the parameter types or ranges, "
+                                        "or raise --max-bindings")
                 env[params[i].name] = v
                 if ok(i, env):
                     yield from rec(i + 1, env)
@@ -315,6 +334,6 @@ def _const_expr(v) -> E.Expr:
     raise InputError("a quantifier range depends on the state", "range bounds must be constant")
 
 
-def ground(domain: Domain, problem: Problem) -> Task:
+def ground(domain: Domain, problem: Problem, max_bindings: int = DEFAULT_MAX_BINDINGS) -> Task:
     """Ground ``problem``; errors in values only known now raise InputError."""
-    return _Grounder(domain, problem).run()
+    return _Grounder(domain, problem, max_bindings).run()

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 from tamp.lang.model import Domain, Problem
 from tamp.task.graph import DEFAULT_MAX_STATES, StateGraph, build_graph
-from tamp.task.ground import ground
+from tamp.task.ground import DEFAULT_MAX_BINDINGS, ground
 from tamp.task.search import SearchResult, search
 from tamp.task.validate import Validation, validate
 
@@ -70,9 +70,9 @@ def check(domain: Domain, problem: Problem, steps: list[PlanStep]) -> Validation
 
 
 def solve_task(domain: Domain, problem: Problem, search_name: str = "dijkstra", heuristic: str = "hmax",
-               max_states: int = DEFAULT_MAX_STATES) -> TaskSolution:
+               max_states: int = DEFAULT_MAX_STATES, max_bindings: int = DEFAULT_MAX_BINDINGS) -> TaskSolution:
     t0 = time.perf_counter()
-    task = ground(domain, problem)
+    task = ground(domain, problem, max_bindings)
     t1 = time.perf_counter()
     sg = build_graph(task, max_states)
     t2 = time.perf_counter()

@@ -1,0 +1,152 @@
+"""The tamp command end to end: output, JSON, exit codes, error lines, determinism."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+
+import pytest
+
+from tamp.cli import main
+from tests.conftest import DOMAINS, PROBLEMS, ROOT
+
+RIVER = [str(DOMAINS / "river.yaml"), str(PROBLEMS / "default.yaml")]
+ERROR_LINE = re.compile(r"^tamp: error: [^:]+(:\d+:\d+)?: .+$")
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_run_prints_numbered_plan_states_and_cost(capsys):
+    code, out, err = run(capsys, "run", *RIVER)
+    assert code == 0
+    assert "  1. carry(goat, left, right)" in out
+    assert "   7. " in out or "  7. " in out
+    assert "farmer-at(right)" in out
+    assert out.rstrip().endswith("Total cost: 7")
+    assert err == ""
+
+
+def test_run_json_schema(capsys):
+    code, out, _ = run(capsys, "run", *RIVER, "--json")
+    data = json.loads(out)
+    assert code == 0
+    assert data["status"] == "solved"
+    assert data["cost"] == 7 and data["states"] == 10
+    assert len(data["plan"]) == 7
+    for step in data["plan"]:
+        assert set(step) == {"action", "args", "cost"}
+        assert isinstance(step["action"], str) and all(isinstance(a, (str, int)) for a in step["args"])
+    assert data["plan"][0] == {"action": "carry", "args": ["goat", "left", "right"], "cost": 1}
+    assert len(data["trace"]) == 8
+
+
+def test_json_args_keep_integers(capsys):
+    _code, out, _ = run(capsys, "run", str(DOMAINS / "missionaries.yaml"),
+                        str(PROBLEMS / "missionaries-3-3.yaml"), "--json")
+    data = json.loads(out)
+    assert data["cost"] == 11
+    assert all(isinstance(s["args"][0], int) for s in data["plan"])
+
+
+def test_unsolvable_says_so_with_exit_1(capsys, tmp_path):
+    problem = (PROBLEMS / "default.yaml").read_text().replace("  - at(cabbage, left)\n", "")
+    problem = problem.replace("  - eats(goat, cabbage)\n", "")
+    problem += "  - at(cabbage, left)\n"  # a goal that nothing can make true
+    path = tmp_path / "p.yaml"
+    path.write_text(problem)
+    code, out, _ = run(capsys, "run", RIVER[0], str(path))
+    assert code == 1
+    assert "No plan:" in out
+    code, out, _ = run(capsys, "run", RIVER[0], str(path), "--json")
+    assert code == 1 and json.loads(out)["status"] == "unsolvable"
+
+
+def test_search_and_heuristic_options(capsys):
+    bridge = [str(DOMAINS / "bridge.yaml"), str(PROBLEMS / "bridge-4.yaml")]
+    costs = {}
+    for args in (["--search", "dijkstra"], ["--search", "astar", "--heuristic", "hmax"],
+                 ["--search", "astar", "--heuristic", "blind"], ["--search", "bfs"]):
+        code, out, _ = run(capsys, "run", *bridge, *args, "--json")
+        assert code == 0
+        costs[" ".join(args)] = json.loads(out)["cost"]
+    assert costs["--search dijkstra"] == costs["--search astar --heuristic hmax"] == 17
+    assert costs["--search bfs"] > 17
+
+
+def test_validate_command(capsys):
+    code, out, _ = run(capsys, "validate", RIVER[0])
+    assert code == 0 and out.startswith("ok:")
+    code, out, _ = run(capsys, "validate", *RIVER)
+    assert code == 0 and "8 grounded actions" in out
+
+
+def test_errors_are_one_line_each_with_location_and_exit_2(capsys, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text((DOMAINS / "river.yaml").read_text().replace("- at(?x, ?from)", "- att(?x, ?frm)"))
+    code, out, err = run(capsys, "validate", str(bad))
+    assert code == 2 and out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 2
+    for line in lines:
+        assert ERROR_LINE.match(line), line
+        assert line.startswith(f"tamp: error: {bad}:15:")
+    assert "did you mean 'at'?" in lines[0]
+
+
+@pytest.mark.parametrize("argv", [["run", "nothere.yaml", "nothere.yaml"], ["graph", "nothere.yaml", "x.yaml"]])
+def test_missing_file(capsys, argv):
+    code, _out, err = run(capsys, *argv)
+    assert code == 2 and "no such file" in err and "Traceback" not in err
+
+
+def test_max_states_limit(capsys):
+    code, _out, err = run(capsys, "run", str(DOMAINS / "hanoi.yaml"), str(PROBLEMS / "hanoi-4.yaml"),
+                          "--max-states", "20")
+    assert code == 2
+    assert "more than 20 states" in err and "--max-states" in err
+
+
+@pytest.mark.parametrize("fmt,marker", [("dot", "digraph"), ("graphml", "<graphml"), ("json", '"nodes"')])
+def test_graph_formats(capsys, tmp_path, fmt, marker):
+    out_file = tmp_path / f"g.{fmt}"
+    code, _out, _err = run(capsys, "graph", *RIVER, "--format", fmt, "-o", str(out_file))
+    assert code == 0
+    text = out_file.read_text()
+    assert marker in text
+    if fmt == "json":
+        data = json.loads(text)
+        assert len(data["nodes"]) == 10 and len(data["edges"]) == 20
+        assert sum(n["goal"] for n in data["nodes"]) == 1
+    if fmt == "graphml":
+        import networkx as nx
+        g = nx.read_graphml(out_file)
+        assert g.number_of_nodes() == 10 and g.number_of_edges() == 20
+
+
+def test_help_texts_name_the_choices(capsys):
+    with pytest.raises(SystemExit):
+        main(["run", "--help"])
+    out = capsys.readouterr().out
+    for word in ("dijkstra", "astar", "bfs", "hmax", "blind", "--json", "--max-states", "not admissible"):
+        assert word in out
+
+
+def test_console_script_and_hash_seed_independence():
+    """Same input, same plan, whatever Python's hash seed (pyperplan's pitfall)."""
+    outs = []
+    for seed in ("0", "12345"):
+        env = {**os.environ, "PYTHONHASHSEED": seed}
+        proc = subprocess.run([sys.executable, "-m", "tamp.cli", "run", str(DOMAINS / "bridge.yaml"),
+                               str(PROBLEMS / "bridge-4.yaml"), "--search", "bfs", "--json"],
+                              capture_output=True, text=True, env=env, cwd=ROOT, check=False)
+        assert proc.returncode == 0, proc.stderr
+        data = json.loads(proc.stdout)
+        outs.append((data["plan"], data["trace"]))
+    assert outs[0] == outs[1]
