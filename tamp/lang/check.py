@@ -13,7 +13,7 @@ from collections.abc import Callable, Iterable, Mapping
 
 from tamp.errors import InputError, Location
 from tamp.lang import expr as E
-from tamp.lang.model import INT_TYPE, ROOT_TYPE, Signature
+from tamp.lang.model import INT_TYPE, ROOT_TYPE, Signature, is_subtype
 
 BOOL = "bool"
 
@@ -58,14 +58,7 @@ class Resolver:
         self.report(msg, hint, e.pos)
 
     def is_subtype(self, sub: str, sup: str) -> bool:
-        if sup == ROOT_TYPE and sub != INT_TYPE:
-            return True
-        t: str | None = sub
-        while t is not None:
-            if t == sup:
-                return True
-            t = self.types.get(t)
-        return False
+        return is_subtype(self.types, sub, sup)
 
     # -- entry points
     def formula(self, e: E.Expr, scope: Mapping[str, str | E.TypeRange]) -> E.Expr:

@@ -19,6 +19,18 @@ GroundAtom = tuple
 INT_TYPE = "int"
 
 
+def is_subtype(types: dict[str, str | None], sub: str, sup: str) -> bool:
+    """Whether ``sub`` is ``sup`` or below it; ``int`` is no object type."""
+    if sup == ROOT_TYPE and sub != INT_TYPE:
+        return True
+    t: str | None = sub
+    while t is not None:
+        if t == sup:
+            return True
+        t = types.get(t)
+    return False
+
+
 @dataclass(frozen=True)
 class Signature:
     """A predicate or numeric function: name and argument types."""
@@ -90,12 +102,7 @@ class Domain:
     file: str = ""
 
     def is_subtype(self, sub: str, sup: str) -> bool:
-        t: str | None = sub
-        while t is not None:
-            if t == sup:
-                return True
-            t = self.types.get(t)
-        return False
+        return is_subtype(self.types, sub, sup)
 
 
 @dataclass(frozen=True)
