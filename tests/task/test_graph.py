@@ -167,3 +167,58 @@ constraints:
     sol = solve_text(domain, problem)
     assert sol.status == "solved" and sol.cost == 3
     assert [s.args[0] for s in sol.steps][-1] == "b"  # the broken lamp may only go on last
+
+
+DYNAMIC = """\
+domain: transfer
+types: [jar]
+functions:
+  water: [jar]
+  size: [jar]      # static
+actions:
+  pour:
+    parameters: {a: jar, b: jar}
+    precondition: ?a != ?b and water(?a) > 0 and water(?b) < size(?b)
+    effect:
+      - water(?a) -= min(water(?a), size(?b) - water(?b))
+      - water(?b) += min(water(?a), size(?b) - water(?b))
+    cost: min(water(?a), size(?b) - water(?b))   # litres moved: depends on the state
+  fill:
+    parameters: {a: jar}
+    precondition: water(?a) < size(?a)
+    effect: water(?a) := size(?a)
+    cost: 5
+  empty:
+    parameters: {a: jar}
+    precondition: water(?a) > 0
+    effect: water(?a) := 0
+"""
+
+JARS = """\
+problem: four-litres
+objects: {jar: [small, big]}
+init: [size(small) = 3, size(big) = 5, water(small) = 0, water(big) = 0]
+goal: water(big) = 4
+"""
+
+
+def test_state_dependent_effects_and_costs():
+    sol = solve_text(DYNAMIC, JARS)
+    assert sol.status == "solved"
+    # every edge's cost is what the validator recomputes from the state: checked in solve_text
+    pours = [s for s in sol.steps if s.action == "pour"]
+    assert pours and all(s.cost >= 1 for s in pours)
+    # water is conserved by pouring: every state stays within the jar sizes
+    sg = sol.graph
+    vi = sg.task.var_index
+    for n in range(sg.num_states):
+        values = sg.values(n)
+        assert 0 <= values[vi[("water", "small")]] <= 3 and 0 <= values[vi[("water", "big")]] <= 5
+    # fill big (5), pour 3 (3), empty small (1), pour 2 (2), fill big (5), pour 1 (1)
+    assert sol.cost == 17
+
+
+def test_negative_state_dependent_cost_is_an_error():
+    d, p = load_text(DYNAMIC.replace("cost: 5", "cost: 0 - water(?a) - 1"), JARS)
+    with pytest.raises(InputError, match="negative cost"):
+        build_graph(ground(d, p))
