@@ -72,6 +72,31 @@ class StateGraph:
                 yield u, v, k, d["cost"]
 
 
+class _ConditionGroup:
+    """Grounded actions whose residual conditions share one shape."""
+
+    def __init__(self, key: tuple, members: list[tuple[int, list]]):
+        self.fn = V.compile_template(key)
+        self.kinds = [kind for kind, _ in members[0][1]]
+        self.params = np.array([[v for _, v in leaves] for _, leaves in members], np.int64).reshape(
+            len(members), len(self.kinds))
+        self.actions = np.array([a for a, _ in members], np.int64)
+
+    def evaluate(self, W: np.ndarray, N: np.ndarray, s: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """The condition for state rows ``s`` under the members ``rows`` (pairwise)."""
+        leaves = []
+        for k, kind in enumerate(self.kinds):
+            p = self.params[rows, k]
+            if kind == "f":
+                bits = W[s, p >> 6] >> (p & 63).astype(np.uint64)
+                leaves.append((bits & np.uint64(1)).astype(bool))
+            elif kind == "v":
+                leaves.append(N[s, p])
+            else:
+                leaves.append(p)
+        return np.broadcast_to(self.fn(leaves), s.shape)
+
+
 class _Compiled:
     """The task's actions as arrays and closures, ready for batches."""
 
@@ -87,7 +112,7 @@ class _Compiled:
         self.assign_val = np.zeros((A, max(nv, 1)), np.int64)
         self.cost = np.zeros(A, np.float64)
         self.labels = [a.label for a in task.actions]
-        self.conditions: list[tuple[int, V.Vec]] = []
+        shapes: dict[tuple, list[tuple[int, list]]] = {}
         self.dynamic: list[tuple[int, list, list, V.Vec | None]] = []  # per action: assigns, changes, cost
         for a in task.actions:
             i = a.index
@@ -96,7 +121,8 @@ class _Compiled:
             self.add[i] = V.fact_mask(a.add, w)
             self.keep[i] = ~V.fact_mask(a.delete, w)
             if a.condition is not True:
-                self.conditions.append((i, V.compile_vec(a.condition)))
+                key, leaves = V.template(a.condition)
+                shapes.setdefault(key, []).append((i, leaves))
             dyn_assign, dyn_change = [], []
             for j, val in a.assign:
                 if V._const(val):
@@ -116,7 +142,12 @@ class _Compiled:
                 dyn_cost = V.compile_vec(a.cost)
             if dyn_assign or dyn_change or dyn_cost is not None:
                 self.dynamic.append((i, dyn_assign, dyn_change, dyn_cost))
-        self.dynamic_ids = np.array([d[0] for d in self.dynamic], dtype=np.int64)
+        self.groups = [_ConditionGroup(key, members) for key, members in shapes.items()]
+        self.group_of = np.full(max(A, 1), -1, np.int64)  # action -> (group, row in group)
+        self.group_row = np.zeros(max(A, 1), np.int64)
+        for gi, g in enumerate(self.groups):
+            self.group_of[g.actions] = gi
+            self.group_row[g.actions] = np.arange(len(g.actions))
         self.any_assign = bool(self.assign_mask.any())
         self.constraints = [(name, V.compile_vec(f)) for name, f in task.constraints]
         self.goal = V.compile_vec(task.goal)
@@ -221,11 +252,15 @@ def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):
         col = W[:, j: j + 1]
         ok &= (col & c.pos[:, j]) == c.pos[:, j]
         ok &= (col & c.neg[:, j]) == 0
-    for a, cond in c.conditions:
-        rows = np.flatnonzero(ok[:, a])
-        if len(rows):
-            ok[rows, a] = cond(W[rows], N[rows])
     si, ai = np.nonzero(ok)
+    if c.groups and len(si):
+        keep = np.ones(len(si), bool)
+        gid = c.group_of[ai]
+        for gi, group in enumerate(c.groups):
+            sel = np.flatnonzero(gid == gi)
+            if len(sel):
+                keep[sel] = group.evaluate(W, N, si[sel], c.group_row[ai[sel]])
+        si, ai = si[keep], ai[keep]
     if not len(si):
         return si, S[:0], ai, np.zeros(0)
     newW = (W[si] & c.keep[ai]) | c.add[ai]

@@ -181,3 +181,78 @@ def fact_mask(indices, words: int) -> np.ndarray:
     for i in indices:
         row[i // 64] |= np.uint64(1 << (i % 64))
     return row
+
+
+# ------------------------------------------------------------- templates
+# Grounded actions of one lifted action usually leave conditions of the same
+# shape that differ only in their leaves (which fact, which variable, which
+# constant). Grouping them by shape lets one vectorised evaluation cover
+# every (state, action) pair of a batch, instead of one call per action.
+
+
+def template(g: GExpr) -> tuple[tuple, list[tuple[str, int]]]:
+    """The shape of ``g`` with its leaves taken out, and the leaves in order."""
+    leaves: list[tuple[str, int]] = []
+
+    def walk(x) -> tuple:
+        if isinstance(x, bool):
+            return ("bool", x)
+        if _const(x):
+            leaves.append(("c", int(x)))
+            return ("c",)
+        if isinstance(x, Fact):
+            leaves.append(("f", x.index))
+            return ("f",)
+        if isinstance(x, Value):
+            leaves.append(("v", x.index))
+            return ("v",)
+        if isinstance(x, GNot):
+            return ("not", walk(x.operand))
+        if isinstance(x, (GAnd, GOr)):
+            return ("and" if isinstance(x, GAnd) else "or", tuple(walk(o) for o in x.operands))
+        if isinstance(x, GCmp):
+            return ("cmp", x.op, walk(x.left), walk(x.right))
+        if isinstance(x, GArith):
+            return ("arith", x.op, tuple(walk(a) for a in x.args))
+        raise TypeError(f"cannot template {x!r}")  # pragma: no cover
+
+    return walk(g), leaves
+
+
+def compile_template(key: tuple) -> Callable[[list], np.ndarray]:
+    """A function of the leaf arrays (in template order) computing the shape."""
+    counter = iter(range(1 << 30))
+
+    def build(k: tuple):
+        tag = k[0]
+        if tag == "bool":
+            v = k[1]
+            return lambda L: v
+        if tag in ("c", "f", "v"):
+            i = next(counter)
+            return lambda L: L[i]
+        if tag == "not":
+            f = build(k[1])
+            return lambda L: np.logical_not(f(L))
+        if tag in ("and", "or"):
+            fs = [build(x) for x in k[1]]
+            op = np.logical_and if tag == "and" else np.logical_or
+            return lambda L: reduce(op, (f(L) for f in fs))
+        if tag == "cmp":
+            a = build(k[2])
+            b = build(k[3])
+            cmp = CMP_OPS[k[1]]
+            return lambda L: cmp(a(L), b(L))
+        fs = [build(x) for x in k[2]]
+        op = k[1]
+        if op == "neg":
+            return lambda L: -fs[0](L)
+        if op == "abs":
+            return lambda L: np.abs(fs[0](L))
+        if op in ("max", "min"):
+            red = np.maximum if op == "max" else np.minimum
+            return lambda L: reduce(red, (f(L) for f in fs))
+        binop = _ARITH[op]
+        return lambda L: reduce(binop, (f(L) for f in fs))
+
+    return build(key)
