@@ -52,8 +52,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"tamp {__version__}")
     p.add_argument("-v", "--verbose", action="count", default=0, help="log each stage to stderr (-vv: debug)")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
+                        help="log each stage to stderr (-vv: debug)")
 
-    run = sub.add_parser("run", help="solve a problem and print the plan",
+    run = sub.add_parser("run", help="solve a problem and print the plan", parents=[common],
                          description="Solve PROBLEM in DOMAIN: print the numbered plan, the state after each "
                                      "step and the total cost.",
                          formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -68,13 +71,13 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of text")
     _max_states(run)
 
-    val = sub.add_parser("validate", help="check a domain (and a problem) without solving",
+    val = sub.add_parser("validate", help="check a domain (and a problem) without solving", parents=[common],
                          description="Load and check DOMAIN and, if given, PROBLEM; report every error found.")
     val.add_argument("domain", metavar="DOMAIN", help="domain file (YAML)")
     val.add_argument("problem", metavar="PROBLEM", nargs="?", help="problem file (YAML)")
     _max_bindings(val)
 
-    gr = sub.add_parser("graph", help="export the reachable safe state graph",
+    gr = sub.add_parser("graph", help="export the reachable safe state graph", parents=[common],
                         description="Write the state graph: nodes are safe reachable states (label, init, goal), "
                                     "edges are grounded actions (action, cost).")
     _files(gr)

@@ -25,23 +25,35 @@ def shortcut(
     attempts: int = 40,
     fine_factor: int = 4,
 ) -> np.ndarray:
-    """Greedy vertex shortcuts, then ``attempts`` random point-to-point shortcuts."""
+    """Greedy vertex shortcuts, then ``attempts`` random point-to-point shortcuts.
+
+    The greedy pass jumps from each kept vertex to the farthest vertex it
+    finds by bisection (visibility along a path is not monotone, so this is
+    a heuristic: a few checks per kept vertex instead of one per vertex).
+    """
     fine = si.resolution / fine_factor
     space = si.space
 
     def ok(a: np.ndarray, b: np.ndarray) -> bool:
-        return si.check_motion(a, b) and si.check_motion(a, b, fine)
+        return si.check_motion(a, b) and si.check_motion(a, b, fine)  # the first rejects cheaply
 
     pts = [np.asarray(p, dtype=float) for p in path]
     # Greedy: from each kept vertex jump to the farthest vertex it sees.
     out = [pts[0]]
     i = 0
-    while i < len(pts) - 1:
-        j = len(pts) - 1
-        while j > i + 1 and not ok(pts[i], pts[j]):
-            j -= 1
-        out.append(pts[j])
-        i = j
+    last = len(pts) - 1
+    while i < last:
+        lo, hi = i + 1, last
+        if ok(pts[i], pts[hi]):
+            lo = hi
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if ok(pts[i], pts[mid]):
+                lo = mid
+            else:
+                hi = mid
+        out.append(pts[lo])
+        i = lo
     # Random: join two points inside segments, which cuts corners at vertices.
     for _ in range(attempts):
         nseg = len(out) - 1

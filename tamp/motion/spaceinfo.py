@@ -115,16 +115,18 @@ class SpaceInfo:
 
         The end is checked first (a motion towards an invalid configuration
         fails with one check, as in OMPL), then the rest in batches. For a
-        resolution finer than the planner's, a checker that offers
-        ``uncertified`` first proves stretches of the motion free from the
-        planner-resolution configurations; only the fine configurations
-        outside those stretches are checked.
+        resolution finer than the planner's, both resolutions are checked; a
+        checker that offers ``uncertified`` first proves stretches of the
+        motion free, and only the configurations outside them are checked.
         """
         a = np.asarray(a, dtype=float)
         d = self.space.difference(a, b)
         n = self.steps(a, b, resolution)
-        if resolution is not None and resolution < self.resolution and self._uncertified is not None:
-            return self._check_fine(a, d, n)
+        if resolution is not None and resolution < self.resolution:
+            if self._uncertified is not None:
+                return self._check_fine(a, d, n)
+            if not self.check_motion(a, b):
+                return False
         self.checks += 1
         if not self.checker.is_valid(self.space.wrap(a + d)):
             return False
@@ -138,19 +140,25 @@ class SpaceInfo:
         return True
 
     def _check_fine(self, a: np.ndarray, d: np.ndarray, n: int) -> bool:
-        """Fine check that skips the stretches the checker proves free from coarse rows."""
+        """Check at both resolutions, skipping the stretches the checker proves free.
+
+        The planner-resolution configurations double as certificates: around
+        each one the checker proves a box of joint changes free, or not. The
+        uncertified ones and the fine configurations near them are checked
+        exactly, in order along the motion.
+        """
         nc = max(1, math.ceil(float(np.max(np.abs(d))) / self.resolution - 1e-9))
         coarse = self._rows(a, d, nc, 0, nc + 1)
         self.checks += nc + 1
         unproven = self._uncertified(coarse, float(np.max(np.abs(d))) / nc)
         if not unproven.any():
             return True
-        idx = np.arange(1, n + 1)
-        need = idx[unproven[np.rint(idx * (nc / n)).astype(int)]]
-        if need.size == 0:
+        fine_idx = np.arange(1, n + 1)
+        ts = np.concatenate((np.flatnonzero(unproven) / nc, fine_idx[unproven[np.rint(fine_idx * (nc / n)).astype(int)]] / n))
+        ts = np.unique(ts[ts > 0.0])
+        if ts.size == 0:
             return True
-        ts = need.astype(float) / n
-        self.checks += need.size
+        self.checks += ts.size
         return self._first_invalid(self.space.wrap(a + ts[:, None] * d)) < 0
 
     def check_path(self, path: np.ndarray, resolution: float | None = None) -> int:

@@ -22,6 +22,7 @@ from tamp.motion.arm import ArmSpec, wrap_angles
 
 __all__ = ["Box", "Contact", "World"]
 
+_SAT_BATCH = 4  # above this many flagged rows, a vectorised separating-axis pass pays off
 _Z = 1.0  # thickness of every box; all sit at z = 0, so z always overlaps
 
 
@@ -238,12 +239,41 @@ class World:
         self._m_lrot = mv[:, 3] + 1j * mv[:, 4]
         self._m_hx, self._m_hy = mv[:, 5].copy(), mv[:, 6].copy()
         self._m_lever = np.array([self._lever(m) for m in moving])
+        self._linear_forms(n)
         fx = np.array([(f[1], f[2], f[7], f[8]) for f in fixed], dtype=float).reshape(-1, 4)
         self._f_z = fx[:, 0] + 1j * fx[:, 1]
+        fr = np.array([(f[3], f[4], f[5], f[6]) for f in fixed], dtype=float).reshape(-1, 4)
+        self._f_rot = fr[:, 0] + 1j * fr[:, 1]
+        self._f_hx, self._f_hy = fr[:, 2].copy(), fr[:, 3].copy()
         self._f_ex = fx[:, 2] + 1e-9  # slack: the scalar check decides borderline rows
         self._f_ey = fx[:, 3] + 1e-9
         self._pa = np.array([p[0] for p in pairs], dtype=int)
         self._pb = np.array([p[1] for p in pairs], dtype=int)
+
+    def _linear_forms(self, n: int) -> None:
+        """Matrices taking the links' rotations e^{i theta_j} to every part's center and rotation."""
+        m = len(self._moving)
+        base_rot = complex(math.cos(self.arm.base[2]), math.sin(self.arm.base[2]))
+        center = np.zeros((n, m), dtype=complex)
+        rot = np.zeros((n, m), dtype=complex)
+        for p, (frame, rf, lpos, lrot) in enumerate(zip(self._m_frame, self._m_rot_frame, self._m_lpos, self._m_lrot)):
+            center[:frame, p] += np.asarray(self._lengths[:frame]) * base_rot
+            center[rf, p] += lpos * base_rot
+            rot[rf, p] = lrot * base_rot
+        self._mat_center, self._mat_rot = center, rot
+        self._base_z = complex(self.arm.base[0], self.arm.base[1])
+        ex = np.zeros((2 * m, m))
+        ey = np.zeros((2 * m, m))
+        for p in range(m):  # AABB half extents: |cos| hx + |sin| hy and |sin| hx + |cos| hy
+            ex[2 * p, p], ex[2 * p + 1, p] = self._m_hx[p], self._m_hy[p]
+            ey[2 * p, p], ey[2 * p + 1, p] = self._m_hy[p], self._m_hx[p]
+        self._mat_ex, self._mat_ey = ex, ey
+        diff = np.zeros((m, len(self._pairs)), dtype=complex)
+        add = np.zeros((m, len(self._pairs)))
+        for j, (a, b) in enumerate(self._pairs):
+            diff[a, j], diff[b, j] = 1.0, -1.0
+            add[a, j] = add[b, j] = 1.0
+        self._pair_diff, self._pair_sum = diff, add
 
     def _lever(self, part) -> float:
         """Sum over the joints that move a part of the farthest any point of it can be from that joint.
@@ -383,55 +413,78 @@ class World:
         """A sentence for failure messages: what collides at q, or '' if nothing."""
         return "; ".join(str(h) for h in self.contacts(q))
 
-    def _flag_rows(self, qs: np.ndarray, spacing: float) -> np.ndarray:
+    def _geometry(self, qs: np.ndarray):
+        """Every part's center and rotation (complex), and AABB half extents, per row.
+
+        Poses are complex numbers (position x + iy, rotation e^{i theta});
+        every part's center and rotation is a fixed linear combination of the
+        links' rotations, so this is a few matrix products.
+        """
+        rot = np.exp(1j * np.cumsum(qs, axis=1))
+        center = rot @ self._mat_center
+        center += self._base_z
+        part_rot = rot @ self._mat_rot
+        ext = np.abs(part_rot.view(np.float64))  # |cos|, |sin| of each part, interleaved
+        return center, part_rot, ext @ self._mat_ex, ext @ self._mat_ey
+
+    def _flag_rows(self, qs: np.ndarray, spacing: float, geometry=None) -> np.ndarray:
         """Rows of qs where some bounding box, inflated for ``spacing``, overlaps another.
 
-        Poses are complex numbers (position x + iy, rotation e^{i theta}),
-        which keeps this to a few numpy calls. With spacing > 0 each part's
-        box grows by spacing/2 x its lever arm, the farthest a part can move
-        while every joint moves at most spacing/2.
+        With spacing > 0 each part's box grows by spacing/2 x its lever arm,
+        the farthest a part can move while every joint moves at most spacing/2.
         """
-        k, n = qs.shape
-        bx, by, bth = self._base
-        rot = np.exp(1j * np.cumsum(qs, axis=1))
-        if bth:
-            rot *= complex(math.cos(bth), math.sin(bth))
-        origin = np.empty((k, n + 1), dtype=complex)
-        origin[:, 0] = complex(bx, by)
-        np.cumsum(rot * self._lengths, axis=1, out=origin[:, 1:])
-        if bx or by:
-            origin[:, 1:] += complex(bx, by)
-        part_rot = rot[:, self._m_rot_frame] * self._m_lrot
-        center = origin[:, self._m_frame] + rot[:, self._m_rot_frame] * self._m_lpos
-        ac, as_ = np.abs(part_rot.real), np.abs(part_rot.imag)
-        ex = ac * self._m_hx + as_ * self._m_hy
-        ey = as_ * self._m_hx + ac * self._m_hy
+        center, _, ex, ey = geometry if geometry is not None else self._geometry(qs)
+        k = qs.shape[0]
         if spacing > 0.0:
             grow = (spacing / 2.0) * self._m_lever
-            ex += grow
-            ey += grow
+            ex = ex + grow
+            ey = ey + grow
         flagged = np.zeros(k, dtype=bool)
         if self._f_z.size:
             d = center[:, :, None] - self._f_z
             over = np.abs(d.real) <= ex[:, :, None] + self._f_ex
             over &= np.abs(d.imag) <= ey[:, :, None] + self._f_ey
             flagged |= over.reshape(k, -1).any(axis=1)
-        if self._pa.size:
-            pa, pb = self._pa, self._pb
-            d = center[:, pa] - center[:, pb]
-            over = np.abs(d.real) <= ex[:, pa] + ex[:, pb] + 1e-9
-            over &= np.abs(d.imag) <= ey[:, pa] + ey[:, pb] + 1e-9
+        if self._pair_diff.size:
+            d = center @ self._pair_diff
+            over = np.abs(d.real) <= ex @ self._pair_sum + 1e-9
+            over &= np.abs(d.imag) <= ey @ self._pair_sum + 1e-9
             flagged |= over.any(axis=1)
         return flagged
+
+    def _sat_rows(self, center: np.ndarray, part_rot: np.ndarray, grow: np.ndarray | None = None) -> np.ndarray:
+        """Rows where some pair of boxes (moving ones grown by ``grow``) overlaps by the separating-axis test."""
+        k = center.shape[0]
+        hit = np.zeros(k, dtype=bool)
+        hx, hy = self._m_hx, self._m_hy
+        if grow is not None:
+            hx, hy = hx + grow, hy + grow
+        if self._f_z.size:
+            hit |= _sat_many(center[:, :, None], part_rot[:, :, None], hx[:, None], hy[:, None],
+                             self._f_z, self._f_rot, self._f_hx, self._f_hy).reshape(k, -1).any(axis=1)
+        if self._pa.size:
+            pa, pb = self._pa, self._pb
+            hit |= _sat_many(center[:, pa], part_rot[:, pa], hx[pa], hy[pa],
+                             center[:, pb], part_rot[:, pb], hx[pb], hy[pb]).any(axis=1)
+        return hit
 
     def first_invalid(self, qs: np.ndarray) -> int:
         """Index of the first colliding row of qs, or -1 if all are free.
 
-        A vectorised bounding-box pass; rows it flags go through the scalar
-        check, which decides.
+        Vectorised bounding boxes; if they flag more than a few rows, the
+        first is checked alone and the rest pass a vectorised separating-axis
+        test. Rows still flagged go through the scalar check, where FCL decides.
         """
         qs = np.asarray(qs, dtype=float)
-        for row in np.flatnonzero(self._flag_rows(qs, 0.0)).tolist():
+        geometry = self._geometry(qs)
+        rows = np.flatnonzero(self._flag_rows(qs, 0.0, geometry))
+        if rows.size > _SAT_BATCH:
+            first = int(rows[0])  # a motion into an obstacle usually fails at its first flagged row
+            if not self._free(qs[first].tolist()):
+                return first
+            rows = rows[1:]
+            rows = rows[self._sat_rows(geometry[0][rows], geometry[1][rows])]
+        for row in rows.tolist():
             if not self._free(qs[row].tolist()):
                 return row
         return -1
@@ -440,11 +493,21 @@ class World:
         """Mask of the rows around which freedom could not be proven.
 
         For an unmasked row, every configuration within spacing/2 of it (in
-        each joint) is collision-free. Rows of a straight motion spaced at
-        most ``spacing`` apart (max-norm) thus prove the stretches between
+        each joint) is collision-free: each moving box, grown by how far it
+        can move (spacing/2 x its lever arm) on every side, which contains
+        all its positions nearby, overlaps nothing, by bounding boxes or else
+        by the separating-axis test. Rows of a straight motion spaced at most
+        ``spacing`` apart (max-norm) thus prove the stretches between
         unmasked rows free at any resolution.
         """
-        return self._flag_rows(np.asarray(qs, dtype=float), float(spacing))
+        qs = np.asarray(qs, dtype=float)
+        geometry = self._geometry(qs)
+        mask = self._flag_rows(qs, float(spacing), geometry)
+        rows = np.flatnonzero(mask)
+        if rows.size:
+            grow = (float(spacing) / 2.0) * self._m_lever
+            mask[rows] = self._sat_rows(geometry[0][rows], geometry[1][rows], grow)
+        return mask
 
 
 def _aabb(pa, pb) -> bool:
@@ -465,3 +528,20 @@ def _sat(pa, ha, pb, hb) -> bool:
             and abs(ty * c - tx * s) <= hy + HX * rs + HY * rc + eps
             and abs(tx * C + ty * S) <= HX + hx * rc + hy * rs + eps
             and abs(ty * C - tx * S) <= HY + hx * rs + hy * rc + eps)
+
+
+def _sat_many(za, ra, hxa, hya, zb, rb, hxb, hyb) -> np.ndarray:
+    """``_sat`` over broadcast arrays of boxes given as complex center and rotation."""
+    t = zb - za
+    rac = np.conj(ra)
+    ta = t * rac  # b's center in a's frame
+    tb = t * np.conj(rb)  # and in b's frame
+    rel = rb * rac
+    cr = np.abs(rel.real)
+    sr = np.abs(rel.imag)
+    eps = 1e-9
+    out = np.abs(ta.real) <= hxa + hxb * cr + hyb * sr + eps
+    out &= np.abs(ta.imag) <= hya + hxb * sr + hyb * cr + eps
+    out &= np.abs(tb.real) <= hxb + hxa * cr + hya * sr + eps
+    out &= np.abs(tb.imag) <= hyb + hxa * sr + hya * cr + eps
+    return out

@@ -24,13 +24,27 @@ def _dot_quote(s: str) -> str:
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
+def _split_top(text: str) -> list[str]:
+    """Split a state description at the commas between facts, not inside them."""
+    parts, depth, start = [], 0, 0
+    for i, ch in enumerate(text):
+        depth += ch == "("
+        depth -= ch == ")"
+        if ch == "," and depth == 0:
+            parts.append(text[start:i].strip())
+            start = i + 1
+    parts.append(text[start:].strip())
+    return [p for p in parts if p]
+
+
 def to_dot(sg: StateGraph) -> str:
     g = export_graph(sg)
-    lines = [f"digraph {_dot_quote(g.graph['name'])} {{", "  node [shape=box, fontsize=10];"]
+    lines = [f"digraph {_dot_quote(g.graph['name'])} {{", "  node [shape=box, fontsize=10];", "  edge [fontsize=9];"]
     for n, d in g.nodes(data=True):
         style = ", style=bold" if d["init"] else ""
         style += ", peripheries=2" if d["goal"] else ""
-        lines.append(f"  {n} [label={_dot_quote(d['label'].replace('), ', ')' + chr(10)))}{style}];")
+        label = '"' + "\\n".join(_dot_quote(part)[1:-1] for part in _split_top(d["label"])) + '"'
+        lines.append(f"  {n} [label={label}{style}];")
     for u, v, d in g.edges(data=True):
         label = _dot_quote(f"{d['action']} [{d['cost']:g}]")
         lines.append(f"  {u} -> {v} [label={label}];")

@@ -166,7 +166,7 @@ class Solution:
 COMMON_PARAMS = (
     Param("range", 0.0, 0.0, None, "step size (rad); 0 means 0.2 x the space's max extent, as OMPL"),
     Param("shortcut", True, doc="shortcut the path after planning"),
-    Param("shortcut_attempts", 40, 0, 100000, "random shortcut attempts after the greedy pass"),
+    Param("shortcut_attempts", 20, 0, 100000, "random shortcut attempts after the greedy pass"),
 )
 
 
