@@ -28,16 +28,23 @@ def test_every_search_returns_a_valid_plan(bridge):
         assert v.ok, (name, v.errors)
 
 
+def valid(d, p, sg, r) -> bool:
+    steps = plan_steps(sg, r)
+    return validate(d, p, [(s.action, s.args) for s in steps], r.cost).ok
+
+
 def test_excluding_an_edge_forces_another_plan(bridge):
-    _d, _p, sg = bridge
+    d, p, sg = bridge
     first = search(sg, "dijkstra")
     e = first.steps[0]
     second = search(sg, "dijkstra", excluded={(e.source, e.target, e.action)})
     assert second and second.cost >= first.cost
+    assert valid(d, p, sg, first) and valid(d, p, sg, second)
     assert (second.steps[0].source, second.steps[0].target, second.steps[0].action) != \
         (e.source, e.target, e.action)
     for name in SEARCHES:  # every search honours exclusions
         r = search(sg, name, "hmax", excluded={(e.source, e.target, e.action)})
+        assert valid(d, p, sg, r)
         assert all((s.source, s.target, s.action) != (e.source, e.target, e.action) for s in r.steps)
 
 
