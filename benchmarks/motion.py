@@ -126,7 +126,8 @@ def run_ours(name: str, seed: int) -> Record:
         res.length, res.length_raw, torus_length(path, l1=True) if res else None, res.smooth_seconds,
         clips(world, path, RESOLUTION / FINE_FACTOR) if res else False,
         res.final_cost if name == "rrt-star" else None,
-        {"plan_s": res.seconds, "iterations": res.iterations, "first_cost": res.first_cost},
+        {"plan_s": res.seconds, "iterations": res.iterations, "first_cost": res.first_cost,
+         "smooth_checks": res.smooth_checks},
     )
 
 
@@ -159,8 +160,10 @@ def run_ompl(name: str, seed: int, seconds: float, first_only: bool = True) -> R
     ss.setPlanner(planner)
     ss.setup()
     ptc = ob.timedPlannerTerminationCondition(seconds)
-    if first_only:
-        ptc = ob.plannerOrTerminationCondition(ptc, ob.exactSolnPlannerTerminationCondition(ss.getProblemDefinition()))
+    if first_only and name == "RRTstar":
+        # RRTstar only reports its solution when solve() returns: stop it at its first finite cost.
+        ptc = ob.plannerOrTerminationCondition(
+            ptc, ob.PlannerTerminationCondition(lambda: math.isfinite(planner.bestCost().value())))
     t0 = time.perf_counter()
     status = ss.solve(ptc)
     elapsed = time.perf_counter() - t0
@@ -220,7 +223,7 @@ def print_table(rows: list[dict], ratios: dict[str, float], check_us: dict[str, 
     except ImportError:  # pragma: no cover - rich is a runtime dependency
         print(json.dumps({"rows": rows, "ratios": ratios}, indent=2))
         return
-    console = Console()
+    console = Console(width=170)
     console.print(f"free fraction of C-space: {free:.3f}   check cost (us): "
                   + ", ".join(f"{k} {v:.2f}" for k, v in check_us.items()))
     t = Table(title="motion benchmark (medians; lengths euclidean on the torus, rad)")
@@ -247,7 +250,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", help="write records and summary here")
     ap.add_argument("--planners", nargs="*", default=sorted(PLANNERS))
     ap.add_argument("--ompl-planners", nargs="*", default=["RRT", "RRTConnect", "RRTstar"])
-    ap.add_argument("--ompl-timeout", type=float, default=30.0, help="seconds per OMPL solve to first solution")
+    ap.add_argument("--ompl-timeout", type=float, default=10.0, help="seconds per OMPL solve to first solution")
     ap.add_argument("--ompl-rrtstar-time", type=float, default=0.5, help="fixed budget for OMPL RRTstar's final cost")
     ap.add_argument("--no-ompl", action="store_true")
     args = ap.parse_args(argv)
@@ -275,7 +278,7 @@ def main(argv: list[str] | None = None) -> int:
         ompl_note = "ompl is not installed: running tamp's planners only (pip install 'tamp[bench]')"
     if have_ompl:
         from ompl import util as ou
-        ou.setLogLevel(ou.LogLevel.LOG_ERROR)
+        ou.setLogLevel(ou.LogLevel.LOG_NONE)  # reseeding logs an error each time, though it does reseed
         for name in args.ompl_planners:
             for seed in range(args.runs):
                 rec = run_ompl(name, seed, args.ompl_timeout, first_only=True)

@@ -39,6 +39,8 @@ class SpaceInfo:
         batch = getattr(checker, "first_invalid", None)
         self._first_invalid = batch if batch is not None else self._first_invalid_loop
         self._uncertified = getattr(checker, "uncertified", None)
+        # A checker that only uses angles through cos/sin needs no wrapping of interpolated rows.
+        self._periodic = bool(getattr(checker, "periodic", False)) and not bool(np.any(~space.continuous))
 
     # --- space pass-throughs ------------------------------------------------
 
@@ -80,14 +82,16 @@ class SpaceInfo:
 
     def steps(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> int:
         """Number of segments so consecutive checked configurations are within resolution."""
+        return self._steps(self.space.difference(a, b), resolution)
+
+    def _steps(self, d: np.ndarray, resolution: float | None = None) -> int:
         res = self.resolution if resolution is None else resolution
-        d = self.space.difference(a, b)
         return max(1, math.ceil(float(np.max(np.abs(d))) / res - 1e-9))
 
     def _rows(self, a: np.ndarray, d: np.ndarray, n: int, lo: int, hi: int) -> np.ndarray:
-        """Configurations a + (i/n) d for i in [lo, hi)."""
-        ts = np.arange(lo, hi, dtype=float) / n
-        return self.space.wrap(a + ts[:, None] * d)
+        """Configurations a + (i/n) d for i in [lo, hi) (wrapped unless the checker is periodic)."""
+        rows = a + (np.arange(lo, hi, dtype=float) * (1.0 / n))[:, None] * d
+        return rows if self._periodic else self.space.wrap(rows)
 
     def motion_prefix(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> tuple[float, bool]:
         """How far along a -> b the motion stays valid: (fraction, whole motion valid).
@@ -96,9 +100,9 @@ class SpaceInfo:
         checked in order, in growing chunks; the fraction is that of the last
         valid one. Checks count the configurations up to the first invalid.
         """
-        n = self.steps(a, b, resolution)
         a = np.asarray(a, dtype=float)
         d = self.space.difference(a, b)
+        n = self._steps(d, resolution)
         lo, size = 1, _FIRST_CHUNK
         while lo <= n:
             hi = min(n + 1, lo + size)
@@ -121,14 +125,14 @@ class SpaceInfo:
         """
         a = np.asarray(a, dtype=float)
         d = self.space.difference(a, b)
-        n = self.steps(a, b, resolution)
+        n = self._steps(d, resolution)
         if resolution is not None and resolution < self.resolution:
             if self._uncertified is not None:
                 return self._check_fine(a, d, n)
             if not self.check_motion(a, b):
                 return False
         self.checks += 1
-        if not self.checker.is_valid(self.space.wrap(a + d)):
+        if not self.checker.is_valid(np.asarray(b, dtype=float)):
             return False
         for lo in range(1, n, _CHUNK):
             hi = min(n, lo + _CHUNK)

@@ -93,6 +93,8 @@ class World:
     the index of the first colliding row, or -1.
     """
 
+    periodic = True  # angles enter only through cos/sin: configurations need no wrapping
+
     def __init__(
         self,
         arm: ArmSpec,

@@ -117,7 +117,8 @@ class MotionResult:
     path: np.ndarray
     nodes: int = 0
     iterations: int = 0
-    checks: int = 0
+    checks: int = 0  # configurations checked while planning (incl. verifying the path)
+    smooth_checks: int = 0  # and while shortcutting
     seconds: float = 0.0  # planning, until the planner stopped
     first_seconds: float | None = None  # until the first solution
     smooth_seconds: float = 0.0
@@ -166,7 +167,7 @@ class Solution:
 COMMON_PARAMS = (
     Param("range", 0.0, 0.0, None, "step size (rad); 0 means 0.2 x the space's max extent, as OMPL"),
     Param("shortcut", True, doc="shortcut the path after planning"),
-    Param("shortcut_attempts", 20, 0, 100000, "random shortcut attempts after the greedy pass"),
+    Param("shortcut_attempts", 10, 0, 100000, "random shortcut attempts after the greedy pass"),
 )
 
 
@@ -241,19 +242,23 @@ class Planner:
                           reason=f"{sol.status.value} ({budget!r})")
         raw = np.asarray(sol.path, dtype=float)
         length_raw = si.space.path_length(raw)
+        planning_checks = si.checks - checks0
         t1 = time.perf_counter()
         path = raw
         if self.params["shortcut"]:
             path = shortcut(si, raw, rng, attempts=self.params["shortcut_attempts"], fine_factor=FINE_FACTOR)
         smooth_seconds = time.perf_counter() - t1
+        smooth_checks = si.checks - checks0 - planning_checks
         first_cost = sol.first_cost if sol.first_cost is not None else length_raw
         first_seconds = sol.first_seconds if sol.first_seconds is not None else seconds
-        return result(
+        res = result(
             Status.SOLVED, path=path, nodes=sol.nodes, iterations=iterations, seconds=seconds,
             first_seconds=first_seconds, smooth_seconds=smooth_seconds, length_raw=length_raw,
             length=si.space.path_length(path), first_cost=first_cost, final_cost=length_raw,
             goal_index=valid[sol.goal_index] if sol.goal_index is not None else None,
         )
+        res.checks, res.smooth_checks = planning_checks, smooth_checks
+        return res
 
     def _solve(self, si: SpaceInfo, start: np.ndarray, goals: np.ndarray, budget: Budget,
                rng: np.random.Generator) -> Solution:
