@@ -40,6 +40,7 @@ class JointSpace:
         for name, arr in (("low", low), ("high", high), ("continuous", cont)):
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
+        object.__setattr__(self, "_span", high - low)
         object.__setattr__(self, "_all_continuous", bool(cont.all()))
         object.__setattr__(self, "_any_continuous", bool(cont.any()))
 
@@ -114,7 +115,8 @@ class JointSpace:
         return self.wrap(a + d * (step / n)), False
 
     def sample(self, rng: np.random.Generator) -> np.ndarray:
-        return rng.uniform(self.low, self.high)
+        """Uniform in the box of limits (one draw per joint from ``rng``)."""
+        return self.low + self._span * rng.random(self.low.size)
 
     def contains(self, q: np.ndarray) -> bool:
         """Within the limits of every bounded joint (continuous joints always are)."""

@@ -143,6 +143,23 @@ class SpaceInfo:
             self.checks += hi - lo
         return True
 
+    def _coarse(self, a: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, float]:
+        """Planner-resolution configurations of a -> a + d, both ends included, and their spacing."""
+        span = float(np.max(np.abs(d)))
+        nc = max(1, math.ceil(span / self.resolution - 1e-9))
+        return self._rows(a, d, nc, 0, nc + 1), span / nc
+
+    def _unproven_ts(self, unproven: np.ndarray, n: int) -> np.ndarray:
+        """Fractions along a motion still to check exactly: uncertified planner-resolution
+        configurations and the fine ones (n segments) nearest to them."""
+        nc = unproven.size - 1
+        if not unproven.any():
+            return np.empty(0)
+        fine_idx = np.arange(1, n + 1)
+        near = unproven[np.rint(fine_idx * (nc / n)).astype(int)]
+        ts = np.concatenate((np.flatnonzero(unproven) / nc, fine_idx[near] / n))
+        return np.unique(ts[ts > 0.0])
+
     def _check_fine(self, a: np.ndarray, d: np.ndarray, n: int) -> bool:
         """Check at both resolutions, skipping the stretches the checker proves free.
 
@@ -151,23 +168,45 @@ class SpaceInfo:
         uncertified ones and the fine configurations near them are checked
         exactly, in order along the motion.
         """
-        nc = max(1, math.ceil(float(np.max(np.abs(d))) / self.resolution - 1e-9))
-        coarse = self._rows(a, d, nc, 0, nc + 1)
-        self.checks += nc + 1
-        unproven = self._uncertified(coarse, float(np.max(np.abs(d))) / nc)
-        if not unproven.any():
-            return True
-        fine_idx = np.arange(1, n + 1)
-        ts = np.concatenate((np.flatnonzero(unproven) / nc, fine_idx[unproven[np.rint(fine_idx * (nc / n)).astype(int)]] / n))
-        ts = np.unique(ts[ts > 0.0])
+        coarse, spacing = self._coarse(a, d)
+        self.checks += len(coarse)
+        ts = self._unproven_ts(self._uncertified(coarse, spacing), n)
         if ts.size == 0:
             return True
         self.checks += ts.size
         return self._first_invalid(self.space.wrap(a + ts[:, None] * d)) < 0
 
     def check_path(self, path: np.ndarray, resolution: float | None = None) -> int:
-        """Index of the first segment of path that fails at resolution, or -1."""
-        for i in range(len(path) - 1):
-            if not self.check_motion(path[i], path[i + 1], resolution):
-                return i
-        return -1
+        """Index of the first segment of path that fails at resolution, or -1.
+
+        At a resolution finer than the planner's, with a certifying checker,
+        the whole path goes through two batched calls.
+        """
+        path = np.asarray(path, dtype=float)
+        if len(path) < 2:
+            return -1
+        fine = resolution is not None and resolution < self.resolution and self._uncertified is not None
+        if not fine:
+            for i in range(len(path) - 1):
+                if not self.check_motion(path[i], path[i + 1], resolution):
+                    return i
+            return -1
+        diffs = self.space.difference(path[:-1], path[1:])
+        coarse = [self._coarse(a, d) for a, d in zip(path[:-1], diffs)]
+        rows = np.concatenate([c for c, _ in coarse])
+        spacing = np.concatenate([np.full(len(c), sp) for c, sp in coarse])
+        self.checks += len(rows)
+        unproven = self._uncertified(rows, spacing)
+        exact, owner, lo = [], [], 0
+        for i, ((c, _), a, d) in enumerate(zip(coarse, path[:-1], diffs)):
+            ts = self._unproven_ts(unproven[lo:lo + len(c)], self._steps(d, resolution))
+            lo += len(c)
+            if ts.size:
+                exact.append(self.space.wrap(a + ts[:, None] * d))
+                owner.append(np.full(ts.size, i))
+        if not exact:
+            return -1
+        qs = np.concatenate(exact)
+        self.checks += len(qs)
+        bad = self._first_invalid(qs)
+        return -1 if bad < 0 else int(np.concatenate(owner)[bad])

@@ -437,8 +437,8 @@ class World:
         """
         center, _, ex, ey = geometry if geometry is not None else self._geometry(qs)
         k = qs.shape[0]
-        if spacing > 0.0:
-            grow = (spacing / 2.0) * self._m_lever
+        if np.any(spacing):
+            grow = self._grow(spacing)
             ex = ex + grow
             ey = ey + grow
         flagged = np.zeros(k, dtype=bool)
@@ -454,6 +454,11 @@ class World:
             flagged |= over.any(axis=1)
         return flagged
 
+    def _grow(self, spacing: float | np.ndarray) -> np.ndarray:
+        """How far each part can move (rows x parts, or parts) while each joint moves spacing/2."""
+        spacing = np.asarray(spacing, dtype=float)
+        return (spacing[..., None] if spacing.ndim else spacing) * (0.5 * self._m_lever)
+
     def _sat_rows(self, center: np.ndarray, part_rot: np.ndarray, grow: np.ndarray | None = None) -> np.ndarray:
         """Rows where some pair of boxes (moving ones grown by ``grow``) overlaps by the separating-axis test."""
         k = center.shape[0]
@@ -462,36 +467,39 @@ class World:
         if grow is not None:
             hx, hy = hx + grow, hy + grow
         if self._f_z.size:
-            hit |= _sat_many(center[:, :, None], part_rot[:, :, None], hx[:, None], hy[:, None],
+            hit |= _sat_many(center[:, :, None], part_rot[:, :, None], hx[..., None], hy[..., None],
                              self._f_z, self._f_rot, self._f_hx, self._f_hy).reshape(k, -1).any(axis=1)
         if self._pa.size:
             pa, pb = self._pa, self._pb
-            hit |= _sat_many(center[:, pa], part_rot[:, pa], hx[pa], hy[pa],
-                             center[:, pb], part_rot[:, pb], hx[pb], hy[pb]).any(axis=1)
+            hit |= _sat_many(center[:, pa], part_rot[:, pa], hx[..., pa], hy[..., pa],
+                             center[:, pb], part_rot[:, pb], hx[..., pb], hy[..., pb]).any(axis=1)
         return hit
 
     def first_invalid(self, qs: np.ndarray) -> int:
         """Index of the first colliding row of qs, or -1 if all are free.
 
         Vectorised bounding boxes; if they flag more than a few rows, the
-        first is checked alone and the rest pass a vectorised separating-axis
-        test. Rows still flagged go through the scalar check, where FCL decides.
+        first few are checked alone and the rest pass a vectorised
+        separating-axis test. Rows still flagged go through the scalar
+        check, where FCL decides.
         """
         qs = np.asarray(qs, dtype=float)
         geometry = self._geometry(qs)
         rows = np.flatnonzero(self._flag_rows(qs, 0.0, geometry))
         if rows.size > _SAT_BATCH:
-            first = int(rows[0])  # a motion into an obstacle usually fails at its first flagged row
-            if not self._free(qs[first].tolist()):
-                return first
-            rows = rows[1:]
+            # A motion into an obstacle usually fails at one of its first flagged rows: check those
+            # alone, and pass the rest through the separating-axis test first.
+            for row in rows[:_SAT_BATCH].tolist():
+                if not self._free(qs[row].tolist()):
+                    return row
+            rows = rows[_SAT_BATCH:]
             rows = rows[self._sat_rows(geometry[0][rows], geometry[1][rows])]
         for row in rows.tolist():
             if not self._free(qs[row].tolist()):
                 return row
         return -1
 
-    def uncertified(self, qs: np.ndarray, spacing: float) -> np.ndarray:
+    def uncertified(self, qs: np.ndarray, spacing: float | np.ndarray) -> np.ndarray:
         """Mask of the rows around which freedom could not be proven.
 
         For an unmasked row, every configuration within spacing/2 of it (in
@@ -504,11 +512,11 @@ class World:
         """
         qs = np.asarray(qs, dtype=float)
         geometry = self._geometry(qs)
-        mask = self._flag_rows(qs, float(spacing), geometry)
+        mask = self._flag_rows(qs, spacing, geometry)
         rows = np.flatnonzero(mask)
         if rows.size:
-            grow = (float(spacing) / 2.0) * self._m_lever
-            mask[rows] = self._sat_rows(geometry[0][rows], geometry[1][rows], grow)
+            grow = self._grow(spacing)
+            mask[rows] = self._sat_rows(geometry[0][rows], geometry[1][rows], grow[rows] if grow.ndim == 2 else grow)
         return mask
 
 

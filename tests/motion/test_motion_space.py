@@ -76,3 +76,21 @@ def test_motion_validator_resolution_and_counting():
 def test_invalid_resolution_is_an_input_error():
     with pytest.raises(InputError):
         SpaceInfo(JointSpace.torus(1), None, resolution=0.0)
+
+
+def test_batched_path_check_finds_the_same_first_bad_segment():
+    from tamp.motion import space_info
+    from tamp.motion.scenes import report_world
+
+    world = report_world()
+    si = space_info(world)
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        pts = [np.zeros(2)]
+        while len(pts) < 6:
+            q = si.space.steer(pts[-1], rng.uniform(-math.pi, math.pi, 2), 0.6)[0]
+            if world.is_valid(q):
+                pts.append(q)
+        path = np.array(pts)
+        one_by_one = next((i for i in range(len(path) - 1) if not si.check_motion(path[i], path[i + 1], 0.005)), -1)
+        assert si.check_path(path, 0.005) == one_by_one

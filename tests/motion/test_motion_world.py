@@ -107,3 +107,16 @@ def test_certified_neighbourhoods_are_free(seed):
     for q in rows[~mask]:
         for dq in rng.uniform(-spacing / 2, spacing / 2, (20, 2)):
             assert not world.contacts(q + dq)
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.integers(0, 10_000))
+def test_per_row_spacing_certificates_are_free(seed):
+    world = report_world()
+    rng = np.random.default_rng(seed)
+    rows = rng.uniform(-math.pi, math.pi, (30, 2))
+    spacing = rng.uniform(0.0, 0.2, 30)
+    mask = world.uncertified(rows, spacing)
+    for q, sp in zip(rows[~mask], spacing[~mask]):
+        for dq in rng.uniform(-sp / 2, sp / 2, (20, 2)):
+            assert not world.contacts(q + dq)
