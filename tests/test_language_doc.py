@@ -30,6 +30,7 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import logging
 import os
 import re
 import shlex
@@ -53,7 +54,7 @@ ROOT = Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "language.md"
 
 MARKER = re.compile(r"^<!--\s*([a-z-]+)\s*:?\s*(.*?)\s*-->\s*$")
-SUMMARY = re.compile(r"^(tamp: error: |ok: |No plan: |Plan \(|Total cost: |wrote |\S.* / \S.*: [\d,]+ safe states)")
+SUMMARY = re.compile(r"^(tamp: error: |tamp: WARNING: |ok: |No plan: |Plan \(|Total cost: |wrote |\S.* / \S.*: [\d,]+ safe states)")
 
 
 @dataclass
@@ -135,8 +136,12 @@ def write_files(tmp: Path, files: dict[str, str]) -> None:
 
 
 def run_cli(argv: list[str], cwd: Path) -> tuple[int, str]:
+    """Run ``tamp`` in-process in ``cwd``: (exit code, stdout + stderr)."""
     out, err = io.StringIO(), io.StringIO()
     old = os.getcwd()
+    root = logging.getLogger()
+    handlers, level = list(root.handlers), root.level
+    root.handlers[:] = []  # so that main()'s logging.basicConfig writes to the captured stderr, as in a shell
     os.chdir(cwd)
     try:
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
@@ -146,6 +151,8 @@ def run_cli(argv: list[str], cwd: Path) -> tuple[int, str]:
                 code = e.code
     finally:
         os.chdir(old)
+        root.handlers[:] = handlers  # main()'s logging.basicConfig must not outlive the call
+        root.setLevel(level)
     return code, out.getvalue() + err.getvalue()
 
 
@@ -570,3 +577,41 @@ def test_a_state_graph_that_grows_forever_hits_max_states(tmp_path):
     write_files(tmp_path, {"d.yaml": dom, "p.yaml": "problem: p\ninit: [x = 0]\ngoal: x = 1\n"})
     code, out = run_cli(["run", "d.yaml", "p.yaml", "--max-states", "100"], tmp_path)
     assert code == 2 and "the state graph has more than 100 states" in out
+
+
+# ------------------------------------------------------------- refreshing the doc
+
+
+def refresh_doc() -> None:
+    """Rewrite every run block of the doc with tamp's real output and exit code.
+
+    ``python -m tests.test_language_doc`` (from the repository root) after a
+    deliberate change of tamp's messages or output; review the diff. A block
+    marked ``trim`` keeps the first two lines, ``...`` and the last line.
+    """
+    import tempfile
+
+    doc = DOC.read_text(encoding="utf-8").splitlines()
+    for b, files in reversed(walk()):  # from the end, so earlier line numbers stay valid
+        with tempfile.TemporaryDirectory() as tmp:
+            write_files(Path(tmp), files)
+            cmd = b.text.splitlines()[0]
+            code, output = run_cli(shlex.split(cmd[2:])[1:], Path(tmp))
+        trim = b.arg.endswith("trim")
+        i = b.line - 1
+        doc[i] = f"<!-- run: exit={code}{' trim' if trim else ''} -->"
+        j = i + 1
+        while not doc[j].startswith("```"):
+            j += 1
+        k = j + 1
+        while not doc[k].startswith("```"):
+            k += 1
+        lines = output.rstrip("\n").splitlines()
+        if trim:
+            lines = lines[:2] + ["   ..."] + lines[-1:]
+        doc[j + 1:k] = [cmd] + lines
+    DOC.write_text("\n".join(doc) + "\n", encoding="utf-8")
+
+
+if __name__ == "__main__":
+    refresh_doc()
