@@ -20,6 +20,7 @@ __all__ = ["Checker", "SpaceInfo", "DEFAULT_RESOLUTION"]
 DEFAULT_RESOLUTION = 0.02  # rad, max-norm over joints between checked configurations
 _FIRST_CHUNK = 16  # batched checks stop at the first chunk holding a collision
 _CHUNK = 64
+_PROBES, _PROBE_DEN = (2, 1, 3), 4  # the middle, then the quarter points
 
 
 class Checker(Protocol):
@@ -118,7 +119,8 @@ class SpaceInfo:
         """OMPL's checkMotion: every configuration along a -> b at the resolution is valid.
 
         The end is checked first (a motion towards an invalid configuration
-        fails with one check, as in OMPL), then the rest in batches. For a
+        fails with one check, as in OMPL), then the middle and quarter
+        points, then the rest in batches. For a
         resolution finer than the planner's, both resolutions are checked; a
         checker that offers ``uncertified`` first proves stretches of the
         motion free, and only the configurations outside them are checked.
@@ -134,6 +136,15 @@ class SpaceInfo:
         self.checks += 1
         if not self.checker.is_valid(np.asarray(b, dtype=float)):
             return False
+        # Probe in bisection order, as OMPL's DiscreteMotionValidator does: a motion through an
+        # obstacle usually fails at one of these, before any batch is computed.
+        for num in _PROBES:
+            i = (num * n) // _PROBE_DEN
+            if 0 < i < n:
+                self.checks += 1
+                q = a + d * (i / n)
+                if not self.checker.is_valid(q if self._periodic else self.space.wrap(q)):
+                    return False
         for lo in range(1, n, _CHUNK):
             hi = min(n, lo + _CHUNK)
             bad = self._first_invalid(self._rows(a, d, n, lo, hi))

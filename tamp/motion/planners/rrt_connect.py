@@ -1,15 +1,14 @@
 """RRT-Connect (Kuffner & LaValle 2000): two trees, EXTEND one, CONNECT the other.
 
-The goal tree is rooted at every valid goal configuration. CONNECT checks
-the whole straight motion towards the target in one batched pass and adds a
-node every ``range`` along its valid prefix, which is what repeated EXTEND
-steps would add.
+The goal tree is rooted at every valid goal configuration. As in OMPL,
+CONNECT is repeated EXTEND steps of at most ``range`` from the last node
+added, and the path is verified at a quarter of the resolution before it is
+returned.
 """
 
 from __future__ import annotations
 
 import enum
-import math
 
 import numpy as np
 
@@ -37,22 +36,17 @@ def extend(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float) -> tuple[
 
 
 def connect(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float) -> tuple[Growth, int]:
-    """Repeated EXTEND towards target until it is reached or the motion is blocked."""
-    near = tree.nearest(target)
-    q_near = tree.q[near].copy()
-    dist = si.distance(q_near, target)
-    frac, whole = si.motion_prefix(q_near, target)
-    reach = dist if whole else frac * dist
-    last, status = near, Growth.TRAPPED
-    k = 1
-    while k * step < reach - 1e-12:  # intermediate nodes every step
-        last = tree.add(si.interpolate(q_near, target, k * step / dist), last)
+    """Repeated EXTEND towards target until it is reached or a step is blocked."""
+    last = tree.nearest(target)
+    status = Growth.TRAPPED
+    while True:
+        q_new, reached = si.steer(tree.q[last], target, step)
+        if not si.check_motion(tree.q[last], q_new):
+            return status, last
+        last = tree.add(q_new, last)
+        if reached:
+            return Growth.REACHED, last
         status = Growth.ADVANCED
-        k += 1
-    if whole:
-        last = tree.add(np.array(target, dtype=float), last)
-        status = Growth.REACHED
-    return status, last
 
 
 class RRTConnect(Planner):
