@@ -141,6 +141,10 @@ def _solution_json(dname: str, pname: str, sol: TaskSolution, args) -> dict:
     return out
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n:,} {noun}{'' if n == 1 else 's'}"
+
+
 def _num(x: float) -> int | float:
     return int(x) if float(x).is_integer() else x
 
@@ -150,13 +154,13 @@ def _print_solution(dname: str, pname: str, sol: TaskSolution) -> None:
     pruned = ""
     if sg.pruned:
         pruned = "; unsafe transitions pruned: " + ", ".join(f"{k} {v}" for k, v in sorted(sg.pruned.items()))
-    print(f"{dname} / {pname}: {sg.num_states:,} safe states, {sg.num_edges:,} transitions, "
-          f"{len(sg.goals):,} goal state{'' if len(sg.goals) == 1 else 's'}{pruned}")
+    print(f"{dname} / {pname}: {_count(sg.num_states, 'safe state')}, {_count(sg.num_edges, 'transition')}, "
+          f"{_count(len(sg.goals), 'goal state')}{pruned}")
     if not sol:
         print(f"No plan: {sol.result.reason}.")
         return
     what = sol.result.search + (f" + {sol.result.heuristic}" if sol.result.heuristic else "")
-    print(f"Plan ({what}): {len(sol.steps)} steps, cost {sol.cost:g}")
+    print(f"Plan ({what}): {_count(len(sol.steps), 'step')}, cost {sol.cost:g}")
     print(f"   0. initial state\n        {sg.describe(0)}")
     width = len(str(len(sol.steps)))
     for i, s in enumerate(sol.steps, 1):
@@ -171,11 +175,13 @@ def _cmd_validate(args) -> int:
         from tamp.task.ground import ground
 
         task = ground(domain, problem, args.max_bindings)
-        print(f"ok: domain '{domain.name}' ({len(domain.actions)} actions, {len(domain.constraints)} constraints), "
-              f"problem '{problem.name}' ({len(problem.objects)} objects, {len(task.actions)} grounded actions)")
+        print(f"ok: domain '{domain.name}' ({_count(len(domain.actions), 'action')}, "
+              f"{_count(len(domain.constraints), 'constraint')}), problem '{problem.name}' "
+              f"({_count(len(problem.objects), 'object')}, {_count(len(task.actions), 'grounded action')})")
     else:
         domain = load_domain(args.domain)
-        print(f"ok: domain '{domain.name}' ({len(domain.actions)} actions, {len(domain.constraints)} constraints)")
+        print(f"ok: domain '{domain.name}' ({_count(len(domain.actions), 'action')}, "
+              f"{_count(len(domain.constraints), 'constraint')})")
     return 0
 
 
@@ -192,7 +198,8 @@ def _cmd_graph(args) -> int:
         except OSError as e:
             print(f"tamp: error: {args.output}: cannot write: {e.strerror}", file=sys.stderr)
             return 2
-        print(f"wrote {sg.num_states} states and {sg.num_edges} transitions to {args.output}", file=sys.stderr)
+        print(f"wrote {_count(sg.num_states, 'state')} and {_count(sg.num_edges, 'transition')} to {args.output}",
+              file=sys.stderr)
     else:
         sys.stdout.write(text)
     return 0

@@ -341,7 +341,7 @@ def test_numeric_effects_read_the_pre_state(tmp_path):
 
 def test_assign_and_increase_of_one_variable_is_an_error(tmp_path):
     d, p = load_files(tmp_path, files_at_end(), "conflict.yaml", "swap-problem.yaml")
-    with pytest.raises(TampError, match="both assigns and changes 'x\\(\\)'"):
+    with pytest.raises(TampError, match="both assigns and changes 'x'"):
         ground(d, p)
 
 
@@ -489,7 +489,7 @@ def test_numbers_list_has_no_defaults_and_unknown_numbers_are_refused(tmp_path):
 def test_int_is_built_in_but_parameters_over_integers_are_ranges(tmp_path):
     assert "'int' is built in and cannot be declared" in _errors(tmp_path, "domain: d\ntypes: [int]\n")
     dom = "domain: d\npredicates:\n  p: [int]\nactions:\n  a:\n    parameters: {n: int}\n    effect: p(?n)\n"
-    assert "unknown type 'int' for parameter 'n'" in _errors(tmp_path, dom)
+    assert "parameter 'n' of 'a' needs a range, not 'int'" in _errors(tmp_path, dom)
 
 
 def test_range_bounds_cannot_use_parameters_but_quantifier_ranges_can(tmp_path):

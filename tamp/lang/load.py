@@ -65,7 +65,7 @@ class _Reader:
             return y.value
         if allow_scalar and y.is_scalar:
             return [y]
-        self.err(f"{what} must be a list", f"got {_describe(y)}; write '[a, b]' or '- a' lines", y.loc)
+        self.err(f"{what} must be a list", f"got {_describe(y)}; write one '- item' line per entry", y.loc)
         return []
 
     def name(self, y: Y, what: str) -> str | None:
@@ -84,6 +84,10 @@ class _Reader:
             self.err(f"'{n}' is not a valid {what}", "use letters, digits, '_' and inner '-'", y.loc)
             return None
         return n
+
+    def key_name(self, n: str, loc: Location, what: str) -> bool:
+        """Check a name given as a mapping key (types, predicates, actions, ...)."""
+        return self.name(Y(n, loc), what) is not None
 
     def name_list(self, y: Y | None, what: str) -> list[tuple[str, Y]]:
         out = []
@@ -178,12 +182,19 @@ class _DomainReader(_Reader):
             self.err(f"'{n}' is declared both as a predicate and as a function", "rename one",
                      functions[n].loc)
         numbers = self.numbers(y.get("numbers"))
-        for n in set(numbers) & set(constants):
-            self.err(f"'{n}' is both a number and a constant", "rename one", y.loc)
+        ny = y.get("numbers")
+        for n in sorted(set(numbers) & set(constants)):
+            loc = ny.keys.get(n, ny.loc) if ny is not None else y.loc
+            self.err(f"'{n}' is both a number and a constant", "rename one", loc)
+        for n in sorted((set(predicates) | set(functions)) & set(constants)):
+            self.err(f"the constant '{n}' has the name of a predicate or function", "rename one",
+                     (predicates.get(n) or functions[n]).loc)
         sig = {"types": types, "predicates": predicates, "functions": functions, "numbers": numbers}
         actions = {}
         ymap = self.mapping(y.get("actions"), "actions")
         for aname, ay in ymap.items():
+            if not self.key_name(aname, y.get("actions").keys[aname], "action name"):
+                continue
             a = self.action(aname, ay, y.get("actions").keys[aname], sig, constants)
             if a is not None:
                 actions[aname] = a
@@ -224,23 +235,28 @@ class _DomainReader(_Reader):
         declared = self.mapping(y, "types")
         for n, parent in declared.items():
             if n == INT_TYPE:
-                self.err("'int' is built in and cannot be declared", "", y.keys[n])
+                self.err("'int' is built in and cannot be declared", "use a range such as 0..capacity", y.keys[n])
+                continue
+            if not self.key_name(n, y.keys[n], "type name"):
                 continue
             p = ROOT_TYPE if parent.value is None else self.name(parent, "parent type")
             if n != ROOT_TYPE:
                 types[n] = p or ROOT_TYPE
         for n, p in list(types.items()):
             if p is not None and p not in types:
-                self.err(f"unknown parent type '{p}' of '{n}'", suggest(p, types), declared[n].loc)
+                self.err(f"unknown parent type '{p}' of '{n}'", suggest(p, [t for t in types if t != n]),
+                         declared[n].loc)
                 types[n] = ROOT_TYPE
-        for n in types:  # cycles
-            seen, t = set(), n
-            while t is not None and t not in seen:
-                seen.add(t)
+        for n in list(types):  # cycles: report each once, naming the types on it
+            path, t = [], n
+            while t is not None and t not in path:
+                path.append(t)
                 t = types.get(t)
             if t is not None:
-                self.err(f"type '{n}' is its own ancestor", "types must form a tree", declared[n].loc)
-                types[n] = ROOT_TYPE
+                cycle = path[path.index(t):]
+                self.err(f"the types {' -> '.join(cycle + [t])} form a cycle", "types must form a tree",
+                         declared[t].loc)
+                types[t] = ROOT_TYPE
         return types
 
     def signatures(self, y: Y | None, types, what: str) -> dict[str, Signature]:
@@ -249,6 +265,8 @@ class _DomainReader(_Reader):
             loc = y.keys[n]
             if n in E.KEYWORDS or n in E.BUILTINS:
                 self.err(f"'{n}' is reserved and cannot name a {what}", "choose another name", loc)
+                continue
+            if not self.key_name(n, loc, f"{what} name"):
                 continue
             arg_types = []
             for tname, item in self.name_list(args, "argument type"):
@@ -267,6 +285,8 @@ class _DomainReader(_Reader):
             return {n: None for n, _ in self.name_list(y, "number name")}
         out: dict[str, int | None] = {}
         for n, v in self.mapping(y, "numbers").items():
+            if not self.key_name(n, y.keys[n], "number name"):
+                continue
             if v.value is not None and (not isinstance(v.value, int) or isinstance(v.value, bool)):
                 self.err(f"the default of number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
                 continue
@@ -295,7 +315,11 @@ class _DomainReader(_Reader):
                 t: str | E.TypeRange = self.resolver(ptype, sig, constants).type_range(r, {})
             else:
                 t = ptype.value.strip()
-                if t not in sig["types"]:
+                if t == INT_TYPE:
+                    self.err(f"parameter '{pname}' of '{name}' needs a range, not 'int'",
+                             "integer parameters range over a finite interval such as 0..capacity", ptype.loc)
+                    t = None
+                elif t not in sig["types"]:
                     self.unknown_type(f"unknown type '{t}' for parameter '{pname}'", suggest(t, sig["types"]),
                                       ptype.loc)
                     t = None  # keep the parameter bound: no cascade of 'unbound variable'
@@ -404,12 +428,16 @@ class _ProblemReader(_Reader):
         dy = y.get("domain")
         if dy is not None and dy.value != d.name:
             self.err(f"this problem is for domain '{dy.value}', not '{d.name}'", "check the two file names", dy.loc)
+            self.finish()  # nothing else would make sense against the wrong domain
         objects = dict(d.constants)
         locs = {n: Location(d.file) for n in objects}
         self.objects(y.get("objects"), d.types, "objects", objects, locs)
         numbers = self.numbers(y.get("numbers"))
-        for n in set(numbers) & set(objects):
+        for n in sorted(set(numbers) & set(objects)):
             self.err(f"'{n}' is both a number and an object", "rename one", locs[n])
+        for n in sorted((set(d.predicates) | set(d.functions)) & set(objects)):
+            if n not in d.constants:
+                self.err(f"the object '{n}' has the name of a predicate or function", "rename the object", locs[n])
         sig = {"types": d.types, "predicates": d.predicates, "functions": d.functions, "numbers": d.numbers}
         facts, values = self.init(y.get("init"), sig, objects, numbers)
         goal_parts = []

@@ -33,6 +33,7 @@ class Y:
     loc: Location
     style: str | None = None  # scalar style: None (plain), "'", '"', "|", ">"
     keys: dict[str, Location] = field(default_factory=dict)  # mapping key positions
+    segments: list[tuple[int, int, int]] | None = None  # block scalars: (line, column, length) per line
 
     @property
     def is_map(self) -> bool:
@@ -59,6 +60,14 @@ class Y:
 
     def offset_loc(self, offset: int) -> Location:
         """Location of character ``offset`` inside this scalar's text."""
+        if self.segments:
+            start = 0
+            for line, col, length in self.segments:
+                if offset <= start + length:
+                    return Location(self.loc.file, line, col + max(offset - start, 0))
+                start += length + 1  # the newline or the space that folding put there
+            line, col, length = self.segments[-1]
+            return Location(self.loc.file, line, col + length)
         if self.style in ("|", ">") or self.style is None and "\n" in str(self.value):
             return self.loc
         shift = 1 if self.style in ("'", '"') else 0
@@ -70,8 +79,9 @@ def _loc(file: str, mark) -> Location:
 
 
 class _Converter:
-    def __init__(self, file: str):
+    def __init__(self, file: str, text: str = ""):
         self.file = file
+        self.lines = text.splitlines()
         self.errors: list[InputError] = []
         self._constructor = yaml.SafeLoader("")
 
@@ -109,7 +119,17 @@ class _Converter:
             value = self._constructor.construct_object(node)
         except yaml.YAMLError:  # e.g. a malformed timestamp-like scalar
             value = str(node.value)
-        return Y(value, loc, node.style)
+        segments = self._segments(node) if node.style in ("|", ">") else None
+        return Y(value, loc, node.style, segments=segments)
+
+    def _segments(self, node: yaml.ScalarNode) -> list[tuple[int, int, int]] | None:
+        """Where each content line of a block scalar stands in the file (1-based)."""
+        first, last = node.start_mark.line + 1, min(node.end_mark.line, len(self.lines) - 1)
+        rows = [(i, self.lines[i]) for i in range(first, last + 1) if self.lines[i].strip()]
+        if not rows:
+            return None
+        indent = min(len(t) - len(t.lstrip(" ")) for _, t in rows)
+        return [(i + 1, indent + 1, len(t.rstrip()) - indent) for i, t in rows]
 
     def _tag_error(self, node: yaml.Node, loc: Location) -> None:
         self.errors.append(InputError(f"YAML tag '{node.tag}' is not allowed",
@@ -159,7 +179,7 @@ def parse_yaml(text: str, file: str) -> tuple[Y, list[InputError]]:
                          Location(file)) from None
     if node is None:
         raise InputError("the file is empty", "expected a YAML mapping", Location(file, 1, 1))
-    conv = _Converter(file)
+    conv = _Converter(file, text)
     try:
         return conv.convert(node), conv.errors
     except RecursionError:

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import networkx as nx
 import numpy as np
 
-from tamp.errors import InputError, LimitExceeded
+from tamp.errors import InputError, LimitExceeded, Location
 from tamp.task import vec as V
 from tamp.task.ground import GroundAction, Task
 
@@ -112,6 +112,7 @@ class _Compiled:
         self.assign_val = np.zeros((A, max(nv, 1)), np.int64)
         self.cost = np.zeros(A, np.float64)
         self.labels = [a.label for a in task.actions]
+        self.locations = [task.domain.actions[a.name].loc for a in task.actions]
         shapes: dict[tuple, list[tuple[int, list]]] = {}
         self.dynamic: list[tuple[int, list, list, V.Vec | None]] = []  # per action: assigns, changes, cost
         for a in task.actions:
@@ -158,7 +159,8 @@ class _Compiled:
 class _Store:
     """Growing row storage with a dict from row bytes to state id."""
 
-    def __init__(self, width: int):
+    def __init__(self, width: int, location=None):
+        self.location = location  # the problem file, for the limit error
         self.rows = np.zeros((1024, width), np.uint64)
         self.n = 0
         self.index: dict[bytes, int] = {}
@@ -182,7 +184,7 @@ class _Store:
             if m > max_states:
                 raise LimitExceeded(
                     f"the state graph has more than {max_states:,} states (after expanding {expanded:,})",
-                    "raise --max-states, or add constraints that rule states out")
+                    "raise --max-states, or add constraints that rule states out", self.location)
             if m > self.rows.shape[0]:
                 grown = np.zeros((max(m, 2 * self.rows.shape[0]), self.width), np.uint64)
                 grown[: self.n] = self.rows[: self.n]
@@ -203,7 +205,7 @@ def build_graph(task: Task, max_states: int = DEFAULT_MAX_STATES) -> StateGraph:
     init[0, w:] = np.array(task.init_values, np.int64).view(np.uint64)
     pruned: Counter = Counter()
     violated = [name for name, f in c.constraints if bool(f(init[:, :w], init[:, w:].view(np.int64))[0])]
-    store = _Store(width)
+    store = _Store(width, Location(task.problem.file) if task.problem.file else None)
     graph = nx.MultiDiGraph()
     if violated:
         log.info("the initial state violates %s", ", ".join(violated))
@@ -281,7 +283,8 @@ def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):
             if dyn_cost is not None:
                 cv = np.asarray(dyn_cost(Wp, Np), dtype=np.float64)
                 if (cv < 0).any():
-                    raise InputError(f"{c.labels[a]} has a negative cost in some state", "costs must be >= 0")
+                    raise InputError(f"{c.labels[a]} has a negative cost in some state", "costs must be >= 0",
+                                     c.locations[a])
                 cost[sel] = cv
     safe = np.ones(len(si), bool)
     for name, f in c.constraints:

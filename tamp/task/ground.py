@@ -94,6 +94,7 @@ class _Grounder:
         self.d, self.p = domain, problem
         self.max_bindings = max_bindings
         self.tried = 0  # candidate bindings enumerated, pruned ones included
+        self.warned: set = set()
         self.fluent_preds = {eff.target.pred for a in domain.actions.values() for eff in a.effects
                              if eff.kind in ("add", "del")}
         self.fluent_funcs = {eff.target.func for a in domain.actions.values() for eff in a.effects
@@ -115,6 +116,9 @@ class _Grounder:
             if hi - lo + 1 > self.max_bindings:
                 raise LimitExceeded(f"the range {lo}..{hi} in {where} has more than {self.max_bindings:,} values",
                                     "narrow the range, or raise --max-bindings")
+            if hi < lo and (where, lo, hi) not in self.warned:
+                self.warned.add((where, lo, hi))
+                log.warning("the range %s..%s in %s is empty", lo, hi, where)
             return list(range(lo, hi + 1))
         return self.p.objects_of(self.d, t)
 
@@ -284,14 +288,18 @@ class _Grounder:
             target = self.simp(eff.target, env)
             value = self.simp(eff.value, env)
             j = target.index
+            term = _fmt(next(k for k, i in self.variables.items() if i == j))
             if eff.kind == "assign":
-                if j in change or j in assign:
-                    raise InputError(f"{label} changes '{E.unparse(eff.target)}' twice",
+                if j in assign:
+                    raise InputError(f"{label} assigns '{term}' twice",
+                                     "an action may assign a variable once; check parameters that can be equal")
+                if j in change:
+                    raise InputError(f"{label} both assigns and changes '{term}'",
                                      "an action may assign a variable, or increase/decrease it, not both")
                 assign[j] = value
             else:
                 if j in assign:
-                    raise InputError(f"{label} both assigns and changes '{E.unparse(eff.target)}'",
+                    raise InputError(f"{label} both assigns and changes '{term}'",
                                      "an action may assign a variable, or increase/decrease it, not both")
                 delta = value if eff.kind == "increase" else V.g_arith("neg", (value,))
                 change[j] = delta if j not in change else V.g_arith("+", (change[j], delta))

@@ -60,7 +60,7 @@ def test_shipped_river_loads():
     ("precondition: farmer-at(?from) and opposite(?from, ?to)", "precondition: {a: b}",
      "a precondition must be a list", 25),
     ("at(?x, ?from)\n", "at(?x, ?from) and ?x < 3\n", "cannot compare", 15),
-    ("forbid exists", "forbids exists", "unexpected", 31),  # a folded block: its first line
+    ("forbid exists", "forbids exists", "unexpected", 32),  # inside a folded block
 ])
 def test_domain_mistakes_are_located(old, new, message, line):
     assert old in RIVER
@@ -186,3 +186,46 @@ def test_formula_where_number_expected_and_back():
 def test_objects_compare_only_for_equality():
     errs = errors_of(RIVER.replace("farmer-at(?from) and opposite", "?from < ?to and opposite"))
     assert any("only be compared with = and !=" in e.message for e in errs)
+
+
+def test_type_cycles_name_the_types_on_the_cycle():
+    errs = errors_of("domain: d\ntypes: {a: b, b: c, c: b}\n")
+    assert len(errs) == 1
+    assert "b -> c -> b" in errs[0].message or "c -> b -> c" in errs[0].message
+    err = one("domain: d\ntypes: {a: zz}\n")
+    assert "unknown parent type 'zz'" in err.message and "'a'" not in err.hint.split("known:")[-1]
+
+
+@pytest.mark.parametrize("text,what", [
+    ('domain: d\ntypes: {"a b": object}\n', "type name"),
+    ('domain: d\npredicates: {"p q": []}\n', "predicate name"),
+    ('domain: d\nactions: {"a b": {effect: []}}\n', "action name"),
+    ("domain: d\nactions: {and: {effect: []}}\n", "action name"),
+])
+def test_declared_names_are_checked(text, what):
+    err = one(text)
+    assert what in err.message
+
+
+def test_an_object_may_not_shadow_a_predicate():
+    errs = errors_of("domain: d\ntypes: [t]\npredicates: {at: [t]}\n",
+                     "problem: p\nobjects: {t: [at]}\ngoal: at(at)\n")
+    assert any("has the name of a predicate" in e.message for e in errs)
+
+
+def test_wrong_domain_stops_at_the_mismatch():
+    errs = errors_of(RIVER, PROBLEM.replace("domain: river-crossing", "domain: hanoi").replace("wolf", "d1"))
+    assert len(errs) == 1 and "this problem is for domain 'hanoi'" in errs[0].message
+
+
+def test_errors_inside_a_folded_block_point_at_the_token():
+    text = RIVER.replace("eats(?a, ?b) and at(?a, ?s)", "eats(?a, ?b) and at(?s, ?a)")
+    errs = errors_of(text)
+    lines = text.splitlines()
+    line = lines[errs[0].location.line - 1]
+    assert line[errs[0].location.col - 1:].startswith("?s, ?a)")
+
+
+def test_int_parameter_gets_a_range_hint():
+    err = one("domain: d\npredicates: {p: [int]}\nactions:\n  a:\n    parameters: {n: int}\n    effect: p(?n)\n")
+    assert "needs a range" in err.message and "0..capacity" in err.hint

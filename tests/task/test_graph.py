@@ -222,3 +222,28 @@ def test_negative_state_dependent_cost_is_an_error():
     d, p = load_text(DYNAMIC.replace("cost: 5", "cost: 0 - water(?a) - 1"), JARS)
     with pytest.raises(InputError, match="negative cost"):
         build_graph(ground(d, p))
+
+
+def test_assigning_one_variable_twice_names_the_ground_term():
+    domain = COUNTER.replace("    parameters: {b: box}\n    precondition: locked(?b)",
+                             "    parameters: {b: box, c: box}\n    precondition: locked(?b)")
+    domain = domain.replace("      - not locked(?b)", "      - n(?c) := 1")
+    d, p = load_text(domain, PROBLEM)
+    with pytest.raises(InputError) as info:
+        ground(d, p)
+    assert "assigns 'n(a)' twice" in info.value.message
+    assert info.value.location is not None
+
+
+def test_empty_range_warns(caplog):
+    d, p = load_text(COUNTER.replace("k: 1..2", "k: 2..1"), PROBLEM)
+    with caplog.at_level("WARNING"):
+        ground(d, p)
+    assert "is empty" in caplog.text
+
+
+def test_limit_errors_name_the_problem_file():
+    d, p = load_text(COUNTER, PROBLEM)
+    with pytest.raises(LimitExceeded) as info:
+        build_graph(ground(d, p), max_states=2)
+    assert info.value.location.file == "problem.yaml"
