@@ -276,6 +276,41 @@ class World:
             diff[a, j], diff[b, j] = 1.0, -1.0
             add[a, j] = add[b, j] = 1.0
         self._pair_diff, self._pair_sum = diff, add
+        self._pair_forms(m)
+
+    def _pair_forms(self, m: int) -> None:
+        """One linear map for every bounds test: (part, fixed box) and (part, part) pairs alike.
+
+        With P the parts' centers as reals (x0, y0, x1, y1, ...) and X their
+        |cos|, |sin| pairs, a pair q overlaps when |P @ A - c| <= X @ L + e in
+        both of its columns 2q (x) and 2q + 1 (y).
+        """
+        pairs = [(p, f) for p in range(m) for f in range(len(self._fixed))]
+        q = len(pairs) + len(self._pairs)
+        a = np.zeros((2 * m, 2 * q))
+        c = np.zeros(2 * q)
+        s = np.zeros((2 * m, 2 * q))  # which parts' half extents add up, per column
+        e = np.zeros(2 * q)
+        for j, (p, f) in enumerate(pairs):
+            _, fx, fy, _, _, _, _, fex, fey, _ = self._fixed[f]
+            for axis, (centre, half) in enumerate(((fx, fex), (fy, fey))):
+                a[2 * p + axis, 2 * j + axis] = 1.0
+                s[2 * p + axis, 2 * j + axis] = 1.0
+                c[2 * j + axis] = centre
+                e[2 * j + axis] = half + 1e-9  # slack: the scalar check decides borderline rows
+        for j, (pa, pb) in enumerate(self._pairs, start=len(pairs)):
+            for axis in (0, 1):
+                a[2 * pa + axis, 2 * j + axis], a[2 * pb + axis, 2 * j + axis] = 1.0, -1.0
+                s[2 * pa + axis, 2 * j + axis] = s[2 * pb + axis, 2 * j + axis] = 1.0
+                e[2 * j + axis] = 1e-9
+        ext = np.zeros((2 * m, 2 * m))  # |cos|, |sin| -> AABB half extents ex, ey
+        for p in range(m):
+            hx, hy = self._m_hx[p], self._m_hy[p]
+            ext[2 * p, 2 * p], ext[2 * p + 1, 2 * p] = hx, hy
+            ext[2 * p, 2 * p + 1], ext[2 * p + 1, 2 * p + 1] = hy, hx
+        self._q_a, self._q_c, self._q_l, self._q_e = a, c, ext @ s, e
+        self._q_grow = s[0::2] + s[1::2]  # parts -> columns, for grown boxes
+        self._q_n = q
 
     def _lever(self, part) -> float:
         """Sum over the joints that move a part of the farthest any point of it can be from that joint.
@@ -416,7 +451,7 @@ class World:
         return "; ".join(str(h) for h in self.contacts(q))
 
     def _geometry(self, qs: np.ndarray):
-        """Every part's center and rotation (complex), and AABB half extents, per row.
+        """Every part's center and rotation as complex numbers, per row.
 
         Poses are complex numbers (position x + iy, rotation e^{i theta});
         every part's center and rotation is a fixed linear combination of the
@@ -426,33 +461,25 @@ class World:
         center = rot @ self._mat_center
         center += self._base_z
         part_rot = rot @ self._mat_rot
-        ext = np.abs(part_rot.view(np.float64))  # |cos|, |sin| of each part, interleaved
-        return center, part_rot, ext @ self._mat_ex, ext @ self._mat_ey
+        return center, part_rot
 
-    def _flag_rows(self, qs: np.ndarray, spacing: float, geometry=None) -> np.ndarray:
+    def _flag_rows(self, qs: np.ndarray, spacing: float | np.ndarray, geometry=None) -> np.ndarray:
         """Rows of qs where some bounding box, inflated for ``spacing``, overlaps another.
 
         With spacing > 0 each part's box grows by spacing/2 x its lever arm,
         the farthest a part can move while every joint moves at most spacing/2.
         """
-        center, _, ex, ey = geometry if geometry is not None else self._geometry(qs)
+        center, part_rot = (geometry if geometry is not None else self._geometry(qs))[:2]
         k = qs.shape[0]
+        if not self._q_n:
+            return np.zeros(k, dtype=bool)
+        gap = np.abs(center.view(np.float64) @ self._q_a - self._q_c)
+        room = np.abs(part_rot.view(np.float64)) @ self._q_l
+        room += self._q_e
         if np.any(spacing):
-            grow = self._grow(spacing)
-            ex = ex + grow
-            ey = ey + grow
-        flagged = np.zeros(k, dtype=bool)
-        if self._f_z.size:
-            d = center[:, :, None] - self._f_z
-            over = np.abs(d.real) <= ex[:, :, None] + self._f_ex
-            over &= np.abs(d.imag) <= ey[:, :, None] + self._f_ey
-            flagged |= over.reshape(k, -1).any(axis=1)
-        if self._pair_diff.size:
-            d = center @ self._pair_diff
-            over = np.abs(d.real) <= ex @ self._pair_sum + 1e-9
-            over &= np.abs(d.imag) <= ey @ self._pair_sum + 1e-9
-            flagged |= over.any(axis=1)
-        return flagged
+            room += self._grow(spacing) @ self._q_grow
+        apart = gap > room  # separated along x (even columns) or y (odd columns)
+        return ~np.logical_or(apart[:, 0::2], apart[:, 1::2]).all(axis=1)
 
     def _grow(self, spacing: float | np.ndarray) -> np.ndarray:
         """How far each part can move (rows x parts, or parts) while each joint moves spacing/2."""
