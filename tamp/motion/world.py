@@ -309,6 +309,17 @@ class World:
             ext[2 * p, 2 * p], ext[2 * p + 1, 2 * p] = hx, hy
             ext[2 * p, 2 * p + 1], ext[2 * p + 1, 2 * p + 1] = hy, hx
         self._q_a, self._q_c, self._q_l, self._q_e = a, c, ext @ s, e
+        # The same in terms of (cos, sin) of the cumulative joint angles.
+        # Re(cs_c + i cs_s)(Mr + i Mi) = cos Mr - sin Mi, Im = cos Mi + sin Mr.
+        to_real = np.concatenate((self._mat_center.real, -self._mat_center.imag), axis=0), \
+            np.concatenate((self._mat_center.imag, self._mat_center.real), axis=0)
+        cen = np.empty((2 * self.arm.dof, 2 * m))  # cs -> (x0, y0, x1, y1, ...)
+        cen[:, 0::2], cen[:, 1::2] = to_real
+        rot = np.empty((2 * self.arm.dof, 2 * m))  # cs -> (cos0, sin0, cos1, sin1, ...)
+        rot[:, 0::2] = np.concatenate((self._mat_rot.real, -self._mat_rot.imag), axis=0)
+        rot[:, 1::2] = np.concatenate((self._mat_rot.imag, self._mat_rot.real), axis=0)
+        base = np.tile([self._base_z.real, self._base_z.imag], m)
+        self._r_gap, self._r_gap0, self._r_rot = cen @ a, c - base @ a, rot
         self._q_grow = s[0::2] + s[1::2]  # parts -> columns, for grown boxes
         self._q_n = q
 
@@ -463,18 +474,26 @@ class World:
         part_rot = rot @ self._mat_rot
         return center, part_rot
 
-    def _flag_rows(self, qs: np.ndarray, spacing: float | np.ndarray, geometry=None) -> np.ndarray:
+    def _flag_rows(self, qs: np.ndarray, spacing: float | np.ndarray) -> np.ndarray:
         """Rows of qs where some bounding box, inflated for ``spacing``, overlaps another.
 
-        With spacing > 0 each part's box grows by spacing/2 x its lever arm,
-        the farthest a part can move while every joint moves at most spacing/2.
+        In reals: with cs = (cos, sin) of the cumulative joint angles, every
+        pair's center offsets are cs @ G - g and every part's |cos|, |sin| is
+        |cs @ R|, so the whole test is three matrix products. With spacing > 0
+        each part's box grows by spacing/2 x its lever arm, the farthest a
+        part can move while every joint moves at most spacing/2.
         """
-        center, part_rot = (geometry if geometry is not None else self._geometry(qs))[:2]
-        k = qs.shape[0]
+        k, n = qs.shape
         if not self._q_n:
             return np.zeros(k, dtype=bool)
-        gap = np.abs(center.view(np.float64) @ self._q_a - self._q_c)
-        room = np.abs(part_rot.view(np.float64)) @ self._q_l
+        th = np.cumsum(qs, axis=1)
+        cs = np.empty((k, 2 * n))
+        np.cos(th, out=cs[:, :n])
+        np.sin(th, out=cs[:, n:])
+        gap = cs @ self._r_gap
+        gap -= self._r_gap0
+        np.abs(gap, out=gap)
+        room = np.abs(cs @ self._r_rot) @ self._q_l
         room += self._q_e
         if np.any(spacing):
             room += self._grow(spacing) @ self._q_grow
@@ -511,8 +530,7 @@ class World:
         check, where FCL decides.
         """
         qs = np.asarray(qs, dtype=float)
-        geometry = self._geometry(qs)
-        rows = np.flatnonzero(self._flag_rows(qs, 0.0, geometry))
+        rows = np.flatnonzero(self._flag_rows(qs, 0.0))
         if rows.size > _SAT_BATCH:
             # A motion into an obstacle usually fails at one of its first flagged rows: check those
             # alone, and pass the rest through the separating-axis test first.
@@ -520,7 +538,7 @@ class World:
                 if not self._free(qs[row].tolist()):
                     return row
             rows = rows[_SAT_BATCH:]
-            rows = rows[self._sat_rows(geometry[0][rows], geometry[1][rows])]
+            rows = rows[self._sat_rows(*self._geometry(qs[rows]))]
         for row in rows.tolist():
             if not self._free(qs[row].tolist()):
                 return row
@@ -538,12 +556,11 @@ class World:
         unmasked rows free at any resolution.
         """
         qs = np.asarray(qs, dtype=float)
-        geometry = self._geometry(qs)
-        mask = self._flag_rows(qs, spacing, geometry)
+        mask = self._flag_rows(qs, spacing)
         rows = np.flatnonzero(mask)
         if rows.size:
             grow = self._grow(spacing)
-            mask[rows] = self._sat_rows(geometry[0][rows], geometry[1][rows], grow[rows] if grow.ndim == 2 else grow)
+            mask[rows] = self._sat_rows(*self._geometry(qs[rows]), grow[rows] if grow.ndim == 2 else grow)
         return mask
 
 

@@ -120,3 +120,23 @@ def test_per_row_spacing_certificates_are_free(seed):
     for q, sp in zip(rows[~mask], spacing[~mask]):
         for dq in rng.uniform(-sp / 2, sp / 2, (20, 2)):
             assert not world.contacts(q + dq)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 10_000))
+def test_batched_check_agrees_for_rotated_base_offset_grasp_and_three_links(seed):
+    rng = np.random.default_rng(seed)
+    arm = ArmSpec((0.8, 0.7, 0.5), (0.1, 0.08, 0.06), base=(0.3, -0.2, 0.9))
+    world = World(arm, {"a": Box((0.9, 0.9), (0.5, 0.3), 0.4), "b": Box((-1.0, 0.2), (0.3, 0.9), -1.1)})
+    world.attach("tool", (0.4, 0.2), grasp=(0.15, 0.1, 0.7))
+    qs = rng.uniform(-math.pi, math.pi, (40, 3))
+    single = [world.is_valid(q) for q in qs]
+    assert single == [not world.contacts(q) for q in qs]
+    assert world.first_invalid(qs) == (single.index(False) if False in single else -1)
+    for i in range(0, 40, 5):  # rows one at a time too, so every row is compared
+        assert (world.first_invalid(qs[i:i + 1]) == -1) == single[i]
+    spacing = 0.08
+    mask = world.uncertified(qs, spacing)
+    for q in qs[~mask]:
+        for dq in rng.uniform(-spacing / 2, spacing / 2, (10, 3)):
+            assert not world.contacts(q + dq)
