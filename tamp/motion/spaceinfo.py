@@ -133,8 +133,27 @@ class SpaceInfo:
                 return self._check_fine(a, d, n)
             if not self.check_motion(a, b):
                 return False
+        return self._motion_ok(a, d, np.asarray(b, dtype=float), n)
+
+    def extend(self, a: np.ndarray, target: np.ndarray, step: float) -> tuple[np.ndarray, bool, bool]:
+        """Steer from a towards target by at most step and check that motion, sharing the work.
+
+        Returns (new configuration, target reached, motion valid).
+        """
+        a = np.asarray(a, dtype=float)
+        d = self.space.difference(a, target)
+        norm = math.sqrt(float(np.dot(d, d)))
+        if norm <= step:
+            b, reached = np.array(target, dtype=float), True
+        else:
+            d = d * (step / norm)
+            b, reached = self.space.wrap(a + d), False
+        return b, reached, self._motion_ok(a, d, b, self._steps(d))
+
+    def _motion_ok(self, a: np.ndarray, d: np.ndarray, b: np.ndarray, n: int) -> bool:
+        """The coarse check of a -> b = a + d in n segments: end, probes, then batches."""
         self.checks += 1
-        if not self.checker.is_valid(np.asarray(b, dtype=float)):
+        if not self.checker.is_valid(b):
             return False
         # Probe in bisection order, as OMPL's DiscreteMotionValidator does: a motion through an
         # obstacle usually fails at one of these, before any batch is computed.

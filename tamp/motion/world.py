@@ -226,6 +226,7 @@ class World:
                     if moving[b][1] - moving[a][1] >= 2:  # skip parts on adjacent frames
                         pairs.append((a, b))
         self._moving, self._fixed, self._pairs = moving, fixed, pairs
+        self._fixed_fast = [f[1:] for f in fixed]  # without the label
         self._request = fcl.CollisionRequest()
         self._buffers = [(np.eye(3), np.zeros(3)) for _ in moving]
         self._base = tuple(arm.base)
@@ -399,50 +400,56 @@ class World:
     def _free(self, q) -> bool:
         """The hot path: one configuration in plain floats, with early exit.
 
-        Per moving part: AABB against each fixed box, then the exact
-        separating-axis test, then FCL for the pairs that survive.
+        Per moving part and fixed box: axis-aligned bounds, then the exact
+        separating-axis test (written out), then FCL for the pairs that
+        survive both, which decides.
         """
         x, y, th = self._base
-        poses = []
         cos, sin = math.cos, math.sin
-        i = 0
+        poses = []
         c = s = 0.0
         for qi, (length, hl, hw) in zip(q, self._link_consts):
             th += qi
             c = cos(th)
             s = sin(th)
-            pose = (x + hl * c, y + hl * s, c, s, abs(c) * hl + abs(s) * hw, abs(s) * hl + abs(c) * hw)
-            if self._touches_fixed(i, pose, hl, hw):
-                return False
-            poses.append(pose)
+            ac = c if c >= 0.0 else -c
+            as_ = s if s >= 0.0 else -s
+            poses.append((x + hl * c, y + hl * s, c, s, ac * hl + as_ * hw, as_ * hl + ac * hw, hl, hw))
             x += length * c
             y += length * s
-            i += 1
         if self._held_consts is not None:
             lcx, lcy, lca, lsa, hx, hy = self._held_consts
             cc = c * lca - s * lsa
             ss = s * lca + c * lsa
-            ac, as_ = abs(cc), abs(ss)
-            pose = (x + c * lcx - s * lcy, y + s * lcx + c * lcy, cc, ss, ac * hx + as_ * hy, as_ * hx + ac * hy)
-            if self._touches_fixed(i, pose, hx, hy):
-                return False
-            poses.append(pose)
+            ac = cc if cc >= 0.0 else -cc
+            as_ = ss if ss >= 0.0 else -ss
+            poses.append((x + c * lcx - s * lcy, y + s * lcx + c * lcy, cc, ss,
+                          ac * hx + as_ * hy, as_ * hx + ac * hy, hx, hy))
+        eps = 1e-9  # lean towards overlap; FCL decides
+        for i, pose in enumerate(poses):
+            px, py, pc, ps, ex, ey, hx, hy = pose
+            for fx, fy, fc, fs, fhx, fhy, fex, fey, fobj in self._fixed_fast:
+                dx = fx - px
+                if dx > ex + fex or -dx > ex + fex:
+                    continue
+                dy = fy - py
+                if dy > ey + fey or -dy > ey + fey:
+                    continue
+                rc = abs(pc * fc + ps * fs)
+                rs = abs(pc * fs - ps * fc)
+                if (abs(dx * pc + dy * ps) > hx + fhx * rc + fhy * rs + eps
+                        or abs(dy * pc - dx * ps) > hy + fhx * rs + fhy * rc + eps
+                        or abs(dx * fc + dy * fs) > fhx + hx * rc + hy * rs + eps
+                        or abs(dy * fc - dx * fs) > fhy + hx * rs + hy * rc + eps):
+                    continue
+                if self._collide(self._put(i, pose), fobj):
+                    return False
         for a, b in self._pairs:
             pa, pb = poses[a], poses[b]
             if (_aabb(pa, pb) and _sat(pa, self._half[a], pb, self._half[b])
                     and self._collide(self._put(a, pa), self._put(b, pb))):
                 return False
         return True
-
-    def _touches_fixed(self, i: int, pose, hx: float, hy: float) -> bool:
-        x, y, c, s, ex, ey = pose
-        for _label, fx, fy, fc, fs, fhx, fhy, fex, fey, fobj in self._fixed:
-            dx = fx - x
-            dy = fy - y
-            if -ex - fex <= dx <= ex + fex and -ey - fey <= dy <= ey + fey:
-                if _sat(pose, (hx, hy), (fx, fy, fc, fs), (fhx, fhy)) and self._collide(self._put(i, pose), fobj):
-                    return True
-        return False
 
     # --- checker interface -------------------------------------------------
 

@@ -35,8 +35,8 @@ class RRT(Planner):
             else:
                 target = si.sample(rng)
             near = tree.nearest(target)
-            q_new, _ = si.steer(tree.q[near], target, step)
-            if not si.check_motion(tree.q[near], q_new):
+            q_new, _, ok = si.extend(tree.q[near], target, step)
+            if not ok:
                 continue
             i = tree.add(q_new, near)
             dg = si.space.distances(q_new, goals)

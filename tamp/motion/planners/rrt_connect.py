@@ -28,8 +28,8 @@ class Growth(enum.Enum):
 def extend(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float) -> tuple[Growth, int]:
     """One step of at most ``step`` from the nearest node towards target."""
     near = tree.nearest(target)
-    q_new, reached = si.steer(tree.q[near], target, step)
-    if not si.check_motion(tree.q[near], q_new):
+    q_new, reached, ok = si.extend(tree.q[near], target, step)
+    if not ok:
         return Growth.TRAPPED, -1
     i = tree.add(q_new, near)
     return (Growth.REACHED if reached else Growth.ADVANCED), i
@@ -40,8 +40,8 @@ def connect(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float) -> tuple
     last = tree.nearest(target)
     status = Growth.TRAPPED
     while True:
-        q_new, reached = si.steer(tree.q[last], target, step)
-        if not si.check_motion(tree.q[last], q_new):
+        q_new, reached, ok = si.extend(tree.q[last], target, step)
+        if not ok:
             return status, last
         last = tree.add(q_new, last)
         if reached:

@@ -60,8 +60,8 @@ class RRTStar(Planner):
             else:
                 target = si.sample(rng)
             nearest = tree.nearest(target)
-            q_new, _ = si.steer(tree.q[nearest], target, step)
-            if not si.check_motion(tree.q[nearest], q_new):
+            q_new, _, ok = si.extend(tree.q[nearest], target, step)
+            if not ok:
                 continue
             n = tree.alive + 1
             radius = min(step, gamma * (math.log(n) / n) ** (1.0 / d)) if n > 1 else step
