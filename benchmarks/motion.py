@@ -116,10 +116,10 @@ def time_motion_checks(world: World, rng: np.random.Generator, motions: int = 40
 
 # --- tamp ----------------------------------------------------------------------
 
-def run_ours(name: str, seed: int) -> Record:
+def run_ours(name: str, seed: int, params: dict | None = None) -> Record:
     world = report_world()
     query = MotionQuery(space_info(world, RESOLUTION), REPORT_START, REPORT_GOAL)
-    res = make_planner(name).plan(query, Budget(max_iterations=200_000), np.random.default_rng(seed))
+    res = make_planner(name, **(params or {})).plan(query, Budget(max_iterations=200_000), np.random.default_rng(seed))
     path = res.path
     return Record(
         "tamp", name, seed, bool(res), res.first_seconds if res else res.seconds, res.nodes, res.checks,
@@ -253,6 +253,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--ompl-timeout", type=float, default=10.0, help="seconds per OMPL solve to first solution")
     ap.add_argument("--ompl-rrtstar-time", type=float, default=0.5, help="fixed budget for OMPL RRTstar's final cost")
     ap.add_argument("--no-ompl", action="store_true")
+    ap.add_argument("--range", type=float, default=0.0, help="tamp planners' step (rad); 0 = their default")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
 
@@ -267,7 +268,7 @@ def main(argv: list[str] | None = None) -> int:
     records: list[Record] = []
     for name in args.planners:
         for seed in range(args.runs):
-            records.append(run_ours(name, seed))
+            records.append(run_ours(name, seed, {"range": args.range}))
 
     ompl_note = ""
     try:

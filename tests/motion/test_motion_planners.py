@@ -191,3 +191,16 @@ def test_toy_checker_without_batch_interface():
         pts = np.concatenate([si.space.interpolate(a, b, np.linspace(0, 1, 100))
                               for a, b in zip(res.path[:-1], res.path[1:])])
         assert np.all(np.hypot(pts[:, 0], pts[:, 1]) > 1.0)
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_three_link_arm_with_self_collision_and_ik_goals(name, fine_path_ok):
+    arm = ArmSpec((0.8, 0.7, 0.5), (0.1, 0.1, 0.1), base=(0.0, 0.0, 0.3))
+    world = World(arm, {"wall": Box((0.0, 1.3), (0.5, 0.8), 0.2), "post": Box((-1.3, -0.6), (0.3, 0.3))})
+    world.attach("tool", (0.3, 0.2), grasp=(0.1, 0.0, 0.0))
+    query = motion_query(world, np.array([0.0, 0.3, -0.3]), (-1.2, 0.6))
+    assert len(query.goals) >= 2
+    res = planner(name).plan(query, Budget(max_iterations=20_000), np.random.default_rng(2))
+    assert res
+    assert any(np.array_equal(res.path[-1], g) for g in query.goals)
+    assert fine_path_ok(world, res.path, query.si.resolution / FINE_FACTOR)
