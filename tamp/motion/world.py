@@ -243,13 +243,10 @@ class World:
         self._m_hx, self._m_hy = mv[:, 5].copy(), mv[:, 6].copy()
         self._m_lever = np.array([self._lever(m) for m in moving])
         self._linear_forms(n)
-        fx = np.array([(f[1], f[2], f[7], f[8]) for f in fixed], dtype=float).reshape(-1, 4)
+        fx = np.array([f[1:7] for f in fixed], dtype=float).reshape(-1, 6)  # x, y, cos, sin, half w, half h
         self._f_z = fx[:, 0] + 1j * fx[:, 1]
-        fr = np.array([(f[3], f[4], f[5], f[6]) for f in fixed], dtype=float).reshape(-1, 4)
-        self._f_rot = fr[:, 0] + 1j * fr[:, 1]
-        self._f_hx, self._f_hy = fr[:, 2].copy(), fr[:, 3].copy()
-        self._f_ex = fx[:, 2] + 1e-9  # slack: the scalar check decides borderline rows
-        self._f_ey = fx[:, 3] + 1e-9
+        self._f_rot = fx[:, 2] + 1j * fx[:, 3]
+        self._f_hx, self._f_hy = fx[:, 4].copy(), fx[:, 5].copy()
         self._pa = np.array([p[0] for p in pairs], dtype=int)
         self._pb = np.array([p[1] for p in pairs], dtype=int)
 
@@ -265,18 +262,6 @@ class World:
             rot[rf, p] = lrot * base_rot
         self._mat_center, self._mat_rot = center, rot
         self._base_z = complex(self.arm.base[0], self.arm.base[1])
-        ex = np.zeros((2 * m, m))
-        ey = np.zeros((2 * m, m))
-        for p in range(m):  # AABB half extents: |cos| hx + |sin| hy and |sin| hx + |cos| hy
-            ex[2 * p, p], ex[2 * p + 1, p] = self._m_hx[p], self._m_hy[p]
-            ey[2 * p, p], ey[2 * p + 1, p] = self._m_hy[p], self._m_hx[p]
-        self._mat_ex, self._mat_ey = ex, ey
-        diff = np.zeros((m, len(self._pairs)), dtype=complex)
-        add = np.zeros((m, len(self._pairs)))
-        for j, (a, b) in enumerate(self._pairs):
-            diff[a, j], diff[b, j] = 1.0, -1.0
-            add[a, j] = add[b, j] = 1.0
-        self._pair_diff, self._pair_sum = diff, add
         self._pair_forms(m)
 
     def _pair_forms(self, m: int) -> None:
@@ -309,7 +294,7 @@ class World:
             hx, hy = self._m_hx[p], self._m_hy[p]
             ext[2 * p, 2 * p], ext[2 * p + 1, 2 * p] = hx, hy
             ext[2 * p, 2 * p + 1], ext[2 * p + 1, 2 * p + 1] = hy, hx
-        self._q_a, self._q_c, self._q_l, self._q_e = a, c, ext @ s, e
+        self._q_l, self._q_e = ext @ s, e
         # The same in terms of (cos, sin) of the cumulative joint angles.
         # Re(cs_c + i cs_s)(Mr + i Mi) = cos Mr - sin Mi, Im = cos Mi + sin Mr.
         to_real = np.concatenate((self._mat_center.real, -self._mat_center.imag), axis=0), \
