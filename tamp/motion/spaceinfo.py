@@ -87,7 +87,7 @@ class SpaceInfo:
 
     def _steps(self, d: np.ndarray, resolution: float | None = None) -> int:
         res = self.resolution if resolution is None else resolution
-        return max(1, math.ceil(float(np.max(np.abs(d))) / res - 1e-9))
+        return max(1, math.ceil(float(np.abs(d).max()) / res - 1e-9))
 
     def _rows(self, a: np.ndarray, d: np.ndarray, n: int, lo: int, hi: int) -> np.ndarray:
         """Configurations a + (i/n) d for i in [lo, hi) (wrapped unless the checker is periodic)."""

@@ -487,7 +487,7 @@ class World:
         np.abs(gap, out=gap)
         room = np.abs(cs @ self._r_rot) @ self._q_l
         room += self._q_e
-        if np.any(spacing):
+        if spacing if isinstance(spacing, float) else np.any(spacing):
             room += self._grow(spacing) @ self._q_grow
         apart = gap > room  # separated along x (even columns) or y (odd columns)
         return ~np.logical_or(apart[:, 0::2], apart[:, 1::2]).all(axis=1)

@@ -71,7 +71,7 @@ class Tree:
         return sq
 
     def nearest(self, q: np.ndarray) -> int:
-        return int(np.argmin(self._sq_dists(q)))
+        return int(self._sq_dists(q).argmin())
 
     def near(self, q: np.ndarray, radius: float) -> np.ndarray:
         """Indices of live nodes within radius of q, nearest first."""
