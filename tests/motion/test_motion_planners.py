@@ -14,7 +14,7 @@ from tamp.motion.planners.base import FINE_FACTOR
 from tamp.motion.scenes import REPORT_GOAL, REPORT_START, report_world
 
 ALL = sorted(PLANNERS)
-FAST = {"rrt-star": {"max_iterations": 300}}  # keep the anytime planner's test runs short
+FAST = {"rrt-star": {"max_iterations": 1000}}  # keep the anytime planner's test runs short
 
 
 def planner(name, **kw):
