@@ -173,38 +173,46 @@ class SpaceInfo:
             self.checks += hi - lo
         return True
 
-    def _coarse(self, a: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, float]:
-        """Planner-resolution configurations of a -> a + d, both ends included, and their spacing."""
-        span = float(np.max(np.abs(d)))
-        nc = max(1, math.ceil(span / self.resolution - 1e-9))
-        return self._rows(a, d, nc, 0, nc + 1), span / nc
-
-    def _unproven_ts(self, unproven: np.ndarray, n: int) -> np.ndarray:
-        """Fractions along a motion still to check exactly: uncertified planner-resolution
-        configurations and the fine ones (n segments) nearest to them."""
-        nc = unproven.size - 1
-        if not unproven.any():
-            return np.empty(0)
-        fine_idx = np.arange(1, n + 1)
-        near = unproven[np.rint(fine_idx * (nc / n)).astype(int)]
-        ts = np.concatenate((np.flatnonzero(unproven) / nc, fine_idx[near] / n))
-        return np.unique(ts[ts > 0.0])
-
     def _check_fine(self, a: np.ndarray, d: np.ndarray, n: int) -> bool:
-        """Check at both resolutions, skipping the stretches the checker proves free.
+        """Check a -> a + d at both resolutions (n fine segments), skipping what is proven free."""
+        return self._fine_segments(a[None, :], d[None, :], n / max(float(np.abs(d).max()), 1e-300)) < 0
+
+    def _fine_segments(self, starts: np.ndarray, diffs: np.ndarray, fine_per_rad: float) -> int:
+        """First of the motions starts[i] -> starts[i] + diffs[i] that fails at both resolutions, or -1.
 
         The planner-resolution configurations double as certificates: around
-        each one the checker proves a box of joint changes free, or not. The
-        uncertified ones and the fine configurations near them are checked
-        exactly, in order along the motion.
+        each the checker proves a box of joint changes free, or not. The
+        uncertified ones and the fine configurations nearest to them are
+        checked exactly, in order along the motions; all in two batched calls.
         """
-        coarse, spacing = self._coarse(a, d)
-        self.checks += len(coarse)
-        ts = self._unproven_ts(self._uncertified(coarse, spacing), n)
-        if ts.size == 0:
-            return True
-        self.checks += ts.size
-        return self._first_invalid(self.space.wrap(a + ts[:, None] * d)) < 0
+        span = np.abs(diffs).max(axis=1)
+        nc = np.maximum(1, np.ceil(span / self.resolution - 1e-9)).astype(np.int64)
+        nf = np.maximum(1, np.ceil(span * fine_per_rad - 1e-9)).astype(np.int64)
+        seg_c = np.repeat(np.arange(len(starts)), nc + 1)
+        off_c = np.concatenate(([0], np.cumsum(nc + 1)[:-1]))
+        j = np.arange(seg_c.size) - off_c[seg_c]
+        t_c = j / nc[seg_c]
+        coarse = self._along(starts, diffs, seg_c, t_c)
+        self.checks += seg_c.size
+        unproven = self._uncertified(coarse, (span / nc)[seg_c])
+        if not unproven.any():
+            return -1
+        seg_f = np.repeat(np.arange(len(starts)), nf)
+        i = np.arange(seg_f.size) - np.concatenate(([0], np.cumsum(nf)[:-1]))[seg_f] + 1
+        near = np.rint(i * (nc[seg_f] / nf[seg_f])).astype(np.int64)
+        need_f = unproven[off_c[seg_f] + near]
+        need_c = unproven & (j > 0)
+        seg = np.concatenate((seg_c[need_c], seg_f[need_f]))
+        t = np.concatenate((t_c[need_c], (i / nf[seg_f])[need_f]))
+        order = np.lexsort((t, seg))
+        seg, t = seg[order], t[order]
+        self.checks += seg.size
+        bad = self._first_invalid(self._along(starts, diffs, seg, t))
+        return -1 if bad < 0 else int(seg[bad])
+
+    def _along(self, starts: np.ndarray, diffs: np.ndarray, seg: np.ndarray, t: np.ndarray) -> np.ndarray:
+        rows = starts[seg] + t[:, None] * diffs[seg]
+        return rows if self._periodic else self.space.wrap(rows)
 
     def check_path(self, path: np.ndarray, resolution: float | None = None) -> int:
         """Index of the first segment of path that fails at resolution, or -1.
@@ -221,22 +229,4 @@ class SpaceInfo:
                 if not self.check_motion(path[i], path[i + 1], resolution):
                     return i
             return -1
-        diffs = self.space.difference(path[:-1], path[1:])
-        coarse = [self._coarse(a, d) for a, d in zip(path[:-1], diffs)]
-        rows = np.concatenate([c for c, _ in coarse])
-        spacing = np.concatenate([np.full(len(c), sp) for c, sp in coarse])
-        self.checks += len(rows)
-        unproven = self._uncertified(rows, spacing)
-        exact, owner, lo = [], [], 0
-        for i, ((c, _), a, d) in enumerate(zip(coarse, path[:-1], diffs)):
-            ts = self._unproven_ts(unproven[lo:lo + len(c)], self._steps(d, resolution))
-            lo += len(c)
-            if ts.size:
-                exact.append(self.space.wrap(a + ts[:, None] * d))
-                owner.append(np.full(ts.size, i))
-        if not exact:
-            return -1
-        qs = np.concatenate(exact)
-        self.checks += len(qs)
-        bad = self._first_invalid(qs)
-        return -1 if bad < 0 else int(np.concatenate(owner)[bad])
+        return self._fine_segments(path[:-1], self.space.difference(path[:-1], path[1:]), 1.0 / resolution)

@@ -2,10 +2,11 @@
 
 Everything is a box in the plane (FCL boxes of unit z thickness at z = 0).
 A configuration check computes every moving box's pose with plain floats,
-tests axis-aligned bounding boxes against the fixed boxes (whose bounds are
-precomputed), and calls FCL only for the pairs whose bounds overlap, stopping
-at the first collision. Collision objects are built once per scene change and
-their transforms are updated in place.
+tests axis-aligned bounding boxes, then the exact separating-axis test, and
+calls FCL only for the pairs that pass both, stopping at the first
+collision. Batches of configurations (the points of a motion) run the bounds
+as a few matrix products first. Collision objects are built once per scene
+change (``_compile``) and their transforms are updated in place.
 """
 
 from __future__ import annotations
