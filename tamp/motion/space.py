@@ -65,6 +65,11 @@ class JointSpace:
         return float(np.sqrt(np.sum(span**2)))
 
     @property
+    def extent_sum(self) -> float:
+        """Sum of the joints' extents (pi for a continuous joint): OMPL's maximum extent of the same joints."""
+        return float(np.sum(np.where(self.continuous, math.pi, self.high - self.low)))
+
+    @property
     def measure(self) -> float:
         """Volume of the space (used by RRT*'s rewiring radius)."""
         return float(np.prod(self.high - self.low))

@@ -165,7 +165,8 @@ class Solution:
 
 
 COMMON_PARAMS = (
-    Param("range", 0.0, 0.0, None, "step size (rad); 0 means 0.2 x the space's max extent, as OMPL"),
+    Param("range", 0.0, 0.0, None,
+          "step size (rad); 0 means 0.2 x the sum of the joints' extents (pi per continuous joint), OMPL's default"),
     Param("shortcut", True, doc="shortcut the path after planning"),
     Param("shortcut_attempts", 10, 0, 100000, "random shortcut attempts after the greedy pass"),
 )
@@ -208,7 +209,7 @@ class Planner:
 
     def step_size(self, si: SpaceInfo) -> float:
         r = self.params["range"]
-        return r if r > 0 else 0.2 * si.space.max_extent
+        return r if r > 0 else 0.2 * si.space.extent_sum
 
     def plan(self, query: MotionQuery, budget: Budget, rng: np.random.Generator) -> MotionResult:
         """Plan from query.start to any configuration of query.goals within budget."""
