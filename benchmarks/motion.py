@@ -127,7 +127,7 @@ def run_ours(name: str, seed: int, params: dict | None = None) -> Record:
         clips(world, path, RESOLUTION / FINE_FACTOR) if res else False,
         res.final_cost if name == "rrt-star" else None,
         {"plan_s": res.seconds, "iterations": res.iterations, "first_cost": res.first_cost,
-         "smooth_checks": res.smooth_checks},
+         "smooth_checks": res.smooth_checks, "verify_s": res.verify_seconds},
     )
 
 
@@ -212,11 +212,14 @@ def summarize(records: list[Record]) -> list[dict]:
             "median_length_raw": med("length_raw"), "median_length": med("length"),
             "median_smooth_s": med("smooth_s"), "clipping_paths": sum(r.clips for r in ok),
             "median_final_cost": med("final_cost"),
+            "median_verify_s": statistics.median(r.extra.get("verify_s", 0.0) for r in rs),
+            "median_time_without_verify_s": statistics.median(r.time_s - r.extra.get("verify_s", 0.0) for r in rs),
         })
     return rows
 
 
-def print_table(rows: list[dict], ratios: dict[str, float], check_us: dict[str, float], free: float) -> None:
+def print_table(rows: list[dict], ratios: dict[str, float], check_us: dict[str, float], free: float,
+                ratios_wo: dict[str, float]) -> None:
     try:
         from rich.console import Console
         from rich.table import Table
@@ -227,8 +230,8 @@ def print_table(rows: list[dict], ratios: dict[str, float], check_us: dict[str, 
     console.print(f"free fraction of C-space: {free:.3f}   check cost (us): "
                   + ", ".join(f"{k} {v:.2f}" for k, v in check_us.items()))
     t = Table(title="motion benchmark (medians; lengths euclidean on the torus, rad)")
-    for col in ("library", "planner", "solved", "time ms", "mean ms", "nodes", "checks", "len raw", "len",
-                "smooth ms", "clips", "final cost"):
+    for col in ("library", "planner", "solved", "time ms", "mean ms", "verify ms", "nodes", "checks", "len raw",
+                "len", "smooth ms", "clips", "final cost"):
         t.add_column(col, justify="right")
 
     def f(v, scale=1.0, digits=2):
@@ -236,12 +239,14 @@ def print_table(rows: list[dict], ratios: dict[str, float], check_us: dict[str, 
 
     for r in rows:
         t.add_row(r["library"], r["planner"], f"{r['solved']}/{r['runs']}", f(r["median_time_s"], 1e3),
-                  f(r["mean_time_s"], 1e3), f(r["median_nodes"], digits=0), f(r["median_checks"], digits=0),
+                  f(r["mean_time_s"], 1e3), f(r["median_verify_s"], 1e3),
+                  f(r["median_nodes"], digits=0), f(r["median_checks"], digits=0),
                   f(r["median_length_raw"]), f(r["median_length"]), f(r["median_smooth_s"], 1e3),
                   str(r["clipping_paths"]), f(r["median_final_cost"]))
     console.print(t)
     for k, v in ratios.items():
-        console.print(f"median time to first solution, tamp {k} / OMPL {OURS_VS_OMPL[k]}: {v:.2f}")
+        console.print(f"median time to first solution, tamp {k} / OMPL {OURS_VS_OMPL[k]}: {v:.2f}"
+                      f"   (tamp without its resolution/4 path verification: {ratios_wo[k]:.2f})")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -295,13 +300,16 @@ def main(argv: list[str] | None = None) -> int:
     by = {(r["library"], r["planner"]): r for r in rows}
     ratios = {ours: by[("tamp", ours)]["median_time_s"] / by[("ompl", theirs)]["median_time_s"]
               for ours, theirs in OURS_VS_OMPL.items() if ("tamp", ours) in by and ("ompl", theirs) in by}
-    print_table(rows, ratios, check_us, free)
+    ratios_wo = {ours: by[("tamp", ours)]["median_time_without_verify_s"] / by[("ompl", theirs)]["median_time_s"]
+                 for ours, theirs in OURS_VS_OMPL.items() if ("tamp", ours) in by and ("ompl", theirs) in by}
+    print_table(rows, ratios, check_us, free, ratios_wo)
     if args.json:
         with open(args.json, "w") as fh:
             json.dump({"problem": "report: 2 links, held 0.5 square, (0,0) -> (pi,0)", "resolution": RESOLUTION,
                        "free_fraction": free, "check_us": check_us, "ompl": have_ompl, "note": ompl_note,
                        "length_metric": "euclidean over wrapped joint differences (rad); length_l1 = OMPL's",
                        "summary": rows, "ratios_tamp_over_ompl": ratios,
+                       "ratios_without_verification": ratios_wo,
                        "records": [asdict(r) for r in records]}, fh, indent=1)
     return 0
 

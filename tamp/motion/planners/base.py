@@ -22,7 +22,7 @@ from tamp.motion.spaceinfo import SpaceInfo
 
 __all__ = [
     "Budget", "Capabilities", "MotionQuery", "MotionResult", "Param", "Planner", "Solution", "Status",
-    "FINE_FACTOR",
+    "FINE_FACTOR", "Verifier",
 ]
 
 log = logging.getLogger(__name__)
@@ -121,6 +121,7 @@ class MotionResult:
     smooth_checks: int = 0  # and while shortcutting
     seconds: float = 0.0  # planning, until the planner stopped
     first_seconds: float | None = None  # until the first solution
+    verify_seconds: float = 0.0  # of seconds: re-checking candidate paths at resolution / 4
     smooth_seconds: float = 0.0
     length_raw: float | None = None  # before shortcutting
     length: float | None = None  # after shortcutting
@@ -162,6 +163,7 @@ class Solution:
     nodes: int = 0
     first_cost: float | None = None
     first_seconds: float | None = None
+    verify_seconds: float = 0.0
 
 
 COMMON_PARAMS = (
@@ -254,7 +256,8 @@ class Planner:
         first_seconds = sol.first_seconds if sol.first_seconds is not None else seconds
         res = result(
             Status.SOLVED, path=path, nodes=sol.nodes, iterations=iterations, seconds=seconds,
-            first_seconds=first_seconds, smooth_seconds=smooth_seconds, length_raw=length_raw,
+            first_seconds=first_seconds, verify_seconds=sol.verify_seconds, smooth_seconds=smooth_seconds,
+            length_raw=length_raw,
             length=si.space.path_length(path), first_cost=first_cost, final_cost=length_raw,
             goal_index=valid[sol.goal_index] if sol.goal_index is not None else None,
         )
@@ -268,6 +271,22 @@ class Planner:
 
 def fine_resolution(si: SpaceInfo) -> float:
     return si.resolution / FINE_FACTOR
+
+
+class Verifier:
+    """Re-checks candidate paths at resolution / FINE_FACTOR, and keeps the time that took."""
+
+    def __init__(self, si: SpaceInfo) -> None:
+        self.si = si
+        self.fine = fine_resolution(si)
+        self.seconds = 0.0
+
+    def first_bad(self, points: list[np.ndarray]) -> int:
+        """Index of the first segment that clips at the fine resolution, or -1."""
+        t = time.perf_counter()
+        bad = self.si.check_path(np.array(points), self.fine)
+        self.seconds += time.perf_counter() - t
+        return bad
 
 
 def rewire_gamma(si: SpaceInfo, factor: float = 1.1) -> float:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tamp.motion.planners.base import Budget, Capabilities, Param, Planner, Solution, Status, fine_resolution
+from tamp.motion.planners.base import Budget, Capabilities, Param, Planner, Solution, Status, Verifier
 from tamp.motion.planners.tree import Tree
 from tamp.motion.spaceinfo import SpaceInfo
 
@@ -25,7 +25,7 @@ class RRT(Planner):
                rng: np.random.Generator) -> Solution:
         step = self.step_size(si)
         bias = self.params["goal_bias"]
-        fine = fine_resolution(si)
+        verify = Verifier(si)
         tree = Tree(si.space)
         tree.add(start)
         while (stop := budget.exhausted()) is None:
@@ -45,13 +45,14 @@ class RRT(Planner):
                     continue
                 idx = tree.path_to_root(i)
                 points = [tree.q[j] for j in idx] + ([goals[g]] if dg[g] > 0.0 else [])
-                bad = si.check_path(np.array(points), fine)
+                bad = verify.first_bad(points)
                 if bad < 0:
-                    return Solution(Status.SOLVED, np.array(points), int(g), nodes=tree.n)
+                    return Solution(Status.SOLVED, np.array(points), int(g), nodes=tree.n,
+                                    verify_seconds=verify.seconds)
                 if bad < len(idx) - 1:  # a tree edge clips at the fine resolution: drop it
                     tree.kill_subtree(idx[bad + 1])
                     break
-        return Solution(stop, nodes=tree.n)
+        return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds)
 
 
 class GoalBiasRRT(RRT):

@@ -12,7 +12,7 @@ import enum
 
 import numpy as np
 
-from tamp.motion.planners.base import Budget, Capabilities, Planner, Solution, Status, fine_resolution
+from tamp.motion.planners.base import Budget, Capabilities, Planner, Solution, Status, Verifier
 from tamp.motion.planners.tree import Tree
 from tamp.motion.spaceinfo import SpaceInfo
 
@@ -57,7 +57,7 @@ class RRTConnect(Planner):
     def _solve(self, si: SpaceInfo, start: np.ndarray, goals: np.ndarray, budget: Budget,
                rng: np.random.Generator) -> Solution:
         step = self.step_size(si)
-        fine = fine_resolution(si)
+        verify = Verifier(si)
         start_tree, goal_tree = Tree(si.space), Tree(si.space)
         start_tree.add(start)
         for g in goals:
@@ -70,15 +70,15 @@ class RRTConnect(Planner):
                 status, ib = connect(si, b, a.q[ia], step)
                 if status is Growth.REACHED:
                     i_start, i_goal = (ia, ib) if a is start_tree else (ib, ia)
-                    sol = self._joined(si, start_tree, i_start, goal_tree, i_goal, fine)
+                    sol = self._joined(start_tree, i_start, goal_tree, i_goal, verify)
                     if sol is not None:
-                        sol.nodes = start_tree.n + goal_tree.n
+                        sol.nodes, sol.verify_seconds = start_tree.n + goal_tree.n, verify.seconds
                         return sol
             a, b = b, a
-        return Solution(stop, nodes=start_tree.n + goal_tree.n)
+        return Solution(stop, nodes=start_tree.n + goal_tree.n, verify_seconds=verify.seconds)
 
     @staticmethod
-    def _joined(si: SpaceInfo, st: Tree, i_start: int, gt: Tree, i_goal: int, fine: float) -> Solution | None:
+    def _joined(st: Tree, i_start: int, gt: Tree, i_goal: int, verify: Verifier) -> Solution | None:
         """The path through both trees, verified at the fine resolution.
 
         A clipping edge is dropped with the subtree below it, and None says
@@ -88,7 +88,7 @@ class RRTConnect(Planner):
         down = gt.path_to_root(i_goal)[::-1]  # from the meeting node to a goal root
         segments = [(st, j) for j in up[1:]] + [(gt, j) for j in down[:-1]]  # (tree, child) per edge
         points = [st.q[j] for j in up] + [gt.q[j] for j in down[1:]]
-        bad = si.check_path(np.array(points), fine)
+        bad = verify.first_bad(points)
         if bad < 0:
             return Solution(Status.SOLVED, np.array(points), int(down[-1]))
         tree, child = segments[bad]

@@ -14,7 +14,7 @@ import time
 import numpy as np
 
 from tamp.motion.planners.base import (
-    Budget, Capabilities, Param, Planner, Solution, Status, fine_resolution, rewire_gamma,
+    Budget, Capabilities, Param, Planner, Solution, Status, Verifier, rewire_gamma,
 )
 from tamp.motion.planners.tree import Tree
 from tamp.motion.spaceinfo import SpaceInfo
@@ -38,7 +38,7 @@ class RRTStar(Planner):
         bias = self.params["goal_bias"]
         gamma = rewire_gamma(si, self.params["rewire_factor"])
         d = si.dim
-        fine = fine_resolution(si)
+        verify = Verifier(si)
         space = si.space
         tree = Tree(space)
         tree.add(start)
@@ -94,14 +94,15 @@ class RRTStar(Planner):
         while True:
             best = self._best(tree, links)
             if best is None:
-                return Solution(stop, nodes=tree.n)
+                return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds)
             _, node, g, edge = best
             idx = tree.path_to_root(node)
             points = [tree.q[j] for j in idx] + ([goals[g]] if edge > 0.0 else [])
-            bad = si.check_path(np.array(points), fine)
+            bad = verify.first_bad(points)
             if bad < 0:
                 return Solution(Status.SOLVED, np.array(points), g, nodes=tree.n,
-                                first_cost=first_cost, first_seconds=first_seconds)
+                                first_cost=first_cost, first_seconds=first_seconds,
+                                verify_seconds=verify.seconds)
             if bad < len(idx) - 1:  # a tree edge clips at the fine resolution
                 tree.kill_subtree(idx[bad + 1])
             else:  # the edge into the goal does
