@@ -270,11 +270,6 @@ def main(argv: list[str] | None = None) -> int:
                 "is_valid free": time_checks(world, np.array([q for q in uniform if world.is_valid(q)])),
                 "per config in check_motion": time_motion_checks(world, rng)}
 
-    records: list[Record] = []
-    for name in args.planners:
-        for seed in range(args.runs):
-            records.append(run_ours(name, seed, {"range": args.range}))
-
     ompl_note = ""
     try:
         import ompl  # noqa: F401
@@ -282,19 +277,24 @@ def main(argv: list[str] | None = None) -> int:
     except ImportError:
         have_ompl = False
         ompl_note = "ompl is not installed: running tamp's planners only (pip install 'tamp[bench]')"
+    if ompl_note:
+        print(ompl_note, file=sys.stderr)
     if have_ompl:
         from ompl import util as ou
         ou.setLogLevel(ou.LogLevel.LOG_NONE)  # reseeding logs an error each time, though it does reseed
-        for name in args.ompl_planners:
-            for seed in range(args.runs):
-                rec = run_ompl(name, seed, args.ompl_timeout, first_only=True)
-                if name == "RRTstar":
-                    rec.final_cost = run_ompl(name, seed, args.ompl_rrtstar_time, first_only=False).final_cost
-                records.append(rec)
-        # The planner-queried configurations: those OMPL's RRTConnect asked about.
+
+    # Seeds outermost, so that the machine's load drifts over both libraries alike.
+    records: list[Record] = []
+    for seed in range(args.runs):
+        for name in args.planners:
+            records.append(run_ours(name, seed, {"range": args.range}))
+        for name in args.ompl_planners if have_ompl else ():
+            rec = run_ompl(name, seed, args.ompl_timeout, first_only=True)
+            if name == "RRTstar":
+                rec.final_cost = run_ompl(name, seed, args.ompl_rrtstar_time, first_only=False).final_cost
+            records.append(rec)
+    if have_ompl:  # the planner-queried configurations: those OMPL's RRTConnect asked about
         check_us["is_valid on RRTConnect queries"] = queried_check_cost(world)
-    elif ompl_note:
-        print(ompl_note, file=sys.stderr)
 
     rows = summarize(records)
     by = {(r["library"], r["planner"]): r for r in rows}
