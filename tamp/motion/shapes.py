@@ -1,0 +1,63 @@
+"""Plain shapes and poses of the scene: boxes, and which part touches what."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from tamp.errors import InputError
+from tamp.motion.arm import wrap_angles
+
+__all__ = ["Box", "Contact", "compose", "relative"]
+
+
+@dataclass(frozen=True)
+class Box:
+    """A rectangle: center (x, y), size (width, height), rotation angle (rad)."""
+
+    center: tuple[float, float]
+    size: tuple[float, float]
+    angle: float = 0.0
+
+    def __post_init__(self) -> None:
+        center = tuple(float(v) for v in self.center)
+        size = tuple(float(v) for v in self.size)
+        if len(center) != 2 or len(size) != 2:
+            raise InputError(f"a box needs center (x, y) and size (w, h), got {self}")
+        if min(size) <= 0:
+            raise InputError(f"box size must be positive, got {list(size)}")
+        object.__setattr__(self, "center", center)
+        object.__setattr__(self, "size", size)
+        object.__setattr__(self, "angle", float(self.angle))
+
+    @classmethod
+    def square(cls, side: float, center: tuple[float, float] = (0.0, 0.0), angle: float = 0.0) -> "Box":
+        return cls(center, (side, side), angle)
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Which moving part (``"link 1"``, ``"held 'goat'"``) touches what."""
+
+    part: str
+    other: str
+
+    def __str__(self) -> str:
+        return f"{self.part} hits {self.other}"
+
+
+def compose(frame: tuple[float, float, float], local: tuple[float, float, float]) -> tuple[float, float, float]:
+    """The pose ``local`` (given in ``frame``) in the world."""
+    x, y, th = frame
+    lx, ly, lth = local
+    c, s = math.cos(th), math.sin(th)
+    return x + c * lx - s * ly, y + s * lx + c * ly, th + lth
+
+
+def relative(frame: tuple[float, float, float], pose: tuple[float, float, float]) -> tuple[float, float, float]:
+    """The world pose ``pose`` seen from ``frame``."""
+    x, y, th = frame
+    px, py, pth = pose
+    c, s = math.cos(th), math.sin(th)
+    dx, dy = px - x, py - y
+    return c * dx + s * dy, -s * dx + c * dy, float(wrap_angles(pth - th))
