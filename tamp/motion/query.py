@@ -22,14 +22,14 @@ __all__ = ["build_world", "space_info", "goal_configurations", "motion_query"]
 
 def build_world(
     arm: ArmSpec,
-    obstacles: Mapping[str, Box] = {},
-    resting: Mapping[str, Box] = {},
+    obstacles: Mapping[str, Box] | None = None,
+    resting: Mapping[str, Box] | None = None,
     *,
     self_collision: bool = True,
 ) -> World:
     """A world with named obstacles and resting objects."""
-    world = World(arm, obstacles, self_collision=self_collision)
-    for name, box in resting.items():
+    world = World(arm, obstacles or {}, self_collision=self_collision)
+    for name, box in (resting or {}).items():
         world.place(name, box)
     return world
 
@@ -60,14 +60,12 @@ def motion_query(
 ) -> MotionQuery:
     """Query from ``start`` to every IK solution of ``pose``.
 
-    With ``holding``, that object must be resting in the world; it is picked
-    up at ``start`` (it then moves with the end effector). The world is
-    changed in place, which is what the following motions expect.
+    With ``holding``, that object must be held already or resting in the
+    world; a resting one is picked up at ``start`` (it then moves with the
+    end effector). The world is changed in place, which is what the
+    following motions expect.
     """
-    if holding is not None:
-        if world.held is not None and world.held[0] == holding:
-            pass
-        else:
-            world.pick(holding, start)
+    if holding is not None and (world.held is None or world.held[0] != holding):
+        world.pick(holding, start)
     goals = goal_configurations(world.arm, pose, seeds=seeds, rng=rng)
     return MotionQuery(space_info(world, resolution), np.asarray(start, dtype=float), goals)

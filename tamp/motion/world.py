@@ -45,7 +45,8 @@ class World:
             (f"obstacle{i}", b) for i, b in enumerate(obstacles)
         )
         for name, box in items:
-            self.add_obstacle(name, box)
+            self._check_free_name(name)
+            self.obstacles[name] = box
         self._compile()
 
     # --- scene edits -------------------------------------------------------

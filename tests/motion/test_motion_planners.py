@@ -7,8 +7,8 @@ import pytest
 
 from tamp.errors import InputError
 from tamp.motion import (
-    PLANNERS, ArmSpec, Box, Budget, JointSpace, MotionQuery, SpaceInfo, Status, World, make_planner, motion_query,
-    space_info,
+    PLANNERS, ArmSpec, Box, Budget, JointSpace, MotionQuery, SpaceInfo, Status, World, build_world, make_planner,
+    motion_query, space_info,
 )
 from tamp.motion.planners.base import FINE_FACTOR
 from tamp.motion.scenes import REPORT_GOAL, REPORT_START, report_world
@@ -204,3 +204,15 @@ def test_three_link_arm_with_self_collision_and_ik_goals(name, fine_path_ok):
     assert res
     assert any(np.array_equal(res.path[-1], g) for g in query.goals)
     assert fine_path_ok(world, res.path, query.si.resolution / FINE_FACTOR)
+
+
+def test_build_world_and_query_helpers():
+    arm = ArmSpec((1.0, 1.0), (0.1, 0.1))
+    world = build_world(arm, {"wall": Box((0.0, 1.7), (1.2, 1.2))}, {"goat": Box.square(0.5, (2.0, 0.0))})
+    assert set(world.obstacles) == {"wall"} and set(world.resting) == {"goat"}
+    query = motion_query(world, np.zeros(2), (0.0, -1.5), holding="goat")
+    assert world.held[0] == "goat" and len(query.goals) == 2
+    again = motion_query(world, np.zeros(2), (0.0, -1.5), holding="goat")  # already held: no second pick
+    assert world.held[0] == "goat" and np.array_equal(again.goals, query.goals)
+    with pytest.raises(InputError):
+        motion_query(world, np.zeros(2), (5.0, 0.0))  # UnreachablePose is an InputError
