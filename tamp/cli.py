@@ -21,7 +21,7 @@ from tamp.task.graph import DEFAULT_MAX_STATES
 from tamp.task.ground import DEFAULT_MAX_BINDINGS
 from tamp.task.heuristics import HEURISTICS
 from tamp.task.search import SEARCHES
-from tamp.task.solve import TaskSolution, solve_task
+from tamp.task.solve import TaskSolution, ValidationFailed, solve_task
 
 EPILOG = """\
 examples:
@@ -30,7 +30,8 @@ examples:
   tamp validate domains/missionaries.yaml problems/missionaries-3-3.yaml
   tamp graph domains/river.yaml problems/default.yaml --format dot -o river.dot
 
-exit codes: 0 solved or valid, 1 no plan exists, 2 bad input or a limit was hit.
+exit codes: 0 solved or valid, 1 no plan exists, 2 bad input or a limit was hit,
+3 an internal error (a plan failed the independent validator: please report it).
 The language is documented in docs/language.md."""
 
 
@@ -51,7 +52,7 @@ def build_parser() -> argparse.ArgumentParser:
                     "build the reachable safe state graph, search it, and print the plan.")
     p.add_argument("--version", action="version", version=f"tamp {__version__}")
     p.add_argument("-v", "--verbose", action="count", default=0, help="log each stage to stderr (-vv: debug)")
-    sub = p.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
                         help="log each stage to stderr (-vv: debug)")
@@ -59,27 +60,31 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="solve a problem and print the plan", parents=[common],
                          description="Solve PROBLEM in DOMAIN: print the numbered plan, the state after each "
                                      "step and the total cost.",
+                         epilog="exit codes: 0 solved, 1 no plan exists, 2 bad input or a limit was hit, "
+                                "3 internal error.",
                          formatter_class=argparse.RawDescriptionHelpFormatter)
     _files(run)
     run.add_argument("--search", default="dijkstra", choices=list(SEARCHES),
                      help="; ".join(f"{s.name}: {s.description}" for s in SEARCHES.values())
                      + " (default: %(default)s)")
-    run.add_argument("--heuristic", default="hmax", choices=list(HEURISTICS),
+    run.add_argument("--heuristic", default=None, choices=list(HEURISTICS),
                      help="for astar; " + "; ".join(
                          f"{h.name}: {h.description}{'' if h.admissible else ' (not admissible)'}"
-                         for h in HEURISTICS.values()) + " (default: %(default)s)")
+                         for h in HEURISTICS.values()) + " (default: hmax)")
     run.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of text")
     _max_states(run)
 
     val = sub.add_parser("validate", help="check a domain (and a problem) without solving", parents=[common],
-                         description="Load and check DOMAIN and, if given, PROBLEM; report every error found.")
+                         description="Load and check DOMAIN and, if given, PROBLEM (and ground it); report every "
+                                     "error found.", epilog="exit codes: 0 valid, 2 errors (one line each on stderr).")
     val.add_argument("domain", metavar="DOMAIN", help="domain file (YAML)")
     val.add_argument("problem", metavar="PROBLEM", nargs="?", help="problem file (YAML)")
     _max_bindings(val)
 
     gr = sub.add_parser("graph", help="export the reachable safe state graph", parents=[common],
                         description="Write the state graph: nodes are safe reachable states (label, init, goal), "
-                                    "edges are grounded actions (action, cost).")
+                                    "edges are grounded actions (action, cost).",
+                        epilog="exit codes: 0 written, 2 bad input or a limit was hit.")
     _files(gr)
     gr.add_argument("--format", default="dot", choices=list(FORMATS), help="output format (default: %(default)s)")
     gr.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
@@ -111,7 +116,10 @@ def _cmd_run(args) -> int:
     domain, problem = load(args.domain, args.problem)
     if problem.scene is not None:
         logging.getLogger("tamp").warning("the problem has a scene; this version plans at the task level only")
-    sol = solve_task(domain, problem, args.search, args.heuristic, args.max_states, args.max_bindings)
+    if args.heuristic and not SEARCHES[args.search].uses_heuristic:
+        logging.getLogger("tamp").warning("--heuristic %s is ignored: %s uses no heuristic (use --search astar)",
+                                          args.heuristic, args.search)
+    sol = solve_task(domain, problem, args.search, args.heuristic or "hmax", args.max_states, args.max_bindings)
     if args.json:
         print(json.dumps(_solution_json(domain.name, problem.name, sol, args), indent=1))
     else:
@@ -192,6 +200,10 @@ def _cmd_graph(args) -> int:
     domain, problem = load(args.domain, args.problem)
     sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states)
     text = FORMATS[args.format](sg)
+    if args.output and Path(args.output).resolve() in (Path(args.domain).resolve(), Path(args.problem).resolve()):
+        print(f"tamp: error: {args.output}: refusing to overwrite an input file (choose another -o FILE)",
+              file=sys.stderr)
+        return 2
     if args.output:
         try:
             Path(args.output).write_text(text, encoding="utf-8")
@@ -205,13 +217,34 @@ def _cmd_graph(args) -> int:
     return 0
 
 
+class _Formatter(logging.Formatter):
+    """``tamp: warning: message``; with -vv the logger's name too."""
+
+    def __init__(self, debug: bool):
+        super().__init__()
+        self.debug = debug
+
+    def format(self, record: logging.LogRecord) -> str:
+        where = f"{record.name}: " if self.debug else ""
+        return f"tamp: {record.levelname.lower()}: {where}{record.getMessage()}"
+
+
 COMMANDS = {"run": _cmd_run, "validate": _cmd_validate, "graph": _cmd_graph}
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:  # bare 'tamp': show what it can do
+        parser.print_help()
+        return 2
     level = logging.WARNING if args.verbose == 0 else logging.INFO if args.verbose == 1 else logging.DEBUG
-    logging.basicConfig(level=level, format="tamp: %(levelname)s: %(name)s: %(message)s", stream=sys.stderr)
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(_Formatter(debug=args.verbose > 1))
+    root = logging.getLogger("tamp")
+    root.handlers[:] = [handler]
+    root.setLevel(level)
+    root.propagate = False
     try:
         return COMMANDS[args.command](args)
     except ErrorList as e:
@@ -224,6 +257,9 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # e.g. piped into head: the reader has gone
         sys.stderr.close()
         return 0
+    except ValidationFailed as e:  # a bug in tamp, not in the user's files
+        print(f"tamp: internal error: {e} (please report this with the two files)", file=sys.stderr)
+        return 3
     except KeyboardInterrupt:
         print("tamp: interrupted", file=sys.stderr)
         return 130

@@ -150,3 +150,24 @@ def test_console_script_and_hash_seed_independence():
         data = json.loads(proc.stdout)
         outs.append((data["plan"], data["trace"]))
     assert outs[0] == outs[1]
+
+
+def test_bare_command_prints_help(capsys):
+    code, out, _ = run(capsys)
+    assert code == 2 and "COMMAND" in out and "run" in out
+
+
+def test_ignored_heuristic_is_said(capsys):
+    code, _out, err = run(capsys, "run", *RIVER, "--heuristic", "blind")
+    assert code == 0 and "ignored" in err
+
+
+def test_graph_refuses_to_overwrite_an_input(capsys, tmp_path):
+    import shutil
+    d, p = tmp_path / "d.yaml", tmp_path / "p.yaml"
+    shutil.copy(RIVER[0], d)
+    shutil.copy(RIVER[1], p)
+    before = p.read_text()
+    code, _out, err = run(capsys, "graph", str(d), str(p), "-o", str(p))
+    assert code == 2 and "refusing to overwrite" in err
+    assert p.read_text() == before

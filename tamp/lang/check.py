@@ -121,13 +121,18 @@ class Resolver:
         if n in self.predicates:
             return self._atom(e, n, (), scope)
         if n in self.objects:
-            return E.Obj(n, pos=e.pos), self.objects[n]
+            t = self.objects[n]
+            return E.Obj(n, pos=e.pos), t  # None: declared with an unknown type, reported there
         if n in self.numbers:
             return E.Num(n, pos=e.pos), INT_TYPE
         if n in self.functions:
             return self._fterm(e, n, (), scope)
         if n in scope:
             self._err(f"unknown name '{n}'", f"variables start with '?': write '?{n}'", e)
+            return e, None
+        if n in self.types:
+            self._err(f"unknown name '{n}': '{n}' is a type, not an object", "name an object, or use a variable "
+                      f"bound with 'exists ?x - {n}: ...'", e)
             return e, None
         known = list(self.objects) + list(self.numbers) + list(self.predicates)
         self._err(f"unknown name '{n}'", suggest(n, known), e)

@@ -413,10 +413,26 @@ def parse(text: str, kind: str = "formula") -> Expr:
         raise ExprSyntaxError(f"malformed {kind}: {e}", 0, f"expected {_HINTS[kind]}") from None
     except RecursionError:
         raise ExprSyntaxError(f"the {kind} is nested too deeply", 0, "simplify the expression") from None
+    if _depth(tree) > MAX_DEPTH:
+        raise ExprSyntaxError(f"the {kind} is nested more than {MAX_DEPTH} levels deep", 0,
+                              "simplify the expression")
     try:
         return _ToAst().transform(tree)
-    except RecursionError:
+    except RecursionError:  # pragma: no cover - guarded by the depth check
         raise ExprSyntaxError(f"the {kind} is nested too deeply", 0, "simplify the expression") from None
+
+
+MAX_DEPTH = 100  # later stages walk expressions recursively: keep far below Python's recursion limit
+
+
+def _depth(tree) -> int:
+    """Nesting depth of a parse tree, without recursion."""
+    deepest, stack = 0, [(tree, 1)]
+    while stack:
+        node, d = stack.pop()
+        deepest = max(deepest, d)
+        stack.extend((c, d + 1) for c in getattr(node, "children", ()) if hasattr(c, "children"))
+    return deepest
 
 
 def free_vars(e: Expr) -> set[str]:

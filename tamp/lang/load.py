@@ -65,7 +65,8 @@ class _Reader:
             return y.value
         if allow_scalar and y.is_scalar:
             return [y]
-        self.err(f"{what} must be a list", f"got {_describe(y)}; write one '- item' line per entry", y.loc)
+        hint = _colon_hint(y) or f"got {_describe(y)}; write one '- item' line per entry"
+        self.err(f"{what} must be a list", hint, y.loc)
         return []
 
     def name(self, y: Y, what: str) -> str | None:
@@ -100,7 +101,7 @@ class _Reader:
     def expression(self, y: Y, kind: str) -> E.Expr | None:
         """Parse a scalar as an expression of ``kind``; ints are accepted as terms."""
         if isinstance(y.value, bool) or y.value is None or not isinstance(y.value, (str, int)):
-            self.err(f"expected {kind} text", f"got {_describe(y)}", y.loc)
+            self.err(f"expected {kind} text", _colon_hint(y) or f"got {_describe(y)}", y.loc)
             return None
         if isinstance(y.value, int):
             if kind == "term":
@@ -111,8 +112,10 @@ class _Reader:
             return E.parse(y.value, kind)
         except E.ExprSyntaxError as e:
             hint = e.hint
-            if y.value.count("(") > y.value.count(")") or y.value.count(")") > y.value.count("("):
+            if y.in_flow and y.value.count("(") != y.value.count(")"):
                 hint = "YAML splits a '[a, b]' list at every comma: write one '- item' line per expression"
+            elif _looks_like_pddl(y.value):
+                hint = "tamp expressions are infix: 'a and not b', 'f(?x) < 3', 'p(?x, ?y)', not PDDL's prefix form"
             self.err(e.message, hint, y.offset_loc(e.offset))
             return None
 
@@ -129,7 +132,7 @@ class _Reader:
             if tname not in types and tname != ROOT_TYPE:
                 if not self.types_broken:
                     self.err(f"unknown type '{tname}' in {what}", suggest(tname, types), tloc)
-                continue
+                tname = None  # still declare the objects, so that their uses raise no further errors
             for n, item in self.name_list(items, "object name"):
                 if n in into:
                     prev = locs[n]
@@ -142,6 +145,23 @@ class _Reader:
         if self.errors:
             self.errors.sort(key=lambda e: (e.location.line, e.location.col) if e.location else (0, 0))
             raise ErrorList(self.errors)
+
+
+def _colon_hint(y: Y) -> str | None:
+    """A mapping where an expression was expected is usually a ': ' inside the expression."""
+    if y.is_map and len(y.value) == 1:
+        key = next(iter(y.value))
+        if "?" in key or key.split(" ")[0] in ("exists", "forall", "forbid", "always"):
+            return (f"YAML read '{key}: ...' as a mapping because of the ': ': quote the whole expression, "
+                    "or write it as a '>' block")
+    return None
+
+
+def _looks_like_pddl(text: str) -> bool:
+    t = text.strip()
+    return (t.startswith("(") and t[1:].lstrip().split(" ")[0] in ("and", "or", "not", "<", ">", "=", "<=", ">=",
+                                                                  "exists", "forall", "increase", "decrease")) \
+        or any(op in t for op in ("&&", "||", "!(", "! "))
 
 
 def _describe(y: Y) -> str:
@@ -307,10 +327,12 @@ class _DomainReader(_Reader):
             if not isinstance(ptype.value, str):
                 self.err(f"parameter '{pname}' of '{name}' needs a type", "write 'x: item' or 'm: 0..capacity'",
                          ptype.loc)
+                scope[pn] = None  # bound, of unknown type: no cascade of 'unbound variable'
                 continue
             if ".." in ptype.value:
                 r = self.expression(ptype, "range")
                 if r is None:
+                    scope[pn] = None
                     continue
                 t: str | E.TypeRange = self.resolver(ptype, sig, constants).type_range(r, {})
             else:
@@ -382,8 +404,9 @@ class _DomainReader(_Reader):
                 return None
             return E.Effect(parsed.kind, res.formula(target, scope), pos=parsed.pos)
         if target.name not in sig["functions"]:
-            self.err(f"unknown function '{target.name}' in numeric effect", suggest(target.name, sig["functions"]),
-                     item.offset_loc(target.pos))
+            hint = f"'{target.name}' is a predicate: '+=', '-=' and ':=' change numeric functions" \
+                if target.name in sig["predicates"] else suggest(target.name, sig["functions"])
+            self.err(f"unknown function '{target.name}' in numeric effect", hint, item.offset_loc(target.pos))
             return None
         return E.Effect(parsed.kind, res.term(target, scope), res.term(parsed.value, scope), pos=parsed.pos)
 
@@ -452,8 +475,10 @@ class _ProblemReader(_Reader):
         if scene is not None and scene.value is not None and not scene.is_map:
             self.err("the scene must be a mapping", "see docs/language.md, 'The scene'", scene.loc)
         self.finish()
+        iy = y.get("init")
+        init_loc = y.keys.get("init", iy.loc) if iy is not None else Location(self.file, 1, 1)
         return Problem(name or "unnamed", d.name, objects, numbers, frozenset(facts), values, goal,
-                       scene if scene is not None and scene.value is not None else None, self.file)
+                       scene if scene is not None and scene.value is not None else None, self.file, init_loc)
 
     def numbers(self, y: Y | None) -> dict[str, int]:
         d = self.domain
@@ -485,6 +510,15 @@ class _ProblemReader(_Reader):
             if parsed is None:
                 continue
             res = self.resolver(item, sig, objects)
+            free = E.free_vars(parsed)
+            if free:
+                self.err(f"init entries are ground: '?{sorted(free)[0]}' is a variable", "use object names",
+                         item.offset_loc(parsed.pos))
+                continue
+            if parsed.value is None and parsed.target.name in sig["functions"]:
+                self.err(f"'{E.unparse(parsed.target)}' is a numeric function: give it a value",
+                         f"e.g. '{E.unparse(parsed.target)} = 0'", item.loc)
+                continue
             if parsed.value is None:
                 atom = res.formula(parsed.target, {})
                 if not isinstance(atom, E.Atom):

@@ -116,6 +116,7 @@ class Problem:
     goal: Expr
     scene: Any = None  # raw mapping; interpreted by the scene loader
     file: str = ""
+    init_loc: Location | None = field(default=None, compare=False)  # where 'init' is, for grounding errors
 
     def objects_of(self, domain: Domain, type_name: str) -> list[str]:
         """Objects of a type (subtypes included), in declaration order."""

@@ -33,7 +33,8 @@ class Y:
     loc: Location
     style: str | None = None  # scalar style: None (plain), "'", '"', "|", ">"
     keys: dict[str, Location] = field(default_factory=dict)  # mapping key positions
-    segments: list[tuple[int, int, int]] | None = None  # block scalars: (line, column, length) per line
+    segments: list[tuple[int, int, int]] | None = None  # multi-line scalars: (line, column, length) per line
+    in_flow: bool = False  # an item of a '[...]' list
 
     @property
     def is_map(self) -> bool:
@@ -111,7 +112,10 @@ class _Converter:
         if isinstance(node, yaml.SequenceNode):
             if node.tag != "tag:yaml.org,2002:seq":
                 self._tag_error(node, loc)
-            return Y([self.convert(n) for n in node.value], loc)
+            items = [self.convert(n) for n in node.value]
+            for item in items:
+                item.in_flow = bool(node.flow_style)
+            return Y(items, loc)
         if node.tag not in _SAFE_TAGS:
             self._tag_error(node, loc)
             return Y(str(node.value), loc, node.style)
@@ -119,17 +123,47 @@ class _Converter:
             value = self._constructor.construct_object(node)
         except yaml.YAMLError:  # e.g. a malformed timestamp-like scalar
             value = str(node.value)
-        segments = self._segments(node) if node.style in ("|", ">") else None
+        if node.style in ("|", ">"):
+            segments = self._block_segments(node)
+        elif node.start_mark.line != node.end_mark.line:
+            segments = self._flow_segments(node)
+        else:
+            segments = None
         return Y(value, loc, node.style, segments=segments)
 
-    def _segments(self, node: yaml.ScalarNode) -> list[tuple[int, int, int]] | None:
-        """Where each content line of a block scalar stands in the file (1-based)."""
+    def _block_segments(self, node: yaml.ScalarNode) -> list[tuple[int, int, int]] | None:
+        """Where each content line of a '|' or '>' scalar stands in the file (1-based)."""
         first, last = node.start_mark.line + 1, min(node.end_mark.line, len(self.lines) - 1)
-        rows = [(i, self.lines[i]) for i in range(first, last + 1) if self.lines[i].strip()]
-        if not rows:
+        rows = [(i, self.lines[i]) for i in range(first, last + 1)]
+        content = [t for _, t in rows if t.strip()]
+        if not content:
             return None
-        indent = min(len(t) - len(t.lstrip(" ")) for _, t in rows)
-        return [(i + 1, indent + 1, len(t.rstrip()) - indent) for i, t in rows]
+        indent = min(len(t) - len(t.lstrip(" ")) for t in content)
+        out, started = [], False
+        for i, t in rows:
+            if t.strip():
+                started = True
+                out.append((i + 1, indent + 1, len(t.rstrip()) - indent))
+            elif node.style == "|" or not started:  # a kept (or a leading folded) blank line is one newline
+                out.append((i + 1, indent + 1, 0))
+        while out and out[-1][2] == 0:
+            out.pop()
+        return out
+
+    def _flow_segments(self, node: yaml.ScalarNode) -> list[tuple[int, int, int]] | None:
+        """A plain or quoted scalar over several lines: YAML joins the lines with one space."""
+        quote = 1 if node.style in ("'", '"') else 0
+        sl, sc, el, ec = node.start_mark.line, node.start_mark.column, node.end_mark.line, node.end_mark.column
+        if el >= len(self.lines):
+            return None
+        out = []
+        for i in range(sl, el + 1):
+            text = self.lines[i]
+            start = sc + quote if i == sl else len(text) - len(text.lstrip())
+            end = ec - quote if i == el else len(text.rstrip())
+            if end > start:
+                out.append((i + 1, start + 1, end - start))
+        return out or None
 
     def _tag_error(self, node: yaml.Node, loc: Location) -> None:
         self.errors.append(InputError(f"YAML tag '{node.tag}' is not allowed",
@@ -146,6 +180,8 @@ def read_yaml(path: str | Path) -> tuple[Y, list[InputError]]:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:
         raise InputError("no such file", "check the path", Location(file)) from None
+    except IsADirectoryError:
+        raise InputError("is a directory, not a file", "give the path of a .yaml file", Location(file)) from None
     except (OSError, UnicodeDecodeError) as e:
         raise InputError(f"cannot read file: {e.__class__.__name__}", "is it a UTF-8 text file?",
                          Location(file)) from None
@@ -162,7 +198,10 @@ def parse_yaml(text: str, file: str) -> tuple[Y, list[InputError]]:
         problem = (e.problem or "syntax error").strip()
         context = f"{e.context}" if e.context else "check the indentation and quoting"
         if "mapping values are not allowed" in problem:
-            context = "a ': ' inside a value starts a mapping: quote the expression, or write it as a '>' block"
+            context = ("a ': ' inside a value starts a mapping: quote the expression, or write it as a '>' block; "
+                       "or a key is indented more than the keys beside it")
+        elif "expected <block end>" in problem:
+            context = "check the indentation: the keys of one mapping must line up"
         if "flow" in context:
             context += "; inside [...] YAML splits at every comma and '?' starts a key: " \
                        "write one '- item' line per expression, or quote each item"

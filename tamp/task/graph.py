@@ -112,6 +112,8 @@ class _Compiled:
         self.assign_val = np.zeros((A, max(nv, 1)), np.int64)
         self.cost = np.zeros(A, np.float64)
         self.labels = [a.label for a in task.actions]
+        self.variables = [f"{v[0]}({', '.join(map(str, v[1:]))})" if len(v) > 1 else v[0] for v in task.variables]
+        self.location = Location(task.problem.file) if task.problem.file else None
         self.locations = [task.domain.actions[a.name].loc for a in task.actions]
         shapes: dict[tuple, list[tuple[int, list]]] = {}
         self.dynamic: list[tuple[int, list, list, V.Vec | None]] = []  # per action: assigns, changes, cost
@@ -271,21 +273,9 @@ def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):
         newN = np.where(c.assign_mask[ai, : c.nv], c.assign_val[ai, : c.nv], newN)
     cost = c.cost[ai].copy()
     if len(c.dynamic):
-        for a, dyn_assign, dyn_change, dyn_cost in c.dynamic:
-            sel = np.flatnonzero(ai == a)
-            if not len(sel):
-                continue
-            Wp, Np = W[si[sel]], N[si[sel]]
-            for j, f in dyn_assign:
-                newN[sel, j] = f(Wp, Np)
-            for j, f in dyn_change:
-                newN[sel, j] += f(Wp, Np)
-            if dyn_cost is not None:
-                cv = np.asarray(dyn_cost(Wp, Np), dtype=np.float64)
-                if (cv < 0).any():
-                    raise InputError(f"{c.labels[a]} has a negative cost in some state", "costs must be >= 0",
-                                     c.locations[a])
-                cost[sel] = cv
+        _apply_dynamic(c, W, N, si, ai, newN, cost)
+    if c.nv:
+        _check_range(c, newN)
     safe = np.ones(len(si), bool)
     for name, f in c.constraints:
         viol = f(newW, newN) & safe
@@ -296,3 +286,31 @@ def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):
     new = np.concatenate([newW, newN.view(np.uint64)], axis=1) if c.nv else newW
     return si[safe], new[safe], ai[safe], cost[safe]
 
+
+def _apply_dynamic(c: _Compiled, W, N, si, ai, newN, cost) -> None:
+    """Effects and costs that depend on the state, per action (they are rare)."""
+    for a, dyn_assign, dyn_change, dyn_cost in c.dynamic:
+        sel = np.flatnonzero(ai == a)
+        if not len(sel):
+            continue
+        Wp, Np = W[si[sel]], N[si[sel]]
+        for j, f in dyn_assign:
+            newN[sel, j] = f(Wp, Np)
+        for j, f in dyn_change:
+            newN[sel, j] += f(Wp, Np)
+        if dyn_cost is not None:
+            cv = np.asarray(dyn_cost(Wp, Np), dtype=np.float64)
+            if (cv < 0).any():
+                raise InputError(f"{c.labels[a]} has a negative cost in some state", "costs must be >= 0",
+                                 c.locations[a])
+            cost[sel] = cv
+
+
+def _check_range(c: _Compiled, newN: np.ndarray) -> None:
+    """Stop before numeric state leaves the range in which int64 arithmetic cannot wrap."""
+    big = np.abs(newN) > V.VALUE_LIMIT
+    if big.any():
+        row, col = np.argwhere(big)[0]
+        raise LimitExceeded(f"the numeric state variable {c.variables[col]} would reach {int(newN[row, col]):,}, "
+                            f"beyond +-{V.VALUE_LIMIT:,}", "bound it with a precondition or a constraint",
+                            c.location)

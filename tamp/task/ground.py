@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tamp.errors import InputError, LimitExceeded, Location
+from tamp.errors import InputError, LimitExceeded, Location, TampError
 from tamp.lang import expr as E
 from tamp.lang.load import static_int
 from tamp.lang.model import Action, Domain, Problem
@@ -105,6 +105,10 @@ class _Grounder:
         for key in sorted(problem.init_values, key=_sort_key):
             if key[0] in self.fluent_funcs:
                 self.variables[key] = len(self.variables)
+                if abs(problem.init_values[key]) > V.VALUE_LIMIT:
+                    raise InputError(f"the initial value of '{_fmt(key)}' is beyond +-{V.VALUE_LIMIT:,}",
+                                     "numeric state variables are limited to 32-bit integers",
+                                     problem.init_loc or Location(problem.file))
 
     # ----------------------------------------------------------- domains
     def values_of(self, t: str | E.TypeRange, where: str) -> list:
@@ -147,11 +151,12 @@ class _Grounder:
             key = (e.func, *self.ground_args(e, env))
             if e.func not in self.fluent_funcs:
                 if key not in self.p.init_values:
-                    raise InputError(f"'{_fmt(key)}' has no value", f"add '{_fmt(key)} = ...' to the problem's init")
+                    raise InputError(f"'{_fmt(key)}' has no value", f"add '{_fmt(key)} = ...' to the problem's init",
+                                     self.p.init_loc)
                 return self.p.init_values[key]
             if key not in self.variables:
                 raise InputError(f"'{_fmt(key)}' has no initial value",
-                                 f"add '{_fmt(key)} = ...' to the problem's init")
+                                 f"add '{_fmt(key)} = ...' to the problem's init", self.p.init_loc)
             return V.Value(self.variables[key])
         if isinstance(e, E.Compare):
             return V.g_cmp(e.op, self.simp(e.left, env), self.simp(e.right, env))
@@ -214,6 +219,7 @@ class _Grounder:
 
         if not ok(-1, {}):
             return
+        self.tried = 0  # the limit is per action
 
         def rec(i: int, env: dict):
             if i == len(params):
@@ -255,11 +261,11 @@ class _Grounder:
             if ga is not None:
                 actions.append(ga)
         with _located(Location(self.p.file)):
-            goal = self.simp(self.p.goal, {})
+            goal = self.fits(self.simp(self.p.goal, {}), "the goal")
         constraints = []
         for name, c in self.d.constraints.items():
             with _located(c.loc):
-                f = self.simp(c.formula, {})
+                f = self.fits(self.simp(c.formula, {}), f"the constraint '{name}'")
             constraints.append((name, f if c.mode == "forbid" else V.g_not(f)))
         init_facts = tuple(self.facts[f] for f in self.p.init_facts if f in self.facts)
         init_values = tuple(self.p.init_values[k] for k in self.variables)
@@ -268,16 +274,26 @@ class _Grounder:
         return Task(self.d, self.p, list(self.facts), list(self.variables), tuple(sorted(init_facts)),
                     init_values, actions, goal, constraints, dict(self.facts), dict(self.variables))
 
+    def fits(self, g: V.GExpr, what: str) -> V.GExpr:
+        """Refuse expressions that could overflow the graph builder's int64 arithmetic."""
+        bad = V.too_large(g)
+        if bad is not None:
+            raise InputError(f"{what} may exceed 64-bit integers",
+                             f"state values are limited to +-{V.VALUE_LIMIT:,} and constants must keep "
+                             "products below 2**62")
+        return g
+
     def ground_action(self, action: Action, env: dict, index: int) -> GroundAction | None:
         pre = self.simp(action.precondition, env)
         if pre is False:
             return None
+        args = tuple(env[p.name] for p in action.parameters)
+        label = f"{action.name}({', '.join(map(str, args))})"
+        self.fits(pre, f"the precondition of {label}")
         pos, neg, rest = V.literals(pre)
         if set(pos) & set(neg):
             return None
         add, delete, assign, change = [], [], {}, {}
-        args = tuple(env[p.name] for p in action.parameters)
-        label = f"{action.name}({', '.join(map(str, args))})"
         for eff in action.effects:
             if eff.kind in ("add", "del"):
                 key = (eff.target.pred, *self.ground_args(eff.target, env))
@@ -287,6 +303,10 @@ class _Grounder:
                 continue
             target = self.simp(eff.target, env)
             value = self.simp(eff.value, env)
+            self.fits(value, f"an effect of {label}")
+            if V._const(value) and abs(value) > V.VALUE_LIMIT:
+                raise InputError(f"an effect of {label} uses {value}, beyond +-{V.VALUE_LIMIT:,}",
+                                 "numeric state variables are limited to 32-bit integers")
             j = target.index
             term = _fmt(next(k for k, i in self.variables.items() if i == j))
             if eff.kind == "assign":
@@ -303,7 +323,7 @@ class _Grounder:
                                      "an action may assign a variable, or increase/decrease it, not both")
                 delta = value if eff.kind == "increase" else V.g_arith("neg", (value,))
                 change[j] = delta if j not in change else V.g_arith("+", (change[j], delta))
-        cost = self.simp(action.cost, env)
+        cost = self.fits(self.simp(action.cost, env), f"the cost of {label}")
         if V._const(cost) and cost < 0:
             raise InputError(f"{label} has a negative cost ({cost})", "costs must be >= 0")
         skill = None
@@ -320,7 +340,7 @@ def _located(loc: Location | None):
     """Give grounding errors the location of what was being grounded."""
     try:
         yield
-    except InputError as e:
+    except TampError as e:
         if e.location is None:
             e.location = loc
         raise

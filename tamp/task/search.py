@@ -114,7 +114,8 @@ def search(sg: StateGraph, name: str = "dijkstra", heuristic: str = "hmax",
                             f"the initial state violates the constraint(s) {', '.join(sg.init_violations)}")
     if not sg.goals:
         return SearchResult("unsolvable", [], name, hname, time.perf_counter() - t0,
-                            f"no goal state is reachable (the graph has {sg.num_states:,} safe states)")
+                            f"no goal state is reachable (the graph has {sg.num_states:,} safe "
+                            f"state{'' if sg.num_states == 1 else 's'})")
     h = HEURISTICS[hname].make(sg) if hname else None
     excluded = frozenset(excluded)
     try:

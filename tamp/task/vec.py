@@ -125,6 +125,51 @@ _ARITH: dict[str, Callable] = {
 }
 
 
+# Numeric state lives in int64 arrays. Keeping every state value within
+# +-VALUE_LIMIT and refusing, at grounding, any expression whose magnitude
+# could exceed SAFE_LIMIT under that bound makes silent wrap-around impossible.
+VALUE_LIMIT = 2**31 - 1
+SAFE_LIMIT = 2**62
+
+
+def magnitude(g: GExpr) -> int:
+    """An upper bound of ``|g|`` when every state variable is within +-VALUE_LIMIT."""
+    if isinstance(g, bool) or isinstance(g, (Fact, GNot, GAnd, GOr, GCmp)):
+        return 1
+    if _const(g):
+        return abs(int(g))
+    if isinstance(g, Value):
+        return VALUE_LIMIT
+    args = [magnitude(a) for a in g.args]
+    if g.op in ("+", "-"):
+        return sum(args)
+    if g.op == "*":
+        out = 1
+        for a in args:
+            out *= a
+        return out
+    return max(args)
+
+
+def too_large(g: GExpr) -> GExpr | None:
+    """The first sub-expression of ``g`` that might overflow 64-bit integers, if any."""
+    stack = [g]
+    while stack:
+        x = stack.pop()
+        if isinstance(x, (GArith, Value)) or _const(x) and not isinstance(x, bool):
+            if magnitude(x) > SAFE_LIMIT:
+                return x
+        if isinstance(x, GNot):
+            stack.append(x.operand)
+        elif isinstance(x, (GAnd, GOr)):
+            stack.extend(x.operands)
+        elif isinstance(x, GCmp):
+            stack.extend((x.left, x.right))
+        elif isinstance(x, GArith):
+            stack.extend(x.args)
+    return None
+
+
 def compile_vec(g: GExpr) -> Vec:
     """A numpy closure computing ``g`` on every row of a state batch."""
     if isinstance(g, bool) or _const(g):

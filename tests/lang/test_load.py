@@ -136,7 +136,7 @@ def test_flow_list_comma_pitfall_gets_a_hint():
     ("  item: [wolf, goat, cabbage]", "  itme: [wolf, goat, cabbage]", "unknown type 'itme'"),
     ("goal: at(wolf, right)", "goal: at(wolf, rigth)", "unknown name 'rigth'"),
     ("  - farmer-at(left)", "  - farmer-at(left, right)", "wrong arity"),
-    ("  - farmer-at(left)", "  - farmer-at(?b)", "unbound variable"),
+    ("  - farmer-at(left)", "  - farmer-at(?b)", "init entries are ground"),
     ("domain: river-crossing", "domain: rivers", "this problem is for domain 'rivers'"),
     ("goal: at(wolf, right)", "goals: at(wolf, right)", "unknown key 'goals'"),
 ])
@@ -229,3 +229,38 @@ def test_errors_inside_a_folded_block_point_at_the_token():
 def test_int_parameter_gets_a_range_hint():
     err = one("domain: d\npredicates: {p: [int]}\nactions:\n  a:\n    parameters: {n: int}\n    effect: p(?n)\n")
     assert "needs a range" in err.message and "0..capacity" in err.hint
+
+
+def test_deeply_nested_expressions_are_refused_cleanly():
+    err = one(RIVER.replace("precondition: farmer-at(?from) and opposite(?from, ?to)",
+                            "precondition: " + "not " * 300 + "farmer-at(?from)"))
+    assert "nested more than" in err.message
+
+
+@pytest.mark.parametrize("old,new,hint", [
+    ("      - at(?x, ?from)\n", "      - forall ?k - item: at(?k, ?from)\n", "because of the ': '"),
+    ("precondition: farmer-at(?from) and opposite(?from, ?to)", "precondition: (and (farmer-at ?from))",
+     "infix"),
+])
+def test_common_authoring_mistakes_get_specific_hints(old, new, hint):
+    errs = errors_of(RIVER.replace(old, new, 1))
+    assert any(hint in e.hint for e in errs), [e.render() for e in errs]
+
+
+def test_init_mistakes_get_init_hints():
+    errs = errors_of(NUMERIC, "problem: p\nobjects: {box: [a]}\nnumbers: {cap: 2}\ninit:\n  - n(a)\n"
+                              "  - n(?b) = 0\ngoal: n(a) = 2\n")
+    msgs = [e.message for e in errs]
+    assert any("is a numeric function: give it a value" in m for m in msgs)
+    assert any("init entries are ground" in m for m in msgs)
+
+
+def test_a_type_used_as_an_object_says_so():
+    errs = errors_of(RIVER, PROBLEM.replace("goal: at(wolf, right)", "goal: at(wolf, bank)"))
+    assert any("'bank' is a type, not an object" in e.message for e in errs)
+
+
+def test_multiline_plain_strings_are_located_on_the_right_line():
+    errs = errors_of(RIVER, PROBLEM.replace("goal: at(wolf, right)", "goal: at(wolf, right)\n  and att(goat, right)"))
+    assert len(errs) == 1
+    assert (errs[0].location.line, errs[0].location.col) == (10, 7)

@@ -247,3 +247,44 @@ def test_limit_errors_name_the_problem_file():
     with pytest.raises(LimitExceeded) as info:
         build_graph(ground(d, p), max_states=2)
     assert info.value.location.file == "problem.yaml"
+
+
+SQUARE = """\
+domain: sq
+predicates: {done: []}
+functions: {x: []}
+actions:
+  finish:
+    precondition: x * x > 0
+    effect: done
+  grow:
+    effect: x := x * 46341
+"""
+
+
+def test_numeric_state_never_wraps_around():
+    # 46341 ** 2 > 2**31: the grower must stop with a clear error, not wrap to a negative number
+    d, p = load_text(SQUARE.replace("precondition: x * x > 0", "precondition: x < 0"),
+                     "problem: p\ninit: [x = 2]\ngoal: done\n")
+    with pytest.raises(LimitExceeded, match="would reach"):
+        build_graph(ground(d, p))
+
+
+def test_large_initial_values_and_overflowing_expressions_are_refused():
+    d, p = load_text(SQUARE, "problem: p\ninit: [x = 4294967296]\ngoal: done\n")
+    with pytest.raises(InputError, match="beyond"):
+        ground(d, p)
+    d, p = load_text(SQUARE.replace("x * 46341", "x * 4611686018427387904"), "problem: p\ninit: [x = 2]\ngoal: done\n")
+    with pytest.raises(InputError, match="may exceed 64-bit"):
+        ground(d, p)
+    d, p = load_text(SQUARE.replace("x * x > 0", "x * x * x > 0"), "problem: p\ninit: [x = 2]\ngoal: done\n")
+    with pytest.raises(InputError, match="may exceed 64-bit"):
+        ground(d, p)
+
+
+def test_products_of_two_state_values_are_exact():
+    sol = solve_text(SQUARE.replace("x := x * 46341", "x := x * 2").replace("x * x > 0", "x * x > 2000000000")
+                     .replace("  grow:\n", "  grow:\n    precondition: x < 1000000\n"),
+                     "problem: p\ninit: [x = 1]\ngoal: done\n")
+    assert sol.status == "solved"
+    assert [s.action for s in sol.steps].count("grow") == 16  # 2**16 squared > 2e9 > (2**15)**2
