@@ -221,7 +221,10 @@ def build_graph(task: Task, max_states: int = DEFAULT_MAX_STATES) -> StateGraph:
         S = store.rows[lo:hi]
         u, v, k, cost = _expand(c, S, pruned)
         if len(k):
+            before = store.n
             ids = store.add_rows(v, max_states, hi)
+            if store.n // 100_000 > before // 100_000:
+                log.info("... %d states so far (%d expanded)", store.n, hi)
             us.append(u + lo)
             vs.append(ids)
             ks.append(k)
