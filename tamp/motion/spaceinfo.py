@@ -18,8 +18,7 @@ from tamp.motion.space import JointSpace
 __all__ = ["Checker", "SpaceInfo", "DEFAULT_RESOLUTION"]
 
 DEFAULT_RESOLUTION = 0.02  # rad, max-norm over joints between checked configurations
-_FIRST_CHUNK = 16  # batched checks stop at the first chunk holding a collision
-_CHUNK = 64
+_CHUNK = 64  # batched checks stop at the first chunk holding a collision
 _PROBES, _PROBE_DEN = (2, 1, 3), 4  # the middle, then the quarter points
 
 
@@ -93,27 +92,6 @@ class SpaceInfo:
         """Configurations a + (i/n) d for i in [lo, hi) (wrapped unless the checker is periodic)."""
         rows = a + (np.arange(lo, hi, dtype=float) * (1.0 / n))[:, None] * d
         return rows if self._periodic else self.space.wrap(rows)
-
-    def motion_prefix(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> tuple[float, bool]:
-        """How far along a -> b the motion stays valid: (fraction, whole motion valid).
-
-        a is assumed valid. The configurations a + (i/n)(b - a), i = 1..n, are
-        checked in order, in growing chunks; the fraction is that of the last
-        valid one. Checks count the configurations up to the first invalid.
-        """
-        a = np.asarray(a, dtype=float)
-        d = self.space.difference(a, b)
-        n = self._steps(d, resolution)
-        lo, size = 1, _FIRST_CHUNK
-        while lo <= n:
-            hi = min(n + 1, lo + size)
-            bad = self._first_invalid(self._rows(a, d, n, lo, hi))
-            if bad >= 0:
-                self.checks += bad + 1
-                return (lo + bad - 1) / n, False
-            self.checks += hi - lo
-            lo, size = hi, _CHUNK
-        return 1.0, True
 
     def check_motion(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> bool:
         """OMPL's checkMotion: every configuration along a -> b at the resolution is valid.
