@@ -19,7 +19,7 @@ __all__ = ["Checker", "SpaceInfo", "DEFAULT_RESOLUTION"]
 
 DEFAULT_RESOLUTION = 0.02  # rad, max-norm over joints between checked configurations
 _CHUNK = 64  # batched checks stop at the first chunk holding a collision
-_PROBES, _PROBE_DEN = (2, 1, 3), 4  # the middle, then the quarter points
+_PROBES, _PROBE_DEN = (2,), 4  # the middle: it catches almost all the motions that the end does not
 
 
 class Checker(Protocol):
@@ -97,8 +97,8 @@ class SpaceInfo:
         """OMPL's checkMotion: every configuration along a -> b at the resolution is valid.
 
         The end is checked first (a motion towards an invalid configuration
-        fails with one check, as in OMPL), then the middle and quarter
-        points, then the rest in batches. For a
+        fails with one check, as in OMPL), then the middle, then the rest in
+        batches. For a
         resolution finer than the planner's, both resolutions are checked; a
         checker that offers ``uncertified`` first proves stretches of the
         motion free, and only the configurations outside them are checked.
