@@ -251,14 +251,22 @@ def print_table(rows: list[dict], ratios: dict[str, float], check_us: dict[str, 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=50)
-    ap.add_argument("--json", help="write records and summary here")
-    ap.add_argument("--planners", nargs="*", default=sorted(PLANNERS))
-    ap.add_argument("--ompl-planners", nargs="*", default=["RRT", "RRTConnect", "RRTstar"])
-    ap.add_argument("--ompl-timeout", type=float, default=10.0, help="seconds per OMPL solve to first solution")
-    ap.add_argument("--ompl-rrtstar-time", type=float, default=0.5, help="fixed budget for OMPL RRTstar's final cost")
-    ap.add_argument("--no-ompl", action="store_true")
+    ap.add_argument("--runs", type=int, default=50, help="seeds 0..RUNS-1 per planner (default %(default)s)")
+    ap.add_argument("--json", metavar="FILE", help="write every run's record and the summary to FILE")
+    ap.add_argument("--planners", nargs="*", default=sorted(PLANNERS), metavar="NAME",
+                    help=f"tamp planners to run (default: all of {', '.join(sorted(PLANNERS))})")
+    ap.add_argument("--ompl-planners", nargs="*", default=["RRT", "RRTConnect", "RRTstar"], metavar="NAME",
+                    help="OMPL planners to run beside them (default: %(default)s)")
+    ap.add_argument("--ompl-timeout", type=float, default=10.0,
+                    help="seconds per OMPL solve to first solution (default %(default)s)")
+    ap.add_argument("--ompl-rrtstar-time", type=float, default=0.5,
+                    help="fixed budget for OMPL RRTstar's final cost (default %(default)s)")
+    ap.add_argument("--no-ompl", action="store_true", help="run tamp's planners only")
     ap.add_argument("--range", type=float, default=0.0, help="tamp planners' step (rad); 0 = their default")
+    ap.epilog = ("columns: time ms = median seconds to the first solution (our time includes re-checking the path "
+                 "at resolution/4); verify ms = that re-check; len raw / len = path length before / after "
+                 "shortcutting (Euclidean on the torus, rad); clips = paths that collide when re-checked at "
+                 "0.005 rad; final cost = RRT*'s cost at the end of its budget.")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
 
