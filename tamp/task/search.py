@@ -32,14 +32,11 @@ class Step:
     cost: float
 
 
-@dataclass
-class SearchResult:
-    status: str  # "solved" | "unsolvable"
-    steps: list[Step] = field(default_factory=list)
-    search: str = ""
-    heuristic: str | None = None
-    seconds: float = 0.0
-    reason: str = ""
+class Outcome:
+    """What search results and task solutions share: a status and costed steps."""
+
+    status: str
+    steps: list
 
     def __bool__(self) -> bool:
         return self.status == "solved"
@@ -47,6 +44,16 @@ class SearchResult:
     @property
     def cost(self) -> float:
         return float(sum(s.cost for s in self.steps))
+
+
+@dataclass
+class SearchResult(Outcome):
+    status: str  # "solved" | "unsolvable"
+    steps: list[Step] = field(default_factory=list)
+    search: str = ""
+    heuristic: str | None = None
+    seconds: float = 0.0
+    reason: str = ""
 
     @property
     def nodes(self) -> list[int]:

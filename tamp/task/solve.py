@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 from tamp.lang.model import Domain, Problem
 from tamp.task.graph import DEFAULT_MAX_STATES, StateGraph, build_graph
 from tamp.task.ground import DEFAULT_MAX_BINDINGS, ground
-from tamp.task.search import SearchResult, search
+from tamp.task.search import Outcome, SearchResult, search
 from tamp.task.validate import Validation, validate
 
 log = logging.getLogger(__name__)
@@ -33,20 +33,13 @@ class PlanStep:
 
 
 @dataclass
-class TaskSolution:
+class TaskSolution(Outcome):
     status: str  # "solved" | "unsolvable"
     steps: list[PlanStep]
     graph: StateGraph
     result: SearchResult
     validation: Validation | None
     seconds: dict[str, float] = field(default_factory=dict)
-
-    def __bool__(self) -> bool:
-        return self.status == "solved"
-
-    @property
-    def cost(self) -> float:
-        return float(sum(s.cost for s in self.steps))
 
     @property
     def plan(self) -> list[tuple[str, tuple]]:
