@@ -49,13 +49,17 @@ class Collider:
         fixed: Iterable[tuple[str, Box]],
         held: tuple[str, tuple[float, float], tuple[float, float, float]] | None = None,
         self_collision: bool = True,
+        ignore: Iterable[tuple[int, int]] = (),
     ) -> None:
         """Per-part constants, FCL objects and bound matrices for one state of the scene.
 
         ``fixed`` are labelled boxes that do not move (obstacles, resting
-        objects); ``held`` is (name, size, grasp pose in the end-effector frame).
+        objects); ``held`` is (name, size, grasp pose in the end-effector frame);
+        ``ignore`` lists (moving part index, fixed box index) pairs never checked
+        (links are parts 0..N-1, the held object part N).
         """
         self.arm = arm
+        self._ignore = frozenset(ignore)
         self.held = held
         self.self_collision = self_collision
         n = arm.dof
@@ -83,7 +87,10 @@ class Collider:
                     if moving[b][1] - moving[a][1] >= 2:  # skip parts on adjacent frames
                         pairs.append((a, b))
         self._moving, self._fixed, self._pairs = moving, fixed, pairs
-        self._fixed_fast = [f[1:] for f in fixed]  # without the label
+        self._fixed_for = [[f[1:] for j, f in enumerate(fixed) if (i, j) not in self._ignore]
+                           for i in range(len(moving))]  # per moving part, without the label
+        self._sat_keep = np.array([[(i, j) not in self._ignore for j in range(len(fixed))]
+                                   for i in range(len(moving))], dtype=bool).reshape(len(moving), len(fixed))
         self._request = fcl.CollisionRequest()
         self._buffers = [(np.eye(3), np.zeros(3)) for _ in moving]
         self._base = tuple(arm.base)
@@ -128,7 +135,7 @@ class Collider:
         |cos|, |sin| pairs, a pair q overlaps when |P @ A - c| <= X @ L + e in
         both of its columns 2q (x) and 2q + 1 (y).
         """
-        pairs = [(p, f) for p in range(m) for f in range(len(self._fixed))]
+        pairs = [(p, f) for p in range(m) for f in range(len(self._fixed)) if (p, f) not in self._ignore]
         q = len(pairs) + len(self._pairs)
         a = np.zeros((2 * m, 2 * q))
         c = np.zeros(2 * q)
@@ -227,7 +234,9 @@ class Collider:
         found: list[Contact] = []
         for i, pose in enumerate(poses):
             x, y, _c, _s, ex, ey = pose
-            for label, fx, fy, _fc, _fs, _fhx, _fhy, fex, fey, fobj in self._fixed:
+            for j, (label, fx, fy, _fc, _fs, _fhx, _fhy, fex, fey, fobj) in enumerate(self._fixed):
+                if (i, j) in self._ignore:
+                    continue
                 if abs(x - fx) <= ex + fex and abs(y - fy) <= ey + fey and self._collide(self._put(i, pose), fobj):
                     found.append(Contact(moving[i][0], label))
                     if stop_at_first:
@@ -270,7 +279,7 @@ class Collider:
         eps = 1e-9  # lean towards overlap; FCL decides
         for i, pose in enumerate(poses):
             px, py, pc, ps, ex, ey, hx, hy = pose
-            for fx, fy, fc, fs, fhx, fhy, fex, fey, fobj in self._fixed_fast:
+            for fx, fy, fc, fs, fhx, fhy, fex, fey, fobj in self._fixed_for[i]:
                 dx = fx - px
                 if dx > ex + fex or -dx > ex + fex:
                     continue
@@ -362,8 +371,9 @@ class Collider:
         if grow is not None:
             hx, hy = hx + grow, hy + grow
         if self._f_z.size:
-            hit |= _sat_many(center[:, :, None], part_rot[:, :, None], hx[..., None], hy[..., None],
-                             self._f_z, self._f_rot, self._f_hx, self._f_hy).reshape(k, -1).any(axis=1)
+            over = _sat_many(center[:, :, None], part_rot[:, :, None], hx[..., None], hy[..., None],
+                             self._f_z, self._f_rot, self._f_hx, self._f_hy)
+            hit |= (over & self._sat_keep).reshape(k, -1).any(axis=1)
         if self._pa.size:
             pa, pb = self._pa, self._pb
             hit |= _sat_many(center[:, pa], part_rot[:, pa], hx[..., pa], hy[..., pa],

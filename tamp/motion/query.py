@@ -54,6 +54,7 @@ def motion_query(
     pose: tuple[float, ...],
     *,
     holding: str | None = None,
+    approach: str | None = None,
     resolution: float = DEFAULT_RESOLUTION,
     seeds: int = 32,
     rng: np.random.Generator | None = None,
@@ -62,10 +63,14 @@ def motion_query(
 
     With ``holding``, that object must be held already or resting in the
     world; a resting one is picked up at ``start`` (it then moves with the
-    end effector). The world is changed in place, which is what the
-    following motions expect.
+    end effector). With ``approach``, the last link may touch that resting
+    object (the goal grasps it; see ``World.allow_contact``). The world is
+    changed in place, which is what the following motions expect, and only
+    once the pose is known to be reachable.
     """
+    goals = goal_configurations(world.arm, pose, seeds=seeds, rng=rng)
     if holding is not None and (world.held is None or world.held[0] != holding):
         world.pick(holding, start)
-    goals = goal_configurations(world.arm, pose, seeds=seeds, rng=rng)
+    if approach is not None:
+        world.allow_contact(approach)
     return MotionQuery(space_info(world, resolution), np.asarray(start, dtype=float), goals)

@@ -41,6 +41,7 @@ class World:
         self.obstacles: dict[str, Box] = {}
         self.resting: dict[str, Box] = {}
         self.held: tuple[str, tuple[float, float], tuple[float, float, float]] | None = None
+        self.allowed: set[str] = set()  # resting objects the last link may touch (grasp or release)
         items = obstacles.items() if isinstance(obstacles, Mapping) else (
             (f"obstacle{i}", b) for i, b in enumerate(obstacles)
         )
@@ -67,7 +68,27 @@ class World:
         self.resting[name] = box
         self._compile()
 
+    def allow_contact(self, name: str) -> None:
+        """Let the last link touch a resting object: the one about to be grasped or just released.
+
+        Grasping puts the end effector inside the object, so without this the
+        goal of an approach (and the start after a release) is in collision.
+        The allowance holds for whole motions: choosing approach and retreat
+        motions that do not sweep through the object is the caller's part.
+        """
+        if name not in self.resting:
+            raise InputError(f"no resting object named {name!r}", hint=f"resting: {sorted(self.resting)}")
+        self.allowed.add(name)
+        self._compile()
+
+    def forbid_contact(self, name: str) -> None:
+        """Undo ``allow_contact``."""
+        if name in self.allowed:
+            self.allowed.discard(name)
+            self._compile()
+
     def remove(self, name: str) -> Box:
+        self.allowed.discard(name)
         for table in (self.resting, self.obstacles):
             if name in table:
                 box = table.pop(name)
@@ -96,10 +117,12 @@ class World:
         """Grasp a resting object where it is, with the arm at q."""
         if name not in self.resting:
             raise InputError(f"no resting object named {name!r}", hint=f"resting: {sorted(self.resting)}")
+        if self.held is not None:
+            raise InputError(f"the arm already holds {self.held[0]!r}", hint="release it first")
         box = self.resting.pop(name)
+        self.allowed.discard(name)
         ee = self.end_effector(q)
         grasp = relative(ee, (box.center[0], box.center[1], box.angle))
-        self.held = None
         try:
             self.attach(name, box.size, grasp)
         except InputError:
@@ -115,6 +138,7 @@ class World:
         x, y, th = compose(self.end_effector(q), grasp)
         self.held = None
         self.resting[name] = Box((x, y), size, float(wrap_angles(th)))
+        self.allowed.add(name)  # the arm is still inside it; see allow_contact
         self._compile()
         return name
 
@@ -135,7 +159,9 @@ class World:
     def _compile(self) -> None:
         fixed = [(f"obstacle {name!r}", box) for name, box in self.obstacles.items()]
         fixed += [(f"object {name!r}", box) for name, box in self.resting.items()]
-        self._collider = Collider(self.arm, fixed, self.held, self.self_collision)
+        last = self.arm.dof - 1
+        ignore = [(last, len(self.obstacles) + j) for j, name in enumerate(self.resting) if name in self.allowed]
+        self._collider = Collider(self.arm, fixed, self.held, self.self_collision, ignore)
 
     def is_valid(self, q: np.ndarray) -> bool:
         """True when no part of the arm or its load touches anything."""

@@ -216,3 +216,39 @@ def test_build_world_and_query_helpers():
     assert world.held[0] == "goat" and np.array_equal(again.goals, query.goals)
     with pytest.raises(InputError):
         motion_query(world, np.zeros(2), (5.0, 0.0))  # UnreachablePose is an InputError
+
+
+def test_unreachable_query_leaves_the_world_unchanged():
+    world = build_world(ArmSpec((1.0, 1.0)), {}, {"goat": Box.square(0.5, (2.0, 0.0))})
+    with pytest.raises(InputError):
+        motion_query(world, np.zeros(2), (5.0, 0.0), holding="goat")
+    assert world.held is None and "goat" in world.resting
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_pick_carry_release_and_go_fetch_the_next(name, fine_path_ok):
+    """The report's cycle: carry one block across, release it, go back for another."""
+    rng = np.random.default_rng(3)
+    world = report_world()  # holds the goat at (2, 0)
+    world.detach()
+    world.place("goat", Box.square(0.5, (2.0, 0.0)))
+    world.place("wolf", Box.square(0.5, (-1.2, -1.2)))
+    world.allow_contact("goat")
+    carry = motion_query(world, REPORT_START, (-2.0, 0.0), holding="goat")
+    res = planner(name).plan(carry, Budget(max_iterations=20000), rng)
+    assert res, res.reason
+    assert fine_path_ok(world, res.path, carry.si.resolution / FINE_FACTOR)
+    world.release(res.path[-1])
+    assert "goat" in world.resting and world.allowed == {"goat"}
+    fetch = motion_query(world, res.path[-1], (-1.2, -1.2), approach="wolf")
+    back = planner(name).plan(fetch, Budget(max_iterations=20000), rng)
+    assert back, back.reason
+    assert fine_path_ok(world, back.path, fetch.si.resolution / FINE_FACTOR)
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_different_seeds_give_different_paths(name):
+    _world, query = report_query()
+    paths = [planner(name, shortcut=False).plan(query, Budget(max_iterations=20000), np.random.default_rng(s)).path
+             for s in (0, 1)]
+    assert not np.array_equal(paths[0], paths[1])

@@ -56,10 +56,47 @@ def test_pick_and_release_keep_the_object_where_it_is():
     box = world.resting["goat"]
     np.testing.assert_allclose(box.center, (-2.0, 0.0), atol=1e-9)
     assert world.held is None
-    # now resting at (-2, 0) it blocks the arm going there
-    assert not world.is_valid(np.array([math.pi, 0.0]))
+    # just released: the last link, still inside it, may touch it; link 0 and anything else may not
+    assert world.allowed == {"goat"}
+    assert world.is_valid(np.array([math.pi, 0.0]))
+    world.forbid_contact("goat")
+    assert not world.is_valid(np.array([math.pi, 0.0]))  # now it blocks the arm going there
+    assert "link 1 hits object 'goat'" in world.why(np.array([math.pi, 0.0]))
     with pytest.raises(InputError):
         world.place("goat", Box.square(0.5, (0, 0)))
+
+
+def test_allowed_contact_is_for_the_last_link_only():
+    arm = ArmSpec((1.0, 1.0), (0.1, 0.1))
+    world = World(arm)
+    world.place("crate", Box.square(0.5, (1.0, 0.0)))  # around the elbow and the middle of the arm
+    q = np.zeros(2)
+    assert not world.is_valid(q)
+    world.allow_contact("crate")
+    assert not world.is_valid(q) and "link 0 hits object 'crate'" in world.why(q)
+    world.remove("crate")
+    world.place("crate", Box.square(0.5, (2.0, 0.0)))  # at the tip: only link 1 touches it
+    assert not world.is_valid(q)
+    world.allow_contact("crate")
+    assert world.is_valid(q)
+    # the batched checks and the free-neighbourhood proof honour the allowance too
+    qs = np.array([[0.0, 0.0], [0.3, 0.0], [0.0, 2.0]])
+    assert [world.is_valid(r) for r in qs] == [True, True, True]
+    assert world.first_invalid(qs) == -1
+    assert not world.uncertified(qs[:1], 0.01)[0]
+    world.forbid_contact("crate")
+    assert world.first_invalid(qs) == 0
+    assert world.uncertified(qs[:1], 0.01)[0]
+
+
+def test_pick_while_holding_is_refused_and_keeps_both():
+    world = World(ArmSpec((1.0, 1.0)))
+    world.place("a", Box.square(0.2, (2.0, 0.0)))
+    world.place("b", Box.square(0.2, (-2.0, 0.0)))
+    world.pick("a", np.zeros(2))
+    with pytest.raises(InputError, match="already holds 'a'"):
+        world.pick("b", np.array([math.pi, 0.0]))
+    assert world.held[0] == "a" and "b" in world.resting
 
 
 def test_self_collision_folded_back_three_links():
