@@ -245,8 +245,9 @@ def print_table(rows: list[dict], ratios: dict[str, float], check_us: dict[str, 
                   str(r["clipping_paths"]), f(r["median_final_cost"]))
     console.print(t)
     for k, v in ratios.items():
-        console.print(f"median time to first solution, tamp {k} / OMPL {OURS_VS_OMPL[k]}: {v:.2f}"
-                      f"   (tamp without its resolution/4 path verification: {ratios_wo[k]:.2f})")
+        extra = (f"   (tamp without its resolution/4 path verification: {ratios_wo[k]:.2f})" if k in ratios_wo
+                 else "   (its first solution is timed before any verification)")
+        console.print(f"median time to first solution, tamp {k} / OMPL {OURS_VS_OMPL[k]}: {v:.2f}{extra}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -308,8 +309,11 @@ def main(argv: list[str] | None = None) -> int:
     by = {(r["library"], r["planner"]): r for r in rows}
     ratios = {ours: by[("tamp", ours)]["median_time_s"] / by[("ompl", theirs)]["median_time_s"]
               for ours, theirs in OURS_VS_OMPL.items() if ("tamp", ours) in by and ("ompl", theirs) in by}
+    # An anytime planner's first-solution time is taken before any path verification (that happens
+    # when it stops), so there is nothing to take away for it.
     ratios_wo = {ours: by[("tamp", ours)]["median_time_without_verify_s"] / by[("ompl", theirs)]["median_time_s"]
-                 for ours, theirs in OURS_VS_OMPL.items() if ("tamp", ours) in by and ("ompl", theirs) in by}
+                 for ours, theirs in OURS_VS_OMPL.items() if ("tamp", ours) in by and ("ompl", theirs) in by
+                 and not PLANNERS[ours].CAPABILITIES.anytime}
     print_table(rows, ratios, check_us, free, ratios_wo)
     if args.json:
         with open(args.json, "w") as fh:

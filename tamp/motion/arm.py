@@ -40,16 +40,16 @@ class ArmSpec:
         lengths = tuple(float(v) for v in self.lengths)
         if not lengths:
             raise InputError("an arm needs at least one link", hint="give lengths: [1.0, 1.0]")
-        if any(v <= 0 for v in lengths):
-            raise InputError(f"link lengths must be positive, got {list(lengths)}")
+        if not all(math.isfinite(v) and v > 0 for v in lengths):
+            raise InputError(f"link lengths must be positive numbers, got {list(lengths)}")
         widths = tuple(float(v) for v in self.widths) or tuple(0.1 for _ in lengths)
         if len(widths) != len(lengths):
             raise InputError(
                 f"{len(widths)} widths for {len(lengths)} links",
                 hint="give one width per link, or none for 0.1 each",
             )
-        if any(v <= 0 for v in widths):
-            raise InputError(f"link widths must be positive, got {list(widths)}")
+        if not all(math.isfinite(v) and v > 0 for v in widths):
+            raise InputError(f"link widths must be positive numbers, got {list(widths)}")
         limits = tuple(self.limits) or tuple(None for _ in lengths)
         if len(limits) != len(lengths):
             raise InputError(
@@ -62,11 +62,11 @@ class ArmSpec:
                 clean.append(None)
                 continue
             lo, hi = (float(v) for v in lim)
-            if not lo < hi:
+            if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
                 raise InputError(f"joint {i}: limits [{lo}, {hi}] are empty")
             clean.append((lo, hi))
         base = tuple(float(v) for v in self.base)
-        if len(base) != 3:
+        if len(base) != 3 or not all(math.isfinite(v) for v in base):
             raise InputError(f"the arm base is (x, y, theta), got {list(self.base)}")
         object.__setattr__(self, "lengths", lengths)
         object.__setattr__(self, "widths", widths)
@@ -172,6 +172,27 @@ def _seeds(spec: ArmSpec, n: int, rng: np.random.Generator | None) -> np.ndarray
     return (k * steps % 1.0) * TWO_PI - math.pi
 
 
+def _split_seeds(spec: ArmSpec, x: float, y: float) -> list[np.ndarray]:
+    """Exact solutions with two straight sub-chains (links :k and k:), where they exist.
+
+    They cover the edges of the reach (all straight, or folded once), where
+    the Jacobian is singular and damped least squares cannot move.
+    """
+    r = math.hypot(x, y)
+    out = []
+    for k in range(1, spec.dof):
+        l1, l2 = sum(spec.lengths[:k]), sum(spec.lengths[k:])
+        if not abs(l1 - l2) - 1e-12 <= r <= l1 + l2 + 1e-12:
+            continue
+        c2 = min(1.0, max(-1.0, (r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)))
+        for q2 in dict.fromkeys((math.acos(c2), -math.acos(c2))):
+            q = np.zeros(spec.dof)
+            q[0] = math.atan2(y, x) - math.atan2(l2 * math.sin(q2), l1 + l2 * math.cos(q2))
+            q[k] = q2
+            out.append(q)
+    return out
+
+
 def _task(spec: ArmSpec, q: np.ndarray, with_angle: bool) -> tuple[np.ndarray, np.ndarray]:
     """Task-space value (x, y[, theta]) and its Jacobian at q, in the base frame."""
     lengths = np.asarray(spec.lengths)
@@ -245,7 +266,8 @@ def ik(
         sols = _ik_two_link(spec, lx, ly)
     else:
         target = np.array([lx, ly] if theta is None else [lx, ly, theta - bth])
-        found = (_dls(spec, target, q0) for q0 in _seeds(spec, seeds, rng))
+        starts = list(_split_seeds(spec, lx, ly)) + list(_seeds(spec, seeds, rng))
+        found = (_dls(spec, target, q0) for q0 in starts)
         sols = [q for q in found if q is not None]
     limited = [q for q in (_in_limits(spec, q) for q in sols) if q is not None]
     if not limited:

@@ -42,6 +42,7 @@ class World:
         self.resting: dict[str, Box] = {}
         self.held: tuple[str, tuple[float, float], tuple[float, float, float]] | None = None
         self.allowed: set[str] = set()  # resting objects the last link may touch (grasp or release)
+        self._dof = arm.dof
         items = obstacles.items() if isinstance(obstacles, Mapping) else (
             (f"obstacle{i}", b) for i, b in enumerate(obstacles)
         )
@@ -165,6 +166,8 @@ class World:
 
     def is_valid(self, q: np.ndarray) -> bool:
         """True when no part of the arm or its load touches anything."""
+        if len(q) != self._dof:
+            raise InputError(f"a configuration of this arm has {self._dof} joints, got {len(q)}")
         return self._collider.is_valid(q)
 
     def first_invalid(self, qs: np.ndarray) -> int:

@@ -100,3 +100,18 @@ def test_bad_arm_specs_are_input_errors():
         ArmSpec((1.0, 1.0), widths=(0.1,))
     with pytest.raises(InputError):
         ik(ArmSpec((1.0, 1.0)), 1.0, 1.0, 0.5)  # orientation needs 3 links
+
+
+@pytest.mark.parametrize("lengths,q", [((1.0, 0.8, 0.6), (0.4, 0.0, 0.0)),      # fully stretched
+                                       ((2.0, 0.5, 0.5), (0.3, math.pi, 0.0)),  # folded: the smallest reach
+                                       ((1.0, 1.0, 1.0, 1.0), (-1.0, 0.0, 0.0, 0.0))])
+def test_numeric_ik_at_the_edges_of_the_reach(lengths, q):
+    arm = ArmSpec(lengths)
+    x, y, _ = end_effector(arm, np.array(q))
+    sols = ik(arm, x, y)
+    assert sols
+    for s in sols:
+        np.testing.assert_allclose(end_effector(arm, s)[:2], (x, y), atol=1e-7)
+    r = math.hypot(x, y)
+    if abs(r - sum(lengths)) < 1e-9:  # just inside the outer edge too
+        assert ik(arm, x * (1 - 1e-6), y * (1 - 1e-6))

@@ -92,9 +92,10 @@ def test_walled_in_goal_fails_within_its_iteration_budget(name):
 def test_walled_in_goal_fails_within_its_time_budget(name):
     world = walled_in_world()
     query = MotionQuery(space_info(world), REPORT_START, REPORT_GOAL)
-    res = make_planner(name).plan(query, Budget(max_seconds=0.05), np.random.default_rng(0))
-    assert res.status in (Status.TIME_BUDGET, Status.ITERATION_BUDGET)  # rrt-star may hit its own cap first
-    assert res.seconds < 1.0
+    params = {"max_iterations": 10_000_000} if name == "rrt-star" else {}  # not its own cap first
+    res = make_planner(name, **params).plan(query, Budget(max_seconds=0.05), np.random.default_rng(0))
+    assert res.status is Status.TIME_BUDGET
+    assert res.seconds < 0.5
 
 
 @pytest.mark.parametrize("name", ALL)
@@ -252,3 +253,31 @@ def test_different_seeds_give_different_paths(name):
     paths = [planner(name, shortcut=False).plan(query, Budget(max_iterations=20000), np.random.default_rng(s)).path
              for s in (0, 1)]
     assert not np.array_equal(paths[0], paths[1])
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_start_in_the_goal_set_is_solved_at_once(name):
+    _world, query = report_query()
+    q = MotionQuery(query.si, REPORT_START, np.array([REPORT_GOAL, REPORT_START]))
+    res = planner(name).plan(q, Budget(max_iterations=0), np.random.default_rng(0))
+    assert res and res.goal_index == 1 and res.length == 0.0
+    np.testing.assert_array_equal(res.path, REPORT_START[None, :])
+
+
+def test_misused_parameters_are_input_errors():
+    with pytest.raises(InputError, match="true or false"):
+        make_planner("rrt", shortcut="no")
+    with pytest.raises(InputError, match="whole number"):
+        Budget(max_iterations=2.5)
+    with pytest.raises(InputError):
+        ArmSpec((float("nan"), 1.0))
+    with pytest.raises(InputError, match="has 2 joints"):
+        report_world().is_valid(np.zeros(3))
+
+
+def test_rrt_star_says_when_its_own_cap_stopped_it():
+    query = MotionQuery(space_info(walled_in_world()), REPORT_START, REPORT_GOAL)
+    budget = Budget(max_iterations=10_000)
+    res = make_planner("rrt-star", max_iterations=50).plan(query, budget, np.random.default_rng(0))
+    assert res.status is Status.ITERATION_BUDGET and res.iterations == 50
+    assert "own max_iterations (50)" in res.reason

@@ -26,12 +26,16 @@ def test_first_contact_names_part_and_obstacle(world):
 
 def test_rotated_obstacle_is_exact():
     arm = ArmSpec((1.0,), (0.1,))
-    # a thin diamond whose axis-aligned bounds cover the link, but which does not touch it
-    diamond = Box((0.5, 0.5), (0.3, 0.3), math.pi / 4)
+    # a diamond beside the link's tip: its axis-aligned bounds overlap the link, the diamond does not
+    diamond = Box((1.15, 0.2), (0.3, 0.3), math.pi / 4)
     world = World(arm, {"d": diamond})
+    lo = np.array(diamond.center) - 0.3 / math.sqrt(2)
+    assert lo[0] < 1.0 and lo[1] < 0.05  # the bounds reach into the link's box [0, 1] x [-0.05, 0.05]
     assert world.is_valid(np.array([0.0]))
     assert world.first_invalid(np.array([[0.0]])) == -1
-    assert not world.is_valid(np.array([math.pi / 4]))
+    assert world.contacts(np.array([0.0])) == []
+    assert not world.is_valid(np.array([0.172]))  # tilted up into it
+    assert world.first_invalid(np.array([[0.0], [0.172]])) == 1
 
 
 def test_held_object_moves_with_the_end_effector():

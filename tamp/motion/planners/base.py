@@ -53,8 +53,9 @@ class Budget:
     def __init__(self, max_iterations: int | None = None, max_seconds: float | None = None) -> None:
         if max_iterations is None and max_seconds is None:
             raise InputError("a budget needs max_iterations or max_seconds", hint="e.g. Budget(max_iterations=5000)")
-        if max_iterations is not None and max_iterations < 0:
-            raise InputError(f"max_iterations must be >= 0, got {max_iterations}")
+        if max_iterations is not None and (isinstance(max_iterations, bool) or not isinstance(max_iterations, int)
+                                           or max_iterations < 0):
+            raise InputError(f"max_iterations must be a whole number >= 0, got {max_iterations!r}")
         if max_seconds is not None and max_seconds < 0:
             raise InputError(f"max_seconds must be >= 0, got {max_seconds}")
         self.max_iterations = max_iterations
@@ -164,6 +165,7 @@ class Solution:
     first_cost: float | None = None
     first_seconds: float | None = None
     verify_seconds: float = 0.0
+    reason: str = ""  # why it stopped, when the budget's own words would mislead
 
 
 COMMON_PARAMS = (
@@ -193,6 +195,8 @@ class Planner:
         for name, p in declared.items():
             v = params.get(name, p.default)
             if isinstance(p.default, bool):
+                if not isinstance(v, (bool, np.bool_)):
+                    raise InputError(f"planner {self.NAME!r}: {name} must be true or false, got {v!r}")
                 v = bool(v)
             elif isinstance(p.default, int):
                 if float(v) != int(v):
@@ -236,13 +240,18 @@ class Planner:
             whys = "; ".join(f"{np.round(g, 4).tolist()}: {si.why(g)}" for g in query.goals)
             return result(Status.INVALID_GOAL, reason=f"every goal configuration is invalid ({whys})",
                           seconds=time.perf_counter() - t0)
+        at_goal = [i for i in valid if si.distance(query.start, query.goals[i]) == 0.0]
+        if at_goal:  # nothing to plan: the one-configuration path
+            return result(Status.SOLVED, path=query.start[None, :].copy(), nodes=1, seconds=time.perf_counter() - t0,
+                          first_seconds=time.perf_counter() - t0, length_raw=0.0, length=0.0, first_cost=0.0,
+                          final_cost=0.0, goal_index=at_goal[0])
         its0 = budget.iterations
         sol = self._solve(si, query.start, query.goals[valid], budget, rng)
         seconds = time.perf_counter() - t0
         iterations = budget.iterations - its0
         if sol.status is not Status.SOLVED or sol.path is None:
             return result(sol.status, nodes=sol.nodes, iterations=iterations, seconds=seconds,
-                          reason=f"{sol.status.value} ({budget!r})")
+                          reason=sol.reason or f"{sol.status.value} ({budget!r})")
         raw = np.asarray(sol.path, dtype=float)
         length_raw = si.space.path_length(raw)
         planning_checks = si.checks - checks0
@@ -290,7 +299,10 @@ class Verifier:
 
 
 def rewire_gamma(si: SpaceInfo, factor: float = 1.1) -> float:
-    """Karaman & Frazzoli's gamma* times ``factor`` (OMPL's rewire factor), free space taken as all."""
+    """Karaman & Frazzoli's (2011) RRT* constant (2 (1 + 1/d))^(1/d) (mu / zeta_d)^(1/d), times ``factor``.
+
+    As OMPL's RRTstar: mu is the whole space's measure (free space unknown), ``factor`` its rewire factor.
+    """
     d = si.dim
     unit_ball = math.pi ** (d / 2) / math.gamma(d / 2 + 1)
-    return factor * 2.0 * (1.0 + 1.0 / d) ** (1.0 / d) * (si.space.measure / unit_ball) ** (1.0 / d)
+    return factor * (2.0 * (1.0 + 1.0 / d)) ** (1.0 / d) * (si.space.measure / unit_ball) ** (1.0 / d)

@@ -47,10 +47,12 @@ class RRTStar(Planner):
         first_cost = first_seconds = None
         own = 0
         stop: Status | None = None
+        own_cap = ""
         while True:
             stop = budget.exhausted()
             if stop is None and own >= self.params["max_iterations"]:
                 stop = Status.ITERATION_BUDGET
+                own_cap = f"rrt-star's own max_iterations ({self.params['max_iterations']}) reached without a solution"
             if stop is not None:
                 break
             budget.iterations += 1
@@ -94,7 +96,7 @@ class RRTStar(Planner):
         while True:
             best = self._best(tree, links)
             if best is None:
-                return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds)
+                return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds, reason=own_cap)
             _, node, g, edge = best
             idx = tree.path_to_root(node)
             points = [tree.q[j] for j in idx] + ([goals[g]] if edge > 0.0 else [])
