@@ -11,19 +11,24 @@ from tamp.motion import World
 from tamp.motion.scenes import report_world
 
 
-def _fine_path_ok(world: World, path: np.ndarray, resolution: float, wrap: bool = True) -> bool:
-    """Every configuration at ``resolution`` along every segment is free.
+def _fine_path_ok(world: World, path: np.ndarray, resolution: float) -> bool:
+    """Every configuration at ``resolution`` along every segment is free and inside the limits.
 
     Uses ``World.contacts`` (bounding boxes + FCL), not the planners' motion
-    validator, its batching or its certification.
+    validator, its batching or its certification. Continuous joints move the
+    short way round; bounded ones never wrap.
     """
+    continuous = np.array([lim is None for lim in world.arm.limits])
     for a, b in zip(path[:-1], path[1:]):
         d = b - a
-        if wrap:
-            d = (d + math.pi) % (2 * math.pi) - math.pi
+        d = np.where(continuous, (d + math.pi) % (2 * math.pi) - math.pi, d)
         n = max(1, math.ceil(np.max(np.abs(d)) / resolution))
         for t in np.linspace(0.0, 1.0, n + 1):
-            if world.contacts(a + t * d):
+            q = a + t * d
+            for qi, lim in zip(q, world.arm.limits):
+                if lim is not None and not lim[0] - 1e-9 <= qi <= lim[1] + 1e-9:
+                    return False
+            if world.contacts(q):
                 return False
     return True
 
