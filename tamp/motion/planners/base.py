@@ -7,6 +7,7 @@ fills in the statistics, so planners only grow trees.
 
 from __future__ import annotations
 
+import abc
 import enum
 import logging
 import math
@@ -176,7 +177,7 @@ COMMON_PARAMS = (
 )
 
 
-class Planner:
+class Planner(abc.ABC):
     """Base of every planner. Subclasses set NAME, PARAMS, CAPABILITIES and ``_solve``."""
 
     NAME: ClassVar[str] = ""
@@ -273,9 +274,10 @@ class Planner:
         res.checks, res.smooth_checks = planning_checks, smooth_checks
         return res
 
+    @abc.abstractmethod
     def _solve(self, si: SpaceInfo, start: np.ndarray, goals: np.ndarray, budget: Budget,
                rng: np.random.Generator) -> Solution:
-        raise NotImplementedError
+        """Grow trees until a path is found or the budget runs out."""
 
 
 def fine_resolution(si: SpaceInfo) -> float:
