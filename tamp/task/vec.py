@@ -171,39 +171,20 @@ def too_large(g: GExpr) -> GExpr | None:
 
 
 def compile_vec(g: GExpr) -> Vec:
-    """A numpy closure computing ``g`` on every row of a state batch."""
-    if isinstance(g, bool) or _const(g):
-        const = g
-        return lambda W, N: np.full(W.shape[0], const)
-    if isinstance(g, Fact):
-        word, bit = divmod(g.index, 64)
-        mask = np.uint64(1 << bit)
+    """A numpy closure computing ``g`` on every row of a state batch (one expression's template)."""
+    key, leaves = template(g)
+    fn = compile_template(key)
+    getters = [_leaf_getter(kind, v) for kind, v in leaves]
+    return lambda W, N: np.broadcast_to(fn([get(W, N) for get in getters]), (W.shape[0],))
+
+
+def _leaf_getter(kind: str, v: int) -> Vec:
+    if kind == "f":
+        word, mask = v // 64, np.uint64(1 << (v % 64))
         return lambda W, N: (W[:, word] & mask) != 0
-    if isinstance(g, Value):
-        j = g.index
-        return lambda W, N: N[:, j]
-    if isinstance(g, GNot):
-        f = compile_vec(g.operand)
-        return lambda W, N: ~f(W, N)
-    if isinstance(g, (GAnd, GOr)):
-        fs = [compile_vec(o) for o in g.operands]
-        op = np.logical_and if isinstance(g, GAnd) else np.logical_or
-        return lambda W, N: reduce(op, (f(W, N) for f in fs))
-    if isinstance(g, GCmp):
-        a, b, op = compile_vec(g.left), compile_vec(g.right), CMP_OPS[g.op]
-        return lambda W, N: op(a(W, N), b(W, N))
-    if isinstance(g, GArith):
-        fs = [compile_vec(x) for x in g.args]
-        if g.op == "neg":
-            return lambda W, N: -fs[0](W, N)
-        if g.op == "abs":
-            return lambda W, N: np.abs(fs[0](W, N))
-        if g.op in ("max", "min"):
-            red = np.maximum if g.op == "max" else np.minimum
-            return lambda W, N: reduce(red, (f(W, N) for f in fs))
-        binop = _ARITH[g.op]
-        return lambda W, N: reduce(binop, (f(W, N) for f in fs))
-    raise TypeError(f"cannot compile {g!r}")  # pragma: no cover - grounding emits only the above
+    if kind == "v":
+        return lambda W, N: N[:, v]
+    return lambda W, N: v
 
 
 def literals(g: GExpr) -> tuple[list[int], list[int], GExpr]:
