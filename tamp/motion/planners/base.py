@@ -23,7 +23,7 @@ from tamp.motion.spaceinfo import SpaceInfo
 
 __all__ = [
     "Budget", "Capabilities", "MotionQuery", "MotionResult", "Param", "Planner", "Solution", "Status",
-    "FINE_FACTOR", "Verifier",
+    "FINE_FACTOR", "Verifier", "biased_sample",
 ]
 
 log = logging.getLogger(__name__)
@@ -278,6 +278,13 @@ class Planner(abc.ABC):
     def _solve(self, si: SpaceInfo, start: np.ndarray, goals: np.ndarray, budget: Budget,
                rng: np.random.Generator) -> Solution:
         """Grow trees until a path is found or the budget runs out."""
+
+
+def biased_sample(si: SpaceInfo, goals: np.ndarray, bias: float, rng: np.random.Generator) -> np.ndarray:
+    """A goal configuration with probability ``bias``, else a uniform sample (the report's goal bias)."""
+    if bias > 0.0 and rng.random() < bias:
+        return goals[int(rng.integers(len(goals)))]
+    return si.sample(rng)
 
 
 def fine_resolution(si: SpaceInfo) -> float:

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from tamp.motion.planners.base import Budget, Capabilities, Param, Planner, Solution, Status, Verifier
+from tamp.motion.planners.base import (
+    Budget, Capabilities, Param, Planner, Solution, Status, Verifier, biased_sample,
+)
 from tamp.motion.planners.tree import Tree
 from tamp.motion.spaceinfo import SpaceInfo
 
@@ -30,10 +32,7 @@ class RRT(Planner):
         tree.add(start)
         while (stop := budget.exhausted()) is None:
             budget.iterations += 1
-            if bias > 0.0 and rng.random() < bias:
-                target = goals[int(rng.integers(len(goals)))]
-            else:
-                target = si.sample(rng)
+            target = biased_sample(si, goals, bias, rng)
             near = tree.nearest(target)
             q_new, _, ok = si.extend(tree.q[near], target, step)
             if not ok:

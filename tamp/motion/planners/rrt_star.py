@@ -14,7 +14,7 @@ import time
 import numpy as np
 
 from tamp.motion.planners.base import (
-    Budget, Capabilities, Param, Planner, Solution, Status, Verifier, rewire_gamma,
+    Budget, Capabilities, Param, Planner, Solution, Status, Verifier, biased_sample, rewire_gamma,
 )
 from tamp.motion.planners.tree import Tree
 from tamp.motion.spaceinfo import SpaceInfo
@@ -57,10 +57,7 @@ class RRTStar(Planner):
                 break
             budget.iterations += 1
             own += 1
-            if bias > 0.0 and rng.random() < bias:
-                target = goals[int(rng.integers(len(goals)))]
-            else:
-                target = si.sample(rng)
+            target = biased_sample(si, goals, bias, rng)
             nearest = tree.nearest(target)
             q_new, _, ok = si.extend(tree.q[nearest], target, step)
             if not ok:
