@@ -24,7 +24,7 @@ import numpy as np
 
 from tamp.errors import InputError, LimitExceeded, Location
 from tamp.task import vec as V
-from tamp.task.ground import GroundAction, Task
+from tamp.task.ground import GroundAction, Task, fmt_atom
 
 log = logging.getLogger(__name__)
 
@@ -112,7 +112,7 @@ class _Compiled:
         self.assign_val = np.zeros((A, max(nv, 1)), np.int64)
         self.cost = np.zeros(A, np.float64)
         self.labels = [a.label for a in task.actions]
-        self.variables = [f"{v[0]}({', '.join(map(str, v[1:]))})" if len(v) > 1 else v[0] for v in task.variables]
+        self.variables = [fmt_atom(v) for v in task.variables]
         self.location = Location(task.problem.file) if task.problem.file else None
         self.locations = [task.domain.actions[a.name].loc for a in task.actions]
         shapes: dict[tuple, list[tuple[int, list]]] = {}
@@ -128,18 +128,18 @@ class _Compiled:
                 shapes.setdefault(key, []).append((i, leaves))
             dyn_assign, dyn_change = [], []
             for j, val in a.assign:
-                if V._const(val):
+                if V.is_const(val):
                     self.assign_mask[i, j] = True
                     self.assign_val[i, j] = val
                 else:
                     dyn_assign.append((j, V.compile_vec(val)))
             for j, val in a.change:
-                if V._const(val):
+                if V.is_const(val):
                     self.delta[i, j] = val
                 else:
                     dyn_change.append((j, V.compile_vec(val)))
             dyn_cost = None
-            if V._const(a.cost):
+            if V.is_const(a.cost):
                 self.cost[i] = a.cost
             else:
                 dyn_cost = V.compile_vec(a.cost)

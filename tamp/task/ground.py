@@ -47,7 +47,7 @@ class GroundAction:
 
     @property
     def static_cost(self) -> float | None:
-        return float(self.cost) if V._const(self.cost) else None
+        return float(self.cost) if V.is_const(self.cost) else None
 
 
 @dataclass
@@ -73,12 +73,13 @@ class Task:
     def describe(self, words: np.ndarray, values: np.ndarray) -> str:
         """A state in readable form: the true fluent facts, then the numeric values."""
         true = [self.facts[i] for i in range(len(self.facts)) if int(words[i // 64]) >> (i % 64) & 1]
-        parts = [_fmt(f) for f in sorted(true, key=_sort_key)]
-        parts += [f"{_fmt(v)}={int(values[j])}" for j, v in enumerate(self.variables)]
+        parts = [fmt_atom(f) for f in sorted(true, key=_sort_key)]
+        parts += [f"{fmt_atom(v)}={int(values[j])}" for j, v in enumerate(self.variables)]
         return ", ".join(parts) if parts else "(empty)"
 
 
-def _fmt(atom: tuple) -> str:
+def fmt_atom(atom: tuple) -> str:
+    """at(wolf, left) for ('at', 'wolf', 'left'); a 0-ary atom is its bare name."""
     return f"{atom[0]}({', '.join(str(a) for a in atom[1:])})" if len(atom) > 1 else str(atom[0])
 
 
@@ -106,7 +107,7 @@ class _Grounder:
             if key[0] in self.fluent_funcs:
                 self.variables[key] = len(self.variables)
                 if abs(problem.init_values[key]) > V.VALUE_LIMIT:
-                    raise InputError(f"the initial value of '{_fmt(key)}' is beyond +-{V.VALUE_LIMIT:,}",
+                    raise InputError(f"the initial value of '{fmt_atom(key)}' is beyond +-{V.VALUE_LIMIT:,}",
                                      "numeric state variables are limited to 32-bit integers",
                                      problem.init_loc or Location(problem.file))
 
@@ -151,12 +152,12 @@ class _Grounder:
             key = (e.func, *self.ground_args(e, env))
             if e.func not in self.fluent_funcs:
                 if key not in self.p.init_values:
-                    raise InputError(f"'{_fmt(key)}' has no value", f"add '{_fmt(key)} = ...' to the problem's init",
+                    raise InputError(f"'{fmt_atom(key)}' has no value", f"add '{fmt_atom(key)} = ...' to the problem's init",
                                      self.p.init_loc)
                 return self.p.init_values[key]
             if key not in self.variables:
-                raise InputError(f"'{_fmt(key)}' has no initial value",
-                                 f"add '{_fmt(key)} = ...' to the problem's init", self.p.init_loc)
+                raise InputError(f"'{fmt_atom(key)}' has no initial value",
+                                 f"add '{fmt_atom(key)} = ...' to the problem's init", self.p.init_loc)
             return V.Value(self.variables[key])
         if isinstance(e, E.Compare):
             return V.g_cmp(e.op, self.simp(e.left, env), self.simp(e.right, env))
@@ -194,7 +195,7 @@ class _Grounder:
         out = []
         for a in e.args:
             v = self.simp(a, env)
-            if not V._const(v):
+            if not V.is_const(v):
                 raise InputError(f"the argument '{E.unparse(a)}' of '{E.unparse(e)}' depends on the state",
                                  "arguments must be objects, parameters or constant numbers")
             out.append(v)
@@ -304,11 +305,11 @@ class _Grounder:
             target = self.simp(eff.target, env)
             value = self.simp(eff.value, env)
             self.fits(value, f"an effect of {label}")
-            if V._const(value) and abs(value) > V.VALUE_LIMIT:
+            if V.is_const(value) and abs(value) > V.VALUE_LIMIT:
                 raise InputError(f"an effect of {label} uses {value}, beyond +-{V.VALUE_LIMIT:,}",
                                  "numeric state variables are limited to 32-bit integers")
             j = target.index
-            term = _fmt(next(k for k, i in self.variables.items() if i == j))
+            term = fmt_atom(next(k for k, i in self.variables.items() if i == j))
             if eff.kind == "assign":
                 if j in assign:
                     raise InputError(f"{label} assigns '{term}' twice",
@@ -324,7 +325,7 @@ class _Grounder:
                 delta = value if eff.kind == "increase" else V.g_arith("neg", (value,))
                 change[j] = delta if j not in change else V.g_arith("+", (change[j], delta))
         cost = self.fits(self.simp(action.cost, env), f"the cost of {label}")
-        if V._const(cost) and cost < 0:
+        if V.is_const(cost) and cost < 0:
             raise InputError(f"{label} has a negative cost ({cost})", "costs must be >= 0")
         skill = None
         if action.skill is not None:
@@ -357,7 +358,7 @@ _UNKNOWN = _Unknown()
 
 
 def _const_expr(v) -> E.Expr:
-    if V._const(v) and isinstance(v, int):
+    if V.is_const(v) and isinstance(v, int):
         return E.Int(v)
     raise InputError("a quantifier range depends on the state", "range bounds must be constant")
 

@@ -104,18 +104,18 @@ def g_or(parts) -> GExpr:
 
 
 def g_cmp(op: str, a: GExpr, b: GExpr) -> GExpr:
-    if _const(a) and _const(b):
+    if is_const(a) and is_const(b):
         return bool(CMP_OPS[op](a, b))
     return GCmp(op, a, b)
 
 
 def g_arith(op: str, args: tuple) -> GExpr:
-    if all(_const(a) for a in args):
+    if all(is_const(a) for a in args):
         return _ARITH[op](*args)
     return GArith(op, tuple(args))
 
 
-def _const(a) -> bool:
+def is_const(a) -> bool:
     return isinstance(a, (int, str)) and not isinstance(a, bool)
 
 
@@ -136,7 +136,7 @@ def magnitude(g: GExpr) -> int:
     """An upper bound of ``|g|`` when every state variable is within +-VALUE_LIMIT."""
     if isinstance(g, bool) or isinstance(g, (Fact, GNot, GAnd, GOr, GCmp)):
         return 1
-    if _const(g):
+    if is_const(g):
         return abs(int(g))
     if isinstance(g, Value):
         return VALUE_LIMIT
@@ -156,7 +156,7 @@ def too_large(g: GExpr) -> GExpr | None:
     stack = [g]
     while stack:
         x = stack.pop()
-        if isinstance(x, (GArith, Value)) or _const(x) and not isinstance(x, bool):
+        if isinstance(x, (GArith, Value)) or is_const(x) and not isinstance(x, bool):
             if magnitude(x) > SAFE_LIMIT:
                 return x
         if isinstance(x, GNot):
@@ -223,7 +223,7 @@ def template(g: GExpr) -> tuple[tuple, list[tuple[str, int]]]:
     def walk(x) -> tuple:
         if isinstance(x, bool):
             return ("bool", x)
-        if _const(x):
+        if is_const(x):
             leaves.append(("c", int(x)))
             return ("c",)
         if isinstance(x, Fact):
