@@ -130,7 +130,7 @@ def _cmd_run(args) -> int:
 def _solution_json(dname: str, pname: str, sol: TaskSolution, args) -> dict:
     sg = sol.graph
     out = {
-        "status": sol.status,
+        "status": sol.status.value,
         "domain": dname,
         "problem": pname,
         "search": sol.result.search,
@@ -141,7 +141,7 @@ def _solution_json(dname: str, pname: str, sol: TaskSolution, args) -> dict:
         "edges": sg.num_edges,
         "goal_states": len(sg.goals),
         "pruned_transitions": dict(sg.pruned),
-        "trace": [sg.describe(n) for n in sol.result.nodes],
+        "trace": [sg.describe(n) for n in sol.result.states],
         "seconds": {k: round(v, 6) for k, v in sol.seconds.items()},
     }
     if not sol:

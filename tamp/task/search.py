@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import networkx as nx
 
 from tamp.errors import InputError
+from tamp.outcome import Status
 from tamp.task.graph import GOAL, StateGraph
 from tamp.task.heuristics import HEURISTICS
 
@@ -24,22 +25,27 @@ Edge = tuple[int, int, int]
 
 @dataclass(frozen=True)
 class Step:
-    """One plan step: the edge taken and its grounded action."""
+    """One plan step: the edge taken, keyed by its grounded action's index."""
 
     source: int
     target: int
-    action: int
+    index: int  # of the grounded action: ``StateGraph.action(index)``
     cost: float
+
+    @property
+    def edge(self) -> Edge:
+        """What to exclude to hide this step from later searches."""
+        return (self.source, self.target, self.index)
 
 
 class Outcome:
     """What search results and task solutions share: a status and costed steps."""
 
-    status: str
+    status: Status
     steps: list
 
     def __bool__(self) -> bool:
-        return self.status == "solved"
+        return bool(self.status)
 
     @property
     def cost(self) -> float:
@@ -48,7 +54,7 @@ class Outcome:
 
 @dataclass
 class SearchResult(Outcome):
-    status: str  # "solved" | "unsolvable"
+    status: Status  # SOLVED or UNSOLVABLE
     steps: list[Step] = field(default_factory=list)
     search: str = ""
     heuristic: str | None = None
@@ -56,7 +62,8 @@ class SearchResult(Outcome):
     reason: str = ""
 
     @property
-    def nodes(self) -> list[int]:
+    def states(self) -> list[int]:
+        """The states the plan visits, the initial one first."""
         return ([self.steps[0].source] if self.steps else []) + [s.target for s in self.steps]
 
 
@@ -107,8 +114,12 @@ SEARCHES: dict[str, SearchSpec] = {
 
 
 def search(sg: StateGraph, name: str = "dijkstra", heuristic: str = "hmax",
-           excluded: Collection[Edge] = frozenset()) -> SearchResult:
-    """Find a plan from the initial state to a goal state."""
+           excluded: Collection[Edge] = frozenset(), heuristics: dict | None = None) -> SearchResult:
+    """Find a plan from the initial state to a goal state.
+
+    ``heuristics`` caches built heuristics by name across calls on the same
+    graph (refinement searches again and again).
+    """
     if name not in SEARCHES:
         raise InputError(f"unknown search '{name}'", f"choose one of: {', '.join(SEARCHES)}")
     spec = SEARCHES[name]
@@ -117,22 +128,29 @@ def search(sg: StateGraph, name: str = "dijkstra", heuristic: str = "hmax",
         raise InputError(f"unknown heuristic '{hname}'", f"choose one of: {', '.join(HEURISTICS)}")
     t0 = time.perf_counter()
     if sg.init_violations:
-        return SearchResult("unsolvable", [], name, hname, 0.0,
+        return SearchResult(Status.UNSOLVABLE, [], name, hname, 0.0,
                             f"the initial state violates the constraint(s) {', '.join(sg.init_violations)}")
     if not sg.goals:
-        return SearchResult("unsolvable", [], name, hname, time.perf_counter() - t0,
+        return SearchResult(Status.UNSOLVABLE, [], name, hname, time.perf_counter() - t0,
                             f"no goal state is reachable (the graph has {sg.num_states:,} safe "
                             f"state{'' if sg.num_states == 1 else 's'})")
-    h = HEURISTICS[hname].make(sg) if hname else None
+    h = None
+    if hname:
+        if heuristics is None or hname not in heuristics:
+            h = HEURISTICS[hname].make(sg)
+            if heuristics is not None:
+                heuristics[hname] = h
+        else:
+            h = heuristics[hname]
     excluded = frozenset(excluded)
     try:
         path = spec.run(sg, excluded, h)
     except nx.NetworkXNoPath:
-        return SearchResult("unsolvable", [], name, hname, time.perf_counter() - t0,
+        return SearchResult(Status.UNSOLVABLE, [], name, hname, time.perf_counter() - t0,
                             "every path to a goal state uses an excluded edge")
     steps = []
     for u, v in zip(path[:-2], path[1:-1]):  # the last edge goes to the sink
         keys = sorted((attr["cost"], k) for k, attr in sg.graph[u][v].items() if (u, v, k) not in excluded)
         cost, k = keys[0]
         steps.append(Step(u, v, k, cost))
-    return SearchResult("solved", steps, name, hname, time.perf_counter() - t0)
+    return SearchResult(Status.SOLVED, steps, name, hname, time.perf_counter() - t0)

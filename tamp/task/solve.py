@@ -1,15 +1,23 @@
-"""The task-level pipeline: ground, build the graph, search, validate."""
+"""The task-level pipeline: ground, build the graph, search, validate.
+
+``TaskPlanner`` grounds and builds the graph once and searches as often as a
+caller needs, each time with other edges hidden: that is what refinement
+does when a step cannot be turned into motion. ``solve_task`` is the one-shot
+form the task-only commands use.
+"""
 
 from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Collection
 from dataclasses import dataclass, field
 
 from tamp.lang.model import Domain, Problem
+from tamp.outcome import Status
 from tamp.task.graph import DEFAULT_MAX_STATES, StateGraph, build_graph
 from tamp.task.ground import DEFAULT_MAX_BINDINGS, ground
-from tamp.task.search import Outcome, SearchResult, search
+from tamp.task.search import Edge, Outcome, SearchResult, search
 from tamp.task.validate import Validation, validate
 
 log = logging.getLogger(__name__)
@@ -21,6 +29,9 @@ class ValidationFailed(RuntimeError):
 
 @dataclass(frozen=True)
 class PlanStep:
+    """One step of a task plan: the grounded action (by index and by name) and its edge."""
+
+    index: int  # the grounded action: ``StateGraph.action(index)``
     action: str
     args: tuple
     cost: float
@@ -31,10 +42,14 @@ class PlanStep:
     def label(self) -> str:
         return f"{self.action}({', '.join(map(str, self.args))})"
 
+    @property
+    def edge(self) -> Edge:
+        return (self.source, self.target, self.index)
+
 
 @dataclass
 class TaskSolution(Outcome):
-    status: str  # "solved" | "unsolvable"
+    status: Status  # SOLVED or UNSOLVABLE
     steps: list[PlanStep]
     graph: StateGraph
     result: SearchResult
@@ -49,8 +64,8 @@ class TaskSolution(Outcome):
 def plan_steps(sg: StateGraph, result: SearchResult) -> list[PlanStep]:
     out = []
     for s in result.steps:
-        a = sg.action(s.action)
-        out.append(PlanStep(a.name, a.args, s.cost, s.source, s.target))
+        a = sg.action(s.index)
+        out.append(PlanStep(s.index, a.name, a.args, s.cost, s.source, s.target))
     return out
 
 
@@ -62,18 +77,35 @@ def check(domain: Domain, problem: Problem, steps: list[PlanStep]) -> Validation
     return v
 
 
+class TaskPlanner:
+    """A grounded task and its state graph, searched again with edges hidden."""
+
+    def __init__(self, domain: Domain, problem: Problem, search_name: str = "dijkstra", heuristic: str = "hmax",
+                 max_states: int = DEFAULT_MAX_STATES, max_bindings: int = DEFAULT_MAX_BINDINGS) -> None:
+        self.domain, self.problem = domain, problem
+        self.search_name, self.heuristic = search_name, heuristic
+        t0 = time.perf_counter()
+        self.task = ground(domain, problem, max_bindings)
+        t1 = time.perf_counter()
+        self.graph = build_graph(self.task, max_states)
+        t2 = time.perf_counter()
+        self.seconds = {"ground": t1 - t0, "graph": t2 - t1}
+        self._heuristics: dict = {}  # built once, reused by every search
+
+    def plan(self, excluded: Collection[Edge] = frozenset()) -> TaskSolution:
+        """A plan that uses none of the ``excluded`` edges, validated independently."""
+        t0 = time.perf_counter()
+        result = search(self.graph, self.search_name, self.heuristic, excluded, self._heuristics)
+        t1 = time.perf_counter()
+        steps = plan_steps(self.graph, result) if result else []
+        validation = check(self.domain, self.problem, steps) if result else None
+        t2 = time.perf_counter()
+        seconds = {**self.seconds, "search": t1 - t0, "validate": t2 - t1}
+        log.info("%s: %s, cost %g, %d states, %d edges hidden", self.search_name, result.status.value, result.cost,
+                 self.graph.num_states, len(excluded))
+        return TaskSolution(result.status, steps, self.graph, result, validation, seconds)
+
+
 def solve_task(domain: Domain, problem: Problem, search_name: str = "dijkstra", heuristic: str = "hmax",
                max_states: int = DEFAULT_MAX_STATES, max_bindings: int = DEFAULT_MAX_BINDINGS) -> TaskSolution:
-    t0 = time.perf_counter()
-    task = ground(domain, problem, max_bindings)
-    t1 = time.perf_counter()
-    sg = build_graph(task, max_states)
-    t2 = time.perf_counter()
-    result = search(sg, search_name, heuristic)
-    t3 = time.perf_counter()
-    steps = plan_steps(sg, result) if result else []
-    validation = check(domain, problem, steps) if result else None
-    t4 = time.perf_counter()
-    seconds = {"ground": t1 - t0, "graph": t2 - t1, "search": t3 - t2, "validate": t4 - t3}
-    log.info("%s: %s, cost %g, %d states", search_name, result.status, result.cost, sg.num_states)
-    return TaskSolution(result.status, steps, sg, result, validation, seconds)
+    return TaskPlanner(domain, problem, search_name, heuristic, max_states, max_bindings).plan()

@@ -37,15 +37,14 @@ def test_excluding_an_edge_forces_another_plan(bridge):
     d, p, sg = bridge
     first = search(sg, "dijkstra")
     e = first.steps[0]
-    second = search(sg, "dijkstra", excluded={(e.source, e.target, e.action)})
+    second = search(sg, "dijkstra", excluded={e.edge})
     assert second and second.cost >= first.cost
     assert valid(d, p, sg, first) and valid(d, p, sg, second)
-    assert (second.steps[0].source, second.steps[0].target, second.steps[0].action) != \
-        (e.source, e.target, e.action)
+    assert second.steps[0].edge != e.edge
     for name in SEARCHES:  # every search honours exclusions
-        r = search(sg, name, "hmax", excluded={(e.source, e.target, e.action)})
+        r = search(sg, name, "hmax", excluded={e.edge})
         assert valid(d, p, sg, r)
-        assert all((s.source, s.target, s.action) != (e.source, e.target, e.action) for s in r.steps)
+        assert all(s.edge != e.edge for s in r.steps)
 
 
 def test_excluding_every_first_step_makes_it_unsolvable(bridge):

@@ -8,7 +8,6 @@ fills in the statistics, so planners only grow trees.
 from __future__ import annotations
 
 import abc
-import enum
 import logging
 import math
 import time
@@ -18,6 +17,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from tamp.errors import InputError
+from tamp.outcome import Status
 from tamp.motion.smooth import shortcut
 from tamp.motion.spaceinfo import SpaceInfo
 
@@ -29,19 +29,6 @@ __all__ = [
 log = logging.getLogger(__name__)
 
 FINE_FACTOR = 4  # returned paths are verified at resolution / FINE_FACTOR
-
-
-class Status(enum.Enum):
-    """Why a planner stopped. Only SOLVED is a success."""
-
-    SOLVED = "solved"
-    ITERATION_BUDGET = "iteration budget exhausted"
-    TIME_BUDGET = "time budget exhausted"
-    INVALID_START = "start configuration invalid"
-    INVALID_GOAL = "no valid goal configuration"
-
-    def __bool__(self) -> bool:
-        return self is Status.SOLVED
 
 
 class Budget:
