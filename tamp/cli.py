@@ -1,8 +1,9 @@
-"""The ``tamp`` command: run, validate, graph.
+"""The ``tamp`` command: run, check, validate, graph.
 
-Exit codes: 0 solved / valid, 1 unsolvable, 2 bad input or a limit hit
-(one ``tamp: error: FILE:LINE:COL: message (hint)`` line per error on stderr,
-never a traceback).
+Exit codes: 0 solved / valid, 1 unsolvable or not refinable (or, for
+``check``, a violation), 2 bad input or a limit hit (one
+``tamp: error: FILE:LINE:COL: message (hint)`` line per error on stderr,
+never a traceback), 3 an internal error, 130 interrupted.
 """
 
 from __future__ import annotations
@@ -21,17 +22,25 @@ from tamp.task.graph import DEFAULT_MAX_STATES
 from tamp.task.ground import DEFAULT_MAX_BINDINGS
 from tamp.task.heuristics import HEURISTICS
 from tamp.task.search import SEARCHES
+from tamp.motion.planners import PLANNERS as PLANNER_NAMES
 from tamp.task.solve import TaskSolution, ValidationFailed, solve_task
+
+
+class CheckFailed(RuntimeError):
+    """A refined solution failed the independent checker: a bug in tamp."""
 
 EPILOG = """\
 examples:
   tamp run domains/river.yaml problems/default.yaml
+  tamp run domains/river.yaml problems/default.yaml --planner rrt-star --seed 3 --out river.json
+  tamp check domains/river.yaml problems/default.yaml river.json
   tamp run domains/hanoi.yaml problems/hanoi-4.yaml --search astar --heuristic hmax --json
   tamp validate domains/missionaries.yaml problems/missionaries-3-3.yaml
   tamp graph domains/river.yaml problems/default.yaml --format dot -o river.dot
 
-exit codes: 0 solved or valid, 1 no plan exists, 2 bad input or a limit was hit,
-3 an internal error (a plan failed the independent validator: please report it).
+exit codes: 0 solved or valid, 1 no plan exists or none could be refined into motions,
+2 bad input or a limit was hit, 3 an internal error (a plan failed the independent
+validator or checker: please report it), 130 interrupted.
 The language is documented in docs/language.md."""
 
 
@@ -59,9 +68,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="solve a problem and print the plan", parents=[common],
                          description="Solve PROBLEM in DOMAIN: print the numbered plan, the state after each "
-                                     "step and the total cost.",
-                         epilog="exit codes: 0 solved, 1 no plan exists, 2 bad input or a limit was hit, "
-                                "3 internal error.",
+                                     "step and the total cost. With a scene in the problem, refine every step "
+                                     "into arm motions (backtracking to other task plans when geometry says "
+                                     "no), check the trajectory independently and print one line per motion.",
+                         epilog="exit codes: 0 solved, 1 no plan exists or none could be refined into motions, "
+                                "2 bad input or a limit was hit, 3 internal error, 130 interrupted.",
                          formatter_class=argparse.RawDescriptionHelpFormatter)
     _files(run)
     run.add_argument("--search", default="dijkstra", choices=list(SEARCHES),
@@ -72,7 +83,24 @@ def build_parser() -> argparse.ArgumentParser:
                          f"{h.name}: {h.description}{'' if h.admissible else ' (not admissible)'}"
                          for h in HEURISTICS.values()) + " (default: hmax)")
     run.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of text")
+    run.add_argument("--planner", choices=list(PLANNER_NAMES), default=None,
+                     help="motion planner, overriding the scene's (default: the scene's, else rrt-connect)")
+    run.add_argument("--seed", type=_seed, default=None, metavar="N",
+                     help="seed of every motion's generator, overriding the scene's (default: the scene's, else 0)")
+    run.add_argument("--task-only", action="store_true", help="plan at the task level only, even with a scene")
+    run.add_argument("--out", metavar="FILE",
+                     help="write the whole solution (task plan, motions, scene edits) as JSON, for 'tamp check'")
     _max_states(run)
+
+    chk = sub.add_parser("check", help="check a saved solution independently", parents=[common],
+                         description="Check SOLUTION (written by 'tamp run --out') against DOMAIN and PROBLEM: "
+                                     "the task plan with the task validator; the trajectory continuous from the "
+                                     "start, inside the joint limits and, re-sampled at a quarter of the planner's "
+                                     "resolution, collision-free with every object where the plan put it (with "
+                                     "geometry of its own, not the planner's).",
+                         epilog="exit codes: 0 valid, 1 a violation (the first one is named), 2 bad input.")
+    _files(chk)
+    chk.add_argument("solution", metavar="SOLUTION", help="solution file (JSON from 'tamp run --out')")
 
     val = sub.add_parser("validate", help="check a domain (and a problem) without solving", parents=[common],
                          description="Load and check DOMAIN and, if given, PROBLEM (and ground it); report every "
@@ -90,6 +118,16 @@ def build_parser() -> argparse.ArgumentParser:
     gr.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
     _max_states(gr)
     return p
+
+
+def _seed(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError("must be 0 or more")
+    return v
 
 
 def _files(p: argparse.ArgumentParser) -> None:
@@ -112,19 +150,111 @@ def _max_bindings(p: argparse.ArgumentParser) -> None:
 # ------------------------------------------------------------------ commands
 
 
-def _cmd_run(args) -> int:
+def _load(args):
+    """Domain, problem and scene, with the skills checked: every error of the files at once."""
+    from tamp.refine.scene import load_with_scene
+
     domain, problem = load(args.domain, args.problem)
-    if problem.scene is not None:
-        logging.getLogger("tamp").warning("the problem has a scene; this version plans at the task level only")
+    return domain, problem, load_with_scene(domain, problem)
+
+
+def _cmd_run(args) -> int:
+    domain, problem, scene = _load(args)
+    log = logging.getLogger("tamp")
     if args.heuristic and not SEARCHES[args.search].uses_heuristic:
-        logging.getLogger("tamp").warning("--heuristic %s is ignored: %s uses no heuristic (use --search astar)",
-                                          args.heuristic, args.search)
-    sol = solve_task(domain, problem, args.search, args.heuristic or "hmax", args.max_states, args.max_bindings)
+        log.warning("--heuristic %s is ignored: %s uses no heuristic (use --search astar)", args.heuristic, args.search)
+    if scene is None or args.task_only:
+        for flag in ("planner", "seed", "out"):
+            if getattr(args, flag) is not None:
+                log.warning("--%s is ignored: %s", flag, "--task-only plans no motion" if scene is not None
+                            else "the problem has no scene, so no motion is planned")
+        sol = solve_task(domain, problem, args.search, args.heuristic or "hmax", args.max_states, args.max_bindings)
+        if args.json:
+            print(json.dumps(_solution_json(domain.name, problem.name, sol, args), indent=1))
+        else:
+            _print_solution(domain.name, problem.name, sol)
+        return 0 if sol else 1
+    return _run_scene(args, domain, problem, scene)
+
+
+def _run_scene(args, domain, problem, scene) -> int:
+    from dataclasses import replace
+
+    from tamp.outcome import Status
+    from tamp.refine import report
+    from tamp.refine.check import check_solution
+    from tamp.refine.loop import Refiner
+    from tamp.refine.solution import solution_json
+    from tamp.task.solve import TaskPlanner
+
+    settings = scene.planner
+    if args.planner is not None and args.planner != settings.name:
+        settings = replace(settings, name=args.planner, params=())  # the scene's params belong to its planner
+    if args.seed is not None:
+        settings = replace(settings, seed=args.seed)
+    tp = TaskPlanner(domain, problem, args.search, args.heuristic or "hmax", args.max_states, args.max_bindings)
+    ref = Refiner(tp, scene, settings).run()
+    data = solution_json(domain, problem, scene, ref)
+    if ref:
+        verdict = check_solution(domain, problem, scene, data)
+        if not verdict:
+            raise CheckFailed(f"the refined solution failed the independent check: {verdict.violation.message}")
+        ref.trajectory_checked = verdict
+    if args.out:
+        _write_json(args.out, solution_json(domain, problem, scene, ref, with_time=False), args)
+    search = tp.search_name + (f" + {tp.heuristic}" if SEARCHES[tp.search_name].uses_heuristic else "")
     if args.json:
-        print(json.dumps(_solution_json(domain.name, problem.name, sol, args), indent=1))
+        out = _solution_json(domain.name, problem.name, ref.solution, args) if ref.solution else {}
+        out.update(data)
+        if not ref.solution:
+            out.update({"states": tp.graph.num_states, "edges": tp.graph.num_edges})
+        print(json.dumps(out, indent=1))
     else:
-        _print_solution(domain.name, problem.name, sol)
-    return 0 if sol else 1
+        sg = tp.graph
+        _print_graph_line(domain.name, problem.name, sg)
+        for a in ref.attempts:
+            print("\n".join(report.attempt_lines(a, search)))
+        if ref.solution:
+            print()
+            _print_plan(ref.solution)
+            print(f"\nMotions ({settings.name}, seed {settings.seed}):")
+            print("\n".join(report.motion_lines(ref.motions)))
+            print(report.totals_line(ref))
+            v = ref.trajectory_checked
+            print(f"Checked independently: {v.message}")
+        else:
+            print("\n".join(report.failure_lines(ref)))
+    if ref.status is Status.INTERRUPTED:
+        return 130
+    return 0 if ref else 1
+
+
+def _write_json(path: str, data: dict, args) -> None:
+    target = Path(path).resolve()
+    inputs = [Path(p).resolve() for p in (args.domain, args.problem, getattr(args, "solution", None)) if p]
+    if target in inputs:
+        raise TampError(f"refusing to overwrite the input file {path}", "choose another --out FILE")
+    try:
+        Path(path).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+    except OSError as e:
+        raise TampError(f"{path}: cannot write: {e.strerror}", "choose another --out FILE") from None
+    logging.getLogger("tamp").info("wrote the solution to %s", path)
+
+
+def _cmd_check(args) -> int:
+    from tamp.refine.check import check_solution, load_solution
+
+    domain, problem, scene = _load(args)
+    if scene is None:
+        raise TampError(f"{args.problem}: the problem has no scene, so there is no trajectory to check",
+                        "check a solution of a problem with a 'scene:' section")
+    data = load_solution(args.solution)
+    verdict = check_solution(domain, problem, scene, data)
+    if verdict:
+        print(verdict.message)
+        return 0
+    print(f"invalid: {verdict.violation.message}")
+    return 1
 
 
 def _solution_json(dname: str, pname: str, sol: TaskSolution, args) -> dict:
@@ -157,16 +287,24 @@ def _num(x: float) -> int | float:
     return int(x) if float(x).is_integer() else x
 
 
-def _print_solution(dname: str, pname: str, sol: TaskSolution) -> None:
-    sg = sol.graph
+def _print_graph_line(dname: str, pname: str, sg) -> None:
     pruned = ""
     if sg.pruned:
         pruned = "; unsafe transitions pruned: " + ", ".join(f"{k} {v}" for k, v in sorted(sg.pruned.items()))
     print(f"{dname} / {pname}: {_count(sg.num_states, 'safe state')}, {_count(sg.num_edges, 'transition')}, "
           f"{_count(len(sg.goals), 'goal state')}{pruned}")
+
+
+def _print_solution(dname: str, pname: str, sol: TaskSolution) -> None:
+    _print_graph_line(dname, pname, sol.graph)
     if not sol:
         print(f"No plan: {sol.result.reason}.")
         return
+    _print_plan(sol)
+
+
+def _print_plan(sol: TaskSolution) -> None:
+    sg = sol.graph
     what = sol.result.search + (f" + {sol.result.heuristic}" if sol.result.heuristic else "")
     print(f"Plan ({what}): {_count(len(sol.steps), 'step')}, cost {sol.cost:g}")
     print(f"   0. initial state\n        {sg.describe(0)}")
@@ -179,15 +317,24 @@ def _print_solution(dname: str, pname: str, sol: TaskSolution) -> None:
 
 def _cmd_validate(args) -> int:
     if args.problem:
-        domain, problem = load(args.domain, args.problem)
+        domain, problem, scene = _load(args)
         from tamp.task.ground import ground
 
         task = ground(domain, problem, args.max_bindings)
+        where = ""
+        if scene is not None:
+            where = (f", scene ({scene.arm.dof}-link arm, {_count(len(scene.locations), 'location')}, "
+                     f"{_count(len(scene.objects), 'object')}, {_count(len(scene.obstacles), 'obstacle')})")
         print(f"ok: domain '{domain.name}' ({_count(len(domain.actions), 'action')}, "
               f"{_count(len(domain.constraints), 'constraint')}), problem '{problem.name}' "
-              f"({_count(len(problem.objects), 'object')}, {_count(len(task.actions), 'grounded action')})")
+              f"({_count(len(problem.objects), 'object')}, {_count(len(task.actions), 'grounded action')}){where}")
     else:
+        from tamp.refine.skills import check_skill_names
+
         domain = load_domain(args.domain)
+        errors = check_skill_names(domain)
+        if errors:
+            raise ErrorList(errors)
         print(f"ok: domain '{domain.name}' ({_count(len(domain.actions), 'action')}, "
               f"{_count(len(domain.constraints), 'constraint')})")
     return 0
@@ -197,7 +344,7 @@ def _cmd_graph(args) -> int:
     from tamp.task.graph import build_graph
     from tamp.task.ground import ground
 
-    domain, problem = load(args.domain, args.problem)
+    domain, problem, _scene = _load(args)
     sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states)
     text = FORMATS[args.format](sg)
     if args.output and Path(args.output).resolve() in (Path(args.domain).resolve(), Path(args.problem).resolve()):
@@ -229,7 +376,7 @@ class _Formatter(logging.Formatter):
         return f"tamp: {record.levelname.lower()}: {where}{record.getMessage()}"
 
 
-COMMANDS = {"run": _cmd_run, "validate": _cmd_validate, "graph": _cmd_graph}
+COMMANDS = {"run": _cmd_run, "check": _cmd_check, "validate": _cmd_validate, "graph": _cmd_graph}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -257,7 +404,7 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # e.g. piped into head: the reader has gone
         sys.stderr.close()
         return 0
-    except ValidationFailed as e:  # a bug in tamp, not in the user's files
+    except (ValidationFailed, CheckFailed) as e:  # a bug in tamp, not in the user's files
         print(f"tamp: internal error: {e} (please report this with the two files)", file=sys.stderr)
         return 3
     except KeyboardInterrupt:

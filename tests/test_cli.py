@@ -24,7 +24,7 @@ def run(capsys, *argv):
 
 
 def test_run_prints_numbered_plan_states_and_cost(capsys):
-    code, out, err = run(capsys, "run", *RIVER)
+    code, out, err = run(capsys, "run", *RIVER, "--task-only")
     assert code == 0
     assert "  1. carry(goat, left, right)" in out
     assert "   7. " in out or "  7. " in out
@@ -56,7 +56,8 @@ def test_json_args_keep_integers(capsys):
 
 
 def test_unsolvable_says_so_with_exit_1(capsys, tmp_path):
-    problem = (PROBLEMS / "default.yaml").read_text().replace("  - at(cabbage, left)\n", "")
+    problem = (PROBLEMS / "default.yaml").read_text().split("\nscene:\n")[0] + "\n"  # the task level only
+    problem = problem.replace("  - at(cabbage, left)\n", "")
     problem = problem.replace("  - eats(goat, cabbage)\n", "")
     problem += "  - at(cabbage, left)\n"  # a goal that nothing can make true
     path = tmp_path / "p.yaml"

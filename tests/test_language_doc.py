@@ -54,7 +54,9 @@ ROOT = Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "language.md"
 
 MARKER = re.compile(r"^<!--\s*([a-z-]+)\s*:?\s*(.*?)\s*-->\s*$")
-SUMMARY = re.compile(r"^(tamp: error: |tamp: WARNING: |ok: |No plan: |Plan \(|Total cost: |wrote |\S.* / \S.*: [\d,]+ safe states)")
+SUMMARY = re.compile(r"^(tamp: error: |tamp: WARNING: |ok: |No plan: |No solution: |Plan \(|Total cost: |wrote |"
+                     r"Task plan \d|  refined|  step \d+ .* failed|Checked independently: |valid: |invalid: |"
+                     r"\S.* / \S.*: [\d,]+ safe states)")
 
 
 @dataclass
@@ -280,7 +282,7 @@ def test_rover_covers_the_domain_keys(tmp_path):
     assert d.constants == {"dock": "station"}
     assert p.objects == {"dock": "station", "lab": "room", "depot": "station"}
     assert d.numbers == {"capacity": 3} and p.numbers == {"capacity": 3}  # the default is used
-    assert d.actions["drive"].skill.name == "drive-to"
+    assert d.actions["drive"].skill.name == "move-empty"
     assert d.constraints["no-flat-battery"].mode == "always"
     task = ground(d, p)
     # road() is static: only drives along roads are grounded; charge only at the two stations
@@ -290,7 +292,7 @@ def test_rover_covers_the_domain_keys(tmp_path):
     assert all(f[0] != "road" for f in task.facts)  # static facts are not part of the state
     assert task.variables == [("battery",)]
     drive = next(a for a in task.actions if a.label == "drive(lab, depot)")
-    assert drive.cost == 2 and drive.skill == ("drive-to", ("lab", "depot"))
+    assert drive.cost == 2 and drive.skill == ("move-empty", ("lab", "depot"))
 
 
 @pytest.mark.parametrize("search,heuristic", [("dijkstra", "hmax"), ("astar", "hmax"), ("astar", "blind")])
@@ -313,13 +315,17 @@ def test_rover_capacity_can_be_overridden(tmp_path):
     assert [a for a, _ in sol.plan].count("charge") == 1
 
 
-def test_scene_is_kept_as_free_form_data(tmp_path):
+def test_a_scene_must_be_a_mapping(tmp_path):
     files = files_at_end()
-    d, p = load_files(tmp_path, files, "rover.yaml", "rover-scene.yaml")
-    assert p.scene is not None and p.scene.plain()["anything"] == {"goes": [1, 2]}
-    files["rover-scene.yaml"] = files["rover-scene.yaml"].split("scene:")[0] + "scene: [1, 2]\n"
+    files["river-scene.yaml"] = files["river-scene.yaml"].split("scene:")[0] + "scene: [1, 2]\n"
     with pytest.raises(ErrorList, match="the scene must be a mapping"):
-        load_files(tmp_path, files, "rover.yaml", "rover-scene.yaml")
+        load_files(tmp_path, files, "river.yaml", "river-scene.yaml")
+
+
+def test_the_docs_scene_is_the_shipped_default(tmp_path):
+    files = files_at_end()
+    shipped = (ROOT / "problems/default.yaml").read_text()
+    assert files["river-scene.yaml"].split("\nscene:\n")[1] == shipped.split("\nscene:\n")[1]
 
 
 def test_add_wins_over_delete(tmp_path):

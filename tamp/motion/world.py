@@ -3,11 +3,14 @@
 A ``World`` is what a problem file describes, edited as a plan runs (pick,
 release). After every edit it builds a fresh ``Collider`` (tamp.motion.collide),
 the checker planners see through its ``is_valid`` / ``first_invalid`` /
-``uncertified`` methods.
+``uncertified`` methods. ``snapshot()`` gives its contents as an immutable,
+hashable ``WorldState`` and ``World.from_state`` builds a world from one: a
+caller that backtracks keeps states, never a world a failed motion changed.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Iterable, Mapping
 
 import numpy as np
@@ -17,7 +20,20 @@ from tamp.motion.arm import ArmSpec, end_effector, wrap_angles
 from tamp.motion.collide import Collider
 from tamp.motion.shapes import Box, Contact, compose, relative
 
-__all__ = ["Box", "Contact", "World"]
+__all__ = ["Box", "Contact", "HeldObject", "World", "WorldState"]
+
+HeldObject = tuple[str, tuple[float, float], tuple[float, float, float]]  # name, size, grasp in the end-effector frame
+
+
+@dataclass(frozen=True)
+class WorldState:
+    """Everything a ``World`` holds besides its arm, as a value (hashable, comparable)."""
+
+    obstacles: tuple[tuple[str, Box], ...] = ()
+    resting: tuple[tuple[str, Box], ...] = ()
+    held: HeldObject | None = None
+    allowed: frozenset[str] = frozenset()
+    self_collision: bool = True
 
 
 class World:
@@ -40,7 +56,7 @@ class World:
         self.self_collision = self_collision
         self.obstacles: dict[str, Box] = {}
         self.resting: dict[str, Box] = {}
-        self.held: tuple[str, tuple[float, float], tuple[float, float, float]] | None = None
+        self.held: HeldObject | None = None
         self.allowed: set[str] = set()  # resting objects the last link may touch (grasp or release)
         self._dof = arm.dof
         items = obstacles.items() if isinstance(obstacles, Mapping) else (
@@ -50,6 +66,34 @@ class World:
             self._check_free_name(name)
             self.obstacles[name] = box
         self._compile()
+
+    # --- the scene as a value ------------------------------------------------
+
+    def snapshot(self) -> WorldState:
+        """The world's contents now; ``restore`` or ``from_state`` bring them back."""
+        return WorldState(tuple(self.obstacles.items()), tuple(self.resting.items()), self.held,
+                          frozenset(self.allowed), self.self_collision)
+
+    def restore(self, state: WorldState) -> None:
+        """Undo every edit since ``state`` was taken (one rebuild of the checker)."""
+        names = [n for n, _ in state.obstacles] + [n for n, _ in state.resting] + ([state.held[0]] if state.held else [])
+        if len(set(names)) != len(names):
+            raise InputError("a world state names one thing twice", hint=f"names: {sorted(names)}")
+        unknown = sorted(set(state.allowed) - {n for n, _ in state.resting})
+        if unknown:
+            raise InputError(f"contact allowed with {unknown}, which are not resting objects")
+        self.obstacles = dict(state.obstacles)
+        self.resting = dict(state.resting)
+        self.held = state.held
+        self.allowed = set(state.allowed)
+        self.self_collision = state.self_collision
+        self._compile()
+
+    @classmethod
+    def from_state(cls, arm: ArmSpec, state: WorldState) -> "World":
+        world = cls(arm, dict(state.obstacles), self_collision=state.self_collision)
+        world.restore(state)
+        return world
 
     # --- scene edits -------------------------------------------------------
 

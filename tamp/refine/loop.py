@@ -1,0 +1,247 @@
+"""The refinement loop: task plans -> skills -> motions, with backtracking.
+
+Search a task plan; refine its steps in order, each from the geometric state
+the previous one left. A step that fails tries its other geometric choices
+(IK branches, free slots), then fresh seeds; then its edge is hidden and the
+task graph searched again. Refined prefixes and every motion are cached, and
+each motion's generator is derived from the run's seed and that motion's
+identity, so what was tried before never changes what a motion does.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+import time
+from collections import defaultdict
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from tamp.motion import Budget, MotionQuery, World, make_planner, space_info
+from tamp.outcome import Status
+from tamp.refine.geo import Geometry, GeoState
+from tamp.refine.model import PlannerSettings, Scene
+from tamp.refine.records import Attempt, MotionRecord, StepFailure
+from tamp.refine.skills import SKILLS, Infeasible
+from tamp.task.search import Edge
+from tamp.task.solve import PlanStep, TaskPlanner, TaskSolution
+
+log = logging.getLogger(__name__)
+
+MAX_ATTEMPTS = 10_000  # task plans; the graph's edges run out long before on any sane problem
+
+
+@dataclass
+class Refinement:
+    """What refinement found: a refined plan and its motions, or why none refined."""
+
+    status: Status
+    solution: TaskSolution | None  # the plan that refined (None when none did)
+    motions: list[MotionRecord]
+    attempts: list[Attempt]
+    settings: PlannerSettings
+    planned: int = 0  # motions planned
+    cached: int = 0  # motion requests answered from the cache
+    seconds: float = 0.0
+    reason: str = ""
+    trajectory_checked: object = None  # the independent checker's report, set by the caller
+
+    def __bool__(self) -> bool:
+        return bool(self.status)
+
+
+@dataclass
+class _StepDone:
+    geo: GeoState
+    motions: list[MotionRecord]
+
+
+@dataclass
+class _Context:
+    """The current step, for the records the skills' motions produce."""
+
+    step: int = 0
+    action: str = ""
+    args: tuple = ()
+    skill: str = ""
+    tried: list[MotionRecord] = field(default_factory=list)
+
+
+class Refiner:
+    """Refines the task plans of one problem with one scene; implements the skills' ``MotionContext``."""
+
+    def __init__(self, task: TaskPlanner, scene: Scene, settings: PlannerSettings | None = None) -> None:
+        self.task = task
+        self.scene = scene
+        self.settings = settings or scene.planner
+        self.geometry = Geometry(scene)
+        self.planner = make_planner(self.settings.name, **dict(self.settings.params))
+        self._motions: dict[bytes, MotionRecord] = {}
+        self._prefixes: dict[tuple[Edge, ...], _StepDone] = {}
+        self._failures: dict[tuple, StepFailure] = {}
+        self._edges_by_call: dict[tuple, list[Edge]] | None = None
+        self._ctx = _Context()
+        self._deadline = float("inf")
+        self.planned = self.cached = 0
+
+    # --- MotionContext ---------------------------------------------------------------
+
+    def motion(self, geo: GeoState, goals: np.ndarray, world: World, *, role: str, holding: str | None,
+               attempt: int, goal: str) -> MotionRecord:
+        """Plan one motion, or answer it from the cache: a query is never planned twice."""
+        c = self._ctx
+        ident = self._identity(geo, goals, role, goal, attempt)
+        hit = self._motions.get(ident)
+        if hit is not None:
+            self.cached += 1
+            rec = replace(hit, step=c.step, action=c.action, args=c.args, skill=c.skill, cached=True, edits=[])
+            c.tried.append(rec)
+            return rec
+        s = self.settings
+        seconds = s.seconds
+        left = self._deadline - time.perf_counter()
+        if seconds is None or left < seconds:
+            seconds = max(left, 0.0)
+        budget = Budget(s.iterations, seconds)
+        rng = np.random.default_rng(np.random.SeedSequence([s.seed, *np.frombuffer(ident[:16], dtype=np.uint32)]))
+        query = MotionQuery(space_info(world, s.resolution), np.array(geo.q), goals)
+        res = self.planner.plan(query, budget, rng)
+        self.planned += 1
+        reason = res.reason
+        if res.status is Status.INVALID_GOAL:
+            whys = sorted({world.why(g) or "outside the joint limits" for g in goals})
+            branches = "the IK solution" if len(goals) == 1 else f"every IK solution ({len(goals)})"
+            reason = f"{'; '.join(whys)} at {branches}"
+        elif res.status in (Status.ITERATION_BUDGET, Status.TIME_BUDGET):
+            reason = f"{res.status.value} ({res.iterations} iterations, {res.seconds:.2f} s)"
+        rec = MotionRecord(c.step, c.action, c.args, c.skill, role, self.planner.NAME, res.status, res.path,
+                           res.nodes, res.checks + res.smooth_checks, res.seconds + res.smooth_seconds, res.length,
+                           holding, [], False, reason, goal)
+        if res.status is not Status.TIME_BUDGET or seconds == s.seconds:  # a cut-short motion is not the answer
+            self._motions[ident] = rec
+        c.tried.append(rec)
+        return rec
+
+    def _identity(self, geo: GeoState, goals: np.ndarray, role: str, goal: str, attempt: int) -> bytes:
+        """A motion's identity: what it depends on, never the order things were tried in."""
+        s = self.settings
+        text = repr((role, goal, geo.key(), np.asarray(goals, dtype=float).tobytes().hex(), attempt, s.name,
+                     s.params, s.iterations, s.seconds, s.resolution))
+        return hashlib.sha256(text.encode()).digest()
+
+    # --- the loop ---------------------------------------------------------------------------
+
+    def run(self) -> Refinement:
+        t0 = time.perf_counter()
+        limit = self.settings.time_limit
+        self._deadline = t0 + limit if limit is not None else float("inf")
+        excluded: set[Edge] = set()
+        attempts: list[Attempt] = []
+
+        def done(status: Status, sol: TaskSolution | None, motions: list, reason: str = "") -> Refinement:
+            return Refinement(status, sol, motions, attempts, self.settings, self.planned, self.cached,
+                              time.perf_counter() - t0, reason)
+
+        try:
+            while len(attempts) < MAX_ATTEMPTS:
+                sol = self.task.plan(frozenset(excluded))
+                if not sol:
+                    if not attempts:
+                        return done(Status.UNSOLVABLE, None, [], sol.result.reason)
+                    return done(Status.INFEASIBLE, None, [],
+                                f"no task plan could be refined into motions ({len(attempts)} tried; every "
+                                f"remaining path to the goal uses a step that failed)")
+                attempt = Attempt(len(attempts) + 1, [s.label for s in sol.steps], sol.cost)
+                attempts.append(attempt)
+                log.info("task plan %d (cost %g): %s", attempt.index, sol.cost, ", ".join(attempt.plan))
+                motions, failure = self._refine_plan(sol, attempt)
+                if failure is None:
+                    return done(Status.SOLVED, sol, motions)
+                excluded |= self._hide(sol, failure)
+                if time.perf_counter() > self._deadline:
+                    return done(Status.TIME_BUDGET, None, [], f"the total time limit of {limit:g} s ran out "
+                                f"after {len(attempts)} task plan{'s' if len(attempts) != 1 else ''}")
+            return done(Status.INFEASIBLE, None, [], f"gave up after {MAX_ATTEMPTS} task plans")
+        except KeyboardInterrupt:
+            return done(Status.INTERRUPTED, None, [], "interrupted (Ctrl-C)")
+
+    def _refine_plan(self, sol: TaskSolution, attempt: Attempt) -> tuple[list[MotionRecord], StepFailure | None]:
+        geo = GeoState.initial(self.scene)
+        motions: list[MotionRecord] = []
+        for i, step in enumerate(sol.steps):
+            prefix = tuple(s.edge for s in sol.steps[: i + 1])
+            done = self._prefixes.get(prefix)
+            if done is not None:
+                attempt.reused_steps += 1
+            else:
+                result = self._refine_step(sol, i, step, geo)
+                if isinstance(result, StepFailure):
+                    attempt.failure = result
+                    return motions, result
+                done = self._prefixes[prefix] = result
+            geo = done.geo
+            motions.extend(done.motions)
+        return motions, None
+
+    def _refine_step(self, sol: TaskSolution, i: int, step: PlanStep, geo: GeoState) -> _StepDone | StepFailure:
+        call = sol.graph.action(step.index).skill
+        if call is None:  # a purely symbolic action: the arm does nothing
+            return _StepDone(geo, [])
+        name, args = call[0], tuple(call[1])
+        spec = SKILLS[name]
+        key = (name, args, geo.key())
+        if key in self._failures:  # the same skill from the same geometric state, on another edge
+            f = self._failures[key]
+            return StepFailure(i + 1, step.label, sol.graph.describe(step.source), name, f.reason, static=f.static)
+        self._ctx = _Context(i + 1, step.action, step.args, name)
+        reason, static = "", False
+        try:
+            for attempt in range(self.settings.retries + 1):
+                for choice in spec.run(self, geo, args, attempt):
+                    return _StepDone(choice.geo, choice.motions)
+                if time.perf_counter() > self._deadline:
+                    break
+            reason = self._summary(self._ctx.tried)
+        except Infeasible as e:
+            reason, static = e.reason, e.static
+        failure = StepFailure(i + 1, step.label, sol.graph.describe(step.source), name, reason, static=static)
+        self._failures[key] = failure
+        log.info("step %d %s: %s failed: %s", i + 1, step.label, name, reason)
+        return failure
+
+    @staticmethod
+    def _summary(tried: list[MotionRecord]) -> str:
+        """The distinct reasons motions failed, per thing they went for."""
+        by_goal: dict[str, list[str]] = defaultdict(list)
+        for r in tried:
+            if not r and r.reason not in by_goal[f"{r.role} ({r.goal})"]:
+                by_goal[f"{r.role} ({r.goal})"].append(r.reason)
+        if not by_goal:
+            return "no geometric choice worked"
+        parts = [f"{k}: {' / '.join(v)}" for k, v in by_goal.items()]
+        more = len(parts) - 4
+        return "; ".join(parts[:4]) + (f"; and {more} more" if more > 0 else "")
+
+    def _hide(self, sol: TaskSolution, failure: StepFailure) -> set[Edge]:
+        """The failed edge, or for a failure that depends only on the binding, every edge with that call."""
+        step = sol.steps[failure.step - 1]
+        edges = {step.edge}
+        if failure.static:
+            call = sol.graph.action(step.index).skill
+            edges |= set(self._edges_with(call))
+        failure.hidden = sorted({sol.graph.action(k).label for _, _, k in edges})
+        log.info("hiding %d edge%s of %s; searching again", len(edges), "" if len(edges) == 1 else "s",
+                 ", ".join(failure.hidden))
+        return edges
+
+    def _edges_with(self, call: tuple) -> list[Edge]:
+        if self._edges_by_call is None:
+            index: dict[tuple, list[Edge]] = defaultdict(list)
+            sg = self.task.graph
+            for u, v, k, _cost in sg.state_edges():
+                skill = sg.action(k).skill
+                if skill is not None:
+                    index[(skill[0], tuple(skill[1]))].append((u, v, k))
+            self._edges_by_call = index
+        return self._edges_by_call.get((call[0], tuple(call[1])), [])

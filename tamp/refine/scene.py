@@ -1,0 +1,413 @@
+"""The problem's ``scene:`` section -> a checked ``Scene``.
+
+Every mistake is reported with its file:line:col and a hint, all of a scene
+at once, like the rest of the language. Where each object starts is not
+written in the scene: it follows from the init facts of the placement
+predicate (``at(wolf, left)``), which the loader infers or is told.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from tamp.errors import ErrorList, InputError, Location
+from tamp.lang.check import suggest
+from tamp.lang.model import Domain, Problem
+from tamp.lang.yamlio import Y
+from tamp.motion import PLANNERS, ArmSpec, Box, World, make_planner, reach
+from tamp.motion.arm import ik
+from tamp.refine.model import Place, Placement, PlannerSettings, Pose, Scene, SceneObject
+from tamp.refine.shapes import overlap
+
+SCENE_KEYS = {"arm", "locations", "objects", "obstacles", "planner", "placement", "description"}
+ARM_KEYS = {"base", "links", "start"}
+LINK_KEYS = {"length", "width", "limits"}
+PLACE_KEYS = {"slots", "rest"}
+OBJECT_KEYS = {"size"}
+OBSTACLE_KEYS = {"center", "size", "angle"}
+PLANNER_KEYS = {"name", "params", "budget", "time-limit", "seed", "resolution", "retries"}
+BUDGET_KEYS = {"iterations", "seconds"}
+DOC = "see docs/language.md, 'The scene'"
+
+
+def _describe(y: Y) -> str:
+    if y.is_map:
+        return "a mapping"
+    if y.is_list:
+        return f"a list of {len(y.value)}"
+    return f"{y.value!r}"
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+class _SceneReader:
+    def __init__(self, domain: Domain, problem: Problem, y: Y):
+        self.domain, self.problem, self.y = domain, problem, y
+        self.file = problem.file
+        self.errors: list[InputError] = []
+
+    def err(self, msg: str, hint: str, loc: Location) -> None:
+        self.errors.append(InputError(msg, hint, loc))
+
+    # --- typed access ---------------------------------------------------------
+
+    def keys(self, y: Y, allowed: set[str], required: tuple[str, ...], what: str) -> bool:
+        if not y.is_map:
+            self.err(f"{what} must be a mapping", f"got {_describe(y)}; {DOC}", y.loc)
+            return False
+        for k, kloc in y.keys.items():
+            if k not in allowed:
+                self.err(f"unknown key '{k}' in {what}", suggest(k, allowed), kloc)
+        for k in required:
+            if k not in y.value:
+                self.err(f"missing field '{k}' in {what}", f"add '{k}: ...'; {DOC}", y.loc)
+        return all(k in y.value for k in required)
+
+    def number(self, y: Y, what: str, positive: bool = False, integer: bool = False) -> float | None:
+        v = y.value
+        if not _is_number(v) or (integer and not isinstance(v, int)):
+            kind = "a whole number" if integer else "a number"
+            self.err(f"{what} must be {kind}", f"got {_describe(y)}", y.loc)
+            return None
+        if positive and v <= 0:
+            self.err(f"{what} must be positive", f"got {v}", y.loc)
+            return None
+        return v
+
+    def numbers(self, y: Y, counts: Sequence[int], what: str, positive: bool = False) -> tuple[float, ...] | None:
+        shape = " or ".join(f"[{', '.join('x y theta'.split()[:n])}]" if n <= 3 else f"{n} numbers" for n in counts)
+        if not y.is_list or len(y.value) not in counts:
+            self.err(f"{what} must be a list of {' or '.join(map(str, counts))} numbers",
+                     f"got {_describe(y)}; write it as {shape}", y.loc)
+            return None
+        out = [self.number(v, what, positive) for v in y.value]
+        return None if any(v is None for v in out) else tuple(float(v) for v in out)
+
+    def mapping(self, y: Y | None, what: str) -> dict[str, Y]:
+        if y is None or y.value is None:
+            return {}
+        if not y.is_map:
+            self.err(f"{what} must be a mapping", f"got {_describe(y)}; write 'name: ...' lines; {DOC}", y.loc)
+            return {}
+        return y.value
+
+    # --- sections ---------------------------------------------------------------
+
+    def read(self) -> Scene:
+        y = self.y
+        self.keys(y, SCENE_KEYS, ("arm", "locations", "objects"), "the scene")
+        arm, start = self.arm(y.get("arm"))
+        obstacles = self.obstacles(y.get("obstacles"))
+        locations = self.locations(y.get("locations"), arm)
+        objects = self.objects(y.get("objects"), obstacles)
+        planner = self.planner(y.get("planner"))
+        placement = self.placement(y.get("placement"), objects, locations)
+        initial = self.initial(placement, objects, locations) if placement else {}
+        if arm is not None and not self.errors:
+            self.check_start(arm, start, obstacles, objects, initial)
+            self.check_overlaps(obstacles, objects, initial)
+        if self.errors:
+            raise ErrorList(self.errors)
+        return Scene(arm, start, locations, objects, obstacles, planner, placement, initial, self.file)
+
+    def arm(self, y: Y | None) -> tuple[ArmSpec | None, tuple[float, ...]]:
+        if y is None or not self.keys(y, ARM_KEYS, ("links",), "the arm"):
+            return None, ()
+        base = (0.0, 0.0, 0.0)
+        if y.get("base") is not None:
+            b = self.numbers(y.get("base"), (2, 3), "the arm's base")
+            base = (b + (0.0,))[:3] if b else base
+        lengths, widths, limits = [], [], []
+        links = y.get("links")
+        if not links.is_list or not links.value:
+            self.err("the arm's links must be a list with one entry per link",
+                     "e.g. '- {length: 1.0, width: 0.1}'", links.loc)
+            return None, ()
+        ok = True
+        for i, ly in enumerate(links.value):
+            if not self.keys(ly, LINK_KEYS, ("length",), f"link {i}"):
+                ok = False
+                continue
+            length = self.number(ly.get("length"), f"link {i}'s length", positive=True)
+            width = self.number(ly.get("width"), f"link {i}'s width", positive=True) if ly.get("width") else 0.1
+            lim = None
+            ly_lim = ly.get("limits")
+            if ly_lim is not None and ly_lim.value is not None:
+                lim = self.numbers(ly_lim, (2,), f"link {i}'s joint limits")
+                if lim is not None and not lim[0] < lim[1]:
+                    self.err(f"link {i}'s joint limits [{lim[0]:g}, {lim[1]:g}] are empty", "write [low, high] with "
+                             "low < high (radians), or leave 'limits' out for a continuous joint", ly_lim.loc)
+                    lim = None
+                if lim is None:
+                    ok = False
+            if length is None or width is None:
+                ok = False
+            lengths.append(length)
+            widths.append(width)
+            limits.append(lim)
+        if not ok:
+            return None, ()
+        arm = ArmSpec(tuple(lengths), tuple(widths), base, tuple(limits))
+        start = tuple(0.0 for _ in lengths)
+        sy = y.get("start")
+        if sy is not None:
+            s = self.numbers(sy, (arm.dof,), f"the arm's start (one angle per joint, {arm.dof} joints)")
+            if s is None:
+                return None, ()
+            for i, (q, lim) in enumerate(zip(s, arm.limits)):
+                if lim is not None and not lim[0] <= q <= lim[1]:
+                    self.err(f"the start angle {q:g} of joint {i} is outside its limits [{lim[0]:g}, {lim[1]:g}]",
+                             "change the start or the limits", sy.value[i].loc)
+                    return None, ()
+            start = s
+        return arm, start
+
+    def obstacles(self, y: Y | None) -> dict[str, Box]:
+        out = {}
+        for name, oy in self.mapping(y, "the scene's obstacles").items():
+            if not self.keys(oy, OBSTACLE_KEYS, ("center", "size"), f"obstacle '{name}'"):
+                continue
+            center = self.numbers(oy.get("center"), (2,), f"obstacle '{name}''s center")
+            size = self.numbers(oy.get("size"), (2,), f"obstacle '{name}''s size", positive=True)
+            angle = self.number(oy.get("angle"), f"obstacle '{name}''s angle") if oy.get("angle") else 0.0
+            if center and size and angle is not None:
+                out[name] = Box(center, size, angle)
+        return out
+
+    def locations(self, y: Y | None, arm: ArmSpec | None) -> dict[str, Place]:
+        out = {}
+        for name, py in self.mapping(y, "the scene's locations").items():
+            kloc = y.keys[name]
+            if name not in self.problem.objects:
+                self.err(f"location '{name}' is not an object of the problem",
+                         "scene locations are objects (e.g. banks); " + suggest(name, self.problem.objects), kloc)
+                continue
+            if not self.keys(py, PLACE_KEYS, ("slots",), f"location '{name}'"):
+                continue
+            slots_y = py.get("slots")
+            items = slots_y.value if slots_y.is_list else []
+            if items and all(_is_number(v.value) for v in items):  # one slot written without the outer list
+                items = [slots_y]
+            if not items:
+                self.err(f"location '{name}' needs a list of slots", "e.g. 'slots: [[1.9, 0.0], [1.6, 0.9]]'",
+                         slots_y.loc)
+                continue
+            slots = []
+            for sy in items:
+                pose = self.numbers(sy, (2, 3), f"a slot of '{name}'")
+                if pose is not None and self.reachable(arm, pose, f"slot {list(pose)} of '{name}'", sy.loc):
+                    slots.append(pose)
+            rest = None
+            if py.get("rest") is not None:
+                rest = self.numbers(py.get("rest"), (2, 3), f"the rest pose of '{name}'")
+                if rest is not None and not self.reachable(arm, rest, f"the rest pose {list(rest)} of '{name}'",
+                                                           py.get("rest").loc):
+                    rest = None
+            if len(slots) == len(items):
+                out[name] = Place(name, tuple(slots), rest, kloc)
+        return out
+
+    def reachable(self, arm: ArmSpec | None, pose: Pose, what: str, loc: Location) -> bool:
+        if arm is None:
+            return True
+        rmin, rmax = reach(arm)
+        d = math.hypot(pose[0] - arm.base[0], pose[1] - arm.base[1])
+        if not rmin - 1e-9 <= d <= rmax + 1e-9:
+            self.err(f"{what} is out of the arm's reach: it is {d:.4g} from the base at "
+                     f"({arm.base[0]:g}, {arm.base[1]:g}) and the arm reaches {rmin:.4g} to {rmax:.4g}",
+                     "move it closer or lengthen the links", loc)
+            return False
+        try:
+            ik(arm, pose[0], pose[1], pose[2] if len(pose) == 3 else None, seeds=32)
+        except InputError as e:
+            self.err(f"{what} cannot be reached: {e.message}", "move it or change the links or joint limits", loc)
+            return False
+        return True
+
+    def objects(self, y: Y | None, obstacles: dict[str, Box]) -> dict[str, SceneObject]:
+        out = {}
+        for name, oy in self.mapping(y, "the scene's objects").items():
+            kloc = y.keys[name]
+            if name not in self.problem.objects:
+                self.err(f"scene object '{name}' is not an object of the problem",
+                         "declare it under 'objects:' first; " + suggest(name, self.problem.objects), kloc)
+                continue
+            if name in obstacles:
+                self.err(f"'{name}' is both an object and an obstacle", "rename the obstacle", kloc)
+                continue
+            if not self.keys(oy, OBJECT_KEYS, ("size",), f"object '{name}'"):
+                continue
+            size = self.numbers(oy.get("size"), (2,), f"the size of '{name}'", positive=True)
+            if size is not None:
+                out[name] = SceneObject(name, size, kloc)
+        return out
+
+    def planner(self, y: Y | None) -> PlannerSettings:
+        default = PlannerSettings()
+        if y is None or y.value is None:
+            return default
+        if not self.keys(y, PLANNER_KEYS, (), "the planner settings"):
+            return default
+        kw = {}
+        ny = y.get("name")
+        if ny is not None:
+            if ny.value not in PLANNERS:
+                self.err(f"unknown motion planner {ny.value!r}",
+                         f"choose one of: {', '.join(PLANNERS)}", ny.loc)
+                return default
+            kw["name"] = ny.value
+        params = {}
+        py = y.get("params")
+        for k, v in self.mapping(py, "the planner's params").items():
+            params[k] = v.value
+        if params:
+            try:
+                make_planner(kw.get("name", default.name), **params)
+            except InputError as e:
+                self.err(e.message, e.hint, py.loc)
+            kw["params"] = tuple(sorted(params.items()))
+        by = y.get("budget")
+        if by is not None and self.keys(by, BUDGET_KEYS, (), "the motion budget"):
+            kw["iterations"] = kw["seconds"] = None
+            if by.get("iterations") is not None:
+                v = self.number(by.get("iterations"), "the budget's iterations", positive=True, integer=True)
+                kw["iterations"] = v
+            if by.get("seconds") is not None:
+                kw["seconds"] = self.number(by.get("seconds"), "the budget's seconds", positive=True)
+            if kw["iterations"] is None and kw["seconds"] is None:
+                self.err("a motion budget needs iterations or seconds", "e.g. 'budget: {iterations: 5000, "
+                         "seconds: 2}'", by.loc)
+        for key, field_, integer, positive in (("time-limit", "time_limit", False, True), ("seed", "seed", True, False),
+                                               ("resolution", "resolution", False, True),
+                                               ("retries", "retries", True, False)):
+            vy = y.get(key)
+            if vy is None:
+                continue
+            v = self.number(vy, f"the planner's {key}", positive=positive, integer=integer)
+            if v is not None and not positive and v < 0:
+                self.err(f"the planner's {key} must be >= 0", f"got {v}", vy.loc)
+                continue
+            if v is not None:
+                kw[field_] = v
+        try:
+            return PlannerSettings(**kw)
+        except TypeError:  # a value rejected above
+            return default
+
+    def placement(self, y: Y | None, objects: dict, locations: dict) -> str | None:
+        facts = self.problem.init_facts
+        if y is not None:
+            name = y.value
+            sig = self.domain.predicates.get(name) if isinstance(name, str) else None
+            if sig is None or sig.arity != 2:
+                self.err(f"'placement' must name a predicate of two arguments (object, location), got {name!r}",
+                         suggest(str(name), [p for p, s in self.domain.predicates.items() if s.arity == 2]), y.loc)
+                return None
+            return name
+        found = sorted({f[0] for f in facts if len(f) == 3 and f[1] in objects and f[2] in locations})
+        if len(found) == 1:
+            return found[0]
+        where = self.y.keys.get("objects", self.y.loc)
+        if not found and objects and locations:
+            o, l = next(iter(objects)), next(iter(locations))
+            self.err("no init fact places a scene object at a scene location",
+                     f"the init facts must say where each object starts, e.g. 'at({o}, {l})'", where)
+        elif found:
+            self.err(f"both {' and '.join(repr(f) for f in found)} relate scene objects to locations: "
+                     "which one says where an object rests?", f"add 'placement: {found[0]}' to the scene", where)
+        return None
+
+    def initial(self, placement: str, objects: dict, locations: dict) -> dict[str, Placement]:
+        at: dict[str, list[str]] = {}
+        for f in sorted(self.problem.init_facts, key=str):
+            if len(f) == 3 and f[0] == placement and f[1] in objects:
+                at.setdefault(f[1], []).append(f[2])
+        out: dict[str, Placement] = {}
+        used: dict[str, int] = {}
+        for name, obj in objects.items():
+            places = at.get(name, [])
+            if not places:
+                self.err(f"no init fact places '{name}': where does it start?",
+                         f"add e.g. '{placement}({name}, {next(iter(locations), 'LOCATION')})' to init", obj.loc)
+                continue
+            if len(places) > 1:
+                self.err(f"the init facts place '{name}' at {len(places)} locations ({', '.join(places)})",
+                         "an object starts at one location", obj.loc)
+                continue
+            lname = places[0]
+            if lname not in locations:
+                self.err(f"'{name}' starts at '{lname}', which is not a scene location",
+                         f"add '{lname}' with its slots under 'locations:'", obj.loc)
+                continue
+            place = locations[lname]
+            i = used.get(lname, 0)
+            if i >= len(place.slots):
+                self.err(f"the init facts place {i + 1} objects at '{lname}' but it has {len(place.slots)} "
+                         f"slot{'' if len(place.slots) == 1 else 's'}: '{name}' has no free slot",
+                         f"add a slot to '{lname}' or start '{name}' elsewhere", place.loc or obj.loc)
+                continue
+            used[lname] = i + 1
+            slot = place.slots[i]
+            out[name] = Placement(lname, i, (slot[0], slot[1], slot[2] if len(slot) == 3 else 0.0))
+        return out
+
+    def check_overlaps(self, obstacles: dict[str, Box], objects: dict, initial: dict[str, Placement]) -> None:
+        boxes = {name: p.box(objects[name].size) for name, p in initial.items()}
+        names = list(boxes)
+        for i, a in enumerate(names):
+            for ob, box in obstacles.items():
+                if overlap(boxes[a], box):
+                    self.err(f"'{a}' overlaps obstacle '{ob}' where it starts (slot {initial[a].slot} of "
+                             f"'{initial[a].location}')", "move the slot or the obstacle", objects[a].loc)
+            for b in names[i + 1:]:
+                if overlap(boxes[a], boxes[b]):
+                    self.err(f"'{a}' and '{b}' overlap where they start ({initial[a].location} slot "
+                             f"{initial[a].slot}, {initial[b].location} slot {initial[b].slot})",
+                             "space the slots further apart or make the objects smaller", objects[b].loc)
+
+    def check_start(self, arm: ArmSpec, start: tuple, obstacles: dict, objects: dict, initial: dict) -> None:
+        world = World(arm, obstacles)
+        for name, p in initial.items():
+            world.place(name, p.box(objects[name].size))
+        q = np.array(start)
+        if not world.is_valid(q):
+            ay = self.y.get("arm")
+            where = ay.get("start").loc if ay.get("start") is not None else ay.loc
+            self.err(f"the arm's start configuration {list(start)} is in collision: {world.why(q)}",
+                     "choose other start angles (radians, one per joint)", where)
+
+
+def load_scene(domain: Domain, problem: Problem) -> Scene | None:
+    """The problem's scene, checked; None when the problem has none."""
+    if problem.scene is None:
+        return None
+    return _SceneReader(domain, problem, problem.scene).read()
+
+
+def load_with_scene(domain: Domain, problem: Problem) -> Scene | None:
+    """The scene and the domain's skill calls checked against it, every error at once.
+
+    Without a scene only the skill names are checked (the task level needs no geometry).
+    """
+    from tamp.refine.skills import check_skill_calls, check_skill_names
+
+    if problem.scene is None:
+        errors = check_skill_names(domain)
+        if errors:
+            raise ErrorList(errors)
+        return None
+    errors: list[InputError] = []
+    scene = None
+    try:
+        scene = load_scene(domain, problem)
+    except ErrorList as e:
+        errors.extend(e.errors)
+    errors.extend(check_skill_calls(domain, problem, scene) if scene is not None else check_skill_names(domain))
+    if errors:
+        raise ErrorList(errors)
+    return scene
