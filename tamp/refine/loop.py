@@ -110,9 +110,9 @@ class Refiner:
         self.planned += 1
         reason = res.reason
         if res.status is Status.INVALID_GOAL:
-            whys = sorted({world.why(g) or "outside the joint limits" for g in goals})
-            branches = "the IK solution" if len(goals) == 1 else f"every IK solution ({len(goals)})"
-            reason = f"{'; '.join(whys)} at {branches}"
+            hits = sorted({str(c) for g in goals for c in world.contacts(g)}) or ["outside the joint limits"]
+            branches = "the IK solution is" if len(goals) == 1 else f"every IK solution ({len(goals)}) is"
+            reason = f"{branches} in collision: {', '.join(hits)}"
         elif res.status in (Status.ITERATION_BUDGET, Status.TIME_BUDGET):
             reason = f"{res.status.value} ({res.iterations} iterations, {res.seconds:.2f} s)"
         rec = MotionRecord(c.step, c.action, c.args, c.skill, role, self.planner.NAME, res.status, res.path,
@@ -212,14 +212,14 @@ class Refiner:
 
     @staticmethod
     def _summary(tried: list[MotionRecord]) -> str:
-        """The distinct reasons motions failed, per thing they went for."""
-        by_goal: dict[str, list[str]] = defaultdict(list)
+        """The distinct reasons motions failed, each with the things the motions went for."""
+        goals: dict[tuple[str, str], list[str]] = defaultdict(list)
         for r in tried:
-            if not r and r.reason not in by_goal[f"{r.role} ({r.goal})"]:
-                by_goal[f"{r.role} ({r.goal})"].append(r.reason)
-        if not by_goal:
+            if not r and r.goal not in goals[(r.role, r.reason)]:
+                goals[(r.role, r.reason)].append(r.goal)
+        if not goals:
             return "no geometric choice worked"
-        parts = [f"{k}: {' / '.join(v)}" for k, v in by_goal.items()]
+        parts = [f"{role} ({', '.join(g)}): {reason}" for (role, reason), g in goals.items()]
         more = len(parts) - 4
         return "; ".join(parts[:4]) + (f"; and {more} more" if more > 0 else "")
 
