@@ -159,6 +159,8 @@ def _load(args):
 
 
 def _cmd_run(args) -> int:
+    if args.out:
+        _refuse_inputs(args.out, args)
     domain, problem, scene = _load(args)
     log = logging.getLogger("tamp")
     if args.heuristic and not SEARCHES[args.search].uses_heuristic:
@@ -229,11 +231,14 @@ def _run_scene(args, domain, problem, scene) -> int:
     return 0 if ref else 1
 
 
-def _write_json(path: str, data: dict, args) -> None:
-    target = Path(path).resolve()
+def _refuse_inputs(path: str, args) -> None:
     inputs = [Path(p).resolve() for p in (args.domain, args.problem, getattr(args, "solution", None)) if p]
-    if target in inputs:
+    if Path(path).resolve() in inputs:
         raise TampError(f"refusing to overwrite the input file {path}", "choose another --out FILE")
+
+
+def _write_json(path: str, data: dict, args) -> None:
+    _refuse_inputs(path, args)
     try:
         Path(path).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
     except OSError as e:

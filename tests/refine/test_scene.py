@@ -1,0 +1,140 @@
+"""The scene section: the shipped scene loads; each mistake a user makes gets its own located message."""
+
+from __future__ import annotations
+
+import pytest
+
+from tamp.errors import ErrorList
+from tamp.lang.load import read_domain, read_problem
+from tamp.lang.yamlio import parse_yaml
+from tamp.refine.scene import load_with_scene
+from tests.conftest import DOMAINS, PROBLEMS
+
+RIVER = (DOMAINS / "river.yaml").read_text()
+DEFAULT = (PROBLEMS / "default.yaml").read_text()
+
+
+def load_scene_text(problem: str, domain: str = RIVER):
+    y, errors = parse_yaml(domain, "domain.yaml")
+    d = read_domain(y, "domain.yaml", errors)
+    y, errors = parse_yaml(problem, "problem.yaml")
+    p = read_problem(y, "problem.yaml", d, errors)
+    return load_with_scene(d, p)
+
+
+def scene_errors(problem: str, domain: str = RIVER) -> list[str]:
+    with pytest.raises(ErrorList) as info:
+        load_scene_text(problem, domain)
+    return [e.render() for e in info.value.errors]
+
+
+def line_of(text: str, needle: str) -> int:
+    return next(i for i, ln in enumerate(text.splitlines(), 1) if needle in ln)
+
+
+def test_the_shipped_scene_loads():
+    scene = load_scene_text(DEFAULT)
+    assert scene.arm.dof == 2 and scene.placement == "at"
+    assert {n: (p.location, p.slot) for n, p in scene.initial.items()} == \
+        {"wolf": ("left", 0), "goat": ("left", 1), "cabbage": ("left", 2)}
+    assert scene.planner.name == "rrt-connect" and scene.planner.iterations == 5000
+    assert set(scene.obstacles) == {"top", "bottom"}
+
+
+MUTATIONS = [
+    # (what is replaced, by what, the line the error must point at (a text on it), fragments of the message)
+    ("right: {slots: [[-1.9, 0.0]", "right: {slots: [[-2.9, 0.0]", "right: {slots",
+     ["out of the arm's reach", "2.9", "reaches 0 to 2"]),
+    ("rest: [-1.5, 0.0]", "rest: [-4, 0.0]", "right: {slots", ["rest pose", "out of the arm's reach"]),
+    ("name: rrt-connect", "name: rrt-conect", "planner:", ["unknown motion planner 'rrt-conect'", "rrt-star"]),
+    ("planner: {name: rrt-connect,", "planner: {name: rrt-connect, params: {rnage: 1},", "planner:",
+     ["no parameter rnage", "range"]),
+    ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [0.5, 0.5]}\n    woolf: {size: [0.5, 0.5]}", "woolf:",
+     ["scene object 'woolf' is not an object of the problem", "did you mean 'wolf'?"]),
+    ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [0.5]}", "wolf: {size", ["must be a list of 2 numbers"]),
+    ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [0.5, -1]}", "wolf: {size", ["must be positive"]),
+    ("top: {center: [0, 1.7], size: [1.2, 1.2]}", "top: {center: [1.6, 0.9], size: [0.2, 0.2]}", "goat: {size",
+     ["'goat' overlaps obstacle 'top'", "slot 1 of 'left'"]),
+    ("left:  {slots: [[1.9, 0.0], [1.6, 0.9], [1.6, -0.9]]", "left:  {slots: [[1.9, 0.0], [1.7, 0.2], [1.6, -0.9]]",
+     "cabbage: {size", []),  # replaced below: overlapping objects
+    ("left:  {slots: [[1.9, 0.0], [1.6, 0.9], [1.6, -0.9]]", "left:  {slots: [[1.9, 0.0], [1.6, 0.9]]",
+     "left:  {slots", ["place 3 objects at 'left' but it has 2 slots", "'cabbage' has no free slot"]),
+    ("start: [-0.72, 1.45]", "start: [0, 0]", "start:", ["start configuration [0.0, 0.0] is in collision",
+                                                         "object 'wolf'"]),
+    ("start: [-0.72, 1.45]", "start: [0]", "start:", ["one angle per joint, 2 joints"]),
+    ("- {length: 1.0, width: 0.1}       # a continuous joint: angles wrap",
+     "- {length: 1.0, width: 0.1, limits: [2, 1]}", "limits: [2, 1]", ["limits [2, 1] are empty"]),
+    ("    start: [-0.72, 1.45]", "    start: [-0.72, 1.45]\n    elbow: up", "elbow:", ["unknown key 'elbow' in the arm"]),
+    ("  obstacles:", "  obstacle:", "  obstacle:", ["unknown key 'obstacle' in the scene", "did you mean 'obstacles'?"]),
+    ("budget: {iterations: 5000, seconds: 2}", "budget: {iterations: 0.5}", "planner:", ["must be a whole number"]),
+    ("seed: 0}", "seed: -1}", "planner:", ["seed must be >= 0"]),
+]
+
+
+def _overlap_case(text: str) -> str:
+    return text.replace("[1.6, 0.9], [1.6, -0.9]], rest: [1.5, 0.0]}",
+                        "[1.65, 0.2], [1.6, -0.9]], rest: [1.5, 0.0]}")
+
+
+@pytest.mark.parametrize("old,new,where,fragments", MUTATIONS, ids=[m[1][:30] for m in MUTATIONS])
+def test_scene_mistakes_are_located(old, new, where, fragments):
+    assert old in DEFAULT
+    text = DEFAULT.replace(old, new, 1)
+    if not fragments:  # two objects overlapping where they start
+        text, fragments = _overlap_case(DEFAULT), ["'wolf' and 'goat' overlap where they start"]
+        where = "goat: {size"
+    errs = scene_errors(text)
+    hit = [e for e in errs if all(f in e for f in fragments)]
+    assert hit, errs
+    assert hit[0].startswith(f"problem.yaml:{line_of(text, where)}:"), (hit[0], where)
+
+
+def test_every_scene_error_is_reported_at_once():
+    text = DEFAULT.replace("name: rrt-connect", "name: nope").replace("[-1.9, 0.0]", "[-9, 0]")
+    text = text.replace("goat: {size: [0.5, 0.5]}", "goat: {size: [0.5, 0]}")
+    errs = scene_errors(text)
+    assert len(errs) == 3, errs
+
+
+def test_a_scene_location_must_be_a_problem_object():
+    text = DEFAULT.replace("right: {slots", "rigth: {slots")
+    errs = scene_errors(text)
+    assert any("location 'rigth' is not an object of the problem" in e and "did you mean 'right'?" in e
+               for e in errs), errs
+
+
+def test_init_facts_must_place_every_scene_object():
+    text = DEFAULT.replace("  - at(cabbage, left)\n", "")
+    errs = scene_errors(text)
+    assert any("no init fact places 'cabbage'" in e and "at(cabbage, left)" in e for e in errs), errs
+
+
+SKILL_CASES = [
+    ("skill: transfer(?x, ?from, ?to)", "skill: transfer(?x, ?from)", ["takes 3 arguments", "got 2"]),
+    ("skill: transfer(?x, ?from, ?to)", "skill: transfer(?from, ?x, ?to)",
+     ["argument 1 of 'transfer' (object)", "not a scene object"]),
+    ("skill: move-empty(?from, ?to)", "skill: move-emtpy(?from, ?to)",
+     ["unknown skill 'move-emtpy'", "did you mean 'move-empty'?"]),
+]
+
+
+@pytest.mark.parametrize("old,new,fragments", SKILL_CASES, ids=[c[1] for c in SKILL_CASES])
+def test_skill_calls_are_checked_against_the_scene(old, new, fragments):
+    domain = RIVER.replace(old, new)
+    errs = scene_errors(DEFAULT, domain)
+    hit = [e for e in errs if all(f in e for f in fragments)]
+    assert hit, errs
+    assert hit[0].startswith(f"domain.yaml:{line_of(domain, new)}:")
+
+
+def test_without_a_scene_only_the_skill_name_is_checked():
+    task_only = DEFAULT.split("\nscene:\n")[0] + "\n"
+    assert load_scene_text(task_only, RIVER.replace("transfer(?x, ?from, ?to)", "transfer(?x)")) is None
+    errs = scene_errors(task_only, RIVER.replace("transfer(?x, ?from, ?to)", "teleport(?x)"))
+    assert any("unknown skill 'teleport'" in e for e in errs), errs
+
+
+def test_move_empty_needs_a_rest_pose():
+    text = DEFAULT.replace(", rest: [-1.5, 0.0]}", "}")
+    errs = scene_errors(text)
+    assert any("rest pose" in e and "'right' has no rest pose" in e for e in errs), errs
