@@ -182,9 +182,9 @@ class _Shape:
         return v
 
     def seq(self, v: Any, ctx: str) -> list:
-        if not isinstance(v, list):
+        if not isinstance(v, (list, tuple)):  # tuples: a solution built in memory, not read from JSON
             raise self.fail(f"{ctx} must be a list, got {_kind(v)}")
-        return v
+        return list(v)
 
     def text(self, v: Any, ctx: str) -> str:
         if not isinstance(v, str):
@@ -226,7 +226,7 @@ def _kind(v: Any) -> str:
         return f"the number {v}"
     if isinstance(v, str):
         return f"the string {v!r}"
-    return "a list" if isinstance(v, list) else "an object"
+    return "a list" if isinstance(v, (list, tuple)) else "an object"
 
 
 def parse_solution(data: Any, file: str = "", dof: int | None = None) -> SolutionData:
@@ -240,6 +240,11 @@ def parse_solution(data: Any, file: str = "", dof: int | None = None) -> Solutio
     fmt = sh.get(top, "format", "the solution")
     if fmt != FORMAT:
         raise sh.fail(f"the solution's format is {fmt!r}, not {FORMAT!r}")
+    status = sh.text(sh.get(top, "status", "the solution"), "'status'")
+    domain = sh.text(sh.get(top, "domain", "the solution"), "'domain'")
+    problem = sh.text(sh.get(top, "problem", "the solution"), "'problem'")
+    if status != "solved":  # a failed run's file: well formed, but nothing to check (cost null, no motions)
+        return SolutionData(status, domain, problem, [], 0.0, 1.0, np.zeros(0), [])
     start = sh.vector(sh.get(top, "start", "the solution"), "'start'", dof, "joints")
     joints = start.size
     if joints == 0:
@@ -259,10 +264,7 @@ def parse_solution(data: Any, file: str = "", dof: int | None = None) -> Solutio
     motions = [_motion(sh, m, i, joints) for i, m in enumerate(sh.seq(sh.get(top, "motions", "the solution"),
                                                                        "'motions'"), 1)]
     return SolutionData(
-        status=sh.text(sh.get(top, "status", "the solution"), "'status'"),
-        domain=sh.text(sh.get(top, "domain", "the solution"), "'domain'"),
-        problem=sh.text(sh.get(top, "problem", "the solution"), "'problem'"),
-        plan=plan, cost=sh.number(sh.get(top, "cost", "the solution"), "'cost'"), resolution=resolution,
+        status=status, domain=domain, problem=problem, plan=plan, cost=sh.number(sh.get(top, "cost", "the solution"), "'cost'"), resolution=resolution,
         start=start, initial=initial, motions=motions)
 
 
@@ -333,12 +335,17 @@ def load_solution(path: str | Path) -> dict:
 # --- the checks ------------------------------------------------------------
 
 
-def _fmt_q(q: np.ndarray | list[float]) -> str:
-    return "[" + ", ".join(f"{float(v):.4g}" for v in q) + "]"
+def _num(v: float, digits: int = 4) -> str:
+    """A number for messages: rounding noise (1e-16) shown as 0."""
+    return f"{round(float(v), 9) + 0.0:.{digits}g}"
+
+
+def _fmt_q(q: np.ndarray | list[float], digits: int = 4) -> str:
+    return "[" + ", ".join(_num(v, digits) for v in q) + "]"
 
 
 def _fmt_xy(p: tuple[float, ...] | np.ndarray) -> str:
-    return f"({float(p[0]):.4g}, {float(p[1]):.4g})"
+    return f"({_num(p[0])}, {_num(p[1])})"
 
 
 def _label(action: str, args: list) -> str:
@@ -462,8 +469,8 @@ class _Checker:
         q = self.q
         given = np.asarray(self.scene.start, dtype=float)
         if given.shape == q.shape and np.any(np.abs(q - given) > CONTINUITY_TOL):
-            raise self.stop("continuity", f"the solution starts at {_fmt_q(q)}, but the problem's arm starts at "
-                                          f"{_fmt_q(given)}", configuration=q.tolist())
+            raise self.stop("continuity", f"the solution starts at {_fmt_q(q, 10)}, but the problem's arm starts "
+                                          f"at {_fmt_q(given, 10)}", configuration=q.tolist())
         bad = self._out_of_limits(q[None])
         if bad is not None:
             raise self.stop("limits", f"start configuration {_fmt_q(q)}: {self._limit_text(q, bad[1])}",
@@ -480,11 +487,12 @@ class _Checker:
         done = 0  # steps whose agreement has been checked
         last_step = 0
         for m in self.sol.motions:
+            if last_step <= m.step <= len(self.sol.plan):  # the steps before this motion's are complete
+                for k in range(done + 1, m.step):
+                    self.agreement(k, m.index - 1)
+                done = max(done, m.step - 1)
             self._step_of(m, last_step)
             last_step = m.step
-            for k in range(done + 1, m.step):
-                self.agreement(k, m.index - 1)
-            done = m.step - 1
             self.motion(m)
         for k in range(done + 1, len(self.sol.plan) + 1):
             self.agreement(k, len(self.sol.motions))
@@ -504,7 +512,8 @@ class _Checker:
             raise self.stop("step", f"{self._prefix(m)}comes after a motion of step {last_step}", **where)
         action, args, _ = self.sol.plan[m.step - 1]
         if m.action != action or list(m.args) != list(args):
-            raise self.stop("step", f"{self._prefix(m)}plan step {m.step} is {_label(action, args)}", **where)
+            raise self.stop("step", f"{self._prefix(m)}is not plan step {m.step}, which is {_label(action, args)}",
+                            **where)
         act = self.domain.actions.get(action)
         if act is not None and act.skill is None:
             raise self.stop("step", f"{self._prefix(m)}action {action!r} binds no skill, so it has no motions",
@@ -521,7 +530,7 @@ class _Checker:
         if np.any(diff > CONTINUITY_TOL):
             before = f"motion {m.index - 1} ended at" if m.index > 1 else "the start configuration is"
             j = int(np.argmax(diff))
-            raise self.stop("continuity", f"{prefix}starts at {_fmt_q(first)}, but {before} {_fmt_q(self.q)} "
+            raise self.stop("continuity", f"{prefix}starts at {_fmt_q(first, 10)}, but {before} {_fmt_q(self.q, 10)} "
                                           f"(joint {j} differs by {diff[j]:.3g})", configuration=first.tolist(),
                             **where)
         held = self.held.name if self.held else None
@@ -707,7 +716,8 @@ def _near_pose(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
 
 
 def _fmt_pose(p: tuple[float, ...]) -> str:
-    return f"({float(p[0]):.4g}, {float(p[1]):.4g}, {float(p[2]):.4g})"
+    """x, y and the angle wrapped to [-pi, pi), the way poses are compared."""
+    return f"({_num(p[0])}, {_num(p[1])}, {_num(wrap(p[2]))})"
 
 
 def check_solution(domain: Domain, problem: Problem, scene: Scene, solution: dict) -> CheckReport:

@@ -15,6 +15,7 @@ import json
 import math
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -27,7 +28,7 @@ from tamp.refine.checkgeom import DEPTH, Fixed, Held, SceneGeometry
 from tamp.refine.model import Place, Placement, PlannerSettings, Scene, SceneObject
 from tamp.task.solve import solve_task
 
-ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[2]
 
 SHELF_DOMAIN = """\
 domain: shelf
@@ -189,10 +190,11 @@ def river_scene() -> Scene:
 STAY_PROBLEM = SHELF_PROBLEM.replace("problem: one-box", "problem: stay").replace("goal: at(box, right)",
                                                                                  "goal: at(cup, right)")
 
-# Hand-made paths in the shelf scene (joint 1 straight): the arm points at angle q0.
-# At 0.3 it clears the box at (1.6, 0); q0 = pi/2 points into 'top'; the way from
-# 0.3 down through -1.5 and round to 2.8 (= -3.48) passes below the base and left.
-AROUND = [[0.3, 0.0], [-1.5, 0.0], [2.8, 0.0]]
+# Hand-made paths in the shelf scene without the cup: the straight arm points at angle q0.
+# 'top' blocks the straight arm around q0 = pi/2 and the box blocks it around 0; folded
+# (q1 = 2.6) the arm is short enough to pass under 'top'. AROUND goes from 0.3 (clear of
+# the box) to 2.0 (clear of 'top') that way: fold, turn, unfold.
+AROUND = [[0.3, 0.0], [0.3, 2.6], [2.0, 2.6], [2.0, 0.0]]
 
 
 @pytest.fixture(scope="module")
@@ -212,9 +214,12 @@ def shelf(files):
 
 @pytest.fixture(scope="module")
 def stay(files):
-    """The same scene with nothing to carry (goal already true) and the arm starting at AROUND[0]."""
+    """Nothing to carry (the goal holds), only the box in the scene, the arm starting at AROUND[0]."""
     domain, problem = load(files / "shelf.yaml", files / "stay.yaml")
-    return domain, problem, dataclasses.replace(shelf_scene(), start=tuple(AROUND[0]))
+    scene = shelf_scene()
+    scene = dataclasses.replace(scene, start=tuple(AROUND[0]), objects={"box": scene.objects["box"]},
+                                initial={"box": scene.initial["box"]})
+    return domain, problem, scene
 
 
 @pytest.fixture(scope="module")
@@ -274,21 +279,25 @@ def test_hand_made_detour_passes_and_samples_at_a_quarter_of_the_resolution(stay
     report = check(stay, one_motion(stay[2], AROUND))
     assert report.ok, report.message
     spacing = stay[2].planner.resolution / 4
-    # Segment 1 turns joint 0 by 1.8, segment 2 by the short way 2 pi - 4.3; each end included.
-    expected = math.ceil(1.8 / spacing) + 1 + math.ceil((2 * math.pi - 4.3) / spacing) + 1
+    # Each segment moves one joint (by 2.6, 1.7, 2.6 rad); its samples include both ends.
+    expected = sum(math.ceil(d / spacing - 1e-9) + 1 for d in (2.6, 1.7, 2.6))
     assert report.configurations == 1 + expected  # the start configuration is checked too
 
 
 def test_continuous_joint_goes_the_short_way(stay):
-    """From 3.0 to -3.0 the short way passes pi (empty); the long way points through the box at (1.6, 0)."""
-    scene = dataclasses.replace(stay[2], start=(3.0, 0.0))
+    """From 2.9 to -2.9 the short way crosses pi (free); decreasing through pi/2 it would hit 'top'."""
+    scene = dataclasses.replace(stay[2], start=(2.9, 0.0))
     setup = (stay[0], stay[1], scene)
-    assert check(setup, one_motion(scene, [[3.0, 0.0], [-3.0, 0.0]])).ok
-    v = failing(setup, one_motion(scene, [[3.0, 0.0], [1.0, 0.0], [-1.0, 0.0], [-3.0, 0.0]]), "collision")
-    assert (v.part, v.other, v.segment) == ("link 1", "object 'box'", 2)
+    report = check(setup, one_motion(scene, [[2.9, 0.0], [-2.9, 0.0]]))
+    assert report.ok, report.message
+    assert report.configurations == 1 + math.ceil((2 * math.pi - 5.8) / report.spacing - 1e-9) + 1
+    v = failing(setup, one_motion(scene, [[2.9, 0.0], [0.5, 0.0], [-2.9, 0.0]]), "collision")
+    assert (v.part, v.other, v.segment) == ("link 1", "obstacle 'top'", 1)
 
 
-def test_river_solution_passes_quickly():
+@pytest.fixture(scope="module")
+def river():
+    """The river domain and problem, and a solution planned for problems/default.yaml's scene."""
     domain, problem = load(ROOT / "domains" / "river.yaml", ROOT / "problems" / "default.yaml")
     task = solve_task(domain, problem, "dijkstra", "hmax")
     b = Builder(river_scene())
@@ -297,13 +306,25 @@ def test_river_solution_passes_quickly():
             b.transfer(*args, action="carry")
         else:
             b.go(*args, action="cross")
-    solution = b.solution(domain="river-crossing", problem="default")
+    return domain, problem, json.loads(json.dumps(b.solution(domain="river-crossing", problem="default")))
+
+
+def test_river_solution_passes_quickly(river):
+    domain, problem, solution = river
     t0 = time.perf_counter()
-    report = check_solution(domain, problem, river_scene(), json.loads(json.dumps(solution)))
+    report = check_solution(domain, problem, river_scene(), solution)
     seconds = time.perf_counter() - t0
     assert report.ok, report.message
     assert report.motions == 12 and report.configurations > 1000
     assert seconds < 1.0, f"checking the river took {seconds:.2f} s"
+
+    # Step 7 repeats step 1's carry(goat, left, right): its motions relabelled as step 1's go backwards.
+    backwards = copy.deepcopy(solution)
+    for m in backwards["motions"][-2:]:
+        assert m["step"] == 7
+        m["step"] = 1
+    v = failing((domain, problem, river_scene()), backwards, "step")
+    assert v.motion == 11 and "comes after a motion of step 6" in v.message
 
     # A step dropped from the task plan: carry(wolf) no longer has the farmer on its bank.
     dropped = copy.deepcopy(solution)
@@ -318,10 +339,10 @@ def test_river_solution_passes_quickly():
 
 def test_configuration_moved_into_an_obstacle(stay):
     path = copy.deepcopy(AROUND)
-    path[1] = [1.4, 0.0]  # the arm at 80 degrees: link 1 inside 'top'
+    path[2] = [1.4, 0.0]  # the straight arm at 80 degrees: link 1 inside 'top'
     v = failing(stay, one_motion(stay[2], path), "collision")
-    assert (v.step, v.motion, v.part, v.other, v.segment) == (1, 1, "link 1", "obstacle 'top'", 1)
-    assert 0.0 < v.t < 1.0
+    assert (v.step, v.motion, v.part, v.other, v.segment) == (1, 1, "link 1", "obstacle 'top'", 2)
+    assert 0.0 < v.t <= 1.0
     world = World(stay[2].arm, dict(stay[2].obstacles))
     assert not world.is_valid(np.array(v.configuration))
     assert "motion 1 (move)" in v.message and "link 1 hits obstacle 'top'" in v.message
@@ -337,7 +358,7 @@ def test_configuration_moved_into_an_obstacle_in_a_planned_solution(shelf, plann
 
 
 def test_waypoint_removed_so_a_segment_cuts_through_an_obstacle(stay):
-    path = [AROUND[0], AROUND[2]]  # 0.3 -> 2.8 the short way passes pi/2
+    path = [AROUND[0], AROUND[3]]  # 0.3 -> 2.0 straight: through pi/2, into 'top'
     v = failing(stay, one_motion(stay[2], path), "collision")
     assert (v.part, v.other, v.segment) == ("link 1", "obstacle 'top'", 1)
     assert 0.3 < v.configuration[0] < math.pi / 2
@@ -376,7 +397,7 @@ def test_configuration_outside_a_bounded_joint(shelf, planned):
 
 
 def test_continuous_joint_has_no_limits(stay):
-    path = [[AROUND[0][0] + 2 * math.pi * k, 0.0] for k in (0,)] + [[-1.5 - 4 * math.pi, 0.0], [2.8 + 6 * math.pi, 0.0]]
+    path = [AROUND[0], [0.3 - 4 * math.pi, 2.6], [2.0 + 6 * math.pi, 2.6], [2.0 - 2 * math.pi, 0.0]]
     assert check(stay, one_motion(stay[2], path)).ok
 
 
@@ -388,6 +409,15 @@ def test_object_left_where_it_was_picked_up(shelf, planned):
         m["holding"] = None
     v = failing(shelf, bad, "collision")
     assert (v.motion, v.part, v.other) == (1, "link 1", "object 'box'")
+
+
+def test_object_never_released(shelf, planned):
+    """Without the release, the box is still in the hand when the plan has put it on the right."""
+    bad = copy.deepcopy(planned)
+    bad["motions"][1]["edits"] = []
+    v = failing(shelf, bad, "agreement")
+    assert (v.step, v.motion, v.part, v.other) == (1, 2, "object 'box'", "location 'right'")
+    assert "'box' is held" in v.message
 
 
 def test_object_not_where_the_plan_says_after_a_step_without_motions(stay):
@@ -458,7 +488,7 @@ def test_motion_of_another_step(shelf, planned):
     bad = copy.deepcopy(planned)
     bad["motions"][2]["step"] = 1  # the move-empty motion claims step 1, move(box, left, right)
     v = failing(shelf, bad, "step")
-    assert v.motion == 3 and "plan step 1 is move(box, left, right)" in v.message
+    assert v.motion == 3 and "which is move(box, left, right)" in v.message
     bad["motions"][2]["step"] = 3
     assert "not a step" in failing(shelf, bad, "step").message
 
@@ -483,25 +513,44 @@ def test_initial_scene_against_the_init_facts(shelf, planned):
     assert "no initial entry for 'cup'" in failing(shelf, bad, "initial").message
 
 
-def test_initial_objects_sharing_a_slot_or_overlapping(shelf, planned):
+def test_initial_entries_duplicated_or_overlapping(shelf, planned):
     domain, problem, scene = shelf
-    crowded = dataclasses.replace(scene, initial={})  # a scene that does not say which slot
     bad = copy.deepcopy(planned)
-    for e in bad["initial"]:
-        e.update(location="right", slot=0, pose=[-1.6, 0.0, 0.0]) if e["object"] == "box" else None
-    bad["initial"].append({"object": "box", "location": "right", "slot": 0, "pose": [-1.6, 0.0, 0.0]})
-    assert "two initial entries" in failing((domain, problem, crowded), bad, "initial").message
+    bad["initial"].append(dict(bad["initial"][0]))
+    assert "two initial entries" in failing(shelf, bad, "initial").message
     cluttered = dataclasses.replace(scene, initial={}, obstacles={**scene.obstacles,
-                                                                   "post": Box((1.6, 0.3), (0.2, 0.2))})
+                                                                   "post": Box((1.6, 0.25), (0.2, 0.2))})
     v = failing((domain, problem, cluttered), planned, "initial")
     assert (v.part, v.other) == ("object 'box'", "obstacle 'post'")
+
+
+def test_touching_is_not_overlapping(stay):
+    domain, problem, scene = stay
+    touching = dataclasses.replace(scene, obstacles={**scene.obstacles, "post": Box((1.6, -0.3), (0.2, 0.2))})
+    assert check((domain, problem, touching), one_motion(scene, AROUND)).ok  # on the box's bottom edge
+
+
+def test_initial_slots_in_the_river(river):
+    domain, problem, solution = river
+    scene = river_scene()
+    swapped = copy.deepcopy(solution)  # goat and cabbage swap slots: a valid scene, not the problem's
+    for e in swapped["initial"]:
+        k = {"goat": 2, "cabbage": 1}.get(e["object"])
+        if k is not None:
+            e.update(slot=k, pose=[*scene.locations["left"].slots[k], 0.0])
+    v = failing((domain, problem, scene), swapped, "initial")
+    assert "the problem's scene puts it on slot 1 of 'left'" in v.message
+    shared = copy.deepcopy(solution)
+    shared["initial"][2].update(slot=1, pose=[*scene.locations["left"].slots[1], 0.0])  # cabbage on goat's slot
+    v = failing((domain, problem, dataclasses.replace(scene, initial={})), shared, "initial")
+    assert (v.part, v.other) == ("object 'cabbage'", "object 'goat'") and "both start on slot 1" in v.message
 
 
 def test_wrong_domain_or_status(shelf, planned):
     bad = dict(planned, domain="river-crossing")
     assert "domain 'river-crossing'" in failing(shelf, bad, "header").message
-    bad = dict(planned, status="infeasible")
-    assert failing(shelf, bad, "header")
+    failed_run = dict(planned, status="infeasible", plan=[], cost=None, motions=[])  # what a failed run writes
+    assert "status is 'infeasible'" in failing(shelf, failed_run, "header").message
 
 
 def test_first_violation_in_trajectory_order(shelf, planned):
@@ -545,10 +594,11 @@ def test_missing_key_names_the_key_and_the_motion(tmp_path, planned):
 
 def test_wrong_types_and_joint_counts(tmp_path, shelf, planned):
     bad = copy.deepcopy(planned)
-    bad["motions"][0]["path"][-1] = [0.1, 0.2, 0.3]
+    path = bad["motions"][0]["path"]
+    path[-1] = [0.1, 0.2, 0.3]
     with pytest.raises(InputError) as err:
         load_solution(write(tmp_path, bad))
-    assert "motion 1 (approach): path configuration 4 has 3 joints" in err.value.message
+    assert f"motion 1 (approach): path configuration {len(path)} has 3 joints" in err.value.message
     bad = copy.deepcopy(planned)
     bad["start"] = [0.0, 0.0, 0.0]
     for m in bad["motions"]:
@@ -556,7 +606,8 @@ def test_wrong_types_and_joint_counts(tmp_path, shelf, planned):
     load_solution(write(tmp_path, bad))  # consistent in itself; the arm decides
     with pytest.raises(InputError, match="'start' has 3 joints, expected 2"):
         check(shelf, bad)
-    for key, value in (("resolution", "fine"), ("plan", {}), ("format", "tamp-solution/0")):
+    for key, value in (("resolution", "fine"), ("resolution", float("nan")), ("plan", {}),
+                       ("format", "tamp-solution/0")):
         with pytest.raises(InputError, match=key):
             load_solution(write(tmp_path, dict(planned, **{key: value})))
     with pytest.raises(InputError, match="cannot read"):
@@ -593,3 +644,22 @@ def test_separating_axes_agree_with_the_planners_collider():
     for q in qs[mine & clear][:50]:
         hit = geom.first_hit(q[None])
         assert any((c.part, c.other) in ((hit.part, hit.other), (hit.other, hit.part)) for c in world.contacts(q))
+
+
+def test_held_object_and_self_collisions_are_named():
+    """The held box overhangs the tip; folded back, it meets link 0; the allowance is for the last link only."""
+    arm = ArmSpec(lengths=(1.0, 1.0), widths=(0.1, 0.1))
+    held = Held("h", (0.4, 0.4), (0.0, 0.0, 0.0))
+    lip = [Fixed("obstacle 'lip'", Box((2.25, 0.0), (0.2, 0.2)))]
+    hit = SceneGeometry(arm, lip, held, frozenset()).first_hit(np.array([[0.0, 0.0]]))
+    assert (hit.part, hit.other) == ("held 'h'", "obstacle 'lip'")
+    assert hit.depth == pytest.approx(0.05)
+    touching = [Fixed("obstacle 'lip'", Box((2.3, 0.0), (0.2, 0.2)))]
+    assert SceneGeometry(arm, touching, held, frozenset()).first_hit(np.array([[0.0, 0.0]])) is None
+    folded = SceneGeometry(arm, [], held, frozenset()).first_hit(np.array([[0.0, 0.0], [0.0, math.pi]]))
+    assert (folded.row, folded.part, folded.other) == (1, "link 0", "held 'h'")
+    post = [Fixed("object 'post'", Box((0.5, 0.0), (0.2, 0.2)))]  # on link 0
+    hit = SceneGeometry(arm, post, None, frozenset({"object 'post'"})).first_hit(np.array([[0.0, 0.0]]))
+    assert (hit.part, hit.other) == ("link 0", "object 'post'")
+    post = [Fixed("object 'post'", Box((1.5, 0.0), (0.2, 0.2)))]  # on the last link, allowed
+    assert SceneGeometry(arm, post, None, frozenset({"object 'post'"})).first_hit(np.array([[0.0, 0.0]])) is None
