@@ -176,13 +176,19 @@ def test_the_doc_has_examples_of_every_kind():
 
 @pytest.mark.parametrize("block,files", RUNS, ids=[f"doc-line-{b.line}" for b, _ in RUNS])
 def test_every_command_in_the_doc_prints_what_the_doc_shows(block, files, tmp_path):
+    """A block may hold several commands, run in order in one directory; the last one's exit code is N."""
     m = re.fullmatch(r"exit=(\d+)( trim)?", block.arg)
     assert m, f"docs/language.md:{block.line}: run marker needs exit=N"
     lines = block.text.splitlines()
     assert lines[0].startswith("$ tamp "), f"docs/language.md:{block.line}: first line must be '$ tamp ...'"
     write_files(tmp_path, files)
-    code, output = run_cli(shlex.split(lines[0][2:])[1:], tmp_path)
-    assert code == int(m.group(1)), output
+    commands = [i for i, ln in enumerate(lines) if ln.startswith("$ tamp ")]
+    output = ""
+    for n, i in enumerate(commands):
+        code, out = run_cli(shlex.split(lines[i][2:])[1:], tmp_path)
+        output += out
+        want = int(m.group(1)) if n == len(commands) - 1 else 0
+        assert code == want, out
     real = [ln.rstrip() for ln in output.splitlines()]
     shown = [ln.rstrip() for ln in lines[1:] if SUMMARY.match(ln)]
     pos = 0
@@ -599,11 +605,16 @@ def refresh_doc() -> None:
 
     doc = DOC.read_text(encoding="utf-8").splitlines()
     for b, files in reversed(walk()):  # from the end, so earlier line numbers stay valid
+        trim = b.arg.endswith("trim")
+        shown: list[str] = []
         with tempfile.TemporaryDirectory() as tmp:
             write_files(Path(tmp), files)
-            cmd = b.text.splitlines()[0]
-            code, output = run_cli(shlex.split(cmd[2:])[1:], Path(tmp))
-        trim = b.arg.endswith("trim")
+            for cmd in [ln for ln in b.text.splitlines() if ln.startswith("$ tamp ")]:
+                code, output = run_cli(shlex.split(cmd[2:])[1:], Path(tmp))
+                lines = output.rstrip("\n").splitlines()
+                if trim and len(lines) > 3:
+                    lines = lines[:2] + ["   ..."] + lines[-1:]
+                shown += [cmd] + lines
         i = b.line - 1
         doc[i] = f"<!-- run: exit={code}{' trim' if trim else ''} -->"
         j = i + 1
@@ -612,10 +623,7 @@ def refresh_doc() -> None:
         k = j + 1
         while not doc[k].startswith("```"):
             k += 1
-        lines = output.rstrip("\n").splitlines()
-        if trim:
-            lines = lines[:2] + ["   ..."] + lines[-1:]
-        doc[j + 1:k] = [cmd] + lines
+        doc[j + 1:k] = shown
     DOC.write_text("\n".join(doc) + "\n", encoding="utf-8")
 
 
