@@ -219,8 +219,11 @@ def _run_scene(args, domain, problem, scene) -> int:
         if ref.solution:
             print()
             _print_plan(ref.solution)
-            print(f"\nMotions ({settings.name}, seed {settings.seed}):")
-            print("\n".join(report.motion_lines(ref.motions)))
+            if ref.motions:
+                print(f"\nMotions ({settings.name}, seed {settings.seed}):")
+                print("\n".join(report.motion_lines(ref.motions)))
+            else:
+                print("\nMotions: none (no step of the plan binds a skill)")
             print(report.totals_line(ref))
             v = ref.trajectory_checked
             print(f"Checked independently: {v.message}")

@@ -63,8 +63,10 @@ class SearchResult(Outcome):
 
     @property
     def states(self) -> list[int]:
-        """The states the plan visits, the initial one first."""
-        return ([self.steps[0].source] if self.steps else []) + [s.target for s in self.steps]
+        """The states the plan visits, the initial one (state 0) first; none without a plan."""
+        if not self.steps:
+            return [0] if self else []
+        return [self.steps[0].source] + [s.target for s in self.steps]
 
 
 @dataclass(frozen=True)
