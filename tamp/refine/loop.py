@@ -155,7 +155,10 @@ class Refiner:
                 attempt = Attempt(len(attempts) + 1, [s.label for s in sol.steps], sol.cost)
                 attempts.append(attempt)
                 log.info("task plan %d (cost %g): %s", attempt.index, sol.cost, ", ".join(attempt.plan))
+                t = time.perf_counter()
                 motions, failure = self._refine_plan(sol, attempt)
+                attempt.motions, attempt.nodes = len(motions), sum(m.nodes for m in motions)
+                attempt.seconds = time.perf_counter() - t
                 if failure is None:
                     return done(Status.SOLVED, sol, motions)
                 excluded |= self._hide(sol, failure)

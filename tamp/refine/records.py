@@ -82,10 +82,14 @@ class Attempt:
     cost: float
     failure: StepFailure | None = None
     reused_steps: int = 0  # refined steps taken over from an earlier plan with the same prefix
+    motions: int = 0  # in the refined trajectory (or up to the failed step)
+    nodes: int = 0
+    seconds: float = 0.0  # refining this plan (not in the JSON: solution files carry no timings)
 
     def to_json(self) -> dict[str, Any]:
         out: dict[str, Any] = {"attempt": self.index, "plan": self.plan, "cost": _num(self.cost),
-                               "reused_steps": self.reused_steps, "refined": self.failure is None}
+                               "reused_steps": self.reused_steps, "refined": self.failure is None,
+                               "motions": self.motions, "nodes": self.nodes}
         if self.failure is not None:
             f = self.failure
             out["failed_step"] = {"step": f.step, "action": f.action, "state": f.state, "skill": f.skill,

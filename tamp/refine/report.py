@@ -17,7 +17,7 @@ def attempt_lines(a: Attempt, search: str) -> list[str]:
     f = a.failure
     reused = f" ({_plural(a.reused_steps, 'step')} reused from earlier plans)" if a.reused_steps else ""
     if f is None:
-        lines.append(f"  refined{reused}")
+        lines.append(f"  refined: {_plural(a.motions, 'motion')}, {a.nodes:,} nodes, {a.seconds * 1e3:.0f} ms{reused}")
         return lines
     lines.append(f"  step {f.step} {f.action}: {f.skill} failed{reused} — {f.reason}")
     lines.append(f"    from state {{{f.state}}}")

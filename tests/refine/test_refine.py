@@ -184,7 +184,8 @@ def test_run_json_has_motions_and_attempts(capsys):
         assert m["planner"] == "rrt" and m["status"] == "solved"
         assert all(len(q) == 2 for q in m["path"])
     assert data["attempts"] == [{"attempt": 1, "plan": [f"{s['action']}({', '.join(s['args'])})" for s in data["plan"]],
-                                 "cost": 7, "reused_steps": 0, "refined": True}]
+                                 "cost": 7, "reused_steps": 0, "refined": True, "motions": 12,
+                                 "nodes": sum(m["nodes"] for m in data["motions"])}]
     assert data["planner"]["seed"] == 5
 
 
