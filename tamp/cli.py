@@ -72,7 +72,8 @@ def build_parser() -> argparse.ArgumentParser:
                                      "into arm motions (backtracking to other task plans when geometry says "
                                      "no), check the trajectory independently and print one line per motion.",
                          epilog="exit codes: 0 solved, 1 no plan exists or none could be refined into motions, "
-                                "2 bad input or a limit was hit, 3 internal error, 130 interrupted.",
+                                "2 bad input or a limit was hit (--max-states, the scene's time-limit), 3 internal "
+                                "error, 130 interrupted.",
                          formatter_class=argparse.RawDescriptionHelpFormatter)
     _files(run)
     run.add_argument("--search", default="dijkstra", choices=list(SEARCHES),
@@ -231,6 +232,8 @@ def _run_scene(args, domain, problem, scene) -> int:
             print("\n".join(report.failure_lines(ref)))
     if ref.status is Status.INTERRUPTED:
         return 130
+    if ref.status is Status.TIME_BUDGET:
+        return 2  # a limit was hit, as with --max-states
     return 0 if ref else 1
 
 
@@ -257,7 +260,7 @@ def _cmd_check(args) -> int:
         raise TampError(f"{args.problem}: the problem has no scene, so there is no trajectory to check",
                         "check a solution of a problem with a 'scene:' section")
     data = load_solution(args.solution)
-    verdict = check_solution(domain, problem, scene, data)
+    verdict = check_solution(domain, problem, scene, data, args.solution)
     if verdict:
         print(verdict.message)
         return 0

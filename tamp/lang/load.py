@@ -474,6 +474,9 @@ class _ProblemReader(_Reader):
         scene = y.get("scene")
         if scene is not None and scene.value is not None and not scene.is_map:
             self.err("the scene must be a mapping", "see docs/language.md, 'The scene'", scene.loc)
+        elif scene is not None and scene.value is None:
+            self.err("the scene is empty", "describe the arm, locations and objects under it, or remove 'scene:' "
+                     "to plan at the task level only", y.keys["scene"])
         self.finish()
         iy = y.get("init")
         init_loc = y.keys.get("init", iy.loc) if iy is not None else Location(self.file, 1, 1)

@@ -32,7 +32,7 @@ from tamp.motion import Box
 from tamp.refine.checkgeom import (
     Fixed, Held, Hit, SceneGeometry, angle_close, boxes_overlap, compose, end_effector, relative, wrap,
 )
-from tamp.refine.model import Scene
+from tamp.refine.model import MAX_RESOLUTION, Scene
 from tamp.task.validate import validate
 
 __all__ = ["FORMAT", "KINDS", "CheckReport", "Violation", "check_solution", "load_solution", "parse_solution"]
@@ -359,7 +359,7 @@ class _Checker:
         self.domain, self.problem, self.scene, self.sol = domain, problem, scene, sol
         self.arm = scene.arm
         self.continuous = np.array([lim is None for lim in self.arm.limits], dtype=bool)
-        self.resolution = min(sol.resolution, scene.planner.resolution)
+        self.resolution = min(sol.resolution, scene.planner.resolution, MAX_RESOLUTION)  # no file makes it coarser
         self.spacing = self.resolution / SAMPLES_PER_RESOLUTION
         self.obstacles = [Fixed(f"obstacle {n!r}", b) for n, b in scene.obstacles.items()]
         self.resting: dict[str, Box] = {}
@@ -720,17 +720,20 @@ def _fmt_pose(p: tuple[float, ...]) -> str:
     return f"({_num(p[0])}, {_num(p[1])}, {_num(wrap(p[2]))})"
 
 
-def check_solution(domain: Domain, problem: Problem, scene: Scene, solution: dict) -> CheckReport:
+def check_solution(domain: Domain, problem: Problem, scene: Scene, solution: dict, file: str = "") -> CheckReport:
     """Check a parsed solution against every invariant; the report names the first violation.
 
     Raises InputError when the solution is ill-shaped (a missing key, a
     wrong type, a configuration with the wrong number of joints).
     """
     t0 = time.perf_counter()
-    sol = parse_solution(solution, dof=scene.arm.dof)
+    sol = parse_solution(solution, file)
     checker = _Checker(domain, problem, scene, sol)
     try:
         checker.header()
+        if sol.start.size and sol.start.size != scene.arm.dof:
+            raise checker.stop("header", f"the solution's configurations have {sol.start.size} joints, the "
+                                         f"scene's arm has {scene.arm.dof}: it was made for another scene")
         checker.plan()
         checker.initial()
         checker.motions()

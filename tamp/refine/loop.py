@@ -18,6 +18,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from tamp.errors import InputError
 from tamp.motion import Budget, MotionQuery, World, make_planner, space_info
 from tamp.outcome import Status
 from tamp.refine.geo import Geometry, GeoState
@@ -68,6 +69,10 @@ class _Context:
     tried: list[MotionRecord] = field(default_factory=list)
 
 
+class _TimeUp(Exception):
+    """The total time limit ran out: stop, and hide no edge for it."""
+
+
 class Refiner:
     """Refines the task plans of one problem with one scene; implements the skills' ``MotionContext``."""
 
@@ -108,6 +113,7 @@ class Refiner:
         query = MotionQuery(space_info(world, s.resolution), np.array(geo.q), goals)
         res = self.planner.plan(query, budget, rng)
         self.planned += 1
+        timed = budget.exhausted() is Status.TIME_BUDGET  # solved or not, the clock decided where it stopped
         reason = res.reason
         if res.status is Status.INVALID_GOAL:
             hits = sorted({str(c) for g in goals for c in world.contacts(g)}) or ["outside the joint limits"]
@@ -117,8 +123,8 @@ class Refiner:
             reason = f"{res.status.value} ({res.iterations} iterations, {res.seconds:.2f} s)"
         rec = MotionRecord(c.step, c.action, c.args, c.skill, role, self.planner.NAME, res.status, res.path,
                            res.nodes, res.checks + res.smooth_checks, res.seconds + res.smooth_seconds, res.length,
-                           holding, [], False, reason, goal)
-        if res.status is not Status.TIME_BUDGET or seconds == s.seconds:  # a cut-short motion is not the answer
+                           holding, [], False, reason, goal, timed)
+        if not timed or seconds == s.seconds:  # one cut short by the total time limit is not the answer
             self._motions[ident] = rec
         c.tried.append(rec)
         return rec
@@ -156,18 +162,28 @@ class Refiner:
                 attempts.append(attempt)
                 log.info("task plan %d (cost %g): %s", attempt.index, sol.cost, ", ".join(attempt.plan))
                 t = time.perf_counter()
-                motions, failure = self._refine_plan(sol, attempt)
+                try:
+                    motions, failure = self._refine_plan(sol, attempt)
+                except _TimeUp:
+                    self._stopped(attempt, sol, "the total time limit ran out")
+                    return done(Status.TIME_BUDGET, None, [], f"the total time limit of {limit:g} s ran out while "
+                                f"refining task plan {attempt.index}")
                 attempt.motions, attempt.nodes = len(motions), sum(m.nodes for m in motions)
                 attempt.seconds = time.perf_counter() - t
                 if failure is None:
                     return done(Status.SOLVED, sol, motions)
                 excluded |= self._hide(sol, failure)
-                if time.perf_counter() > self._deadline:
-                    return done(Status.TIME_BUDGET, None, [], f"the total time limit of {limit:g} s ran out "
-                                f"after {len(attempts)} task plan{'s' if len(attempts) != 1 else ''}")
             return done(Status.INFEASIBLE, None, [], f"gave up after {MAX_ATTEMPTS} task plans")
         except KeyboardInterrupt:
+            if attempts and attempts[-1].failure is None and self._ctx.step:
+                self._stopped(attempts[-1], None, "interrupted (Ctrl-C)")
             return done(Status.INTERRUPTED, None, [], "interrupted (Ctrl-C)")
+
+    def _stopped(self, attempt: Attempt, sol: TaskSolution | None, why: str) -> None:
+        """Mark the step in progress of an attempt that was cut short (nothing is hidden for it)."""
+        c = self._ctx
+        state = sol.graph.describe(sol.steps[c.step - 1].source) if sol is not None and c.step else ""
+        attempt.failure = StepFailure(c.step, f"{c.action}({', '.join(map(str, c.args))})", state, c.skill, why)
 
     def _refine_plan(self, sol: TaskSolution, attempt: Attempt) -> tuple[list[MotionRecord], StepFailure | None]:
         geo = GeoState.initial(self.scene)
@@ -190,6 +206,7 @@ class Refiner:
     def _refine_step(self, sol: TaskSolution, i: int, step: PlanStep, geo: GeoState) -> _StepDone | StepFailure:
         call = sol.graph.action(step.index).skill
         if call is None:  # a purely symbolic action: the arm does nothing
+            self._agree(sol, step, geo)
             return _StepDone(geo, [])
         name, args = call[0], tuple(call[1])
         spec = SKILLS[name]
@@ -202,9 +219,12 @@ class Refiner:
         try:
             for attempt in range(self.settings.retries + 1):
                 for choice in spec.run(self, geo, args, attempt):
+                    self._agree(sol, step, choice.geo)
                     return _StepDone(choice.geo, choice.motions)
                 if time.perf_counter() > self._deadline:
                     break
+            if time.perf_counter() > self._deadline:
+                raise _TimeUp
             reason = self._summary(self._ctx.tried)
         except Infeasible as e:
             reason, static = e.reason, e.static
@@ -212,6 +232,31 @@ class Refiner:
         self._failures[key] = failure
         log.info("step %d %s: %s failed: %s", i + 1, step.label, name, reason)
         return failure
+
+    def _agree(self, sol: TaskSolution, step: PlanStep, geo: GeoState) -> None:
+        """The step's effects and its skill must put every object in the same place, or the domain is wrong."""
+        scene, sg = self.scene, sol.graph
+        fluent = {f[0] for f in sg.task.facts}
+        facts = set(sg.true_facts(step.target)) | {f for f in self.task.problem.init_facts if f[0] not in fluent}
+        for obj in scene.objects:
+            places = sorted(f[2] for f in facts if len(f) == 3 and f[0] == scene.placement and f[1] == obj)
+            p = geo.placement(obj)
+            held = geo.held is not None and geo.held[0] == obj
+            if places and (p is None or p.location not in places):
+                where = f"rests at '{p.location}'" if p is not None else "is in the hand"
+            elif not places and not held:
+                where = f"rests at '{p.location}'" if p is not None else "is nowhere"
+            else:
+                continue
+            action = self.task.domain.actions[step.action]
+            claim = f"{scene.placement}({obj}, {places[0]})" if places else f"no {scene.placement}({obj}, ...) fact"
+            skill = f"its skill is '{action.skill.name}'" if action.skill else "it binds no skill"
+            raise InputError(
+                f"action '{step.action}' and the geometry disagree: after {step.label} the plan has {claim}, "
+                f"but '{obj}' {where} ({skill})",
+                "an action that changes where an object rests must bind a skill that moves it there (transfer, "
+                "or pick then place); one that binds such a skill must change the placement facts to match",
+                action.loc)
 
     @staticmethod
     def _summary(tried: list[MotionRecord]) -> str:

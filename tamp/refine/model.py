@@ -14,6 +14,7 @@ from tamp.errors import Location as FileLocation
 from tamp.motion import ArmSpec, Box
 
 Pose = tuple[float, ...]  # (x, y) or (x, y, theta): where the end effector goes
+MAX_RESOLUTION = 0.02  # rad: the coarsest collision-check resolution a scene may ask for
 
 
 @dataclass(frozen=True)

@@ -37,6 +37,7 @@ class MotionRecord:
     cached: bool = False
     reason: str = ""
     goal: str = ""  # what the motion was going to, in words ("grasp 'goat' at left slot 1")
+    timed: bool = False  # the time budget, not iterations or success, ended it: another run may differ
 
     def __bool__(self) -> bool:
         return bool(self.status)
@@ -52,6 +53,8 @@ class MotionRecord:
                "cached": self.cached, "holding": self.holding, "goal": self.goal}
         if with_time:
             out["time_s"] = round(self.seconds, 6)
+        if self.timed:
+            out["time_budget_reached"] = True
         if not self:
             out["reason"] = self.reason
         if with_path:

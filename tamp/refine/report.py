@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from tamp.outcome import Status
 from tamp.refine.loop import Refinement
 from tamp.refine.records import Attempt, MotionRecord
 
@@ -19,8 +20,12 @@ def attempt_lines(a: Attempt, search: str) -> list[str]:
     if f is None:
         lines.append(f"  refined: {_plural(a.motions, 'motion')}, {a.nodes:,} nodes, {a.seconds * 1e3:.0f} ms{reused}")
         return lines
-    lines.append(f"  step {f.step} {f.action}: {f.skill} failed{reused} — {f.reason}")
-    lines.append(f"    from state {{{f.state}}}")
+    verb = "failed" if f.hidden else "stopped"  # a real failure always hides at least its own edge
+    lines.append(f"  step {f.step} {f.action}: {f.skill} {verb}{reused} — {f.reason}")
+    if f.state:
+        lines.append(f"    from state {{{f.state}}}")
+    if not f.hidden:
+        return lines
     what = "every edge of" if f.static else "the edge"
     lines.append(f"  -> hiding {what} {', '.join(f.hidden)}{' (the failure does not depend on where things are)' if f.static else ''}; searching again")
     return lines
@@ -31,7 +36,8 @@ COLUMNS = ("step", "action", "skill", "motion", "planner", "status", "nodes", "m
 
 def motion_lines(motions: list[MotionRecord]) -> list[str]:
     """One aligned line per motion: step, skill, planner, status, nodes, milliseconds, path length."""
-    rows = [(str(m.step), m.label, m.skill, m.role, m.planner, m.status.value + (" (cached)" if m.cached else ""),
+    rows = [(str(m.step), m.label, m.skill, m.role, m.planner,
+             m.status.value + ("*" if m.timed else "") + (" (cached)" if m.cached else ""),
              f"{m.nodes:,}", f"{m.seconds * 1e3:.1f}", "-" if m.length is None else f"{m.length:.2f}")
             for m in motions]
     widths = [max(len(c), *(len(r[i]) for r in rows)) if rows else len(c) for i, c in enumerate(COLUMNS)]
@@ -40,7 +46,12 @@ def motion_lines(motions: list[MotionRecord]) -> list[str]:
     def fmt(row) -> str:
         return "  " + "  ".join(v.rjust(w) if i in right else v.ljust(w) for i, (v, w) in enumerate(zip(row, widths)))
 
-    return [fmt(COLUMNS).rstrip(), *(fmt(r).rstrip() for r in rows)]
+    lines = [fmt(COLUMNS).rstrip(), *(fmt(r).rstrip() for r in rows)]
+    timed = sum(m.timed for m in motions)
+    if timed:
+        lines.append(f"  * {_plural(timed, 'motion')} stopped by the motion time budget, not by iterations: another "
+                     "run may differ (raise the budget's seconds, or give iterations only, for reproducible runs)")
+    return lines
 
 
 def totals_line(ref: Refinement) -> str:
@@ -54,8 +65,10 @@ def totals_line(ref: Refinement) -> str:
 def failure_lines(ref: Refinement) -> list[str]:
     """What a user can act on when nothing refined."""
     lines = [f"No solution: {ref.reason}."]
+    if ref.status is Status.TIME_BUDGET:
+        lines.append("Hint: raise 'time-limit' in the scene's 'planner:' settings (seconds for the whole refinement).")
     failed = [a for a in ref.attempts if a.failure is not None]
-    if failed:
+    if failed and ref.status is not Status.TIME_BUDGET:
         lines.append("Each task plan tried and the step that failed:")
         for a in failed:
             f = a.failure

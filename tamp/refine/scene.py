@@ -9,6 +9,7 @@ predicate (``at(wolf, left)``), which the loader infers or is told.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 
 import numpy as np
@@ -19,7 +20,7 @@ from tamp.lang.model import Domain, Problem
 from tamp.lang.yamlio import Y
 from tamp.motion import PLANNERS, ArmSpec, Box, World, make_planner, reach
 from tamp.motion.arm import ik
-from tamp.refine.model import Place, Placement, PlannerSettings, Pose, Scene, SceneObject
+from tamp.refine.model import MAX_RESOLUTION, Place, Placement, PlannerSettings, Pose, Scene, SceneObject
 from tamp.refine.shapes import overlap
 
 SCENE_KEYS = {"arm", "locations", "objects", "obstacles", "planner", "placement", "description"}
@@ -34,14 +35,34 @@ DOC = "see docs/language.md, 'The scene'"
 
 
 def _describe(y: Y) -> str:
+    """A value as the YAML file shows it."""
+    v = y.value
     if y.is_map:
         return "a mapping"
     if y.is_list:
-        return f"a list of {len(y.value)}"
-    return f"{y.value!r}"
+        return f"a list of {len(v)}" if v else "an empty list"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if v is None:
+        return "nothing (null)"
+    if isinstance(v, float) and not math.isfinite(v):
+        return str(v)
+    return repr(v) if isinstance(v, str) else f"{v}"
+
+
+_NUMBER_TEXT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)")
+
+
+def _as_number(v):
+    """Ints and floats; also what PyYAML leaves a string but is a number (``1e3``, ``2e-9``)."""
+    if isinstance(v, str) and _NUMBER_TEXT.fullmatch(v.strip()):
+        f = float(v)
+        return int(f) if f.is_integer() and "." not in v and abs(f) < 2 ** 53 else f
+    return v
 
 
 def _is_number(v) -> bool:
+    v = _as_number(v)
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
 
@@ -69,9 +90,9 @@ class _SceneReader:
         return all(k in y.value for k in required)
 
     def number(self, y: Y, what: str, positive: bool = False, integer: bool = False) -> float | None:
-        v = y.value
+        v = _as_number(y.value)
         if not _is_number(v) or (integer and not isinstance(v, int)):
-            kind = "a whole number" if integer else "a number"
+            kind = "a whole number" if integer else "a finite number"
             self.err(f"{what} must be {kind}", f"got {_describe(y)}", y.loc)
             return None
         if positive and v <= 0:
@@ -79,8 +100,9 @@ class _SceneReader:
             return None
         return v
 
-    def numbers(self, y: Y, counts: Sequence[int], what: str, positive: bool = False) -> tuple[float, ...] | None:
-        shape = " or ".join(f"[{', '.join('x y theta'.split()[:n])}]" if n <= 3 else f"{n} numbers" for n in counts)
+    def numbers(self, y: Y, counts: Sequence[int], what: str, positive: bool = False,
+                shape: str = "") -> tuple[float, ...] | None:
+        shape = shape or " or ".join(f"[{', '.join('x y theta'.split()[:n])}]" for n in counts)
         if not y.is_list or len(y.value) not in counts:
             self.err(f"{what} must be a list of {' or '.join(map(str, counts))} numbers",
                      f"got {_describe(y)}; write it as {shape}", y.loc)
@@ -106,8 +128,9 @@ class _SceneReader:
         locations = self.locations(y.get("locations"), arm)
         objects = self.objects(y.get("objects"), obstacles)
         planner = self.planner(y.get("planner"))
-        placement = self.placement(y.get("placement"), objects, locations)
-        initial = self.initial(placement, objects, locations) if placement else {}
+        named = {n for n in self.mapping(y.get("locations"), "the scene's locations") if n in self.problem.objects}
+        placement = self.placement(y.get("placement"), objects, named)
+        initial = self.initial(placement, objects, locations, named) if placement else {}
         if arm is not None and not self.errors:
             self.check_start(arm, start, obstacles, objects, initial)
             self.check_overlaps(obstacles, objects, initial)
@@ -138,7 +161,7 @@ class _SceneReader:
             lim = None
             ly_lim = ly.get("limits")
             if ly_lim is not None and ly_lim.value is not None:
-                lim = self.numbers(ly_lim, (2,), f"link {i}'s joint limits")
+                lim = self.numbers(ly_lim, (2,), f"link {i}'s joint limits", shape="[low, high] in radians")
                 if lim is not None and not lim[0] < lim[1]:
                     self.err(f"link {i}'s joint limits [{lim[0]:g}, {lim[1]:g}] are empty", "write [low, high] with "
                              "low < high (radians), or leave 'limits' out for a continuous joint", ly_lim.loc)
@@ -156,7 +179,8 @@ class _SceneReader:
         start = tuple(0.0 for _ in lengths)
         sy = y.get("start")
         if sy is not None:
-            s = self.numbers(sy, (arm.dof,), f"the arm's start (one angle per joint, {arm.dof} joints)")
+            s = self.numbers(sy, (arm.dof,), f"the arm's start (one angle per joint, {arm.dof} joints)",
+                             shape="[" + ", ".join(f"q{i}" for i in range(arm.dof)) + "] in radians")
             if s is None:
                 return None, ()
             for i, (q, lim) in enumerate(zip(s, arm.limits)):
@@ -172,9 +196,10 @@ class _SceneReader:
         for name, oy in self.mapping(y, "the scene's obstacles").items():
             if not self.keys(oy, OBSTACLE_KEYS, ("center", "size"), f"obstacle '{name}'"):
                 continue
-            center = self.numbers(oy.get("center"), (2,), f"obstacle '{name}''s center")
-            size = self.numbers(oy.get("size"), (2,), f"obstacle '{name}''s size", positive=True)
-            angle = self.number(oy.get("angle"), f"obstacle '{name}''s angle") if oy.get("angle") else 0.0
+            center = self.numbers(oy.get("center"), (2,), f"the center of obstacle '{name}'")
+            size = self.numbers(oy.get("size"), (2,), f"the size of obstacle '{name}'", positive=True,
+                                shape="[width, height]")
+            angle = self.number(oy.get("angle"), f"the angle of obstacle '{name}'") if oy.get("angle") else 0.0
             if center and size and angle is not None:
                 out[name] = Box(center, size, angle)
         return out
@@ -208,7 +233,7 @@ class _SceneReader:
                 if rest is not None and not self.reachable(arm, rest, f"the rest pose {list(rest)} of '{name}'",
                                                            py.get("rest").loc):
                     rest = None
-            if len(slots) == len(items):
+            if slots:  # a bad slot is reported; the location stays, so the init facts can still be checked
                 out[name] = Place(name, tuple(slots), rest, kloc)
         return out
 
@@ -222,10 +247,17 @@ class _SceneReader:
                      f"({arm.base[0]:g}, {arm.base[1]:g}) and the arm reaches {rmin:.4g} to {rmax:.4g}",
                      "move it closer or lengthen the links", loc)
             return False
+        if len(pose) == 3 and arm.dof < 3:
+            self.err(f"{what} gives an orientation, which a {arm.dof}-link arm cannot choose",
+                     "write the slot as [x, y]; an orientation needs an arm of 3 or more links", loc)
+            return False
         try:
             ik(arm, pose[0], pose[1], pose[2] if len(pose) == 3 else None, seeds=32)
-        except InputError as e:
-            self.err(f"{what} cannot be reached: {e.message}", "move it or change the links or joint limits", loc)
+        except InputError:
+            how = f" with the hand turned to {pose[2]:g} rad" if len(pose) == 3 else ""
+            self.err(f"{what} cannot be reached{how}: no joint configuration within the joint limits puts the "
+                     f"hand there", "move it, or widen the joint limits" + (", or change the orientation"
+                                                                          if how else ""), loc)
             return False
         return True
 
@@ -242,7 +274,7 @@ class _SceneReader:
                 continue
             if not self.keys(oy, OBJECT_KEYS, ("size",), f"object '{name}'"):
                 continue
-            size = self.numbers(oy.get("size"), (2,), f"the size of '{name}'", positive=True)
+            size = self.numbers(oy.get("size"), (2,), f"the size of '{name}'", positive=True, shape="[width, height]")
             if size is not None:
                 out[name] = SceneObject(name, size, kloc)
         return out
@@ -256,7 +288,7 @@ class _SceneReader:
         kw = {}
         ny = y.get("name")
         if ny is not None:
-            if ny.value not in PLANNERS:
+            if not isinstance(ny.value, str) or ny.value not in PLANNERS:
                 self.err(f"unknown motion planner {ny.value!r}",
                          f"choose one of: {', '.join(PLANNERS)}", ny.loc)
                 return default
@@ -292,6 +324,10 @@ class _SceneReader:
             if v is not None and not positive and v < 0:
                 self.err(f"the planner's {key} must be >= 0", f"got {v}", vy.loc)
                 continue
+            if v is not None and key == "resolution" and v > MAX_RESOLUTION:
+                self.err(f"the planner's resolution must be at most {MAX_RESOLUTION} rad, got {v:g}",
+                         "coarser collision checks let motions clip obstacles between the checked points", vy.loc)
+                continue
             if v is not None:
                 kw[field_] = v
         try:
@@ -299,7 +335,7 @@ class _SceneReader:
         except TypeError:  # a value rejected above
             return default
 
-    def placement(self, y: Y | None, objects: dict, locations: dict) -> str | None:
+    def placement(self, y: Y | None, objects: dict, locations: set[str]) -> str | None:
         facts = self.problem.init_facts
         if y is not None:
             name = y.value
@@ -314,7 +350,7 @@ class _SceneReader:
             return found[0]
         where = self.y.keys.get("objects", self.y.loc)
         if not found and objects and locations:
-            o, l = next(iter(objects)), next(iter(locations))
+            o, l = next(iter(objects)), sorted(locations)[0]
             self.err("no init fact places a scene object at a scene location",
                      f"the init facts must say where each object starts, e.g. 'at({o}, {l})'", where)
         elif found:
@@ -322,7 +358,7 @@ class _SceneReader:
                      "which one says where an object rests?", f"add 'placement: {found[0]}' to the scene", where)
         return None
 
-    def initial(self, placement: str, objects: dict, locations: dict) -> dict[str, Placement]:
+    def initial(self, placement: str, objects: dict, locations: dict, named: set[str]) -> dict[str, Placement]:
         at: dict[str, list[str]] = {}
         for f in sorted(self.problem.init_facts, key=str):
             if len(f) == 3 and f[0] == placement and f[1] in objects:
@@ -340,6 +376,8 @@ class _SceneReader:
                          "an object starts at one location", obj.loc)
                 continue
             lname = places[0]
+            if lname in named and lname not in locations:  # its entry has errors, reported already
+                continue
             if lname not in locations:
                 self.err(f"'{name}' starts at '{lname}', which is not a scene location",
                          f"add '{lname}' with its slots under 'locations:'", obj.loc)
@@ -407,7 +445,7 @@ def load_with_scene(domain: Domain, problem: Problem) -> Scene | None:
         scene = load_scene(domain, problem)
     except ErrorList as e:
         errors.extend(e.errors)
-    errors.extend(check_skill_calls(domain, problem, scene) if scene is not None else check_skill_names(domain))
+    errors.extend(check_skill_calls(domain, problem, scene))
     if errors:
         raise ErrorList(errors)
     return scene

@@ -93,7 +93,7 @@ def _resting_at(geo: GeoState, obj: str, location: str) -> Placement:
 def _grasps(ctx: MotionContext, geo: GeoState, obj: str, p: Placement, attempt: int) -> Iterator[Choice]:
     """Move the empty arm to grasp ``obj``: to any IK branch first, then to each other branch on its own."""
     g = ctx.geometry
-    goals = g.goals(p.pose[:2])
+    goals = g.goals(_hand_pose(g, p))
     world = g.world(geo, allow=frozenset({obj}))
     what = f"grasp '{obj}' at {p.location} slot {p.slot}"
 
@@ -114,6 +114,12 @@ def _grasps(ctx: MotionContext, geo: GeoState, obj: str, p: Placement, attempt: 
         other, _ = grasp(np.array([i]))
         if other is not None:
             yield other
+
+
+def _hand_pose(g: Geometry, p: Placement) -> tuple[float, ...]:
+    """Where the hand grasps an object: its center, turned as the slot says when the slot gives an angle."""
+    slot = g.scene.locations[p.location].slots[p.slot]
+    return p.pose if len(slot) == 3 else p.pose[:2]
 
 
 def _free_slots(g: Geometry, geo: GeoState, obj: str, location: str) -> list[int]:
@@ -149,8 +155,8 @@ def _placements(ctx: MotionContext, geo: GeoState, location: str, attempt: int) 
     obj, grasp = geo.held
     world = g.world(geo)
     for slot in _free_slots(g, geo, obj, location):
-        pose = g.scene.locations[location].slots[slot]
-        rec = ctx.motion(geo, g.goals(pose[:2]), world, role="carry", holding=obj, attempt=attempt,
+        pose = g.scene.locations[location].slots[slot]  # with an angle, the hand turns to it (3+ links)
+        rec = ctx.motion(geo, g.goals(pose), world, role="carry", holding=obj, attempt=attempt,
                          goal=f"put '{obj}' on {location} slot {slot}")
         if not rec:
             continue
@@ -224,12 +230,15 @@ def check_skill_names(domain: Domain) -> list[InputError]:
         call = action.skill
         if call is not None and call.name not in SKILLS:
             errors.append(InputError(f"action '{action.name}' binds the unknown skill '{call.name}'",
-                                     suggest(call.name, SKILLS) + f"; skills: {', '.join(SKILLS)}", call.loc))
+                                     suggest(call.name, SKILLS), call.loc))
     return errors
 
 
-def check_skill_calls(domain: Domain, problem: Problem, scene: Scene) -> list[InputError]:
-    """With a scene: arity, and every object an argument can take is of the skill's kind."""
+def check_skill_calls(domain: Domain, problem: Problem, scene: Scene | None) -> list[InputError]:
+    """With a scene: arity, and every object an argument can take is of the skill's kind.
+
+    ``scene`` is None when the scene itself had errors: the arity is still checked.
+    """
     errors = check_skill_names(domain)
     for action in domain.actions.values():
         call = action.skill
@@ -244,6 +253,8 @@ def check_skill_calls(domain: Domain, problem: Problem, scene: Scene) -> list[In
         if len(call.args) != len(spec.params):
             err(f"skill '{spec.name}' takes {len(spec.params)} argument{'s' if len(spec.params) != 1 else ''} "
                 f"({', '.join(p.name for p in spec.params)}), got {len(call.args)}", f"write {spec.signature}")
+            continue
+        if scene is None:
             continue
         ptypes = {p.name: p.type for p in action.parameters}
         for i, (arg, param) in enumerate(zip(call.args, spec.params)):

@@ -604,8 +604,9 @@ def test_wrong_types_and_joint_counts(tmp_path, shelf, planned):
     for m in bad["motions"]:
         m["path"] = [[0.0, 0.0, 0.0]]
     load_solution(write(tmp_path, bad))  # consistent in itself; the arm decides
-    with pytest.raises(InputError, match="'start' has 3 joints, expected 2"):
-        check(shelf, bad)
+    report = check(shelf, bad)
+    assert not report and report.violation.kind == "header"
+    assert "have 3 joints, the scene's arm has 2" in report.violation.message
     for key, value in (("resolution", "fine"), ("resolution", float("nan")), ("plan", {}),
                        ("format", "tamp-solution/0")):
         with pytest.raises(InputError, match=key):

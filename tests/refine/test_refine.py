@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -255,3 +256,63 @@ def test_task_only_skips_refinement(capsys):
 def test_out_refuses_to_overwrite_an_input(capsys):
     code, _, err = run(capsys, "run", *RIVER, "--out", RIVER[1])
     assert code == 2 and "refusing to overwrite" in err
+
+
+def test_an_action_that_moves_an_object_without_a_skill_is_a_located_error(capsys, tmp_path):
+    domain = (DOMAINS / "river.yaml").read_text().replace("constraints:", """  swim:
+    parameters: {x: item, from: bank, to: bank}
+    precondition:
+      - farmer-at(?from)
+      - at(?x, ?from)
+      - opposite(?from, ?to)
+    cost: 0
+    effect:
+      - not at(?x, ?from)
+      - at(?x, ?to)
+constraints:""")
+    path = tmp_path / "swim.yaml"
+    path.write_text(domain)
+    code, out, err = run(capsys, "run", str(path), RIVER[1])
+    line = next(i for i, ln in enumerate(domain.splitlines(), 1) if ln.strip() == "swim:")
+    assert code == 2 and err.startswith(f"tamp: error: {path}:{line}:")
+    assert "action 'swim' and the geometry disagree" in err and "it binds no skill" in err
+
+
+def test_the_total_time_limit_is_a_limit_not_an_infeasibility(capsys, tmp_path):
+    problem = tmp_path / "p.yaml"
+    problem.write_text(RIVER_TEXT.replace("seed: 0}", "seed: 0, time-limit: 0.001}"))
+    code, out, _ = run(capsys, "run", RIVER[0], str(problem))
+    assert code == 2
+    assert "carry(goat, left, right): transfer stopped — the total time limit ran out" in out
+    assert "hiding" not in out and "raise 'time-limit'" in out
+
+
+RIVER_TEXT = (PROBLEMS / "default.yaml").read_text()
+
+
+def test_a_slot_orientation_is_the_hands_and_the_objects_there(tmp_path):
+    """3 links: a slot [x, y, theta] is grasped and released with the hand turned to theta."""
+    text = (PROBLEMS / "river-3link.yaml").read_text()
+    text = text.replace("right: {slots: [[-1.9, 0.0], [-1.6, 0.9], [-1.6, -0.9]]",
+                        "right: {slots: [[-1.8, 0.0, 3.1416], [-1.5, 0.9, 2.6], [-1.5, -0.9, -2.6]]")
+    text = text.replace("left:  {slots: [[1.9, 0.0], [1.6, 0.9], [1.6, -0.9]]",
+                        "left:  {slots: [[1.8, 0.0, 0.0], [1.5, 0.9, 0.5], [1.5, -0.9, -0.5]]")
+    path = tmp_path / "theta.yaml"
+    path.write_text(text)
+    d, p = load(DOMAINS / "river.yaml", path)
+    scene = load_with_scene(d, p)
+    ref = Refiner(TaskPlanner(d, p), scene).run()
+    assert ref, ref.reason
+    assert check_solution(d, p, scene, solution_json(d, p, scene, ref))
+    releases = [e for m in ref.motions for e in m.edits if "release" in e]
+    assert len(releases) == 5
+    for e in releases:
+        theta = scene.locations[e["location"]].slots[e["slot"]][2]
+        assert abs(math.remainder(e["pose"][2] - theta, 2 * math.pi)) < 1e-6  # it lands turned as the slot says
+
+
+def test_check_of_a_solution_for_another_problem_says_so(capsys, tmp_path):
+    sol = tmp_path / "river.json"
+    assert run(capsys, "run", *RIVER, "--out", str(sol))[0] == 0
+    code, out, _ = run(capsys, "check", RIVER[0], str(PROBLEMS / "river-3link.yaml"), str(sol))
+    assert code == 1 and "the solution is for problem 'default', not 'three-links'" in out

@@ -138,3 +138,46 @@ def test_move_empty_needs_a_rest_pose():
     text = DEFAULT.replace(", rest: [-1.5, 0.0]}", "}")
     errs = scene_errors(text)
     assert any("rest pose" in e and "'right' has no rest pose" in e for e in errs), errs
+
+
+REVIEW_CASES = [
+    # found by a new user's review: each gets its own clear message, or is accepted
+    ("seed: 0}", "seed: 0, resolution: 3.0}", ["resolution must be at most 0.02 rad"]),
+    ("left:  {slots: [[1.9, 0.0]", "left:  {slots: [[1.9, 0.0, 0.5]", ["gives an orientation", "2-link arm"]),
+    ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [true, 0.5]}", ["got true"]),
+    ("name: rrt-connect", "name: null", ["unknown motion planner", "choose one of"]),
+    ("top: {center: [0, 1.7], size: [1.2, 1.2]}", "top: {center: [0, 1.7], size: [1.2]}",
+     ["the size of obstacle 'top'", "[width, height]"]),
+]
+
+
+@pytest.mark.parametrize("old,new,fragments", REVIEW_CASES, ids=[c[1][:28] for c in REVIEW_CASES])
+def test_review_messages(old, new, fragments):
+    assert old in DEFAULT
+    errs = scene_errors(DEFAULT.replace(old, new, 1))
+    assert any(all(f in e for f in fragments) for e in errs), errs
+    assert not any("no init fact places" in e for e in errs), errs  # no false second error
+
+
+def test_numbers_written_with_an_exponent_are_numbers():
+    scene = load_scene_text(DEFAULT.replace("iterations: 5000, seconds: 2", "iterations: 5e3, seconds: 2e0"))
+    assert scene.planner.iterations == 5000 and scene.planner.seconds == 2.0
+    errs = scene_errors(DEFAULT.replace("seconds: 2}", "seconds: 1e400}"))
+    assert any("must be a finite number" in e for e in errs), errs
+
+
+def test_a_bad_slot_does_not_add_a_false_placement_error():
+    errs = scene_errors(DEFAULT.replace("[-1.9, 0.0], [-1.6, 0.9]", "[-1.9, 'x'], [-1.6, 0.9]"))
+    assert len(errs) == 1 and "a slot of 'right' must be a finite number" in errs[0], errs
+
+
+def test_an_empty_scene_is_an_error():
+    text = DEFAULT.split("\nscene:\n")[0] + "\nscene:\n"
+    with pytest.raises(ErrorList, match="the scene is empty"):
+        load_scene_text(text)
+
+
+def test_skill_arity_is_checked_even_when_the_scene_has_errors():
+    domain = RIVER.replace("skill: transfer(?x, ?from, ?to)", "skill: transfer(?x)")
+    errs = scene_errors(DEFAULT.replace("name: rrt-connect", "name: nope"), domain)
+    assert any("unknown motion planner" in e for e in errs) and any("takes 3 arguments" in e for e in errs), errs
