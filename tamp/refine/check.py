@@ -519,8 +519,8 @@ class _Checker:
             raise self.stop("step", f"{self._prefix(m)}action {action!r} binds no skill, so it has no motions",
                             **where)
         if act is not None and m.skill and m.skill != act.skill.name:
-            raise self.stop("step", f"{self._prefix(m)}skill {m.skill!r}, but {action!r} binds "
-                                    f"{act.skill.name!r}", **where)
+            raise self.stop("step", f"{self._prefix(m)}the motion says it is of skill {m.skill!r}, but action "
+                                    f"{action!r} binds the skill {act.skill.name!r}", **where)
 
     def motion(self, m: MotionData) -> None:
         prefix = self._prefix(m)
