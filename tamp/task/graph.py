@@ -1,14 +1,19 @@
-"""The reachable safe state graph, as a networkx MultiDiGraph.
+"""The reachable safe state graph, kept in packed numpy arrays.
 
 States are packed rows: the fluent facts as uint64 bit words followed by the
-numeric values. The builder expands states breadth-first in batches: one
-batch tests every grounded action's literal precondition with a few numpy
-bit operations, evaluates the remaining conditions, effects, costs and
-safety constraints vectorised, and only the deduplication of successors is a
-Python loop. Nodes are state ids (0 is the initial state, ids follow
+numeric values (``store.py`` deduplicates them). Edges are three int32
+arrays (source, target, grounded action) plus a cost array when costs depend
+on the state. The graph grows by *expanding* batches of states: the
+successor generator (``successors.py``) finds the applicable actions, the
+remaining conditions, effects, costs and safety constraints are evaluated
+vectorised, and the new states are appended. ``build_graph`` expands
+everything breadth-first; the searches may expand only what they need
+(``onthefly.py``). Nodes are state ids (0 is the initial state, ids follow
 discovery order); an edge is keyed by its grounded action's index.
 
-Every goal state also has a zero-cost edge to the sink node ``GOAL``, so the
+``StateGraph.graph`` is the networkx view a user sees (and the searches use
+on small graphs), built from the arrays on first use: a MultiDiGraph where
+every goal state also has a zero-cost edge to the sink node ``GOAL``, so
 searches need a single target; exports leave the sink out.
 """
 
@@ -17,7 +22,6 @@ from __future__ import annotations
 import logging
 import time
 from collections import Counter
-from dataclasses import dataclass, field
 
 import networkx as nx
 import numpy as np
@@ -25,6 +29,8 @@ import numpy as np
 from tamp.errors import InputError, LimitExceeded, Location
 from tamp.task import vec as V
 from tamp.task.ground import GroundAction, Task, fmt_atom
+from tamp.task.store import StateStore
+from tamp.task.successors import SuccessorGenerator
 
 log = logging.getLogger(__name__)
 
@@ -32,22 +38,102 @@ GOAL = -1  # the sink node every goal state points to
 DEFAULT_MAX_STATES = 1_000_000
 
 
-@dataclass
+class _Column:
+    """A growable 1-D array (amortised appends, 1.5x growth)."""
+
+    def __init__(self, dtype, fill=0):
+        self.dtype, self.fill = dtype, fill
+        self.data = np.full(256, fill, dtype)
+        self.n = 0
+
+    def view(self) -> np.ndarray:
+        return self.data[: self.n]
+
+    def extend(self, values) -> None:
+        self.resize(self.n + len(values))
+        self.data[self.n - len(values): self.n] = values
+
+    def resize(self, n: int) -> None:
+        if n > len(self.data):
+            grown = np.full(max(n, len(self.data) * 3 // 2), self.fill, self.dtype)
+            grown[: self.n] = self.data[: self.n]
+            self.data = grown
+        self.n = n
+
+
 class StateGraph:
-    """The graph plus what is needed to read its nodes back as states."""
+    """The states and transitions found so far, and how to read them back.
 
-    task: Task
-    graph: nx.MultiDiGraph
-    rows: np.ndarray  # (states, words + variables) uint64
-    goals: list[int]
-    init_violations: list[str] = field(default_factory=list)
-    pruned: Counter = field(default_factory=Counter)  # unsafe transitions per constraint
-    seconds: float = 0.0
-    num_edges: int = 0  # transitions between states (the sink's edges not counted)
+    ``complete`` says whether every state has been expanded; until then the
+    graph holds every edge *out of an expanded state*, and the unexpanded
+    states are its frontier.
+    """
 
+    def __init__(self, task: Task, max_states: int = DEFAULT_MAX_STATES):
+        t0 = time.perf_counter()
+        self.task = task
+        self.max_states = max_states
+        self.pruned: Counter = Counter()  # unsafe transitions per constraint
+        self._c = c = _Compiled(task)
+        self.location = c.location
+        width = c.w + c.nv
+        self._store = StateStore(width)
+        self._expanded = _Column(bool, False)
+        self._goal = _Column(bool, False)
+        self._first = _Column(np.int64, 0)  # where a state's edges start (once expanded)
+        self._count = _Column(np.int32, 0)
+        self._src, self._dst, self._act = _Column(np.int32), _Column(np.int32), _Column(np.int32)
+        self._cost = _Column(np.float64) if c.dynamic else None  # else the action's constant cost
+        self._head = 0  # states below it are expanded
+        self._nx: tuple | None = None
+        init = np.zeros((1, width), np.uint64)
+        init[0, : c.w] = V.fact_mask(task.init_facts, c.w)
+        init[0, c.w:] = np.array(task.init_values, np.int64).view(np.uint64)
+        self.init_violations = [name for name, f in c.constraints
+                                if bool(f(init[:, : c.w], init[:, c.w:].view(np.int64))[0])]
+        if self.init_violations:
+            log.info("the initial state violates %s", ", ".join(self.init_violations))
+        else:
+            self._add_states(init)
+        self.seconds = time.perf_counter() - t0  # spent building
+
+    # ----------------------------------------------------------- reading
     @property
     def num_states(self) -> int:
-        return self.rows.shape[0]
+        return self._store.n
+
+    @property
+    def num_edges(self) -> int:
+        """Transitions between states (the sink's edges not counted)."""
+        return self._src.n
+
+    @property
+    def rows(self) -> np.ndarray:
+        """(states, words + variables) uint64."""
+        return self._store.rows
+
+    @property
+    def goals(self) -> list[int]:
+        return np.flatnonzero(self._goal.view()).tolist()
+
+    @property
+    def goal_mask(self) -> np.ndarray:
+        return self._goal.view()
+
+    @property
+    def expanded(self) -> np.ndarray:
+        return self._expanded.view()
+
+    @property
+    def complete(self) -> bool:
+        return self._head >= self.num_states and bool(self._expanded.view().all())
+
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the arrays that make up the graph."""
+        cols = [self._expanded, self._goal, self._first, self._count, self._src, self._dst, self._act]
+        cols += [self._cost] if self._cost is not None else []
+        return self._store.nbytes + sum(col.n * col.data.itemsize for col in cols)
 
     def words(self, node: int) -> np.ndarray:
         return self.rows[node, : self.task.words]
@@ -65,11 +151,120 @@ class StateGraph:
     def action(self, key: int) -> GroundAction:
         return self.task.actions[key]
 
+    def edge_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(source, target, action, cost) of every transition, in the order they were found."""
+        act = self._act.view()
+        cost = self._cost.view() if self._cost is not None else self._c.cost[act]
+        return self._src.view(), self._dst.view(), act, cost
+
+    def out_edges(self, node: int) -> range:
+        """Positions in ``edge_arrays`` of an expanded state's transitions."""
+        lo = int(self._first.data[node])
+        return range(lo, lo + int(self._count.data[node]))
+
+    def edge_ranges(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per state: where its transitions start in ``edge_arrays`` and how many (0 until expanded)."""
+        return self._first.view(), self._count.view()
+
     def state_edges(self):
         """Edges between states (the sink's edges left out): (u, v, action index, cost)."""
-        for u, v, k, d in self.graph.edges(keys=True, data=True):
-            if v != GOAL:
-                yield u, v, k, d["cost"]
+        src, dst, act, cost = self.edge_arrays()
+        yield from zip(src.tolist(), dst.tolist(), act.tolist(), cost.tolist())
+
+    @property
+    def graph(self) -> nx.MultiDiGraph:
+        """The networkx view of what is built, with the goal sink; rebuilt only after the graph grew."""
+        stamp = (self.num_states, self.num_edges)
+        if self._nx is None or self._nx[0] != stamp:
+            g = nx.MultiDiGraph()
+            g.add_nodes_from(range(self.num_states))
+            add_edge = g.add_edge  # a direct loop is about twice as fast as add_edges_from
+            for u, v, k, x in self.state_edges():
+                add_edge(u, v, k, cost=x)
+            g.add_node(GOAL)
+            g.add_edges_from((s, GOAL, -1, {"cost": 0.0}) for s in self.goals)
+            self._nx = (stamp, g)
+        return self._nx[1]
+
+    # ----------------------------------------------------------- growing
+    def expand(self, ids: np.ndarray) -> int:
+        """Expand the given unexpanded states (any order, in batches); the number of new states."""
+        t0 = time.perf_counter()
+        ids = np.unique(np.asarray(ids, np.int64))
+        ids = ids[~self._expanded.data[ids]]
+        before = self.num_states
+        b = self._c.batch
+        for lo in range(0, len(ids), b):
+            self._expand_batch(ids[lo: lo + b])
+        while self._head < self.num_states and self._expanded.data[self._head]:
+            self._head += 1
+        self.seconds += time.perf_counter() - t0
+        return self.num_states - before
+
+    def expand_next(self, limit: int) -> int:
+        """Expand up to ``limit`` states in discovery (breadth-first) order; how many were expanded."""
+        t0 = time.perf_counter()
+        done = 0
+        while done < limit and self._head < self.num_states:
+            hi = min(self.num_states, self._head + min(self._c.batch, limit - done))
+            ids = np.arange(self._head, hi)
+            ids = ids[~self._expanded.data[self._head: hi]]
+            self._head = hi
+            if len(ids):
+                before = self.num_states
+                self._expand_batch(ids)
+                done += len(ids)
+                if self.num_states // 100_000 > before // 100_000:
+                    log.info("... %d states so far (%d expanded)", self.num_states, self._head)
+        self.seconds += time.perf_counter() - t0
+        return done
+
+    def expand_all(self) -> "StateGraph":
+        while not self.complete:
+            self.expand_next(1 << 62)
+            rest = np.flatnonzero(~self._expanded.view())
+            if len(rest):
+                self.expand(rest)
+        return self
+
+    def _expand_batch(self, ids: np.ndarray) -> None:
+        S = self._store.rows[ids]
+        u, v, k, cost = _expand(self._c, S, self.pruned)
+        self._expanded.data[ids] = True
+        counts = np.bincount(u, minlength=len(ids))
+        first = self.num_edges + np.cumsum(counts) - counts
+        self._first.data[ids] = first
+        self._count.data[ids] = counts
+        targets = self._add_states(v, self._head)
+        self._src.extend(ids[u].astype(np.int32))
+        self._dst.extend(targets.astype(np.int32))
+        self._act.extend(k.astype(np.int32))
+        if self._cost is not None:
+            self._cost.extend(cost)
+
+    def _add_states(self, rows: np.ndarray, expanded: int = 0) -> np.ndarray:
+        before = self._store.n
+        ids = self._store.insert(rows)
+        n = self._store.n
+        if n > self.max_states:
+            raise LimitExceeded(
+                f"the state graph has more than {self.max_states:,} states (after expanding {expanded:,})",
+                "raise --max-states, or add constraints that rule states out", self.location)
+        if n > before:
+            for col in (self._expanded, self._goal, self._first, self._count):
+                col.resize(n)
+            fresh = self._store.rows[before:n]
+            w = self._c.w
+            self._goal.data[before:n] = self._c.goal(fresh[:, :w], fresh[:, w:].view(np.int64))
+        return ids
+
+
+def build_graph(task: Task, max_states: int = DEFAULT_MAX_STATES) -> StateGraph:
+    """Every reachable safe state, breadth-first from the initial state."""
+    sg = StateGraph(task, max_states).expand_all()
+    log.info("state graph: %d states, %d edges, %d goal states in %.3f s", sg.num_states, sg.num_edges,
+             len(sg.goals), sg.seconds)
+    return sg
 
 
 class _ConditionGroup:
@@ -153,100 +348,11 @@ class _Compiled:
             self.group_row[g.actions] = np.arange(len(g.actions))
         self.any_assign = bool(self.assign_mask.any())
         self.constraints = [(name, V.compile_vec(f)) for name, f in task.constraints]
-        self.goal = V.compile_vec(task.goal)
-        # batch size: keep the (batch x actions) boolean matrices around a few MB
-        self.batch = int(max(16, min(4096, 4_000_000 // max(A, 1))))
-
-
-class _Store:
-    """Growing row storage with a dict from row bytes to state id."""
-
-    def __init__(self, width: int, location=None):
-        self.location = location  # the problem file, for the limit error
-        self.rows = np.zeros((1024, width), np.uint64)
-        self.n = 0
-        self.index: dict[bytes, int] = {}
-        self.width = width
-
-    def add_rows(self, new: np.ndarray, max_states: int, expanded: int) -> np.ndarray:
-        """Ids of ``new``'s rows, inserting unseen ones in order."""
-        keys = np.ascontiguousarray(new).view(np.dtype((np.void, 8 * self.width))).ravel()
-        ids = np.empty(len(keys), np.int64)
-        index = self.index
-        fresh = []
-        for i, k in enumerate(keys.tolist()):
-            sid = index.get(k)
-            if sid is None:
-                sid = self.n + len(fresh)
-                index[k] = sid
-                fresh.append(i)
-            ids[i] = sid
-        if fresh:
-            m = self.n + len(fresh)
-            if m > max_states:
-                raise LimitExceeded(
-                    f"the state graph has more than {max_states:,} states (after expanding {expanded:,})",
-                    "raise --max-states, or add constraints that rule states out", self.location)
-            if m > self.rows.shape[0]:
-                grown = np.zeros((max(m, 2 * self.rows.shape[0]), self.width), np.uint64)
-                grown[: self.n] = self.rows[: self.n]
-                self.rows = grown
-            self.rows[self.n: m] = new[fresh]
-            self.n = m
-        return ids
-
-
-def build_graph(task: Task, max_states: int = DEFAULT_MAX_STATES) -> StateGraph:
-    """Breadth-first reachable safe states from the initial state."""
-    t0 = time.perf_counter()
-    c = _Compiled(task)
-    w, nv = c.w, c.nv
-    width = w + nv
-    init = np.zeros((1, width), np.uint64)
-    init[0, :w] = V.fact_mask(task.init_facts, w)
-    init[0, w:] = np.array(task.init_values, np.int64).view(np.uint64)
-    pruned: Counter = Counter()
-    violated = [name for name, f in c.constraints if bool(f(init[:, :w], init[:, w:].view(np.int64))[0])]
-    store = _Store(width, Location(task.problem.file) if task.problem.file else None)
-    graph = nx.MultiDiGraph()
-    if violated:
-        log.info("the initial state violates %s", ", ".join(violated))
-        return StateGraph(task, graph, store.rows[:0], [], violated, pruned, time.perf_counter() - t0)
-    store.add_rows(init, max_states, 0)
-    us, vs, ks, costs = [], [], [], []
-    head = 0
-    while head < store.n:
-        lo, hi = head, min(store.n, head + c.batch)
-        head = hi
-        S = store.rows[lo:hi]
-        u, v, k, cost = _expand(c, S, pruned)
-        if len(k):
-            before = store.n
-            ids = store.add_rows(v, max_states, hi)
-            if store.n // 100_000 > before // 100_000:
-                log.info("... %d states so far (%d expanded)", store.n, hi)
-            us.append(u + lo)
-            vs.append(ids)
-            ks.append(k)
-            costs.append(cost)
-    n = store.n
-    rows = store.rows[:n].copy()
-    goal_mask = np.zeros(n, bool)
-    for lo in range(0, n, 65536):
-        blk = rows[lo: lo + 65536]
-        goal_mask[lo: lo + len(blk)] = c.goal(blk[:, :w], blk[:, w:].view(np.int64))
-    goals = np.flatnonzero(goal_mask).tolist()
-    graph.add_nodes_from(range(n))
-    if us:
-        U, Vv, K, C = (np.concatenate(x) for x in (us, vs, ks, costs))
-        add_edge = graph.add_edge  # a direct loop is about twice as fast as add_edges_from
-        for a, b, key, x in zip(U.tolist(), Vv.tolist(), K.tolist(), C.tolist()):
-            add_edge(a, b, key, cost=x)
-    graph.add_node(GOAL)
-    graph.add_edges_from((g, GOAL, -1, {"cost": 0.0}) for g in goals)
-    sg = StateGraph(task, graph, rows, goals, [], pruned, time.perf_counter() - t0, sum(map(len, ks)))
-    log.info("state graph: %d states, %d edges, %d goal states in %.3f s", n, sg.num_edges, len(goals), sg.seconds)
-    return sg
+        self.goal = _literal_first(task.goal, w)
+        self.successors = SuccessorGenerator([a.pos for a in task.actions], self.pos, self.neg, len(task.facts))
+        # batch size: keep the (state, candidate action) arrays of a batch around a few MB
+        per_state = max(1, len(self.successors.always) + int(self.successors.count.max(initial=0)) * 4)
+        self.batch = int(max(64, min(8192, 4_000_000 // per_state)))
 
 
 def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):
@@ -254,12 +360,7 @@ def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):
     w = c.w
     W = S[:, :w]
     N = S[:, w:].view(np.int64)
-    ok = np.ones((S.shape[0], c.pos.shape[0]), bool)
-    for j in range(w):
-        col = W[:, j: j + 1]
-        ok &= (col & c.pos[:, j]) == c.pos[:, j]
-        ok &= (col & c.neg[:, j]) == 0
-    si, ai = np.nonzero(ok)
+    si, ai = c.successors.applicable(W)
     if c.groups and len(si):
         keep = np.ones(len(si), bool)
         gid = c.group_of[ai]
@@ -288,6 +389,25 @@ def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):
             safe &= ~viol
     new = np.concatenate([newW, newN.view(np.uint64)], axis=1) if c.nv else newW
     return si[safe], new[safe], ai[safe], cost[safe]
+
+
+def _literal_first(g: V.GExpr, words: int) -> V.Vec:
+    """A formula's literal conjuncts as word masks (a few operations), the rest compiled."""
+    pos, neg, rest = V.literals(g)
+    if isinstance(g, bool) or (not pos and not neg):
+        return V.compile_vec(g)
+    pm, nm = V.fact_mask(pos, words), V.fact_mask(neg, words)
+    tail = None if rest is True else V.compile_vec(rest)
+
+    def f(W, N):
+        ok = np.ones(W.shape[0], bool)
+        for j in range(words):
+            if pm[j] or nm[j]:
+                col = W[:, j]
+                ok &= ((col & pm[j]) == pm[j]) & ((col & nm[j]) == 0)
+        return ok if tail is None else ok & tail(W, N)
+
+    return f
 
 
 def _apply_dynamic(c: _Compiled, W, N, si, ai, newN, cost) -> None:

@@ -1,0 +1,129 @@
+"""Packed state rows with exact deduplication in numpy arrays.
+
+A Python dict from row bytes to id costs over 100 bytes a state; here a
+state costs its row plus 12 bytes: sorted arrays of 64-bit row hashes and
+the id owning each hash. Lookups are vectorised per batch (sort, then
+``searchsorted``) and every hash hit is confirmed by comparing the rows, so a
+hash collision can never merge two states: colliding rows go to a small
+exact side table instead. New hashes go to a small sorted level that is
+merged into the large one when it reaches a fraction of its size, so a
+batch never pays for copying the whole index (the frontier of a breadth-first
+search can be a few hundred states wide for a million states).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_M2 = np.uint64(0x94D049BB133111EB)
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+
+
+def _mix(z: np.ndarray) -> np.ndarray:
+    """splitmix64's finaliser: every input bit affects every output bit."""
+    z = (z ^ (z >> np.uint64(30))) * _M1
+    z = (z ^ (z >> np.uint64(27))) * _M2
+    return z ^ (z >> np.uint64(31))
+
+
+def row_hash(rows: np.ndarray) -> np.ndarray:
+    """A 64-bit hash of each uint64 row (wrap-around arithmetic is intended)."""
+    with np.errstate(over="ignore"):
+        h = rows[:, 0] * _GOLDEN
+        for j in range(1, rows.shape[1]):
+            h = (h ^ (h >> np.uint64(29))) * _M1 + rows[:, j]
+        return _mix(h)
+
+
+class StateStore:
+    """Rows in discovery order (id = row number) and a hash index over them."""
+
+    def __init__(self, width: int, hash_rows: Callable[[np.ndarray], np.ndarray] = row_hash):
+        self.width = width
+        self.hash_rows = hash_rows
+        self._rows = np.zeros((256, width), np.uint64)
+        self.n = 0
+        self._levels = [_Level(), _Level()]  # large and small: sorted hashes, owning ids
+        self._side: dict[bytes, int] = {}  # rows whose hash collides with another row's
+
+    @property
+    def rows(self) -> np.ndarray:
+        return self._rows[: self.n]
+
+    @property
+    def nbytes(self) -> int:
+        return self.n * self.width * 8 + sum(lv.keys.nbytes + lv.owner.nbytes for lv in self._levels)
+
+    def insert(self, new: np.ndarray) -> np.ndarray:
+        """Ids of ``new``'s rows; unseen rows get the next ids, in order of first appearance."""
+        m = new.shape[0]
+        ids = np.full(m, -1, np.int64)
+        if not m:
+            return ids
+        h = self.hash_rows(new)
+        order = np.argsort(h, kind="stable")
+        hs = h[order]
+        first = np.ones(m, bool)
+        first[1:] = hs[1:] != hs[:-1]
+        group = np.cumsum(first) - 1  # per sorted position
+        rep = order[first]  # each distinct hash's first row in the batch
+        ukeys = hs[first]
+        owner = np.full(len(ukeys), -1, np.int64)
+        for level in self._levels:
+            level.find(ukeys, owner)
+        gid = owner.copy()
+        fresh = np.flatnonzero(owner < 0)
+        if len(fresh):
+            fresh_ids = np.empty(len(fresh), np.int64)
+            by_appearance = np.argsort(rep[fresh], kind="stable")
+            fresh_ids[by_appearance] = self.n + np.arange(len(fresh))
+            gid[fresh] = fresh_ids
+            self._append(new[rep[fresh[by_appearance]]])
+            big, small = self._levels
+            small.add(ukeys[fresh], fresh_ids)
+            if len(small.keys) > max(4096, len(big.keys) // 8):
+                big.add(small.keys, small.owner)
+                self._levels[1] = _Level()
+        ids[order] = gid[group]
+        # every row must equal the row owning its hash; those that do not collide, and go to the side table
+        for i in np.flatnonzero((self._rows[ids] != new).any(axis=1)).tolist():  # hash collisions: exact, slow, (practically) never
+            key = new[i].tobytes()
+            sid = self._side.get(key)
+            if sid is None:
+                sid = self._side[key] = self.n
+                self._append(new[i: i + 1])
+            ids[i] = sid
+        return ids
+
+    def _append(self, rows: np.ndarray) -> None:
+        m = self.n + rows.shape[0]
+        if m > self._rows.shape[0]:
+            grown = np.zeros((max(m, self._rows.shape[0] * 3 // 2), self.width), np.uint64)
+            grown[: self.n] = self._rows[: self.n]
+            self._rows = grown
+        self._rows[self.n: m] = rows
+        self.n = m
+
+
+class _Level:
+    """Sorted hashes and the ids owning them."""
+
+    def __init__(self):
+        self.keys = np.zeros(0, np.uint64)
+        self.owner = np.zeros(0, np.int32)
+
+    def find(self, keys: np.ndarray, owner: np.ndarray) -> None:
+        """Fill ``owner`` where ``keys`` (sorted, distinct) are here."""
+        pos = np.searchsorted(self.keys, keys)
+        hit = pos < len(self.keys)
+        hit[hit] = self.keys[pos[hit]] == keys[hit]
+        owner[hit] = self.owner[pos[hit]]
+
+    def add(self, keys: np.ndarray, ids: np.ndarray) -> None:
+        """Insert hashes not present yet (sorted, distinct)."""
+        pos = np.searchsorted(self.keys, keys)
+        self.keys = np.insert(self.keys, pos, keys)
+        self.owner = np.insert(self.owner, pos, ids.astype(np.int32))
