@@ -368,7 +368,7 @@ def test_heuristics_table_matches_the_registry():
 
 def test_searches_table_matches_the_registry():
     text = DOC.read_text(encoding="utf-8")
-    rows = dict(re.findall(r"^\| `--search ([a-z]+)`[^|]*\| (cost|steps) \|", text, re.M))
+    rows = dict(re.findall(r"^\| `--search ([a-z]+)`[^|]*\| (cost|steps|none) \|", text, re.M))
     assert rows == {s.name: s.optimal for s in SEARCHES.values()}
 
 

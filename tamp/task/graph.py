@@ -162,6 +162,13 @@ class StateGraph:
         lo = int(self._first.data[node])
         return range(lo, lo + int(self._count.data[node]))
 
+    def successors(self, node: int) -> list[tuple[int, int, float]]:
+        """(target, action, cost) of an expanded state's transitions."""
+        r = self.out_edges(node)
+        act = self._act.data[r.start: r.stop]
+        cost = self._cost.data[r.start: r.stop] if self._cost is not None else self._c.cost[act]
+        return list(zip(self._dst.data[r.start: r.stop].tolist(), act.tolist(), cost.tolist()))
+
     def edge_ranges(self) -> tuple[np.ndarray, np.ndarray]:
         """Per state: where its transitions start in ``edge_arrays`` and how many (0 until expanded)."""
         return self._first.view(), self._count.view()
@@ -201,11 +208,12 @@ class StateGraph:
         self.seconds += time.perf_counter() - t0
         return self.num_states - before
 
-    def expand_next(self, limit: int) -> int:
-        """Expand up to ``limit`` states in discovery (breadth-first) order; how many were expanded."""
+    def expand_next(self, limit: int, batches: int | None = None) -> int:
+        """Expand up to ``limit`` states in discovery (breadth-first) order, in at most ``batches`` batches."""
         t0 = time.perf_counter()
         done = 0
-        while done < limit and self._head < self.num_states:
+        while done < limit and self._head < self.num_states and (batches is None or batches > 0):
+            batches = None if batches is None else batches - 1
             hi = min(self.num_states, self._head + min(self._c.batch, limit - done))
             ids = np.arange(self._head, hi)
             ids = ids[~self._expanded.data[self._head: hi]]
@@ -257,6 +265,20 @@ class StateGraph:
             w = self._c.w
             self._goal.data[before:n] = self._c.goal(fresh[:, :w], fresh[:, w:].view(np.int64))
         return ids
+
+
+EAGER_STATES, EAGER_BATCHES = 4096, 256
+
+
+def start_graph(task: Task, max_states: int = DEFAULT_MAX_STATES) -> StateGraph:
+    """The graph as a search starts from it: expanded breadth-first up to ``EAGER_STATES`` states
+    (in at most ``EAGER_BATCHES`` breadth-first batches), so small puzzles are complete and larger
+    ones grow only as far as their search needs."""
+    sg = StateGraph(task, max_states)
+    sg.expand_next(EAGER_STATES, EAGER_BATCHES)
+    log.info("state graph started: %d states, %d edges%s", sg.num_states, sg.num_edges,
+             "" if sg.complete else " (more on demand)")
+    return sg
 
 
 def build_graph(task: Task, max_states: int = DEFAULT_MAX_STATES) -> StateGraph:

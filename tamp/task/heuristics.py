@@ -1,12 +1,13 @@
-"""Heuristics for A*, by name; each declares whether it is admissible.
+"""Heuristics by name; each declares whether it is admissible.
 
-All of them are computed on the grounded task for a graph node, lazily and
-cached, because A* only asks for the nodes it reaches.
+Every heuristic is a function of a batch of state ids (numpy in, numpy out),
+so the searches on large graphs evaluate a whole frontier in a few array
+operations (``relax.py``). ``make`` wraps one as a cached function of a
+single node for networkx's A* on small graphs.
 """
 
 from __future__ import annotations
 
-import heapq
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -14,8 +15,11 @@ import numpy as np
 
 from tamp.task import vec as V
 from tamp.task.graph import GOAL, StateGraph
+from tamp.task.relax import Relaxation
+from tamp.task.successors import bits_of
 
 Heuristic = Callable[[int], float]
+BatchHeuristic = Callable[[np.ndarray], np.ndarray]  # state ids -> estimates
 
 
 @dataclass(frozen=True)
@@ -23,91 +27,58 @@ class HeuristicSpec:
     name: str
     admissible: bool
     description: str
-    make: Callable[[StateGraph], Heuristic]
+    batch: Callable[[StateGraph], BatchHeuristic]
+
+    def make(self, graph: StateGraph) -> Heuristic:
+        """A cached estimate for one node (0 at the goal sink)."""
+        fn = self.batch(graph)
+        cache: dict[int, float] = {}
+
+        def h(n: int) -> float:
+            if n == GOAL:
+                return 0.0
+            if n not in cache:
+                cache[n] = float(fn(np.array([n]))[0])
+            return cache[n]
+
+        return h
 
 
-def _goal_facts(graph: StateGraph) -> list[int]:
-    pos, _neg, _rest = V.literals(graph.task.goal)
-    return pos
+def _words(graph: StateGraph, ids: np.ndarray) -> np.ndarray:
+    return graph.rows[ids, : graph.task.words]
 
 
-def _blind(graph: StateGraph) -> Heuristic:
-    goals = set(graph.goals)
+def _blind(graph: StateGraph) -> BatchHeuristic:
     costs = [a.static_cost for a in graph.task.actions]
     cheapest = min((c for c in costs if c is not None), default=0.0)
     if any(c is None for c in costs):
         cheapest = 0.0
-    return lambda n: 0.0 if n in goals or n == GOAL else cheapest
+    return lambda ids: np.where(graph.goal_mask[ids], 0.0, cheapest)
 
 
-def _goal_count(graph: StateGraph) -> Heuristic:
-    facts = _goal_facts(graph)
-
-    def h(n: int) -> float:
-        if n == GOAL:
-            return 0.0
-        w = graph.words(n)
-        return float(sum(1 for i in facts if not int(w[i // 64]) >> (i % 64) & 1))
-
-    return h
+def _goal_count(graph: StateGraph) -> BatchHeuristic:
+    pos, _neg, _rest = V.literals(graph.task.goal)
+    facts = np.array(sorted(set(pos)), np.int64)
+    F = len(graph.task.facts)
+    return lambda ids: (1 - bits_of(_words(graph, ids), F)[:, facts]).sum(axis=1).astype(np.float64)
 
 
-def _hmax(graph: StateGraph) -> Heuristic:
-    """Max over goal facts of the cheapest relaxed cost to reach each (Bonet & Geffner)."""
-    task = graph.task
-    goal = _goal_facts(graph)
-    acts = [(a.pos, a.add, a.static_cost if a.static_cost is not None else 0.0) for a in task.actions]
-    by_pre: dict[int, list[int]] = {}
-    for i, (pre, _add, _c) in enumerate(acts):
-        for f in pre:
-            by_pre.setdefault(f, []).append(i)
-    no_pre = [i for i, (pre, _a, _c) in enumerate(acts) if not pre]
-    cache: dict[int, float] = {}
+def _relaxed(which: str) -> Callable[[StateGraph], BatchHeuristic]:
+    def make(graph: StateGraph) -> BatchHeuristic:
+        relax = Relaxation(graph.task)
+        fn = getattr(relax, which)
+        return lambda ids: fn(_words(graph, np.asarray(ids, np.int64)))
 
-    def h(n: int) -> float:
-        if n == GOAL or not goal:
-            return 0.0
-        if n in cache:
-            return cache[n]
-        w = graph.words(n)
-        cost = np.full(len(task.facts), np.inf)
-        for i in range(len(task.facts)):
-            if int(w[i // 64]) >> (i % 64) & 1:
-                cost[i] = 0.0
-        # generalised Dijkstra: an action fires when all its preconditions have a cost
-        missing = [len(pre) for pre, _a, _c in acts]
-        heap = [(0.0, f) for f in np.flatnonzero(cost == 0.0).tolist()]
-        heapq.heapify(heap)
-        ready = list(no_pre)
-        done = np.zeros(len(task.facts), bool)
-        while heap or ready:
-            for ai in ready:
-                pre, add, c = acts[ai]
-                base = max((cost[f] for f in pre), default=0.0) + c
-                for f in add:
-                    if base < cost[f]:
-                        cost[f] = base
-                        heapq.heappush(heap, (base, f))
-            ready = []
-            if not heap:
-                break
-            d, f = heapq.heappop(heap)
-            if done[f] or d > cost[f]:
-                continue
-            done[f] = True
-            for ai in by_pre.get(f, ()):
-                missing[ai] -= 1
-                if missing[ai] == 0:
-                    ready.append(ai)
-        value = float(max(cost[f] for f in goal))
-        cache[n] = value
-        return value
-
-    return h
+    return make
 
 
 HEURISTICS: dict[str, HeuristicSpec] = {
     "blind": HeuristicSpec("blind", True, "0 at goal states, else the cheapest action cost", _blind),
-    "hmax": HeuristicSpec("hmax", True, "max over goal facts of the relaxed cost (delete relaxation)", _hmax),
+    "hmax": HeuristicSpec("hmax", True, "max over goal facts of the relaxed cost (delete relaxation)",
+                          _relaxed("hmax")),
+    "hadd": HeuristicSpec("hadd", False, "sum over goal facts of the relaxed cost (for greedy search)",
+                          _relaxed("hadd")),
+    "hff": HeuristicSpec("hff", False, "cost of a relaxed plan, FF's heuristic (for greedy search)",
+                         _relaxed("hff")),
     "goal-count": HeuristicSpec("goal-count", False, "number of goal facts not yet true", _goal_count),
 }

@@ -1,10 +1,17 @@
-"""Searches on the state graph, by name, on top of networkx's algorithms.
+"""Searches on the state graph, by name.
+
+A graph that is complete and small (at most ``NETWORKX_UP_TO`` states) is
+searched with networkx's algorithms, on the networkx view users see. Any
+other graph is searched on its arrays (``onthefly.py``, ``compact.py``):
+partial graphs are extended as far as the search needs, and the same
+search gives a plan of the same cost either way (tests compare them).
 
 Every search takes a set of excluded edges ``(u, v, action)``: refinement
 excludes an edge whose motion failed and searches again, without copying the
-graph (a weight function returning ``None`` hides an edge from networkx).
-Each search declares what it is (cost-optimal, uses a heuristic), so no
-caller needs special cases.
+graph (a weight function returning ``None`` hides an edge from networkx; the
+compact searches leave the edge out of their matrix). Each search declares
+what it is (what it minimises, whether it uses a heuristic), so no caller
+needs special cases.
 """
 
 from __future__ import annotations
@@ -17,8 +24,10 @@ import networkx as nx
 
 from tamp.errors import InputError
 from tamp.outcome import Status
+from tamp.task.compact import best_edge
 from tamp.task.graph import GOAL, StateGraph
-from tamp.task.heuristics import HEURISTICS
+from tamp.task.heuristics import HEURISTICS, BatchHeuristic
+from tamp.task.onthefly import NoPlan, frontier_search, greedy_search
 
 Edge = tuple[int, int, int]
 
@@ -70,10 +79,14 @@ class SearchResult(Outcome):
 @dataclass(frozen=True)
 class SearchSpec:
     name: str
-    optimal: str  # what it minimises: "cost" or "steps"
+    optimal: str  # what it minimises: "cost", "steps", or "none"
     uses_heuristic: bool
     description: str
-    run: Callable[..., list[int]]
+    run: Callable[..., list[int]] | None  # on the networkx view (small complete graphs); None: always compact
+    compact: Callable[..., list[int]]  # on the arrays, extending the graph as needed
+
+
+NETWORKX_UP_TO = 4096  # complete graphs up to this many states are searched with networkx
 
 
 def _weight(excluded: Collection[Edge]) -> Callable:
@@ -106,19 +119,52 @@ def _bfs(sg: StateGraph, excluded, heuristic) -> list[int]:
     return nx.shortest_path(g, 0, GOAL)
 
 
+def _cheapest(sg: StateGraph) -> float:
+    costs = [a.static_cost for a in sg.task.actions]
+    return 0.0 if not costs or any(c is None for c in costs) else min(costs)
+
+
+def _dijkstra_compact(sg: StateGraph, excluded, heuristic: BatchHeuristic | None) -> list[int]:
+    return frontier_search(sg, excluded, False, None, _cheapest(sg))
+
+
+def _astar_compact(sg: StateGraph, excluded, heuristic: BatchHeuristic | None) -> list[int]:
+    return frontier_search(sg, excluded, False, heuristic, _cheapest(sg))
+
+
+def _bfs_compact(sg: StateGraph, excluded, heuristic: BatchHeuristic | None) -> list[int]:
+    return frontier_search(sg, excluded, True, None, 1.0)
+
+
+def _greedy_compact(sg: StateGraph, excluded, heuristic: BatchHeuristic | None) -> list[int]:
+    return greedy_search(sg, excluded, heuristic)
+
+
 SEARCHES: dict[str, SearchSpec] = {
-    "dijkstra": SearchSpec("dijkstra", "cost", False, "uniform-cost search: a cheapest plan", _dijkstra),
-    "astar": SearchSpec("astar", "cost", True, "A*: a cheapest plan when the heuristic is admissible", _astar),
-    "bfs": SearchSpec("bfs", "steps", False, "breadth-first: a plan with the fewest steps", _bfs),
+    "dijkstra": SearchSpec("dijkstra", "cost", False, "uniform-cost search: a cheapest plan", _dijkstra,
+                           _dijkstra_compact),
+    "astar": SearchSpec("astar", "cost", True, "A*: a cheapest plan when the heuristic is admissible", _astar,
+                        _astar_compact),
+    "bfs": SearchSpec("bfs", "steps", False, "breadth-first: a plan with the fewest steps", _bfs, _bfs_compact),
+    "greedy": SearchSpec("greedy", "none", True, "greedy best-first by the heuristic: a plan, quickly, not the "
+                         "cheapest (try hff)", None, _greedy_compact),
 }
 
 
+def uses_networkx(sg: StateGraph, spec: SearchSpec) -> bool:
+    """Whether ``search`` runs networkx on this graph (else the compact, on-the-fly form)."""
+    return spec.run is not None and sg.complete and sg.num_states <= NETWORKX_UP_TO
+
+
 def search(sg: StateGraph, name: str = "dijkstra", heuristic: str = "hmax",
-           excluded: Collection[Edge] = frozenset(), heuristics: dict | None = None) -> SearchResult:
+           excluded: Collection[Edge] = frozenset(), heuristics: dict | None = None,
+           compact: bool | None = None) -> SearchResult:
     """Find a plan from the initial state to a goal state.
 
     ``heuristics`` caches built heuristics by name across calls on the same
-    graph (refinement searches again and again).
+    graph (refinement searches again and again). ``compact`` forces the
+    array search (True) or networkx (False, complete graphs only); by
+    default the graph's size decides (``uses_networkx``).
     """
     if name not in SEARCHES:
         raise InputError(f"unknown search '{name}'", f"choose one of: {', '.join(SEARCHES)}")
@@ -130,27 +176,41 @@ def search(sg: StateGraph, name: str = "dijkstra", heuristic: str = "hmax",
     if sg.init_violations:
         return SearchResult(Status.UNSOLVABLE, [], name, hname, 0.0,
                             f"the initial state violates the constraint(s) {', '.join(sg.init_violations)}")
-    if not sg.goals:
+    networkx = uses_networkx(sg, spec) if compact is None else not compact
+    if networkx and (spec.run is None or not sg.complete):
+        raise ValueError(f"{name} cannot run on networkx here: it needs a complete graph and a networkx form")
+    if networkx and not sg.goals:
         return SearchResult(Status.UNSOLVABLE, [], name, hname, time.perf_counter() - t0,
                             f"no goal state is reachable (the graph has {sg.num_states:,} safe "
                             f"state{'' if sg.num_states == 1 else 's'})")
-    h = None
-    if hname:
-        if heuristics is None or hname not in heuristics:
-            h = HEURISTICS[hname].make(sg)
-            if heuristics is not None:
-                heuristics[hname] = h
-        else:
-            h = heuristics[hname]
     excluded = frozenset(excluded)
+    h = _heuristic(sg, hname, "node" if networkx else "batch", heuristics)
     try:
-        path = spec.run(sg, excluded, h)
+        if networkx:
+            path = spec.run(sg, excluded, h)[:-1]  # the last edge goes to the sink
+        else:
+            path = spec.compact(sg, excluded, h)
     except nx.NetworkXNoPath:
         return SearchResult(Status.UNSOLVABLE, [], name, hname, time.perf_counter() - t0,
                             "every path to a goal state uses an excluded edge")
+    except NoPlan as e:
+        return SearchResult(Status.UNSOLVABLE, [], name, hname, time.perf_counter() - t0, str(e))
     steps = []
-    for u, v in zip(path[:-2], path[1:-1]):  # the last edge goes to the sink
-        keys = sorted((attr["cost"], k) for k, attr in sg.graph[u][v].items() if (u, v, k) not in excluded)
-        cost, k = keys[0]
+    for u, v in zip(path[:-1], path[1:]):
+        k, cost = best_edge(sg, u, v, excluded)
         steps.append(Step(u, v, k, cost))
     return SearchResult(Status.SOLVED, steps, name, hname, time.perf_counter() - t0)
+
+
+def _heuristic(sg: StateGraph, hname: str | None, form: str, cache: dict | None):
+    """The named heuristic, per node or per batch, built once per graph when a cache is given."""
+    if hname is None:
+        return None
+    key = (hname, form)
+    if cache is not None and key in cache:
+        return cache[key]
+    spec = HEURISTICS[hname]
+    h = spec.make(sg) if form == "node" else spec.batch(sg)
+    if cache is not None:
+        cache[key] = h
+    return h

@@ -1,8 +1,11 @@
 """The task-level pipeline: ground, build the graph, search, validate.
 
-``TaskPlanner`` grounds and builds the graph once and searches as often as a
-caller needs, each time with other edges hidden: that is what refinement
-does when a step cannot be turned into motion. ``solve_task`` is the one-shot
+``TaskPlanner`` grounds once and searches as often as a caller needs, each
+time with other edges hidden: that is what refinement does when a step
+cannot be turned into motion. The graph is built on the fly: small puzzles
+completely at the start, larger ones only as far as each search needs; a
+later search with more edges hidden extends it where it must, so every
+answer is the one the whole graph would give. ``solve_task`` is the one-shot
 form the task-only commands use.
 """
 
@@ -15,7 +18,7 @@ from dataclasses import dataclass, field
 
 from tamp.lang.model import Domain, Problem
 from tamp.outcome import Status
-from tamp.task.graph import DEFAULT_MAX_STATES, StateGraph, build_graph
+from tamp.task.graph import DEFAULT_MAX_STATES, StateGraph, start_graph
 from tamp.task.ground import DEFAULT_MAX_BINDINGS, ground
 from tamp.task.search import Edge, Outcome, SearchResult, search
 from tamp.task.validate import Validation, validate
@@ -87,20 +90,21 @@ class TaskPlanner:
         t0 = time.perf_counter()
         self.task = ground(domain, problem, max_bindings)
         t1 = time.perf_counter()
-        self.graph = build_graph(self.task, max_states)
-        t2 = time.perf_counter()
-        self.seconds = {"ground": t1 - t0, "graph": t2 - t1}
+        self.graph = start_graph(self.task, max_states)
+        self.seconds = {"ground": t1 - t0}
         self._heuristics: dict = {}  # built once, reused by every search
 
     def plan(self, excluded: Collection[Edge] = frozenset()) -> TaskSolution:
         """A plan that uses none of the ``excluded`` edges, validated independently."""
         t0 = time.perf_counter()
+        built = self.graph.seconds
         result = search(self.graph, self.search_name, self.heuristic, excluded, self._heuristics)
         t1 = time.perf_counter()
         steps = plan_steps(self.graph, result) if result else []
         validation = check(self.domain, self.problem, steps) if result else None
         t2 = time.perf_counter()
-        seconds = {**self.seconds, "search": t1 - t0, "validate": t2 - t1}
+        grown = self.graph.seconds - built  # graph building done by this search
+        seconds = {**self.seconds, "graph": self.graph.seconds, "search": t1 - t0 - grown, "validate": t2 - t1}
         log.info("%s: %s, cost %g, %d states, %d edges hidden", self.search_name, result.status.value, result.cost,
                  self.graph.num_states, len(excluded))
         return TaskSolution(result.status, steps, self.graph, result, validation, seconds)

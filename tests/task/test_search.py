@@ -78,7 +78,7 @@ def test_unknown_names_are_input_errors(bridge):
     with pytest.raises(InputError, match="unknown search"):
         search(sg, "dfs")
     with pytest.raises(InputError, match="unknown heuristic"):
-        search(sg, "astar", "hff")
+        search(sg, "astar", "h-unknown")
 
 
 def test_search_specs_declare_what_they_optimise():
