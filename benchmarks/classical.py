@@ -1,0 +1,373 @@
+"""Benchmark: tamp side by side with Fast Downward and pyperplan, on the same puzzles.
+
+    python benchmarks/classical.py [--repeat N] [--timeout S] [--json FILE] [--quick] [--large]
+                                   [--only NAME ...] [--planners NAME ...]
+
+Every run is a whole process (start-up, parsing and grounding included), the
+way a user would call each planner; runs are interleaved per repetition (all
+planners on an instance, then the next instance, then the next repetition),
+and the table shows medians of wall time and of maximum resident memory
+(GNU ``time``'s ``%M``, the largest resident set of the planner's process
+tree; a child forked from this Python process directly would inherit its
+high-water mark, so the runs start from ``/usr/bin/time``).
+Plan lengths are cross-checked: the optimal planners must agree. Peers get
+the textbook STRIPS encodings in ``benchmarks/pddl/`` (``pddl_gen.py``); tamp
+gets its shipped YAML domains. Needs the ``[bench]`` extra
+(``pip install -e ".[bench]"``): ``up-fast-downward`` bundles a compiled
+Fast Downward, ``pyperplan`` is pure Python.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from pddl_gen import HERE as PDDL  # noqa: E402
+from pddl_gen import write_all  # noqa: E402
+from task_graph import hanoi_problem  # noqa: E402
+
+
+TIME = "/usr/bin/time"
+
+
+@dataclass(frozen=True)
+class Instance:
+    name: str
+    domain: str  # tamp's YAML domain, under domains/
+    problem: str  # tamp's YAML problem under problems/, or "hanoi:N" (generated)
+    pddl: tuple[str, str] | None  # (domain, problem) under benchmarks/pddl/, if the peers can run it
+    size: int = 0  # within a family, for skipping planners that timed out on a smaller one
+    family: str = ""
+
+
+def instances(quick: bool, large: bool) -> list[Instance]:
+    hanoi = [3, 4, 6, 8] if quick else [3, 4, 6, 8, 10, 12]
+    out = [Instance("river", "river.yaml", "default.yaml", None),
+           Instance("jealous-husbands-3", "jealous-husbands.yaml", "jealous-husbands.yaml", None),
+           Instance("bridge-4", "bridge.yaml", "bridge-4.yaml", None),
+           Instance("missionaries-5-5", "missionaries.yaml", "missionaries-5-5.yaml", None),
+           Instance("missionaries-3-3", "missionaries.yaml", "missionaries-3-3.yaml",
+                    ("missionaries-domain.pddl", "missionaries-3-3.pddl"))]
+    for n in hanoi + ([13, 14] if large else []):
+        problem = f"hanoi-{n}.yaml" if n in (3, 4) else f"hanoi:{n}"
+        out.append(Instance(f"hanoi-{n}", "hanoi.yaml", problem, ("hanoi-domain.pddl", f"hanoi-{n}.pddl"), n,
+                            "hanoi"))
+    return out
+
+
+@dataclass(frozen=True)
+class Planner:
+    name: str
+    family: str  # tamp, fd, pyperplan
+    optimal: bool  # its plans must agree with the other optimal planners' lengths (unit costs)
+    args: tuple[str, ...]
+
+
+PLANNERS = [
+    Planner("tamp dijkstra", "tamp", True, ("--search", "dijkstra")),
+    Planner("tamp bfs", "tamp", True, ("--search", "bfs")),
+    Planner("tamp astar+hmax", "tamp", True, ("--search", "astar", "--heuristic", "hmax")),
+    Planner("tamp greedy+hff", "tamp", False, ("--search", "greedy", "--heuristic", "hff")),
+    Planner("FD astar(blind)", "fd", True, ("--search", "astar(blind())")),
+    Planner("FD astar(hmax)", "fd", True, ("--search", "astar(hmax())")),
+    Planner("FD lama-first", "fd", False, ("--alias", "lama-first")),
+    Planner("pyperplan bfs", "pyperplan", True, ("-s", "bfs")),
+    Planner("pyperplan astar+hmax", "pyperplan", True, ("-s", "astar", "-H", "hmax")),
+]
+
+# (numerator, denominator): the ratios printed, measured in the same run
+RATIOS = [("tamp dijkstra", "FD astar(blind)"), ("tamp astar+hmax", "FD astar(hmax)"),
+          ("tamp astar+hmax", "tamp dijkstra"), ("tamp bfs", "pyperplan bfs"),
+          ("tamp astar+hmax", "pyperplan astar+hmax")]
+
+
+@dataclass
+class Run:
+    planner: str
+    instance: str
+    status: str  # solved, unsolved, timeout, error, skipped
+    seconds: float | None = None
+    max_rss_mb: float | None = None
+    length: int | None = None
+    cost: float | None = None
+    states: int | None = None
+    note: str = ""
+
+
+def _fast_downward() -> Path | None:
+    try:
+        import importlib.util
+
+        spec = importlib.util.find_spec("up_fast_downward")
+    except (ImportError, ValueError):
+        return None
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    path = Path(list(spec.submodule_search_locations)[0]) / "downward" / "fast-downward.py"
+    return path if path.exists() else None
+
+
+def _pyperplan() -> Path | None:
+    exe = Path(sys.executable).parent / "pyperplan"
+    return exe if exe.exists() else None
+
+
+def _timed(argv: list[str], cwd: Path, timeout: float) -> tuple[int | None, float, float, str]:
+    """(exit code or None on timeout, wall seconds, max RSS in MB, stdout) of one whole process."""
+    rss_file = cwd / ".max-rss"
+    if Path(TIME).exists():
+        argv = [TIME, "-f", "%M", "-o", str(rss_file), *argv]
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(argv, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            start_new_session=True, text=True)
+    timed_out = threading.Event()
+
+    def kill():
+        timed_out.set()
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+
+    timer = threading.Timer(timeout, kill)
+    timer.start()
+    out_chunks: list[str] = []
+    reader = threading.Thread(target=lambda: out_chunks.append(proc.stdout.read()))
+    reader.start()
+    _pid, status, usage = os.wait4(proc.pid, 0)
+    seconds = time.perf_counter() - t0
+    timer.cancel()
+    reader.join()
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    rss = usage.ru_maxrss / 1024  # KiB on Linux; an upper bound (see the module's docstring)
+    try:
+        rss = int(rss_file.read_text().split()[-1]) / 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    return (None if timed_out.is_set() else proc.returncode), seconds, rss, "".join(out_chunks)
+
+
+def run_one(planner: Planner, inst: Instance, timeout: float) -> Run:
+    with tempfile.TemporaryDirectory(prefix="tamp-bench-") as tmp:
+        tmp = Path(tmp)
+        if planner.family == "tamp":
+            problem = ROOT / "problems" / inst.problem
+            if inst.problem.startswith("hanoi:"):
+                problem = tmp / "problem.yaml"
+                problem.write_text(hanoi_problem(int(inst.problem.split(":")[1])))
+            tamp = Path(sys.executable).parent / "tamp"
+            argv = [str(tamp), "run", str(ROOT / "domains" / inst.domain), str(problem), *planner.args, "--json",
+                    "--max-states", "100000000"]
+        else:
+            if inst.pddl is None:
+                return Run(planner.name, inst.name, "skipped", note="no PDDL encoding")
+            domain, problem = (PDDL / f for f in inst.pddl)
+            if planner.family == "fd":
+                fd = _fast_downward()
+                if fd is None:
+                    return Run(planner.name, inst.name, "skipped", note="up-fast-downward is not installed")
+                argv = [sys.executable, str(fd)]
+                argv += [planner.args[0], planner.args[1], str(domain), str(problem)] if planner.args[0] == "--alias" \
+                    else [str(domain), str(problem), *planner.args]
+            else:
+                exe = _pyperplan()
+                if exe is None:
+                    return Run(planner.name, inst.name, "skipped", note="pyperplan is not installed")
+                local = tmp / problem.name  # pyperplan writes PROBLEM.soln beside the problem
+                local.write_text(problem.read_text())
+                argv = [str(exe), *planner.args, str(domain), str(local)]
+        code, seconds, rss, out = _timed(argv, tmp, timeout)
+        run = Run(planner.name, inst.name, "timeout" if code is None else "unsolved", round(seconds, 4),
+                  round(rss, 1))
+        if code is None:
+            return run
+        _parse(planner, run, code, out, tmp)
+        return run
+
+
+def _parse(planner: Planner, run: Run, code: int, out: str, tmp: Path) -> None:
+    if planner.family == "tamp":
+        try:
+            data = json.loads(out[out.index("{"):])
+        except ValueError:
+            run.status, run.note = "error", out.strip().splitlines()[-1][:200] if out.strip() else f"exit {code}"
+            return
+        run.states = data.get("states")
+        if data.get("status") == "solved":
+            run.status, run.length, run.cost = "solved", len(data["plan"]), data["cost"]
+        return
+    if planner.family == "fd":
+        plan = tmp / "sas_plan"
+        if not plan.exists():
+            plan = next(iter(sorted(tmp.glob("sas_plan*"))), plan)
+    else:
+        plan = next(iter(tmp.glob("*.soln")), tmp / "none")
+    if not plan.exists():
+        run.status = "unsolved" if code in (0, 11, 12) else "error"
+        run.note = "" if run.status == "unsolved" else out.strip().splitlines()[-1][:200] if out.strip() else ""
+        return
+    lines = [ln for ln in plan.read_text().splitlines() if ln.strip() and not ln.startswith(";")]
+    run.status, run.length, run.cost = "solved", len(lines), float(len(lines))
+
+
+def _median(values):
+    values = [v for v in values if v is not None]
+    return statistics.median(values) if values else None
+
+
+def summarise(runs: list[Run], insts: list[Instance], planners: list[Planner]) -> dict:
+    """Medians per (instance, planner), the optimal-length check and the ratios."""
+    table: dict = {}
+    for inst in insts:
+        row = {}
+        for p in planners:
+            rs = [r for r in runs if r.instance == inst.name and r.planner == p.name]
+            solved = [r for r in rs if r.status == "solved"]
+            if not rs:
+                continue
+            if len(solved) == len(rs):
+                row[p.name] = {"status": "solved", "seconds": _median([r.seconds for r in rs]),
+                               "max_rss_mb": _median([r.max_rss_mb for r in rs]),
+                               "length": solved[0].length, "cost": solved[0].cost, "states": solved[0].states,
+                               "lengths": sorted({r.length for r in solved}), "runs": len(rs)}
+            else:
+                bad = next(r for r in rs if r.status != "solved")
+                row[p.name] = {"status": bad.status, "note": bad.note, "seconds": bad.seconds, "runs": len(rs)}
+        opt = {name: v["length"] for name, v in row.items() if v["status"] == "solved"
+               and next(p for p in planners if p.name == name).optimal}
+        lengths = sorted(set(opt.values()))
+        ratios = {}
+        for a, b in RATIOS:
+            if row.get(a, {}).get("status") == "solved" and row.get(b, {}).get("status") == "solved":
+                ratios[f"{a} / {b}"] = round(row[a]["seconds"] / row[b]["seconds"], 3)
+        table[inst.name] = {"planners": row, "optimal_lengths": lengths, "agree": len(lengths) <= 1,
+                            "ratios": ratios}
+    # tamp's memory per state above its start-up footprint (the smallest instance's RSS)
+    base = [v["max_rss_mb"] for t in table.values() for k, v in t["planners"].items()
+            if k == "tamp dijkstra" and v["status"] == "solved"]
+    if base:
+        floor = min(base)
+        for t in table.values():
+            v = t["planners"].get("tamp dijkstra")
+            if v and v["status"] == "solved" and v.get("states"):
+                v["bytes_per_state_above_startup"] = round((v["max_rss_mb"] - floor) * 2**20 / v["states"], 1)
+    return table
+
+
+def print_tables(table: dict, planners: list[Planner], repeat: int) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console(width=max(Console().width, 160))
+    t = Table(title=f"wall seconds per whole process (median of {repeat}); plan length in brackets")
+    t.add_column("instance")
+    for p in planners:
+        t.add_column(p.name, justify="right")
+    t.add_column("tamp MB", justify="right")
+    t.add_column("FD MB", justify="right")
+    t.add_column("tamp B/state", justify="right")
+    for name, row in table.items():
+        cells = []
+        for p in planners:
+            v = row["planners"].get(p.name)
+            if v is None:
+                cells.append("")
+            elif v["status"] == "solved":
+                cells.append(f"{v['seconds']:.2f} [{v['length']}]")
+            else:
+                cells.append(v["status"] + (f" {v['seconds']:.0f}s" if v["status"] == "timeout" else ""))
+        td = row["planners"].get("tamp dijkstra", {})
+        fd = row["planners"].get("FD astar(blind)", {})
+        cells.append(f"{td['max_rss_mb']:.0f}" if td.get("status") == "solved" else "")
+        cells.append(f"{fd['max_rss_mb']:.0f}" if fd.get("status") == "solved" else "")
+        cells.append(f"{td['bytes_per_state_above_startup']:.0f}" if "bytes_per_state_above_startup" in td else "")
+        name_cell = name if row["agree"] else f"{name} [red](lengths disagree: {row['optimal_lengths']})[/red]"
+        t.add_row(name_cell, *cells)
+    console.print(t)
+    r = Table(title="ratios of medians (same run; < 1 means tamp is faster)")
+    r.add_column("instance")
+    for a, b in RATIOS:
+        r.add_column(f"{a} / {b}", justify="right")
+    for name, row in table.items():
+        r.add_row(name, *[f"{row['ratios'][f'{a} / {b}']:.2f}" if f"{a} / {b}" in row["ratios"] else ""
+                          for a, b in RATIOS])
+    console.print(r)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3, help="runs per planner and instance (default 3)")
+    ap.add_argument("--timeout", type=float, default=120.0, help="seconds before a run is killed (default 120)")
+    ap.add_argument("--json", metavar="FILE", help="write every run, the medians and the ratios as JSON")
+    ap.add_argument("--quick", action="store_true", help="small instances only (a smoke test)")
+    ap.add_argument("--large", action="store_true", help="add hanoi-13 and hanoi-14")
+    ap.add_argument("--only", nargs="+", metavar="NAME", help="instances to run (names as in the table)")
+    ap.add_argument("--planners", nargs="+", metavar="NAME",
+                    help="planners to run, by name or family (tamp, fd, pyperplan)")
+    args = ap.parse_args(argv)
+    if args.repeat < 1 or args.timeout <= 0:
+        ap.error("--repeat must be at least 1 and --timeout positive")
+    write_all()
+    insts = instances(args.quick, args.large)
+    if args.only:
+        unknown = set(args.only) - {i.name for i in insts}
+        if unknown:
+            ap.error(f"unknown instance(s) {', '.join(sorted(unknown))}; choose from "
+                     f"{', '.join(i.name for i in insts)} (hanoi-13/14 need --large)")
+        insts = [i for i in insts if i.name in args.only]
+    planners = PLANNERS
+    if args.planners:
+        planners = [p for p in PLANNERS if p.name in args.planners or p.family in args.planners]
+        if not planners:
+            ap.error(f"no planner matches {args.planners}; choose from {', '.join(p.name for p in PLANNERS)} "
+                     "or a family: tamp, fd, pyperplan")
+    runs: list[Run] = []
+    gave_up: dict[tuple[str, str], int] = {}  # (planner, family) -> smallest size that timed out
+    for rep in range(args.repeat):
+        for inst in insts:
+            for p in planners:
+                limit = gave_up.get((p.name, inst.family))
+                if inst.family and limit is not None and inst.size >= limit:
+                    runs.append(Run(p.name, inst.name, "timeout", note=f"timed out on a smaller {inst.family}"))
+                    continue
+                if rep and any(r.planner == p.name and r.instance == inst.name and r.status in
+                               ("timeout", "skipped", "error") for r in runs):
+                    continue  # once is enough to know
+                run = run_one(p, inst, args.timeout)
+                runs.append(run)
+                if run.status == "timeout" and inst.family:
+                    gave_up[(p.name, inst.family)] = min(inst.size, gave_up.get((p.name, inst.family), 1 << 30))
+                print(f"[{rep + 1}/{args.repeat}] {inst.name:20} {p.name:22} {run.status:8} "
+                      f"{run.seconds if run.seconds is not None else '':>8} s  "
+                      f"{run.max_rss_mb if run.max_rss_mb is not None else '':>7} MB  "
+                      f"len {run.length if run.length is not None else '-'} {run.note}", file=sys.stderr, flush=True)
+    table = summarise(runs, insts, planners)
+    print_tables(table, planners, args.repeat)
+    disagree = [n for n, row in table.items() if not row["agree"]]
+    if disagree:
+        print(f"optimal plan lengths disagree on: {', '.join(disagree)}", file=sys.stderr)
+    if args.json:
+        Path(args.json).write_text(json.dumps({
+            "benchmark": "classical", "repeat": args.repeat, "timeout": args.timeout,
+            "python": platform.python_version(), "machine": platform.machine(), "cpus": os.cpu_count(),
+            "runs": [asdict(r) for r in runs], "summary": table}, indent=1))
+        print(f"wrote {args.json}", file=sys.stderr)
+    return 1 if disagree else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
