@@ -7,11 +7,14 @@ can then trust the model.
 
 from __future__ import annotations
 
+import dataclasses
+
 from pathlib import Path
 
 from tamp.errors import ErrorList, InputError, Location
 from tamp.lang import expr as E
 from tamp.lang.check import Resolver, located_reporter, suggest
+from tamp.lang.symmetry import symmetric_in
 from tamp.lang.model import (
     INT_TYPE,
     ROOT_TYPE,
@@ -27,7 +30,7 @@ from tamp.lang.yamlio import Y, read_yaml
 
 DOMAIN_KEYS = {"domain", "description", "types", "constants", "predicates", "functions", "numbers",
                "actions", "constraints"}
-ACTION_KEYS = {"parameters", "precondition", "effect", "cost", "skill", "description"}
+ACTION_KEYS = {"parameters", "precondition", "effect", "cost", "skill", "description", "distinct", "unordered"}
 PROBLEM_KEYS = {"problem", "domain", "description", "objects", "numbers", "init", "goal", "scene"}
 
 
@@ -388,7 +391,52 @@ class _DomainReader(_Reader):
                 skill = SkillCall(parsed.name, tuple(args), sy.loc)
         if len(self.errors) > n_errors:
             return None
-        return Action(name, tuple(params), precondition, tuple(effects), cost, skill, loc)
+        action = Action(name, tuple(params), precondition, tuple(effects), cost, skill, loc)
+        groups = {key: self.param_groups(y.get(key), key, name, params) for key in ("distinct", "unordered")}
+        for group, gy in groups["unordered"]:
+            for a, b in zip(group, group[1:]):
+                change = symmetric_in(action, a, b)
+                if change is not None:
+                    self.err(f"'unordered' parameters ?{a} and ?{b} of '{name}' do not commute: exchanging them "
+                             f"changes the {change}", "list only parameters whose order does not matter", gy.loc)
+        if len(self.errors) > n_errors:
+            return None
+        return dataclasses.replace(action, distinct=tuple(g for g, _ in groups["distinct"]),
+                                   unordered=tuple(g for g, _ in groups["unordered"]))
+
+    def param_groups(self, y: Y | None, key: str, action: str, params: list[Parameter]) -> list[tuple]:
+        """``[a, b, c]`` (one group) or ``[[a, b], [c, d]]``: names of parameters of one type each."""
+        if y is None or y.value is None:
+            return []
+        items = self.seq(y, f"'{key}' of '{action}'")
+        groups = [items] if items and not any(i.is_list for i in items) else \
+            [self.seq(i, f"a group in '{key}' of '{action}'") for i in items]
+        types = {p.name: p.type for p in params}
+        out = []
+        for group in groups:
+            names = []
+            for item in group:
+                n = self.name(item, f"a parameter in '{key}' of '{action}'")
+                n = n[1:] if n and n.startswith("?") else n
+                if n is None:
+                    continue
+                if n not in types:
+                    self.err(f"'{key}' of '{action}' names '{n}', which is not one of its parameters",
+                             suggest(n, types) or f"its parameters: {', '.join(types) or 'none'}", item.loc)
+                elif n in names:
+                    self.err(f"'{key}' of '{action}' lists '{n}' twice", "name each parameter once", item.loc)
+                else:
+                    names.append(n)
+            if len(names) < 2 and len(group) >= 1 and len(names) == len(group):
+                self.err(f"a group in '{key}' of '{action}' needs at least two parameters",
+                         f"write '{key}: [a, b]'", y.loc)
+            elif len({str(types[n]) for n in names}) > 1:
+                self.err(f"the parameters in '{key}' of '{action}' have different types",
+                         ", ".join(f"?{n}: {E.unparse(types[n]) if isinstance(types[n], E.TypeRange) else types[n]}"
+                                   for n in names), y.loc)
+            elif len(names) >= 2:
+                out.append((tuple(sorted(names, key=[p.name for p in params].index)), y))
+        return out
 
     def effect(self, item: Y, sig, constants, scope) -> E.Effect | None:
         parsed = self.expression(item, "effect")

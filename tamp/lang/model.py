@@ -70,6 +70,9 @@ class Action:
     cost: Expr
     skill: SkillCall | None = None
     loc: Location | None = field(default=None, compare=False)
+    # parameter groups: pairwise different values / one grounding per combination, not per order
+    distinct: tuple[tuple[str, ...], ...] = ()
+    unordered: tuple[tuple[str, ...], ...] = ()
 
 
 @dataclass(frozen=True)

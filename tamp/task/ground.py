@@ -203,36 +203,62 @@ class _Grounder:
 
     # ----------------------------------------------------------- bindings
     def bindings(self, action: Action):
-        """Parameter bindings whose static preconditions hold, in declaration order."""
+        """(binding, decided) pairs whose static preconditions hold, in declaration order.
+
+        ``decided`` maps the index of each precondition conjunct that was decided here (it does not
+        depend on the state) to its value, so grounding the action does not evaluate it again:
+        a static ``forall`` over 64 cases is expanded once per binding, not twice. ``distinct``
+        groups skip equal values; ``unordered`` groups take values in domain order only, so each
+        combination is grounded once, not once per order.
+        """
         params = action.parameters
         conj = action.precondition.operands if isinstance(action.precondition, E.And) else (action.precondition,)
         # check each conjunct as soon as its last free variable is bound
         order = [p.name for p in params]
-        checks: dict[int, list[E.Expr]] = {}
-        for c in conj:
+        checks: dict[int, list[tuple[int, E.Expr]]] = {}
+        for ci, c in enumerate(conj):
             fv = E.free_vars(c)
             depth = max((order.index(v) for v in fv), default=-1)
-            checks.setdefault(depth, []).append(c)
+            checks.setdefault(depth, []).append((ci, c))
         domains = [self.values_of(p.type, f"parameter '{p.name}' of '{action.name}'") for p in params]
+        rank = [{v: r for r, v in enumerate(dom)} for dom in domains]
+        after, differ = _group_rules(action, order)
+        decided: dict[int, bool] = {}
 
         def ok(depth: int, env: dict) -> bool:
-            return all(self.simp(c, env) is not False for c in checks.get(depth, ()))
+            for ci, c in checks.get(depth, ()):
+                g = self.simp(c, env)
+                if g is False:
+                    return False
+                if isinstance(g, bool):
+                    decided[ci] = g
+                else:
+                    decided.pop(ci, None)
+            return True
 
         if not ok(-1, {}):
             return
         self.tried = 0  # the limit is per action
+        values: list = [None] * len(params)
 
         def rec(i: int, env: dict):
             if i == len(params):
-                yield dict(env)
+                yield dict(env), dict(decided)
                 return
+            prev = after.get(i)
             for v in domains[i]:
+                if prev is not None and (rank[i][v] < rank[prev[0]][values[prev[0]]] or
+                                         prev[1] and rank[i][v] == rank[prev[0]][values[prev[0]]]):
+                    continue
+                if any(values[j] == v for j in differ.get(i, ())):
+                    continue
                 self.tried += 1
                 if self.tried > self.max_bindings:
                     raise LimitExceeded(f"grounding '{action.name}' tried more than {self.max_bindings:,} "
                                         "parameter bindings", "narrow the parameter types or ranges, "
                                         "or raise --max-bindings")
                 env[params[i].name] = v
+                values[i] = v
                 if ok(i, env):
                     yield from rec(i + 1, env)
             env.pop(params[i].name, None)
@@ -248,17 +274,17 @@ class _Grounder:
                 universe[f] = None
         for action in self.d.actions.values():
             with _located(action.loc):
-                for env in self.bindings(action):
+                for env, decided in self.bindings(action):
                     adds = [(eff.target.pred, *self.ground_args(eff.target, env)) for eff in action.effects
                             if eff.kind == "add"]
-                    raw.append((action, env))
+                    raw.append((action, env, decided))
                     for a in adds:
                         universe.setdefault(a)
         self.facts = {f: i for i, f in enumerate(universe)}
         actions: list[GroundAction] = []
-        for action, env in raw:
+        for action, env, decided in raw:
             with _located(action.loc):
-                ga = self.ground_action(action, env, len(actions))
+                ga = self.ground_action(action, env, len(actions), decided)
             if ga is not None:
                 actions.append(ga)
         with _located(Location(self.p.file)):
@@ -284,8 +310,11 @@ class _Grounder:
                              "products below 2**62")
         return g
 
-    def ground_action(self, action: Action, env: dict, index: int) -> GroundAction | None:
-        pre = self.simp(action.precondition, env)
+    def ground_action(self, action: Action, env: dict, index: int,
+                      decided: dict[int, bool] | None = None) -> GroundAction | None:
+        decided = decided or {}
+        conj = action.precondition.operands if isinstance(action.precondition, E.And) else (action.precondition,)
+        pre = V.g_and(decided[i] if i in decided else self.simp(c, env) for i, c in enumerate(conj))
         if pre is False:
             return None
         args = tuple(env[p.name] for p in action.parameters)
@@ -345,6 +374,24 @@ def _located(loc: Location | None):
         if e.location is None:
             e.location = loc
         raise
+
+
+def _group_rules(action: Action, order: list[str]) -> tuple[dict, dict]:
+    """Per parameter position: the earlier ``unordered`` member it must not precede (and whether
+    it must differ from it), and the earlier ``distinct`` members it must differ from."""
+    after: dict[int, tuple[int, bool]] = {}
+    differ: dict[int, list[int]] = {}
+    distinct_pairs = set()
+    for group in action.distinct:
+        idx = sorted(order.index(n) for n in group)
+        for k, i in enumerate(idx):
+            differ.setdefault(i, []).extend(idx[:k])
+            distinct_pairs.update((j, i) for j in idx[:k])
+    for group in action.unordered:
+        idx = sorted(order.index(n) for n in group)
+        for j, i in zip(idx, idx[1:]):
+            after[i] = (j, (j, i) in distinct_pairs)
+    return after, differ
 
 
 class _Unknown:

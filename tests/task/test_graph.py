@@ -288,3 +288,118 @@ def test_products_of_two_state_values_are_exact():
                      "problem: p\ninit: [x = 1]\ngoal: done\n")
     assert sol.status == "solved"
     assert [s.action for s in sol.steps].count("grow") == 16  # 2**16 squared > 2e9 > (2**15)**2
+
+
+# ----------------------------------------------------------- distinct / unordered parameters
+
+BOAT = """\
+domain: boat
+types: [person, bank]
+predicates:
+  at: [person, bank]
+  boat-at: [bank]
+  opposite: [bank, bank]
+actions:
+  row-two:
+    parameters: {a: person, b: person, from: bank, to: bank}
+    GROUPS
+    precondition:
+      - boat-at(?from)
+      - opposite(?from, ?to)
+      - at(?a, ?from)
+      - at(?b, ?from)
+      - ?a != ?b
+    effect:
+      - not boat-at(?from)
+      - boat-at(?to)
+      - not at(?a, ?from)
+      - not at(?b, ?from)
+      - at(?a, ?to)
+      - at(?b, ?to)
+  row-one:
+    parameters: {a: person, from: bank, to: bank}
+    precondition:
+      - boat-at(?from)
+      - opposite(?from, ?to)
+      - at(?a, ?from)
+    effect:
+      - not boat-at(?from)
+      - boat-at(?to)
+      - not at(?a, ?from)
+      - at(?a, ?to)
+"""
+
+BOAT_PROBLEM = """\
+problem: four
+objects: {person: [p1, p2, p3, p4], bank: [l, r]}
+init:
+  - boat-at(l)
+  - opposite(l, r)
+  - opposite(r, l)
+  - at(p1, l)
+  - at(p2, l)
+  - at(p3, l)
+  - at(p4, l)
+goal: "forall ?p - person: at(?p, r)"
+"""
+
+
+def test_unordered_parameters_ground_once_per_set_with_the_same_states_and_costs():
+    plain = solve_text(BOAT.replace("    GROUPS\n", ""), BOAT_PROBLEM)
+    sets = solve_text(BOAT.replace("GROUPS", "distinct: [a, b]\n    unordered: [a, b]"), BOAT_PROBLEM)
+    multi = solve_text(BOAT.replace("GROUPS", "unordered: [a, b]"), BOAT_PROBLEM)
+    n = lambda sol: len([a for a in sol.graph.task.actions if a.name == "row-two"])  # noqa: E731
+    assert n(plain) == 4 * 3 * 2 and n(sets) == n(multi) == 6 * 2
+    assert plain.cost == sets.cost == multi.cost
+    assert plain.graph.num_states == sets.graph.num_states
+    assert sorted(plain.graph.describe(i) for i in range(plain.graph.num_states)) == \
+        sorted(sets.graph.describe(i) for i in range(sets.graph.num_states))
+    assert sets.graph.num_edges < plain.graph.num_edges
+    # every kept order follows the objects' declaration order
+    assert all(a.args[0] < a.args[1] for a in sets.graph.task.actions if a.name == "row-two")
+
+
+def test_distinct_alone_skips_equal_values():
+    d, p = load_text(BOAT.replace("GROUPS", "distinct: [a, b]").replace("      - ?a != ?b\n", ""), BOAT_PROBLEM)
+    rows = [a for a in ground(d, p).actions if a.name == "row-two"]
+    assert len(rows) == 4 * 3 * 2 and all(a.args[0] != a.args[1] for a in rows)
+
+
+@pytest.mark.parametrize("groups,message", [
+    ("unordered: [a, from]", "different types"),
+    ("unordered: [a, x]", "not one of its parameters"),
+    ("unordered: [a]", "at least two"),
+    ("distinct: [a, a]", "twice"),
+    ("unordered: [from, to]", "do not commute"),
+])
+def test_bad_parameter_groups_are_located_errors(groups, message):
+    from tamp.errors import ErrorList
+    with pytest.raises((InputError, ErrorList)) as info:
+        load_text(BOAT.replace("GROUPS", groups), BOAT_PROBLEM)
+    assert message in str(info.value)
+
+
+def test_unordered_is_refused_when_the_order_matters():
+    tow = BOAT.replace("GROUPS", "unordered: [a, b]").replace("      - at(?b, ?to)\n", "")
+    from tamp.errors import ErrorList
+    with pytest.raises((InputError, ErrorList)) as info:
+        load_text(tow, BOAT_PROBLEM)
+    assert "exchanging them changes the effect" in str(info.value)
+
+
+def test_static_quantified_preconditions_are_decided_once_per_binding(monkeypatch):
+    from tamp.task import ground as G
+    d, p = load_text(BOAT.replace("    GROUPS\n", "").replace(
+        "      - ?a != ?b\n", '      - ?a != ?b\n      - "forall ?x - person: ?x = ?b or ?x != ?b"\n'), BOAT_PROBLEM)
+    calls = {"n": 0}
+    real = G._Grounder.simp
+
+    def counting(self, e, env):
+        if isinstance(e, G.E.Quantified):
+            calls["n"] += 1
+        return real(self, e, env)
+
+    monkeypatch.setattr(G._Grounder, "simp", counting)
+    task = ground(d, p)
+    assert len([a for a in task.actions if a.name == "row-two"]) == 24  # 12 pairs, both ways across
+    assert calls["n"] == 12 + 1  # once per pair (?b is bound before ?from and ?to), and once for the goal
