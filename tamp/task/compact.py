@@ -1,12 +1,14 @@
 """Shortest paths on the graph's arrays, without networkx.
 
-Large graphs are searched here: the built edges, minus the hidden ones, go
-into a ``scipy.sparse`` CSR matrix and ``scipy.sparse.csgraph.dijkstra``
-(compiled code) computes every distance from the initial state. That is
-about two orders of magnitude faster than networkx's pure-Python Dijkstra on a
-million edges, and the matrix costs 12 bytes an edge instead of networkx's
-few hundred. csgraph keeps explicitly stored zeros as edges, so zero-cost
-actions are fine; parallel edges are kept, and relaxation takes the cheapest.
+Large graphs are searched here, on the built edges minus the hidden ones in
+CSR form (row pointers, targets). When every action costs the same, distances
+are breadth-first levels computed a whole level at a time with array
+operations. Otherwise ``scipy.sparse.csgraph.dijkstra`` (compiled code)
+computes every distance from the initial state: about two orders of
+magnitude faster than networkx's pure-Python Dijkstra on a million edges,
+and its matrix costs 12 bytes an edge instead of networkx's few hundred.
+csgraph keeps explicitly stored zeros as edges, so zero-cost actions are
+fine; parallel edges are kept, and relaxation takes the cheapest.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ def hidden_edges(sg: StateGraph, excluded: Collection[Edge]) -> np.ndarray:
     """Positions in ``sg.edge_arrays()`` of the excluded edges that are built."""
     if not excluded:
         return np.zeros(0, np.int64)
-    src, dst, act, _cost = sg.edge_arrays()
+    dst, act = sg.targets(), sg._act.view()
     out = []
     for u, v, k in excluded:
         if 0 <= u < sg.num_states and sg.expanded[u]:
@@ -36,26 +38,75 @@ def hidden_edges(sg: StateGraph, excluded: Collection[Edge]) -> np.ndarray:
 
 
 def distances(sg: StateGraph, hidden: np.ndarray, unit: bool = False) -> tuple[np.ndarray, np.ndarray]:
-    """Cost (or, if ``unit``, step count) from the initial state to every built state, and predecessors."""
-    import scipy.sparse as sp  # imported here: small puzzles never pay for it
+    """Cost (or, if ``unit``, step count) from the initial state to every built state, and predecessors.
+
+    When every step costs the same, this is a breadth-first search by array operations (no
+    weights, no scipy); otherwise csgraph's Dijkstra.
+    """
+    indptr, indices, order = _csr(sg, hidden)
+    step = 1.0 if unit else sg.uniform_cost
+    if step is not None:
+        levels, pred = _bfs(indptr, indices)
+        dist = np.where(levels >= 0, levels * step, np.inf)
+        return dist, pred
+    import scipy.sparse as sp  # imported here: most puzzles never pay for it
     from scipy.sparse.csgraph import dijkstra
 
     n = sg.num_states
-    first, count = sg.edge_ranges()
-    src, dst, _act, cost = sg.edge_arrays()
-    perm = ranges(first, count.astype(np.int64))  # edges grouped by source, in state order
-    count = count.astype(np.int64)
-    if len(hidden):
-        keep = np.ones(len(src), bool)
-        keep[hidden] = False
-        perm = perm[keep[perm]]
-        np.subtract.at(count, src[hidden], 1)
-    indptr = np.zeros(n + 1, np.int64)
-    np.cumsum(count, out=indptr[1:])
-    data = np.ones(len(perm)) if unit else cost[perm].astype(np.float64)
-    m = sp.csr_matrix((data, dst[perm], indptr), shape=(n, n))
+    cost = sg.edge_costs()
+    data = (cost if order is None else cost[order]).astype(np.float64)
+    m = sp.csr_matrix((data, indices, indptr), shape=(n, n))
     dist, pred = dijkstra(m, directed=True, indices=0, return_predecessors=True)
     return dist, pred
+
+
+def _csr(sg: StateGraph, hidden: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """Row pointers and targets with rows in state order, and the edge positions they came from
+    (None when the blocks already are in state order, as after a breadth-first build)."""
+    n = sg.num_states
+    first, count = sg.edge_ranges()
+    count = count.astype(np.int64)
+    if len(hidden):
+        count = count.copy()
+        src = sg.sources()[hidden]
+        np.subtract.at(count, src, 1)
+    indptr = np.zeros(n + 1, np.int64)
+    np.cumsum(sg.edge_ranges()[1], out=indptr[1:])
+    has = sg.edge_ranges()[1] > 0
+    in_order = bool((first[has] == indptr[:-1][has]).all())
+    if in_order and not len(hidden):
+        return indptr, sg.targets(), None
+    order = ranges(first, sg.edge_ranges()[1].astype(np.int64))
+    if len(hidden):
+        keep = np.ones(sg.num_edges, bool)
+        keep[hidden] = False
+        order = order[keep[order]]
+        indptr[1:] = np.cumsum(count)
+    return indptr, sg.targets()[order], order
+
+
+def _bfs(indptr: np.ndarray, indices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Breadth-first levels from state 0 (-1: unreached) and predecessors (-9999: none, as scipy)."""
+    n = len(indptr) - 1
+    level = np.full(n, -1, np.int64)
+    pred = np.full(n, -9999, np.int32)
+    if not n:
+        return level, pred
+    level[0] = 0
+    frontier = np.array([0], np.int64)
+    depth = 0
+    while len(frontier):
+        counts = indptr[frontier + 1] - indptr[frontier]
+        targets = indices[ranges(indptr[frontier], counts)]
+        sources = np.repeat(frontier, counts)
+        new = level[targets] < 0
+        targets, sources = targets[new], sources[new]
+        fresh, first = np.unique(targets, return_index=True)  # the first edge to reach a state wins
+        depth += 1
+        level[fresh] = depth
+        pred[fresh] = sources[first]
+        frontier = fresh.astype(np.int64)
+    return level, pred
 
 
 def best_edge(sg: StateGraph, u: int, v: int, excluded: Collection[Edge]) -> tuple[int, float]:

@@ -1,9 +1,10 @@
 """The reachable safe state graph, kept in packed numpy arrays.
 
 States are packed rows: the fluent facts as uint64 bit words followed by the
-numeric values (``store.py`` deduplicates them). Edges are three int32
-arrays (source, target, grounded action) plus a cost array when costs depend
-on the state. The graph grows by *expanding* batches of states: the
+numeric values (``store.py`` deduplicates them). An expanded state's edges
+are one contiguous block of two int32 arrays (target, grounded action), plus
+a cost array when costs depend on the state; a state records where its block
+starts and how long it is, so edges need no source column. The graph grows by *expanding* batches of states: the
 successor generator (``successors.py``) finds the applicable actions, the
 remaining conditions, effects, costs and safety constraints are evaluated
 vectorised, and the new states are appended. ``build_graph`` expands
@@ -30,7 +31,7 @@ from tamp.errors import InputError, LimitExceeded, Location
 from tamp.task import vec as V
 from tamp.task.ground import GroundAction, Task, fmt_atom
 from tamp.task.store import StateStore
-from tamp.task.successors import SuccessorGenerator
+from tamp.task.successors import SuccessorGenerator, ranges
 
 log = logging.getLogger(__name__)
 
@@ -82,7 +83,7 @@ class StateGraph:
         self._goal = _Column(bool, False)
         self._first = _Column(np.int64, 0)  # where a state's edges start (once expanded)
         self._count = _Column(np.int32, 0)
-        self._src, self._dst, self._act = _Column(np.int32), _Column(np.int32), _Column(np.int32)
+        self._dst, self._act = _Column(np.int32), _Column(np.int32)
         self._cost = _Column(np.float64) if c.dynamic else None  # else the action's constant cost
         self._head = 0  # states below it are expanded
         self._nx: tuple | None = None
@@ -105,7 +106,7 @@ class StateGraph:
     @property
     def num_edges(self) -> int:
         """Transitions between states (the sink's edges not counted)."""
-        return self._src.n
+        return self._dst.n
 
     @property
     def rows(self) -> np.ndarray:
@@ -131,7 +132,7 @@ class StateGraph:
     @property
     def nbytes(self) -> int:
         """Memory held by the arrays that make up the graph."""
-        cols = [self._expanded, self._goal, self._first, self._count, self._src, self._dst, self._act]
+        cols = [self._expanded, self._goal, self._first, self._count, self._dst, self._act]
         cols += [self._cost] if self._cost is not None else []
         return self._store.nbytes + sum(col.n * col.data.itemsize for col in cols)
 
@@ -153,9 +154,30 @@ class StateGraph:
 
     def edge_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(source, target, action, cost) of every transition, in the order they were found."""
+        return self.sources(), self._dst.view(), self._act.view(), self.edge_costs()
+
+    def sources(self) -> np.ndarray:
+        """The source state of every transition (rebuilt from the per-state blocks)."""
+        first, count = self.edge_ranges()
+        ids = np.flatnonzero(count)
+        src = np.empty(self.num_edges, np.int32)
+        src[ranges(first[ids], count[ids].astype(np.int64))] = np.repeat(ids, count[ids]).astype(np.int32)
+        return src
+
+    def edge_costs(self) -> np.ndarray:
         act = self._act.view()
-        cost = self._cost.view() if self._cost is not None else self._c.cost[act]
-        return self._src.view(), self._dst.view(), act, cost
+        return self._cost.view() if self._cost is not None else self._c.cost[act]
+
+    @property
+    def uniform_cost(self) -> float | None:
+        """The one cost every action has, if they all have the same constant cost."""
+        if self._cost is not None or not len(self._c.cost):
+            return None
+        c = self._c.cost
+        return float(c[0]) if bool((c == c[0]).all()) else None
+
+    def targets(self) -> np.ndarray:
+        return self._dst.view()
 
     def out_edges(self, node: int) -> range:
         """Positions in ``edge_arrays`` of an expanded state's transitions."""
@@ -244,7 +266,6 @@ class StateGraph:
         self._first.data[ids] = first
         self._count.data[ids] = counts
         targets = self._add_states(v, self._head)
-        self._src.extend(ids[u].astype(np.int32))
         self._dst.extend(targets.astype(np.int32))
         self._act.extend(k.astype(np.int32))
         if self._cost is not None:
