@@ -415,7 +415,7 @@ def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):
     if not len(si):
         return si, S[:0], ai, np.zeros(0)
     newW = (W[si] & c.keep[ai]) | c.add[ai]
-    newN = N[si] + c.delta[ai, : c.nv]
+    newN = N[si] + c.delta[ai, : c.nv] if c.nv else N[:0]
     if c.any_assign:
         newN = np.where(c.assign_mask[ai, : c.nv], c.assign_val[ai, : c.nv], newN)
     cost = c.cost[ai].copy()
@@ -423,6 +423,9 @@ def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):
         _apply_dynamic(c, W, N, si, ai, newN, cost)
     if c.nv:
         _check_range(c, newN)
+    new = np.concatenate([newW, newN.view(np.uint64)], axis=1) if c.nv else newW
+    if not c.constraints:
+        return si, new, ai, cost
     safe = np.ones(len(si), bool)
     for name, f in c.constraints:
         viol = f(newW, newN) & safe
@@ -430,7 +433,6 @@ def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):
         if nviol:
             pruned[name] += nviol
             safe &= ~viol
-    new = np.concatenate([newW, newN.view(np.uint64)], axis=1) if c.nv else newW
     return si[safe], new[safe], ai[safe], cost[safe]
 
 

@@ -89,7 +89,10 @@ class StateStore:
                 self._levels[1] = _Level()
         ids[order] = gid[group]
         # every row must equal the row owning its hash; those that do not collide, and go to the side table
-        for i in np.flatnonzero((self._rows[ids] != new).any(axis=1)).tolist():  # hash collisions: exact, slow, (practically) never
+        differs = self._rows[ids] != new
+        if not differs.any():  # one check for the whole batch: collisions are (practically) never
+            return ids
+        for i in np.flatnonzero(differs.any(axis=1)).tolist():  # exact, slow
             key = new[i].tobytes()
             sid = self._side.get(key)
             if sid is None:

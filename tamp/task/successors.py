@@ -51,7 +51,8 @@ class SuccessorGenerator:
         self.keys = np.flatnonzero(counts)  # facts that are somebody's key
         self.count = counts[self.keys]
         self.key_word = self.keys >> 6
-        self.key_bit = (self.keys & 63).astype(np.uint64)
+        self.key_mask = np.left_shift(np.uint64(1), (self.keys & 63).astype(np.uint64))
+        self.dense_table = bool(len(self.count)) and bool((self.count == self.count.max()).all())
         # the actions filed under each key, padded with -1 to the longest list
         self.table = np.full((len(self.keys), int(self.count.max(initial=0))), -1, np.int64)
         start = np.cumsum(self.count) - self.count
@@ -61,11 +62,12 @@ class SuccessorGenerator:
     def candidates(self, W: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(state row, action) pairs filed under a true fact of the state, or under none."""
         b = W.shape[0]
-        si, col = np.nonzero((W[:, self.key_word] >> self.key_bit) & np.uint64(1))
+        si, col = np.nonzero(W[:, self.key_word] & self.key_mask)
         ai = self.table[col].ravel()
         si = np.repeat(si, self.table.shape[1])
-        filled = ai >= 0
-        si, ai = si[filled], ai[filled]
+        if not self.dense_table:
+            filled = ai >= 0
+            si, ai = si[filled], ai[filled]
         if len(self.always):
             si = np.concatenate([si, np.repeat(np.arange(b), len(self.always))])
             ai = np.concatenate([ai, np.tile(self.always, b)])
@@ -74,12 +76,13 @@ class SuccessorGenerator:
     def applicable(self, W: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(state row, action) pairs whose literal precondition holds, sorted by state then action."""
         si, ai = self.candidates(W)
-        ok = None
+        wrong = None  # per pair: the bits that make the literal precondition false
         for j in range(W.shape[1]):  # word by word: 1-D gathers are much faster than a 2-D one
             col = np.ascontiguousarray(W[:, j])[si]
             p = self.pos_t[j][ai]
-            test = ((col & p) == p) & ((col & self.neg_t[j][ai]) == 0)
-            ok = test if ok is None else ok & test
+            bits = ((col & p) ^ p) | (col & self.neg_t[j][ai])
+            wrong = bits if wrong is None else wrong | bits
+        ok = wrong == 0
         pairs = np.sort(si[ok] * len(self.pos_mask) + ai[ok])  # one int sort instead of a lexsort
         return pairs // len(self.pos_mask), pairs % len(self.pos_mask)
 
