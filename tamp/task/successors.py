@@ -1,13 +1,17 @@
 """Which grounded actions' literal preconditions hold in a batch of states.
 
 Testing every state against every action costs ``states x actions``. Here
-each action is filed under one of its positive precondition facts, its
-*key*: the one the fewest other actions need, so the lists stay short. A
-state then only looks at the actions filed under its true facts (plus the
-few with no positive precondition) and checks their full literal
-precondition; the cost follows the candidates, not the grounded task.
-This is a one-level version of Fast Downward's successor generator, done
-with array operations over a whole batch.
+each action is filed under two of its positive precondition facts, its
+*key*: first the one the fewest other actions need, so the lists stay
+short, then the one most actions of that list share, so the lists stay few
+(one fact if it has one; the few actions with none are tried everywhere). A state only looks
+at the lists whose two facts are both true in it and checks those actions'
+full literal precondition; the cost follows the candidates, not the grounded
+task. This is a two-level version of Fast Downward's successor generator (a
+decision tree over precondition facts), done with array operations over a
+whole batch. On Tower of Hanoi, keying ``move(d, from, to)`` by
+``on(d, from)`` and then ``clear(d)`` leaves a few candidates per state
+where the whole task has hundreds of actions.
 """
 
 from __future__ import annotations
@@ -32,37 +36,53 @@ def ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
 
 
 class SuccessorGenerator:
-    """An index of the grounded actions by one positive precondition fact each."""
+    """An index of the grounded actions by (up to) two positive precondition facts each."""
 
     def __init__(self, pos: list[tuple[int, ...]], pos_mask: np.ndarray, neg_mask: np.ndarray, num_facts: int):
         self.pos_mask, self.neg_mask = pos_mask, neg_mask
         self.pos_t, self.neg_t = np.ascontiguousarray(pos_mask.T), np.ascontiguousarray(neg_mask.T)
-        self.num_facts = num_facts
-        A = len(pos)
-        need = np.zeros(max(num_facts, 1), np.int64)
+        self.num_facts = F = num_facts
+        need = np.zeros(max(F, 1), np.int64)
         for p in pos:
             for f in p:
                 need[f] += 1
-        key = np.array([min(p, key=lambda f: (need[f], f)) if p else -1 for p in pos], np.int64).reshape(A)
-        self.always = np.flatnonzero(key < 0)
-        filed = np.flatnonzero(key >= 0)
-        filed = filed[np.argsort(key[filed], kind="stable")]  # by key, then by action index
-        counts = np.bincount(key[filed], minlength=num_facts) if len(filed) else np.zeros(num_facts, np.int64)
-        self.keys = np.flatnonzero(counts)  # facts that are somebody's key
-        self.count = counts[self.keys]
-        self.key_word = self.keys >> 6
-        self.key_mask = np.left_shift(np.uint64(1), (self.keys & 63).astype(np.uint64))
-        self.dense_table = bool(len(self.count)) and bool((self.count == self.count.max()).all())
+        # level 1: the fact the fewest actions need; level 2, within a level-1 list: the fact most of
+        # that list shares (so the lists stay whole and few), F (always true) if there is no other
+        by_first: dict[int, list[int]] = {}
+        always = []
+        for a, p in enumerate(pos):
+            if p:
+                by_first.setdefault(min(p, key=lambda f: (need[f], f)), []).append(a)
+            else:
+                always.append(a)
+        buckets: dict[tuple[int, int], list[int]] = {}
+        for f1, members in by_first.items():
+            shared: dict[int, int] = {}
+            for a in members:
+                for f in set(pos[a]) - {f1}:
+                    shared[f] = shared.get(f, 0) + 1
+            for a in members:
+                rest = set(pos[a]) - {f1}
+                f2 = max(rest, key=lambda f: (shared[f], -f)) if rest else F
+                buckets.setdefault((f1, f2), []).append(a)
+        self.always = np.array(always, np.int64)
+        keys = sorted(buckets)
+        self.first = np.array([k[0] for k in keys], np.int64)
+        self.second = np.array([k[1] for k in keys], np.int64)
+        width = max((len(v) for v in buckets.values()), default=0)
         # the actions filed under each key, padded with -1 to the longest list
-        self.table = np.full((len(self.keys), int(self.count.max(initial=0))), -1, np.int64)
-        start = np.cumsum(self.count) - self.count
-        for i, (lo, c) in enumerate(zip(start.tolist(), self.count.tolist())):
-            self.table[i, :c] = filed[lo: lo + c]
+        self.table = np.full((len(keys), width), -1, np.int64)
+        for i, k in enumerate(keys):
+            self.table[i, : len(buckets[k])] = buckets[k]
+        self.count = (self.table >= 0).sum(axis=1)
+        self.dense_table = bool(len(keys)) and bool((self.count == width).all())
 
     def candidates(self, W: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(state row, action) pairs filed under a true fact of the state, or under none."""
+        """(state row, action) pairs filed under two facts true in the state, or under none."""
         b = W.shape[0]
-        si, col = np.nonzero(W[:, self.key_word] & self.key_mask)
+        bits = np.ones((b, self.num_facts + 1), np.uint8)  # the last column: "no second fact"
+        bits[:, : self.num_facts] = bits_of(W, self.num_facts)
+        si, col = np.nonzero(bits[:, self.first] & bits[:, self.second])
         ai = self.table[col].ravel()
         si = np.repeat(si, self.table.shape[1])
         if not self.dense_table:
