@@ -60,34 +60,29 @@ class StateStore:
     def insert(self, new: np.ndarray) -> np.ndarray:
         """Ids of ``new``'s rows; unseen rows get the next ids, in order of first appearance."""
         m = new.shape[0]
-        ids = np.full(m, -1, np.int64)
         if not m:
-            return ids
+            return np.zeros(0, np.int64)
         h = self.hash_rows(new)
-        order = np.argsort(h, kind="stable")
+        order = np.argsort(h)  # sorted needles make the binary searches cache-friendly
+        found = np.full(m, -1, np.int64)
         hs = h[order]
-        first = np.ones(m, bool)
-        first[1:] = hs[1:] != hs[:-1]
-        group = np.cumsum(first) - 1  # per sorted position
-        rep = order[first]  # each distinct hash's first row in the batch
-        ukeys = hs[first]
-        owner = np.full(len(ukeys), -1, np.int64)
         for level in self._levels:
-            level.find(ukeys, owner)
-        gid = owner.copy()
-        fresh = np.flatnonzero(owner < 0)
-        if len(fresh):
-            fresh_ids = np.empty(len(fresh), np.int64)
-            by_appearance = np.argsort(rep[fresh], kind="stable")
-            fresh_ids[by_appearance] = self.n + np.arange(len(fresh))
-            gid[fresh] = fresh_ids
-            self._append(new[rep[fresh[by_appearance]]])
+            level.find(hs, found)
+        ids = np.empty(m, np.int64)
+        ids[order] = found
+        miss = np.flatnonzero(ids < 0)
+        if len(miss):
+            ukeys, first, inverse = np.unique(h[miss], return_index=True, return_inverse=True)
+            by_appearance = np.argsort(first, kind="stable")
+            fresh_ids = np.empty(len(ukeys), np.int64)
+            fresh_ids[by_appearance] = self.n + np.arange(len(ukeys))
+            self._append(new[miss[first[by_appearance]]])
+            ids[miss] = fresh_ids[inverse.ravel()]
             big, small = self._levels
-            small.add(ukeys[fresh], fresh_ids)
-            if len(small.keys) > max(4096, len(big.keys) // 8):
-                big.add(small.keys, small.owner)
+            small.add(ukeys, fresh_ids)
+            if len(small) > max(4096, len(big) // 8):
+                big.add(small.keys[:-1], small.owner[:-1])
                 self._levels[1] = _Level()
-        ids[order] = gid[group]
         # every row must equal the row owning its hash; those that do not collide, and go to the side table
         differs = self._rows[ids] != new
         if not differs.any():  # one check for the whole batch: collisions are (practically) never
@@ -112,18 +107,22 @@ class StateStore:
 
 
 class _Level:
-    """Sorted hashes and the ids owning them."""
+    """Sorted hashes and the ids owning them, ending in a sentinel (the largest hash, owner -1)."""
 
     def __init__(self):
-        self.keys = np.zeros(0, np.uint64)
-        self.owner = np.zeros(0, np.int32)
+        self.keys = np.array([np.iinfo(np.uint64).max], np.uint64)
+        self.owner = np.array([-1], np.int32)
+
+    def __len__(self) -> int:
+        return len(self.keys) - 1
 
     def find(self, keys: np.ndarray, owner: np.ndarray) -> None:
-        """Fill ``owner`` where ``keys`` (sorted, distinct) are here."""
+        """Fill ``owner`` where ``keys`` are here (the sentinel makes every position valid)."""
+        if len(self.keys) == 1:
+            return
         pos = np.searchsorted(self.keys, keys)
-        hit = pos < len(self.keys)
-        hit[hit] = self.keys[pos[hit]] == keys[hit]
-        owner[hit] = self.owner[pos[hit]]
+        hit = self.keys[pos] == keys
+        owner[hit] = np.maximum(owner[hit], self.owner[pos[hit]])
 
     def add(self, keys: np.ndarray, ids: np.ndarray) -> None:
         """Insert hashes not present yet (sorted, distinct)."""
