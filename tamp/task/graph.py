@@ -146,8 +146,7 @@ class StateGraph:
         return self.task.describe(self.words(node), self.values(node))
 
     def true_facts(self, node: int) -> list[tuple]:
-        w = self.words(node)
-        return [f for i, f in enumerate(self.task.facts) if int(w[i // 64]) >> (i % 64) & 1]
+        return [self.task.facts[i] for i in self.task.true_indices(self.words(node))]
 
     def action(self, key: int) -> GroundAction:
         return self.task.actions[key]

@@ -70,9 +70,14 @@ class Task:
     def words(self) -> int:
         return max(1, (len(self.facts) + 63) // 64)
 
+    def true_indices(self, words: np.ndarray) -> list[int]:
+        """Indices of the facts set in one state's packed words."""
+        w = np.ascontiguousarray(words, dtype="<u8")
+        return np.flatnonzero(np.unpackbits(w.view(np.uint8), bitorder="little")[: len(self.facts)]).tolist()
+
     def describe(self, words: np.ndarray, values: np.ndarray) -> str:
         """A state in readable form: the true fluent facts, then the numeric values."""
-        true = [self.facts[i] for i in range(len(self.facts)) if int(words[i // 64]) >> (i % 64) & 1]
+        true = [self.facts[i] for i in self.true_indices(words)]
         parts = [fmt_atom(f) for f in sorted(true, key=_sort_key)]
         parts += [f"{fmt_atom(v)}={int(values[j])}" for j, v in enumerate(self.variables)]
         return ", ".join(parts) if parts else "(empty)"
