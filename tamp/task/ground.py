@@ -70,6 +70,17 @@ class Task:
     def words(self) -> int:
         return max(1, (len(self.facts) + 63) // 64)
 
+    def _fact_text(self) -> tuple[list[str], list[int]]:
+        """Each fact's text and its place in the readable order, computed once per task."""
+        cached = self.__dict__.get("_text_cache")
+        if cached is None or len(cached[0]) != len(self.facts):
+            order = sorted(range(len(self.facts)), key=lambda i: _sort_key(self.facts[i]))
+            rank = [0] * len(self.facts)
+            for r, i in enumerate(order):
+                rank[i] = r
+            cached = self.__dict__["_text_cache"] = ([fmt_atom(f) for f in self.facts], rank)
+        return cached
+
     def true_indices(self, words: np.ndarray) -> list[int]:
         """Indices of the facts set in one state's packed words."""
         w = np.ascontiguousarray(words, dtype="<u8")
@@ -77,8 +88,8 @@ class Task:
 
     def describe(self, words: np.ndarray, values: np.ndarray) -> str:
         """A state in readable form: the true fluent facts, then the numeric values."""
-        true = [self.facts[i] for i in self.true_indices(words)]
-        parts = [fmt_atom(f) for f in sorted(true, key=_sort_key)]
+        text, rank = self._fact_text()
+        parts = [text[i] for i in sorted(self.true_indices(words), key=rank.__getitem__)]
         parts += [f"{fmt_atom(v)}={int(values[j])}" for j, v in enumerate(self.variables)]
         return ", ".join(parts) if parts else "(empty)"
 

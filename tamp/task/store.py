@@ -6,7 +6,7 @@ the id owning each hash. Lookups are vectorised per batch (sort, then
 ``searchsorted``) and every hash hit is confirmed by comparing the rows, so a
 hash collision can never merge two states: colliding rows go to a small
 exact side table instead. New hashes go to a small sorted level that is
-merged into the large one when it reaches a fraction of its size, so a
+merged into the large one when it reaches about ``16 sqrt(n)`` hashes, so a
 batch never pays for copying the whole index (the frontier of a breadth-first
 search can be a few hundred states wide for a million states).
 """
@@ -80,7 +80,7 @@ class StateStore:
             ids[miss] = fresh_ids[inverse.ravel()]
             big, small = self._levels
             small.add(ukeys, fresh_ids)
-            if len(small) > max(4096, len(big) // 8):
+            if len(small) > max(4096, 16 * int(np.sqrt(len(big)))):  # balances copying small vs merging
                 big.add(small.keys[:-1], small.owner[:-1])
                 self._levels[1] = _Level()
         # every row must equal the row owning its hash; those that do not collide, and go to the side table
