@@ -1,11 +1,10 @@
 """Shortcutting: make a planner's path shorter without ever clipping an obstacle.
 
-Every new segment is validated at the planner's resolution (cheap, rejects
-most bad shortcuts) and then at ``resolution / fine_factor``; only segments
-that pass both enter the path. The segments kept from the input must already
-be valid at the fine resolution (the planners verify their paths so), hence
-every segment of the output is, with exactly the discretisation a re-check
-at that resolution uses.
+Every new segment is checked at the planner's resolution (cheap, rejects
+most bad shortcuts) and then certified whole (``SpaceInfo.certify_motion``);
+only segments that pass both enter the path. The planners certify the
+segments they hand in, and the pieces of a segment cut by a shortcut are
+certified again, so every segment of the output is certified.
 """
 
 from __future__ import annotations
@@ -17,25 +16,17 @@ from tamp.motion.spaceinfo import SpaceInfo
 __all__ = ["shortcut"]
 
 
-def shortcut(
-    si: SpaceInfo,
-    path: np.ndarray,
-    rng: np.random.Generator,
-    *,
-    attempts: int = 40,
-    fine_factor: int = 4,
-) -> np.ndarray:
+def shortcut(si: SpaceInfo, path: np.ndarray, rng: np.random.Generator, *, attempts: int = 40) -> np.ndarray:
     """Greedy vertex shortcuts, then ``attempts`` random point-to-point shortcuts.
 
     The greedy pass jumps from each kept vertex to the farthest vertex it
     finds by bisection (visibility along a path is not monotone, so this is
     a heuristic: a few checks per kept vertex instead of one per vertex).
     """
-    fine = si.resolution / fine_factor
     space = si.space
 
     def ok(a: np.ndarray, b: np.ndarray) -> bool:
-        return si.check_motion(a, b) and si.check_motion(a, b, fine)  # the first rejects cheaply
+        return si.check_motion(a, b) and si.certify_motion(a, b)  # the first rejects cheaply
 
     pts = [np.asarray(p, dtype=float) for p in path]
     # Greedy: from each kept vertex jump to the farthest vertex it sees.
@@ -67,6 +58,6 @@ def shortcut(
                + space.distance(out[s2], b))
         if space.distance(a, b) >= old - 1e-9:
             continue
-        if ok(a, b) and si.check_motion(out[s1], a, fine) and si.check_motion(b, out[s2 + 1], fine):
+        if ok(a, b) and si.certify_motion(out[s1], a) and si.certify_motion(b, out[s2 + 1]):
             out = out[:s1 + 1] + [a, b] + out[s2 + 1:]
     return np.array(out)

@@ -8,22 +8,41 @@ Every configuration handed to the checker is counted in ``checks``.
 from __future__ import annotations
 
 import math
-from typing import Protocol
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
 from tamp.errors import InputError
 from tamp.motion.space import JointSpace
 
-__all__ = ["Checker", "SpaceInfo", "DEFAULT_RESOLUTION"]
+__all__ = ["Checker", "BatchChecker", "CertifyingChecker", "SpaceInfo", "DEFAULT_RESOLUTION"]
 
 DEFAULT_RESOLUTION = 0.02  # rad, max-norm over joints between checked configurations
 _CHUNK = 64  # batched checks stop at the first chunk holding a collision
 _PROBES, _PROBE_DEN = (2,), 4  # the middle: it catches almost all the motions that the end does not
 
 
+_CERT_FLOOR = 1e-7  # rad: an interval this short (per joint) that still cannot be proven free is refused
+
+
 class Checker(Protocol):
+    """All a planner needs: is one configuration collision-free."""
+
     def is_valid(self, q: np.ndarray) -> bool: ...
+
+
+@runtime_checkable
+class BatchChecker(Checker, Protocol):
+    """A checker that checks rows of configurations at once."""
+
+    def first_invalid(self, qs: np.ndarray) -> int: ...
+
+
+@runtime_checkable
+class CertifyingChecker(BatchChecker, Protocol):
+    """A checker that proves boxes of configurations free (``spacing``: one number, per row, or rows x joints)."""
+
+    def uncertified(self, qs: np.ndarray, spacing: float | np.ndarray) -> np.ndarray: ...
 
 
 class SpaceInfo:
@@ -36,9 +55,8 @@ class SpaceInfo:
         self.checker = checker
         self.resolution = float(resolution)
         self.checks = 0
-        batch = getattr(checker, "first_invalid", None)
-        self._first_invalid = batch if batch is not None else self._first_invalid_loop
-        self._uncertified = getattr(checker, "uncertified", None)
+        self._first_invalid = checker.first_invalid if isinstance(checker, BatchChecker) else self._first_invalid_loop
+        self._uncertified = checker.uncertified if isinstance(checker, CertifyingChecker) else None
         # A checker that only uses angles through cos/sin needs no wrapping of interpolated rows.
         self._periodic = bool(getattr(checker, "periodic", False)) and not bool(np.any(~space.continuous))
 
@@ -191,6 +209,72 @@ class SpaceInfo:
     def _along(self, starts: np.ndarray, diffs: np.ndarray, seg: np.ndarray, t: np.ndarray) -> np.ndarray:
         rows = starts[seg] + t[:, None] * diffs[seg]
         return rows if self._periodic else self.space.wrap(rows)
+
+    # --- certification: whole segments, not sample points ---------------------
+
+    @property
+    def certifies(self) -> bool:
+        """Whether ``certify_*`` prove whole segments free (else they check at resolution / 4)."""
+        return self._uncertified is not None
+
+    def certify_motion(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """Every configuration of the straight motion a -> b is collision-free (proven, see ``certify_path``)."""
+        a = np.asarray(a, dtype=float)
+        return self._certified(a[None, :], self.space.difference(a, b)[None, :]) < 0
+
+    def certify_path(self, path: np.ndarray) -> int:
+        """Index of the first segment of path not proven collision-free, or -1.
+
+        Each segment is cut into intervals of at most ``resolution`` per
+        joint. An interval with center q and per-joint half-widths h is
+        proven free when every part, grown by how far joint changes h can
+        move it (the checker's levers), overlaps nothing; intervals that are
+        not are checked exactly at their center (a collision fails the
+        segment) and halved, down to ``_CERT_FLOOR`` rad, below which the
+        segment is refused. A checker that cannot certify gets a sampled
+        check at resolution / 4 instead.
+        """
+        path = np.asarray(path, dtype=float)
+        if len(path) < 2:
+            return -1
+        if not self.certifies:
+            return self.check_path(path, self.resolution / 4)
+        return self._certified(path[:-1], self.space.difference(path[:-1], path[1:]))
+
+    def _certified(self, starts: np.ndarray, diffs: np.ndarray) -> int:
+        """First of the motions starts[i] -> starts[i] + diffs[i] not proven free, or -1."""
+        if not self.certifies:
+            for i, (a, d) in enumerate(zip(starts, diffs)):
+                if not self.check_motion(a, a + d, self.resolution / 4):
+                    return i
+            return -1
+        span = np.abs(diffs).max(axis=1)
+        n0 = np.maximum(1, np.ceil(span / self.resolution - 1e-9)).astype(np.int64)
+        seg = np.repeat(np.arange(len(starts)), n0)
+        k = np.arange(seg.size) - np.concatenate(([0], np.cumsum(n0)[:-1]))[seg]
+        half = 0.5 / n0[seg]
+        tc = (2 * k + 1) * half  # interval centers; [tc - half, tc + half] tile [0, 1]
+        first_bad = len(starts)
+        while seg.size:
+            rows = self._along(starts, diffs, seg, tc)
+            self.checks += seg.size
+            unproven = self._uncertified(rows, 2.0 * half[:, None] * np.abs(diffs[seg]))
+            seg, tc, half, rows = seg[unproven], tc[unproven], half[unproven], rows[unproven]
+            if not seg.size:
+                break
+            order = np.lexsort((tc, seg))  # along the path, so a collision found is the first one
+            seg, tc, half, rows = seg[order], tc[order], half[order], rows[order]
+            self.checks += seg.size
+            bad = self._first_invalid(rows)
+            floor = half * span[seg] <= _CERT_FLOOR
+            if bad >= 0:
+                first_bad = min(first_bad, int(seg[bad]))
+            if floor.any():
+                first_bad = min(first_bad, int(seg[floor].min()))
+            keep = seg < first_bad
+            seg, tc, half = seg[keep], tc[keep], half[keep] * 0.5
+            seg, tc, half = np.repeat(seg, 2), np.stack((tc - half, tc + half), axis=1).ravel(), np.repeat(half, 2)
+        return -1 if first_bad == len(starts) else first_bad
 
     def check_path(self, path: np.ndarray, resolution: float | None = None) -> int:
         """Index of the first segment of path that fails at resolution, or -1.

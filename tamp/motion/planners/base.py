@@ -28,7 +28,7 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-FINE_FACTOR = 4  # returned paths are verified at resolution / FINE_FACTOR
+FINE_FACTOR = 4  # without a certifying checker, returned paths are checked at resolution / FINE_FACTOR
 
 
 class Budget:
@@ -246,7 +246,7 @@ class Planner(abc.ABC):
         t1 = time.perf_counter()
         path = raw
         if self.params["shortcut"]:
-            path = shortcut(si, raw, rng, attempts=self.params["shortcut_attempts"], fine_factor=FINE_FACTOR)
+            path = shortcut(si, raw, rng, attempts=self.params["shortcut_attempts"])
         smooth_seconds = time.perf_counter() - t1
         smooth_checks = si.checks - checks0 - planning_checks
         first_cost = sol.first_cost if sol.first_cost is not None else length_raw
@@ -279,17 +279,16 @@ def fine_resolution(si: SpaceInfo) -> float:
 
 
 class Verifier:
-    """Re-checks candidate paths at resolution / FINE_FACTOR, and keeps the time that took."""
+    """Certifies candidate paths segment by segment (``SpaceInfo.certify_path``), and keeps the time that took."""
 
     def __init__(self, si: SpaceInfo) -> None:
         self.si = si
-        self.fine = fine_resolution(si)
         self.seconds = 0.0
 
     def first_bad(self, points: list[np.ndarray]) -> int:
-        """Index of the first segment that clips at the fine resolution, or -1."""
+        """Index of the first segment not proven collision-free, or -1."""
         t = time.perf_counter()
-        bad = self.si.check_path(np.array(points), self.fine)
+        bad = self.si.certify_path(np.array(points))
         self.seconds += time.perf_counter() - t
         return bad
 

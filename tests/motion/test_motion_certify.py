@@ -1,0 +1,105 @@
+"""Certified motions: whole segments proven free, audited by an independent geometry at 0.001 rad."""
+
+import math
+
+import numpy as np
+import pytest
+
+from tamp.motion import PLANNERS, ArmSpec, Box, Budget, MotionQuery, World, make_planner, space_info
+from tamp.motion.audit import path_touches, touching_rows
+from tamp.motion.scenes import SCENES
+
+ALL = sorted(PLANNERS)
+QUICK = {"rrt-star": {"max_iterations": 200}}  # the first solution is what matters here
+
+
+@pytest.mark.parametrize("scene", sorted(SCENES))
+def test_audit_geometry_agrees_with_the_checker(scene):
+    """The audit is only worth something if it sees the same scene: compare on random configurations."""
+    sc = SCENES[scene]()
+    qs = np.random.default_rng(7).uniform(-math.pi, math.pi, (400, sc.links))
+    audit = touching_rows(sc.world, qs)
+    assert audit.tolist() == [not sc.world.is_valid(q) for q in qs]
+    assert 0 < audit.sum() < len(qs)  # both kinds of configuration were compared
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_200_returned_paths_per_planner_never_touch_at_0001_rad(name):
+    """100 seeds, raw and shortcut: 200 paths per planner, none touching at 0.001 rad (independent geometry)."""
+    sc = SCENES["report"]()
+    touching, solved = [], 0
+    for seed in range(100):
+        for shortcut in (False, True):
+            query = MotionQuery(space_info(sc.world), sc.start, sc.goal)
+            res = make_planner(name, shortcut=shortcut, **QUICK.get(name, {})).plan(
+                query, Budget(max_iterations=20_000), np.random.default_rng(seed))
+            if res:
+                solved += 1
+                if path_touches(sc.world, res.path, 0.001):
+                    touching.append((seed, shortcut))
+    assert solved >= 190
+    assert touching == []
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_certified_paths_among_clutter_with_self_collision(name):
+    sc = SCENES["clutter-3"]()
+    for seed in range(4):
+        res = make_planner(name, **QUICK.get(name, {})).plan(
+            MotionQuery(space_info(sc.world), sc.start, sc.goal), Budget(max_iterations=20_000),
+            np.random.default_rng(seed))
+        if res:
+            assert not path_touches(sc.world, res.path, 0.001)
+
+
+def _one_link(obstacle: Box) -> World:
+    return World(ArmSpec((1.0,), (0.1,)), {"o": obstacle})
+
+
+def test_a_graze_between_sample_points_is_refused():
+    """A tiny post that the link's corner clips only between configurations 0.02 rad apart.
+
+    At radius 1.001 the post is inside the link (far edge at 1, half width
+    0.05) only while the link is 0.045 to 0.050 rad below it: q in about
+    [0.007, 0.013], between the samples 0.00 and 0.02.
+    """
+    post = Box((1.001 * math.cos(0.0573), 1.001 * math.sin(0.0573)), (0.0004, 0.0004))
+    world = _one_link(post)
+    si = space_info(world)
+    a, b = np.array([-0.06]), np.array([0.06])
+    assert all(world.is_valid(q) for q in np.linspace(a, b, 7))  # every 0.02 rad: free
+    assert si.check_motion(a, b)  # sampled at the resolution, it slips through
+    assert touching_rows(world, np.linspace(a, b, 12_001)).any()  # yet it really touches
+    assert not si.certify_motion(a, b)  # certified, it is refused
+    assert si.certify_motion(np.array([0.02]), b)  # the part beyond the graze is proven free
+
+
+def test_clear_motions_are_proven_and_tangent_ones_refused():
+    assert space_info(_one_link(Box((0.0, 1.5), (0.4, 0.4)))).certify_motion(np.array([-0.3]), np.array([0.3]))
+    top = math.hypot(1.0, 0.05)  # the highest the link's far corners reach
+    world = _one_link(Box((0.0, top + 1e-8 + 0.2), (2.0, 0.4)))  # a ceiling 1e-8 above that
+    qs = np.concatenate((np.linspace(1.2, 1.9, 20_001), [math.pi / 2 - math.atan2(0.05, 1.0)]))
+    assert not touching_rows(world, qs[:, None]).any()  # it never touches...
+    assert not space_info(world).certify_motion(np.array([1.2]), np.array([1.9]))  # ...but cannot be proven free
+
+
+def test_certify_path_names_the_first_bad_segment():
+    sc = SCENES["report"]()
+    si = space_info(sc.world)
+    path = np.array([[0.0, 0.0], [0.0, 0.5], [1.6, 0.5], [1.6, 0.0]])  # the second segment swings into 'top'
+    assert si.certify_path(path[:2]) == -1
+    assert si.certify_path(path) == 1
+    assert si.checks > 0
+
+
+def test_certification_without_a_certifying_checker_falls_back_to_fine_checks():
+    from tamp.motion import JointSpace, SpaceInfo
+
+    class Disc:
+        def is_valid(self, q):
+            return math.hypot(q[0], q[1]) > 1.0
+
+    si = SpaceInfo(JointSpace.torus(2), Disc())
+    assert not si.certifies
+    assert si.certify_path(np.array([[-2.0, 0.0], [-2.0, 2.0]])) == -1
+    assert si.certify_path(np.array([[-1.5, 0.0], [1.5, 0.0]])) == 0  # straight through the disc
