@@ -1,23 +1,26 @@
-"""Motion benchmark on the seed report's problem, tamp's planners beside OMPL's.
+"""Motion benchmark: tamp's planners beside OMPL's on named scenes, interleaved per seed.
 
-    python benchmarks/motion.py [--runs N] [--json FILE]
+    python benchmarks/motion.py [--scene NAME ... | --scene all] [--runs N] [--budget S] [--json FILE]
 
-Problem: 2 links of 1.0 (width 0.1), base at the origin, a 0.5 square held
-at the end effector, from (0, 0) to (pi, 0) (given as -pi, OMPL's
-representative); a box above and one below the base block both straight
-swings, so the elbow must fold. Every planner runs seeds 0..N-1.
+Scenes (``tamp.motion.scenes.SCENES``): report (2 links holding a block),
+narrow (2 links through a 0.15 gap), clutter-3, clutter-6, clutter-6-dense,
+clutter-10 (3/6/6/10 links among 8/8/16/8 random boxes, fixed seeds; start
+straight along +x, goal straight along -x).
 
-The same checker (``World.is_valid``, python-fcl behind a bounding-box and
-separating-axis pre-filter) is OMPL's state validity checker, at the same
-resolution (0.02 rad per joint between checked states). tamp's motion
-validator additionally batches configurations through ``World.first_invalid``
-and verifies returned paths at a quarter of the resolution; OMPL does not.
+Fairness: the same checker (``World.is_valid``, called from Python) is
+OMPL's state validity checker; both libraries check motions every 0.02 rad
+per joint (OMPL: resolution 0.02 / pi of each SO(2)'s extent) and step at
+most ``range`` in the SAME metric: by default L1, the sum of joint
+distances (OMPL's compound-space metric), 0.2 x the sum of the joints'
+extents (OMPL's default range), set explicitly on both. tamp additionally
+batches motion checks (``World.first_invalid``) and certifies returned
+paths whole (``SpaceInfo.certify_path``); OMPL does neither. Seeds are
+outermost, so the machine's load drifts over both libraries alike.
 
-Lengths: ``length`` is Euclidean over wrapped joint differences (rad), the
-metric tamp plans in, computed the same way for OMPL's paths; ``length_l1``
-is OMPL's own (sum of joint distances). ``time_s`` is the time to the first
-solution; for RRT* (both libraries) the final cost comes from a separate
-budget (tamp: its 1500 iterations; OMPL: ``--ompl-rrtstar-time`` seconds).
+``time`` is the time to the first solution (tamp: including certification,
+except rrt-star, timed when found, as OMPL's RRTstar, stopped at its first
+solution by its own cost-threshold condition). Unsolved runs count with the
+time they used.
 """
 
 from __future__ import annotations
@@ -33,326 +36,337 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from tamp.motion import PLANNERS, Budget, MotionQuery, make_planner, space_info
-from tamp.motion.planners.base import FINE_FACTOR
-from tamp.motion.scenes import REPORT_GOAL, REPORT_START, report_world
+from tamp.motion import PLANNERS, Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
+from tamp.motion.audit import path_touches
+from tamp.motion.scenes import SCENES, Scene
+from tamp.motion.space import METRICS
 from tamp.motion.world import World
 
 RESOLUTION = 0.02
-OURS_VS_OMPL = {"rrt-connect": "RRTConnect", "goal-bias-rrt": "RRT", "rrt-star": "RRTstar"}
+OURS_VS_OMPL = {"rrt-connect": "RRTConnect", "rrt": "RRT", "goal-bias-rrt": "RRT", "rrt-star": "RRTstar"}
+OMPL_PLANNERS = ("RRT", "RRTConnect", "RRTstar")
 
 
 @dataclass
 class Record:
+    scene: str
     library: str
     planner: str
     seed: int
     solved: bool
-    time_s: float  # to the first solution
+    time_s: float  # to the first solution (or the time used, unsolved)
     nodes: int
     checks: int
-    length: float | None  # euclidean on the torus (rad), after shortcutting / simplification
+    length: float | None  # in the run's metric, after shortcutting / simplification
     length_raw: float | None  # before
-    length_l1: float | None = None  # sum of joint distances (OMPL's metric), after
-    smooth_s: float = 0.0
-    clips: bool = False  # the returned path collides when re-checked at resolution / 4
-    final_cost: float | None = None  # RRT*: euclidean length at the end of its budget (before shortcutting)
+    touches: bool | None = None  # the returned path touches something in the audit (None: not audited)
     extra: dict = field(default_factory=dict)
 
 
-def torus_length(path: np.ndarray, l1: bool = False) -> float:
+def torus_length(path: np.ndarray, metric: str) -> float:
     d = np.diff(path, axis=0)
     d = (d + math.pi) % (2 * math.pi) - math.pi
-    return float(np.abs(d).sum()) if l1 else float(np.sqrt((d * d).sum(axis=1)).sum())
+    return float(np.abs(d).sum()) if metric == "l1" else float(np.sqrt((d * d).sum(axis=1)).sum())
 
 
-def clips(world: World, path: np.ndarray, resolution: float) -> bool:
-    """Independent re-check (bounding boxes + FCL) of every segment at ``resolution``."""
-    for a, b in zip(path[:-1], path[1:]):
-        d = (b - a + math.pi) % (2 * math.pi) - math.pi
-        n = max(1, math.ceil(float(np.max(np.abs(d))) / resolution))
-        for t in np.linspace(0.0, 1.0, n + 1):
-            if world.contacts(a + t * d):
-                return True
-    return False
+def default_step(scene: Scene) -> float:
+    """0.2 x the sum of the joints' extents (pi each): OMPL's default range for the same joints."""
+    return 0.2 * math.pi * scene.links
 
 
 # --- the checker itself ------------------------------------------------------
 
-def free_fraction(world: World, n: int = 200) -> float:
-    g = np.linspace(-math.pi, math.pi, n, endpoint=False) + math.pi / n
-    return float(np.mean([world.is_valid([a, b]) for a in g for b in g]))
+def check_costs(scene: Scene, step: float, metric: str, rng: np.random.Generator, repeats: int = 3) -> dict:
+    """Microseconds per configuration: ``is_valid`` on free / uniform samples, and inside ``check_motion``."""
+    world = scene.world
+    uniform = rng.uniform(-math.pi, math.pi, (4000, scene.links))
+    free = [q.tolist() for q in uniform if world.is_valid(q)]
 
+    def per_call(rows) -> float:
+        out = []
+        for _ in range(repeats):
+            t = time.perf_counter()
+            for q in rows:
+                world.is_valid(q)
+            out.append((time.perf_counter() - t) / max(1, len(rows)) * 1e6)
+        return statistics.median(out)
 
-def time_checks(world: World, configs: np.ndarray, repeats: int = 5) -> float:
-    """Median over repeats of the mean microseconds per ``is_valid`` call."""
-    rows = [q.tolist() for q in configs]
-    out = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        for q in rows:
-            world.is_valid(q)
-        out.append((time.perf_counter() - t) / len(rows) * 1e6)
-    return statistics.median(out)
-
-
-def time_motion_checks(world: World, rng: np.random.Generator, motions: int = 400, repeats: int = 5) -> float:
-    """Median microseconds per configuration inside ``check_motion`` (batched) on random short motions."""
-    si = space_info(world)
-    pairs = []
-    while len(pairs) < motions:
-        a = rng.uniform(-math.pi, math.pi, 2)
-        if world.is_valid(a):
-            pairs.append((a, si.space.steer(a, rng.uniform(-math.pi, math.pi, 2), 0.9)[0]))
-    out = []
+    si = SpaceInfo(JointSpace.for_arm(world.arm, metric), world, RESOLUTION)
+    motions = []
+    for q in free[:300]:
+        b = si.space.steer(np.array(q), rng.uniform(-math.pi, math.pi, scene.links), step)[0]
+        motions.append((np.array(q), b))
+    batched = []
     for _ in range(repeats):
         si.checks = 0
         t = time.perf_counter()
-        for a, b in pairs:
+        for a, b in motions:
             si.check_motion(a, b)
-        out.append((time.perf_counter() - t) / si.checks * 1e6)
-    return statistics.median(out)
+        batched.append((time.perf_counter() - t) / max(1, si.checks) * 1e6)
+    free_motion = []  # configurations of motions that are entirely free: the cost the targets are about
+    fm = [(a, b) for a, b in motions if si.check_motion(a, b)]
+    for _ in range(repeats):
+        si.checks = 0
+        t = time.perf_counter()
+        for a, b in fm:
+            si.check_motion(a, b)
+        free_motion.append((time.perf_counter() - t) / max(1, si.checks) * 1e6)
+    return {"free_fraction": len(free) / len(uniform), "is_valid_free_us": per_call(free),
+            "is_valid_uniform_us": per_call([q.tolist() for q in uniform]),
+            "check_motion_us": statistics.median(batched),
+            "check_motion_free_us": statistics.median(free_motion) if fm else None,
+            "free_motions": len(fm), "motions": len(motions)}
 
 
 # --- tamp ----------------------------------------------------------------------
 
-def run_ours(name: str, seed: int, params: dict | None = None) -> Record:
-    world = report_world()
-    query = MotionQuery(space_info(world, RESOLUTION), REPORT_START, REPORT_GOAL)
-    res = make_planner(name, **(params or {})).plan(query, Budget(max_iterations=200_000), np.random.default_rng(seed))
-    path = res.path
-    return Record(
-        "tamp", name, seed, bool(res), res.first_seconds if res else res.seconds, res.nodes, res.checks,
-        res.length, res.length_raw, torus_length(path, l1=True) if res else None, res.smooth_seconds,
-        clips(world, path, RESOLUTION / FINE_FACTOR) if res else False,
-        res.final_cost if name == "rrt-star" else None,
-        {"plan_s": res.seconds, "iterations": res.iterations, "first_cost": res.first_cost,
-         "smooth_checks": res.smooth_checks, "verify_s": res.verify_seconds},
-    )
+def run_ours(scene: Scene, name: str, seed: int, step: float, metric: str, budget_s: float,
+             audit: float | None) -> Record:
+    world = scene.world
+    si = SpaceInfo(JointSpace.for_arm(world.arm, metric), world, RESOLUTION)
+    params = {"range": step}
+    if name == "rrt-star":
+        params.update(max_iterations=10_000_000, stop_at_first=True)
+    res = make_planner(name, **params).plan(MotionQuery(si, scene.start, scene.goal),
+                                            Budget(max_seconds=budget_s), np.random.default_rng(seed))
+    t = res.first_seconds if res else res.seconds
+    rec = Record(scene.name, "tamp", name, seed, bool(res), t, res.nodes, res.checks,
+                 res.length, res.length_raw,
+                 extra={"plan_s": res.seconds, "certify_s": res.verify_seconds, "smooth_s": res.smooth_seconds,
+                        "smooth_checks": res.smooth_checks, "iterations": res.iterations})
+    if res:
+        rec.extra.update(certify_vs_fine(si, res.path))
+        if audit:
+            rec.touches = path_touches(world, res.path, audit)
+    return rec
+
+
+def certify_vs_fine(si: SpaceInfo, path: np.ndarray, repeats: int = 3) -> dict:
+    """Seconds to certify a path whole vs to check it at resolution / 4 (the former guarantee)."""
+    cert, fine = [], []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        si.certify_path(path)
+        cert.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        si.check_path(path, si.resolution / 4)
+        fine.append(time.perf_counter() - t)
+    return {"certify_path_s": statistics.median(cert), "fine_check_path_s": statistics.median(fine)}
 
 
 # --- OMPL ----------------------------------------------------------------------
 
-def run_ompl(name: str, seed: int, seconds: float, first_only: bool = True) -> Record:
+def run_ompl(scene: Scene, name: str, seed: int, step: float, budget_s: float, audit: float | None) -> Record:
     """One OMPL solve; every OMPL object lives and dies inside this function."""
     from ompl import base as ob, geometric as og, util as ou
 
     ou.RNG.setSeed(seed)
-    world = report_world()
+    world = scene.world
+    n = scene.links
     space = ob.CompoundStateSpace()
-    space.addSubspace(ob.SO2StateSpace(), 1.0)
-    space.addSubspace(ob.SO2StateSpace(), 1.0)
+    for _ in range(n):
+        space.addSubspace(ob.SO2StateSpace(), 1.0)
     ss = og.SimpleSetup(space)
     count = [0]
+    is_valid = world.is_valid
 
     def valid(s) -> bool:
         count[0] += 1
-        return world.is_valid([s[0].value, s[1].value])
+        return is_valid([s[i].value for i in range(n)])
 
     ss.setStateValidityChecker(valid)
     si = ss.getSpaceInformation()
-    si.setStateValidityCheckingResolution(RESOLUTION / math.pi)  # a fraction of each SO(2)'s extent, pi
+    si.setStateValidityCheckingResolution(RESOLUTION / math.pi)  # of each SO(2)'s extent: 0.02 rad per joint
     start, goal = space.allocState(), space.allocState()
-    for st, q in ((start, REPORT_START), (goal, REPORT_GOAL)):
-        st[0].value, st[1].value = float(q[0]), float(q[1])
+    for st, q in ((start, scene.start), (goal, scene.goal)):
+        for i in range(n):
+            st[i].value = float(q[i])
     ss.setStartAndGoalStates(start, goal)
     planner = getattr(og, name)(si)
+    planner.setRange(step)
     ss.setPlanner(planner)
+    if name == "RRTstar":  # stop at the first solution with OMPL's own cost threshold, not a Python callback
+        objective = ob.PathLengthOptimizationObjective(si)
+        objective.setCostThreshold(ob.Cost(math.inf))
+        ss.setOptimizationObjective(objective)
     ss.setup()
-    ptc = ob.timedPlannerTerminationCondition(seconds)
-    if first_only and name == "RRTstar":
-        # RRTstar only reports its solution when solve() returns: stop it at its first finite cost.
-        ptc = ob.plannerOrTerminationCondition(
-            ptc, ob.PlannerTerminationCondition(lambda: math.isfinite(planner.bestCost().value())))
     t0 = time.perf_counter()
-    status = ss.solve(ptc)
+    status = ss.solve(ob.timedPlannerTerminationCondition(budget_s))
     elapsed = time.perf_counter() - t0
     solved = bool(ss.haveExactSolutionPath())
     data = ob.PlannerData(si)
     ss.getPlannerData(data)
-    nodes, checks = data.numVertices(), count[0]
 
     def states(path) -> np.ndarray:
-        return np.array([[path.getState(i)[0].value, path.getState(i)[1].value] for i in range(path.getStateCount())])
+        return np.array([[path.getState(k)[i].value for i in range(n)] for k in range(path.getStateCount())])
 
     raw = states(ss.getSolutionPath()) if solved else None
-    t1 = time.perf_counter()
+    rec = Record(scene.name, "ompl", name, seed, solved, elapsed, data.numVertices(), count[0], None,
+                 torus_length(raw, "l1") if solved else None, extra={"status": str(status)})
     if solved:
+        t1 = time.perf_counter()
         ss.simplifySolution()
-    smooth_s = time.perf_counter() - t1
-    simple = states(ss.getSolutionPath()) if solved else None
-    return Record(
-        "ompl", name, seed, solved, elapsed, nodes, checks,
-        torus_length(simple) if solved else None, torus_length(raw) if solved else None,
-        torus_length(simple, l1=True) if solved else None, smooth_s,
-        clips(world, simple, RESOLUTION / FINE_FACTOR) if solved else False,
-        torus_length(raw) if solved and not first_only else None,
-        {"status": str(status), "raw_clips": clips(world, raw, RESOLUTION / FINE_FACTOR) if solved else False},
-    )
+        rec.extra["smooth_s"] = time.perf_counter() - t1
+        simple = states(ss.getSolutionPath())
+        rec.length = torus_length(simple, "l1")
+        if audit:
+            rec.touches = path_touches(world, simple, audit)
+            rec.extra["raw_touches"] = path_touches(world, raw, audit)
+    return rec
 
 
 # --- summary -------------------------------------------------------------------
 
 def summarize(records: list[Record]) -> list[dict]:
-    groups: dict[tuple[str, str], list[Record]] = {}
+    groups: dict[tuple[str, str, str], list[Record]] = {}
     for r in records:
-        groups.setdefault((r.library, r.planner), []).append(r)
+        groups.setdefault((r.scene, r.library, r.planner), []).append(r)
     rows = []
-    for (lib, name), rs in groups.items():
+    for (scene, lib, name), rs in groups.items():
         ok = [r for r in rs if r.solved]
 
-        def med(attr, src=ok):
-            vals = [getattr(r, attr) for r in src if getattr(r, attr) is not None]
-            return statistics.median(vals) if vals else None
+        def med(values):
+            values = [v for v in values if v is not None]
+            return statistics.median(values) if values else None
 
+        audited = [r for r in ok if r.touches is not None]
         rows.append({
-            "library": lib, "planner": name, "runs": len(rs), "solved": len(ok),
-            "median_time_s": med("time_s", rs), "mean_time_s": statistics.fmean(r.time_s for r in rs),
-            "median_nodes": med("nodes", rs), "median_checks": med("checks", rs),
-            "median_length_raw": med("length_raw"), "median_length": med("length"),
-            "median_smooth_s": med("smooth_s"), "clipping_paths": sum(r.clips for r in ok),
-            "median_final_cost": med("final_cost"),
-            "median_verify_s": statistics.median(r.extra.get("verify_s", 0.0) for r in rs),
-            "median_time_without_verify_s": statistics.median(r.time_s - r.extra.get("verify_s", 0.0) for r in rs),
+            "scene": scene, "library": lib, "planner": name, "runs": len(rs), "solved": len(ok),
+            "median_time_s": med([r.time_s for r in rs]), "median_nodes": med([r.nodes for r in rs]),
+            "median_checks": med([r.checks for r in rs]),
+            "median_us_per_check": med([r.time_s / r.checks * 1e6 for r in rs if r.checks]),
+            "median_length_raw": med([r.length_raw for r in ok]), "median_length": med([r.length for r in ok]),
+            "touching_paths": sum(bool(r.touches) for r in audited) if audited else None, "audited": len(audited),
+            "median_certify_s": med([r.extra.get("certify_path_s") for r in ok]),
+            "median_fine_check_s": med([r.extra.get("fine_check_path_s") for r in ok]),
         })
     return rows
 
 
-def print_table(rows: list[dict], ratios: dict[str, float], check_us: dict[str, float], free: float,
-                ratios_wo: dict[str, float]) -> None:
-    try:
-        from rich.console import Console
-        from rich.table import Table
-    except ImportError:  # pragma: no cover - rich is a runtime dependency
-        print(json.dumps({"rows": rows, "ratios": ratios}, indent=2))
-        return
-    console = Console(width=170)
-    console.print(f"free fraction of C-space: {free:.3f}   check cost (us): "
-                  + ", ".join(f"{k} {v:.2f}" for k, v in check_us.items()))
-    t = Table(title="motion benchmark (medians; lengths euclidean on the torus, rad)")
-    for col in ("library", "planner", "solved", "time ms", "mean ms", "verify ms", "nodes", "checks", "len raw",
-                "len", "smooth ms", "clips", "final cost"):
-        t.add_column(col, justify="right")
+def ratios(rows: list[dict]) -> dict[str, dict[str, float]]:
+    """Per scene: tamp planner's median time / its OMPL counterpart's, both from this run."""
+    by = {(r["scene"], r["library"], r["planner"]): r for r in rows}
+    out: dict[str, dict[str, float]] = {}
+    for scene in dict.fromkeys(r["scene"] for r in rows):
+        for ours, theirs in OURS_VS_OMPL.items():
+            a, b = by.get((scene, "tamp", ours)), by.get((scene, "ompl", theirs))
+            if a and b and b["median_time_s"]:
+                out.setdefault(scene, {})[f"{ours}/{theirs}"] = a["median_time_s"] / b["median_time_s"]
+    return out
 
+
+def print_report(rows: list[dict], ratio: dict, costs: dict, metric: str) -> None:
     def f(v, scale=1.0, digits=2):
         return "-" if v is None else f"{v * scale:.{digits}f}"
 
+    head = ("scene", "library", "planner", "solved", "ms", "nodes", "checks", "us/check", "len raw", "len",
+            "touching", "certify ms", "fine ms")
+    print(" | ".join(head))
     for r in rows:
-        t.add_row(r["library"], r["planner"], f"{r['solved']}/{r['runs']}", f(r["median_time_s"], 1e3),
-                  f(r["mean_time_s"], 1e3), f(r["median_verify_s"], 1e3),
-                  f(r["median_nodes"], digits=0), f(r["median_checks"], digits=0),
-                  f(r["median_length_raw"]), f(r["median_length"]), f(r["median_smooth_s"], 1e3),
-                  str(r["clipping_paths"]), f(r["median_final_cost"]))
-    console.print(t)
-    for k, v in ratios.items():
-        extra = (f"   (tamp without its resolution/4 path verification: {ratios_wo[k]:.2f})" if k in ratios_wo
-                 else "   (its first solution is timed before any verification)")
-        console.print(f"median time to first solution, tamp {k} / OMPL {OURS_VS_OMPL[k]}: {v:.2f}{extra}")
+        touching = "-" if r["touching_paths"] is None else f"{r['touching_paths']}/{r['audited']}"
+        print(" | ".join((r["scene"], r["library"], r["planner"], f"{r['solved']}/{r['runs']}",
+                          f(r["median_time_s"], 1e3), f(r["median_nodes"], digits=0), f(r["median_checks"], digits=0),
+                          f(r["median_us_per_check"]), f(r["median_length_raw"]), f(r["median_length"]), touching,
+                          f(r["median_certify_s"], 1e3), f(r["median_fine_check_s"], 1e3))))
+    print(f"(lengths: {metric} on the torus, rad; ms: median time to the first solution)")
+    for scene, c in costs.items():
+        print(f"{scene}: free fraction {c['free_fraction']:.3f}; us per configuration: is_valid free "
+              f"{c['is_valid_free_us']:.2f}, uniform {c['is_valid_uniform_us']:.2f}, in check_motion "
+              f"{c['check_motion_us']:.2f}, in free check_motion {f(c['check_motion_free_us'])}")
+    for scene, rs in ratio.items():
+        print(f"{scene}: tamp / OMPL median time " + ", ".join(f"{k} {v:.2f}" for k, v in rs.items()))
+
+
+def positive(kind: type):
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        if not value > 0 or (kind is float and not math.isfinite(value)):
+            raise argparse.ArgumentTypeError(f"must be positive, got {text}")
+        return value
+    return parse
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0],
+                                 epilog="Columns: ms = median time to the first solution (unsolved runs count "
+                                        "with the time used); us/check = that time / checks; len raw / len = "
+                                        "path length before / after shortcutting (OMPL: simplifySolution) in "
+                                        "the run's metric; touching = returned paths that touch something in "
+                                        "the independent audit (--audit); certify ms / fine ms = tamp's time to "
+                                        "certify its returned path vs to check it at resolution / 4.")
+    ap.add_argument("--scene", nargs="+", default=["report"], metavar="NAME",
+                    help=f"scenes to run: {', '.join(SCENES)}, or all (default: report)")
+    ap.add_argument("--runs", type=positive(int), default=20, help="seeds 0..RUNS-1 (default %(default)s)")
+    ap.add_argument("--budget", type=positive(float), default=2.0, help="seconds per solve (default %(default)s)")
+    ap.add_argument("--metric", choices=METRICS, default="l1",
+                    help="metric of the step (range) and of lengths, for both libraries (default %(default)s; "
+                         "OMPL only steps in l1, so euclidean is for tamp alone and needs --no-ompl)")
+    ap.add_argument("--range", type=positive(float), default=None,
+                    help="step for both libraries, in --metric (default 0.2 x the sum of the joints' extents)")
+    ap.add_argument("--planners", nargs="*", default=sorted(PLANNERS), metavar="NAME",
+                    help=f"tamp planners (default: all of {', '.join(sorted(PLANNERS))})")
+    ap.add_argument("--ompl-planners", nargs="*", default=list(OMPL_PLANNERS), metavar="NAME",
+                    help=f"OMPL planners (default: {' '.join(OMPL_PLANNERS)})")
+    ap.add_argument("--no-ompl", action="store_true", help="run tamp's planners only")
+    ap.add_argument("--audit", type=positive(float), default=None, metavar="RES",
+                    help="re-check every returned path at RES rad with the independent geometry (e.g. 0.001)")
+    ap.add_argument("--json", metavar="FILE", help="write every run's record and the summary to FILE")
+    args = ap.parse_args(argv)
+    scenes = list(SCENES) if args.scene == ["all"] else args.scene
+    unknown = [s for s in scenes if s not in SCENES]
+    if unknown:
+        ap.error(f"unknown scene {', '.join(unknown)} (choose from {', '.join(SCENES)}, or all)")
+    args.scene = scenes
+    bad = [p for p in args.planners if p not in PLANNERS]
+    if bad:
+        ap.error(f"unknown tamp planner {', '.join(bad)} (choose from {', '.join(sorted(PLANNERS))})")
+    bad = [p for p in args.ompl_planners if p not in OMPL_PLANNERS]
+    if bad:
+        ap.error(f"unsupported OMPL planner {', '.join(bad)} (choose from {', '.join(OMPL_PLANNERS)})")
+    if args.metric != "l1" and not args.no_ompl and args.ompl_planners:
+        ap.error("OMPL steps and measures in l1 only: use --metric l1, or --no-ompl")
+    return args
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=50, help="seeds 0..RUNS-1 per planner (default %(default)s)")
-    ap.add_argument("--json", metavar="FILE", help="write every run's record and the summary to FILE")
-    ap.add_argument("--planners", nargs="*", default=sorted(PLANNERS), metavar="NAME",
-                    help=f"tamp planners to run (default: all of {', '.join(sorted(PLANNERS))})")
-    ap.add_argument("--ompl-planners", nargs="*", default=["RRT", "RRTConnect", "RRTstar"], metavar="NAME",
-                    help="OMPL planners to run beside them (default: %(default)s)")
-    ap.add_argument("--ompl-timeout", type=float, default=10.0,
-                    help="seconds per OMPL solve to first solution (default %(default)s)")
-    ap.add_argument("--ompl-rrtstar-time", type=float, default=0.5,
-                    help="fixed budget for OMPL RRTstar's final cost (default %(default)s)")
-    ap.add_argument("--no-ompl", action="store_true", help="run tamp's planners only")
-    ap.add_argument("--range", type=float, default=0.0, help="tamp planners' step (rad); 0 = their default")
-    ap.epilog = ("columns: time ms = median seconds to the first solution (our time includes re-checking the path "
-                 "at resolution/4); verify ms = that re-check; len raw / len = path length before / after "
-                 "shortcutting (Euclidean on the torus, rad); clips = paths that collide when re-checked at "
-                 "0.005 rad; final cost = RRT*'s cost at the end of its budget.")
-    args = ap.parse_args(argv)
+    args = parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
-
-    world = report_world()
-    free = free_fraction(world)
-    rng = np.random.default_rng(0)
-    uniform = rng.uniform(-math.pi, math.pi, (20_000, 2))
-    check_us = {"is_valid uniform": time_checks(world, uniform),
-                "is_valid free": time_checks(world, np.array([q for q in uniform if world.is_valid(q)])),
-                "per config in check_motion": time_motion_checks(world, rng)}
-
-    ompl_note = ""
-    try:
-        import ompl  # noqa: F401
-        have_ompl = not args.no_ompl
-    except ImportError:
-        have_ompl = False
-        ompl_note = "ompl is not installed: running tamp's planners only (pip install 'tamp[bench]')"
-    if ompl_note:
-        print(ompl_note, file=sys.stderr)
+    have_ompl = not args.no_ompl and bool(args.ompl_planners)
+    note = ""
     if have_ompl:
-        from ompl import util as ou
-        ou.setLogLevel(ou.LogLevel.LOG_NONE)  # reseeding logs an error each time, though it does reseed
-
-    # Seeds outermost, so that the machine's load drifts over both libraries alike.
+        try:
+            from ompl import util as ou
+        except ImportError:
+            have_ompl, note = False, "ompl is not installed: running tamp's planners only (pip install 'tamp[bench]')"
+            print(note, file=sys.stderr)
+        else:
+            ou.setLogLevel(ou.LogLevel.LOG_NONE)  # reseeding logs an error each time, though it does reseed
     records: list[Record] = []
-    for seed in range(args.runs):
-        for name in args.planners:
-            records.append(run_ours(name, seed, {"range": args.range}))
-        for name in args.ompl_planners if have_ompl else ():
-            rec = run_ompl(name, seed, args.ompl_timeout, first_only=True)
-            if name == "RRTstar":
-                rec.final_cost = run_ompl(name, seed, args.ompl_rrtstar_time, first_only=False).final_cost
-            records.append(rec)
-    if have_ompl:  # the planner-queried configurations: those OMPL's RRTConnect asked about
-        check_us["is_valid on RRTConnect queries"] = queried_check_cost(world)
-
+    costs: dict[str, dict] = {}
+    steps: dict[str, float] = {}
+    for scene_name in args.scene:
+        scene = SCENES[scene_name]()
+        step = args.range if args.range is not None else default_step(scene)
+        steps[scene_name] = step
+        costs[scene_name] = check_costs(scene, step, args.metric, np.random.default_rng(0))
+        for seed in range(args.runs):  # seeds outermost: load drifts over both libraries alike
+            for name in args.planners:
+                records.append(run_ours(scene, name, seed, step, args.metric, args.budget, args.audit))
+            for name in args.ompl_planners if have_ompl else ():
+                records.append(run_ompl(scene, name, seed, step, args.budget, args.audit))
     rows = summarize(records)
-    by = {(r["library"], r["planner"]): r for r in rows}
-    ratios = {ours: by[("tamp", ours)]["median_time_s"] / by[("ompl", theirs)]["median_time_s"]
-              for ours, theirs in OURS_VS_OMPL.items() if ("tamp", ours) in by and ("ompl", theirs) in by}
-    # An anytime planner's first-solution time is taken before any path verification (that happens
-    # when it stops), so there is nothing to take away for it.
-    ratios_wo = {ours: by[("tamp", ours)]["median_time_without_verify_s"] / by[("ompl", theirs)]["median_time_s"]
-                 for ours, theirs in OURS_VS_OMPL.items() if ("tamp", ours) in by and ("ompl", theirs) in by
-                 and not PLANNERS[ours].CAPABILITIES.anytime}
-    print_table(rows, ratios, check_us, free, ratios_wo)
+    ratio = ratios(rows)
+    print_report(rows, ratio, costs, args.metric)
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump({"problem": "report: 2 links, held 0.5 square, (0,0) -> (pi,0)", "resolution": RESOLUTION,
-                       "free_fraction": free, "check_us": check_us, "ompl": have_ompl, "note": ompl_note,
-                       "length_metric": "euclidean over wrapped joint differences (rad); length_l1 = OMPL's",
-                       "summary": rows, "ratios_tamp_over_ompl": ratios,
-                       "ratios_without_verification": ratios_wo,
-                       "records": [asdict(r) for r in records]}, fh, indent=1)
+            json.dump({"scenes": {s: SCENES[s]().about for s in args.scene}, "resolution": RESOLUTION,
+                       "metric": args.metric, "steps": steps, "budget_s": args.budget, "runs": args.runs,
+                       "ompl": have_ompl, "note": note, "check_costs": costs, "summary": rows,
+                       "ratios_tamp_over_ompl": ratio, "records": [asdict(r) for r in records]}, fh, indent=1)
     return 0
-
-
-def queried_check_cost(world: World, seeds: int = 10) -> float:
-    """Cost of ``is_valid`` on the configurations OMPL's RRTConnect queried (recorded, then re-timed)."""
-    from ompl import base as ob, geometric as og, util as ou
-
-    seen: list[list[float]] = []
-    for seed in range(seeds):
-        ou.RNG.setSeed(seed)
-        space = ob.CompoundStateSpace()
-        space.addSubspace(ob.SO2StateSpace(), 1.0)
-        space.addSubspace(ob.SO2StateSpace(), 1.0)
-        ss = og.SimpleSetup(space)
-
-        def valid(s) -> bool:
-            q = [s[0].value, s[1].value]
-            seen.append(q)
-            return world.is_valid(q)
-
-        ss.setStateValidityChecker(valid)
-        ss.getSpaceInformation().setStateValidityCheckingResolution(RESOLUTION / math.pi)
-        start, goal = space.allocState(), space.allocState()
-        for st, q in ((start, REPORT_START), (goal, REPORT_GOAL)):
-            st[0].value, st[1].value = float(q[0]), float(q[1])
-        ss.setStartAndGoalStates(start, goal)
-        ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
-        ss.setup()
-        ss.solve(ob.timedPlannerTerminationCondition(10.0))
-    return time_checks(world, np.array(seen))
 
 
 if __name__ == "__main__":

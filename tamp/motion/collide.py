@@ -167,37 +167,59 @@ class Collider:
             self._against[p].append((fx.x, fx.y, fx.c, fx.s, fx.hx, fx.hy, fx.ex, fx.ey))
 
     def _compile_batch(self) -> None:
-        """Forward kinematics as one matrix: (cos, sin) of the cumulative angles -> every part's pose.
+        """Every box's pose and every pair's bounds test as linear maps of (cos, sin, 1).
 
         Part p on frame f (turning with link r = min(f, N-1)) has center
         base + sum_{j<f} L_j (C_j, S_j) + R(theta_r) (x, y) and rotation
-        theta_r + angle: linear in C and S, so rows x (2N) @ (2N x 4P) gives
-        x, y, cos, sin of every part.
+        theta_r + angle: linear in the C_j, S_j of the cumulative angles. A
+        fixed box is the constant column. So with cs = (C, S, 1) per row,
+        cs @ kin is (x, y, cos, sin) of every box, cs @ gap the center offsets
+        (dx, dy) of every pair, and |cos, sin| @ room their bounds' reach.
         """
-        n, m = self._n, len(self.parts)
-        mat = np.zeros((2 * n, 4 * m))
+        n, m, nf = self._n, len(self.parts), len(self.fixed)
+        b = m + nf  # boxes: parts first, then fixed
+        kin = np.zeros((2 * n + 1, 4 * b))
+        one = 2 * n
+        bx, by, _ = self.arm.base  # the base angle enters through the cumulative angles (``_cs``)
         for p, part in enumerate(self.parts):
             r = min(part.frame, n - 1)
             cl, sl = math.cos(part.angle), math.sin(part.angle)
             for j in range(part.frame):
-                mat[j, p] += self.arm.lengths[j]
-                mat[n + j, m + p] += self.arm.lengths[j]
-            mat[r, p] += part.x
-            mat[n + r, p] -= part.y
-            mat[n + r, m + p] += part.x
-            mat[r, m + p] += part.y
-            mat[r, 2 * m + p], mat[n + r, 2 * m + p] = cl, -sl
-            mat[n + r, 3 * m + p], mat[r, 3 * m + p] = cl, sl
-        self._kin = mat
-        self._hx = np.array([p.hx for p in self.parts])
-        self._hy = np.array([p.hy for p in self.parts])
-        fa = np.array([[p, f] for p, f in self.fixed_pairs], dtype=np.int64).reshape(-1, 2)
-        self._fa, self._fb = fa[:, 0], fa[:, 1]
-        fx = self.fixed
-        cols = [np.array([getattr(f, k) for f in fx], dtype=float) for k in ("x", "y", "c", "s", "hx", "hy", "ex", "ey")]
-        self._fx = tuple(col[self._fb] for col in cols)  # per fixed pair
-        sp = np.array(self.self_pairs, dtype=np.int64).reshape(-1, 2)
-        self._sa, self._sb = sp[:, 0], sp[:, 1]
+                kin[j, p] += self.arm.lengths[j]
+                kin[n + j, b + p] += self.arm.lengths[j]
+            kin[r, p] += part.x
+            kin[n + r, p] -= part.y
+            kin[n + r, b + p] += part.x
+            kin[r, b + p] += part.y
+            kin[one, p], kin[one, b + p] = bx, by
+            kin[r, 2 * b + p], kin[n + r, 2 * b + p] = cl, -sl
+            kin[n + r, 3 * b + p], kin[r, 3 * b + p] = cl, sl
+        for f, fx in enumerate(self.fixed):
+            k = m + f
+            kin[one, k], kin[one, b + k], kin[one, 2 * b + k], kin[one, 3 * b + k] = fx.x, fx.y, fx.c, fx.s
+        pairs = [(p, m + f) for p, f in self.fixed_pairs] + list(self.self_pairs)
+        q = len(pairs)
+        pa = np.array([p for p, _ in pairs], dtype=np.int64).reshape(-1)
+        pb = np.array([o for _, o in pairs], dtype=np.int64).reshape(-1)
+        # center offsets (dx, dy) of pair k in columns k and q + k
+        self._gap = np.concatenate((kin[:, pb] - kin[:, pa], kin[:, b + pb] - kin[:, b + pa]), axis=1)
+        half_x = np.array([p.hx for p in self.parts] + [fx.hx for fx in self.fixed])
+        half_y = np.array([p.hy for p in self.parts] + [fx.hy for fx in self.fixed])
+        # bounds: ex = |c| hx + |s| hy, ey = |s| hx + |c| hy, summed over the pair, from |cos|, |sin| of every box
+        room = np.zeros((2 * b, 2 * q))
+        grow = np.zeros((m, 2 * q))  # a part grown by g widens its bounds by g on each axis
+        for k, (i, o) in enumerate(pairs):
+            for box in (i, o):
+                room[box, k] += half_x[box]
+                room[b + box, k] += half_y[box]
+                room[b + box, q + k] += half_x[box]
+                room[box, q + k] += half_y[box]
+                if box < m:
+                    grow[box, k] += 1.0
+                    grow[box, q + k] += 1.0
+        self._room, self._room_grow, self._q, self._b = room, grow, q, b
+        self._kin, self._rot, self._pa, self._pb = kin, np.ascontiguousarray(kin[:, 2 * b:]), pa, pb
+        self._half_x, self._half_y = half_x, half_y
 
     # --- one configuration -----------------------------------------------
 
@@ -292,44 +314,54 @@ class Collider:
 
     # --- batches ------------------------------------------------------------
 
-    def part_poses(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """x, y, cos, sin of every part (rows x parts), for rows of configurations."""
-        m = len(self.parts)
+    def _cs(self, qs: np.ndarray) -> np.ndarray:
+        """(cos, sin) of the cumulative joint angles, and a 1, per row."""
+        k, n = qs.shape
+        cs = np.empty((k, 2 * n + 1))
         th = np.cumsum(qs, axis=1)
         th += self.arm.base[2]
-        out = np.concatenate((np.cos(th), np.sin(th)), axis=1) @ self._kin
-        return out[:, :m] + self.arm.base[0], out[:, m:2 * m] + self.arm.base[1], out[:, 2 * m:3 * m], out[:, 3 * m:]
+        np.cos(th, out=cs[:, :n])
+        np.sin(th, out=cs[:, n:2 * n])
+        cs[:, 2 * n] = 1.0
+        return cs
+
+    def part_poses(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """x, y, cos, sin of every part (rows x parts), for rows of configurations."""
+        m, b = len(self.parts), self._b
+        out = self._cs(np.asarray(qs, dtype=float)) @ self._kin
+        return out[:, :m], out[:, b:b + m], out[:, 2 * b:2 * b + m], out[:, 3 * b:3 * b + m]
 
     def _hit_rows(self, qs: np.ndarray, grow: np.ndarray | None = None) -> np.ndarray:
-        """Rows where some pair of boxes (parts grown by ``grow``, rows x parts) overlaps."""
+        """Rows where some pair of boxes (parts grown by ``grow``, rows x parts) overlaps.
+
+        Broad phase for every row x pair at once (two matrix products);
+        the exact test only for the entries whose bounds overlap.
+        """
         k = qs.shape[0]
-        x, y, c, s = self.part_poses(qs)
-        hx, hy = self._hx, self._hy
-        if grow is not None:
-            hx, hy = hx + grow, hy + grow
-        hx, hy = np.broadcast_to(hx, x.shape), np.broadcast_to(hy, x.shape)
-        ac, as_ = np.abs(c), np.abs(s)
-        ex, ey = ac * hx + as_ * hy, as_ * hx + ac * hy
         hit = np.zeros(k, dtype=bool)
-        if self._fa.size:
-            pa = self._fa
-            fx, fy, fc, fs, fhx, fhy, fex, fey = self._fx
-            dx, dy = fx - x[:, pa], fy - y[:, pa]
-            r, q = np.nonzero((np.abs(dx) <= ex[:, pa] + fex) & (np.abs(dy) <= ey[:, pa] + fey))
-            if r.size:
-                p = pa[q]
-                over = rects_overlap(dx[r, q], dy[r, q], c[r, p], s[r, p], hx[r, p], hy[r, p],
-                                     fc[q], fs[q], fhx[q], fhy[q])
-                hit[r[over]] = True
-        if self._sa.size:
-            sa, sb = self._sa, self._sb
-            dx, dy = x[:, sb] - x[:, sa], y[:, sb] - y[:, sa]
-            r, q = np.nonzero((np.abs(dx) <= ex[:, sa] + ex[:, sb]) & (np.abs(dy) <= ey[:, sa] + ey[:, sb]))
-            if r.size:
-                a, b = sa[q], sb[q]
-                over = rects_overlap(dx[r, q], dy[r, q], c[r, a], s[r, a], hx[r, a], hy[r, a],
-                                     c[r, b], s[r, b], hx[r, b], hy[r, b])
-                hit[r[over]] = True
+        q, b = self._q, self._b
+        if not q:
+            return hit
+        cs = self._cs(qs)
+        gap = cs @ self._gap
+        rot = cs @ self._rot  # cos, sin of every box
+        room = np.abs(rot) @ self._room
+        if grow is not None:
+            room += grow @ self._room_grow
+        agap = np.abs(gap)
+        r, e = np.nonzero((agap[:, :q] <= room[:, :q] + EPS) & (agap[:, q:] <= room[:, q:] + EPS))
+        if not r.size:
+            return hit
+        i, o = self._pa[e], self._pb[e]
+        hx_i, hy_i, hx_o, hy_o = self._half_x[i], self._half_y[i], self._half_x[o], self._half_y[o]
+        if grow is not None:
+            m = len(self.parts)
+            g_i = grow[r, i]
+            g_o = np.where(o < m, grow[r, np.minimum(o, m - 1)], 0.0)
+            hx_i, hy_i, hx_o, hy_o = hx_i + g_i, hy_i + g_i, hx_o + g_o, hy_o + g_o
+        over = rects_overlap(gap[r, e], gap[r, q + e], rot[r, i], rot[r, b + i], hx_i, hy_i,
+                             rot[r, o], rot[r, b + o], hx_o, hy_o)
+        hit[r[over]] = True
         return hit
 
     def first_invalid(self, qs: np.ndarray) -> int:

@@ -1,6 +1,7 @@
 """Joint space of the arm: continuous joints live on a circle, bounded ones on an interval.
 
-Metric: Euclidean over per-joint differences, where a continuous joint's
+Metric: Euclidean (default) or L1 (OMPL's compound-space metric, the sum of
+joint distances) over per-joint differences, where a continuous joint's
 difference is taken the short way round (wrapped to [-pi, pi)). The same
 metric gives nearest neighbours, steering and every reported path length.
 """
@@ -17,18 +18,23 @@ from tamp.motion.arm import ArmSpec
 
 TWO_PI = 2.0 * math.pi
 
-__all__ = ["JointSpace"]
+__all__ = ["JointSpace", "METRICS"]
+
+METRICS = ("euclidean", "l1")
 
 
 @dataclass(frozen=True, eq=False)
 class JointSpace:
-    """Per-joint mixed space: ``continuous[i]`` wraps, else ``[low[i], high[i]]``."""
+    """Per-joint mixed space: ``continuous[i]`` wraps, else ``[low[i], high[i]]``; ``metric`` one of METRICS."""
 
     low: np.ndarray
     high: np.ndarray
     continuous: np.ndarray
+    metric: str = "euclidean"
 
     def __post_init__(self) -> None:
+        if self.metric not in METRICS:
+            raise InputError(f"unknown joint-space metric {self.metric!r}", hint=f"choose one of {', '.join(METRICS)}")
         low = np.asarray(self.low, dtype=float).copy()
         high = np.asarray(self.high, dtype=float).copy()
         cont = np.asarray(self.continuous, dtype=bool).copy()
@@ -45,14 +51,31 @@ class JointSpace:
         object.__setattr__(self, "_any_continuous", bool(cont.any()))
 
     @classmethod
-    def for_arm(cls, spec: ArmSpec) -> "JointSpace":
+    def for_arm(cls, spec: ArmSpec, metric: str = "euclidean") -> "JointSpace":
         lows = [(-math.pi if lim is None else lim[0]) for lim in spec.limits]
         highs = [(math.pi if lim is None else lim[1]) for lim in spec.limits]
-        return cls(np.array(lows), np.array(highs), np.array([lim is None for lim in spec.limits]))
+        return cls(np.array(lows), np.array(highs), np.array([lim is None for lim in spec.limits]), metric)
 
     @classmethod
-    def torus(cls, dim: int) -> "JointSpace":
-        return cls(np.full(dim, -math.pi), np.full(dim, math.pi), np.ones(dim, dtype=bool))
+    def torus(cls, dim: int, metric: str = "euclidean") -> "JointSpace":
+        return cls(np.full(dim, -math.pi), np.full(dim, math.pi), np.ones(dim, dtype=bool), metric)
+
+    @property
+    def l1(self) -> bool:
+        return self.metric == "l1"
+
+    @property
+    def metric_name(self) -> str:
+        """How lengths are measured, in words (for results and reports)."""
+        return "sum of joint distances on the torus (rad, L1)" if self.l1 else "euclidean on the torus (rad)"
+
+    def norm(self, d: np.ndarray) -> float:
+        """Length of one difference vector in the space's metric."""
+        return float(np.abs(d).sum()) if self.l1 else math.sqrt(float(np.dot(d, d)))
+
+    def norms(self, d: np.ndarray) -> np.ndarray:
+        """Length of every row of differences."""
+        return np.abs(d).sum(axis=1) if self.l1 else np.sqrt(np.einsum("ij,ij->i", d, d))
 
     @property
     def dim(self) -> int:
@@ -62,7 +85,7 @@ class JointSpace:
     def max_extent(self) -> float:
         """Largest possible distance between two configurations."""
         span = np.where(self.continuous, math.pi, self.high - self.low)
-        return float(np.sqrt(np.sum(span**2)))
+        return self.norm(span)
 
     @property
     def extent_sum(self) -> float:
@@ -95,13 +118,11 @@ class JointSpace:
         return np.where(self.continuous, wrapped, d)
 
     def distance(self, a: np.ndarray, b: np.ndarray) -> float:
-        d = self.difference(a, b)
-        return float(math.sqrt(float(np.dot(d, d))))
+        return self.norm(self.difference(a, b))
 
     def distances(self, a: np.ndarray, qs: np.ndarray) -> np.ndarray:
         """Distance from a to every row of qs."""
-        d = self.difference(a, qs)
-        return np.sqrt(np.einsum("ij,ij->i", d, d))
+        return self.norms(self.difference(a, qs))
 
     def interpolate(self, a: np.ndarray, b: np.ndarray, t: float | np.ndarray) -> np.ndarray:
         """Point(s) a fraction t of the way from a to b along the short way."""
@@ -114,7 +135,7 @@ class JointSpace:
     def steer(self, a: np.ndarray, b: np.ndarray, step: float) -> tuple[np.ndarray, bool]:
         """Move from a towards b by at most ``step``; also say whether b was reached."""
         d = self.difference(a, b)
-        n = math.sqrt(float(np.dot(d, d)))
+        n = self.norm(d)
         if n <= step:
             return np.array(b, dtype=float), True
         return self.wrap(a + d * (step / n)), False
@@ -135,5 +156,4 @@ class JointSpace:
         path = np.asarray(path, dtype=float)
         if len(path) < 2:
             return 0.0
-        d = self.difference(path[:-1], path[1:])
-        return float(np.sum(np.sqrt(np.einsum("ij,ij->i", d, d))))
+        return float(np.sum(self.norms(self.difference(path[:-1], path[1:]))))

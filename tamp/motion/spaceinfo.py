@@ -138,7 +138,7 @@ class SpaceInfo:
         """
         a = np.asarray(a, dtype=float)
         d = self.space.difference(a, target)
-        norm = math.sqrt(float(np.dot(d, d)))
+        norm = self.space.norm(d)
         if norm <= step:
             b, reached = np.array(target, dtype=float), True
         else:

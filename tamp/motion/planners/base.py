@@ -214,7 +214,7 @@ class Planner(abc.ABC):
 
         def result(status: Status, **kw: Any) -> MotionResult:
             r = MotionResult(status, self.NAME, kw.pop("path", np.empty((0, si.dim))),
-                             checks=si.checks - checks0, **kw)
+                             checks=si.checks - checks0, metric=si.space.metric_name, **kw)
             log.info("%s: %s after %d iterations, %d nodes, %d checks, %.4f s",
                      self.NAME, status.value, r.iterations, r.nodes, r.checks, r.seconds)
             return r

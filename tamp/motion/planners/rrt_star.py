@@ -28,6 +28,7 @@ class RRTStar(Planner):
         Param("goal_bias", 0.05, 0.0, 1.0, "probability of steering towards a goal"),
         Param("rewire_factor", 1.1, 1.0, 10.0, "gamma = rewire_factor x gamma* (as OMPL)"),
         Param("max_iterations", 1500, 1, 10_000_000, "own iteration cap, on top of the caller's budget"),
+        Param("stop_at_first", False, doc="stop at the first certified solution (as OMPL's RRTstar with a cost threshold)"),
     )
     CAPABILITIES = Capabilities(optimal=True, anytime=True)
 
@@ -87,24 +88,38 @@ class RRTStar(Planner):
                 if dg[g] == 0.0 or si.check_motion(q_new, goals[g]):
                     links.append((i, int(g), float(dg[g])))
             if first_cost is None and links:
+                if self.params["stop_at_first"]:
+                    sol = self._certified_best(tree, links, goals, verify)
+                    if sol is not None:
+                        sol.first_seconds = time.perf_counter() - t0
+                        sol.first_cost = self._best(tree, links)[0]
+                        return sol
+                    continue
                 best = self._best(tree, links)
                 if best is not None:
                     first_cost, first_seconds = best[0], time.perf_counter() - t0
+        sol = self._certified_best(tree, links, goals, verify)
+        if sol is None:
+            return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds, reason=own_cap)
+        sol.first_cost, sol.first_seconds = first_cost, first_seconds
+        return sol
+
+    def _certified_best(self, tree: Tree, links: list[tuple[int, int, float]], goals: np.ndarray,
+                        verify: Verifier) -> Solution | None:
+        """The cheapest path to a goal whose every segment is certified; bad edges are dropped on the way."""
         while True:
             best = self._best(tree, links)
             if best is None:
-                return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds, reason=own_cap)
+                return None
             _, node, g, edge = best
             idx = tree.path_to_root(node)
             points = [tree.q[j] for j in idx] + ([goals[g]] if edge > 0.0 else [])
             bad = verify.first_bad(points)
             if bad < 0:
-                return Solution(Status.SOLVED, np.array(points), g, nodes=tree.n,
-                                first_cost=first_cost, first_seconds=first_seconds,
-                                verify_seconds=verify.seconds)
-            if bad < len(idx) - 1:  # a tree edge clips at the fine resolution
+                return Solution(Status.SOLVED, np.array(points), g, nodes=tree.n, verify_seconds=verify.seconds)
+            if bad < len(idx) - 1:  # a tree edge is not certified
                 tree.kill_subtree(idx[bad + 1])
-            else:  # the edge into the goal does
+            else:  # the edge into the goal is not
                 links.remove((node, g, edge))
 
     @staticmethod

@@ -1,38 +1,34 @@
 """A search tree over a preallocated, growing array, with wrap-aware neighbour queries.
 
-Nearest-neighbour search is one vectorised pass over the array (differences
-wrapped on continuous joints), which for the trees these planners grow (up
-to tens of thousands of nodes) beats maintaining a kd-tree from Python.
-Nodes can be marked dead (a lazily found bad edge): they stay in the
-arrays but are never returned by a query again.
+Neighbour queries go to ``Neighbours`` (a linear scan for small trees, a
+periodic KD-tree past a few thousand nodes). Nodes can be marked dead (a
+lazily found bad edge): they stay in the arrays but are never returned by a
+query again.
 """
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
+from tamp.motion.planners.neighbours import Neighbours
 from tamp.motion.space import JointSpace
 
 __all__ = ["Tree"]
 
-TWO_PI = 2.0 * math.pi
 
 
 class Tree:
     """Nodes (configurations), parent links, and optional per-node cost."""
 
-    def __init__(self, space: JointSpace, capacity: int = 256) -> None:
+    def __init__(self, space: JointSpace, capacity: int = 256, kd_from: int | None = None) -> None:
         self.space = space
         self.q = np.empty((capacity, space.dim))
         self.parent = np.full(capacity, -1, dtype=np.int64)
         self.cost = np.zeros(capacity)
         self.n = 0
         self._dead: np.ndarray | None = None
-        self._cont = space.continuous
-        self._all_cont = bool(space.continuous.all())
-        self._any_cont = bool(space.continuous.any())
+        self._index = Neighbours(space, kd_from)
 
     def __len__(self) -> int:
         return self.n
@@ -56,28 +52,12 @@ class Tree:
         self.n += 1
         return i
 
-    def _sq_dists(self, q: np.ndarray) -> np.ndarray:
-        d = self.q[: self.n] - q
-        if self._all_cont:
-            d += math.pi
-            np.remainder(d, TWO_PI, out=d)
-            d -= math.pi
-        elif self._any_cont:
-            c = self._cont
-            d[:, c] = (d[:, c] + math.pi) % TWO_PI - math.pi
-        sq = np.einsum("ij,ij->i", d, d)
-        if self._dead is not None:
-            sq[self._dead[: self.n]] = np.inf
-        return sq
-
     def nearest(self, q: np.ndarray) -> int:
-        return int(self._sq_dists(q).argmin())
+        return self._index.nearest(self.q, self.n, self._dead, q)
 
     def near(self, q: np.ndarray, radius: float) -> np.ndarray:
         """Indices of live nodes within radius of q, nearest first."""
-        sq = self._sq_dists(q)
-        idx = np.flatnonzero(sq <= radius * radius)
-        return idx[np.argsort(sq[idx], kind="stable")]
+        return self._index.near(self.q, self.n, self._dead, q, radius)
 
     def path_to_root(self, i: int) -> list[int]:
         out = []
@@ -102,3 +82,4 @@ class Tree:
             new = has_dead_parent & ~dead[: self.n]
             changed = bool(new.any())
             dead[: self.n] |= new
+        self._index.invalidate()

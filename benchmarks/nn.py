@@ -1,0 +1,66 @@
+"""Nearest-neighbour crossover: linear scan vs the periodic KD-tree, as a tree grows.
+
+    python benchmarks/nn.py [--dims 2 6 10] [--sizes 500 1000 ...] [--metric l1|euclidean] [--json FILE]
+
+For each tree size n: grow a tree to n/2 nodes, then time n/2 rounds of one
+nearest query plus one insertion (what an RRT iteration does), once with
+the linear scan only and once with the KD-tree index from the start.
+Reports microseconds per round (median of --repeats) and the ratio.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+
+import numpy as np
+
+from tamp.motion import JointSpace
+from tamp.motion.planners.tree import Tree
+from tamp.motion.space import METRICS
+
+
+def per_round(space: JointSpace, n: int, kd_from: float, seed: int) -> float:
+    rng = np.random.default_rng(seed)
+    pts = space.low + (space.high - space.low) * rng.random((n, space.dim))
+    targets = space.low + (space.high - space.low) * rng.random((n // 2, space.dim))
+    tree = Tree(space, capacity=n, kd_from=int(min(kd_from, 2**62)))
+    for q in pts[: n // 2]:
+        tree.add(q)
+    t = time.perf_counter()
+    for q, target in zip(pts[n // 2:], targets):
+        tree.nearest(target)
+        tree.add(q)
+    return (time.perf_counter() - t) / (n - n // 2) * 1e6
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dims", type=int, nargs="+", default=[2, 6, 10])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[500, 1000, 2000, 4000, 8000, 16000, 32000])
+    ap.add_argument("--metric", choices=METRICS, default="l1")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--json", metavar="FILE")
+    args = ap.parse_args(argv)
+    if min(args.dims) < 1 or min(args.sizes) < 2 or args.repeats < 1:
+        ap.error("dims must be >= 1, sizes >= 2, repeats >= 1")
+    rows = []
+    print("dims | nodes | linear us | kd us | kd / linear")
+    for d in args.dims:
+        space = JointSpace.torus(d, args.metric)
+        for n in args.sizes:
+            lin = statistics.median(per_round(space, n, float("inf"), s) for s in range(args.repeats))
+            kd = statistics.median(per_round(space, n, 0, s) for s in range(args.repeats))
+            rows.append({"dims": d, "nodes": n, "linear_us": lin, "kd_us": kd, "ratio": kd / lin})
+            print(f"{d} | {n} | {lin:.1f} | {kd:.1f} | {kd / lin:.2f}", flush=True)
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump({"metric": args.metric, "rows": rows}, fh, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,134 @@
+"""Nearest neighbours on the joint space: a linear scan for small trees, a periodic KD-tree past a crossover.
+
+A linear scan over a numpy array costs one pass per query and nothing per
+insertion; it wins for the few hundred nodes most queries grow. Past
+``kd_from_dim(dim)`` nodes (narrow passages, RRT*, long runs) a KD-tree over all but
+the newest nodes answers in about log n: scipy's ``cKDTree`` with
+``boxsize`` makes every continuous joint periodic (period 2 pi), so its
+distances are exactly the space's wrapped ones (euclidean or L1); a bounded
+joint gets a period longer than twice its span, so nothing wraps. The
+newest nodes (at most an eighth of the indexed ones) are scanned linearly
+and the KD-tree is rebuilt when they outgrow that, which keeps insertion
+amortised O(log n). ``benchmarks/nn.py`` measures the crossover.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tamp.motion.space import JointSpace
+
+__all__ = ["Neighbours", "kd_from_dim"]
+
+
+def kd_from_dim(dim: int) -> int:
+    """Tree size past which the KD-tree beats the scan (benchmarks/nn.py, uniform nodes): later in more joints."""
+    return 1500 if dim <= 3 else 2500 if dim <= 7 else 12000
+
+TWO_PI = 2.0 * math.pi
+
+try:  # scipy is a dependency; without it every query is a linear scan
+    from scipy.spatial import cKDTree
+except ImportError:  # pragma: no cover
+    cKDTree = None
+
+
+class Neighbours:
+    """Nearest and radius queries over the first ``n`` rows of a growing array, skipping dead rows."""
+
+    def __init__(self, space: JointSpace, kd_from: int | None = None) -> None:
+        self._cont = space.continuous
+        self._all_cont = bool(space.continuous.all())
+        self._any_cont = bool(space.continuous.any())
+        self._l1 = space.l1
+        self._p = 1 if space.l1 else 2
+        self._low = space.low
+        self._box = np.where(space.continuous, TWO_PI, 2.0 * (space.high - space.low) + 1.0)
+        start = kd_from_dim(space.dim) if kd_from is None else kd_from
+        self._kd_from = start if cKDTree is not None else math.inf
+        self._kd = None
+        self._kd_ids: np.ndarray | None = None  # KD row -> node index
+        self._indexed = 0  # nodes 0..indexed-1 are in the KD-tree (unless dead)
+
+    # --- keys for the linear scan -----------------------------------------
+
+    def keys(self, data: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """A monotone function of the distance from q to every row: squared (euclidean) or L1."""
+        d = data - q
+        if self._all_cont:  # |wrap(d)| = pi - ||d| - pi| for d in (-2 pi, 2 pi): no remainder needed
+            np.abs(d, out=d)
+            d -= math.pi
+            np.abs(d, out=d)
+            np.subtract(math.pi, d, out=d)
+        elif self._any_cont:
+            c = self._cont
+            d[:, c] = (d[:, c] + math.pi) % TWO_PI - math.pi
+        return np.abs(d).sum(axis=1) if self._l1 else np.einsum("ij,ij->i", d, d)
+
+    # --- the KD-tree over the older nodes -----------------------------------
+
+    def _embed(self, q: np.ndarray) -> np.ndarray:
+        x = q - self._low
+        if self._any_cont:
+            x = np.where(self._cont, np.mod(x, TWO_PI), x)
+            x = np.where(x >= self._box, x - self._box, x)  # mod can round up to the period itself
+        return x
+
+    def _refresh(self, data: np.ndarray, n: int, dead: np.ndarray | None) -> None:
+        """Index every node when the unindexed tail outgrows an eighth of the indexed ones."""
+        if n < self._kd_from:
+            return
+        if self._kd is not None and n - self._indexed <= max(256, self._indexed // 8):
+            return
+        ids = np.arange(n) if dead is None else np.flatnonzero(~dead[:n])
+        self._kd = cKDTree(self._embed(data[ids]), boxsize=self._box, balanced_tree=False, compact_nodes=False)
+        self._kd_ids, self._indexed = ids, n
+
+    def invalidate(self) -> None:
+        """Nodes died: rebuild from the live ones at the next query."""
+        self._kd, self._indexed = None, 0
+
+    def nearest(self, data: np.ndarray, n: int, dead: np.ndarray | None, q: np.ndarray) -> int:
+        self._refresh(data, n, dead)
+        if self._kd is None:
+            keys = self.keys(data[:n], q)
+            if dead is not None:
+                keys[dead[:n]] = np.inf
+            return int(keys.argmin())
+        dist, row = self._kd.query(self._embed(q), p=self._p)
+        best, best_key = int(self._kd_ids[row]), (dist if self._l1 else dist * dist)
+        lo = self._indexed
+        if lo < n:
+            keys = self.keys(data[lo:n], q)
+            if dead is not None:
+                keys[dead[lo:n]] = np.inf
+            j = int(keys.argmin())
+            if keys[j] < best_key:
+                best = lo + j
+        return best
+
+    def near(self, data: np.ndarray, n: int, dead: np.ndarray | None, q: np.ndarray, radius: float) -> np.ndarray:
+        """Live nodes within radius of q, nearest first (ties by index)."""
+        self._refresh(data, n, dead)
+        bound = radius if self._l1 else radius * radius
+        if self._kd is None:
+            keys = self.keys(data[:n], q)
+            if dead is not None:
+                keys[dead[:n]] = np.inf
+            idx = np.flatnonzero(keys <= bound)
+            return idx[np.argsort(keys[idx], kind="stable")]
+        rows = self._kd.query_ball_point(self._embed(q), radius * (1 + 1e-12), p=self._p)
+        idx = self._kd_ids[np.asarray(rows, dtype=np.int64)]
+        lo = self._indexed
+        if lo < n:
+            tail = lo + np.arange(n - lo)
+            if dead is not None:
+                tail = tail[~dead[lo:n]]
+            idx = np.concatenate((idx, tail))
+        keys = self.keys(data[idx], q)
+        keep = keys <= bound
+        idx, keys = idx[keep], keys[keep]
+        order = np.lexsort((idx, keys))
+        return idx[order]
