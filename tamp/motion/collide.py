@@ -31,7 +31,7 @@ from tamp.motion.shapes import Box, Contact
 __all__ = ["Collider", "Part", "Fixed"]
 
 _Z = 1.0  # thickness of every FCL box; all sit at z = 0, so z always overlaps
-_SCALAR_ROWS = 2  # batches this small are cheaper one row at a time
+_BATCH_COST = 240.0  # a batched call costs about as much as this many single pair tests (measured)
 
 
 @dataclass(frozen=True)
@@ -134,6 +134,9 @@ class Collider:
                            if self_collision and parts[b].frame - parts[a].frame >= 2]
         self._compile_scalar()
         self._compile_batch()
+        # Below this many rows, one at a time is cheaper than a batch (benchmarks: about 12 rows at
+        # 2 links and 7 pairs, 2-3 rows at 6-10 links and ~100 pairs).
+        self._scalar_rows = int(min(12, max(2, _BATCH_COST / max(1, self._q))))
         self._fcl_parts = [_fcl_box(p.hx, p.hy) for p in parts]
         self._fcl_fixed = []
         for fx in self.fixed:
@@ -219,6 +222,8 @@ class Collider:
                     grow[box, q + k] += 1.0
         self._room, self._room_grow, self._q, self._b = room, grow, q, b
         self._kin, self._rot, self._pa, self._pb = kin, np.ascontiguousarray(kin[:, 2 * b:]), pa, pb
+        self._gap_rot = np.concatenate((self._gap, self._rot), axis=1)  # both products in one
+        self._cumulate = np.triu(np.ones((n, n)))
         self._half_x, self._half_y = half_x, half_y
 
     # --- one configuration -----------------------------------------------
@@ -317,12 +322,12 @@ class Collider:
     def _cs(self, qs: np.ndarray) -> np.ndarray:
         """(cos, sin) of the cumulative joint angles, and a 1, per row."""
         k, n = qs.shape
-        cs = np.empty((k, 2 * n + 1))
-        th = np.cumsum(qs, axis=1)
-        th += self.arm.base[2]
+        cs = np.ones((k, 2 * n + 1))
+        th = qs @ self._cumulate  # a product is cheaper than cumsum along a short axis
+        if self.arm.base[2]:
+            th += self.arm.base[2]
         np.cos(th, out=cs[:, :n])
         np.sin(th, out=cs[:, n:2 * n])
-        cs[:, 2 * n] = 1.0
         return cs
 
     def part_poses(self, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -342,16 +347,17 @@ class Collider:
         q, b = self._q, self._b
         if not q:
             return hit
-        cs = self._cs(qs)
-        gap = cs @ self._gap
-        rot = cs @ self._rot  # cos, sin of every box
+        both = self._cs(qs) @ self._gap_rot
+        gap, rot = both[:, :2 * q], both[:, 2 * q:]  # center offsets of every pair; cos, sin of every box
         room = np.abs(rot) @ self._room
+        room += EPS
         if grow is not None:
             room += grow @ self._room_grow
-        agap = np.abs(gap)
-        r, e = np.nonzero((agap[:, :q] <= room[:, :q] + EPS) & (agap[:, q:] <= room[:, q:] + EPS))
-        if not r.size:
+        over = np.abs(gap) <= room
+        over = over[:, :q] & over[:, q:]
+        if not over.any():
             return hit
+        r, e = np.nonzero(over)
         i, o = self._pa[e], self._pb[e]
         hx_i, hy_i, hx_o, hy_o = self._half_x[i], self._half_y[i], self._half_x[o], self._half_y[o]
         if grow is not None:
@@ -367,7 +373,7 @@ class Collider:
     def first_invalid(self, qs: np.ndarray) -> int:
         """Index of the first colliding row of qs, or -1 if all are free."""
         qs = np.asarray(qs, dtype=float)
-        if len(qs) <= _SCALAR_ROWS:
+        if len(qs) <= self._scalar_rows:
             for i, q in enumerate(qs.tolist()):
                 if not self._free(q):
                     return i

@@ -136,6 +136,8 @@ class SpaceInfo:
 
         Returns (new configuration, target reached, motion valid).
         """
+        if self._periodic:
+            return self._extend_floats(a, target, step)
         a = np.asarray(a, dtype=float)
         d = self.space.difference(a, target)
         norm = self.space.norm(d)
@@ -145,6 +147,52 @@ class SpaceInfo:
             d = d * (step / norm)
             b, reached = self.space.wrap(a + d), False
         return b, reached, self._motion_ok(a, d, b, self._steps(d))
+
+    def _extend_floats(self, a: np.ndarray, target: np.ndarray, step: float) -> tuple[np.ndarray, bool, bool]:
+        """``extend`` on a torus with a periodic checker, in plain floats up to the batched check.
+
+        A planner calls this once per tree step, so its numpy calls on
+        vectors of a few joints (each a microsecond or more) were most of
+        an iteration's cost.
+        """
+        pi, two_pi = math.pi, 2.0 * math.pi
+        al = a.tolist()
+        d = [(y - x + pi) % two_pi - pi for x, y in zip(al, target.tolist())]
+        norm = sum(map(abs, d)) if self.space.l1 else math.sqrt(sum(v * v for v in d))
+        if norm <= step:
+            b, reached = target.tolist(), True
+        else:
+            f = step / norm
+            d = [v * f for v in d]
+            b, reached = [(x + v + pi) % two_pi - pi for x, v in zip(al, d)], False
+        n = max(1, math.ceil(max(map(abs, d)) / self.resolution - 1e-9))
+        ok = self._motion_ok_floats(al, d, b, n)
+        return np.array(b), reached, ok
+
+    def _motion_ok_floats(self, a: list[float], d: list[float], b: list[float], n: int) -> bool:
+        """``_motion_ok`` with the end and probes checked from plain floats."""
+        self.checks += 1
+        is_valid = self.checker.is_valid
+        if not is_valid(b):
+            return False
+        for num in _PROBES:
+            i = (num * n) // _PROBE_DEN
+            if 0 < i < n:
+                self.checks += 1
+                f = i / n
+                if not is_valid([x + v * f for x, v in zip(a, d)]):
+                    return False
+        if n <= 1:
+            return True
+        a_, d_ = np.array(a), np.array(d)
+        for lo in range(1, n, _CHUNK):
+            hi = min(n, lo + _CHUNK)
+            bad = self._first_invalid(a_ + (np.arange(lo, hi, dtype=float) * (1.0 / n))[:, None] * d_)
+            if bad >= 0:
+                self.checks += bad + 1
+                return False
+            self.checks += hi - lo
+        return True
 
     def _motion_ok(self, a: np.ndarray, d: np.ndarray, b: np.ndarray, n: int) -> bool:
         """The coarse check of a -> b = a + d in n segments: end, probes, then batches."""

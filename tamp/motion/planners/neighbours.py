@@ -43,6 +43,8 @@ class Neighbours:
         self._all_cont = bool(space.continuous.all())
         self._any_cont = bool(space.continuous.any())
         self._l1 = space.l1
+        self._ones = np.ones(space.dim)
+        self._dim_pi = space.dim * math.pi
         self._p = 1 if space.l1 else 2
         self._low = space.low
         self._box = np.where(space.continuous, TWO_PI, 2.0 * (space.high - space.low) + 1.0)
@@ -55,17 +57,27 @@ class Neighbours:
     # --- keys for the linear scan -----------------------------------------
 
     def keys(self, data: np.ndarray, q: np.ndarray) -> np.ndarray:
-        """A monotone function of the distance from q to every row: squared (euclidean) or L1."""
+        """The L1 distance, or the squared euclidean one, from q to every row.
+
+        Continuous joints: |wrap(d)| = pi - ||d| - pi| for d in (-2 pi, 2 pi),
+        no remainder needed; sums over joints as a product with ones (much
+        faster than a reduction along the short axis).
+        """
         d = data - q
-        if self._all_cont:  # |wrap(d)| = pi - ||d| - pi| for d in (-2 pi, 2 pi): no remainder needed
+        if self._all_cont:
             np.abs(d, out=d)
             d -= math.pi
             np.abs(d, out=d)
+            if self._l1:
+                return self._dim_pi - d @ self._ones
             np.subtract(math.pi, d, out=d)
         elif self._any_cont:
             c = self._cont
             d[:, c] = (d[:, c] + math.pi) % TWO_PI - math.pi
-        return np.abs(d).sum(axis=1) if self._l1 else np.einsum("ij,ij->i", d, d)
+        if self._l1:
+            np.abs(d, out=d)
+            return d @ self._ones
+        return np.einsum("ij,ij->i", d, d)
 
     # --- the KD-tree over the older nodes -----------------------------------
 
