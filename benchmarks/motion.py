@@ -243,15 +243,22 @@ def summarize(records: list[Record]) -> list[dict]:
     return rows
 
 
-def ratios(rows: list[dict]) -> dict[str, dict[str, float]]:
-    """Per scene: tamp planner's median time / its OMPL counterpart's, both from this run."""
+def ratios(rows: list[dict]) -> dict[str, dict[str, dict]]:
+    """Per scene: tamp planner's median time / its OMPL counterpart's, both from this run.
+
+    A ratio only means something when at least half the runs of both solved
+    (else both medians are the budget): ``meaningful`` says so.
+    """
     by = {(r["scene"], r["library"], r["planner"]): r for r in rows}
-    out: dict[str, dict[str, float]] = {}
+    out: dict[str, dict[str, dict]] = {}
     for scene in dict.fromkeys(r["scene"] for r in rows):
         for ours, theirs in OURS_VS_OMPL.items():
             a, b = by.get((scene, "tamp", ours)), by.get((scene, "ompl", theirs))
             if a and b and b["median_time_s"]:
-                out.setdefault(scene, {})[f"{ours}/{theirs}"] = a["median_time_s"] / b["median_time_s"]
+                out.setdefault(scene, {})[f"{ours}/{theirs}"] = {
+                    "ratio": a["median_time_s"] / b["median_time_s"],
+                    "solved": f"{a['solved']}/{a['runs']} vs {b['solved']}/{b['runs']}",
+                    "meaningful": 2 * a["solved"] >= a["runs"] or 2 * b["solved"] >= b["runs"]}
     return out
 
 
@@ -274,7 +281,10 @@ def print_report(rows: list[dict], ratio: dict, costs: dict, metric: str) -> Non
               f"{c['is_valid_free_us']:.2f}, uniform {c['is_valid_uniform_us']:.2f}, in check_motion "
               f"{c['check_motion_us']:.2f}, in free check_motion {f(c['check_motion_free_us'])}")
     for scene, rs in ratio.items():
-        print(f"{scene}: tamp / OMPL median time " + ", ".join(f"{k} {v:.2f}" for k, v in rs.items()))
+        print(f"{scene}: tamp / OMPL median time " + ", ".join(
+            f"{k} {v['ratio']:.2f}" + (f" (solved {v['solved']})" if v["meaningful"] else
+                                      f" (both mostly unsolved, {v['solved']}: not a ratio)")
+            for k, v in rs.items()))
 
 
 def positive(kind: type):
