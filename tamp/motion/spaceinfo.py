@@ -8,22 +8,41 @@ Every configuration handed to the checker is counted in ``checks``.
 from __future__ import annotations
 
 import math
-from typing import Protocol
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
 from tamp.errors import InputError
 from tamp.motion.space import JointSpace
 
-__all__ = ["Checker", "SpaceInfo", "DEFAULT_RESOLUTION"]
+__all__ = ["Checker", "BatchChecker", "CertifyingChecker", "SpaceInfo", "DEFAULT_RESOLUTION"]
 
 DEFAULT_RESOLUTION = 0.02  # rad, max-norm over joints between checked configurations
 _CHUNK = 64  # batched checks stop at the first chunk holding a collision
 _PROBES, _PROBE_DEN = (2,), 4  # the middle: it catches almost all the motions that the end does not
 
 
+_CERT_FLOOR = 1e-7  # rad: an interval this short (per joint) that still cannot be proven free is refused
+
+
 class Checker(Protocol):
+    """All a planner needs: is one configuration collision-free."""
+
     def is_valid(self, q: np.ndarray) -> bool: ...
+
+
+@runtime_checkable
+class BatchChecker(Checker, Protocol):
+    """A checker that checks rows of configurations at once."""
+
+    def first_invalid(self, qs: np.ndarray) -> int: ...
+
+
+@runtime_checkable
+class CertifyingChecker(BatchChecker, Protocol):
+    """A checker that proves boxes of configurations free (``spacing``: one number, per row, or rows x joints)."""
+
+    def uncertified(self, qs: np.ndarray, spacing: float | np.ndarray) -> np.ndarray: ...
 
 
 class SpaceInfo:
@@ -36,9 +55,8 @@ class SpaceInfo:
         self.checker = checker
         self.resolution = float(resolution)
         self.checks = 0
-        batch = getattr(checker, "first_invalid", None)
-        self._first_invalid = batch if batch is not None else self._first_invalid_loop
-        self._uncertified = getattr(checker, "uncertified", None)
+        self._first_invalid = checker.first_invalid if isinstance(checker, BatchChecker) else self._first_invalid_loop
+        self._uncertified = checker.uncertified if isinstance(checker, CertifyingChecker) else None
         # A checker that only uses angles through cos/sin needs no wrapping of interpolated rows.
         self._periodic = bool(getattr(checker, "periodic", False)) and not bool(np.any(~space.continuous))
 
@@ -118,15 +136,63 @@ class SpaceInfo:
 
         Returns (new configuration, target reached, motion valid).
         """
+        if self._periodic:
+            return self._extend_floats(a, target, step)
         a = np.asarray(a, dtype=float)
         d = self.space.difference(a, target)
-        norm = math.sqrt(float(np.dot(d, d)))
+        norm = self.space.norm(d)
         if norm <= step:
             b, reached = np.array(target, dtype=float), True
         else:
             d = d * (step / norm)
             b, reached = self.space.wrap(a + d), False
         return b, reached, self._motion_ok(a, d, b, self._steps(d))
+
+    def _extend_floats(self, a: np.ndarray, target: np.ndarray, step: float) -> tuple[np.ndarray, bool, bool]:
+        """``extend`` on a torus with a periodic checker, in plain floats up to the batched check.
+
+        A planner calls this once per tree step, so its numpy calls on
+        vectors of a few joints (each a microsecond or more) were most of
+        an iteration's cost.
+        """
+        pi, two_pi = math.pi, 2.0 * math.pi
+        al = a.tolist()
+        d = [(y - x + pi) % two_pi - pi for x, y in zip(al, target.tolist())]
+        norm = sum(map(abs, d)) if self.space.l1 else math.sqrt(sum(v * v for v in d))
+        if norm <= step:
+            b, reached = target.tolist(), True
+        else:
+            f = step / norm
+            d = [v * f for v in d]
+            b, reached = [(x + v + pi) % two_pi - pi for x, v in zip(al, d)], False
+        n = max(1, math.ceil(max(map(abs, d)) / self.resolution - 1e-9))
+        ok = self._motion_ok_floats(al, d, b, n)
+        return np.array(b), reached, ok
+
+    def _motion_ok_floats(self, a: list[float], d: list[float], b: list[float], n: int) -> bool:
+        """``_motion_ok`` with the end and probes checked from plain floats."""
+        self.checks += 1
+        is_valid = self.checker.is_valid
+        if not is_valid(b):
+            return False
+        for num in _PROBES:
+            i = (num * n) // _PROBE_DEN
+            if 0 < i < n:
+                self.checks += 1
+                f = i / n
+                if not is_valid([x + v * f for x, v in zip(a, d)]):
+                    return False
+        if n <= 1:
+            return True
+        a_, d_ = np.array(a), np.array(d)
+        for lo in range(1, n, _CHUNK):
+            hi = min(n, lo + _CHUNK)
+            bad = self._first_invalid(a_ + (np.arange(lo, hi, dtype=float) * (1.0 / n))[:, None] * d_)
+            if bad >= 0:
+                self.checks += bad + 1
+                return False
+            self.checks += hi - lo
+        return True
 
     def _motion_ok(self, a: np.ndarray, d: np.ndarray, b: np.ndarray, n: int) -> bool:
         """The coarse check of a -> b = a + d in n segments: end, probes, then batches."""
@@ -191,6 +257,72 @@ class SpaceInfo:
     def _along(self, starts: np.ndarray, diffs: np.ndarray, seg: np.ndarray, t: np.ndarray) -> np.ndarray:
         rows = starts[seg] + t[:, None] * diffs[seg]
         return rows if self._periodic else self.space.wrap(rows)
+
+    # --- certification: whole segments, not sample points ---------------------
+
+    @property
+    def certifies(self) -> bool:
+        """Whether ``certify_*`` prove whole segments free (else they check at resolution / 4)."""
+        return self._uncertified is not None
+
+    def certify_motion(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """Every configuration of the straight motion a -> b is collision-free (proven, see ``certify_path``)."""
+        a = np.asarray(a, dtype=float)
+        return self._certified(a[None, :], self.space.difference(a, b)[None, :]) < 0
+
+    def certify_path(self, path: np.ndarray) -> int:
+        """Index of the first segment of path not proven collision-free, or -1.
+
+        Each segment is cut into intervals of at most ``resolution`` per
+        joint. An interval with center q and per-joint half-widths h is
+        proven free when every part, grown by how far joint changes h can
+        move it (the checker's levers), overlaps nothing; intervals that are
+        not are checked exactly at their center (a collision fails the
+        segment) and halved, down to ``_CERT_FLOOR`` rad, below which the
+        segment is refused. A checker that cannot certify gets a sampled
+        check at resolution / 4 instead.
+        """
+        path = np.asarray(path, dtype=float)
+        if len(path) < 2:
+            return -1
+        if not self.certifies:
+            return self.check_path(path, self.resolution / 4)
+        return self._certified(path[:-1], self.space.difference(path[:-1], path[1:]))
+
+    def _certified(self, starts: np.ndarray, diffs: np.ndarray) -> int:
+        """First of the motions starts[i] -> starts[i] + diffs[i] not proven free, or -1."""
+        if not self.certifies:
+            for i, (a, d) in enumerate(zip(starts, diffs)):
+                if not self.check_motion(a, a + d, self.resolution / 4):
+                    return i
+            return -1
+        span = np.abs(diffs).max(axis=1)
+        n0 = np.maximum(1, np.ceil(span / self.resolution - 1e-9)).astype(np.int64)
+        seg = np.repeat(np.arange(len(starts)), n0)
+        k = np.arange(seg.size) - np.concatenate(([0], np.cumsum(n0)[:-1]))[seg]
+        half = 0.5 / n0[seg]
+        tc = (2 * k + 1) * half  # interval centers; [tc - half, tc + half] tile [0, 1]
+        first_bad = len(starts)
+        while seg.size:
+            rows = self._along(starts, diffs, seg, tc)
+            self.checks += seg.size
+            unproven = self._uncertified(rows, 2.0 * half[:, None] * np.abs(diffs[seg]))
+            seg, tc, half, rows = seg[unproven], tc[unproven], half[unproven], rows[unproven]
+            if not seg.size:
+                break
+            order = np.lexsort((tc, seg))  # along the path, so a collision found is the first one
+            seg, tc, half, rows = seg[order], tc[order], half[order], rows[order]
+            self.checks += seg.size
+            bad = self._first_invalid(rows)
+            floor = half * span[seg] <= _CERT_FLOOR
+            if bad >= 0:
+                first_bad = min(first_bad, int(seg[bad]))
+            if floor.any():
+                first_bad = min(first_bad, int(seg[floor].min()))
+            keep = seg < first_bad
+            seg, tc, half = seg[keep], tc[keep], half[keep] * 0.5
+            seg, tc, half = np.repeat(seg, 2), np.stack((tc - half, tc + half), axis=1).ravel(), np.repeat(half, 2)
+        return -1 if first_bad == len(starts) else first_bad
 
     def check_path(self, path: np.ndarray, resolution: float | None = None) -> int:
         """Index of the first segment of path that fails at resolution, or -1.
