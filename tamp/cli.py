@@ -110,6 +110,19 @@ def build_parser() -> argparse.ArgumentParser:
     val.add_argument("problem", metavar="PROBLEM", nargs="?", help="problem file (YAML)")
     _max_bindings(val)
 
+    ex = sub.add_parser("explain", help="say why a problem has no plan, and what would give it one", parents=[common],
+                        description="Explain PROBLEM: for each goal fact whether it is reachable and why not; the "
+                                    "smallest sets of safety constraints whose removal gives a plan (with where "
+                                    "that plan breaks them), else the goal facts to drop; dead ends. For a "
+                                    "solvable problem: what pruned the graph, actions that never apply, and with a "
+                                    "scene the geometric failures of refinement by cause.",
+                        epilog="exit codes: 0 explained, 2 bad input or a limit was hit.")
+    _files(ex)
+    ex.add_argument("--json", action="store_true", help="print the explanation as one JSON object")
+    ex.add_argument("--max-lift", type=_positive, default=None, metavar="N",
+                    help="try sets of up to N constraints or goal facts taken away together (default 2)")
+    _max_states(ex)
+
     gr = sub.add_parser("graph", help="export the reachable safe state graph", parents=[common],
                         description="Write the state graph: nodes are safe reachable states (label, init, goal), "
                                     "edges are grounded actions (action, cost).",
@@ -230,6 +243,8 @@ def _run_scene(args, domain, problem, scene) -> int:
             print(f"Checked independently: {v.message}")
         else:
             print("\n".join(report.failure_lines(ref)))
+            if ref.status in (Status.UNSOLVABLE, Status.INFEASIBLE):
+                print(_explain_hint(domain, problem))
     if ref.status is Status.INTERRUPTED:
         return 130
     if ref.status is Status.TIME_BUDGET:
@@ -310,8 +325,16 @@ def _print_solution(dname: str, pname: str, sol: TaskSolution) -> None:
     _print_graph_line(dname, pname, sol.graph)
     if not sol:
         print(f"No plan: {sol.result.reason}.")
+        print(_explain_hint(sol.graph.task.domain, sol.graph.task.problem))
         return
     _print_plan(sol)
+
+
+def _explain_hint(domain, problem) -> str:
+    import shlex
+
+    return (f"Run 'tamp explain {shlex.quote(domain.file)} {shlex.quote(problem.file)}' to see why and what would "
+            "give a plan.")
 
 
 def _print_plan(sol: TaskSolution) -> None:
@@ -351,6 +374,18 @@ def _cmd_validate(args) -> int:
     return 0
 
 
+def _cmd_explain(args) -> int:
+    from tamp.explain import DEFAULT_MAX_LIFT, explain, explanation_lines
+
+    domain, problem, scene = _load(args)
+    ex = explain(domain, problem, scene, args.max_lift or DEFAULT_MAX_LIFT, args.max_states)
+    if args.json:
+        print(json.dumps(ex.to_json(), indent=1))
+    else:
+        print("\n".join(explanation_lines(ex, domain.name, problem.name)))
+    return 0
+
+
 def _cmd_graph(args) -> int:
     from tamp.task.graph import build_graph
     from tamp.task.ground import ground
@@ -387,7 +422,8 @@ class _Formatter(logging.Formatter):
         return f"tamp: {record.levelname.lower()}: {where}{record.getMessage()}"
 
 
-COMMANDS = {"run": _cmd_run, "check": _cmd_check, "validate": _cmd_validate, "graph": _cmd_graph}
+COMMANDS = {"run": _cmd_run, "check": _cmd_check, "explain": _cmd_explain, "validate": _cmd_validate,
+            "graph": _cmd_graph}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -161,3 +161,21 @@ def validate(domain: Domain, problem: Problem, plan: list[PlanStep], claimed_cos
     if claimed_cost is not None and abs(claimed_cost - result.cost) > 1e-9:
         return fail(f"the plan costs {result.cost:g}, not the claimed {claimed_cost:g}")
     return result
+
+
+def witness(domain: Domain, problem: Problem, formula: E.Expr, state: tuple[frozenset, dict]) -> dict | None:
+    """For ``exists ?a ?b ...: body`` true in a state, the first binding that makes it true (for messages)."""
+    it = _Interp(domain, problem)
+    env: dict = {}
+    while isinstance(formula, E.Quantified) and formula.kind == "exists":
+        names = [v.name for v in formula.variables]
+        doms = [it.domain_of(v.type, env) for v in formula.variables]
+        for combo in product(*doms):
+            trial = {**env, **dict(zip(names, combo))}
+            if it.holds(formula.body, state, trial):
+                env = trial
+                break
+        else:
+            return None
+        formula = formula.body
+    return env or None
