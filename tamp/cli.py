@@ -23,6 +23,7 @@ from tamp.task.ground import DEFAULT_MAX_BINDINGS
 from tamp.task.heuristics import HEURISTICS
 from tamp.task.search import SEARCHES
 from tamp.motion.planners import PLANNERS as PLANNER_NAMES
+from tamp.refine.records import json_number
 from tamp.task.solve import TaskSolution, ValidationFailed, solve_task
 
 
@@ -291,8 +292,8 @@ def _solution_json(dname: str, pname: str, sol: TaskSolution, args) -> dict:
         "problem": pname,
         "search": sol.result.search,
         "heuristic": sol.result.heuristic,
-        "plan": [{"action": s.action, "args": list(s.args), "cost": _num(s.cost)} for s in sol.steps],
-        "cost": _num(sol.cost) if sol else None,
+        "plan": [{"action": s.action, "args": list(s.args), "cost": json_number(s.cost)} for s in sol.steps],
+        "cost": json_number(sol.cost) if sol else None,
         "states": sg.num_states,
         "edges": sg.num_edges,
         "goal_states": len(sg.goals),
@@ -307,10 +308,6 @@ def _solution_json(dname: str, pname: str, sol: TaskSolution, args) -> dict:
 
 def _count(n: int, noun: str) -> str:
     return f"{n:,} {noun}{'' if n == 1 else 's'}"
-
-
-def _num(x: float) -> int | float:
-    return int(x) if float(x).is_integer() else x
 
 
 def _print_graph_line(dname: str, pname: str, sg) -> None:

@@ -21,6 +21,7 @@ import numpy as np
 
 from tamp.lang import expr as E
 from tamp.lang.model import Domain, Problem
+from tamp.refine.records import json_number
 from tamp.task.ground import fmt_atom
 from tamp.task.graph import DEFAULT_MAX_STATES
 from tamp.task.solve import TaskPlanner, TaskSolution
@@ -68,20 +69,16 @@ class Explanation:
 
     def to_json(self) -> dict[str, Any]:
         def rel(r: Relaxation) -> dict:
-            return {"removed": list(r.removed), "cost": _num(r.cost), "steps": r.steps, "plan": r.plan,
+            return {"removed": list(r.removed), "cost": json_number(r.cost), "steps": r.steps, "plan": r.plan,
                     "violation": r.violation}
 
-        return {"solvable": self.solvable, "cost": _num(self.cost), "states": self.states, "edges": self.edges,
+        return {"solvable": self.solvable, "cost": None if self.cost is None else json_number(self.cost), "states": self.states, "edges": self.edges,
                 "init_violations": self.init_violations,
                 "goal_facts": [{"fact": g.text, "reachable": g.reachable, "why": g.why} for g in self.goal_facts],
                 "constraint_sets": [rel(r) for r in self.constraint_sets],
                 "goal_sets": [rel(r) for r in self.goal_sets], "bound": self.bound, "bound_hit": self.bound_hit,
                 "dead_ends": self.dead_ends, "dead_end_examples": self.dead_end_examples,
                 "pruned": self.pruned, "never_applicable": self.never_applicable, "geometry": self.geometry}
-
-
-def _num(x: float | None) -> int | float | None:
-    return None if x is None else int(x) if float(x).is_integer() else float(x)
 
 
 def _conjuncts(goal: E.Expr) -> list[E.Expr]:

@@ -21,6 +21,7 @@ import numpy as np
 from tamp.errors import InputError
 from tamp.motion import Budget, MotionQuery, World, make_planner, space_info
 from tamp.outcome import Status
+from tamp.refine.check import CheckReport
 from tamp.refine.geo import Geometry, GeoState
 from tamp.refine.model import PlannerSettings, Scene
 from tamp.refine.records import Attempt, MotionRecord, StepFailure
@@ -46,7 +47,7 @@ class Refinement:
     cached: int = 0  # motion requests answered from the cache
     seconds: float = 0.0
     reason: str = ""
-    trajectory_checked: object = None  # the independent checker's report, set by the caller
+    trajectory_checked: "CheckReport | None" = None  # the independent checker's report, set by the caller
 
     def __bool__(self) -> bool:
         return bool(self.status)

@@ -90,7 +90,7 @@ class Attempt:
     seconds: float = 0.0  # refining this plan (not in the JSON: solution files carry no timings)
 
     def to_json(self) -> dict[str, Any]:
-        out: dict[str, Any] = {"attempt": self.index, "plan": self.plan, "cost": _num(self.cost),
+        out: dict[str, Any] = {"attempt": self.index, "plan": self.plan, "cost": json_number(self.cost),
                                "reused_steps": self.reused_steps, "refined": self.failure is None,
                                "motions": self.motions, "nodes": self.nodes}
         if self.failure is not None:
@@ -100,5 +100,6 @@ class Attempt:
         return out
 
 
-def _num(x: float) -> int | float:
+def json_number(x: float) -> int | float:
+    """Whole numbers as ints, so that costs read as they were written."""
     return int(x) if float(x).is_integer() else float(x)

@@ -7,7 +7,7 @@ from typing import Any
 from tamp.lang.model import Domain, Problem
 from tamp.refine.loop import Refinement
 from tamp.refine.model import Scene
-from tamp.refine.records import FORMAT, _num
+from tamp.refine.records import FORMAT, json_number
 
 
 def solution_json(domain: Domain, problem: Problem, scene: Scene, ref: Refinement,
@@ -20,9 +20,9 @@ def solution_json(domain: Domain, problem: Problem, scene: Scene, ref: Refinemen
         "status": ref.status.value,
         "domain": domain.name,
         "problem": problem.name,
-        "plan": [{"action": st.action, "args": list(st.args), "cost": _num(st.cost)} for st in sol.steps]
+        "plan": [{"action": st.action, "args": list(st.args), "cost": json_number(st.cost)} for st in sol.steps]
         if sol else [],
-        "cost": _num(sol.cost) if sol else None,
+        "cost": json_number(sol.cost) if sol else None,
         "planner": {"name": s.name, "params": dict(s.params), "iterations": s.iterations, "seconds": s.seconds,
                     "time_limit": s.time_limit, "seed": s.seed, "retries": s.retries},
         "resolution": s.resolution,
