@@ -416,6 +416,10 @@ class _DomainReader(_Reader):
         for group in groups:
             names = []
             for item in group:
+                if item.is_map:  # [?a, ?b]: YAML reads '?a' as a mapping key
+                    self.err(f"a parameter in '{key}' of '{action}' must be a name",
+                             "inside [...] YAML reads '?a' as a key: write the names without '?' ([a, b])", item.loc)
+                    continue
                 n = self.name(item, f"a parameter in '{key}' of '{action}'")
                 n = n[1:] if n and n.startswith("?") else n
                 if n is None:

@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 import json
-
-import networkx as nx
+from typing import TYPE_CHECKING
 
 from tamp.task.graph import StateGraph
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 
 def export_graph(sg: StateGraph) -> nx.MultiDiGraph:
     """A plain copy without the search sink, with readable labels."""
+    import networkx as nx  # imported when used: solving large graphs never needs it
+
     g = nx.MultiDiGraph(name=f"{sg.task.domain.name}/{sg.task.problem.name}")
     goals = set(sg.goals)
     for n in range(sg.num_states):
@@ -53,10 +57,14 @@ def to_dot(sg: StateGraph) -> str:
 
 
 def to_graphml(sg: StateGraph) -> str:
+    import networkx as nx
+
     return "\n".join(nx.generate_graphml(export_graph(sg))) + "\n"
 
 
 def to_json(sg: StateGraph) -> str:
+    import networkx as nx
+
     data = nx.node_link_data(export_graph(sg), edges="edges")
     return json.dumps(data, indent=1) + "\n"
 

@@ -23,8 +23,8 @@ from __future__ import annotations
 import logging
 import time
 from collections import Counter
+from typing import TYPE_CHECKING
 
-import networkx as nx
 import numpy as np
 
 from tamp.errors import InputError, LimitExceeded, Location
@@ -32,6 +32,9 @@ from tamp.task import vec as V
 from tamp.task.ground import GroundAction, Task, fmt_atom
 from tamp.task.store import StateStore
 from tamp.task.successors import SuccessorGenerator, ranges
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 log = logging.getLogger(__name__)
 
@@ -204,6 +207,8 @@ class StateGraph:
         """The networkx view of what is built, with the goal sink; rebuilt only after the graph grew."""
         stamp = (self.num_states, self.num_edges)
         if self._nx is None or self._nx[0] != stamp:
+            import networkx as nx  # imported when used: solving large graphs never needs it
+
             g = nx.MultiDiGraph()
             g.add_nodes_from(range(self.num_states))
             add_edge = g.add_edge  # a direct loop is about twice as fast as add_edges_from

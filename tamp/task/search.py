@@ -20,8 +20,6 @@ import time
 from collections.abc import Callable, Collection
 from dataclasses import dataclass, field
 
-import networkx as nx
-
 from tamp.errors import InputError
 from tamp.outcome import Status
 from tamp.task.compact import best_edge
@@ -105,14 +103,20 @@ def _weight(excluded: Collection[Edge]) -> Callable:
 
 
 def _dijkstra(sg: StateGraph, excluded, heuristic) -> list[int]:
+    import networkx as nx  # imported when used: large graphs are searched without it
+
     return nx.dijkstra_path(sg.graph, 0, GOAL, weight=_weight(excluded))
 
 
 def _astar(sg: StateGraph, excluded, heuristic) -> list[int]:
+    import networkx as nx  # imported when used: large graphs are searched without it
+
     return nx.astar_path(sg.graph, 0, GOAL, heuristic=lambda u, _v: heuristic(u), weight=_weight(excluded))
 
 
 def _bfs(sg: StateGraph, excluded, heuristic) -> list[int]:
+    import networkx as nx  # imported when used: large graphs are searched without it
+
     g = sg.graph
     if excluded:
         g = nx.subgraph_view(g, filter_edge=lambda u, v, k: (u, v, k) not in excluded)
@@ -187,12 +191,14 @@ def search(sg: StateGraph, name: str = "dijkstra", heuristic: str = "hmax",
     h = _heuristic(sg, hname, "node" if networkx else "batch", heuristics)
     try:
         if networkx:
-            path = spec.run(sg, excluded, h)[:-1]  # the last edge goes to the sink
+            import networkx as nx
+
+            try:
+                path = spec.run(sg, excluded, h)[:-1]  # the last edge goes to the sink
+            except nx.NetworkXNoPath:
+                raise NoPlan("every path to a goal state uses an excluded edge") from None
         else:
             path = spec.compact(sg, excluded, h)
-    except nx.NetworkXNoPath:
-        return SearchResult(Status.UNSOLVABLE, [], name, hname, time.perf_counter() - t0,
-                            "every path to a goal state uses an excluded edge")
     except NoPlan as e:
         return SearchResult(Status.UNSOLVABLE, [], name, hname, time.perf_counter() - t0, str(e))
     steps = []
