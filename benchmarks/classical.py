@@ -148,7 +148,11 @@ def _timed(argv: list[str], cwd: Path, timeout: float) -> tuple[int | None, floa
     out_chunks: list[str] = []
     reader = threading.Thread(target=lambda: out_chunks.append(proc.stdout.read()))
     reader.start()
-    _pid, status, usage = os.wait4(proc.pid, 0)
+    try:
+        _pid, status, usage = os.wait4(proc.pid, 0)
+    except BaseException:  # interrupted: take the planner's whole process group down too
+        kill()
+        raise
     seconds = time.perf_counter() - t0
     timer.cancel()
     reader.join()

@@ -5,9 +5,9 @@ state costs its row plus 12 bytes: sorted arrays of 64-bit row hashes and
 the id owning each hash. Lookups are vectorised per batch (sort, then
 ``searchsorted``) and every hash hit is confirmed by comparing the rows, so a
 hash collision can never merge two states: colliding rows go to a small
-exact side table instead. New hashes go to a small sorted level that is
-merged into the large one when it reaches about ``16 sqrt(n)`` hashes, so a
-batch never pays for copying the whole index (the frontier of a breadth-first
+exact side table instead. New hashes go to a small dict that is merged into
+the sorted arrays when it reaches about ``16 sqrt(n)`` hashes, so a batch
+never pays for copying the whole index (the frontier of a breadth-first
 search can be a few hundred states wide for a million states).
 """
 
@@ -46,7 +46,8 @@ class StateStore:
         self.hash_rows = hash_rows
         self._rows = np.zeros((256, width), np.uint64)
         self.n = 0
-        self._levels = [_Level(), _Level()]  # large and small: sorted hashes, owning ids
+        self._big = _Level()  # sorted hashes and owning ids
+        self._recent: dict[int, int] = {}  # hashes added since the last merge into _big
         self._side: dict[bytes, int] = {}  # rows whose hash collides with another row's
 
     @property
@@ -55,7 +56,7 @@ class StateStore:
 
     @property
     def nbytes(self) -> int:
-        return self.n * self.width * 8 + sum(lv.keys.nbytes + lv.owner.nbytes for lv in self._levels)
+        return self.n * self.width * 8 + self._big.keys.nbytes + self._big.owner.nbytes + 100 * len(self._recent)
 
     def insert(self, new: np.ndarray) -> np.ndarray:
         """Ids of ``new``'s rows; unseen rows get the next ids, in order of first appearance."""
@@ -63,26 +64,35 @@ class StateStore:
         if not m:
             return np.zeros(0, np.int64)
         h = self.hash_rows(new)
-        order = np.argsort(h)  # sorted needles make the binary searches cache-friendly
-        found = np.full(m, -1, np.int64)
+        order = np.argsort(h, kind="stable")  # sorted needles make the binary search cache-friendly
         hs = h[order]
-        for level in self._levels:
-            level.find(hs, found)
+        found = np.full(m, -1, np.int64)
+        self._big.find(hs, found)
+        miss = np.flatnonzero(found < 0)
+        if len(miss) and self._recent:
+            recent = self._recent
+            found[miss] = [recent.get(k, -1) for k in hs[miss].tolist()]
+            miss = miss[found[miss] < 0]
+        if len(miss):
+            hm = hs[miss]
+            first = np.ones(len(miss), bool)
+            first[1:] = hm[1:] != hm[:-1]
+            group = np.cumsum(first) - 1
+            rep = order[miss[first]]  # stable sort: the first appearance of each new hash
+            by_appearance = np.argsort(rep, kind="stable")
+            fresh_ids = np.empty(len(rep), np.int64)
+            fresh_ids[by_appearance] = self.n + np.arange(len(rep))
+            self._append(new[rep[by_appearance]])
+            found[miss] = fresh_ids[group]
+            self._recent.update(zip(hm[first].tolist(), fresh_ids.tolist()))
+            if len(self._recent) > max(4096, 16 * int(np.sqrt(len(self._big)))):  # balances the two costs
+                keys = np.fromiter(self._recent.keys(), np.uint64, len(self._recent))
+                ids = np.fromiter(self._recent.values(), np.int64, len(self._recent))
+                srt = np.argsort(keys)
+                self._big.add(keys[srt], ids[srt])
+                self._recent = {}
         ids = np.empty(m, np.int64)
         ids[order] = found
-        miss = np.flatnonzero(ids < 0)
-        if len(miss):
-            ukeys, first, inverse = np.unique(h[miss], return_index=True, return_inverse=True)
-            by_appearance = np.argsort(first, kind="stable")
-            fresh_ids = np.empty(len(ukeys), np.int64)
-            fresh_ids[by_appearance] = self.n + np.arange(len(ukeys))
-            self._append(new[miss[first[by_appearance]]])
-            ids[miss] = fresh_ids[inverse.ravel()]
-            big, small = self._levels
-            small.add(ukeys, fresh_ids)
-            if len(small) > max(4096, 16 * int(np.sqrt(len(big)))):  # balances copying small vs merging
-                big.add(small.keys[:-1], small.owner[:-1])
-                self._levels[1] = _Level()
         # every row must equal the row owning its hash; those that do not collide, and go to the side table
         differs = self._rows[ids] != new
         if not differs.any():  # one check for the whole batch: collisions are (practically) never
