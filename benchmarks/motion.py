@@ -325,11 +325,13 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                     help="re-check every returned path at RES rad with the independent geometry (e.g. 0.001)")
     ap.add_argument("--json", metavar="FILE", help="write every run's record and the summary to FILE")
     args = ap.parse_args(argv)
-    scenes = list(SCENES) if args.scene == ["all"] else args.scene
+    scenes = list(SCENES) if "all" in args.scene else list(dict.fromkeys(args.scene))
     unknown = [s for s in scenes if s not in SCENES]
     if unknown:
         ap.error(f"unknown scene {', '.join(unknown)} (choose from {', '.join(SCENES)}, or all)")
     args.scene = scenes
+    args.planners = list(dict.fromkeys(args.planners))
+    args.ompl_planners = list(dict.fromkeys(args.ompl_planners))
     bad = [p for p in args.planners if p not in PLANNERS]
     if bad:
         ap.error(f"unknown tamp planner {', '.join(bad)} (choose from {', '.join(sorted(PLANNERS))})")

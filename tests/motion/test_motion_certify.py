@@ -103,3 +103,41 @@ def test_certification_without_a_certifying_checker_falls_back_to_fine_checks():
     assert not si.certifies
     assert si.certify_path(np.array([[-2.0, 0.0], [-2.0, 2.0]])) == -1
     assert si.certify_path(np.array([[-1.5, 0.0], [1.5, 0.0]])) == 0  # straight through the disc
+
+
+@pytest.mark.parametrize("scene", ["clutter-6-dense", "clutter-10"])
+def test_batched_rows_agree_with_single_checks_in_clutter(scene):
+    sc = SCENES[scene]()
+    qs = np.random.default_rng(11).uniform(-math.pi, math.pi, (300, sc.links))
+    single = np.array([sc.world.is_valid(q) for q in qs])
+    assert sc.world._collider.invalid_rows(qs).tolist() == (~single).tolist()
+    for lo in range(0, 300, 30):
+        block = single[lo:lo + 30]
+        assert sc.world.first_invalid(qs[lo:lo + 30]) == (int(np.argmin(block)) if not block.all() else -1)
+
+
+def test_per_joint_certificates_are_free():
+    """uncertified(qs, rows x joints): an unmasked row's box of per-joint half-widths is free (audit geometry)."""
+    sc = SCENES["clutter-3"]()
+    rng = np.random.default_rng(5)
+    rows = rng.uniform(-math.pi, math.pi, (400, 3))
+    spacing = rng.uniform(0.0, 0.3, (400, 3))
+    mask = sc.world.uncertified(rows, spacing)
+    assert (~mask).sum() > 20
+    for q, sp in zip(rows[~mask], spacing[~mask]):
+        probes = q + rng.uniform(-0.5, 0.5, (50, 3)) * sp
+        probes[0] = q + 0.5 * sp  # a corner of the box
+        assert not touching_rows(sc.world, probes).any()
+
+
+def test_levers_bound_how_far_parts_move():
+    sc = SCENES["clutter-6"]()
+    col = sc.world._collider
+    rng = np.random.default_rng(2)
+    for _ in range(50):
+        q = rng.uniform(-math.pi, math.pi, 6)
+        dq = rng.uniform(-0.2, 0.2, 6)
+        x0, y0, _, _ = col.part_poses(q[None])
+        x1, y1, _, _ = col.part_poses((q + dq)[None])
+        moved = np.hypot(x1 - x0, y1 - y0)[0]  # centers move no more than any point bound allows
+        assert np.all(moved <= col.sweep(dq[None])[0] + 1e-12)
