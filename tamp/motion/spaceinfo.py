@@ -15,13 +15,14 @@ import numpy as np
 from tamp.errors import InputError
 from tamp.motion.space import JointSpace
 
-__all__ = ["Checker", "BatchChecker", "CertifyingChecker", "SpaceInfo", "DEFAULT_RESOLUTION"]
+__all__ = ["Checker", "BatchChecker", "CertifyingChecker", "SpaceInfo", "DEFAULT_RESOLUTION", "FINE_FACTOR"]
 
 DEFAULT_RESOLUTION = 0.02  # rad, max-norm over joints between checked configurations
 _CHUNK = 64  # batched checks stop at the first chunk holding a collision
 _PROBES, _PROBE_DEN = (2,), 4  # the middle: it catches almost all the motions that the end does not
 
 
+FINE_FACTOR = 4  # without a certifying checker, "certified" means checked at resolution / FINE_FACTOR
 _CERT_FLOOR = 1e-7  # rad: an interval this short (per joint) that still cannot be proven free is refused
 
 
@@ -286,14 +287,14 @@ class SpaceInfo:
         if len(path) < 2:
             return -1
         if not self.certifies:
-            return self.check_path(path, self.resolution / 4)
+            return self.check_path(path, self.resolution / FINE_FACTOR)
         return self._certified(path[:-1], self.space.difference(path[:-1], path[1:]))
 
     def _certified(self, starts: np.ndarray, diffs: np.ndarray) -> int:
         """First of the motions starts[i] -> starts[i] + diffs[i] not proven free, or -1."""
         if not self.certifies:
             for i, (a, d) in enumerate(zip(starts, diffs)):
-                if not self.check_motion(a, a + d, self.resolution / 4):
+                if not self.check_motion(a, a + d, self.resolution / FINE_FACTOR):
                     return i
             return -1
         span = np.abs(diffs).max(axis=1)

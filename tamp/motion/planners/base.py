@@ -19,7 +19,7 @@ import numpy as np
 from tamp.errors import InputError
 from tamp.outcome import Status
 from tamp.motion.smooth import shortcut
-from tamp.motion.spaceinfo import SpaceInfo
+from tamp.motion.spaceinfo import FINE_FACTOR, SpaceInfo
 
 __all__ = [
     "Budget", "Capabilities", "MotionQuery", "MotionResult", "Param", "Planner", "Solution", "Status",
@@ -28,7 +28,6 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-FINE_FACTOR = 4  # without a certifying checker, returned paths are checked at resolution / FINE_FACTOR
 
 
 class Budget:
@@ -110,7 +109,7 @@ class MotionResult:
     smooth_checks: int = 0  # and while shortcutting
     seconds: float = 0.0  # planning, until the planner stopped
     first_seconds: float | None = None  # until the first solution
-    verify_seconds: float = 0.0  # of seconds: re-checking candidate paths at resolution / 4
+    verify_seconds: float = 0.0  # of seconds: certifying candidate paths (SpaceInfo.certify_path)
     smooth_seconds: float = 0.0
     length_raw: float | None = None  # before shortcutting
     length: float | None = None  # after shortcutting
@@ -272,10 +271,6 @@ def biased_sample(si: SpaceInfo, goals: np.ndarray, bias: float, rng: np.random.
     if bias > 0.0 and rng.random() < bias:
         return goals[int(rng.integers(len(goals)))]
     return si.sample(rng)
-
-
-def fine_resolution(si: SpaceInfo) -> float:
-    return si.resolution / FINE_FACTOR
 
 
 class Verifier:
