@@ -330,8 +330,7 @@ def _print_solution(dname: str, pname: str, sol: TaskSolution) -> None:
 def _explain_hint(domain, problem) -> str:
     import shlex
 
-    return (f"Run 'tamp explain {shlex.quote(domain.file)} {shlex.quote(problem.file)}' to see why and what would "
-            "give a plan.")
+    return f"To see why, and what would give a plan: tamp explain {shlex.quote(domain.file)} {shlex.quote(problem.file)}"
 
 
 def _print_plan(sol: TaskSolution) -> None:

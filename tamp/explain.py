@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from tamp.errors import LimitExceeded
 from tamp.lang import expr as E
 from tamp.lang.model import Domain, Problem
 from tamp.refine.records import json_number
@@ -51,6 +52,8 @@ class Relaxation:
 
 @dataclass
 class Explanation:
+    domain: str
+    problem: str
     solvable: bool
     states: int
     edges: int
@@ -63,7 +66,11 @@ class Explanation:
     dead_ends: int = 0
     dead_end_examples: list[str] = field(default_factory=list)
     pruned: dict[str, int] = field(default_factory=dict)
-    never_applicable: list[str] = field(default_factory=list)
+    never_applicable: list[str] = field(default_factory=list)  # the precondition holds in no reachable safe state
+    always_forbidden: dict[str, list[str]] = field(default_factory=dict)  # applies, but every result is forbidden
+    constraints: int = 0  # how many the domain has
+    not_tried: list[str] = field(default_factory=list)  # relaxations whose graph exceeded --max-states
+    refined_cost: float | None = None  # with a scene: the cost of the plan that refined
     init_violations: list[str] = field(default_factory=list)
     geometry: list[str] = field(default_factory=list)  # refinement failures by cause, with the scene entry to change
 
@@ -72,7 +79,10 @@ class Explanation:
             return {"removed": list(r.removed), "cost": json_number(r.cost), "steps": r.steps, "plan": r.plan,
                     "violation": r.violation}
 
-        return {"solvable": self.solvable, "cost": None if self.cost is None else json_number(self.cost), "states": self.states, "edges": self.edges,
+        return {"domain": self.domain, "problem": self.problem, "solvable": self.solvable,
+                "refined_cost": None if self.refined_cost is None else json_number(self.refined_cost),
+                "constraints": self.constraints, "always_forbidden": self.always_forbidden,
+                "not_tried": self.not_tried, "cost": None if self.cost is None else json_number(self.cost), "states": self.states, "edges": self.edges,
                 "init_violations": self.init_violations,
                 "goal_facts": [{"fact": g.text, "reachable": g.reachable, "why": g.why} for g in self.goal_facts],
                 "constraint_sets": [rel(r) for r in self.constraint_sets],
@@ -85,12 +95,71 @@ def _conjuncts(goal: E.Expr) -> list[E.Expr]:
     return list(goal.operands) if isinstance(goal, E.And) else [goal]
 
 
-def _solve(domain: Domain, problem: Problem, max_states: int) -> TaskSolution:
-    return TaskPlanner(domain, problem, max_states=max_states).plan()
+def _solve(domain: Domain, problem: Problem, max_states: int) -> TaskSolution | None:
+    """The relaxed problem's plan; None when its graph would exceed ``max_states`` (that set is not tried)."""
+    try:
+        return TaskPlanner(domain, problem, max_states=max_states).plan()
+    except LimitExceeded:
+        return None
 
 
 def _relaxation(removed: tuple[str, ...], sol: TaskSolution) -> Relaxation:
     return Relaxation(removed, sol.cost, len(sol.steps), [s.label for s in sol.steps])
+
+
+# --- does an action apply, and where does it lead ------------------------------------------
+
+
+@dataclass
+class Applicability:
+    """For one grounded action: in how many reachable safe states (of those tried) its precondition holds,
+    and which constraints forbid where it leads."""
+
+    label: str
+    applies: int = 0
+    forbidden_by: set[str] = field(default_factory=set)
+    example: str = ""  # a state it applies in
+
+
+MAX_STATES_TRIED = 64  # per grounded action
+
+
+def _decode(tp: TaskPlanner, node: int) -> tuple[frozenset, dict]:
+    """A graph state as the validator reads it: fluent and static facts, every value."""
+    sg, task, problem = tp.graph, tp.task, tp.problem
+    fluent = {f[0] for f in task.facts}
+    facts = frozenset(sg.true_facts(node)) | {f for f in problem.init_facts if f[0] not in fluent}
+    values = dict(problem.init_values)
+    values.update({v: int(x) for v, x in zip(task.variables, sg.values(node))})
+    return facts, values
+
+
+def _applicability(tp: TaskPlanner, actions) -> list[Applicability]:
+    """Run each grounded action from reachable states with the independent validator: does it apply, is it safe?"""
+    sg, task = tp.graph, tp.task
+    words = sg.rows[:, :task.words] if sg.num_states else np.zeros((0, task.words), np.uint64)
+    out = []
+    for ga in actions:
+        ok = np.ones(len(words), dtype=bool)
+        for j in ga.pos:
+            ok &= (words[:, j // 64] >> np.uint64(j % 64)) & np.uint64(1) == 1
+        for j in ga.neg:
+            ok &= (words[:, j // 64] >> np.uint64(j % 64)) & np.uint64(1) == 0
+        a = Applicability(ga.label)
+        for node in np.flatnonzero(ok)[:MAX_STATES_TRIED]:
+            facts, values = _decode(tp, int(node))
+            start = replace(tp.problem, init_facts=facts, init_values=values)
+            v = validate(tp.domain, start, [(ga.name, ga.args)])
+            err = v.errors[0] if v.errors else ""
+            if "does not hold" in err and "precondition" in err:
+                continue
+            a.applies += 1
+            a.example = a.example or sg.describe(int(node))
+            m = re.search(r"leads to a state that violates (.+)$", err)
+            if m:
+                a.forbidden_by.update(n.strip() for n in m.group(1).split(","))
+        out.append(a)
+    return out
 
 
 # --- goal facts ---------------------------------------------------------------------
@@ -109,14 +178,18 @@ def _goal_facts(domain: Domain, problem: Problem, tp: TaskPlanner, max_states: i
     for c in _conjuncts(problem.goal):
         text = E.unparse(c)
         sub = _solve(domain, replace(problem, goal=c), max_states)
+        if sub is None:
+            out.append(GoalFact(text, False, "not known: its graph exceeds --max-states"))
+            continue
         if sub:
             out.append(GoalFact(text, True))
             continue
-        out.append(GoalFact(text, False, _why_unreachable(c, task, true_somewhere)))
+        out.append(GoalFact(text, False, _why_unreachable(c, tp, true_somewhere)))
     return out
 
 
-def _why_unreachable(c: E.Expr, task, true_somewhere) -> str:
+def _why_unreachable(c: E.Expr, tp: TaskPlanner, true_somewhere) -> str:
+    task = tp.task
     if not isinstance(c, E.Atom) or not all(isinstance(a, (E.Obj, E.Int)) for a in c.args):
         return "it never holds in a reachable safe state"
     key = (c.pred, *(a.name if isinstance(a, E.Obj) else a.value for a in c.args))
@@ -135,9 +208,13 @@ def _why_unreachable(c: E.Expr, task, true_somewhere) -> str:
         shown = "; ".join(f"{label} needs {', '.join(sorted(m))}" for label, m in list(missing.items())[:4])
         more = f"; and {len(missing) - 4} more" if len(missing) > 4 else ""
         return f"every action that adds it needs something never true in a reachable safe state: {shown}{more}"
-    labels = ", ".join(a.label for a in adders[:4]) + (", ..." if len(adders) > 4 else "")
-    return (f"the actions that add it ({labels}) never apply in a reachable safe state, or only lead to states "
-            "that a safety constraint forbids")
+    found = [a for a in _applicability(tp, adders[:12]) if a.applies]
+    if not found:
+        labels = ", ".join(a.label for a in adders[:4]) + (", ..." if len(adders) > 4 else "")
+        return f"the actions that add it ({labels}) never apply in a reachable safe state"
+    shown = "; ".join(f"{a.label} applies in {{{a.example}}} but leads to a state that violates "
+                      f"{' and '.join(sorted(a.forbidden_by))}" for a in found[:3])
+    return f"every action that adds it is blocked by a safety constraint: {shown}"
 
 
 # --- what to take away -----------------------------------------------------------------
@@ -165,13 +242,15 @@ def _violation(domain: Domain, problem: Problem, rel: Relaxation, sol: TaskSolut
         w = witness(domain, problem, domain.constraints[n].formula, state)
         who = f" ({', '.join(f'?{k} = {val}' for k, val in w.items())})" if w else ""
         parts.append(f"{n}{who}")
+    joined = " and ".join(parts)
     fluent = {f[0] for f in sol.graph.task.facts}
     return (f"at step {m.group(1)}, after {m.group(2)}, the state {{{_state_text(state, fluent)}}} violates "
-            f"{'; '.join(parts)}")
+            f"{joined}")
 
 
-def _constraint_sets(domain: Domain, problem: Problem, bound: int, max_states: int) -> tuple[list[Relaxation], bool]:
-    names = sorted(domain.constraints)
+def _constraint_sets(domain: Domain, problem: Problem, bound: int, max_states: int,
+                     not_tried: list[str]) -> tuple[list[Relaxation], bool]:
+    names = list(domain.constraints)
     found: list[Relaxation] = []
     for k in range(1, min(bound, len(names)) + 1):
         for combo in combinations(names, k):
@@ -179,7 +258,9 @@ def _constraint_sets(domain: Domain, problem: Problem, bound: int, max_states: i
                 continue  # not minimal
             relaxed = replace(domain, constraints={n: c for n, c in domain.constraints.items() if n not in combo})
             sol = _solve(relaxed, problem, max_states)
-            if sol:
+            if sol is None:
+                not_tried.append("without " + " and ".join(combo))
+            elif sol:
                 rel = _relaxation(combo, sol)
                 rel.violation = _violation(domain, problem, rel, sol)
                 found.append(rel)
@@ -188,19 +269,28 @@ def _constraint_sets(domain: Domain, problem: Problem, bound: int, max_states: i
     return found, len(names) > bound
 
 
-def _goal_sets(domain: Domain, problem: Problem, bound: int, max_states: int) -> tuple[list[Relaxation], bool]:
+def _goal_sets(domain: Domain, problem: Problem, bound: int, max_states: int, unreachable: set[str],
+               not_tried: list[str]) -> tuple[list[Relaxation], bool]:
+    """The smallest sets of goal facts to drop; each holds every fact that is unreachable on its own."""
     parts = _conjuncts(problem.goal)
+    must = {i for i, p in enumerate(parts) if E.unparse(p) in unreachable}
+    others = [i for i in range(len(parts)) if i not in must]
     found: list[Relaxation] = []
-    for k in range(1, min(bound, len(parts)) + 1):
-        for combo in combinations(range(len(parts)), k):
+    for k in range(0, min(bound, len(others)) + 1):
+        for extra in combinations(others, k):
+            combo = tuple(sorted(must | set(extra)))
+            if not combo or len(combo) == len(parts):
+                continue  # dropping nothing is the problem itself; dropping everything says nothing
             rest = [p for i, p in enumerate(parts) if i not in combo]
             goal = rest[0] if len(rest) == 1 else E.And(tuple(rest)) if rest else E.BoolConst(True)
             sol = _solve(domain, replace(problem, goal=goal), max_states)
-            if sol:
+            if sol is None:
+                not_tried.append("without the goal " + " and ".join(E.unparse(parts[i]) for i in combo))
+            elif sol:
                 found.append(_relaxation(tuple(E.unparse(parts[i]) for i in combo), sol))
         if found:
             return found, False
-    return found, len(parts) > bound
+    return found, len(others) > bound
 
 
 # --- the graph itself ----------------------------------------------------------------
@@ -214,10 +304,21 @@ def _dead_ends(tp: TaskPlanner) -> tuple[int, list[str]]:
     return len(dead), [sg.describe(int(n)) for n in dead[:EXAMPLES]]
 
 
-def _never_applicable(domain: Domain, tp: TaskPlanner) -> list[str]:
-    """Lifted actions none of whose groundings labels an edge of the reachable graph."""
+def _never_applicable(domain: Domain, tp: TaskPlanner) -> tuple[list[str], dict[str, set[str]]]:
+    """Lifted actions on no edge of the reachable graph: those whose precondition never holds, and those
+    that apply but always lead to a forbidden state (with the constraints that forbid it)."""
     used = {tp.graph.action(int(k)).name for k in np.unique(tp.graph.edge_arrays()[2])}
-    return [name for name in domain.actions if name not in used]
+    never, blocked = [], {}
+    for name in domain.actions:
+        if name in used:
+            continue
+        grounded = [a for a in tp.task.actions if a.name == name][:50]
+        found = [a for a in _applicability(tp, grounded) if a.applies]
+        if found:
+            blocked[name] = set().union(*(a.forbidden_by for a in found))
+        else:
+            never.append(name)
+    return never, blocked
 
 
 def explain(domain: Domain, problem: Problem, scene=None, bound: int = DEFAULT_MAX_LIFT,
@@ -226,18 +327,22 @@ def explain(domain: Domain, problem: Problem, scene=None, bound: int = DEFAULT_M
     sol = tp.plan()
     tp.graph.expand_all()
     sg = tp.graph
-    ex = Explanation(bool(sol), sg.num_states, sg.num_edges, sol.cost if sol else None, bound=bound,
+    ex = Explanation(domain.name, problem.name, bool(sol), sg.num_states, sg.num_edges, sol.cost if sol else None, bound=bound,
                      pruned=dict(sorted(sg.pruned.items())), init_violations=list(sg.init_violations))
     ex.dead_ends, ex.dead_end_examples = _dead_ends(tp)
-    ex.never_applicable = _never_applicable(domain, tp)
+    never, blocked = _never_applicable(domain, tp)
+    ex.never_applicable = never
+    ex.always_forbidden = {k: sorted(v) for k, v in blocked.items()}
+    ex.constraints = len(domain.constraints)
     if sol:
         if scene is not None:
-            ex.geometry = geometry_causes(domain, problem, scene, tp)
+            ex.geometry, ex.refined_cost = geometry_causes(domain, problem, scene, tp)
         return ex
     ex.goal_facts = _goal_facts(domain, problem, tp, max_states)
-    ex.constraint_sets, hit = _constraint_sets(domain, problem, bound, max_states)
+    ex.constraint_sets, hit = _constraint_sets(domain, problem, bound, max_states, ex.not_tried)
     if not ex.constraint_sets:
-        ex.goal_sets, hit2 = _goal_sets(domain, problem, bound, max_states)
+        unreachable = {g.text for g in ex.goal_facts if not g.reachable}
+        ex.goal_sets, hit2 = _goal_sets(domain, problem, bound, max_states, unreachable, ex.not_tried)
         hit = hit or hit2
     ex.bound_hit = hit
     return ex
@@ -249,19 +354,26 @@ def explain(domain: Domain, problem: Problem, scene=None, bound: int = DEFAULT_M
 _HIT = re.compile(r"(link \d+|held '[^']+') hits (obstacle|object) '([^']+)'")
 
 
-def geometry_causes(domain: Domain, problem: Problem, scene, tp: TaskPlanner) -> list[str]:
-    """Refine; when no task plan refines, the failures grouped by cause, each naming the scene entry to change."""
+_BUDGET = re.compile(r"(iteration|time) budget exhausted")
+
+
+def geometry_causes(domain: Domain, problem: Problem, scene, tp: TaskPlanner) -> tuple[list[str], float | None]:
+    """Refine; the failures grouped by cause, each naming the scene entry to change; and the refined plan's cost."""
     from tamp.refine.loop import Refiner
 
     ref = Refiner(tp, scene).run()
     failures = [a.failure for a in ref.attempts if a.failure is not None]
     tried = f"{len(ref.attempts)} task plan{'' if len(ref.attempts) == 1 else 's'} tried"
     if ref:
-        out = [f"the plan refines into {len(ref.motions)} motions ({tried})"]
-        out += [f"plan {a.index}, step {a.failure.step} {a.failure.action} failed first: {a.failure.reason}"
-                for a in ref.attempts if a.failure is not None]
-        return out
-    out = [f"geometrically infeasible: {ref.reason}" if ref.status.value == "infeasible"
+        out = [f"a plan of cost {ref.solution.cost:g} refines into {len(ref.motions)} motions ({tried})"]
+        out += [f"plan {a.index} (cost {a.cost:g}), step {a.failure.step} {a.failure.action} failed first: "
+                f"{a.failure.reason}" for a in ref.attempts if a.failure is not None]
+        return out, ref.solution.cost
+    budget = [f for f in failures if not f.static and _BUDGET.search(f.reason) and not _HIT.search(f.reason)]
+    if failures and len(budget) == len(failures):
+        return [f"no task plan refined ({tried}): every failed step ran out of its motion budget — raise "
+                "scene.planner.budget (iterations, seconds), or try another planner or seed"], None
+    out = [f"no task plan could be refined into motions ({tried})" if ref.status.value == "infeasible"
            else f"refinement stopped: {ref.reason} ({tried})"]
     static = sorted({f.reason for f in failures if f.static})
     for reason in static:
@@ -283,53 +395,73 @@ def geometry_causes(domain: Domain, problem: Problem, scene, tp: TaskPlanner) ->
                                 f"where {n.split(' ', 1)[1]} rests (its slot)" for n in sorted(always))
             out.append(f"every failed step of '{skill}' hits {', '.join(sorted(always))} — change {entries}")
         else:
-            out.append(f"'{skill}' failed in {steps_per_skill[skill]} step(s) for different reasons (see "
-                       "'tamp run' for each motion); raising the motion budget may help")
-    return out
+            reasons = sorted({f.reason for f in failures if f.skill == skill and not f.static})
+            out.append(f"'{skill}' failed in {steps_per_skill[skill]} step(s): " + "; ".join(reasons[:3]))
+    return out, None
 
 
 # --- in words -----------------------------------------------------------------------------
 
 
+def _plural(n: int, noun: str) -> str:
+    return f"{n:,} {noun}{'' if n == 1 else 's'}"
+
+
 def explanation_lines(ex: Explanation, dname: str, pname: str) -> list[str]:
-    lines = [f"{dname} / {pname}: the reachable safe state graph has {ex.states:,} state"
-             f"{'' if ex.states == 1 else 's'} and {ex.edges:,} transition{'' if ex.edges == 1 else 's'}; "
-             f"{ex.dead_ends:,} dead end{'' if ex.dead_ends == 1 else 's'} (states with no way forward)"]
+    lines = [f"{dname} / {pname}: the reachable safe state graph has {_plural(ex.states, 'state')} and "
+             f"{_plural(ex.edges, 'transition')}; {_plural(ex.dead_ends, 'dead end')} (states with no way forward)"]
     for d in ex.dead_end_examples:
         lines.append(f"  dead end: {{{d}}}")
     if ex.pruned:
-        lines.append("Safety constraints pruned: " + ", ".join(
-            f"{k} {v:,} transition{'' if v == 1 else 's'}" for k, v in ex.pruned.items()))
+        lines.append("Safety constraints pruned (each transition counted once, for the first constraint in the "
+                     "domain that forbids it): " + ", ".join(f"{k} {_plural(v, 'transition')}" for k, v in ex.pruned.items()))
+    never = []
+    if ex.never_applicable:
+        never.append("Never applicable (the precondition holds in no reachable safe state; a modelling mistake?): "
+                     + ", ".join(ex.never_applicable))
+    for name, by in ex.always_forbidden.items():
+        never.append(f"'{name}' applies, but every state it leads to is forbidden (by {' or '.join(by)})")
     if ex.solvable:
-        lines.insert(0, f"Solvable{' at the task level' if ex.geometry else ''}: a plan of cost {ex.cost:g} exists.")
-        if ex.never_applicable:
-            lines.append("Never applicable in any reachable state (a modelling mistake?): "
-                         + ", ".join(ex.never_applicable))
-        for g in ex.geometry:
-            lines.append(f"Geometry: {g}")
-        return lines
+        refined = ex.refined_cost is not None
+        if ex.geometry and not refined:
+            lines.insert(0, f"Solvable at the task level (a plan of cost {ex.cost:g}), but not in the scene.")
+        elif refined and ex.refined_cost != ex.cost:
+            lines.insert(0, f"Solvable: the cheapest task plan costs {ex.cost:g}; the cheapest that refines into "
+                            f"motions costs {ex.refined_cost:g}.")
+        else:
+            lines.insert(0, f"Solvable: a plan of cost {ex.cost:g} exists.")
+        return lines + never + [f"Geometry: {g}" for g in ex.geometry]
     lines.insert(0, "No plan exists.")
     if ex.init_violations:
-        lines.append(f"The initial state itself violates {', '.join(ex.init_violations)}: every constraint must hold "
-                     "from the start.")
+        lines.append(f"The initial state itself violates {' and '.join(ex.init_violations)}: every constraint must "
+                     "hold from the start.")
     for g in ex.goal_facts:
         lines.append(f"Goal {g.text}: " + ("reachable on its own" if g.reachable else f"unreachable — {g.why}"))
     if ex.constraint_sets:
-        lines.append("Taking away these safety constraints would let a plan through (smallest sets first):")
+        size = len(ex.constraint_sets[0].removed)
+        lines.append(f"Taking away {'this constraint' if size == 1 else 'these constraints together'} would let a "
+                     f"plan through (the smallest sets; larger ones that contain them are not listed):")
         for r in ex.constraint_sets:
-            lines.append(f"  without {' and '.join(r.removed)}: a plan of cost {r.cost:g} in {r.steps} step"
-                         f"{'' if r.steps == 1 else 's'}; {r.violation or 'it breaks none of them'}")
-    elif ex.goal_sets:
-        lines.append("No set of at most "
-                     f"{ex.bound} constraints helps; dropping these goal facts would (smallest sets first):")
-        for r in ex.goal_sets:
-            lines.append(f"  without the goal {' and '.join(r.removed)}: a plan of cost {r.cost:g} in {r.steps} step"
-                         f"{'' if r.steps == 1 else 's'}")
+            lines.append(f"  without {' and '.join(r.removed)}: a plan of cost {r.cost:g} in {_plural(r.steps, 'step')}; "
+                         f"{r.violation or 'it breaks none of them'}")
     else:
-        lines.append(f"Neither taking away up to {ex.bound} constraints nor dropping up to {ex.bound} goal facts "
-                     "gives a plan.")
+        if ex.constraints == 0:
+            lines.append("The domain has no safety constraints: none is to blame.")
+        elif not ex.init_violations:
+            lines.append(f"Taking away up to {min(ex.bound, ex.constraints)} of the {_plural(ex.constraints, 'constraint')} "
+                         "does not help.")
+        if ex.goal_sets:
+            lines.append("Dropping these goal facts would give a plan (the smallest sets):")
+            for r in ex.goal_sets:
+                lines.append(f"  without the goal {' and '.join(r.removed)}: a plan of cost {r.cost:g} in "
+                             f"{_plural(r.steps, 'step')}")
+        elif len(ex.goal_facts) > 1 and all(not g.reachable for g in ex.goal_facts):
+            lines.append("No goal fact is reachable on its own: only dropping every goal gives a plan.")
+        else:
+            lines.append("Dropping goal facts does not help either (within the bound).")
     if ex.bound_hit:
         lines.append(f"(Only sets of up to {ex.bound} were tried: --max-lift N tries larger ones.)")
-    if ex.never_applicable:
-        lines.append("Never applicable in any reachable state: " + ", ".join(ex.never_applicable))
-    return lines
+    if ex.not_tried:
+        lines.append("Not tried, their graphs exceed --max-states: " + "; ".join(ex.not_tried[:6])
+                     + (f"; and {len(ex.not_tried) - 6} more" if len(ex.not_tried) > 6 else ""))
+    return lines + never

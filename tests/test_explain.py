@@ -29,6 +29,9 @@ def test_an_unsolvable_river_names_the_constraint_and_where_the_plan_breaks_it()
     assert r.violation.startswith("at step 2, after cross(right, left)") and "(?x = goat, ?s = right)" in r.violation
     reachable = {g.text: g.reachable for g in ex.goal_facts}
     assert reachable == {"at(wolf, right)": False, "at(goat, right)": True, "at(cabbage, right)": False}
+    wolf = next(g for g in ex.goal_facts if g.text == "at(wolf, right)")
+    assert "carry(wolf, left, right) applies in" in wolf.why and "violates unattended-meal" in wolf.why
+    assert ex.never_applicable == [] and ex.always_forbidden == {"cross": ["lonely", "unattended-meal"]}
 
 
 def test_a_goal_fact_no_action_can_add():
@@ -39,6 +42,12 @@ def test_a_goal_fact_no_action_can_add():
     assert g.text == "eats(goat, wolf)" and "no action adds it" in g.why
     assert not ex.constraint_sets  # no constraint is to blame
     assert [r.removed for r in ex.goal_sets] == [("eats(goat, wolf)",)] and ex.goal_sets[0].cost == 7
+
+
+def test_relaxations_over_the_state_limit_are_said_not_tried():
+    ex = explain(*load_text(LONELY, TASK_ONLY), max_states=3)
+    assert not ex.solvable and ex.constraint_sets == []
+    assert "without lonely" in ex.not_tried
 
 
 CORRIDOR = """
@@ -115,8 +124,8 @@ constraints:""")
 def test_geometry_is_summarised_by_cause():
     d, p = load(DOMAINS / "river.yaml", PROBLEMS / "river-fenced.yaml")
     ex = explain(d, p, load_with_scene(d, p))
-    assert ex.solvable  # symbolically
-    assert ex.geometry[0].startswith("geometrically infeasible")
+    assert ex.solvable and ex.refined_cost is None  # symbolically only
+    assert ex.geometry[0].startswith("no task plan could be refined")
     assert any("hits obstacle 'fence'" in g and "scene.obstacles.fence" in g for g in ex.geometry)
 
 
@@ -132,4 +141,21 @@ def test_the_command_json_and_the_run_hint(capsys, tmp_path):
     data = json.loads(capsys.readouterr().out)
     assert data["solvable"] is False and data["constraint_sets"][0]["removed"] == ["lonely"]
     assert main(["run", str(dom), str(prob)]) == 1
-    assert f"Run 'tamp explain {dom} {prob}'" in capsys.readouterr().out
+    assert f"tamp explain {dom} {prob}" in capsys.readouterr().out
+
+
+def test_backtracking_scene_names_the_plan_that_refines():
+    d, p = load(DOMAINS / "sorting.yaml", PROBLEMS / "sorting-low-shelf.yaml")
+    ex = explain(d, p, load_with_scene(d, p))
+    assert ex.cost == 2 and ex.refined_cost == 3
+    assert "does not fit on any slot of 'shelf'" in ex.geometry[1]
+
+
+def test_a_motion_budget_failure_is_not_called_infeasible(tmp_path):
+    text = (PROBLEMS / "default.yaml").read_text().replace("iterations: 5000", "iterations: 2")
+    path = tmp_path / "tight.yaml"
+    path.write_text(text)
+    d, p = load(DOMAINS / "river.yaml", path)
+    ex = explain(d, p, load_with_scene(d, p))
+    assert len(ex.geometry) == 1 and "ran out of its motion budget" in ex.geometry[0]
+    assert "scene.planner.budget" in ex.geometry[0]

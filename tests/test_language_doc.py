@@ -56,7 +56,7 @@ DOC = ROOT / "docs" / "language.md"
 MARKER = re.compile(r"^<!--\s*([a-z-]+)\s*:?\s*(.*?)\s*-->\s*$")
 SUMMARY = re.compile(r"^(tamp: error: |tamp: WARNING: |ok: |No plan: |No solution: |Plan \(|Total cost: |wrote |"
                      r"Task plan \d|  step \d+ .* failed|Checked independently: |valid: |invalid: |No plan exists|Solvable|"
-                     r"Goal |  without |Taking away |Never applicable|"
+                     r"Goal |  without |Taking away |Never applicable|.* applies, but |"
                      r"\S.* / \S.*: [\d,]+ safe states)")
 
 
