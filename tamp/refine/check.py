@@ -99,7 +99,8 @@ class CheckReport:
     def message(self) -> str:
         if self.violation is not None:
             return self.violation.message
-        return (f"valid: {self.motions} motions, {self.configurations} configurations checked "
+        return (f"valid: {self.motions} motion{'' if self.motions == 1 else 's'}, {self.configurations} "
+                f"configuration{'' if self.configurations == 1 else 's'} checked "
                 f"at {self.spacing:.4g} rad")
 
 

@@ -120,8 +120,10 @@ class Refiner:
             hits = sorted({str(c) for g in goals for c in world.contacts(g)}) or ["outside the joint limits"]
             branches = "the IK solution is" if len(goals) == 1 else f"every IK solution ({len(goals)}) is"
             reason = f"{branches} in collision: {', '.join(hits)}"
-        elif res.status in (Status.ITERATION_BUDGET, Status.TIME_BUDGET):
-            reason = f"{res.status.value} ({res.iterations} iterations, {res.seconds:.2f} s)"
+        elif res.status is Status.ITERATION_BUDGET:  # no clock in reasons: they go into solution files
+            reason = f"{res.status.value} ({res.iterations:,} iterations)"
+        elif res.status is Status.TIME_BUDGET:
+            reason = f"{res.status.value} ({seconds:g} s)"
         rec = MotionRecord(c.step, c.action, c.args, c.skill, role, self.planner.NAME, res.status, res.path,
                            res.nodes, res.checks + res.smooth_checks, res.seconds + res.smooth_seconds, res.length,
                            holding, [], False, reason, goal, timed)

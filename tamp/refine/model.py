@@ -15,6 +15,8 @@ from tamp.motion import ArmSpec, Box
 
 Pose = tuple[float, ...]  # (x, y) or (x, y, theta): where the end effector goes
 MAX_RESOLUTION = 0.02  # rad: the coarsest collision-check resolution a scene may ask for
+MIN_RESOLUTION = 1e-4  # rad: finer, and one motion check would step through millions of configurations
+MAX_ITERATIONS = 10_000_000  # per motion
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,7 @@ from tamp.lang.model import Domain, Problem
 from tamp.lang.yamlio import Y
 from tamp.motion import PLANNERS, ArmSpec, Box, World, make_planner, reach
 from tamp.motion.arm import ik
-from tamp.refine.model import MAX_RESOLUTION, Place, Placement, PlannerSettings, Pose, Scene, SceneObject
+from tamp.refine.model import MAX_ITERATIONS, MAX_RESOLUTION, MIN_RESOLUTION, Place, Placement, PlannerSettings, Pose, Scene, SceneObject
 from tamp.refine.shapes import overlap
 
 SCENE_KEYS = {"arm", "locations", "objects", "obstacles", "planner", "placement", "description"}
@@ -91,6 +91,8 @@ class _SceneReader:
 
     def number(self, y: Y, what: str, positive: bool = False, integer: bool = False) -> float | None:
         v = _as_number(y.value)
+        if integer and isinstance(v, float) and math.isfinite(v) and v.is_integer() and abs(v) <= 2 ** 62:
+            v = int(v)  # 5.0e3 is a whole number too
         if not _is_number(v) or (integer and not isinstance(v, int)):
             kind = "a whole number" if integer else "a finite number"
             self.err(f"{what} must be {kind}", f"got {_describe(y)}", y.loc)
@@ -272,6 +274,10 @@ class _SceneReader:
             if name in obstacles:
                 self.err(f"'{name}' is both an object and an obstacle", "rename the obstacle", kloc)
                 continue
+            if name in self.mapping(self.y.get("locations"), "the scene's locations"):
+                self.err(f"'{name}' is a location of the scene, not an object the arm carries",
+                         "remove it from the scene's 'objects:'", kloc)
+                continue
             if not self.keys(oy, OBJECT_KEYS, ("size",), f"object '{name}'"):
                 continue
             size = self.numbers(oy.get("size"), (2,), f"the size of '{name}'", positive=True, shape="[width, height]")
@@ -293,25 +299,22 @@ class _SceneReader:
                          f"choose one of: {', '.join(PLANNERS)}", ny.loc)
                 return default
             kw["name"] = ny.value
-        params = {}
-        py = y.get("params")
-        for k, v in self.mapping(py, "the planner's params").items():
-            params[k] = v.value
+        params = self.planner_params(y.get("params"), kw.get("name", default.name))
         if params:
-            try:
-                make_planner(kw.get("name", default.name), **params)
-            except InputError as e:
-                self.err(e.message, e.hint, py.loc)
             kw["params"] = tuple(sorted(params.items()))
         by = y.get("budget")
         if by is not None and self.keys(by, BUDGET_KEYS, (), "the motion budget"):
             kw["iterations"] = kw["seconds"] = None
             if by.get("iterations") is not None:
                 v = self.number(by.get("iterations"), "the budget's iterations", positive=True, integer=True)
+                if v is not None and v > MAX_ITERATIONS:
+                    self.err(f"the budget's iterations must be at most {MAX_ITERATIONS:,}", f"got {v:,}",
+                             by.get("iterations").loc)
+                    v = None
                 kw["iterations"] = v
             if by.get("seconds") is not None:
                 kw["seconds"] = self.number(by.get("seconds"), "the budget's seconds", positive=True)
-            if kw["iterations"] is None and kw["seconds"] is None:
+            if "iterations" not in by.value and "seconds" not in by.value:
                 self.err("a motion budget needs iterations or seconds", "e.g. 'budget: {iterations: 5000, "
                          "seconds: 2}'", by.loc)
         for key, field_, integer, positive in (("time-limit", "time_limit", False, True), ("seed", "seed", True, False),
@@ -324,9 +327,10 @@ class _SceneReader:
             if v is not None and not positive and v < 0:
                 self.err(f"the planner's {key} must be >= 0", f"got {v}", vy.loc)
                 continue
-            if v is not None and key == "resolution" and v > MAX_RESOLUTION:
-                self.err(f"the planner's resolution must be at most {MAX_RESOLUTION} rad, got {v:g}",
-                         "coarser collision checks let motions clip obstacles between the checked points", vy.loc)
+            if v is not None and key == "resolution" and not MIN_RESOLUTION <= v <= MAX_RESOLUTION:
+                self.err(f"the planner's resolution must be between {MIN_RESOLUTION} and {MAX_RESOLUTION} rad, "
+                         f"got {v:g}", "coarser checks let motions clip obstacles between the checked points; finer "
+                         "ones make every motion check take millions of configurations", vy.loc)
                 continue
             if v is not None:
                 kw[field_] = v
@@ -334,6 +338,35 @@ class _SceneReader:
             return PlannerSettings(**kw)
         except TypeError:  # a value rejected above
             return default
+
+    def planner_params(self, py: Y | None, name: str) -> dict:
+        """Each parameter checked against what the planner declares: name, kind, range; every mistake reported."""
+        declared = {p.name: p for p in PLANNERS[name].declared_params()}
+        out = {}
+        for k, vy in self.mapping(py, "the planner's params").items():
+            p = declared.get(k)
+            if p is None:
+                close = suggest(k, declared)
+                listed = f"its parameters: {', '.join(sorted(declared))}"
+                self.err(f"planner '{name}' has no parameter '{k}'",
+                         f"{close}; {listed}" if close.startswith("did you mean") else listed, py.keys[k])
+                continue
+            if isinstance(p.default, bool):
+                if not isinstance(vy.value, bool):
+                    self.err(f"'{k}' must be true or false", f"got {_describe(vy)}", vy.loc)
+                    continue
+                out[k] = vy.value
+                continue
+            v = self.number(vy, f"'{k}'", integer=isinstance(p.default, int))
+            if v is None:
+                continue
+            if (p.low is not None and v < p.low) or (p.high is not None and v > p.high):
+                bounds = " and ".join(b for b in (f"at least {p.low:g}" if p.low is not None else "",
+                                                  f"at most {p.high:g}" if p.high is not None else "") if b)
+                self.err(f"'{k}' must be {bounds}", f"got {v:g}; {p.doc}", vy.loc)
+                continue
+            out[k] = v
+        return out
 
     def placement(self, y: Y | None, objects: dict, locations: set[str]) -> str | None:
         facts = self.problem.init_facts

@@ -48,7 +48,7 @@ MUTATIONS = [
     ("rest: [-1.5, 0.0]", "rest: [-4, 0.0]", "right: {slots", ["rest pose", "out of the arm's reach"]),
     ("name: rrt-connect", "name: rrt-conect", "planner:", ["unknown motion planner 'rrt-conect'", "rrt-star"]),
     ("planner: {name: rrt-connect,", "planner: {name: rrt-connect, params: {rnage: 1},", "planner:",
-     ["no parameter rnage", "range"]),
+     ["no parameter 'rnage'", "range"]),
     ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [0.5, 0.5]}\n    woolf: {size: [0.5, 0.5]}", "woolf:",
      ["scene object 'woolf' is not an object of the problem", "did you mean 'wolf'?"]),
     ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [0.5]}", "wolf: {size", ["must be a list of 2 numbers"]),
@@ -142,7 +142,7 @@ def test_move_empty_needs_a_rest_pose():
 
 REVIEW_CASES = [
     # found by a new user's review: each gets its own clear message, or is accepted
-    ("seed: 0}", "seed: 0, resolution: 3.0}", ["resolution must be at most 0.02 rad"]),
+    ("seed: 0}", "seed: 0, resolution: 3.0}", ["resolution must be between 0.0001 and 0.02 rad"]),
     ("left:  {slots: [[1.9, 0.0]", "left:  {slots: [[1.9, 0.0, 0.5]", ["gives an orientation", "2-link arm"]),
     ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [true, 0.5]}", ["got true"]),
     ("name: rrt-connect", "name: null", ["unknown motion planner", "choose one of"]),
@@ -181,3 +181,40 @@ def test_skill_arity_is_checked_even_when_the_scene_has_errors():
     domain = RIVER.replace("skill: transfer(?x, ?from, ?to)", "skill: transfer(?x)")
     errs = scene_errors(DEFAULT.replace("name: rrt-connect", "name: nope"), domain)
     assert any("unknown motion planner" in e for e in errs) and any("takes 3 arguments" in e for e in errs), errs
+
+
+PARAM_CASES = [
+    ("params: {range: far}", ["'range' must be a finite number", "got 'far'"]),
+    ("params: {range: .nan}", ["'range' must be a finite number"]),
+    ("params: {range: -1}", ["'range' must be at least 0"]),
+    ("params: {shortcut_attempts: 1e6}", ["'shortcut_attempts' must be at least 0 and at most 100000"]),
+    ("params: {rnage: 1}", ["has no parameter 'rnage'", "did you mean 'range'?"]),
+    ("params: {shortcut: 1}", ["'shortcut' must be true or false"]),
+    ("resolution: 1e-9", ["resolution must be between 0.0001 and 0.02"]),
+    ("budget: {iterations: 1e12}", ["iterations must be at most 10,000,000"]),
+]
+
+
+@pytest.mark.parametrize("setting,fragments", PARAM_CASES, ids=[c[0] for c in PARAM_CASES])
+def test_planner_settings_are_checked_one_by_one(setting, fragments):
+    text = DEFAULT.replace("budget: {iterations: 5000, seconds: 2}, seed: 0}", f"seed: 0, {setting}}}")
+    errs = scene_errors(text)
+    assert any(all(f in e for f in fragments) for e in errs), errs
+    assert not any("needs iterations or seconds" in e for e in errs)
+
+
+def test_every_bad_planner_parameter_is_reported():
+    text = DEFAULT.replace("seed: 0}", "seed: 0, params: {range: -1, shortcut_attempts: -1}}")
+    errs = scene_errors(text)
+    assert len(errs) == 2 and all("params:" in text.splitlines()[int(e.split(":")[1]) - 1] for e in errs)
+
+
+def test_whole_numbers_with_a_point_are_whole():
+    scene = load_scene_text(DEFAULT.replace("iterations: 5000", "iterations: 5.0e3"))
+    assert scene.planner.iterations == 5000 and isinstance(scene.planner.iterations, int)
+
+
+def test_a_location_listed_as_an_object_is_said_so():
+    text = DEFAULT.replace("    wolf: {size: [0.5, 0.5]}", "    wolf: {size: [0.5, 0.5]}\n    left: {size: [0.5, 0.5]}")
+    errs = scene_errors(text)
+    assert any("'left' is a location of the scene, not an object" in e for e in errs), errs
