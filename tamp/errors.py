@@ -9,11 +9,15 @@ result objects, not exceptions.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 
-@dataclass(frozen=True)
-class Location:
-    """A place in a user's file; line and column are 1-based."""
+class Location(NamedTuple):
+    """A place in a user's file; line and column are 1-based.
+
+    A named tuple, not a frozen dataclass: a large problem makes millions of
+    these, and a tuple is built several times faster.
+    """
 
     file: str
     line: int = 0

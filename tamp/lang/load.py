@@ -7,6 +7,9 @@ can then trust the model.
 
 from __future__ import annotations
 
+import logging
+import re
+import time
 from pathlib import Path
 
 from tamp.errors import ErrorList, InputError, Location
@@ -23,11 +26,13 @@ from tamp.lang.model import (
     Signature,
     SkillCall,
 )
-from tamp.lang.yamlio import Y, read_yaml
+from tamp.lang.yamlio import Y, paused_gc, read_yaml
 
 DOMAIN_KEYS = {"domain", "description", "types", "constants", "predicates", "functions", "numbers",
                "actions", "constraints"}
 ACTION_KEYS = {"parameters", "precondition", "effect", "cost", "skill", "description"}
+_log = logging.getLogger("tamp.lang")
+_NAME = r"[A-Za-z_][A-Za-z0-9_]*(?:-[A-Za-z0-9_]+)*"
 PROBLEM_KEYS = {"problem", "domain", "description", "objects", "numbers", "init", "goal", "scene"}
 
 
@@ -436,6 +441,74 @@ def static_int(e: E.Expr, numbers: dict[str, int]) -> int | None:
     return None
 
 
+_FACT = re.compile(r"\s*(" + _NAME + r")\s*\(([^()]*)\)\s*(?:=\s*(-?[0-9]+)\s*)?$")
+
+
+class _FastInit:
+    """Plain ground facts and values (``at(wolf, left)``, ``f(a) = 3``) without the general parser.
+
+    A million-fact problem spends its time here; anything that is not plainly
+    right (an unknown name, a type mismatch, a clash of values) returns False
+    and goes through the general path, which words the error.
+    """
+
+    def __init__(self, sig: dict, objects: dict[str, str], domain: Domain):
+        self.preds, self.funcs, self.objects, self.domain = sig["predicates"], sig["functions"], objects, domain
+        self.fits: dict[tuple[str, str], bool] = {}
+
+    def entry(self, text, facts: set, values: dict) -> bool:
+        if type(text) is not str:
+            return False
+        m = _FACT.match(text)
+        if m is None:
+            return False
+        name, argtext, value = m.groups()
+        args = tuple(a.strip() for a in argtext.split(",")) if argtext.strip() else ()
+        sig = (self.preds if value is None else self.funcs).get(name)
+        if sig is None or len(args) != sig.arity or not all(self.fit(a, t) for a, t in zip(args, sig.arg_types)):
+            return False
+        key = (name, *args)
+        if value is None:
+            facts.add(key)
+            return True
+        v = int(value)
+        if values.get(key, v) != v:
+            return False
+        values[key] = v
+        return True
+
+    def fit(self, arg: str, want: str) -> bool:
+        t = self.objects.get(arg)
+        if t is None:
+            return False
+        k = (t, want)
+        if k not in self.fits:
+            self.fits[k] = self.domain.is_subtype(t, want)
+        return self.fits[k]
+
+
+class _Progress:
+    """Progress of a long read in the -v log: at most one line a second, and a summary."""
+
+    def __init__(self, what: str, total: int):
+        self.what, self.total = what, total
+        self.start = self.last = time.perf_counter()
+
+    def tick(self, i: int) -> None:
+        if i & 0x3FFF or not i:
+            return
+        now = time.perf_counter()
+        if now - self.last >= 1.0:
+            self.last = now
+            _log.info("reading %s: %s of %s entries (%.0f%%)", self.what, f"{i:,}", f"{self.total:,}",
+                      100 * i / self.total)
+
+    def done(self, facts: int, values: int) -> None:
+        dt = time.perf_counter() - self.start
+        rate = f", {self.total / dt:,.0f} entries/s" if dt > 0.05 else ""
+        _log.debug("read %s: %s facts and %s values in %.3f s%s", self.what, f"{facts:,}", f"{values:,}", dt, rate)
+
+
 class _ProblemReader(_Reader):
     def __init__(self, file: str, domain: Domain):
         super().__init__(file)
@@ -505,7 +578,13 @@ class _ProblemReader(_Reader):
     def init(self, y: Y | None, sig, objects, numbers):
         facts: set[tuple] = set()
         values: dict[tuple, int] = {}
-        for item in self.seq(y, "init"):
+        items = self.seq(y, "init")
+        fast = _FastInit(sig, objects, self.domain)
+        progress = _Progress("init", len(items))
+        for i, item in enumerate(items):
+            progress.tick(i)
+            if fast.entry(item.value, facts, values):
+                continue
             parsed = self.expression(item, "init")
             if parsed is None:
                 continue
@@ -547,6 +626,7 @@ class _ProblemReader(_Reader):
                     if key in values and values[key] != v:
                         self.err(f"'{E.unparse(term)}' is given two values", "keep one", item.loc)
                     values[key] = v
+        progress.done(len(facts), len(values))
         return facts, values
 
     def ground(self, e: E.Atom | E.FTerm, numbers, item: Y) -> tuple | None:
@@ -576,7 +656,8 @@ def read_problem(y: Y, file: str, domain: Domain, yaml_errors: list[InputError] 
     """Check a parsed problem document against its domain."""
     r = _ProblemReader(file, domain)
     r.errors.extend(yaml_errors)
-    return r.read(y)
+    with paused_gc():
+        return r.read(y)
 
 
 def load_domain(path: str | Path) -> Domain:

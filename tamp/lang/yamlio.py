@@ -4,18 +4,86 @@ PyYAML's composer gives every node a position; we turn the node tree into
 ``Y`` values that remember where they came from, so that every later error can
 name the file, line and column. Only the plain YAML types are accepted: a tag
 such as ``!!python/object`` is an error, not an instruction.
+
+Files are hostile until read: a file above ``limits.max_bytes`` is refused
+before it is read whole, a device or a pipe is refused outright, and aliases
+that would expand the document by more than ``limits.max_alias_nodes`` values
+(a "billion laughs") are refused before anything is expanded. Both limits can
+be raised with an environment variable (``TAMP_MAX_FILE_MB``,
+``TAMP_MAX_ALIAS_NODES``). A large file is composed by libyaml when it is
+installed (see ``_compose``).
 """
 
 from __future__ import annotations
 
+import errno
+import gc
+import logging
+import os
+import stat
+import sys
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import yaml
 
 from tamp.errors import InputError, Location
 
+log = logging.getLogger("tamp.lang")
+STDIN = "-"  # the path that means standard input
+_FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+FAST_YAML_CHARS = 1_000_000  # from this size on, libyaml composes (see _compose)
+
+
+@contextmanager
+def paused_gc() -> Iterator[None]:
+    """No cyclic garbage collection while a file becomes millions of small objects.
+
+    The objects made here form no cycles, yet each collection walks them all:
+    with collection on, reading grows faster than linearly with the file.
+    """
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Bounds on what one input file may cost (see the module docstring)."""
+
+    max_bytes: int = 20_000_000
+    max_alias_nodes: int = 100_000
+
+    @classmethod
+    def from_env(cls) -> "Limits":
+        """The defaults, raised or lowered by TAMP_MAX_FILE_MB and TAMP_MAX_ALIAS_NODES."""
+        return cls(int(_env_number("TAMP_MAX_FILE_MB", cls.max_bytes / 1e6) * 1_000_000),
+                   int(_env_number("TAMP_MAX_ALIAS_NODES", cls.max_alias_nodes)))
+
+
+def _env_number(name: str, default: float) -> float:
+    text = os.environ.get(name, "").strip()
+    if not text:
+        return default
+    try:
+        v = float(text)
+    except ValueError:
+        v = -1.0
+    if not v >= 0 or v == float("inf"):
+        raise InputError(f"the environment variable {name}={text!r} is not a number >= 0",
+                         f"unset it to use the default, {default:g}", Location(name))
+    return v
+
+_STR_TAG = "tag:yaml.org,2002:str"
+_SCALAR = yaml.ScalarNode
 _SAFE_TAGS = {
     "tag:yaml.org,2002:str": str,
     "tag:yaml.org,2002:int": int,
@@ -25,14 +93,17 @@ _SAFE_TAGS = {
 }
 
 
-@dataclass
+_NO_KEYS: Mapping[str, Location] = MappingProxyType({})
+
+
+@dataclass(slots=True)
 class Y:
     """A YAML value with its location; mappings and lists hold ``Y`` values."""
 
     value: Any
     loc: Location
     style: str | None = None  # scalar style: None (plain), "'", '"', "|", ">"
-    keys: dict[str, Location] = field(default_factory=dict)  # mapping key positions
+    keys: Mapping[str, Location] = field(default_factory=lambda: _NO_KEYS)  # key positions (a mapping's only)
     segments: list[tuple[int, int, int]] | None = None  # multi-line scalars: (line, column, length) per line
     in_flow: bool = False  # an item of a '[...]' list
 
@@ -87,7 +158,10 @@ class _Converter:
         self._constructor = yaml.SafeLoader("")
 
     def convert(self, node: yaml.Node) -> Y:
-        loc = _loc(self.file, node.start_mark)
+        start = node.start_mark
+        if node.tag == _STR_TAG and node.__class__ is _SCALAR and start.line == node.end_mark.line:
+            return Y(node.value, Location(self.file, start.line + 1, start.column + 1), node.style)  # the common case
+        loc = _loc(self.file, start)
         if isinstance(node, yaml.MappingNode):
             if node.tag != "tag:yaml.org,2002:map":
                 self._tag_error(node, loc)
@@ -170,42 +244,103 @@ class _Converter:
                                       "puzzle files are plain data: remove the tag", loc))
 
 
-def read_yaml(path: str | Path) -> tuple[Y, list[InputError]]:
+def read_yaml(path: str | Path, limits: Limits | None = None) -> tuple[Y, list[InputError]]:
     """Read one YAML document: the value and the errors found (tags, duplicate keys).
 
-    A syntax error raises InputError: nothing after it can be trusted.
+    ``path`` may be ``-`` for standard input. A syntax error, a file too large,
+    a device or an unreadable file raises InputError: nothing after it can be trusted.
     """
+    limits = limits or Limits.from_env()
+    file = "<stdin>" if str(path) == STDIN else str(path)
+    data = _read_stdin(limits) if str(path) == STDIN else _read_file(Path(path), limits)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        before = data[: e.start]
+        line = before.count(b"\n") + 1
+        col = e.start - (before.rfind(b"\n") + 1) + 1
+        raise InputError(f"the file is not UTF-8 text (byte 0x{data[e.start]:02x})",
+                         "puzzle files are UTF-8 text; is this the right file?", Location(file, line, col)) from None
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    log.debug("read %s: %s bytes", file, f"{len(data):,}")
+    return parse_yaml(text, file, limits)
+
+
+def _too_big(file: str, limits: Limits, size: int | None = None) -> InputError:
+    what = f"{size / 1e6:.1f} MB, " if size is not None else ""
+    return InputError(f"the file is {what}larger than the limit of {limits.max_bytes / 1e6:g} MB",
+                      "puzzle files are small; to raise the limit set TAMP_MAX_FILE_MB", Location(file))
+
+
+def _read_file(path: Path, limits: Limits) -> bytes:
+    """The bytes of a regular file, refused before reading when it is too large."""
     file = str(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("no such file", "check the path", Location(file)) from None
-    except IsADirectoryError:
-        raise InputError("is a directory, not a file", "give the path of a .yaml file", Location(file)) from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise InputError(f"cannot read file: {e.__class__.__name__}", "is it a UTF-8 text file?",
-                         Location(file)) from None
-    return parse_yaml(text, file)
+        st = os.stat(path)
+        if stat.S_ISDIR(st.st_mode):
+            raise InputError("is a directory, not a file", "give the path of a .yaml file", Location(file))
+        if not stat.S_ISREG(st.st_mode):
+            raise InputError("is not a regular file (a device, a pipe or a socket)",
+                             "give the path of a .yaml file; use '-' to read standard input", Location(file))
+        if st.st_size > limits.max_bytes:
+            raise _too_big(file, limits, st.st_size)
+        with open(path, "rb") as f:
+            data = f.read(limits.max_bytes + 1)
+    except OSError as e:
+        raise InputError(*_os_words(e), Location(file)) from None
+    if len(data) > limits.max_bytes:  # it grew after the stat
+        raise _too_big(file, limits)
+    return data
 
 
-def parse_yaml(text: str, file: str) -> tuple[Y, list[InputError]]:
+def _read_stdin(limits: Limits) -> bytes:
+    data = sys.stdin.buffer.read(limits.max_bytes + 1)
+    if len(data) > limits.max_bytes:
+        raise _too_big("<stdin>", limits)
+    return data
+
+
+def _os_words(e: OSError) -> tuple[str, str]:
+    """What went wrong opening a file, in words, and what to do about it."""
+    if e.errno == errno.ENOENT:
+        return "no such file", "check the path"
+    if e.errno == errno.EACCES or isinstance(e, PermissionError):
+        return "permission denied: the file cannot be read", "check its permissions (ls -l)"
+    if e.errno == errno.ELOOP:
+        return "too many levels of symbolic links (a symlink loop?)", "check where the link points (ls -l)"
+    if e.errno == errno.EISDIR:
+        return "is a directory, not a file", "give the path of a .yaml file"
+    if e.errno == errno.ENOTDIR:
+        return "a part of the path is not a directory", "check the path"
+    if e.errno == errno.ENAMETOOLONG:
+        return "the file name is too long", "check the path"
+    return f"cannot read the file: {e.strerror or e.__class__.__name__}", "check the path and the file"
+
+
+def _compose(text: str) -> yaml.Node | None:
+    """The node tree; libyaml's composer for a large file, PyYAML's for the rest.
+
+    The two differ at the edges (libyaml accepts ``[p(?x)]``, PyYAML calls it
+    a syntax error, and its messages are clearer), so PyYAML reads every
+    hand-written file and runs again for the message when libyaml refuses one.
+    """
+    with paused_gc():
+        if len(text) >= FAST_YAML_CHARS and _FAST_LOADER is not yaml.SafeLoader:
+            try:
+                return yaml.compose(text, Loader=_FAST_LOADER)
+            except yaml.YAMLError:
+                pass
+        return yaml.compose(text, Loader=yaml.SafeLoader)
+
+
+def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, list[InputError]]:
     """Parse YAML text (see ``read_yaml``)."""
+    limits = limits or Limits.from_env()
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        node = _compose(text)
     except yaml.MarkedYAMLError as e:
-        mark = e.problem_mark or e.context_mark
-        loc = _loc(file, mark) if mark else Location(file)
-        problem = (e.problem or "syntax error").strip()
-        context = f"{e.context}" if e.context else "check the indentation and quoting"
-        if "mapping values are not allowed" in problem:
-            context = ("a ': ' inside a value starts a mapping: quote the expression, or write it as a '>' block; "
-                       "or a key is indented more than the keys beside it")
-        elif "expected <block end>" in problem:
-            context = "check the indentation: the keys of one mapping must line up"
-        if "flow" in context:
-            context += "; inside [...] YAML splits at every comma and '?' starts a key: " \
-                       "write one '- item' line per expression, or quote each item"
-        raise InputError(f"YAML syntax error: {problem}", context, loc) from None
+        raise _syntax_error(e, file) from None
     except yaml.reader.ReaderError as e:
         before = text[: e.position]
         loc = Location(file, before.count("\n") + 1, e.position - (before.rfind("\n") + 1) + 1)
@@ -218,9 +353,76 @@ def parse_yaml(text: str, file: str) -> tuple[Y, list[InputError]]:
                          Location(file)) from None
     if node is None:
         raise InputError("the file is empty", "expected a YAML mapping", Location(file, 1, 1))
+    if "*" in text and "&" in text:  # no anchor or no alias: nothing shared, skip the walk
+        check_aliases(node, file, limits.max_alias_nodes)
     conv = _Converter(file, text)
     try:
-        return conv.convert(node), conv.errors
+        with paused_gc():
+            return conv.convert(node), conv.errors
     except RecursionError:
         raise InputError("the YAML is nested too deeply", "puzzle files need only a few levels",
                          Location(file)) from None
+
+
+def _syntax_error(e: yaml.MarkedYAMLError, file: str) -> InputError:
+    mark = e.problem_mark or e.context_mark
+    loc = _loc(file, mark) if mark else Location(file)
+    problem = (e.problem or "syntax error").strip()
+    context = f"{e.context}" if e.context else "check the indentation and quoting"
+    if "'\\t'" in problem or "\t" in problem:
+        problem = "a tab character where YAML expects indentation or a value"
+        context = "indent with spaces: YAML does not allow tabs for indentation"
+    elif "mapping values are not allowed" in problem:
+        context = ("a ': ' inside a value starts a mapping: quote the expression, or write it as a '>' block; "
+                   "or a key is indented more than the keys beside it")
+    elif "expected <block end>" in problem:
+        context = "check the indentation: the keys of one mapping must line up"
+    if "flow sequence" in context:
+        context += "; inside [...] YAML splits at every comma and '?' starts a key: " \
+                   "write one '- item' line per expression, or quote each item"
+    elif "flow mapping" in context:
+        context += "; inside {...} YAML splits at every comma and every ': ': " \
+                   "write one 'key: value' line per entry, or quote each value"
+    return InputError(f"YAML syntax error: {problem}", context, loc)
+
+
+def check_aliases(root: yaml.Node, file: str, limit: int) -> None:
+    """Refuse aliases that expand the document by more than ``limit`` values, or that loop.
+
+    The composer shares an aliased node instead of copying it, so the walk
+    counts each distinct node once, with its expanded size memoised: a billion
+    laughs costs a few hundred steps here instead of a billion later.
+    """
+    size: dict[int, int] = {}
+    distinct = 0
+    stack: list[tuple[yaml.Node, bool]] = [(root, False)]
+    open_: set[int] = set()
+    while stack:
+        node, done = stack.pop()
+        key = id(node)
+        if done:
+            open_.discard(key)
+            size[key] = 1 + sum(size[id(c)] for c in _kids(node))
+            continue
+        if key in size:
+            continue
+        if key in open_:
+            raise InputError("a YAML alias refers to the collection that contains it",
+                             "remove the alias (*name) or copy the values", _loc(file, node.start_mark))
+        open_.add(key)
+        distinct += 1
+        stack.append((node, True))
+        stack.extend((c, False) for c in _kids(node) if id(c) not in size)
+    extra = size[id(root)] - distinct
+    if extra > limit:
+        raise InputError(f"YAML aliases expand the file by {extra:,} values, more than the limit of {limit:,}",
+                         "a 'billion laughs'? write the values out, or raise the limit with "
+                         "TAMP_MAX_ALIAS_NODES", Location(file))
+
+
+def _kids(node: yaml.Node) -> list[yaml.Node]:
+    if isinstance(node, yaml.MappingNode):
+        return [n for kv in node.value for n in kv]
+    if isinstance(node, yaml.SequenceNode):
+        return node.value
+    return []
