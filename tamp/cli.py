@@ -13,17 +13,16 @@ import json
 import logging
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from tamp import __version__
 from tamp.errors import ErrorList, TampError
-from tamp.lang.load import load, load_domain
-from tamp.task.export import FORMATS
-from tamp.task.graph import DEFAULT_MAX_STATES
-from tamp.task.ground import DEFAULT_MAX_BINDINGS
-from tamp.task.heuristics import HEURISTICS
-from tamp.task.search import SEARCHES
-from tamp.motion.planners import PLANNERS as PLANNER_NAMES
-from tamp.task.solve import TaskSolution, ValidationFailed, solve_task
+
+DEFAULT_MAX_STATES = 1_000_000  # as tamp.task.graph's (a test checks): not imported, for start-up time
+DEFAULT_MAX_BINDINGS = 1_000_000  # as tamp.task.ground's
+
+if TYPE_CHECKING:  # the heavy modules are imported by the commands that need them (start-up time)
+    from tamp.task.solve import TaskSolution
 
 
 class CheckFailed(RuntimeError):
@@ -54,7 +53,9 @@ def _positive(text: str) -> int:
     return v
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
+    """The parser; the registries are imported only for ``command`` ("*": every command), not for --version."""
+    SEARCHES, HEURISTICS, PLANNER_NAMES, FORMATS = _registries(command)
     p = argparse.ArgumentParser(
         prog="tamp", formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EPILOG,
         description="Task-and-motion planning from declarative YAML puzzles: ground a PDDL-style domain, "
@@ -120,6 +121,28 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _registries(command: str | None) -> tuple[dict, dict, dict, dict]:
+    """Searches, heuristics, planners, graph formats: empty unless ``command`` lists them (they import numpy)."""
+    if command not in ("*", "run", "graph"):
+        return {}, {}, {}, {}
+    from tamp.motion.planners import PLANNERS
+    from tamp.task.export import FORMATS
+    from tamp.task.heuristics import HEURISTICS
+    from tamp.task.search import SEARCHES
+
+    return SEARCHES, HEURISTICS, PLANNERS, FORMATS
+
+
+def _command_of(argv: list[str]) -> str | None:
+    """The sub-command named in ``argv`` (the first word that is no option), before parsing."""
+    for a in argv:
+        if a == "--":
+            return None
+        if not a.startswith("-"):
+            return a if a in COMMANDS else "*"
+    return None
+
+
 def _seed(text: str) -> int:
     try:
         v = int(text)
@@ -152,6 +175,7 @@ def _max_bindings(p: argparse.ArgumentParser) -> None:
 
 def _load(args):
     """Domain, problem and scene, with the skills checked: every error of the files at once."""
+    from tamp.lang.load import load
     from tamp.refine.scene import load_with_scene
 
     domain, problem = load(args.domain, args.problem)
@@ -159,6 +183,9 @@ def _load(args):
 
 
 def _cmd_run(args) -> int:
+    from tamp.task.search import SEARCHES
+    from tamp.task.solve import solve_task
+
     if args.out:
         _refuse_inputs(args.out, args)
     domain, problem, scene = _load(args)
@@ -187,6 +214,7 @@ def _run_scene(args, domain, problem, scene) -> int:
     from tamp.refine.check import check_solution
     from tamp.refine.loop import Refiner
     from tamp.refine.solution import solution_json
+    from tamp.task.search import SEARCHES
     from tamp.task.solve import TaskPlanner
 
     settings = scene.planner
@@ -334,6 +362,7 @@ def _cmd_validate(args) -> int:
               f"{_count(len(domain.constraints), 'constraint')}), problem '{problem.name}' "
               f"({_count(len(problem.objects), 'object')}, {_count(len(task.actions), 'grounded action')}){where}")
     else:
+        from tamp.lang.load import load_domain
         from tamp.refine.skills import check_skill_names
 
         domain = load_domain(args.domain)
@@ -346,6 +375,7 @@ def _cmd_validate(args) -> int:
 
 
 def _cmd_graph(args) -> int:
+    from tamp.task.export import FORMATS
     from tamp.task.graph import build_graph
     from tamp.task.ground import ground
 
@@ -369,6 +399,12 @@ def _cmd_graph(args) -> int:
     return 0
 
 
+def _is_internal(e: Exception) -> bool:
+    """A plan that failed the validator or the checker: a bug in tamp, not in the user's files."""
+    solve = sys.modules.get("tamp.task.solve")  # imported by then if it raised
+    return isinstance(e, CheckFailed) or (solve is not None and isinstance(e, solve.ValidationFailed))
+
+
 class _Formatter(logging.Formatter):
     """``tamp: warning: message``; with -vv the logger's name too."""
 
@@ -385,7 +421,8 @@ COMMANDS = {"run": _cmd_run, "check": _cmd_check, "validate": _cmd_validate, "gr
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else argv
+    parser = build_parser(_command_of(argv))
     args = parser.parse_args(argv)
     if args.command is None:  # bare 'tamp': show what it can do
         parser.print_help()
@@ -409,7 +446,9 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # e.g. piped into head: the reader has gone
         sys.stderr.close()
         return 0
-    except (ValidationFailed, CheckFailed) as e:  # a bug in tamp, not in the user's files
+    except Exception as e:
+        if not _is_internal(e):
+            raise
         print(f"tamp: internal error: {e} (please report this with the two files)", file=sys.stderr)
         return 3
     except KeyboardInterrupt:

@@ -8,9 +8,12 @@ because the grammar cannot know the domain's signature.
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass, field
 from functools import lru_cache
+from pathlib import Path
 
+import lark
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
@@ -369,9 +372,44 @@ class ExprSyntaxError(Exception):
 _STARTS = ("formula", "effect", "init", "skill", "range", "constraint", "term")
 
 
+PARSER_FILE = Path(__file__).with_name("expr_parser.lark")  # the built LALR tables, shipped with the package
+
+
+def parser_key() -> bytes:
+    """What the saved parser was built from: the grammar, the start rules and lark's version."""
+    grammar = hashlib.sha256((GRAMMAR + repr(_STARTS)).encode()).hexdigest()[:16]
+    return f"tamp-expr {grammar} lark-{lark.__version__}".encode()
+
+
+def _build() -> Lark:
+    return Lark(GRAMMAR, start=[f"start_{s}" for s in _STARTS], parser="lalr", propagate_positions=False)
+
+
 @lru_cache(maxsize=1)
 def _parser() -> Lark:
-    return Lark(GRAMMAR, start=[f"start_{s}" for s in _STARTS], parser="lalr", propagate_positions=False)
+    """The parser, loaded from PARSER_FILE when it was built from this grammar and this lark.
+
+    Building the LALR tables takes longer than anything else a small command
+    does; loading them takes a few milliseconds. The file is part of the
+    package (as trusted as this module: it is a pickle) and never written at
+    run time; ``python -m tamp.lang.expr`` rebuilds it after a grammar change.
+    """
+    try:
+        with open(PARSER_FILE, "rb") as f:
+            if f.readline().rstrip(b"\n") == parser_key():
+                return Lark.load(f)
+    except (OSError, EOFError, ValueError, LarkError):
+        pass
+    return _build()
+
+
+def save_parser(path: Path = PARSER_FILE) -> None:
+    """Write the built parser, headed by its key (see ``_parser``)."""
+    tmp = path.with_suffix(".tmp")
+    with open(tmp, "wb") as f:
+        f.write(parser_key() + b"\n")
+        _build().save(f)
+    tmp.replace(path)
 
 
 _HINTS = {
@@ -525,3 +563,8 @@ def _paren(e: Expr) -> str:
     s = unparse(e)
     return f"({s})" if isinstance(e, (And, Or, Implies, Quantified)) else s
 
+
+
+if __name__ == "__main__":  # python -m tamp.lang.expr: rebuild the shipped parser
+    save_parser()
+    print(f"wrote {PARSER_FILE} ({parser_key().decode()})")
