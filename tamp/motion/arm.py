@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tamp.errors import InputError, UnreachablePose
+from tamp.motion.finite import require_finite
 
 TWO_PI = 2.0 * math.pi
 
@@ -37,6 +38,8 @@ class ArmSpec:
     limits: tuple[tuple[float, float] | None, ...] = ()
 
     def __post_init__(self) -> None:
+        require_finite("ArmSpec", lengths=self.lengths, widths=self.widths, base=self.base,
+                       limits=[lim for lim in self.limits if lim is not None])
         lengths = tuple(float(v) for v in self.lengths)
         if not lengths:
             raise InputError("an arm needs at least one link", hint="give lengths: [1.0, 1.0]")
@@ -91,6 +94,7 @@ def fk(spec: ArmSpec, q: np.ndarray) -> np.ndarray:
     Row i < N is the frame of link i (at its joint, x axis along the link);
     row N is the end-effector frame at the tip of the last link.
     """
+    require_finite("fk", q=q)
     q = np.asarray(q, dtype=float)
     if q.shape != (spec.dof,):
         raise InputError(f"configuration has {q.size} joints, the arm has {spec.dof}")
@@ -248,6 +252,7 @@ def ik(
     (three or more links only). Raises ``UnreachablePose`` when no solution
     exists, naming the pose and the arm's reach.
     """
+    require_finite("ik", x=x, y=y, theta=theta)
     bx, by, bth = spec.base
     c, s = math.cos(bth), math.sin(bth)
     lx, ly = c * (x - bx) + s * (y - by), -s * (x - bx) + c * (y - by)

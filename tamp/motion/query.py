@@ -16,6 +16,7 @@ from tamp.motion.planners.base import MotionQuery
 from tamp.motion.space import JointSpace
 from tamp.motion.spaceinfo import DEFAULT_RESOLUTION, SpaceInfo
 from tamp.motion.world import Box, World
+from tamp.motion.finite import require_finite
 
 __all__ = ["build_world", "space_info", "goal_configurations", "motion_query"]
 
@@ -42,6 +43,7 @@ def space_info(world: World, resolution: float = DEFAULT_RESOLUTION) -> SpaceInf
 def goal_configurations(arm: ArmSpec, pose: tuple[float, ...], *, seeds: int = 32,
                         rng: np.random.Generator | None = None) -> np.ndarray:
     """Every IK solution of an end-effector pose (x, y) or (x, y, theta), as rows."""
+    require_finite("goal_configurations", pose=pose)
     if len(pose) not in (2, 3):
         raise InputError(f"a pose is (x, y) or (x, y, theta), got {list(pose)}")
     theta = pose[2] if len(pose) == 3 else None
@@ -68,6 +70,7 @@ def motion_query(
     changed in place, which is what the following motions expect, and only
     once the pose is known to be reachable.
     """
+    require_finite("motion_query", start=start, pose=pose)
     goals = goal_configurations(world.arm, pose, seeds=seeds, rng=rng)
     if holding is not None and (world.held is None or world.held[0] != holding):
         world.pick(holding, start)

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from tamp.errors import InputError
 from tamp.motion.arm import wrap_angles
+from tamp.motion.finite import require_finite
 
 __all__ = ["Box", "Contact", "compose", "relative"]
 
@@ -20,6 +21,7 @@ class Box:
     angle: float = 0.0
 
     def __post_init__(self) -> None:
+        require_finite("Box", center=self.center, size=self.size, angle=self.angle)
         center = tuple(float(v) for v in self.center)
         size = tuple(float(v) for v in self.size)
         if len(center) != 2 or len(size) != 2:

@@ -10,6 +10,8 @@ at that resolution uses.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from tamp.motion.spaceinfo import SpaceInfo
@@ -24,13 +26,17 @@ def shortcut(
     *,
     attempts: int = 40,
     fine_factor: int = 4,
+    deadline: float | None = None,
 ) -> np.ndarray:
     """Greedy vertex shortcuts, then ``attempts`` random point-to-point shortcuts.
 
     The greedy pass jumps from each kept vertex to the farthest vertex it
     finds by bisection (visibility along a path is not monotone, so this is
     a heuristic: a few checks per kept vertex instead of one per vertex).
+    At ``deadline`` (a ``time.perf_counter()`` value) it stops and keeps the
+    rest of the path as it was.
     """
+    late = (lambda: False) if deadline is None else (lambda: time.perf_counter() >= deadline)
     fine = si.resolution / fine_factor
     space = si.space
 
@@ -43,6 +49,9 @@ def shortcut(
     i = 0
     last = len(pts) - 1
     while i < last:
+        if late():
+            out.extend(pts[i + 1:])
+            break
         lo, hi = i + 1, last
         if ok(pts[i], pts[hi]):
             lo = hi
@@ -57,7 +66,7 @@ def shortcut(
     # Random: join two points inside segments, which cuts corners at vertices.
     for _ in range(attempts):
         nseg = len(out) - 1
-        if nseg < 2:
+        if nseg < 2 or late():
             break
         s1, s2 = sorted(rng.choice(nseg, size=2, replace=False).tolist())
         t1, t2 = rng.random(2)

@@ -19,6 +19,7 @@ from tamp.errors import InputError
 from tamp.motion.arm import ArmSpec, end_effector, wrap_angles
 from tamp.motion.collide import Collider
 from tamp.motion.shapes import Box, Contact, compose, relative
+from tamp.motion.finite import require_finite
 
 __all__ = ["Box", "Contact", "HeldObject", "World", "WorldState"]
 
@@ -109,6 +110,7 @@ class World:
 
     def place(self, name: str, box: Box) -> None:
         """Put an object at rest: an obstacle for the arm and what it holds."""
+        require_finite("World.place", box=(*box.center, *box.size, box.angle) if isinstance(box, Box) else None)
         self._check_free_name(name)
         self.resting[name] = box
         self._compile()
@@ -143,6 +145,7 @@ class World:
 
     def attach(self, name: str, size: tuple[float, float], grasp: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
         """Hold an object rigidly; ``grasp`` is its pose (x, y, theta) in the end-effector frame."""
+        require_finite("World.attach", size=size, grasp=grasp)
         if self.held is not None:
             raise InputError(f"the arm already holds {self.held[0]!r}", hint="detach it first")
         self._check_free_name(name)
@@ -210,12 +213,14 @@ class World:
 
     def is_valid(self, q: np.ndarray) -> bool:
         """True when no part of the arm or its load touches anything."""
+        require_finite("World.is_valid", q=q)
         if len(q) != self._dof:
             raise InputError(f"a configuration of this arm has {self._dof} joints, got {len(q)}")
         return self._collider.is_valid(q)
 
     def first_invalid(self, qs: np.ndarray) -> int:
         """Index of the first colliding row of qs, or -1 if all are free."""
+        require_finite("World.first_invalid", qs=qs)
         return self._collider.first_invalid(qs)
 
     def uncertified(self, qs: np.ndarray, spacing: float | np.ndarray) -> np.ndarray:
@@ -223,6 +228,7 @@ class World:
         return self._collider.uncertified(qs, spacing)
 
     def contacts(self, q: np.ndarray) -> list[Contact]:
+        require_finite("World.contacts", q=q)
         return self._collider.contacts(q)
 
     def first_contact(self, q: np.ndarray) -> Contact | None:
@@ -230,4 +236,5 @@ class World:
 
     def why(self, q: np.ndarray) -> str:
         """A sentence for failure messages: what collides at q, or '' if nothing."""
+        require_finite("World.why", q=q)
         return self._collider.why(q)

@@ -18,6 +18,7 @@ import numpy as np
 
 from tamp.errors import InputError
 from tamp.outcome import Status
+from tamp.motion.finite import require_finite
 from tamp.motion.smooth import shortcut
 from tamp.motion.spaceinfo import SpaceInfo
 
@@ -29,6 +30,7 @@ __all__ = [
 log = logging.getLogger(__name__)
 
 FINE_FACTOR = 4  # returned paths are verified at resolution / FINE_FACTOR
+DEFAULT_MAX_SECONDS = 10.0  # a budget without max_seconds gets this from its first plan(); math.inf: no limit
 
 
 class Budget:
@@ -44,6 +46,7 @@ class Budget:
         if max_iterations is not None and (isinstance(max_iterations, bool) or not isinstance(max_iterations, int)
                                            or max_iterations < 0):
             raise InputError(f"max_iterations must be a whole number >= 0, got {max_iterations!r}")
+        require_finite("Budget", max_seconds=None if max_seconds == math.inf else max_seconds)  # inf: no limit
         if max_seconds is not None and max_seconds < 0:
             raise InputError(f"max_seconds must be >= 0, got {max_seconds}")
         self.max_iterations = max_iterations
@@ -85,6 +88,7 @@ class MotionQuery:
     goals: np.ndarray
 
     def __post_init__(self) -> None:
+        require_finite("MotionQuery", start=self.start, goals=self.goals)
         self.start = np.asarray(self.start, dtype=float)
         goals = np.asarray(self.goals, dtype=float)
         if goals.ndim == 1:
@@ -211,6 +215,8 @@ class Planner(abc.ABC):
         checks0 = si.checks
         t0 = time.perf_counter()
         budget.start()
+        if budget.max_seconds is None:  # every query ends: an iteration budget alone once ran for 88 s
+            budget.max_seconds = budget.elapsed + DEFAULT_MAX_SECONDS
 
         def result(status: Status, **kw: Any) -> MotionResult:
             r = MotionResult(status, self.NAME, kw.pop("path", np.empty((0, si.dim))),
@@ -245,8 +251,10 @@ class Planner(abc.ABC):
         planning_checks = si.checks - checks0
         t1 = time.perf_counter()
         path = raw
-        if self.params["shortcut"]:
-            path = shortcut(si, raw, rng, attempts=self.params["shortcut_attempts"], fine_factor=FINE_FACTOR)
+        if self.params["shortcut"] and budget.exhausted() is not Status.TIME_BUDGET:  # the budget bounds it too
+            deadline = time.perf_counter() + budget.max_seconds - budget.elapsed
+            path = shortcut(si, raw, rng, attempts=self.params["shortcut_attempts"], fine_factor=FINE_FACTOR,
+                            deadline=deadline)
         smooth_seconds = time.perf_counter() - t1
         smooth_checks = si.checks - checks0 - planning_checks
         first_cost = sol.first_cost if sol.first_cost is not None else length_raw

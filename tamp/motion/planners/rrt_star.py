@@ -40,6 +40,9 @@ class RRTStar(Planner):
         d = si.dim
         verify = Verifier(si)
         space = si.space
+        straight = self._straight(si, start, goals, verify)
+        if straight is not None:  # the straight segment is free: no path can be shorter
+            return straight
         tree = Tree(space)
         tree.add(start)
         children: list[list[int]] = [[]]
@@ -106,6 +109,16 @@ class RRTStar(Planner):
                 tree.kill_subtree(idx[bad + 1])
             else:  # the edge into the goal does
                 links.remove((node, g, edge))
+
+    @staticmethod
+    def _straight(si: SpaceInfo, start: np.ndarray, goals: np.ndarray, verify: Verifier) -> Solution | None:
+        """The segment to the nearest goal, when it is free: optimal, so there is nothing to improve."""
+        g = int(np.argmin(si.space.distances(start, goals)))
+        if not si.check_motion(start, goals[g]) or verify.first_bad([start, goals[g]]) >= 0:
+            return None
+        path = np.array([start, goals[g]])
+        return Solution(Status.SOLVED, path, g, nodes=1, first_cost=si.distance(start, goals[g]),
+                        verify_seconds=verify.seconds)
 
     @staticmethod
     def _best(tree: Tree, links: list[tuple[int, int, float]]) -> tuple[float, int, int, float] | None:

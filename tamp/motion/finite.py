@@ -1,0 +1,54 @@
+"""Refuse NaN and infinity at the motion level's public entry points.
+
+NaN compares false with everything: a NaN configuration passes every
+collision test, a NaN box is never hit, and a NaN distance ends in
+``math.ceil``'s bare ``ValueError`` deep inside a planner. So every public
+entry point calls ``require_finite`` first, and the error names the argument.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from tamp.errors import InputError
+
+__all__ = ["require_finite"]
+
+_F64 = np.dtype(np.float64)
+
+
+def require_finite(where: str, **values: Any) -> None:
+    """Raise InputError naming ``where`` and the argument when a value holds NaN or an infinity.
+
+    ``None`` values are skipped (optional arguments); anything that is not
+    numbers is left to the caller's own checks.
+    """
+    for name, value in values.items():
+        if value is None or _finite(value):
+            continue
+        raise InputError(f"{where}: {name} must be finite numbers, got {_show(value)}",
+                         "NaN and infinity are not coordinates: check where the numbers come from")
+
+
+def _finite(value: Any) -> bool:
+    if isinstance(value, float):  # the common scalar case, without numpy
+        return math.isfinite(value)
+    if type(value) is np.ndarray and value.dtype == _F64 and value.ndim == 1 and math.isfinite(value.sum()):
+        return True  # a configuration on the hot path: one sum (an overflow falls through)
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return True  # not numbers: the caller's own check words that
+    return bool(np.isfinite(a).all())
+
+
+def _show(value: Any) -> str:
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return repr(value)
+    text = str(a.round(4).tolist())
+    return text if len(text) <= 80 else text[:77] + "..."
