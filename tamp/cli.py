@@ -8,15 +8,20 @@ never a traceback), 3 an internal error, 130 interrupted.
 
 from __future__ import annotations
 
-import argparse
-import json
-import logging
 import sys
-from pathlib import Path
-from typing import TYPE_CHECKING
 
-from tamp import __version__
-from tamp.errors import ErrorList, TampError
+try:  # Ctrl-C while starting: the one line it gives later, not a traceback
+    import argparse
+    import json
+    import logging
+    from pathlib import Path
+    from typing import TYPE_CHECKING
+
+    from tamp import __version__
+    from tamp.errors import ErrorList, TampError
+except KeyboardInterrupt:
+    sys.stderr.write("tamp: interrupted\n")
+    raise SystemExit(130) from None
 
 DEFAULT_MAX_STATES = 1_000_000  # as tamp.task.graph's (a test checks): not imported, for start-up time
 DEFAULT_MAX_BINDINGS = 1_000_000  # as tamp.task.ground's
@@ -304,12 +309,23 @@ def _solution_json(dname: str, pname: str, sol: TaskSolution, args) -> dict:
         "edges": sg.num_edges,
         "goal_states": len(sg.goals),
         "pruned_transitions": dict(sg.pruned),
-        "trace": [sg.describe(n) for n in sol.result.states],
+        "trace": [_state_json(sg, n) for n in sol.result.states],
         "seconds": {k: round(v, 6) for k, v in sol.seconds.items()},
     }
     if not sol:
         out["reason"] = sol.result.reason
     return out
+
+
+def _state_json(sg, node: int) -> dict:
+    """A state as data: true facts ``{predicate, args}`` and values ``{function, args, value}`` (text: describe)."""
+    from tamp.task.ground import fmt_atom
+
+    facts = sorted(sg.true_facts(node), key=fmt_atom)
+    values = sg.values(node)
+    return {"facts": [{"predicate": f[0], "args": list(f[1:])} for f in facts],
+            "values": [{"function": v[0], "args": list(v[1:]), "value": int(values[j])}
+                       for j, v in enumerate(sg.task.variables)]}
 
 
 def _count(n: int, noun: str) -> str:
@@ -379,13 +395,13 @@ def _cmd_graph(args) -> int:
     from tamp.task.graph import build_graph
     from tamp.task.ground import ground
 
-    domain, problem, _scene = _load(args)
-    sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states)
-    text = FORMATS[args.format](sg)
     if args.output and Path(args.output).resolve() in (Path(args.domain).resolve(), Path(args.problem).resolve()):
         print(f"tamp: error: {args.output}: refusing to overwrite an input file (choose another -o FILE)",
               file=sys.stderr)
         return 2
+    domain, problem, _scene = _load(args)
+    sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states)
+    text = FORMATS[args.format](sg)
     if args.output:
         try:
             Path(args.output).write_text(text, encoding="utf-8")
@@ -397,6 +413,32 @@ def _cmd_graph(args) -> int:
     else:
         sys.stdout.write(text)
     return 0
+
+
+def _report_errors(errors: list[TampError], args) -> int:
+    """One line per error on stderr; with --json, the same as one JSON object on stdout. Exit code 2."""
+    for err in errors:
+        print(f"tamp: error: {err.render()}", file=sys.stderr)
+    if getattr(args, "json", False):
+        print(json.dumps(error_json(errors), indent=1))
+    return 2
+
+
+def error_json(errors: list[TampError]) -> dict:
+    """``{"status": "error", "errors": [{file, line, column, message, hint}]}``; line and column null if unknown."""
+    out = []
+    for e in errors:
+        loc = e.location
+        out.append({"file": loc.file if loc else None, "line": loc.line if loc and loc.line > 0 else None,
+                    "column": max(loc.col, 1) if loc and loc.line > 0 else None,
+                    "message": e.message, "hint": e.hint})
+    return {"status": "error", "errors": out}
+
+
+def _refuse_two_stdins(args) -> None:
+    files = [getattr(args, k, None) for k in ("domain", "problem", "solution")]
+    if files.count("-") > 1:
+        raise TampError("only one of the files can be '-' (standard input)", "give the others as paths")
 
 
 def _is_internal(e: Exception) -> bool:
@@ -421,28 +463,27 @@ COMMANDS = {"run": _cmd_run, "check": _cmd_check, "validate": _cmd_validate, "gr
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    parser = build_parser(_command_of(argv))
-    args = parser.parse_args(argv)
-    if args.command is None:  # bare 'tamp': show what it can do
-        parser.print_help()
-        return 2
-    level = logging.WARNING if args.verbose == 0 else logging.INFO if args.verbose == 1 else logging.DEBUG
-    handler = logging.StreamHandler(sys.stderr)
-    handler.setFormatter(_Formatter(debug=args.verbose > 1))
-    root = logging.getLogger("tamp")
-    root.handlers[:] = [handler]
-    root.setLevel(level)
-    root.propagate = False
-    try:
+    args = None
+    try:  # from the first line: Ctrl-C while parsing or importing is an interruption too
+        argv = sys.argv[1:] if argv is None else argv
+        parser = build_parser(_command_of(argv))
+        args = parser.parse_args(argv)
+        if args.command is None:  # bare 'tamp': show what it can do, on stderr (stdout is for results)
+            parser.print_help(sys.stderr)
+            return 2
+        level = logging.WARNING if args.verbose == 0 else logging.INFO if args.verbose == 1 else logging.DEBUG
+        handler = logging.StreamHandler(sys.stderr)
+        handler.setFormatter(_Formatter(debug=args.verbose > 1))
+        root = logging.getLogger("tamp")
+        root.handlers[:] = [handler]
+        root.setLevel(level)
+        root.propagate = False
+        _refuse_two_stdins(args)
         return COMMANDS[args.command](args)
     except ErrorList as e:
-        for err in e.errors:
-            print(f"tamp: error: {err.render()}", file=sys.stderr)
-        return 2
+        return _report_errors(e.errors, args)
     except TampError as e:
-        print(f"tamp: error: {e.render()}", file=sys.stderr)
-        return 2
+        return _report_errors([e], args)
     except BrokenPipeError:  # e.g. piped into head: the reader has gone
         sys.stderr.close()
         return 0

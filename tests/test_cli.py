@@ -154,8 +154,8 @@ def test_console_script_and_hash_seed_independence():
 
 
 def test_bare_command_prints_help(capsys):
-    code, out, _ = run(capsys)
-    assert code == 2 and "COMMAND" in out and "run" in out
+    code, out, err = run(capsys)
+    assert code == 2 and out == "" and "COMMAND" in err and "run" in err  # usage on stderr (issue 9)
 
 
 def test_ignored_heuristic_is_said(capsys):

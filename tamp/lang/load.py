@@ -663,13 +663,30 @@ def read_problem(y: Y, file: str, domain: Domain, yaml_errors: list[InputError] 
 def load_domain(path: str | Path) -> Domain:
     """Read and check a domain file."""
     y, errors = read_yaml(path)
-    return read_domain(y, str(path), errors)
+    d = read_domain(y, _name(path), errors)
+    _log.debug("domain '%s': %s", d.name, _counts(type=len(d.types) - 1, constant=len(d.constants),
+               predicate=len(d.predicates), function=len(d.functions), number=len(d.numbers),
+               action=len(d.actions), constraint=len(d.constraints)))
+    return d
 
 
 def load_problem(path: str | Path, domain: Domain) -> Problem:
     """Read and check a problem file against its domain."""
     y, errors = read_yaml(path)
-    return read_problem(y, str(path), domain, errors)
+    p = read_problem(y, _name(path), domain, errors)
+    _log.debug("problem '%s': %s, %s", p.name, _counts(object=len(p.objects), number=len(p.numbers),
+               **{"init fact": len(p.init_facts), "init value": len(p.init_values)}),
+               "a scene" if p.scene is not None else "no scene")
+    return p
+
+
+def _counts(**counts: int) -> str:
+    """'2 types, 1 constraint': the -vv summary of what was read."""
+    return ", ".join(f"{n:,} {noun}{'' if n == 1 else 's'}" for noun, n in counts.items())
+
+
+def _name(path: str | Path) -> str:
+    return "<stdin>" if str(path) == "-" else str(path)
 
 
 def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Problem]:
