@@ -507,7 +507,8 @@ def test_int_is_built_in_but_parameters_over_integers_are_ranges(tmp_path):
 def test_range_bounds_cannot_use_parameters_but_quantifier_ranges_can(tmp_path):
     dom = "domain: d\npredicates:\n  p: [int, int]\nactions:\n  a:\n" \
           "    parameters: {n: 0..3, m: \"0..?n\"}\n    effect: p(?n, ?m)\n"
-    assert "unbound variable '?n'" in _errors(tmp_path, dom)
+    assert "the range of 'm' uses the parameter '?n': a range may use only integers and problem numbers" \
+        in _errors(tmp_path, dom)
     dom = "domain: d\npredicates:\n  p: [int]\nactions:\n  a:\n    parameters: {n: 1..3}\n" \
           "    precondition: \"forall ?k - 1..?n - 1: p(?k)\"\n    effect: p(?n)\n"
     sol = _solve(tmp_path, dom, "problem: p\ngoal: p(3)\n")

@@ -9,6 +9,7 @@ formula or a number is expected where each piece stands. Errors are collected
 from __future__ import annotations
 
 import difflib
+import logging
 from collections.abc import Callable, Iterable, Mapping
 
 from tamp.errors import InputError, Location
@@ -42,6 +43,7 @@ class Resolver:
         objects: Mapping[str, str],
         report: Callable[[str, str, int], None],
         permissive_types: bool = False,
+        warn: Callable[[str, str, int], None] | None = None,
     ):
         self.types = types
         self.predicates = predicates
@@ -50,6 +52,7 @@ class Resolver:
         self.objects = objects
         self.report = report  # (message, hint, offset)
         self.permissive_types = permissive_types  # the types were malformed: already reported
+        self.warn = warn or (lambda msg, hint, offset: None)  # (message, hint, offset): legal but surely not meant
         self.ok = True
 
     # -- helpers
@@ -135,7 +138,7 @@ class Resolver:
                       f"bound with 'exists ?x - {n}: ...'", e)
             return e, None
         known = list(self.objects) + list(self.numbers) + list(self.predicates)
-        self._err(f"unknown name '{n}'", suggest(n, known), e)
+        self._err(f"unknown name '{n}'", _minus_hint(n, set(known) | set(self.functions)) or suggest(n, known), e)
         return e, None
 
     def _r_Call(self, e, scope):
@@ -207,6 +210,10 @@ class Resolver:
                       f"{_kind_name(rk)} '{E.unparse(e.right)}'", "both sides must be numbers or both objects", e)
         elif lk != INT_TYPE and e.op not in ("=", "!="):
             self._err(f"objects can only be compared with = and !=, not '{e.op}'", "", e)
+        elif lk != INT_TYPE and not (self.is_subtype(lk, rk) or self.is_subtype(rk, lk)):
+            verdict = "always false" if e.op == "=" else "always true"
+            self.warn(f"'{E.unparse(e)}' compares an object of type {lk} with one of type {rk}: {verdict}",
+                      "no object has both types; compare objects of the same type", e.pos)
         return out, BOOL
 
     def _bool(self, e, scope):
@@ -242,6 +249,16 @@ class Resolver:
         return E.Quantified(e.kind, tuple(decls), body, pos=e.pos), BOOL
 
 
+def _minus_hint(name: str, known: set[str]) -> str | None:
+    """'capacity-1' is one name (names may hold inner '-'): say how to write the subtraction."""
+    parts = name.split("-")
+    for i in range(1, len(parts)):
+        left, right = "-".join(parts[:i]), "-".join(parts[i:])
+        if left in known or right in known or right.isdigit():
+            return f"a '-' inside a name is part of it: write '{left} - {right}' with spaces for a subtraction"
+    return None
+
+
 def _kind_name(kind: str) -> str:
     if kind == BOOL:
         return "formula"
@@ -252,6 +269,15 @@ def _kind_name(kind: str) -> str:
 
 def _a_kind(kind: str) -> str:
     return "a formula" if kind == BOOL else "a number" if kind == INT_TYPE else f"an object of type {kind}"
+
+
+def located_warner(locate: Callable[[int], Location]):
+    """A ``warn`` callback for Resolver that logs one located warning line."""
+
+    def warn(msg: str, hint: str, offset: int) -> None:
+        logging.getLogger("tamp.lang").warning("%s", InputError(msg, hint, locate(offset)).render())
+
+    return warn
 
 
 def located_reporter(errors: list[InputError], locate: Callable[[int], Location]):

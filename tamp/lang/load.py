@@ -14,7 +14,7 @@ from pathlib import Path
 
 from tamp.errors import ErrorList, InputError, Location
 from tamp.lang import expr as E
-from tamp.lang.check import Resolver, located_reporter, suggest
+from tamp.lang.check import Resolver, located_reporter, located_warner, suggest
 from tamp.lang.model import (
     INT_TYPE,
     ROOT_TYPE,
@@ -127,7 +127,7 @@ class _Reader:
     def resolver(self, y: Y, domain_like: dict, objects: dict[str, str]) -> Resolver:
         return Resolver(domain_like["types"], domain_like["predicates"], domain_like["functions"],
                         domain_like["numbers"], objects, located_reporter(self.errors, y.offset_loc),
-                        self.types_broken)
+                        self.types_broken, located_warner(y.offset_loc))
 
     def objects(self, y: Y | None, types: dict, what: str, into: dict[str, str],
                 locs: dict[str, Location]) -> None:
@@ -150,6 +150,45 @@ class _Reader:
         if self.errors:
             self.errors.sort(key=lambda e: (e.location.line, e.location.col) if e.location else (0, 0))
             raise ErrorList(self.errors)
+
+
+def _untyped_object(e: E.Expr, objects: dict[str, str]) -> bool:
+    """Whether ``e`` names an object declared under an unknown type (reported once, where declared)."""
+    return any(isinstance(x, E.Name) and x.name in objects and objects[x.name] is None for x in _walk(e))
+
+
+def _bare(e: E.Expr) -> str:
+    """An expression's text without the outer parentheses that unparse puts around arithmetic."""
+    text = E.unparse(e)
+    return text[1:-1] if isinstance(e, E.Arith) else text
+
+
+def _walk(e: E.Expr):
+    """Every sub-expression of ``e``, ``e`` included."""
+    stack = [e]
+    while stack:
+        x = stack.pop()
+        yield x
+        stack.extend(E.children(x))
+
+
+_UNSUPPORTED_EFFECTS = {
+    "when": ("conditional effects ('when') are not supported",
+             "write one action per case, with the condition in its precondition; "
+             "see docs/language.md, 'What is not supported'"),
+    "forall": ("'forall' in an effect is not supported",
+               "add a parameter for the quantified variable, or write one effect line per object; "
+               "see docs/language.md, 'What is not supported'"),
+}
+
+
+def _unsupported_effect(y: Y) -> tuple[str, str] | None:
+    """A known feature that tamp leaves out, recognised by its first word, so the message names it."""
+    text = next(iter(y.value)) if y.is_map and len(y.value) == 1 else y.value  # 'when p: q' unquoted is a mapping
+    if not isinstance(text, str):
+        return None
+    word = text.strip().split("(")[0].split(" ")[0]
+    return _UNSUPPORTED_EFFECTS.get(word)
 
 
 def _colon_hint(y: Y) -> str | None:
@@ -195,6 +234,10 @@ class _DomainReader(_Reader):
     def read(self, y: Y) -> Domain:
         if not y.is_map:
             self.err("a domain file must be a mapping", "start with 'domain: NAME'", y.loc)
+            self.finish()
+        if "problem" in y.value and not set(y.value) & (DOMAIN_KEYS - {"domain", "description", "numbers"}):
+            self.err("this is a problem file (it has 'problem:'), given where the domain belongs",
+                     "give the domain first: tamp run DOMAIN PROBLEM", y.keys["problem"])
             self.finish()
         self.keys(y, DOMAIN_KEYS, ("domain",), "the domain")
         name = self.name(y.get("domain"), "domain name") if y.get("domain") else "unnamed"
@@ -339,6 +382,9 @@ class _DomainReader(_Reader):
                 if r is None:
                     scope[pn] = None
                     continue
+                if not self.static_range(r, ptype, pname, {k.lstrip("?") for k in py.value}, sig):
+                    scope[pn] = None
+                    continue
                 t: str | E.TypeRange = self.resolver(ptype, sig, constants).type_range(r, {})
             else:
                 t = ptype.value.strip()
@@ -395,7 +441,27 @@ class _DomainReader(_Reader):
             return None
         return Action(name, tuple(params), precondition, tuple(effects), cost, skill, loc)
 
+    def static_range(self, r: E.TypeRange, y: Y, pname: str, params: set[str], sig: dict) -> bool:
+        """A parameter range is fixed before grounding: integers and problem numbers only."""
+        for e in _walk(r):
+            if isinstance(e, E.Var):
+                what = f"the {'parameter' if e.name in params else 'variable'} '?{e.name}'"
+                self.err(f"the range of '{pname}' uses {what}: a range may use only integers and problem numbers",
+                         f"give a fixed range and bound it in the precondition, e.g. "
+                         f"'?{pname.lstrip('?')} <= {_bare(r.high)}'", y.offset_loc(e.pos))
+                return False
+            if isinstance(e, E.Call) and e.name in sig["functions"]:
+                self.err(f"the range of '{pname}' uses the function '{e.name}': a range may use only integers and "
+                         "problem numbers", f"give a fixed range and bound it in the precondition, e.g. "
+                         f"'?{pname.lstrip('?')} <= {_bare(r.high)}'", y.offset_loc(e.pos))
+                return False
+        return True
+
     def effect(self, item: Y, sig, constants, scope) -> E.Effect | None:
+        unsupported = _unsupported_effect(item)
+        if unsupported:
+            self.err(*unsupported, item.loc)
+            return None
         parsed = self.expression(item, "effect")
         if parsed is None:
             return None
@@ -519,6 +585,11 @@ class _ProblemReader(_Reader):
         if not y.is_map:
             self.err("a problem file must be a mapping", "start with 'problem: NAME'", y.loc)
             self.finish()
+        domain_only = sorted(set(y.value) & (DOMAIN_KEYS - PROBLEM_KEYS))
+        if "problem" not in y.value and domain_only:
+            self.err(f"this is a domain file (it has '{domain_only[0]}:'), given where the problem belongs",
+                     "give the problem second: tamp run DOMAIN PROBLEM", y.keys[domain_only[0]])
+            self.finish()
         self.keys(y, PROBLEM_KEYS, ("problem", "goal"), "the problem")
         name = self.name(y.get("problem"), "problem name") if y.get("problem") else "unnamed"
         dy = y.get("domain")
@@ -585,6 +656,10 @@ class _ProblemReader(_Reader):
             progress.tick(i)
             if fast.entry(item.value, facts, values):
                 continue
+            if isinstance(item.value, str) and item.value.split("(")[0].split()[:1] == ["not"]:
+                self.err("init lists only the facts that are true: leave out 'not ...'",
+                         "a fact that init does not list is false", item.loc)
+                continue
             parsed = self.expression(item, "init")
             if parsed is None:
                 continue
@@ -601,7 +676,7 @@ class _ProblemReader(_Reader):
             if parsed.value is None:
                 atom = res.formula(parsed.target, {})
                 if not isinstance(atom, E.Atom):
-                    if res.ok:
+                    if res.ok and not _untyped_object(parsed.target, objects):  # else the type was reported
                         self.err("an init fact must be a predicate atom", "such as 'at(wolf, left)'", item.loc)
                     continue
                 key = self.ground(atom, numbers, item)

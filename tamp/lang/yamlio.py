@@ -381,7 +381,7 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str) -> InputError:
         context += "; inside [...] YAML splits at every comma and '?' starts a key: " \
                    "write one '- item' line per expression, or quote each item"
     elif "flow mapping" in context:
-        context += "; inside {...} YAML splits at every comma and every ': ': " \
+        context += "; inside {...} YAML splits at every comma and '?' starts a key: " \
                    "write one 'key: value' line per entry, or quote each value"
     return InputError(f"YAML syntax error: {problem}", context, loc)
 
