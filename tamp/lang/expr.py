@@ -14,7 +14,7 @@ from functools import lru_cache
 from pathlib import Path
 
 import lark
-from lark import Lark, Token, Transformer, v_args
+from lark import Lark, Token, Transformer_NonRecursive, Tree, v_args
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
 GRAMMAR = r"""
@@ -265,7 +265,7 @@ def _pos(tok) -> int:
 
 
 @v_args(inline=True)
-class _ToAst(Transformer):
+class _ToAst(Transformer_NonRecursive):  # a chain of 10,000 'and's is long, not deep: no recursion here
     def start_formula(self, f):
         return f
 
@@ -280,12 +280,12 @@ class _ToAst(Transformer):
     def implies(self, a, b):
         return Implies(a, b, pos=a.pos)
 
-    def or_(self, a, b):
-        ops = (a.operands if isinstance(a, Or) else (a,)) + (b,)
+    def or_(self, a, b):  # chains arrive balanced (see _balance): flatten both sides
+        ops = (a.operands if isinstance(a, Or) else (a,)) + (b.operands if isinstance(b, Or) else (b,))
         return Or(ops, pos=a.pos)
 
     def and_(self, a, b):
-        ops = (a.operands if isinstance(a, And) else (a,)) + (b,)
+        ops = (a.operands if isinstance(a, And) else (a,)) + (b.operands if isinstance(b, And) else (b,))
         return And(ops, pos=a.pos)
 
     def not_(self, a):
@@ -455,7 +455,7 @@ def parse(text: str, kind: str = "formula") -> Expr:
         raise ExprSyntaxError(f"the {kind} is nested more than {MAX_DEPTH} levels deep", 0,
                               "simplify the expression")
     try:
-        return _ToAst().transform(tree)
+        return _ToAst().transform(_balance(tree))
     except RecursionError:  # pragma: no cover - guarded by the depth check
         raise ExprSyntaxError(f"the {kind} is nested too deeply", 0, "simplify the expression") from None
 
@@ -463,14 +463,66 @@ def parse(text: str, kind: str = "formula") -> Expr:
 MAX_DEPTH = 100  # later stages walk expressions recursively: keep far below Python's recursion limit
 
 
+def _chain(node) -> str | None:
+    """The chain a parse-tree node belongs to: 'and', 'or', '+' or '*' (associative), else None."""
+    data = getattr(node, "data", None)
+    if data in ("and_", "or_"):
+        return data
+    if data == "arith":
+        op = str(node.children[1].children[0])
+        return op if op in "+*" else None
+    return None
+
+
 def _depth(tree) -> int:
-    """Nesting depth of a parse tree, without recursion."""
+    """Real nesting depth of a parse tree, without recursion.
+
+    A chain of one associative operator (``a and b and c``, ``x + y + z``)
+    is one level however long it is: only parentheses, other operators,
+    quantifiers and calls nest.
+    """
     deepest, stack = 0, [(tree, 1)]
     while stack:
         node, d = stack.pop()
         deepest = max(deepest, d)
-        stack.extend((c, d + 1) for c in getattr(node, "children", ()) if hasattr(c, "children"))
+        key = _chain(node)
+        for i, c in enumerate(getattr(node, "children", ())):
+            if hasattr(c, "children"):
+                stack.append((c, d if key is not None and i == 0 and _chain(c) == key else d + 1))
     return deepest
+
+
+def _balance(tree: Tree) -> Tree:
+    """Rebuild every chain of one associative operator as a balanced tree (in place).
+
+    The grammar makes ``a + b + c + ...`` a left spine as deep as it is long;
+    balanced, 10,000 terms are 14 levels, so nothing downstream recurses deeply.
+    ``and``/``or`` are flattened by the transformer; ``+``/``*`` are exact on integers.
+    """
+    stack = [tree]
+    while stack:
+        node = stack.pop()
+        key = _chain(node)
+        if key is not None and _chain(node.children[0]) == key:
+            items, op = [], node.children[1] if node.data == "arith" else None
+            spine = node
+            while _chain(spine) == key:
+                items.append(spine.children[-1])
+                spine = spine.children[0]
+            items.append(spine)
+            node.children = _balanced(node.data, op, items[::-1]).children
+            stack.extend(c for c in items if isinstance(c, Tree))  # not the new inner nodes: they are balanced
+        else:
+            stack.extend(c for c in node.children if isinstance(c, Tree))
+    return tree
+
+
+def _balanced(data: str, op: Tree | None, items: list) -> Tree:
+    mid = len(items) // 2
+    left = items[0] if mid == 1 else _balanced(data, op, items[:mid])
+    right = items[mid] if len(items) - mid == 1 else _balanced(data, op, items[mid:])
+    middle = [Tree(op.data, list(op.children))] if op is not None else []
+    return Tree(data, [left, *middle, right])
 
 
 def free_vars(e: Expr) -> set[str]:

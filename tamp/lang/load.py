@@ -556,6 +556,8 @@ class _FastInit:
 class _Progress:
     """Progress of a long read in the -v log: at most one line a second, and a summary."""
 
+    EVERY = 1.0  # seconds between progress lines
+
     def __init__(self, what: str, total: int):
         self.what, self.total = what, total
         self.start = self.last = time.perf_counter()
@@ -564,7 +566,7 @@ class _Progress:
         if i & 0x3FFF or not i:
             return
         now = time.perf_counter()
-        if now - self.last >= 1.0:
+        if now - self.last >= self.EVERY:
             self.last = now
             _log.info("reading %s: %s of %s entries (%.0f%%)", self.what, f"{i:,}", f"{self.total:,}",
                       100 * i / self.total)
