@@ -462,8 +462,28 @@ class _Formatter(logging.Formatter):
 COMMANDS = {"run": _cmd_run, "check": _cmd_check, "validate": _cmd_validate, "graph": _cmd_graph}
 
 
+class _SigintSeen:
+    """Remembers a Ctrl-C: a library may turn the KeyboardInterrupt into another error (numpy's
+    import makes it an ImportError), and that is still an interruption, not a bug to show."""
+
+    seen = False
+
+    def __call__(self, signum, frame) -> None:
+        _SigintSeen.seen = True
+        raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
+    import signal
+
     args = None
+    _SigintSeen.seen = False
+    previous = None
+    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not when a caller installed its own
+        try:
+            previous = signal.signal(signal.SIGINT, _SigintSeen())
+        except ValueError:  # not the main thread: signals are not ours to handle
+            pass
     try:  # from the first line: Ctrl-C while parsing or importing is an interruption too
         argv = sys.argv[1:] if argv is None else argv
         parser = build_parser(_command_of(argv))
@@ -488,6 +508,9 @@ def main(argv: list[str] | None = None) -> int:
         sys.stderr.close()
         return 0
     except Exception as e:
+        if _SigintSeen.seen:
+            print("tamp: interrupted", file=sys.stderr)
+            return 130
         if not _is_internal(e):
             raise
         print(f"tamp: internal error: {e} (please report this with the two files)", file=sys.stderr)
@@ -495,6 +518,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("tamp: interrupted", file=sys.stderr)
         return 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
 
 
 if __name__ == "__main__":
