@@ -519,38 +519,51 @@ class _FastInit:
     """
 
     def __init__(self, sig: dict, objects: dict[str, str], domain: Domain):
-        self.preds, self.funcs, self.objects, self.domain = sig["predicates"], sig["functions"], objects, domain
-        self.fits: dict[tuple[str, str], bool] = {}
+        self.preds = {n: g.arg_types for n, g in sig["predicates"].items()}  # name -> argument types
+        self.funcs = {n: g.arg_types for n, g in sig["functions"].items()}
+        self.objects, self.domain = objects, domain
+        self.fits: dict[tuple[str, str], bool] = {}  # (object, wanted type) -> fits
 
-    def entry(self, text, facts: set, values: dict) -> bool:
-        if type(text) is not str:
-            return False
-        m = _FACT.match(text)
-        if m is None:
-            return False
-        name, argtext, value = m.groups()
-        args = tuple(a.strip() for a in argtext.split(",")) if argtext.strip() else ()
-        sig = (self.preds if value is None else self.funcs).get(name)
-        if sig is None or len(args) != sig.arity or not all(self.fit(a, t) for a, t in zip(args, sig.arg_types)):
-            return False
-        key = (name, *args)
-        if value is None:
-            facts.add(key)
-            return True
-        v = int(value)
-        if values.get(key, v) != v:
-            return False
-        values[key] = v
-        return True
+    def take(self, items: list[Y], facts: set, values: dict, progress: "_Progress") -> list[Y]:
+        """Add every plain entry of ``items`` to facts or values; the others, in order, are returned.
+
+        One tight loop (no call per entry beyond the regex): this is the part
+        of a million-fact file that is tamp's own.
+        """
+        rest: list[Y] = []
+        match, preds, funcs, fits = _FACT.match, self.preds, self.funcs, self.fits
+        for i, item in enumerate(items):
+            if not i & 0x3FFF:
+                progress.tick(i)
+            text = item.value
+            m = match(text) if type(text) is str else None
+            if m is None:
+                rest.append(item)
+                continue
+            name, argtext, value = m.groups()
+            args = tuple([a.strip() for a in argtext.split(",")]) if argtext.strip() else ()
+            types = (preds if value is None else funcs).get(name)
+            ok = types is not None and len(args) == len(types)
+            if ok:
+                for a, want in zip(args, types):
+                    fit = fits.get((a, want))
+                    if fit is None:
+                        fit = fits[(a, want)] = self.fit(a, want)
+                    if not fit:
+                        ok = False
+                        break
+            key = (name, *args)
+            if ok and value is None:
+                facts.add(key)
+            elif ok and values.get(key, int(value)) == int(value):
+                values[key] = int(value)
+            else:
+                rest.append(item)
+        return rest
 
     def fit(self, arg: str, want: str) -> bool:
         t = self.objects.get(arg)
-        if t is None:
-            return False
-        k = (t, want)
-        if k not in self.fits:
-            self.fits[k] = self.domain.is_subtype(t, want)
-        return self.fits[k]
+        return t is not None and self.domain.is_subtype(t, want)
 
 
 class _Progress:
@@ -563,7 +576,7 @@ class _Progress:
         self.start = self.last = time.perf_counter()
 
     def tick(self, i: int) -> None:
-        if i & 0x3FFF or not i:
+        if not i:
             return
         now = time.perf_counter()
         if now - self.last >= self.EVERY:
@@ -652,12 +665,8 @@ class _ProblemReader(_Reader):
         facts: set[tuple] = set()
         values: dict[tuple, int] = {}
         items = self.seq(y, "init")
-        fast = _FastInit(sig, objects, self.domain)
         progress = _Progress("init", len(items))
-        for i, item in enumerate(items):
-            progress.tick(i)
-            if fast.entry(item.value, facts, values):
-                continue
+        for item in _FastInit(sig, objects, self.domain).take(items, facts, values, progress):
             if isinstance(item.value, str) and item.value.split("(")[0].split()[:1] == ["not"]:
                 self.err("init lists only the facts that are true: leave out 'not ...'",
                          "a fact that init does not list is false", item.loc)

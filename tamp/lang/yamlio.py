@@ -36,7 +36,7 @@ from tamp.errors import InputError, Location
 log = logging.getLogger("tamp.lang")
 STDIN = "-"  # the path that means standard input
 _FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-FAST_YAML_CHARS = 1_000_000  # from this size on, libyaml composes (see _compose)
+FAST_YAML_CHARS = 64_000  # from this size on (far above a hand-written file), libyaml composes
 
 
 @contextmanager
@@ -252,6 +252,8 @@ def read_yaml(path: str | Path, limits: Limits | None = None) -> tuple[Y, list[I
     """
     limits = limits or Limits.from_env()
     file = "<stdin>" if str(path) == STDIN else str(path)
+    if not file:
+        raise InputError("the path is empty", "give the path of a .yaml file, or '-' for standard input", Location("''"))
     data = _read_stdin(limits) if str(path) == STDIN else _read_file(Path(path), limits)
     try:
         text = data.decode("utf-8")

@@ -182,7 +182,7 @@ goal: on(d1, right)
 
 def test_the_fast_path_for_init_gives_the_same_problem_as_the_parser(monkeypatch):
     fast = _load(MIXED_INIT)
-    monkeypatch.setattr(L._FastInit, "entry", lambda self, text, facts, values: False)
+    monkeypatch.setattr(L._FastInit, "take", lambda self, items, facts, values, progress: list(items))
     slow = _load(MIXED_INIT)
     assert fast.init_facts == slow.init_facts and fast.init_values == slow.init_values
     assert ("on", "d2", "left") in fast.init_facts and fast.init_values[("size", "right")] == 4
