@@ -61,7 +61,7 @@ def _positive(text: str) -> int:
 def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
     """The parser; the registries are imported only for ``command`` ("*": every command), not for --version."""
     SEARCHES, HEURISTICS, PLANNER_NAMES, FORMATS = _registries(command)
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="tamp", formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EPILOG,
         description="Task-and-motion planning from declarative YAML puzzles: ground a PDDL-style domain, "
                     "build the reachable safe state graph, search it, and print the plan.")
@@ -124,6 +124,17 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
     gr.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
     _max_states(gr)
     return p
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser; with --json on the command line, a usage error is a JSON error object on stdout too."""
+
+    json_errors = False
+
+    def error(self, message: str):
+        if _Parser.json_errors:
+            print(json.dumps(error_json([TampError(message, f"see '{self.prog} --help'")]), indent=1))
+        super().error(message)
 
 
 def _registries(command: str | None) -> tuple[dict, dict, dict, dict]:
@@ -486,6 +497,7 @@ def main(argv: list[str] | None = None) -> int:
             pass
     try:  # from the first line: Ctrl-C while parsing or importing is an interruption too
         argv = sys.argv[1:] if argv is None else argv
+        _Parser.json_errors = "--json" in argv
         parser = build_parser(_command_of(argv))
         args = parser.parse_args(argv)
         if args.command is None:  # bare 'tamp': show what it can do, on stderr (stdout is for results)

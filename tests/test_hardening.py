@@ -278,6 +278,18 @@ def test_json_errors_are_an_object_on_stdout(capsys, tmp_path):
     assert code == 2 and missing["line"] is None and missing["column"] is None and missing["message"] == "no such file"
 
 
+def test_a_usage_error_with_json_is_an_object_too(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["run", *RIVER, "--json", "--search", "sideways"])
+    out, err = capsys.readouterr()
+    data = json.loads(out)
+    assert e.value.code == 2 and data["status"] == "error" and "invalid choice: 'sideways'" in data["errors"][0]["message"]
+    assert "invalid choice" in err
+    with pytest.raises(SystemExit):
+        main(["run", *RIVER, "--search", "sideways"])
+    assert capsys.readouterr().out == ""
+
+
 def test_error_json_of_an_error_without_a_place():
     assert error_json([TampError("boom", "do this")]) == {
         "status": "error", "errors": [{"file": None, "line": None, "column": None, "message": "boom", "hint": "do this"}]}

@@ -8,7 +8,7 @@ because the grammar cannot know the domain's signature.
 
 from __future__ import annotations
 
-import hashlib
+import zlib
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -377,7 +377,7 @@ PARSER_FILE = Path(__file__).with_name("expr_parser.lark")  # the built LALR tab
 
 def parser_key() -> bytes:
     """What the saved parser was built from: the grammar, the start rules and lark's version."""
-    grammar = hashlib.sha256((GRAMMAR + repr(_STARTS)).encode()).hexdigest()[:16]
+    grammar = f"{zlib.crc32((GRAMMAR + repr(_STARTS)).encode()):08x}"  # change detection, not security
     return f"tamp-expr {grammar} lark-{lark.__version__}".encode()
 
 

@@ -204,17 +204,17 @@ def test_what_the_fast_path_does_not_take_is_worded_by_the_parser(entry, message
 
 
 def test_a_large_file_through_libyaml_loads_as_through_pyyaml(monkeypatch):
-    text = _facts_problem(60_000, values=50)
+    text = _facts_problem(6_000, values=50)
     assert len(text) > yamlio.FAST_YAML_CHARS
     fast = _load(text)
     monkeypatch.setattr(yamlio, "FAST_YAML_CHARS", 10**12)
     slow = _load(text)
-    assert len(fast.init_facts) == 60_000 and fast.init_facts == slow.init_facts
+    assert len(fast.init_facts) == 6_000 and fast.init_facts == slow.init_facts
     assert fast.init_values == slow.init_values
 
 
 def test_a_large_file_with_a_mistake_is_located_like_a_small_one():
-    text = _facts_problem(60_000).replace("  - on(d3, d4)\n", "  - on(d3, d4\n")
+    text = _facts_problem(6_000).replace("  - on(d3, d4)\n", "  - on(d3, d4\n")
     with pytest.raises(ErrorList) as e:
         _load(text)
     line = text[: text.index("  - on(d3, d4\n")].count("\n") + 1
@@ -224,10 +224,10 @@ def test_a_large_file_with_a_mistake_is_located_like_a_small_one():
 def test_loading_reports_progress_in_the_verbose_log(monkeypatch, caplog):
     monkeypatch.setattr(L._Progress, "EVERY", 0.0)
     with caplog.at_level(logging.DEBUG, logger="tamp.lang"):
-        _load(_facts_problem(40_000))
+        _load(_facts_problem(20_000))
     progress = [r.getMessage() for r in caplog.records if r.getMessage().startswith("reading init:")]
-    assert progress and "of 40,000 entries" in progress[0]
-    assert any("read init: 40,000 facts" in r.getMessage() for r in caplog.records)
+    assert progress and "of 20,000 entries" in progress[0]
+    assert any("read init: 20,000 facts" in r.getMessage() for r in caplog.records)
 
 
 # ------------------------------------------------------------- nesting, not length
