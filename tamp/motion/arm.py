@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tamp.errors import InputError, UnreachablePose
-from tamp.motion.finite import require_finite
+from tamp.motion.finite import require_finite, require_finite_q
 
 TWO_PI = 2.0 * math.pi
 
@@ -94,7 +94,7 @@ def fk(spec: ArmSpec, q: np.ndarray) -> np.ndarray:
     Row i < N is the frame of link i (at its joint, x axis along the link);
     row N is the end-effector frame at the tip of the last link.
     """
-    require_finite("fk", q=q)
+    require_finite_q("fk", q)
     q = np.asarray(q, dtype=float)
     if q.shape != (spec.dof,):
         raise InputError(f"configuration has {q.size} joints, the arm has {spec.dof}")

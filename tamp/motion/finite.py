@@ -15,7 +15,7 @@ import numpy as np
 
 from tamp.errors import InputError
 
-__all__ = ["require_finite"]
+__all__ = ["require_finite", "require_finite_q"]
 
 _F64 = np.dtype(np.float64)
 
@@ -31,6 +31,20 @@ def require_finite(where: str, **values: Any) -> None:
             continue
         raise InputError(f"{where}: {name} must be finite numbers, got {_show(value)}",
                          "NaN and infinity are not coordinates: check where the numbers come from")
+
+
+def require_finite_q(where: str, q: Any) -> None:
+    """``require_finite(where, q=q)`` for one configuration, on the planners' hot path.
+
+    A 1-D array's Python sum is finite unless an entry is NaN or infinite (or
+    the sum overflows, which the full check then sorts out): 0.4 us instead of 2.
+    """
+    try:
+        if math.isfinite(sum(q.tolist())):
+            return
+    except (AttributeError, TypeError):  # not an array, or not 1-D
+        pass
+    require_finite(where, q=q)
 
 
 def _finite(value: Any) -> bool:

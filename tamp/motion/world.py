@@ -19,7 +19,7 @@ from tamp.errors import InputError
 from tamp.motion.arm import ArmSpec, end_effector, wrap_angles
 from tamp.motion.collide import Collider
 from tamp.motion.shapes import Box, Contact, compose, relative
-from tamp.motion.finite import require_finite
+from tamp.motion.finite import require_finite, require_finite_q
 
 __all__ = ["Box", "Contact", "HeldObject", "World", "WorldState"]
 
@@ -213,7 +213,7 @@ class World:
 
     def is_valid(self, q: np.ndarray) -> bool:
         """True when no part of the arm or its load touches anything."""
-        require_finite("World.is_valid", q=q)
+        require_finite_q("World.is_valid", q)
         if len(q) != self._dof:
             raise InputError(f"a configuration of this arm has {self._dof} joints, got {len(q)}")
         return self._collider.is_valid(q)
@@ -228,7 +228,7 @@ class World:
         return self._collider.uncertified(qs, spacing)
 
     def contacts(self, q: np.ndarray) -> list[Contact]:
-        require_finite("World.contacts", q=q)
+        require_finite_q("World.contacts", q)
         return self._collider.contacts(q)
 
     def first_contact(self, q: np.ndarray) -> Contact | None:
@@ -236,5 +236,5 @@ class World:
 
     def why(self, q: np.ndarray) -> str:
         """A sentence for failure messages: what collides at q, or '' if nothing."""
-        require_finite("World.why", q=q)
+        require_finite_q("World.why", q)
         return self._collider.why(q)
