@@ -251,6 +251,17 @@ def read_yaml(path: str | Path, limits: Limits | None = None) -> tuple[Y, list[I
     a device or an unreadable file raises InputError: nothing after it can be trusted.
     """
     limits = limits or Limits.from_env()
+    file, text = read_text(path, limits)
+    return parse_yaml(text, file, limits)
+
+
+def read_text(path: str | Path, limits: Limits | None = None) -> tuple[str, str]:
+    """The name to show and the text of an input file (``-``: standard input), every limit checked.
+
+    For any file a user hands tamp (YAML or JSON): a size limit, regular files
+    only, OS errors and bad UTF-8 in words, each an InputError.
+    """
+    limits = limits or Limits.from_env()
     file = "<stdin>" if str(path) == STDIN else str(path)
     if not file:
         raise InputError("the path is empty", "give the path of a .yaml file, or '-' for standard input", Location("''"))
@@ -263,10 +274,8 @@ def read_yaml(path: str | Path, limits: Limits | None = None) -> tuple[Y, list[I
         col = e.start - (before.rfind(b"\n") + 1) + 1
         raise InputError(f"the file is not UTF-8 text (byte 0x{data[e.start]:02x})",
                          "puzzle files are UTF-8 text; is this the right file?", Location(file, line, col)) from None
-    if text.startswith("\ufeff"):
-        text = text[1:]
     log.debug("read %s: %s bytes", file, f"{len(data):,}")
-    return parse_yaml(text, file, limits)
+    return file, text[1:] if text.startswith("\ufeff") else text
 
 
 def _too_big(file: str, limits: Limits, size: int | None = None) -> InputError:
