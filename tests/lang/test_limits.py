@@ -254,6 +254,8 @@ def test_real_nesting_is_still_limited_and_the_limit_is_documented():
     with pytest.raises(E.ExprSyntaxError, match="nested more than 100 levels deep"):
         E.parse("f(" * 101 + "1" + ")" * 101, "term")
     E.parse("not " * 90 + "p")
+    with pytest.raises(E.ExprSyntaxError, match="nested more than 100 levels deep"):
+        E.parse(" - ".join(["x"] * 101), "term")  # '-' does not associate: each term nests (documented)
     E.parse("(" * 500 + "p" + ")" * 500)  # parentheses alone do not nest anything
     assert "nested more than 100 levels" in (ROOT / "docs" / "language.md").read_text()
 
