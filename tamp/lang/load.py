@@ -8,12 +8,15 @@ can then trust the model.
 from __future__ import annotations
 
 import dataclasses
+import logging
+import re
+import time
 
 from pathlib import Path
 
 from tamp.errors import ErrorList, InputError, Location
 from tamp.lang import expr as E
-from tamp.lang.check import Resolver, located_reporter, suggest
+from tamp.lang.check import Resolver, located_reporter, located_warner, suggest
 from tamp.lang.symmetry import symmetric_in
 from tamp.lang.model import (
     INT_TYPE,
@@ -26,11 +29,13 @@ from tamp.lang.model import (
     Signature,
     SkillCall,
 )
-from tamp.lang.yamlio import Y, read_yaml
+from tamp.lang.yamlio import Y, paused_gc, read_yaml
 
 DOMAIN_KEYS = {"domain", "description", "types", "constants", "predicates", "functions", "numbers",
                "actions", "constraints"}
 ACTION_KEYS = {"parameters", "precondition", "effect", "cost", "skill", "description", "distinct", "unordered"}
+_log = logging.getLogger("tamp.lang")
+_NAME = r"[A-Za-z_][A-Za-z0-9_]*(?:-[A-Za-z0-9_]+)*"
 PROBLEM_KEYS = {"problem", "domain", "description", "objects", "numbers", "init", "goal", "scene"}
 
 
@@ -125,7 +130,7 @@ class _Reader:
     def resolver(self, y: Y, domain_like: dict, objects: dict[str, str]) -> Resolver:
         return Resolver(domain_like["types"], domain_like["predicates"], domain_like["functions"],
                         domain_like["numbers"], objects, located_reporter(self.errors, y.offset_loc),
-                        self.types_broken)
+                        self.types_broken, located_warner(y.offset_loc))
 
     def objects(self, y: Y | None, types: dict, what: str, into: dict[str, str],
                 locs: dict[str, Location]) -> None:
@@ -148,6 +153,45 @@ class _Reader:
         if self.errors:
             self.errors.sort(key=lambda e: (e.location.line, e.location.col) if e.location else (0, 0))
             raise ErrorList(self.errors)
+
+
+def _untyped_object(e: E.Expr, objects: dict[str, str]) -> bool:
+    """Whether ``e`` names an object declared under an unknown type (reported once, where declared)."""
+    return any(isinstance(x, E.Name) and x.name in objects and objects[x.name] is None for x in _walk(e))
+
+
+def _bare(e: E.Expr) -> str:
+    """An expression's text without the outer parentheses that unparse puts around arithmetic."""
+    text = E.unparse(e)
+    return text[1:-1] if isinstance(e, E.Arith) else text
+
+
+def _walk(e: E.Expr):
+    """Every sub-expression of ``e``, ``e`` included."""
+    stack = [e]
+    while stack:
+        x = stack.pop()
+        yield x
+        stack.extend(E.children(x))
+
+
+_UNSUPPORTED_EFFECTS = {
+    "when": ("conditional effects ('when') are not supported",
+             "write one action per case, with the condition in its precondition; "
+             "see docs/language.md, 'What is not supported'"),
+    "forall": ("'forall' in an effect is not supported",
+               "add a parameter for the quantified variable, or write one effect line per object; "
+               "see docs/language.md, 'What is not supported'"),
+}
+
+
+def _unsupported_effect(y: Y) -> tuple[str, str] | None:
+    """A known feature that tamp leaves out, recognised by its first word, so the message names it."""
+    text = next(iter(y.value)) if y.is_map and len(y.value) == 1 else y.value  # 'when p: q' unquoted is a mapping
+    if not isinstance(text, str):
+        return None
+    word = text.strip().split("(")[0].split(" ")[0]
+    return _UNSUPPORTED_EFFECTS.get(word)
 
 
 def _colon_hint(y: Y) -> str | None:
@@ -193,6 +237,10 @@ class _DomainReader(_Reader):
     def read(self, y: Y) -> Domain:
         if not y.is_map:
             self.err("a domain file must be a mapping", "start with 'domain: NAME'", y.loc)
+            self.finish()
+        if "problem" in y.value and not set(y.value) & (DOMAIN_KEYS - {"domain", "description", "numbers"}):
+            self.err("this is a problem file (it has 'problem:'), given where the domain belongs",
+                     "give the domain first: tamp run DOMAIN PROBLEM", y.keys["problem"])
             self.finish()
         self.keys(y, DOMAIN_KEYS, ("domain",), "the domain")
         name = self.name(y.get("domain"), "domain name") if y.get("domain") else "unnamed"
@@ -337,6 +385,9 @@ class _DomainReader(_Reader):
                 if r is None:
                     scope[pn] = None
                     continue
+                if not self.static_range(r, ptype, pname, {k.lstrip("?") for k in py.value}, sig):
+                    scope[pn] = None
+                    continue
                 t: str | E.TypeRange = self.resolver(ptype, sig, constants).type_range(r, {})
             else:
                 t = ptype.value.strip()
@@ -442,7 +493,27 @@ class _DomainReader(_Reader):
                 out.append((tuple(sorted(names, key=[p.name for p in params].index)), y))
         return out
 
+    def static_range(self, r: E.TypeRange, y: Y, pname: str, params: set[str], sig: dict) -> bool:
+        """A parameter range is fixed before grounding: integers and problem numbers only."""
+        for e in _walk(r):
+            if isinstance(e, E.Var):
+                what = f"the {'parameter' if e.name in params else 'variable'} '?{e.name}'"
+                self.err(f"the range of '{pname}' uses {what}: a range may use only integers and problem numbers",
+                         f"give a fixed range and bound it in the precondition, e.g. "
+                         f"'?{pname.lstrip('?')} <= {_bare(r.high)}'", y.offset_loc(e.pos))
+                return False
+            if isinstance(e, E.Call) and e.name in sig["functions"]:
+                self.err(f"the range of '{pname}' uses the function '{e.name}': a range may use only integers and "
+                         "problem numbers", f"give a fixed range and bound it in the precondition, e.g. "
+                         f"'?{pname.lstrip('?')} <= {_bare(r.high)}'", y.offset_loc(e.pos))
+                return False
+        return True
+
     def effect(self, item: Y, sig, constants, scope) -> E.Effect | None:
+        unsupported = _unsupported_effect(item)
+        if unsupported:
+            self.err(*unsupported, item.loc)
+            return None
         parsed = self.expression(item, "effect")
         if parsed is None:
             return None
@@ -488,6 +559,89 @@ def static_int(e: E.Expr, numbers: dict[str, int]) -> int | None:
     return None
 
 
+_FACT = re.compile(r"\s*(" + _NAME + r")\s*\(([^()]*)\)\s*(?:=\s*(-?[0-9]+)\s*)?$")
+
+
+class _FastInit:
+    """Plain ground facts and values (``at(wolf, left)``, ``f(a) = 3``) without the general parser.
+
+    A million-fact problem spends its time here; anything that is not plainly
+    right (an unknown name, a type mismatch, a clash of values) returns False
+    and goes through the general path, which words the error.
+    """
+
+    def __init__(self, sig: dict, objects: dict[str, str], domain: Domain):
+        self.preds = {n: g.arg_types for n, g in sig["predicates"].items()}  # name -> argument types
+        self.funcs = {n: g.arg_types for n, g in sig["functions"].items()}
+        self.objects, self.domain = objects, domain
+        self.fits: dict[tuple[str, str], bool] = {}  # (object, wanted type) -> fits
+
+    def take(self, items: list[Y], facts: set, values: dict, progress: "_Progress") -> list[Y]:
+        """Add every plain entry of ``items`` to facts or values; the others, in order, are returned.
+
+        One tight loop (no call per entry beyond the regex): this is the part
+        of a million-fact file that is tamp's own.
+        """
+        rest: list[Y] = []
+        match, preds, funcs, fits = _FACT.match, self.preds, self.funcs, self.fits
+        for i, item in enumerate(items):
+            if not i & 0x3FFF:
+                progress.tick(i)
+            text = item.value
+            m = match(text) if type(text) is str else None
+            if m is None:
+                rest.append(item)
+                continue
+            name, argtext, value = m.groups()
+            args = tuple([a.strip() for a in argtext.split(",")]) if argtext.strip() else ()
+            types = (preds if value is None else funcs).get(name)
+            ok = types is not None and len(args) == len(types)
+            if ok:
+                for a, want in zip(args, types):
+                    fit = fits.get((a, want))
+                    if fit is None:
+                        fit = fits[(a, want)] = self.fit(a, want)
+                    if not fit:
+                        ok = False
+                        break
+            key = (name, *args)
+            if ok and value is None:
+                facts.add(key)
+            elif ok and values.get(key, int(value)) == int(value):
+                values[key] = int(value)
+            else:
+                rest.append(item)
+        return rest
+
+    def fit(self, arg: str, want: str) -> bool:
+        t = self.objects.get(arg)
+        return t is not None and self.domain.is_subtype(t, want)
+
+
+class _Progress:
+    """Progress of a long read in the -v log: at most one line a second, and a summary."""
+
+    EVERY = 1.0  # seconds between progress lines
+
+    def __init__(self, what: str, total: int):
+        self.what, self.total = what, total
+        self.start = self.last = time.perf_counter()
+
+    def tick(self, i: int) -> None:
+        if not i:
+            return
+        now = time.perf_counter()
+        if now - self.last >= self.EVERY:
+            self.last = now
+            _log.info("reading %s: %s of %s entries (%.0f%%)", self.what, f"{i:,}", f"{self.total:,}",
+                      100 * i / self.total)
+
+    def done(self, facts: int, values: int) -> None:
+        dt = time.perf_counter() - self.start
+        rate = f", {self.total / dt:,.0f} entries/s" if dt > 0.05 else ""
+        _log.debug("read %s: %s facts and %s values in %.3f s%s", self.what, f"{facts:,}", f"{values:,}", dt, rate)
+
+
 class _ProblemReader(_Reader):
     def __init__(self, file: str, domain: Domain):
         super().__init__(file)
@@ -497,6 +651,11 @@ class _ProblemReader(_Reader):
         d = self.domain
         if not y.is_map:
             self.err("a problem file must be a mapping", "start with 'problem: NAME'", y.loc)
+            self.finish()
+        domain_only = sorted(set(y.value) & (DOMAIN_KEYS - PROBLEM_KEYS))
+        if "problem" not in y.value and domain_only:
+            self.err(f"this is a domain file (it has '{domain_only[0]}:'), given where the problem belongs",
+                     "give the problem second: tamp run DOMAIN PROBLEM", y.keys[domain_only[0]])
             self.finish()
         self.keys(y, PROBLEM_KEYS, ("problem", "goal"), "the problem")
         name = self.name(y.get("problem"), "problem name") if y.get("problem") else "unnamed"
@@ -560,7 +719,13 @@ class _ProblemReader(_Reader):
     def init(self, y: Y | None, sig, objects, numbers):
         facts: set[tuple] = set()
         values: dict[tuple, int] = {}
-        for item in self.seq(y, "init"):
+        items = self.seq(y, "init")
+        progress = _Progress("init", len(items))
+        for item in _FastInit(sig, objects, self.domain).take(items, facts, values, progress):
+            if isinstance(item.value, str) and item.value.split("(")[0].split()[:1] == ["not"]:
+                self.err("init lists only the facts that are true: leave out 'not ...'",
+                         "a fact that init does not list is false", item.loc)
+                continue
             parsed = self.expression(item, "init")
             if parsed is None:
                 continue
@@ -577,7 +742,7 @@ class _ProblemReader(_Reader):
             if parsed.value is None:
                 atom = res.formula(parsed.target, {})
                 if not isinstance(atom, E.Atom):
-                    if res.ok:
+                    if res.ok and not _untyped_object(parsed.target, objects):  # else the type was reported
                         self.err("an init fact must be a predicate atom", "such as 'at(wolf, left)'", item.loc)
                     continue
                 key = self.ground(atom, numbers, item)
@@ -602,6 +767,7 @@ class _ProblemReader(_Reader):
                     if key in values and values[key] != v:
                         self.err(f"'{E.unparse(term)}' is given two values", "keep one", item.loc)
                     values[key] = v
+        progress.done(len(facts), len(values))
         return facts, values
 
     def ground(self, e: E.Atom | E.FTerm, numbers, item: Y) -> tuple | None:
@@ -631,19 +797,37 @@ def read_problem(y: Y, file: str, domain: Domain, yaml_errors: list[InputError] 
     """Check a parsed problem document against its domain."""
     r = _ProblemReader(file, domain)
     r.errors.extend(yaml_errors)
-    return r.read(y)
+    with paused_gc():
+        return r.read(y)
 
 
 def load_domain(path: str | Path) -> Domain:
     """Read and check a domain file."""
     y, errors = read_yaml(path)
-    return read_domain(y, str(path), errors)
+    d = read_domain(y, _name(path), errors)
+    _log.debug("domain '%s': %s", d.name, _counts(type=len(d.types) - 1, constant=len(d.constants),
+               predicate=len(d.predicates), function=len(d.functions), number=len(d.numbers),
+               action=len(d.actions), constraint=len(d.constraints)))
+    return d
 
 
 def load_problem(path: str | Path, domain: Domain) -> Problem:
     """Read and check a problem file against its domain."""
     y, errors = read_yaml(path)
-    return read_problem(y, str(path), domain, errors)
+    p = read_problem(y, _name(path), domain, errors)
+    _log.debug("problem '%s': %s, %s", p.name, _counts(object=len(p.objects), number=len(p.numbers),
+               **{"init fact": len(p.init_facts), "init value": len(p.init_values)}),
+               "a scene" if p.scene is not None else "no scene")
+    return p
+
+
+def _counts(**counts: int) -> str:
+    """'2 types, 1 constraint': the -vv summary of what was read."""
+    return ", ".join(f"{n:,} {noun}{'' if n == 1 else 's'}" for noun, n in counts.items())
+
+
+def _name(path: str | Path) -> str:
+    return "<stdin>" if str(path) == "-" else str(path)
 
 
 def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Problem]:

@@ -9,6 +9,8 @@ certified again, so every segment of the output is certified.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from tamp.motion.spaceinfo import SpaceInfo
@@ -16,13 +18,23 @@ from tamp.motion.spaceinfo import SpaceInfo
 __all__ = ["shortcut"]
 
 
-def shortcut(si: SpaceInfo, path: np.ndarray, rng: np.random.Generator, *, attempts: int = 40) -> np.ndarray:
+def shortcut(
+    si: SpaceInfo,
+    path: np.ndarray,
+    rng: np.random.Generator,
+    *,
+    attempts: int = 40,
+    deadline: float | None = None,
+) -> np.ndarray:
     """Greedy vertex shortcuts, then ``attempts`` random point-to-point shortcuts.
 
     The greedy pass jumps from each kept vertex to the farthest vertex it
     finds by bisection (visibility along a path is not monotone, so this is
     a heuristic: a few checks per kept vertex instead of one per vertex).
+    At ``deadline`` (a ``time.perf_counter()`` value) it stops and keeps the
+    rest of the path as it was.
     """
+    late = (lambda: False) if deadline is None else (lambda: time.perf_counter() >= deadline)
     space = si.space
 
     def ok(a: np.ndarray, b: np.ndarray) -> bool:
@@ -34,6 +46,9 @@ def shortcut(si: SpaceInfo, path: np.ndarray, rng: np.random.Generator, *, attem
     i = 0
     last = len(pts) - 1
     while i < last:
+        if late():
+            out.extend(pts[i + 1:])
+            break
         lo, hi = i + 1, last
         if ok(pts[i], pts[hi]):
             lo = hi
@@ -48,7 +63,7 @@ def shortcut(si: SpaceInfo, path: np.ndarray, rng: np.random.Generator, *, attem
     # Random: join two points inside segments, which cuts corners at vertices.
     for _ in range(attempts):
         nseg = len(out) - 1
-        if nseg < 2:
+        if nseg < 2 or late():
             break
         s1, s2 = sorted(rng.choice(nseg, size=2, replace=False).tolist())
         t1, t2 = rng.random(2)
