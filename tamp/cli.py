@@ -290,6 +290,7 @@ def _run_scene(args, domain, problem, scene) -> int:
             if ref.status in (Status.UNSOLVABLE, Status.INFEASIBLE):
                 print(_explain_hint(domain, problem))
     if ref.status is Status.INTERRUPTED:
+        print("tamp: interrupted", file=sys.stderr)  # as everywhere else Ctrl-C lands
         return 130
     if ref.status is Status.TIME_BUDGET:
         return 2  # a limit was hit, as with --max-states

@@ -18,7 +18,7 @@ from tamp.errors import ErrorList, InputError, Location
 from tamp.lang.check import suggest
 from tamp.lang.model import Domain, Problem
 from tamp.lang.yamlio import Y
-from tamp.motion import PLANNERS, ArmSpec, Box, World, make_planner, reach
+from tamp.motion import PLANNERS, ArmSpec, Box, World, reach
 from tamp.motion.arm import ik
 from tamp.refine.model import MAX_ITERATIONS, MAX_RESOLUTION, MIN_RESOLUTION, Place, Placement, PlannerSettings, Pose, Scene, SceneObject
 from tamp.refine.shapes import overlap
