@@ -317,19 +317,23 @@ def _edit(sh: _Shape, e: Any, ctx: str) -> Edit:
 
 
 def load_solution(path: str | Path) -> dict:
-    """Read a solution file; raises InputError (file:line:col for bad JSON) on unreadable or ill-shaped input."""
-    where = Location(str(path))
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        raise InputError(f"cannot read the solution: {getattr(e, 'strerror', None) or e}", location=where) from e
+    """Read a solution file; raises InputError (file:line:col for bad JSON) on unreadable or ill-shaped input.
+
+    The same checked reading as every input file (a size limit, regular files only, OS errors in words).
+    """
+    from tamp.lang.yamlio import read_text
+
+    name, text = read_text(path)
     try:
         data = json.loads(text)
     except json.JSONDecodeError as e:
         raise InputError(f"the solution is not valid JSON: {e.msg}",
                          hint=f"a {FORMAT} file is what `tamp run --out FILE` writes",
-                         location=Location(str(path), e.lineno, e.colno)) from e
-    parse_solution(data, str(path))
+                         location=Location(name, e.lineno, e.colno)) from e
+    except RecursionError:
+        raise InputError("the solution is nested too deeply to be a solution",
+                         hint=f"a {FORMAT} file is what `tamp run --out FILE` writes", location=Location(name)) from None
+    parse_solution(data, name)
     return data
 
 

@@ -59,7 +59,8 @@ def to_dot(sg: StateGraph) -> str:
 def to_graphml(sg: StateGraph) -> str:
     import networkx as nx
 
-    return "\n".join(nx.generate_graphml(export_graph(sg))) + "\n"
+    text = "\n".join(nx.generate_graphml(export_graph(sg))) + "\n"
+    return text.replace(">True</data>", ">true</data>").replace(">False</data>", ">false</data>")  # GraphML's words
 
 
 def to_json(sg: StateGraph) -> str:
