@@ -1,7 +1,7 @@
 """Benchmark: tamp side by side with Fast Downward and pyperplan, on the same puzzles.
 
-    python benchmarks/classical.py [--repeat N] [--timeout S] [--json FILE] [--quick] [--large]
-                                   [--only NAME ...] [--planners NAME ...]
+    python benchmarks/classical.py [--repeat N] [--timeout S] [--json FILE] [--runs FILE] [--quick]
+                                   [--large] [--only NAME ...] [--planners NAME ...] [--from-runs FILE]
 
 Every run is a whole process (start-up, parsing and grounding included), the
 way a user would call each planner; runs are interleaved per repetition (all
@@ -260,14 +260,15 @@ def summarise(runs: list[Run], insts: list[Instance], planners: list[Planner]) -
                 ratios[f"{a} / {b}"] = round(row[a]["seconds"] / row[b]["seconds"], 3)
         table[inst.name] = {"planners": row, "optimal_lengths": lengths, "agree": len(lengths) <= 1,
                             "ratios": ratios}
-    # tamp's memory per state above its start-up footprint (the smallest instance's RSS)
+    # tamp's memory per state above its start-up footprint (the smallest RSS of any tamp run), where
+    # the graph is large enough for the difference to mean something
     base = [v["max_rss_mb"] for t in table.values() for k, v in t["planners"].items()
-            if k == "tamp dijkstra" and v["status"] == "solved"]
+            if k.startswith("tamp") and v["status"] == "solved"]
     if base:
         floor = min(base)
         for t in table.values():
             v = t["planners"].get("tamp dijkstra")
-            if v and v["status"] == "solved" and v.get("states"):
+            if v and v["status"] == "solved" and (v.get("states") or 0) >= 50_000:
                 v["bytes_per_state_above_startup"] = round((v["max_rss_mb"] - floor) * 2**20 / v["states"], 1)
     return table
 
@@ -293,7 +294,8 @@ def print_tables(table: dict, planners: list[Planner], repeat: int) -> None:
             elif v["status"] == "solved":
                 cells.append(f"{v['seconds']:.2f} [{v['length']}]")
             else:
-                cells.append(v["status"] + (f" {v['seconds']:.0f}s" if v["status"] == "timeout" else ""))
+                took = v.get("seconds")
+                cells.append(v["status"] + (f" {took:.0f}s" if v["status"] == "timeout" and took else ""))
         td = row["planners"].get("tamp dijkstra", {})
         fd = row["planners"].get("FD astar(blind)", {})
         cells.append(f"{td['max_rss_mb']:.0f}" if td.get("status") == "solved" else "")
@@ -322,6 +324,8 @@ def main(argv=None) -> int:
     ap.add_argument("--only", nargs="+", metavar="NAME", help="instances to run (names as in the table)")
     ap.add_argument("--planners", nargs="+", metavar="NAME",
                     help="planners to run, by name or family (tamp, fd, pyperplan)")
+    ap.add_argument("--runs", metavar="FILE", help="append every run to FILE as it finishes (JSON lines)")
+    ap.add_argument("--from-runs", metavar="FILE", help="do not run: summarise the runs recorded in FILE")
     args = ap.parse_args(argv)
     if args.repeat < 1 or args.timeout <= 0:
         ap.error("--repeat must be at least 1 and --timeout positive")
@@ -340,8 +344,15 @@ def main(argv=None) -> int:
             ap.error(f"no planner matches {args.planners}; choose from {', '.join(p.name for p in PLANNERS)} "
                      "or a family: tamp, fd, pyperplan")
     runs: list[Run] = []
+    if args.from_runs:
+        try:
+            runs = [Run(**json.loads(line)) for line in Path(args.from_runs).read_text().splitlines() if line.strip()]
+        except (OSError, ValueError, TypeError) as e:
+            ap.error(f"cannot read runs from {args.from_runs}: {e}")
+        args.repeat = max((sum(1 for r in runs if r.planner == p.name and r.instance == i.name)
+                           for p in planners for i in insts), default=1)
     gave_up: dict[tuple[str, str], int] = {}  # (planner, family) -> smallest size that timed out
-    for rep in range(args.repeat):
+    for rep in range(0 if args.from_runs else args.repeat):
         for inst in insts:
             for p in planners:
                 limit = gave_up.get((p.name, inst.family))
@@ -353,6 +364,9 @@ def main(argv=None) -> int:
                     continue  # once is enough to know
                 run = run_one(p, inst, args.timeout)
                 runs.append(run)
+                if args.runs:
+                    with open(args.runs, "a") as f:
+                        f.write(json.dumps(asdict(run)) + "\n")
                 if run.status == "timeout" and inst.family:
                     gave_up[(p.name, inst.family)] = min(inst.size, gave_up.get((p.name, inst.family), 1 << 30))
                 print(f"[{rep + 1}/{args.repeat}] {inst.name:20} {p.name:22} {run.status:8} "
