@@ -611,7 +611,7 @@ def test_wrong_types_and_joint_counts(tmp_path, shelf, planned):
                        ("format", "tamp-solution/0")):
         with pytest.raises(InputError, match=key):
             load_solution(write(tmp_path, dict(planned, **{key: value})))
-    with pytest.raises(InputError, match="cannot read"):
+    with pytest.raises(InputError, match="no such file"):
         load_solution(tmp_path / "missing.json")
 
 
