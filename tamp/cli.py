@@ -371,8 +371,9 @@ def _print_graph_line(dname: str, pname: str, sg) -> None:
     pruned = ""
     if sg.pruned:
         pruned = "; unsafe transitions pruned: " + ", ".join(f"{k} {v}" for k, v in sorted(sg.pruned.items()))
+    partial = "" if getattr(sg, "complete", True) else " (the part of the graph the search built)"
     print(f"{dname} / {pname}: {_count(sg.num_states, 'safe state')}, {_count(sg.num_edges, 'transition')}, "
-          f"{_count(len(sg.goals), 'goal state')}{pruned}")
+          f"{_count(len(sg.goals), 'goal state')}{pruned}{partial}")
 
 
 def _print_solution(dname: str, pname: str, sol: TaskSolution) -> None:
