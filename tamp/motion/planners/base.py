@@ -119,6 +119,8 @@ class MotionResult:
     goal_index: int | None = None  # which configuration of the goal set the path ends in
     reason: str = ""  # why it failed, in words (which link hit what)
     metric: str = "euclidean on the torus (rad)"
+    trees: tuple[np.ndarray, ...] = ()  # each tree grown, as (edges, 2, dim) parent-child segments
+    raw_path: np.ndarray | None = None  # the path before shortcutting
 
     def __bool__(self) -> bool:
         return self.status is Status.SOLVED
@@ -154,6 +156,7 @@ class Solution:
     first_seconds: float | None = None
     verify_seconds: float = 0.0
     reason: str = ""  # why it stopped, when the budget's own words would mislead
+    trees: tuple[tuple[np.ndarray, np.ndarray], ...] = ()  # each tree: (points, parent index or -1)
 
 
 COMMON_PARAMS = (
@@ -239,7 +242,7 @@ class Planner(abc.ABC):
         iterations = budget.iterations - its0
         if sol.status is not Status.SOLVED or sol.path is None:
             return result(sol.status, nodes=sol.nodes, iterations=iterations, seconds=seconds,
-                          reason=sol.reason or f"{sol.status.value} ({budget!r})")
+                          reason=sol.reason or f"{sol.status.value} ({budget!r})", trees=tree_segments(sol.trees))
         raw = np.asarray(sol.path, dtype=float)
         length_raw = si.space.path_length(raw)
         planning_checks = si.checks - checks0
@@ -257,6 +260,7 @@ class Planner(abc.ABC):
             length_raw=length_raw,
             length=si.space.path_length(path), first_cost=first_cost, final_cost=length_raw,
             goal_index=valid[sol.goal_index] if sol.goal_index is not None else None,
+            trees=tree_segments(sol.trees), raw_path=raw,
         )
         res.checks, res.smooth_checks = planning_checks, smooth_checks
         return res
@@ -265,6 +269,15 @@ class Planner(abc.ABC):
     def _solve(self, si: SpaceInfo, start: np.ndarray, goals: np.ndarray, budget: Budget,
                rng: np.random.Generator) -> Solution:
         """Grow trees until a path is found or the budget runs out."""
+
+
+def tree_segments(trees: tuple[tuple[np.ndarray, np.ndarray], ...]) -> tuple[np.ndarray, ...]:
+    """Each tree's edges as (edges, 2, dim) segments from parent to child."""
+    out = []
+    for points, parents in trees:
+        child = np.flatnonzero(parents >= 0)
+        out.append(np.stack((points[parents[child]], points[child]), axis=1))
+    return tuple(out)
 
 
 def biased_sample(si: SpaceInfo, goals: np.ndarray, bias: float, rng: np.random.Generator) -> np.ndarray:

@@ -47,11 +47,12 @@ class RRT(Planner):
                 bad = verify.first_bad(points)
                 if bad < 0:
                     return Solution(Status.SOLVED, np.array(points), int(g), nodes=tree.n,
-                                    verify_seconds=verify.seconds)
+                                    verify_seconds=verify.seconds, trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
                 if bad < len(idx) - 1:  # a tree edge clips at the fine resolution: drop it
                     tree.kill_subtree(idx[bad + 1])
                     break
-        return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds)
+        return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds,
+                        trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
 
 
 class GoalBiasRRT(RRT):

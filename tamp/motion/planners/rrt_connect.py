@@ -73,9 +73,11 @@ class RRTConnect(Planner):
                     sol = self._joined(start_tree, i_start, goal_tree, i_goal, verify)
                     if sol is not None:
                         sol.nodes, sol.verify_seconds = start_tree.n + goal_tree.n, verify.seconds
+                        sol.trees = tuple((t.q[:t.n], t.parent[:t.n]) for t in (start_tree, goal_tree))
                         return sol
             a, b = b, a
-        return Solution(stop, nodes=start_tree.n + goal_tree.n, verify_seconds=verify.seconds)
+        return Solution(stop, nodes=start_tree.n + goal_tree.n, verify_seconds=verify.seconds,
+                        trees=tuple((t.q[:t.n], t.parent[:t.n]) for t in (start_tree, goal_tree)))
 
     @staticmethod
     def _joined(st: Tree, i_start: int, gt: Tree, i_goal: int, verify: Verifier) -> Solution | None:

@@ -93,7 +93,8 @@ class RRTStar(Planner):
         while True:
             best = self._best(tree, links)
             if best is None:
-                return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds, reason=own_cap)
+                return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds, reason=own_cap,
+                                trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
             _, node, g, edge = best
             idx = tree.path_to_root(node)
             points = [tree.q[j] for j in idx] + ([goals[g]] if edge > 0.0 else [])
@@ -101,7 +102,7 @@ class RRTStar(Planner):
             if bad < 0:
                 return Solution(Status.SOLVED, np.array(points), g, nodes=tree.n,
                                 first_cost=first_cost, first_seconds=first_seconds,
-                                verify_seconds=verify.seconds)
+                                verify_seconds=verify.seconds, trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
             if bad < len(idx) - 1:  # a tree edge clips at the fine resolution
                 tree.kill_subtree(idx[bad + 1])
             else:  # the edge into the goal does
