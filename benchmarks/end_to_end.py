@@ -1,6 +1,7 @@
 """Benchmark: the whole task-and-motion solve of every shipped scene problem, per planner.
 
     python benchmarks/end_to_end.py [--runs N] [--planners a,b] [--problems a,b] [--json FILE]
+    python benchmarks/end_to_end.py --recording [--runs N] [--problems a,b]   # what the rerun recording costs
 
 Each run is what `tamp run` does after reading the files: ground, build the
 graph, search, refine every step into motions (backtracking where needed),
@@ -8,6 +9,11 @@ and check the trajectory with the independent checker; in-process, so the
 interpreter's start-up is excluded. Run r uses seed r; planners are
 interleaved within each seed so that drifting machine load hits them alike.
 The table shows medians over the runs.
+
+With ``--recording``, each seed is solved twice in a row, once without a
+recorder and once writing the rerun recording (to a temporary .rrd file,
+closed and flushed inside the timed region), alternating which goes first;
+the table gives both medians and the median of the per-seed ratios.
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ import json
 import platform
 import statistics
 import sys
+import tempfile
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -29,6 +36,7 @@ sys.path.insert(0, str(ROOT))
 
 from tamp.lang.load import load  # noqa: E402
 from tamp.motion import PLANNERS  # noqa: E402
+from tamp.record import open_recorder  # noqa: E402
 from tamp.refine.check import check_solution  # noqa: E402
 from tamp.refine.loop import Refiner  # noqa: E402
 from tamp.refine.scene import load_with_scene  # noqa: E402
@@ -43,15 +51,19 @@ PROBLEMS = {
 }
 
 
-def run_once(domain, problem, scene, planner: str, seed: int) -> dict:
+def run_once(domain, problem, scene, planner: str, seed: int, record: str | None = None) -> dict:
+    """One solve; with ``record`` (an .rrd path) the rerun recorder writes it, and closing it is timed too."""
     settings = replace(scene.planner, name=planner, seed=seed,
                        params=scene.planner.params if planner == scene.planner.name else ())
     t0 = time.perf_counter()
+    recorder = open_recorder(f"save={record}", domain=domain, problem=problem, scene=scene) if record else None
     task = TaskPlanner(domain, problem)
     t1 = time.perf_counter()
-    ref = Refiner(task, scene, settings).run()
+    ref = Refiner(task, scene, settings, recorder).run()
     t2 = time.perf_counter()
     verdict = check_solution(domain, problem, scene, solution_json(domain, problem, scene, ref)) if ref else None
+    if recorder is not None:
+        recorder.close()
     t3 = time.perf_counter()
     if ref and not verdict:
         raise SystemExit(f"{problem.name} {planner} seed {seed}: the checker refused: {verdict.violation.message}")
@@ -71,7 +83,12 @@ def main(argv=None) -> int:
     ap.add_argument("--planners", default=",".join(PLANNERS), help="comma-separated (default: all)")
     ap.add_argument("--problems", default=",".join(PROBLEMS), help=f"comma-separated from {', '.join(PROBLEMS)}")
     ap.add_argument("--json", metavar="FILE", help="write every run and the medians as JSON")
+    ap.add_argument("--recording", action="store_true",
+                    help="measure the rerun recording's cost: each seed with and without it, interleaved "
+                         "(default problem: default, planner: the scene's)")
     args = ap.parse_args(argv)
+    if args.recording:
+        return recording_cost(args)
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]
     problems = [p.strip() for p in args.problems.split(",") if p.strip()]
     bad = [p for p in planners if p not in PLANNERS] + [p for p in problems if p not in PROBLEMS]
@@ -107,6 +124,45 @@ def main(argv=None) -> int:
                   "nodes per solve (goal-bias RRT)")
     if args.json:
         Path(args.json).write_text(json.dumps({"benchmark": "end_to_end", "runs": args.runs,
+                                               "python": platform.python_version(), "results": records}, indent=1))
+        console.print(f"wrote {args.json}")
+    return 0
+
+
+def recording_cost(args) -> int:
+    """Recording on and off, same seeds, alternating order; medians and the median per-seed ratio."""
+    problems = [p.strip() for p in args.problems.split(",") if p.strip()]
+    if args.problems == ",".join(PROBLEMS):
+        problems = ["default"]
+    console = Console(width=max(Console().width, 120))
+    table = Table(title=f"what the rerun recording costs: medians of {args.runs} seeds, on and off interleaved")
+    for col in ("problem", "planner", "off s", "on s", "on/off (median of per-seed ratios)", ".rrd KiB"):
+        table.add_column(col, justify="left" if col in ("problem", "planner") else "right")
+    records = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for pname in problems:
+            dfile, pfile = PROBLEMS[pname]
+            domain, problem = load(ROOT / "domains" / dfile, ROOT / "problems" / pfile)
+            scene = load_with_scene(domain, problem)
+            planner = scene.planner.name
+            run_once(domain, problem, scene, planner, 0, str(Path(tmp) / "warm.rrd"))  # imports rerun once
+            off, on, sizes = [], [], []
+            for seed in range(args.runs):
+                path = str(Path(tmp) / f"{pname}-{seed}.rrd")
+                order = (None, path) if seed % 2 == 0 else (path, None)
+                for rec in order:
+                    r = run_once(domain, problem, scene, planner, seed, rec)
+                    (on if rec else off).append(r["total_s"])
+                sizes.append(Path(path).stat().st_size / 1024)
+            ratios = [b / a for a, b in zip(off, on)]
+            med = {"off_s": statistics.median(off), "on_s": statistics.median(on),
+                   "ratio": statistics.median(ratios), "rrd_kib": statistics.median(sizes)}
+            records.append({"problem": pname, "planner": planner, "off_s": off, "on_s": on, "median": med})
+            table.add_row(pname, planner, f"{med['off_s']:.3f}", f"{med['on_s']:.3f}", f"{med['ratio']:.3f}",
+                          f"{med['rrd_kib']:.0f}")
+    console.print(table)
+    if args.json:
+        Path(args.json).write_text(json.dumps({"benchmark": "recording_cost", "runs": args.runs,
                                                "python": platform.python_version(), "results": records}, indent=1))
         console.print(f"wrote {args.json}")
     return 0

@@ -37,6 +37,9 @@ examples:
   tamp run domains/hanoi.yaml problems/hanoi-4.yaml --search astar --heuristic hmax --json
   tamp validate domains/missionaries.yaml problems/missionaries-3-3.yaml
   tamp graph domains/river.yaml problems/default.yaml --format dot -o river.dot
+  tamp run domains/river.yaml problems/default.yaml --rerun save=river.rrd --out river.json
+  tamp replay domains/river.yaml problems/default.yaml river.json --rerun spawn
+  tamp plot domains/river.yaml problems/default.yaml -o river.png
 
 exit codes: 0 solved or valid, 1 no plan exists or none could be refined into motions,
 2 bad input or a limit was hit, 3 an internal error (a plan failed the independent
@@ -91,6 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", metavar="FILE",
                      help="write the whole solution (task plan, motions, scene edits) as JSON, for 'tamp check'")
     _max_states(run)
+    _recording_flags(run, plot=True)
 
     chk = sub.add_parser("check", help="check a saved solution independently", parents=[common],
                          description="Check SOLUTION (written by 'tamp run --out') against DOMAIN and PROBLEM: "
@@ -117,6 +121,7 @@ def build_parser() -> argparse.ArgumentParser:
     gr.add_argument("--format", default="dot", choices=list(FORMATS), help="output format (default: %(default)s)")
     gr.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
     _max_states(gr)
+    _replay_and_plot_parsers(sub, common)
     return p
 
 
@@ -162,6 +167,19 @@ def _cmd_run(args) -> int:
     if args.out:
         _refuse_inputs(args.out, args)
     domain, problem, scene = _load(args)
+    if args.plot:
+        _plot_ready(args.plot, args)
+    recorder = _open_recorder(args, domain, problem, scene)
+    done = False
+    try:
+        code = _cmd_run_recorded(args, domain, problem, scene, recorder)
+        done = True
+        return code
+    finally:
+        _close_recorder(recorder, announce=done)
+
+
+def _cmd_run_recorded(args, domain, problem, scene, recorder) -> int:
     log = logging.getLogger("tamp")
     if args.heuristic and not SEARCHES[args.search].uses_heuristic:
         log.warning("--heuristic %s is ignored: %s uses no heuristic (use --search astar)", args.heuristic, args.search)
@@ -171,15 +189,16 @@ def _cmd_run(args) -> int:
                 log.warning("--%s is ignored: %s", flag, "--task-only plans no motion" if scene is not None
                             else "the problem has no scene, so no motion is planned")
         sol = solve_task(domain, problem, args.search, args.heuristic or "hmax", args.max_states, args.max_bindings)
+        recorder.task_solved(sol)
         if args.json:
             print(json.dumps(_solution_json(domain.name, problem.name, sol, args), indent=1))
         else:
             _print_solution(domain.name, problem.name, sol)
         return 0 if sol else 1
-    return _run_scene(args, domain, problem, scene)
+    return _run_scene(args, domain, problem, scene, recorder)
 
 
-def _run_scene(args, domain, problem, scene) -> int:
+def _run_scene(args, domain, problem, scene, recorder=None) -> int:
     from dataclasses import replace
 
     from tamp.outcome import Status
@@ -195,7 +214,8 @@ def _run_scene(args, domain, problem, scene) -> int:
     if args.seed is not None:
         settings = replace(settings, seed=args.seed)
     tp = TaskPlanner(domain, problem, args.search, args.heuristic or "hmax", args.max_states, args.max_bindings)
-    ref = Refiner(tp, scene, settings).run()
+    keeper = _tree_keeper(args)
+    ref = Refiner(tp, scene, settings, _tee(recorder, keeper)).run()
     data = solution_json(domain, problem, scene, ref)
     if ref:
         verdict = check_solution(domain, problem, scene, data)
@@ -229,6 +249,8 @@ def _run_scene(args, domain, problem, scene) -> int:
             print(f"Checked independently: {v.message}")
         else:
             print("\n".join(report.failure_lines(ref)))
+    if args.plot:
+        _plot_run(args, scene, ref, keeper)
     if ref.status is Status.INTERRUPTED:
         return 130
     return 0 if ref else 1
@@ -372,6 +394,197 @@ def _cmd_graph(args) -> int:
     return 0
 
 
+# ------------------------------------------------------------------ recording, replay, pictures
+
+
+def _rerun_mode(text: str) -> str:
+    from tamp.record import parse_mode
+
+    try:
+        parse_mode(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+    return text
+
+
+def _recording_flags(p: argparse.ArgumentParser, plot: bool = False) -> None:
+    p.add_argument("--rerun", type=_rerun_mode, default=None, metavar="MODE",
+                   help="the rerun recording of both levels: spawn (open a viewer), connect[=ADDR] (stream to a "
+                        "running viewer, default 127.0.0.1:9876), save=PATH (an .rrd file) or off (default: "
+                        "$TAMP_RERUN if set, else save to logs/<problem>-<timestamp>.rrd)")
+    if plot:
+        p.add_argument("--plot", metavar="FILE.png",
+                       help="also draw the solution as a picture (needs the [plot] extra)")
+
+
+def _replay_and_plot_parsers(sub, common) -> None:
+    rp = sub.add_parser("replay", help="record a saved solution in rerun without planning again", parents=[common],
+                        description="Check SOLUTION (written by 'tamp run --out') independently and record it like "
+                                    "'tamp run' does: the state graph with the plan, the workspace along the whole "
+                                    "trajectory, the C-space of each motion (without the planners' trees, which a "
+                                    "solution file does not keep). A solution that fails 'tamp check' is refused.",
+                        epilog="exit codes: 0 recorded, 2 bad input or a solution that fails the check.")
+    _files(rp)
+    rp.add_argument("solution", metavar="SOLUTION", help="solution file (JSON from 'tamp run --out')")
+    _max_states(rp)
+    _recording_flags(rp)
+    pl = sub.add_parser("plot", help="draw a solution as a PNG (the [plot] extra)", parents=[common],
+                        description="Draw the workspace with the arm at the key frames of every step, and the "
+                                    "C-space of one motion with its tree and path. Without SOLUTION the problem is "
+                                    "solved first (the picture then has the planner's tree); with one, it is checked "
+                                    "and drawn as saved.",
+                        epilog="exit codes: 0 written, 1 no solution to draw, 2 bad input (or matplotlib missing: "
+                               "pip install 'tamp[plot]').")
+    _files(pl)
+    pl.add_argument("solution", metavar="SOLUTION", nargs="?", help="solution file (JSON from 'tamp run --out')")
+    pl.add_argument("-o", "--output", metavar="FILE.png", required=True, help="the picture to write")
+    pl.add_argument("--planner", choices=list(PLANNER_NAMES), default=None, help="motion planner (without SOLUTION)")
+    pl.add_argument("--seed", type=_seed, default=None, metavar="N", help="seed (without SOLUTION)")
+    _max_states(pl)
+
+
+def _open_recorder(args, domain, problem, scene, what: str = "run"):
+    from tamp.record import open_recorder
+
+    if args.rerun and args.rerun.startswith("save="):
+        _refuse_inputs(args.rerun[5:], args)
+    return open_recorder(args.rerun, domain=domain, problem=problem, scene=scene, what=what)
+
+
+def _close_recorder(recorder, announce: bool = True) -> None:
+    """Flush the recording; say where it is (not after an error, whose one line stays alone)."""
+    recorder.close()
+    if announce and recorder.path is not None:
+        print(f"Recording: {recorder.path} (open it with: rerun {recorder.path})", file=sys.stderr)
+
+
+def _tree_keeper(args):
+    if not getattr(args, "plot", None):
+        return None
+    from tamp.record import TreeKeeper
+
+    return TreeKeeper()
+
+
+def _tee(recorder, keeper):
+    from tamp.record import Recorder, Tee
+
+    recorder = recorder or Recorder()
+    return recorder if keeper is None else Tee(recorder, keeper)
+
+
+def _plot_ready(path: str, args) -> None:
+    """Before any planning: matplotlib is there and the picture is a new .png file."""
+    from tamp.plot import require_matplotlib
+
+    require_matplotlib()
+    if not path.lower().endswith(".png"):
+        raise TampError(f"{path}: the picture must be a .png file", "write --plot FILE.png")
+    _refuse_inputs(path, args)
+
+
+def _plot_run(args, scene, ref, keeper) -> None:
+    from tamp.plot import plot_solution
+
+    if not ref:
+        logging.getLogger("tamp").warning("--plot %s: no solution to draw", args.plot)
+        return
+    w, h = plot_solution(scene, [m.to_json(with_time=False) for m in ref.motions], args.plot,
+                         trees=keeper.trees if keeper else None, title=f"{args.domain} {args.problem}")
+    print(f"Picture: {args.plot} ({w}x{h} px)", file=sys.stderr)
+
+
+def _checked_solution(args, domain, problem, scene, verb: str) -> dict:
+    from tamp.refine.check import check_solution, load_solution
+
+    if scene is None:
+        raise TampError(f"{args.problem}: the problem has no scene, so there is no trajectory to {verb}",
+                        "use a problem with a 'scene:' section")
+    data = load_solution(args.solution)
+    verdict = check_solution(domain, problem, scene, data)
+    if not verdict:
+        raise TampError(f"{args.solution}: refusing to {verb} a solution that fails the check: "
+                        f"{verdict.violation.message}", f"'tamp check {args.domain} {args.problem} {args.solution}' "
+                        "says the same; solve again with 'tamp run ... --out FILE'")
+    return data
+
+
+def _plan_steps(sg, plan: list[dict]):
+    """The saved plan as steps of the state graph, from the initial state."""
+    from tamp.task.solve import PlanStep
+
+    steps, u = [], 0
+    for i, st in enumerate(plan, 1):
+        want = (st["action"], tuple(map(str, st["args"])))
+        for _, v, k, data in sg.graph.out_edges(u, keys=True, data=True):
+            a = sg.action(k)
+            if v >= 0 and (a.name, tuple(map(str, a.args))) == want:
+                steps.append(PlanStep(k, a.name, a.args, data["cost"], u, v))
+                u = v
+                break
+        else:  # the checker has validated the plan, so this is a bug
+            raise CheckFailed(f"plan step {i} {want[0]}{want[1]} is not an edge of the state graph")
+    return steps
+
+
+def _cmd_replay(args) -> int:
+    from tamp.task.solve import TaskPlanner
+
+    domain, problem, scene = _load(args)
+    data = _checked_solution(args, domain, problem, scene, "replay")
+    tp = TaskPlanner(domain, problem, max_states=args.max_states, max_bindings=args.max_bindings)
+    steps = _plan_steps(tp.graph, data["plan"])
+    recorder = _open_recorder(args, domain, problem, scene, what="replay")
+    done = False
+    try:
+        recorder.replay(tp.graph, steps, data["cost"], data["motions"], args.solution)
+        done = True
+    finally:
+        _close_recorder(recorder, announce=done)
+    frames = sum(len(m["path"]) for m in data["motions"])
+    print(f"replayed {args.solution}: {_count(len(steps), 'step')}, {_count(len(data['motions']), 'motion')}, "
+          f"{_count(frames, 'configuration')}")
+    return 0
+
+
+def _cmd_plot(args) -> int:
+    from tamp.plot import plot_solution, require_matplotlib
+
+    require_matplotlib()
+    if not args.output.lower().endswith(".png"):
+        raise TampError(f"{args.output}: the picture must be a .png file", "write -o FILE.png")
+    _refuse_inputs(args.output, args)
+    domain, problem, scene = _load(args)
+    trees = None
+    if args.solution:
+        motions = _checked_solution(args, domain, problem, scene, "plot")["motions"]
+    else:
+        if scene is None:
+            raise TampError(f"{args.problem}: the problem has no scene, so there is no motion to draw",
+                            "use a problem with a 'scene:' section")
+        from dataclasses import replace
+
+        from tamp.record import TreeKeeper
+        from tamp.refine.loop import Refiner
+        from tamp.task.solve import TaskPlanner
+
+        settings = scene.planner
+        if args.planner is not None and args.planner != settings.name:
+            settings = replace(settings, name=args.planner, params=())
+        if args.seed is not None:
+            settings = replace(settings, seed=args.seed)
+        keeper = TreeKeeper()
+        ref = Refiner(TaskPlanner(domain, problem, max_states=args.max_states, max_bindings=args.max_bindings),
+                      scene, settings, keeper).run()
+        if not ref:
+            print(f"No solution to draw: {ref.reason}.")
+            return 1
+        motions, trees = [m.to_json(with_time=False) for m in ref.motions], keeper.trees
+    w, h = plot_solution(scene, motions, args.output, trees=trees, title=f"{domain.name} / {problem.name}")
+    print(f"wrote {args.output} ({w}x{h} px)")
+    return 0
+
+
 class _Formatter(logging.Formatter):
     """``tamp: warning: message``; with -vv the logger's name too."""
 
@@ -384,7 +597,8 @@ class _Formatter(logging.Formatter):
         return f"tamp: {record.levelname.lower()}: {where}{record.getMessage()}"
 
 
-COMMANDS = {"run": _cmd_run, "check": _cmd_check, "validate": _cmd_validate, "graph": _cmd_graph}
+COMMANDS = {"run": _cmd_run, "check": _cmd_check, "validate": _cmd_validate, "graph": _cmd_graph,
+            "replay": _cmd_replay, "plot": _cmd_plot}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -12,6 +13,7 @@ from tamp.task.solve import solve_task
 from tamp.task.validate import validate
 
 ROOT = Path(__file__).resolve().parent.parent
+os.environ.setdefault("TAMP_RERUN", "off")  # tests write a rerun recording only where they ask for one
 DOMAINS = ROOT / "domains"
 PROBLEMS = ROOT / "problems"
 

@@ -20,6 +20,7 @@ import numpy as np
 
 from tamp.motion import Budget, MotionQuery, World, make_planner, space_info
 from tamp.outcome import Status
+from tamp.record import Recorder
 from tamp.refine.geo import Geometry, GeoState
 from tamp.refine.model import PlannerSettings, Scene
 from tamp.refine.records import Attempt, MotionRecord, StepFailure
@@ -71,8 +72,10 @@ class _Context:
 class Refiner:
     """Refines the task plans of one problem with one scene; implements the skills' ``MotionContext``."""
 
-    def __init__(self, task: TaskPlanner, scene: Scene, settings: PlannerSettings | None = None) -> None:
+    def __init__(self, task: TaskPlanner, scene: Scene, settings: PlannerSettings | None = None,
+                 recorder: Recorder | None = None) -> None:
         self.task = task
+        self.recorder = recorder or Recorder()  # the base Recorder records nothing
         self.scene = scene
         self.settings = settings or scene.planner
         self.geometry = Geometry(scene)
@@ -97,6 +100,7 @@ class Refiner:
             self.cached += 1
             rec = replace(hit, step=c.step, action=c.action, args=c.args, skill=c.skill, cached=True, edits=[])
             c.tried.append(rec)
+            self.recorder.motion(rec)
             return rec
         s = self.settings
         seconds = s.seconds
@@ -121,6 +125,7 @@ class Refiner:
         if res.status is not Status.TIME_BUDGET or seconds == s.seconds:  # a cut-short motion is not the answer
             self._motions[ident] = rec
         c.tried.append(rec)
+        self.recorder.motion(rec, world, query, res)
         return rec
 
     def _identity(self, geo: GeoState, goals: np.ndarray, role: str, goal: str, attempt: int) -> bytes:
@@ -140,9 +145,12 @@ class Refiner:
         attempts: list[Attempt] = []
 
         def done(status: Status, sol: TaskSolution | None, motions: list, reason: str = "") -> Refinement:
-            return Refinement(status, sol, motions, attempts, self.settings, self.planned, self.cached,
-                              time.perf_counter() - t0, reason)
+            ref = Refinement(status, sol, motions, attempts, self.settings, self.planned, self.cached,
+                             time.perf_counter() - t0, reason)
+            self.recorder.finished(ref)
+            return ref
 
+        self.recorder.graph(self.task.graph)
         try:
             while len(attempts) < MAX_ATTEMPTS:
                 sol = self.task.plan(frozenset(excluded))
@@ -155,6 +163,7 @@ class Refiner:
                 attempt = Attempt(len(attempts) + 1, [s.label for s in sol.steps], sol.cost)
                 attempts.append(attempt)
                 log.info("task plan %d (cost %g): %s", attempt.index, sol.cost, ", ".join(attempt.plan))
+                self.recorder.plan_found(attempt, sol.steps)
                 motions, failure = self._refine_plan(sol, attempt)
                 if failure is None:
                     return done(Status.SOLVED, sol, motions)
@@ -233,6 +242,7 @@ class Refiner:
         failure.hidden = sorted({sol.graph.action(k).label for _, _, k in edges})
         log.info("hiding %d edge%s of %s; searching again", len(edges), "" if len(edges) == 1 else "s",
                  ", ".join(failure.hidden))
+        self.recorder.step_failed(failure, edges)
         return edges
 
     def _edges_with(self, call: tuple) -> list[Edge]:

@@ -1,0 +1,185 @@
+"""Recording both levels of a run: one recorder interface, passed into the stages.
+
+The stages call a ``Recorder`` at the points that matter (the graph built, a
+task plan found, a motion planned or answered from the cache, a step failed
+and its edges hidden, the run finished). The base class records nothing and
+costs nothing; ``open_recorder`` gives the rerun recorder, and only then is
+rerun imported (``tamp.record.rerun_sink`` is the only module that imports
+it), so ``tamp validate`` and ``--rerun off`` never pay for it.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from tamp.errors import TampError
+
+if TYPE_CHECKING:  # annotations only: the recorder must not import the stages it records
+    from tamp.refine.loop import Refinement
+    from tamp.refine.records import Attempt, MotionRecord, StepFailure
+    from tamp.task.graph import StateGraph
+    from tamp.task.solve import PlanStep, TaskSolution
+
+__all__ = ["Recorder", "Tee", "TreeKeeper", "open_recorder", "parse_mode", "default_path", "motion_key"]
+
+DEFAULT_ADDR = "127.0.0.1:9876"
+
+
+class Recorder:
+    """What the stages tell a recording. This base records nothing: every method is a no-op."""
+
+    path: Path | None = None  # the file written, when there is one
+
+    def graph(self, sg: "StateGraph") -> None:
+        """The safe state graph has been built."""
+
+    def plan_found(self, attempt: "Attempt", steps: list["PlanStep"]) -> None:
+        """A task plan (attempt ``attempt.index``) is about to be refined."""
+
+    def motion(self, rec: "MotionRecord", world: Any = None, query: Any = None, result: Any = None) -> None:
+        """A motion was planned (``result`` is the planner's ``MotionResult``) or answered from the cache (None)."""
+
+    def step_failed(self, failure: "StepFailure", edges: set) -> None:
+        """A step could not be refined; ``edges`` are hidden from the next search (backtracking)."""
+
+    def finished(self, ref: "Refinement") -> None:
+        """Refinement stopped: solved, unsolvable, infeasible, out of time or interrupted."""
+
+    def task_solved(self, sol: "TaskSolution") -> None:
+        """The task-only path: one search, no motions."""
+
+    def replay(self, sg: "StateGraph", steps: list["PlanStep"], cost: float, motions: list[dict], source: str) -> None:
+        """A saved, checked solution: its plan and trajectory, without planning."""
+
+    def close(self) -> None:
+        """Flush and finish the recording (called in a ``finally``: also after a failure or Ctrl-C)."""
+
+
+class Tee(Recorder):
+    """Hands every call to several recorders, in order."""
+
+    def __init__(self, *recorders: Recorder) -> None:
+        self.recorders = list(recorders)
+        self.path = next((r.path for r in recorders if r.path is not None), None)
+
+    def graph(self, *a, **k) -> None:
+        for r in self.recorders:
+            r.graph(*a, **k)
+
+    def plan_found(self, *a, **k) -> None:
+        for r in self.recorders:
+            r.plan_found(*a, **k)
+
+    def motion(self, *a, **k) -> None:
+        for r in self.recorders:
+            r.motion(*a, **k)
+
+    def step_failed(self, *a, **k) -> None:
+        for r in self.recorders:
+            r.step_failed(*a, **k)
+
+    def finished(self, *a, **k) -> None:
+        for r in self.recorders:
+            r.finished(*a, **k)
+
+    def task_solved(self, *a, **k) -> None:
+        for r in self.recorders:
+            r.task_solved(*a, **k)
+
+    def replay(self, *a, **k) -> None:
+        for r in self.recorders:
+            r.replay(*a, **k)
+
+    def close(self) -> None:
+        for r in self.recorders:
+            r.close()
+
+
+def motion_key(role: str, path: np.ndarray) -> tuple:
+    """Identifies a motion of the trajectory by what it is (a cached answer is a copy of the planned one)."""
+    return role, np.asarray(path, dtype=float).tobytes()
+
+
+class TreeKeeper(Recorder):
+    """Keeps each planned motion's trees and raw path (for ``tamp plot``), by ``motion_key``."""
+
+    def __init__(self) -> None:
+        self.trees: dict[tuple, tuple] = {}
+
+    def motion(self, rec, world=None, query=None, result=None) -> None:
+        if result is not None and rec:
+            self.trees[motion_key(rec.role, rec.path)] = (result.trees, result.raw_path)
+
+
+# --- --rerun MODE ------------------------------------------------------------------
+
+
+def parse_mode(text: str) -> tuple[str, str | None]:
+    """``spawn`` | ``connect[=ADDR]`` | ``save=PATH`` | ``off`` -> (kind, argument); ValueError with the reason."""
+    kind, eq, arg = text.partition("=")
+    kind = kind.strip()
+    if kind in ("spawn", "off") and not eq:
+        return kind, None
+    if kind == "connect":
+        if eq and not arg:
+            raise ValueError("connect= needs an address, e.g. connect=127.0.0.1:9876")
+        return kind, arg or None
+    if kind == "save":
+        if not arg:
+            raise ValueError("save needs a file, e.g. save=run.rrd")
+        return kind, arg
+    raise ValueError(f"expected spawn, connect[=ADDR], save=PATH or off, got {text!r}")
+
+
+def default_path(problem_name: str, folder: str | Path = "logs") -> Path:
+    """``logs/<problem>-<timestamp>.rrd``, never an existing file."""
+    stem = re.sub(r"[^A-Za-z0-9_.-]+", "-", problem_name).strip("-") or "run"
+    base = Path(folder) / f"{stem}-{time.strftime('%Y%m%d-%H%M%S')}"
+    path, n = base.with_suffix(".rrd"), 2
+    while path.exists():
+        path, n = Path(f"{base}-{n}.rrd"), n + 1
+    return path
+
+
+def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run") -> Recorder:
+    """The recorder a ``--rerun`` mode asks for (None: ``$TAMP_RERUN``, else the default file under logs/).
+
+    Raises TampError (one line, exit 2) when the file cannot be written or ``$TAMP_RERUN`` is not a mode.
+    """
+    if mode is None:
+        mode = os.environ.get("TAMP_RERUN") or None
+        if mode is not None:
+            try:
+                parse_mode(mode)
+            except ValueError as e:
+                raise TampError(f"TAMP_RERUN={mode!r}: {e}", "unset it, or set it to a --rerun mode") from None
+    kind, arg = parse_mode(mode) if mode is not None else ("save", None)
+    if kind == "off":
+        return Recorder()
+    path = None
+    if kind == "save":
+        path = Path(arg) if arg else default_path(problem.name)
+        _check_writable(path, created=arg is None)
+    from tamp.record.rerun_sink import RerunRecorder  # the one rerun import, and only here
+
+    return RerunRecorder(kind, path if kind == "save" else arg, domain=domain, problem=problem, scene=scene,
+                         what=what)
+
+
+def _check_writable(path: Path, created: bool) -> None:
+    if path.suffix != ".rrd":
+        raise TampError(f"{path}: a rerun recording must end in .rrd", "write --rerun save=FILE.rrd")
+    try:
+        if created:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        with open(path, "wb"):
+            pass
+    except OSError as e:
+        raise TampError(f"{path}: cannot write the recording: {e.strerror}",
+                        "choose another --rerun save=FILE.rrd, or --rerun off") from None

@@ -1,0 +1,153 @@
+"""C-space occupancy images: which configurations of the first two joints collide.
+
+A grid of G x G configurations over the unrolled torus [-pi, pi)^2 of joints
+0 and 1 (the other joints fixed at the motion's start: a 2-D slice). Each
+moving part (a link, the held object) is tested against each fixed box (an
+obstacle, a resting object) once and the boolean grid cached: obstacles
+never move and resting objects come back to the same slots, so a motion's
+image is mostly an OR of cached grids. The geometry is the independent
+checker's numpy one (``tamp.refine.checkgeom``), vectorised over the grid.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tamp.motion import ArmSpec, Box
+from tamp.refine.checkgeom import DEPTH, arm_poses
+
+__all__ = ["CSpaceGrid", "DEFAULT_SIZE", "to_pixels"]
+
+DEFAULT_SIZE = 64
+TWO_PI = 2.0 * math.pi
+
+
+def to_pixels(q: np.ndarray, size: int) -> np.ndarray:
+    """Joint angles (..., 2) of joints 0 and 1 -> pixel coordinates of the image (x: joint 0, y: joint 1)."""
+    return (np.asarray(q, dtype=float) + math.pi) * (size / TWO_PI)
+
+
+class CSpaceGrid:
+    """Occupancy images of one arm, with per (part, box) grids cached across motions."""
+
+    def __init__(self, arm: ArmSpec, size: int = DEFAULT_SIZE) -> None:
+        self.arm = arm
+        self.size = size
+        a = -math.pi + (np.arange(size) + 0.5) * (TWO_PI / size)
+        q1, q0 = np.meshgrid(a, a, indexing="ij")  # row = joint 1, column = joint 0
+        self._q01 = np.stack((q0.ravel(), q1.ravel()), axis=-1)
+        self._poses: dict[tuple, tuple[np.ndarray, np.ndarray, float, np.ndarray]] = {}
+        self._hits: dict[tuple, np.ndarray] = {}
+        self.computed = 0  # (part, box) grids computed, for the cost report
+        self.reused = 0
+
+    def label(self) -> str:
+        n = self.arm.dof
+        what = ("joints 0 (x) and 1 (y, downwards) over [-pi, pi)^2" if n == 2 else
+                f"a 2-D slice through the start over joints 0 (x) and 1 (y, downwards), joints 2-{n - 1} fixed")
+        return f"C-space: {what}; {self.size}x{self.size} px, dark = in collision"
+
+    def occupancy(self, q_start, fixed: list[tuple[str, Box]], held: tuple | None = None,
+                  allowed: frozenset[str] = frozenset(), self_collision: bool = True) -> np.ndarray:
+        """A (size, size) bool image, True where the configuration collides.
+
+        ``held`` is (name, size, grasp in the end-effector frame); the last
+        link may touch the ``allowed`` fixed boxes.
+        """
+        n = self.arm.dof
+        if n < 2:
+            return np.zeros((self.size, self.size), dtype=bool)
+        rest = tuple(float(v) for v in np.asarray(q_start, dtype=float)[2:])
+        parts = [self._link_key(i, rest) for i in range(n)]
+        if held is not None:
+            parts.append(("held", tuple(held[1]), tuple(float(v) for v in held[2]), rest))
+        occ = np.zeros(len(self._q01), dtype=bool)
+        for p, key in enumerate(parts):
+            for label, box in fixed:
+                if p == n - 1 and label in allowed:
+                    continue
+                occ |= self._hit(key, rest, box)
+        if self_collision:
+            pairs = [(i, j) for i in range(n) for j in range(i + 2, n)]
+            if held is not None:
+                pairs += [(i, n) for i in range(n - 1)]
+            for i, j in pairs:
+                occ |= self._self_hit(parts[i], parts[j], rest)
+        return occ.reshape(self.size, self.size)
+
+    # --- cached pieces ------------------------------------------------------------
+
+    def _link_key(self, i: int, rest: tuple[float, ...]) -> tuple:
+        """Link i depends on joints 0..i only: links 0 and 1 are the same in every slice."""
+        return ("link", i, rest[: max(0, i - 1)])
+
+    def _pose(self, key: tuple, rest: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
+        """Centers (K, 2), angles (K), bounding radius and half size of one part over the grid."""
+        got = self._poses.get(key)
+        if got is not None:
+            return got
+        qs = np.concatenate((self._q01, np.broadcast_to(np.asarray(rest, dtype=float), (len(self._q01), len(rest)))),
+                            axis=1)
+        poses = arm_poses(self.arm, qs)
+        if key[0] == "link":
+            i = key[1]
+            half = np.array([self.arm.lengths[i] / 2.0, self.arm.widths[i] / 2.0])
+            centers, angles = poses.link_xy[:, i], poses.link_th[:, i]
+        else:
+            _, size, (gx, gy, gth), _ = key
+            half = np.asarray(size, dtype=float) / 2.0
+            ex, ey, eth = poses.ee[:, 0], poses.ee[:, 1], poses.ee[:, 2]
+            c, s = np.cos(eth), np.sin(eth)
+            centers = np.stack((ex + c * gx - s * gy, ey + s * gx + c * gy), axis=-1)
+            angles = eth + gth
+        got = (centers, angles, float(np.hypot(*half)), half)
+        self._poses[key] = got
+        return got
+
+    def _hit(self, key: tuple, rest: tuple[float, ...], box: Box) -> np.ndarray:
+        bkey = (key, box.center, box.size, box.angle)
+        hit = self._hits.get(bkey)
+        if hit is None:
+            self.computed += 1
+            centers, angles, _, half = self._pose(key, rest)
+            hit = _overlap(centers, angles, half, np.asarray(box.center), box.angle, np.asarray(box.size) / 2.0)
+            self._hits[bkey] = hit
+        else:
+            self.reused += 1
+        return hit
+
+    def _self_hit(self, ka: tuple, kb: tuple, rest: tuple[float, ...]) -> np.ndarray:
+        skey = ("self", ka, kb)
+        hit = self._hits.get(skey)
+        if hit is None:
+            self.computed += 1
+            ca, aa, _, ha = self._pose(ka, rest)
+            cb, ab, _, hb = self._pose(kb, rest)
+            hit = _overlap(ca, aa, ha, cb, ab, hb)
+            self._hits[skey] = hit
+        else:
+            self.reused += 1
+        return hit
+
+
+def _overlap(ca: np.ndarray, tha: np.ndarray, ha: np.ndarray, cb: np.ndarray, thb, hb: np.ndarray) -> np.ndarray:
+    """Rectangles a (rows) and b (rows or one) overlap deeper than DEPTH: the separating-axis test in closed form.
+
+    On each of the four edge normals the projections of two centred
+    rectangles are intervals of half-widths ra and rb around their centres;
+    the axis separates them when the centres are further apart than
+    ra + rb (the checker's corner projections, with no corners built).
+    """
+    c, s = np.cos(tha), np.sin(tha)
+    cb_, sb = np.cos(thb), np.sin(thb)
+    cd = np.abs(c * cb_ + s * sb)  # |cos(tha - thb)|
+    sd = np.abs(s * cb_ - c * sb)  # |sin(tha - thb)|
+    dx, dy = cb[..., 0] - ca[..., 0], cb[..., 1] - ca[..., 1]
+    ax, ay, bx, by = ha[..., 0], ha[..., 1], hb[..., 0], hb[..., 1]
+    depth = ax + bx * cd + by * sd - np.abs(dx * c + dy * s)  # a's x axis
+    depth = np.minimum(depth, ay + bx * sd + by * cd - np.abs(-dx * s + dy * c))  # a's y axis
+    depth = np.minimum(depth, bx + ax * cd + ay * sd - np.abs(dx * cb_ + dy * sb))  # b's x axis
+    depth = np.minimum(depth, by + ax * sd + ay * cd - np.abs(-dx * sb + dy * cb_))  # b's y axis
+    return depth > DEPTH

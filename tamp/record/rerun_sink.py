@@ -1,0 +1,388 @@
+"""The rerun recorder: the only module of tamp that imports rerun.
+
+Entities (see docs/recording.md):
+
+    /task/graph        GraphNodes + GraphEdges: states, and one small node per
+                       edge labelled with its grounded action (graph edges
+                       carry no labels or colours in rerun); initial, goal,
+                       plan and infeasible edges coloured
+    /task/plan         TextDocument per task plan tried: each step and its state
+    /task/state        TextDocument: the symbolic state at each step of the solution
+    /log               TextLog events with levels
+    /workspace/...     obstacles, slots, resting objects, the arm and the held object
+    /cspace/...        occupancy image, trees, raw and shortcut path, start, goals
+    /stats/...         Scalars per motion: nodes, checks, ms, length
+
+Timelines: ``attempt`` (task plan tried), ``motion`` (motion planned),
+``frame`` (trajectory configuration) and ``step`` (task step of that frame).
+While planning, ``frame`` and ``step`` stay at 0, so that what was tried is
+also visible on the trajectory's timelines.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from tamp.errors import TampError
+from tamp.record import DEFAULT_ADDR, Recorder, motion_key
+from tamp.record.cspace import CSpaceGrid, to_pixels
+from tamp.record.frames import box_strip, held_corners, joint_points, motion_scenes, torus_strips, tree_segments
+
+log = logging.getLogger(__name__)
+
+MAX_GRAPH_STATES = 300  # above this, only the neighbourhood of each task plan is recorded
+LABEL_CHARS = 90
+
+GREY, LIGHT = (150, 150, 150), (200, 200, 200)
+START_C, GOAL_C, PLAN_C, BAD_C = (40, 170, 70), (235, 165, 0), (40, 110, 230), (220, 40, 40)
+TREE_C = ((120, 160, 220), (220, 150, 110))  # start tree, goal tree
+RAW_C, PATH_C = (240, 140, 0), (20, 170, 60)
+
+
+def blueprint(timeline: str) -> rrb.Blueprint:
+    """The graph, the workspace and the C-space side by side; events, states and statistics below them."""
+    return rrb.Blueprint(
+        rrb.Vertical(
+            rrb.Horizontal(
+                rrb.GraphView(origin="/task/graph", name="State graph (task level)"),
+                rrb.Spatial2DView(origin="/workspace", name="Workspace"),
+                rrb.Spatial2DView(origin="/cspace", name="C-space of the motion"),
+            ),
+            rrb.Horizontal(
+                rrb.TextLogView(origin="/log", name="Events"),
+                rrb.Tabs(rrb.TextDocumentView(origin="/task/state", name="Symbolic state"),
+                         rrb.TextDocumentView(origin="/task/plan", name="Task plan tried")),
+                rrb.TimeSeriesView(origin="/stats", name="Planner statistics per motion"),
+                column_shares=[2, 1, 1],
+            ),
+            row_shares=[3, 2],
+        ),
+        rrb.TimePanel(timeline=timeline),
+        collapse_panels=False,
+    )
+
+
+class RerunRecorder(Recorder):
+    def __init__(self, kind: str, target, *, domain, problem, scene, what: str = "run") -> None:
+        self.domain, self.problem, self.scene = domain, problem, scene
+        self.rec = rr.RecordingStream("tamp")
+        bp = blueprint("frame" if scene is not None else "attempt")
+        try:
+            if kind == "save":
+                self.path = Path(target)
+                self.rec.save(self.path, default_blueprint=bp)
+            elif kind == "spawn":
+                self.rec.spawn(default_blueprint=bp)
+            else:
+                addr = target or DEFAULT_ADDR
+                url = addr if "://" in addr else f"rerun+http://{addr}/proxy"
+                self.rec.connect_grpc(url, default_blueprint=bp)
+        except Exception as e:  # rerun's own errors (no viewer binary, a bad address)
+            raise TampError(f"cannot open the rerun {kind} sink: {e}", "use --rerun save=FILE.rrd or --rerun off")
+        self.rec.send_recording_name(f"{what} {domain.name} / {problem.name}")
+        self._attempt = self._motion = 0
+        self._steps: list = []
+        self._hidden: set = set()
+        self._plans: list[set] = []  # each plan's states
+        self._plan_edges: list[set] = []  # and its edges
+        self._sg = None
+        self._shown: set[int] | None = None  # the states recorded, when the graph is too big for all
+        self._cspace: dict[tuple, tuple] = {}  # motion_key -> (occupancy, trees, raw path)
+        self.grid = CSpaceGrid(scene.arm) if scene is not None else None
+        self._at(attempt=0, motion=0, frame=0, step=0)
+        if scene is not None:
+            self._scene_static()
+
+    # --- helpers ----------------------------------------------------------------------------
+
+    def _at(self, **times: int) -> None:
+        for name, v in times.items():
+            self.rec.set_time(name, sequence=v)
+
+    def _event(self, text: str, level: str = "INFO") -> None:
+        self.rec.log("/log", rr.TextLog(text, level=level))
+
+    # --- the task level ---------------------------------------------------------------------
+
+    def graph(self, sg) -> None:
+        self._sg = sg
+        n, e = sg.num_states, sg.num_edges
+        pruned = ", ".join(f"{k} {v}" for k, v in sorted(sg.pruned.items())) or "none"
+        self._event(f"state graph built: {n:,} safe states, {e:,} transitions, {len(sg.goals):,} goal states; "
+                    f"unsafe transitions pruned by constraint: {pruned}")
+        if n > MAX_GRAPH_STATES:
+            self._shown = set()
+            self._event(f"the graph has {n:,} states, more than {MAX_GRAPH_STATES}: only the neighbourhood of each "
+                        f"task plan is recorded", "WARN")
+        else:
+            self._log_graph()
+
+    def _states(self) -> list[int]:
+        sg = self._sg
+        return list(range(sg.num_states)) if self._shown is None else sorted(self._shown)
+
+    def _grow_neighbourhood(self, steps) -> None:
+        """Add a plan's states, then their successors while the total stays under the threshold."""
+        sg = self._sg
+        path = [0] + [s.target for s in steps]
+        self._shown.update(path)
+        for u in path:
+            for v in sg.graph.successors(u):
+                if len(self._shown) >= MAX_GRAPH_STATES:
+                    return
+                if v >= 0:
+                    self._shown.add(v)
+
+    def _log_graph(self) -> None:
+        sg = self._sg
+        states = self._states()
+        keep = set(states)
+        plan_states = set().union(*self._plans[-1:]) if self._plans else set()
+        plan_edges = self._plan_edges[-1] if self._plans else set()
+        goals = set(sg.goals)
+        ids, labels, colors, radii = [], [], [], []
+        for s in states:
+            ids.append(f"s{s}")
+            text = sg.describe(s)
+            labels.append(f"{s}: {text[:LABEL_CHARS] + ('...' if len(text) > LABEL_CHARS else '')}")
+            colors.append(START_C if s == 0 else GOAL_C if s in goals else PLAN_C if s in plan_states else GREY)
+            radii.append(12.0 if s == 0 or s in goals else 9.0)
+        edges = []
+        for u in states:
+            for _, v, k in sg.graph.out_edges(u, keys=True):
+                if v < 0 or v not in keep:
+                    continue
+                eid = f"a{u}.{k}.{v}"
+                ids.append(eid)
+                labels.append(sg.action(k).label)
+                bad = (u, v, k) in self._hidden
+                colors.append(BAD_C if bad else PLAN_C if (u, v, k) in plan_edges else LIGHT)
+                radii.append(4.0)
+                edges += [(f"s{u}", eid), (eid, f"s{v}")]
+        self.rec.log("/task/graph", rr.GraphNodes(ids, labels=labels, colors=colors, radii=radii, show_labels=True),
+                     rr.GraphEdges(edges, graph_type="directed"))
+
+    def plan_found(self, attempt, steps) -> None:
+        self._attempt = attempt.index
+        self._at(attempt=attempt.index)
+        self._steps = list(steps)
+        self._plans.append({0, *(s.target for s in steps)})
+        self._plan_edges.append({s.edge for s in steps})
+        if self._shown is not None:
+            self._grow_neighbourhood(steps)
+        if self._sg is not None:
+            self._log_graph()
+        plan = ", ".join(attempt.plan) or "(no steps: the goal holds already)"
+        self._event(f"task plan {attempt.index} found (cost {attempt.cost:g}, {len(steps)} steps): {plan}")
+        self.rec.log("/task/plan", rr.TextDocument(self._plan_doc(attempt.index, attempt.cost, steps),
+                                                    media_type="text/markdown"))
+
+    def _plan_doc(self, index: int, cost: float, steps) -> str:
+        sg = self._sg
+        lines = [f"# Task plan {index} (cost {cost:g})", "", f"0. initial state: {sg.describe(0)}"]
+        for i, s in enumerate(steps, 1):
+            lines.append(f"{i}. **{s.label}** (cost {s.cost:g}) -> {sg.describe(s.target)}")
+        return "\n".join(lines)
+
+    def step_failed(self, failure, edges) -> None:
+        self._hidden |= set(edges)
+        self._event(f"step {failure.step} {failure.action}: {failure.skill} failed from state {{{failure.state}}}: "
+                    f"{failure.reason}", "ERROR")
+        scope = (" from every state (the failure depends only on the binding)" if failure.static else "")
+        self._event(f"backtracking: hiding {len(edges)} edge{'s' if len(edges) != 1 else ''} "
+                    f"({', '.join(failure.hidden)}){scope}; searching again", "WARN")
+        if self._sg is not None:
+            self._log_graph()
+
+    def task_solved(self, sol) -> None:
+        from tamp.refine.records import Attempt
+
+        self.graph(sol.graph)
+        if sol:
+            self.plan_found(Attempt(1, [s.label for s in sol.steps], sol.cost), sol.steps)
+            self._event(f"solved: a plan of {len(sol.steps)} steps, cost {sol.cost:g} (task level only)")
+            self._state_docs(sol.steps, [0] * (len(sol.steps) + 1))
+        else:
+            self._event(f"no plan: {sol.result.reason}", "ERROR")
+
+    def _state_docs(self, steps, frames: list[int]) -> None:
+        sg = self._sg
+        docs = [f"**Initial state**\n\n{sg.describe(0)}"]
+        docs += [f"**Step {i} of {len(steps)}: {s.label}** (cost {s.cost:g})\n\n{sg.describe(s.target)}"
+                 for i, s in enumerate(steps, 1)]
+        for i, (doc, f) in enumerate(zip(docs, frames)):
+            self._at(step=i, frame=f)
+            self.rec.log("/task/state", rr.TextDocument(doc.replace(", ", "  \n"), media_type="text/markdown"))
+
+    # --- the motion level -------------------------------------------------------------------
+
+    def _scene_static(self) -> None:
+        sc = self.scene
+        names = list(sc.obstacles)
+        self.rec.log("/workspace/obstacles", rr.LineStrips2D([box_strip(b) for b in sc.obstacles.values()],
+                                                             labels=names, colors=[(90, 90, 90)] * len(names),
+                                                             radii=0.02), static=True)
+        slots = [(f"{p.name} {i}", s[:2]) for p in sc.locations.values() for i, s in enumerate(p.slots)]
+        if slots:
+            self.rec.log("/workspace/slots", rr.Points2D([xy for _, xy in slots], labels=[n for n, _ in slots],
+                                                         radii=0.03, colors=(170, 170, 170)), static=True)
+        start = joint_points(sc.arm, np.asarray(sc.start))[0]
+        self.rec.log("/workspace/start", rr.LineStrips2D([start], radii=0.02, colors=(200, 200, 230),
+                                                         labels=["arm at its start"]), static=True)
+        self._objects({n: p.box(sc.objects[n].size) for n, p in sc.initial.items()})
+        g = self.grid.size
+        self.rec.log("/cspace/frame", rr.LineStrips2D([[(0, 0), (g, 0), (g, g), (0, g), (0, 0)]], radii=0.15,
+                                                      colors=(60, 60, 60), labels=[self.grid.label()]), static=True)
+
+    def _objects(self, resting: dict) -> None:
+        names = sorted(resting)
+        self.rec.log("/workspace/objects", rr.LineStrips2D([box_strip(resting[n]) for n in names], labels=names,
+                                                           radii=0.025, colors=[(160, 100, 40)] * len(names)))
+
+    def motion(self, rec, world=None, query=None, result=None) -> None:
+        self._motion += 1
+        self._at(motion=self._motion)
+        where = f"step {rec.step} {rec.label}, {rec.role} ({rec.goal})"
+        if result is None:
+            self._event(f"motion {self._motion}: {where}: answered from the cache ({rec.status.value})", "DEBUG")
+            return
+        fixed = ([(f"obstacle {n!r}", b) for n, b in world.obstacles.items()]
+                 + [(f"object {n!r}", b) for n, b in world.resting.items()])
+        allowed = frozenset(f"object {n!r}" for n in world.allowed)
+        occ = self.grid.occupancy(query.start, fixed, world.held, allowed, world.self_collision)
+        trees = result.trees
+        raw = result.raw_path
+        self._log_cspace(occ, trees, raw, rec.path if rec else None, query.start, query.goals)
+        if rec:
+            self._cspace[motion_key(rec.role, rec.path)] = (occ, trees, raw)
+        self.rec.log("/stats/nodes", rr.Scalars(float(rec.nodes)))
+        self.rec.log("/stats/checks", rr.Scalars(float(rec.checks)))
+        self.rec.log("/stats/ms", rr.Scalars(rec.seconds * 1e3))
+        if rec.length is not None:
+            self.rec.log("/stats/length", rr.Scalars(float(rec.length)))
+        stats = f"{rec.nodes} nodes, {rec.checks} checks, {rec.seconds * 1e3:.1f} ms"
+        if rec:
+            self._event(f"motion {self._motion}: {where}: solved, {stats}, {rec.length:.2f} rad", "DEBUG")
+        else:
+            state = self._sg.describe(self._steps[rec.step - 1].source) if self._sg and self._steps else "?"
+            self._event(f"motion {self._motion} failed: {where} from state {{{state}}}: {rec.reason} ({stats})",
+                        "WARN")
+
+    def _log_cspace(self, occ, trees, raw, path, start, goals) -> None:
+        g = self.grid.size
+        cont = tuple(lim is None for lim in self.scene.arm.limits[:2])
+        img = np.where(occ, 70, 240).astype(np.uint8)
+        self.rec.log("/cspace/occupancy", rr.Image(img, color_model="L"))
+        strips, colors = [], []
+        for i, t in enumerate(trees):
+            segs = to_pixels(tree_segments(t, cont), g)
+            strips.extend(segs)
+            colors.extend([TREE_C[min(i, 1)]] * len(segs))
+        self.rec.log("/cspace/tree", rr.LineStrips2D(strips, colors=colors, radii=0.12))
+        for name, p, color, r in (("path_raw", raw, RAW_C, 0.2), ("path", path, PATH_C, 0.3)):
+            pieces = [to_pixels(s, g) for s in torus_strips(p[:, :2], cont)] if p is not None and len(p) else []
+            what = "before shortcutting" if name == "path_raw" else "after shortcutting"
+            self.rec.log(f"/cspace/{name}", rr.LineStrips2D(pieces, colors=color, radii=r,
+                                                           labels=[f"path {what}"] if pieces else None))
+        self.rec.log("/cspace/start", rr.Points2D(to_pixels(np.asarray(start)[None, :2], g), radii=0.8,
+                                                  colors=START_C, labels=["start"]))
+        gs = np.asarray(goals)[:, :2]
+        self.rec.log("/cspace/goals", rr.Points2D(to_pixels(gs, g), radii=0.8, colors=GOAL_C,
+                                                  labels=[f"goal {i + 1}" for i in range(len(gs))]))
+
+    # --- the end ----------------------------------------------------------------------------
+
+    def finished(self, ref) -> None:
+        s = ref.status.value
+        if ref:
+            self._event(f"solved: task plan {len(ref.attempts)} (cost {ref.solution.cost:g}) refined into "
+                        f"{len(ref.motions)} motions; {ref.planned} planned, {ref.cached} answered from the cache, "
+                        f"{ref.seconds:.3f} s")
+            self._trajectory([m.to_json(with_time=False) for m in ref.motions], ref.solution.steps)
+        else:
+            level = "WARN" if s == "interrupted" else "ERROR"
+            self._event(f"{s}: {ref.reason}", level)
+
+    def replay(self, sg, steps, cost, motions, source) -> None:
+        from tamp.refine.records import Attempt
+
+        self.graph(sg)
+        self.plan_found(Attempt(1, [s.label for s in steps], cost), steps)
+        self._event(f"replay of {source}: checked valid; {len(motions)} motions, not planned again")
+        self._trajectory(motions, steps)
+
+    def _trajectory(self, motions: list[dict], steps) -> None:
+        """Every configuration of the trajectory as one workspace frame, with the task step beside it."""
+        sc = self.scene
+        arm = sc.arm
+        scenes = motion_scenes(sc, motions)
+        cont = tuple(lim is None for lim in arm.limits[:2])
+        g = self.grid.size
+        frame_idx, step_idx, links, radii, held, held_n, current = [], [], [], [], [], [], []
+        widths = np.asarray(arm.widths) / 2.0
+        f = 0
+        for ms in scenes:
+            n = len(ms.path)
+            self._at(frame=f, step=ms.step)
+            self._objects(ms.resting)
+            cached = self._cspace.get(motion_key(ms.role, ms.path))
+            if cached is None:
+                occ = self.grid.occupancy(ms.path[0], ms.fixed(), ms.held, ms.allowed)
+                cached = (occ, (), None)
+            occ, trees, raw = cached
+            self._log_cspace(occ, trees, raw, ms.path, ms.path[0], ms.path[-1:])
+            pts = joint_points(arm, ms.path)  # (n, N + 1, 2)
+            for row in pts:
+                links.extend(np.stack((row[:-1], row[1:]), axis=1))
+                radii.extend(widths)
+            if ms.held is not None:
+                held.extend(held_corners(arm, ms.path, ms.held[1], ms.held[2]))
+                held_n.extend([1] * n)
+            else:
+                held_n.extend([0] * n)
+            current.extend(to_pixels(ms.path[:, :2], g))
+            frame_idx.extend(range(f, f + n))
+            step_idx.extend([ms.step] * n)
+            f += n
+        self._step_frames(steps, scenes)
+        if not frame_idx:
+            return
+        idx = [rr.TimeColumn("frame", sequence=frame_idx), rr.TimeColumn("step", sequence=step_idx)]
+        dof = arm.dof
+        rr.send_columns("/workspace/arm", indexes=idx,
+                        columns=rr.LineStrips2D.columns(strips=links, radii=radii).partition([dof] * len(frame_idx)),
+                        recording=self.rec)
+        rr.send_columns("/workspace/held", indexes=idx,
+                        columns=rr.LineStrips2D.columns(strips=held).partition(held_n), recording=self.rec)
+        rr.send_columns("/cspace/current", indexes=idx,
+                        columns=rr.Points2D.columns(positions=current).partition([1] * len(current)),
+                        recording=self.rec)
+        self._at(frame=0, step=0)
+
+    def _step_frames(self, steps, scenes) -> None:
+        """The symbolic state after each step, at the step's first frame (a step without motions: where it falls)."""
+        first: dict[int, int] = {}
+        f = 0
+        for ms in scenes:
+            first.setdefault(ms.step, f)
+            f += len(ms.path)
+        frames, nxt = [0] * (len(steps) + 1), f
+        for i in range(len(steps), 0, -1):
+            nxt = first.get(i, nxt)
+            frames[i] = nxt
+        if self._sg is not None:
+            self._state_docs(steps, frames)
+
+    def close(self) -> None:
+        try:
+            self.rec.flush()
+        finally:
+            self.rec.disconnect()
+        if self.path is not None:
+            log.info("wrote the recording to %s", self.path)
