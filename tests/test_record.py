@@ -39,10 +39,12 @@ def chunks(path: Path) -> dict[str, list]:
 
 
 def column(chs: list, name: str) -> list:
+    """A column's values over the chunks that have it (static chunks may hold other components only)."""
     vals = []
     for c in chs:
         rb = c.to_record_batch()
-        vals += rb.column(rb.schema.names.index(name)).to_pylist()
+        if name in rb.schema.names:
+            vals += rb.column(rb.schema.names.index(name)).to_pylist()
     return vals
 
 
@@ -88,8 +90,9 @@ def test_a_run_records_both_levels_with_their_archetypes(river):
                                                                                              "TextLog:level"},
         "/workspace/obstacles": {"LineStrips2D:strips"}, "/workspace/arm": {"LineStrips2D:strips"},
         "/workspace/held": {"LineStrips2D:strips"}, "/workspace/objects": {"LineStrips2D:labels"},
-        "/cspace/occupancy": {"Image:buffer", "Image:format"}, "/cspace/tree": {"LineStrips2D:strips"},
-        "/cspace/path": {"LineStrips2D:strips"}, "/cspace/path_raw": {"LineStrips2D:strips"},
+        "/cspace/occupancy": {"Image:buffer", "Image:format"}, "/cspace/trees": {"LineStrips2D:strips", "LineStrips2D:class_ids"},
+        "/cspace/paths": {"LineStrips2D:strips", "LineStrips2D:class_ids"}, "/cspace/ends": {"Points2D:positions"},
+        "/cspace": {"AnnotationContext:context"}, "/cspace/current": {"Points2D:positions"},
         "/cspace/frame": {"LineStrips2D:labels"}, "/stats/nodes": {"Scalars:scalars"},
         "/stats/ms": {"Scalars:scalars"}, "/stats/checks": {"Scalars:scalars"}, "/stats/length": {"Scalars:scalars"},
     }
@@ -112,8 +115,10 @@ def test_one_workspace_frame_per_configuration_of_the_trajectory(river):
     ids = column(graph, "GraphNodes:node_ids")[-1]
     assert sum(i.startswith("s") for i in ids) == 10 and sum(i.startswith("a") for i in ids) == 20
     # the planners' trees: one C-space per motion planned (12), each with tree segments
-    trees = column(ch["/cspace/tree"], "LineStrips2D:strips")
-    assert len(trees) >= 12 and all(len(t) > 0 for t in trees)
+    trees = column(ch["/cspace/trees"], "LineStrips2D:strips")
+    assert len(trees) == 24 and all(len(t) > 0 for t in trees)  # each motion when planned, and on the trajectory
+    paths = [ids for ids in column(ch["/cspace/paths"], "LineStrips2D:class_ids") if ids is not None]
+    assert len(paths) == 24 and all({5, 6} <= set(ids) for ids in paths)  # before and after shortcutting
     assert len(column(ch["/stats/nodes"], "Scalars:scalars")) == 12
 
 

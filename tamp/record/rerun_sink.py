@@ -10,7 +10,8 @@ Entities (see docs/recording.md):
     /task/state        TextDocument: the symbolic state at each step of the solution
     /log               TextLog events with levels
     /workspace/...     obstacles, slots, resting objects, the arm and the held object
-    /cspace/...        occupancy image, trees, raw and shortcut path, start, goals
+    /cspace/...        occupancy image, the trees (tree_start, tree_goal), the path
+                       before (path_raw) and after shortcutting (path), start, goals
     /stats/...         Scalars per motion: nodes, checks, ms, length
 
 Timelines: ``attempt`` (task plan tried), ``motion`` (motion planned),
@@ -43,6 +44,7 @@ GREY, LIGHT = (150, 150, 150), (200, 200, 200)
 START_C, GOAL_C, PLAN_C, BAD_C = (40, 170, 70), (235, 165, 0), (40, 110, 230), (220, 40, 40)
 TREE_C = ((120, 160, 220), (220, 150, 110))  # start tree, goal tree
 RAW_C, PATH_C = (240, 140, 0), (20, 170, 60)
+OBJECT_C = (160, 100, 40)
 
 
 def blueprint(timeline: str) -> rrb.Blueprint:
@@ -94,6 +96,8 @@ class RerunRecorder(Recorder):
         self._sg = None
         self._shown: set[int] | None = None  # the states recorded, when the graph is too big for all
         self._cspace: dict[tuple, tuple] = {}  # motion_key -> (occupancy, trees, raw path)
+        self._stats: list[tuple] = []  # per motion planned, sent as columns at the end
+        self._quiet: list[tuple] = []  # DEBUG events (each solved motion), likewise
         self.grid = CSpaceGrid(scene.arm) if scene is not None else None
         self._at(attempt=0, motion=0, frame=0, step=0)
         if scene is not None:
@@ -216,9 +220,10 @@ class RerunRecorder(Recorder):
         docs = [f"**Initial state**\n\n{sg.describe(0)}"]
         docs += [f"**Step {i} of {len(steps)}: {s.label}** (cost {s.cost:g})\n\n{sg.describe(s.target)}"
                  for i, s in enumerate(steps, 1)]
-        for i, (doc, f) in enumerate(zip(docs, frames)):
-            self._at(step=i, frame=f)
-            self.rec.log("/task/state", rr.TextDocument(doc.replace(", ", "  \n"), media_type="text/markdown"))
+        rr.send_columns("/task/state", indexes=[rr.TimeColumn("step", sequence=range(len(docs))),
+                                                rr.TimeColumn("frame", sequence=frames[: len(docs)])],
+                        columns=rr.TextDocument.columns(text=[d.replace(", ", "  \n") for d in docs],
+                                                        media_type=["text/markdown"] * len(docs)), recording=self.rec)
 
     # --- the motion level -------------------------------------------------------------------
 
@@ -239,11 +244,21 @@ class RerunRecorder(Recorder):
         g = self.grid.size
         self.rec.log("/cspace/frame", rr.LineStrips2D([[(0, 0), (g, 0), (g, g), (0, g), (0, 0)]], radii=0.15,
                                                       colors=(60, 60, 60), labels=[self.grid.label()]), static=True)
+        self.rec.log("/cspace", rr.AnnotationContext([(1, "start tree", TREE_C[0]), (2, "goal tree", TREE_C[1]),
+                                                      (3, "start", START_C), (4, "goal", GOAL_C),
+                                                      (5, "path before shortcutting", RAW_C),
+                                                      (6, "path after shortcutting", PATH_C)]), static=True)
+        # what never changes is logged once, statically: each motion then sends two components per entity
+        self.rec.log("/cspace/trees", rr.LineStrips2D.from_fields(radii=0.12), static=True)
+        self.rec.log("/cspace/paths", rr.LineStrips2D.from_fields(radii=0.3), static=True)
+        self.rec.log("/cspace/ends", rr.Points2D.from_fields(radii=0.8), static=True)
+        self.rec.log("/cspace/occupancy", rr.Image.from_fields(format=rr.components.ImageFormat(
+            width=g, height=g, color_model="L", channel_datatype="U8")), static=True)
 
     def _objects(self, resting: dict) -> None:
         names = sorted(resting)
-        self.rec.log("/workspace/objects", rr.LineStrips2D([box_strip(resting[n]) for n in names], labels=names,
-                                                           radii=0.025, colors=[(160, 100, 40)] * len(names)))
+        self.rec.log("/workspace/objects", rr.LineStrips2D(np.array([box_strip(resting[n]) for n in names]),
+                                                           labels=names, radii=0.025, colors=OBJECT_C))
 
     def motion(self, rec, world=None, query=None, result=None) -> None:
         self._motion += 1
@@ -256,50 +271,77 @@ class RerunRecorder(Recorder):
                  + [(f"object {n!r}", b) for n, b in world.resting.items()])
         allowed = frozenset(f"object {n!r}" for n in world.allowed)
         occ = self.grid.occupancy(query.start, fixed, world.held, allowed, world.self_collision)
-        trees = result.trees
-        raw = result.raw_path
-        self._log_cspace(occ, trees, raw, rec.path if rec else None, query.start, query.goals)
+        view = self._cspace_view(occ, result.trees, result.raw_path, rec.path if rec else None, query.start,
+                                 query.goals)
+        self._log_view(view)
         if rec:
-            self._cspace[motion_key(rec.role, rec.path)] = (occ, trees, raw)
-        self.rec.log("/stats/nodes", rr.Scalars(float(rec.nodes)))
-        self.rec.log("/stats/checks", rr.Scalars(float(rec.checks)))
-        self.rec.log("/stats/ms", rr.Scalars(rec.seconds * 1e3))
-        if rec.length is not None:
-            self.rec.log("/stats/length", rr.Scalars(float(rec.length)))
+            self._cspace[motion_key(rec.role, rec.path)] = (occ, result.trees, result.raw_path)
         stats = f"{rec.nodes} nodes, {rec.checks} checks, {rec.seconds * 1e3:.1f} ms"
+        self._stats.append((self._motion, self._attempt, float(rec.nodes), float(rec.checks), rec.seconds * 1e3,
+                            float("nan") if rec.length is None else float(rec.length)))
         if rec:
-            self._event(f"motion {self._motion}: {where}: solved, {stats}, {rec.length:.2f} rad", "DEBUG")
+            self._quiet.append((self._motion, self._attempt, f"motion {self._motion}: {where}: solved, {stats}, "
+                                                             f"{rec.length:.2f} rad"))
         else:
             state = self._sg.describe(self._steps[rec.step - 1].source) if self._sg and self._steps else "?"
             self._event(f"motion {self._motion} failed: {where} from state {{{state}}}: {rec.reason} ({stats})",
                         "WARN")
 
-    def _log_cspace(self, occ, trees, raw, path, start, goals) -> None:
+    def _cspace_view(self, occ, trees, raw, path, start, goals) -> dict:
+        """One motion's C-space as arrays: the image, tree segments with their tree, path pieces, start and goals."""
         g = self.grid.size
         cont = tuple(lim is None for lim in self.scene.arm.limits[:2])
-        img = np.where(occ, 70, 240).astype(np.uint8)
-        self.rec.log("/cspace/occupancy", rr.Image(img, color_model="L"))
-        strips, colors = [], []
-        for i, t in enumerate(trees):
-            segs = to_pixels(tree_segments(t, cont), g)
-            strips.extend(segs)
-            colors.extend([TREE_C[min(i, 1)]] * len(segs))
-        self.rec.log("/cspace/tree", rr.LineStrips2D(strips, colors=colors, radii=0.12))
-        for name, p, color, r in (("path_raw", raw, RAW_C, 0.2), ("path", path, PATH_C, 0.3)):
-            pieces = [to_pixels(s, g) for s in torus_strips(p[:, :2], cont)] if p is not None and len(p) else []
-            what = "before shortcutting" if name == "path_raw" else "after shortcutting"
-            self.rec.log(f"/cspace/{name}", rr.LineStrips2D(pieces, colors=color, radii=r,
-                                                           labels=[f"path {what}"] if pieces else None))
-        self.rec.log("/cspace/start", rr.Points2D(to_pixels(np.asarray(start)[None, :2], g), radii=0.8,
-                                                  colors=START_C, labels=["start"]))
-        gs = np.asarray(goals)[:, :2]
-        self.rec.log("/cspace/goals", rr.Points2D(to_pixels(gs, g), radii=0.8, colors=GOAL_C,
-                                                  labels=[f"goal {i + 1}" for i in range(len(gs))]))
+        segs = [to_pixels(tree_segments(t, cont), g) for t in trees]
+        pieces, ids = [], []
+        for p, cls in ((raw, 5), (path, 6)):  # class ids of the annotation context: colour and name
+            if p is not None and len(p):
+                ps = [to_pixels(x, g) for x in torus_strips(p[:, :2], cont)]
+                pieces += ps
+                ids += [cls] * len(ps)
+        ends = to_pixels(np.concatenate((np.asarray(start)[None, :2], np.asarray(goals)[:, :2])), g)
+        return {"image": np.where(occ, 70, 240).astype(np.uint8).ravel(),
+                "trees": np.concatenate(segs) if segs else np.zeros((0, 2, 2)),
+                "tree_ids": np.concatenate([np.full(len(x), i + 1, dtype=np.uint16) for i, x in enumerate(segs)])
+                if segs else np.zeros(0, dtype=np.uint16),
+                "paths": pieces, "path_ids": np.array(ids, dtype=np.uint16), "ends": ends,
+                "end_ids": np.array([3] + [4] * (len(ends) - 1), dtype=np.uint16)}
+
+    def _log_view(self, v: dict) -> None:
+        """Four log calls of two components each per motion: every component converted costs ~0.1 ms."""
+        self.rec.log("/cspace/occupancy", rr.Image.from_fields(buffer=v["image"]))  # its format is static
+        self.rec.log("/cspace/trees", rr.LineStrips2D.from_fields(strips=v["trees"], class_ids=v["tree_ids"]))
+        self.rec.log("/cspace/paths", rr.LineStrips2D.from_fields(strips=v["paths"], class_ids=v["path_ids"]))
+        self.rec.log("/cspace/ends", rr.Points2D.from_fields(positions=v["ends"], class_ids=v["end_ids"]))
+
+    def _flush_batches(self) -> None:
+        """Per-motion statistics and the quiet (DEBUG) events, in one column each."""
+        if self._stats:
+            rows = np.array(self._stats)
+            for j, name in enumerate(("nodes", "checks", "ms", "length"), 2):
+                r = rows[~np.isnan(rows[:, j])]
+                if len(r):
+                    zeros = np.zeros(len(r), dtype=int)
+                    rr.send_columns(f"/stats/{name}", indexes=[rr.TimeColumn("motion", sequence=r[:, 0].astype(int)),
+                                                               rr.TimeColumn("attempt", sequence=r[:, 1].astype(int)),
+                                                               rr.TimeColumn("frame", sequence=zeros),
+                                                               rr.TimeColumn("step", sequence=zeros)],
+                                    columns=rr.Scalars.columns(scalars=r[:, j]), recording=self.rec)
+            self._stats = []
+        if self._quiet:
+            motion, attempt, text = zip(*self._quiet)
+            n = len(text)
+            rr.send_columns("/log", indexes=[rr.TimeColumn("motion", sequence=motion),
+                                             rr.TimeColumn("attempt", sequence=attempt),
+                                             rr.TimeColumn("frame", sequence=[0] * n),
+                                             rr.TimeColumn("step", sequence=[0] * n)],
+                            columns=rr.TextLog.columns(text=list(text), level=["DEBUG"] * n), recording=self.rec)
+            self._quiet = []
 
     # --- the end ----------------------------------------------------------------------------
 
     def finished(self, ref) -> None:
         s = ref.status.value
+        self._flush_batches()
         if ref:
             self._event(f"solved: task plan {len(ref.attempts)} (cost {ref.solution.cost:g}) refined into "
                         f"{len(ref.motions)} motions; {ref.planned} planned, {ref.cached} answered from the cache, "
@@ -318,52 +360,63 @@ class RerunRecorder(Recorder):
         self._trajectory(motions, steps)
 
     def _trajectory(self, motions: list[dict], steps) -> None:
-        """Every configuration of the trajectory as one workspace frame, with the task step beside it."""
+        """Every configuration of the trajectory as one workspace frame, with the task step beside it.
+
+        Sent as columns: one row per frame for the arm, the held object and
+        the configuration in the C-space; one row per motion (at its first
+        frame) for the resting objects and the motion's C-space.
+        """
         sc = self.scene
         arm = sc.arm
         scenes = motion_scenes(sc, motions)
-        cont = tuple(lim is None for lim in arm.limits[:2])
-        g = self.grid.size
-        frame_idx, step_idx, links, radii, held, held_n, current = [], [], [], [], [], [], []
-        widths = np.asarray(arm.widths) / 2.0
-        f = 0
-        for ms in scenes:
-            n = len(ms.path)
-            self._at(frame=f, step=ms.step)
-            self._objects(ms.resting)
-            cached = self._cspace.get(motion_key(ms.role, ms.path))
-            if cached is None:
-                occ = self.grid.occupancy(ms.path[0], ms.fixed(), ms.held, ms.allowed)
-                cached = (occ, (), None)
-            occ, trees, raw = cached
-            self._log_cspace(occ, trees, raw, ms.path, ms.path[0], ms.path[-1:])
-            pts = joint_points(arm, ms.path)  # (n, N + 1, 2)
-            for row in pts:
-                links.extend(np.stack((row[:-1], row[1:]), axis=1))
-                radii.extend(widths)
-            if ms.held is not None:
-                held.extend(held_corners(arm, ms.path, ms.held[1], ms.held[2]))
-                held_n.extend([1] * n)
-            else:
-                held_n.extend([0] * n)
-            current.extend(to_pixels(ms.path[:, :2], g))
-            frame_idx.extend(range(f, f + n))
-            step_idx.extend([ms.step] * n)
-            f += n
-        self._step_frames(steps, scenes)
-        if not frame_idx:
+        if not scenes:
+            self._step_frames(steps, scenes)
             return
-        idx = [rr.TimeColumn("frame", sequence=frame_idx), rr.TimeColumn("step", sequence=step_idx)]
-        dof = arm.dof
-        rr.send_columns("/workspace/arm", indexes=idx,
-                        columns=rr.LineStrips2D.columns(strips=links, radii=radii).partition([dof] * len(frame_idx)),
+        g = self.grid.size
+        widths = np.asarray(arm.widths) / 2.0
+        counts = np.array([len(ms.path) for ms in scenes])
+        first = np.concatenate(([0], np.cumsum(counts)[:-1]))
+        qs = np.concatenate([ms.path for ms in scenes])
+        pts = joint_points(arm, qs)  # (F, N + 1, 2)
+        links = np.stack((pts[:, :-1], pts[:, 1:]), axis=2).reshape(-1, 2, 2)
+        held = [held_corners(arm, ms.path, ms.held[1], ms.held[2]) for ms in scenes if ms.held is not None]
+        held_n = np.concatenate([np.full(len(ms.path), int(ms.held is not None)) for ms in scenes])
+        views = []
+        for ms in scenes:
+            got = self._cspace.get(motion_key(ms.role, ms.path))
+            if got is None:  # a replay: no trees, the world from the solution's own edits
+                got = (self.grid.occupancy(ms.path[0], ms.fixed(), ms.held, ms.allowed), (), None)
+            views.append(self._cspace_view(got[0], got[1], got[2], ms.path, ms.path[0], ms.path[-1:]))
+        frames = rr.TimeColumn("frame", sequence=np.arange(len(qs)))
+        step_of = np.repeat([ms.step for ms in scenes], counts)
+        per_frame = [frames, rr.TimeColumn("step", sequence=step_of)]
+        per_motion = [rr.TimeColumn("frame", sequence=first), rr.TimeColumn("step", sequence=[ms.step for ms in scenes])]
+        send = self._send
+        send("/workspace/arm", per_frame, rr.LineStrips2D.columns(strips=links, radii=np.tile(widths, len(qs))),
+             [arm.dof] * len(qs))
+        send("/workspace/held", per_frame, rr.LineStrips2D.columns(
+            strips=np.concatenate(held) if held else np.zeros((0, 5, 2))), held_n)
+        send("/cspace/current", per_frame, rr.Points2D.columns(positions=to_pixels(qs[:, :2], g)), [1] * len(qs))
+        names = [sorted(ms.resting) for ms in scenes]
+        send("/workspace/objects", per_motion, rr.LineStrips2D.columns(
+            strips=np.array([box_strip(ms.resting[n]) for ms, ns in zip(scenes, names) for n in ns]).reshape(-1, 5, 2),
+            labels=[n for ns in names for n in ns]), [len(ns) for ns in names])
+        rr.send_columns("/cspace/occupancy", indexes=per_motion,
+                        columns=rr.Image.columns(buffer=np.stack([v["image"] for v in views])), recording=self.rec)
+        send("/cspace/trees", per_motion, rr.LineStrips2D.columns(
+            strips=np.concatenate([v["trees"] for v in views]),
+            class_ids=np.concatenate([v["tree_ids"] for v in views])), [len(v["trees"]) for v in views])
+        send("/cspace/paths", per_motion, rr.LineStrips2D.columns(
+            strips=[p for v in views for p in v["paths"]], class_ids=np.concatenate([v["path_ids"] for v in views])),
+             [len(v["paths"]) for v in views])
+        send("/cspace/ends", per_motion, rr.Points2D.columns(
+            positions=np.concatenate([v["ends"] for v in views]),
+            class_ids=np.concatenate([v["end_ids"] for v in views])), [len(v["ends"]) for v in views])
+        self._step_frames(steps, scenes)
+
+    def _send(self, entity: str, indexes: list, columns, lengths) -> None:
+        rr.send_columns(entity, indexes=indexes, columns=columns.partition(np.asarray(lengths, dtype=int)),
                         recording=self.rec)
-        rr.send_columns("/workspace/held", indexes=idx,
-                        columns=rr.LineStrips2D.columns(strips=held).partition(held_n), recording=self.rec)
-        rr.send_columns("/cspace/current", indexes=idx,
-                        columns=rr.Points2D.columns(positions=current).partition([1] * len(current)),
-                        recording=self.rec)
-        self._at(frame=0, step=0)
 
     def _step_frames(self, steps, scenes) -> None:
         """The symbolic state after each step, at the step's first frame (a step without motions: where it falls)."""
@@ -381,6 +434,7 @@ class RerunRecorder(Recorder):
 
     def close(self) -> None:
         try:
+            self._flush_batches()
             self.rec.flush()
         finally:
             self.rec.disconnect()
