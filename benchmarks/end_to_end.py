@@ -55,6 +55,7 @@ def run_once(domain, problem, scene, planner: str, seed: int, record: str | None
     """One solve; with ``record`` (an .rrd path) the rerun recorder writes it, and closing it is timed too."""
     settings = replace(scene.planner, name=planner, seed=seed,
                        params=scene.planner.params if planner == scene.planner.name else ())
+    c0 = time.process_time()  # CPU seconds of every thread (rerun writes from its own): steadier on a busy machine
     t0 = time.perf_counter()
     recorder = open_recorder(f"save={record}", domain=domain, problem=problem, scene=scene) if record else None
     task = TaskPlanner(domain, problem)
@@ -67,7 +68,9 @@ def run_once(domain, problem, scene, planner: str, seed: int, record: str | None
     t3 = time.perf_counter()
     if ref and not verdict:
         raise SystemExit(f"{problem.name} {planner} seed {seed}: the checker refused: {verdict.violation.message}")
-    return {"seed": seed, "solved": bool(ref), "status": ref.status.value, "total_s": t3 - t0, "task_s": t1 - t0,
+    cpu = time.process_time() - c0
+    return {"seed": seed, "solved": bool(ref), "status": ref.status.value, "total_s": t3 - t0, "cpu_s": cpu,
+            "task_s": t1 - t0,
             "refine_s": t2 - t1, "check_s": t3 - t2, "motions": len(ref.motions), "planned": ref.planned,
             "cached": ref.cached, "nodes": sum(m.nodes for m in ref.motions),
             "checks": sum(m.checks for m in ref.motions), "length": sum(m.length or 0.0 for m in ref.motions),
@@ -136,7 +139,7 @@ def recording_cost(args) -> int:
         problems = ["default"]
     console = Console(width=max(Console().width, 120))
     table = Table(title=f"what the rerun recording costs: medians of {args.runs} seeds, on and off interleaved")
-    for col in ("problem", "planner", "off s", "on s", "on/off (median of per-seed ratios)", ".rrd KiB"):
+    for col in ("problem", "planner", "off s", "on s", "on/off", "off CPU s", "on CPU s", "on/off CPU", ".rrd KiB"):
         table.add_column(col, justify="left" if col in ("problem", "planner") else "right")
     records = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -146,20 +149,26 @@ def recording_cost(args) -> int:
             scene = load_with_scene(domain, problem)
             planner = scene.planner.name
             run_once(domain, problem, scene, planner, 0, str(Path(tmp) / "warm.rrd"))  # imports rerun once
-            off, on, sizes = [], [], []
+            off, on, off_cpu, on_cpu, sizes = [], [], [], [], []
             for seed in range(args.runs):
                 path = str(Path(tmp) / f"{pname}-{seed}.rrd")
                 order = (None, path) if seed % 2 == 0 else (path, None)
                 for rec in order:
                     r = run_once(domain, problem, scene, planner, seed, rec)
                     (on if rec else off).append(r["total_s"])
+                    (on_cpu if rec else off_cpu).append(r["cpu_s"])
                 sizes.append(Path(path).stat().st_size / 1024)
-            ratios = [b / a for a, b in zip(off, on)]
             med = {"off_s": statistics.median(off), "on_s": statistics.median(on),
-                   "ratio": statistics.median(ratios), "rrd_kib": statistics.median(sizes)}
-            records.append({"problem": pname, "planner": planner, "off_s": off, "on_s": on, "median": med})
+                   "ratio": statistics.median(b / a for a, b in zip(off, on)),
+                   "off_cpu_s": statistics.median(off_cpu), "on_cpu_s": statistics.median(on_cpu),
+                   "cpu_ratio": statistics.median(b / a for a, b in zip(off_cpu, on_cpu)),
+                   "rrd_kib": statistics.median(sizes)}
+            records.append({"problem": pname, "planner": planner, "off_s": off, "on_s": on, "off_cpu_s": off_cpu,
+                            "on_cpu_s": on_cpu, "median": med})
             table.add_row(pname, planner, f"{med['off_s']:.3f}", f"{med['on_s']:.3f}", f"{med['ratio']:.3f}",
+                          f"{med['off_cpu_s']:.3f}", f"{med['on_cpu_s']:.3f}", f"{med['cpu_ratio']:.3f}",
                           f"{med['rrd_kib']:.0f}")
+    console.print("on/off: the median of the per-seed ratios (each seed's two runs are neighbours in time)")
     console.print(table)
     if args.json:
         Path(args.json).write_text(json.dumps({"benchmark": "recording_cost", "runs": args.runs,

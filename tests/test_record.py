@@ -122,6 +122,20 @@ def test_one_workspace_frame_per_configuration_of_the_trajectory(river):
     assert len(column(ch["/stats/nodes"], "Scalars:scalars")) == 12
 
 
+def test_logged_live_as_for_a_viewer_the_cspace_views_are_the_same(river, tmp_path, capsys, monkeypatch):
+    from tamp.record import rerun_sink
+
+    monkeypatch.setattr(rerun_sink, "LIVE", ("save",))
+    rrd, _ = river
+    live = tmp_path / "live.rrd"
+    assert run(capsys, "run", *RIVER, "--rerun", f"save={live}")[0] == 0
+    for entity in ("/cspace/trees", "/cspace/paths", "/cspace/ends", "/cspace/occupancy"):
+        a, b = chunks(rrd)[entity], chunks(live)[entity]
+        name = {"/cspace/ends": "Points2D:positions", "/cspace/occupancy": "Image:buffer"}.get(entity,
+                                                                                          "LineStrips2D:strips")
+        assert sorted(map(repr, column(a, name))) == sorted(map(repr, column(b, name))), entity  # chunk order differs
+
+
 def test_replay_of_a_saved_solution_gives_the_same_workspace_frames(river, tmp_path, capsys):
     rrd, sol = river
     again = tmp_path / "replay.rrd"

@@ -12,6 +12,7 @@ checker's numpy one (``tamp.refine.checkgeom``), vectorised over the grid.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -38,7 +39,7 @@ class CSpaceGrid:
         a = -math.pi + (np.arange(size) + 0.5) * (TWO_PI / size)
         q1, q0 = np.meshgrid(a, a, indexing="ij")  # row = joint 1, column = joint 0
         self._q01 = np.stack((q0.ravel(), q1.ravel()), axis=-1)
-        self._poses: dict[tuple, tuple[np.ndarray, np.ndarray, float, np.ndarray]] = {}
+        self._poses: dict[tuple, _Part] = {}
         self._hits: dict[tuple, np.ndarray] = {}
         self.computed = 0  # (part, box) grids computed, for the cost report
         self.reused = 0
@@ -83,8 +84,8 @@ class CSpaceGrid:
         """Link i depends on joints 0..i only: links 0 and 1 are the same in every slice."""
         return ("link", i, rest[: max(0, i - 1)])
 
-    def _pose(self, key: tuple, rest: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
-        """Centers (K, 2), angles (K), bounding radius and half size of one part over the grid."""
+    def _pose(self, key: tuple, rest: tuple[float, ...]) -> "_Part":
+        """One part over the grid: its centres, the cosine and sine of its angle (float32), its half size."""
         got = self._poses.get(key)
         if got is not None:
             return got
@@ -102,7 +103,9 @@ class CSpaceGrid:
             c, s = np.cos(eth), np.sin(eth)
             centers = np.stack((ex + c * gx - s * gy, ey + s * gx + c * gy), axis=-1)
             angles = eth + gth
-        got = (centers, angles, float(np.hypot(*half)), half)
+        got = _Part(centers[:, 0].astype(np.float32), centers[:, 1].astype(np.float32),
+                    np.cos(angles).astype(np.float32), np.sin(angles).astype(np.float32),
+                    float(np.hypot(*half)), float(half[0]), float(half[1]))
         self._poses[key] = got
         return got
 
@@ -111,8 +114,11 @@ class CSpaceGrid:
         hit = self._hits.get(bkey)
         if hit is None:
             self.computed += 1
-            centers, angles, _, half = self._pose(key, rest)
-            hit = _overlap(centers, angles, half, np.asarray(box.center), box.angle, np.asarray(box.size) / 2.0)
+            part = self._pose(key, rest)
+            c, s = math.cos(box.angle), math.sin(box.angle)
+            fixed = _Part(np.float32(box.center[0]), np.float32(box.center[1]), np.float32(c), np.float32(s),
+                          math.hypot(*box.size) / 2.0, box.size[0] / 2.0, box.size[1] / 2.0)
+            hit = _overlap(part, fixed)
             self._hits[bkey] = hit
         else:
             self.reused += 1
@@ -123,31 +129,49 @@ class CSpaceGrid:
         hit = self._hits.get(skey)
         if hit is None:
             self.computed += 1
-            ca, aa, _, ha = self._pose(ka, rest)
-            cb, ab, _, hb = self._pose(kb, rest)
-            hit = _overlap(ca, aa, ha, cb, ab, hb)
+            hit = _overlap(self._pose(ka, rest), self._pose(kb, rest))
             self._hits[skey] = hit
         else:
             self.reused += 1
         return hit
 
 
-def _overlap(ca: np.ndarray, tha: np.ndarray, ha: np.ndarray, cb: np.ndarray, thb, hb: np.ndarray) -> np.ndarray:
-    """Rectangles a (rows) and b (rows or one) overlap deeper than DEPTH: the separating-axis test in closed form.
+@dataclass(frozen=True)
+class _Part:
+    """A rectangle over the grid's rows (or one fixed box): centre, cos and sin of its angle, half size."""
+
+    x: np.ndarray
+    y: np.ndarray
+    c: np.ndarray
+    s: np.ndarray
+    radius: float  # of its bounding circle
+    hx: float
+    hy: float
+
+
+def _overlap(a: _Part, b: _Part) -> np.ndarray:
+    """Rectangles a and b overlap deeper than DEPTH, row by row: the separating-axis test in closed form.
 
     On each of the four edge normals the projections of two centred
     rectangles are intervals of half-widths ra and rb around their centres;
     the axis separates them when the centres are further apart than
-    ra + rb (the checker's corner projections, with no corners built).
+    ra + rb (the checker's corner projections, with no corners built). Only
+    rows whose bounding circles meet are tested.
     """
-    c, s = np.cos(tha), np.sin(tha)
-    cb_, sb = np.cos(thb), np.sin(thb)
-    cd = np.abs(c * cb_ + s * sb)  # |cos(tha - thb)|
-    sd = np.abs(s * cb_ - c * sb)  # |sin(tha - thb)|
-    dx, dy = cb[..., 0] - ca[..., 0], cb[..., 1] - ca[..., 1]
-    ax, ay, bx, by = ha[..., 0], ha[..., 1], hb[..., 0], hb[..., 1]
-    depth = ax + bx * cd + by * sd - np.abs(dx * c + dy * s)  # a's x axis
-    depth = np.minimum(depth, ay + bx * sd + by * cd - np.abs(-dx * s + dy * c))  # a's y axis
-    depth = np.minimum(depth, bx + ax * cd + ay * sd - np.abs(dx * cb_ + dy * sb))  # b's x axis
-    depth = np.minimum(depth, by + ax * sd + ay * cd - np.abs(-dx * sb + dy * cb_))  # b's y axis
-    return depth > DEPTH
+    dx, dy = b.x - a.x, b.y - a.y
+    reach = a.radius + b.radius + 1e-6
+    hit = np.zeros(np.broadcast(dx, dy).shape, dtype=bool)
+    near = np.flatnonzero(dx * dx + dy * dy <= reach * reach)
+    if not near.size:
+        return hit
+    dx, dy = dx[near], dy[near]
+    ac, as_ = (a.c[near], a.s[near]) if np.ndim(a.c) else (a.c, a.s)
+    bc, bs = (b.c[near], b.s[near]) if np.ndim(b.c) else (b.c, b.s)
+    cd = np.abs(ac * bc + as_ * bs)  # |cos(tha - thb)|
+    sd = np.abs(as_ * bc - ac * bs)  # |sin(tha - thb)|
+    depth = a.hx + b.hx * cd + b.hy * sd - np.abs(dx * ac + dy * as_)  # a's x axis
+    depth = np.minimum(depth, a.hy + b.hx * sd + b.hy * cd - np.abs(dy * ac - dx * as_))  # a's y axis
+    depth = np.minimum(depth, b.hx + a.hx * cd + a.hy * sd - np.abs(dx * bc + dy * bs))  # b's x axis
+    depth = np.minimum(depth, b.hy + a.hx * sd + a.hy * cd - np.abs(dy * bc - dx * bs))  # b's y axis
+    hit[near] = depth > DEPTH
+    return hit

@@ -109,18 +109,16 @@ def torus_strips(path01: np.ndarray, continuous: tuple[bool, bool]) -> list[np.n
     p = np.asarray(path01, dtype=float)
     if len(p) < 2:
         return [p]
-    cont = np.asarray(continuous, dtype=bool)
-    strips, current = [], [p[0]]
-    for a, b in zip(p[:-1], p[1:]):
-        d = b - a
-        wrapped = np.where(cont, (d + math.pi) % (2 * math.pi) - math.pi, d)
-        if np.allclose(wrapped, d):
-            current.append(b)
-            continue
-        current.append(a + wrapped)
-        strips.append(np.array(current))
-        current = [b - wrapped, b]
-    strips.append(np.array(current))
+    d = np.diff(p, axis=0)
+    w = np.where(np.asarray(continuous, dtype=bool), (d + math.pi) % (2 * math.pi) - math.pi, d)
+    cross = np.flatnonzero(np.abs(w - d).max(axis=1) > 1e-9)
+    if not len(cross):
+        return [p]
+    strips, head, lo = [], p[:1], 1  # the current piece starts with head, then p[lo:]
+    for k in cross:  # segment k, from p[k] to p[k + 1], goes round: leave one side, enter the other
+        strips.append(np.concatenate((head, p[lo:k + 1], (p[k] + w[k])[None])))
+        head, lo = np.stack((p[k + 1] - w[k], p[k + 1])), k + 2
+    strips.append(np.concatenate((head, p[lo:])))
     return strips
 
 
@@ -133,7 +131,7 @@ def tree_segments(segments: np.ndarray, continuous: tuple[bool, bool]) -> np.nda
     d = b - a
     cont = np.asarray(continuous, dtype=bool)
     w = np.where(cont, (d + math.pi) % (2 * math.pi) - math.pi, d)
-    cross = ~np.isclose(w, d).all(axis=1)
+    cross = np.abs(w - d).max(axis=1) > 1e-9
     first = np.stack((a, a + w), axis=1)
     second = np.stack((b[cross] - w[cross], b[cross]), axis=1)
     return np.concatenate((first, second), axis=0)

@@ -23,7 +23,6 @@ also visible on the trajectory's timelines.
 from __future__ import annotations
 
 import logging
-import math
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +38,7 @@ log = logging.getLogger(__name__)
 
 MAX_GRAPH_STATES = 300  # above this, only the neighbourhood of each task plan is recorded
 LABEL_CHARS = 90
+LIVE = ("spawn", "connect")  # sinks a viewer watches while planning: C-space views are logged at once
 
 GREY, LIGHT = (150, 150, 150), (200, 200, 200)
 START_C, GOAL_C, PLAN_C, BAD_C = (40, 170, 70), (235, 165, 0), (40, 110, 230), (220, 40, 40)
@@ -94,8 +94,11 @@ class RerunRecorder(Recorder):
         self._plans: list[set] = []  # each plan's states
         self._plan_edges: list[set] = []  # and its edges
         self._sg = None
+        self._texts: dict[int, str] = {}
         self._shown: set[int] | None = None  # the states recorded, when the graph is too big for all
-        self._cspace: dict[tuple, tuple] = {}  # motion_key -> (occupancy, trees, raw path)
+        self._cspace: dict[tuple, dict] = {}  # motion_key -> the C-space view logged when it was planned
+        self._live = kind in LIVE  # a viewer is watching: log each motion's C-space as it is planned
+        self._views: list[tuple] = []  # otherwise (a file): sent as columns at the end, like the rest below
         self._stats: list[tuple] = []  # per motion planned, sent as columns at the end
         self._quiet: list[tuple] = []  # DEBUG events (each solved motion), likewise
         self.grid = CSpaceGrid(scene.arm) if scene is not None else None
@@ -108,6 +111,13 @@ class RerunRecorder(Recorder):
     def _at(self, **times: int) -> None:
         for name, v in times.items():
             self.rec.set_time(name, sequence=v)
+
+    def _describe(self, state: int) -> str:
+        """A state in words, once per state (a long plan's states are described three times)."""
+        text = self._texts.get(state)
+        if text is None:
+            text = self._texts[state] = self._sg.describe(state)
+        return text
 
     def _event(self, text: str, level: str = "INFO") -> None:
         self.rec.log("/log", rr.TextLog(text, level=level))
@@ -153,7 +163,7 @@ class RerunRecorder(Recorder):
         ids, labels, colors, radii = [], [], [], []
         for s in states:
             ids.append(f"s{s}")
-            text = sg.describe(s)
+            text = self._describe(s)
             labels.append(f"{s}: {text[:LABEL_CHARS] + ('...' if len(text) > LABEL_CHARS else '')}")
             colors.append(START_C if s == 0 else GOAL_C if s in goals else PLAN_C if s in plan_states else GREY)
             radii.append(12.0 if s == 0 or s in goals else 9.0)
@@ -188,10 +198,9 @@ class RerunRecorder(Recorder):
                                                     media_type="text/markdown"))
 
     def _plan_doc(self, index: int, cost: float, steps) -> str:
-        sg = self._sg
-        lines = [f"# Task plan {index} (cost {cost:g})", "", f"0. initial state: {sg.describe(0)}"]
+        lines = [f"# Task plan {index} (cost {cost:g})", "", f"0. initial state: {self._describe(0)}"]
         for i, s in enumerate(steps, 1):
-            lines.append(f"{i}. **{s.label}** (cost {s.cost:g}) -> {sg.describe(s.target)}")
+            lines.append(f"{i}. **{s.label}** (cost {s.cost:g}) -> {self._describe(s.target)}")
         return "\n".join(lines)
 
     def step_failed(self, failure, edges) -> None:
@@ -216,9 +225,8 @@ class RerunRecorder(Recorder):
             self._event(f"no plan: {sol.result.reason}", "ERROR")
 
     def _state_docs(self, steps, frames: list[int]) -> None:
-        sg = self._sg
-        docs = [f"**Initial state**\n\n{sg.describe(0)}"]
-        docs += [f"**Step {i} of {len(steps)}: {s.label}** (cost {s.cost:g})\n\n{sg.describe(s.target)}"
+        docs = [f"**Initial state**\n\n{self._describe(0)}"]
+        docs += [f"**Step {i} of {len(steps)}: {s.label}** (cost {s.cost:g})\n\n{self._describe(s.target)}"
                  for i, s in enumerate(steps, 1)]
         rr.send_columns("/task/state", indexes=[rr.TimeColumn("step", sequence=range(len(docs))),
                                                 rr.TimeColumn("frame", sequence=frames[: len(docs)])],
@@ -273,9 +281,12 @@ class RerunRecorder(Recorder):
         occ = self.grid.occupancy(query.start, fixed, world.held, allowed, world.self_collision)
         view = self._cspace_view(occ, result.trees, result.raw_path, rec.path if rec else None, query.start,
                                  query.goals)
-        self._log_view(view)
+        if self._live:
+            self._log_view(view)
+        else:
+            self._views.append((self._motion, self._attempt, view))
         if rec:
-            self._cspace[motion_key(rec.role, rec.path)] = (occ, result.trees, result.raw_path)
+            self._cspace[motion_key(rec.role, rec.path)] = view
         stats = f"{rec.nodes} nodes, {rec.checks} checks, {rec.seconds * 1e3:.1f} ms"
         self._stats.append((self._motion, self._attempt, float(rec.nodes), float(rec.checks), rec.seconds * 1e3,
                             float("nan") if rec.length is None else float(rec.length)))
@@ -283,7 +294,7 @@ class RerunRecorder(Recorder):
             self._quiet.append((self._motion, self._attempt, f"motion {self._motion}: {where}: solved, {stats}, "
                                                              f"{rec.length:.2f} rad"))
         else:
-            state = self._sg.describe(self._steps[rec.step - 1].source) if self._sg and self._steps else "?"
+            state = self._describe(self._steps[rec.step - 1].source) if self._sg and self._steps else "?"
             self._event(f"motion {self._motion} failed: {where} from state {{{state}}}: {rec.reason} ({stats})",
                         "WARN")
 
@@ -314,7 +325,13 @@ class RerunRecorder(Recorder):
         self.rec.log("/cspace/ends", rr.Points2D.from_fields(positions=v["ends"], class_ids=v["end_ids"]))
 
     def _flush_batches(self) -> None:
-        """Per-motion statistics and the quiet (DEBUG) events, in one column each."""
+        """Per-motion C-space views, statistics and the quiet (DEBUG) events, in one column each."""
+        if self._views:
+            motion, attempt, views = zip(*self._views)
+            zeros = [0] * len(views)
+            self._send_views([rr.TimeColumn("motion", sequence=motion), rr.TimeColumn("attempt", sequence=attempt),
+                              rr.TimeColumn("frame", sequence=zeros), rr.TimeColumn("step", sequence=zeros)], views)
+            self._views = []
         if self._stats:
             rows = np.array(self._stats)
             for j, name in enumerate(("nodes", "checks", "ms", "length"), 2):
@@ -383,10 +400,11 @@ class RerunRecorder(Recorder):
         held_n = np.concatenate([np.full(len(ms.path), int(ms.held is not None)) for ms in scenes])
         views = []
         for ms in scenes:
-            got = self._cspace.get(motion_key(ms.role, ms.path))
-            if got is None:  # a replay: no trees, the world from the solution's own edits
-                got = (self.grid.occupancy(ms.path[0], ms.fixed(), ms.held, ms.allowed), (), None)
-            views.append(self._cspace_view(got[0], got[1], got[2], ms.path, ms.path[0], ms.path[-1:]))
+            view = self._cspace.get(motion_key(ms.role, ms.path))
+            if view is None:  # a replay: no trees, the world from the solution's own edits
+                view = self._cspace_view(self.grid.occupancy(ms.path[0], ms.fixed(), ms.held, ms.allowed), (), None,
+                                         ms.path, ms.path[0], ms.path[-1:])
+            views.append(view)
         frames = rr.TimeColumn("frame", sequence=np.arange(len(qs)))
         step_of = np.repeat([ms.step for ms in scenes], counts)
         per_frame = [frames, rr.TimeColumn("step", sequence=step_of)]
@@ -401,18 +419,23 @@ class RerunRecorder(Recorder):
         send("/workspace/objects", per_motion, rr.LineStrips2D.columns(
             strips=np.array([box_strip(ms.resting[n]) for ms, ns in zip(scenes, names) for n in ns]).reshape(-1, 5, 2),
             labels=[n for ns in names for n in ns]), [len(ns) for ns in names])
-        rr.send_columns("/cspace/occupancy", indexes=per_motion,
+        self._send_views(per_motion, views)
+        self._step_frames(steps, scenes)
+
+    def _send_views(self, indexes: list, views) -> None:
+        """C-space views as columns: one row per view on each of the four entities."""
+        send = self._send
+        rr.send_columns("/cspace/occupancy", indexes=indexes,
                         columns=rr.Image.columns(buffer=np.stack([v["image"] for v in views])), recording=self.rec)
-        send("/cspace/trees", per_motion, rr.LineStrips2D.columns(
+        send("/cspace/trees", indexes, rr.LineStrips2D.columns(
             strips=np.concatenate([v["trees"] for v in views]),
             class_ids=np.concatenate([v["tree_ids"] for v in views])), [len(v["trees"]) for v in views])
-        send("/cspace/paths", per_motion, rr.LineStrips2D.columns(
-            strips=[p for v in views for p in v["paths"]], class_ids=np.concatenate([v["path_ids"] for v in views])),
-             [len(v["paths"]) for v in views])
-        send("/cspace/ends", per_motion, rr.Points2D.columns(
+        send("/cspace/paths", indexes, rr.LineStrips2D.columns(
+            strips=[p for v in views for p in v["paths"]] or np.zeros((0, 2, 2)),
+            class_ids=np.concatenate([v["path_ids"] for v in views])), [len(v["paths"]) for v in views])
+        send("/cspace/ends", indexes, rr.Points2D.columns(
             positions=np.concatenate([v["ends"] for v in views]),
             class_ids=np.concatenate([v["end_ids"] for v in views])), [len(v["ends"]) for v in views])
-        self._step_frames(steps, scenes)
 
     def _send(self, entity: str, indexes: list, columns, lengths) -> None:
         rr.send_columns(entity, indexes=indexes, columns=columns.partition(np.asarray(lengths, dtype=int)),
@@ -435,7 +458,10 @@ class RerunRecorder(Recorder):
     def close(self) -> None:
         try:
             self._flush_batches()
-            self.rec.flush()
+            self.rec.flush(timeout_sec=10.0)
+        except RuntimeError as e:  # rerun's: a viewer that was never there, or went away
+            raise TampError(f"the recording could not be sent: {e}", "start a viewer first (run 'rerun'), or use "
+                            "--rerun save=FILE.rrd") from None
         finally:
             self.rec.disconnect()
         if self.path is not None:
