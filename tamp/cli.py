@@ -184,7 +184,7 @@ def _cmd_run_recorded(args, domain, problem, scene, recorder) -> int:
     if args.heuristic and not SEARCHES[args.search].uses_heuristic:
         log.warning("--heuristic %s is ignored: %s uses no heuristic (use --search astar)", args.heuristic, args.search)
     if scene is None or args.task_only:
-        for flag in ("planner", "seed", "out"):
+        for flag in ("planner", "seed", "out", "plot"):
             if getattr(args, flag) is not None:
                 log.warning("--%s is ignored: %s", flag, "--task-only plans no motion" if scene is not None
                             else "the problem has no scene, so no motion is planned")
@@ -447,7 +447,9 @@ def _open_recorder(args, domain, problem, scene, what: str = "run"):
     from tamp.record import open_recorder
 
     if args.rerun and args.rerun.startswith("save="):
-        _refuse_inputs(args.rerun[5:], args)
+        inputs = [Path(p).resolve() for p in (args.domain, args.problem, getattr(args, "solution", None)) if p]
+        if Path(args.rerun[5:]).resolve() in inputs:
+            raise TampError(f"refusing to overwrite the input file {args.rerun[5:]}", "write --rerun save=FILE.rrd")
     return open_recorder(args.rerun, domain=domain, problem=problem, scene=scene, what=what)
 
 
@@ -478,9 +480,20 @@ def _plot_ready(path: str, args) -> None:
     from tamp.plot import require_matplotlib
 
     require_matplotlib()
+    _png_target(path, args, "--plot FILE.png")
+
+
+def _png_target(path: str, args, flag: str) -> None:
+    """A new .png in a folder that exists and can be written: checked before any planning."""
+    import os
+
     if not path.lower().endswith(".png"):
-        raise TampError(f"{path}: the picture must be a .png file", "write --plot FILE.png")
+        raise TampError(f"{path}: the picture must be a .png file", f"write {flag}")
     _refuse_inputs(path, args)
+    folder = Path(path).resolve().parent
+    if not folder.is_dir() or not os.access(folder, os.W_OK):
+        why = "no such folder" if not folder.is_dir() else "the folder is not writable"
+        raise TampError(f"{path}: cannot write the picture: {why}", f"choose another {flag}")
 
 
 def _plot_run(args, scene, ref, keeper) -> None:
@@ -551,9 +564,7 @@ def _cmd_plot(args) -> int:
     from tamp.plot import plot_solution, require_matplotlib
 
     require_matplotlib()
-    if not args.output.lower().endswith(".png"):
-        raise TampError(f"{args.output}: the picture must be a .png file", "write -o FILE.png")
-    _refuse_inputs(args.output, args)
+    _png_target(args.output, args, "-o FILE.png")
     domain, problem, scene = _load(args)
     trees = None
     if args.solution:

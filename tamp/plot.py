@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from tamp.errors import TampError
-from tamp.record.cspace import CSpaceGrid
+from tamp.record.cspace import CSpaceGrid, fixed_joints
 from tamp.record.frames import box_strip, held_corners, joint_points, motion_scenes, torus_strips, tree_segments
 from tamp.refine.model import Scene
 
@@ -153,7 +153,7 @@ def _cspace(ax, scene: Scene, scenes: list, trees: dict, LineCollection) -> None
     ax.set_xlabel("joint 0 (rad)", fontsize=6)
     ax.set_ylabel("joint 1 (rad)", fontsize=6)
     ax.tick_params(labelsize=6)
-    slice_note = "" if scene.arm.dof == 2 else f", slice at the start (joints 2-{scene.arm.dof - 1} fixed)"
+    slice_note = "" if scene.arm.dof == 2 else f"\na slice through the start ({fixed_joints(scene.arm.dof)} fixed)"
     tree_note = f", {size(ms)[0]} tree edges" if got else ", no tree (saved solution)"
     ax.set_title(f"C-space: motion {ms.index} (step {ms.step}, {ms.role}){tree_note}{slice_note}", fontsize=7)
     ax.legend(fontsize=5, loc="upper right")

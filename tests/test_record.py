@@ -90,7 +90,8 @@ def test_a_run_records_both_levels_with_their_archetypes(river):
                                                                                              "TextLog:level"},
         "/workspace/obstacles": {"LineStrips2D:strips"}, "/workspace/arm": {"LineStrips2D:strips"},
         "/workspace/held": {"LineStrips2D:strips"}, "/workspace/objects": {"LineStrips2D:labels"},
-        "/cspace/occupancy": {"Image:buffer", "Image:format"}, "/cspace/trees": {"LineStrips2D:strips", "LineStrips2D:class_ids"},
+        "/cspace/occupancy": {"Image:buffer", "Image:format"},
+        "/cspace/trees": {"LineStrips2D:strips", "LineStrips2D:class_ids"},
         "/cspace/paths": {"LineStrips2D:strips", "LineStrips2D:class_ids"}, "/cspace/ends": {"Points2D:positions"},
         "/cspace": {"AnnotationContext:context"}, "/cspace/current": {"Points2D:positions"},
         "/cspace/frame": {"LineStrips2D:labels"}, "/stats/nodes": {"Scalars:scalars"},
@@ -114,6 +115,9 @@ def test_one_workspace_frame_per_configuration_of_the_trajectory(river):
     graph = ch["/task/graph"]
     ids = column(graph, "GraphNodes:node_ids")[-1]
     assert sum(i.startswith("s") for i in ids) == 10 and sum(i.startswith("a") for i in ids) == 20
+    labels = column(graph, "GraphNodes:labels")[-1]
+    assert labels[0].startswith("0 (initial): at(cabbage, left)") and sum("(goal)" in lb for lb in labels) == 1
+    assert "carry(goat, left, right)" in labels
     # the planners' trees: one C-space per motion planned (12), each with tree segments
     trees = column(ch["/cspace/trees"], "LineStrips2D:strips")
     assert len(trees) == 24 and all(len(t) > 0 for t in trees)  # each motion when planned, and on the trajectory
@@ -248,6 +252,16 @@ def test_an_unwritable_recording_is_one_error_line_and_exit_2(tmp_path, capsys, 
     code, out, err = run(capsys, "run", *RIVER, "--rerun", mode.format(dir=tmp_path))
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and err.startswith("tamp: error:") and message in err
+
+
+def test_a_picture_that_cannot_be_written_is_refused_before_planning(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    for argv in (["run", *RIVER, "--rerun", "off", "--plot", tmp_path / "no" / "x.png"],
+                 ["plot", *RIVER, "-o", tmp_path / "no" / "x.png"], ["plot", *RIVER, "-o", tmp_path / "x.jpg"]):
+        code, out, err = run(capsys, *argv)
+        assert code == 2 and out == "" and err.count("\n") == 1 and err.startswith("tamp: error:"), err
+    code, out, err = run(capsys, "run", *RIVER, "--task-only", "--rerun", "off", "--plot", tmp_path / "t.png")
+    assert code == 0 and "--plot is ignored: --task-only plans no motion" in err and not (tmp_path / "t.png").exists()
 
 
 def test_a_bad_rerun_mode_is_refused_by_the_parser(capsys):

@@ -25,6 +25,11 @@ DEFAULT_SIZE = 64
 TWO_PI = 2.0 * math.pi
 
 
+def fixed_joints(dof: int) -> str:
+    """The joints a 2-D slice keeps fixed, in words."""
+    return "joint 2" if dof == 3 else f"joints 2-{dof - 1}"
+
+
 def to_pixels(q: np.ndarray, size: int) -> np.ndarray:
     """Joint angles (..., 2) of joints 0 and 1 -> pixel coordinates of the image (x: joint 0, y: joint 1)."""
     return (np.asarray(q, dtype=float) + math.pi) * (size / TWO_PI)
@@ -45,9 +50,10 @@ class CSpaceGrid:
         self.reused = 0
 
     def label(self) -> str:
-        n = self.arm.dof
-        what = ("joints 0 (x) and 1 (y, downwards) over [-pi, pi)^2" if n == 2 else
-                f"a 2-D slice through the start over joints 0 (x) and 1 (y, downwards), joints 2-{n - 1} fixed")
+        what = "joints 0 (x) and 1 (y, downwards) over [-pi, pi)^2"
+        if self.arm.dof > 2:
+            what = (f"a 2-D slice through the start over joints 0 (x) and 1 (y, downwards), "
+                    f"{fixed_joints(self.arm.dof)} fixed (the path leaves the slice where those move)")
         return f"C-space: {what}; {self.size}x{self.size} px, dark = in collision"
 
     def occupancy(self, q_start, fixed: list[tuple[str, Box]], held: tuple | None = None,

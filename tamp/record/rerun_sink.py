@@ -164,7 +164,8 @@ class RerunRecorder(Recorder):
         for s in states:
             ids.append(f"s{s}")
             text = self._describe(s)
-            labels.append(f"{s}: {text[:LABEL_CHARS] + ('...' if len(text) > LABEL_CHARS else '')}")
+            mark = " (initial)" if s == 0 else " (goal)" if s in goals else ""
+            labels.append(f"{s}{mark}: {text[:LABEL_CHARS] + ('...' if len(text) > LABEL_CHARS else '')}")
             colors.append(START_C if s == 0 else GOAL_C if s in goals else PLAN_C if s in plan_states else GREY)
             radii.append(12.0 if s == 0 or s in goals else 9.0)
         edges = []
@@ -408,7 +409,8 @@ class RerunRecorder(Recorder):
         frames = rr.TimeColumn("frame", sequence=np.arange(len(qs)))
         step_of = np.repeat([ms.step for ms in scenes], counts)
         per_frame = [frames, rr.TimeColumn("step", sequence=step_of)]
-        per_motion = [rr.TimeColumn("frame", sequence=first), rr.TimeColumn("step", sequence=[ms.step for ms in scenes])]
+        per_motion = [rr.TimeColumn("frame", sequence=first),
+                      rr.TimeColumn("step", sequence=[ms.step for ms in scenes])]
         send = self._send
         send("/workspace/arm", per_frame, rr.LineStrips2D.columns(strips=links, radii=np.tile(widths, len(qs))),
              [arm.dof] * len(qs))
