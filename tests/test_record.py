@@ -120,9 +120,14 @@ def test_one_workspace_frame_per_configuration_of_the_trajectory(river):
     assert "carry(goat, left, right)" in labels
     # the planners' trees: one C-space per motion planned (12), each with tree segments
     trees = column(ch["/cspace/trees"], "LineStrips2D:strips")
-    assert len(trees) == 24 and all(len(t) > 0 for t in trees)  # each motion when planned, and on the trajectory
+    assert len(trees) == 12 and all(len(t) > 0 for t in trees)
+    # one row per motion, at its place in the planning order (motion) and in the trajectory (frame)
+    rows = [c for c in ch["/cspace/trees"] if not c.is_static]
+    assert all({"motion", "attempt", "frame", "step"} <= set(c.timeline_names) for c in rows)
+    starts = [0] + list(np.cumsum([len(m["path"]) for m in data["motions"]])[:-1])
+    assert sorted(column(rows, "frame")) == starts
     paths = [ids for ids in column(ch["/cspace/paths"], "LineStrips2D:class_ids") if ids is not None]
-    assert len(paths) == 24 and all({5, 6} <= set(ids) for ids in paths)  # before and after shortcutting
+    assert len(paths) == 12 and all({5, 6} <= set(ids) for ids in paths)  # before and after shortcutting
     assert len(column(ch["/stats/nodes"], "Scalars:scalars")) == 12
 
 
@@ -137,7 +142,7 @@ def test_logged_live_as_for_a_viewer_the_cspace_views_are_the_same(river, tmp_pa
         a, b = chunks(rrd)[entity], chunks(live)[entity]
         name = {"/cspace/ends": "Points2D:positions", "/cspace/occupancy": "Image:buffer"}.get(entity,
                                                                                           "LineStrips2D:strips")
-        assert sorted(map(repr, column(a, name))) == sorted(map(repr, column(b, name))), entity  # chunk order differs
+        assert set(map(repr, column(a, name))) == set(map(repr, column(b, name))), entity  # live: twice each
 
 
 def test_replay_of_a_saved_solution_gives_the_same_workspace_frames(river, tmp_path, capsys):

@@ -45,6 +45,7 @@ class CSpaceGrid:
         q1, q0 = np.meshgrid(a, a, indexing="ij")  # row = joint 1, column = joint 0
         self._q01 = np.stack((q0.ravel(), q1.ravel()), axis=-1)
         self._poses: dict[tuple, _Part] = {}
+        self._fk: dict[tuple, tuple] = {}  # slice -> (ArmPoses, cos and sin of the end effector's angle)
         self._hits: dict[tuple, np.ndarray] = {}
         self.computed = 0  # (part, box) grids computed, for the cost report
         self.reused = 0
@@ -95,24 +96,35 @@ class CSpaceGrid:
         got = self._poses.get(key)
         if got is not None:
             return got
-        qs = np.concatenate((self._q01, np.broadcast_to(np.asarray(rest, dtype=float), (len(self._q01), len(rest)))),
-                            axis=1)
-        poses = arm_poses(self.arm, qs)
+        poses, ee_cos, ee_sin = self._arm(rest)
         if key[0] == "link":
             i = key[1]
             half = np.array([self.arm.lengths[i] / 2.0, self.arm.widths[i] / 2.0])
             centers, angles = poses.link_xy[:, i], poses.link_th[:, i]
-        else:
+        else:  # the held object: its grasp composed with the end effector's pose
             _, size, (gx, gy, gth), _ = key
             half = np.asarray(size, dtype=float) / 2.0
             ex, ey, eth = poses.ee[:, 0], poses.ee[:, 1], poses.ee[:, 2]
-            c, s = np.cos(eth), np.sin(eth)
+            c, s = ee_cos, ee_sin
             centers = np.stack((ex + c * gx - s * gy, ey + s * gx + c * gy), axis=-1)
             angles = eth + gth
         got = _Part(centers[:, 0].astype(np.float32), centers[:, 1].astype(np.float32),
                     np.cos(angles).astype(np.float32), np.sin(angles).astype(np.float32),
                     float(np.hypot(*half)), float(half[0]), float(half[1]))
         self._poses[key] = got
+        return got
+
+    def _arm(self, rest: tuple[float, ...]) -> tuple:
+        """Forward kinematics over the grid for one slice (one for every motion of a 2-link arm)."""
+        got = self._fk.get(rest)
+        if got is None:
+            qs = np.concatenate((self._q01, np.broadcast_to(np.asarray(rest, dtype=float),
+                                                            (len(self._q01), len(rest)))), axis=1)
+            poses = arm_poses(self.arm, qs)
+            got = (poses, np.cos(poses.ee[:, 2]), np.sin(poses.ee[:, 2]))  # what every grasp composes with
+            if len(self._fk) > 64:
+                self._fk.clear()
+            self._fk[rest] = got
         return got
 
     def _hit(self, key: tuple, rest: tuple[float, ...], box: Box) -> np.ndarray:

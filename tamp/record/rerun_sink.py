@@ -325,14 +325,28 @@ class RerunRecorder(Recorder):
         self.rec.log("/cspace/paths", rr.LineStrips2D.from_fields(strips=v["paths"], class_ids=v["path_ids"]))
         self.rec.log("/cspace/ends", rr.Points2D.from_fields(positions=v["ends"], class_ids=v["end_ids"]))
 
+    def _flush_views(self, at: dict[int, tuple[int, int]]) -> None:
+        """The buffered views of every motion planned, in one row each; ``at`` gives a view's (frame, step).
+
+        A view of a motion in the trajectory is on the ``frame`` and ``step``
+        timelines at that motion's first frame, in the same row as on
+        ``motion``; the others at frame 0, sent first so that the
+        trajectory's first motion wins there.
+        """
+        if not self._views:
+            return
+        rows = sorted(self._views, key=lambda r: (id(r[2]) in at, at.get(id(r[2]), (0, 0))))
+        frame = [at.get(id(v), (0, 0))[0] for _, _, v in rows]
+        step = [at.get(id(v), (0, 0))[1] for _, _, v in rows]
+        self._send_views([rr.TimeColumn("motion", sequence=[r[0] for r in rows]),
+                          rr.TimeColumn("attempt", sequence=[r[1] for r in rows]),
+                          rr.TimeColumn("frame", sequence=frame), rr.TimeColumn("step", sequence=step)],
+                         [v for _, _, v in rows])
+        self._views = []
+
     def _flush_batches(self) -> None:
         """Per-motion C-space views, statistics and the quiet (DEBUG) events, in one column each."""
-        if self._views:
-            motion, attempt, views = zip(*self._views)
-            zeros = [0] * len(views)
-            self._send_views([rr.TimeColumn("motion", sequence=motion), rr.TimeColumn("attempt", sequence=attempt),
-                              rr.TimeColumn("frame", sequence=zeros), rr.TimeColumn("step", sequence=zeros)], views)
-            self._views = []
+        self._flush_views({})
         if self._stats:
             rows = np.array(self._stats)
             for j, name in enumerate(("nodes", "checks", "ms", "length"), 2):
@@ -359,7 +373,6 @@ class RerunRecorder(Recorder):
 
     def finished(self, ref) -> None:
         s = ref.status.value
-        self._flush_batches()
         if ref:
             self._event(f"solved: task plan {len(ref.attempts)} (cost {ref.solution.cost:g}) refined into "
                         f"{len(ref.motions)} motions; {ref.planned} planned, {ref.cached} answered from the cache, "
@@ -368,6 +381,7 @@ class RerunRecorder(Recorder):
         else:
             level = "WARN" if s == "interrupted" else "ERROR"
             self._event(f"{s}: {ref.reason}", level)
+        self._flush_batches()
 
     def replay(self, sg, steps, cost, motions, source) -> None:
         from tamp.refine.records import Attempt
@@ -399,18 +413,28 @@ class RerunRecorder(Recorder):
         links = np.stack((pts[:, :-1], pts[:, 1:]), axis=2).reshape(-1, 2, 2)
         held = [held_corners(arm, ms.path, ms.held[1], ms.held[2]) for ms in scenes if ms.held is not None]
         held_n = np.concatenate([np.full(len(ms.path), int(ms.held is not None)) for ms in scenes])
-        views = []
-        for ms in scenes:
+        buffered = {id(v) for _, _, v in self._views}
+        at: dict[int, tuple[int, int]] = {}  # buffered views of trajectory motions -> (frame, step)
+        extra, extra_at = [], []  # views sent here: logged live already, answered twice from the cache, replays
+        for ms, f in zip(scenes, first.tolist()):
             view = self._cspace.get(motion_key(ms.role, ms.path))
             if view is None:  # a replay: no trees, the world from the solution's own edits
                 view = self._cspace_view(self.grid.occupancy(ms.path[0], ms.fixed(), ms.held, ms.allowed), (), None,
                                          ms.path, ms.path[0], ms.path[-1:])
-            views.append(view)
+            if id(view) in buffered and id(view) not in at:
+                at[id(view)] = (f, ms.step)
+            else:
+                extra.append(view)
+                extra_at.append((f, ms.step))
         frames = rr.TimeColumn("frame", sequence=np.arange(len(qs)))
         step_of = np.repeat([ms.step for ms in scenes], counts)
         per_frame = [frames, rr.TimeColumn("step", sequence=step_of)]
         per_motion = [rr.TimeColumn("frame", sequence=first),
                       rr.TimeColumn("step", sequence=[ms.step for ms in scenes])]
+        self._flush_views(at)
+        if extra:
+            self._send_views([rr.TimeColumn("frame", sequence=[f for f, _ in extra_at]),
+                              rr.TimeColumn("step", sequence=[s for _, s in extra_at])], extra)
         send = self._send
         send("/workspace/arm", per_frame, rr.LineStrips2D.columns(strips=links, radii=np.tile(widths, len(qs))),
              [arm.dof] * len(qs))
@@ -421,7 +445,6 @@ class RerunRecorder(Recorder):
         send("/workspace/objects", per_motion, rr.LineStrips2D.columns(
             strips=np.array([box_strip(ms.resting[n]) for ms, ns in zip(scenes, names) for n in ns]).reshape(-1, 5, 2),
             labels=[n for ns in names for n in ns]), [len(ns) for ns in names])
-        self._send_views(per_motion, views)
         self._step_frames(steps, scenes)
 
     def _send_views(self, indexes: list, views) -> None:
