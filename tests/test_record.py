@@ -49,8 +49,17 @@ def column(chs: list, name: str) -> list:
 
 
 def events(path: Path) -> list[tuple[str, str]]:
-    chs = chunks(path)["/log"]
-    return [(lv[0], t[0]) for lv, t in zip(column(chs, "TextLog:level"), column(chs, "TextLog:text"))]
+    """(level, text) of the event log in the order logged (the DEBUG ones, sent as a column at the end, first)."""
+    rows = []
+    for c in chunks(path)["/log"]:
+        rb = c.to_record_batch()
+        names = rb.schema.names
+        times = (rb.column(names.index("log_time")).cast("int64").to_pylist() if "log_time" in names
+                 else [None] * rb.num_rows)
+        for t, lv, text in zip(times, rb.column(names.index("TextLog:level")).to_pylist(),
+                               rb.column(names.index("TextLog:text")).to_pylist()):
+            rows.append((t is not None, t or 0, lv[0], text[0]))
+    return [(lv, text) for _, _, lv, text in sorted(rows, key=lambda r: r[:2])]
 
 
 def printed(path: Path) -> dict[str, set[str]]:
@@ -187,8 +196,8 @@ def test_an_infeasible_run_records_the_failure_and_the_backtracking(tmp_path, ca
                for lv, t in ev)
     assert any(lv == "WARN" and t.startswith("backtracking: hiding 1 edge") for lv, t in ev)
     assert ev[-1][0] == "ERROR" and ev[-1][1].startswith("infeasible: no task plan could be refined")
-    colors = column(chunks(rrd)["/task/graph"], "GraphNodes:colors")[-1]
-    assert any(c >> 8 == 0xDC2828 for c in colors)  # the hidden edge, in red
+    colors = column(chunks(rrd)["/task/graph"], "GraphNodes:colors")  # a row per change (chunks in any order)
+    assert any(c >> 8 == 0xDC2828 for row in colors for c in row)  # the hidden edge, in red
     assert "/workspace/arm" not in chunks(rrd)  # no trajectory: the workspace shows the scene as it started
 
 
@@ -283,7 +292,7 @@ def test_a_large_graph_records_the_plans_neighbourhood_only(tmp_path, capsys, mo
     rrd = tmp_path / "hanoi.rrd"
     code, _, _ = run(capsys, "run", DOMAINS / "hanoi.yaml", PROBLEMS / "hanoi-4.yaml", "--rerun", f"save={rrd}")
     assert code == 0
-    ids = column(chunks(rrd)["/task/graph"], "GraphNodes:node_ids")[-1]
+    ids = max(column(chunks(rrd)["/task/graph"], "GraphNodes:node_ids"), key=len)  # the neighbourhood only grows
     states = [i for i in ids if i.startswith("s")]
     assert 16 <= len(states) <= 30  # the 16 states of the plan, then neighbours up to the threshold
     assert any(lv == "WARN" and "only the neighbourhood of each task plan is recorded" in t for lv, t in events(rrd))

@@ -95,6 +95,8 @@ class RerunRecorder(Recorder):
         self._plan_edges: list[set] = []  # and its edges
         self._sg = None
         self._texts: dict[int, str] = {}
+        self._graph_ids: list[str] | None = None  # the nodes last logged, and from how many states
+        self._graph_states = 0
         self._shown: set[int] | None = None  # the states recorded, when the graph is too big for all
         self._cspace: dict[tuple, dict] = {}  # motion_key -> the C-space view logged when it was planned
         self._live = kind in LIVE  # a viewer is watching: log each motion's C-space as it is planned
@@ -154,34 +156,50 @@ class RerunRecorder(Recorder):
                     self._shown.add(v)
 
     def _log_graph(self) -> None:
+        """The graph with its colours now; when only colours changed, just the colours (labels are the cost)."""
         sg = self._sg
         states = self._states()
+        if self._graph_ids is not None and len(states) == self._graph_states:
+            self.rec.log("/task/graph", rr.GraphNodes.from_fields(node_ids=self._graph_ids,
+                                                                  colors=self._graph_colors(states)))
+            return
         keep = set(states)
-        plan_states = set().union(*self._plans[-1:]) if self._plans else set()
-        plan_edges = self._plan_edges[-1] if self._plans else set()
         goals = set(sg.goals)
-        ids, labels, colors, radii = [], [], [], []
+        ids, labels, radii = [], [], []
         for s in states:
             ids.append(f"s{s}")
             text = self._describe(s)
             mark = " (initial)" if s == 0 else " (goal)" if s in goals else ""
             labels.append(f"{s}{mark}: {text[:LABEL_CHARS] + ('...' if len(text) > LABEL_CHARS else '')}")
-            colors.append(START_C if s == 0 else GOAL_C if s in goals else PLAN_C if s in plan_states else GREY)
             radii.append(12.0 if s == 0 or s in goals else 9.0)
         edges = []
-        for u in states:
+        for u in states:  # each edge as a small node of its own, so that it has a label and a colour
             for _, v, k in sg.graph.out_edges(u, keys=True):
                 if v < 0 or v not in keep:
                     continue
                 eid = f"a{u}.{k}.{v}"
                 ids.append(eid)
                 labels.append(sg.action(k).label)
-                bad = (u, v, k) in self._hidden
-                colors.append(BAD_C if bad else PLAN_C if (u, v, k) in plan_edges else LIGHT)
                 radii.append(4.0)
                 edges += [(f"s{u}", eid), (eid, f"s{v}")]
+        colors = self._graph_colors(states)
         self.rec.log("/task/graph", rr.GraphNodes(ids, labels=labels, colors=colors, radii=radii, show_labels=True),
                      rr.GraphEdges(edges, graph_type="directed"))
+        self._graph_ids, self._graph_states = ids, len(states)
+
+    def _graph_colors(self, states: list[int]) -> list:
+        """The colours of the nodes of ``_log_graph``, in the same order."""
+        sg = self._sg
+        keep = set(states)
+        plan_states = set().union(*self._plans[-1:]) if self._plans else set()
+        plan_edges = self._plan_edges[-1] if self._plans else set()
+        goals = set(sg.goals)
+        colors = [START_C if s == 0 else GOAL_C if s in goals else PLAN_C if s in plan_states else GREY for s in states]
+        for u in states:
+            for _, v, k in sg.graph.out_edges(u, keys=True):
+                if v >= 0 and v in keep:
+                    colors.append(BAD_C if (u, v, k) in self._hidden else PLAN_C if (u, v, k) in plan_edges else LIGHT)
+        return colors
 
     def plan_found(self, attempt, steps) -> None:
         self._attempt = attempt.index
