@@ -32,7 +32,7 @@ import rerun.blueprint as rrb
 from tamp.errors import TampError
 from tamp.record import DEFAULT_ADDR, Recorder, motion_key
 from tamp.record.cspace import CSpaceGrid, to_pixels
-from tamp.record.frames import box_strip, held_corners, joint_points, motion_scenes, torus_strips, tree_segments
+from tamp.record.frames import box_strip, held_corners, joint_points, motion_scenes, tree_segments
 
 log = logging.getLogger(__name__)
 
@@ -256,21 +256,23 @@ class RerunRecorder(Recorder):
 
     def _scene_static(self) -> None:
         sc = self.scene
-        names = list(sc.obstacles)
-        self.rec.log("/workspace/obstacles", rr.LineStrips2D([box_strip(b) for b in sc.obstacles.values()],
-                                                             labels=names, colors=[(90, 90, 90)] * len(names),
-                                                             radii=0.02), static=True)
+        names = list(sc.obstacles)  # arrays, not lists of strips: they convert much faster
+        outlines = np.array([box_strip(b) for b in sc.obstacles.values()]).reshape(-1, 5, 2)
+        self.rec.log("/workspace/obstacles", rr.LineStrips2D(outlines, labels=names, colors=(90, 90, 90), radii=0.02),
+                     static=True)
         slots = [(f"{p.name} {i}", s[:2]) for p in sc.locations.values() for i, s in enumerate(p.slots)]
         if slots:
-            self.rec.log("/workspace/slots", rr.Points2D([xy for _, xy in slots], labels=[n for n, _ in slots],
-                                                         radii=0.03, colors=(170, 170, 170)), static=True)
+            self.rec.log("/workspace/slots", rr.Points2D(np.array([xy for _, xy in slots]),
+                                                         labels=[n for n, _ in slots], radii=0.03,
+                                                         colors=(170, 170, 170)), static=True)
         start = joint_points(sc.arm, np.asarray(sc.start))[0]
-        self.rec.log("/workspace/start", rr.LineStrips2D([start], radii=0.02, colors=(200, 200, 230),
+        self.rec.log("/workspace/start", rr.LineStrips2D(start[None], radii=0.02, colors=(200, 200, 230),
                                                          labels=["arm at its start"]), static=True)
         self._objects({n: p.box(sc.objects[n].size) for n, p in sc.initial.items()})
         g = self.grid.size
-        self.rec.log("/cspace/frame", rr.LineStrips2D([[(0, 0), (g, 0), (g, g), (0, g), (0, 0)]], radii=0.15,
-                                                      colors=(60, 60, 60), labels=[self.grid.label()]), static=True)
+        square = np.array([[(0, 0), (g, 0), (g, g), (0, g), (0, 0)]], dtype=float)
+        self.rec.log("/cspace/frame", rr.LineStrips2D(square, radii=0.15, colors=(60, 60, 60),
+                                                      labels=[self.grid.label()]), static=True)
         self.rec.log("/cspace", rr.AnnotationContext([(1, "start tree", TREE_C[0]), (2, "goal tree", TREE_C[1]),
                                                       (3, "start", START_C), (4, "goal", GOAL_C),
                                                       (5, "path before shortcutting", RAW_C),
@@ -324,16 +326,17 @@ class RerunRecorder(Recorder):
         segs = [to_pixels(tree_segments(t, cont), g) for t in trees]
         pieces, ids = [], []
         for p, cls in ((raw, 5), (path, 6)):  # class ids of the annotation context: colour and name
-            if p is not None and len(p):
-                ps = [to_pixels(x, g) for x in torus_strips(p[:, :2], cont)]
-                pieces += ps
-                ids += [cls] * len(ps)
+            if p is not None and len(p) > 1:  # as segments: one array converts 30 times faster than polylines
+                s = to_pixels(tree_segments(np.stack((p[:-1], p[1:]), axis=1), cont), g)
+                pieces.append(s)
+                ids.append(np.full(len(s), cls, dtype=np.uint16))
         ends = to_pixels(np.concatenate((np.asarray(start)[None, :2], np.asarray(goals)[:, :2])), g)
         return {"image": np.where(occ, 70, 240).astype(np.uint8).ravel(),
                 "trees": np.concatenate(segs) if segs else np.zeros((0, 2, 2)),
                 "tree_ids": np.concatenate([np.full(len(x), i + 1, dtype=np.uint16) for i, x in enumerate(segs)])
                 if segs else np.zeros(0, dtype=np.uint16),
-                "paths": pieces, "path_ids": np.array(ids, dtype=np.uint16), "ends": ends,
+                "paths": np.concatenate(pieces) if pieces else np.zeros((0, 2, 2)),
+                "path_ids": np.concatenate(ids) if ids else np.zeros(0, dtype=np.uint16), "ends": ends,
                 "end_ids": np.array([3] + [4] * (len(ends) - 1), dtype=np.uint16)}
 
     def _log_view(self, v: dict) -> None:
@@ -474,7 +477,7 @@ class RerunRecorder(Recorder):
             strips=np.concatenate([v["trees"] for v in views]),
             class_ids=np.concatenate([v["tree_ids"] for v in views])), [len(v["trees"]) for v in views])
         send("/cspace/paths", indexes, rr.LineStrips2D.columns(
-            strips=[p for v in views for p in v["paths"]] or np.zeros((0, 2, 2)),
+            strips=np.concatenate([v["paths"] for v in views]),
             class_ids=np.concatenate([v["path_ids"] for v in views])), [len(v["paths"]) for v in views])
         send("/cspace/ends", indexes, rr.Points2D.columns(
             positions=np.concatenate([v["ends"] for v in views]),
