@@ -249,7 +249,7 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
             print(f"Checked independently: {v.message}")
         else:
             print("\n".join(report.failure_lines(ref)))
-    if args.plot:
+    if getattr(args, "plot", None):
         _plot_run(args, scene, ref, keeper)
     if ref.status is Status.INTERRUPTED:
         return 130
