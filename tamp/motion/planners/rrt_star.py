@@ -103,7 +103,7 @@ class RRTStar(Planner):
                     first_cost, first_seconds = best[0], time.perf_counter() - t0
         sol = self._certified_best(tree, links, goals, verify)
         if sol is None:
-            return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds, reason=own_cap)
+            return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds, reason=own_cap, trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
         sol.first_cost, sol.first_seconds = first_cost, first_seconds
         return sol
 
@@ -119,7 +119,8 @@ class RRTStar(Planner):
             points = [tree.q[j] for j in idx] + ([goals[g]] if edge > 0.0 else [])
             bad = verify.first_bad(points)
             if bad < 0:
-                return Solution(Status.SOLVED, np.array(points), g, nodes=tree.n, verify_seconds=verify.seconds)
+                return Solution(Status.SOLVED, np.array(points), g, nodes=tree.n, verify_seconds=verify.seconds,
+                                trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
             if bad < len(idx) - 1:  # a tree edge is not certified
                 tree.kill_subtree(idx[bad + 1])
             else:  # the edge into the goal is not
