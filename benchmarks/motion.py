@@ -338,6 +338,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     bad = [p for p in args.ompl_planners if p not in OMPL_PLANNERS]
     if bad:
         ap.error(f"unsupported OMPL planner {', '.join(bad)} (choose from {', '.join(OMPL_PLANNERS)})")
+    if not args.planners and (args.no_ompl or not args.ompl_planners):
+        ap.error("nothing to run: give --planners and/or --ompl-planners")
     if args.metric != "l1" and not args.no_ompl and args.ompl_planners:
         ap.error("OMPL steps and measures in l1 only: use --metric l1, or --no-ompl")
     return args
