@@ -117,6 +117,7 @@ def build_parser() -> argparse.ArgumentParser:
     gr.add_argument("--format", default="dot", choices=list(FORMATS), help="output format (default: %(default)s)")
     gr.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
     _max_states(gr)
+    _bench_parser(sub, common)
     return p
 
 
@@ -369,6 +370,54 @@ def _cmd_graph(args) -> int:
     return 0
 
 
+# ------------------------------------------------------------------ bench (tamp.bench)
+
+
+def _bench_parser(sub, common: argparse.ArgumentParser) -> None:
+    from tamp.bench.command import DEFAULT_RUNS
+
+    b = sub.add_parser("bench", help="benchmark the planners: repeated solves, a table per planner", parents=[common],
+                       description="Solve PROBLEM (whole task-and-motion solve: task graph, every motion, the "
+                                   "independent check) RUNS times per planner with seeds S, S+1, ..., and print a "
+                                   "table per planner: runs, solved, median / mean / p90 seconds, mean and median "
+                                   "nodes, collision checks, path length, task plans tried. Same seeds, same "
+                                   "table, timings aside. Ctrl-C prints the finished runs and still writes the files.",
+                       epilog="examples:\n"
+                              "  tamp bench domains/river.yaml problems/default.yaml --runs 50 --json bench.json\n"
+                              "  tamp bench domains/river.yaml problems/default.yaml --motion-only --compare-ompl\n"
+                              "  tamp bench domains/river.yaml problems/default.yaml --cluster tcp://host:8786\n"
+                              "exit codes: 0 done, 2 bad input, 3 internal error, 130 interrupted (the finished "
+                              "runs are in the table and files).",
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    _files(b)
+    b.add_argument("--runs", default=str(DEFAULT_RUNS), metavar="N", help="runs per planner (default: %(default)s)")
+    b.add_argument("--planners", default=",".join(PLANNER_NAMES), metavar="A,B",
+                   help="comma-separated planners (default: %(default)s)")
+    b.add_argument("--seed", default="0", metavar="S", help="first seed; run i uses S+i (default: %(default)s)")
+    b.add_argument("--jobs", default=None, metavar="N",
+                   help="worker processes (default: the number of cores); per-seed results do not depend on it")
+    b.add_argument("--cluster", metavar="ADDRESS",
+                   help="send the runs to the Dask scheduler at ADDRESS (e.g. tcp://host:8786; the [cluster] extra)")
+    b.add_argument("--motion-only", action="store_true",
+                   help="benchmark one motion query of the problem (its plan's first carry) instead of the solve")
+    b.add_argument("--compare-ompl", action="store_true",
+                   help="with --motion-only: add OMPL's RRT, RRTConnect and RRTstar on the same query and checker, "
+                        "and tamp/OMPL ratios of median times (the [bench] extra)")
+    b.add_argument("--json", metavar="FILE", help="write every run's record, the table and the machine as JSON")
+    b.add_argument("--csv", metavar="FILE", help="write one CSV row per run")
+    b.add_argument("--plot", metavar="FILE.png", help="box plots of time and nodes per planner (the [plot] extra)")
+
+
+def _cmd_bench(args) -> int:
+    from tamp.bench.command import bench
+    from tamp.bench.runs import CheckRefused
+
+    try:
+        return bench(args)
+    except CheckRefused as e:
+        raise CheckFailed(str(e)) from None
+
+
 class _Formatter(logging.Formatter):
     """``tamp: warning: message``; with -vv the logger's name too."""
 
@@ -381,7 +430,8 @@ class _Formatter(logging.Formatter):
         return f"tamp: {record.levelname.lower()}: {where}{record.getMessage()}"
 
 
-COMMANDS = {"run": _cmd_run, "check": _cmd_check, "validate": _cmd_validate, "graph": _cmd_graph}
+COMMANDS = {"run": _cmd_run, "check": _cmd_check, "validate": _cmd_validate, "graph": _cmd_graph,
+            "bench": _cmd_bench}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,0 +1,1 @@
+"""Benchmarks as a library: repeated runs per planner and seed, their statistics and files."""

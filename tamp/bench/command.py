@@ -1,0 +1,180 @@
+"""``tamp bench``: the command's front end (options, progress bar, table, files, Ctrl-C).
+
+``tamp.cli`` parses the arguments and calls ``bench(args)``; everything a
+user types is checked here first, so a mistake is one ``tamp: error:`` line
+and exit 2 before any run starts.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from contextlib import closing
+from dataclasses import dataclass
+from pathlib import Path
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
+    TimeRemainingColumn
+
+from tamp.errors import InputError, TampError
+from tamp.lang.check import suggest
+from tamp.motion import PLANNERS
+
+from tamp.bench import engine, output
+from tamp.bench.model import MOTION, OMPL_PLANNERS, SOLVE, BenchSpec, Job, ProblemFiles, RunRecord
+from tamp.bench.output import BenchResult
+from tamp.bench.runs import prepare
+from tamp.bench.stats import summarize
+
+DEFAULT_RUNS = 50
+
+
+@dataclass(frozen=True)
+class Options:
+    """``tamp bench``'s options, checked."""
+
+    domain: str
+    problem: str
+    runs: int = DEFAULT_RUNS
+    planners: tuple[str, ...] = tuple(PLANNERS)
+    seed: int = 0
+    workers: int = 1
+    cluster: str | None = None
+    motion_only: bool = False
+    compare_ompl: bool = False
+    json: str | None = None
+    csv: str | None = None
+    plot: str | None = None
+
+    @property
+    def seeds(self) -> range:
+        return range(self.seed, self.seed + self.runs)
+
+    @property
+    def outputs(self) -> list[tuple[str, str]]:
+        return [(flag, path) for flag, path in (("--json", self.json), ("--csv", self.csv), ("--plot", self.plot))
+                if path]
+
+
+def whole_number(text: str | int, flag: str, least: int) -> int:
+    try:
+        v = int(str(text).replace("_", ""))
+    except ValueError:
+        raise InputError(f"{flag} expects a whole number, got {text!r}") from None
+    if v < least:
+        raise InputError(f"{flag} must be at least {least}, got {v}")
+    return v
+
+
+def planner_list(text: str) -> tuple[str, ...]:
+    names = [p.strip() for p in text.split(",") if p.strip()]
+    if not names:
+        raise InputError("--planners is empty", f"give a comma-separated list from {', '.join(PLANNERS)}")
+    for n in names:
+        if n not in PLANNERS:
+            raise InputError(f"--planners: unknown planner {n!r}", f"{suggest(n, PLANNERS)}; choose from "
+                             f"{', '.join(PLANNERS)}")
+    if len(set(names)) != len(names):
+        raise InputError(f"--planners names a planner twice: {text}")
+    return tuple(names)
+
+
+def options(args) -> Options:
+    """The parsed arguments, checked: bad values raise ``InputError`` (one line each)."""
+    workers = (os.cpu_count() or 1) if args.jobs is None else whole_number(args.jobs, "--jobs", 1)
+    opts = Options(args.domain, args.problem, whole_number(args.runs, "--runs", 1), planner_list(args.planners),
+                   whole_number(args.seed, "--seed", 0), workers, args.cluster or None, args.motion_only,
+                   args.compare_ompl, args.json, args.csv, args.plot)
+    if opts.compare_ompl and not opts.motion_only:
+        raise InputError("--compare-ompl compares planners on one motion query", "add --motion-only")
+    if opts.plot and Path(opts.plot).suffix.lower() != ".png":
+        raise InputError(f"--plot {opts.plot}: the plot is written as PNG", "give a file name ending in .png")
+    _check_outputs(opts)
+    return opts
+
+
+def _check_outputs(opts: Options) -> None:
+    """Every output file writable and none an input, before the first run (not after fifty)."""
+    inputs = {Path(opts.domain).resolve(), Path(opts.problem).resolve()}
+    seen: set[Path] = set()
+    for flag, path in opts.outputs:
+        p = Path(path)
+        if p.resolve() in inputs:
+            raise InputError(f"{flag} {path}: refusing to overwrite an input file", f"choose another {flag} FILE")
+        if p.resolve() in seen:
+            raise InputError(f"{flag} {path}: the same file is given for two outputs", "give each its own file")
+        seen.add(p.resolve())
+        parent = p.parent if str(p.parent) else Path(".")
+        if p.is_dir():
+            raise InputError(f"{flag} {path}: is a directory", f"give {flag} a file name")
+        if not parent.is_dir():
+            raise InputError(f"{flag} {path}: no such directory {str(parent)!r}", "create it or choose another path")
+        if not os.access(parent, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
+            raise InputError(f"{flag} {path}: cannot write here (permission denied)", "choose another path")
+
+
+def bench(args, console: Console | None = None, errors: Console | None = None) -> int:
+    """Run the benchmark the arguments ask for; 0 when done, 130 when interrupted (files still written)."""
+    opts = options(args)
+    spec = BenchSpec(ProblemFiles.read(opts.domain, opts.problem), MOTION if opts.motion_only else SOLVE)
+    if opts.compare_ompl:
+        from tamp.bench.ompl import require
+
+        require()
+    prep = prepare(spec)  # every error of the files, and the motion query, before any run
+    ompl = OMPL_PLANNERS if opts.compare_ompl else ()
+    jobs = spec.jobs(opts.planners, opts.seeds, ompl)
+    ompl_seconds = prep.case.seconds if prep.case is not None and prep.case.seconds else 10.0
+    where = f"Dask scheduler {opts.cluster}" if opts.cluster else \
+        f"{min(opts.workers, len(jobs))} worker process{'es' if min(opts.workers, len(jobs)) > 1 else ''}" \
+        if opts.workers > 1 and len(jobs) > 1 else "1 process"
+    errors = errors or Console(stderr=True)
+    records, interrupted = _collect(engine.executor(spec, jobs, ompl_seconds, workers=opts.workers,
+                                                    address=opts.cluster), jobs, errors)
+    order = [(j.library, j.planner) for j in jobs[: len(opts.planners) + len(ompl)]]
+    result = BenchResult(spec.mode, prep.domain.name, prep.problem.name, opts.seeds, opts.planners, ompl, where,
+                         records, summarize(records, order), interrupted,
+                         prep.case.label if prep.case is not None else "")
+    console = console or Console(width=max(Console().width, 150))
+    console.print(output.table(result))
+    _write(opts, result, errors)
+    if interrupted:
+        errors.print(f"tamp: interrupted: {len(records)} of {len(jobs)} runs finished; the table and files "
+                     "hold those", highlight=False)
+        return 130
+    return 0
+
+
+def _collect(runs: Iterator[RunRecord], jobs: list[Job], errors: Console) -> tuple[list[RunRecord], bool]:
+    """Records in job order, with a progress bar; a Ctrl-C keeps what finished."""
+    index = {j: i for i, j in enumerate(jobs)}
+    done: list[RunRecord] = []
+    interrupted = False
+    progress = Progress(TextColumn("[progress.description]{task.description}"), BarColumn(), MofNCompleteColumn(),
+                        TextColumn("runs"), TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn(),
+                        console=errors, transient=True)
+    with progress, closing(runs):
+        task = progress.add_task("tamp bench", total=len(jobs))
+        try:
+            for rec in runs:
+                done.append(rec)
+                progress.advance(task)
+        except KeyboardInterrupt:
+            interrupted = True
+    done.sort(key=lambda r: index[Job(r.library, r.planner, r.seed)])
+    return done, interrupted
+
+
+def _write(opts: Options, result: BenchResult, errors: Console) -> None:
+    try:
+        if opts.json:
+            output.write_text(opts.json, output.json_text(result))
+        if opts.csv:
+            output.write_text(opts.csv, output.csv_text(result.records))
+        if opts.plot:
+            output.plot(result, opts.plot)
+    except OSError as e:
+        raise TampError(f"cannot write: {e.filename or ''}: {e.strerror}", "choose another path") from None
+    for flag, path in opts.outputs:
+        errors.print(f"wrote {path}", highlight=False)
