@@ -2,23 +2,20 @@
 
     python benchmarks/end_to_end.py [--runs N] [--planners a,b] [--problems a,b] [--json FILE]
 
-Each run is what `tamp run` does after reading the files: ground, build the
-graph, search, refine every step into motions (backtracking where needed),
-and check the trajectory with the independent checker; in-process, so the
-interpreter's start-up is excluded. Run r uses seed r; planners are
-interleaved within each seed so that drifting machine load hits them alike.
-The table shows medians over the runs.
+A thin loop over ``tamp.bench`` (what ``tamp bench`` runs for one problem):
+each run is what `tamp run` does after reading the files (ground, build the
+graph, search, refine every step into motions, backtracking where needed,
+and check the trajectory independently), in-process, so the interpreter's
+start-up is excluded. Run r uses seed r; planners are interleaved within
+each seed so that drifting machine load hits them alike. Medians.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import platform
 import statistics
 import sys
-import time
-from dataclasses import replace
 from pathlib import Path
 
 from rich.console import Console
@@ -27,13 +24,10 @@ from rich.table import Table
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from tamp.lang.load import load  # noqa: E402
+from tamp.bench.engine import serial  # noqa: E402
+from tamp.bench.model import SOLVE, BenchSpec, ProblemFiles, machine  # noqa: E402
+from tamp.bench.stats import summarize  # noqa: E402
 from tamp.motion import PLANNERS  # noqa: E402
-from tamp.refine.check import check_solution  # noqa: E402
-from tamp.refine.loop import Refiner  # noqa: E402
-from tamp.refine.scene import load_with_scene  # noqa: E402
-from tamp.refine.solution import solution_json  # noqa: E402
-from tamp.task.solve import TaskPlanner  # noqa: E402
 
 PROBLEMS = {
     "default": ("river.yaml", "default.yaml"),
@@ -41,25 +35,7 @@ PROBLEMS = {
     "sorting": ("sorting.yaml", "sorting.yaml"),
     "sorting-low-shelf": ("sorting.yaml", "sorting-low-shelf.yaml"),
 }
-
-
-def run_once(domain, problem, scene, planner: str, seed: int) -> dict:
-    settings = replace(scene.planner, name=planner, seed=seed,
-                       params=scene.planner.params if planner == scene.planner.name else ())
-    t0 = time.perf_counter()
-    task = TaskPlanner(domain, problem)
-    t1 = time.perf_counter()
-    ref = Refiner(task, scene, settings).run()
-    t2 = time.perf_counter()
-    verdict = check_solution(domain, problem, scene, solution_json(domain, problem, scene, ref)) if ref else None
-    t3 = time.perf_counter()
-    if ref and not verdict:
-        raise SystemExit(f"{problem.name} {planner} seed {seed}: the checker refused: {verdict.violation.message}")
-    return {"seed": seed, "solved": bool(ref), "status": ref.status.value, "total_s": t3 - t0, "task_s": t1 - t0,
-            "refine_s": t2 - t1, "check_s": t3 - t2, "motions": len(ref.motions), "planned": ref.planned,
-            "cached": ref.cached, "nodes": sum(m.nodes for m in ref.motions),
-            "checks": sum(m.checks for m in ref.motions), "length": sum(m.length or 0.0 for m in ref.motions),
-            "task_plans": len(ref.attempts)}
+PHASES = ("task_s", "refine_s", "check_s")
 
 
 def main(argv=None) -> int:
@@ -72,7 +48,7 @@ def main(argv=None) -> int:
     ap.add_argument("--problems", default=",".join(PROBLEMS), help=f"comma-separated from {', '.join(PROBLEMS)}")
     ap.add_argument("--json", metavar="FILE", help="write every run and the medians as JSON")
     args = ap.parse_args(argv)
-    planners = [p.strip() for p in args.planners.split(",") if p.strip()]
+    planners = tuple(p.strip() for p in args.planners.split(",") if p.strip())
     problems = [p.strip() for p in args.problems.split(",") if p.strip()]
     bad = [p for p in planners if p not in PLANNERS] + [p for p in problems if p not in PROBLEMS]
     if bad or args.runs < 1:
@@ -82,32 +58,26 @@ def main(argv=None) -> int:
     for col in ("problem", "planner", "solved", "total s", "task s", "refine s", "check s", "motions", "nodes",
                 "checks", "length", "task plans"):
         table.add_column(col, justify="left" if col in ("problem", "planner") else "right")
-    records = []
+    results = []
     for pname in problems:
         dfile, pfile = PROBLEMS[pname]
-        domain, problem = load(ROOT / "domains" / dfile, ROOT / "problems" / pfile)
-        scene = load_with_scene(domain, problem)
-        runs: dict[str, list[dict]] = {p: [] for p in planners}
-        for seed in range(args.runs):
-            for planner in planners:
-                runs[planner].append(run_once(domain, problem, scene, planner, seed))
-        for planner in planners:
-            rs = runs[planner]
-            med = {k: statistics.median(r[k] for r in rs) for k in ("total_s", "task_s", "refine_s", "check_s",
-                                                                  "motions", "nodes", "checks", "length",
-                                                                  "task_plans")}
-            solved = sum(r["solved"] for r in rs)
-            records.append({"problem": pname, "planner": planner, "runs": rs, "median": med, "solved": solved})
-            table.add_row(pname, planner, f"{solved}/{len(rs)}", f"{med['total_s']:.3f}", f"{med['task_s']:.3f}",
-                          f"{med['refine_s']:.3f}", f"{med['check_s']:.3f}", f"{med['motions']:g}",
-                          f"{med['nodes']:,.0f}", f"{med['checks']:,.0f}", f"{med['length']:.1f}",
-                          f"{med['task_plans']:g}")
+        spec = BenchSpec(ProblemFiles.read(ROOT / "domains" / dfile, ROOT / "problems" / pfile), SOLVE)
+        records = list(serial(spec, spec.jobs(planners, range(args.runs)), ompl_seconds=0.0))
+        for row in summarize(records, [("tamp", p) for p in planners]):
+            rs = [r for r in records if r.planner == row.planner]
+            med = {k: statistics.median(getattr(r, k) for r in rs) for k in (*PHASES, "motions", "task_plans")}
+            results.append({"problem": pname, "planner": row.planner, "summary": row.to_json(), "median": med,
+                            "runs": [r.to_json() for r in rs]})
+            table.add_row(pname, row.planner, f"{row.solved}/{row.runs}", f"{row.median_s:.3f}",
+                          *(f"{med[k]:.3f}" for k in PHASES), f"{med['motions']:g}", f"{row.median_nodes:,.0f}",
+                          f"{row.median_checks:,.0f}", "-" if row.median_length is None else
+                          f"{row.median_length:.1f}", f"{med['task_plans']:g}")
     console.print(table)
-    console.print(f"{platform.python_implementation()} {platform.python_version()}; the report: 69.64 s and 1098 "
-                  "nodes per solve (goal-bias RRT)")
+    console.print("the report: 69.64 s and 1098 nodes per solve (goal-bias RRT); one problem with every column: "
+                  "tamp bench DOMAIN PROBLEM")
     if args.json:
-        Path(args.json).write_text(json.dumps({"benchmark": "end_to_end", "runs": args.runs,
-                                               "python": platform.python_version(), "results": records}, indent=1))
+        Path(args.json).write_text(json.dumps({"benchmark": "end_to_end", "runs": args.runs, "machine": machine(),
+                                               "results": results}, indent=1))
         console.print(f"wrote {args.json}")
     return 0
 

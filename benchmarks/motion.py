@@ -9,7 +9,10 @@ swings, so the elbow must fold. Every planner runs seeds 0..N-1.
 
 The same checker (``World.is_valid``, python-fcl behind a bounding-box and
 separating-axis pre-filter) is OMPL's state validity checker, at the same
-resolution (0.02 rad per joint between checked states). tamp's motion
+resolution (0.02 rad per joint between checked states). Both libraries are
+run through ``tamp.bench`` (``plan_case``, ``ompl_solve``), as ``tamp bench
+--motion-only --compare-ompl`` runs them on a problem's own query; OMPL is
+seeded with seed + 1 (it ignores a seed of 0). tamp's motion
 validator additionally batches configurations through ``World.first_invalid``
 and verifies returned paths at a quarter of the resolution; OMPL does not.
 
@@ -33,7 +36,9 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from tamp.motion import PLANNERS, Budget, MotionQuery, make_planner, space_info
+from tamp.bench.ompl import ompl_solve
+from tamp.bench.runs import MotionCase, plan_case
+from tamp.motion import PLANNERS, space_info
 from tamp.motion.planners.base import FINE_FACTOR
 from tamp.motion.scenes import REPORT_GOAL, REPORT_START, report_world
 from tamp.motion.world import World
@@ -114,12 +119,17 @@ def time_motion_checks(world: World, rng: np.random.Generator, motions: int = 40
     return statistics.median(out)
 
 
-# --- tamp ----------------------------------------------------------------------
+# --- both libraries, through tamp.bench (what `tamp bench --motion-only --compare-ompl` runs) ---------
+
+def report_case() -> MotionCase:
+    """The report's query as a value: tamp.bench plans it with either library."""
+    world = report_world()
+    return MotionCase("report: 2 links, held 0.5 square, (0,0) -> (pi,0)", world.arm, world.snapshot(),
+                      tuple(REPORT_START), (tuple(REPORT_GOAL),), RESOLUTION, 200_000, None)
+
 
 def run_ours(name: str, seed: int, params: dict | None = None) -> Record:
-    world = report_world()
-    query = MotionQuery(space_info(world, RESOLUTION), REPORT_START, REPORT_GOAL)
-    res = make_planner(name, **(params or {})).plan(query, Budget(max_iterations=200_000), np.random.default_rng(seed))
+    world, res = plan_case(report_case(), name, params or {}, seed)
     path = res.path
     return Record(
         "tamp", name, seed, bool(res), res.first_seconds if res else res.seconds, res.nodes, res.checks,
@@ -131,63 +141,18 @@ def run_ours(name: str, seed: int, params: dict | None = None) -> Record:
     )
 
 
-# --- OMPL ----------------------------------------------------------------------
-
 def run_ompl(name: str, seed: int, seconds: float, first_only: bool = True) -> Record:
-    """One OMPL solve; every OMPL object lives and dies inside this function."""
-    from ompl import base as ob, geometric as og, util as ou
-
-    ou.RNG.setSeed(seed)
+    """One OMPL solve (seeded with seed + 1: OMPL ignores 0); every OMPL object lives inside ``ompl_solve``."""
     world = report_world()
-    space = ob.CompoundStateSpace()
-    space.addSubspace(ob.SO2StateSpace(), 1.0)
-    space.addSubspace(ob.SO2StateSpace(), 1.0)
-    ss = og.SimpleSetup(space)
-    count = [0]
-
-    def valid(s) -> bool:
-        count[0] += 1
-        return world.is_valid([s[0].value, s[1].value])
-
-    ss.setStateValidityChecker(valid)
-    si = ss.getSpaceInformation()
-    si.setStateValidityCheckingResolution(RESOLUTION / math.pi)  # a fraction of each SO(2)'s extent, pi
-    start, goal = space.allocState(), space.allocState()
-    for st, q in ((start, REPORT_START), (goal, REPORT_GOAL)):
-        st[0].value, st[1].value = float(q[0]), float(q[1])
-    ss.setStartAndGoalStates(start, goal)
-    planner = getattr(og, name)(si)
-    ss.setPlanner(planner)
-    ss.setup()
-    ptc = ob.timedPlannerTerminationCondition(seconds)
-    if first_only and name == "RRTstar":
-        # RRTstar only reports its solution when solve() returns: stop it at its first finite cost.
-        ptc = ob.plannerOrTerminationCondition(
-            ptc, ob.PlannerTerminationCondition(lambda: math.isfinite(planner.bestCost().value())))
-    t0 = time.perf_counter()
-    status = ss.solve(ptc)
-    elapsed = time.perf_counter() - t0
-    solved = bool(ss.haveExactSolutionPath())
-    data = ob.PlannerData(si)
-    ss.getPlannerData(data)
-    nodes, checks = data.numVertices(), count[0]
-
-    def states(path) -> np.ndarray:
-        return np.array([[path.getState(i)[0].value, path.getState(i)[1].value] for i in range(path.getStateCount())])
-
-    raw = states(ss.getSolutionPath()) if solved else None
-    t1 = time.perf_counter()
-    if solved:
-        ss.simplifySolution()
-    smooth_s = time.perf_counter() - t1
-    simple = states(ss.getSolutionPath()) if solved else None
+    run = ompl_solve(report_case(), name, seed, seconds, first_only=first_only)
+    solved, raw, simple = run.solved, run.raw, run.simplified
     return Record(
-        "ompl", name, seed, solved, elapsed, nodes, checks,
+        "ompl", name, seed, solved, run.seconds, run.nodes, run.checks,
         torus_length(simple) if solved else None, torus_length(raw) if solved else None,
-        torus_length(simple, l1=True) if solved else None, smooth_s,
+        torus_length(simple, l1=True) if solved else None, run.smooth_seconds,
         clips(world, simple, RESOLUTION / FINE_FACTOR) if solved else False,
         torus_length(raw) if solved and not first_only else None,
-        {"status": str(status), "raw_clips": clips(world, raw, RESOLUTION / FINE_FACTOR) if solved else False},
+        {"status": run.status, "raw_clips": clips(world, raw, RESOLUTION / FINE_FACTOR) if solved else False},
     )
 
 

@@ -7,6 +7,7 @@ and exit 2 before any run starts.
 
 from __future__ import annotations
 
+import logging
 import os
 from collections.abc import Iterator
 from contextlib import closing
@@ -28,6 +29,8 @@ from tamp.bench.runs import prepare
 from tamp.bench.stats import summarize
 
 DEFAULT_RUNS = 50
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -110,8 +113,19 @@ def _check_outputs(opts: Options) -> None:
             raise InputError(f"{flag} {path}: is a directory", f"give {flag} a file name")
         if not parent.is_dir():
             raise InputError(f"{flag} {path}: no such directory {str(parent)!r}", "create it or choose another path")
-        if not os.access(parent, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
-            raise InputError(f"{flag} {path}: cannot write here (permission denied)", "choose another path")
+        _try_write(flag, p)
+
+
+def _try_write(flag: str, p: Path) -> None:
+    """Open for appending (what permissions, read-only mounts and /proc really allow), leaving no trace."""
+    existed = p.exists()
+    try:
+        with p.open("a", encoding="utf-8"):
+            pass
+    except OSError as e:
+        raise InputError(f"{flag} {p}: cannot write here ({e.strerror or e})", "choose another path") from None
+    if not existed:
+        p.unlink()
 
 
 def bench(args, console: Console | None = None, errors: Console | None = None) -> int:
@@ -160,6 +174,8 @@ def _collect(runs: Iterator[RunRecord], jobs: list[Job], errors: Console) -> tup
             for rec in runs:
                 done.append(rec)
                 progress.advance(task)
+                log.info("run %d of %d done: %s %s seed %d: %s, %.3f s", len(done), len(jobs), rec.library,
+                         rec.planner, rec.seed, rec.status, rec.seconds)
         except KeyboardInterrupt:
             interrupted = True
     done.sort(key=lambda r: index[Job(r.library, r.planner, r.seed)])
