@@ -72,7 +72,8 @@ def build_parser() -> argparse.ArgumentParser:
                                      "into arm motions (backtracking to other task plans when geometry says "
                                      "no), check the trajectory independently and print one line per motion.",
                          epilog="exit codes: 0 solved, 1 no plan exists or none could be refined into motions, "
-                                "2 bad input or a limit was hit, 3 internal error, 130 interrupted.",
+                                "2 bad input or a limit was hit (--max-states, the scene's time-limit), 3 internal "
+                                "error, 130 interrupted.",
                          formatter_class=argparse.RawDescriptionHelpFormatter)
     _files(run)
     run.add_argument("--search", default="dijkstra", choices=list(SEARCHES),
@@ -220,8 +221,11 @@ def _run_scene(args, domain, problem, scene) -> int:
         if ref.solution:
             print()
             _print_plan(ref.solution)
-            print(f"\nMotions ({settings.name}, seed {settings.seed}):")
-            print("\n".join(report.motion_lines(ref.motions)))
+            if ref.motions:
+                print(f"\nMotions ({settings.name}, seed {settings.seed}):")
+                print("\n".join(report.motion_lines(ref.motions)))
+            else:
+                print("\nMotions: none (no step of the plan binds a skill)")
             print(report.totals_line(ref))
             v = ref.trajectory_checked
             print(f"Checked independently: {v.message}")
@@ -229,6 +233,8 @@ def _run_scene(args, domain, problem, scene) -> int:
             print("\n".join(report.failure_lines(ref)))
     if ref.status is Status.INTERRUPTED:
         return 130
+    if ref.status is Status.TIME_BUDGET:
+        return 2  # a limit was hit, as with --max-states
     return 0 if ref else 1
 
 
@@ -255,7 +261,7 @@ def _cmd_check(args) -> int:
         raise TampError(f"{args.problem}: the problem has no scene, so there is no trajectory to check",
                         "check a solution of a problem with a 'scene:' section")
     data = load_solution(args.solution)
-    verdict = check_solution(domain, problem, scene, data)
+    verdict = check_solution(domain, problem, scene, data, args.solution)
     if verdict:
         print(verdict.message)
         return 0

@@ -55,7 +55,7 @@ DOC = ROOT / "docs" / "language.md"
 
 MARKER = re.compile(r"^<!--\s*([a-z-]+)\s*:?\s*(.*?)\s*-->\s*$")
 SUMMARY = re.compile(r"^(tamp: error: |tamp: WARNING: |ok: |No plan: |No solution: |Plan \(|Total cost: |wrote |"
-                     r"Task plan \d|  refined|  step \d+ .* failed|Checked independently: |valid: |invalid: |"
+                     r"Task plan \d|  step \d+ .* failed|Checked independently: |valid: |invalid: |"
                      r"\S.* / \S.*: [\d,]+ safe states)")
 
 
@@ -380,7 +380,7 @@ def test_heuristics_table_matches_the_registry():
 
 def test_searches_table_matches_the_registry():
     text = DOC.read_text(encoding="utf-8")
-    rows = dict(re.findall(r"^\| `--search ([a-z]+)`[^|]*\| (cost|steps) \|", text, re.M))
+    rows = dict(re.findall(r"^\| `--search ([a-z]+)`[^|]*\| (cost|steps|none) \|", text, re.M))
     assert rows == {s.name: s.optimal for s in SEARCHES.values()}
 
 

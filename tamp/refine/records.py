@@ -37,6 +37,7 @@ class MotionRecord:
     cached: bool = False
     reason: str = ""
     goal: str = ""  # what the motion was going to, in words ("grasp 'goat' at left slot 1")
+    timed: bool = False  # the time budget, not iterations or success, ended it: another run may differ
 
     def __bool__(self) -> bool:
         return bool(self.status)
@@ -52,6 +53,8 @@ class MotionRecord:
                "cached": self.cached, "holding": self.holding, "goal": self.goal}
         if with_time:
             out["time_s"] = round(self.seconds, 6)
+        if self.timed:
+            out["time_budget_reached"] = True
         if not self:
             out["reason"] = self.reason
         if with_path:
@@ -82,10 +85,14 @@ class Attempt:
     cost: float
     failure: StepFailure | None = None
     reused_steps: int = 0  # refined steps taken over from an earlier plan with the same prefix
+    motions: int = 0  # in the refined trajectory (or up to the failed step)
+    nodes: int = 0
+    seconds: float = 0.0  # refining this plan (not in the JSON: solution files carry no timings)
 
     def to_json(self) -> dict[str, Any]:
         out: dict[str, Any] = {"attempt": self.index, "plan": self.plan, "cost": _num(self.cost),
-                               "reused_steps": self.reused_steps, "refined": self.failure is None}
+                               "reused_steps": self.reused_steps, "refined": self.failure is None,
+                               "motions": self.motions, "nodes": self.nodes}
         if self.failure is not None:
             f = self.failure
             out["failed_step"] = {"step": f.step, "action": f.action, "state": f.state, "skill": f.skill,
