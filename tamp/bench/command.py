@@ -49,6 +49,7 @@ class Options:
     json: str | None = None
     csv: str | None = None
     plot: str | None = None
+    jobs_given: bool = False
 
     @property
     def seeds(self) -> range:
@@ -88,7 +89,7 @@ def options(args) -> Options:
     workers = (os.cpu_count() or 1) if args.jobs is None else whole_number(args.jobs, "--jobs", 1)
     opts = Options(args.domain, args.problem, whole_number(args.runs, "--runs", 1), planner_list(args.planners),
                    whole_number(args.seed, "--seed", 0), workers, args.cluster or None, args.motion_only,
-                   args.compare_ompl, args.json, args.csv, args.plot)
+                   args.compare_ompl, args.json, args.csv, args.plot, args.jobs is not None)
     if opts.compare_ompl and not opts.motion_only:
         raise InputError("--compare-ompl compares planners on one motion query", "add --motion-only")
     if opts.plot and Path(opts.plot).suffix.lower() != ".png":
@@ -140,9 +141,7 @@ def bench(args, console: Console | None = None, errors: Console | None = None) -
     ompl = OMPL_PLANNERS if opts.compare_ompl else ()
     jobs = spec.jobs(opts.planners, opts.seeds, ompl)
     ompl_seconds = prep.case.seconds if prep.case is not None and prep.case.seconds else 10.0
-    where = f"Dask scheduler {opts.cluster}" if opts.cluster else \
-        f"{min(opts.workers, len(jobs))} worker process{'es' if min(opts.workers, len(jobs)) > 1 else ''}" \
-        if opts.workers > 1 and len(jobs) > 1 else "1 process"
+    where = _where(opts, len(jobs))
     errors = errors or Console(stderr=True)
     records, interrupted = _collect(engine.executor(spec, jobs, ompl_seconds, workers=opts.workers,
                                                     address=opts.cluster), jobs, errors)
@@ -158,6 +157,16 @@ def bench(args, console: Console | None = None, errors: Console | None = None) -
                      "hold those", highlight=False)
         return 130
     return 0
+
+
+def _where(opts: Options, njobs: int) -> str:
+    """Where the runs go, in words, for the table."""
+    if opts.cluster:
+        if opts.jobs_given:
+            log.warning("--jobs is ignored with --cluster: the scheduler's workers run the runs")
+        return f"Dask scheduler {opts.cluster}"
+    n = min(opts.workers, njobs)
+    return f"{n} worker processes" if n > 1 else "1 process"
 
 
 def _collect(runs: Iterator[RunRecord], jobs: list[Job], errors: Console) -> tuple[list[RunRecord], bool]:

@@ -109,6 +109,8 @@ def _caption(result: BenchResult) -> str:
         lines.append(f"query: {result.query}")
     lines.append(f"seconds: {_seconds_note(result.mode)}; checks: configurations checked (median); "
                  f"length: median of the solved runs, {LENGTH_METRIC}; runs on {result.workers}")
+    if result.mode == MOTION and "rrt-star" in result.planners:
+        lines.append("rrt-star: seconds to its first solution; nodes, checks and length at the end of its iterations")
     if result.mode != MOTION:
         lines.append("nodes, checks and length are summed over the trajectory's motions; task plans: mean tried")
     if result.ompl:
