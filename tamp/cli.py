@@ -380,14 +380,17 @@ def _cmd_graph(args) -> int:
 
 
 def _bench_parser(sub, common: argparse.ArgumentParser) -> None:
+    import textwrap
+
     from tamp.bench.command import DEFAULT_RUNS
 
     b = sub.add_parser("bench", help="benchmark the planners: repeated solves, a table per planner", parents=[common],
-                       description="Solve PROBLEM (whole task-and-motion solve: task graph, every motion, the "
-                                   "independent check) RUNS times per planner with seeds S, S+1, ..., and print a "
-                                   "table per planner: runs, solved, median / mean / p90 seconds, mean and median "
-                                   "nodes, collision checks, path length, task plans tried. Same seeds, same "
-                                   "table, timings aside. Ctrl-C prints the finished runs and still writes the files.",
+                       description=textwrap.fill(
+                           "Solve PROBLEM (the whole task-and-motion solve: task graph, every motion, the independent "
+                           "check) RUNS times per planner with seeds S, S+1, ..., and print a table per planner: "
+                           "runs, solved, median / mean / p90 seconds, mean and median nodes, collision checks, path "
+                           "length, task plans tried. Same seeds, same table, timings aside. Ctrl-C prints the "
+                           "finished runs and still writes the files.", 88),
                        epilog="examples:\n"
                               "  tamp bench domains/river.yaml problems/default.yaml --runs 50 --json bench.json\n"
                               "  tamp bench domains/river.yaml problems/default.yaml --motion-only --compare-ompl\n"

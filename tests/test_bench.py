@@ -129,6 +129,16 @@ def test_backtracking_shows_in_the_task_plans_column(capsys, tmp_path):
     assert records(out)[0]["task_plans"] == 2
 
 
+def test_a_run_that_refines_nothing_has_no_trajectory_but_counts_its_planning(capsys, tmp_path):
+    out = tmp_path / "b.json"
+    fenced = [str(DOMAINS / "river.yaml"), str(PROBLEMS / "river-fenced.yaml")]
+    code, text, _ = bench(capsys, *fenced, "--runs", "1", "--planners", "rrt-connect", "--json", str(out))
+    (r,) = records(out)
+    assert code == 0 and "0/1" in text
+    assert (r["solved"], r["status"], r["nodes"], r["length"]) == (False, "infeasible", 0, None)
+    assert r["planned"] > 0 and r["planned_nodes"] > 0 and r["planned_checks"] > 0
+
+
 # --- Ctrl-C ---------------------------------------------------------------------------------------
 
 

@@ -7,6 +7,7 @@ and exit 2 before any run starts.
 
 from __future__ import annotations
 
+import difflib
 import logging
 import os
 from collections.abc import Iterator
@@ -19,7 +20,6 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
     TimeRemainingColumn
 
 from tamp.errors import InputError, TampError
-from tamp.lang.check import suggest
 from tamp.motion import PLANNERS
 
 from tamp.bench import engine, output
@@ -77,8 +77,9 @@ def planner_list(text: str) -> tuple[str, ...]:
         raise InputError("--planners is empty", f"give a comma-separated list from {', '.join(PLANNERS)}")
     for n in names:
         if n not in PLANNERS:
-            raise InputError(f"--planners: unknown planner {n!r}", f"{suggest(n, PLANNERS)}; choose from "
-                             f"{', '.join(PLANNERS)}")
+            close = difflib.get_close_matches(n, PLANNERS, n=1)
+            raise InputError(f"--planners: unknown planner {n!r}", (f"did you mean '{close[0]}'? " if close else "")
+                             + f"choose from {', '.join(PLANNERS)}")
     if len(set(names)) != len(names):
         raise InputError(f"--planners names a planner twice: {text}")
     return tuple(names)

@@ -41,11 +41,14 @@ def processes(spec: BenchSpec, jobs: Sequence[Job], ompl_seconds: float, workers
 
 def cluster(spec: BenchSpec, jobs: Sequence[Job], ompl_seconds: float, address: str,
             timeout: float = 10.0) -> Iterator[RunRecord]:
-    """Each run an independent task on the Dask scheduler at ``address``, results as they come back."""
+    """Each run an independent task on the Dask scheduler at ``address``, results as they come back.
+
+    Connects (and raises ``TampError`` if it cannot) before returning the generator.
+    """
     from tamp.errors import TampError
 
     try:
-        from distributed import Client, as_completed
+        from distributed import Client
     except ImportError:
         raise TampError("--cluster needs Dask's 'distributed', which is not installed",
                         "pip install 'tamp[cluster]'") from None
@@ -54,7 +57,12 @@ def cluster(spec: BenchSpec, jobs: Sequence[Job], ompl_seconds: float, address: 
     except (OSError, TimeoutError, ValueError) as e:
         raise TampError(f"cannot reach a Dask scheduler at {address}: {e}",
                         "start one with 'dask scheduler' and give its address, e.g. tcp://host:8786") from None
-    futures = [client.submit(run_job, spec, job, ompl_seconds, pure=False) for job in jobs]
+    return _stream(client, [client.submit(run_job, spec, job, ompl_seconds, pure=False) for job in jobs])
+
+
+def _stream(client, futures: list) -> Iterator[RunRecord]:
+    from distributed import as_completed
+
     try:
         for fut in as_completed(futures):
             yield fut.result()

@@ -73,12 +73,14 @@ class RunRecord:
     status: str
     solved: bool
     seconds: float  # solve: task + refine + check; motion: to the first solution
-    nodes: int  # solve: summed over the trajectory's motions; motion: the tree(s)
+    nodes: int  # solve: summed over the trajectory's motions (0 without one); motion: the tree(s)
     checks: int  # configurations handed to the collision checker
     length: float | None  # rad, Euclidean over wrapped joint differences; None when unsolved
     task_plans: int | None = None  # solve only: task plans tried
     motions: int | None = None  # solve only: motions in the trajectory
     planned: int | None = None  # solve only: motions planned (the rest answered from the cache)
+    planned_nodes: int | None = None  # solve only: nodes of every motion planned, failed ones included
+    planned_checks: int | None = None  # solve only: and their checks (nodes / checks: the trajectory's)
     task_s: float | None = None
     refine_s: float | None = None
     check_s: float | None = None

@@ -112,7 +112,8 @@ def _caption(result: BenchResult) -> str:
     if result.mode == MOTION and "rrt-star" in result.planners:
         lines.append("rrt-star: seconds to its first solution; nodes, checks and length at the end of its iterations")
     if result.mode != MOTION:
-        lines.append("nodes, checks and length are summed over the trajectory's motions; task plans: mean tried")
+        lines.append("nodes, checks and length are summed over the trajectory's motions (0 for a run without one; "
+                     "the JSON's planned_nodes count every motion planned); task plans: mean tried")
     if result.ompl:
         lines.append("vs OMPL: tamp's median seconds / OMPL's (goal-bias-rrt/RRT, rrt-connect/RRTConnect, "
                      "rrt-star/RRTstar), same query, same Python checker")

@@ -117,7 +117,8 @@ def solve_once(prep: Prepared, planner: str, seed: int) -> RunRecord:
     t0 = time.perf_counter()
     task = TaskPlanner(domain, problem)
     t1 = time.perf_counter()
-    ref = Refiner(task, scene, settings_for(scene, planner, seed)).run()
+    refiner = _Recorder(task, scene, settings_for(scene, planner, seed))
+    ref = refiner.run()
     t2 = time.perf_counter()
     if ref.status is Status.INTERRUPTED:  # the loop keeps a Ctrl-C's partial result; a benchmark drops the run
         raise KeyboardInterrupt
@@ -130,6 +131,7 @@ def solve_once(prep: Prepared, planner: str, seed: int) -> RunRecord:
                      nodes=sum(m.nodes for m in ref.motions), checks=sum(m.checks for m in ref.motions),
                      length=round(sum(m.length or 0.0 for m in ref.motions), 9) if ref else None,
                      task_plans=len(ref.attempts), motions=len(ref.motions), planned=ref.planned,
+                     planned_nodes=refiner.nodes, planned_checks=refiner.checks,
                      task_s=t1 - t0, refine_s=t2 - t1, check_s=t3 - t2)
 
 
@@ -137,15 +139,19 @@ def solve_once(prep: Prepared, planner: str, seed: int) -> RunRecord:
 
 
 class _Recorder(Refiner):
-    """A refiner that remembers the query behind every motion record it hands out."""
+    """A refiner that remembers the query behind every motion record and sums what it planned."""
 
     def __init__(self, *args: Any) -> None:
         super().__init__(*args)
         self.queries: dict[int, tuple[tuple[float, ...], np.ndarray, WorldState]] = {}
+        self.nodes = self.checks = 0  # every motion planned (failed ones too), cache answers not twice
 
     def motion(self, geo, goals, world, **kw) -> MotionRecord:  # type: ignore[override]
         rec = super().motion(geo, goals, world, **kw)
         self.queries[id(rec)] = (geo.q, np.array(goals, dtype=float), world.snapshot())
+        if not rec.cached:
+            self.nodes += rec.nodes
+            self.checks += rec.checks
         return rec
 
 
@@ -160,9 +166,9 @@ def first_carry(domain: Domain, problem: Problem, scene: Scene) -> MotionCase:
     refiner = _Recorder(TaskPlanner(domain, problem), scene, scene.planner)
     ref: Refinement = refiner.run()
     if not ref or not ref.motions:
-        raise TampError(f"{scene.file or problem.name}: the scene's own planner finds no refined plan "
-                        f"({ref.reason or ref.status.value}), so the problem has no motion query to benchmark",
-                        "benchmark the whole solve (without --motion-only)")
+        raise TampError(f"{scene.file or problem.name}: the scene's own planner refines no plan "
+                        f"({ref.reason or ref.status.value}): there is no motion query to benchmark",
+                        "drop --motion-only to benchmark the whole solve")
     rec = next((m for m in ref.motions if m.holding is not None), ref.motions[0])
     q, goals, world = refiner.queries[id(rec)]
     s = scene.planner
