@@ -176,8 +176,8 @@ def _collect(runs: Iterator[RunRecord], jobs: list[Job], errors: Console) -> tup
     done: list[RunRecord] = []
     interrupted = False
     progress = Progress(TextColumn("[progress.description]{task.description}"), BarColumn(), MofNCompleteColumn(),
-                        TextColumn("runs"), TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn(),
-                        console=errors, transient=True)
+                        TextColumn("runs in"), TimeElapsedColumn(), TextColumn("·"), TimeRemainingColumn(),
+                        TextColumn("left"), console=errors, transient=True)
     with progress, closing(runs):
         task = progress.add_task("tamp bench", total=len(jobs))
         try:
