@@ -86,11 +86,14 @@ def ompl_solve(case: MotionCase, name: str, seed: int, seconds: float, *, first_
     ss.setGoal(goal)
     planner = getattr(og, name)(si)
     ss.setPlanner(planner)
+    if first_only and name == "RRTstar":
+        # Stop at the first solution with OMPL's own check (the objective satisfied: any finite cost), not a
+        # Python termination callback (~8 % slower). Set before setup(), which hands the planner its objective.
+        objective = ob.PathLengthOptimizationObjective(si)
+        objective.setCostThreshold(ob.Cost(math.inf))
+        ss.setOptimizationObjective(objective)
     ss.setup()
     ptc = ob.timedPlannerTerminationCondition(seconds)
-    if first_only and name == "RRTstar":  # RRTstar reports its solution only when solve() returns
-        ptc = ob.plannerOrTerminationCondition(
-            ptc, ob.PlannerTerminationCondition(lambda: math.isfinite(planner.bestCost().value())))
     t0 = time.perf_counter()
     status = ss.solve(ptc)
     elapsed = time.perf_counter() - t0

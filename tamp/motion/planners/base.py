@@ -19,7 +19,7 @@ import numpy as np
 from tamp.errors import InputError
 from tamp.outcome import Status
 from tamp.motion.smooth import shortcut
-from tamp.motion.spaceinfo import SpaceInfo
+from tamp.motion.spaceinfo import FINE_FACTOR, SpaceInfo
 
 __all__ = [
     "Budget", "Capabilities", "MotionQuery", "MotionResult", "Param", "Planner", "Solution", "Status",
@@ -28,7 +28,6 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-FINE_FACTOR = 4  # returned paths are verified at resolution / FINE_FACTOR
 
 
 class Budget:
@@ -110,7 +109,7 @@ class MotionResult:
     smooth_checks: int = 0  # and while shortcutting
     seconds: float = 0.0  # planning, until the planner stopped
     first_seconds: float | None = None  # until the first solution
-    verify_seconds: float = 0.0  # of seconds: re-checking candidate paths at resolution / 4
+    verify_seconds: float = 0.0  # of seconds: certifying candidate paths (SpaceInfo.certify_path)
     smooth_seconds: float = 0.0
     length_raw: float | None = None  # before shortcutting
     length: float | None = None  # after shortcutting
@@ -214,7 +213,7 @@ class Planner(abc.ABC):
 
         def result(status: Status, **kw: Any) -> MotionResult:
             r = MotionResult(status, self.NAME, kw.pop("path", np.empty((0, si.dim))),
-                             checks=si.checks - checks0, **kw)
+                             checks=si.checks - checks0, metric=si.space.metric_name, **kw)
             log.info("%s: %s after %d iterations, %d nodes, %d checks, %.4f s",
                      self.NAME, status.value, r.iterations, r.nodes, r.checks, r.seconds)
             return r
@@ -246,7 +245,7 @@ class Planner(abc.ABC):
         t1 = time.perf_counter()
         path = raw
         if self.params["shortcut"]:
-            path = shortcut(si, raw, rng, attempts=self.params["shortcut_attempts"], fine_factor=FINE_FACTOR)
+            path = shortcut(si, raw, rng, attempts=self.params["shortcut_attempts"])
         smooth_seconds = time.perf_counter() - t1
         smooth_checks = si.checks - checks0 - planning_checks
         first_cost = sol.first_cost if sol.first_cost is not None else length_raw
@@ -274,22 +273,17 @@ def biased_sample(si: SpaceInfo, goals: np.ndarray, bias: float, rng: np.random.
     return si.sample(rng)
 
 
-def fine_resolution(si: SpaceInfo) -> float:
-    return si.resolution / FINE_FACTOR
-
-
 class Verifier:
-    """Re-checks candidate paths at resolution / FINE_FACTOR, and keeps the time that took."""
+    """Certifies candidate paths segment by segment (``SpaceInfo.certify_path``), and keeps the time that took."""
 
     def __init__(self, si: SpaceInfo) -> None:
         self.si = si
-        self.fine = fine_resolution(si)
         self.seconds = 0.0
 
     def first_bad(self, points: list[np.ndarray]) -> int:
-        """Index of the first segment that clips at the fine resolution, or -1."""
+        """Index of the first segment not proven collision-free, or -1."""
         t = time.perf_counter()
-        bad = self.si.check_path(np.array(points), self.fine)
+        bad = self.si.certify_path(np.array(points))
         self.seconds += time.perf_counter() - t
         return bad
 
