@@ -49,7 +49,7 @@ class BenchResult:
 
 def _seconds_note(mode: str) -> str:
     if mode == MOTION:
-        return "to the first solution (tamp: including the verification of the path at resolution / 4)"
+        return "to the first solution (tamp's including the certification of the returned path)"
     return "task graph + refinement + independent check, in-process (interpreter start-up and file loading excluded)"
 
 
