@@ -8,23 +8,26 @@ never a traceback), 3 an internal error, 130 interrupted.
 
 from __future__ import annotations
 
-import argparse
-import json
-import logging
 import sys
-from pathlib import Path
 
-from tamp import __version__
-from tamp.errors import ErrorList, TampError
-from tamp.lang.load import load, load_domain
-from tamp.task.export import FORMATS
-from tamp.task.graph import DEFAULT_MAX_STATES
-from tamp.task.ground import DEFAULT_MAX_BINDINGS
-from tamp.task.heuristics import HEURISTICS
-from tamp.task.search import SEARCHES
-from tamp.motion.planners import PLANNERS as PLANNER_NAMES
-from tamp.refine.records import json_number
-from tamp.task.solve import TaskSolution, ValidationFailed, solve_task
+try:  # Ctrl-C while starting: the one line it gives later, not a traceback
+    import argparse
+    import json
+    import logging
+    from pathlib import Path
+    from typing import TYPE_CHECKING
+
+    from tamp import __version__
+    from tamp.errors import ErrorList, TampError
+except KeyboardInterrupt:
+    sys.stderr.write("tamp: interrupted\n")
+    raise SystemExit(130) from None
+
+DEFAULT_MAX_STATES = 1_000_000  # as tamp.task.graph's (a test checks): not imported, for start-up time
+DEFAULT_MAX_BINDINGS = 1_000_000  # as tamp.task.ground's
+
+if TYPE_CHECKING:  # the heavy modules are imported by the commands that need them (start-up time)
+    from tamp.task.solve import TaskSolution
 
 
 class CheckFailed(RuntimeError):
@@ -55,8 +58,10 @@ def _positive(text: str) -> int:
     return v
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
+    """The parser; the registries are imported only for ``command`` ("*": every command), not for --version."""
+    SEARCHES, HEURISTICS, PLANNER_NAMES, FORMATS = _registries(command)
+    p = _Parser(
         prog="tamp", formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EPILOG,
         description="Task-and-motion planning from declarative YAML puzzles: ground a PDDL-style domain, "
                     "build the reachable safe state graph, search it, and print the plan.")
@@ -136,6 +141,39 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser; with --json on the command line, a usage error is a JSON error object on stdout too."""
+
+    json_errors = False
+
+    def error(self, message: str):
+        if _Parser.json_errors:
+            print(json.dumps(error_json([TampError(message, f"see '{self.prog} --help'")]), indent=1))
+        super().error(message)
+
+
+def _registries(command: str | None) -> tuple[dict, dict, dict, dict]:
+    """Searches, heuristics, planners, graph formats: empty unless ``command`` lists them (they import numpy)."""
+    if command not in ("*", "run", "graph"):
+        return {}, {}, {}, {}
+    from tamp.motion.planners import PLANNERS
+    from tamp.task.export import FORMATS
+    from tamp.task.heuristics import HEURISTICS
+    from tamp.task.search import SEARCHES
+
+    return SEARCHES, HEURISTICS, PLANNERS, FORMATS
+
+
+def _command_of(argv: list[str]) -> str | None:
+    """The sub-command named in ``argv`` (the first word that is no option), before parsing."""
+    for a in argv:
+        if a == "--":
+            return None
+        if not a.startswith("-"):
+            return a if a in COMMANDS else "*"
+    return None
+
+
 def _seed(text: str) -> int:
     try:
         v = int(text)
@@ -168,6 +206,7 @@ def _max_bindings(p: argparse.ArgumentParser) -> None:
 
 def _load(args):
     """Domain, problem and scene, with the skills checked: every error of the files at once."""
+    from tamp.lang.load import load
     from tamp.refine.scene import load_with_scene
 
     domain, problem = load(args.domain, args.problem)
@@ -175,6 +214,9 @@ def _load(args):
 
 
 def _cmd_run(args) -> int:
+    from tamp.task.search import SEARCHES
+    from tamp.task.solve import solve_task
+
     if args.out:
         _refuse_inputs(args.out, args)
     domain, problem, scene = _load(args)
@@ -203,6 +245,7 @@ def _run_scene(args, domain, problem, scene) -> int:
     from tamp.refine.check import check_solution
     from tamp.refine.loop import Refiner
     from tamp.refine.solution import solution_json
+    from tamp.task.search import SEARCHES
     from tamp.task.solve import TaskPlanner
 
     settings = scene.planner
@@ -286,6 +329,8 @@ def _cmd_check(args) -> int:
 
 
 def _solution_json(dname: str, pname: str, sol: TaskSolution, args) -> dict:
+    from tamp.refine.records import json_number
+
     sg = sol.graph
     out = {
         "status": sol.status.value,
@@ -299,12 +344,23 @@ def _solution_json(dname: str, pname: str, sol: TaskSolution, args) -> dict:
         "edges": sg.num_edges,
         "goal_states": len(sg.goals),
         "pruned_transitions": dict(sg.pruned),
-        "trace": [sg.describe(n) for n in sol.result.states],
+        "trace": [_state_json(sg, n) for n in sol.result.states],
         "seconds": {k: round(v, 6) for k, v in sol.seconds.items()},
     }
     if not sol:
         out["reason"] = sol.result.reason
     return out
+
+
+def _state_json(sg, node: int) -> dict:
+    """A state as data: true facts ``{predicate, args}`` and values ``{function, args, value}`` (text: describe)."""
+    from tamp.task.ground import fmt_atom
+
+    facts = sorted(sg.true_facts(node), key=fmt_atom)
+    values = sg.values(node)
+    return {"facts": [{"predicate": f[0], "args": list(f[1:])} for f in facts],
+            "values": [{"function": v[0], "args": list(v[1:]), "value": int(values[j])}
+                       for j, v in enumerate(sg.task.variables)]}
 
 
 def _count(n: int, noun: str) -> str:
@@ -360,6 +416,7 @@ def _cmd_validate(args) -> int:
               f"{_count(len(domain.constraints), 'constraint')}), problem '{problem.name}' "
               f"({_count(len(problem.objects), 'object')}, {_count(len(task.actions), 'grounded action')}){where}")
     else:
+        from tamp.lang.load import load_domain
         from tamp.refine.skills import check_skill_names
 
         domain = load_domain(args.domain)
@@ -384,16 +441,17 @@ def _cmd_explain(args) -> int:
 
 
 def _cmd_graph(args) -> int:
+    from tamp.task.export import FORMATS
     from tamp.task.graph import build_graph
     from tamp.task.ground import ground
 
-    domain, problem, _scene = _load(args)
-    sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states)
-    text = FORMATS[args.format](sg)
     if args.output and Path(args.output).resolve() in (Path(args.domain).resolve(), Path(args.problem).resolve()):
         print(f"tamp: error: {args.output}: refusing to overwrite an input file (choose another -o FILE)",
               file=sys.stderr)
         return 2
+    domain, problem, _scene = _load(args)
+    sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states)
+    text = FORMATS[args.format](sg)
     if args.output:
         try:
             Path(args.output).write_text(text, encoding="utf-8")
@@ -413,7 +471,7 @@ def _cmd_graph(args) -> int:
 def _bench_parser(sub, common: argparse.ArgumentParser) -> None:
     import textwrap
 
-    from tamp.bench.command import DEFAULT_RUNS
+    from tamp.bench import DEFAULT_RUNS  # the package's __init__ only: no numpy at parse time
 
     b = sub.add_parser("bench", help="benchmark the planners: repeated solves, a table per planner", parents=[common],
                        description=textwrap.fill(
@@ -430,9 +488,9 @@ def _bench_parser(sub, common: argparse.ArgumentParser) -> None:
                               "runs are in the table and files).",
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     _files(b)
-    b.add_argument("--runs", default=str(DEFAULT_RUNS), metavar="N", help="runs per planner (default: %(default)s)")
-    b.add_argument("--planners", default=",".join(PLANNER_NAMES), metavar="A,B",
-                   help="comma-separated planners (default: %(default)s)")
+    b.add_argument("--runs", default=None, metavar="N", help=f"runs per planner (default: {DEFAULT_RUNS})")
+    b.add_argument("--planners", default=None, metavar="A,B",
+                   help="comma-separated planner names, e.g. rrt,rrt-connect (default: every planner)")
     b.add_argument("--seed", default="0", metavar="S", help="first seed; run i uses S+i (default: %(default)s)")
     b.add_argument("--jobs", default=None, metavar="N",
                    help="worker processes (default: the number of cores); per-seed results do not depend on it")
@@ -443,7 +501,8 @@ def _bench_parser(sub, common: argparse.ArgumentParser) -> None:
     b.add_argument("--compare-ompl", action="store_true",
                    help="with --motion-only: add OMPL's RRT, RRTConnect and RRTstar on the same query and checker, "
                         "and tamp/OMPL ratios of median times (the [bench] extra)")
-    b.add_argument("--json", metavar="FILE", help="write every run's record, the table and the machine as JSON")
+    b.add_argument("--json", dest="json_file", metavar="FILE",
+                   help="write every run's record, the table and the machine as JSON")
     b.add_argument("--csv", metavar="FILE", help="write one CSV row per run")
     b.add_argument("--plot", metavar="FILE.png", help="box plots of time and nodes per planner (the [plot] extra)")
 
@@ -456,6 +515,38 @@ def _cmd_bench(args) -> int:
         return bench(args)
     except CheckRefused as e:
         raise CheckFailed(str(e)) from None
+
+
+def _report_errors(errors: list[TampError], args) -> int:
+    """One line per error on stderr; with --json, the same as one JSON object on stdout. Exit code 2."""
+    for err in errors:
+        print(f"tamp: error: {err.render()}", file=sys.stderr)
+    if getattr(args, "json", False):
+        print(json.dumps(error_json(errors), indent=1))
+    return 2
+
+
+def error_json(errors: list[TampError]) -> dict:
+    """``{"status": "error", "errors": [{file, line, column, message, hint}]}``; line and column null if unknown."""
+    out = []
+    for e in errors:
+        loc = e.location
+        out.append({"file": loc.file if loc else None, "line": loc.line if loc and loc.line > 0 else None,
+                    "column": max(loc.col, 1) if loc and loc.line > 0 else None,
+                    "message": e.message, "hint": e.hint})
+    return {"status": "error", "errors": out}
+
+
+def _refuse_two_stdins(args) -> None:
+    files = [getattr(args, k, None) for k in ("domain", "problem", "solution")]
+    if files.count("-") > 1:
+        raise TampError("only one of the files can be '-' (standard input)", "give the others as paths")
+
+
+def _is_internal(e: Exception) -> bool:
+    """A plan that failed the validator or the checker: a bug in tamp, not in the user's files."""
+    solve = sys.modules.get("tamp.task.solve")  # imported by then if it raised
+    return isinstance(e, CheckFailed) or (solve is not None and isinstance(e, solve.ValidationFailed))
 
 
 class _Formatter(logging.Formatter):
@@ -474,37 +565,66 @@ COMMANDS = {"run": _cmd_run, "check": _cmd_check, "explain": _cmd_explain, "vali
             "graph": _cmd_graph, "bench": _cmd_bench}
 
 
+class _SigintSeen:
+    """Remembers a Ctrl-C: a library may turn the KeyboardInterrupt into another error (numpy's
+    import makes it an ImportError), and that is still an interruption, not a bug to show."""
+
+    seen = False
+
+    def __call__(self, signum, frame) -> None:
+        _SigintSeen.seen = True
+        raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if args.command is None:  # bare 'tamp': show what it can do
-        parser.print_help()
-        return 2
-    level = logging.WARNING if args.verbose == 0 else logging.INFO if args.verbose == 1 else logging.DEBUG
-    handler = logging.StreamHandler(sys.stderr)
-    handler.setFormatter(_Formatter(debug=args.verbose > 1))
-    root = logging.getLogger("tamp")
-    root.handlers[:] = [handler]
-    root.setLevel(level)
-    root.propagate = False
-    try:
+    import signal
+
+    args = None
+    _SigintSeen.seen = False
+    previous = None
+    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not when a caller installed its own
+        try:
+            previous = signal.signal(signal.SIGINT, _SigintSeen())
+        except ValueError:  # not the main thread: signals are not ours to handle
+            pass
+    try:  # from the first line: Ctrl-C while parsing or importing is an interruption too
+        argv = sys.argv[1:] if argv is None else argv
+        _Parser.json_errors = "--json" in argv
+        parser = build_parser(_command_of(argv))
+        args = parser.parse_args(argv)
+        if args.command is None:  # bare 'tamp': show what it can do, on stderr (stdout is for results)
+            parser.print_help(sys.stderr)
+            return 2
+        level = logging.WARNING if args.verbose == 0 else logging.INFO if args.verbose == 1 else logging.DEBUG
+        handler = logging.StreamHandler(sys.stderr)
+        handler.setFormatter(_Formatter(debug=args.verbose > 1))
+        root = logging.getLogger("tamp")
+        root.handlers[:] = [handler]
+        root.setLevel(level)
+        root.propagate = False
+        _refuse_two_stdins(args)
         return COMMANDS[args.command](args)
     except ErrorList as e:
-        for err in e.errors:
-            print(f"tamp: error: {err.render()}", file=sys.stderr)
-        return 2
+        return _report_errors(e.errors, args)
     except TampError as e:
-        print(f"tamp: error: {e.render()}", file=sys.stderr)
-        return 2
+        return _report_errors([e], args)
     except BrokenPipeError:  # e.g. piped into head: the reader has gone
         sys.stderr.close()
         return 0
-    except (ValidationFailed, CheckFailed) as e:  # a bug in tamp, not in the user's files
+    except Exception as e:
+        if _SigintSeen.seen:
+            print("tamp: interrupted", file=sys.stderr)
+            return 130
+        if not _is_internal(e):
+            raise
         print(f"tamp: internal error: {e} (please report this with the two files)", file=sys.stderr)
         return 3
     except KeyboardInterrupt:
         print("tamp: interrupted", file=sys.stderr)
         return 130
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
 
 
 if __name__ == "__main__":

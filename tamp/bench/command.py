@@ -22,13 +22,11 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from tamp.errors import InputError, TampError
 from tamp.motion import PLANNERS
 
-from tamp.bench import engine, output
+from tamp.bench import DEFAULT_RUNS, engine, output
 from tamp.bench.model import MOTION, OMPL_PLANNERS, SOLVE, BenchSpec, Job, ProblemFiles, RunRecord
 from tamp.bench.output import BenchResult
 from tamp.bench.runs import prepare
 from tamp.bench.stats import summarize
-
-DEFAULT_RUNS = 50
 
 log = logging.getLogger(__name__)
 
@@ -88,9 +86,11 @@ def planner_list(text: str) -> tuple[str, ...]:
 def options(args) -> Options:
     """The parsed arguments, checked: bad values raise ``InputError`` (one line each)."""
     workers = (os.cpu_count() or 1) if args.jobs is None else whole_number(args.jobs, "--jobs", 1)
-    opts = Options(args.domain, args.problem, whole_number(args.runs, "--runs", 1), planner_list(args.planners),
+    runs = DEFAULT_RUNS if args.runs is None else whole_number(args.runs, "--runs", 1)
+    planners = tuple(PLANNERS) if args.planners is None else planner_list(args.planners)
+    opts = Options(args.domain, args.problem, runs, planners,
                    whole_number(args.seed, "--seed", 0), workers, args.cluster or None, args.motion_only,
-                   args.compare_ompl, args.json, args.csv, args.plot, args.jobs is not None)
+                   args.compare_ompl, args.json_file, args.csv, args.plot, args.jobs is not None)
     if opts.compare_ompl and not opts.motion_only:
         raise InputError("--compare-ompl compares planners on one motion query", "add --motion-only")
     if opts.plot and Path(opts.plot).suffix.lower() != ".png":
