@@ -29,10 +29,13 @@ def kd_from_dim(dim: int) -> int:
 
 TWO_PI = 2.0 * math.pi
 
-try:  # scipy is a dependency; without it every query is a linear scan
-    from scipy.spatial import cKDTree
-except ImportError:  # pragma: no cover
-    cKDTree = None
+def _kd_tree_class():
+    """scipy's cKDTree, imported when a tree first grows past the crossover (scipy.spatial costs ~0.3 s to import)."""
+    try:
+        from scipy.spatial import cKDTree
+    except ImportError:  # pragma: no cover  (scipy is a dependency; without it every query is a linear scan)
+        return None
+    return cKDTree
 
 
 class Neighbours:
@@ -49,7 +52,7 @@ class Neighbours:
         self._low = space.low
         self._box = np.where(space.continuous, TWO_PI, 2.0 * (space.high - space.low) + 1.0)
         start = kd_from_dim(space.dim) if kd_from is None else kd_from
-        self._kd_from = start if cKDTree is not None else math.inf
+        self._kd_from = start
         self._kd = None
         self._kd_ids: np.ndarray | None = None  # KD row -> node index
         self._indexed = 0  # nodes 0..indexed-1 are in the KD-tree (unless dead)
@@ -94,8 +97,12 @@ class Neighbours:
             return
         if self._kd is not None and n - self._indexed <= max(256, self._indexed // 8):
             return
+        kd_tree = _kd_tree_class()
+        if kd_tree is None:
+            self._kd_from = math.inf
+            return
         ids = np.arange(n) if dead is None else np.flatnonzero(~dead[:n])
-        self._kd = cKDTree(self._embed(data[ids]), boxsize=self._box, balanced_tree=False, compact_nodes=False)
+        self._kd = kd_tree(self._embed(data[ids]), boxsize=self._box, balanced_tree=False, compact_nodes=False)
         self._kd_ids, self._indexed = ids, n
 
     def invalidate(self) -> None:
