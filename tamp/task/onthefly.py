@@ -32,7 +32,8 @@ from tamp.task.heuristics import BatchHeuristic
 
 Edge = tuple[int, int, int]
 FIRST_CHUNK = 4096  # states expanded breadth-first before the first distance check
-TARGETED_ROUNDS = 8  # bound-driven expansions before building everything reachable
+TARGETED_ROUNDS = 8  # bound-driven expansions always allowed before building everything reachable
+TARGETED_GROWTH = 8  # and more while the graph stays within this many times its size at the first goal
 GREEDY_WIDTH = 16  # states greedy search expands together
 
 
@@ -47,6 +48,7 @@ def frontier_search(sg: StateGraph, excluded: Collection[Edge], unit: bool, h: B
     known = np.full(sg.num_states, np.nan)  # heuristic values computed so far
     chunk = max(FIRST_CHUNK, int(sg.expanded.sum()))
     rounds = 0
+    at_first_goal = 0  # states when a goal was first reached: bound-driven rounds may grow the graph to a multiple
     while True:
         if sg.goal_mask.any():
             dist, pred = distances(sg, hidden_edges(sg, excluded), unit)
@@ -68,8 +70,9 @@ def frontier_search(sg: StateGraph, excluded: Collection[Edge], unit: bool, h: B
                     target = int(goals[dist[goals] == best].min())
                     return path_to(pred, target)
                 rounds += 1
-                if rounds <= TARGETED_ROUNDS:
-                    sg.expand(need)
+                at_first_goal = at_first_goal or sg.num_states
+                if rounds <= TARGETED_ROUNDS or sg.num_states <= TARGETED_GROWTH * at_first_goal:
+                    sg.expand(need)  # each round costs a search over what is built: keep it small
                 else:
                     sg.expand_all()
                 continue
