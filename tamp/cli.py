@@ -321,8 +321,13 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
 
 
 def _refuse_inputs(path: str, args) -> None:
-    inputs = [Path(p).resolve() for p in (args.domain, args.problem, getattr(args, "solution", None)) if p]
-    if Path(path).resolve() in inputs:
+    import os
+
+    inputs = [p for p in (args.domain, args.problem, getattr(args, "solution", None)) if p and p != "-"]
+    target = Path(path)
+    same = any(target.resolve() == Path(p).resolve() or (target.exists() and Path(p).exists()
+                                                          and os.path.samefile(target, p)) for p in inputs)
+    if same:  # also through a hard link
         raise TampError(f"refusing to overwrite the input file {path}", "choose another --out FILE")
 
 

@@ -42,6 +42,7 @@ CONTINUITY_TOL = 1e-9  # rad, per joint, on the raw numbers
 LIMIT_TOL = 1e-9  # rad
 POSE_TOL = 1e-6  # workspace units (and rad for angles)
 SAMPLES_PER_RESOLUTION = 4  # re-sample at a quarter of the planner's resolution
+MAX_SAMPLES_PER_MOTION = 2_000_000  # a hostile file must not exhaust memory (a real motion needs a few thousand)
 
 KINDS = (
     "header",  # the solution is for another domain/problem, or not a solved one
@@ -600,6 +601,10 @@ class _Checker:
         d = np.where(self.continuous, wrap(d), d)  # the shorter way round on continuous joints
         n = np.maximum(1, np.ceil(np.max(np.abs(d), axis=1) / self.spacing - 1e-12)).astype(int)
         counts = n + 1
+        if int(counts.sum()) > MAX_SAMPLES_PER_MOTION:
+            raise InputError(f"a motion of the solution would need {int(counts.sum()):,} configurations checked at "
+                             f"{self.spacing:g} rad, more than {MAX_SAMPLES_PER_MOTION:,}",
+                             "this is no trajectory tamp wrote; check the file")
         seg = np.repeat(np.arange(len(a)), counts)
         k = np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
         t = k / np.repeat(n, counts)

@@ -19,6 +19,7 @@ from tamp.lang.check import suggest
 from tamp.lang.model import Domain, Problem
 from tamp.lang.yamlio import Y
 from tamp.motion import PLANNERS, ArmSpec, Box, World, reach
+from tamp.motion.planners.base import MIN_RANGE
 from tamp.motion.arm import ik
 from tamp.refine.model import MAX_ITERATIONS, MAX_RESOLUTION, MIN_RESOLUTION, Place, Placement, PlannerSettings, Pose, Scene, SceneObject
 from tamp.refine.shapes import overlap
@@ -359,6 +360,9 @@ class _SceneReader:
                 continue
             v = self.number(vy, f"'{k}'", integer=isinstance(p.default, int))
             if v is None:
+                continue
+            if k == "range" and 0 < v < MIN_RANGE:
+                self.err(f"'range' must be 0 (the default step) or at least {MIN_RANGE} rad", f"got {v:g}", vy.loc)
                 continue
             if (p.low is not None and v < p.low) or (p.high is not None and v > p.high):
                 bounds = " and ".join(b for b in (f"at least {p.low:g}" if p.low is not None else "",

@@ -171,7 +171,7 @@ def test_registry_declares_parameters_and_capabilities():
     assert make_planner("goal-bias-rrt").params["goal_bias"] == 0.05
     with pytest.raises(InputError, match="no parameter"):
         make_planner("rrt", gaol_bias=0.1)
-    with pytest.raises(InputError, match="outside"):
+    with pytest.raises(InputError, match="at most 1"):
         make_planner("rrt", goal_bias=2.0)
     with pytest.raises(InputError, match="rrt-connect"):
         make_planner("rrt-konnect")

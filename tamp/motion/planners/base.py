@@ -29,6 +29,7 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
+MIN_RANGE = 1e-3  # rad: the smallest step a planner may take (0 means the default step)
 DEFAULT_MAX_SECONDS = 10.0  # a budget without max_seconds gets this from its first plan(); math.inf: no limit
 
 
@@ -192,14 +193,27 @@ class Planner(abc.ABC):
                 if not isinstance(v, (bool, np.bool_)):
                     raise InputError(f"planner {self.NAME!r}: {name} must be true or false, got {v!r}")
                 v = bool(v)
-            elif isinstance(p.default, int):
-                if float(v) != int(v):
-                    raise InputError(f"planner {self.NAME!r}: {name} must be an integer, got {v}")
-                v = int(v)
             else:
-                v = float(v)
+                try:
+                    f = float(v)
+                except (TypeError, ValueError):
+                    raise InputError(f"planner {self.NAME!r}: {name} must be a number, got {v!r}") from None
+                if not math.isfinite(f):
+                    raise InputError(f"planner {self.NAME!r}: {name} must be a finite number, got {v!r}")
+                if isinstance(p.default, int):
+                    if f != int(f):
+                        raise InputError(f"planner {self.NAME!r}: {name} must be an integer, got {v}")
+                    v = int(f)
+                else:
+                    v = f
             if not isinstance(v, bool) and ((p.low is not None and v < p.low) or (p.high is not None and v > p.high)):
-                raise InputError(f"planner {self.NAME!r}: {name}={v} is outside [{p.low}, {p.high}]")
+                bounds = " and ".join(b for b in (f"at least {p.low:g}" if p.low is not None else "",
+                                                  f"at most {p.high:g}" if p.high is not None else "") if b)
+                raise InputError(f"planner {self.NAME!r}: {name} must be {bounds}, got {v}")
+            if name == "range" and 0 < v < MIN_RANGE:
+                raise InputError(f"planner {self.NAME!r}: range {v:g} is below {MIN_RANGE} rad",
+                                 "a step far below the collision-check resolution only grows huge trees; "
+                                 "0 picks the default")
             values[name] = v
         self.params = values
 
