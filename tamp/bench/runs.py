@@ -86,7 +86,10 @@ def prepare(spec: BenchSpec) -> Prepared:
         raise TampError(f"{spec.files.problem_file}: the problem has no scene, so there is no motion to benchmark",
                         "benchmark a problem with a 'scene:' section (tamp run times the task level alone)")
     case = first_carry(domain, problem, scene) if spec.mode == MOTION else None
-    return Prepared(domain, problem, scene, case)
+    prep = Prepared(domain, problem, scene, case)
+    if spec.mode == SOLVE:  # one untimed solve: the first in a process pays for lazy imports and caches
+        solve_once(prep, scene.planner.name, 0)
+    return prep
 
 
 def settings_for(scene: Scene, planner: str, seed: int) -> PlannerSettings:

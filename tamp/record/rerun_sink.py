@@ -506,8 +506,9 @@ class RerunRecorder(Recorder):
             self._flush_batches()
             self.rec.flush(timeout_sec=10.0)
         except RuntimeError as e:  # rerun's: a viewer that was never there, or went away
-            raise TampError(f"the recording could not be sent: {e}", "start a viewer first (run 'rerun'), or use "
-                            "--rerun save=FILE.rrd") from None
+            # the plan and its check stand: a lost recording is a warning, not a failed run
+            log.warning("the recording could not be sent: %s (start a viewer first with 'rerun', or use "
+                        "--rerun save=FILE.rrd)", " ".join(str(e).split())[:200])
         finally:
             self.rec.disconnect()
         if self.path is not None:

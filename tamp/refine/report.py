@@ -68,7 +68,7 @@ def failure_lines(ref: Refinement) -> list[str]:
     if ref.status is Status.TIME_BUDGET:
         lines.append("Hint: raise 'time-limit' in the scene's 'planner:' settings (seconds for the whole refinement).")
     failed = [a for a in ref.attempts if a.failure is not None]
-    if failed and ref.status is not Status.TIME_BUDGET:
+    if failed and ref.status is Status.INFEASIBLE:
         lines.append("Each task plan tried and the step that failed:")
         for a in failed:
             f = a.failure
