@@ -73,7 +73,14 @@ def ompl_solve(case: MotionCase, name: str, seed: int, seconds: float, *, first_
 
     def valid(s) -> bool:
         count[0] += 1
-        return world.is_valid([s[i].value if i in so2 else s[i][0] for i in range(dof)])
+        try:
+            q = [s[i].value if i in so2 else s[i][0] for i in range(dof)]
+        except AttributeError:  # seen in fresh worker processes, inside simplifySolution: a sub-state wrapped
+            raise TampError("OMPL handed the validity checker a state its Python bindings could not read "
+                            "(a sub-state wrapped as a bare CompoundState)",
+                            "a known flake of OMPL's bindings in fresh worker processes: run the OMPL "
+                            "comparison with --jobs 1") from None
+        return world.is_valid(q)
 
     dof, so2 = case.arm.dof, {i for i, lim in enumerate(_limits(case)) if lim is None}
     ss.setStateValidityChecker(valid)
