@@ -19,6 +19,7 @@ import numpy as np
 from tamp.errors import InputError
 from tamp.outcome import Status
 from tamp.motion.finite import require_finite
+from tamp.motion.planners.neighbours import kd_tree_class
 from tamp.motion.smooth import shortcut
 from tamp.motion.spaceinfo import FINE_FACTOR, SpaceInfo
 
@@ -216,6 +217,7 @@ class Planner(abc.ABC):
                                  "0 picks the default")
             values[name] = v
         self.params = values
+        kd_tree_class()  # the nearest-neighbour index's import, here rather than inside a budgeted plan()
 
     @classmethod
     def declared_params(cls) -> tuple[Param, ...]:

@@ -14,6 +14,7 @@ amortised O(log n). ``benchmarks/nn.py`` measures the crossover.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -29,8 +30,10 @@ def kd_from_dim(dim: int) -> int:
 
 TWO_PI = 2.0 * math.pi
 
-def _kd_tree_class():
-    """scipy's cKDTree, imported when a tree first grows past the crossover (scipy.spatial costs ~0.3 s to import)."""
+@functools.lru_cache(maxsize=1)
+def kd_tree_class():
+    """scipy's cKDTree. Imported when a planner is made (scipy.spatial costs ~0.3 s): inside ``plan()`` the
+    import would count against the first motion's budget; loading a scene never pays for it."""
     try:
         from scipy.spatial import cKDTree
     except ImportError:  # pragma: no cover  (scipy is a dependency; without it every query is a linear scan)
@@ -97,7 +100,7 @@ class Neighbours:
             return
         if self._kd is not None and n - self._indexed <= max(256, self._indexed // 8):
             return
-        kd_tree = _kd_tree_class()
+        kd_tree = kd_tree_class()
         if kd_tree is None:
             self._kd_from = math.inf
             return
