@@ -320,7 +320,7 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
     return 0 if ref else 1
 
 
-def _refuse_inputs(path: str, args) -> None:
+def _refuse_inputs(path: str, args, hint: str = "choose another --out FILE") -> None:
     import os
 
     inputs = [p for p in (args.domain, args.problem, getattr(args, "solution", None)) if p and p != "-"]
@@ -328,7 +328,7 @@ def _refuse_inputs(path: str, args) -> None:
     same = any(target.resolve() == Path(p).resolve() or (target.exists() and Path(p).exists()
                                                           and os.path.samefile(target, p)) for p in inputs)
     if same:  # also through a hard link
-        raise TampError(f"refusing to overwrite the input file {path}", "choose another --out FILE")
+        raise TampError(f"{path}: refusing to overwrite an input file", hint)
 
 
 def _write_json(path: str, data: dict, args) -> None:
@@ -474,10 +474,8 @@ def _cmd_graph(args) -> int:
     from tamp.task.graph import build_graph
     from tamp.task.ground import ground
 
-    if args.output and Path(args.output).resolve() in (Path(args.domain).resolve(), Path(args.problem).resolve()):
-        print(f"tamp: error: {args.output}: refusing to overwrite an input file (choose another -o FILE)",
-              file=sys.stderr)
-        return 2
+    if args.output:
+        _refuse_inputs(args.output, args, "choose another -o FILE")
     domain, problem, _scene = _load(args)
     sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states)
     text = FORMATS[args.format](sg)
@@ -631,9 +629,7 @@ def _open_recorder(args, domain, problem, scene, what: str = "run"):
     from tamp.record import open_recorder
 
     if args.rerun and args.rerun.startswith("save="):
-        inputs = [Path(p).resolve() for p in (args.domain, args.problem, getattr(args, "solution", None)) if p]
-        if Path(args.rerun[5:]).resolve() in inputs:
-            raise TampError(f"refusing to overwrite the input file {args.rerun[5:]}", "write --rerun save=FILE.rrd")
+        _refuse_inputs(args.rerun[5:], args, "write --rerun save=FILE.rrd")
     return open_recorder(args.rerun, domain=domain, problem=problem, scene=scene, what=what)
 
 
