@@ -8,6 +8,7 @@ because the grammar cannot know the domain's signature.
 
 from __future__ import annotations
 
+import dataclasses
 import zlib
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -192,11 +193,18 @@ class Quantified(Expr):
 
 @dataclass(frozen=True)
 class Effect(Expr):
-    """``kind`` is add, del, assign, increase or decrease."""
+    """``kind`` is add, del, assign, increase or decrease.
+
+    ``condition`` makes it conditional (PDDL's ``when``), ``variables`` applies it
+    once per binding (an effect-level ``forall``); both, like the value, are
+    evaluated in the state before the action.
+    """
 
     kind: str
     target: Call
     value: Expr | None = None
+    condition: Expr | None = None
+    variables: tuple[VarDecl, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -535,6 +543,9 @@ def free_vars(e: Expr) -> set[str]:
             if isinstance(d.type, TypeRange):
                 inner |= free_vars(d.type.low) | free_vars(d.type.high)
         return inner - {d.name for d in e.variables}
+    if isinstance(e, Effect) and e.variables:
+        inner = set().union(*(free_vars(c) for c in children(e)))
+        return inner - {d.name for d in e.variables}
     out: set[str] = set()
     for child in children(e):
         out |= free_vars(child)
@@ -556,7 +567,8 @@ def children(e: Expr) -> tuple[Expr, ...]:
     if isinstance(e, TypeRange):
         return (e.low, e.high)
     if isinstance(e, Effect):
-        return (e.target,) + ((e.value,) if e.value is not None else ())
+        return (e.target,) + ((e.value,) if e.value is not None else ()) + \
+            ((e.condition,) if e.condition is not None else ())
     if isinstance(e, InitEntry):
         return (e.target,) + ((e.value,) if e.value is not None else ())
     if isinstance(e, ConstraintExpr):
@@ -599,6 +611,11 @@ def unparse(e: Expr) -> str:
         return f"{e.kind} {decls}: {unparse(e.body)}"
     if isinstance(e, TypeRange):
         return f"{unparse(e.low)}..{unparse(e.high)}"
+    if isinstance(e, Effect) and (e.condition is not None or e.variables):
+        plain = unparse(dataclasses.replace(e, condition=None, variables=()))
+        decls = ", ".join(f"?{d.name} - {d.type}" for d in e.variables)
+        where = f"forall {decls}: " if e.variables else ""
+        return f"{where}{plain} when {unparse(e.condition)}" if e.condition is not None else f"{where}{plain}"
     if isinstance(e, Effect):
         if e.kind == "add":
             return unparse(e.target)

@@ -29,7 +29,8 @@ from tamp.lang.model import (
     Signature,
     SkillCall,
 )
-from tamp.lang.yamlio import Y, paused_gc, read_yaml
+from tamp.lang.yamlio import Limits, Y, parse_yaml, paused_gc, read_text, read_yaml
+from tamp.pddl.sexp import is_pddl
 
 DOMAIN_KEYS = {"domain", "description", "types", "constants", "predicates", "functions", "numbers",
                "actions", "constraints"}
@@ -802,23 +803,48 @@ def read_problem(y: Y, file: str, domain: Domain, yaml_errors: list[InputError] 
 
 
 def load_domain(path: str | Path) -> Domain:
-    """Read and check a domain file."""
-    y, errors = read_yaml(path)
-    d = read_domain(y, _name(path), errors)
+    """Read and check a domain file: YAML, or PDDL (recognised by its content, '(define ...')."""
+    return _load_domain(path)[0]
+
+
+def _load_domain(path: str | Path) -> tuple[Domain, bool]:
+    file, text = read_text(path)
+    pddl = is_pddl(text)
+    if pddl:
+        from tamp.pddl.reader import read_domain as read_pddl_domain
+
+        d = read_pddl_domain(text, file)
+    else:
+        y, errors = parse_yaml(text, file, Limits.from_env())
+        d = read_domain(y, _name(path), errors)
     _log.debug("domain '%s': %s", d.name, _counts(type=len(d.types) - 1, constant=len(d.constants),
                predicate=len(d.predicates), function=len(d.functions), number=len(d.numbers),
                action=len(d.actions), constraint=len(d.constraints)))
-    return d
+    return d, pddl
 
 
 def load_problem(path: str | Path, domain: Domain) -> Problem:
-    """Read and check a problem file against its domain."""
-    y, errors = read_yaml(path)
-    p = read_problem(y, _name(path), domain, errors)
+    """Read and check a problem file (YAML or PDDL) against its domain (YAML or PDDL)."""
+    return _load_problem(path, domain)[0]
+
+
+def _load_problem(path: str | Path, domain: Domain) -> tuple[Problem, bool]:
+    """The problem, and whether it is PDDL without '(:metric minimize (total-cost))'."""
+    file, text = read_text(path)
+    unit = False
+    if is_pddl(text):
+        from tamp.pddl.reader import read_problem as read_pddl_problem
+
+        with paused_gc():
+            pp = read_pddl_problem(text, file, domain)
+        p, unit = pp.problem, not pp.minimize_cost
+    else:
+        y, errors = parse_yaml(text, file, Limits.from_env())
+        p = read_problem(y, _name(path), domain, errors)
     _log.debug("problem '%s': %s, %s", p.name, _counts(object=len(p.objects), number=len(p.numbers),
                **{"init fact": len(p.init_facts), "init value": len(p.init_values)}),
                "a scene" if p.scene is not None else "no scene")
-    return p
+    return p, unit
 
 
 def _counts(**counts: int) -> str:
@@ -831,6 +857,12 @@ def _name(path: str | Path) -> str:
 
 
 def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Problem]:
-    domain = load_domain(domain_path)
-    return domain, load_problem(problem_path, domain)
+    """Domain and problem, each YAML or PDDL; a PDDL problem without a cost metric asks for the fewest steps."""
+    domain, pddl = _load_domain(domain_path)
+    problem, unit = _load_problem(problem_path, domain)
+    if pddl and unit and any(a.cost != E.Int(1) for a in domain.actions.values()):
+        from tamp.pddl.reader import unit_costs
 
+        _log.info("%s has no '(:metric minimize (total-cost))': every action costs 1, as in PDDL", problem.file)
+        domain = unit_costs(domain)
+    return domain, problem

@@ -104,6 +104,7 @@ def _sort_key(atom: tuple):
 
 
 DEFAULT_MAX_BINDINGS = 1_000_000
+MAX_CONDITIONS = 12  # conditional effects of one ground action: 2**12 variants at most
 
 
 class _Grounder:
@@ -291,8 +292,8 @@ class _Grounder:
         for action in self.d.actions.values():
             with _located(action.loc):
                 for env, decided in self.bindings(action):
-                    adds = [(eff.target.pred, *self.ground_args(eff.target, env)) for eff in action.effects
-                            if eff.kind == "add"]
+                    adds = [(eff.target.pred, *self.ground_args(eff.target, e2))
+                            for eff, e2, cond in self.effect_instances(action, env) if eff.kind == "add"]
                     raw.append((action, env, decided))
                     for a in adds:
                         universe.setdefault(a)
@@ -300,9 +301,7 @@ class _Grounder:
         actions: list[GroundAction] = []
         for action, env, decided in raw:
             with _located(action.loc):
-                ga = self.ground_action(action, env, len(actions), decided)
-            if ga is not None:
-                actions.append(ga)
+                actions.extend(self.ground_variants(action, env, len(actions), decided))
         with _located(Location(self.p.file)):
             goal = self.fits(self.simp(self.p.goal, {}), "the goal")
         constraints = []
@@ -326,13 +325,68 @@ class _Grounder:
                              "products below 2**62")
         return g
 
+    def effect_instances(self, action: Action, env: dict) -> list[tuple[E.Effect, dict, V.GExpr]]:
+        """Each effect once per binding of its ``forall`` variables, with its condition grounded (True if none).
+
+        Conditions false at grounding (static) drop their effect; before the fact universe is known a
+        fluent condition is unknown, and its effect is kept.
+        """
+        out = []
+        for eff in action.effects:
+            envs = [env]
+            if eff.variables:
+                names = [d.name for d in eff.variables]
+                doms = [self.values_of(d.type, f"'forall' in an effect of '{action.name}'") for d in eff.variables]
+                envs = [{**env, **dict(zip(names, combo))} for combo in itertools.product(*doms)]
+            for e2 in envs:
+                cond = True if eff.condition is None else self.simp(eff.condition, e2)
+                if cond is _UNKNOWN or isinstance(cond, V.GNot) and cond.operand is _UNKNOWN:
+                    cond = _UNKNOWN
+                if cond is not False:
+                    out.append((eff, e2, cond))
+        return out
+
+    def ground_variants(self, action: Action, env: dict, index: int,
+                        decided: dict[int, bool] | None = None) -> list[GroundAction]:
+        """One ground action, or one per combination of its conditional effects' conditions.
+
+        A conditional effect is compiled away here: the variant for a combination has the
+        conditions (or their negations) in its precondition and exactly the effects they enable,
+        so the graph builder, the heuristics and the stores see plain actions. In every state at
+        most one variant applies, all conditions are read in the state before the action, as in
+        PDDL, and the variants share the action's name and arguments.
+        """
+        instances = self.effect_instances(action, env)
+        conds: list = []
+        for _, _, c in instances:
+            if c is not True and c not in conds:
+                conds.append(c)
+        if len(conds) > MAX_CONDITIONS:
+            raise InputError(f"{action.name}({', '.join(map(str, (env[p.name] for p in action.parameters)))}) has "
+                             f"{len(conds)} different effect conditions (at most {MAX_CONDITIONS})",
+                             "tamp compiles conditional effects into one action per combination of conditions: "
+                             "split the action, or make conditions static")
+        out: list[GroundAction] = []
+        for combo in itertools.product((True, False), repeat=len(conds)):
+            truth = dict(zip(conds, combo))
+            extra = [c if v else V.g_not(c) for c, v in truth.items()]
+            chosen = [(eff, e2) for eff, e2, c in instances if c is True or truth[c]]
+            ga = self.ground_action(action, env, index + len(out), decided, chosen, extra)
+            if ga is not None:
+                out.append(ga)
+        return out
+
     def ground_action(self, action: Action, env: dict, index: int,
-                      decided: dict[int, bool] | None = None) -> GroundAction | None:
+                      decided: dict[int, bool] | None = None, chosen: list | None = None,
+                      extra: list | None = None) -> GroundAction | None:
         decided = decided or {}
         conj = action.precondition.operands if isinstance(action.precondition, E.And) else (action.precondition,)
-        pre = V.g_and(decided[i] if i in decided else self.simp(c, env) for i, c in enumerate(conj))
+        pre = V.g_and([*(decided[i] if i in decided else self.simp(c, env) for i, c in enumerate(conj)),
+                       *(extra or ())])
         if pre is False:
             return None
+        if chosen is None:
+            chosen = [(eff, e2) for eff, e2, c in self.effect_instances(action, env) if c is True]
         args = tuple(env[p.name] for p in action.parameters)
         label = f"{action.name}({', '.join(map(str, args))})"
         self.fits(pre, f"the precondition of {label}")
@@ -340,15 +394,15 @@ class _Grounder:
         if set(pos) & set(neg):
             return None
         add, delete, assign, change = [], [], {}, {}
-        for eff in action.effects:
+        for eff, eenv in chosen:
             if eff.kind in ("add", "del"):
-                key = (eff.target.pred, *self.ground_args(eff.target, env))
+                key = (eff.target.pred, *self.ground_args(eff.target, eenv))
                 idx = self.facts.get(key)
                 if idx is not None:
                     (add if eff.kind == "add" else delete).append(idx)
                 continue
-            target = self.simp(eff.target, env)
-            value = self.simp(eff.value, env)
+            target = self.simp(eff.target, eenv)
+            value = self.simp(eff.value, eenv)
             self.fits(value, f"an effect of {label}")
             if V.is_const(value) and abs(value) > V.VALUE_LIMIT:
                 raise InputError(f"an effect of {label} uses {value}, beyond +-{V.VALUE_LIMIT:,}",

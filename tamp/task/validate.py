@@ -137,17 +137,17 @@ def validate(domain: Domain, problem: Problem, plan: list[PlanStep], claimed_cos
             cost = it.num(action.cost, state, env)
             facts, values = set(state[0]), dict(state[1])
             adds, dels = set(), set()
-            for eff in action.effects:
+            for eff, eenv in _instances(it, action.effects, state, env):
                 key = (eff.target.pred if eff.kind in ("add", "del") else eff.target.func,
-                       *(it.term(a, state, env) for a in eff.target.args))
+                       *(it.term(a, state, eenv) for a in eff.target.args))
                 if eff.kind == "add":
                     adds.add(key)
                 elif eff.kind == "del":
                     dels.add(key)
                 elif eff.kind == "assign":
-                    values[key] = it.num(eff.value, state, env)
+                    values[key] = it.num(eff.value, state, eenv)
                 else:
-                    delta = it.num(eff.value, state, env)
+                    delta = it.num(eff.value, state, eenv)
                     values[key] = values[key] + (delta if eff.kind == "increase" else -delta)
         except KeyError as e:
             return fail(f"{where}: {e.args[0]}")
@@ -161,6 +161,19 @@ def validate(domain: Domain, problem: Problem, plan: list[PlanStep], claimed_cos
     if claimed_cost is not None and abs(claimed_cost - result.cost) > 1e-9:
         return fail(f"the plan costs {result.cost:g}, not the claimed {claimed_cost:g}")
     return result
+
+
+def _instances(it: "_Interp", effects, state, env: dict):
+    """Each effect once per binding of its 'forall' variables whose condition holds in the state before."""
+    for eff in effects:
+        envs = [env]
+        if eff.variables:
+            names = [v.name for v in eff.variables]
+            doms = [it.domain_of(v.type, env) for v in eff.variables]
+            envs = [{**env, **dict(zip(names, c))} for c in product(*doms)]
+        for e2 in envs:
+            if eff.condition is None or it.holds(eff.condition, state, e2):
+                yield eff, e2
 
 
 def witness(domain: Domain, problem: Problem, formula: E.Expr, state: tuple[frozenset, dict]) -> dict | None:

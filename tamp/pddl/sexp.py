@@ -1,0 +1,102 @@
+"""PDDL's surface syntax: s-expressions with a file offset on every atom and list.
+
+A hand-written tokenizer (one regular expression) rather than a grammar
+library: PDDL's syntax is only parentheses and words, every later message
+needs the line and column of the construct it is about, and a 10,000-fact
+problem must read in milliseconds. PDDL is case-insensitive, so words are
+lower-cased here, once.
+"""
+
+from __future__ import annotations
+
+import bisect
+import re
+
+from tamp.errors import InputError, Location
+
+_TOKEN = re.compile(r";[^\n]*|[()]|[^\s();]+")
+
+
+class Sym(str):
+    """A word of the file (lower-cased), with its offset."""
+
+    __slots__ = ("pos",)
+    pos: int
+
+
+class SList(list):
+    """A parenthesised list, with the offset of its '('."""
+
+    __slots__ = ("pos",)
+    pos: int
+
+
+class Source:
+    """One file's text and the line starts that turn offsets into locations."""
+
+    def __init__(self, text: str, file: str):
+        self.text, self.file = text, file
+        self.starts = [0] + [m.end() for m in re.finditer("\n", text)]
+
+    def loc(self, pos: int) -> Location:
+        line = bisect.bisect_right(self.starts, pos)
+        return Location(self.file, line, pos - self.starts[line - 1] + 1)
+
+    def error(self, msg: str, hint: str, pos: int) -> InputError:
+        return InputError(msg, hint, self.loc(pos))
+
+
+def _sym(text: str, pos: int) -> Sym:
+    s = Sym(text.lower())
+    s.pos = pos
+    return s
+
+
+def parse(src: Source) -> list:
+    """Every top-level expression of the file; unbalanced parentheses are located errors."""
+    top: list = []
+    stack: list[SList] = []
+    cur: list = top
+    for m in _TOKEN.finditer(src.text):
+        tok = m.group()
+        c = tok[0]
+        if c == ";":
+            continue
+        if c == "(":
+            lst = SList()
+            lst.pos = m.start()
+            cur.append(lst)
+            stack.append(lst)
+            cur = lst
+        elif c == ")":
+            if not stack:
+                raise src.error("')' without a matching '('", "remove it, or add the '(' it closes", m.start())
+            stack.pop()
+            cur = stack[-1] if stack else top
+        else:
+            s = Sym(tok.lower())
+            s.pos = m.start()
+            cur.append(s)
+    if stack:
+        opened = stack[-1]
+        raise src.error("this '(' is never closed", f"add ')' (the file ends with {len(stack)} open)", opened.pos)
+    return top
+
+
+def first_word(text: str) -> str | None:
+    """The first token that is not a comment or '(' and whether a '(' came before it: '(define' -> 'define'."""
+    seen_paren = False
+    for m in _TOKEN.finditer(text):
+        tok = m.group()
+        if tok[0] == ";":
+            continue
+        if tok == "(" and not seen_paren:
+            seen_paren = True
+            continue
+        return tok.lower() if seen_paren else None
+    return None
+
+
+def is_pddl(text: str) -> bool:
+    """PDDL is recognised by content: its first word, after comments, is '(define'."""
+    return first_word(text) == "define"
