@@ -143,6 +143,7 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
     _max_states(gr)
     _bench_parser(sub, common)
     _replay_and_plot_parsers(sub, common, PLANNER_NAMES)
+    _convert_parser(sub, common)
     return p
 
 
@@ -190,8 +191,8 @@ def _seed(text: str) -> int:
 
 
 def _files(p: argparse.ArgumentParser) -> None:
-    p.add_argument("domain", metavar="DOMAIN", help="domain file (YAML)")
-    p.add_argument("problem", metavar="PROBLEM", help="problem file (YAML)")
+    p.add_argument("domain", metavar="DOMAIN", help="domain file (YAML or PDDL)")
+    p.add_argument("problem", metavar="PROBLEM", help="problem file (YAML or PDDL)")
 
 
 def _max_states(p: argparse.ArgumentParser) -> None:
@@ -788,7 +789,70 @@ class _Formatter(logging.Formatter):
         return f"tamp: {record.levelname.lower()}: {where}{record.getMessage()}"
 
 
-COMMANDS = {"run": _cmd_run, "check": _cmd_check, "explain": _cmd_explain, "validate": _cmd_validate,
+def _convert_parser(sub, common) -> None:
+    cv = sub.add_parser("convert", help="write a domain and problem in the other syntax (PDDL <-> YAML)",
+                        parents=[common],
+                        description="Write DOMAIN and PROBLEM in the other syntax: PDDL (recognised by its content, "
+                                    "'(define ...') as commented YAML, or YAML as PDDL. See docs/pddl.md.",
+                        epilog="exit codes: 0 written, 2 bad input or a construct the target cannot express.")
+    _files(cv)
+    cv.add_argument("--to", choices=["yaml", "pddl"], default=None,
+                    help="the syntax to write (default: the other one of the input's)")
+    cv.add_argument("-o", "--output", metavar="DIR", required=True, help="directory to write into (created)")
+
+
+def _cmd_convert(args) -> int:
+    from tamp.lang.load import load
+    from tamp.lang.yamlio import read_text
+    from tamp.pddl.sexp import is_pddl
+
+    dfile, dtext = read_text(args.domain)
+    source = "pddl" if is_pddl(dtext) else "yaml"
+    target = args.to or ("yaml" if source == "pddl" else "pddl")
+    if target == source == "yaml":
+        raise TampError(f"{args.domain} is already YAML", "'--to pddl' writes PDDL; YAML -> YAML is not a conversion")
+    write = None
+    if target == "pddl":
+        try:
+            from tamp.pddl.writer import write_pddl as write
+        except ModuleNotFoundError as e:
+            if e.name not in ("tamp.pddl.writer",):
+                raise
+            raise TampError("PDDL export ('--to pddl') is not available in this build",
+                            "convert PDDL to YAML with '--to yaml'") from None
+    domain, problem = load(args.domain, args.problem)
+    out = Path(args.output)
+    if out.exists() and not out.is_dir():
+        raise TampError(f"{out}: not a directory", "give -o a directory to write the files into")
+    stems = [Path(args.domain).stem if args.domain != "-" else "domain",
+             Path(args.problem).stem if args.problem != "-" else "problem"]
+    if stems[0] == stems[1]:
+        stems = [stems[0] + "-domain", stems[1] + "-problem"]
+    for stem in stems:
+        _refuse_inputs(str(out / f"{stem}.{'yaml' if target == 'yaml' else 'pddl'}"), args, "choose another -o DIR")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise TampError(f"{out}: cannot create the directory: {e.strerror}", "choose another -o DIR") from None
+    if target == "yaml":
+        from tamp.pddl.reader import requirements_of
+        from tamp.pddl.yamlout import write_yaml
+
+        _pfile, ptext = read_text(args.problem)
+        reqs = requirements_of(dtext, dfile)
+        reqs += [r for r in (requirements_of(ptext, _pfile) if is_pddl(ptext) else []) if r not in reqs]
+        try:
+            paths = write_yaml(domain, problem, out, [dfile, _pfile], reqs, (stems[0], stems[1]))
+        except OSError as e:
+            raise TampError(f"{out}: cannot write: {e.strerror}", "choose another -o DIR") from None
+    else:
+        paths = write(domain, problem, out)
+    for path in paths:
+        print(path)
+    return 0
+
+
+COMMANDS = {"convert": _cmd_convert, "run": _cmd_run, "check": _cmd_check, "explain": _cmd_explain, "validate": _cmd_validate,
             "graph": _cmd_graph, "replay": _cmd_replay, "plot": _cmd_plot, "bench": _cmd_bench}
 
 

@@ -598,7 +598,7 @@ def unparse(e: Expr) -> str:
     if isinstance(e, BoolConst):
         return "true" if e.value else "false"
     if isinstance(e, Not):
-        return f"not {unparse(e.operand)}"
+        return f"not {_paren(e.operand)}"
     if isinstance(e, And):
         return " and ".join(_paren(o) for o in e.operands)
     if isinstance(e, Or):

@@ -177,12 +177,11 @@ def _walk(e: E.Expr):
 
 
 _UNSUPPORTED_EFFECTS = {
-    "when": ("conditional effects ('when') are not supported",
-             "write one action per case, with the condition in its precondition; "
-             "see docs/language.md, 'What is not supported'"),
-    "forall": ("'forall' in an effect is not supported",
-               "add a parameter for the quantified variable, or write one effect line per object; "
-               "see docs/language.md, 'What is not supported'"),
+    "when": ("a conditional effect is written as a block, not as 'when ...' text",
+             "write '- when: COND' with 'then: [EFFECTS]' below it; see docs/language.md, 'Conditional effects'"),
+    "forall": ("an effect-level 'forall' is written as a block, not as 'forall ...' text",
+               "write '- forall: ?x - TYPE' with 'then: [EFFECTS]' below it (and 'when: COND' if conditional); "
+               "see docs/language.md, 'Conditional effects'"),
 }
 
 
@@ -413,9 +412,7 @@ class _DomainReader(_Reader):
             else E.BoolConst(True)
         effects = []
         for item in self.seq(y.get("effect"), "an effect", allow_scalar=True):
-            eff = self.effect(item, sig, constants, scope)
-            if eff is not None:
-                effects.append(eff)
+            effects.extend(self.effects(item, sig, constants, scope))
         cost: E.Expr = E.Int(1)
         cy = y.get("cost")
         if cy is not None:
@@ -509,6 +506,62 @@ class _DomainReader(_Reader):
                          f"'?{pname.lstrip('?')} <= {_bare(r.high)}'", y.offset_loc(e.pos))
                 return False
         return True
+
+    def effects(self, item: Y, sig, constants, scope) -> list[E.Effect]:
+        """One effect line, or a conditional block ``{forall: DECLS, when: COND, then: [effects]}``."""
+        if not (item.is_map and "then" in item.value and set(item.value) <= {"forall", "when", "then"}):
+            eff = self.effect(item, sig, constants, scope)
+            return [] if eff is None else [eff]
+        inner = dict(scope)
+        variables: tuple[E.VarDecl, ...] = ()
+        fy = item.get("forall")
+        if fy is not None:
+            variables = self.forall_vars(fy, sig, constants, scope)
+            if variables is None:
+                return []
+            inner.update({d.name: d.type for d in variables})
+        condition = None
+        wy = item.get("when")
+        if wy is not None:
+            parsed = self.expression(wy, "formula")
+            if parsed is None:
+                return []
+            condition = self.resolver(wy, sig, constants).formula(parsed, inner)
+        out = []
+        for sub in self.seq(item.get("then"), "'then'", allow_scalar=True):
+            if sub.is_map and "then" in sub.value:
+                self.err("a conditional effect inside 'then' is not supported", "join the conditions with 'and' "
+                         "in one 'when'", sub.loc)
+                continue
+            eff = self.effect(sub, sig, constants, inner)
+            if eff is not None:
+                out.append(dataclasses.replace(eff, condition=condition, variables=variables))
+        return out
+
+    def forall_vars(self, y: Y, sig, constants, scope) -> tuple[E.VarDecl, ...] | None:
+        """'?x - item, ?b - bank' in 'forall:' of an effect."""
+        if not isinstance(y.value, str):
+            self.err("'forall' takes variables such as '?x - item'", f"got {_describe(y)}", y.loc)
+            return None
+        prefix = "forall "
+        try:
+            q = E.parse(prefix + y.value + ": true", "formula")
+        except E.ExprSyntaxError as e:
+            self.err(e.message, "write variables such as '?x - item, ?b - bank'",
+                     y.offset_loc(max(e.offset - len(prefix), 0)))
+            return None
+        if not isinstance(q, E.Quantified):
+            self.err("'forall' takes variables such as '?x - item'", "", y.loc)
+            return None
+        res = self.resolver(y, sig, constants)
+        out = []
+        for d in q.variables:
+            if isinstance(d.type, E.TypeRange):
+                t = res.type_range(d.type, scope)
+            else:
+                t = d.type if res.check_type_name(d.type, d) else None
+            out.append(E.VarDecl(d.name, t, pos=max(d.pos - len(prefix), 0)))
+        return tuple(out) if res.ok else None
 
     def effect(self, item: Y, sig, constants, scope) -> E.Effect | None:
         unsupported = _unsupported_effect(item)

@@ -761,3 +761,13 @@ def read_problem(text: str, file: str, domain: Domain) -> PddlProblem:
 def unit_costs(domain: Domain) -> Domain:
     """Without '(:metric minimize (total-cost))' PDDL asks for the shortest plan: every action costs 1."""
     return replace(domain, actions={n: replace(a, cost=E.Int(1)) for n, a in domain.actions.items()})
+
+
+def requirements_of(text: str, file: str) -> list[str]:
+    """The requirements a PDDL file declares, in its order (for the header of a converted file)."""
+    out: list[str] = []
+    for form in parse(Source(text, file))[:1]:
+        for s in form[2:] if isinstance(form, SList) else ():
+            if isinstance(s, SList) and s and s[0] == ":requirements":
+                out += [str(r) for r in s[1:] if isinstance(r, Sym) and str(r) not in out]
+    return out

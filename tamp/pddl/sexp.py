@@ -14,6 +14,8 @@ import re
 
 from tamp.errors import InputError, Location
 
+SECTIONS = frozenset({":requirements", ":types", ":constants", ":predicates", ":functions", ":action",
+                      ":durative-action", ":derived", ":domain", ":objects", ":init", ":goal", ":metric"})
 _TOKEN = re.compile(r";[^\n]*|[()]|[^\s();]+")
 
 
@@ -76,6 +78,10 @@ def parse(src: Source) -> list:
         else:
             s = Sym(tok.lower())
             s.pos = m.start()
+            if not cur and len(stack) > 2 and s in SECTIONS:  # '(:action' inside another section
+                raise src.error("this '(' is never closed",
+                                f"add ')' before it: the next section '({s}' starts at "
+                                f"{':'.join(map(str, src.loc(stack[-1].pos)[1:]))}", stack[1].pos)
             cur.append(s)
     if stack:
         opened = stack[-1]

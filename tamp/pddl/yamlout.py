@@ -1,0 +1,214 @@
+"""tamp's model -> YAML domain and problem text, for 'tamp convert --to yaml'.
+
+The output is meant to be read and edited: one line per precondition,
+effect and init fact, expressions in tamp's infix syntax, a header saying
+where the files came from. Whatever cannot be written in tamp's syntax (a
+name it would parse differently) is refused by name.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import yaml
+
+from tamp.errors import TampError
+from tamp.lang import expr as E
+from tamp.lang.model import ROOT_TYPE, Domain, Problem
+
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*\Z")
+
+# what each PDDL requirement becomes in tamp's YAML
+REQUIREMENT_NOTES = {
+    ":strips": "plain preconditions and add/delete effects",
+    ":typing": "'types:' and typed parameters",
+    ":negative-preconditions": "'not' in preconditions",
+    ":disjunctive-preconditions": "'or' and 'implies'",
+    ":equality": "'=' between objects",
+    ":existential-preconditions": "'exists ?x - t: ...'",
+    ":universal-preconditions": "'forall ?x - t: ...'",
+    ":quantified-preconditions": "'exists' and 'forall'",
+    ":conditional-effects": "'when:' / 'then:' blocks in 'effect:'",
+    ":adl": "'not', 'or', 'implies', '=', 'exists', 'forall' and 'when:' blocks",
+    ":action-costs": "'cost:' of each action",
+    ":numeric-fluents": "'functions:' and +=, -=, := effects",
+    ":fluents": "'functions:' and +=, -=, := effects",
+    ":constants": "'constants:'",
+}
+
+
+class NotExpressible(TampError):
+    """A PDDL name or construct that tamp's YAML syntax cannot write."""
+
+
+def _check_name(n: str, what: str) -> str:
+    if not _NAME.match(n) or n in E.KEYWORDS:
+        raise NotExpressible(f"the {what} '{n}' cannot be written in tamp's YAML syntax",
+                             "names are letters, digits, '_' and inner single '-', and not a keyword "
+                             "(and, or, not, implies, exists, forall, true, false, forbid, always): rename it")
+    return n
+
+
+def _scalar(s: str) -> str:
+    """``s`` as a YAML scalar: plain when YAML reads it back unchanged, else double-quoted."""
+    try:
+        if yaml.safe_load(f"k: {s}") == {"k": s}:
+            return s
+    except yaml.YAMLError:
+        pass
+    return json.dumps(s)
+
+
+def _text(e: E.Expr) -> str:
+    s = E.unparse(e)
+    return s[1:-1] if isinstance(e, E.Arith) else s
+
+
+def _conjuncts(e: E.Expr) -> list[E.Expr]:
+    if isinstance(e, E.And):
+        return list(e.operands)
+    if isinstance(e, E.BoolConst) and e.value:
+        return []
+    return [e]
+
+
+def _names(e: E.Expr):
+    stack = [e]
+    while stack:
+        x = stack.pop()
+        if isinstance(x, (E.Atom, E.FTerm)):
+            yield (x.pred if isinstance(x, E.Atom) else x.func), "predicate or function"
+        elif isinstance(x, E.Obj):
+            yield x.name, "object"
+        elif isinstance(x, E.Var):
+            yield x.name, "variable"
+        elif isinstance(x, E.Quantified):
+            for d in x.variables:
+                yield d.name, "variable"
+        stack.extend(E.children(x))
+
+
+def _expr(e: E.Expr) -> str:
+    for n, what in _names(e):
+        _check_name(n, what)
+    return _scalar(_text(e))
+
+
+def _type(t) -> str:
+    return t if isinstance(t, str) else _text(t)
+
+
+def _header(sources: list[str], requirements: list[str], what: str) -> list[str]:
+    lines = [f"# {what} converted from PDDL by 'tamp convert' from {', '.join(sources)}.",
+             "# PDDL is case-insensitive: every name is lower case here."]
+    if requirements:
+        lines.append("# PDDL requirements and where they are in this file:")
+        lines += [f"#   {r}: {REQUIREMENT_NOTES.get(r, 'not used here')}" for r in requirements]
+    return lines
+
+
+def domain_yaml(d: Domain, sources: list[str], requirements: list[str]) -> str:
+    out = _header(sources, requirements, f"The domain '{d.name}'")
+    out.append(f"domain: {_check_name(d.name, 'domain name')}")
+    types = {t: p for t, p in d.types.items() if t != ROOT_TYPE}
+    if types:
+        out.append("types:")
+        out += [f"  {_check_name(t, 'type')}: {p}" for t, p in types.items()]
+    if d.constants:
+        out.append("constants:")
+        out += _by_type(d.constants)
+    for key, sigs in (("predicates", d.predicates), ("functions", d.functions)):
+        if sigs:
+            out.append(f"{key}:")
+            out += [f"  {_check_name(n, key[:-1])}: [{', '.join(s.arg_types)}]" for n, s in sigs.items()]
+    if d.actions:
+        out.append("actions:")
+    for a in d.actions.values():
+        out.append(f"  {_check_name(a.name, 'action')}:")
+        if a.parameters:
+            params = ", ".join(f"{_check_name(p.name, 'parameter')}: {_type(p.type)}" for p in a.parameters)
+            out.append(f"    parameters: {{{params}}}")
+        pre = _conjuncts(a.precondition)
+        if pre:
+            out.append("    precondition:")
+            out += [f"      - {_expr(c)}" for c in pre]
+        out += _effects(a.effects)
+        if a.cost != E.Int(1):
+            out.append(f"    cost: {_expr(a.cost)}")
+    return "\n".join(out) + "\n"
+
+
+def _effects(effects: tuple[E.Effect, ...]) -> list[str]:
+    if not effects:
+        return ["    effect: []"]
+    out = ["    effect:"]
+    i = 0
+    while i < len(effects):
+        eff = effects[i]
+        if eff.condition is None and not eff.variables:
+            out.append(f"      - {_expr(eff)}")
+            i += 1
+            continue
+        j = i  # one block for the run of effects under the same condition and variables
+        while j < len(effects) and effects[j].condition == eff.condition and effects[j].variables == eff.variables:
+            j += 1
+        first = "-"
+        if eff.variables:
+            decls = ", ".join(f"?{_check_name(v.name, 'variable')} - {_type(v.type)}" for v in eff.variables)
+            out.append(f"      {first} forall: {_scalar(decls)}")
+            first = " "
+        if eff.condition is not None:
+            out.append(f"      {first} when: {_expr(eff.condition)}")
+            first = " "
+        out.append(f"      {first} then:")
+        from dataclasses import replace
+
+        out += [f"          - {_expr(replace(x, condition=None, variables=()))}" for x in effects[i:j]]
+        i = j
+    return out
+
+
+def _by_type(objects: dict[str, str]) -> list[str]:
+    groups: dict[str, list[str]] = {}
+    for o, t in objects.items():
+        groups.setdefault(t, []).append(_check_name(o, "object"))
+    return [f"  {t}: [{', '.join(names)}]" for t, names in groups.items()]
+
+
+def _atom(key: tuple) -> str:
+    for a in key:
+        if isinstance(a, str):
+            _check_name(a, "name")
+    return f"{key[0]}({', '.join(map(str, key[1:]))})" if len(key) > 1 else str(key[0])
+
+
+def problem_yaml(d: Domain, p: Problem, sources: list[str], requirements: list[str]) -> str:
+    out = _header(sources, requirements, f"The problem '{p.name}'")
+    out.append(f"problem: {_check_name(p.name, 'problem name')}")
+    out.append(f"domain: {d.name}")
+    own = {o: t for o, t in p.objects.items() if o not in d.constants}
+    if own:
+        out.append("objects:")
+        out += _by_type(own)
+    out.append("init:")
+    out += [f"  - {_atom(f)}" for f in sorted(p.init_facts, key=lambda f: tuple(map(str, f)))]
+    out += [f"  - {_atom(k)}{'()' if len(k) == 1 else ''} = {v}" for k, v in sorted(p.init_values.items(),
+                                                                                 key=lambda kv: tuple(map(str, kv[0])))]
+    if not p.init_facts and not p.init_values:
+        out[-1] = "init: []"
+    goal = _conjuncts(p.goal)
+    out.append("goal:" if goal else "goal: true")
+    out += [f"  - {_expr(g)}" for g in goal]
+    return "\n".join(out) + "\n"
+
+
+def write_yaml(d: Domain, p: Problem, out_dir: Path, sources: list[str], requirements: list[str],
+               stems: tuple[str, str]) -> list[Path]:
+    """Write DIR/STEM.yaml for the domain and the problem; every name is checked before a file is written."""
+    texts = [domain_yaml(d, sources, requirements), problem_yaml(d, p, sources, requirements)]
+    paths = [out_dir / f"{stems[0]}.yaml", out_dir / f"{stems[1]}.yaml"]
+    for path, text in zip(paths, texts):
+        path.write_text(text, encoding="utf-8")
+    return paths
