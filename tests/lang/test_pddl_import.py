@@ -235,7 +235,7 @@ def test_refusals_and_errors_are_located(tmp_path, domain, problem, expected):
 
 def test_an_unclosed_paren_is_reported_where_it_opens(tmp_path):
     errors = _errors(tmp_path, "(define (domain d)\n  (:predicates (p ?x)\n  (:action a :effect (p ?x)))")
-    assert errors == [f"{tmp_path}/d.pddl:2:3: this '(' is never closed (add ')' (the next section '(:action' starts at 3:3)"]
+    assert errors == [f"{tmp_path}/d.pddl:2:3: this '(' is never closed (add ')' before it: the next section '(:action' starts at 3:3)"]
 
 
 def test_cli_refusal_is_one_line_and_exit_2(tmp_path, capsys):
