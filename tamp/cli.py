@@ -820,7 +820,6 @@ def _cmd_convert(args) -> int:
                 raise
             raise TampError("PDDL export ('--to pddl') is not available in this build",
                             "convert PDDL to YAML with '--to yaml'") from None
-    domain, problem = load(args.domain, args.problem)
     out = Path(args.output)
     if out.exists() and not out.is_dir():
         raise TampError(f"{out}: not a directory", "give -o a directory to write the files into")
@@ -830,6 +829,7 @@ def _cmd_convert(args) -> int:
         stems = [stems[0] + "-domain", stems[1] + "-problem"]
     for stem in stems:
         _refuse_inputs(str(out / f"{stem}.{'yaml' if target == 'yaml' else 'pddl'}"), args, "choose another -o DIR")
+    domain, problem = load(args.domain, args.problem)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:

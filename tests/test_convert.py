@@ -1,0 +1,78 @@
+"""'tamp convert': PDDL -> YAML that loads and gives the same state graph (states, edges, costs)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from tamp.cli import main
+from tamp.lang.load import load
+from tamp.task.graph import build_graph
+from tamp.task.ground import ground
+
+PDDL = Path(__file__).resolve().parent / "pddl"
+PAIRS = [("gripper-domain", "gripper-4"), ("blocksworld-domain", "blocksworld-5"),
+         ("logistics-domain", "logistics-2"), ("hanoi-domain", "hanoi-4"), ("roads-domain", "roads-1"),
+         ("briefcase-domain", "briefcase-1"), ("fuel-domain", "fuel-1")]
+
+
+def graph_of(domain: Path, problem: Path) -> tuple[frozenset, frozenset]:
+    """The reachable safe states and the labelled, costed edges, by their readable text (order-free)."""
+    d, p = load(domain, problem)
+    sg = build_graph(ground(d, p))
+    states = frozenset(sg.describe(n) for n in range(sg.num_states))
+    edges = frozenset((sg.describe(u), sg.action(k).label, sg.describe(v), cost) for u, v, k, cost in sg.state_edges())
+    return states, edges
+
+
+@pytest.mark.parametrize("domain,problem", PAIRS)
+def test_converted_yaml_has_the_same_state_graph(domain, problem, tmp_path, capsys):
+    dp, pp = PDDL / f"{domain}.pddl", PDDL / f"{problem}.pddl"
+    assert main(["convert", str(dp), str(pp), "-o", str(tmp_path / "out")]) == 0
+    written = capsys.readouterr().out.split()
+    assert written == [str(tmp_path / "out" / f"{domain}.yaml"), str(tmp_path / "out" / f"{problem}.yaml")]
+    for path in written:
+        text = Path(path).read_text()
+        assert text.startswith("# ") and str(dp) in text.splitlines()[0]  # says where it came from
+        assert isinstance(yaml.safe_load(text), dict)
+    states, edges = graph_of(dp, pp)
+    assert len(states) > 1 and edges
+    assert graph_of(Path(written[0]), Path(written[1])) == (states, edges)
+
+
+def test_the_header_maps_the_requirements(tmp_path, capsys):
+    assert main(["convert", str(PDDL / "roads-domain.pddl"), str(PDDL / "roads-1.pddl"), "-o", str(tmp_path)]) == 0
+    text = (tmp_path / "roads-domain.yaml").read_text()
+    assert "#   :action-costs: 'cost:' of each action" in text
+    assert "cost: length(?from, ?to)" in text
+
+
+def test_convert_refuses_to_overwrite_an_input(tmp_path, capsys):
+    dp = tmp_path / "g.pddl"
+    dp.write_text((PDDL / "gripper-domain.pddl").read_text())
+    pp = tmp_path / "p.yaml"  # a YAML problem for a PDDL domain: its converted copy would be DIR/p.yaml
+    pp.write_text("keep me")
+    assert main(["convert", str(dp), str(pp), "-o", str(tmp_path)]) == 2
+    assert "p.yaml: refusing to overwrite an input file" in capsys.readouterr().err
+    assert pp.read_text() == "keep me"
+
+
+def test_convert_to_pddl_without_the_writer_is_a_clear_error(tmp_path, capsys):
+    try:
+        import tamp.pddl.writer  # noqa: F401
+    except ModuleNotFoundError:
+        code = main(["convert", str(PDDL / "hanoi-domain.pddl"), str(PDDL / "hanoi-4.pddl"), "--to", "pddl",
+                     "-o", str(tmp_path)])
+        assert code == 2
+        assert "not available in this build" in capsys.readouterr().err
+    else:
+        pytest.skip("this build has the PDDL writer: tests/test_pddl_export.py tests 'convert --to pddl'")
+
+
+def test_yaml_to_yaml_is_refused(tmp_path, capsys):
+    root = Path(__file__).resolve().parent.parent
+    code = main(["convert", str(root / "domains" / "hanoi.yaml"), str(root / "problems" / "hanoi-3.yaml"),
+                 "--to", "yaml", "-o", str(tmp_path)])
+    assert code == 2 and "already YAML" in capsys.readouterr().err
