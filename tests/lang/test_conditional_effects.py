@@ -1,0 +1,96 @@
+"""Conditional and quantified effects in YAML: PDDL's semantics (conditions read before the action),
+the grounding that compiles them into action variants, the validator, and the errors."""
+
+from __future__ import annotations
+
+import pytest
+
+from tamp.errors import ErrorList
+from tamp.task.ground import ground
+from tamp.task.solve import solve_task
+from tamp.task.validate import validate
+from tests.conftest import load_text
+
+# Two switches wired to one lamp: 'flip(?s)' toggles the lamp only while the other switch is up.
+LAMP = """domain: lamp
+types: [switch]
+predicates:
+  up: [switch]
+  lit: []
+  wired: [switch, switch]
+actions:
+  flip:
+    parameters: {s: switch}
+    effect:
+      - forall: ?o - switch
+        when: wired(?s, ?o) and up(?o)
+        then: [lit]
+      - when: up(?s)
+        then:
+          - not up(?s)
+      - when: not up(?s)
+        then:
+          - up(?s)
+"""
+PROBLEM = """problem: light
+domain: lamp
+objects:
+  switch: [a, b]
+init:
+  - wired(a, b)
+  - wired(b, a)
+goal: lit and not up(a) and not up(b)
+"""
+
+
+def test_optimum_depends_on_the_condition():
+    d, p = load_text(LAMP, PROBLEM)
+    sol = solve_task(d, p)
+    # flip a (a up), flip b (lit: a is up), flip a, flip b (both down again): 4
+    assert sol.status == "solved" and sol.cost == 4
+    assert validate(d, p, sol.plan, sol.cost).ok
+    # without 'and up(?o)' any flip lights the lamp: flip a, flip a: 2
+    d2, p2 = load_text(LAMP.replace("when: wired(?s, ?o) and up(?o)", "when: wired(?s, ?o)"), PROBLEM)
+    assert solve_task(d2, p2).cost == 2
+
+
+def test_conditions_are_read_in_the_pre_state():
+    """'when: up(?s)' deletes and 'when: not up(?s)' adds: both read the state before, so one flip toggles."""
+    d, p = load_text(LAMP, PROBLEM.replace("goal: lit and not up(a) and not up(b)", "goal: up(a)"))
+    sol = solve_task(d, p)
+    assert sol.cost == 1 and sol.steps[0].args == ("a",)
+
+
+def test_validator_rejects_a_tampered_plan():
+    d, p = load_text(LAMP, PROBLEM)
+    sol = solve_task(d, p)
+    assert [s.action for s in sol.steps] == ["flip"] * 4
+    first, second = sol.plan[0], sol.plan[1]
+    assert first != second
+    tampered = [first, first, second, second]  # each switch up and down again: the other is never up, no light
+    v = validate(d, p, tampered)
+    assert not v.ok and "goal" in v.errors[0]
+
+
+def test_grounding_makes_one_variant_per_condition_combination():
+    d, p = load_text(LAMP, PROBLEM)
+    task = ground(d, p)
+    flips = [a for a in task.actions if a.args == ("a",)]
+    # conditions for flip(a): wired(a,b) and up(b) (wired is static: up(b)), up(a): 2 x 2 combinations
+    assert len(flips) == 4 and len({a.label for a in flips}) == 1
+
+
+@pytest.mark.parametrize("effect,expected", [
+    ("      - when: up(?s)\n        then:\n          - when: lit\n            then: [lit]\n",
+     "a conditional effect inside 'then' is not supported"),
+    ("      - forall: ?o - lamp\n        then: [lit]\n", "unknown type 'lamp'"),
+    ("      - when: up(?z)\n        then: [lit]\n", "unbound variable '?z'"),
+    ("      - when: up(?s)\n        then: [dark]\n", "unknown predicate 'dark' in effect"),
+    ("      - 'when up(?s): lit'\n", "a conditional effect is written as a block"),
+])
+def test_block_errors_are_located(effect, expected):
+    text = LAMP.split("    effect:\n")[0] + "    effect:\n" + effect
+    with pytest.raises(ErrorList) as info:
+        load_text(text)
+    assert any(expected in e.render() and e.render().startswith("domain.yaml:") for e in info.value.errors), \
+        info.value
