@@ -33,12 +33,9 @@ class ProblemFiles:
 
     @classmethod
     def read(cls, domain: str | Path, problem: str | Path) -> "ProblemFiles":
-        from tamp.lang.yamlio import read_yaml  # the loader's own errors for a missing or unreadable file
+        from tamp.lang.yamlio import read_text  # the loader's own errors for a missing or unreadable file
 
-        texts = []
-        for path in (domain, problem):
-            read_yaml(path)
-            texts.append(Path(path).read_text(encoding="utf-8"))
+        texts = [read_text(path)[1] for path in (domain, problem)]  # YAML or PDDL
         return cls(str(domain), texts[0], str(problem), texts[1])
 
 

@@ -16,9 +16,8 @@ from typing import Any
 import numpy as np
 
 from tamp.errors import TampError
-from tamp.lang.load import read_domain, read_problem
+from tamp.lang.load import load_texts
 from tamp.lang.model import Domain, Problem
-from tamp.lang.yamlio import parse_yaml
 from tamp.motion import ArmSpec, Budget, JointSpace, MotionQuery, MotionResult, World, make_planner, space_info
 from tamp.motion.world import WorldState
 from tamp.outcome import Status
@@ -71,10 +70,7 @@ class Prepared:
 
 def load_files(files: ProblemFiles) -> tuple[Domain, Problem, Scene | None]:
     """Domain, problem and scene from the files' texts; every error of the files at once (``TampError``)."""
-    y, errors = parse_yaml(files.domain_text, files.domain_file)
-    domain = read_domain(y, files.domain_file, errors)
-    y, errors = parse_yaml(files.problem_text, files.problem_file)
-    problem = read_problem(y, files.problem_file, domain, errors)
+    domain, problem = load_texts(files.domain_text, files.domain_file, files.problem_text, files.problem_file)
     return domain, problem, load_with_scene(domain, problem)
 
 

@@ -29,7 +29,7 @@ from tamp.lang.model import (
     Signature,
     SkillCall,
 )
-from tamp.lang.yamlio import Limits, Y, parse_yaml, paused_gc, read_text, read_yaml
+from tamp.lang.yamlio import Y, parse_yaml, paused_gc, read_text
 from tamp.pddl.sexp import is_pddl
 
 DOMAIN_KEYS = {"domain", "description", "types", "constants", "predicates", "functions", "numbers",
@@ -857,19 +857,20 @@ def read_problem(y: Y, file: str, domain: Domain, yaml_errors: list[InputError] 
 
 def load_domain(path: str | Path) -> Domain:
     """Read and check a domain file: YAML, or PDDL (recognised by its content, '(define ...')."""
-    return _load_domain(path)[0]
-
-
-def _load_domain(path: str | Path) -> tuple[Domain, bool]:
     file, text = read_text(path)
+    return domain_from_text(text, file)[0]
+
+
+def domain_from_text(text: str, file: str) -> tuple[Domain, bool]:
+    """The domain in ``text`` (YAML or PDDL), and whether it was PDDL."""
     pddl = is_pddl(text)
     if pddl:
         from tamp.pddl.reader import read_domain as read_pddl_domain
 
         d = read_pddl_domain(text, file)
     else:
-        y, errors = parse_yaml(text, file, Limits.from_env())
-        d = read_domain(y, _name(path), errors)
+        y, errors = parse_yaml(text, file)
+        d = read_domain(y, file, errors)
     _log.debug("domain '%s': %s", d.name, _counts(type=len(d.types) - 1, constant=len(d.constants),
                predicate=len(d.predicates), function=len(d.functions), number=len(d.numbers),
                action=len(d.actions), constraint=len(d.constraints)))
@@ -878,12 +879,12 @@ def _load_domain(path: str | Path) -> tuple[Domain, bool]:
 
 def load_problem(path: str | Path, domain: Domain) -> Problem:
     """Read and check a problem file (YAML or PDDL) against its domain (YAML or PDDL)."""
-    return _load_problem(path, domain)[0]
-
-
-def _load_problem(path: str | Path, domain: Domain) -> tuple[Problem, bool]:
-    """The problem, and whether it is PDDL without '(:metric minimize (total-cost))'."""
     file, text = read_text(path)
+    return problem_from_text(text, file, domain)[0]
+
+
+def problem_from_text(text: str, file: str, domain: Domain) -> tuple[Problem, bool]:
+    """The problem in ``text``, and whether it is PDDL without '(:metric minimize (total-cost))'."""
     unit = False
     if is_pddl(text):
         from tamp.pddl.reader import read_problem as read_pddl_problem
@@ -892,8 +893,8 @@ def _load_problem(path: str | Path, domain: Domain) -> tuple[Problem, bool]:
             pp = read_pddl_problem(text, file, domain)
         p, unit = pp.problem, not pp.minimize_cost
     else:
-        y, errors = parse_yaml(text, file, Limits.from_env())
-        p = read_problem(y, _name(path), domain, errors)
+        y, errors = parse_yaml(text, file)
+        p = read_problem(y, file, domain, errors)
     _log.debug("problem '%s': %s, %s", p.name, _counts(object=len(p.objects), number=len(p.numbers),
                **{"init fact": len(p.init_facts), "init value": len(p.init_values)}),
                "a scene" if p.scene is not None else "no scene")
@@ -905,14 +906,17 @@ def _counts(**counts: int) -> str:
     return ", ".join(f"{n:,} {noun}{'' if n == 1 else 's'}" for noun, n in counts.items())
 
 
-def _name(path: str | Path) -> str:
-    return "<stdin>" if str(path) == "-" else str(path)
-
-
 def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Problem]:
-    """Domain and problem, each YAML or PDDL; a PDDL problem without a cost metric asks for the fewest steps."""
-    domain, pddl = _load_domain(domain_path)
-    problem, unit = _load_problem(problem_path, domain)
+    """Domain and problem, each YAML or PDDL."""
+    dfile, dtext = read_text(domain_path)
+    pfile, ptext = read_text(problem_path)
+    return load_texts(dtext, dfile, ptext, pfile)
+
+
+def load_texts(domain_text: str, domain_file: str, problem_text: str, problem_file: str) -> tuple[Domain, Problem]:
+    """Domain and problem from their texts; a PDDL problem without a cost metric asks for the fewest steps."""
+    domain, pddl = domain_from_text(domain_text, domain_file)
+    problem, unit = problem_from_text(problem_text, problem_file, domain)
     if pddl and unit and any(a.cost != E.Int(1) for a in domain.actions.values()):
         from tamp.pddl.reader import unit_costs
 

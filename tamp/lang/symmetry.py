@@ -50,7 +50,7 @@ def swapped(e, a: str, b: str):
     """``e`` with the variables ``?a`` and ``?b`` exchanged (bound ones of the same name left alone)."""
     if isinstance(e, E.Var):
         return E.Var(b) if e.name == a else E.Var(a) if e.name == b else e
-    if isinstance(e, E.Quantified) and {a, b} & {d.name for d in e.variables}:
+    if isinstance(e, (E.Quantified, E.Effect)) and {a, b} & {d.name for d in getattr(e, "variables", ())}:
         return _Opaque()  # a quantifier rebinds one of them: do not claim symmetry
     if isinstance(e, E.Expr):
         return dataclasses.replace(e, **{f.name: swapped(getattr(e, f.name), a, b)

@@ -1,0 +1,71 @@
+"""Reading a large PDDL problem: medians of N loads, beside the same problem in YAML.
+
+A logistics-like problem with ``--facts`` init facts (packages at places,
+places in cities) is written as PDDL and as the YAML 'tamp convert' makes of
+it; both are loaded in the same rounds (interleaved, the machine is shared
+and noisy), so the ratio PDDL/YAML says more than either figure.
+
+    python benchmarks/pddl_import.py [--facts 10000] [--repeat 7] [--json FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from tamp.lang.load import load  # noqa: E402
+from tamp.pddl.yamlout import write_yaml  # noqa: E402
+
+DOMAIN = ROOT / "tests" / "pddl" / "logistics-domain.pddl"
+
+
+def problem_text(facts: int) -> str:
+    """About ``facts`` init facts: packages at places (90%) and places in cities (10%)."""
+    places = max(2, facts // 10)
+    packages = facts - places
+    cities = max(1, places // 10)
+    objs = (" ".join(f"pos{i}" for i in range(places)) + " - location\n    "
+            + " ".join(f"c{i}" for i in range(cities)) + " - city\n    "
+            + " ".join(f"p{i}" for i in range(packages)) + " - package tru0 - truck")
+    init = [f"(in-city pos{i} c{i % cities})" for i in range(places)]
+    init += [f"(at p{i} pos{i % places})" for i in range(packages)]
+    return (f"(define (problem big) (:domain logistics)\n  (:objects {objs})\n  (:init (at tru0 pos0)\n    "
+            + "\n    ".join(init) + f")\n  (:goal (at p0 pos{1 % places})))\n")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--facts", type=int, default=10_000)
+    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--json", metavar="FILE")
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        pp = tmp / "big.pddl"
+        pp.write_text(problem_text(args.facts))
+        d, p = load(DOMAIN, pp)
+        dy, py = write_yaml(d, p, tmp, [str(DOMAIN), str(pp)], [], ("domain", "problem"))
+        times: dict[str, list[float]] = {"pddl": [], "yaml": []}
+        for _ in range(args.repeat):
+            for key, paths in (("pddl", (DOMAIN, pp)), ("yaml", (dy, py))):
+                t = time.perf_counter()
+                load(*paths)
+                times[key].append(time.perf_counter() - t)
+    med = {k: statistics.median(v) for k, v in times.items()}
+    out = {"facts": len(p.init_facts), "repeat": args.repeat, "median_s": med,
+           "ratio_pddl_over_yaml": med["pddl"] / med["yaml"], "runs_s": times}
+    print(json.dumps(out, indent=1))
+    if args.json:
+        Path(args.json).write_text(json.dumps(out, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
