@@ -700,15 +700,16 @@ class _ProblemReader(_Reader):
             self.err(f"wrong arity: {what} '{x[0]}' takes {len(types)} argument(s), got {len(args)}", "", x)
             return False
         for a, want in zip(args, types):
+            if not isinstance(a, Sym):
+                self.err(f"expected an object in ':init', got a list", "", a)
+                return False
             ok = fits.get((a, want))
             if ok is None:
-                t = objects.get(a) if isinstance(a, Sym) else None
+                t = objects.get(a)
                 ok = t is not None and self.d.is_subtype(t, want)
-                fits[(a, want)] = ok  # a list is never a key: the 'isinstance' above keeps it False
+                fits[(a, want)] = ok
                 if not ok:
-                    if not isinstance(a, Sym):
-                        self.err(f"expected an object in ':init', got a list", "", a)
-                    elif t is None:
+                    if t is None:
                         self.err(f"unknown object '{a}'", suggest(a, objects), a)
                     else:
                         self.err(f"type mismatch: '{a}' is a {t}, '{x[0]}' wants a {want}", "", a)

@@ -14,6 +14,7 @@ import re
 
 from tamp.errors import InputError, Location
 
+MAX_DEPTH = 100  # the reader and later stages recurse on formulas: keep far below Python's limit
 SECTIONS = frozenset({":requirements", ":types", ":constants", ":predicates", ":functions", ":action",
                       ":durative-action", ":derived", ":domain", ":objects", ":init", ":goal", ":metric"})
 _TOKEN = re.compile(r";[^\n]*|[()]|[^\s();]+")
@@ -70,6 +71,8 @@ def parse(src: Source) -> list:
             cur.append(lst)
             stack.append(lst)
             cur = lst
+            if len(stack) > MAX_DEPTH:
+                raise src.error(f"lists nested more than {MAX_DEPTH} deep", "simplify the formula", m.start())
         elif c == ")":
             if not stack:
                 raise src.error("')' without a matching '('", "remove it, or add the '(' it closes", m.start())
