@@ -357,6 +357,9 @@ class _Grounder:
         PDDL, and the variants share the action's name and arguments.
         """
         instances = self.effect_instances(action, env)
+        touched = {(eff.kind, self.facts.get((eff.target.pred, *self.ground_args(eff.target, e2))))
+                   for eff, e2, _ in instances if eff.kind in ("add", "del")}
+        instances = [(eff, e2, self.needless(eff, e2, c, touched)) for eff, e2, c in instances]
         conds: list = []
         for _, _, c in instances:
             if c is not True and c not in conds:
@@ -375,6 +378,22 @@ class _Grounder:
             if ga is not None:
                 out.append(ga)
         return out
+
+    def needless(self, eff: E.Effect, env: dict, cond: V.GExpr, touched: set) -> V.GExpr:
+        """True for a condition that cannot change what the effect does: 'when p: not p', 'when not p: p',
+        unless the action also has the opposite effect on p (then the add would win where it did not).
+
+        ADL domains write "forget whatever was true" that way (a forall over every object); taking such
+        conditions as true keeps them from multiplying the action's variants.
+        """
+        if cond is True or eff.kind not in ("add", "del"):
+            return cond
+        idx = self.facts.get((eff.target.pred, *self.ground_args(eff.target, env)))
+        if idx is None or ("add" if eff.kind == "del" else "del", idx) in touched:
+            return cond
+        if cond == (V.Fact(idx) if eff.kind == "del" else V.GNot(V.Fact(idx))):
+            return True
+        return cond
 
     def ground_action(self, action: Action, env: dict, index: int,
                       decided: dict[int, bool] | None = None, chosen: list | None = None,

@@ -94,3 +94,39 @@ def test_block_errors_are_located(effect, expected):
         load_text(text)
     assert any(expected in e.render() and e.render().startswith("domain.yaml:") for e in info.value.errors), \
         info.value
+
+
+FORGET = """domain: forget
+types: [thing]
+predicates:
+  mark: [thing]
+  done: []
+actions:
+  mark:
+    parameters: {x: thing}
+    precondition: not done
+    effect: mark(?x)
+  reset:
+    precondition: not done
+    effect:
+      - done
+      - forall: ?o - thing
+        when: mark(?o)
+        then:
+          - not mark(?o)
+"""
+
+
+def test_the_forget_idiom_needs_no_variants():
+    """'when mark(?o): not mark(?o)' over 20 things is 20 conditions, but each is needless: one variant."""
+    things = [f"t{i}" for i in range(20)]
+    problem = (f"problem p\ndomain: forget\nobjects:\n  thing: [{', '.join(things)}]\ninit:\n  - mark(t3)\n  - mark(t7)\n"
+               "goal: done and not mark(t3) and mark(t5)")
+    d, p = load_text(FORGET, problem.replace("problem p", "problem: p"))
+    task = ground(d, p)
+    assert len([a for a in task.actions if a.name == "reset"]) == 1
+    sol = solve_task(d, p)
+    assert sol.status == "unsolvable"  # reset forgets t5's mark too, and nothing marks after it
+    d, p = load_text(FORGET, problem.replace("problem p", "problem: p").replace(" and mark(t5)", ""))
+    sol = solve_task(d, p)
+    assert sol.cost == 1 and validate(d, p, sol.plan, sol.cost).ok
