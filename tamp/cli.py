@@ -116,8 +116,8 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
     val = sub.add_parser("validate", help="check a domain (and a problem) without solving", parents=[common],
                          description="Load and check DOMAIN and, if given, PROBLEM (and ground it); report every "
                                      "error found.", epilog="exit codes: 0 valid, 2 errors (one line each on stderr).")
-    val.add_argument("domain", metavar="DOMAIN", help="domain file (YAML)")
-    val.add_argument("problem", metavar="PROBLEM", nargs="?", help="problem file (YAML)")
+    val.add_argument("domain", metavar="DOMAIN", help="domain file (YAML or PDDL)")
+    val.add_argument("problem", metavar="PROBLEM", nargs="?", help="problem file (YAML or PDDL)")
     _max_bindings(val)
 
     ex = sub.add_parser("explain", help="say why a problem has no plan, and what would give it one", parents=[common],
