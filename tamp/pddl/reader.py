@@ -9,7 +9,6 @@ model cannot hold is refused where it is written, naming the requirement.
 
 from __future__ import annotations
 
-import logging
 from dataclasses import dataclass, replace
 from fractions import Fraction
 
@@ -19,7 +18,6 @@ from tamp.lang.check import Resolver, located_reporter, located_warner, suggest
 from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Parameter, Problem, Signature
 from tamp.pddl.sexp import Source, SList, Sym, parse
 
-_log = logging.getLogger("tamp.pddl")
 
 SUPPORTED = (":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions", ":equality",
              ":existential-preconditions", ":universal-preconditions", ":quantified-preconditions",
@@ -394,9 +392,12 @@ class _DomainReader(_Reader):
                 self.err("expected a function such as '(fuel ?t - truck) - number'", "", f)
                 i += 1
                 continue
-            ftype: Sym | None = None
-            if i + 2 < len(items) + 1 and i + 1 < len(items) and items[i + 1] == "-":
-                ftype = items[i + 2] if i + 2 < len(items) else None
+            ftype = None
+            if i + 1 < len(items) and items[i + 1] == "-":
+                if i + 2 >= len(items):
+                    self.err("'-' must be followed by a type", "write '- number'", items[i + 1])
+                    break
+                ftype = items[i + 2]
                 i += 3
             else:
                 i += 1
@@ -701,7 +702,7 @@ class _ProblemReader(_Reader):
             return False
         for a, want in zip(args, types):
             if not isinstance(a, Sym):
-                self.err(f"expected an object in ':init', got a list", "", a)
+                self.err("expected an object in ':init', got a list", "", a)
                 return False
             ok = fits.get((a, want))
             if ok is None:

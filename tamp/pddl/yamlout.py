@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import re
+from dataclasses import replace
 from pathlib import Path
 
 import yaml
@@ -163,8 +164,6 @@ def _effects(effects: tuple[E.Effect, ...]) -> list[str]:
             out.append(f"      {first} when: {_expr(eff.condition)}")
             first = " "
         out.append(f"      {first} then:")
-        from dataclasses import replace
-
         out += [f"          - {_expr(replace(x, condition=None, variables=()))}" for x in effects[i:j]]
         i = j
     return out
