@@ -250,3 +250,23 @@ def test_cli_refusal_is_one_line_and_exit_2(tmp_path, capsys):
 def test_other_commands_read_pddl(command, capsys):
     assert main([command[0], str(PDDL / "hanoi-domain.pddl"), str(PDDL / "hanoi-4.pddl"), *command[1:]]) == 0
     assert capsys.readouterr().out
+
+
+def test_numeric_conditional_effects_and_state_dependent_costs(tmp_path):
+    """A coin box: 'insert' counts coins, and only while the box is open; 'open' costs what is inside."""
+    domain = """(define (domain box) (:requirements :numeric-fluents :conditional-effects :action-costs)
+      (:predicates (open))
+      (:functions (coins) (total-cost) - number)
+      (:action insert :parameters () :precondition (< (coins) 3)
+        :effect (and (when (open) (increase (coins) 1)) (increase (total-cost) 1)))
+      (:action toggle :parameters () :precondition ()
+        :effect (and (when (open) (not (open))) (when (not (open)) (open))
+                     (increase (total-cost) (+ (coins) 1)))))"""
+    problem = """(define (problem b) (:domain box) (:init (= (coins) 0) (= (total-cost) 0))
+      (:goal (and (>= (coins) 2) (not (open)))) (:metric minimize (total-cost)))"""
+    d, p, sol = _solve(*_write(tmp_path, domain, problem))
+    # toggle (open, cost 1), insert, insert (2), toggle (closed, costs coins + 1 = 3): 6
+    assert sol.status == "solved" and sol.cost == 6
+    assert [s.action for s in sol.steps] == ["toggle", "insert", "insert", "toggle"]
+    assert validate(d, p, sol.plan, sol.cost).ok
+    assert not validate(d, p, [sol.plan[1], sol.plan[0], sol.plan[2], sol.plan[3]]).ok  # a coin into a closed box
