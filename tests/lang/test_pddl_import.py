@@ -60,11 +60,25 @@ def test_fast_downward_finds_the_same_optimum(domain, problem, optimum, tmp_path
     fd = _fast_downward()
     if fd is None:
         pytest.skip("up-fast-downward is not installed (the [bench] extra)")
-    out = subprocess.run([sys.executable, str(fd), str(PDDL / f"{domain}.pddl"), str(PDDL / f"{problem}.pddl"),
-                          "--search", "astar(blind())"], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert _fd_cost(fd, PDDL / f"{domain}.pddl", PDDL / f"{problem}.pddl", tmp_path) == optimum
+
+
+def _fd_cost(fd: Path, domain: Path, problem: Path, cwd: Path) -> int:
+    out = subprocess.run([sys.executable, str(fd), str(domain), str(problem), "--search", "astar(blind())"],
+                         cwd=cwd, capture_output=True, text=True, timeout=120)
     m = re.search(r"Plan cost: (\d+)", out.stdout)
     assert m, out.stdout[-2000:]
-    assert int(m.group(1)) == optimum
+    return int(m.group(1))
+
+
+def test_without_a_metric_fast_downward_and_tamp_count_steps(tmp_path):
+    fd = _fast_downward()
+    if fd is None:
+        pytest.skip("up-fast-downward is not installed (the [bench] extra)")
+    pp = tmp_path / "p.pddl"
+    pp.write_text((PDDL / "roads-1.pddl").read_text().replace("(:metric minimize (total-cost))", ""))
+    assert _fd_cost(fd, PDDL / "roads-domain.pddl", pp, tmp_path) == 1
+    assert _solve(PDDL / "roads-domain.pddl", pp)[2].cost == 1
 
 
 def test_fast_downward_reads_no_numeric_fluents():
