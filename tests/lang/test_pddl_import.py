@@ -81,9 +81,15 @@ def test_without_a_metric_fast_downward_and_tamp_count_steps(tmp_path):
     assert _solve(PDDL / "roads-domain.pddl", pp)[2].cost == 1
 
 
-def test_fast_downward_reads_no_numeric_fluents():
-    """Why the numeric instance has no FD comparison: its optimum is checked by hand above (fuel-1.pddl)."""
-    assert {c[0] for c in CLASSICS} >= NUMERIC
+def test_fast_downward_refuses_the_numeric_instance(tmp_path):
+    """Why fuel-1 has no FD comparison (its optimum, 5, is checked by hand above): FD's translator refuses it."""
+    fd = _fast_downward()
+    if fd is None:
+        pytest.skip("up-fast-downward is not installed (the [bench] extra)")
+    for domain in NUMERIC:
+        out = subprocess.run([sys.executable, str(fd), str(PDDL / f"{domain}.pddl"), str(PDDL / "fuel-1.pddl"),
+                              "--search", "astar(blind())"], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+        assert "Plan cost" not in out.stdout and "translate exit code" in out.stdout
 
 
 # ------------------------------------------------------------ constructs
