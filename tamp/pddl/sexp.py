@@ -14,6 +14,7 @@ import re
 
 from tamp.errors import InputError, Location
 
+ACTION_KEYS = frozenset({":parameters", ":precondition", ":effect", ":duration", ":condition"})
 MAX_DEPTH = 100  # the reader and later stages recurse on formulas: keep far below Python's limit
 SECTIONS = frozenset({":requirements", ":types", ":constants", ":predicates", ":functions", ":action",
                       ":durative-action", ":derived", ":domain", ":objects", ":init", ":goal", ":metric"})
@@ -81,6 +82,9 @@ def parse(src: Source) -> list:
         else:
             s = Sym(tok.lower())
             s.pos = m.start()
+            if s in ACTION_KEYS and len(stack) > 2 and stack[1] and stack[1][0] in (":action", ":durative-action"):
+                raise src.error("this '(' is never closed", f"add ')' before '{s}' at "
+                                f"{':'.join(map(str, src.loc(m.start())[1:]))}", cur.pos)  # ':effect' in a formula
             if not cur and len(stack) > 2 and s in SECTIONS:  # '(:action' inside another section
                 raise src.error("this '(' is never closed",
                                 f"add ')' before it: the next section '({s}' starts at "

@@ -236,7 +236,7 @@ A = "  (:action a :parameters (?x) :precondition (p ?x) :effect (q))"
     (D.format("  (:action a :parameters (?x) :effect (scale-up (f) 2))"), "", "d.pddl:4:40: 'scale-up' is not "
      "supported"),
     (D.format("  (:action a :parameters (?x)\n    :precondition (and (p ?x)\n    :effect (q))"), "",
-     "d.pddl:1:1: this '(' is never closed"),
+     "d.pddl:5:19: this '(' is never closed (add ')' before ':effect' at 6:5)"),
     (D.format(A + ")"), "", "d.pddl:5:1: ')' without a matching '('"),
     (D.format("  (:action a :parameters (?x) :precondition (r ?x) :effect (q))"), "",
      "d.pddl:4:45: unknown predicate or function 'r'"),
