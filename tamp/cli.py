@@ -802,11 +802,12 @@ def _convert_parser(sub, common) -> None:
 
 
 def _cmd_convert(args) -> int:
-    from tamp.lang.load import load
+    from tamp.lang.load import load_texts
     from tamp.lang.yamlio import read_text
     from tamp.pddl.sexp import is_pddl
 
     dfile, dtext = read_text(args.domain)
+    pfile, ptext = read_text(args.problem)
     source = "pddl" if is_pddl(dtext) else "yaml"
     target = args.to or ("yaml" if source == "pddl" else "pddl")
     if target == source == "yaml":
@@ -827,9 +828,10 @@ def _cmd_convert(args) -> int:
              Path(args.problem).stem if args.problem != "-" else "problem"]
     if stems[0] == stems[1]:
         stems = [stems[0] + "-domain", stems[1] + "-problem"]
-    for stem in stems:
-        _refuse_inputs(str(out / f"{stem}.{'yaml' if target == 'yaml' else 'pddl'}"), args, "choose another -o DIR")
-    domain, problem = load(args.domain, args.problem)
+    if target == "yaml":
+        for stem in stems:
+            _refuse_inputs(str(out / f"{stem}.yaml"), args, "choose another -o DIR")
+    domain, problem = load_texts(dtext, dfile, ptext, pfile)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
@@ -838,18 +840,32 @@ def _cmd_convert(args) -> int:
         from tamp.pddl.reader import requirements_of
         from tamp.pddl.yamlout import write_yaml
 
-        _pfile, ptext = read_text(args.problem)
-        reqs = requirements_of(dtext, dfile)
-        reqs += [r for r in (requirements_of(ptext, _pfile) if is_pddl(ptext) else []) if r not in reqs]
+        reqs = requirements_of(dtext, dfile) if source == "pddl" else []
+        reqs += [r for r in (requirements_of(ptext, pfile) if is_pddl(ptext) else []) if r not in reqs]
         try:
-            paths = write_yaml(domain, problem, out, [dfile, _pfile], reqs, (stems[0], stems[1]))
+            paths = write_yaml(domain, problem, out, [dfile, pfile], reqs, (stems[0], stems[1]))
         except OSError as e:
             raise TampError(f"{out}: cannot write: {e.strerror}", "choose another -o DIR") from None
     else:
-        paths = write(domain, problem, out)
+        paths = _write_through_scratch(write, domain, problem, out, args)
     for path in paths:
         print(path)
     return 0
+
+
+def _write_through_scratch(write, domain, problem, out: Path, args) -> list[Path]:
+    """Let the writer name its files in a scratch directory; move them into DIR unless one would replace an input."""
+    import shutil
+    import tempfile
+
+    with tempfile.TemporaryDirectory(dir=out, prefix=".tamp-convert-") as tmp:
+        written = write(domain, problem, Path(tmp))
+        final = [out / Path(p).name for p in written]
+        for path in final:
+            _refuse_inputs(str(path), args, "choose another -o DIR")
+        for src, dst in zip(written, final):
+            shutil.move(str(src), str(dst))
+    return final
 
 
 COMMANDS = {"convert": _cmd_convert, "run": _cmd_run, "check": _cmd_check, "explain": _cmd_explain, "validate": _cmd_validate,

@@ -76,3 +76,47 @@ def test_yaml_to_yaml_is_refused(tmp_path, capsys):
     code = main(["convert", str(root / "domains" / "hanoi.yaml"), str(root / "problems" / "hanoi-3.yaml"),
                  "--to", "yaml", "-o", str(tmp_path)])
     assert code == 2 and "already YAML" in capsys.readouterr().err
+
+
+def _fake_writer(monkeypatch, names):
+    """A stand-in for tamp.pddl.writer (the other half of issue 12) that writes files of the given names."""
+    import sys
+    import types
+
+    def write_pddl(domain, problem, out_dir):
+        paths = [out_dir / n for n in names]
+        for p in paths:
+            p.write_text(f"; {domain.name} / {problem.name}\n")
+        return paths
+
+    monkeypatch.setitem(sys.modules, "tamp.pddl.writer", types.SimpleNamespace(write_pddl=write_pddl))
+
+
+def test_to_pddl_moves_the_writers_files_into_dir(tmp_path, monkeypatch, capsys):
+    _fake_writer(monkeypatch, ["domain.pddl", "problem.pddl"])
+    root = Path(__file__).resolve().parent.parent
+    out = tmp_path / "out"
+    assert main(["convert", str(root / "domains" / "hanoi.yaml"), str(root / "problems" / "hanoi-3.yaml"),
+                 "-o", str(out)]) == 0
+    assert capsys.readouterr().out.split() == [str(out / "domain.pddl"), str(out / "problem.pddl")]
+    assert sorted(p.name for p in out.iterdir()) == ["domain.pddl", "problem.pddl"]  # no scratch left behind
+
+
+def test_to_pddl_never_replaces_an_input(tmp_path, monkeypatch, capsys):
+    _fake_writer(monkeypatch, ["d.pddl", "p.pddl"])
+    dp, pp = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    dp.write_text((PDDL / "hanoi-domain.pddl").read_text())
+    pp.write_text((PDDL / "hanoi-4.pddl").read_text())
+    assert main(["convert", str(dp), str(pp), "--to", "pddl", "-o", str(tmp_path)]) == 2
+    assert "refusing to overwrite an input file" in capsys.readouterr().err
+    assert dp.read_text() == (PDDL / "hanoi-domain.pddl").read_text()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d.pddl", "p.pddl"]
+
+
+def test_convert_reads_the_problem_from_stdin(tmp_path, monkeypatch, capsys):
+    import io
+    import sys
+
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO((PDDL / "hanoi-4.pddl").read_bytes())))
+    assert main(["convert", str(PDDL / "hanoi-domain.pddl"), "-", "-o", str(tmp_path)]) == 0
+    assert (tmp_path / "problem.yaml").read_text().count("smaller(") == 18
