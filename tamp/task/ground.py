@@ -340,8 +340,6 @@ class _Grounder:
                 envs = [{**env, **dict(zip(names, combo))} for combo in itertools.product(*doms)]
             for e2 in envs:
                 cond = True if eff.condition is None else self.simp(eff.condition, e2)
-                if cond is _UNKNOWN or isinstance(cond, V.GNot) and cond.operand is _UNKNOWN:
-                    cond = _UNKNOWN
                 if cond is not False:
                     out.append((eff, e2, cond))
         return out
@@ -360,10 +358,11 @@ class _Grounder:
         touched = {(eff.kind, self.facts.get((eff.target.pred, *self.ground_args(eff.target, e2))))
                    for eff, e2, _ in instances if eff.kind in ("add", "del")}
         instances = [(eff, e2, self.needless(eff, e2, c, touched)) for eff, e2, c in instances]
-        conds: list = []
+        conds: list = []  # a condition and its negation are one: 'when p' and 'when not p' make two variants, not four
         for _, _, c in instances:
-            if c is not True and c not in conds:
-                conds.append(c)
+            key = _positive(c)
+            if c is not True and key not in conds:
+                conds.append(key)
         if len(conds) > MAX_CONDITIONS:
             raise InputError(f"{action.name}({', '.join(map(str, (env[p.name] for p in action.parameters)))}) has "
                              f"{len(conds)} different effect conditions (at most {MAX_CONDITIONS})",
@@ -373,7 +372,8 @@ class _Grounder:
         for combo in itertools.product((True, False), repeat=len(conds)):
             truth = dict(zip(conds, combo))
             extra = [c if v else V.g_not(c) for c, v in truth.items()]
-            chosen = [(eff, e2) for eff, e2, c in instances if c is True or truth[c]]
+            chosen = [(eff, e2) for eff, e2, c in instances
+                      if c is True or truth[_positive(c)] != isinstance(c, V.GNot)]
             ga = self.ground_action(action, env, index + len(out), decided, chosen, extra)
             if ga is not None:
                 out.append(ga)
@@ -481,6 +481,11 @@ def _group_rules(action: Action, order: list[str]) -> tuple[dict, dict]:
         for j, i in zip(idx, idx[1:]):
             after[i] = (j, (j, i) in distinct_pairs)
     return after, differ
+
+
+def _positive(c: V.GExpr) -> V.GExpr:
+    """The condition without its outer negation."""
+    return c.operand if isinstance(c, V.GNot) else c
 
 
 class _Unknown:
