@@ -120,3 +120,16 @@ def test_convert_reads_the_problem_from_stdin(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO((PDDL / "hanoi-4.pddl").read_bytes())))
     assert main(["convert", str(PDDL / "hanoi-domain.pddl"), "-", "-o", str(tmp_path)]) == 0
     assert (tmp_path / "problem.yaml").read_text().count("smaller(") == 18
+
+
+def test_names_yaml_would_convert_are_quoted(tmp_path, capsys):
+    """'yes', 'no', 'off', 'null' (and the predicate 'on') are booleans or nothing to YAML: the files quote them."""
+    dp, pp = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    dp.write_text("(define (domain yn) (:requirements :typing) (:types no - object)\n"
+                  "  (:predicates (on ?x - no) (down ?x - no))\n"
+                  "  (:action flip :parameters (?x - no) :precondition (down ?x) :effect (and (on ?x) (not (down ?x)))))")
+    pp.write_text("(define (problem y) (:domain yn) (:objects yes no off null - no)\n"
+                  "  (:init (down yes) (down null)) (:goal (and (on yes) (on null))))")
+    assert main(["convert", str(dp), str(pp), "-o", str(tmp_path / "out")]) == 0
+    assert '"yes", "no", "off", "null"' in (tmp_path / "out" / "p.yaml").read_text()
+    assert graph_of(tmp_path / "out" / "d.yaml", tmp_path / "out" / "p.yaml") == graph_of(dp, pp)

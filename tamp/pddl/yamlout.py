@@ -45,11 +45,27 @@ class NotExpressible(TampError):
 
 
 def _check_name(n: str, what: str) -> str:
+    """``n``, checked: tamp's parser must read it as this one name."""
     if not _NAME.match(n) or n in E.KEYWORDS:
         raise NotExpressible(f"the {what} '{n}' cannot be written in tamp's YAML syntax",
                              "names are letters, digits, '_' and inner single '-', and not a keyword "
                              "(and, or, not, implies, exists, forall, true, false, forbid, always): rename it")
     return n
+
+
+def _key(n: str, what: str) -> str:
+    """A checked name as YAML text that reads back as this string (``yes``, ``off``, ``null`` are quoted)."""
+    return _word(_check_name(n, what))
+
+
+def _word(n: str) -> str:
+    """A name as a YAML key or flow-list item: plain when YAML reads it back as the same string."""
+    try:
+        if yaml.safe_load(f"{n}: [{n}]") == {n: [n]}:
+            return n
+    except yaml.YAMLError:
+        pass
+    return json.dumps(n)
 
 
 def _scalar(s: str) -> str:
@@ -98,7 +114,7 @@ def _expr(e: E.Expr) -> str:
 
 
 def _type(t) -> str:
-    return t if isinstance(t, str) else _text(t)
+    return _word(t) if isinstance(t, str) else _text(t)
 
 
 def _header(sources: list[str], requirements: list[str], what: str) -> list[str]:
@@ -112,24 +128,24 @@ def _header(sources: list[str], requirements: list[str], what: str) -> list[str]
 
 def domain_yaml(d: Domain, sources: list[str], requirements: list[str]) -> str:
     out = _header(sources, requirements, f"The domain '{d.name}'")
-    out.append(f"domain: {_check_name(d.name, 'domain name')}")
+    out.append(f"domain: {_key(d.name, 'domain name')}")
     types = {t: p for t, p in d.types.items() if t != ROOT_TYPE}
     if types:
         out.append("types:")
-        out += [f"  {_check_name(t, 'type')}: {p}" for t, p in types.items()]
+        out += [f"  {_key(t, 'type')}: {_word(p)}" for t, p in types.items()]
     if d.constants:
         out.append("constants:")
         out += _by_type(d.constants)
     for key, sigs in (("predicates", d.predicates), ("functions", d.functions)):
         if sigs:
             out.append(f"{key}:")
-            out += [f"  {_check_name(n, key[:-1])}: [{', '.join(s.arg_types)}]" for n, s in sigs.items()]
+            out += [f"  {_key(n, key[:-1])}: [{', '.join(map(_word, s.arg_types))}]" for n, s in sigs.items()]
     if d.actions:
         out.append("actions:")
     for a in d.actions.values():
-        out.append(f"  {_check_name(a.name, 'action')}:")
+        out.append(f"  {_key(a.name, 'action')}:")
         if a.parameters:
-            params = ", ".join(f"{_check_name(p.name, 'parameter')}: {_type(p.type)}" for p in a.parameters)
+            params = ", ".join(f"{_key(p.name, 'parameter')}: {_type(p.type)}" for p in a.parameters)
             out.append(f"    parameters: {{{params}}}")
         pre = _conjuncts(a.precondition)
         if pre:
@@ -157,7 +173,9 @@ def _effects(effects: tuple[E.Effect, ...]) -> list[str]:
             j += 1
         first = "-"
         if eff.variables:
-            decls = ", ".join(f"?{_check_name(v.name, 'variable')} - {_type(v.type)}" for v in eff.variables)
+            decls = ", ".join(f"?{_check_name(v.name, 'variable')} - "
+                              f"{_check_name(v.type, 'type') if isinstance(v.type, str) else _text(v.type)}"
+                              for v in eff.variables)
             out.append(f"      {first} forall: {_scalar(decls)}")
             first = " "
         if eff.condition is not None:
@@ -172,8 +190,8 @@ def _effects(effects: tuple[E.Effect, ...]) -> list[str]:
 def _by_type(objects: dict[str, str]) -> list[str]:
     groups: dict[str, list[str]] = {}
     for o, t in objects.items():
-        groups.setdefault(t, []).append(_check_name(o, "object"))
-    return [f"  {t}: [{', '.join(names)}]" for t, names in groups.items()]
+        groups.setdefault(t, []).append(_key(o, "object"))
+    return [f"  {_word(t)}: [{', '.join(names)}]" for t, names in groups.items()]
 
 
 def _atom(key: tuple) -> str:
@@ -185,8 +203,8 @@ def _atom(key: tuple) -> str:
 
 def problem_yaml(d: Domain, p: Problem, sources: list[str], requirements: list[str]) -> str:
     out = _header(sources, requirements, f"The problem '{p.name}'")
-    out.append(f"problem: {_check_name(p.name, 'problem name')}")
-    out.append(f"domain: {d.name}")
+    out.append(f"problem: {_key(p.name, 'problem name')}")
+    out.append(f"domain: {_word(d.name)}")
     own = {o: t for o, t in p.objects.items() if o not in d.constants}
     if own:
         out.append("objects:")
