@@ -50,12 +50,6 @@ class Source:
         return InputError(msg, hint, self.loc(pos))
 
 
-def _sym(text: str, pos: int) -> Sym:
-    s = Sym(text.lower())
-    s.pos = pos
-    return s
-
-
 def parse(src: Source) -> list:
     """Every top-level expression of the file; unbalanced parentheses are located errors."""
     top: list = []
@@ -97,7 +91,7 @@ def parse(src: Source) -> list:
 
 
 def first_word(text: str) -> str | None:
-    """The first token that is not a comment or '(' and whether a '(' came before it: '(define' -> 'define'."""
+    """The first word after comments, if a '(' comes before it: 'define' for '(define', else None."""
     seen_paren = False
     for m in _TOKEN.finditer(text):
         tok = m.group()
