@@ -311,10 +311,11 @@ class _DomainReader(_Reader):
                          ":predicates, :functions, :action", s)
         for n in sorted(set(predicates) & set(functions)):
             self.err(f"'{n}' is declared both as a predicate and as a function", "rename one", functions[n].loc)
-        for n, c in constants.items():
+        for n in constants:
             if n in predicates or n in functions:
+                at = next((x for x in seen[":constants"][1:] if x == n), seen[":constants"])
                 self.err(f"the constant '{n}' has the name of a predicate or function",
-                         "tamp's model keeps one namespace: rename one", None)
+                         "tamp's model keeps one namespace: rename one", at)
         sig = {"types": types, "predicates": predicates, "functions": functions}
         actions: dict[str, Action] = {}
         for form in action_forms:

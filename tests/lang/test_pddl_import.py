@@ -246,6 +246,8 @@ A = "  (:action a :parameters (?x) :precondition (p ?x) :effect (q))"
      "p.pddl:1:62: unknown object 'z'"),
     (D.format(A), "(define (problem p) (:domain other) (:goal (q)))", "p.pddl:1:30: this problem is for domain "
      "'other', not 'd'"),
+    ("(define (domain d) (:constants q)\n  (:predicates (q)))", "", "d.pddl:1:32: the constant 'q' has the name of a "
+     "predicate or function"),
 ])
 def test_refusals_and_errors_are_located(tmp_path, domain, problem, expected):
     errors = _errors(tmp_path, domain, problem)
