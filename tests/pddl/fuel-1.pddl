@@ -1,5 +1,5 @@
-; A line a - b - c - d with 3 units between neighbours, a tank of 5 and depots at a and c:
-; from 3 units the truck must refuel at a first and again at c: refuel, 3 drives, refuel, 1 drive... 5 steps (c - d: 3 drives in all, 2 refuels).
+; A road a - b - c - d (3, 2 and 3 units, both ways), a tank of 5, depots at a and c, 3 units to start.
+; Shortest plan, 5 steps: refuel at a (5), drive to b (2), to c (0), refuel at c (5), drive to d (2).
 (define (problem fuel-1)
   (:domain fuel)
   (:objects a b c d - place)
