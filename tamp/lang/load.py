@@ -8,6 +8,7 @@ can then trust the model.
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import logging
 import re
 import time
@@ -52,11 +53,14 @@ class _Reader:
         self.errors.append(InputError(msg, hint, loc))
 
     def keys(self, y: Y, allowed: set[str], required: tuple[str, ...], what: str) -> None:
+        misspelt: set[str] = set()  # a required field written under a near name: one error, not two
         for k, kloc in y.keys.items():
             if k not in allowed:
+                close = difflib.get_close_matches(k, sorted(allowed), n=1)
+                misspelt.update(c for c in close if c in required and c not in y.value)
                 self.err(f"unknown key '{k}' in {what}", suggest(k, allowed), kloc)
         for k in required:
-            if k not in y.value:
+            if k not in y.value and k not in misspelt:
                 self.err(f"missing field '{k}' in {what}", f"add '{k}: ...'", y.loc)
 
     def mapping(self, y: Y | None, what: str, allow_none: bool = True) -> dict[str, Y]:
@@ -139,6 +143,14 @@ class _Reader:
         for tname, items in self.mapping(y, what).items():
             tloc = y.keys[tname]
             if tname not in types and tname != ROOT_TYPE:
+                swapped = items is not None and items.is_scalar and isinstance(items.value, str) \
+                    and (items.value in types or items.value == ROOT_TYPE)
+                if swapped:  # 'a: block' written object-first: declare it as meant, so its uses raise nothing
+                    self.err(f"'{tname}: {items.value}' in {what} declares objects of a type '{tname}'",
+                             f"write the type first, its objects in a list: '{items.value}: [{tname}]'", tloc)
+                    if tname not in into:
+                        into[tname], locs[tname] = items.value, tloc
+                    continue
                 if not self.types_broken:
                     self.err(f"unknown type '{tname}' in {what}", suggest(tname, types), tloc)
                 tname = None  # still declare the objects, so that their uses raise no further errors

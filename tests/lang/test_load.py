@@ -81,10 +81,13 @@ def test_swapped_arguments_report_both_mismatches():
 def test_missing_field():
     text = RIVER.replace("    effect:\n      - not farmer-at(?from)\n      - farmer-at(?to)\n      - not at",
                          "    effct:\n      - not farmer-at(?from)\n      - farmer-at(?to)\n      - not at", 1)
-    errs = errors_of(text)
-    assert [e.message for e in errs] == ["missing field 'effect' in action 'carry'",
-                                         "unknown key 'effct' in action 'carry'"]
-    assert "did you mean 'effect'" in errs[1].hint
+    errs = errors_of(text)  # the misspelling is the cause: it alone is reported
+    assert [e.message for e in errs] == ["unknown key 'effct' in action 'carry'"]
+    assert "did you mean 'effect'" in errs[0].hint
+    block = "    effect:\n      - not farmer-at(?from)\n      - farmer-at(?to)\n    skill: move-empty"
+    assert block in RIVER
+    err = one(RIVER.replace(block, "    skill: move-empty"))  # no near name: the field is missing
+    assert err.message == "missing field 'effect' in action 'cross'"
 
 
 def test_all_errors_of_a_file_are_reported():
@@ -264,3 +267,11 @@ def test_multiline_plain_strings_are_located_on_the_right_line():
     errs = errors_of(RIVER, PROBLEM.replace("goal: at(wolf, right)", "goal: at(wolf, right)\n  and att(goat, right)"))
     assert len(errs) == 1
     assert (errs[0].location.line, errs[0].location.col) == (10, 7)
+
+
+def test_objects_written_object_first_get_the_order_and_no_cascade():
+    problem = PROBLEM.replace("  item: [wolf, goat, cabbage]\n  bank: [left, right]\n",
+                              "  wolf: item\n  goat: item\n  cabbage: item\n  bank: [left, right]\n")
+    errs = errors_of(RIVER, problem)
+    assert [e.location.line for e in errs] == [4, 5, 6], [e.render() for e in errs]
+    assert "'wolf: item'" in errs[0].message and "'item: [wolf]'" in errs[0].hint
