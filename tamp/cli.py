@@ -99,7 +99,8 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
                      help="seed of every motion's generator, overriding the scene's (default: the scene's, else 0)")
     run.add_argument("--task-only", action="store_true", help="plan at the task level only, even with a scene")
     run.add_argument("--out", metavar="FILE",
-                     help="write the whole solution (task plan, motions, scene edits) as JSON, for 'tamp check'")
+                     help="write the whole solution (task plan, motions, scene edits) as JSON, for 'tamp check' "
+                          "('-': on stdout, and the report on stderr)")
     _max_states(run)
     _recording_flags(run, plot=True)
 
@@ -139,7 +140,7 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
                         epilog="exit codes: 0 written, 2 bad input or a limit was hit.")
     _files(gr)
     gr.add_argument("--format", default="dot", choices=list(FORMATS), help="output format (default: %(default)s)")
-    gr.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
+    gr.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout ('-': stdout)")
     _max_states(gr)
     _bench_parser(sub, common)
     _replay_and_plot_parsers(sub, common, PLANNER_NAMES)
@@ -219,7 +220,9 @@ def _load(args):
 
 
 def _cmd_run(args) -> int:
-    if args.out:
+    if args.out == "-" and args.json:
+        raise TampError("--out - and --json would both write to stdout", "drop one, or give --out a FILE")
+    if args.out and args.out != "-":
         _refuse_inputs(args.out, args)
     domain, problem, scene = _load(args)
     if args.plot:
@@ -259,12 +262,12 @@ def _cmd_run_recorded(args, domain, problem, scene, recorder) -> int:
 def _run_scene(args, domain, problem, scene, recorder=None) -> int:
     from dataclasses import replace
 
+    import contextlib
+
     from tamp.outcome import Status
-    from tamp.refine import report
     from tamp.refine.check import check_solution
     from tamp.refine.loop import Refiner
     from tamp.refine.solution import solution_json
-    from tamp.task.search import SEARCHES
     from tamp.task.solve import TaskPlanner
 
     settings = scene.planner
@@ -283,6 +286,24 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
         ref.trajectory_checked = verdict
     if args.out:
         _write_json(args.out, solution_json(domain, problem, scene, ref, with_time=False), args)
+    # with --out -, stdout is the solution alone (for 'tamp check ... -'): the report goes to stderr
+    with contextlib.redirect_stdout(sys.stderr) if args.out == "-" else contextlib.nullcontext():
+        _report_run(args, domain, problem, tp, ref, data, settings)
+    if getattr(args, "plot", None):
+        _plot_run(args, scene, ref, keeper)
+    if ref.status is Status.INTERRUPTED:
+        print("tamp: interrupted", file=sys.stderr)  # as everywhere else Ctrl-C lands
+        return 130
+    if ref.status is Status.TIME_BUDGET:
+        return 2  # a limit was hit, as with --max-states
+    return 0 if ref else 1
+
+
+def _report_run(args, domain, problem, tp, ref, data, settings) -> None:
+    from tamp.outcome import Status
+    from tamp.refine import report
+    from tamp.task.search import SEARCHES
+
     search = tp.search_name + (f" + {tp.heuristic}" if SEARCHES[tp.search_name].uses_heuristic else "")
     if args.json:
         out = _solution_json(domain.name, problem.name, ref.solution, args) if ref.solution else {}
@@ -310,14 +331,6 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
             print("\n".join(report.failure_lines(ref)))
             if ref.status in (Status.UNSOLVABLE, Status.INFEASIBLE):
                 print(_explain_hint(domain, problem))
-    if getattr(args, "plot", None):
-        _plot_run(args, scene, ref, keeper)
-    if ref.status is Status.INTERRUPTED:
-        print("tamp: interrupted", file=sys.stderr)  # as everywhere else Ctrl-C lands
-        return 130
-    if ref.status is Status.TIME_BUDGET:
-        return 2  # a limit was hit, as with --max-states
-    return 0 if ref else 1
 
 
 def _refuse_inputs(path: str, args, hint: str = "choose another --out FILE") -> None:
@@ -332,6 +345,10 @@ def _refuse_inputs(path: str, args, hint: str = "choose another --out FILE") -> 
 
 
 def _write_json(path: str, data: dict, args) -> None:
+    if path == "-":
+        sys.stdout.write(json.dumps(data, indent=1) + "\n")
+        sys.stdout.flush()
+        return
     _refuse_inputs(path, args)
     try:
         Path(path).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
@@ -474,6 +491,8 @@ def _cmd_graph(args) -> int:
     from tamp.task.graph import build_graph
     from tamp.task.ground import ground
 
+    if args.output == "-":
+        args.output = None  # '-' is stdout, as without -o
     if args.output:
         _refuse_inputs(args.output, args, "choose another -o FILE")
     domain, problem, _scene = _load(args)

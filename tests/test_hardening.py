@@ -415,3 +415,41 @@ def test_a_command_imports_only_what_it_needs(argv, absent):
     proc = subprocess.run([sys.executable, "-c", code, *argv], cwd=ROOT, capture_output=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.decode().strip() == "", f"imported: {proc.stdout.decode()}"
+
+
+# --- '-' is stdout for the files a command writes ---------------------------------------------
+
+
+def test_run_out_dash_writes_the_solution_on_stdout_and_the_report_on_stderr(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(capsys, "run", *RIVER, "--rerun", "off", "--out", "-")
+    assert code == 0
+    assert not (tmp_path / "-").exists()
+    data = json.loads(out)  # stdout is the solution alone
+    assert data["status"] == "solved" and len(data["motions"]) >= 7
+    assert "Checked independently: valid" in err and "Plan (" in err
+    sol = tmp_path / "sol.json"
+    sol.write_text(out)
+    code, out, _ = run(capsys, "check", *RIVER, str(sol))
+    assert code == 0 and out.startswith("valid")
+
+
+def test_run_out_dash_with_json_is_refused(capsys):
+    code, out, err = run(capsys, "run", *RIVER, "--rerun", "off", "--out", "-", "--json")
+    assert code == 2 and "both write to stdout" in err
+    assert json.loads(out)["status"] == "error"
+
+
+def test_graph_o_dash_is_stdout(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, _ = run(capsys, "graph", *RIVER, "-o", "-")
+    assert code == 0 and out.startswith("digraph") and not (tmp_path / "-").exists()
+    code, same, _ = run(capsys, "graph", *RIVER)
+    assert same == out
+
+
+def test_help_says_dash_is_stdout(capsys):
+    for cmd in ("run", "graph"):
+        with pytest.raises(SystemExit):
+            main([cmd, "--help"])
+        assert "'-': " in " ".join(capsys.readouterr().out.split())
