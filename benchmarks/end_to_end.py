@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import statistics
 import sys
@@ -36,7 +37,7 @@ sys.path.insert(0, str(ROOT))
 
 from tamp.lang.load import load  # noqa: E402
 from tamp.motion import PLANNERS  # noqa: E402
-from tamp.record import open_recorder  # noqa: E402
+from tamp.record import open_recorder, start_writer  # noqa: E402
 from tamp.refine.check import check_solution  # noqa: E402
 from tamp.refine.loop import Refiner  # noqa: E402
 from tamp.refine.scene import load_with_scene  # noqa: E402
@@ -51,13 +52,19 @@ PROBLEMS = {
 }
 
 
-def run_once(domain, problem, scene, planner: str, seed: int, record: str | None = None) -> dict:
-    """One solve; with ``record`` (an .rrd path) the rerun recorder writes it, and closing it is timed too."""
+def run_once(domain, problem, scene, planner: str, seed: int, record: str | None = None, writer=None) -> dict:
+    """One solve; with ``record`` (an .rrd path) the rerun recorder writes it, and closing it is timed too.
+
+    ``writer`` is the child process that writes recordings (``tamp.record.start_writer``), started once,
+    as ``tamp run`` starts its own before loading the files; closing the recorder waits for the file.
+    """
     settings = replace(scene.planner, name=planner, seed=seed,
                        params=scene.planner.params if planner == scene.planner.name else ())
+    w0 = child_cpu(writer)
     c0 = time.process_time()  # CPU seconds of every thread (rerun writes from its own): steadier on a busy machine
     t0 = time.perf_counter()
-    recorder = open_recorder(f"save={record}", domain=domain, problem=problem, scene=scene) if record else None
+    recorder = (open_recorder(f"save={record}", domain=domain, problem=problem, scene=scene, writer=writer)
+                if record else None)
     task = TaskPlanner(domain, problem)
     t1 = time.perf_counter()
     ref = Refiner(task, scene, settings, recorder).run()
@@ -69,12 +76,25 @@ def run_once(domain, problem, scene, planner: str, seed: int, record: str | None
     if ref and not verdict:
         raise SystemExit(f"{problem.name} {planner} seed {seed}: the checker refused: {verdict.violation.message}")
     cpu = time.process_time() - c0
+    writer_cpu = child_cpu(writer) - w0
     return {"seed": seed, "solved": bool(ref), "status": ref.status.value, "total_s": t3 - t0, "cpu_s": cpu,
+            "writer_cpu_s": writer_cpu,
             "task_s": t1 - t0,
             "refine_s": t2 - t1, "check_s": t3 - t2, "motions": len(ref.motions), "planned": ref.planned,
             "cached": ref.cached, "nodes": sum(m.nodes for m in ref.motions),
             "checks": sum(m.checks for m in ref.motions), "length": sum(m.length or 0.0 for m in ref.motions),
             "task_plans": len(ref.attempts)}
+
+
+def child_cpu(writer) -> float:
+    """CPU seconds the recording's writer process has used so far (Linux /proc; 0 without one)."""
+    if writer is None:
+        return 0.0
+    try:
+        fields = Path(f"/proc/{writer.pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return float("nan")
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")  # utime + stime
 
 
 def main(argv=None) -> int:
@@ -139,36 +159,41 @@ def recording_cost(args) -> int:
         problems = ["default"]
     console = Console(width=max(Console().width, 120))
     table = Table(title=f"what the rerun recording costs: medians of {args.runs} seeds, on and off interleaved")
-    for col in ("problem", "planner", "off s", "on s", "on/off", "off CPU s", "on CPU s", "on/off CPU", ".rrd KiB"):
+    for col in ("problem", "planner", "off s", "on s", "on/off", "off CPU s", "on CPU s", "on/off CPU",
+                "writer CPU s", ".rrd KiB"):
         table.add_column(col, justify="left" if col in ("problem", "planner") else "right")
     records = []
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, start_writer("save=x.rrd") as writer:
         for pname in problems:
             dfile, pfile = PROBLEMS[pname]
             domain, problem = load(ROOT / "domains" / dfile, ROOT / "problems" / pfile)
             scene = load_with_scene(domain, problem)
             planner = scene.planner.name
-            run_once(domain, problem, scene, planner, 0, str(Path(tmp) / "warm.rrd"))  # imports rerun once
-            off, on, off_cpu, on_cpu, sizes = [], [], [], [], []
+            run_once(domain, problem, scene, planner, 0, str(Path(tmp) / "warm.rrd"), writer)  # rerun imported
+            off, on, off_cpu, on_cpu, sizes, writer_cpu = [], [], [], [], [], []
             for seed in range(args.runs):
                 path = str(Path(tmp) / f"{pname}-{seed}.rrd")
                 order = (None, path) if seed % 2 == 0 else (path, None)
                 for rec in order:
-                    r = run_once(domain, problem, scene, planner, seed, rec)
+                    r = run_once(domain, problem, scene, planner, seed, rec, writer)
                     (on if rec else off).append(r["total_s"])
                     (on_cpu if rec else off_cpu).append(r["cpu_s"])
+                    if rec:
+                        writer_cpu.append(r["writer_cpu_s"])
                 sizes.append(Path(path).stat().st_size / 1024)
             med = {"off_s": statistics.median(off), "on_s": statistics.median(on),
                    "ratio": statistics.median(b / a for a, b in zip(off, on)),
                    "off_cpu_s": statistics.median(off_cpu), "on_cpu_s": statistics.median(on_cpu),
                    "cpu_ratio": statistics.median(b / a for a, b in zip(off_cpu, on_cpu)),
-                   "rrd_kib": statistics.median(sizes)}
+                   "writer_cpu_s": statistics.median(writer_cpu), "rrd_kib": statistics.median(sizes)}
             records.append({"problem": pname, "planner": planner, "off_s": off, "on_s": on, "off_cpu_s": off_cpu,
-                            "on_cpu_s": on_cpu, "median": med})
+                            "on_cpu_s": on_cpu, "writer_cpu_s": writer_cpu, "median": med})
             table.add_row(pname, planner, f"{med['off_s']:.3f}", f"{med['on_s']:.3f}", f"{med['ratio']:.3f}",
                           f"{med['off_cpu_s']:.3f}", f"{med['on_cpu_s']:.3f}", f"{med['cpu_ratio']:.3f}",
-                          f"{med['rrd_kib']:.0f}")
-    console.print("on/off: the median of the per-seed ratios (each seed's two runs are neighbours in time)")
+                          f"{med['writer_cpu_s']:.3f}", f"{med['rrd_kib']:.0f}")
+    console.print("on/off: the median of the per-seed ratios (each seed's two runs are neighbours in time); "
+                  "CPU: of this process; writer CPU: of the child process that writes the file (rerun's encoding), "
+                  "on the other core, which closing the recorder waits for")
     console.print(table)
     if args.json:
         Path(args.json).write_text(json.dumps({"benchmark": "recording_cost", "runs": args.runs,

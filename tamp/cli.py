@@ -224,17 +224,20 @@ def _cmd_run(args) -> int:
         raise TampError("--out - and --json would both write to stdout", "drop one, or give --out a FILE")
     if args.out and args.out != "-":
         _refuse_inputs(args.out, args)
-    domain, problem, scene = _load(args)
-    if args.plot:
-        _plot_ready(args.plot, args)
-    recorder = _open_recorder(args, domain, problem, scene)
-    done = False
-    try:
-        code = _cmd_run_recorded(args, domain, problem, scene, recorder)
-        done = True
-        return code
-    finally:
-        _close_recorder(recorder, announce=done)
+    from tamp.record import start_writer
+
+    with _closing(start_writer(args.rerun)) as writer:  # rerun's import starts now, on the other core
+        domain, problem, scene = _load(args)
+        if args.plot:
+            _plot_ready(args.plot, args)
+        recorder = _open_recorder(args, domain, problem, scene, writer=writer)
+        done = False
+        try:
+            code = _cmd_run_recorded(args, domain, problem, scene, recorder)
+            done = True
+            return code
+        finally:
+            _close_recorder(recorder, announce=done)
 
 
 def _cmd_run_recorded(args, domain, problem, scene, recorder) -> int:
@@ -644,12 +647,19 @@ def _replay_and_plot_parsers(sub, common, PLANNER_NAMES: dict) -> None:
     _max_states(pl)
 
 
-def _open_recorder(args, domain, problem, scene, what: str = "run"):
+def _open_recorder(args, domain, problem, scene, what: str = "run", writer=None):
     from tamp.record import open_recorder
 
     if args.rerun and args.rerun.startswith("save="):
         _refuse_inputs(args.rerun[5:], args, "write --rerun save=FILE.rrd")
-    return open_recorder(args.rerun, domain=domain, problem=problem, scene=scene, what=what)
+    return open_recorder(args.rerun, domain=domain, problem=problem, scene=scene, what=what, writer=writer)
+
+
+def _closing(writer):
+    """The recording's writer closed at the end (None: nothing to close)."""
+    import contextlib
+
+    return writer if writer is not None else contextlib.nullcontext()
 
 
 def _close_recorder(recorder, announce: bool = True) -> None:

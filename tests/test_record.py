@@ -141,9 +141,9 @@ def test_one_workspace_frame_per_configuration_of_the_trajectory(river):
 
 
 def test_logged_live_as_for_a_viewer_the_cspace_views_are_the_same(river, tmp_path, capsys, monkeypatch):
-    from tamp.record import rerun_sink
+    from tamp.record import recorder
 
-    monkeypatch.setattr(rerun_sink, "LIVE", ("save",))
+    monkeypatch.setattr(recorder, "LIVE", ("save",))
     rrd, _ = river
     live = tmp_path / "live.rrd"
     assert run(capsys, "run", *RIVER, "--rerun", f"save={live}")[0] == 0
@@ -286,9 +286,9 @@ def test_a_bad_rerun_mode_is_refused_by_the_parser(capsys):
 
 
 def test_a_large_graph_records_the_plans_neighbourhood_only(tmp_path, capsys, monkeypatch):
-    from tamp.record import rerun_sink
+    from tamp.record import recorder
 
-    monkeypatch.setattr(rerun_sink, "MAX_GRAPH_STATES", 30)
+    monkeypatch.setattr(recorder, "MAX_GRAPH_STATES", 30)
     rrd = tmp_path / "hanoi.rrd"
     code, _, _ = run(capsys, "run", DOMAINS / "hanoi.yaml", PROBLEMS / "hanoi-4.yaml", "--rerun", f"save={rrd}")
     assert code == 0

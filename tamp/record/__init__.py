@@ -3,9 +3,11 @@
 The stages call a ``Recorder`` at the points that matter (the graph built, a
 task plan found, a motion planned or answered from the cache, a step failed
 and its edges hidden, the run finished). The base class records nothing and
-costs nothing; ``open_recorder`` gives the rerun recorder, and only then is
-rerun imported (``tamp.record.rerun_sink`` is the only module that imports
-it), so ``tamp validate`` and ``--rerun off`` never pay for it.
+costs nothing; ``open_recorder`` gives the rerun recorder. Only
+``tamp.record.rerun_sink`` imports rerun: in a child process that writes a
+file (started by ``start_writer`` before the work, so that the import runs
+on the other core), or in this process for a viewer. ``tamp validate`` and
+``--rerun off`` never pay for it.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ if TYPE_CHECKING:  # annotations only: the recorder must not import the stages i
     from tamp.task.graph import StateGraph
     from tamp.task.solve import PlanStep, TaskSolution
 
-__all__ = ["Recorder", "Tee", "TreeKeeper", "open_recorder", "parse_mode", "default_path", "motion_key"]
+__all__ = ["Recorder", "Tee", "TreeKeeper", "open_recorder", "start_writer", "parse_mode", "default_path", "motion_key"]
 
 DEFAULT_ADDR = "127.0.0.1:9876"
 
@@ -147,9 +149,30 @@ def default_path(problem_name: str, folder: str | Path = "logs") -> Path:
     return path
 
 
-def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run") -> Recorder:
+def start_writer(mode: str | None):
+    """A ``RecordingWriter`` (its child importing rerun at once, on the other core) if ``mode`` writes a file.
+
+    Called first thing by the commands that record, so that rerun's import
+    overlaps with loading and planning; None for a viewer, ``off`` or a bad
+    ``$TAMP_RERUN`` (``open_recorder`` says what is wrong with it).
+    """
+    if mode is None:
+        mode = os.environ.get("TAMP_RERUN") or None
+    try:
+        kind = parse_mode(mode)[0] if mode is not None else "save"
+    except ValueError:
+        return None
+    if kind != "save":
+        return None
+    from tamp.record.calls import RecordingWriter
+
+    return RecordingWriter()
+
+
+def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run", writer=None) -> Recorder:
     """The recorder a ``--rerun`` mode asks for (None: ``$TAMP_RERUN``, else the default file under logs/).
 
+    A file is written by ``writer`` (from ``start_writer``) if given, else by a child started here.
     Raises TampError (one line, exit 2) when the file cannot be written or ``$TAMP_RERUN`` is not a mode.
     """
     if mode is None:
@@ -166,10 +189,10 @@ def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run"
     if kind == "save":
         path = Path(arg) if arg else default_path(problem.name)
         _check_writable(path, created=arg is None)
-    from tamp.record.rerun_sink import RerunRecorder  # the one rerun import, and only here
+    from tamp.record.recorder import RerunRecorder  # rerun itself: in tamp.record.rerun_sink only
 
     return RerunRecorder(kind, path if kind == "save" else arg, domain=domain, problem=problem, scene=scene,
-                         what=what)
+                         what=what, writer=writer)
 
 
 def _check_writable(path: Path, created: bool) -> None:

@@ -1,50 +1,31 @@
-"""The rerun recorder: the only module of tamp that imports rerun.
+"""The one module of tamp that imports rerun: it makes the recorder's calls (``tamp.record.calls``).
 
-Entities (see docs/recording.md):
-
-    /task/graph        GraphNodes + GraphEdges: states, and one small node per
-                       edge labelled with its grounded action (graph edges
-                       carry no labels or colours in rerun); initial, goal,
-                       plan and infeasible edges coloured
-    /task/plan         TextDocument per task plan tried: each step and its state
-    /task/state        TextDocument: the symbolic state at each step of the solution
-    /log               TextLog events with levels
-    /workspace/...     obstacles, slots, resting objects, the arm and the held object
-    /cspace/...        occupancy image, the trees (tree_start, tree_goal), the path
-                       before (path_raw) and after shortcutting (path), start, goals
-    /stats/...         Scalars per motion: nodes, checks, ms, length
-
-Timelines: ``attempt`` (task plan tried), ``motion`` (motion planned),
-``frame`` (trajectory configuration) and ``step`` (task step of that frame).
-While planning, ``frame`` and ``step`` stay at 0, so that what was tried is
-also visible on the trajectory's timelines.
+In the ``tamp`` process for a viewer (``--rerun spawn`` / ``connect``), as
+``python -m tamp.record.rerun_sink`` for files: the child reads pickled
+batches of operations on stdin until the pipe ends (or breaks) and always
+finishes an open file, so a run that fails, crashes or is interrupted still
+leaves a complete recording of what it sent.
 """
 
 from __future__ import annotations
 
-import logging
-from pathlib import Path
+import signal
+import sys
 
-import numpy as np
-import rerun as rr
-import rerun.blueprint as rrb
+if __name__ == "__main__":  # before the slow imports: Ctrl-C is the parent's to handle
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
-from tamp.errors import TampError
-from tamp.record import DEFAULT_ADDR, Recorder, motion_key
-from tamp.record.cspace import CSpaceGrid, to_pixels
-from tamp.record.frames import box_strip, held_corners, joint_points, motion_scenes, tree_segments
+import pickle  # noqa: E402
+from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
 
-log = logging.getLogger(__name__)
+import rerun as rr  # noqa: E402
+import rerun.blueprint as rrb  # noqa: E402
 
-MAX_GRAPH_STATES = 300  # above this, only the neighbourhood of each task plan is recorded
-LABEL_CHARS = 90
-LIVE = ("spawn", "connect")  # sinks a viewer watches while planning: C-space views are logged at once
+from tamp.errors import TampError  # noqa: E402
+from tamp.record.calls import Call  # noqa: E402
 
-GREY, LIGHT = (150, 150, 150), (200, 200, 200)
-START_C, GOAL_C, PLAN_C, BAD_C = (40, 170, 70), (235, 165, 0), (40, 110, 230), (220, 40, 40)
-TREE_C = ((120, 160, 220), (220, 150, 110))  # start tree, goal tree
-RAW_C, PATH_C = (240, 140, 0), (20, 170, 60)
-OBJECT_C = (160, 100, 40)
+from tamp.record import DEFAULT_ADDR  # noqa: E402
 
 
 def blueprint(timeline: str) -> rrb.Blueprint:
@@ -70,15 +51,27 @@ def blueprint(timeline: str) -> rrb.Blueprint:
     )
 
 
-class RerunRecorder(Recorder):
-    def __init__(self, kind: str, target, *, domain, problem, scene, what: str = "run") -> None:
-        self.domain, self.problem, self.scene = domain, problem, scene
+def resolve(value: Any) -> Any:
+    """A ``Call`` made (its arguments first); a list or tuple of them, each; anything else as it is."""
+    if isinstance(value, Call):
+        fn: Any = rr
+        for part in value.path.split("."):
+            fn = getattr(fn, part)
+        return fn(*[resolve(a) for a in value.args], **{k: resolve(v) for k, v in value.kwargs.items()})
+    if isinstance(value, (list, tuple)) and value and isinstance(value[0], Call):
+        return [resolve(v) for v in value]
+    return value
+
+
+class DirectSink:
+    """The recorder's operations made at once, on a recording stream of this process."""
+
+    def __init__(self, kind: str, target, timeline: str) -> None:
         self.rec = rr.RecordingStream("tamp")
-        bp = blueprint("frame" if scene is not None else "attempt")
+        bp = blueprint(timeline)
         try:
             if kind == "save":
-                self.path = Path(target)
-                self.rec.save(self.path, default_blueprint=bp)
+                self.rec.save(Path(target), default_blueprint=bp)
             elif kind == "spawn":
                 self.rec.spawn(default_blueprint=bp)
             else:
@@ -87,429 +80,78 @@ class RerunRecorder(Recorder):
                 self.rec.connect_grpc(url, default_blueprint=bp)
         except Exception as e:  # rerun's own errors (no viewer binary, a bad address)
             raise TampError(f"cannot open the rerun {kind} sink: {e}", "use --rerun save=FILE.rrd or --rerun off")
-        self.rec.send_recording_name(f"{what} {domain.name} / {problem.name}")
-        self._attempt = self._motion = 0
-        self._steps: list = []
-        self._hidden: set = set()
-        self._plans: list[set] = []  # each plan's states
-        self._plan_edges: list[set] = []  # and its edges
-        self._sg = None
-        self._texts: dict[int, str] = {}
-        self._graph_ids: list[str] | None = None  # the nodes last logged, and from how many states
-        self._graph_states = 0
-        self._shown: set[int] | None = None  # the states recorded, when the graph is too big for all
-        self._cspace: dict[tuple, dict] = {}  # motion_key -> the C-space view logged when it was planned
-        self._live = kind in LIVE  # a viewer is watching: log each motion's C-space as it is planned
-        self._views: list[tuple] = []  # otherwise (a file): sent as columns at the end, like the rest below
-        self._stats: list[tuple] = []  # per motion planned, sent as columns at the end
-        self._quiet: list[tuple] = []  # DEBUG events (each solved motion), likewise
-        self.grid = CSpaceGrid(scene.arm) if scene is not None else None
-        self._at(attempt=0, motion=0, frame=0, step=0)
-        if scene is not None:
-            self._scene_static()
 
-    # --- helpers ----------------------------------------------------------------------------
+    def op(self, kind: str, *a: Any) -> None:
+        if kind == "time":
+            self.rec.set_time(a[0], sequence=a[1])
+        elif kind == "log":
+            entity, calls, static = a
+            self.rec.log(entity, *[resolve(c) for c in calls], static=static)
+        elif kind == "columns":
+            entity, indexes, columns, lengths = a
+            cols = resolve(columns)
+            if lengths is not None:
+                import numpy as np
 
-    def _at(self, **times: int) -> None:
-        for name, v in times.items():
-            self.rec.set_time(name, sequence=v)
-
-    def _describe(self, state: int) -> str:
-        """A state in words, once per state (a long plan's states are described three times)."""
-        text = self._texts.get(state)
-        if text is None:
-            text = self._texts[state] = self._sg.describe(state)
-        return text
-
-    def _event(self, text: str, level: str = "INFO") -> None:
-        self.rec.log("/log", rr.TextLog(text, level=level))
-
-    # --- the task level ---------------------------------------------------------------------
-
-    def graph(self, sg) -> None:
-        self._sg = sg
-        n, e = sg.num_states, sg.num_edges
-        pruned = ", ".join(f"{k} {v}" for k, v in sorted(sg.pruned.items())) or "none"
-        self._event(f"state graph built: {n:,} safe states, {e:,} transitions, {len(sg.goals):,} goal states; "
-                    f"unsafe transitions pruned by constraint: {pruned}")
-        if n > MAX_GRAPH_STATES:
-            self._shown = set()
-            self._event(f"the graph has {n:,} states, more than {MAX_GRAPH_STATES}: only the neighbourhood of each "
-                        f"task plan is recorded", "WARN")
+                cols = cols.partition(np.asarray(lengths, dtype=int))
+            rr.send_columns(entity, indexes=resolve(list(indexes)), columns=cols,
+                            recording=self.rec)
+        elif kind == "name":
+            self.rec.send_recording_name(a[0])
         else:
-            self._log_graph()
+            raise ValueError(f"unknown recording operation {kind!r}")
 
-    def _states(self) -> list[int]:
-        sg = self._sg
-        return list(range(sg.num_states)) if self._shown is None else sorted(self._shown)
+    def commit(self) -> None:
+        """Made already."""
 
-    def _grow_neighbourhood(self, steps) -> None:
-        """Add a plan's states, then their successors while the total stays under the threshold."""
-        sg = self._sg
-        path = [0] + [s.target for s in steps]
-        self._shown.update(path)
-        for u in path:
-            for v in sg.graph.successors(u):
-                if len(self._shown) >= MAX_GRAPH_STATES:
-                    return
-                if v >= 0:
-                    self._shown.add(v)
-
-    def _log_graph(self) -> None:
-        """The graph with its colours now; when only colours changed, just the colours (labels are the cost)."""
-        sg = self._sg
-        states = self._states()
-        if self._graph_ids is not None and len(states) == self._graph_states:
-            self.rec.log("/task/graph", rr.GraphNodes.from_fields(node_ids=self._graph_ids,
-                                                                  colors=self._graph_colors(states)))
-            return
-        keep = set(states)
-        goals = set(sg.goals)
-        ids, labels, radii = [], [], []
-        for s in states:
-            ids.append(f"s{s}")
-            text = self._describe(s)
-            mark = " (initial)" if s == 0 else " (goal)" if s in goals else ""
-            labels.append(f"{s}{mark}: {text[:LABEL_CHARS] + ('...' if len(text) > LABEL_CHARS else '')}")
-            radii.append(12.0 if s == 0 or s in goals else 9.0)
-        edges = []
-        for u in states:  # each edge as a small node of its own, so that it has a label and a colour
-            for _, v, k in sg.graph.out_edges(u, keys=True):
-                if v < 0 or v not in keep:
-                    continue
-                eid = f"a{u}.{k}.{v}"
-                ids.append(eid)
-                labels.append(sg.action(k).label)
-                radii.append(4.0)
-                edges += [(f"s{u}", eid), (eid, f"s{v}")]
-        colors = self._graph_colors(states)
-        self.rec.log("/task/graph", rr.GraphNodes(ids, labels=labels, colors=colors, radii=radii, show_labels=True),
-                     rr.GraphEdges(edges, graph_type="directed"))
-        self._graph_ids, self._graph_states = ids, len(states)
-
-    def _graph_colors(self, states: list[int]) -> list:
-        """The colours of the nodes of ``_log_graph``, in the same order."""
-        sg = self._sg
-        keep = set(states)
-        plan_states = set().union(*self._plans[-1:]) if self._plans else set()
-        plan_edges = self._plan_edges[-1] if self._plans else set()
-        goals = set(sg.goals)
-        colors = [START_C if s == 0 else GOAL_C if s in goals else PLAN_C if s in plan_states else GREY for s in states]
-        for u in states:
-            for _, v, k in sg.graph.out_edges(u, keys=True):
-                if v >= 0 and v in keep:
-                    colors.append(BAD_C if (u, v, k) in self._hidden else PLAN_C if (u, v, k) in plan_edges else LIGHT)
-        return colors
-
-    def plan_found(self, attempt, steps) -> None:
-        self._attempt = attempt.index
-        self._at(attempt=attempt.index)
-        self._steps = list(steps)
-        self._plans.append({0, *(s.target for s in steps)})
-        self._plan_edges.append({s.edge for s in steps})
-        if self._shown is not None:
-            self._grow_neighbourhood(steps)
-        if self._sg is not None:
-            self._log_graph()
-        plan = ", ".join(attempt.plan) or "(no steps: the goal holds already)"
-        self._event(f"task plan {attempt.index} found (cost {attempt.cost:g}, {len(steps)} steps): {plan}")
-        self.rec.log("/task/plan", rr.TextDocument(self._plan_doc(attempt.index, attempt.cost, steps),
-                                                    media_type="text/markdown"))
-
-    def _plan_doc(self, index: int, cost: float, steps) -> str:
-        lines = [f"# Task plan {index} (cost {cost:g})", "", f"0. initial state: {self._describe(0)}"]
-        for i, s in enumerate(steps, 1):
-            lines.append(f"{i}. **{s.label}** (cost {s.cost:g}) -> {self._describe(s.target)}")
-        return "\n".join(lines)
-
-    def step_failed(self, failure, edges) -> None:
-        self._hidden |= set(edges)
-        self._event(f"step {failure.step} {failure.action}: {failure.skill} failed from state {{{failure.state}}}: "
-                    f"{failure.reason}", "ERROR")
-        scope = (" from every state (the failure depends only on the binding)" if failure.static else "")
-        self._event(f"backtracking: hiding {len(edges)} edge{'s' if len(edges) != 1 else ''} "
-                    f"({', '.join(failure.hidden)}){scope}; searching again", "WARN")
-        if self._sg is not None:
-            self._log_graph()
-
-    def task_solved(self, sol) -> None:
-        from tamp.refine.records import Attempt
-
-        self.graph(sol.graph)
-        if sol:
-            self.plan_found(Attempt(1, [s.label for s in sol.steps], sol.cost), sol.steps)
-            self._event(f"solved: a plan of {len(sol.steps)} steps, cost {sol.cost:g} (task level only)")
-            self._state_docs(sol.steps, [0] * (len(sol.steps) + 1))
-        else:
-            self._event(f"no plan: {sol.result.reason}", "ERROR")
-
-    def _state_docs(self, steps, frames: list[int]) -> None:
-        docs = [f"**Initial state**\n\n{self._describe(0)}"]
-        docs += [f"**Step {i} of {len(steps)}: {s.label}** (cost {s.cost:g})\n\n{self._describe(s.target)}"
-                 for i, s in enumerate(steps, 1)]
-        rr.send_columns("/task/state", indexes=[rr.TimeColumn("step", sequence=range(len(docs))),
-                                                rr.TimeColumn("frame", sequence=frames[: len(docs)])],
-                        columns=rr.TextDocument.columns(text=[d.replace(", ", "  \n") for d in docs],
-                                                        media_type=["text/markdown"] * len(docs)), recording=self.rec)
-
-    # --- the motion level -------------------------------------------------------------------
-
-    def _scene_static(self) -> None:
-        sc = self.scene
-        names = list(sc.obstacles)  # arrays, not lists of strips: they convert much faster
-        outlines = np.array([box_strip(b) for b in sc.obstacles.values()]).reshape(-1, 5, 2)
-        self.rec.log("/workspace/obstacles", rr.LineStrips2D(outlines, labels=names, colors=(90, 90, 90), radii=0.02),
-                     static=True)
-        slots = [(f"{p.name} {i}", s[:2]) for p in sc.locations.values() for i, s in enumerate(p.slots)]
-        if slots:
-            self.rec.log("/workspace/slots", rr.Points2D(np.array([xy for _, xy in slots]),
-                                                         labels=[n for n, _ in slots], radii=0.03,
-                                                         colors=(170, 170, 170)), static=True)
-        start = joint_points(sc.arm, np.asarray(sc.start))[0]
-        self.rec.log("/workspace/start", rr.LineStrips2D(start[None], radii=0.02, colors=(200, 200, 230),
-                                                         labels=["arm at its start"]), static=True)
-        self._objects({n: p.box(sc.objects[n].size) for n, p in sc.initial.items()})
-        g = self.grid.size
-        square = np.array([[(0, 0), (g, 0), (g, g), (0, g), (0, 0)]], dtype=float)
-        self.rec.log("/cspace/frame", rr.LineStrips2D(square, radii=0.15, colors=(60, 60, 60),
-                                                      labels=[self.grid.label()]), static=True)
-        self.rec.log("/cspace", rr.AnnotationContext([(1, "start tree", TREE_C[0]), (2, "goal tree", TREE_C[1]),
-                                                      (3, "start", START_C), (4, "goal", GOAL_C),
-                                                      (5, "path before shortcutting", RAW_C),
-                                                      (6, "path after shortcutting", PATH_C)]), static=True)
-        # what never changes is logged once, statically: each motion then sends two components per entity
-        self.rec.log("/cspace/trees", rr.LineStrips2D.from_fields(radii=0.12), static=True)
-        self.rec.log("/cspace/paths", rr.LineStrips2D.from_fields(radii=0.3), static=True)
-        self.rec.log("/cspace/ends", rr.Points2D.from_fields(radii=0.8), static=True)
-        self.rec.log("/cspace/occupancy", rr.Image.from_fields(format=rr.components.ImageFormat(
-            width=g, height=g, color_model="L", channel_datatype="U8")), static=True)
-
-    def _objects(self, resting: dict) -> None:
-        names = sorted(resting)
-        self.rec.log("/workspace/objects", rr.LineStrips2D(np.array([box_strip(resting[n]) for n in names]),
-                                                           labels=names, radii=0.025, colors=OBJECT_C))
-
-    def motion(self, rec, world=None, query=None, result=None) -> None:
-        self._motion += 1
-        self._at(motion=self._motion)
-        where = f"step {rec.step} {rec.label}, {rec.role} ({rec.goal})"
-        if result is None:
-            self._event(f"motion {self._motion}: {where}: answered from the cache ({rec.status.value})", "DEBUG")
-            return
-        fixed = ([(f"obstacle {n!r}", b) for n, b in world.obstacles.items()]
-                 + [(f"object {n!r}", b) for n, b in world.resting.items()])
-        allowed = frozenset(f"object {n!r}" for n in world.allowed)
-        occ = self.grid.occupancy(query.start, fixed, world.held, allowed, world.self_collision)
-        view = self._cspace_view(occ, result.trees, result.raw_path, rec.path if rec else None, query.start,
-                                 query.goals)
-        if self._live:
-            self._log_view(view)
-        else:
-            self._views.append((self._motion, self._attempt, view))
-        if rec:
-            self._cspace[motion_key(rec.role, rec.path)] = view
-        stats = f"{rec.nodes} nodes, {rec.checks} checks, {rec.seconds * 1e3:.1f} ms"
-        self._stats.append((self._motion, self._attempt, float(rec.nodes), float(rec.checks), rec.seconds * 1e3,
-                            float("nan") if rec.length is None else float(rec.length)))
-        if rec:
-            self._quiet.append((self._motion, self._attempt, f"motion {self._motion}: {where}: solved, {stats}, "
-                                                             f"{rec.length:.2f} rad"))
-        else:
-            state = self._describe(self._steps[rec.step - 1].source) if self._sg and self._steps else "?"
-            self._event(f"motion {self._motion} failed: {where} from state {{{state}}}: {rec.reason} ({stats})",
-                        "WARN")
-
-    def _cspace_view(self, occ, trees, raw, path, start, goals) -> dict:
-        """One motion's C-space as arrays: the image, tree segments with their tree, path pieces, start and goals."""
-        g = self.grid.size
-        cont = tuple(lim is None for lim in self.scene.arm.limits[:2])
-        segs = [to_pixels(tree_segments(t, cont), g) for t in trees]
-        pieces, ids = [], []
-        for p, cls in ((raw, 5), (path, 6)):  # class ids of the annotation context: colour and name
-            if p is not None and len(p) > 1:  # as segments: one array converts 30 times faster than polylines
-                s = to_pixels(tree_segments(np.stack((p[:-1], p[1:]), axis=1), cont), g)
-                pieces.append(s)
-                ids.append(np.full(len(s), cls, dtype=np.uint16))
-        ends = to_pixels(np.concatenate((np.asarray(start)[None, :2], np.asarray(goals)[:, :2])), g)
-        return {"image": np.where(occ, 70, 240).astype(np.uint8).ravel(),
-                "trees": np.concatenate(segs) if segs else np.zeros((0, 2, 2)),
-                "tree_ids": np.concatenate([np.full(len(x), i + 1, dtype=np.uint16) for i, x in enumerate(segs)])
-                if segs else np.zeros(0, dtype=np.uint16),
-                "paths": np.concatenate(pieces) if pieces else np.zeros((0, 2, 2)),
-                "path_ids": np.concatenate(ids) if ids else np.zeros(0, dtype=np.uint16), "ends": ends,
-                "end_ids": np.array([3] + [4] * (len(ends) - 1), dtype=np.uint16)}
-
-    def _log_view(self, v: dict) -> None:
-        """Four log calls of two components each per motion: every component converted costs ~0.1 ms."""
-        self.rec.log("/cspace/occupancy", rr.Image.from_fields(buffer=v["image"]))  # its format is static
-        self.rec.log("/cspace/trees", rr.LineStrips2D.from_fields(strips=v["trees"], class_ids=v["tree_ids"]))
-        self.rec.log("/cspace/paths", rr.LineStrips2D.from_fields(strips=v["paths"], class_ids=v["path_ids"]))
-        self.rec.log("/cspace/ends", rr.Points2D.from_fields(positions=v["ends"], class_ids=v["end_ids"]))
-
-    def _flush_views(self, at: dict[int, tuple[int, int]]) -> None:
-        """The buffered views of every motion planned, in one row each; ``at`` gives a view's (frame, step).
-
-        A view of a motion in the trajectory is on the ``frame`` and ``step``
-        timelines at that motion's first frame, in the same row as on
-        ``motion``; the others at frame 0, sent first so that the
-        trajectory's first motion wins there.
-        """
-        if not self._views:
-            return
-        rows = sorted(self._views, key=lambda r: (id(r[2]) in at, at.get(id(r[2]), (0, 0))))
-        frame = [at.get(id(v), (0, 0))[0] for _, _, v in rows]
-        step = [at.get(id(v), (0, 0))[1] for _, _, v in rows]
-        self._send_views([rr.TimeColumn("motion", sequence=[r[0] for r in rows]),
-                          rr.TimeColumn("attempt", sequence=[r[1] for r in rows]),
-                          rr.TimeColumn("frame", sequence=frame), rr.TimeColumn("step", sequence=step)],
-                         [v for _, _, v in rows])
-        self._views = []
-
-    def _flush_batches(self) -> None:
-        """Per-motion C-space views, statistics and the quiet (DEBUG) events, in one column each."""
-        self._flush_views({})
-        if self._stats:
-            rows = np.array(self._stats)
-            for j, name in enumerate(("nodes", "checks", "ms", "length"), 2):
-                r = rows[~np.isnan(rows[:, j])]
-                if len(r):
-                    zeros = np.zeros(len(r), dtype=int)
-                    rr.send_columns(f"/stats/{name}", indexes=[rr.TimeColumn("motion", sequence=r[:, 0].astype(int)),
-                                                               rr.TimeColumn("attempt", sequence=r[:, 1].astype(int)),
-                                                               rr.TimeColumn("frame", sequence=zeros),
-                                                               rr.TimeColumn("step", sequence=zeros)],
-                                    columns=rr.Scalars.columns(scalars=r[:, j]), recording=self.rec)
-            self._stats = []
-        if self._quiet:
-            motion, attempt, text = zip(*self._quiet)
-            n = len(text)
-            rr.send_columns("/log", indexes=[rr.TimeColumn("motion", sequence=motion),
-                                             rr.TimeColumn("attempt", sequence=attempt),
-                                             rr.TimeColumn("frame", sequence=[0] * n),
-                                             rr.TimeColumn("step", sequence=[0] * n)],
-                            columns=rr.TextLog.columns(text=list(text), level=["DEBUG"] * n), recording=self.rec)
-            self._quiet = []
-
-    # --- the end ----------------------------------------------------------------------------
-
-    def finished(self, ref) -> None:
-        s = ref.status.value
-        if ref:
-            self._event(f"solved: task plan {len(ref.attempts)} (cost {ref.solution.cost:g}) refined into "
-                        f"{len(ref.motions)} motions; {ref.planned} planned, {ref.cached} answered from the cache, "
-                        f"{ref.seconds:.3f} s")
-            self._trajectory([m.to_json(with_time=False) for m in ref.motions], ref.solution.steps)
-        else:
-            level = "WARN" if s == "interrupted" else "ERROR"
-            self._event(f"{s}: {ref.reason}", level)
-        self._flush_batches()
-
-    def replay(self, sg, steps, cost, motions, source) -> None:
-        from tamp.refine.records import Attempt
-
-        self.graph(sg)
-        self.plan_found(Attempt(1, [s.label for s in steps], cost), steps)
-        self._event(f"replay of {source}: checked valid; {len(motions)} motions, not planned again")
-        self._trajectory(motions, steps)
-
-    def _trajectory(self, motions: list[dict], steps) -> None:
-        """Every configuration of the trajectory as one workspace frame, with the task step beside it.
-
-        Sent as columns: one row per frame for the arm, the held object and
-        the configuration in the C-space; one row per motion (at its first
-        frame) for the resting objects and the motion's C-space.
-        """
-        sc = self.scene
-        arm = sc.arm
-        scenes = motion_scenes(sc, motions)
-        if not scenes:
-            self._step_frames(steps, scenes)
-            return
-        g = self.grid.size
-        widths = np.asarray(arm.widths) / 2.0
-        counts = np.array([len(ms.path) for ms in scenes])
-        first = np.concatenate(([0], np.cumsum(counts)[:-1]))
-        qs = np.concatenate([ms.path for ms in scenes])
-        pts = joint_points(arm, qs)  # (F, N + 1, 2)
-        links = np.stack((pts[:, :-1], pts[:, 1:]), axis=2).reshape(-1, 2, 2)
-        held = [held_corners(arm, ms.path, ms.held[1], ms.held[2]) for ms in scenes if ms.held is not None]
-        held_n = np.concatenate([np.full(len(ms.path), int(ms.held is not None)) for ms in scenes])
-        buffered = {id(v) for _, _, v in self._views}
-        at: dict[int, tuple[int, int]] = {}  # buffered views of trajectory motions -> (frame, step)
-        extra, extra_at = [], []  # views sent here: logged live already, answered twice from the cache, replays
-        for ms, f in zip(scenes, first.tolist()):
-            view = self._cspace.get(motion_key(ms.role, ms.path))
-            if view is None:  # a replay: no trees, the world from the solution's own edits
-                view = self._cspace_view(self.grid.occupancy(ms.path[0], ms.fixed(), ms.held, ms.allowed), (), None,
-                                         ms.path, ms.path[0], ms.path[-1:])
-            if id(view) in buffered and id(view) not in at:
-                at[id(view)] = (f, ms.step)
-            else:
-                extra.append(view)
-                extra_at.append((f, ms.step))
-        frames = rr.TimeColumn("frame", sequence=np.arange(len(qs)))
-        step_of = np.repeat([ms.step for ms in scenes], counts)
-        per_frame = [frames, rr.TimeColumn("step", sequence=step_of)]
-        per_motion = [rr.TimeColumn("frame", sequence=first),
-                      rr.TimeColumn("step", sequence=[ms.step for ms in scenes])]
-        self._flush_views(at)
-        if extra:
-            self._send_views([rr.TimeColumn("frame", sequence=[f for f, _ in extra_at]),
-                              rr.TimeColumn("step", sequence=[s for _, s in extra_at])], extra)
-        send = self._send
-        send("/workspace/arm", per_frame, rr.LineStrips2D.columns(strips=links, radii=np.tile(widths, len(qs))),
-             [arm.dof] * len(qs))
-        send("/workspace/held", per_frame, rr.LineStrips2D.columns(
-            strips=np.concatenate(held) if held else np.zeros((0, 5, 2))), held_n)
-        send("/cspace/current", per_frame, rr.Points2D.columns(positions=to_pixels(qs[:, :2], g)), [1] * len(qs))
-        names = [sorted(ms.resting) for ms in scenes]
-        send("/workspace/objects", per_motion, rr.LineStrips2D.columns(
-            strips=np.array([box_strip(ms.resting[n]) for ms, ns in zip(scenes, names) for n in ns]).reshape(-1, 5, 2),
-            labels=[n for ns in names for n in ns]), [len(ns) for ns in names])
-        self._step_frames(steps, scenes)
-
-    def _send_views(self, indexes: list, views) -> None:
-        """C-space views as columns: one row per view on each of the four entities."""
-        send = self._send
-        rr.send_columns("/cspace/occupancy", indexes=indexes,
-                        columns=rr.Image.columns(buffer=np.stack([v["image"] for v in views])), recording=self.rec)
-        send("/cspace/trees", indexes, rr.LineStrips2D.columns(
-            strips=np.concatenate([v["trees"] for v in views]),
-            class_ids=np.concatenate([v["tree_ids"] for v in views])), [len(v["trees"]) for v in views])
-        send("/cspace/paths", indexes, rr.LineStrips2D.columns(
-            strips=np.concatenate([v["paths"] for v in views]),
-            class_ids=np.concatenate([v["path_ids"] for v in views])), [len(v["paths"]) for v in views])
-        send("/cspace/ends", indexes, rr.Points2D.columns(
-            positions=np.concatenate([v["ends"] for v in views]),
-            class_ids=np.concatenate([v["end_ids"] for v in views])), [len(v["ends"]) for v in views])
-
-    def _send(self, entity: str, indexes: list, columns, lengths) -> None:
-        rr.send_columns(entity, indexes=indexes, columns=columns.partition(np.asarray(lengths, dtype=int)),
-                        recording=self.rec)
-
-    def _step_frames(self, steps, scenes) -> None:
-        """The symbolic state after each step, at the step's first frame (a step without motions: where it falls)."""
-        first: dict[int, int] = {}
-        f = 0
-        for ms in scenes:
-            first.setdefault(ms.step, f)
-            f += len(ms.path)
-        frames, nxt = [0] * (len(steps) + 1), f
-        for i in range(len(steps), 0, -1):
-            nxt = first.get(i, nxt)
-            frames[i] = nxt
-        if self._sg is not None:
-            self._state_docs(steps, frames)
-
-    def close(self) -> None:
+    def close(self) -> str | None:
+        """Flush; the reason if the recording could not be sent (a viewer that was never there, or went away)."""
         try:
-            self._flush_batches()
             self.rec.flush(timeout_sec=10.0)
-        except RuntimeError as e:  # rerun's: a viewer that was never there, or went away
-            # the plan and its check stand: a lost recording is a warning, not a failed run
-            log.warning("the recording could not be sent: %s (start a viewer first with 'rerun', or use "
-                        "--rerun save=FILE.rrd)", " ".join(str(e).split())[:200])
+        except RuntimeError as e:
+            return " ".join(str(e).split())[:200]
         finally:
             self.rec.disconnect()
-        if self.path is not None:
-            log.info("wrote the recording to %s", self.path)
+        return None
+
+
+def child() -> int:
+    """Write the files the batches on stdin open and end; whatever ends the pipe, an open file is finished.
+
+    After each ``end``, one line on stdout: ``ok``, or why the file could not be written.
+    """
+    stdin, stdout = sys.stdin.buffer, sys.stdout
+    sink, code = None, 0
+    try:
+        while True:
+            try:
+                batch = pickle.load(stdin)
+            except EOFError:
+                break
+            for op in batch:
+                if op[0] == "open":
+                    try:
+                        sink = DirectSink("save", op[1], op[2])
+                    except TampError as e:
+                        print(f"tamp recording: {e.message}", file=sys.stderr)
+                        return 1
+                elif op[0] == "end":
+                    why, sink = sink.close(), None
+                    stdout.write(f"{why or 'ok'}\n")
+                    stdout.flush()
+                else:
+                    sink.op(*op)
+    except Exception as e:  # a batch cut short (the parent died mid-write) or a bad call: keep what came
+        print(f"tamp recording: {type(e).__name__}: {e}", file=sys.stderr)
+        code = 1
+    finally:
+        if sink is not None:
+            why = sink.close()
+            if why:
+                print(f"tamp recording: {why}", file=sys.stderr)
+                code = 1
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(child())
