@@ -224,20 +224,17 @@ def _cmd_run(args) -> int:
         raise TampError("--out - and --json would both write to stdout", "drop one, or give --out a FILE")
     if args.out and args.out != "-":
         _refuse_inputs(args.out, args)
-    from tamp.record import start_writer
-
-    with _closing(start_writer(args.rerun)) as writer:  # rerun's import starts now, on the other core
-        domain, problem, scene = _load(args)
-        if args.plot:
-            _plot_ready(args.plot, args)
-        recorder = _open_recorder(args, domain, problem, scene, writer=writer)
-        done = False
-        try:
-            code = _cmd_run_recorded(args, domain, problem, scene, recorder)
-            done = True
-            return code
-        finally:
-            _close_recorder(recorder, announce=done)
+    domain, problem, scene = _load(args)
+    if args.plot:
+        _plot_ready(args.plot, args)
+    recorder = _open_recorder(args, domain, problem, scene)
+    done = False
+    try:
+        code = _cmd_run_recorded(args, domain, problem, scene, recorder)
+        done = True
+        return code
+    finally:
+        _close_recorder(recorder, announce=done)
 
 
 def _cmd_run_recorded(args, domain, problem, scene, recorder) -> int:
@@ -647,19 +644,35 @@ def _replay_and_plot_parsers(sub, common, PLANNER_NAMES: dict) -> None:
     _max_states(pl)
 
 
-def _open_recorder(args, domain, problem, scene, what: str = "run", writer=None):
+def _open_recorder(args, domain, problem, scene, what: str = "run"):
     from tamp.record import open_recorder
 
     if args.rerun and args.rerun.startswith("save="):
         _refuse_inputs(args.rerun[5:], args, "write --rerun save=FILE.rrd")
-    return open_recorder(args.rerun, domain=domain, problem=problem, scene=scene, what=what, writer=writer)
+    return open_recorder(args.rerun, domain=domain, problem=problem, scene=scene, what=what,
+                         writer=getattr(args, "writer", None))
 
 
-def _closing(writer):
-    """The recording's writer closed at the end (None: nothing to close)."""
-    import contextlib
+def _early_writer(argv: list[str], command: str | None):
+    """For a command that records to a file, its writer started before anything else (see start_writer).
 
-    return writer if writer is not None else contextlib.nullcontext()
+    ``--rerun`` is read from ``argv`` before parsing, as the parser would
+    read it; a wrong guess costs only speed (a writer unused, or one started
+    later by open_recorder).
+    """
+    if command not in ("run", "replay"):
+        return None
+    mode = None
+    for i, a in enumerate(argv):
+        if a == "--":
+            break
+        if a.startswith("--rerun="):
+            mode = a[8:]
+        elif a == "--rerun" and i + 1 < len(argv):
+            mode = argv[i + 1]
+    from tamp.record import start_writer
+
+    return start_writer(mode)
 
 
 def _close_recorder(recorder, announce: bool = True) -> None:
@@ -835,7 +848,7 @@ class _SigintSeen:
 def main(argv: list[str] | None = None) -> int:
     import signal
 
-    args = None
+    args = writer = None
     _SigintSeen.seen = False
     previous = None
     if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not when a caller installed its own
@@ -846,8 +859,11 @@ def main(argv: list[str] | None = None) -> int:
     try:  # from the first line: Ctrl-C while parsing or importing is an interruption too
         argv = sys.argv[1:] if argv is None else argv
         _Parser.json_errors = "--json" in argv
-        parser = build_parser(_command_of(argv))
+        command = _command_of(argv)
+        writer = _early_writer(argv, command)  # rerun's import begins now, on the other core
+        parser = build_parser(command)
         args = parser.parse_args(argv)
+        args.writer = writer
         if args.command is None:  # bare 'tamp': show what it can do, on stderr (stdout is for results)
             parser.print_help(sys.stderr)
             return 2
@@ -879,6 +895,11 @@ def main(argv: list[str] | None = None) -> int:
         print("tamp: interrupted", file=sys.stderr)
         return 130
     finally:
+        if writer is not None:
+            try:
+                writer.close()  # the file is complete once the child has exited
+            except KeyboardInterrupt:  # a second Ctrl-C: the child, in a process group of its own, finishes it
+                pass
         if previous is not None:
             signal.signal(signal.SIGINT, previous)
 

@@ -370,3 +370,79 @@ def test_plot_without_matplotlib_names_the_extra(tmp_path, capsys, monkeypatch):
         assert code == 2 and out == ""
         assert err.count("\n") == 1 and err.startswith("tamp: error:") and "pip install 'tamp[plot]'" in err
     assert list(tmp_path.iterdir()) == []
+
+
+# --- the child process that writes a file ----------------------------------------------
+
+
+def _script(body: str, rrd: Path) -> str:
+    """A tamp run whose Planner.plan does ``body`` at its third call (the 3rd motion query)."""
+    return ("import os, signal, sys\n"
+            "from tamp.motion.planners.base import Planner\n"
+            "real, n = Planner.plan, [0]\n"
+            "def plan(self, *a, **k):\n"
+            "    n[0] += 1\n"
+            "    if n[0] == 3:\n"
+            f"        {body}\n"
+            "    return real(self, *a, **k)\n"
+            "Planner.plan = plan\n"
+            "from tamp.cli import main\n"
+            f"sys.exit(main(['run', {RIVER[0]!r}, {RIVER[1]!r}, '--rerun', 'save={rrd}']))\n")
+
+
+def test_a_real_ctrl_c_to_the_process_group_still_leaves_a_complete_recording(tmp_path):
+    rrd = tmp_path / "sigint.rrd"
+    # as a terminal's Ctrl-C: SIGINT to the whole foreground group (a session of its own here)
+    r = subprocess.run([sys.executable, "-c", _script("os.killpg(0, signal.SIGINT)", rrd)], cwd=ROOT,
+                       capture_output=True, text=True, start_new_session=True, timeout=120)
+    assert r.returncode == 130, r.stderr
+    assert "tamp: interrupted" in r.stderr and "Traceback" not in r.stderr
+    verify(rrd)  # complete when the command has returned
+    assert events(rrd)[-1] == ("WARN", "interrupted: interrupted (Ctrl-C)")
+
+
+def test_a_parent_that_dies_abruptly_leaves_the_child_to_finish_the_file(tmp_path):
+    import time
+
+    rrd = tmp_path / "crash.rrd"
+    r = subprocess.run([sys.executable, "-c", _script("os._exit(9)", rrd)], cwd=ROOT, capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 9
+    deadline = time.monotonic() + 30  # the child finishes on its own: wait for it, not for a fixed time
+    while True:
+        ok = subprocess.run([RERUN, "rrd", "verify", str(rrd)], capture_output=True).returncode == 0
+        if ok and any(t.startswith("task plan 1 found") for _, t in events(rrd)):
+            break
+        assert time.monotonic() < deadline, "the recording of a crashed run was never finished"
+        time.sleep(0.1)
+    assert events(rrd)[0][1].startswith("state graph built: 10 safe states")
+
+
+def test_a_writer_that_fails_is_a_reason_not_an_exception(tmp_path):
+    from tamp.record.calls import ChildSink, R
+
+    sink = ChildSink(tmp_path / "bad.rrd", "frame")
+    sink.op("log", "/log", (R.TextLog("before", level="INFO"),), False)
+    sink.op("log", "/log", (R.NoSuchArchetype(1),), False)
+    why = sink.close()
+    assert why is not None and "NoSuchArchetype" in why
+    verify(tmp_path / "bad.rrd")  # what came before the bad call is there, and the file is whole
+    assert events(tmp_path / "bad.rrd") == [("INFO", "before")]
+
+
+def test_a_writer_started_for_nothing_is_stopped_at_once(tmp_path):
+    from tamp.record.calls import RecordingWriter
+
+    w = RecordingWriter()
+    w.close()
+    assert w._proc.returncode is not None and w._proc.returncode < 0  # killed, not left importing rerun
+
+
+def test_a_run_with_bad_input_writes_no_recording(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("TAMP_RERUN", raising=False)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("problem: [\n")
+    code, _, err = run(capsys, "run", RIVER[0], bad)
+    assert code == 2 and err.startswith("tamp: error:")
+    assert not (tmp_path / "logs").exists()

@@ -76,6 +76,7 @@ class RecordingWriter:
                                       process_group=0)
         self._queue: queue.SimpleQueue = queue.SimpleQueue()
         self.failed: str | None = None
+        self._used = False  # nothing sent yet: closing may stop the child at once
         self._thread = threading.Thread(target=self._write, name="tamp-recording", daemon=True)
         self._thread.start()
 
@@ -84,6 +85,7 @@ class RecordingWriter:
         return self._proc.pid
 
     def send(self, ops: list[tuple]) -> None:
+        self._used = True
         self._queue.put(pickle.dumps(ops, protocol=pickle.HIGHEST_PROTOCOL))
 
     def _write(self) -> None:
@@ -120,6 +122,8 @@ class RecordingWriter:
 
     def close(self) -> None:
         """End the pipe and wait for the child (it finishes a file still open first)."""
+        if not self._used:  # started early for a command that then wrote nothing (bad input, --help)
+            self._proc.kill()
         self._queue.put(None)
         self._thread.join()
         try:

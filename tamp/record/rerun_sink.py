@@ -9,6 +9,7 @@ leaves a complete recording of what it sent.
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 
@@ -154,4 +155,7 @@ def child() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(child())
+    status = child()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)  # every file is closed: skip the interpreter's teardown (~0.1 s with rerun loaded)
