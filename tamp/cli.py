@@ -284,6 +284,7 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
         if not verdict:
             raise CheckFailed(f"the refined solution failed the independent check: {verdict.violation.message}")
         ref.trajectory_checked = verdict
+        logging.getLogger("tamp").debug("independent check: %s", verdict.message)
     if args.out:
         _write_json(args.out, solution_json(domain, problem, scene, ref, with_time=False), args)
     # with --out -, stdout is the solution alone (for 'tamp check ... -'): the report goes to stderr

@@ -172,3 +172,48 @@ def test_graph_refuses_to_overwrite_an_input(capsys, tmp_path):
     code, _out, err = run(capsys, "graph", str(d), str(p), "-o", str(p))
     assert code == 2 and "refusing to overwrite" in err
     assert p.read_text() == before
+
+
+# --- -v and -vv ------------------------------------------------------------------------------
+
+WRONG_PLURAL = re.compile(r"(?<![\d.,])1 (motions|nodes|edges|steps|task plans|states|goal states|collision checks|"
+                          r"goal configurations|retries|batches|operations|transitions|objects|actions)\b")
+
+
+def test_vv_shows_debug_messages_of_every_stage_with_counts(capsys, tmp_path):
+    code, _, err = run(capsys, "-vv", "run", *RIVER, "--rerun", f"save={tmp_path / 'v.rrd'}")
+    assert code == 0
+    debug = [ln for ln in err.splitlines() if ln.startswith("tamp: debug: ")]
+    want = [r"tamp\.lang: read .*river\.yaml: [\d,]+ bytes",  # load
+            r"tamp\.lang: problem 'default': 5 objects",
+            r"tamp\.refine\.loop: refining with rrt-connect \(seed 0\): per motion [\d,]+ iterations",
+            r"tamp\.refine\.loop: step 1 carry\(goat, left, right\): skill transfer\(goat, left, right\)",
+            r"tamp\.refine\.loop: step 1 carry\(goat, left, right\): approach motion to .* with rrt-connect "
+            r"\(budget [\d,]+ iterations, [\d.]+ s; \d+ goal configurations?\): solved, \d+ nodes?, [\d,]+ collision "
+            r"checks?, [\d.]+ ms, [\d.]+ rad",
+            r"tamp\.refine\.loop: step 2 cross\(right, left\): refined into 1 motion$",
+            r"tamp\.refine\.loop: task plan 1: refined after \d+ ms, 12 motions",
+            r"tamp\.refine\.loop: refinement solved after [\d.]+ s: 1 task plan tried, 12 motions planned",
+            r"tamp: independent check: valid: 12 motions",
+            r"tamp\.record\.calls: recording .*v\.rrd: written by a child process \(pid \d+\)",
+            r"tamp\.record\.calls: recording .*v\.rrd: \d+ operations in \d+ batch(es)? \([\d,]+ KiB\) sent"]
+    for pattern in want:
+        assert any(re.search(pattern, ln) for ln in debug), pattern
+    # the task level's stages at info (shown with -vv too): grounding, the graph, the search
+    for pattern in (r"tamp\.task\.ground: grounded 8 actions", r"tamp\.task\.graph: state graph", r"tamp\.task\.solve: "
+                    r"dijkstra: solved, cost 7"):
+        assert re.search(pattern, err), pattern
+    ours = [ln for ln in err.splitlines() if "tamp.motion" not in ln]  # the planners' own lines: tamp.motion's
+    assert not any(WRONG_PLURAL.search(ln) for ln in ours), [ln for ln in ours if WRONG_PLURAL.search(ln)]
+
+
+def test_v_shows_no_debug_messages(capsys):
+    code, _, err = run(capsys, "-v", "run", *RIVER, "--rerun", "off")
+    assert code == 0 and "tamp: info: task plan 1 (cost 7)" in err and "debug" not in err
+
+
+def test_the_run_report_gets_its_plurals_right(capsys):
+    code, out, _ = run(capsys, "run", *RIVER, "--rerun", "off")
+    assert code == 0
+    assert "Totals: 1 task plan tried, 12 motions planned" in out and "1 goal state;" in out
+    assert not WRONG_PLURAL.search(out), WRONG_PLURAL.search(out)

@@ -20,6 +20,7 @@ import subprocess
 import sys
 import tempfile
 import threading
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -84,9 +85,12 @@ class RecordingWriter:
     def pid(self) -> int:
         return self._proc.pid
 
-    def send(self, ops: list[tuple]) -> None:
+    def send(self, ops: list[tuple]) -> int:
+        """Queue a batch for the child; its size in bytes."""
         self._used = True
-        self._queue.put(pickle.dumps(ops, protocol=pickle.HIGHEST_PROTOCOL))
+        data = pickle.dumps(ops, protocol=pickle.HIGHEST_PROTOCOL)
+        self._queue.put(data)
+        return len(data)
 
     def _write(self) -> None:
         pipe = self._proc.stdin
@@ -153,21 +157,34 @@ class ChildSink:
         self._own = writer is None
         self.writer = writer or RecordingWriter()
         self._batch: list[tuple] = [("open", str(path), timeline)]
+        self.sent = [0, 0, 0]  # operations, batches, bytes: for the -vv log
+        log.debug("recording %s: written by a child process (pid %d)%s", path, self.writer.pid,
+                  " started for this file" if self._own else "")
 
     def op(self, *op: Any) -> None:
         self._batch.append(op)
 
     def commit(self) -> None:
         if self._batch:
-            self.writer.send(self._batch)
+            size = self.writer.send(self._batch)
+            self.sent = [self.sent[0] + len(self._batch), self.sent[1] + 1, self.sent[2] + size]
             self._batch = []
 
     def close(self) -> str | None:
         """The file finished; None, or the reason it could not be written."""
         self._batch.append(("end",))
         self.commit()
+        t = time.perf_counter()
         try:
-            return self.writer.finished()
+            why = self.writer.finished()
+            log.debug("recording %s: %s in %s (%s KiB) sent; the writer finished %.0f ms after the last", self.path,
+                      _count(self.sent[0], "operation"), _count(self.sent[1], "batch"), f"{self.sent[2] / 1024:,.0f}",
+                      (time.perf_counter() - t) * 1e3)
+            return why
         finally:
             if self._own:
                 self.writer.close()
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n:,} {noun}{'' if n == 1 else 'es' if noun.endswith('ch') else 's'}"

@@ -71,6 +71,7 @@ class RerunRecorder(Recorder):
             from tamp.record.rerun_sink import DirectSink
 
             self.out = DirectSink(kind, target, timeline)
+            log.debug("recording to a rerun viewer (%s%s)", kind, f" {target}" if target else "")
         self.out.op("name", f"{what} {domain.name} / {problem.name}")
         self._attempt = self._motion = 0
         self._steps: list = []

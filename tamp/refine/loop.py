@@ -105,6 +105,8 @@ class Refiner:
         if hit is not None:
             self.cached += 1
             rec = replace(hit, step=c.step, action=c.action, args=c.args, skill=c.skill, cached=True, edits=[])
+            log.debug("step %d %s: %s motion to %s answered from the cache: %s", c.step, rec.label, role, goal,
+                      rec.status.value)
             c.tried.append(rec)
             self.recorder.motion(rec)
             return rec
@@ -133,6 +135,11 @@ class Refiner:
                            holding, [], False, reason, goal, timed)
         if not timed or seconds == s.seconds:  # one cut short by the total time limit is not the answer
             self._motions[ident] = rec
+        log.debug("step %d %s: %s motion to %s with %s (budget %s iterations, %.3g s; %s): %s, %s, %s, %.1f ms%s",
+                  c.step, rec.label, role, goal, self.planner.NAME, f"{s.iterations:,}" if s.iterations else "no",
+                  seconds, _count(len(goals), "goal configuration"), rec.status.value, _count(rec.nodes, "node"),
+                  _count(rec.checks, "collision check"), rec.seconds * 1e3,
+                  f", {rec.length:.2f} rad" if rec.length is not None else f" ({reason})" if reason else "")
         c.tried.append(rec)
         self.recorder.motion(rec, world, query, res)
         return rec
@@ -156,9 +163,17 @@ class Refiner:
         def done(status: Status, sol: TaskSolution | None, motions: list, reason: str = "") -> Refinement:
             ref = Refinement(status, sol, motions, attempts, self.settings, self.planned, self.cached,
                              time.perf_counter() - t0, reason)
+            log.debug("refinement %s after %.3f s: %s tried, %s planned, %d answered from the cache%s",
+                      status.value, ref.seconds, _count(len(attempts), "task plan"), _count(self.planned, "motion"),
+                      self.cached, f", {_count(len(motions), 'motion')} in the trajectory" if sol else "")
             self.recorder.finished(ref)
             return ref
 
+        s = self.settings
+        log.debug("refining with %s (seed %d): per motion %s iterations and %s s, %d retr%s; total time limit %s",
+                  s.name, s.seed, f"{s.iterations:,}" if s.iterations else "no", "no limit" if s.seconds is None
+                  else f"{s.seconds:g}", s.retries, "y" if s.retries == 1 else "ies",
+                  "none" if limit is None else f"{limit:g} s")
         self.recorder.graph(self.task.graph)
         try:
             while len(attempts) < MAX_ATTEMPTS:
@@ -182,6 +197,9 @@ class Refiner:
                                 f"refining task plan {attempt.index}")
                 attempt.motions, attempt.nodes = len(motions), sum(m.nodes for m in motions)
                 attempt.seconds = time.perf_counter() - t
+                log.debug("task plan %d: %s after %.0f ms, %s (%s reused from earlier plans)", attempt.index,
+                          "refined" if failure is None else f"step {failure.step} failed", attempt.seconds * 1e3,
+                          _count(attempt.motions, "motion"), _count(attempt.reused_steps, "step"))
                 if failure is None:
                     return done(Status.SOLVED, sol, motions)
                 excluded |= self._hide(sol, failure)
@@ -227,11 +245,14 @@ class Refiner:
             f = self._failures[key]
             return StepFailure(i + 1, step.label, sol.graph.describe(step.source), name, f.reason, static=f.static)
         self._ctx = _Context(i + 1, step.action, step.args, name)
+        log.debug("step %d %s: skill %s(%s)", i + 1, step.label, name, ", ".join(map(str, args)))
         reason, static = "", False
         try:
             for attempt in range(self.settings.retries + 1):
                 for choice in spec.run(self, geo, args, attempt):
                     self._agree(sol, step, choice.geo)
+                    log.debug("step %d %s: refined into %s%s", i + 1, step.label, _count(len(choice.motions), "motion"),
+                              f" (retry {attempt})" if attempt else "")
                     return _StepDone(choice.geo, choice.motions)
                 if time.perf_counter() > self._deadline:
                     break
@@ -291,8 +312,7 @@ class Refiner:
             call = sol.graph.action(step.index).skill
             edges |= set(self._edges_with(call))
         failure.hidden = sorted({sol.graph.action(k).label for _, _, k in edges})
-        log.info("hiding %d edge%s of %s; searching again", len(edges), "" if len(edges) == 1 else "s",
-                 ", ".join(failure.hidden))
+        log.info("hiding %s of %s; searching again", _count(len(edges), "edge"), ", ".join(failure.hidden))
         self.recorder.step_failed(failure, edges)
         return edges
 
@@ -306,3 +326,8 @@ class Refiner:
                     index[(skill[0], tuple(skill[1]))].append((u, v, k))
             self._edges_by_call = index
         return self._edges_by_call.get((call[0], tuple(call[1])), [])
+
+
+def _count(n: int, noun: str) -> str:
+    """``1 node``, ``2 nodes``: plurals right in the log."""
+    return f"{n:,} {noun}{'' if n == 1 else 's'}"
