@@ -411,8 +411,11 @@ def test_a_parent_that_dies_abruptly_leaves_the_child_to_finish_the_file(tmp_pat
     deadline = time.monotonic() + 30  # the child finishes on its own: wait for it, not for a fixed time
     while True:
         ok = subprocess.run([RERUN, "rrd", "verify", str(rrd)], capture_output=True).returncode == 0
-        if ok and any(t.startswith("task plan 1 found") for _, t in events(rrd)):
-            break
+        try:
+            if ok and any(t.startswith("task plan 1 found") for _, t in events(rrd)):
+                break
+        except RuntimeError:  # read while the child was still writing it
+            pass
         assert time.monotonic() < deadline, "the recording of a crashed run was never finished"
         time.sleep(0.1)
     assert events(rrd)[0][1].startswith("state graph built: 10 safe states")

@@ -27,7 +27,7 @@ from typing import Any
 
 log = logging.getLogger(__name__)
 
-__all__ = ["Call", "R", "ChildSink", "RecordingWriter"]
+__all__ = ["Call", "R", "T", "ChildSink", "RecordingWriter"]
 
 CHILD_TIMEOUT = 60.0  # seconds to wait for the child to finish the file once everything is sent
 
@@ -57,6 +57,7 @@ class _Name:
 
 
 R = _Name("")
+T = _Name("tamp")  # tamp's own computations, made where the calls are made (rerun_sink: the C-space images)
 
 
 class RecordingWriter:

@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from tamp.record import Recorder, motion_key
-from tamp.record.calls import ChildSink, R
+from tamp.record.calls import ChildSink, R, T
 from tamp.record.cspace import CSpaceGrid, to_pixels
 from tamp.record.frames import box_strip, held_corners, joint_points, motion_scenes, tree_segments
 
@@ -296,7 +296,7 @@ class RerunRecorder(Recorder):
         fixed = ([(f"obstacle {n!r}", b) for n, b in world.obstacles.items()]
                  + [(f"object {n!r}", b) for n, b in world.resting.items()])
         allowed = frozenset(f"object {n!r}" for n in world.allowed)
-        occ = self.grid.occupancy(query.start, fixed, world.held, allowed, world.self_collision)
+        occ = self._occupancy(query.start, fixed, world.held, allowed, world.self_collision)
         view = self._cspace_view(occ, result.trees, result.raw_path, rec.path if rec else None, query.start,
                                  query.goals)
         if self._live:
@@ -316,6 +316,11 @@ class RerunRecorder(Recorder):
             self._event(f"motion {self._motion} failed: {where} from state {{{state}}}: {rec.reason} ({stats})",
                         "WARN")
 
+    def _occupancy(self, q_start, fixed, held=None, allowed=frozenset(), self_collision=True):
+        """The C-space image of a motion, as a call: made by the sink, on the writer's core (see cspace.py)."""
+        return T.occupancy(self.scene.arm, self.grid.size, np.asarray(q_start, dtype=float), fixed, held, allowed,
+                           self_collision)
+
     def _cspace_view(self, occ, trees, raw, path, start, goals) -> dict:
         """One motion's C-space as arrays: the image, tree segments with their tree, path pieces, start and goals."""
         g = self.grid.size
@@ -328,7 +333,7 @@ class RerunRecorder(Recorder):
                 pieces.append(s)
                 ids.append(np.full(len(s), cls, dtype=np.uint16))
         ends = to_pixels(np.concatenate((np.asarray(start)[None, :2], np.asarray(goals)[:, :2])), g)
-        return {"image": np.where(occ, 70, 240).astype(np.uint8).ravel(),
+        return {"image": occ,
                 "trees": np.concatenate(segs) if segs else np.zeros((0, 2, 2)),
                 "tree_ids": np.concatenate([np.full(len(x), i + 1, dtype=np.uint16) for i, x in enumerate(segs)])
                 if segs else np.zeros(0, dtype=np.uint16),
@@ -439,7 +444,7 @@ class RerunRecorder(Recorder):
         for ms, f in zip(scenes, first.tolist()):
             view = self._cspace.get(motion_key(ms.role, ms.path))
             if view is None:  # a replay: no trees, the world from the solution's own edits
-                view = self._cspace_view(self.grid.occupancy(ms.path[0], ms.fixed(), ms.held, ms.allowed), (), None,
+                view = self._cspace_view(self._occupancy(ms.path[0], ms.fixed(), ms.held, ms.allowed), (), None,
                                          ms.path, ms.path[0], ms.path[-1:])
             if id(view) in buffered and id(view) not in at:
                 at[id(view)] = (f, ms.step)
@@ -471,7 +476,7 @@ class RerunRecorder(Recorder):
         """C-space views as columns: one row per view on each of the four entities."""
         send = self._send
         self._columns("/cspace/occupancy", indexes=indexes,
-                        columns=R.Image.columns(buffer=np.stack([v["image"] for v in views])))
+                        columns=R.Image.columns(buffer=T.stack([v["image"] for v in views])))
         send("/cspace/trees", indexes, R.LineStrips2D.columns(
             strips=np.concatenate([v["trees"] for v in views]),
             class_ids=np.concatenate([v["tree_ids"] for v in views])), [len(v["trees"]) for v in views])

@@ -20,6 +20,7 @@ import pickle  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
 
+import numpy as np  # noqa: E402
 import rerun as rr  # noqa: E402
 import rerun.blueprint as rrb  # noqa: E402
 
@@ -52,16 +53,41 @@ def blueprint(timeline: str) -> rrb.Blueprint:
     )
 
 
-def resolve(value: Any) -> Any:
-    """A ``Call`` made (its arguments first); a list or tuple of them, each; anything else as it is."""
-    if isinstance(value, Call):
-        fn: Any = rr
-        for part in value.path.split("."):
-            fn = getattr(fn, part)
-        return fn(*[resolve(a) for a in value.args], **{k: resolve(v) for k, v in value.kwargs.items()})
-    if isinstance(value, (list, tuple)) and value and isinstance(value[0], Call):
-        return [resolve(v) for v in value]
-    return value
+class Resolver:
+    """Makes ``Call`` values: rerun's own, and tamp's (``T.occupancy``, ``T.stack``), with the C-space grids kept."""
+
+    def __init__(self) -> None:
+        self._grids: dict = {}
+
+    def __call__(self, value: Any) -> Any:
+        """A ``Call`` made (its arguments first); a list or tuple of them, each; anything else as it is."""
+        if isinstance(value, Call):
+            args = [self(a) for a in value.args]
+            kwargs = {k: self(v) for k, v in value.kwargs.items()}
+            head, _, rest = value.path.partition(".")
+            if head == "tamp":
+                return getattr(self, f"_{rest}")(*args, **kwargs)
+            fn: Any = rr
+            for part in value.path.split("."):
+                fn = getattr(fn, part)
+            return fn(*args, **kwargs)
+        if isinstance(value, (list, tuple)) and value and isinstance(value[0], Call):
+            return [self(v) for v in value]
+        return value
+
+    def _occupancy(self, arm, size: int, q_start, fixed, held, allowed, self_collision) -> np.ndarray:
+        """The C-space image as rerun's L8 buffer: dark where the configuration collides."""
+        grid = self._grids.get((arm, size))
+        if grid is None:
+            from tamp.record.cspace import CSpaceGrid  # the geometry: only once there is a motion to draw
+
+            grid = self._grids[(arm, size)] = CSpaceGrid(arm, size)
+        occ = grid.occupancy(q_start, fixed, held, allowed, self_collision)
+        return np.where(occ, 70, 240).astype(np.uint8).ravel()
+
+    @staticmethod
+    def _stack(images: list) -> np.ndarray:
+        return np.stack(images)
 
 
 class DirectSink:
@@ -69,6 +95,7 @@ class DirectSink:
 
     def __init__(self, kind: str, target, timeline: str) -> None:
         self.rec = rr.RecordingStream("tamp")
+        self.resolve = Resolver()
         bp = blueprint(timeline)
         try:
             if kind == "save":
@@ -87,15 +114,13 @@ class DirectSink:
             self.rec.set_time(a[0], sequence=a[1])
         elif kind == "log":
             entity, calls, static = a
-            self.rec.log(entity, *[resolve(c) for c in calls], static=static)
+            self.rec.log(entity, *[self.resolve(c) for c in calls], static=static)
         elif kind == "columns":
             entity, indexes, columns, lengths = a
-            cols = resolve(columns)
+            cols = self.resolve(columns)
             if lengths is not None:
-                import numpy as np
-
                 cols = cols.partition(np.asarray(lengths, dtype=int))
-            rr.send_columns(entity, indexes=resolve(list(indexes)), columns=cols,
+            rr.send_columns(entity, indexes=self.resolve(list(indexes)), columns=cols,
                             recording=self.rec)
         elif kind == "name":
             self.rec.send_recording_name(a[0])
