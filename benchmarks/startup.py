@@ -5,6 +5,15 @@ each per round) and ``python -c pass`` is measured in the same rounds: the
 ratio to it says more than the absolute figure.
 
     python benchmarks/startup.py [--repeat 10] [--json FILE]
+    python benchmarks/startup.py --breakdown [--repeat 10]   # where 'tamp run' on the river spends its time
+
+``--breakdown`` runs the stages of ``tamp run`` one by one in a fresh
+process each round (as the command does, the recording's writer started
+first) with ``-X importtime``, and gives medians per stage: imports by
+package (self time, as importtime reports it), load, ground and the first
+graph, search, the motions, the check, and the wait for the recording's
+writer at the end; "python start" is ``python -c pass`` and "exit" the
+rest of the whole command's wall time, both from the same rounds.
 """
 
 from __future__ import annotations
@@ -52,11 +61,95 @@ def measure(repeat: int) -> dict[str, list[float]]:
     return times
 
 
+STAGES = r"""
+import json, sys, time
+t0 = time.perf_counter()
+from tamp.record import start_writer
+writer = start_writer(None)  # as tamp run: first thing
+from tamp.lang.load import load
+from tamp.record import open_recorder
+from tamp.refine.check import check_solution
+from tamp.refine.loop import Refiner
+from tamp.refine.scene import load_with_scene
+from tamp.refine.solution import solution_json
+from tamp.task.solve import TaskPlanner
+t1 = time.perf_counter()
+domain, problem = load(sys.argv[1], sys.argv[2])
+scene = load_with_scene(domain, problem)
+t2 = time.perf_counter()
+recorder = open_recorder(f"save={sys.argv[3]}", domain=domain, problem=problem, scene=scene, writer=writer)
+tp = TaskPlanner(domain, problem)
+t3 = time.perf_counter()
+ref = Refiner(tp, scene, scene.planner, recorder).run()
+t4 = time.perf_counter()
+search = ref.solution.seconds["search"] + ref.solution.seconds["validate"] + ref.solution.seconds["graph"]
+data = solution_json(domain, problem, scene, ref)
+assert check_solution(domain, problem, scene, data)
+t5 = time.perf_counter()
+recorder.close()
+t6 = time.perf_counter()
+writer.close()
+t7 = time.perf_counter()
+print(json.dumps({"imports (all)": t1 - t0, "load": t2 - t1, "ground": t3 - t2, "search": search,
+                  "motion": t4 - t3 - search, "check": t5 - t4, "recording: wait for the file": t6 - t5,
+                  "recording: writer exit": t7 - t6, "in-process total": t7 - t0}))
+"""
+
+
+def breakdown(repeat: int) -> dict:
+    """Medians per stage of ``tamp run`` on the river, imports by package; see the module's docstring."""
+    import re
+    import tempfile
+
+    stages: dict[str, list[float]] = {}
+    packages: dict[str, list[float]] = {}
+    wall, base = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for r in range(repeat + 1):
+            base.append(time_once([sys.executable, "-c", "pass"]))
+            wall.append(time_once(TAMP + ["run", *RIVER, "--rerun", f"save={tmp}/w{r}.rrd"]))
+            proc = subprocess.run([sys.executable, "-X", "importtime", "-c", STAGES, *RIVER, f"{tmp}/b{r}.rrd"],
+                                  cwd=ROOT, capture_output=True, text=True)
+            if proc.returncode != 0:
+                sys.exit(f"the stages failed: {proc.stderr[-800:]}")
+            if r == 0:  # warm-up
+                base.pop(), wall.pop()
+                continue
+            for k, v in json.loads(proc.stdout.splitlines()[-1]).items():
+                stages.setdefault(k, []).append(v)
+            per: dict[str, float] = {}
+            for m in re.finditer(r"import time:\s+(\d+) \|\s+\d+ \|\s+(\S+)", proc.stderr):
+                name = m.group(2).split(".")
+                top = ".".join(name[:2]) if name[0] == "tamp" else name[0]
+                per[top] = per.get(top, 0.0) + int(m.group(1)) / 1e6
+            for k, v in per.items():
+                packages.setdefault(k, []).append(v)
+    med = {k: statistics.median(v) for k, v in stages.items()}
+    pkg = {k: statistics.median(v + [0.0] * (repeat - len(v))) for k, v in packages.items()}
+    out = {"python start": statistics.median(base), "tamp run (whole command)": statistics.median(wall),
+           "stages": med, "imports by package": dict(sorted(pkg.items(), key=lambda kv: -kv[1]))}
+    print(f"{'tamp run river, medians of ' + str(repeat):<44} {'s':>7}")
+    print(f"{'python start (python -c pass)':<44} {out['python start']:>7.3f}")
+    for k, v in med.items():
+        print(f"{k:<44} {v:>7.3f}")
+    print(f"{'tamp run, the whole command':<44} {out['tamp run (whole command)']:>7.3f}")
+    print("imports by package (self time, medians; the writer's own imports run in the child):")
+    for k, v in list(out["imports by package"].items())[:12]:
+        print(f"  {k:<42} {v:>7.3f}")
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=10)
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
+    ap.add_argument("--breakdown", action="store_true", help="where 'tamp run' on the river spends its time")
     args = ap.parse_args()
+    if args.breakdown:
+        out = breakdown(args.repeat)
+        if args.json:
+            Path(args.json).write_text(json.dumps({"repeat": args.repeat, "breakdown": out}, indent=1) + "\n")
+        return
     times = measure(args.repeat)
     base = statistics.median(times["python -c pass"])
     rows = []
