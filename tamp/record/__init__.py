@@ -18,8 +18,6 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 from tamp.errors import TampError
 
 if TYPE_CHECKING:  # annotations only: the recorder must not import the stages it records
@@ -105,6 +103,8 @@ class Tee(Recorder):
 
 def motion_key(role: str, path: np.ndarray) -> tuple:
     """Identifies a motion of the trajectory by what it is (a cached answer is a copy of the planned one)."""
+    import numpy as np  # here: start_writer, imported first thing by the CLI, must not wait for numpy
+
     return role, np.asarray(path, dtype=float).tobytes()
 
 
