@@ -449,3 +449,19 @@ def test_a_run_with_bad_input_writes_no_recording(tmp_path, capsys, monkeypatch)
     code, _, err = run(capsys, "run", RIVER[0], bad)
     assert code == 2 and err.startswith("tamp: error:")
     assert not (tmp_path / "logs").exists()
+
+
+def test_without_a_child_process_the_file_is_written_from_this_one(tmp_path, capsys, monkeypatch):
+    import subprocess as sp
+
+    def refuse(*a, **k):
+        raise OSError(11, "Resource temporarily unavailable")
+
+    monkeypatch.setattr(sp, "Popen", refuse)
+    rrd = tmp_path / "inproc.rrd"
+    code, _, _ = run(capsys, "run", *RIVER, "--rerun", f"save={rrd}")
+    monkeypatch.undo()  # the checks below start processes of their own
+    assert code == 0
+    verify(rrd)
+    assert events(rrd)[-1][1].startswith("solved: task plan 1 (cost 7)")
+    assert len(column(chunks(rrd)["/cspace/trees"], "LineStrips2D:strips")) == 12  # the same views

@@ -166,7 +166,10 @@ def start_writer(mode: str | None):
         return None
     from tamp.record.calls import RecordingWriter
 
-    return RecordingWriter()
+    try:
+        return RecordingWriter()
+    except OSError:  # no process to be had (fork refused): open_recorder writes the file from this one
+        return None
 
 
 def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run", writer=None) -> Recorder:

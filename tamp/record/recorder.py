@@ -64,14 +64,18 @@ class RerunRecorder(Recorder):
     def __init__(self, kind: str, target, *, domain, problem, scene, what: str = "run", writer=None) -> None:
         self.domain, self.problem, self.scene = domain, problem, scene
         timeline = "frame" if scene is not None else "attempt"
+        self.out = None
         if kind == "save":  # a file: written by a child process, on the other core (tamp.record.calls)
             self.path = Path(target)
-            self.out = ChildSink(self.path, timeline, writer)
-        else:  # a viewer: in this process, so that a missing viewer is an error at once
+            try:
+                self.out = ChildSink(self.path, timeline, writer)
+            except OSError as e:  # no process to be had: write it from here, as a viewer is fed
+                log.debug("recording %s: no child process (%s); writing it from this process", self.path, e)
+        if self.out is None:  # a viewer: in this process, so that a missing viewer is an error at once
             from tamp.record.rerun_sink import DirectSink
 
             self.out = DirectSink(kind, target, timeline)
-            log.debug("recording to a rerun viewer (%s%s)", kind, f" {target}" if target else "")
+            log.debug("recording from this process to %s%s", kind, f" {target}" if target else "")
         self.out.op("name", f"{what} {domain.name} / {problem.name}")
         self._attempt = self._motion = 0
         self._steps: list = []
