@@ -260,9 +260,8 @@ def _cmd_run_recorded(args, domain, problem, scene, recorder) -> int:
 
 
 def _run_scene(args, domain, problem, scene, recorder=None) -> int:
-    from dataclasses import replace
-
     import contextlib
+    from dataclasses import replace
 
     from tamp.outcome import Status
     from tamp.refine.check import check_solution
