@@ -303,6 +303,7 @@ class _Grounder:
                 ga = self.ground_action(action, env, len(actions), decided)
             if ga is not None:
                 actions.append(ga)
+        log.debug("grounding: %d bindings tried, %d grounded actions kept", len(raw), len(actions))
         with _located(Location(self.p.file)):
             goal = self.fits(self.simp(self.p.goal, {}), "the goal")
         constraints = []

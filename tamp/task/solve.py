@@ -105,6 +105,7 @@ class TaskPlanner:
         t2 = time.perf_counter()
         grown = self.graph.seconds - built  # graph building done by this search
         seconds = {**self.seconds, "graph": self.graph.seconds, "search": t1 - t0 - grown, "validate": t2 - t1}
+        log.debug("search: %d steps; %.4f s searching, %.4f s validating", len(steps), seconds["search"], t2 - t1)
         log.info("%s: %s, cost %g, %d states, %d edges hidden", self.search_name, result.status.value, result.cost,
                  self.graph.num_states, len(excluded))
         return TaskSolution(result.status, steps, self.graph, result, validation, seconds)
