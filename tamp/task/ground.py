@@ -302,6 +302,7 @@ class _Grounder:
         for action, env, decided in raw:
             with _located(action.loc):
                 actions.extend(self.ground_variants(action, env, len(actions), decided))
+        log.debug("grounding: %d bindings tried, %d grounded actions kept", len(raw), len(actions))
         with _located(Location(self.p.file)):
             goal = self.fits(self.simp(self.p.goal, {}), "the goal")
         constraints = []
