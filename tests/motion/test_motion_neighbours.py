@@ -1,11 +1,15 @@
 """The KD-tree index answers exactly what the linear scan answers, on the torus and with bounded joints."""
 
 import math
+import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
 
-from tamp.motion import JointSpace
+from tamp.motion import ArmSpec, Box, Budget, JointSpace, World, make_planner, motion_query
+from tamp.motion.planners import neighbours
 from tamp.motion.planners.tree import Tree
 
 SPACES = {
@@ -43,3 +47,62 @@ def test_nearest_wraps_around():
     tree.add(np.array([0.0, 0.0]))
     tree.add(np.array([3.1, 0.0]))
     assert tree.nearest(np.array([-3.1, 0.0])) == 1  # 0.08 away the short way round
+
+
+# --- scipy.spatial only for trees that cross the size (start-up, issue 9) ---------------------------------
+
+
+def test_a_small_tree_never_imports_scipy_spatial():
+    """A fresh interpreter solves the report query with every planner: scipy.spatial stays unimported."""
+    code = (
+        "import sys, numpy as np\n"
+        "from tamp.motion import Budget, PLANNERS, make_planner, MotionQuery, space_info\n"
+        "from tamp.motion.scenes import report_world, REPORT_START, REPORT_GOAL\n"
+        "world = report_world()\n"
+        "for name in sorted(PLANNERS):\n"
+        "    q = MotionQuery(space_info(world), REPORT_START, REPORT_GOAL)\n"
+        "    assert make_planner(name).plan(q, Budget(max_iterations=3000), np.random.default_rng(0)), name\n"
+        "print('scipy.spatial' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def _grow(tree: Tree, n: int, rng: np.random.Generator) -> None:
+    for i in range(n):
+        tree.add(tree.space.sample(rng), max(0, i - 1))
+
+
+def test_a_crossing_tree_imports_scipy_only_with_budget_to_spare(monkeypatch):
+    """The import is made at the crossing when the budget can afford it, never when little time is left."""
+    imports = []
+    monkeypatch.setattr(neighbours, "kd_tree_loaded", lambda: False)
+    real = neighbours.kd_tree_class
+    monkeypatch.setattr(neighbours, "kd_tree_class", lambda: imports.append(1) or real())
+    space = JointSpace.torus(2, "l1")
+    rng = np.random.default_rng(0)
+    poor = Tree(space, kd_from=50, seconds_left=lambda: neighbours.IMPORT_HEADROOM / 2)
+    rich = Tree(space, kd_from=50, seconds_left=lambda: 10 * neighbours.IMPORT_HEADROOM)
+    linear = Tree(space, kd_from=10**9)
+    for t in (poor, rich, linear):
+        _grow(t, 300, np.random.default_rng(1))
+    targets = [space.sample(rng) for _ in range(20)]
+    assert [poor.nearest(q) for q in targets] == [linear.nearest(q) for q in targets]
+    assert not imports  # the poor tree kept scanning
+    assert [rich.nearest(q) for q in targets] == [linear.nearest(q) for q in targets]
+    assert imports and rich._index._kd is not None
+
+
+def test_a_budgeted_plan_charges_the_import_and_still_ends_in_time(monkeypatch):
+    """A tree crossing the size near the end of a small budget does not import: the budget holds."""
+    calls = []
+    monkeypatch.setattr(neighbours, "kd_tree_loaded", lambda: False)
+    monkeypatch.setattr(neighbours, "kd_tree_class", lambda: calls.append(1) or time.sleep(0.3))
+    monkeypatch.setattr(neighbours, "kd_from_dim", lambda dim: 20)
+    world = World(ArmSpec(lengths=(1.0, 1.0)), {"up": Box(center=(0, 0.6), size=(0.3, 0.6)),
+                                                "down": Box(center=(0, -0.6), size=(0.3, 0.6))})
+    query = motion_query(world, np.zeros(2), (-2.0, 0.0))  # walled in: no path, the trees grow to the end
+    t = time.perf_counter()
+    res = make_planner("rrt").plan(query, Budget(max_seconds=0.2), np.random.default_rng(0))
+    assert time.perf_counter() - t < 0.2 + 0.1
+    assert res.status.value == "time budget exhausted" and res.nodes > 20 and not calls

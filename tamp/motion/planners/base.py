@@ -19,7 +19,6 @@ import numpy as np
 from tamp.errors import InputError
 from tamp.outcome import Status
 from tamp.motion.finite import require_finite
-from tamp.motion.planners.neighbours import kd_tree_class
 from tamp.motion.smooth import shortcut
 from tamp.motion.spaceinfo import FINE_FACTOR, SpaceInfo
 
@@ -70,6 +69,10 @@ class Budget:
         if self.max_seconds is not None and self.elapsed >= self.max_seconds:
             return Status.TIME_BUDGET
         return None
+
+    def seconds_left(self) -> float:
+        """Seconds to the time limit (inf without one)."""
+        return math.inf if self.max_seconds is None else self.max_seconds - self.elapsed
 
     def remaining(self) -> "Budget":
         its = None if self.max_iterations is None else max(0, self.max_iterations - self.iterations)
@@ -217,7 +220,6 @@ class Planner(abc.ABC):
                                  "0 picks the default")
             values[name] = v
         self.params = values
-        kd_tree_class()  # the nearest-neighbour index's import, here rather than inside a budgeted plan()
 
     @classmethod
     def declared_params(cls) -> tuple[Param, ...]:

@@ -10,18 +10,29 @@ joint gets a period longer than twice its span, so nothing wraps. The
 newest nodes (at most an eighth of the indexed ones) are scanned linearly
 and the KD-tree is rebuilt when they outgrow that, which keeps insertion
 amortised O(log n). ``benchmarks/nn.py`` measures the crossover.
+
+scipy.spatial (about 0.25 s to import) is imported only when a tree first
+crosses that size, so the small trees of most queries (and ``tamp run``'s
+start-up) never pay for it. The import then happens inside ``plan()`` and is
+charged to its time budget; it is made only while at least
+``IMPORT_HEADROOM`` seconds of that budget are left, so a small budget is
+never overrun by it (the tree keeps scanning, which answers the same).
 """
 
 from __future__ import annotations
 
 import functools
 import math
+import sys
+from typing import Callable
 
 import numpy as np
 
 from tamp.motion.space import JointSpace
 
-__all__ = ["Neighbours", "kd_from_dim"]
+__all__ = ["Neighbours", "kd_from_dim", "IMPORT_HEADROOM"]
+
+IMPORT_HEADROOM = 1.0  # s of budget left for scipy.spatial's import (0.25 s idle, up to ~0.6 s on a loaded machine)
 
 
 def kd_from_dim(dim: int) -> int:
@@ -30,10 +41,14 @@ def kd_from_dim(dim: int) -> int:
 
 TWO_PI = 2.0 * math.pi
 
+def kd_tree_loaded() -> bool:
+    """Whether scipy.spatial is imported already (by us or anyone): then the KD-tree costs no import."""
+    return "scipy.spatial" in sys.modules
+
+
 @functools.lru_cache(maxsize=1)
 def kd_tree_class():
-    """scipy's cKDTree. Imported when a planner is made (scipy.spatial costs ~0.3 s): inside ``plan()`` the
-    import would count against the first motion's budget; loading a scene never pays for it."""
+    """scipy's cKDTree, imported the first time a tree crosses ``kd_from_dim`` nodes (see the module doc)."""
     try:
         from scipy.spatial import cKDTree
     except ImportError:  # pragma: no cover  (scipy is a dependency; without it every query is a linear scan)
@@ -44,7 +59,8 @@ def kd_tree_class():
 class Neighbours:
     """Nearest and radius queries over the first ``n`` rows of a growing array, skipping dead rows."""
 
-    def __init__(self, space: JointSpace, kd_from: int | None = None) -> None:
+    def __init__(self, space: JointSpace, kd_from: int | None = None,
+                 seconds_left: Callable[[], float] | None = None) -> None:
         self._cont = space.continuous
         self._all_cont = bool(space.continuous.all())
         self._any_cont = bool(space.continuous.any())
@@ -56,6 +72,7 @@ class Neighbours:
         self._box = np.where(space.continuous, TWO_PI, 2.0 * (space.high - space.low) + 1.0)
         start = kd_from_dim(space.dim) if kd_from is None else kd_from
         self._kd_from = start
+        self._seconds_left = seconds_left  # the budget's time left: gates scipy's import (None: no budget)
         self._kd = None
         self._kd_ids: np.ndarray | None = None  # KD row -> node index
         self._indexed = 0  # nodes 0..indexed-1 are in the KD-tree (unless dead)
@@ -99,6 +116,10 @@ class Neighbours:
         if n < self._kd_from:
             return
         if self._kd is not None and n - self._indexed <= max(256, self._indexed // 8):
+            return
+        if (self._kd is None and self._seconds_left is not None and not kd_tree_loaded()
+                and self._seconds_left() < IMPORT_HEADROOM):
+            self._kd_from = math.inf  # too little budget left to import scipy: scan to the end of this query
             return
         kd_tree = kd_tree_class()
         if kd_tree is None:

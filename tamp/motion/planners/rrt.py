@@ -28,7 +28,7 @@ class RRT(Planner):
         step = self.step_size(si)
         bias = self.params["goal_bias"]
         verify = Verifier(si)
-        tree = Tree(si.space)
+        tree = Tree(si.space, seconds_left=budget.seconds_left)
         tree.add(start)
         while (stop := budget.exhausted()) is None:
             budget.iterations += 1

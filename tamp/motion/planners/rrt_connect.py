@@ -58,7 +58,7 @@ class RRTConnect(Planner):
                rng: np.random.Generator) -> Solution:
         step = self.step_size(si)
         verify = Verifier(si)
-        start_tree, goal_tree = Tree(si.space), Tree(si.space)
+        start_tree, goal_tree = (Tree(si.space, seconds_left=budget.seconds_left) for _ in range(2))
         start_tree.add(start)
         for g in goals:
             goal_tree.add(g)

@@ -44,7 +44,7 @@ class RRTStar(Planner):
         straight = self._straight(si, start, goals, verify)
         if straight is not None:  # the straight segment is free: no path can be shorter
             return straight
-        tree = Tree(space)
+        tree = Tree(space, seconds_left=budget.seconds_left)
         tree.add(start)
         children: list[list[int]] = [[]]
         links: list[tuple[int, int, float]] = []  # (node, goal, edge length): node joins goal g

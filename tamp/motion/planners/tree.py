@@ -9,6 +9,8 @@ query again.
 from __future__ import annotations
 
 
+from typing import Callable
+
 import numpy as np
 
 from tamp.motion.planners.neighbours import Neighbours
@@ -21,14 +23,15 @@ __all__ = ["Tree"]
 class Tree:
     """Nodes (configurations), parent links, and optional per-node cost."""
 
-    def __init__(self, space: JointSpace, capacity: int = 256, kd_from: int | None = None) -> None:
+    def __init__(self, space: JointSpace, capacity: int = 256, kd_from: int | None = None,
+                 seconds_left: Callable[[], float] | None = None) -> None:
         self.space = space
         self.q = np.empty((capacity, space.dim))
         self.parent = np.full(capacity, -1, dtype=np.int64)
         self.cost = np.zeros(capacity)
         self.n = 0
         self._dead: np.ndarray | None = None
-        self._index = Neighbours(space, kd_from)
+        self._index = Neighbours(space, kd_from, seconds_left)
 
     def __len__(self) -> int:
         return self.n
