@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 from tamp.cli import DEFAULT_MAX_BINDINGS, DEFAULT_MAX_STATES, error_json, main
 from tamp.errors import ErrorList, InputError, Location, TampError
 from tamp.motion import ArmSpec, Box, Budget, MotionQuery, World, fk, goal_configurations, ik, make_planner
-from tamp.motion import PLANNERS, motion_query, space_info
+from tamp.motion import PLANNERS, motion_query, shortcut, space_info
 from tamp.motion.planners import base as planner_base
 from tests.conftest import DOMAINS, PROBLEMS, ROOT, load_text
 
@@ -63,6 +63,12 @@ ENTRY_POINTS = {
     "motion_query start": (lambda v: motion_query(_world(), np.array(v), (1.0, 1.0)), "start"),
     "motion_query pose": (lambda v: motion_query(_world(), np.zeros(2), tuple(v)), "pose"),
     "MotionQuery start": (lambda v: _query_args(np.array(v)), "start"),
+    "SpaceInfo.check_motion": (lambda v: space_info(_world()).check_motion(np.zeros(2), np.array(v)), "b"),
+    "SpaceInfo.extend": (lambda v: space_info(_world()).extend(np.zeros(2), np.array(v), 0.5), "target"),
+    "SpaceInfo.certify_path": (lambda v: space_info(_world()).certify_path(np.array([[0.0, 0.0], v])), "path"),
+    "World.uncertified": (lambda v: _world().uncertified(np.array([v]), 0.1), "qs"),
+    "shortcut": (lambda v: shortcut(space_info(_world()), np.array([[0.0, 0.0], [0.1, 0.0], v]),
+                                    np.random.default_rng(0)), "path"),
     "Budget": (lambda v: Budget(max_iterations=10, max_seconds=v[0] + v[1] if not math.isinf(v[0] + v[1])
                                 else math.nan), "max_seconds"),
 }

@@ -15,7 +15,7 @@ import numpy as np
 
 from tamp.errors import InputError
 
-__all__ = ["require_finite", "require_finite_q"]
+__all__ = ["require_finite", "require_finite_q", "require_configuration", "require_configurations"]
 
 _F64 = np.dtype(np.float64)
 
@@ -45,6 +45,44 @@ def require_finite_q(where: str, q: Any) -> None:
     except (AttributeError, TypeError):  # not an array, or not 1-D
         pass
     require_finite(where, q=q)
+
+
+def require_configuration(where: str, q: Any, dof: int) -> None:
+    """Raise InputError unless q is one configuration: ``dof`` finite numbers (hot path: one sum, one len)."""
+    try:
+        if math.isfinite(sum(q.tolist() if type(q) is np.ndarray else q)) and len(q) == dof:
+            return
+    except TypeError:  # strings, None, a scalar, rows of rows: worded below
+        pass
+    require_finite(where, q=q)
+    _refuse_shape(where, "q", q, (dof,), f"{dof} finite numbers (a configuration: one angle per joint)")
+
+
+def require_configurations(where: str, qs: Any, dof: int, name: str = "qs") -> np.ndarray:
+    """``qs`` as a (rows, dof) float array of finite numbers, or InputError naming ``name``."""
+    try:
+        a = np.asarray(qs, dtype=float)
+    except (TypeError, ValueError):
+        a = None
+    if a is not None and a.ndim == 2 and a.shape[1] == dof and math.isfinite(a.sum()):
+        return a
+    require_finite(where, **{name: qs})
+    _refuse_shape(where, name, qs, (-1, dof), f"rows of {dof} finite numbers, one configuration per row")
+    return np.asarray(qs, dtype=float)  # pragma: no cover  (an overflowing sum of finite numbers)
+
+
+def _refuse_shape(where: str, name: str, value: Any, shape: tuple[int, ...], expected: str) -> None:
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        a = None
+    if a is not None and a.ndim == len(shape) and all(s < 0 or s == n for s, n in zip(shape, a.shape)):
+        return  # numbers, finite, of the right shape (a sum that overflowed): fine
+    got = repr(value) if a is None or value is None else f"shape {a.shape}: {_show(value)}"
+    if len(got) > 100:
+        got = got[:97] + "..."
+    raise InputError(f"{where}: {name} must be {expected}, got {got}",
+                     "e.g. [0.0, 1.57] for a two-joint arm")
 
 
 def _finite(value: Any) -> bool:

@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from tamp.motion.finite import require_finite
 from tamp.motion.spaceinfo import SpaceInfo
 
 __all__ = ["shortcut"]
@@ -34,6 +35,7 @@ def shortcut(
     At ``deadline`` (a ``time.perf_counter()`` value) it stops and keeps the
     rest of the path as it was.
     """
+    require_finite("shortcut", path=path)
     late = (lambda: False) if deadline is None else (lambda: time.perf_counter() >= deadline)
     space = si.space
 

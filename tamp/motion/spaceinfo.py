@@ -13,6 +13,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from tamp.errors import InputError
+from tamp.motion.finite import require_finite, require_finite_q
 from tamp.motion.space import JointSpace
 
 __all__ = ["Checker", "BatchChecker", "CertifyingChecker", "SpaceInfo", "DEFAULT_RESOLUTION", "FINE_FACTOR"]
@@ -89,6 +90,7 @@ class SpaceInfo:
 
     def is_valid(self, q: np.ndarray) -> bool:
         """Inside the joint limits and collision-free."""
+        require_finite_q("SpaceInfo.is_valid", q)
         self.checks += 1
         return self.space.contains(q) and bool(self.checker.is_valid(np.asarray(q, dtype=float)))
 
@@ -101,11 +103,15 @@ class SpaceInfo:
 
     def steps(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> int:
         """Number of segments so consecutive checked configurations are within resolution."""
-        return self._steps(self.space.difference(a, b), resolution)
+        return self._steps(self.space.difference(a, b), resolution, "SpaceInfo.steps", a=a, b=b)
 
-    def _steps(self, d: np.ndarray, resolution: float | None = None) -> int:
+    def _steps(self, d: np.ndarray, resolution: float | None = None, where: str = "SpaceInfo", **args) -> int:
+        """The segment count; a non-finite difference is a NaN or infinite argument, refused by name."""
         res = self.resolution if resolution is None else resolution
-        return max(1, math.ceil(float(np.abs(d).max()) / res - 1e-9))
+        span = float(np.abs(d).max())
+        if not math.isfinite(span):
+            _refuse(where, **args)
+        return max(1, math.ceil(span / res - 1e-9))
 
     def _rows(self, a: np.ndarray, d: np.ndarray, n: int, lo: int, hi: int) -> np.ndarray:
         """Configurations a + (i/n) d for i in [lo, hi) (wrapped unless the checker is periodic)."""
@@ -124,7 +130,7 @@ class SpaceInfo:
         """
         a = np.asarray(a, dtype=float)
         d = self.space.difference(a, b)
-        n = self._steps(d, resolution)
+        n = self._steps(d, resolution, "SpaceInfo.check_motion", a=a, b=b)
         if resolution is not None and resolution < self.resolution:
             if self._uncertified is not None:
                 return self._check_fine(a, d, n)
@@ -147,7 +153,7 @@ class SpaceInfo:
         else:
             d = d * (step / norm)
             b, reached = self.space.wrap(a + d), False
-        return b, reached, self._motion_ok(a, d, b, self._steps(d))
+        return b, reached, self._motion_ok(a, d, b, self._steps(d, None, "SpaceInfo.extend", a=a, target=target))
 
     def _extend_floats(self, a: np.ndarray, target: np.ndarray, step: float) -> tuple[np.ndarray, bool, bool]:
         """``extend`` on a torus with a periodic checker, in plain floats up to the batched check.
@@ -160,6 +166,8 @@ class SpaceInfo:
         al = a.tolist()
         d = [(y - x + pi) % two_pi - pi for x, y in zip(al, target.tolist())]
         norm = sum(map(abs, d)) if self.space.l1 else math.sqrt(sum(v * v for v in d))
+        if not math.isfinite(norm):
+            _refuse("SpaceInfo.extend", a=a, target=target)
         if norm <= step:
             b, reached = target.tolist(), True
         else:
@@ -268,6 +276,7 @@ class SpaceInfo:
 
     def certify_motion(self, a: np.ndarray, b: np.ndarray) -> bool:
         """Every configuration of the straight motion a -> b is collision-free (proven, see ``certify_path``)."""
+        require_finite("SpaceInfo.certify_motion", a=a, b=b)
         a = np.asarray(a, dtype=float)
         return self._certified(a[None, :], self.space.difference(a, b)[None, :]) < 0
 
@@ -283,6 +292,7 @@ class SpaceInfo:
         segment is refused. A checker that cannot certify gets a sampled
         check at resolution / 4 instead.
         """
+        require_finite("SpaceInfo.certify_path", path=path)
         path = np.asarray(path, dtype=float)
         if len(path) < 2:
             return -1
@@ -331,6 +341,7 @@ class SpaceInfo:
         At a resolution finer than the planner's, with a certifying checker,
         the whole path goes through two batched calls.
         """
+        require_finite("SpaceInfo.check_path", path=path)
         path = np.asarray(path, dtype=float)
         if len(path) < 2:
             return -1
@@ -341,3 +352,10 @@ class SpaceInfo:
                     return i
             return -1
         return self._fine_segments(path[:-1], self.space.difference(path[:-1], path[1:]), 1.0 / resolution)
+
+
+def _refuse(where: str, **args) -> None:
+    """Raise the finiteness error naming the bad argument (called once a NaN or infinity has shown up)."""
+    require_finite(where, **args)
+    raise InputError(f"{where}: the motion's joint differences are not finite numbers",  # pragma: no cover
+                     "NaN and infinity are not coordinates: check where the numbers come from")

@@ -19,7 +19,7 @@ from tamp.errors import InputError
 from tamp.motion.arm import ArmSpec, end_effector, wrap_angles
 from tamp.motion.collide import Collider
 from tamp.motion.shapes import Box, Contact, compose, relative
-from tamp.motion.finite import require_finite, require_finite_q
+from tamp.motion.finite import require_configuration, require_configurations, require_finite
 
 __all__ = ["Box", "Contact", "HeldObject", "World", "WorldState"]
 
@@ -213,28 +213,31 @@ class World:
 
     def is_valid(self, q: np.ndarray) -> bool:
         """True when no part of the arm or its load touches anything."""
-        require_finite_q("World.is_valid", q)
-        if len(q) != self._dof:
-            raise InputError(f"a configuration of this arm has {self._dof} joints, got {len(q)}")
+        require_configuration("World.is_valid", q, self._dof)
         return self._collider.is_valid(q)
 
     def first_invalid(self, qs: np.ndarray) -> int:
         """Index of the first colliding row of qs, or -1 if all are free."""
-        require_finite("World.first_invalid", qs=qs)
-        return self._collider.first_invalid(qs)
+        return self._collider.first_invalid(require_configurations("World.first_invalid", qs, self._dof))
 
     def uncertified(self, qs: np.ndarray, spacing: float | np.ndarray) -> np.ndarray:
-        """Rows around which freedom (within spacing/2 per joint) could not be proven."""
+        """Rows around which freedom (within spacing/2 per joint) could not be proven.
+
+        NaN would pass every overlap test and so "prove" anything free: refused here.
+        """
+        qs = require_configurations("World.uncertified", qs, self._dof)
+        require_finite("World.uncertified", spacing=spacing)
         return self._collider.uncertified(qs, spacing)
 
     def contacts(self, q: np.ndarray) -> list[Contact]:
-        require_finite_q("World.contacts", q)
+        require_configuration("World.contacts", q, self._dof)
         return self._collider.contacts(q)
 
     def first_contact(self, q: np.ndarray) -> Contact | None:
+        require_configuration("World.first_contact", q, self._dof)
         return self._collider.first_contact(q)
 
     def why(self, q: np.ndarray) -> str:
         """A sentence for failure messages: what collides at q, or '' if nothing."""
-        require_finite_q("World.why", q)
+        require_configuration("World.why", q, self._dof)
         return self._collider.why(q)

@@ -271,7 +271,7 @@ def test_misused_parameters_are_input_errors():
         Budget(max_iterations=2.5)
     with pytest.raises(InputError):
         ArmSpec((float("nan"), 1.0))
-    with pytest.raises(InputError, match="has 2 joints"):
+    with pytest.raises(InputError, match="q must be 2 finite numbers"):
         report_world().is_valid(np.zeros(3))
 
 
