@@ -216,6 +216,11 @@ class World:
         require_configuration("World.is_valid", q, self._dof)
         return self._collider.is_valid(q)
 
+    @property
+    def scalar_rows(self) -> int:
+        """Up to this many rows, one-at-a-time checks beat a batch (the scene's measured crossover)."""
+        return self._collider._scalar_rows
+
     def first_invalid(self, qs: np.ndarray) -> int:
         """Index of the first colliding row of qs, or -1 if all are free."""
         return self._collider.first_invalid(require_configurations("World.first_invalid", qs, self._dof))

@@ -79,28 +79,46 @@ class Neighbours:
 
     # --- keys for the linear scan -----------------------------------------
 
-    def keys(self, data: np.ndarray, q: np.ndarray) -> np.ndarray:
-        """The L1 distance, or the squared euclidean one, from q to every row.
+    def keys(self, cols: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """The L1 distance, or the squared euclidean one, from q to every column (one node per column).
 
-        Continuous joints: |wrap(d)| = pi - ||d| - pi| for d in (-2 pi, 2 pi),
-        no remainder needed; sums over joints as a product with ones (much
-        faster than a reduction along the short axis).
+        Nodes are columns (joints x nodes): every pass runs over long contiguous
+        rows, 2-3x faster than over rows of a few joints. Continuous joints:
+        |wrap(d)| = pi - ||d| - pi| for d in (-2 pi, 2 pi), no remainder needed;
+        sums over joints as a product with ones.
         """
-        d = data - q
+        d = cols - q[:, None]
         if self._all_cont:
             np.abs(d, out=d)
             d -= math.pi
             np.abs(d, out=d)
             if self._l1:
-                return self._dim_pi - d @ self._ones
+                return self._dim_pi - self._ones @ d
             np.subtract(math.pi, d, out=d)
         elif self._any_cont:
             c = self._cont
-            d[:, c] = (d[:, c] + math.pi) % TWO_PI - math.pi
+            d[c] = (d[c] + math.pi) % TWO_PI - math.pi
         if self._l1:
             np.abs(d, out=d)
-            return d @ self._ones
-        return np.einsum("ij,ij->i", d, d)
+            return self._ones @ d
+        d *= d
+        return self._ones @ d
+
+    def _scan_nearest(self, cols: np.ndarray, dead: np.ndarray | None, q: np.ndarray) -> tuple[int, float]:
+        """(index, key) of the nearest live column: for L1 on a torus, the largest sum of ||d| - pi|."""
+        if self._all_cont and self._l1 and dead is None:
+            d = cols - q[:, None]
+            np.abs(d, out=d)
+            d -= math.pi
+            np.abs(d, out=d)
+            s = self._ones @ d
+            j = int(s.argmax())
+            return j, self._dim_pi - float(s[j])
+        keys = self.keys(cols, q)
+        if dead is not None:
+            keys[dead] = np.inf
+        j = int(keys.argmin())
+        return j, float(keys[j])
 
     # --- the KD-tree over the older nodes -----------------------------------
 
@@ -133,31 +151,27 @@ class Neighbours:
         """Nodes died: rebuild from the live ones at the next query."""
         self._kd, self._indexed = None, 0
 
-    def nearest(self, data: np.ndarray, n: int, dead: np.ndarray | None, q: np.ndarray) -> int:
+    def nearest(self, data: np.ndarray, cols: np.ndarray, n: int, dead: np.ndarray | None, q: np.ndarray) -> int:
+        """``data``: the nodes as rows (for the KD-tree); ``cols``: the same as columns (for the scan)."""
         self._refresh(data, n, dead)
         if self._kd is None:
-            keys = self.keys(data[:n], q)
-            if dead is not None:
-                keys[dead[:n]] = np.inf
-            return int(keys.argmin())
+            return self._scan_nearest(cols[:, :n], None if dead is None else dead[:n], q)[0]
         dist, row = self._kd.query(self._embed(q), p=self._p)
         best, best_key = int(self._kd_ids[row]), (dist if self._l1 else dist * dist)
         lo = self._indexed
         if lo < n:
-            keys = self.keys(data[lo:n], q)
-            if dead is not None:
-                keys[dead[lo:n]] = np.inf
-            j = int(keys.argmin())
-            if keys[j] < best_key:
+            j, key = self._scan_nearest(cols[:, lo:n], None if dead is None else dead[lo:n], q)
+            if key < best_key:
                 best = lo + j
         return best
 
-    def near(self, data: np.ndarray, n: int, dead: np.ndarray | None, q: np.ndarray, radius: float) -> np.ndarray:
+    def near(self, data: np.ndarray, cols: np.ndarray, n: int, dead: np.ndarray | None, q: np.ndarray,
+             radius: float) -> np.ndarray:
         """Live nodes within radius of q, nearest first (ties by index)."""
         self._refresh(data, n, dead)
         bound = radius if self._l1 else radius * radius
         if self._kd is None:
-            keys = self.keys(data[:n], q)
+            keys = self.keys(cols[:, :n], q)
             if dead is not None:
                 keys[dead[:n]] = np.inf
             idx = np.flatnonzero(keys <= bound)
@@ -170,7 +184,7 @@ class Neighbours:
             if dead is not None:
                 tail = tail[~dead[lo:n]]
             idx = np.concatenate((idx, tail))
-        keys = self.keys(data[idx], q)
+        keys = self.keys(cols[:, idx], q)
         keep = keys <= bound
         idx, keys = idx[keep], keys[keep]
         order = np.lexsort((idx, keys))

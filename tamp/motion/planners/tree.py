@@ -27,6 +27,7 @@ class Tree:
                  seconds_left: Callable[[], float] | None = None) -> None:
         self.space = space
         self.q = np.empty((capacity, space.dim))
+        self.cols = np.empty((space.dim, capacity))  # the same nodes as columns: the neighbour scan's layout
         self.parent = np.full(capacity, -1, dtype=np.int64)
         self.cost = np.zeros(capacity)
         self.n = 0
@@ -44,23 +45,25 @@ class Tree:
         if self.n == len(self.q):
             grow = len(self.q)
             self.q = np.concatenate((self.q, np.empty_like(self.q)))
+            self.cols = np.concatenate((self.cols, np.empty_like(self.cols)), axis=1)
             self.parent = np.concatenate((self.parent, np.full(grow, -1, dtype=np.int64)))
             self.cost = np.concatenate((self.cost, np.zeros(grow)))
             if self._dead is not None:
                 self._dead = np.concatenate((self._dead, np.zeros(grow, dtype=bool)))
         i = self.n
         self.q[i] = q
+        self.cols[:, i] = q
         self.parent[i] = parent
         self.cost[i] = cost
         self.n += 1
         return i
 
     def nearest(self, q: np.ndarray) -> int:
-        return self._index.nearest(self.q, self.n, self._dead, q)
+        return self._index.nearest(self.q, self.cols, self.n, self._dead, q)
 
     def near(self, q: np.ndarray, radius: float) -> np.ndarray:
         """Indices of live nodes within radius of q, nearest first."""
-        return self._index.near(self.q, self.n, self._dead, q, radius)
+        return self._index.near(self.q, self.cols, self.n, self._dead, q, radius)
 
     def path_to_root(self, i: int) -> list[int]:
         out = []
