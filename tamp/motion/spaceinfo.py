@@ -25,6 +25,7 @@ _PROBES, _PROBE_DEN = (4, 2, 6), 8  # the middle, then the quarters (OMPL's bise
 
 
 FINE_FACTOR = 4  # without a certifying checker, "certified" means checked at resolution / FINE_FACTOR
+_CERT_SPLIT = 4  # an unproven interval is cut into this many: fewer rounds of batched calls than halving
 _CERT_FLOOR = 1e-7  # rad: an interval this short (per joint) that still cannot be proven free is refused
 
 
@@ -329,25 +330,32 @@ class SpaceInfo:
         half = 0.5 / n0[seg]
         tc = (2 * k + 1) * half  # interval centers; [tc - half, tc + half] tile [0, 1]
         first_bad = len(starts)
-        while seg.size:
+        before = math.inf  # unproven intervals in the previous round
+        while seg.size:  # (seg, tc) stay sorted along the path: filtering and splitting keep the order
             rows = self._along(starts, diffs, seg, tc)
             self.checks += seg.size
             unproven = self._uncertified(rows, 2.0 * half[:, None] * np.abs(diffs[seg]))
             seg, tc, half, rows = seg[unproven], tc[unproven], half[unproven], rows[unproven]
             if not seg.size:
                 break
-            order = np.lexsort((tc, seg))  # along the path, so a collision found is the first one
-            seg, tc, half, rows = seg[order], tc[order], half[order], rows[order]
-            self.checks += seg.size
-            bad = self._first_invalid(rows)
+            # The exact check at the centers only rejects early (it never proves anything), so it is
+            # made only when the unproven set stops shrinking, as it does over a collision; a graze
+            # that shrinks is left to the bound. Each round costs a batched call or two either way.
+            if seg.size >= before:
+                self.checks += seg.size
+                bad = self._first_invalid(rows)
+                if bad >= 0:
+                    first_bad = min(first_bad, int(seg[bad]))
+            before = seg.size
             floor = half * span[seg] <= _CERT_FLOOR
-            if bad >= 0:
-                first_bad = min(first_bad, int(seg[bad]))
             if floor.any():
                 first_bad = min(first_bad, int(seg[floor].min()))
             keep = seg < first_bad
-            seg, tc, half = seg[keep], tc[keep], half[keep] * 0.5
-            seg, tc, half = np.repeat(seg, 2), np.stack((tc - half, tc + half), axis=1).ravel(), np.repeat(half, 2)
+            k = _CERT_SPLIT
+            seg, tc, half = seg[keep], tc[keep], half[keep] * (1.0 / k)
+            # k pieces [tc - k h + 2 i h, tc - k h + 2 (i + 1) h] with centers tc + (2 i + 1 - k) h
+            tc = (tc[:, None] + half[:, None] * (2.0 * np.arange(k) + 1.0 - k)).ravel()
+            seg, half = np.repeat(seg, k), np.repeat(half, k)
         return -1 if first_bad == len(starts) else first_bad
 
     def check_path(self, path: np.ndarray, resolution: float | None = None) -> int:

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from tamp.motion import PLANNERS, ArmSpec, Box, Budget, MotionQuery, World, make_planner, space_info
 from tamp.motion.audit import path_touches, touching_rows
@@ -141,3 +142,31 @@ def test_levers_bound_how_far_parts_move():
         x1, y1, _, _ = col.part_poses((q + dq)[None])
         moved = np.hypot(x1 - x0, y1 - y0)[0]  # centers move no more than any point bound allows
         assert np.all(moved <= col.sweep(dq[None])[0] + 1e-12)
+
+
+@settings(max_examples=150, deadline=None)
+@given(seed=st.integers(0, 2**31), scene=st.sampled_from(["narrow", "clutter-3", "report", "clutter-6"]),
+       scale=st.sampled_from([0.05, 0.3, 1.0]), past=st.booleans())
+def test_a_certified_segment_is_free_everywhere_and_a_touching_one_is_refused(seed, scene, scale, past):
+    """Coarse-to-fine certification (pieces of 4, exact checks only while the unproven set stops
+    shrinking) against the independent audit at 0.001 rad, on random short and long segments from
+    free configurations; a segment that runs into something is cut just before or just after its
+    first contact (at 1/4000 of its length), so that it grazes or ends touching."""
+    world = SCENES[scene]().world
+    si = space_info(world)
+    rng = np.random.default_rng(seed)
+    for _ in range(20):
+        a = rng.uniform(-math.pi, math.pi, world.arm.dof)
+        if world.is_valid(a):
+            break
+    else:
+        return
+    b = a + rng.normal(0.0, scale, world.arm.dof)
+    if not world.is_valid(b):  # end just short of the first contact, or just past it (a touching end)
+        t = np.linspace(0.0, 1.0, 4001)[1:]
+        hit = np.flatnonzero(touching_rows(world, a + t[:, None] * (b - a)))[0]
+        b = a + t[hit if past else max(0, hit - 1)] * (b - a)
+    certified = si.certify_motion(a, b)
+    assert si.certify_path(np.array([a, b])) == (-1 if certified else 0)  # the same answer, path form
+    if certified:
+        assert not path_touches(world, np.array([a, b]), 0.001)
