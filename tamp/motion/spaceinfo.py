@@ -144,13 +144,15 @@ class SpaceInfo:
                 return False
         return self._motion_ok(a, d, np.asarray(b, dtype=float), n)
 
-    def extend(self, a: np.ndarray, target: np.ndarray, step: float) -> tuple[np.ndarray, bool, bool]:
+    def extend(self, a: np.ndarray, target: np.ndarray, step: float,
+               target_valid: bool = False) -> tuple[np.ndarray, bool, bool]:
         """Steer from a towards target by at most step and check that motion, sharing the work.
 
-        Returns (new configuration, target reached, motion valid).
+        Returns (new configuration, target reached, motion valid). ``target_valid``: the caller
+        knows target is valid (a tree node), so a motion that reaches it skips that one check.
         """
         if self._periodic:
-            return self._extend_floats(a, target, step)
+            return self._extend_floats(a, target, step, target_valid)
         a = np.asarray(a, dtype=float)
         d = self.space.difference(a, target)
         norm = self.space.norm(d)
@@ -161,7 +163,8 @@ class SpaceInfo:
             b, reached = self.space.wrap(a + d), False
         return b, reached, self._motion_ok(a, d, b, self._steps(d, None, "SpaceInfo.extend", a=a, target=target))
 
-    def _extend_floats(self, a: np.ndarray, target: np.ndarray, step: float) -> tuple[np.ndarray, bool, bool]:
+    def _extend_floats(self, a: np.ndarray, target: np.ndarray, step: float,
+                       target_valid: bool = False) -> tuple[np.ndarray, bool, bool]:
         """``extend`` on a torus with a periodic checker, in plain floats up to the batched check.
 
         A planner calls this once per tree step, so its numpy calls on
@@ -181,15 +184,17 @@ class SpaceInfo:
             d = [v * f for v in d]
             b, reached = [(x + v + pi) % two_pi - pi for x, v in zip(al, d)], False
         n = max(1, math.ceil(max(map(abs, d)) / self.resolution - 1e-9))
-        ok = self._motion_ok_floats(al, d, b, n)
+        ok = self._motion_ok_floats(al, d, b, n, reached and target_valid)
         return np.array(b), reached, ok
 
-    def _motion_ok_floats(self, a: list[float], d: list[float], b: list[float], n: int) -> bool:
+    def _motion_ok_floats(self, a: list[float], d: list[float], b: list[float], n: int,
+                          end_valid: bool = False) -> bool:
         """``_motion_ok`` with the end and probes checked from plain floats."""
-        self.checks += 1
         is_valid = self.checker.is_valid
-        if not is_valid(b):
-            return False
+        if not end_valid:
+            self.checks += 1
+            if not is_valid(b):
+                return False
         for num in _PROBES:
             i = (num * n) // _PROBE_DEN
             if 0 < i < n:

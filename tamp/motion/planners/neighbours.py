@@ -104,7 +104,7 @@ class Neighbours:
         d *= d
         return self._ones @ d
 
-    def _scan_nearest(self, cols: np.ndarray, dead: np.ndarray | None, q: np.ndarray) -> tuple[int, float]:
+    def scan_nearest(self, cols: np.ndarray, dead: np.ndarray | None, q: np.ndarray) -> tuple[int, float]:
         """(index, key) of the nearest live column: for L1 on a torus, the largest sum of ||d| - pi|."""
         if self._all_cont and self._l1 and dead is None:
             d = cols - q[:, None]
@@ -147,6 +147,11 @@ class Neighbours:
         self._kd = kd_tree(self._embed(data[ids]), boxsize=self._box, balanced_tree=False, compact_nodes=False)
         self._kd_ids, self._indexed = ids, n
 
+    @property
+    def kd_from(self) -> float:
+        """Below this many nodes (and with no dead ones) a query is a plain scan."""
+        return self._kd_from
+
     def invalidate(self) -> None:
         """Nodes died: rebuild from the live ones at the next query."""
         self._kd, self._indexed = None, 0
@@ -155,12 +160,12 @@ class Neighbours:
         """``data``: the nodes as rows (for the KD-tree); ``cols``: the same as columns (for the scan)."""
         self._refresh(data, n, dead)
         if self._kd is None:
-            return self._scan_nearest(cols[:, :n], None if dead is None else dead[:n], q)[0]
+            return self.scan_nearest(cols[:, :n], None if dead is None else dead[:n], q)[0]
         dist, row = self._kd.query(self._embed(q), p=self._p)
         best, best_key = int(self._kd_ids[row]), (dist if self._l1 else dist * dist)
         lo = self._indexed
         if lo < n:
-            j, key = self._scan_nearest(cols[:, lo:n], None if dead is None else dead[lo:n], q)
+            j, key = self.scan_nearest(cols[:, lo:n], None if dead is None else dead[lo:n], q)
             if key < best_key:
                 best = lo + j
         return best

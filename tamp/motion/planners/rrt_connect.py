@@ -36,11 +36,15 @@ def extend(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float) -> tuple[
 
 
 def connect(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float) -> tuple[Growth, int]:
-    """Repeated EXTEND towards target until it is reached or a step is blocked."""
+    """Repeated EXTEND towards target until it is reached or a step is blocked.
+
+    The target is a node of the other tree, so it is valid: the step that reaches it does
+    not check it again.
+    """
     last = tree.nearest(target)
     status = Growth.TRAPPED
     while True:
-        q_new, reached, ok = si.extend(tree.q[last], target, step)
+        q_new, reached, ok = si.extend(tree.q[last], target, step, target_valid=True)
         if not ok:
             return status, last
         last = tree.add(q_new, last)

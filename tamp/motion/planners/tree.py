@@ -59,7 +59,10 @@ class Tree:
         return i
 
     def nearest(self, q: np.ndarray) -> int:
-        return self._index.nearest(self.q, self.cols, self.n, self._dead, q)
+        index = self._index
+        if self._dead is None and self.n < index.kd_from:  # the common case: a small tree, one scan
+            return index.scan_nearest(self.cols[:, :self.n], None, q)[0]
+        return index.nearest(self.q, self.cols, self.n, self._dead, q)
 
     def near(self, q: np.ndarray, radius: float) -> np.ndarray:
         """Indices of live nodes within radius of q, nearest first."""
