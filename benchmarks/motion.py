@@ -38,6 +38,7 @@ import numpy as np
 
 from tamp.motion import PLANNERS, Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
 from tamp.motion.audit import path_touches
+from tamp.motion.planners.neighbours import kd_tree_class
 from tamp.motion.scenes import SCENES, Scene
 from tamp.motion.space import METRICS
 from tamp.motion.world import World
@@ -358,6 +359,7 @@ def main(argv: list[str] | None = None) -> int:
             print(note, file=sys.stderr)
         else:
             ou.setLogLevel(ou.LogLevel.LOG_NONE)  # reseeding logs an error each time, though it does reseed
+    kd_tree_class()  # scipy.spatial's one-time import (~0.25 s) outside the timed solves, as OMPL's own import is
     records: list[Record] = []
     costs: dict[str, dict] = {}
     steps: dict[str, float] = {}
@@ -373,12 +375,17 @@ def main(argv: list[str] | None = None) -> int:
                 records.append(run_ompl(scene, name, seed, step, args.budget, args.audit))
     rows = summarize(records)
     ratio = ratios(rows)
+    fairness = (f"same checker for both: World.is_valid (OMPL's state validity checker; tamp also batches with "
+                f"World.first_invalid and certifies with World.uncertified); motions checked every {RESOLUTION} rad "
+                f"per joint by both; step (range) in {args.metric}, set on both: "
+                + ", ".join(f"{s} {v:.4f}" for s, v in steps.items()) + f"; {args.runs} seeds interleaved per seed")
+    print(fairness)
     print_report(rows, ratio, costs, args.metric)
     if args.json:
         with open(args.json, "w") as fh:
             json.dump({"scenes": {s: SCENES[s]().about for s in args.scene}, "resolution": RESOLUTION,
                        "metric": args.metric, "steps": steps, "budget_s": args.budget, "runs": args.runs,
-                       "ompl": have_ompl, "note": note, "check_costs": costs, "summary": rows,
+                       "ompl": have_ompl, "note": note, "fairness": fairness, "check_costs": costs, "summary": rows,
                        "ratios_tamp_over_ompl": ratio, "records": [asdict(r) for r in records]}, fh, indent=1)
     return 0
 
