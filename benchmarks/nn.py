@@ -19,6 +19,7 @@ import time
 import numpy as np
 
 from tamp.motion import JointSpace
+from tamp.motion.planners.neighbours import kd_tree_class
 from tamp.motion.planners.tree import Tree
 from tamp.motion.space import METRICS
 
@@ -47,6 +48,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if min(args.dims) < 1 or min(args.sizes) < 2 or args.repeats < 1:
         ap.error("dims must be >= 1, sizes >= 2, repeats >= 1")
+    kd_tree_class()  # scipy.spatial's one-time import (~0.25 s), not inside the first KD timing
     rows = []
     print("dims | nodes | linear us | kd us | kd / linear")
     for d in args.dims:

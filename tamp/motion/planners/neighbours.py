@@ -36,8 +36,12 @@ IMPORT_HEADROOM = 1.0  # s of budget left for scipy.spatial's import (0.25 s idl
 
 
 def kd_from_dim(dim: int) -> int:
-    """Tree size past which the KD-tree beats the scan (benchmarks/nn.py, uniform nodes): later in more joints."""
-    return 1500 if dim <= 3 else 2500 if dim <= 7 else 12000
+    """Tree size past which the KD-tree beats the scan (benchmarks/nn.py, uniform nodes, joints x nodes scan).
+
+    Measured crossovers: about 14,000 nodes at 2 joints, 11,000 at 6; at 10 joints the KD-tree was still 2.5x
+    slower at 32,000 (KD-trees degrade with the dimension), so it is left to much larger trees there.
+    """
+    return 14000 if dim <= 3 else 11000 if dim <= 7 else 64000
 
 TWO_PI = 2.0 * math.pi
 
