@@ -93,6 +93,20 @@ def test_certify_path_names_the_first_bad_segment():
     assert si.checks > 0
 
 
+@pytest.mark.parametrize("scene, path", [
+    ("report", [[0.0, 0.5], [1.6, 0.5]]),  # swings the block through 'top'
+    ("narrow", [[0.0, 0.0], [math.pi, 0.6]]),  # the forearm across the wall, away from the gap
+])
+def test_a_segment_through_an_obstacle_is_refused_after_few_checks(scene, path):
+    """The exact check at the centers is skipped while the unproven set shrinks; over a collision it
+    stops shrinking, so the collision is found within a round or two, not at the 1e-7 floor."""
+    si = space_info(SCENES[scene]().world)
+    path = np.array(path)
+    n0 = si.steps(path[0], path[1])  # intervals of the first round
+    assert si.certify_path(path) == 0
+    assert si.checks <= 6 * n0
+
+
 def test_certification_without_a_certifying_checker_falls_back_to_fine_checks():
     from tamp.motion import JointSpace, SpaceInfo
 

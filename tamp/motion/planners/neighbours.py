@@ -1,7 +1,8 @@
 """Nearest neighbours on the joint space: a linear scan for small trees, a periodic KD-tree past a crossover.
 
-A linear scan over a numpy array costs one pass per query and nothing per
-insertion; it wins for the few hundred nodes most queries grow. Past
+A linear scan over a preallocated joints x nodes array costs one vectorised
+pass per query and nothing per insertion; it wins up to about ten thousand
+nodes (far more than most queries grow). Past
 ``kd_from_dim(dim)`` nodes (narrow passages, RRT*, long runs) a KD-tree over all but
 the newest nodes answers in about log n: scipy's ``cKDTree`` with
 ``boxsize`` makes every continuous joint periodic (period 2 pi), so its

@@ -1,7 +1,7 @@
 """A search tree over a preallocated, growing array, with wrap-aware neighbour queries.
 
 Neighbour queries go to ``Neighbours`` (a linear scan for small trees, a
-periodic KD-tree past a few thousand nodes). Nodes can be marked dead (a
+periodic KD-tree past ``kd_from_dim`` nodes, 11,000 or more). Nodes can be marked dead (a
 lazily found bad edge): they stay in the arrays but are never returned by a
 query again.
 """
