@@ -13,16 +13,19 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from tamp.errors import InputError
+from tamp.motion.finite import require_finite, require_finite_q
 from tamp.motion.space import JointSpace
 
 __all__ = ["Checker", "BatchChecker", "CertifyingChecker", "SpaceInfo", "DEFAULT_RESOLUTION", "FINE_FACTOR"]
 
 DEFAULT_RESOLUTION = 0.02  # rad, max-norm over joints between checked configurations
 _CHUNK = 64  # batched checks stop at the first chunk holding a collision
-_PROBES, _PROBE_DEN = (2,), 4  # the middle: it catches almost all the motions that the end does not
+_PROBES, _PROBE_DEN = (4, 2, 6), 8  # the middle, then the quarters (OMPL's bisection order): cheap single checks
+# that catch most motions through a thin obstacle before a batch is built (narrow: 0.74x the time of the middle alone)
 
 
 FINE_FACTOR = 4  # without a certifying checker, "certified" means checked at resolution / FINE_FACTOR
+_CERT_SPLIT = 4  # an unproven interval is cut into this many: fewer rounds of batched calls than halving
 _CERT_FLOOR = 1e-7  # rad: an interval this short (per joint) that still cannot be proven free is refused
 
 
@@ -61,6 +64,10 @@ class SpaceInfo:
         # A checker that only uses angles through cos/sin needs no wrapping of interpolated rows.
         self._periodic = bool(getattr(checker, "periodic", False)) and not bool(np.any(~space.continuous))
 
+    def _scalar_rows(self) -> int:
+        """Rows below which a motion's configurations are checked one at a time (the checker's, if it says)."""
+        return int(getattr(self.checker, "scalar_rows", 0))
+
     # --- space pass-throughs ------------------------------------------------
 
     @property
@@ -89,6 +96,7 @@ class SpaceInfo:
 
     def is_valid(self, q: np.ndarray) -> bool:
         """Inside the joint limits and collision-free."""
+        require_finite_q("SpaceInfo.is_valid", q)
         self.checks += 1
         return self.space.contains(q) and bool(self.checker.is_valid(np.asarray(q, dtype=float)))
 
@@ -101,11 +109,15 @@ class SpaceInfo:
 
     def steps(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> int:
         """Number of segments so consecutive checked configurations are within resolution."""
-        return self._steps(self.space.difference(a, b), resolution)
+        return self._steps(self.space.difference(a, b), resolution, "SpaceInfo.steps", a=a, b=b)
 
-    def _steps(self, d: np.ndarray, resolution: float | None = None) -> int:
+    def _steps(self, d: np.ndarray, resolution: float | None = None, where: str = "SpaceInfo", **args) -> int:
+        """The segment count; a non-finite difference is a NaN or infinite argument, refused by name."""
         res = self.resolution if resolution is None else resolution
-        return max(1, math.ceil(float(np.abs(d).max()) / res - 1e-9))
+        span = float(np.abs(d).max())
+        if not math.isfinite(span):
+            _refuse(where, **args)
+        return max(1, math.ceil(span / res - 1e-9))
 
     def _rows(self, a: np.ndarray, d: np.ndarray, n: int, lo: int, hi: int) -> np.ndarray:
         """Configurations a + (i/n) d for i in [lo, hi) (wrapped unless the checker is periodic)."""
@@ -124,7 +136,7 @@ class SpaceInfo:
         """
         a = np.asarray(a, dtype=float)
         d = self.space.difference(a, b)
-        n = self._steps(d, resolution)
+        n = self._steps(d, resolution, "SpaceInfo.check_motion", a=a, b=b)
         if resolution is not None and resolution < self.resolution:
             if self._uncertified is not None:
                 return self._check_fine(a, d, n)
@@ -132,13 +144,15 @@ class SpaceInfo:
                 return False
         return self._motion_ok(a, d, np.asarray(b, dtype=float), n)
 
-    def extend(self, a: np.ndarray, target: np.ndarray, step: float) -> tuple[np.ndarray, bool, bool]:
+    def extend(self, a: np.ndarray, target: np.ndarray, step: float,
+               target_valid: bool = False) -> tuple[np.ndarray, bool, bool]:
         """Steer from a towards target by at most step and check that motion, sharing the work.
 
-        Returns (new configuration, target reached, motion valid).
+        Returns (new configuration, target reached, motion valid). ``target_valid``: the caller
+        knows target is valid (a tree node), so a motion that reaches it skips that one check.
         """
         if self._periodic:
-            return self._extend_floats(a, target, step)
+            return self._extend_floats(a, target, step, target_valid)
         a = np.asarray(a, dtype=float)
         d = self.space.difference(a, target)
         norm = self.space.norm(d)
@@ -147,9 +161,10 @@ class SpaceInfo:
         else:
             d = d * (step / norm)
             b, reached = self.space.wrap(a + d), False
-        return b, reached, self._motion_ok(a, d, b, self._steps(d))
+        return b, reached, self._motion_ok(a, d, b, self._steps(d, None, "SpaceInfo.extend", a=a, target=target))
 
-    def _extend_floats(self, a: np.ndarray, target: np.ndarray, step: float) -> tuple[np.ndarray, bool, bool]:
+    def _extend_floats(self, a: np.ndarray, target: np.ndarray, step: float,
+                       target_valid: bool = False) -> tuple[np.ndarray, bool, bool]:
         """``extend`` on a torus with a periodic checker, in plain floats up to the batched check.
 
         A planner calls this once per tree step, so its numpy calls on
@@ -160,6 +175,8 @@ class SpaceInfo:
         al = a.tolist()
         d = [(y - x + pi) % two_pi - pi for x, y in zip(al, target.tolist())]
         norm = sum(map(abs, d)) if self.space.l1 else math.sqrt(sum(v * v for v in d))
+        if not math.isfinite(norm):
+            _refuse("SpaceInfo.extend", a=a, target=target)
         if norm <= step:
             b, reached = target.tolist(), True
         else:
@@ -167,15 +184,17 @@ class SpaceInfo:
             d = [v * f for v in d]
             b, reached = [(x + v + pi) % two_pi - pi for x, v in zip(al, d)], False
         n = max(1, math.ceil(max(map(abs, d)) / self.resolution - 1e-9))
-        ok = self._motion_ok_floats(al, d, b, n)
+        ok = self._motion_ok_floats(al, d, b, n, reached and target_valid)
         return np.array(b), reached, ok
 
-    def _motion_ok_floats(self, a: list[float], d: list[float], b: list[float], n: int) -> bool:
+    def _motion_ok_floats(self, a: list[float], d: list[float], b: list[float], n: int,
+                          end_valid: bool = False) -> bool:
         """``_motion_ok`` with the end and probes checked from plain floats."""
-        self.checks += 1
         is_valid = self.checker.is_valid
-        if not is_valid(b):
-            return False
+        if not end_valid:
+            self.checks += 1
+            if not is_valid(b):
+                return False
         for num in _PROBES:
             i = (num * n) // _PROBE_DEN
             if 0 < i < n:
@@ -184,6 +203,16 @@ class SpaceInfo:
                 if not is_valid([x + v * f for x, v in zip(a, d)]):
                     return False
         if n <= 1:
+            return True
+        if n - 1 <= self._scalar_rows():  # a short motion: the rest one at a time, no arrays
+            probed = {(num * n) // _PROBE_DEN for num in _PROBES}
+            for i in range(1, n):
+                if i in probed:
+                    continue
+                self.checks += 1
+                f = i / n
+                if not is_valid([x + v * f for x, v in zip(a, d)]):
+                    return False
             return True
         a_, d_ = np.array(a), np.array(d)
         for lo in range(1, n, _CHUNK):
@@ -268,6 +297,7 @@ class SpaceInfo:
 
     def certify_motion(self, a: np.ndarray, b: np.ndarray) -> bool:
         """Every configuration of the straight motion a -> b is collision-free (proven, see ``certify_path``)."""
+        require_finite("SpaceInfo.certify_motion", a=a, b=b)
         a = np.asarray(a, dtype=float)
         return self._certified(a[None, :], self.space.difference(a, b)[None, :]) < 0
 
@@ -283,6 +313,7 @@ class SpaceInfo:
         segment is refused. A checker that cannot certify gets a sampled
         check at resolution / 4 instead.
         """
+        require_finite("SpaceInfo.certify_path", path=path)
         path = np.asarray(path, dtype=float)
         if len(path) < 2:
             return -1
@@ -304,25 +335,32 @@ class SpaceInfo:
         half = 0.5 / n0[seg]
         tc = (2 * k + 1) * half  # interval centers; [tc - half, tc + half] tile [0, 1]
         first_bad = len(starts)
-        while seg.size:
+        before = math.inf  # unproven intervals in the previous round
+        while seg.size:  # (seg, tc) stay sorted along the path: filtering and splitting keep the order
             rows = self._along(starts, diffs, seg, tc)
             self.checks += seg.size
             unproven = self._uncertified(rows, 2.0 * half[:, None] * np.abs(diffs[seg]))
             seg, tc, half, rows = seg[unproven], tc[unproven], half[unproven], rows[unproven]
             if not seg.size:
                 break
-            order = np.lexsort((tc, seg))  # along the path, so a collision found is the first one
-            seg, tc, half, rows = seg[order], tc[order], half[order], rows[order]
-            self.checks += seg.size
-            bad = self._first_invalid(rows)
+            # The exact check at the centers only rejects early (it never proves anything), so it is
+            # made only when the unproven set stops shrinking, as it does over a collision; a graze
+            # that shrinks is left to the bound. Each round costs a batched call or two either way.
+            if seg.size >= before:
+                self.checks += seg.size
+                bad = self._first_invalid(rows)
+                if bad >= 0:
+                    first_bad = min(first_bad, int(seg[bad]))
+            before = seg.size
             floor = half * span[seg] <= _CERT_FLOOR
-            if bad >= 0:
-                first_bad = min(first_bad, int(seg[bad]))
             if floor.any():
                 first_bad = min(first_bad, int(seg[floor].min()))
             keep = seg < first_bad
-            seg, tc, half = seg[keep], tc[keep], half[keep] * 0.5
-            seg, tc, half = np.repeat(seg, 2), np.stack((tc - half, tc + half), axis=1).ravel(), np.repeat(half, 2)
+            k = _CERT_SPLIT
+            seg, tc, half = seg[keep], tc[keep], half[keep] * (1.0 / k)
+            # k pieces [tc - k h + 2 i h, tc - k h + 2 (i + 1) h] with centers tc + (2 i + 1 - k) h
+            tc = (tc[:, None] + half[:, None] * (2.0 * np.arange(k) + 1.0 - k)).ravel()
+            seg, half = np.repeat(seg, k), np.repeat(half, k)
         return -1 if first_bad == len(starts) else first_bad
 
     def check_path(self, path: np.ndarray, resolution: float | None = None) -> int:
@@ -331,6 +369,7 @@ class SpaceInfo:
         At a resolution finer than the planner's, with a certifying checker,
         the whole path goes through two batched calls.
         """
+        require_finite("SpaceInfo.check_path", path=path)
         path = np.asarray(path, dtype=float)
         if len(path) < 2:
             return -1
@@ -341,3 +380,10 @@ class SpaceInfo:
                     return i
             return -1
         return self._fine_segments(path[:-1], self.space.difference(path[:-1], path[1:]), 1.0 / resolution)
+
+
+def _refuse(where: str, **args) -> None:
+    """Raise the finiteness error naming the bad argument (called once a NaN or infinity has shown up)."""
+    require_finite(where, **args)
+    raise InputError(f"{where}: the motion's joint differences are not finite numbers",  # pragma: no cover
+                     "NaN and infinity are not coordinates: check where the numbers come from")

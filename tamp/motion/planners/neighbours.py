@@ -1,7 +1,8 @@
 """Nearest neighbours on the joint space: a linear scan for small trees, a periodic KD-tree past a crossover.
 
-A linear scan over a numpy array costs one pass per query and nothing per
-insertion; it wins for the few hundred nodes most queries grow. Past
+A linear scan over a preallocated joints x nodes array costs one vectorised
+pass per query and nothing per insertion; it wins up to about ten thousand
+nodes (far more than most queries grow). Past
 ``kd_from_dim(dim)`` nodes (narrow passages, RRT*, long runs) a KD-tree over all but
 the newest nodes answers in about log n: scipy's ``cKDTree`` with
 ``boxsize`` makes every continuous joint periodic (period 2 pi), so its
@@ -10,30 +11,49 @@ joint gets a period longer than twice its span, so nothing wraps. The
 newest nodes (at most an eighth of the indexed ones) are scanned linearly
 and the KD-tree is rebuilt when they outgrow that, which keeps insertion
 amortised O(log n). ``benchmarks/nn.py`` measures the crossover.
+
+scipy.spatial (about 0.25 s to import) is imported only when a tree first
+crosses that size, so the small trees of most queries (and ``tamp run``'s
+start-up) never pay for it. The import then happens inside ``plan()`` and is
+charged to its time budget; it is made only while at least
+``IMPORT_HEADROOM`` seconds of that budget are left, so a small budget is
+never overrun by it (the tree keeps scanning, which answers the same).
 """
 
 from __future__ import annotations
 
 import functools
 import math
+import sys
+from typing import Callable
 
 import numpy as np
 
 from tamp.motion.space import JointSpace
 
-__all__ = ["Neighbours", "kd_from_dim"]
+__all__ = ["Neighbours", "kd_from_dim", "IMPORT_HEADROOM"]
+
+IMPORT_HEADROOM = 1.0  # s of budget left for scipy.spatial's import (0.25 s idle, up to ~0.6 s on a loaded machine)
 
 
 def kd_from_dim(dim: int) -> int:
-    """Tree size past which the KD-tree beats the scan (benchmarks/nn.py, uniform nodes): later in more joints."""
-    return 1500 if dim <= 3 else 2500 if dim <= 7 else 12000
+    """Tree size past which the KD-tree beats the scan (benchmarks/nn.py, uniform nodes, joints x nodes scan).
+
+    Measured crossovers: about 14,000 nodes at 2 joints, 11,000 at 6; at 10 joints the KD-tree was still 2.5x
+    slower at 32,000 (KD-trees degrade with the dimension), so it is left to much larger trees there.
+    """
+    return 14000 if dim <= 3 else 11000 if dim <= 7 else 64000
 
 TWO_PI = 2.0 * math.pi
 
+def kd_tree_loaded() -> bool:
+    """Whether scipy.spatial is imported already (by us or anyone): then the KD-tree costs no import."""
+    return "scipy.spatial" in sys.modules
+
+
 @functools.lru_cache(maxsize=1)
 def kd_tree_class():
-    """scipy's cKDTree. Imported when a planner is made (scipy.spatial costs ~0.3 s): inside ``plan()`` the
-    import would count against the first motion's budget; loading a scene never pays for it."""
+    """scipy's cKDTree, imported the first time a tree crosses ``kd_from_dim`` nodes (see the module doc)."""
     try:
         from scipy.spatial import cKDTree
     except ImportError:  # pragma: no cover  (scipy is a dependency; without it every query is a linear scan)
@@ -44,7 +64,8 @@ def kd_tree_class():
 class Neighbours:
     """Nearest and radius queries over the first ``n`` rows of a growing array, skipping dead rows."""
 
-    def __init__(self, space: JointSpace, kd_from: int | None = None) -> None:
+    def __init__(self, space: JointSpace, kd_from: int | None = None,
+                 seconds_left: Callable[[], float] | None = None) -> None:
         self._cont = space.continuous
         self._all_cont = bool(space.continuous.all())
         self._any_cont = bool(space.continuous.any())
@@ -56,34 +77,53 @@ class Neighbours:
         self._box = np.where(space.continuous, TWO_PI, 2.0 * (space.high - space.low) + 1.0)
         start = kd_from_dim(space.dim) if kd_from is None else kd_from
         self._kd_from = start
+        self._seconds_left = seconds_left  # the budget's time left: gates scipy's import (None: no budget)
         self._kd = None
         self._kd_ids: np.ndarray | None = None  # KD row -> node index
         self._indexed = 0  # nodes 0..indexed-1 are in the KD-tree (unless dead)
 
     # --- keys for the linear scan -----------------------------------------
 
-    def keys(self, data: np.ndarray, q: np.ndarray) -> np.ndarray:
-        """The L1 distance, or the squared euclidean one, from q to every row.
+    def keys(self, cols: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """The L1 distance, or the squared euclidean one, from q to every column (one node per column).
 
-        Continuous joints: |wrap(d)| = pi - ||d| - pi| for d in (-2 pi, 2 pi),
-        no remainder needed; sums over joints as a product with ones (much
-        faster than a reduction along the short axis).
+        Nodes are columns (joints x nodes): every pass runs over long contiguous
+        rows, 2-3x faster than over rows of a few joints. Continuous joints:
+        |wrap(d)| = pi - ||d| - pi| for d in (-2 pi, 2 pi), no remainder needed;
+        sums over joints as a product with ones.
         """
-        d = data - q
+        d = cols - q[:, None]
         if self._all_cont:
             np.abs(d, out=d)
             d -= math.pi
             np.abs(d, out=d)
             if self._l1:
-                return self._dim_pi - d @ self._ones
+                return self._dim_pi - self._ones @ d
             np.subtract(math.pi, d, out=d)
         elif self._any_cont:
             c = self._cont
-            d[:, c] = (d[:, c] + math.pi) % TWO_PI - math.pi
+            d[c] = (d[c] + math.pi) % TWO_PI - math.pi
         if self._l1:
             np.abs(d, out=d)
-            return d @ self._ones
-        return np.einsum("ij,ij->i", d, d)
+            return self._ones @ d
+        d *= d
+        return self._ones @ d
+
+    def scan_nearest(self, cols: np.ndarray, dead: np.ndarray | None, q: np.ndarray) -> tuple[int, float]:
+        """(index, key) of the nearest live column: for L1 on a torus, the largest sum of ||d| - pi|."""
+        if self._all_cont and self._l1 and dead is None:
+            d = cols - q[:, None]
+            np.abs(d, out=d)
+            d -= math.pi
+            np.abs(d, out=d)
+            s = self._ones @ d
+            j = int(s.argmax())
+            return j, self._dim_pi - float(s[j])
+        keys = self.keys(cols, q)
+        if dead is not None:
+            keys[dead] = np.inf
+        j = int(keys.argmin())
+        return j, float(keys[j])
 
     # --- the KD-tree over the older nodes -----------------------------------
 
@@ -100,6 +140,10 @@ class Neighbours:
             return
         if self._kd is not None and n - self._indexed <= max(256, self._indexed // 8):
             return
+        if (self._kd is None and self._seconds_left is not None and not kd_tree_loaded()
+                and self._seconds_left() < IMPORT_HEADROOM):
+            self._kd_from = math.inf  # too little budget left to import scipy: scan to the end of this query
+            return
         kd_tree = kd_tree_class()
         if kd_tree is None:
             self._kd_from = math.inf
@@ -108,35 +152,36 @@ class Neighbours:
         self._kd = kd_tree(self._embed(data[ids]), boxsize=self._box, balanced_tree=False, compact_nodes=False)
         self._kd_ids, self._indexed = ids, n
 
+    @property
+    def kd_from(self) -> float:
+        """Below this many nodes (and with no dead ones) a query is a plain scan."""
+        return self._kd_from
+
     def invalidate(self) -> None:
         """Nodes died: rebuild from the live ones at the next query."""
         self._kd, self._indexed = None, 0
 
-    def nearest(self, data: np.ndarray, n: int, dead: np.ndarray | None, q: np.ndarray) -> int:
+    def nearest(self, data: np.ndarray, cols: np.ndarray, n: int, dead: np.ndarray | None, q: np.ndarray) -> int:
+        """``data``: the nodes as rows (for the KD-tree); ``cols``: the same as columns (for the scan)."""
         self._refresh(data, n, dead)
         if self._kd is None:
-            keys = self.keys(data[:n], q)
-            if dead is not None:
-                keys[dead[:n]] = np.inf
-            return int(keys.argmin())
+            return self.scan_nearest(cols[:, :n], None if dead is None else dead[:n], q)[0]
         dist, row = self._kd.query(self._embed(q), p=self._p)
         best, best_key = int(self._kd_ids[row]), (dist if self._l1 else dist * dist)
         lo = self._indexed
         if lo < n:
-            keys = self.keys(data[lo:n], q)
-            if dead is not None:
-                keys[dead[lo:n]] = np.inf
-            j = int(keys.argmin())
-            if keys[j] < best_key:
+            j, key = self.scan_nearest(cols[:, lo:n], None if dead is None else dead[lo:n], q)
+            if key < best_key:
                 best = lo + j
         return best
 
-    def near(self, data: np.ndarray, n: int, dead: np.ndarray | None, q: np.ndarray, radius: float) -> np.ndarray:
+    def near(self, data: np.ndarray, cols: np.ndarray, n: int, dead: np.ndarray | None, q: np.ndarray,
+             radius: float) -> np.ndarray:
         """Live nodes within radius of q, nearest first (ties by index)."""
         self._refresh(data, n, dead)
         bound = radius if self._l1 else radius * radius
         if self._kd is None:
-            keys = self.keys(data[:n], q)
+            keys = self.keys(cols[:, :n], q)
             if dead is not None:
                 keys[dead[:n]] = np.inf
             idx = np.flatnonzero(keys <= bound)
@@ -149,7 +194,7 @@ class Neighbours:
             if dead is not None:
                 tail = tail[~dead[lo:n]]
             idx = np.concatenate((idx, tail))
-        keys = self.keys(data[idx], q)
+        keys = self.keys(cols[:, idx], q)
         keep = keys <= bound
         idx, keys = idx[keep], keys[keep]
         order = np.lexsort((idx, keys))

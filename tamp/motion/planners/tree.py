@@ -1,13 +1,15 @@
 """A search tree over a preallocated, growing array, with wrap-aware neighbour queries.
 
 Neighbour queries go to ``Neighbours`` (a linear scan for small trees, a
-periodic KD-tree past a few thousand nodes). Nodes can be marked dead (a
+periodic KD-tree past ``kd_from_dim`` nodes, 11,000 or more). Nodes can be marked dead (a
 lazily found bad edge): they stay in the arrays but are never returned by a
 query again.
 """
 
 from __future__ import annotations
 
+
+from typing import Callable
 
 import numpy as np
 
@@ -21,14 +23,16 @@ __all__ = ["Tree"]
 class Tree:
     """Nodes (configurations), parent links, and optional per-node cost."""
 
-    def __init__(self, space: JointSpace, capacity: int = 256, kd_from: int | None = None) -> None:
+    def __init__(self, space: JointSpace, capacity: int = 256, kd_from: int | None = None,
+                 seconds_left: Callable[[], float] | None = None) -> None:
         self.space = space
         self.q = np.empty((capacity, space.dim))
+        self.cols = np.empty((space.dim, capacity))  # the same nodes as columns: the neighbour scan's layout
         self.parent = np.full(capacity, -1, dtype=np.int64)
         self.cost = np.zeros(capacity)
         self.n = 0
         self._dead: np.ndarray | None = None
-        self._index = Neighbours(space, kd_from)
+        self._index = Neighbours(space, kd_from, seconds_left)
 
     def __len__(self) -> int:
         return self.n
@@ -41,23 +45,28 @@ class Tree:
         if self.n == len(self.q):
             grow = len(self.q)
             self.q = np.concatenate((self.q, np.empty_like(self.q)))
+            self.cols = np.concatenate((self.cols, np.empty_like(self.cols)), axis=1)
             self.parent = np.concatenate((self.parent, np.full(grow, -1, dtype=np.int64)))
             self.cost = np.concatenate((self.cost, np.zeros(grow)))
             if self._dead is not None:
                 self._dead = np.concatenate((self._dead, np.zeros(grow, dtype=bool)))
         i = self.n
         self.q[i] = q
+        self.cols[:, i] = q
         self.parent[i] = parent
         self.cost[i] = cost
         self.n += 1
         return i
 
     def nearest(self, q: np.ndarray) -> int:
-        return self._index.nearest(self.q, self.n, self._dead, q)
+        index = self._index
+        if self._dead is None and self.n < index.kd_from:  # the common case: a small tree, one scan
+            return index.scan_nearest(self.cols[:, :self.n], None, q)[0]
+        return index.nearest(self.q, self.cols, self.n, self._dead, q)
 
     def near(self, q: np.ndarray, radius: float) -> np.ndarray:
         """Indices of live nodes within radius of q, nearest first."""
-        return self._index.near(self.q, self.n, self._dead, q, radius)
+        return self._index.near(self.q, self.cols, self.n, self._dead, q, radius)
 
     def path_to_root(self, i: int) -> list[int]:
         out = []
