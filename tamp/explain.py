@@ -27,6 +27,7 @@ from tamp.task.ground import fmt_atom
 from tamp.task.graph import DEFAULT_MAX_STATES
 from tamp.task.solve import TaskPlanner, TaskSolution
 from tamp.task.validate import validate, witness
+from tamp.words import plural
 
 DEFAULT_MAX_LIFT = 2  # constraints (or goal facts) taken away together, at most
 EXAMPLES = 3  # dead-end states shown
@@ -403,18 +404,14 @@ def geometry_causes(domain: Domain, problem: Problem, scene, tp: TaskPlanner) ->
 # --- in words -----------------------------------------------------------------------------
 
 
-def _plural(n: int, noun: str) -> str:
-    return f"{n:,} {noun}{'' if n == 1 else 's'}"
-
-
 def explanation_lines(ex: Explanation, dname: str, pname: str) -> list[str]:
-    lines = [f"{dname} / {pname}: the reachable safe state graph has {_plural(ex.states, 'state')} and "
-             f"{_plural(ex.edges, 'transition')}; {_plural(ex.dead_ends, 'dead end')} (states with no way forward)"]
+    lines = [f"{dname} / {pname}: the reachable safe state graph has {plural(ex.states, 'state')} and "
+             f"{plural(ex.edges, 'transition')}; {plural(ex.dead_ends, 'dead end')} (states with no way forward)"]
     for d in ex.dead_end_examples:
         lines.append(f"  dead end: {{{d}}}")
     if ex.pruned:
         lines.append("Safety constraints pruned (each transition counted once, for the first constraint in the "
-                     "domain that forbids it): " + ", ".join(f"{k} {_plural(v, 'transition')}" for k, v in ex.pruned.items()))
+                     "domain that forbids it): " + ", ".join(f"{k} {plural(v, 'transition')}" for k, v in ex.pruned.items()))
     never = []
     if ex.never_applicable:
         never.append("Never applicable (the precondition holds in no reachable safe state; a modelling mistake?): "
@@ -442,19 +439,19 @@ def explanation_lines(ex: Explanation, dname: str, pname: str) -> list[str]:
         lines.append(f"Taking away {'this constraint' if size == 1 else 'these constraints together'} would let a "
                      f"plan through (the smallest sets; larger ones that contain them are not listed):")
         for r in ex.constraint_sets:
-            lines.append(f"  without {' and '.join(r.removed)}: a plan of cost {r.cost:g} in {_plural(r.steps, 'step')}; "
+            lines.append(f"  without {' and '.join(r.removed)}: a plan of cost {r.cost:g} in {plural(r.steps, 'step')}; "
                          f"{r.violation or 'it breaks none of them'}")
     else:
         if ex.constraints == 0:
             lines.append("The domain has no safety constraints: none is to blame.")
         elif not ex.init_violations:
-            lines.append(f"Taking away up to {min(ex.bound, ex.constraints)} of the {_plural(ex.constraints, 'constraint')} "
+            lines.append(f"Taking away up to {min(ex.bound, ex.constraints)} of the {plural(ex.constraints, 'constraint')} "
                          "does not help.")
         if ex.goal_sets:
             lines.append("Dropping these goal facts would give a plan (the smallest sets):")
             for r in ex.goal_sets:
                 lines.append(f"  without the goal {' and '.join(r.removed)}: a plan of cost {r.cost:g} in "
-                             f"{_plural(r.steps, 'step')}")
+                             f"{plural(r.steps, 'step')}")
         elif len(ex.goal_facts) > 1 and all(not g.reachable for g in ex.goal_facts):
             lines.append("No goal fact is reachable on its own: only dropping every goal gives a plan.")
         else:

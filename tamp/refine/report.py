@@ -5,10 +5,7 @@ from __future__ import annotations
 from tamp.outcome import Status
 from tamp.refine.loop import Refinement
 from tamp.refine.records import Attempt, MotionRecord
-
-
-def _plural(n: int, noun: str) -> str:
-    return f"{n:,} {noun}{'' if n == 1 else 's'}"
+from tamp.words import plural
 
 
 def attempt_lines(a: Attempt, search: str) -> list[str]:
@@ -16,9 +13,9 @@ def attempt_lines(a: Attempt, search: str) -> list[str]:
     steps = ", ".join(a.plan) if a.plan else "(no steps: the goal holds already)"
     lines = [f"Task plan {a.index} ({search}, cost {a.cost:g}): {steps}"]
     f = a.failure
-    reused = f" ({_plural(a.reused_steps, 'step')} reused from earlier plans)" if a.reused_steps else ""
+    reused = f" ({plural(a.reused_steps, 'step')} reused from earlier plans)" if a.reused_steps else ""
     if f is None:
-        lines.append(f"  refined: {_plural(a.motions, 'motion')}, {a.nodes:,} nodes, {a.seconds * 1e3:.0f} ms{reused}")
+        lines.append(f"  refined: {plural(a.motions, 'motion')}, {a.nodes:,} nodes, {a.seconds * 1e3:.0f} ms{reused}")
         return lines
     verb = "failed" if f.hidden else "stopped"  # a real failure always hides at least its own edge
     lines.append(f"  step {f.step} {f.action}: {f.skill} {verb}{reused} — {f.reason}")
@@ -49,7 +46,7 @@ def motion_lines(motions: list[MotionRecord]) -> list[str]:
     lines = [fmt(COLUMNS).rstrip(), *(fmt(r).rstrip() for r in rows)]
     timed = sum(m.timed for m in motions)
     if timed:
-        lines.append(f"  * {_plural(timed, 'motion')} stopped by the motion time budget, not by iterations: another "
+        lines.append(f"  * {plural(timed, 'motion')} stopped by the motion time budget, not by iterations: another "
                      "run may differ (raise the budget's seconds, or give iterations only, for reproducible runs)")
     return lines
 
@@ -57,7 +54,7 @@ def motion_lines(motions: list[MotionRecord]) -> list[str]:
 def totals_line(ref: Refinement) -> str:
     nodes = sum(m.nodes for m in ref.motions)
     length = sum(m.length or 0.0 for m in ref.motions)
-    return (f"Totals: {_plural(len(ref.attempts), 'task plan')} tried, {_plural(ref.planned, 'motion')} planned, "
+    return (f"Totals: {plural(len(ref.attempts), 'task plan')} tried, {plural(ref.planned, 'motion')} planned, "
             f"{ref.cached:,} answered from the cache, {len(ref.motions)} in the trajectory ({nodes:,} nodes, "
             f"{length:.2f} rad), {ref.seconds:.3f} s")
 

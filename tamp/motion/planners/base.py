@@ -21,6 +21,7 @@ from tamp.outcome import Status
 from tamp.motion.finite import require_finite
 from tamp.motion.smooth import shortcut
 from tamp.motion.spaceinfo import FINE_FACTOR, SpaceInfo
+from tamp.words import plural
 
 __all__ = [
     "Budget", "Capabilities", "MotionQuery", "MotionResult", "Param", "Planner", "Solution", "Status",
@@ -241,8 +242,9 @@ class Planner(abc.ABC):
         def result(status: Status, **kw: Any) -> MotionResult:
             r = MotionResult(status, self.NAME, kw.pop("path", np.empty((0, si.dim))),
                              checks=si.checks - checks0, metric=si.space.metric_name, **kw)
-            log.info("%s: %s after %d iterations, %d nodes, %d checks, %.4f s",
-                     self.NAME, status.value, r.iterations, r.nodes, r.checks, r.seconds)
+            if log.isEnabledFor(logging.INFO):
+                log.info("%s: %s after %s, %s, %s, %.4f s", self.NAME, status.value, plural(r.iterations, "iteration"),
+                         plural(r.nodes, "node"), plural(r.checks, "check"), r.seconds)
             return r
 
         if not si.is_valid(query.start):
