@@ -1,0 +1,736 @@
+"""tamp's model -> PDDL that Fast Downward (and, for STRIPS-shaped domains, pyperplan) reads.
+
+The export is lifted and readable: tamp's actions stay action schemas. Three
+things have no PDDL counterpart and are compiled, each with a comment in the
+written file:
+
+* **safety constraints** are regressed through each action's effects
+  (``regress.py``) and conjoined to its precondition, so an action cannot
+  lead to an unsafe state;
+* **integers** (range parameters, function values) become objects of type
+  ``num`` (``n0``, ``n1``, ...) over one contiguous range, a numeric function
+  ``f(x)`` becomes a predicate ``(f ?x ?value)``, and every comparison or
+  update becomes a static relation over numbers tabulated in the problem
+  (``(less n1 n2)``, ``(plus n3 n2 n1)``: 3 = 2 + 1, ...);
+* **costs** become ``(increase (total-cost) ...)`` (``:action-costs``); a
+  cost that reads only parameters and static functions is a static function
+  tabulated per binding; a cost that reads the state is refused.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from tamp.errors import TampError
+from tamp.lang import expr as E
+from tamp.lang.load import static_int
+from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Problem
+from tamp.pddl.regress import (FALSE, TRUE, EffectLiteral, NumericUpdate, conj, neg, regress, rename_bound)
+from tamp.task.validate import _Interp
+
+MAX_NUMBERS = 256  # number objects: the integers the export can speak about
+MAX_RELATION_ROWS = 2_000_000  # number tuples tried to tabulate one relation
+MAX_STATES = 1_000_000  # states explored to bound numeric state variables
+
+
+class ExportError(TampError):
+    """A domain or problem outside the PDDL fragment the exporter writes."""
+
+
+# ------------------------------------------------------------------ a small PDDL formula IR
+# ('atom', name, args) ('not', f) ('and', [..]) ('or', [..]) ('exists'|'forall', [(var, type)], f)
+# ('eq', a, b); True / False. Built through the simplifying helpers below.
+
+def _and(parts):
+    out = []
+    for p in parts:
+        if p is True:
+            continue
+        if p is False:
+            return False
+        for q in (p[1] if p[0] == "and" else [p]):
+            if q not in out:
+                out.append(q)
+    if any(("not", q) in out for q in out):
+        return False  # a literal and its negation
+    return True if not out else out[0] if len(out) == 1 else ("and", out)
+
+
+def _or(parts):
+    out = []
+    for p in parts:
+        if p is False:
+            continue
+        if p is True:
+            return True
+        for q in (p[1] if p[0] == "or" else [p]):
+            if q not in out:
+                out.append(q)
+    if any(("not", q) in out for q in out):
+        return True
+    return False if not out else out[0] if len(out) == 1 else ("or", out)
+
+
+def _not(p):
+    if isinstance(p, bool):
+        return not p
+    return p[1] if p[0] == "not" else ("not", p)
+
+
+def _show(f, indent: int = 0, wrap: bool = False) -> str:
+    if f is True:
+        return "(and)"
+    if f is False:
+        return "(or)"
+    kind = f[0]
+    if kind == "atom":
+        return f"({' '.join([f[1], *f[2]])})"
+    if kind == "raw":
+        return f[1]
+    if kind == "eq":
+        return f"(= {f[1]} {f[2]})"
+    if kind == "not":
+        return f"(not {_show(f[1], indent)})"
+    if kind in ("and", "or"):
+        inner = [_show(p, indent + 2) for p in f[1]]
+        if wrap or sum(map(len, inner)) > 90:
+            pad = "\n" + " " * (indent + 2)
+            return f"({kind}{pad}{pad.join(inner)})"
+        return f"({kind} {' '.join(inner)})"
+    if kind in ("exists", "forall"):
+        decl = " ".join(f"{v} - {t}" for v, t in f[1])
+        return f"({kind} ({decl}) {_show(f[2], indent + 2)})"
+    raise TypeError(f)
+
+
+def _features(f, out: set[str]) -> None:
+    if isinstance(f, bool):
+        if f is False:
+            out.add(":disjunctive-preconditions")
+        return
+    kind = f[0]
+    if kind == "not":
+        out.add(":negative-preconditions")
+    elif kind == "or":
+        out.add(":disjunctive-preconditions")
+    elif kind == "eq":
+        out.add(":equality")
+    elif kind == "exists":
+        out.add(":existential-preconditions")
+    elif kind == "forall":
+        out.add(":universal-preconditions")
+    for child in f[1:]:
+        if isinstance(child, tuple) or isinstance(child, bool):
+            _features(child, out)
+        elif isinstance(child, list):
+            for c in child:
+                if isinstance(c, (tuple, bool)) and not (isinstance(c, tuple) and len(c) == 2 and isinstance(c[0], str)
+                                                         and c[0].startswith("?")):
+                    _features(c, out)
+
+
+# ------------------------------------------------------------------ the result
+
+@dataclass
+class ExportedAction:
+    """How a tamp step maps onto the exported schema: tamp's parameters, then these extra ones."""
+
+    name: str
+    params: list[str]  # tamp's parameter names, in order
+    extras: list[tuple[str, E.Expr]]  # (PDDL variable, its value: an integer expression of the pre-state)
+
+
+@dataclass
+class Export:
+    domain_name: str
+    problem_name: str
+    domain_text: str
+    problem_text: str
+    actions: dict[str, ExportedAction]
+    numbers: range  # the integers that have a 'num' object
+    number_names: dict[int, str]
+    fragment: str  # "strips" (pyperplan reads it too) or "adl" (Fast Downward)
+    unit_cost: bool
+    notes: list[str] = field(default_factory=list)
+
+    def plan_step(self, domain: Domain, problem: Problem, name: str, args: tuple, state) -> str:
+        """A tamp step ``name(args)`` in pre-state ``state`` = (facts, values) as a PDDL plan line."""
+        act = self.actions[name]
+        it = _Interp(domain, problem)
+        env = dict(zip(act.params, args))
+        out = [self.number_names[a] if isinstance(a, int) else a for a in args]
+        for _var, e in act.extras:
+            out.append(self.number_names[it.num(e, state, env)])
+        return f"({' '.join([name, *out])})"
+
+
+def write_pddl(domain: Domain, problem: Problem, out_dir: Path) -> list[Path]:
+    """Write ``<domain>-domain.pddl`` and ``<problem>.pddl`` into ``out_dir``; return both paths."""
+    ex = export(domain, problem)
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    dpath = out_dir / f"{ex.domain_name}-domain.pddl"
+    ppath = out_dir / f"{ex.problem_name}.pddl"
+    dpath.write_text(ex.domain_text)
+    ppath.write_text(ex.problem_text)
+    return [dpath, ppath]
+
+
+def export(domain: Domain, problem: Problem) -> Export:
+    """The PDDL texts and the mapping of tamp steps onto them."""
+    return _Writer(domain, problem).run()
+
+
+# ------------------------------------------------------------------ the writer
+
+def _effect_targets(domain: Domain) -> tuple[set[str], set[str]]:
+    preds, funcs = set(), set()
+    for a in domain.actions.values():
+        for eff in a.effects:
+            (preds if eff.kind in ("add", "del") else funcs).add(
+                eff.target.pred if isinstance(eff.target, E.Atom) else eff.target.func)
+    return preds, funcs
+
+
+def _walk(e):
+    yield e
+    for name in ("operands", "args", "variables"):
+        for c in getattr(e, name, ()) or ():
+            if isinstance(c, E.Expr):
+                yield from _walk(c)
+    for name in ("operand", "left", "right", "body", "low", "high", "type", "formula"):
+        c = getattr(e, name, None)
+        if isinstance(c, E.Expr):
+            yield from _walk(c)
+
+
+def _mentions(e: E.Expr, preds: set[str], funcs: set[str]) -> bool:
+    return any((isinstance(x, E.Atom) and x.pred in preds) or (isinstance(x, E.FTerm) and x.func in funcs)
+               for x in _walk(e))
+
+
+class _Hoist:
+    """Function values an action reads, bound once as extra parameters: ``(f ?x ?val-f)``."""
+
+    def __init__(self, writer: "_Writer", params: set[str]):
+        self.w, self.params = writer, params
+        self.vars: dict[E.FTerm, str] = {}
+        self.bindings: list = []
+        self.extras: list[tuple[str, E.Expr]] = []
+
+    def can(self, t: E.FTerm) -> bool:
+        return all(not isinstance(x, E.Var) or x.name in self.params for x in _walk(t))
+
+    def get(self, t: E.FTerm, scope) -> str:
+        if t not in self.vars:
+            v = self.w.fresh_var(f"val-{t.func}")
+            self.vars[t] = v
+            self.bindings.append(("atom", self.w.fname[t.func], [*self.w.args(t.args, scope), v]))
+            self.extras.append((v, t))
+        return self.vars[t]
+
+
+class _Writer:
+    def __init__(self, domain: Domain, problem: Problem):
+        self.d, self.p = domain, problem
+        self.it = _Interp(domain, problem)
+        self.fluent_preds, self.fluent_funcs = _effect_targets(domain)
+        self.taken: set[str] = set(domain.types) | set(problem.objects) | set(domain.predicates) | \
+            set(domain.functions) | set(domain.actions) | {ROOT_TYPE, "number", "total-cost"}
+        self.notes: list[str] = []
+        self.relations: dict[str, tuple[str, int, list[tuple[int, ...]], str]] = {}
+        self.used_obj_leq = False
+        self.var_counter = 0
+        self.fname = {f: (f if f not in domain.predicates else self._fresh(f"{f}-value")) for f in domain.functions}
+        self.num_type = self._fresh("num")
+
+    def _fresh(self, base: str) -> str:
+        name, k = base, 1
+        while name in self.taken:
+            name, k = f"{base}-{k}", k + 1
+        self.taken.add(name)
+        return name
+
+    def fresh_var(self, base: str) -> str:
+        self.var_counter += 1
+        return f"?{base}-{self.var_counter}"
+
+    # ---------------------------------------------------------------- numbers
+    def _number_range(self, task) -> range:
+        values = set(self.p.init_values.values()) | set(self.p.numbers.values())
+        for atom in list(self.p.init_facts) + list(self.p.init_values):
+            values.update(a for a in atom[1:] if isinstance(a, int))
+        for a in self.d.actions.values():
+            for prm in a.parameters:
+                if isinstance(prm.type, E.TypeRange):
+                    for b in (prm.type.low, prm.type.high):
+                        v = static_int(b, self.p.numbers)
+                        if v is not None:
+                            values.add(v)
+        if self.fluent_funcs and task.variables:
+            from tamp.task.graph import build_graph
+
+            sg = build_graph(task, MAX_STATES)
+            vals = sg.rows[:, task.words:].view(np.int64)
+            if vals.size:
+                values.update((int(vals.min()), int(vals.max())))
+            self.notes.append(f"the numeric state variables take values {int(vals.min()) if vals.size else '-'}.."
+                              f"{int(vals.max()) if vals.size else '-'} in the {sg.num_states} reachable safe "
+                              "states (explored by tamp to bound them)")
+        if not values:
+            values = {0}
+        lo, hi = min(values), max(values)
+        if hi - lo + 1 > MAX_NUMBERS:
+            raise ExportError(f"the numbers of {self.d.name} / {self.p.name} span {lo}..{hi}: "
+                              f"{hi - lo + 1} number objects, more than the export's limit of {MAX_NUMBERS}",
+                              hint="PDDL without numeric fluents has no integers: each is an object, and the "
+                                   "relations between them are tabulated, which needs small numbers")
+        return range(lo, hi + 1)
+
+    def num(self, v: int) -> str:
+        if v not in self.number_names:
+            raise ExportError(f"the integer {v} is outside the exported number range "
+                              f"{self.numbers.start}..{self.numbers.stop - 1}")
+        return self.number_names[v]
+
+    # ---------------------------------------------------------------- terms
+    def args(self, args, scope) -> list[str]:
+        return [self.term(a, scope) for a in args]
+
+    def term(self, e: E.Expr, scope) -> str:
+        if isinstance(e, E.Var):
+            return f"?{e.name}"
+        if isinstance(e, E.Obj):
+            return e.name
+        v = static_int(e, self.p.numbers)
+        if v is None:
+            raise ExportError(f"an argument that is computed ({e!r}) cannot be exported",
+                              hint="arguments of predicates and functions must be objects, parameters or constants")
+        return self.num(v)
+
+    def _is_object(self, e: E.Expr, scope) -> bool:
+        if isinstance(e, E.Obj):
+            return True
+        return isinstance(e, E.Var) and scope.get(e.name) != "num"
+
+    # ---------------------------------------------------------------- formulas
+    def formula(self, f: E.Expr, scope: dict, hoist: _Hoist | None):
+        if isinstance(f, E.BoolConst):
+            return f.value
+        if isinstance(f, E.Atom):
+            return ("atom", f.pred, self.args(f.args, scope))
+        if isinstance(f, E.Not):
+            return _not(self.formula(f.operand, scope, hoist))
+        if isinstance(f, E.And):
+            return _and(self.formula(o, scope, hoist) for o in f.operands)
+        if isinstance(f, E.Or):
+            return _or(self.formula(o, scope, hoist) for o in f.operands)
+        if isinstance(f, E.Implies):
+            return _or([_not(self.formula(f.left, scope, hoist)), self.formula(f.right, scope, hoist)])
+        if isinstance(f, E.Quantified):
+            inner = dict(scope)
+            decls, bounds = [], []
+            for d in f.variables:
+                if isinstance(d.type, E.TypeRange):
+                    inner[d.name] = "num"
+                    decls.append((f"?{d.name}", self.num_type))
+                    bounds += [E.Compare("<=", d.type.low, E.Var(d.name)), E.Compare("<=", E.Var(d.name), d.type.high)]
+                else:
+                    inner[d.name] = d.type
+                    decls.append((f"?{d.name}", d.type))
+            guard = _and(self.formula(b, inner, hoist) for b in bounds)
+            body = self.formula(f.body, inner, hoist)
+            if f.kind == "exists":
+                return ("exists", decls, _and([guard, body]))
+            return ("forall", decls, _or([_not(guard), body]))
+        if isinstance(f, E.Compare):
+            return self.compare(f, scope, hoist)
+        raise ExportError(f"cannot export the formula {f!r}")
+
+    def compare(self, c: E.Compare, scope, hoist: _Hoist | None):
+        if self._is_object(c.left, scope) or self._is_object(c.right, scope):
+            eq = ("eq", self.term(c.left, scope), self.term(c.right, scope))
+            return eq if c.op == "=" else _not(eq)
+        # numeric: function values become variables bound by (f args ?v), the rest a static relation
+        bound: dict[E.FTerm, str] = {}
+        local = []  # (var, binding atom) quantified here
+        inner_scope = dict(scope)
+
+        def replace(e):
+            if isinstance(e, E.FTerm):
+                if e.func in self.d.functions and any(isinstance(x, E.FTerm) for x in _walk(e) if x is not e):
+                    raise ExportError(f"a function applied to a function value cannot be exported ({e!r})")
+                if e not in bound:
+                    if hoist is not None and hoist.can(e):
+                        bound[e] = hoist.get(e, scope)
+                    else:
+                        v = self.fresh_var(f"v-{e.func}")
+                        bound[e] = v
+                        local.append((v, ("atom", self.fname[e.func], [*self.args(e.args, scope), v])))
+                name = bound[e][1:]
+                inner_scope[name] = "num"
+                return E.Var(name)
+            if isinstance(e, E.Arith):
+                return E.Arith(e.op, replace(e.left), replace(e.right))
+            if isinstance(e, E.Negate):
+                return E.Negate(replace(e.operand))
+            if isinstance(e, E.Builtin):
+                return E.Builtin(e.func, tuple(replace(a) for a in e.args))
+            return e
+
+        expr = E.Compare(c.op, replace(c.left), replace(c.right))
+        rel = self.relation(expr)
+        if local:
+            return ("exists", [(v, self.num_type) for v, _ in local], _and([*(b for _, b in local), rel]))
+        return rel
+
+    def relation(self, c: E.Compare):
+        """A comparison over number variables and constants as a tabulated static relation."""
+        names: list[str] = []
+        for x in _walk(c):
+            if isinstance(x, E.Var) and x.name not in names:
+                names.append(x.name)
+        if not names:
+            return bool(self.it.holds(c, (frozenset(), {}), {}))
+        if c.op in ("=", "!=") and isinstance(c.left, E.Var) and isinstance(c.right, E.Var):
+            eq = ("eq", f"?{c.left.name}", f"?{c.right.name}")
+            return eq if c.op == "=" else _not(eq)
+        canon = {n: f"x{i}" for i, n in enumerate(names)}
+        shape = _infix(c, canon)
+        if shape not in self.relations:
+            k = len(names)
+            if len(self.numbers) ** k > MAX_RELATION_ROWS:
+                raise ExportError(f"the comparison '{shape}' relates {k} numbers over {len(self.numbers)} values: "
+                                  f"{len(self.numbers) ** k} tuples, more than the limit of {MAX_RELATION_ROWS}",
+                                  hint="split the comparison, or use smaller numbers")
+            base = {"x0 < x1": "less", "x0 <= x1": "leq", "x0 = x1 + x2": "plus", "x0 = x1 - x2": "minus"}.get(
+                shape, f"rel{len(self.relations) + 1}")
+            canon_expr = _rename_vars(c, canon)
+            rows = [combo for combo in itertools.product(self.numbers, repeat=k)
+                    if self.it.holds(canon_expr, (frozenset(), {}), dict(zip(canon.values(), combo)))]
+            self.relations[shape] = (self._fresh(base), k, rows, shape)
+        name = self.relations[shape][0]
+        return ("atom", name, [f"?{n}" for n in names])
+
+    # ---------------------------------------------------------------- actions
+    def action(self, a: Action, costs: dict | None) -> tuple[str, ExportedAction]:
+        scope: dict = {}
+        params: list[tuple[str, str]] = []
+        pre_parts, comments = [], []
+        for prm in a.parameters:
+            if isinstance(prm.type, E.TypeRange):
+                scope[prm.name] = "num"
+                params.append((f"?{prm.name}", self.num_type))
+            else:
+                scope[prm.name] = prm.type
+                params.append((f"?{prm.name}", prm.type))
+        hoist = _Hoist(self, set(scope))
+        for prm in a.parameters:
+            if isinstance(prm.type, E.TypeRange):
+                for b in (E.Compare("<=", prm.type.low, E.Var(prm.name)), E.Compare("<=", E.Var(prm.name), prm.type.high)):
+                    pre_parts.append(self.formula(b, scope, hoist))
+        for group in a.distinct:
+            for x, y in itertools.combinations(group, 2):
+                pre_parts.append(_not(("eq", f"?{x}", f"?{y}")))
+        for group in a.unordered:
+            for x, y in zip(group, group[1:]):
+                if scope[x] == "num":
+                    pre_parts.append(self.relation(E.Compare("<=", E.Var(x), E.Var(y))))
+                else:
+                    self.used_obj_leq = True
+                    pre_parts.append(("atom", self.obj_leq, [f"?{x}", f"?{y}"]))
+            if a.unordered:
+                comments.append("'unordered' groups take their values in declaration order (obj-leq), as tamp grounds them")
+        pre_parts.append(self.formula(a.precondition, scope, hoist))
+
+        # effects, as literals with a condition. Conditional effects (when C e), once the model has them,
+        # become EffectLiteral/NumericUpdate with condition=C here; regress() needs no change, and the
+        # effect text below becomes (when C e).
+        literals: list[EffectLiteral] = []
+        updates: list[NumericUpdate] = []
+        eff_text = []
+        new_values = []
+        for eff in a.effects:
+            if eff.kind in ("add", "del"):
+                literals.append(EffectLiteral(eff.kind, eff.target))
+                atom = ("atom", eff.target.pred, self.args(eff.target.args, scope))
+                eff_text.append(atom if eff.kind == "add" else ("not", atom))
+                continue
+            t = eff.target
+            cur = hoist.get(t, scope)
+            new = self.fresh_var(f"new-{t.func}")
+            scope[new[1:]] = "num"
+            params.append((new, self.num_type))
+            value = {"increase": lambda v: E.Arith("+", t, v), "decrease": lambda v: E.Arith("-", t, v),
+                     "assign": lambda v: v}[eff.kind](eff.value)
+            new_values.append((new, value))
+            pre_parts.append(self.compare(E.Compare("=", E.Var(new[1:]), value), scope, hoist))
+            updates.append(NumericUpdate(t, E.Var(new[1:])))
+            fargs = self.args(t.args, scope)
+            eff_text += [("not", ("atom", self.fname[t.func], [*fargs, cur])), ("atom", self.fname[t.func], [*fargs, new])]
+        for u, w in itertools.combinations(updates, 2):
+            if u.target.func == w.target.func:
+                pre_parts.append(_not(_and(self.formula(E.Compare("=", x, y), scope, hoist)
+                                           for x, y in zip(u.target.args, w.target.args))))
+                comments.append(f"two updates of {u.target.func}: the precondition keeps their targets apart "
+                                "(checked: no grounding of tamp's makes them equal)")
+
+        # safety: each constraint that the effects can change, regressed into the precondition
+        touched_p = {lit.atom.pred for lit in literals}
+        touched_f = {u.target.func for u in updates}
+        for c in self.d.constraints.values():
+            if not _mentions(c.formula, touched_p, touched_f):
+                comments.append(f"constraint {c.name}: not affected by the effects (holds before, so after)")
+                continue
+            safe = E.Not(c.formula) if c.mode == "forbid" else c.formula
+            safe = rename_bound(safe, set(scope) | {n[1:] for n, _ in hoist.extras})
+            reg = regress(safe, literals, updates)
+            part = self.formula(reg, scope, hoist)
+            pre_parts.append(part)
+            comments.append(f"constraint {c.name} ({c.mode} ...): regressed through the effects, "
+                            "so the state after the action is safe")
+        pre = _and([*hoist.bindings, *pre_parts])
+        cost_text = []
+        if costs is not None:
+            if isinstance(a.cost, E.Int):
+                cost_text.append(f"(increase (total-cost) {a.cost.value})")
+            else:
+                fname, mentioned, _table = costs[a.name]
+                cost_text.append(f"(increase (total-cost) ({' '.join([fname, *(f'?{m}' for m in mentioned)])}))")
+        params += [(v, self.num_type) for v, _ in hoist.extras]
+        # (current values first in the parameter list would be nicer; the order is tamp's, new values, read values)
+        extras = [(v, e) for v, e in new_values] + list(hoist.extras)
+        lines = [f"  ; {line}" for line in comments]
+        eff_s = _show(_and([*eff_text, *(("raw", c) for c in cost_text)]), 4, wrap=True)
+        text = "\n".join([*lines,
+                          f"  (:action {a.name}",
+                          f"    :parameters ({' '.join(f'{v} - {t}' for v, t in params)})",
+                          f"    :precondition {_show(pre, 4, wrap=True)}",
+                          f"    :effect {eff_s})"])
+        self._pre_features.append(pre)
+        return text, ExportedAction(a.name, [p.name for p in a.parameters], extras)
+
+    # ---------------------------------------------------------------- costs
+    def _costs(self, task) -> dict | None:
+        if all(isinstance(a.cost, E.Int) and a.cost.value == 1 for a in self.d.actions.values()):
+            return None
+        out = {}
+        for a in self.d.actions.values():
+            if isinstance(a.cost, E.Int):
+                if a.cost.value < 0:
+                    raise ExportError(f"action {a.name} has a negative cost", location=a.loc)
+                continue
+            if _mentions(a.cost, self.fluent_preds, self.fluent_funcs):
+                raise ExportError(f"the cost of action {a.name} depends on the state",
+                                  hint="Fast Downward takes action costs that are constants or static functions "
+                                       "of the parameters only", location=a.loc)
+            mentioned = [p.name for p in a.parameters
+                         if any(isinstance(x, E.Var) and x.name == p.name for x in _walk(a.cost))]
+            table: dict[tuple, int] = {}
+            names = [p.name for p in a.parameters]
+            for ga in task.actions:
+                if ga.name != a.name:
+                    continue
+                env = dict(zip(names, ga.args))
+                v = self.it.num(a.cost, None, env)
+                if v < 0:
+                    raise ExportError(f"{ga.label} costs {v}: a negative cost", location=a.loc)
+                table[tuple(env[m] for m in mentioned)] = v
+            out[a.name] = (self._fresh(f"{a.name}-cost"), mentioned, table)
+        return out
+
+    def _check_updates(self, task) -> None:
+        """Two updates of one grounded action on one variable add up in tamp; the export keeps them apart."""
+        for a in self.d.actions.values():
+            ups = [e.target for e in a.effects if e.kind not in ("add", "del")]
+            if len(ups) < 2:
+                continue
+            names = [p.name for p in a.parameters]
+            for ga in task.actions:
+                if ga.name != a.name:
+                    continue
+                env = dict(zip(names, ga.args))
+                keys = [(t.func, *(self.it.term(x, None, env) for x in t.args)) for t in ups]
+                if len(set(keys)) < len(keys):
+                    raise ExportError(f"{ga.label} updates one numeric variable twice",
+                                      hint="tamp adds the updates up; the PDDL export cannot", location=a.loc)
+
+    # ---------------------------------------------------------------- the files
+    def run(self) -> Export:
+        from tamp.task.ground import ground
+
+        task = ground(self.d, self.p)
+        self._check_updates(task)
+        self.numbers = self._number_range(task)
+        self.number_names = {v: self._fresh(f"n{v}" if v >= 0 else f"n-minus{-v}") for v in self.numbers}
+        self.obj_leq = self._fresh("obj-leq")
+        costs = self._costs(task)
+        self._pre_features: list = []
+        actions_text, mapping = [], {}
+        for a in self.d.actions.values():
+            text, ea = self.action(a, costs)
+            actions_text.append(text)
+            mapping[a.name] = ea
+        goal = self.formula(self.p.goal, {}, None)
+        unsafe = [c.name for c in self.d.constraints.values() if not self._init_safe(c)]
+        unsafe_pred = None
+        if unsafe:
+            unsafe_pred = self._fresh("initial-state-is-safe")
+            goal = _and([("atom", unsafe_pred, []), goal])
+        feats: set[str] = set()
+        for f in self._pre_features + [goal]:
+            _features(f, feats)
+        reqs = [":strips", ":typing", *sorted(feats)]
+        if costs is not None:
+            reqs.append(":action-costs")
+        fragment = "strips" if set(reqs) <= {":strips", ":typing"} else "adl"
+        return Export(self.d.name, self.p.name, self._domain_text(reqs, actions_text, costs, unsafe_pred),
+                      self._problem_text(goal, costs, unsafe, unsafe_pred), mapping, self.numbers,
+                      self.number_names, fragment, costs is None, self.notes)
+
+    def _init_safe(self, c) -> bool:
+        state = (self.p.init_facts, dict(self.p.init_values))
+        violated = self.it.holds(c.formula, state, {})
+        return not violated if c.mode == "forbid" else bool(violated)
+
+    def _domain_text(self, reqs, actions_text, costs, unsafe_pred) -> str:
+        d = self.d
+        src = f" from {d.file}" if d.file else ""
+        head = [f"; Generated by tamp{src} (domain {d.name}).",
+                "; Compiled: integers are objects of type "
+                f"{self.num_type} ({self.number_names[self.numbers.start]}..{self.number_names[self.numbers.stop - 1]}"
+                f" for {self.numbers.start}..{self.numbers.stop - 1}); a numeric function f(x) is the predicate"
+                " (f ?x ?value); comparisons and updates are static relations over numbers, listed in the problem;",
+                "; each safety constraint the effects can change is regressed into the action's precondition.",
+                "; Costs: " + ("every action costs 1 (the plan length is the cost; no :action-costs needed)."
+                               if costs is None else "(increase (total-cost) ...), :action-costs.")]
+        head += [f"; Note: {n}." for n in self.notes]
+        children: dict[str, list[str]] = {}
+        for t, parent in d.types.items():
+            if t == ROOT_TYPE:
+                continue
+            children.setdefault(parent or ROOT_TYPE, []).append(t)
+        children.setdefault(ROOT_TYPE, []).append(self.num_type)
+        types = " ".join(f"{' '.join(ts)} - {parent}" for parent, ts in children.items())
+        consts_by_type: dict[str, list[str]] = {}
+        for o, t in d.constants.items():
+            consts_by_type.setdefault(t, []).append(o)
+        consts = [f"{' '.join(os)} - {t}" for t, os in consts_by_type.items()]
+        consts.append(f"{' '.join(self.number_names.values())} - {self.num_type}")
+
+        def typ(t):
+            return self.num_type if t == INT_TYPE else t
+
+        preds = []
+        for s in d.predicates.values():
+            preds.append(f"({' '.join([s.name, *(f'?a{i} - {typ(t)}' for i, t in enumerate(s.arg_types))])})")
+        for s in d.functions.values():
+            kind = "numeric state variable" if s.name in self.fluent_funcs else "static function"
+            preds.append(f"({' '.join([self.fname[s.name], *(f'?a{i} - {typ(t)}' for i, t in enumerate(s.arg_types)), f'?value - {self.num_type}'])})"
+                         f"  ; {kind} {s.name}: its value")
+        for name, k, _rows, shape in self.relations.values():
+            preds.append(f"({' '.join([name, *(f'?x{i} - {self.num_type}' for i in range(k))])})  ; static: {shape}")
+        if self.used_obj_leq:
+            preds.append(f"({self.obj_leq} ?x ?y - object)  ; static: ?x is declared no later than ?y")
+        if unsafe_pred:
+            preds.append(f"({unsafe_pred})  ; never true: the initial state violates a constraint")
+        funcs = []
+        if costs is not None:
+            funcs.append("(total-cost) - number")
+            for a_name, (fname, mentioned, _t) in costs.items():
+                ptypes = {p.name: (self.num_type if isinstance(p.type, E.TypeRange) else p.type)
+                          for p in d.actions[a_name].parameters}
+                funcs.append(f"({' '.join([fname, *(f'?{m} - {ptypes[m]}' for m in mentioned)])}) - number"
+                             f"  ; static: the cost of {a_name}")
+        lines = [*head, f"(define (domain {d.name})",
+                 f"  (:requirements {' '.join(reqs)})",
+                 f"  (:types {types})",
+                 "  (:constants", *(f"    {c}" for c in consts), "  )",
+                 "  (:predicates", *(f"    {p}" for p in preds), "  )"]
+        if funcs:
+            lines += ["  (:functions", *(f"    {f}" for f in funcs), "  )"]
+        lines += actions_text
+        lines.append(")")
+        return "\n".join(lines) + "\n"
+
+    def _problem_text(self, goal, costs, unsafe, unsafe_pred) -> str:
+        p, d = self.p, self.d
+        src = f" from {p.file}" if p.file else ""
+        head = [f"; Generated by tamp{src} (problem {p.name} of domain {d.name})."]
+        if unsafe:
+            head.append(f"; The initial state violates {', '.join(unsafe)}: tamp has no safe state and no plan, "
+                        f"so the goal asks for ({unsafe_pred}), which never holds.")
+        by_type: dict[str, list[str]] = {}
+        for o, t in p.objects.items():
+            if o not in d.constants:
+                by_type.setdefault(t, []).append(o)
+        objs = [f"    {' '.join(os)} - {t}" for t, os in by_type.items()]
+
+        def val(a):
+            return self.num(a) if isinstance(a, int) else a
+
+        init = [f"({' '.join(map(str, [f[0], *map(val, f[1:])]))})" for f in sorted(p.init_facts, key=repr)]
+        init += [f"({' '.join([self.fname[k[0]], *map(val, k[1:]), self.num(v)])})"
+                 for k, v in sorted(p.init_values.items(), key=repr)]
+        rel_lines = []
+        for name, _k, rows, shape in self.relations.values():
+            rel_lines.append(f"    ; {name}: {shape}")
+            facts = [f"({' '.join([name, *(self.number_names[v] for v in r)])})" for r in rows]
+            rel_lines += [f"    {' '.join(facts[i:i + 8])}" for i in range(0, len(facts), 8)]
+        if self.used_obj_leq:
+            names = list(p.objects)
+            rel_lines.append(f"    ; {self.obj_leq}: declaration order")
+            facts = [f"({self.obj_leq} {x} {y})" for i, x in enumerate(names) for y in names[i:]]
+            rel_lines += [f"    {' '.join(facts[i:i + 6])}" for i in range(0, len(facts), 6)]
+        cost_lines = []
+        if costs is not None:
+            cost_lines.append("    (= (total-cost) 0)")
+            for fname, _m, table in costs.values():
+                cost_lines += [f"    (= ({' '.join([fname, *map(val, k)])}) {v})" for k, v in sorted(table.items(), key=repr)]
+        lines = [*head, f"(define (problem {p.name}) (:domain {d.name})",
+                 "  (:objects", *objs, "  )",
+                 "  (:init", *(f"    {f}" for f in init), *rel_lines, *cost_lines, "  )",
+                 f"  (:goal {_show(goal, 2, wrap=True)})"]
+        if costs is not None:
+            lines.append("  (:metric minimize (total-cost))")
+        lines.append(")")
+        return "\n".join(lines) + "\n"
+
+
+def _rename_vars(e: E.Expr, m: dict[str, str]) -> E.Expr:
+    if isinstance(e, E.Var):
+        return E.Var(m.get(e.name, e.name))
+    if isinstance(e, E.Compare):
+        return E.Compare(e.op, _rename_vars(e.left, m), _rename_vars(e.right, m))
+    if isinstance(e, E.Arith):
+        return E.Arith(e.op, _rename_vars(e.left, m), _rename_vars(e.right, m))
+    if isinstance(e, E.Negate):
+        return E.Negate(_rename_vars(e.operand, m))
+    if isinstance(e, E.Builtin):
+        return E.Builtin(e.func, tuple(_rename_vars(a, m) for a in e.args))
+    return e
+
+
+def _infix(e: E.Expr, m: dict[str, str]) -> str:
+    if isinstance(e, E.Var):
+        return m.get(e.name, f"?{e.name}")
+    if isinstance(e, E.Int):
+        return str(e.value)
+    if isinstance(e, E.Num):
+        return e.name
+    if isinstance(e, E.Compare):
+        return f"{_infix(e.left, m)} {e.op} {_infix(e.right, m)}"
+    if isinstance(e, E.Arith):
+        def side(x):
+            s = _infix(x, m)
+            return f"({s})" if isinstance(x, E.Arith) and (e.op == "*" or x is e.right) else s
+        return f"{side(e.left)} {e.op} {side(e.right)}"
+    if isinstance(e, E.Negate):
+        return f"-({_infix(e.operand, m)})"
+    if isinstance(e, E.Builtin):
+        return f"{e.func}({', '.join(_infix(a, m) for a in e.args)})"
+    return repr(e)
