@@ -272,15 +272,7 @@ class _Writer:
                         if v is not None:
                             values.add(v)
         if self.fluent_funcs and task.variables:
-            from tamp.task.graph import build_graph
-
-            sg = build_graph(task, MAX_STATES)
-            vals = sg.rows[:, task.words:].view(np.int64)
-            if vals.size:
-                values.update((int(vals.min()), int(vals.max())))
-            self.notes.append(f"the numeric state variables take values {int(vals.min()) if vals.size else '-'}.."
-                              f"{int(vals.max()) if vals.size else '-'} in the {sg.num_states} reachable safe "
-                              "states (explored by tamp to bound them)")
+            values.update(self._reachable_values(task, values))
         if not values:
             values = {0}
         lo, hi = min(values), max(values)
@@ -290,6 +282,38 @@ class _Writer:
                               hint="PDDL without numeric fluents has no integers: each is an object, and the "
                                    "relations between them are tabulated, which needs small numbers")
         return range(lo, hi + 1)
+
+    def _reachable_values(self, task, known: set[int]) -> set[int]:
+        """The values numeric state variables take in the reachable safe states (explored by tamp).
+
+        The exploration stops as soon as the values span more than MAX_NUMBERS: then the export is refused.
+        """
+        from tamp.task.graph import start_graph
+
+        sg = start_graph(task, MAX_STATES)
+        lo, hi = min(known, default=0), max(known, default=0)
+        try:
+            while True:
+                vals = sg.rows[:, task.words:].view(np.int64)
+                if vals.size:
+                    lo, hi = min(lo, int(vals.min())), max(hi, int(vals.max()))
+                if hi - lo + 1 > MAX_NUMBERS:
+                    raise ExportError(f"the numeric state of {self.d.name} / {self.p.name} spans {lo}..{hi} or more: "
+                                      f"more number objects than the export's limit of {MAX_NUMBERS}",
+                                      hint="PDDL without numeric fluents has no integers: each value is an object, "
+                                           "which needs a small, bounded range")
+                if sg.complete:
+                    break
+                sg.expand_next(4096)
+        except TampError as e:
+            if isinstance(e, ExportError):
+                raise
+            raise ExportError(f"cannot bound the numeric state of {self.d.name} / {self.p.name}: {e.message}",
+                              hint="the export explores the reachable states to find the range of each numeric "
+                                   "variable") from e
+        self.notes.append(f"the numeric state variables take values {lo}..{hi} in the {sg.num_states} reachable "
+                          "safe states (explored by tamp to bound them)")
+        return {lo, hi}
 
     def num(self, v: int) -> str:
         if v not in self.number_names:
@@ -531,15 +555,20 @@ class _Writer:
             mentioned = [p.name for p in a.parameters
                          if any(isinstance(x, E.Var) and x.name == p.name for x in _walk(a.cost))]
             table: dict[tuple, int] = {}
-            names = [p.name for p in a.parameters]
-            for ga in task.actions:
-                if ga.name != a.name:
-                    continue
-                env = dict(zip(names, ga.args))
-                v = self.it.num(a.cost, None, env)
-                if v < 0:
-                    raise ExportError(f"{ga.label} costs {v}: a negative cost", location=a.loc)
-                table[tuple(env[m] for m in mentioned)] = v
+            ptype = {p.name: p.type for p in a.parameters}
+            doms = [self.it.domain_of(ptype[m], {}) for m in mentioned]
+            grounded = {tuple(dict(zip([p.name for p in a.parameters], ga.args))[m] for m in mentioned)
+                        for ga in task.actions if ga.name == a.name}
+            for combo in itertools.product(*doms):
+                try:
+                    v = self.it.num(a.cost, None, dict(zip(mentioned, combo)))
+                except KeyError:  # a static value missing: tamp never grounds this binding
+                    if combo in grounded:
+                        raise
+                    v = 0
+                if v < 0 and combo in grounded:
+                    raise ExportError(f"{a.name}{combo} costs {v}: a negative cost", location=a.loc)
+                table[combo] = max(v, 0)
             out[a.name] = (self._fresh(f"{a.name}-cost"), mentioned, table)
         return out
 

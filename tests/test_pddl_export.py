@@ -1,0 +1,340 @@
+"""The PDDL export against the planners that read it: same optimum, same plans, same state graph.
+
+Needs the ``[bench]`` extra: Fast Downward (``up-fast-downward``, whose
+translator also gives the exported task's ground actions and axioms here)
+and unified-planning's plan validator.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from tamp.lang.load import load
+from tamp.pddl.writer import Export, ExportError, export, write_pddl
+from tamp.task.ground import ground
+from tamp.task.graph import build_graph
+from tamp.task.solve import solve_task
+
+from tests.conftest import DOMAINS, PROBLEMS, load_text
+
+pytest.importorskip("unified_planning", reason="the [bench] extra (unified-planning's plan validator) is not installed")
+_FD_SPEC = importlib.util.find_spec("up_fast_downward")
+if _FD_SPEC is None or not _FD_SPEC.submodule_search_locations:
+    pytest.skip("the [bench] extra (up-fast-downward) is not installed", allow_module_level=True)
+FD = Path(list(_FD_SPEC.submodule_search_locations)[0]) / "downward" / "fast-downward.py"
+
+
+def _pairs() -> list[tuple[str, str]]:
+    names = {yaml.safe_load(f.read_text())["domain"]: f.name for f in sorted(DOMAINS.glob("*.yaml"))}
+    return [(names[yaml.safe_load(p.read_text())["domain"]], p.name) for p in sorted(PROBLEMS.glob("*.yaml"))]
+
+
+PAIRS = _pairs()
+# Fast Downward's translator does not finish grounding this one within minutes: its row-three's
+# 'forall ?h ?m - man, ?w - woman' precondition and the regressed jealousy constraint become axioms
+# over 9 variables (docs/pddl-export.md, "Limits"). Its export is still checked by the validator below.
+FD_TOO_SLOW = {"jealous-husbands-4-boat-3.yaml"}
+
+
+def _tamp(domain: str, problem: str):
+    d, p = load(DOMAINS / domain, PROBLEMS / problem)
+    return d, p, solve_task(d, p, "dijkstra")
+
+
+def _fd_cost(tmp: Path, files: list[Path]) -> float | None:
+    proc = subprocess.run([sys.executable, str(FD), *map(str, files), "--search", "astar(blind())"],
+                          cwd=tmp, capture_output=True, text=True, timeout=120)
+    plan = tmp / "sas_plan"
+    if not plan.exists():
+        assert proc.returncode in (11, 12), proc.stdout[-2000:] + proc.stderr[-2000:]
+        return None
+    m = re.search(r"; cost = (\d+)", plan.read_text())
+    return float(m.group(1))
+
+
+@pytest.mark.parametrize("domain,problem", [p for p in PAIRS if p[1] not in FD_TOO_SLOW])
+def test_fast_downward_finds_tamps_optimum(domain, problem, tmp_path):
+    d, p, sol = _tamp(domain, problem)
+    files = write_pddl(d, p, tmp_path)
+    assert [f.name for f in files] == [f"{d.name}-domain.pddl", f"{p.name}.pddl"]
+    cost = _fd_cost(tmp_path, files)
+    assert cost == (sol.cost if sol else None)
+
+
+# ------------------------------------------------------------------ plans through the validator
+
+def _state(sg, node: int, problem) -> tuple[frozenset, dict]:
+    """A graph node as (facts, values), static facts included, for evaluating plan parameters."""
+    fluent = set(sg.task.facts)
+    static = frozenset(f for f in problem.init_facts if f not in fluent)
+    values = dict(zip(sg.task.variables, map(int, sg.values(node))))
+    return frozenset(sg.true_facts(node)) | static, values
+
+
+def _pddl_plan(ex: Export, d, p, sol) -> list[str]:
+    return [ex.plan_step(d, p, s.action, s.args, _state(sol.graph, s.source, p)) for s in sol.steps]
+
+
+def _validate(ex: Export, plan: list[str], tmp: Path):
+    from unified_planning.engines import SequentialPlanValidator
+    from unified_planning.io import PDDLReader
+
+    (tmp / "d.pddl").write_text(ex.domain_text)
+    (tmp / "p.pddl").write_text(ex.problem_text)
+    (tmp / "plan").write_text("\n".join(plan) + "\n")
+    reader = PDDLReader()
+    problem = reader.parse_problem(str(tmp / "d.pddl"), str(tmp / "p.pddl"))
+    return SequentialPlanValidator().validate(problem, reader.parse_plan(problem, str(tmp / "plan")))
+
+
+@pytest.mark.parametrize("domain,problem", PAIRS)
+def test_tamps_plan_is_valid_on_the_export(domain, problem, tmp_path):
+    from unified_planning.engines import ValidationResultStatus
+
+    d, p, sol = _tamp(domain, problem)
+    assert sol
+    ex = export(d, p)
+    res = _validate(ex, _pddl_plan(ex, d, p, sol), tmp_path)
+    assert res.status == ValidationResultStatus.VALID, res.reason
+    if not ex.unit_cost:
+        (metric_value,) = res.metric_evaluations.values()
+        assert float(metric_value) == sol.cost
+
+
+def _unconstrained(domain_file: Path) -> str:
+    text = domain_file.read_text()
+    return text[:text.index("constraints:")]
+
+
+@pytest.mark.parametrize("domain,problem,bad", [
+    # the farmer takes the wolf: the goat eats the cabbage on the left bank
+    ("river.yaml", "default.yaml", [("carry", ("wolf", "left", "right"))]),
+    # two missionaries cross: three cannibals outnumber the one left behind
+    ("missionaries.yaml", "missionaries-3-3.yaml", [("cross", (2, 0, "left", "right"))]),
+])
+def test_a_plan_through_an_unsafe_state_is_rejected(domain, problem, bad, tmp_path):
+    """The compiled precondition forbids the unsafe step, which the same domain without constraints allows."""
+    from unified_planning.engines import ValidationResultStatus
+
+    d, p = load(DOMAINS / domain, PROBLEMS / problem)
+    free_d, free_p = load_text(_unconstrained(DOMAINS / domain), (PROBLEMS / problem).read_text())
+    free = export(free_d, free_p)
+    sol = solve_task(free_d, free_p)  # only for its graph: the states the plan steps start from
+    sg = sol.graph
+    node, lines = 0, []
+    for name, args in bad:
+        step = next((key, dst) for dst, key, _c in sg.successors(node)
+                    if sg.action(key).name == name and tuple(sg.action(key).args) == args)
+        lines.append(free.plan_step(free_d, free_p, name, args, _state(sg, node, free_p)))
+        node = step[1]
+    # without the constraint the plan is executable (a goal is not reached: the validator says so)
+    res = _validate(free, lines, tmp_path)
+    assert "goal" in str(res.reason).lower() or res.status == ValidationResultStatus.VALID
+    ex = export(d, p)
+    assert ex.domain_text != free.domain_text
+    res = _validate(ex, lines, tmp_path)
+    assert res.status == ValidationResultStatus.INVALID
+    assert "goal" not in str(res.reason).lower(), res.reason  # rejected at a step, not at the end
+
+
+# ------------------------------------------------------------------ the state graphs are equal
+
+def _pddl_graph(ex: Export, d, tmp: Path):
+    """States (facts, values), edges (src, dst, cost) and goal states of the exported task.
+
+    Ground actions and axioms from Fast Downward's translator (its own grounding of the files);
+    the successor function and the stratified axiom evaluation are this test's, a few lines each.
+    """
+    from fast_downward.translate import axiom_rules, instantiate, normalize, options, pddl_parser
+
+    (tmp / "d.pddl").write_text(ex.domain_text)
+    (tmp / "p.pddl").write_text(ex.problem_text)
+    options.set_options([str(tmp / "d.pddl"), str(tmp / "p.pddl")])
+    task = pddl_parser.open(domain_filename=str(tmp / "d.pddl"), problem_filename=str(tmp / "p.pddl"))
+    normalize.normalize(task)
+    _reach, fluents, actions, goals, axioms, _ = instantiate.explore(task)
+    axioms, layers = axiom_rules.handle_axioms(actions, axioms, goals, "max")
+    axioms = [a for a in axioms if not a.effect.negated]
+    derived = {a.effect for a in axioms}
+    by_layer: dict[int, list] = {}
+    for a in axioms:
+        by_layer.setdefault(layers.get(a.effect, 0), []).append(a)
+    init = frozenset(a for a in task.init if hasattr(a, "predicate") and a in fluents and a not in derived)
+
+    def holds(lit, facts):
+        return (lit.negate() not in facts) if lit.negated else (lit in facts)
+
+    def closure(state):
+        facts = set(state)
+        for layer in sorted(by_layer):
+            changed = True
+            while changed:
+                changed = False
+                for ax in by_layer[layer]:
+                    if ax.effect not in facts and all(holds(c, facts) for c in ax.condition):
+                        facts.add(ax.effect)
+                        changed = True
+        return facts
+
+    def successors(state):
+        facts = closure(state)
+        for op in actions:
+            if all(holds(c, facts) for c in op.precondition):
+                dels = {e for cond, e in op.del_effects if all(holds(c, facts) for c in cond)}
+                adds = {e for cond, e in op.add_effects if all(holds(c, facts) for c in cond)}
+                yield (state - dels) | adds, op.cost
+
+    seen, todo, edges, goal_states = {init}, [init], set(), set()
+    while todo:
+        s = todo.pop()
+        if goals is not None and all(holds(g, closure(s)) for g in goals):
+            goal_states.add(s)
+        for t, cost in successors(s):
+            edges.add((s, t, cost))
+            if t not in seen:
+                seen.add(t)
+                todo.append(t)
+    fname = {v: k for k, v in _fnames(ex, d).items()}
+    value_of = {name: v for v, name in ex.number_names.items()}
+
+    def as_tamp(state):
+        facts, values = set(), set()
+        for a in state:
+            args = tuple(value_of.get(x, x) for x in a.args)
+            if a.predicate in fname:
+                values.add(((fname[a.predicate], *args[:-1]), args[-1]))
+            else:
+                facts.add((a.predicate, *args))
+        return frozenset(facts), frozenset(values)
+
+    return ({as_tamp(s) for s in seen}, {(as_tamp(s), as_tamp(t), float(c)) for s, t, c in edges},
+            {as_tamp(s) for s in goal_states})
+
+
+def _fnames(ex: Export, d) -> dict[str, str]:
+    """tamp function -> the exported predicate holding its value (read back from the domain text)."""
+    out = {}
+    for f in d.functions:
+        m = re.search(rf"\((\S+) [^)]*\)  ; (?:numeric state variable|static function) {re.escape(f)}:", ex.domain_text)
+        out[f] = m.group(1)
+    return out
+
+
+def _tamp_graph(d, p):
+    sg = build_graph(ground(d, p)).expand_all()
+    statics = {f for f in p.init_facts if f not in set(sg.task.facts)}
+
+    def state(i):
+        facts = frozenset(sg.true_facts(i))
+        return facts, frozenset(zip(sg.task.variables, map(int, sg.values(i))))
+
+    states = [state(i) for i in range(sg.num_states)]
+    src, dst, _act, cost = sg.edge_arrays()
+    edges = {(states[s], states[t], float(c)) for s, t, c in zip(src.tolist(), dst.tolist(), cost.tolist())}
+    return set(states), edges, {states[i] for i in sg.goals}, statics
+
+
+@pytest.mark.parametrize("domain,problem", [
+    ("river.yaml", "default.yaml"),
+    ("missionaries.yaml", "missionaries-3-3.yaml"),
+    ("bridge.yaml", "bridge-4.yaml"),
+    ("hanoi.yaml", "hanoi-3.yaml"),
+    ("sorting.yaml", "sorting.yaml"),
+])
+def test_the_exported_state_graph_is_tamps_safe_state_graph(domain, problem, tmp_path):
+    """The strongest check of the constraint compilation: states, edges with costs, goal states."""
+    d, p = load(DOMAINS / domain, PROBLEMS / problem)
+    states, edges, goals, statics = _tamp_graph(d, p)
+    pstates, pedges, pgoals = _pddl_graph(export(d, p), d, tmp_path)
+    # FD's grounding drops static atoms from states; tamp's states never held them
+    pstates = {(f - statics, v) for f, v in pstates}
+    assert pstates == states
+    assert {(s[0] - statics, s[1]) for s in pgoals} == goals
+    strip = {((a[0] - statics, a[1]), (b[0] - statics, b[1]), c) for a, b, c in pedges}
+    assert strip == edges
+    assert len(states) > 1 and edges
+
+
+# ------------------------------------------------------------------ semantics and refusals
+
+def test_an_unsafe_initial_state_exports_an_unsolvable_task(tmp_path):
+    """tamp: an unsafe initial state has no safe state and no plan, even when the goal holds there."""
+    d, p = load_text(_river_text(), """
+problem: unsafe-start
+domain: river-crossing
+objects: {item: [wolf, goat], bank: [left, right]}
+init:
+  - farmer-at(right)
+  - at(wolf, left)
+  - at(goat, left)
+  - opposite(left, right)
+  - opposite(right, left)
+  - eats(wolf, goat)
+goal: at(wolf, left)
+""")
+    assert not solve_task(d, p)
+    files = write_pddl(d, p, tmp_path)
+    assert "initial state violates unattended-meal" in files[1].read_text()
+    assert _fd_cost(tmp_path, files) is None
+
+
+def _river_text() -> str:
+    return (DOMAINS / "river.yaml").read_text()
+
+
+def test_numbers_beyond_the_bound_are_refused():
+    d, p = load_text("""
+domain: counter
+functions: {x: []}
+actions:
+  inc:
+    effect: x += 1
+""", """
+problem: far
+domain: counter
+init: [x = 0]
+goal: x = 400
+""")
+    with pytest.raises(ExportError, match="more number objects than the export's limit"):
+        export(d, p)
+
+
+def test_a_state_dependent_cost_is_refused():
+    d, p = load_text("""
+domain: meter
+functions: {x: []}
+actions:
+  step:
+    precondition: x < 3
+    effect: x += 1
+    cost: x + 1
+""", """
+problem: three
+domain: meter
+init: [x = 0]
+goal: x = 3
+""")
+    with pytest.raises(ExportError, match="cost of action step depends on the state"):
+        export(d, p)
+
+
+def test_hanoi_is_plain_strips_that_pyperplan_solves(tmp_path):
+    """No constraint, unit costs, static sizes: the export is positive STRIPS with typing."""
+    exe = Path(sys.executable).parent / "pyperplan"
+    if not exe.exists():
+        pytest.skip("pyperplan (the [bench] extra) is not installed")
+    d, p, sol = _tamp("hanoi.yaml", "hanoi-3.yaml")
+    ex = export(d, p)
+    assert ex.fragment == "strips"
+    dom, prob = write_pddl(d, p, tmp_path)
+    subprocess.run([str(exe), "-s", "bfs", str(dom), str(prob)], cwd=tmp_path, check=True, capture_output=True,
+                   timeout=120)
+    plan = [ln for ln in Path(str(prob) + ".soln").read_text().splitlines() if ln.strip()]
+    assert len(plan) == sol.cost == 7
