@@ -10,9 +10,13 @@ and the table shows medians of wall time and of maximum resident memory
 (GNU ``time``'s ``%M``, the largest resident set of the planner's process
 tree; a child forked from this Python process directly would inherit its
 high-water mark, so the runs start from ``/usr/bin/time``).
-Plan lengths are cross-checked: the optimal planners must agree. Peers get
-the textbook STRIPS encodings in ``benchmarks/pddl/`` (``pddl_gen.py``); tamp
-gets its shipped YAML domains. Needs the ``[bench]`` extra
+Plan costs are cross-checked: the cost-optimal planners must agree (and the
+length-optimal ones too, where every action costs 1). tamp gets its shipped
+YAML puzzles; the peers get the same puzzles exported by ``tamp.pddl.writer``
+into ``benchmarks/pddl/<instance>/`` before any run (untimed), so every
+shipped puzzle is compared. pyperplan reads only STRIPS with typing and no
+costs: it runs where the export is in that fragment (Hanoi), and is skipped
+with the reason elsewhere. Needs the ``[bench]`` extra
 (``pip install -e ".[bench]"``): ``up-fast-downward`` bundles a compiled
 Fast Downward, ``pyperplan`` is pure Python.
 """
@@ -23,6 +27,7 @@ import argparse
 import json
 import os
 import platform
+import re
 import signal
 import statistics
 import subprocess
@@ -30,17 +35,18 @@ import sys
 import tempfile
 import threading
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from pddl_gen import HERE as PDDL  # noqa: E402
-from pddl_gen import write_all  # noqa: E402
 from task_graph import hanoi_problem  # noqa: E402
 
+from tamp.lang.load import load  # noqa: E402
+from tamp.pddl.writer import export  # noqa: E402
 
+PDDL = ROOT / "benchmarks" / "pddl"
 TIME = "/usr/bin/time"
 
 
@@ -49,23 +55,62 @@ class Instance:
     name: str
     domain: str  # tamp's YAML domain, under domains/
     problem: str  # tamp's YAML problem under problems/, or "hanoi:N" (generated)
-    pddl: tuple[str, str] | None  # (domain, problem) under benchmarks/pddl/, if the peers can run it
     size: int = 0  # within a family, for skipping planners that timed out on a smaller one
     family: str = ""
 
 
+@dataclass
+class Exported:
+    """The peers' files for one instance, written by the exporter, and what they can run."""
+
+    domain: Path | None = None
+    problem: Path | None = None
+    strips: bool = False  # pyperplan's fragment: positive STRIPS, typing, unit costs
+    note: str = ""  # why the peers cannot run it, if they cannot
+
+
 def instances(quick: bool, large: bool) -> list[Instance]:
-    hanoi = [3, 4, 6, 8] if quick else [3, 4, 6, 8, 10, 12]
-    out = [Instance("river", "river.yaml", "default.yaml", None),
-           Instance("jealous-husbands-3", "jealous-husbands.yaml", "jealous-husbands.yaml", None),
-           Instance("bridge-4", "bridge.yaml", "bridge-4.yaml", None),
-           Instance("missionaries-5-5", "missionaries.yaml", "missionaries-5-5.yaml", None),
-           Instance("missionaries-3-3", "missionaries.yaml", "missionaries-3-3.yaml",
-                    ("missionaries-domain.pddl", "missionaries-3-3.pddl"))]
+    """Every shipped puzzle (paired by the problem's domain name), then generated Hanoi towers."""
+    import yaml
+
+    names = {yaml.safe_load(f.read_text())["domain"]: f.name for f in sorted((ROOT / "domains").glob("*.yaml"))}
+    out = []
+    for p in sorted((ROOT / "problems").glob("*.yaml")):
+        dom = names.get(yaml.safe_load(p.read_text())["domain"])
+        if dom and not (quick and p.stem in ("missionaries-5-5", "jealous-husbands-4-boat-3")):
+            out.append(Instance(p.stem, dom, p.name))
+    hanoi = [6, 8] if quick else [6, 8, 10, 12]
     for n in hanoi + ([13, 14] if large else []):
-        problem = f"hanoi-{n}.yaml" if n in (3, 4) else f"hanoi:{n}"
-        out.append(Instance(f"hanoi-{n}", "hanoi.yaml", problem, ("hanoi-domain.pddl", f"hanoi-{n}.pddl"), n,
-                            "hanoi"))
+        out.append(Instance(f"hanoi-{n}", "hanoi.yaml", f"hanoi:{n}", n, "hanoi"))
+    return out
+
+
+def _problem_file(inst: Instance, tmp: Path) -> Path:
+    if inst.problem.startswith("hanoi:"):
+        problem = tmp / "problem.yaml"
+        problem.write_text(hanoi_problem(int(inst.problem.split(":")[1])))
+        return problem
+    return ROOT / "problems" / inst.problem
+
+
+def export_all(insts: list[Instance]) -> dict[str, Exported]:
+    """Write each instance's PDDL under benchmarks/pddl/<instance>/ (not timed: the peers' input)."""
+    out = {}
+    for inst in insts:
+        with tempfile.TemporaryDirectory(prefix="tamp-bench-") as tmp:
+            d, p = load(ROOT / "domains" / inst.domain, _problem_file(inst, Path(tmp)))
+        try:
+            ex = export(d, p)
+        except Exception as e:  # noqa: BLE001 - an ExportError names the feature; the table says why
+            out[inst.name] = Exported(note=f"no PDDL export: {e}")
+            continue
+        where = PDDL / inst.name
+        where.mkdir(parents=True, exist_ok=True)
+        dom, prob = where / f"{ex.domain_name}-domain.pddl", where / f"{ex.problem_name}.pddl"
+        for path, text in ((dom, ex.domain_text), (prob, ex.problem_text)):
+            if not path.exists() or path.read_text() != text:
+                path.write_text(text)
+        out[inst.name] = Exported(dom, prob, ex.fragment == "strips" and ex.unit_cost)
     return out
 
 
@@ -73,20 +118,20 @@ def instances(quick: bool, large: bool) -> list[Instance]:
 class Planner:
     name: str
     family: str  # tamp, fd, pyperplan
-    optimal: bool  # its plans must agree with the other optimal planners' lengths (unit costs)
+    minimises: str | None  # "cost" or "length": its plans must agree with the others' that minimise it
     args: tuple[str, ...]
 
 
 PLANNERS = [
-    Planner("tamp dijkstra", "tamp", True, ("--search", "dijkstra")),
-    Planner("tamp bfs", "tamp", True, ("--search", "bfs")),
-    Planner("tamp astar+hmax", "tamp", True, ("--search", "astar", "--heuristic", "hmax")),
-    Planner("tamp greedy+hff", "tamp", False, ("--search", "greedy", "--heuristic", "hff")),
-    Planner("FD astar(blind)", "fd", True, ("--search", "astar(blind())")),
-    Planner("FD astar(hmax)", "fd", True, ("--search", "astar(hmax())")),
-    Planner("FD lama-first", "fd", False, ("--alias", "lama-first")),
-    Planner("pyperplan bfs", "pyperplan", True, ("-s", "bfs")),
-    Planner("pyperplan astar+hmax", "pyperplan", True, ("-s", "astar", "-H", "hmax")),
+    Planner("tamp dijkstra", "tamp", "cost", ("--search", "dijkstra")),
+    Planner("tamp bfs", "tamp", "length", ("--search", "bfs")),
+    Planner("tamp astar+hmax", "tamp", "cost", ("--search", "astar", "--heuristic", "hmax")),
+    Planner("tamp greedy+hff", "tamp", None, ("--search", "greedy", "--heuristic", "hff")),
+    Planner("FD astar(blind)", "fd", "cost", ("--search", "astar(blind())")),
+    Planner("FD astar(hmax)", "fd", "cost", ("--search", "astar(hmax())")),
+    Planner("FD lama-first", "fd", None, ("--alias", "lama-first")),
+    Planner("pyperplan bfs", "pyperplan", "length", ("-s", "bfs")),
+    Planner("pyperplan astar+hmax", "pyperplan", "cost", ("-s", "astar", "-H", "hmax")),
 ]
 
 # (numerator, denominator): the ratios printed, measured in the same run
@@ -165,21 +210,18 @@ def _timed(argv: list[str], cwd: Path, timeout: float) -> tuple[int | None, floa
     return (None if timed_out.is_set() else proc.returncode), seconds, rss, "".join(out_chunks)
 
 
-def run_one(planner: Planner, inst: Instance, timeout: float) -> Run:
+def run_one(planner: Planner, inst: Instance, timeout: float, pddl: Exported) -> Run:
     with tempfile.TemporaryDirectory(prefix="tamp-bench-") as tmp:
         tmp = Path(tmp)
         if planner.family == "tamp":
-            problem = ROOT / "problems" / inst.problem
-            if inst.problem.startswith("hanoi:"):
-                problem = tmp / "problem.yaml"
-                problem.write_text(hanoi_problem(int(inst.problem.split(":")[1])))
+            problem = _problem_file(inst, tmp)
             tamp = Path(sys.executable).parent / "tamp"
             argv = [str(tamp), "run", str(ROOT / "domains" / inst.domain), str(problem), *planner.args, "--json",
-                    "--max-states", "100000000"]
+                    "--task-only", "--max-states", "100000000"]
         else:
-            if inst.pddl is None:
-                return Run(planner.name, inst.name, "skipped", note="no PDDL encoding")
-            domain, problem = (PDDL / f for f in inst.pddl)
+            if pddl.domain is None:
+                return Run(planner.name, inst.name, "skipped", note=pddl.note)
+            domain, problem = pddl.domain, pddl.problem
             if planner.family == "fd":
                 fd = _fast_downward()
                 if fd is None:
@@ -191,6 +233,9 @@ def run_one(planner: Planner, inst: Instance, timeout: float) -> Run:
                 exe = _pyperplan()
                 if exe is None:
                     return Run(planner.name, inst.name, "skipped", note="pyperplan is not installed")
+                if not pddl.strips:
+                    return Run(planner.name, inst.name, "skipped",
+                               note="pyperplan reads positive STRIPS without costs; this export needs more")
                 local = tmp / problem.name  # pyperplan writes PROBLEM.soln beside the problem
                 local.write_text(problem.read_text())
                 argv = [str(exe), *planner.args, str(domain), str(local)]
@@ -224,8 +269,10 @@ def _parse(planner: Planner, run: Run, code: int, out: str, tmp: Path) -> None:
         run.status = "unsolved" if code in (0, 11, 12) else "error"
         run.note = "" if run.status == "unsolved" else out.strip().splitlines()[-1][:200] if out.strip() else ""
         return
-    lines = [ln for ln in plan.read_text().splitlines() if ln.strip() and not ln.startswith(";")]
-    run.status, run.length, run.cost = "solved", len(lines), float(len(lines))
+    text = plan.read_text()
+    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.startswith(";")]
+    cost = re.search(r"; cost = (\d+)", text)  # Fast Downward's; pyperplan's plans are unit-cost
+    run.status, run.length, run.cost = "solved", len(lines), float(cost.group(1)) if cost else float(len(lines))
 
 
 def _median(values):
@@ -251,14 +298,18 @@ def summarise(runs: list[Run], insts: list[Instance], planners: list[Planner]) -
             else:
                 bad = next(r for r in rs if r.status != "solved")
                 row[p.name] = {"status": bad.status, "note": bad.note, "seconds": bad.seconds, "runs": len(rs)}
-        opt = {name: v["length"] for name, v in row.items() if v["status"] == "solved"
-               and next(p for p in planners if p.name == name).optimal}
-        lengths = sorted(set(opt.values()))
+        solved = {name: v for name, v in row.items() if v["status"] == "solved"}
+        kind = {p.name: p.minimises for p in planners}
+        costs = sorted({v["cost"] for name, v in solved.items() if kind[name] == "cost"})
+        unit = all(v["cost"] == v["length"] for name, v in solved.items() if kind[name] == "cost")
+        lengths = sorted({v["length"] for name, v in solved.items()
+                          if kind[name] == "length" or (unit and kind[name] == "cost")})
         ratios = {}
         for a, b in RATIOS:
             if row.get(a, {}).get("status") == "solved" and row.get(b, {}).get("status") == "solved":
                 ratios[f"{a} / {b}"] = round(row[a]["seconds"] / row[b]["seconds"], 3)
-        table[inst.name] = {"planners": row, "optimal_lengths": lengths, "agree": len(lengths) <= 1,
+        table[inst.name] = {"planners": row, "optimal_costs": costs, "optimal_lengths": lengths,
+                            "agree": len(costs) <= 1 and len(lengths) <= 1,
                             "ratios": ratios}
     # tamp's memory per state above its start-up footprint (the smallest RSS of any tamp run), where
     # the graph is large enough for the difference to mean something
@@ -278,7 +329,7 @@ def print_tables(table: dict, planners: list[Planner], repeat: int) -> None:
     from rich.table import Table
 
     console = Console(width=max(Console().width, 160))
-    t = Table(title=f"wall seconds per whole process (median of {repeat}); plan length in brackets")
+    t = Table(title=f"wall seconds per whole process (median of {repeat}); [plan length, cost if not the length]")
     t.add_column("instance")
     for p in planners:
         t.add_column(p.name, justify="right")
@@ -292,7 +343,8 @@ def print_tables(table: dict, planners: list[Planner], repeat: int) -> None:
             if v is None:
                 cells.append("")
             elif v["status"] == "solved":
-                cells.append(f"{v['seconds']:.2f} [{v['length']}]")
+                cost = f"{v['cost']:g}"
+                cells.append(f"{v['seconds']:.2f} [{v['length']}" + ("" if cost == str(v["length"]) else f", {cost}") + "]")
             else:
                 took = v.get("seconds")
                 cells.append(v["status"] + (f" {took:.0f}s" if v["status"] == "timeout" and took else ""))
@@ -301,7 +353,8 @@ def print_tables(table: dict, planners: list[Planner], repeat: int) -> None:
         cells.append(f"{td['max_rss_mb']:.0f}" if td.get("status") == "solved" else "")
         cells.append(f"{fd['max_rss_mb']:.0f}" if fd.get("status") == "solved" else "")
         cells.append(f"{td['bytes_per_state_above_startup']:.0f}" if "bytes_per_state_above_startup" in td else "")
-        name_cell = name if row["agree"] else f"{name} [red](lengths disagree: {row['optimal_lengths']})[/red]"
+        name_cell = name if row["agree"] else \
+            f"{name} [red](disagree: costs {row['optimal_costs']}, lengths {row['optimal_lengths']})[/red]"
         t.add_row(name_cell, *cells)
     console.print(t)
     r = Table(title="ratios of medians (same run; < 1 means tamp is faster)")
@@ -329,7 +382,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.repeat < 1 or args.timeout <= 0:
         ap.error("--repeat must be at least 1 and --timeout positive")
-    write_all()
+    os.environ["TAMP_RERUN"] = "off"  # tamp records a rerun file by default: not part of planning
     insts = instances(args.quick, args.large)
     if args.only:
         unknown = set(args.only) - {i.name for i in insts}
@@ -343,6 +396,7 @@ def main(argv=None) -> int:
         if not planners:
             ap.error(f"no planner matches {args.planners}; choose from {', '.join(p.name for p in PLANNERS)} "
                      "or a family: tamp, fd, pyperplan")
+    pddl = export_all(insts) if not args.from_runs else {}
     runs: list[Run] = []
     if args.from_runs:
         try:
@@ -362,7 +416,7 @@ def main(argv=None) -> int:
                 if rep and any(r.planner == p.name and r.instance == inst.name and r.status in
                                ("timeout", "skipped", "error") for r in runs):
                     continue  # once is enough to know
-                run = run_one(p, inst, args.timeout)
+                run = run_one(p, inst, args.timeout, pddl[inst.name])
                 runs.append(run)
                 if args.runs:
                     with open(args.runs, "a") as f:
@@ -377,7 +431,7 @@ def main(argv=None) -> int:
     print_tables(table, planners, args.repeat)
     disagree = [n for n, row in table.items() if not row["agree"]]
     if disagree:
-        print(f"optimal plan lengths disagree on: {', '.join(disagree)}", file=sys.stderr)
+        print(f"optimal plan costs or lengths disagree on: {', '.join(disagree)}", file=sys.stderr)
     if args.json:
         Path(args.json).write_text(json.dumps({
             "benchmark": "classical", "repeat": args.repeat, "timeout": args.timeout,

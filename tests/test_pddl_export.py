@@ -121,7 +121,7 @@ def _unconstrained(domain_file: Path) -> str:
 ])
 def test_a_plan_through_an_unsafe_state_is_rejected(domain, problem, bad, tmp_path):
     """The compiled precondition forbids the unsafe step, which the same domain without constraints allows."""
-    from unified_planning.engines import ValidationResultStatus
+    from unified_planning.engines import FailedValidationReason, ValidationResultStatus
 
     d, p = load(DOMAINS / domain, PROBLEMS / problem)
     free_d, free_p = load_text(_unconstrained(DOMAINS / domain), (PROBLEMS / problem).read_text())
@@ -134,14 +134,13 @@ def test_a_plan_through_an_unsafe_state_is_rejected(domain, problem, bad, tmp_pa
                     if sg.action(key).name == name and tuple(sg.action(key).args) == args)
         lines.append(free.plan_step(free_d, free_p, name, args, _state(sg, node, free_p)))
         node = step[1]
-    # without the constraint the plan is executable (a goal is not reached: the validator says so)
+    # without the constraint every step is applicable: the plan fails only for not reaching the goal
     res = _validate(free, lines, tmp_path)
-    assert "goal" in str(res.reason).lower() or res.status == ValidationResultStatus.VALID
+    assert (res.status, res.reason) == (ValidationResultStatus.INVALID, FailedValidationReason.UNSATISFIED_GOALS)
     ex = export(d, p)
-    assert ex.domain_text != free.domain_text
     res = _validate(ex, lines, tmp_path)
-    assert res.status == ValidationResultStatus.INVALID
-    assert "goal" not in str(res.reason).lower(), res.reason  # rejected at a step, not at the end
+    assert (res.status, res.reason) == (ValidationResultStatus.INVALID, FailedValidationReason.INAPPLICABLE_ACTION)
+    assert "1-th action instance" in res.log_messages[0].message  # the unsafe step itself
 
 
 # ------------------------------------------------------------------ the state graphs are equal

@@ -29,12 +29,17 @@ from tamp.errors import TampError
 from tamp.lang import expr as E
 from tamp.lang.load import static_int
 from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Problem
-from tamp.pddl.regress import (FALSE, TRUE, EffectLiteral, NumericUpdate, conj, neg, regress, rename_bound)
+from tamp.pddl.regress import EffectLiteral, NumericUpdate, regress, rename_bound
 from tamp.task.validate import _Interp
 
 MAX_NUMBERS = 256  # number objects: the integers the export can speak about
 MAX_RELATION_ROWS = 2_000_000  # number tuples tried to tabulate one relation
 MAX_STATES = 1_000_000  # states explored to bound numeric state variables
+
+
+# the common shapes of a comparison get a readable name; the others are rel1, rel2, ...
+_RELATION_NAMES = {"x0 < x1": "less", "x0 <= x1": "leq", "x0 > x1": "greater", "x0 >= x1": "geq",
+                   "x0 = x1 + x2": "plus", "x0 = x1 - x2": "minus", "x0 = x1 + 1": "succ", "x0 = x1 - 1": "pred"}
 
 
 class ExportError(TampError):
@@ -108,29 +113,23 @@ def _show(f, indent: int = 0, wrap: bool = False) -> str:
 
 
 def _features(f, out: set[str]) -> None:
+    """The PDDL requirements a formula needs."""
     if isinstance(f, bool):
         if f is False:
-            out.add(":disjunctive-preconditions")
+            out.add(":disjunctive-preconditions")  # written (or)
         return
     kind = f[0]
+    req = {"not": ":negative-preconditions", "or": ":disjunctive-preconditions", "eq": ":equality",
+           "exists": ":existential-preconditions", "forall": ":universal-preconditions"}.get(kind)
+    if req:
+        out.add(req)
     if kind == "not":
-        out.add(":negative-preconditions")
-    elif kind == "or":
-        out.add(":disjunctive-preconditions")
-    elif kind == "eq":
-        out.add(":equality")
-    elif kind == "exists":
-        out.add(":existential-preconditions")
-    elif kind == "forall":
-        out.add(":universal-preconditions")
-    for child in f[1:]:
-        if isinstance(child, tuple) or isinstance(child, bool):
-            _features(child, out)
-        elif isinstance(child, list):
-            for c in child:
-                if isinstance(c, (tuple, bool)) and not (isinstance(c, tuple) and len(c) == 2 and isinstance(c[0], str)
-                                                         and c[0].startswith("?")):
-                    _features(c, out)
+        _features(f[1], out)
+    elif kind in ("and", "or"):
+        for p in f[1]:
+            _features(p, out)
+    elif kind in ("exists", "forall"):
+        _features(f[2], out)
 
 
 # ------------------------------------------------------------------ the result
@@ -243,6 +242,7 @@ class _Writer:
             set(domain.functions) | set(domain.actions) | {ROOT_TYPE, "number", "total-cost"}
         self.notes: list[str] = []
         self.relations: dict[str, tuple[str, int, list[tuple[int, ...]], str]] = {}
+        self.trivial: dict[str, bool] = {}
         self.used_obj_leq = False
         self.var_counter = 0
         self.fname = {f: (f if f not in domain.predicates else self._fresh(f"{f}-value")) for f in domain.functions}
@@ -423,19 +423,29 @@ class _Writer:
         if c.op in ("=", "!=") and isinstance(c.left, E.Var) and isinstance(c.right, E.Var):
             eq = ("eq", f"?{c.left.name}", f"?{c.right.name}")
             return eq if c.op == "=" else _not(eq)
+        if c.op in ("=", "!=") and len(names) == 1:
+            var, other = (c.left, c.right) if isinstance(c.left, E.Var) else (c.right, c.left)
+            v = static_int(other, self.p.numbers) if isinstance(var, E.Var) else None
+            if v is not None:  # ?x = 3: the number object itself
+                eq = ("eq", f"?{var.name}", self.number_names[v]) if v in self.number_names else False
+                return eq if c.op == "=" else _not(eq)
         canon = {n: f"x{i}" for i, n in enumerate(names)}
         shape = _infix(c, canon)
+        if shape in self.trivial:
+            return self.trivial[shape]
         if shape not in self.relations:
             k = len(names)
             if len(self.numbers) ** k > MAX_RELATION_ROWS:
                 raise ExportError(f"the comparison '{shape}' relates {k} numbers over {len(self.numbers)} values: "
                                   f"{len(self.numbers) ** k} tuples, more than the limit of {MAX_RELATION_ROWS}",
                                   hint="split the comparison, or use smaller numbers")
-            base = {"x0 < x1": "less", "x0 <= x1": "leq", "x0 = x1 + x2": "plus", "x0 = x1 - x2": "minus"}.get(
-                shape, f"rel{len(self.relations) + 1}")
             canon_expr = _rename_vars(c, canon)
             rows = [combo for combo in itertools.product(self.numbers, repeat=k)
                     if self.it.holds(canon_expr, (frozenset(), {}), dict(zip(canon.values(), combo)))]
+            if len(rows) in (0, len(self.numbers) ** k):
+                self.trivial[shape] = bool(rows)
+                return bool(rows)  # holds for every number (a range bound that is always met), or none
+            base = _RELATION_NAMES.get(shape, f"rel{sum(1 for r in self.relations.values() if r[0].startswith('rel')) + 1}")
             self.relations[shape] = (self._fresh(base), k, rows, shape)
         name = self.relations[shape][0]
         return ("atom", name, [f"?{n}" for n in names])
