@@ -37,9 +37,9 @@ def _pairs() -> list[tuple[str, str]]:
 
 
 PAIRS = _pairs()
-# Fast Downward's translator does not finish grounding this one within minutes: its row-three's
-# 'forall ?h ?m - man, ?w - woman' precondition and the regressed jealousy constraint become axioms
-# over 9 variables (docs/pddl-export.md, "Limits"). Its export is still checked by the validator below.
+# Fast Downward's translator does not finish grounding this one within minutes: the jealousy constraint
+# regressed through row-three is an axiom over 9 variables (without the constraint it grounds in 0.07 s;
+# docs/pddl-export.md, "Limits"). Its export is still checked by the validator below.
 FD_TOO_SLOW = {"jealous-husbands-4-boat-3.yaml"}
 
 

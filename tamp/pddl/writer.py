@@ -477,8 +477,8 @@ class _Writer:
                 else:
                     self.used_obj_leq = True
                     pre_parts.append(("atom", self.obj_leq, [f"?{x}", f"?{y}"]))
-            if a.unordered:
-                comments.append("'unordered' groups take their values in declaration order (obj-leq), as tamp grounds them")
+        if a.unordered:
+            comments.append("'unordered' groups take their values in declaration order (obj-leq), as tamp grounds them")
         pre_parts.append(self.formula(a.precondition, scope, hoist))
 
         # effects, as literals with a condition. Conditional effects (when C e), once the model has them,
@@ -536,7 +536,7 @@ class _Writer:
                 fname, mentioned, _table = costs[a.name]
                 cost_text.append(f"(increase (total-cost) ({' '.join([fname, *(f'?{m}' for m in mentioned)])}))")
         params += [(v, self.num_type) for v, _ in hoist.extras]
-        # (current values first in the parameter list would be nicer; the order is tamp's, new values, read values)
+        # parameters: tamp's, then the new values, then the values read (Export.plan_step follows this order)
         extras = [(v, e) for v, e in new_values] + list(hoist.extras)
         lines = [f"  ; {line}" for line in comments]
         eff_s = _show(_and([*eff_text, *(("raw", c) for c in cost_text)]), 4, wrap=True)
