@@ -174,6 +174,8 @@ def write_pddl(domain: Domain, problem: Problem, out_dir: Path) -> list[Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
     dpath = out_dir / f"{ex.domain_name}-domain.pddl"
     ppath = out_dir / f"{ex.problem_name}.pddl"
+    if ppath == dpath:  # a problem named '<domain>-domain'
+        ppath = out_dir / f"{ex.problem_name}-problem.pddl"
     dpath.write_text(ex.domain_text)
     ppath.write_text(ex.problem_text)
     return [dpath, ppath]
