@@ -37,10 +37,7 @@ def _pairs() -> list[tuple[str, str]]:
 
 
 PAIRS = _pairs()
-# Fast Downward's translator does not finish grounding this one within minutes: the jealousy constraint
-# regressed through row-three is an axiom over 9 variables (without the constraint it grounds in 0.07 s;
-# docs/pddl-export.md, "Limits"). Its export is still checked by the validator below.
-FD_TOO_SLOW = {"jealous-husbands-4-boat-3.yaml"}
+
 
 
 def _tamp(domain: str, problem: str):
@@ -59,7 +56,7 @@ def _fd_cost(tmp: Path, files: list[Path]) -> float | None:
     return float(m.group(1))
 
 
-@pytest.mark.parametrize("domain,problem", [p for p in PAIRS if p[1] not in FD_TOO_SLOW])
+@pytest.mark.parametrize("domain,problem", PAIRS)
 def test_fast_downward_finds_tamps_optimum(domain, problem, tmp_path):
     d, p, sol = _tamp(domain, problem)
     files = write_pddl(d, p, tmp_path)
@@ -246,6 +243,7 @@ def _tamp_graph(d, p):
     ("bridge.yaml", "bridge-4.yaml"),
     ("hanoi.yaml", "hanoi-3.yaml"),
     ("sorting.yaml", "sorting.yaml"),
+    ("jealous-husbands.yaml", "jealous-husbands.yaml"),  # three of its actions are written ground
 ])
 def test_the_exported_state_graph_is_tamps_safe_state_graph(domain, problem, tmp_path):
     """The strongest check of the constraint compilation: states, edges with costs, goal states."""

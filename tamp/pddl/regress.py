@@ -15,6 +15,7 @@ comment in ``tamp/pddl/writer.py`` where effects are collected).
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from dataclasses import dataclass
 
@@ -239,3 +240,27 @@ def _rename(f: E.Expr, env: dict[str, str], taken: set[str]) -> E.Expr:
     if isinstance(f, E.Arith):
         return E.Arith(f.op, _rename(f.left, env, taken), _rename(f.right, env, taken))
     return f
+
+
+def substitute(e, mapping: dict[str, E.Expr]):
+    """``e`` with free variables replaced (a binding: variable name -> Obj or Int); bound ones are shadowed."""
+    if isinstance(e, E.Var):
+        return mapping.get(e.name, e)
+    if isinstance(e, E.Quantified):
+        inner = {k: v for k, v in mapping.items() if k not in {d.name for d in e.variables}}
+        decls = tuple(E.VarDecl(d.name, d.type if isinstance(d.type, str) else
+                                E.TypeRange(substitute(d.type.low, mapping), substitute(d.type.high, mapping)))
+                      for d in e.variables)
+        return E.Quantified(e.kind, decls, substitute(e.body, inner))
+    if not isinstance(e, E.Expr):
+        return e
+    changes = {}
+    for f in dataclasses.fields(e):
+        if f.name == "pos":
+            continue
+        v = getattr(e, f.name)
+        if isinstance(v, E.Expr):
+            changes[f.name] = substitute(v, mapping)
+        elif isinstance(v, tuple):
+            changes[f.name] = tuple(substitute(x, mapping) for x in v)
+    return dataclasses.replace(e, **changes)

@@ -29,12 +29,16 @@ from tamp.errors import TampError
 from tamp.lang import expr as E
 from tamp.lang.load import static_int
 from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Problem
-from tamp.pddl.regress import EffectLiteral, NumericUpdate, regress, rename_bound
+from tamp.pddl.regress import EffectLiteral, NumericUpdate, regress, rename_bound, substitute
 from tamp.task.validate import _Interp
 
 MAX_NUMBERS = 256  # number objects: the integers the export can speak about
 MAX_RELATION_ROWS = 2_000_000  # number tuples tried to tabulate one relation
 MAX_STATES = 1_000_000  # states explored to bound numeric state variables
+# An action whose regressed constraints relate more variables (its parameters and the constraints'
+# quantified ones) is written ground, one PDDL action per binding tamp grounds: Fast Downward's
+# translator grounds such lifted axioms far too slowly (jealous husbands with a boat for three: 9).
+GROUND_WIDTH = 7
 
 
 # the common shapes of a comparison get a readable name; the others are rel1, rel2, ...
@@ -155,11 +159,15 @@ class Export:
     fragment: str  # "strips" (pyperplan reads it too) or "adl" (Fast Downward)
     unit_cost: bool
     notes: list[str] = field(default_factory=list)
+    ground_steps: dict[tuple, str] = field(default_factory=dict)  # (tamp action, args) -> ground PDDL action
 
     def plan_step(self, domain: Domain, problem: Problem, name: str, args: tuple, state) -> str:
         """A tamp step ``name(args)`` in pre-state ``state`` = (facts, values) as a PDDL plan line."""
-        act = self.actions[name]
         it = _Interp(domain, problem)
+        ground = self.ground_steps.get((name, tuple(args)))
+        if ground is not None:
+            name, args = ground, ()
+        act = self.actions[name]
         env = dict(zip(act.params, args))
         out = [self.number_names[a] if isinstance(a, int) else a for a in args]
         for _var, e in act.extras:
@@ -338,6 +346,12 @@ class _Writer:
                               hint="arguments of predicates and functions must be objects, parameters or constants")
         return self.num(v)
 
+    def _type_of(self, e: E.Expr, scope) -> str | None:
+        if isinstance(e, E.Obj):
+            return self.p.objects.get(e.name)
+        t = scope.get(e.name) if isinstance(e, E.Var) else None
+        return t if isinstance(t, str) and t != "num" else None
+
     def _is_object(self, e: E.Expr, scope) -> bool:
         if isinstance(e, E.Obj):
             return True
@@ -379,7 +393,11 @@ class _Writer:
 
     def compare(self, c: E.Compare, scope, hoist: _Hoist | None):
         if self._is_object(c.left, scope) or self._is_object(c.right, scope):
-            eq = ("eq", self.term(c.left, scope), self.term(c.right, scope))
+            ta, tb = self._type_of(c.left, scope), self._type_of(c.right, scope)
+            if ta and tb and not (self.d.is_subtype(ta, tb) or self.d.is_subtype(tb, ta)):
+                eq = False  # types of a tree that share no object: never equal
+            else:
+                eq = ("eq", self.term(c.left, scope), self.term(c.right, scope))
             return eq if c.op == "=" else _not(eq)
         # numeric: function values become variables bound by (f args ?v), the rest a static relation
         bound: dict[E.FTerm, str] = {}
@@ -453,7 +471,7 @@ class _Writer:
         return ("atom", name, [f"?{n}" for n in names])
 
     # ---------------------------------------------------------------- actions
-    def action(self, a: Action, costs: dict | None) -> tuple[str, ExportedAction]:
+    def action(self, a: Action, costs: dict | None, quiet: bool = False) -> tuple[str, ExportedAction]:
         scope: dict = {}
         params: list[tuple[str, str]] = []
         pre_parts, comments = [], []
@@ -540,7 +558,7 @@ class _Writer:
         params += [(v, self.num_type) for v, _ in hoist.extras]
         # parameters: tamp's, then the new values, then the values read (Export.plan_step follows this order)
         extras = [(v, e) for v, e in new_values] + list(hoist.extras)
-        lines = [f"  ; {line}" for line in comments]
+        lines = [] if quiet else [f"  ; {line}" for line in comments]
         eff_s = _show(_and([*eff_text, *(("raw", c) for c in cost_text)]), 4, wrap=True)
         text = "\n".join([*lines,
                           f"  (:action {a.name}",
@@ -612,10 +630,27 @@ class _Writer:
         costs = self._costs(task)
         self._pre_features: list = []
         actions_text, mapping = [], {}
+        ground_steps: dict[tuple, str] = {}
+        self.ground_any = False
         for a in self.d.actions.values():
-            text, ea = self.action(a, costs)
-            actions_text.append(text)
-            mapping[a.name] = ea
+            width = self._regression_width(a)
+            if width <= GROUND_WIDTH:
+                text, ea = self.action(a, costs)
+                actions_text.append(text)
+                mapping[a.name] = ea
+                continue
+            bindings = [ga for ga in task.actions if ga.name == a.name]
+            self.ground_any = True
+            actions_text.append(f"  ; action {a.name}: written ground, one action per binding tamp grounds "
+                                f"({len(bindings)}): its regressed constraints relate {width} variables, which Fast "
+                                f"Downward's translator grounds too slowly in a lifted schema. Each binding's "
+                                f"regression is simplified by the equalities it decides.")
+            for ga in bindings:
+                name = self._fresh("_".join([a.name, *(str(x) for x in ga.args)]))
+                ground_steps[(a.name, tuple(ga.args))] = name
+                text, ea = self.action(self._bind(a, ga, name), costs, quiet=True)
+                actions_text.append(text)
+                mapping[name] = ea
         goal = self.formula(self.p.goal, {}, None)
         unsafe = [c.name for c in self.d.constraints.values() if not self._init_safe(c)]
         unsafe_pred = None
@@ -631,7 +666,34 @@ class _Writer:
         fragment = "strips" if set(reqs) <= {":strips", ":typing"} else "adl"
         return Export(self.d.name, self.p.name, self._domain_text(reqs, actions_text, costs, unsafe_pred),
                       self._problem_text(goal, costs, unsafe, unsafe_pred), mapping, self.numbers,
-                      self.number_names, fragment, costs is None, self.notes)
+                      self.number_names, fragment, costs is None, self.notes, ground_steps)
+
+    def _regression_width(self, a: Action) -> int:
+        """How many variables the widest regressed constraint of ``a`` relates (parameters and quantified)."""
+        literals = [EffectLiteral(e.kind, e.target) for e in a.effects if e.kind in ("add", "del")]
+        updates = [NumericUpdate(e.target, E.Var(f"new {k}")) for k, e in enumerate(a.effects)
+                   if e.kind not in ("add", "del")]
+        touched_p = {lit.atom.pred for lit in literals}
+        touched_f = {u.target.func for u in updates}
+        params = {p.name for p in a.parameters}
+        width = 0
+        for c in self.d.constraints.values():
+            if not _mentions(c.formula, touched_p, touched_f):
+                continue
+            safe = E.Not(c.formula) if c.mode == "forbid" else c.formula
+            reg = regress(rename_bound(safe, set(params)), literals, updates)
+            names = {x.name for x in _walk(reg) if isinstance(x, (E.Var, E.VarDecl))}
+            width = max(width, len(names))
+        return width
+
+    def _bind(self, a: Action, ga, name: str) -> Action:
+        """The action with one binding's values for its parameters: no parameters left."""
+        m = {p.name: (E.Int(v) if isinstance(v, int) else E.Obj(v)) for p, v in zip(a.parameters, ga.args)}
+        effects = tuple(E.Effect(e.kind, substitute(e.target, m), substitute(e.value, m) if e.value is not None
+                                 else None) for e in a.effects)
+        cost = a.cost if isinstance(a.cost, E.Int) else E.Int(int(self.it.num(a.cost, None, {
+            p.name: v for p, v in zip(a.parameters, ga.args)})))
+        return Action(name, (), substitute(a.precondition, m), effects, cost)
 
     def _init_safe(self, c) -> bool:
         state = (self.p.init_facts, dict(self.p.init_values))
@@ -658,7 +720,8 @@ class _Writer:
         children.setdefault(ROOT_TYPE, []).append(self.num_type)
         types = " ".join(f"{' '.join(ts)} - {parent}" for parent, ts in children.items())
         consts_by_type: dict[str, list[str]] = {}
-        for o, t in d.constants.items():
+        # a ground action names the problem's objects: then they are all constants of the domain
+        for o, t in (self.p.objects if self.ground_any else d.constants).items():
             consts_by_type.setdefault(t, []).append(o)
         consts = [f"{' '.join(os)} - {t}" for t, os in consts_by_type.items()]
         consts.append(f"{' '.join(self.number_names.values())} - {self.num_type}")
@@ -707,7 +770,7 @@ class _Writer:
                         f"so the goal asks for ({unsafe_pred}), which never holds.")
         by_type: dict[str, list[str]] = {}
         for o, t in p.objects.items():
-            if o not in d.constants:
+            if o not in d.constants and not self.ground_any:
                 by_type.setdefault(t, []).append(o)
         objs = [f"    {' '.join(os)} - {t}" for t, os in by_type.items()]
 
