@@ -15,6 +15,10 @@ written file:
 * **costs** become ``(increase (total-cost) ...)`` (``:action-costs``); a
   cost that reads only parameters and static functions is a static function
   tabulated per binding; a cost that reads the state is refused.
+
+An action whose regressed constraints relate more than ``GROUND_WIDTH``
+variables is written ground instead (one action per binding tamp keeps):
+Fast Downward's translator cannot ground such schemas in reasonable time.
 """
 
 from __future__ import annotations
