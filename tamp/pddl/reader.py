@@ -38,6 +38,8 @@ REFUSED = {
 _SECTIONS_REFUSED = {":durative-action": ":durative-actions", ":derived": ":derived-predicates",
                      ":constraints": ":constraints", ":process": "processes (PDDL+)", ":event": "events (PDDL+)"}
 TOTAL_COST = "total-cost"
+# sections that only declare: a repeat is read as a continuation (with a warning); any other repeat is refused
+MERGED = frozenset({":requirements", ":types", ":constants", ":predicates", ":functions", ":objects", ":init"})
 _CMP = {"=": "=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
 _ARITH = {"+", "-", "*"}
 
@@ -63,6 +65,14 @@ class _Reader:
     def refuse(self, what: str, at, hint: str = "") -> None:
         self.err(f"{what} is not supported", hint or f"tamp reads the PDDL fragment {SUPPORTED_TEXT}", at)
 
+    def warn(self, msg: str, hint: str, at) -> None:
+        """Legal for tamp but not standard PDDL: said once, on stderr, located."""
+        located_warner(self.src.loc)(msg, hint, getattr(at, "pos", 0))
+
+    def warn_twice(self, key: str, s: SList, first: SList) -> None:
+        self.warn(f"a second '({key} ...)' section: read as part of the first",
+                  f"the first is at {self._at(first)}; standard PDDL has each section once: join them", s)
+
     def finish(self) -> None:
         if self.errors:
             self.errors.sort(key=lambda e: (e.location.line, e.location.col))
@@ -71,6 +81,11 @@ class _Reader:
     def fatal(self, msg: str, hint: str, at):
         self.err(msg, hint, at)
         self.finish()
+
+    def _at(self, x) -> str:
+        """'LINE:COL' of ``x`` in this file, for a hint that points at an earlier place."""
+        loc = self.src.loc(x.pos)
+        return f"{loc.line}:{loc.col}"
 
     def reporter(self):
         return located_reporter(self.errors, self.src.loc)
@@ -262,6 +277,11 @@ class _Reader:
         return tuple(E.VarDecl(v[1:], t, pos=v.pos) for v, t in decls)
 
 
+def _a(noun: str) -> str:
+    """'an object', 'a block'."""
+    return f"{'an' if noun[:1] in 'aeiou' else 'a'} {noun}"
+
+
 def _number(s: str) -> Fraction | None:
     if not s or not (s[0].isdigit() or (s[0] in "+-." and len(s) > 1)):
         return None
@@ -277,6 +297,7 @@ def _number(s: str) -> Fraction | None:
 class _DomainReader(_Reader):
     def read(self) -> Domain:
         self.has_cost: list[bool] = []
+        self.type_decls: dict[str, tuple[Sym, str]] = {}
         name, sections = self.top("domain")
         types: dict[str, str | None] = {ROOT_TYPE: None}
         constants: dict[str, str] = {}
@@ -287,9 +308,8 @@ class _DomainReader(_Reader):
         for s in sections:
             key = str(s[0])
             if key in seen and key != ":action":
-                self.err(f"a second '({key} ...)' section", f"the first is at {self.src.loc(seen[key].pos)}", s)
-                continue
-            seen[key] = s
+                self.warn_twice(key, s, seen[key])
+            seen.setdefault(key, s)
             if key == ":requirements":
                 self.requirements(s)
             elif key == ":types":
@@ -337,6 +357,15 @@ class _DomainReader(_Reader):
                 continue
             if n == ROOT_TYPE:
                 continue
+            first = self.type_decls.get(str(n))
+            if first is not None:
+                if first[1] != parent:
+                    self.err(f"the type '{n}' is declared twice, below {first[1]} and below {parent}",
+                             f"the first is at {self._at(first[0])}: declare it once", n)
+                else:
+                    self.warn(f"the type '{n}' is declared twice", f"the first is at {self._at(first[0])}", n)
+                continue
+            self.type_decls[str(n)] = (n, parent)
             types[str(n)] = parent
         for n, parent in declared:  # a parent used but not declared is a type below 'object', as planners read it
             if parent not in types:
@@ -418,8 +447,12 @@ class _DomainReader(_Reader):
         if len(s) < 2 or not isinstance(s[1], Sym):
             self.err("expected '(:action NAME :parameters (...) :precondition ... :effect ...)'", "", s)
             return None
+        if s[1].startswith(":"):
+            self.err("the action has no name", f"write '(:action NAME {s[1]} ...)'", s[1])
+            return None
         name = str(s[1])
         fields: dict[str, object] = {}
+        keys: dict[str, Sym] = {}
         i = 2
         while i < len(s):
             k = s[i]
@@ -436,6 +469,12 @@ class _DomainReader(_Reader):
             if i + 1 >= len(s):
                 self.err(f"'{k}' needs a value", "", k)
                 break
+            if str(k) in keys:
+                fix = "give one parameter list" if k == ":parameters" else "join the two with '(and ...)'"
+                self.err(f"a second '{k}' in action '{name}'", f"the first is at {self._at(keys[str(k)])}; {fix}", k)
+                i += 2
+                continue
+            keys[str(k)] = k
             fields[str(k)] = s[i + 1]
             i += 2
         scope: dict[str, str] = {}
@@ -593,13 +632,17 @@ class _ProblemReader(_Reader):
         goal: E.Expr = E.BoolConst(True)
         minimize = False
         seen: dict[str, SList] = {}
-        init_form = goal_form = None
+        init_forms: list[SList] = []
+        goal_form = None
         for s in sections:
             key = str(s[0])
             if key in seen:
-                self.err(f"a second '({key} ...)' section", f"the first is at {self.src.loc(seen[key].pos)}", s)
-                continue
-            seen[key] = s
+                if key not in MERGED:
+                    self.err(f"a second '({key} ...)' section", f"the first is at {self._at(seen[key])}; "
+                             + ("join the two formulas with '(and ...)'" if key == ":goal" else "keep one"), s)
+                    continue
+                self.warn_twice(key, s, seen[key])
+            seen.setdefault(key, s)
             if key == ":domain":
                 if len(s) != 2 or s[1] != d.name:
                     got = s[1] if len(s) > 1 else "nothing"
@@ -623,7 +666,7 @@ class _ProblemReader(_Reader):
                     own[str(n)] = t
                     objects[str(n)] = t
             elif key == ":init":
-                init_form = s
+                init_forms.append(s)
             elif key == ":goal":
                 goal_form = s
             elif key == ":metric":
@@ -633,7 +676,7 @@ class _ProblemReader(_Reader):
             else:
                 self.err(f"unknown problem section '{key}'", "sections: :domain, :requirements, :objects, :init, "
                          ":goal, :metric", s)
-        if init_form is not None:
+        for init_form in init_forms:
             self.init(init_form, objects, facts, values)
         if goal_form is None:
             self.err("the problem has no '(:goal ...)'", "add one", None)
@@ -647,7 +690,7 @@ class _ProblemReader(_Reader):
                                    located_warner(self.src.loc))
                     goal = res.formula(f, {})
         self.finish()
-        init_loc = self.src.loc(init_form.pos) if init_form is not None else self.src.loc(0)
+        init_loc = self.src.loc(init_forms[0].pos) if init_forms else self.src.loc(0)
         p = Problem(str(name), d.name, objects, {}, frozenset(facts), values, goal, None, self.file, init_loc)
         return PddlProblem(p, minimize)
 
@@ -682,14 +725,15 @@ class _ProblemReader(_Reader):
             if head == "=":
                 self.init_value(x, objects, funcs, fits, values)
                 continue
+            if head == "at" and len(x) == 3 and _number(x[1]) is not None and isinstance(x[2], SList):
+                self.refuse("'(at TIME ...)': timed initial literals (the requirement ':timed-initial-literals')",
+                            x)
+                continue
             types = preds.get(head)
             if types is None:
                 if head == "not":
                     self.err("':init' lists only the facts that are true: leave out '(not ...)'",
                              "a fact that init does not list is false", x)
-                elif head == "at" and len(x) == 3 and _number(x[1]) is not None:
-                    self.refuse("'(at TIME ...)': timed initial literals (the requirement ':timed-initial-literals')",
-                                x)
                 else:
                     self.err(f"unknown predicate '{head}' in ':init'", suggest(str(head), preds), head)
                 continue
@@ -714,7 +758,7 @@ class _ProblemReader(_Reader):
                     if t is None:
                         self.err(f"unknown object '{a}'", suggest(a, objects), a)
                     else:
-                        self.err(f"type mismatch: '{a}' is a {t}, '{x[0]}' wants a {want}", "", a)
+                        self.err(f"type mismatch: '{a}' is {_a(t)}, '{x[0]}' wants {_a(want)}", "", a)
                     fits.pop((a, want), None)  # report each use
                     return False
             elif not ok:

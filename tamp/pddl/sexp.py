@@ -29,10 +29,11 @@ class Sym(str):
 
 
 class SList(list):
-    """A parenthesised list, with the offset of its '('."""
+    """A parenthesised list, with the offsets of its '(' and of its ')' (-1 while open)."""
 
-    __slots__ = ("pos",)
+    __slots__ = ("pos", "end")
     pos: int
+    end: int
 
 
 class Source:
@@ -62,7 +63,7 @@ def parse(src: Source) -> list:
             continue
         if c == "(":
             lst = SList()
-            lst.pos = m.start()
+            lst.pos, lst.end = m.start(), -1
             cur.append(lst)
             stack.append(lst)
             cur = lst
@@ -71,11 +72,17 @@ def parse(src: Source) -> list:
         elif c == ")":
             if not stack:
                 raise src.error("')' without a matching '('", "remove it, or add the '(' it closes", m.start())
-            stack.pop()
+            stack.pop().end = m.start()
             cur = stack[-1] if stack else top
         else:
             s = Sym(tok.lower())
             s.pos = m.start()
+            if s in ACTION_KEYS and len(stack) == 1 and len(cur) > 1 and isinstance(cur[-1], SList) \
+                    and cur[-1][:1] in ([":action"], [":durative-action"]):
+                name = f"the action '{cur[-1][1]}'" if len(cur[-1]) > 1 else "the action"
+                _closed_early(src, cur[-1], name, f"'{s}'", m.start())
+            if not cur and len(stack) == 1 and s in SECTIONS and len(top) > 1 and top[-2][:1] == ["define"]:
+                _closed_early(src, top[-2], "'define'", f"'({s}'", m.start())  # '(:action' after define closed
             if s in ACTION_KEYS and len(stack) > 2 and stack[1] and stack[1][0] in (":action", ":durative-action"):
                 raise src.error("this '(' is never closed", f"add ')' before '{s}' at "
                                 f"{':'.join(map(str, src.loc(m.start())[1:]))}", cur.pos)  # ':effect' in a formula
@@ -88,6 +95,13 @@ def parse(src: Source) -> list:
         opened = stack[-1]
         raise src.error("this '(' is never closed", f"add ')' (the file ends with {len(stack)} open)", opened.pos)
     return top
+
+
+def _closed_early(src: Source, lst: SList, what: str, later: str, at: int) -> None:
+    """A ')' too many: the list closed before text that belongs to it; name the ')' that did it."""
+    where = ":".join(map(str, src.loc(at)[1:]))
+    raise src.error(f"this ')' closes {what} early", f"{later} at {where} still belongs to it: remove one ')' "
+                    "here or before", lst.end)
 
 
 def first_word(text: str) -> str | None:
