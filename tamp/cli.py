@@ -850,7 +850,7 @@ def _cmd_convert(args) -> int:
 
     dfile, dtext = read_text(args.domain)
     pfile, ptext = read_text(args.problem)
-    source = "pddl" if is_pddl(dtext) else "yaml"
+    source = "pddl" if is_pddl(dtext, dfile) else "yaml"
     target = args.to or ("yaml" if source == "pddl" else "pddl")
     if target == source == "yaml":
         raise TampError(f"{args.domain} is already YAML", "'--to pddl' writes PDDL; YAML -> YAML is not a conversion")

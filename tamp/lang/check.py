@@ -22,7 +22,8 @@ BOOL = "bool"
 def suggest(name: str, candidates: Iterable[str]) -> str:
     """A 'did you mean' hint, or a list of what is known."""
     cands = sorted(set(candidates))
-    close = difflib.get_close_matches(name, cands, n=1)
+    same = [c for c in cands if c.lower() == name.lower()]  # 'RoomB' for 'roomb'
+    close = same or difflib.get_close_matches(name, cands, n=1)
     if close:
         return f"did you mean '{close[0]}'?"
     if not cands:
@@ -54,6 +55,7 @@ class Resolver:
         self.permissive_types = permissive_types  # the types were malformed: already reported
         self.warn = warn or (lambda msg, hint, offset: None)  # (message, hint, offset): legal but surely not meant
         self.ok = True
+        self.in_args = 0  # > 0 while resolving the arguments of an atom or function: only objects fit there
 
     # -- helpers
     def _err(self, msg: str, hint: str, e: E.Expr) -> None:
@@ -119,6 +121,8 @@ class Resolver:
     def _r_Name(self, e, scope):
         n = e.name
         if n in E.KEYWORDS:
+            if n in self.objects and self.objects[n] is None:  # a PDDL object named 'and': refused where declared
+                return e, None
             self._err(f"'{n}' is a keyword and cannot stand here", "check the expression's syntax", e)
             return e, None
         if n in self.predicates:
@@ -137,7 +141,11 @@ class Resolver:
             self._err(f"unknown name '{n}': '{n}' is a type, not an object", "name an object, or use a variable "
                       f"bound with 'exists ?x - {n}: ...'", e)
             return e, None
-        known = list(self.objects) + list(self.numbers) + list(self.predicates)
+        known = list(self.objects) + list(self.numbers)
+        if self.in_args:  # an argument: suggest objects, numbers and the variables in scope, never a predicate
+            known += [f"?{v}" for v in scope]
+        else:
+            known += list(self.predicates)
         self._err(f"unknown name '{n}'", _minus_hint(n, set(known) | set(self.functions)) or suggest(n, known), e)
         return e, None
 
@@ -154,8 +162,10 @@ class Resolver:
                 self._err(f"{e.name}() takes {want} argument(s), got {len(args)}", "", e)
                 return e, None
             return E.Builtin(e.name, args, pos=e.pos), INT_TYPE
-        known = list(self.predicates) + list(self.functions) + list(E.BUILTINS)
-        self._err(f"unknown predicate or function '{e.name}'", suggest(e.name, known), e)
+        known = list(self.predicates) + list(self.functions)
+        close = difflib.get_close_matches(e.name, known + list(E.BUILTINS), n=1)
+        hint = f"did you mean '{close[0]}'?" if close else suggest(e.name, known)  # built-ins suggested, never listed
+        self._err(f"unknown predicate or function '{e.name}'", hint, e)
         for a in e.args:  # still report errors inside the arguments
             self._resolve(a, scope)
         return e, None
@@ -168,7 +178,11 @@ class Resolver:
         out = []
         good = True
         for i, (a, want) in enumerate(zip(args, sig.arg_types), 1):
-            ra, kind = self._resolve(a, scope)
+            self.in_args += 1
+            try:
+                ra, kind = self._resolve(a, scope)
+            finally:
+                self.in_args -= 1
             out.append(ra)
             if kind is None:
                 good = False

@@ -875,7 +875,7 @@ def load_domain(path: str | Path) -> Domain:
 
 def domain_from_text(text: str, file: str) -> tuple[Domain, bool]:
     """The domain in ``text`` (YAML or PDDL), and whether it was PDDL."""
-    pddl = is_pddl(text)
+    pddl = is_pddl(text, file)
     if pddl:
         from tamp.pddl.reader import read_domain as read_pddl_domain
 
@@ -898,7 +898,7 @@ def load_problem(path: str | Path, domain: Domain) -> Problem:
 def problem_from_text(text: str, file: str, domain: Domain) -> tuple[Problem, bool]:
     """The problem in ``text``, and whether it is PDDL without '(:metric minimize (total-cost))'."""
     unit = False
-    if is_pddl(text):
+    if is_pddl(text, file):
         from tamp.pddl.reader import read_problem as read_pddl_problem
 
         with paused_gc():

@@ -9,6 +9,8 @@ model cannot hold is refused where it is written, naming the requirement.
 
 from __future__ import annotations
 
+import difflib
+import re
 from dataclasses import dataclass, replace
 from fractions import Fraction
 
@@ -52,11 +54,15 @@ class PddlProblem:
     minimize_cost: bool
 
 
+PDDL_NAME = re.compile(r"[a-z][a-z0-9_-]*\Z")  # the BNF's <name> (lower-cased)
+
+
 class _Reader:
     def __init__(self, text: str, file: str):
         self.src = Source(text, file)
         self.file = file
         self.errors: list[InputError] = []
+        self.as_var: set[str] = set()  # parameters written without '?' in the action being read
 
     # -- errors
     def err(self, msg: str, hint: str, at) -> None:
@@ -109,6 +115,7 @@ class _Reader:
                 order = "give the domain first: tamp run DOMAIN PROBLEM"
                 self.fatal(f"this is a {other} file, given where the {kind} belongs", order, head)
             self.fatal(f"expected '({kind} NAME)', got '({head[0]} ...)'", "", head)
+        self.name(head[1], kind)
         sections = []
         for s in d[2:]:
             if not isinstance(s, SList) or not s or not isinstance(s[0], Sym) or not s[0].startswith(":"):
@@ -117,6 +124,57 @@ class _Reader:
             sections.append(s)
         return head[1], sections
 
+    def section_key(self, s: SList, known: tuple[str, ...]) -> str:
+        """The section's keyword; a misspelt declaring one (':predicate') is reported and read as meant,
+        so that its declarations raise no further errors."""
+        key = str(s[0])
+        if key in known:
+            return key
+        close = difflib.get_close_matches(key, known, n=1)
+        if close and close[0] in MERGED:
+            self.err(f"unknown section '{key}'", f"did you mean '{close[0]}'?", s)
+            return close[0]
+        return key
+
+    def name(self, n: Sym, what: str) -> bool:
+        """A '"' cannot be part of a name (PDDL has no strings): refused; other non-BNF names are warned of."""
+        if '"' in n:
+            self.err(f"the {what} name {n} holds '\"'", "PDDL names are words, not quoted strings: drop the quotes", n)
+            return False
+        if not PDDL_NAME.match(n) and not n.startswith("?"):
+            self.warn(f"'{n}' is not a standard PDDL name", "PDDL names are a letter, then letters, digits, '-' "
+                      "and '_'; other planners may refuse it", n)
+        return True
+
+    def declare_objects(self, s: SList, types: dict, into: dict, what: str, clash: dict) -> None:
+        """Typed names into ``into``; an unknown type is said once per section, its objects get the type None
+        (which the checks after take as 'already reported')."""
+        said: set[str] = set()
+        for n, t in self.typed_list(list(s[1:]), f"{what} name"):
+            if not self.name(n, what):
+                continue
+            if n in E.KEYWORDS:
+                self.err(f"'{n}' is reserved in tamp and cannot name an {what}", "rename the " + what + ": tamp's "
+                         "formulas reserve " + ", ".join(sorted(E.KEYWORDS)), n)
+                into[str(n)] = None  # its uses raise nothing more
+                continue
+            if t not in types:
+                if t not in said:
+                    self.err(f"unknown type '{t}' of {what} '{n}'", suggest(t, types), n)
+                    said.add(t)
+                t = None
+            if n in into:
+                if into[n] != t:
+                    self.err(f"'{n}' is declared twice, as {into[n]} and as {t}", "declare it once", n)
+                else:
+                    self.warn(f"the {what} '{n}' is declared twice", "declare it once", n)
+                continue
+            if n in clash:
+                self.err(f"the {what} '{n}' has the name of a predicate or function",
+                         f"tamp's model keeps one namespace: rename the {what}", n)
+                continue
+            into[str(n)] = t
+
     def requirements(self, s: SList) -> None:
         for r in s[1:]:
             if not isinstance(r, Sym):
@@ -124,7 +182,9 @@ class _Reader:
             elif r in REFUSED:
                 self.refuse(f"the requirement '{r}' ({REFUSED[r]})", r)
             elif r not in SUPPORTED:
-                self.err(f"unknown requirement '{r}'", f"tamp reads {SUPPORTED_TEXT}", r)
+                close = difflib.get_close_matches(str(r), SUPPORTED + tuple(REFUSED), n=1)
+                self.err(f"unknown requirement '{r}'",
+                         f"did you mean '{close[0]}'?" if close else f"tamp reads {SUPPORTED_TEXT}", r)
 
     # -- typed lists: a b - t c ?x - u
     def typed_list(self, items: list, what: str, variables: bool = False) -> list[tuple[Sym, str]]:
@@ -177,6 +237,8 @@ class _Reader:
                                 "tamp's numeric state is integer: scale the quantities to integers")
                     return None
                 return E.Int(int(num), pos=x.pos)
+            if x in self.as_var:
+                return E.Var(str(x), pos=x.pos)
             return E.Name(str(x), pos=x.pos)
         if not x:
             self.err("expected a term, got '()'", "", x)
@@ -277,6 +339,21 @@ class _Reader:
         return tuple(E.VarDecl(v[1:], t, pos=v.pos) for v, t in decls)
 
 
+DOMAIN_SECTIONS = (":requirements", ":types", ":constants", ":predicates", ":functions", ":action")
+PROBLEM_SECTIONS = (":domain", ":requirements", ":objects", ":init", ":goal", ":metric")
+
+
+def _section_hint(key: str, sections: tuple[str, ...]) -> str:
+    close = difflib.get_close_matches(key, sections, n=1)
+    return f"did you mean '{close[0]}'?" if close else "sections: " + ", ".join(sections)
+
+
+def _sym(text: str, pos: int) -> Sym:
+    s = Sym(text)
+    s.pos = pos
+    return s
+
+
 def _a(noun: str) -> str:
     """'an object', 'a block'."""
     return f"{'an' if noun[:1] in 'aeiou' else 'a'} {noun}"
@@ -306,7 +383,7 @@ class _DomainReader(_Reader):
         action_forms: list[SList] = []
         seen: dict[str, SList] = {}
         for s in sections:
-            key = str(s[0])
+            key = self.section_key(s, DOMAIN_SECTIONS + tuple(_SECTIONS_REFUSED))
             if key in seen and key != ":action":
                 self.warn_twice(key, s, seen[key])
             seen.setdefault(key, s)
@@ -327,8 +404,7 @@ class _DomainReader(_Reader):
                 what = REFUSED.get(req, req)
                 self.refuse(f"'({key} ...)': {what}" + (f" (the requirement '{req}')" if req in REFUSED else ""), s)
             else:
-                self.err(f"unknown domain section '{key}'", "sections: :requirements, :types, :constants, "
-                         ":predicates, :functions, :action", s)
+                self.err(f"unknown domain section '{key}'", _section_hint(key, DOMAIN_SECTIONS), s)
         for n in sorted(set(predicates) & set(functions)):
             self.err(f"'{n}' is declared both as a predicate and as a function", "rename one", functions[n].loc)
         for n in constants:
@@ -381,14 +457,7 @@ class _DomainReader(_Reader):
                 types[t] = ROOT_TYPE
 
     def objects(self, s: SList, types: dict, into: dict, what: str) -> None:
-        for n, t in self.typed_list(list(s[1:]), f"{what} name"):
-            if t not in types:
-                self.err(f"unknown type '{t}' of {what} '{n}'", suggest(t, types), n)
-                t = ROOT_TYPE
-            if n in into and into[n] != t:
-                self.err(f"'{n}' is declared twice, as {into[n]} and as {t}", "declare it once", n)
-                continue
-            into[str(n)] = t
+        self.declare_objects(s, types, into, what, {})
 
     def signatures(self, s: SList, types: dict, into: dict) -> None:
         for p in s[1:]:
@@ -431,6 +500,9 @@ class _DomainReader(_Reader):
                 i += 3
             else:
                 i += 1
+            if ftype in ("int", "integer"):
+                self.warn(f"'- {ftype}' is not standard PDDL", "write '- number'; tamp's numbers are integers "
+                          "either way", ftype)
             if ftype is not None and ftype not in ("number", "int", "integer"):
                 self.refuse(f"the object-valued function '{f[0]}' (the requirement ':object-fluents')",
                             ftype if isinstance(ftype, Sym) else f, "functions must be '- number'")
@@ -444,6 +516,7 @@ class _DomainReader(_Reader):
     # -- actions
     def action(self, s: SList, sig: dict, constants: dict) -> Action | None:
         n_errors = len(self.errors)
+        self.as_var = set()
         if len(s) < 2 or not isinstance(s[1], Sym):
             self.err("expected '(:action NAME :parameters (...) :precondition ... :effect ...)'", "", s)
             return None
@@ -485,13 +558,16 @@ class _DomainReader(_Reader):
                 self.err("':parameters' must be a list such as '(?x - item ?b)'", "", ps)
             else:
                 for v, t in self.typed_list(list(ps), "parameter", variables=True):
-                    if t not in sig["types"]:
+                    known = t in sig["types"]
+                    if not known:
                         self.err(f"unknown type '{t}' of parameter '{v}'", suggest(t, sig["types"]), v)
-                        t = ROOT_TYPE
+                    if not v.startswith("?"):  # reported: its uses are read as the variable, and raise nothing more
+                        self.as_var.add(str(v))
+                        v = _sym("?" + v, v.pos)
                     if v[1:] in scope:
                         self.err(f"duplicate parameter '{v}' of '{name}'", "give each its own name", v)
-                    scope[v[1:]] = t
-                    params.append(Parameter(v[1:], t))
+                    scope[v[1:]] = t if known else None  # None: reported here, not again at each use
+                    params.append(Parameter(v[1:], t if known else ROOT_TYPE))
         res = Resolver(sig["types"], sig["predicates"], sig["functions"], (), constants, self.reporter(),
                        False, located_warner(self.src.loc))
         precondition: E.Expr = E.BoolConst(True)
@@ -597,6 +673,10 @@ class _DomainReader(_Reader):
                 rest[0] in ("start", "end", "all"):
             self.refuse(f"the temporal qualifier '({head} ...)' (the requirement ':durative-actions')", head)
             return
+        if head in ("or", "exists", "imply", "preference") or head in _CMP:
+            self.err(f"'{head}' is not allowed in an effect", "effects are and, not, forall, when, "
+                     "increase/decrease/assign and atoms", head)
+            return
         self._literal(x, "add", res, sig, scope, out, condition, variables)
 
     def _literal(self, x: SList, kind: str, res, sig, scope, out, condition, variables) -> None:
@@ -635,7 +715,7 @@ class _ProblemReader(_Reader):
         init_forms: list[SList] = []
         goal_form = None
         for s in sections:
-            key = str(s[0])
+            key = self.section_key(s, PROBLEM_SECTIONS + (":constraints",))
             if key in seen:
                 if key not in MERGED:
                     self.err(f"a second '({key} ...)' section", f"the first is at {self._at(seen[key])}; "
@@ -651,20 +731,7 @@ class _ProblemReader(_Reader):
             elif key == ":requirements":
                 self.requirements(s)
             elif key == ":objects":
-                own: dict[str, str] = {}
-                for n, t in self.typed_list(list(s[1:]), "object name"):
-                    if t not in d.types:
-                        self.err(f"unknown type '{t}' of object '{n}'", suggest(t, d.types), n)
-                        t = ROOT_TYPE
-                    if n in objects and objects[n] != t:
-                        self.err(f"'{n}' is declared twice, as {objects[n]} and as {t}", "declare it once", n)
-                        continue
-                    if n in d.predicates or n in d.functions:
-                        self.err(f"the object '{n}' has the name of a predicate or function",
-                                 "tamp's model keeps one namespace: rename the object", n)
-                        continue
-                    own[str(n)] = t
-                    objects[str(n)] = t
+                self.declare_objects(s, d.types, objects, "object", {**d.predicates, **d.functions})
             elif key == ":init":
                 init_forms.append(s)
             elif key == ":goal":
@@ -674,10 +741,12 @@ class _ProblemReader(_Reader):
             elif key == ":constraints":
                 self.refuse("'(:constraints ...)': state-trajectory constraints (the requirement ':constraints')", s)
             else:
-                self.err(f"unknown problem section '{key}'", "sections: :domain, :requirements, :objects, :init, "
-                         ":goal, :metric", s)
+                self.err(f"unknown problem section '{key}'", _section_hint(key, PROBLEM_SECTIONS), s)
         for init_form in init_forms:
             self.init(init_form, objects, facts, values)
+        if ":domain" not in seen:
+            self.warn("the problem has no '(:domain NAME)'", f"it is read against the domain given, '{d.name}'; "
+                      "standard PDDL requires the section", name)
         if goal_form is None:
             self.err("the problem has no '(:goal ...)'", "add one", None)
         else:
@@ -755,6 +824,8 @@ class _ProblemReader(_Reader):
                 ok = t is not None and self.d.is_subtype(t, want)
                 fits[(a, want)] = ok
                 if not ok:
+                    if a in objects:  # declared with an unknown type: reported there
+                        return False
                     if t is None:
                         self.err(f"unknown object '{a}'", suggest(a, objects), a)
                     else:

@@ -118,6 +118,15 @@ def first_word(text: str) -> str | None:
     return None
 
 
-def is_pddl(text: str) -> bool:
-    """PDDL is recognised by content: its first word, after comments, is '(define'."""
-    return first_word(text) == "define"
+def is_pddl(text: str, file: str = "") -> bool:
+    """PDDL is recognised by content: its first word, after ';' comments, is '(define'.
+
+    A file that cannot be YAML and looks like PDDL gone wrong (it starts with '(' or a ':keyword', or holds
+    only ';' comments, or is an empty '.pddl') goes to the PDDL reader too, whose message then fits it.
+    """
+    if first_word(text) == "define":
+        return True
+    m = next((m for m in _TOKEN.finditer(text) if m.group()[0] != ";"), None)
+    if m is None:
+        return ";" in text or (not text.strip() and file.lower().endswith(".pddl"))
+    return m.group() == "(" or m.group().startswith(":")

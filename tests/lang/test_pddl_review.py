@@ -124,3 +124,115 @@ def test_a_paren_too_many_is_reported_where_define_closes(tmp_path, capsys):
 def test_a_nameless_action(tmp_path, capsys):
     err = _refused(tmp_path, capsys, "(define (domain an) (:predicates (p)) (:action :parameters () :effect (p)))")
     assert "d.pddl:1:48: the action has no name (write '(:action NAME :parameters ...)')" in err
+
+
+# -- 8: PDDL gone wrong gets PDDL's message, not YAML's
+@pytest.mark.parametrize("text,expected", [
+    ("(domain nd\n  (:predicates (p)))\n", "d.pddl:1:1: expected '(define (domain NAME) ...)'"),
+    ("()\n", "d.pddl:1:1: expected '(define (domain NAME) ...)'"),
+    (":requirements\n", "d.pddl:1:1: expected '(define (domain NAME) ...)'"),
+    ("; only a comment\n", "d.pddl:1:1: the file is empty: expected '(define (domain NAME) ...)'"),
+    ("", "d.pddl:1:1: the file is empty: expected '(define (domain NAME) ...)'"),
+])
+def test_pddl_shaped_files_get_the_pddl_message(tmp_path, capsys, text, expected):
+    err = _refused(tmp_path, capsys, text)
+    assert expected in err and "mapping" not in err
+
+
+# -- 9
+@pytest.mark.parametrize("effect,word", [("(exists (?y) (p ?y))", "exists"), ("(or (p ?x) (q ?x))", "or")])
+def test_a_formula_connective_in_an_effect(tmp_path, capsys, effect, word):
+    err = _refused(tmp_path, capsys, "(define (domain d) (:predicates (p ?x) (q ?x))\n"
+                   f" (:action a :parameters (?x) :effect {effect}))")
+    assert f"d.pddl:2:39: '{word}' is not allowed in an effect (effects are and, not, forall, when, " \
+           "increase/decrease/assign and atoms)" in err
+
+
+# -- 10: the cause once, no follow-on errors
+BW_SIG = ("(define (domain blocksworld) (:requirements :strips :typing) (:types block)\n"
+          " (:predicates (clear ?x - block) (ontable ?x - block) (handempty) (on ?x - block ?y - block)){}\n)")
+
+
+@pytest.mark.parametrize("domain,problem,expected", [
+    (BW_SIG.format(""), "(define (problem pt) (:domain blocksworld)\n  (:objects a b - blok)\n"
+     "  (:init (clear a) (ontable a) (clear b) (ontable b) (handempty))\n  (:goal (on a b)))",
+     "tamp: error: p.pddl:2:13: unknown type 'blok' of object 'a' (did you mean 'block'?)\n"),
+    ("(define (domain ms) (:requirements :strips)\n  (:predicate (p ?x))\n"
+     "  (:action a :parameters (?x) :precondition (p ?x) :effect (not (p ?x))))", None,
+     "tamp: error: d.pddl:2:3: unknown section ':predicate' (did you mean ':predicates'?)\n"),
+    ("(define (domain pq) (:predicates (p ?x))\n  (:action a :parameters (x) :precondition (p x) :effect (not (p x))))",
+     None, "tamp: error: d.pddl:2:27: expected a variable such as '?x', got 'x' (variables start with '?')\n"),
+    (BW_SIG.format("\n (:action a :parameters (?x - blok) :precondition (clear ?x) :effect (not (clear ?x)))"), None,
+     "tamp: error: d.pddl:3:26: unknown type 'blok' of parameter '?x' (did you mean 'block'?)\n"),
+])
+def test_one_mistake_is_one_error(tmp_path, capsys, domain, problem, expected):
+    assert _refused(tmp_path, capsys, domain, problem) == expected
+
+
+def test_built_ins_are_never_listed_as_known_predicates(tmp_path, capsys):
+    err = _refused(tmp_path, capsys, "(define (domain d) (:predicates (q))\n"
+                   " (:action a :parameters () :precondition (zzz) :effect (q)))")
+    assert "unknown predicate or function 'zzz' (known: q)" in err and "abs" not in err
+
+
+# -- 11
+def test_a_misspelt_requirement_is_suggested(tmp_path, capsys):
+    err = _refused(tmp_path, capsys, "(define (domain d)\n  (:requirements :strips :typng))")
+    assert "d.pddl:2:26: unknown requirement ':typng' (did you mean ':typing'?)" in err
+
+
+# -- 6: in argument position only objects are suggested
+def test_an_unknown_goal_object_suggests_an_object_not_a_predicate(tmp_path, capsys):
+    err = _refused(tmp_path, capsys, GRIPPER, "(define (problem pg) (:domain gripper-strips)\n"
+                   "  (:objects rooma roomb ball1 left)\n  (:init (room rooma) (at ball1 rooma))\n"
+                   "  (:goal (at ball9 roomb)))")
+    assert "p.pddl:4:14: unknown name 'ball9' (did you mean 'ball1'?)" in err
+
+
+def test_a_yaml_goal_suggests_the_object_whatever_its_case(tmp_path, capsys):
+    dp = tmp_path / "d.pddl"
+    dp.write_text(GRIPPER)
+    pp = tmp_path / "p.yaml"
+    pp.write_text("problem: g\ndomain: gripper-strips\nobjects:\n  object: [rooma, roomb, ball1]\n"
+                  "init:\n  - room(rooma)\ngoal:\n  - at(Ball1, RoomB)\n")
+    assert main(["validate", str(dp), str(pp)]) == 2
+    err = capsys.readouterr().err
+    assert "unknown name 'Ball1' (did you mean 'ball1'?)" in err and "did you mean 'roomb'?" in err
+    assert "'room'?" not in err and "'ball'?" not in err
+
+
+# -- 7: tamp's keywords cannot name objects
+def test_an_object_named_after_a_keyword_is_refused_where_declared(tmp_path, capsys):
+    err = _refused(tmp_path, capsys, BW_SIG.format(""), "(define (problem kw) (:domain blocksworld)\n"
+                   "  (:objects and forbid b - block)\n  (:init (clear and) (clear forbid) (handempty))\n"
+                   "  (:goal (on b forbid)))")
+    lines = err.splitlines()
+    assert lines[0].startswith("tamp: error: p.pddl:2:13: 'and' is reserved in tamp and cannot name an object "
+                               "(rename the object: tamp's formulas reserve always, and, exists")
+    assert lines[1].startswith("tamp: error: p.pddl:2:17: 'forbid' is reserved") and len(lines) == 2
+
+
+# -- 17: non-standard PDDL: refused or warned, never silent
+@pytest.mark.parametrize("problem,expected", [
+    ("(define (problem nd) (:objects a - block) (:init (clear a)) (:goal (clear a)))",
+     "tamp: warning: p.pddl:1:18: the problem has no '(:domain NAME)' (it is read against the domain given, "
+     "'blocksworld'; standard PDDL requires the section)"),
+    ("(define (problem pd) (:domain blocksworld) (:objects a b - block a - block) (:init) (:goal (clear a)))",
+     "tamp: warning: p.pddl:1:66: the object 'a' is declared twice (declare it once)"),
+    ("(define (problem dots) (:domain blocksworld) (:objects b.1 b#2 blöck1 - block) (:init) (:goal (clear b.1)))",
+     "tamp: warning: p.pddl:1:56: 'b.1' is not a standard PDDL name (PDDL names are a letter, then letters, "
+     "digits, '-' and '_'; other planners may refuse it)"),
+])
+def test_non_standard_problems_are_warned_of(tmp_path, capsys, problem, expected):
+    rc, err = _run(tmp_path, capsys, BW_SIG.format(""), problem)
+    assert rc == 0 and expected in err
+
+
+def test_a_quoted_domain_name_is_refused(tmp_path, capsys):
+    assert "d.pddl:1:17: the domain name \"str\" holds '\"' (PDDL names are words" in \
+        _refused(tmp_path, capsys, '(define (domain "str") (:requirements :strips))')
+
+
+def test_an_int_function_type_is_warned_of(tmp_path, capsys):
+    rc, err = _run(tmp_path, capsys, "(define (domain fi) (:requirements :numeric-fluents) (:functions (f) - int))")
+    assert rc == 0 and "tamp: warning: d.pddl:1:72: '- int' is not standard PDDL (write '- number'" in err
