@@ -521,24 +521,28 @@ class _DomainReader(_Reader):
 
     def effects(self, item: Y, sig, constants, scope) -> list[E.Effect]:
         """One effect line, or a conditional block ``{forall: DECLS, when: COND, then: [effects]}``."""
-        if not (item.is_map and "then" in item.value and set(item.value) <= {"forall", "when", "then"}):
+        block = {"forall", "when", "then"}
+        if not (item.is_map and set(item.value) & block):
             eff = self.effect(item, sig, constants, scope)
             return [] if eff is None else [eff]
+        unknown = sorted(set(item.value) - block, key=str)
+        for k in unknown:
+            self.err(f"unknown key '{k}' in a conditional effect", suggest(str(k), block), item.keys[k])
+        if "then" not in item.value and not unknown:
+            self.err("a conditional effect needs 'then:' with its effects below", "see docs/language.md, "
+                     "'Conditional effects'", item.loc)
         inner = dict(scope)
         variables: tuple[E.VarDecl, ...] = ()
         fy = item.get("forall")
-        if fy is not None:
-            variables = self.forall_vars(fy, sig, constants, scope)
-            if variables is None:
-                return []
+        if fy is not None:  # an unknown type is reported and its variable gets the type None: the rest is checked
+            variables = self.forall_vars(fy, sig, constants, scope) or ()
             inner.update({d.name: d.type for d in variables})
         condition = None
         wy = item.get("when")
         if wy is not None:
             parsed = self.expression(wy, "formula")
-            if parsed is None:
-                return []
-            condition = self.resolver(wy, sig, constants).formula(parsed, inner)
+            if parsed is not None:
+                condition = self.resolver(wy, sig, constants).formula(parsed, inner)
         out = []
         for sub in self.seq(item.get("then"), "'then'", allow_scalar=True):
             if sub.is_map and "then" in sub.value:
@@ -573,7 +577,7 @@ class _DomainReader(_Reader):
             else:
                 t = d.type if res.check_type_name(d.type, d) else None
             out.append(E.VarDecl(d.name, t, pos=max(d.pos - len(prefix), 0)))
-        return tuple(out) if res.ok else None
+        return tuple(out)
 
     def effect(self, item: Y, sig, constants, scope) -> E.Effect | None:
         unsupported = _unsupported_effect(item)

@@ -264,7 +264,7 @@ def read_text(path: str | Path, limits: Limits | None = None) -> tuple[str, str]
     limits = limits or Limits.from_env()
     file = "<stdin>" if str(path) == STDIN else str(path)
     if not file:
-        raise InputError("the path is empty", "give the path of a .yaml file, or '-' for standard input", Location("''"))
+        raise InputError("the path is empty", "give the path of a .yaml or .pddl file, or '-' for standard input", Location("''"))
     data = _read_stdin(limits) if str(path) == STDIN else _read_file(Path(path), limits)
     try:
         text = data.decode("utf-8")
@@ -290,10 +290,10 @@ def _read_file(path: Path, limits: Limits) -> bytes:
     try:
         st = os.stat(path)
         if stat.S_ISDIR(st.st_mode):
-            raise InputError("is a directory, not a file", "give the path of a .yaml file", Location(file))
+            raise InputError("is a directory, not a file", "give the path of a .yaml or .pddl file", Location(file))
         if not stat.S_ISREG(st.st_mode):
             raise InputError("is not a regular file (a device, a pipe or a socket)",
-                             "give the path of a .yaml file; use '-' to read standard input", Location(file))
+                             "give the path of a .yaml or .pddl file; use '-' to read standard input", Location(file))
         if st.st_size > limits.max_bytes:
             raise _too_big(file, limits, st.st_size)
         with open(path, "rb") as f:
@@ -321,7 +321,7 @@ def _os_words(e: OSError) -> tuple[str, str]:
     if e.errno == errno.ELOOP:
         return "too many levels of symbolic links (a symlink loop?)", "check where the link points (ls -l)"
     if e.errno == errno.EISDIR:
-        return "is a directory, not a file", "give the path of a .yaml file"
+        return "is a directory, not a file", "give the path of a .yaml or .pddl file"
     if e.errno == errno.ENOTDIR:
         return "a part of the path is not a directory", "check the path"
     if e.errno == errno.ENAMETOOLONG:

@@ -673,7 +673,7 @@ class _DomainReader(_Reader):
                 rest[0] in ("start", "end", "all"):
             self.refuse(f"the temporal qualifier '({head} ...)' (the requirement ':durative-actions')", head)
             return
-        if head in ("or", "exists", "imply", "preference") or head in _CMP:
+        if isinstance(head, Sym) and (head in ("or", "exists", "imply", "preference") or head in _CMP):
             self.err(f"'{head}' is not allowed in an effect", "effects are and, not, forall, when, "
                      "increase/decrease/assign and atoms", head)
             return

@@ -236,3 +236,43 @@ def test_a_quoted_domain_name_is_refused(tmp_path, capsys):
 def test_an_int_function_type_is_warned_of(tmp_path, capsys):
     rc, err = _run(tmp_path, capsys, "(define (domain fi) (:requirements :numeric-fluents) (:functions (f) - int))")
     assert rc == 0 and "tamp: warning: d.pddl:1:72: '- int' is not standard PDDL (write '- number'" in err
+
+
+# -- 12: YAML conditional effects: a misspelt key is named, an unknown type hides nothing
+NESTED = """domain: nested
+types: [light]
+predicates:
+  lit: [light]
+actions:
+  press:
+    parameters: {l: light}
+    effect:
+      - forall: ?m - lihgt
+        when: lit(?n)
+        then:
+          - lit(?m)
+          - not lti(?m)
+      - when: lit(?l)
+        than:
+          - lit(?l)
+"""
+
+
+def test_yaml_conditional_effect_mistakes_are_all_reported(tmp_path, capsys):
+    dp = tmp_path / "d.yaml"
+    dp.write_text(NESTED)
+    assert main(["validate", str(dp)]) == 2
+    err = capsys.readouterr().err.replace(f"{tmp_path}/", "")
+    assert err == ("tamp: error: d.yaml:9:24: unknown type 'lihgt' (did you mean 'light'?)\n"
+                   "tamp: error: d.yaml:10:19: unbound variable '?n' (declare it as an action parameter or with "
+                   "exists/forall)\n"
+                   "tamp: error: d.yaml:13:17: unknown predicate 'lti' in effect (did you mean 'lit'?)\n"
+                   "tamp: error: d.yaml:15:9: unknown key 'than' in a conditional effect (did you mean 'then'?)\n")
+
+
+def test_a_conditional_effect_without_then(tmp_path, capsys):
+    dp = tmp_path / "d.yaml"
+    dp.write_text(NESTED.replace("than:\n          - lit(?l)\n", "").replace("lihgt", "light").replace("?n", "?m")
+                  .replace("lti", "lit"))
+    assert main(["validate", str(dp)]) == 2
+    assert "d.yaml:14:9: a conditional effect needs 'then:' with its effects below" in capsys.readouterr().err
