@@ -348,6 +348,24 @@ def _section_hint(key: str, sections: tuple[str, ...]) -> str:
     return f"did you mean '{close[0]}'?" if close else "sections: " + ", ".join(sections)
 
 
+def _pddl_term(e: E.Expr) -> str:
+    """'(fuel ?t)': a resolved function term as PDDL writes it, for a message."""
+    if isinstance(e, E.FTerm):
+        return "(" + " ".join([e.func, *map(_pddl_term, e.args)]) + ")"
+    if isinstance(e, E.Var):
+        return f"?{e.name}"
+    return e.name if isinstance(e, E.Obj) else E.unparse(e)
+
+
+def _constant(e: E.Expr) -> int | None:
+    """The value of an integer literal or a negated one, else None."""
+    if isinstance(e, E.Int):
+        return e.value
+    if isinstance(e, E.Negate) and isinstance(e.operand, E.Int):
+        return -e.operand.value
+    return None
+
+
 def _sym(text: str, pos: int) -> Sym:
     s = Sym(text)
     s.pos = pos
@@ -581,6 +599,7 @@ class _DomainReader(_Reader):
         eff = fields.get(":effect")
         if eff is not None:
             self.effect(eff, res, sig, scope, effects, costs, None, ())
+            self.numeric_clashes(name, effects, costs)
         if len(self.errors) > n_errors:
             return None
         if costs:
@@ -590,6 +609,31 @@ class _DomainReader(_Reader):
         else:
             cost = E.Int(0)  # free under the metric, as in PDDL; ``read`` makes it 1 in a domain without costs
         return Action(name, tuple(params), precondition, tuple(effects), cost, None, self.src.loc(s.pos))
+
+    def numeric_clashes(self, name: str, effects: list[E.Effect], costs: list[E.Expr]) -> None:
+        """What grounding would refuse in every problem, said by 'validate DOMAIN' already: a negative constant
+        cost, and one term assigned twice or both assigned and increased/decreased (the same term as written;
+        terms that become equal only for equal parameters are left to grounding)."""
+        for c in costs:
+            v = _constant(c)
+            if v is not None and v < 0:
+                self.err(f"action '{name}' has a negative cost ({v})", "costs must be >= 0", c)
+        seen: dict[E.Expr, E.Effect] = {}
+        for e in effects:
+            if e.kind not in ("assign", "increase", "decrease") or e.variables:
+                continue
+            first = seen.get(e.target)
+            if first is None:
+                seen[e.target] = e
+                continue
+            if "assign" in (e.kind, first.kind):
+                twice = e.kind == first.kind == "assign"
+                what = "assigns '{}' twice" if twice else "both assigns and changes '{}'"
+                when = " when its 'when' conditions hold" if e.condition is not None or first.condition is not None \
+                    else ""
+                self.err(f"action '{name}' " + what.format(_pddl_term(e.target)) + when,
+                         f"the first is at {self._at(first)}; an action may assign a variable once, or "
+                         "increase/decrease it, not both", e)
 
     def effect(self, x, res: Resolver, sig: dict, scope: dict, out: list, costs: list,
                condition: E.Expr | None, variables: tuple) -> None:

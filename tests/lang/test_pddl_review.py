@@ -276,3 +276,23 @@ def test_a_conditional_effect_without_then(tmp_path, capsys):
                   .replace("lti", "lit"))
     assert main(["validate", str(dp)]) == 2
     assert "d.yaml:14:9: a conditional effect needs 'then:' with its effects below" in capsys.readouterr().err
+
+
+# -- 13: what grounding refuses in every problem, 'validate DOMAIN' refuses too
+NUM = "(define (domain n) (:requirements :numeric-fluents :adl :action-costs) (:predicates (p) (q)) (:functions (f))\n" \
+      " (:action a :parameters () :precondition (p) :effect (and {})))"
+
+
+@pytest.mark.parametrize("effect,expected", [
+    ("(increase (total-cost) -3)", "d.pddl:2:82: action 'a' has a negative cost (-3) (costs must be >= 0)"),
+    ("(assign (f) 1) (assign (f) 2)", "d.pddl:2:74: action 'a' assigns '(f)' twice (the first is at 2:59"),
+    ("(when (q) (assign (f) 1)) (assign (f) 2)",
+     "d.pddl:2:85: action 'a' assigns '(f)' twice when its 'when' conditions hold (the first is at 2:69"),
+    ("(increase (f) 1) (assign (f) 5)", "d.pddl:2:76: action 'a' both assigns and changes '(f)' (the first is at 2:59"),
+])
+def test_validate_domain_refuses_what_run_would(tmp_path, capsys, effect, expected):
+    assert expected in _refused(tmp_path, capsys, NUM.format(effect))
+
+
+def test_two_increases_of_one_term_are_fine(tmp_path, capsys):
+    assert _run(tmp_path, capsys, NUM.format("(increase (f) 1) (increase (f) 2)"))[0] == 0
