@@ -844,7 +844,7 @@ def _convert_parser(sub, common) -> None:
 
 
 def _cmd_convert(args) -> int:
-    from tamp.lang.load import load_texts
+    from tamp.lang.load import load_texts_costs
     from tamp.lang.yamlio import read_text
     from tamp.pddl.sexp import is_pddl
 
@@ -873,7 +873,7 @@ def _cmd_convert(args) -> int:
     if target == "yaml":
         for stem in stems:
             _refuse_inputs(str(out / f"{stem}.yaml"), args, "choose another -o DIR")
-    domain, problem = load_texts(dtext, dfile, ptext, pfile)
+    domain, problem, dropped = load_texts_costs(dtext, dfile, ptext, pfile)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
@@ -885,7 +885,8 @@ def _cmd_convert(args) -> int:
         reqs = requirements_of(dtext, dfile) if source == "pddl" else []
         reqs += [r for r in (requirements_of(ptext, pfile) if is_pddl(ptext) else []) if r not in reqs]
         try:
-            paths = write_yaml(domain, problem, out, [dfile, pfile], reqs, (stems[0], stems[1]))
+            paths = write_yaml(domain, problem, out, [dfile, pfile], reqs, (stems[0], stems[1]),
+                               [(dfile, dtext), (pfile, ptext)], dropped)
         except OSError as e:
             raise TampError(f"{out}: cannot write: {e.strerror}", "choose another -o DIR") from None
     else:

@@ -133,3 +133,37 @@ def test_names_yaml_would_convert_are_quoted(tmp_path, capsys):
     assert main(["convert", str(dp), str(pp), "-o", str(tmp_path / "out")]) == 0
     assert '"yes", "no", "off", "null"' in (tmp_path / "out" / "p.yaml").read_text()
     assert graph_of(tmp_path / "out" / "d.yaml", tmp_path / "out" / "p.yaml") == graph_of(dp, pp)
+
+
+CV_DOMAIN = ("(define (domain cv) (:requirements :strips :action-costs)\n  (:predicates (p ?x)) (:functions (total-cost))\n"
+             "  (:action a :parameters (?x) :precondition (p ?x) :effect (and (not (p ?x)) (increase (total-cost) 5))))\n")
+
+
+@pytest.mark.parametrize("obj,expected", [
+    ("b--1", "p.pddl:2:15: the object 'b--1' cannot be written in tamp's YAML syntax: it has '--' (tamp's names "
+     "start with a letter or '_', then letters, digits and '_', with single '-' between them, and are not a "
+     "keyword: rename it in the PDDL file)"),
+    ("1a", "p.pddl:2:15: the object '1a' cannot be written in tamp's YAML syntax: it starts with '1'"),
+])
+def test_a_name_yaml_cannot_hold_is_located_with_the_rule_it_breaks(tmp_path, capsys, obj, expected):
+    (tmp_path / "d.pddl").write_text(CV_DOMAIN)
+    (tmp_path / "p.pddl").write_text(f"(define (problem cvp) (:domain cv)\n  (:objects c {obj})\n"
+                                     f"  (:init (p {obj})) (:goal (not (p {obj}))))\n")
+    assert main(["convert", str(tmp_path / "d.pddl"), str(tmp_path / "p.pddl"), "-o", str(tmp_path / "o")]) == 2
+    assert expected in capsys.readouterr().err.replace(f"{tmp_path}/", "")
+
+
+@pytest.mark.parametrize("metric", [True, False])
+def test_the_header_says_why_costs_are_gone_without_a_metric(tmp_path, capsys, metric):
+    (tmp_path / "d.pddl").write_text(CV_DOMAIN)
+    m = " (:metric minimize (total-cost))" if metric else ""
+    (tmp_path / "p.pddl").write_text(f"(define (problem cvp) (:domain cv) (:objects c) (:init (p c)) "
+                                     f"(:goal (not (p c))){m})")
+    assert main(["convert", str(tmp_path / "d.pddl"), str(tmp_path / "p.pddl"), "-o", str(tmp_path / "o")]) == 0
+    text = (tmp_path / "o" / "d.yaml").read_text()
+    assert "# The PDDL files' ';' comments are not carried over" in text
+    assert ("cost: \"5\"" in text) == metric
+    assert ("has no '(:metric minimize (total-cost))'" in text) == (not metric)
+    # and the pair asks what the PDDL pair asks: the same state graph, with the same costs
+    assert graph_of(tmp_path / "o" / "d.yaml", tmp_path / "o" / "p.yaml") == \
+        graph_of(tmp_path / "d.pddl", tmp_path / "p.pddl")

@@ -931,11 +931,19 @@ def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Pro
 
 def load_texts(domain_text: str, domain_file: str, problem_text: str, problem_file: str) -> tuple[Domain, Problem]:
     """Domain and problem from their texts; a PDDL problem without a cost metric asks for the fewest steps."""
+    domain, problem, _ = load_texts_costs(domain_text, domain_file, problem_text, problem_file)
+    return domain, problem
+
+
+def load_texts_costs(domain_text: str, domain_file: str, problem_text: str,
+                     problem_file: str) -> tuple[Domain, Problem, bool]:
+    """``load_texts``, and whether the PDDL domain's costs were replaced by 1 (no metric): convert says so."""
     domain, pddl = domain_from_text(domain_text, domain_file)
     problem, unit = problem_from_text(problem_text, problem_file, domain)
-    if pddl and unit and any(a.cost != E.Int(1) for a in domain.actions.values()):
+    dropped = pddl and unit and any(a.cost != E.Int(1) for a in domain.actions.values())
+    if dropped:
         from tamp.pddl.reader import unit_costs
 
         _log.info("%s has no '(:metric minimize (total-cost))': every action costs 1, as in PDDL", problem.file)
         domain = unit_costs(domain)
-    return domain, problem
+    return domain, problem, dropped

@@ -104,6 +104,17 @@ def _closed_early(src: Source, lst: SList, what: str, later: str, at: int) -> No
                     "here or before", lst.end)
 
 
+def find_word(text: str, word: str) -> int | None:
+    """The offset of the first token equal to ``word`` (case-insensitive), outside ';' comments; for YAML text,
+    where a name sits inside '[a, b]' or 'p(a)', the first whole-word match."""
+    w = word.lower()
+    for m in _TOKEN.finditer(text):
+        if m.group().lower() == w:
+            return m.start()
+    m = re.search(rf"(?<![\w.#-]){re.escape(word)}(?![\w.#-])", text, re.IGNORECASE)
+    return m.start() if m else None
+
+
 def first_word(text: str) -> str | None:
     """The first word after comments, if a '(' comes before it: 'define' for '(define', else None."""
     seen_paren = False

@@ -15,9 +15,10 @@ from pathlib import Path
 
 import yaml
 
-from tamp.errors import TampError
+from tamp.errors import Location, TampError
 from tamp.lang import expr as E
 from tamp.lang.model import ROOT_TYPE, Domain, Problem
+from tamp.pddl.sexp import Source, find_word
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*\Z")
 
@@ -41,16 +42,46 @@ REQUIREMENT_NOTES = {
 
 
 class NotExpressible(TampError):
-    """A PDDL name or construct that tamp's YAML syntax cannot write."""
+    """A PDDL name or construct that tamp's YAML syntax cannot write; ``name`` is looked up to locate it."""
+
+    def __init__(self, message: str, hint: str, name: str):
+        super().__init__(message, hint)
+        self.name = name
+
+
+NAME_RULE = ("tamp's names start with a letter or '_', then letters, digits and '_', with single '-' "
+             "between them, and are not a keyword")
+
+
+def _why_not(n: str) -> str:
+    """Which part of the name rule ``n`` breaks."""
+    if n in E.KEYWORDS:
+        return f"'{n}' is a keyword of tamp's formulas ({', '.join(sorted(E.KEYWORDS))})"
+    if not (n[:1].isascii() and (n[:1].isalpha() or n[:1] == "_")):
+        return f"it starts with '{n[:1]}'"
+    if "--" in n:
+        return "it has '--'"
+    if n.endswith("-"):
+        return "it ends with '-'"
+    bad = next((c for c in n if not (c.isascii() and (c.isalnum() or c in "_-"))), "?")
+    return f"it holds '{bad}'"
 
 
 def _check_name(n: str, what: str) -> str:
     """``n``, checked: tamp's parser must read it as this one name."""
     if not _NAME.match(n) or n in E.KEYWORDS:
-        raise NotExpressible(f"the {what} '{n}' cannot be written in tamp's YAML syntax",
-                             "names are letters, digits, '_' and inner single '-', and not a keyword "
-                             "(and, or, not, implies, exists, forall, true, false, forbid, always): rename it")
+        raise NotExpressible(f"the {what} '{n}' cannot be written in tamp's YAML syntax: {_why_not(n)}",
+                             f"{NAME_RULE}: rename it in the PDDL file", n)
     return n
+
+
+def locate_name(name: str, sources: list[tuple[str, str]]) -> Location | None:
+    """Where ``name`` is first written in the (file, text) sources, outside ';' comments: for a refusal."""
+    for file, text in sources:
+        pos = find_word(text, name)
+        if pos is not None:
+            return Source(text, file).loc(pos)
+    return None
 
 
 def _key(n: str, what: str) -> str:
@@ -117,17 +148,22 @@ def _type(t) -> str:
     return _word(t) if isinstance(t, str) else _text(t)
 
 
-def _header(sources: list[str], requirements: list[str], what: str) -> list[str]:
+def _header(sources: list[str], requirements: list[str], what: str, unit_costs: bool = False) -> list[str]:
     lines = [f"# {what} converted from PDDL by 'tamp convert' from {', '.join(sources)}.",
-             "# PDDL is case-insensitive: every name is lower case here."]
+             "# PDDL is case-insensitive: every name is lower case here.",
+             "# The PDDL files' ';' comments are not carried over (the reader keeps no comments)."]
+    if unit_costs:
+        lines += ["# The PDDL problem has no '(:metric minimize (total-cost))', so PDDL asks for the fewest steps:",
+                  "# every action costs 1 here, and the domain's '(increase (total-cost) ...)' effects are left out,",
+                  "# so that this pair asks what the PDDL pair asks. With a metric, 'cost:' lines keep them."]
     if requirements:
         lines.append("# PDDL requirements and where they are in this file:")
         lines += [f"#   {r}: {REQUIREMENT_NOTES.get(r, 'not used here')}" for r in requirements]
     return lines
 
 
-def domain_yaml(d: Domain, sources: list[str], requirements: list[str]) -> str:
-    out = _header(sources, requirements, f"The domain '{d.name}'")
+def domain_yaml(d: Domain, sources: list[str], requirements: list[str], unit_costs: bool = False) -> str:
+    out = _header(sources, requirements, f"The domain '{d.name}'", unit_costs)
     out.append(f"domain: {_key(d.name, 'domain name')}")
     types = {t: p for t, p in d.types.items() if t != ROOT_TYPE}
     if types:
@@ -201,8 +237,8 @@ def _atom(key: tuple) -> str:
     return f"{key[0]}({', '.join(map(str, key[1:]))})" if len(key) > 1 else str(key[0])
 
 
-def problem_yaml(d: Domain, p: Problem, sources: list[str], requirements: list[str]) -> str:
-    out = _header(sources, requirements, f"The problem '{p.name}'")
+def problem_yaml(d: Domain, p: Problem, sources: list[str], requirements: list[str], unit_costs: bool = False) -> str:
+    out = _header(sources, requirements, f"The problem '{p.name}'", unit_costs)
     out.append(f"problem: {_key(p.name, 'problem name')}")
     out.append(f"domain: {_word(d.name)}")
     own = {o: t for o, t in p.objects.items() if o not in d.constants}
@@ -222,9 +258,17 @@ def problem_yaml(d: Domain, p: Problem, sources: list[str], requirements: list[s
 
 
 def write_yaml(d: Domain, p: Problem, out_dir: Path, sources: list[str], requirements: list[str],
-               stems: tuple[str, str]) -> list[Path]:
-    """Write DIR/STEM.yaml for the domain and the problem; every name is checked before a file is written."""
-    texts = [domain_yaml(d, sources, requirements), problem_yaml(d, p, sources, requirements)]
+               stems: tuple[str, str], texts_in: list[tuple[str, str]] = (), unit_costs: bool = False) -> list[Path]:
+    """Write DIR/STEM.yaml for the domain and the problem; every name is checked before a file is written.
+
+    ``texts_in`` are the input files' (name, text), to locate a name that YAML cannot hold; ``unit_costs``
+    says that the PDDL problem had no metric (the header says why the costs are gone)."""
+    try:
+        texts = [domain_yaml(d, sources, requirements, unit_costs),
+                 problem_yaml(d, p, sources, requirements, unit_costs)]
+    except NotExpressible as e:
+        e.location = locate_name(e.name, list(texts_in))
+        raise
     paths = [out_dir / f"{stems[0]}.yaml", out_dir / f"{stems[1]}.yaml"]
     for path, text in zip(paths, texts):
         path.write_text(text, encoding="utf-8")
