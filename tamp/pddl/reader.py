@@ -868,7 +868,7 @@ class _ProblemReader(_Reader):
                 ok = t is not None and self.d.is_subtype(t, want)
                 fits[(a, want)] = ok
                 if not ok:
-                    if a in objects:  # declared with an unknown type: reported there
+                    if a in objects and t is None:  # declared with an unknown type (or a reserved name): reported
                         return False
                     if t is None:
                         self.err(f"unknown object '{a}'", suggest(a, objects), a)

@@ -296,3 +296,15 @@ def test_validate_domain_refuses_what_run_would(tmp_path, capsys, effect, expect
 
 def test_two_increases_of_one_term_are_fine(tmp_path, capsys):
     assert _run(tmp_path, capsys, NUM.format("(increase (f) 1) (increase (f) 2)"))[0] == 0
+
+
+# -- 18
+def test_a_type_mismatch_in_init_says_an_object(tmp_path, capsys):
+    err = _refused(tmp_path, capsys, BW_SIG.format(""), "(define (problem p) (:domain blocksworld) (:objects t)\n"
+                   "  (:init (clear t)) (:goal (and)))")
+    assert "p.pddl:2:17: type mismatch: 't' is an object, 'clear' wants a block" in err
+
+
+def test_a_directory_given_as_a_file_names_both_syntaxes(tmp_path, capsys):
+    assert main(["run", str(tmp_path), str(tmp_path)]) == 2
+    assert "give the path of a .yaml or .pddl file" in capsys.readouterr().err
