@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import difflib
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from fractions import Fraction
 
@@ -63,6 +64,7 @@ class _Reader:
         self.file = file
         self.errors: list[InputError] = []
         self.as_var: set[str] = set()  # parameters written without '?' in the action being read
+        self.redeclared: set[str] = set()  # constants listed again among the objects
 
     # -- errors
     def err(self, msg: str, hint: str, at) -> None:
@@ -146,9 +148,11 @@ class _Reader:
                       "and '_'; other planners may refuse it", n)
         return True
 
-    def declare_objects(self, s: SList, types: dict, into: dict, what: str, clash: dict) -> None:
+    def declare_objects(self, s: SList, types: dict, into: dict, what: str, clash: dict,
+                        constants: Mapping[str, str] = {}) -> None:
         """Typed names into ``into``; an unknown type is said once per section, its objects get the type None
-        (which the checks after take as 'already reported')."""
+        (which the checks after take as 'already reported'). A domain constant listed again among the objects
+        with its type is one object, as planners read it (no warning)."""
         said: set[str] = set()
         for n, t in self.typed_list(list(s[1:]), f"{what} name"):
             if not self.name(n, what):
@@ -166,8 +170,9 @@ class _Reader:
             if n in into:
                 if into[n] != t:
                     self.err(f"'{n}' is declared twice, as {into[n]} and as {t}", "declare it once", n)
-                else:
+                elif n not in constants or n in self.redeclared:
                     self.warn(f"the {what} '{n}' is declared twice", "declare it once", n)
+                self.redeclared.add(str(n))
                 continue
             if n in clash:
                 self.err(f"the {what} '{n}' has the name of a predicate or function",
@@ -775,7 +780,7 @@ class _ProblemReader(_Reader):
             elif key == ":requirements":
                 self.requirements(s)
             elif key == ":objects":
-                self.declare_objects(s, d.types, objects, "object", {**d.predicates, **d.functions})
+                self.declare_objects(s, d.types, objects, "object", {**d.predicates, **d.functions}, d.constants)
             elif key == ":init":
                 init_forms.append(s)
             elif key == ":goal":

@@ -1,7 +1,9 @@
 """Lifted model -> grounded task.
 
-Grounding enumerates every action's parameter bindings, pruning with static
-facts as soon as the variables of a static precondition are bound, and
+Grounding enumerates every action's parameter bindings, taking a parameter's
+values from the static facts of a precondition atom it completes (a join, as
+Fast Downward's grounding does), pruning with static facts as soon as the
+variables of a static precondition are bound, and
 partially evaluates every formula: what is left depends only on the state
 and is compiled (``vec.py``) for the graph builder.
 """
@@ -108,9 +110,12 @@ MAX_CONDITIONS = 12  # conditional effects of one ground action: 2**12 variants 
 
 
 class _Grounder:
-    def __init__(self, domain: Domain, problem: Problem, max_bindings: int = DEFAULT_MAX_BINDINGS):
+    def __init__(self, domain: Domain, problem: Problem, max_bindings: int = DEFAULT_MAX_BINDINGS,
+                 join: bool = True):
         self.d, self.p = domain, problem
         self.max_bindings = max_bindings
+        self.join = join  # bind parameters through static facts first (False: enumerate whole domains, for tests)
+        self._static_by_pred: dict[str, list[tuple]] | None = None
         self.tried = 0  # candidate bindings enumerated, pruned ones included
         self.warned: set = set()
         self.fluent_preds = {eff.target.pred for a in domain.actions.values() for eff in a.effects
@@ -239,6 +244,7 @@ class _Grounder:
             checks.setdefault(depth, []).append((ci, c))
         domains = [self.values_of(p.type, f"parameter '{p.name}' of '{action.name}'") for p in params]
         rank = [{v: r for r, v in enumerate(dom)} for dom in domains]
+        joins = self.static_joins(params, conj, order, rank) if self.join else {}
         after, differ = _group_rules(action, order)
         decided: dict[int, bool] = {}
 
@@ -263,7 +269,10 @@ class _Grounder:
                 yield dict(env), dict(decided)
                 return
             prev = after.get(i)
-            for v in domains[i]:
+            dom = domains[i]
+            if i in joins:  # only the values a static atom allows, in domain order: the same bindings survive
+                dom = min((index.get(tuple(env[n] for n in bound), ()) for bound, index in joins[i]), key=len)
+            for v in dom:
                 if prev is not None and (rank[i][v] < rank[prev[0]][values[prev[0]]] or
                                          prev[1] and rank[i][v] == rank[prev[0]][values[prev[0]]]):
                     continue
@@ -281,6 +290,56 @@ class _Grounder:
             env.pop(params[i].name, None)
 
         yield from rec(0, {})
+
+    def static_joins(self, params, conj, order: list[str], rank: list[dict]) -> dict[int, list[tuple[list, dict]]]:
+        """Per parameter position i, for each positive static atom of the precondition bound last by parameter
+        i: (the atom's other variables, an index from their values to parameter i's values that make the atom
+        a static fact, in domain order).
+
+        Enumerating those values instead of parameter i's whole domain prunes exactly the bindings the atom
+        would prune (it is False for every other value) without trying them, as Fast Downward's and
+        pyperplan's groundings join over static facts: visitall's move(?cur ?next) with connected(?cur ?next)
+        tries 4 neighbours per place, not every place.
+        """
+        if self._static_by_pred is None:
+            self._static_by_pred = {}
+            for f in self.static_facts:
+                self._static_by_pred.setdefault(f[0], []).append(f)
+        out: dict[int, list[tuple[list, dict]]] = {}
+        for c in conj:
+            if not isinstance(c, E.Atom) or c.pred in self.fluent_preds or \
+                    not all(isinstance(a, (E.Var, E.Obj)) for a in c.args):
+                continue
+            names = [a.name for a in c.args if isinstance(a, E.Var)]
+            if not names or any(n not in order for n in names):
+                continue
+            i = max(order.index(n) for n in names)
+            if not isinstance(params[i].type, str):
+                continue  # an integer range: its values are not objects of facts
+            out.setdefault(i, []).append(self._atom_index(c, params[i].name, rank[i]))
+        return out
+
+    def _atom_index(self, c: E.Atom, target: str, rank: dict) -> tuple[list, dict]:
+        """(the atom's variables other than ``target``, in argument order; {their values: target's values})."""
+        bound = [a.name for a in c.args if isinstance(a, E.Var) and a.name != target]
+        index: dict[tuple, set] = {}
+        for f in self._static_by_pred.get(c.pred, ()):
+            if len(f) - 1 != len(c.args):
+                continue
+            val, key, good = None, [], True
+            for a, x in zip(c.args, f[1:]):
+                if isinstance(a, E.Obj):
+                    good = x == a.name
+                elif a.name == target:
+                    good = val is None or val == x
+                    val = x
+                else:
+                    key.append(x)
+                if not good:
+                    break
+            if good and val in rank:
+                index.setdefault(tuple(key), set()).add(val)
+        return bound, {k: sorted(vs, key=rank.__getitem__) for k, vs in index.items()}
 
     # ----------------------------------------------------------- ground
     def run(self) -> Task:
@@ -505,6 +564,6 @@ def _const_expr(v) -> E.Expr:
     raise InputError("a quantifier range depends on the state", "range bounds must be constant")
 
 
-def ground(domain: Domain, problem: Problem, max_bindings: int = DEFAULT_MAX_BINDINGS) -> Task:
+def ground(domain: Domain, problem: Problem, max_bindings: int = DEFAULT_MAX_BINDINGS, join: bool = True) -> Task:
     """Ground ``problem``; errors in values only known now raise InputError."""
-    return _Grounder(domain, problem, max_bindings).run()
+    return _Grounder(domain, problem, max_bindings, join).run()

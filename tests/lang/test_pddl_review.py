@@ -308,3 +308,10 @@ def test_a_type_mismatch_in_init_says_an_object(tmp_path, capsys):
 def test_a_directory_given_as_a_file_names_both_syntaxes(tmp_path, capsys):
     assert main(["run", str(tmp_path), str(tmp_path)]) == 2
     assert "give the path of a .yaml or .pddl file" in capsys.readouterr().err
+
+
+def test_a_constant_listed_again_among_the_objects_is_one_object_without_a_warning(tmp_path, capsys):
+    rc, err = _run(tmp_path, capsys, "(define (domain c) (:types place) (:constants home - place)\n"
+                   " (:predicates (at ?p - place)))",
+                   "(define (problem c1) (:domain c) (:objects work home - place) (:init (at home)) (:goal (at work)))")
+    assert rc == 0 and err == ""
