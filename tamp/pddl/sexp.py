@@ -82,7 +82,7 @@ def parse(src: Source) -> list:
                 name = f"the action '{cur[-1][1]}'" if len(cur[-1]) > 1 else "the action"
                 _closed_early(src, cur[-1], name, f"'{s}'", m.start())
             if not cur and len(stack) == 1 and s in SECTIONS and len(top) > 1 and top[-2][:1] == ["define"]:
-                _closed_early(src, top[-2], "'define'", f"'({s}'", m.start())  # '(:action' after define closed
+                _closed_early(src, top[-2], "'define'", f"'({s}'", cur.pos)  # '(:action' after define closed
             if s in ACTION_KEYS and len(stack) > 2 and stack[1] and stack[1][0] in (":action", ":durative-action"):
                 raise src.error("this '(' is never closed", f"add ')' before '{s}' at "
                                 f"{':'.join(map(str, src.loc(m.start())[1:]))}", cur.pos)  # ':effect' in a formula

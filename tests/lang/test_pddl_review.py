@@ -117,7 +117,7 @@ def test_a_paren_too_many_is_reported_where_the_action_closes(tmp_path, capsys):
 def test_a_paren_too_many_is_reported_where_define_closes(tmp_path, capsys):
     err = _refused(tmp_path, capsys, "(define (domain ub2)\n  (:requirements :strips)\n  (:predicates (p ?x) (q ?x)))\n"
                    "  (:action a :parameters (?x)\n    :precondition (p ?x)\n    :effect (q ?x)))")
-    assert err.startswith("tamp: error: d.pddl:3:30: this ')' closes 'define' early ('(:action' at 4:4")
+    assert err.startswith("tamp: error: d.pddl:3:30: this ')' closes 'define' early ('(:action' at 4:3")
 
 
 # -- 14
@@ -315,3 +315,10 @@ def test_a_constant_listed_again_among_the_objects_is_one_object_without_a_warni
                    " (:predicates (at ?p - place)))",
                    "(define (problem c1) (:domain c) (:objects work home - place) (:init (at home)) (:goal (at work)))")
     assert rc == 0 and err == ""
+
+
+def test_a_problem_closed_early_is_located(tmp_path, capsys):
+    err = _refused(tmp_path, capsys, "(define (domain d) (:predicates (q)))",
+                   "(define (problem p) (:domain d)\n  (:objects a))\n  (:init (q))\n  (:goal (q)))")
+    assert err == ("tamp: error: p.pddl:2:15: this ')' closes 'define' early ('(:init' at 3:3 still belongs to it: "
+                   "remove one ')' here or before)\n")
