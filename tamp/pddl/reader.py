@@ -127,13 +127,13 @@ class _Reader:
         return head[1], sections
 
     def section_key(self, s: SList, known: tuple[str, ...]) -> str:
-        """The section's keyword; a misspelt declaring one (':predicate') is reported and read as meant,
-        so that its declarations raise no further errors."""
+        """The section's keyword; a misspelt one (':predicate', ':goals') is reported and read as meant,
+        so that what it declares raises no further errors."""
         key = str(s[0])
         if key in known:
             return key
         close = difflib.get_close_matches(key, known, n=1)
-        if close and close[0] in MERGED:
+        if close and close[0] in DOMAIN_SECTIONS + PROBLEM_SECTIONS:
             self.err(f"unknown section '{key}'", f"did you mean '{close[0]}'?", s)
             return close[0]
         return key

@@ -322,3 +322,14 @@ def test_a_problem_closed_early_is_located(tmp_path, capsys):
                    "(define (problem p) (:domain d)\n  (:objects a))\n  (:init (q))\n  (:goal (q)))")
     assert err == ("tamp: error: p.pddl:2:15: this ')' closes 'define' early ('(:init' at 3:3 still belongs to it: "
                    "remove one ')' here or before)\n")
+
+
+@pytest.mark.parametrize("domain,problem,expected", [
+    ("(define (domain d) (:predicates (q)))", "(define (problem p) (:domain d) (:goals (q)))",
+     "tamp: error: p.pddl:1:33: unknown section ':goals' (did you mean ':goal'?)\n"),
+    ("(define (domain d) (:predicates (q)) (:acton a :parameters () :effect (zz)))", None,
+     "tamp: error: d.pddl:1:38: unknown section ':acton' (did you mean ':action'?)\n"
+     "tamp: error: d.pddl:1:72: unknown predicate 'zz' in effect (known: q)\n"),
+])
+def test_a_misspelt_section_is_read_as_meant(tmp_path, capsys, domain, problem, expected):
+    assert _refused(tmp_path, capsys, domain, problem) == expected
