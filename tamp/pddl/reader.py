@@ -407,7 +407,7 @@ class _DomainReader(_Reader):
         seen: dict[str, SList] = {}
         for s in sections:
             key = self.section_key(s, DOMAIN_SECTIONS + tuple(_SECTIONS_REFUSED))
-            if key in seen and key != ":action":
+            if key in seen and key in MERGED:
                 self.warn_twice(key, s, seen[key])
             seen.setdefault(key, s)
             if key == ":requirements":
