@@ -521,24 +521,28 @@ class _DomainReader(_Reader):
 
     def effects(self, item: Y, sig, constants, scope) -> list[E.Effect]:
         """One effect line, or a conditional block ``{forall: DECLS, when: COND, then: [effects]}``."""
-        if not (item.is_map and "then" in item.value and set(item.value) <= {"forall", "when", "then"}):
+        block = {"forall", "when", "then"}
+        if not (item.is_map and set(item.value) & block):
             eff = self.effect(item, sig, constants, scope)
             return [] if eff is None else [eff]
+        unknown = sorted(set(item.value) - block, key=str)
+        for k in unknown:
+            self.err(f"unknown key '{k}' in a conditional effect", suggest(str(k), block), item.keys[k])
+        if "then" not in item.value and not unknown:
+            self.err("a conditional effect needs 'then:' with its effects below", "see docs/language.md, "
+                     "'Conditional effects'", item.loc)
         inner = dict(scope)
         variables: tuple[E.VarDecl, ...] = ()
         fy = item.get("forall")
-        if fy is not None:
-            variables = self.forall_vars(fy, sig, constants, scope)
-            if variables is None:
-                return []
+        if fy is not None:  # an unknown type is reported and its variable gets the type None: the rest is checked
+            variables = self.forall_vars(fy, sig, constants, scope) or ()
             inner.update({d.name: d.type for d in variables})
         condition = None
         wy = item.get("when")
         if wy is not None:
             parsed = self.expression(wy, "formula")
-            if parsed is None:
-                return []
-            condition = self.resolver(wy, sig, constants).formula(parsed, inner)
+            if parsed is not None:
+                condition = self.resolver(wy, sig, constants).formula(parsed, inner)
         out = []
         for sub in self.seq(item.get("then"), "'then'", allow_scalar=True):
             if sub.is_map and "then" in sub.value:
@@ -573,7 +577,7 @@ class _DomainReader(_Reader):
             else:
                 t = d.type if res.check_type_name(d.type, d) else None
             out.append(E.VarDecl(d.name, t, pos=max(d.pos - len(prefix), 0)))
-        return tuple(out) if res.ok else None
+        return tuple(out)
 
     def effect(self, item: Y, sig, constants, scope) -> E.Effect | None:
         unsupported = _unsupported_effect(item)
@@ -875,7 +879,7 @@ def load_domain(path: str | Path) -> Domain:
 
 def domain_from_text(text: str, file: str) -> tuple[Domain, bool]:
     """The domain in ``text`` (YAML or PDDL), and whether it was PDDL."""
-    pddl = is_pddl(text)
+    pddl = is_pddl(text, file)
     if pddl:
         from tamp.pddl.reader import read_domain as read_pddl_domain
 
@@ -898,7 +902,7 @@ def load_problem(path: str | Path, domain: Domain) -> Problem:
 def problem_from_text(text: str, file: str, domain: Domain) -> tuple[Problem, bool]:
     """The problem in ``text``, and whether it is PDDL without '(:metric minimize (total-cost))'."""
     unit = False
-    if is_pddl(text):
+    if is_pddl(text, file):
         from tamp.pddl.reader import read_problem as read_pddl_problem
 
         with paused_gc():
@@ -927,11 +931,19 @@ def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Pro
 
 def load_texts(domain_text: str, domain_file: str, problem_text: str, problem_file: str) -> tuple[Domain, Problem]:
     """Domain and problem from their texts; a PDDL problem without a cost metric asks for the fewest steps."""
+    domain, problem, _ = load_texts_costs(domain_text, domain_file, problem_text, problem_file)
+    return domain, problem
+
+
+def load_texts_costs(domain_text: str, domain_file: str, problem_text: str,
+                     problem_file: str) -> tuple[Domain, Problem, bool]:
+    """``load_texts``, and whether the PDDL domain's costs were replaced by 1 (no metric): convert says so."""
     domain, pddl = domain_from_text(domain_text, domain_file)
     problem, unit = problem_from_text(problem_text, problem_file, domain)
-    if pddl and unit and any(a.cost != E.Int(1) for a in domain.actions.values()):
+    dropped = pddl and unit and any(a.cost != E.Int(1) for a in domain.actions.values())
+    if dropped:
         from tamp.pddl.reader import unit_costs
 
         _log.info("%s has no '(:metric minimize (total-cost))': every action costs 1, as in PDDL", problem.file)
         domain = unit_costs(domain)
-    return domain, problem
+    return domain, problem, dropped

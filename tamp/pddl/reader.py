@@ -9,6 +9,9 @@ model cannot hold is refused where it is written, naming the requirement.
 
 from __future__ import annotations
 
+import difflib
+import re
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from fractions import Fraction
 
@@ -38,6 +41,8 @@ REFUSED = {
 _SECTIONS_REFUSED = {":durative-action": ":durative-actions", ":derived": ":derived-predicates",
                      ":constraints": ":constraints", ":process": "processes (PDDL+)", ":event": "events (PDDL+)"}
 TOTAL_COST = "total-cost"
+# sections that only declare: a repeat is read as a continuation (with a warning); any other repeat is refused
+MERGED = frozenset({":requirements", ":types", ":constants", ":predicates", ":functions", ":objects", ":init"})
 _CMP = {"=": "=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}
 _ARITH = {"+", "-", "*"}
 
@@ -50,11 +55,16 @@ class PddlProblem:
     minimize_cost: bool
 
 
+PDDL_NAME = re.compile(r"[a-z][a-z0-9_-]*\Z")  # the BNF's <name> (lower-cased)
+
+
 class _Reader:
     def __init__(self, text: str, file: str):
         self.src = Source(text, file)
         self.file = file
         self.errors: list[InputError] = []
+        self.as_var: set[str] = set()  # parameters written without '?' in the action being read
+        self.redeclared: set[str] = set()  # constants listed again among the objects
 
     # -- errors
     def err(self, msg: str, hint: str, at) -> None:
@@ -62,6 +72,14 @@ class _Reader:
 
     def refuse(self, what: str, at, hint: str = "") -> None:
         self.err(f"{what} is not supported", hint or f"tamp reads the PDDL fragment {SUPPORTED_TEXT}", at)
+
+    def warn(self, msg: str, hint: str, at) -> None:
+        """Legal for tamp but not standard PDDL: said once, on stderr, located."""
+        located_warner(self.src.loc)(msg, hint, getattr(at, "pos", 0))
+
+    def warn_twice(self, key: str, s: SList, first: SList) -> None:
+        self.warn(f"a second '({key} ...)' section: read as part of the first",
+                  f"the first is at {self._at(first)}; standard PDDL has each section once: join them", s)
 
     def finish(self) -> None:
         if self.errors:
@@ -71,6 +89,11 @@ class _Reader:
     def fatal(self, msg: str, hint: str, at):
         self.err(msg, hint, at)
         self.finish()
+
+    def _at(self, x) -> str:
+        """'LINE:COL' of ``x`` in this file, for a hint that points at an earlier place."""
+        loc = self.src.loc(x.pos)
+        return f"{loc.line}:{loc.col}"
 
     def reporter(self):
         return located_reporter(self.errors, self.src.loc)
@@ -94,6 +117,7 @@ class _Reader:
                 order = "give the domain first: tamp run DOMAIN PROBLEM"
                 self.fatal(f"this is a {other} file, given where the {kind} belongs", order, head)
             self.fatal(f"expected '({kind} NAME)', got '({head[0]} ...)'", "", head)
+        self.name(head[1], kind)
         sections = []
         for s in d[2:]:
             if not isinstance(s, SList) or not s or not isinstance(s[0], Sym) or not s[0].startswith(":"):
@@ -102,6 +126,60 @@ class _Reader:
             sections.append(s)
         return head[1], sections
 
+    def section_key(self, s: SList, known: tuple[str, ...]) -> str:
+        """The section's keyword; a misspelt one (':predicate', ':goals') is reported and read as meant,
+        so that what it declares raises no further errors."""
+        key = str(s[0])
+        if key in known:
+            return key
+        close = difflib.get_close_matches(key, known, n=1)
+        if close and close[0] in DOMAIN_SECTIONS + PROBLEM_SECTIONS:
+            self.err(f"unknown section '{key}'", f"did you mean '{close[0]}'?", s)
+            return close[0]
+        return key
+
+    def name(self, n: Sym, what: str) -> bool:
+        """A '"' cannot be part of a name (PDDL has no strings): refused; other non-BNF names are warned of."""
+        if '"' in n:
+            self.err(f"the {what} name {n} holds '\"'", "PDDL names are words, not quoted strings: drop the quotes", n)
+            return False
+        if not PDDL_NAME.match(n) and not n.startswith("?"):
+            self.warn(f"'{n}' is not a standard PDDL name", "PDDL names are a letter, then letters, digits, '-' "
+                      "and '_'; other planners may refuse it", n)
+        return True
+
+    def declare_objects(self, s: SList, types: dict, into: dict, what: str, clash: dict,
+                        constants: Mapping[str, str] = {}) -> None:
+        """Typed names into ``into``; an unknown type is said once per section, its objects get the type None
+        (which the checks after take as 'already reported'). A domain constant listed again among the objects
+        with its type is one object, as planners read it (no warning)."""
+        said: set[str] = set()
+        for n, t in self.typed_list(list(s[1:]), f"{what} name"):
+            if not self.name(n, what):
+                continue
+            if n in E.KEYWORDS:
+                self.err(f"'{n}' is reserved in tamp and cannot name an {what}", "rename the " + what + ": tamp's "
+                         "formulas reserve " + ", ".join(sorted(E.KEYWORDS)), n)
+                into[str(n)] = None  # its uses raise nothing more
+                continue
+            if t not in types:
+                if t not in said:
+                    self.err(f"unknown type '{t}' of {what} '{n}'", suggest(t, types), n)
+                    said.add(t)
+                t = None
+            if n in into:
+                if into[n] != t:
+                    self.err(f"'{n}' is declared twice, as {into[n]} and as {t}", "declare it once", n)
+                elif n not in constants or n in self.redeclared:
+                    self.warn(f"the {what} '{n}' is declared twice", "declare it once", n)
+                self.redeclared.add(str(n))
+                continue
+            if n in clash:
+                self.err(f"the {what} '{n}' has the name of a predicate or function",
+                         f"tamp's model keeps one namespace: rename the {what}", n)
+                continue
+            into[str(n)] = t
+
     def requirements(self, s: SList) -> None:
         for r in s[1:]:
             if not isinstance(r, Sym):
@@ -109,7 +187,9 @@ class _Reader:
             elif r in REFUSED:
                 self.refuse(f"the requirement '{r}' ({REFUSED[r]})", r)
             elif r not in SUPPORTED:
-                self.err(f"unknown requirement '{r}'", f"tamp reads {SUPPORTED_TEXT}", r)
+                close = difflib.get_close_matches(str(r), SUPPORTED + tuple(REFUSED), n=1)
+                self.err(f"unknown requirement '{r}'",
+                         f"did you mean '{close[0]}'?" if close else f"tamp reads {SUPPORTED_TEXT}", r)
 
     # -- typed lists: a b - t c ?x - u
     def typed_list(self, items: list, what: str, variables: bool = False) -> list[tuple[Sym, str]]:
@@ -162,6 +242,8 @@ class _Reader:
                                 "tamp's numeric state is integer: scale the quantities to integers")
                     return None
                 return E.Int(int(num), pos=x.pos)
+            if x in self.as_var:
+                return E.Var(str(x), pos=x.pos)
             return E.Name(str(x), pos=x.pos)
         if not x:
             self.err("expected a term, got '()'", "", x)
@@ -262,6 +344,44 @@ class _Reader:
         return tuple(E.VarDecl(v[1:], t, pos=v.pos) for v, t in decls)
 
 
+DOMAIN_SECTIONS = (":requirements", ":types", ":constants", ":predicates", ":functions", ":action")
+PROBLEM_SECTIONS = (":domain", ":requirements", ":objects", ":init", ":goal", ":metric")
+
+
+def _section_hint(key: str, sections: tuple[str, ...]) -> str:
+    close = difflib.get_close_matches(key, sections, n=1)
+    return f"did you mean '{close[0]}'?" if close else "sections: " + ", ".join(sections)
+
+
+def _pddl_term(e: E.Expr) -> str:
+    """'(fuel ?t)': a resolved function term as PDDL writes it, for a message."""
+    if isinstance(e, E.FTerm):
+        return "(" + " ".join([e.func, *map(_pddl_term, e.args)]) + ")"
+    if isinstance(e, E.Var):
+        return f"?{e.name}"
+    return e.name if isinstance(e, E.Obj) else E.unparse(e)
+
+
+def _constant(e: E.Expr) -> int | None:
+    """The value of an integer literal or a negated one, else None."""
+    if isinstance(e, E.Int):
+        return e.value
+    if isinstance(e, E.Negate) and isinstance(e.operand, E.Int):
+        return -e.operand.value
+    return None
+
+
+def _sym(text: str, pos: int) -> Sym:
+    s = Sym(text)
+    s.pos = pos
+    return s
+
+
+def _a(noun: str) -> str:
+    """'an object', 'a block'."""
+    return f"{'an' if noun[:1] in 'aeiou' else 'a'} {noun}"
+
+
 def _number(s: str) -> Fraction | None:
     if not s or not (s[0].isdigit() or (s[0] in "+-." and len(s) > 1)):
         return None
@@ -277,6 +397,7 @@ def _number(s: str) -> Fraction | None:
 class _DomainReader(_Reader):
     def read(self) -> Domain:
         self.has_cost: list[bool] = []
+        self.type_decls: dict[str, tuple[Sym, str]] = {}
         name, sections = self.top("domain")
         types: dict[str, str | None] = {ROOT_TYPE: None}
         constants: dict[str, str] = {}
@@ -285,11 +406,10 @@ class _DomainReader(_Reader):
         action_forms: list[SList] = []
         seen: dict[str, SList] = {}
         for s in sections:
-            key = str(s[0])
-            if key in seen and key != ":action":
-                self.err(f"a second '({key} ...)' section", f"the first is at {self.src.loc(seen[key].pos)}", s)
-                continue
-            seen[key] = s
+            key = self.section_key(s, DOMAIN_SECTIONS + tuple(_SECTIONS_REFUSED))
+            if key in seen and key in MERGED:
+                self.warn_twice(key, s, seen[key])
+            seen.setdefault(key, s)
             if key == ":requirements":
                 self.requirements(s)
             elif key == ":types":
@@ -307,8 +427,7 @@ class _DomainReader(_Reader):
                 what = REFUSED.get(req, req)
                 self.refuse(f"'({key} ...)': {what}" + (f" (the requirement '{req}')" if req in REFUSED else ""), s)
             else:
-                self.err(f"unknown domain section '{key}'", "sections: :requirements, :types, :constants, "
-                         ":predicates, :functions, :action", s)
+                self.err(f"unknown domain section '{key}'", _section_hint(key, DOMAIN_SECTIONS), s)
         for n in sorted(set(predicates) & set(functions)):
             self.err(f"'{n}' is declared both as a predicate and as a function", "rename one", functions[n].loc)
         for n in constants:
@@ -337,6 +456,15 @@ class _DomainReader(_Reader):
                 continue
             if n == ROOT_TYPE:
                 continue
+            first = self.type_decls.get(str(n))
+            if first is not None:
+                if first[1] != parent:
+                    self.err(f"the type '{n}' is declared twice, below {first[1]} and below {parent}",
+                             f"the first is at {self._at(first[0])}: declare it once", n)
+                else:
+                    self.warn(f"the type '{n}' is declared twice", f"the first is at {self._at(first[0])}", n)
+                continue
+            self.type_decls[str(n)] = (n, parent)
             types[str(n)] = parent
         for n, parent in declared:  # a parent used but not declared is a type below 'object', as planners read it
             if parent not in types:
@@ -352,14 +480,7 @@ class _DomainReader(_Reader):
                 types[t] = ROOT_TYPE
 
     def objects(self, s: SList, types: dict, into: dict, what: str) -> None:
-        for n, t in self.typed_list(list(s[1:]), f"{what} name"):
-            if t not in types:
-                self.err(f"unknown type '{t}' of {what} '{n}'", suggest(t, types), n)
-                t = ROOT_TYPE
-            if n in into and into[n] != t:
-                self.err(f"'{n}' is declared twice, as {into[n]} and as {t}", "declare it once", n)
-                continue
-            into[str(n)] = t
+        self.declare_objects(s, types, into, what, {})
 
     def signatures(self, s: SList, types: dict, into: dict) -> None:
         for p in s[1:]:
@@ -402,6 +523,9 @@ class _DomainReader(_Reader):
                 i += 3
             else:
                 i += 1
+            if ftype in ("int", "integer"):
+                self.warn(f"'- {ftype}' is not standard PDDL", "write '- number'; tamp's numbers are integers "
+                          "either way", ftype)
             if ftype is not None and ftype not in ("number", "int", "integer"):
                 self.refuse(f"the object-valued function '{f[0]}' (the requirement ':object-fluents')",
                             ftype if isinstance(ftype, Sym) else f, "functions must be '- number'")
@@ -415,11 +539,16 @@ class _DomainReader(_Reader):
     # -- actions
     def action(self, s: SList, sig: dict, constants: dict) -> Action | None:
         n_errors = len(self.errors)
+        self.as_var = set()
         if len(s) < 2 or not isinstance(s[1], Sym):
             self.err("expected '(:action NAME :parameters (...) :precondition ... :effect ...)'", "", s)
             return None
+        if s[1].startswith(":"):
+            self.err("the action has no name", f"write '(:action NAME {s[1]} ...)'", s[1])
+            return None
         name = str(s[1])
         fields: dict[str, object] = {}
+        keys: dict[str, Sym] = {}
         i = 2
         while i < len(s):
             k = s[i]
@@ -436,6 +565,12 @@ class _DomainReader(_Reader):
             if i + 1 >= len(s):
                 self.err(f"'{k}' needs a value", "", k)
                 break
+            if str(k) in keys:
+                fix = "give one parameter list" if k == ":parameters" else "join the two with '(and ...)'"
+                self.err(f"a second '{k}' in action '{name}'", f"the first is at {self._at(keys[str(k)])}; {fix}", k)
+                i += 2
+                continue
+            keys[str(k)] = k
             fields[str(k)] = s[i + 1]
             i += 2
         scope: dict[str, str] = {}
@@ -446,13 +581,16 @@ class _DomainReader(_Reader):
                 self.err("':parameters' must be a list such as '(?x - item ?b)'", "", ps)
             else:
                 for v, t in self.typed_list(list(ps), "parameter", variables=True):
-                    if t not in sig["types"]:
+                    known = t in sig["types"]
+                    if not known:
                         self.err(f"unknown type '{t}' of parameter '{v}'", suggest(t, sig["types"]), v)
-                        t = ROOT_TYPE
+                    if not v.startswith("?"):  # reported: its uses are read as the variable, and raise nothing more
+                        self.as_var.add(str(v))
+                        v = _sym("?" + v, v.pos)
                     if v[1:] in scope:
                         self.err(f"duplicate parameter '{v}' of '{name}'", "give each its own name", v)
-                    scope[v[1:]] = t
-                    params.append(Parameter(v[1:], t))
+                    scope[v[1:]] = t if known else None  # None: reported here, not again at each use
+                    params.append(Parameter(v[1:], t if known else ROOT_TYPE))
         res = Resolver(sig["types"], sig["predicates"], sig["functions"], (), constants, self.reporter(),
                        False, located_warner(self.src.loc))
         precondition: E.Expr = E.BoolConst(True)
@@ -466,6 +604,7 @@ class _DomainReader(_Reader):
         eff = fields.get(":effect")
         if eff is not None:
             self.effect(eff, res, sig, scope, effects, costs, None, ())
+            self.numeric_clashes(name, effects, costs)
         if len(self.errors) > n_errors:
             return None
         if costs:
@@ -475,6 +614,31 @@ class _DomainReader(_Reader):
         else:
             cost = E.Int(0)  # free under the metric, as in PDDL; ``read`` makes it 1 in a domain without costs
         return Action(name, tuple(params), precondition, tuple(effects), cost, None, self.src.loc(s.pos))
+
+    def numeric_clashes(self, name: str, effects: list[E.Effect], costs: list[E.Expr]) -> None:
+        """What grounding would refuse in every problem, said by 'validate DOMAIN' already: a negative constant
+        cost, and one term assigned twice or both assigned and increased/decreased (the same term as written;
+        terms that become equal only for equal parameters are left to grounding)."""
+        for c in costs:
+            v = _constant(c)
+            if v is not None and v < 0:
+                self.err(f"action '{name}' has a negative cost ({v})", "costs must be >= 0", c)
+        seen: dict[E.Expr, E.Effect] = {}
+        for e in effects:
+            if e.kind not in ("assign", "increase", "decrease") or e.variables:
+                continue
+            first = seen.get(e.target)
+            if first is None:
+                seen[e.target] = e
+                continue
+            if "assign" in (e.kind, first.kind):
+                twice = e.kind == first.kind == "assign"
+                what = "assigns '{}' twice" if twice else "both assigns and changes '{}'"
+                when = " when its 'when' conditions hold" if e.condition is not None or first.condition is not None \
+                    else ""
+                self.err(f"action '{name}' " + what.format(_pddl_term(e.target)) + when,
+                         f"the first is at {self._at(first)}; an action may assign a variable once, or "
+                         "increase/decrease it, not both", e)
 
     def effect(self, x, res: Resolver, sig: dict, scope: dict, out: list, costs: list,
                condition: E.Expr | None, variables: tuple) -> None:
@@ -558,6 +722,10 @@ class _DomainReader(_Reader):
                 rest[0] in ("start", "end", "all"):
             self.refuse(f"the temporal qualifier '({head} ...)' (the requirement ':durative-actions')", head)
             return
+        if isinstance(head, Sym) and (head in ("or", "exists", "imply", "preference") or head in _CMP):
+            self.err(f"'{head}' is not allowed in an effect", "effects are and, not, forall, when, "
+                     "increase/decrease/assign and atoms", head)
+            return
         self._literal(x, "add", res, sig, scope, out, condition, variables)
 
     def _literal(self, x: SList, kind: str, res, sig, scope, out, condition, variables) -> None:
@@ -593,13 +761,17 @@ class _ProblemReader(_Reader):
         goal: E.Expr = E.BoolConst(True)
         minimize = False
         seen: dict[str, SList] = {}
-        init_form = goal_form = None
+        init_forms: list[SList] = []
+        goal_form = None
         for s in sections:
-            key = str(s[0])
+            key = self.section_key(s, PROBLEM_SECTIONS + (":constraints",))
             if key in seen:
-                self.err(f"a second '({key} ...)' section", f"the first is at {self.src.loc(seen[key].pos)}", s)
-                continue
-            seen[key] = s
+                if key not in MERGED:
+                    self.err(f"a second '({key} ...)' section", f"the first is at {self._at(seen[key])}; "
+                             + ("join the two formulas with '(and ...)'" if key == ":goal" else "keep one"), s)
+                    continue
+                self.warn_twice(key, s, seen[key])
+            seen.setdefault(key, s)
             if key == ":domain":
                 if len(s) != 2 or s[1] != d.name:
                     got = s[1] if len(s) > 1 else "nothing"
@@ -608,22 +780,9 @@ class _ProblemReader(_Reader):
             elif key == ":requirements":
                 self.requirements(s)
             elif key == ":objects":
-                own: dict[str, str] = {}
-                for n, t in self.typed_list(list(s[1:]), "object name"):
-                    if t not in d.types:
-                        self.err(f"unknown type '{t}' of object '{n}'", suggest(t, d.types), n)
-                        t = ROOT_TYPE
-                    if n in objects and objects[n] != t:
-                        self.err(f"'{n}' is declared twice, as {objects[n]} and as {t}", "declare it once", n)
-                        continue
-                    if n in d.predicates or n in d.functions:
-                        self.err(f"the object '{n}' has the name of a predicate or function",
-                                 "tamp's model keeps one namespace: rename the object", n)
-                        continue
-                    own[str(n)] = t
-                    objects[str(n)] = t
+                self.declare_objects(s, d.types, objects, "object", {**d.predicates, **d.functions}, d.constants)
             elif key == ":init":
-                init_form = s
+                init_forms.append(s)
             elif key == ":goal":
                 goal_form = s
             elif key == ":metric":
@@ -631,10 +790,12 @@ class _ProblemReader(_Reader):
             elif key == ":constraints":
                 self.refuse("'(:constraints ...)': state-trajectory constraints (the requirement ':constraints')", s)
             else:
-                self.err(f"unknown problem section '{key}'", "sections: :domain, :requirements, :objects, :init, "
-                         ":goal, :metric", s)
-        if init_form is not None:
+                self.err(f"unknown problem section '{key}'", _section_hint(key, PROBLEM_SECTIONS), s)
+        for init_form in init_forms:
             self.init(init_form, objects, facts, values)
+        if ":domain" not in seen:
+            self.warn("the problem has no '(:domain NAME)'", f"it is read against the domain given, '{d.name}'; "
+                      "standard PDDL requires the section", name)
         if goal_form is None:
             self.err("the problem has no '(:goal ...)'", "add one", None)
         else:
@@ -647,7 +808,7 @@ class _ProblemReader(_Reader):
                                    located_warner(self.src.loc))
                     goal = res.formula(f, {})
         self.finish()
-        init_loc = self.src.loc(init_form.pos) if init_form is not None else self.src.loc(0)
+        init_loc = self.src.loc(init_forms[0].pos) if init_forms else self.src.loc(0)
         p = Problem(str(name), d.name, objects, {}, frozenset(facts), values, goal, None, self.file, init_loc)
         return PddlProblem(p, minimize)
 
@@ -682,14 +843,15 @@ class _ProblemReader(_Reader):
             if head == "=":
                 self.init_value(x, objects, funcs, fits, values)
                 continue
+            if head == "at" and len(x) == 3 and _number(x[1]) is not None and isinstance(x[2], SList):
+                self.refuse("'(at TIME ...)': timed initial literals (the requirement ':timed-initial-literals')",
+                            x)
+                continue
             types = preds.get(head)
             if types is None:
                 if head == "not":
                     self.err("':init' lists only the facts that are true: leave out '(not ...)'",
                              "a fact that init does not list is false", x)
-                elif head == "at" and len(x) == 3 and _number(x[1]) is not None:
-                    self.refuse("'(at TIME ...)': timed initial literals (the requirement ':timed-initial-literals')",
-                                x)
                 else:
                     self.err(f"unknown predicate '{head}' in ':init'", suggest(str(head), preds), head)
                 continue
@@ -711,10 +873,12 @@ class _ProblemReader(_Reader):
                 ok = t is not None and self.d.is_subtype(t, want)
                 fits[(a, want)] = ok
                 if not ok:
+                    if a in objects and t is None:  # declared with an unknown type (or a reserved name): reported
+                        return False
                     if t is None:
                         self.err(f"unknown object '{a}'", suggest(a, objects), a)
                     else:
-                        self.err(f"type mismatch: '{a}' is a {t}, '{x[0]}' wants a {want}", "", a)
+                        self.err(f"type mismatch: '{a}' is {_a(t)}, '{x[0]}' wants {_a(want)}", "", a)
                     fits.pop((a, want), None)  # report each use
                     return False
             elif not ok:
