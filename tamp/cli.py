@@ -856,13 +856,7 @@ def _cmd_convert(args) -> int:
         raise TampError(f"{args.domain} is already YAML", "'--to pddl' writes PDDL; YAML -> YAML is not a conversion")
     write = None
     if target == "pddl":
-        try:
-            from tamp.pddl.writer import write_pddl as write
-        except ModuleNotFoundError as e:
-            if e.name not in ("tamp.pddl.writer",):
-                raise
-            raise TampError("PDDL export ('--to pddl') is not available in this build",
-                            "convert PDDL to YAML with '--to yaml'") from None
+        from tamp.pddl.writer import write_pddl as write
     out = Path(args.output)
     if out.exists() and not out.is_dir():
         raise TampError(f"{out}: not a directory", "give -o a directory to write the files into")

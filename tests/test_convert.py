@@ -59,18 +59,6 @@ def test_convert_refuses_to_overwrite_an_input(tmp_path, capsys):
     assert pp.read_text() == "keep me"
 
 
-def test_convert_to_pddl_without_the_writer_is_a_clear_error(tmp_path, capsys):
-    try:
-        import tamp.pddl.writer  # noqa: F401
-    except ModuleNotFoundError:
-        code = main(["convert", str(PDDL / "hanoi-domain.pddl"), str(PDDL / "hanoi-4.pddl"), "--to", "pddl",
-                     "-o", str(tmp_path)])
-        assert code == 2
-        assert "not available in this build" in capsys.readouterr().err
-    else:
-        pytest.skip("this build has the PDDL writer: tests/test_pddl_export.py tests 'convert --to pddl'")
-
-
 def test_yaml_to_yaml_is_refused(tmp_path, capsys):
     root = Path(__file__).resolve().parent.parent
     code = main(["convert", str(root / "domains" / "hanoi.yaml"), str(root / "problems" / "hanoi-3.yaml"),
@@ -167,3 +155,14 @@ def test_the_header_says_why_costs_are_gone_without_a_metric(tmp_path, capsys, m
     # and the pair asks what the PDDL pair asks: the same state graph, with the same costs
     assert graph_of(tmp_path / "o" / "d.yaml", tmp_path / "o" / "p.yaml") == \
         graph_of(tmp_path / "d.pddl", tmp_path / "p.pddl")
+
+
+def test_an_empty_goal_converts_to_yaml_tamp_reads(tmp_path, capsys):
+    (tmp_path / "d.pddl").write_text("(define (domain e) (:predicates (p))\n"
+                                     "  (:action a :parameters () :precondition (p) :effect (not (p))))\n")
+    (tmp_path / "p.pddl").write_text("(define (problem e1) (:domain e) (:init (p)) (:goal (and)))\n")
+    assert main(["convert", str(tmp_path / "d.pddl"), str(tmp_path / "p.pddl"), "-o", str(tmp_path / "out")]) == 0
+    dy, py = capsys.readouterr().out.split()
+    assert graph_of(Path(dy), Path(py)) == graph_of(tmp_path / "d.pddl", tmp_path / "p.pddl")
+    assert main(["run", dy, py, "--rerun", "off"]) == 0
+    assert "0 steps, cost 0" in capsys.readouterr().out

@@ -252,7 +252,7 @@ def problem_yaml(d: Domain, p: Problem, sources: list[str], requirements: list[s
     if not p.init_facts and not p.init_values:
         out[-1] = "init: []"
     goal = _conjuncts(p.goal)
-    out.append("goal:" if goal else "goal: true")
+    out.append("goal:" if goal else "goal: []  # empty: the initial state is a goal state already")
     out += [f"  - {_expr(g)}" for g in goal]
     return "\n".join(out) + "\n"
 
