@@ -401,3 +401,136 @@ def test_regression_holds_before_exactly_when_the_constraint_holds_after(domain,
                         assert it.holds(reg, (facts, vmap), env) == it.holds(safe, after, {}), (a.name, env, facts)
                         checked += 1
     assert checked > 1000
+
+
+# ------------------------------------------------------------------ conditional effects
+
+DOCS = Path(__file__).resolve().parent.parent / "docs"
+PDDL_DIR = Path(__file__).resolve().parent / "pddl"
+
+
+def _doc_file(name: str) -> str:
+    """A file shown in docs/language.md (``<!-- file: NAME -->`` above its fenced block)."""
+    text = (DOCS / "language.md").read_text()
+    block = text[text.index(f"<!-- file: {name} -->"):]
+    return block.split("```yaml\n", 1)[1].split("```", 1)[0]
+
+
+# press a light: it and its neighbours toggle. The conditions read the very atoms the effects change
+# (in the state before the action, as in PDDL: what regression assumes).
+LIGHTS = """
+domain: lights-out
+types: [light]
+predicates:
+  lit: [light]
+  near: [light, light]
+actions:
+  press:
+    parameters: {l: light}
+    effect:
+      - when: lit(?l)
+        then: not lit(?l)
+      - when: not lit(?l)
+        then: lit(?l)
+      - forall: ?m - light
+        when: near(?l, ?m) and lit(?m)
+        then: not lit(?m)
+      - forall: ?m - light
+        when: near(?l, ?m) and not lit(?m)
+        then: lit(?m)
+"""
+# a safety constraint every conditional effect of press touches
+LIGHTS_SAFE = LIGHTS + """
+constraints:
+  crowded: >
+    forbid exists ?x ?y - light, ?z - light: near(?x, ?y) and near(?y, ?z) and ?x != ?z and lit(?x) and lit(?y) and lit(?z)
+"""
+LIGHTS_PROBLEM = """
+problem: four
+domain: lights-out
+objects: {light: [a, b, c, d]}
+init:
+  - lit(a)
+  - lit(d)
+  - near(a, b)
+  - near(b, a)
+  - near(b, c)
+  - near(c, b)
+  - near(c, d)
+  - near(d, c)
+goal: "forall ?x - light: not lit(?x)"
+"""
+# a conditional update whose value has no number object where its condition fails (x + 1 = 3 at x = 2)
+METER = """
+domain: meter
+predicates: {done: []}
+functions: {x: []}
+actions:
+  tick:
+    effect:
+      - when: x < 2
+        then: x += 1
+      - when: x >= 2
+        then: done
+"""
+METER_PROBLEM = """
+problem: to-two
+domain: meter
+init: [x = 0]
+goal: done
+"""
+
+
+def _conditional_cases():
+    return {
+        "briefcase-yaml": lambda: load_text(_doc_file("briefcase.yaml"), _doc_file("briefcase-problem.yaml")),
+        "briefcase-pddl": lambda: load(PDDL_DIR / "briefcase-domain.pddl", PDDL_DIR / "briefcase-1.pddl"),
+        "lights-out": lambda: load_text(LIGHTS, LIGHTS_PROBLEM),
+        "lights-out-safe": lambda: load_text(LIGHTS_SAFE, LIGHTS_PROBLEM),
+        "meter": lambda: load_text(METER, METER_PROBLEM),
+    }
+
+
+CONDITIONAL = _conditional_cases()
+
+
+@pytest.mark.parametrize("case", sorted(CONDITIONAL))
+def test_conditional_effects_export_tamps_task(case, tmp_path):
+    """Fast Downward's optimum, the reachable state graph and plan validation all agree with tamp."""
+    from unified_planning.engines import ValidationResultStatus
+
+    from tamp.task.validate import validate
+
+    d, p = CONDITIONAL[case]()
+    assert any(e.condition is not None for a in d.actions.values() for e in a.effects)
+    sol = solve_task(d, p, "dijkstra")
+    assert sol and sol.cost >= 2
+    ex = export(d, p)
+    assert ex.fragment == "adl" and ":conditional-effects" in ex.domain_text.split("(:requirements", 1)[1].split(")")[0]
+    assert "(when " in ex.domain_text
+    files = write_pddl(d, p, tmp_path)
+    assert _fd_cost(tmp_path, files) == sol.cost
+
+    states, edges, goals, statics = _tamp_graph(d, p)
+    pstates, pedges, pgoals = _pddl_graph(ex, d, tmp_path)
+    assert {(f - statics, v) for f, v in pstates} == states
+    assert {(s[0] - statics, s[1]) for s in pgoals} == goals
+    assert {((a[0] - statics, a[1]), (b[0] - statics, b[1]), c) for a, b, c in pedges} == edges
+
+    # tamp's plan is valid; each plan with one step left out is valid exactly when tamp's validator says so
+    plans = [sol.plan] + [sol.plan[:i] + sol.plan[i + 1:] for i in range(len(sol.plan))]
+    verdicts = []
+    for k, plan in enumerate(plans):
+        v = validate(d, p, plan)
+        pre = v.states + [v.states[-1]] * len(plan)  # past a failing step any state will do: it fails there
+        lines = [ex.plan_step(d, p, name, args, _with_statics(pre[i], p)) for i, (name, args) in enumerate(plan)]
+        (tmp_path / f"plan{k}").mkdir()
+        res = _validate(ex, lines, tmp_path / f"plan{k}")
+        assert (res.status == ValidationResultStatus.VALID) == v.ok, (case, plan, v.errors, res.reason)
+        verdicts.append(v.ok)
+    assert verdicts[0] and not all(verdicts)
+
+
+def _with_statics(state, problem):
+    facts, values = state
+    return frozenset(facts) | frozenset(problem.init_facts), {**problem.init_values, **values}

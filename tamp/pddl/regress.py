@@ -7,10 +7,11 @@ exactly when ``F`` holds in the state the action leads to. Conjoined to the
 precondition, it forbids every transition into an unsafe state.
 
 Effects are given as literals with a condition (``EffectLiteral``,
-``NumericUpdate``). tamp's actions have unconditional effects only, so the
-exporter passes ``condition=TRUE``; a conditional effect ``(when C e)`` is
-one more literal with ``condition=C`` and needs no change here (see the
-comment in ``tamp/pddl/writer.py`` where effects are collected).
+``NumericUpdate``): a conditional effect ``(when C e)`` is a literal with
+``condition=C``, an effect-level ``forall`` one with ``variables`` (it fires
+on ``p(t)`` iff ``exists vars: C and args = t``). Conditions are formulas
+over the pre-state, as in PDDL and tamp: they are conjoined as they are,
+never regressed, even when they read the atoms the effects change.
 """
 
 from __future__ import annotations
@@ -32,6 +33,8 @@ class EffectLiteral:
     kind: str  # add | del
     atom: E.Atom
     condition: E.Expr = TRUE
+    # an effect-level forall: the literal fires for every binding of these whose condition holds
+    variables: tuple[E.VarDecl, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -139,9 +142,8 @@ class _Regressor:
         raise TypeError(f"not a formula: {f!r}")
 
     def atom(self, a: E.Atom) -> E.Expr:
-        added = disj(conj([lit.condition, args_equal(a.args, lit.atom.args)]) for lit in self.adds.get(a.pred, ()))
-        kept = conj([a] + [neg(conj([lit.condition, args_equal(a.args, lit.atom.args)]))
-                           for lit in self.dels.get(a.pred, ())])
+        added = disj(_fires(lit, a) for lit in self.adds.get(a.pred, ()))
+        kept = conj([a] + [neg(_fires(lit, a)) for lit in self.dels.get(a.pred, ())])
         return disj([added, kept])
 
     def compare(self, c: E.Compare) -> E.Expr:
@@ -165,6 +167,14 @@ class _Regressor:
             mapping = {t: val for _cond, t, val in combo}
             out.append(conj([*(cond for cond, _t, _v in combo), _substitute(c, mapping)]))
         return disj(out)
+
+
+def _fires(lit: EffectLiteral, a: E.Atom) -> E.Expr:
+    """``lit`` fires on ``a``: its condition holds (in the pre-state) for a binding that makes its atom ``a``."""
+    hit = conj([lit.condition, args_equal(a.args, lit.atom.args)])
+    if not lit.variables or isinstance(hit, E.BoolConst):
+        return hit
+    return E.Quantified("exists", lit.variables, hit)
 
 
 def _fterms(e: E.Expr):

@@ -33,7 +33,7 @@ from tamp.errors import TampError
 from tamp.lang import expr as E
 from tamp.lang.load import static_int
 from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Problem
-from tamp.pddl.regress import EffectLiteral, NumericUpdate, regress, rename_bound, substitute
+from tamp.pddl.regress import TRUE, EffectLiteral, NumericUpdate, regress, rename_bound, substitute
 from tamp.task.validate import _Interp
 
 MAX_NUMBERS = 256  # number objects: the integers the export can speak about
@@ -108,6 +108,8 @@ def _show(f, indent: int = 0, wrap: bool = False) -> str:
         return f"(= {f[1]} {f[2]})"
     if kind == "not":
         return f"(not {_show(f[1], indent)})"
+    if kind == "when":
+        return f"(when {_show(f[1], indent + 2)} {_show(f[2], indent + 2)})"
     if kind in ("and", "or"):
         inner = [_show(p, indent + 2) for p in f[1]]
         if wrap or sum(map(len, inner)) > 90:
@@ -149,6 +151,8 @@ class ExportedAction:
     name: str
     params: list[str]  # tamp's parameter names, in order
     extras: list[tuple[str, E.Expr]]  # (PDDL variable, its value: an integer expression of the pre-state)
+    # a conditional update's new value: (condition, old value) -- the value is the old one where it fails
+    fallbacks: dict[str, tuple[E.Expr, E.Expr]] = field(default_factory=dict)
 
 
 @dataclass
@@ -174,7 +178,9 @@ class Export:
         act = self.actions[name]
         env = dict(zip(act.params, args))
         out = [self.number_names[a] if isinstance(a, int) else a for a in args]
-        for _var, e in act.extras:
+        for var, e in act.extras:
+            if var in act.fallbacks and not it.holds(act.fallbacks[var][0], state, env):
+                e = act.fallbacks[var][1]
             out.append(self.number_names[it.num(e, state, env)])
         return f"({' '.join([name, *out])})"
 
@@ -226,6 +232,48 @@ def _mentions(e: E.Expr, preds: set[str], funcs: set[str]) -> bool:
                for x in _walk(e))
 
 
+@dataclass(frozen=True)
+class _Eff:
+    """One effect of an action; a numeric update's ``forall`` is expanded (its variables are empty)."""
+
+    kind: str
+    target: E.Expr  # Atom or FTerm
+    value: E.Expr | None
+    condition: E.Expr | None  # None: unconditional
+    variables: tuple[E.VarDecl, ...] = ()  # an add/delete's effect-level forall, written (forall ...)
+
+
+def _expand(a: Action, it: _Interp) -> list[_Eff]:
+    """``a``'s effects, each numeric update under a ``forall`` once per binding over the problem's objects.
+
+    An add or delete keeps its ``forall`` (written as PDDL's, regressed with an ``exists``); an update
+    cannot, each bound update needs its own new-value parameter, and the problem is known, so one
+    update per binding, condition and target substituted, is exact.
+    """
+    out: list[_Eff] = []
+    for eff in a.effects:
+        cond = eff.condition
+        if isinstance(cond, E.BoolConst) and cond.value:
+            cond = None
+        if isinstance(cond, E.BoolConst):  # when false: never fires
+            continue
+        if not eff.variables or eff.kind in ("add", "del"):
+            out.append(_Eff(eff.kind, eff.target, eff.value, cond, eff.variables))
+            continue
+        names = [d.name for d in eff.variables]
+        try:
+            doms = [it.domain_of(d.type, {}) for d in eff.variables]
+        except (KeyError, TypeError) as e:
+            raise ExportError(f"the 'forall' of an effect of action {a.name} ranges over a type that is not "
+                              f"constant ({e})", hint="effect variables range over a type or a constant range",
+                              location=a.loc) from None
+        for combo in itertools.product(*doms):
+            m = {n: (E.Int(v) if isinstance(v, int) else E.Obj(v)) for n, v in zip(names, combo)}
+            out.append(_Eff(eff.kind, substitute(eff.target, m), substitute(eff.value, m),
+                            None if cond is None else substitute(cond, m)))
+    return out
+
+
 class _Hoist:
     """Function values an action reads, bound once as extra parameters: ``(f ?x ?val-f)``."""
 
@@ -258,6 +306,12 @@ class _Writer:
         self.relations: dict[str, tuple[str, int, list[tuple[int, ...]], str]] = {}
         self.trivial: dict[str, bool] = {}
         self.used_obj_leq = False
+        self.conditional = False  # some effect is written (when C ...): :conditional-effects
+        self.universal_effects = False  # some effect is written (forall ...) (ADL's :conditional-effects too)
+        # an expanded effect-level forall, or a ground action, names the problem's objects: they become
+        # constants of the domain
+        self.objects_in_domain = any(eff.variables and eff.kind not in ("add", "del")
+                                     for a in domain.actions.values() for eff in a.effects)
         self.var_counter = 0
         self.fname = {f: (f if f not in domain.predicates else self._fresh(f"{f}-value")) for f in domain.functions}
         self.num_type = self._fresh("num")
@@ -375,6 +429,10 @@ class _Writer:
             return _or(self.formula(o, scope, hoist) for o in f.operands)
         if isinstance(f, E.Implies):
             return _or([_not(self.formula(f.left, scope, hoist)), self.formula(f.right, scope, hoist)])
+        if isinstance(f, E.Quantified) and f.kind == "exists":
+            g = self._one_point(f, scope)
+            if g is not f:
+                return self.formula(g, scope, hoist)
         if isinstance(f, E.Quantified):
             inner = dict(scope)
             decls, bounds = [], []
@@ -394,6 +452,35 @@ class _Writer:
         if isinstance(f, E.Compare):
             return self.compare(f, scope, hoist)
         raise ExportError(f"cannot export the formula {f!r}")
+
+    def _one_point(self, q: E.Quantified, scope) -> E.Expr:
+        """``exists ?m - T: ... and ?m = t and ...`` is its body with ``t`` for ``?m`` when ``t`` is surely a T.
+
+        The regression through an effect-level forall makes such formulas (the forall's variable equals
+        the argument of the atom it changes); without them Fast Downward's normalization (to DNF)
+        of the regressed constraints grows exponentially.
+        """
+        body = list(q.body.operands) if isinstance(q.body, E.And) else [q.body]
+        names = {d.name for d in q.variables}
+        for d in q.variables:
+            if not isinstance(d.type, str):
+                continue
+            for i, c in enumerate(body):
+                if not (isinstance(c, E.Compare) and c.op == "="):
+                    continue
+                for v, t in ((c.left, c.right), (c.right, c.left)):
+                    if not (isinstance(v, E.Var) and v.name == d.name) or \
+                            any(isinstance(x, E.Var) and x.name in names for x in _walk(t)):
+                        continue
+                    tt = self.p.objects.get(t.name) if isinstance(t, E.Obj) else \
+                        scope.get(t.name) if isinstance(t, E.Var) else None
+                    if not isinstance(tt, str) or tt == "num" or not self.d.is_subtype(tt, d.type):
+                        continue
+                    rest = substitute(E.And(tuple(body[:i] + body[i + 1:])) if len(body) > 1 else TRUE,
+                                      {d.name: t})
+                    left = tuple(x for x in q.variables if x.name != d.name)
+                    return E.Quantified("exists", left, rest) if left else rest
+        return q
 
     def compare(self, c: E.Compare, scope, hoist: _Hoist | None):
         if self._is_object(c.left, scope) or self._is_object(c.right, scope):
@@ -505,18 +592,49 @@ class _Writer:
             comments.append("'unordered' groups take their values in declaration order (obj-leq), as tamp grounds them")
         pre_parts.append(self.formula(a.precondition, scope, hoist))
 
-        # effects, as literals with a condition. Conditional effects (when C e), once the model has them,
-        # become EffectLiteral/NumericUpdate with condition=C here; regress() needs no change, and the
-        # effect text below becomes (when C e).
+        # effects, as literals with a condition (forall expanded: _expand). A conditional add/delete is
+        # written (when C lit) and regressed with condition=C, read in the pre-state like the precondition.
+        # A conditional update binds its new value to the old one when C is false (below), so it is
+        # written and regressed unconditionally.
+        taken = set(scope)
         literals: list[EffectLiteral] = []
         updates: list[NumericUpdate] = []
         eff_text = []
         new_values = []
-        for eff in a.effects:
+        fallbacks: dict[str, tuple[E.Expr, E.Expr]] = {}
+        when: dict = {}  # PDDL condition (its text) -> (it, its literals), in order: one (when C (and ...)) per condition
+        for eff in _expand(a, self.it):
+            cond, target, variables = eff.condition, eff.target, eff.variables
+            decls, inner, guard = [], scope, []
+            if variables:  # forall: its variables renamed apart from everything the precondition names
+                q = rename_bound(E.Quantified("forall", variables, E.And(tuple(
+                    x for x in (target, cond) if x is not None))), taken)
+                variables, body = q.variables, q.body.operands
+                target, cond = body[0], (body[1] if len(body) > 1 else None)
+                inner = dict(scope)
+                for dv in variables:
+                    if isinstance(dv.type, E.TypeRange):
+                        inner[dv.name] = "num"
+                        decls.append((f"?{dv.name}", self.num_type))
+                        guard += [E.Compare("<=", dv.type.low, E.Var(dv.name)),
+                                  E.Compare("<=", E.Var(dv.name), dv.type.high)]
+                    else:
+                        inner[dv.name] = dv.type
+                        decls.append((f"?{dv.name}", dv.type))
+            cond = None if cond is None else rename_bound(cond, taken)
+            cond_f = True if cond is None else self.formula(cond, inner, hoist)
+            cond_f = _and([*(self.formula(g, inner, hoist) for g in guard), cond_f])
+            if cond_f is False:
+                continue  # a condition that never holds (a tabulated relation no number meets)
             if eff.kind in ("add", "del"):
-                literals.append(EffectLiteral(eff.kind, eff.target))
-                atom = ("atom", eff.target.pred, self.args(eff.target.args, scope))
-                eff_text.append(atom if eff.kind == "add" else ("not", atom))
+                literals.append(EffectLiteral(eff.kind, target, TRUE if cond is None else cond, variables))
+                atom = ("atom", target.pred, self.args(target.args, inner))
+                lit = atom if eff.kind == "add" else ("not", atom)
+                if cond_f is True and not decls:
+                    eff_text.append(lit)
+                else:
+                    key = (repr(decls), _show(cond_f))
+                    when.setdefault(key, (decls, cond_f, []))[2].append(lit)
                 continue
             t = eff.target
             cur = hoist.get(t, scope)
@@ -526,10 +644,26 @@ class _Writer:
             value = {"increase": lambda v: E.Arith("+", t, v), "decrease": lambda v: E.Arith("-", t, v),
                      "assign": lambda v: v}[eff.kind](eff.value)
             new_values.append((new, value))
-            pre_parts.append(self.compare(E.Compare("=", E.Var(new[1:]), value), scope, hoist))
+            bind = self.compare(E.Compare("=", E.Var(new[1:]), value), scope, hoist)
+            if cond_f is not True:
+                # 'when C: f := v' is 'f := (v if C else f)': the new value is bound only where C holds, so the
+                # action stays applicable when v has no number object but C is false
+                bind = _or([_and([cond_f, bind]), _and([_not(cond_f), ("eq", new, cur)])])
+                fallbacks[new] = (cond, t)
+                comments.append(f"the update of {E.unparse(t)} is conditional: {new} is its new value where the "
+                                "condition holds and its old value elsewhere")
+            pre_parts.append(bind)
             updates.append(NumericUpdate(t, E.Var(new[1:])))
             fargs = self.args(t.args, scope)
             eff_text += [("not", ("atom", self.fname[t.func], [*fargs, cur])), ("atom", self.fname[t.func], [*fargs, new])]
+        for decls, cond_f, lits in when.values():
+            body = _and(lits)
+            if cond_f is not True:
+                body = ("when", cond_f, body)
+                self._pre_features.append(cond_f)
+                self.conditional = True
+            eff_text.append(("forall", decls, body) if decls else body)
+            self.universal_effects |= bool(decls)
         for u, w in itertools.combinations(updates, 2):
             if u.target.func == w.target.func:
                 pre_parts.append(_not(_and(self.formula(E.Compare("=", x, y), scope, hoist)
@@ -545,7 +679,7 @@ class _Writer:
                 comments.append(f"constraint {c.name}: not affected by the effects (holds before, so after)")
                 continue
             safe = E.Not(c.formula) if c.mode == "forbid" else c.formula
-            safe = rename_bound(safe, set(scope) | {n[1:] for n, _ in hoist.extras})
+            safe = rename_bound(safe, taken | set(scope) | {n[1:] for n, _ in hoist.extras})
             reg = regress(safe, literals, updates)
             part = self.formula(reg, scope, hoist)
             pre_parts.append(part)
@@ -570,7 +704,7 @@ class _Writer:
                           f"    :precondition {_show(pre, 4, wrap=True)}",
                           f"    :effect {eff_s})"])
         self._pre_features.append(pre)
-        return text, ExportedAction(a.name, [p.name for p in a.parameters], extras)
+        return text, ExportedAction(a.name, [p.name for p in a.parameters], extras, fallbacks)
 
     # ---------------------------------------------------------------- costs
     def _costs(self, task) -> dict | None:
@@ -609,7 +743,7 @@ class _Writer:
     def _check_updates(self, task) -> None:
         """Two updates of one grounded action on one variable add up in tamp; the export keeps them apart."""
         for a in self.d.actions.values():
-            ups = [e.target for e in a.effects if e.kind not in ("add", "del")]
+            ups = [e.target for e in _expand(a, self.it) if e.kind not in ("add", "del")]
             if len(ups) < 2:
                 continue
             names = [p.name for p in a.parameters]
@@ -635,7 +769,6 @@ class _Writer:
         self._pre_features: list = []
         actions_text, mapping = [], {}
         ground_steps: dict[tuple, str] = {}
-        self.ground_any = False
         for a in self.d.actions.values():
             width = self._regression_width(a)
             if width <= GROUND_WIDTH:
@@ -643,8 +776,9 @@ class _Writer:
                 actions_text.append(text)
                 mapping[a.name] = ea
                 continue
-            bindings = [ga for ga in task.actions if ga.name == a.name]
-            self.ground_any = True
+            # a binding with conditional effects is several variants in tamp's task, one action here
+            bindings = list({tuple(ga.args): ga for ga in task.actions if ga.name == a.name}.values())
+            self.objects_in_domain = True
             actions_text.append(f"  ; action {a.name}: written ground, one action per binding tamp grounds "
                                 f"({len(bindings)}): its regressed constraints relate {width} variables, which Fast "
                                 f"Downward's translator grounds too slowly in a lifted schema. Each binding's "
@@ -664,6 +798,8 @@ class _Writer:
         feats: set[str] = set()
         for f in self._pre_features + [goal]:
             _features(f, feats)
+        if self.conditional or self.universal_effects:
+            feats.add(":conditional-effects")  # PDDL 1.2 puts effect-level forall under this one too
         reqs = [":strips", ":typing", *sorted(feats)]
         if costs is not None:
             reqs.append(":action-costs")
@@ -674,8 +810,10 @@ class _Writer:
 
     def _regression_width(self, a: Action) -> int:
         """How many variables the widest regressed constraint of ``a`` relates (parameters and quantified)."""
-        literals = [EffectLiteral(e.kind, e.target) for e in a.effects if e.kind in ("add", "del")]
-        updates = [NumericUpdate(e.target, E.Var(f"new {k}")) for k, e in enumerate(a.effects)
+        effects = _expand(a, self.it)
+        literals = [EffectLiteral(e.kind, e.target, TRUE if e.condition is None else e.condition, e.variables)
+                    for e in effects if e.kind in ("add", "del")]
+        updates = [NumericUpdate(e.target, E.Var(f"new {k}")) for k, e in enumerate(effects)
                    if e.kind not in ("add", "del")]
         touched_p = {lit.atom.pred for lit in literals}
         touched_f = {u.target.func for u in updates}
@@ -685,7 +823,8 @@ class _Writer:
             if not _mentions(c.formula, touched_p, touched_f):
                 continue
             safe = E.Not(c.formula) if c.mode == "forbid" else c.formula
-            reg = regress(rename_bound(safe, set(params)), literals, updates)
+            reg = regress(rename_bound(safe, params | {d.name for lit in literals for d in lit.variables}),
+                          literals, updates)
             names = {x.name for x in _walk(reg) if isinstance(x, (E.Var, E.VarDecl))}
             width = max(width, len(names))
         return width
@@ -693,11 +832,16 @@ class _Writer:
     def _bind(self, a: Action, ga, name: str) -> Action:
         """The action with one binding's values for its parameters: no parameters left."""
         m = {p.name: (E.Int(v) if isinstance(v, int) else E.Obj(v)) for p, v in zip(a.parameters, ga.args)}
-        effects = tuple(E.Effect(e.kind, substitute(e.target, m), substitute(e.value, m) if e.value is not None
-                                 else None) for e in a.effects)
+        effects = []
+        for e in a.effects:  # the condition and forall stay; the effect's own variables shadow parameters
+            inner = {k: v for k, v in m.items() if k not in {d.name for d in e.variables}}
+            effects.append(E.Effect(e.kind, substitute(e.target, inner),
+                                    None if e.value is None else substitute(e.value, inner),
+                                    None if e.condition is None else substitute(e.condition, inner),
+                                    tuple(E.VarDecl(d.name, substitute(d.type, m)) for d in e.variables)))
         cost = a.cost if isinstance(a.cost, E.Int) else E.Int(int(self.it.num(a.cost, None, {
             p.name: v for p, v in zip(a.parameters, ga.args)})))
-        return Action(name, (), substitute(a.precondition, m), effects, cost)
+        return Action(name, (), substitute(a.precondition, m), tuple(effects), cost, loc=a.loc)
 
     def _init_safe(self, c) -> bool:
         state = (self.p.init_facts, dict(self.p.init_values))
@@ -724,8 +868,8 @@ class _Writer:
         children.setdefault(ROOT_TYPE, []).append(self.num_type)
         types = " ".join(f"{' '.join(ts)} - {parent}" for parent, ts in children.items())
         consts_by_type: dict[str, list[str]] = {}
-        # a ground action names the problem's objects: then they are all constants of the domain
-        for o, t in (self.p.objects if self.ground_any else d.constants).items():
+        # a ground action or an expanded forall names the problem's objects: then they are all constants
+        for o, t in (self.p.objects if self.objects_in_domain else d.constants).items():
             consts_by_type.setdefault(t, []).append(o)
         consts = [f"{' '.join(os)} - {t}" for t, os in consts_by_type.items()]
         consts.append(f"{' '.join(self.number_names.values())} - {self.num_type}")
@@ -774,7 +918,7 @@ class _Writer:
                         f"so the goal asks for ({unsafe_pred}), which never holds.")
         by_type: dict[str, list[str]] = {}
         for o, t in p.objects.items():
-            if o not in d.constants and not self.ground_any:
+            if o not in d.constants and not self.objects_in_domain:
                 by_type.setdefault(t, []).append(o)
         objs = [f"    {' '.join(os)} - {t}" for t, os in by_type.items()]
 
