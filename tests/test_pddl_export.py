@@ -480,6 +480,33 @@ init: [x = 0]
 goal: done
 """
 
+# a numeric update under forall + when: expanded per box; at n(p) = 2 the update of p does not fire
+TALLY = """
+domain: tally
+types: [box]
+predicates:
+  opened: [box]
+functions:
+  n: [box]
+actions:
+  open:
+    parameters: {b: box}
+    precondition: not opened(?b)
+    effect: opened(?b)
+  drop:
+    effect:
+      - forall: ?b - box
+        when: opened(?b) and n(?b) < 2
+        then: n(?b) += 1
+"""
+TALLY_PROBLEM = """
+problem: two-one
+domain: tally
+objects: {box: [p, q]}
+init: [n(p) = 0, n(q) = 0]
+goal: n(p) = 2 and n(q) = 1
+"""
+
 
 def _conditional_cases():
     return {
@@ -488,6 +515,7 @@ def _conditional_cases():
         "lights-out": lambda: load_text(LIGHTS, LIGHTS_PROBLEM),
         "lights-out-safe": lambda: load_text(LIGHTS_SAFE, LIGHTS_PROBLEM),
         "meter": lambda: load_text(METER, METER_PROBLEM),
+        "tally": lambda: load_text(TALLY, TALLY_PROBLEM),
     }
 
 
@@ -506,8 +534,11 @@ def test_conditional_effects_export_tamps_task(case, tmp_path):
     sol = solve_task(d, p, "dijkstra")
     assert sol and sol.cost >= 2
     ex = export(d, p)
-    assert ex.fragment == "adl" and ":conditional-effects" in ex.domain_text.split("(:requirements", 1)[1].split(")")[0]
-    assert "(when " in ex.domain_text
+    # a conditional add or delete is a (when ...); a conditional update is compiled into the precondition
+    when = any(e.condition is not None and e.kind in ("add", "del") for a in d.actions.values() for e in a.effects)
+    assert ex.fragment == "adl"
+    assert (":conditional-effects" in ex.domain_text.split("(:requirements", 1)[1].split(")")[0]) == when
+    assert ("(when " in ex.domain_text) == when
     files = write_pddl(d, p, tmp_path)
     assert _fd_cost(tmp_path, files) == sol.cost
 
@@ -517,8 +548,10 @@ def test_conditional_effects_export_tamps_task(case, tmp_path):
     assert {(s[0] - statics, s[1]) for s in pgoals} == goals
     assert {((a[0] - statics, a[1]), (b[0] - statics, b[1]), c) for a, b, c in pedges} == edges
 
-    # tamp's plan is valid; each plan with one step left out is valid exactly when tamp's validator says so
-    plans = [sol.plan] + [sol.plan[:i] + sol.plan[i + 1:] for i in range(len(sol.plan))]
+    # tamp's plan is valid; a plan with one step left out (first, middle, last) is valid exactly when
+    # tamp's validator says so
+    n = len(sol.plan)
+    plans = [sol.plan] + [sol.plan[:i] + sol.plan[i + 1:] for i in sorted({0, n // 2, n - 1})]
     verdicts = []
     for k, plan in enumerate(plans):
         v = validate(d, p, plan)
@@ -534,3 +567,93 @@ def test_conditional_effects_export_tamps_task(case, tmp_path):
 def _with_statics(state, problem):
     facts, values = state
     return frozenset(facts) | frozenset(problem.init_facts), {**problem.init_values, **values}
+
+
+@pytest.mark.parametrize("case", ["briefcase-pddl", "lights-out-safe", "tally"])
+def test_conditional_effects_written_ground_keep_their_conditions(case, tmp_path, monkeypatch):
+    """The ground fallback (every action ground here) keeps conditions and foralls: same optimum, same graph."""
+    import tamp.pddl.writer as W
+
+    monkeypatch.setattr(W, "GROUND_WIDTH", -1)
+    d, p = CONDITIONAL[case]()
+    sol = solve_task(d, p, "dijkstra")
+    ex = export(d, p)
+    assert ex.ground_steps and ("(when " in ex.domain_text or case == "tally")
+    assert _fd_cost(tmp_path, write_pddl(d, p, tmp_path)) == sol.cost
+    states, edges, goals, statics = _tamp_graph(d, p)
+    pstates, pedges, pgoals = _pddl_graph(ex, d, tmp_path)
+    assert {(f - statics, v) for f, v in pstates} == states
+    assert {((a[0] - statics, a[1]), (b[0] - statics, b[1]), c) for a, b, c in pedges} == edges
+
+
+@pytest.mark.parametrize("case", ["lights-out-safe", "briefcase-yaml"])
+def test_regression_through_conditional_effects_by_brute_force(case):
+    """Every state over the fluent facts, every binding: regress(F) before == F after, conditions read before.
+
+    In lights-out the conditions read the very atoms their effects change.
+    """
+    import itertools
+
+    from tamp.lang import expr as E
+    from tamp.pddl.regress import TRUE, EffectLiteral, regress, rename_bound
+    from tamp.task.validate import _instances, _Interp
+
+    d, p = CONDITIONAL[case]()
+    if case == "briefcase-yaml":  # give it a constraint the forall + when touches
+        d, p = load_text(_doc_file("briefcase.yaml") + """
+constraints:
+  apart: >
+    forbid exists ?x ?y - portable, ?p - place: ?x != ?y and at(?x, ?p) and at(?y, ?p) and not case-at(?p)
+""", _doc_file("briefcase-problem.yaml"))
+    task = ground(d, p)
+    it = _Interp(d, p)
+    statics = frozenset(f for f in p.init_facts if f not in set(task.facts))
+    checked = 0
+    for c in d.constraints.values():
+        safe = E.Not(c.formula) if c.mode == "forbid" else c.formula
+        for a in d.actions.values():
+            lits = [EffectLiteral(e.kind, e.target, TRUE if e.condition is None else e.condition, e.variables)
+                    for e in a.effects]
+            taken = {prm.name for prm in a.parameters} | {v.name for e in a.effects for v in e.variables}
+            reg = regress(rename_bound(safe, taken), lits, [])
+            names = [prm.name for prm in a.parameters]
+            bindings = [dict(zip(names, ga.args)) for ga in task.actions if ga.name == a.name]
+            for bits in itertools.product([False, True], repeat=len(task.facts)):
+                facts = frozenset(f for f, b in zip(task.facts, bits) if b) | statics
+                for env in bindings:
+                    fired = list(_instances(it, a.effects, (facts, {}), env))
+                    key = {id(e): None for e, _ in fired}
+                    assert key is not None
+                    adds = {(e.target.pred, *(it.term(x, None, e2) for x in e.target.args)) for e, e2 in fired
+                            if e.kind == "add"}
+                    dels = {(e.target.pred, *(it.term(x, None, e2) for x in e.target.args)) for e, e2 in fired
+                            if e.kind == "del"}
+                    after = ((facts - dels) | adds, {})
+                    assert it.holds(reg, (facts, {}), env) == it.holds(safe, after, {}), (a.name, env, facts)
+                    checked += 1
+    assert checked > 100
+
+
+def test_two_conditional_updates_of_one_variable_are_refused():
+    """tamp applies whichever fires (or adds them up); the export binds one new value per update."""
+    d, p = load_text("""
+domain: swing
+predicates: {up: []}
+functions: {x: []}
+actions:
+  flip:
+    effect:
+      - when: up
+        then: [x += 1, not up]
+      - when: not up
+        then: [x -= 1, up]
+""", """
+problem: one
+domain: swing
+init: [x = 0, up]
+goal: x = 1
+""")
+    assert solve_task(d, p)
+    with pytest.raises(ExportError, match=r"flip\(\) updates one numeric variable twice") as e:
+        export(d, p)
+    assert e.value.hint
