@@ -16,6 +16,11 @@ written file:
   cost that reads only parameters and static functions is a static function
   tabulated per binding; a cost that reads the state is refused.
 
+Conditional effects are PDDL's ``when`` (``:conditional-effects``) and an
+effect-level ``forall`` PDDL's; a conditional numeric update is compiled
+into the precondition (its new value is the old one where the condition
+fails), and a ``forall`` over updates is expanded over the problem's objects.
+
 An action whose regressed constraints relate more than ``GROUND_WIDTH``
 variables is written ground instead (one action per binding tamp keeps):
 Fast Downward's translator cannot ground such schemas in reasonable time.
@@ -592,25 +597,32 @@ class _Writer:
             comments.append("'unordered' groups take their values in declaration order (obj-leq), as tamp grounds them")
         pre_parts.append(self.formula(a.precondition, scope, hoist))
 
-        # effects, as literals with a condition (forall expanded: _expand). A conditional add/delete is
-        # written (when C lit) and regressed with condition=C, read in the pre-state like the precondition.
-        # A conditional update binds its new value to the old one when C is false (below), so it is
-        # written and regressed unconditionally.
+        # effects, as literals with a condition. A conditional add/delete is written (when C lit) and
+        # regressed with condition=C, read in the pre-state like the precondition; under an effect-level
+        # forall it is written (forall (?x - t) (when C lit)) and regressed with an exists over ?x. A
+        # conditional update (a forall over updates is expanded: _expand) binds its new value to the old
+        # one where C fails (below), so it is written and regressed unconditionally.
         taken = set(scope)
         literals: list[EffectLiteral] = []
         updates: list[NumericUpdate] = []
         eff_text = []
         new_values = []
         fallbacks: dict[str, tuple[E.Expr, E.Expr]] = {}
-        when: dict = {}  # PDDL condition (its text) -> (it, its literals), in order: one (when C (and ...)) per condition
+        # (forall declarations, PDDL condition) as text -> (them, their literals), in order: one
+        # (forall (...) (when C (and ...))) per block
+        when: dict = {}
+        renamed: dict = {}  # (forall variables, condition) or condition -> the same, renamed apart
         for eff in _expand(a, self.it):
             cond, target, variables = eff.condition, eff.target, eff.variables
             decls, inner, guard = [], scope, []
             if variables:  # forall: its variables renamed apart from everything the precondition names
-                q = rename_bound(E.Quantified("forall", variables, E.And(tuple(
-                    x for x in (target, cond) if x is not None))), taken)
-                variables, body = q.variables, q.body.operands
-                target, cond = body[0], (body[1] if len(body) > 1 else None)
+                key = (variables, cond)  # the effects of one block share one renaming (and one forall)
+                if key not in renamed:
+                    q = rename_bound(E.Quantified("forall", variables, cond or TRUE), taken)
+                    renamed[key] = (q.variables, None if cond is None else q.body)
+                new_vars, cond = renamed[key]
+                target = substitute(target, {o.name: E.Var(n.name) for o, n in zip(variables, new_vars)})
+                variables = new_vars
                 inner = dict(scope)
                 for dv in variables:
                     if isinstance(dv.type, E.TypeRange):
@@ -621,7 +633,10 @@ class _Writer:
                     else:
                         inner[dv.name] = dv.type
                         decls.append((f"?{dv.name}", dv.type))
-            cond = None if cond is None else rename_bound(cond, taken)
+            elif cond is not None:  # its quantified variables renamed apart (once per block, as above)
+                if cond not in renamed:
+                    renamed[cond] = rename_bound(cond, taken)
+                cond = renamed[cond]
             cond_f = True if cond is None else self.formula(cond, inner, hoist)
             cond_f = _and([*(self.formula(g, inner, hoist) for g in guard), cond_f])
             if cond_f is False:
@@ -754,7 +769,8 @@ class _Writer:
                 keys = [(t.func, *(self.it.term(x, None, env) for x in t.args)) for t in ups]
                 if len(set(keys)) < len(keys):
                     raise ExportError(f"{ga.label} updates one numeric variable twice",
-                                      hint="tamp adds the updates up; the PDDL export cannot", location=a.loc)
+                                      hint="tamp adds up the updates that fire; the PDDL export binds one "
+                                           "new value per update: write one update", location=a.loc)
 
     # ---------------------------------------------------------------- the files
     def run(self) -> Export:
