@@ -507,6 +507,41 @@ init: [n(p) = 0, n(q) = 0]
 goal: n(p) = 2 and n(q) = 1
 """
 
+# conditions under forall that read function values (bound by an exists in the condition), and a forall
+# over an integer range (its bounds join the condition)
+MARKS = """
+domain: marks
+types: [box]
+predicates:
+  full: [box]
+  lit: [box]
+functions:
+  n: [box]
+actions:
+  fill:
+    parameters: {b: box}
+    precondition: n(?b) < 2
+    effect: n(?b) += 1
+  mark:
+    effect:
+      - forall: ?b - box
+        when: n(?b) >= 2
+        then: full(?b)
+  glow:
+    parameters: {k: 0..1}
+    effect:
+      - forall: ?b - box, ?j - 1..2
+        when: n(?b) = ?j + ?k
+        then: lit(?b)
+"""
+MARKS_PROBLEM = """
+problem: two
+domain: marks
+objects: {box: [p, q]}
+init: [n(p) = 0, n(q) = 1]
+goal: full(p) and full(q) and lit(p) and not lit(q)
+"""
+
 
 def _conditional_cases():
     return {
@@ -516,6 +551,7 @@ def _conditional_cases():
         "lights-out-safe": lambda: load_text(LIGHTS_SAFE, LIGHTS_PROBLEM),
         "meter": lambda: load_text(METER, METER_PROBLEM),
         "tally": lambda: load_text(TALLY, TALLY_PROBLEM),
+        "marks": lambda: load_text(MARKS, MARKS_PROBLEM),
     }
 
 

@@ -172,8 +172,8 @@ class _Regressor:
 def _fires(lit: EffectLiteral, a: E.Atom) -> E.Expr:
     """``lit`` fires on ``a``: its condition holds (in the pre-state) for a binding that makes its atom ``a``."""
     hit = conj([lit.condition, args_equal(a.args, lit.atom.args)])
-    if not lit.variables or isinstance(hit, E.BoolConst):
-        return hit
+    if not lit.variables or hit == FALSE:
+        return hit  # (true under a forall still needs a binding: an empty type has none)
     return E.Quantified("exists", lit.variables, hit)
 
 
