@@ -693,3 +693,30 @@ goal: x = 1
     with pytest.raises(ExportError, match=r"flip\(\) updates one numeric variable twice") as e:
         export(d, p)
     assert e.value.hint
+
+
+def test_an_update_tamp_skips_for_a_variable_without_value_is_refused():
+    """tamp drops the update of n(q) (its condition is false when grounding); the export would read n(q)."""
+    d, p = load_text("""
+domain: part
+types: [box]
+predicates:
+  counted: [box]
+functions:
+  n: [box]
+actions:
+  drop:
+    effect:
+      - forall: ?b - box
+        when: counted(?b)
+        then: n(?b) += 1
+""", """
+problem: p1
+domain: part
+objects: {box: [p, q]}
+init: [counted(p), n(p) = 0]
+goal: n(p) = 2
+""")
+    assert solve_task(d, p).cost == 2
+    with pytest.raises(ExportError, match=r"drop\(\) may update n\(q\), which has no value"):
+        export(d, p)

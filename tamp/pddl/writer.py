@@ -756,10 +756,16 @@ class _Writer:
         return out
 
     def _check_updates(self, task) -> None:
-        """Two updates of one grounded action on one variable add up in tamp; the export keeps them apart."""
+        """Refuse the updates the export cannot write: two on one variable, or one on a variable without a value.
+
+        Two updates of one grounded action on one variable add up in tamp; the export keeps them apart.
+        An update whose variable has no value is one tamp skips (its condition is false at grounding, or
+        tamp would have refused the task); the export reads every updated variable's value in the
+        precondition, which would make the action inapplicable.
+        """
         for a in self.d.actions.values():
             ups = [e.target for e in _expand(a, self.it) if e.kind not in ("add", "del")]
-            if len(ups) < 2:
+            if not ups:
                 continue
             names = [p.name for p in a.parameters]
             for ga in task.actions:
@@ -771,6 +777,13 @@ class _Writer:
                     raise ExportError(f"{ga.label} updates one numeric variable twice",
                                       hint="tamp adds up the updates that fire; the PDDL export binds one "
                                            "new value per update: write one update", location=a.loc)
+                for k in keys:
+                    if k not in self.p.init_values:
+                        args = ", ".join(map(str, k[1:]))
+                        raise ExportError(f"{ga.label} may update {k[0]}({args}), which has no value",
+                                          hint="tamp skips the update where its condition is false when "
+                                               "grounding; the PDDL export reads every updated value: give "
+                                               "it an initial value", location=a.loc)
 
     # ---------------------------------------------------------------- the files
     def run(self) -> Export:
