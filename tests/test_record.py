@@ -414,7 +414,7 @@ def test_a_parent_that_dies_abruptly_leaves_the_child_to_finish_the_file(tmp_pat
         try:
             if ok and any(t.startswith("task plan 1 found") for _, t in events(rrd)):
                 break
-        except RuntimeError:  # read while the child was still writing it
+        except (RuntimeError, KeyError):  # read while the child was still writing it (no /log chunk yet)
             pass
         assert time.monotonic() < deadline, "the recording of a crashed run was never finished"
         time.sleep(0.1)
