@@ -106,7 +106,7 @@ def export_all(insts: list[Instance]) -> dict[str, Exported]:
             continue
         where = PDDL / inst.name
         where.mkdir(parents=True, exist_ok=True)
-        dom, prob = where / f"{ex.domain_name}-domain.pddl", where / f"{ex.problem_name}.pddl"
+        dom, prob = where / ex.domain_file, where / ex.problem_file
         for path, text in ((dom, ex.domain_text), (prob, ex.problem_text)):
             if not path.exists() or path.read_text() != text:
                 path.write_text(text)

@@ -1,0 +1,3 @@
+problem: big
+domain: bigrange
+goal: seen(299)

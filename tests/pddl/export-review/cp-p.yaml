@@ -1,0 +1,4 @@
+problem: cp
+domain: computed
+init: [x = 0]
+goal: mark(3)

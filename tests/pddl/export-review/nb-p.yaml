@@ -1,0 +1,4 @@
+problem: nb
+domain: nb
+init: [x = 0]
+goal: x = 5
