@@ -366,6 +366,50 @@ def test_two_problems_of_one_domain_export_into_one_directory(tmp_path):
     assert _fd_cost(tmp_path, first) is not None and _fd_cost(tmp_path, second) is not None
 
 
+def _solves_like_tamp(d, p, tmp_path) -> Export:
+    """Fast Downward finds tamp's optimum on the export, and the validator accepts tamp's plan mapped onto it."""
+    from unified_planning.engines import ValidationResultStatus
+
+    sol = solve_task(d, p, "dijkstra")
+    assert sol
+    ex = export(d, p)
+    files = write_pddl(d, p, tmp_path)
+    assert _fd_cost(tmp_path, files) == sol.cost
+    res = _validate(ex, _pddl_plan(ex, d, p, sol), tmp_path)
+    assert res.status == ValidationResultStatus.VALID, res.reason
+    return ex
+
+
+def test_names_that_differ_only_in_case_are_renamed_apart(tmp_path):
+    """PDDL is case-insensitive: types Box/box, predicates at/At, objects A/a were duplicates for FD."""
+    d, p = load(REVIEW / "case-d.yaml", REVIEW / "case-p.yaml")
+    ex = _solves_like_tamp(d, p, tmp_path)
+    text = ex.domain_text + ex.problem_text
+    assert "type Box -> box-1" in text and "predicate At -> at-1" in text and "object A -> a-1" in text
+    names = re.findall(r"[A-Za-z][\w-]*", re.sub(r";[^\n]*", "", text))
+    assert names == [n.lower() for n in names]
+
+
+def test_a_user_function_named_total_cost_is_renamed(tmp_path):
+    """The cost function is ``(total-cost)``: the user's function of that name must not be declared beside it."""
+    d, p = load_text("""
+domain: tolls
+functions: {total-cost: []}
+actions:
+  pay:
+    precondition: total-cost < 2
+    effect: total-cost += 1
+    cost: 3
+""", """
+problem: two
+domain: tolls
+init: [total-cost = 0]
+goal: total-cost = 2
+""")
+    ex = _solves_like_tamp(d, p, tmp_path)
+    assert "(total-cost-value ?value - num)" in ex.domain_text and "(total-cost) - number" in ex.domain_text
+
+
 # ------------------------------------------------------------------ regression, by brute force
 
 @pytest.mark.parametrize("domain,problem,values", [

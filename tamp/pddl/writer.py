@@ -23,6 +23,7 @@ Fast Downward's translator cannot ground such schemas in reasonable time.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -174,8 +175,17 @@ class Export:
     def problem_file(self) -> str:
         return f"{self.problem_name}.pddl"
 
+    names: "_PddlNames | None" = None  # tamp's names -> the PDDL ones
+    model: tuple | None = None  # the domain and problem in the PDDL names, as exported
+
     def plan_step(self, domain: Domain, problem: Problem, name: str, args: tuple, state) -> str:
-        """A tamp step ``name(args)`` in pre-state ``state`` = (facts, values) as a PDDL plan line."""
+        """A tamp step ``name(args)`` in pre-state ``state`` = (facts, values) as a PDDL plan line.
+
+        ``domain`` and ``problem`` are tamp's (the ones exported); the step is mapped onto the PDDL names.
+        """
+        if self.names is not None and self.model is not None:
+            name, args, state = self.names.step(name, tuple(args), state)
+            domain, problem = self.model
         it = _Interp(domain, problem)
         ground = self.ground_steps.get((name, tuple(args)))
         if ground is not None:
@@ -206,7 +216,145 @@ def write_pddl(domain: Domain, problem: Problem, out_dir: Path) -> list[Path]:
 
 def export(domain: Domain, problem: Problem) -> Export:
     """The PDDL texts and the mapping of tamp steps onto them."""
-    return _Writer(domain, problem).run()
+    names = _PddlNames(domain, problem)
+    d, p = names.domain(), names.problem()
+    ex = _Writer(d, p, names.comment()).run()
+    ex.names, ex.model = names, (d, p)
+    return ex
+
+
+class _PddlNames:
+    """PDDL names are case-insensitive: every name lower-cased, and clashes renamed (``At`` -> ``at-1``).
+
+    Types, objects, predicates with functions, actions and variables are separate name spaces; a name
+    already lower-case keeps its name, the others are renamed in declaration order.
+    """
+
+    def __init__(self, domain: Domain, problem: Problem, renames: list[str] | None = None):
+        self.d, self.p = domain, problem
+        self.renames = renames or []
+        self.renamed: list[tuple[str, str, str]] = []  # (kind, old, new)
+        self.types = self._space("type", list(domain.types), {ROOT_TYPE, "number", INT_TYPE})
+        self.objects = self._space("object", list(problem.objects) + list(domain.constants), set())
+        self.symbols = self._space("predicate", list(domain.predicates) + list(domain.functions), set())
+        self.actions = self._space("action", list(domain.actions), set())
+        self.vars = self._space("variable", sorted(self._var_names()), set())
+        self.dname = domain.name.lower()
+        self.pname = problem.name.lower()
+        for kind, old, new in (("domain", domain.name, self.dname), ("problem", problem.name, self.pname)):
+            if old != new:
+                self.renamed.append((kind, old, new))
+
+    def _space(self, kind: str, names: list[str], reserved: set[str]) -> dict[str, str]:
+        out: dict[str, str] = {}
+        taken = set(reserved)
+        for n in sorted(dict.fromkeys(names), key=lambda n: n != n.lower()):  # stable: lower-case first
+            if n in reserved:
+                out[n] = n
+                continue
+            new, k = n.lower(), 1
+            while new in taken:
+                new, k = f"{n.lower()}-{k}", k + 1
+            taken.add(new)
+            out[n] = new
+            if new != n:
+                self.renamed.append((kind, n, new))
+        return out
+
+    def _var_names(self) -> set[str]:
+        out: set[str] = set()
+        exprs = [self.p.goal, *(c.expr for c in self.d.constraints.values())]
+        for a in self.d.actions.values():
+            out.update(prm.name for prm in a.parameters)
+            exprs += [a.precondition, a.cost, *a.effects, *(prm.type for prm in a.parameters
+                                                            if isinstance(prm.type, E.TypeRange))]
+        for e in exprs:
+            out.update(x.name for x in _walk(e) if isinstance(x, (E.Var, E.VarDecl)))
+        return out
+
+    def comment(self) -> list[str]:
+        if not self.renamed:
+            return []
+        return ["; Renamed (PDDL names are case-insensitive, and these would clash or differ in case): "
+                + ", ".join(f"{kind} {old} -> {new}" for kind, old, new in self.renamed) + "."]
+
+    def type(self, t):
+        return t if not isinstance(t, str) else self.types.get(t, t)
+
+    def obj(self, x):
+        return self.objects.get(x, x) if isinstance(x, str) else x
+
+    def ground(self, atom: tuple, space: dict[str, str]) -> tuple:
+        return (space.get(atom[0], atom[0]), *map(self.obj, atom[1:]))
+
+    def expr(self, e):
+        """``e`` in the PDDL names (a generic walk: every field that is an expression is renamed too)."""
+        if not isinstance(e, E.Expr):
+            return e
+        changes = {}
+        for f in dataclasses.fields(e):
+            if f.name == "pos":
+                continue
+            v = getattr(e, f.name)
+            if isinstance(v, E.Expr):
+                changes[f.name] = self.expr(v)
+            elif isinstance(v, tuple):
+                changes[f.name] = tuple(self.expr(x) for x in v)
+        if isinstance(e, E.Atom):
+            changes["pred"] = self.symbols.get(e.pred, e.pred)
+        elif isinstance(e, E.FTerm):
+            changes["func"] = self.symbols.get(e.func, e.func)
+        elif isinstance(e, E.Obj):
+            changes["name"] = self.obj(e.name)
+        elif isinstance(e, E.Var):
+            changes["name"] = self.vars.get(e.name, e.name)
+        elif isinstance(e, E.VarDecl):
+            changes["name"] = self.vars.get(e.name, e.name)
+            if isinstance(e.type, str):
+                changes["type"] = self.type(e.type)
+        return dataclasses.replace(e, **changes)
+
+    def domain(self) -> Domain:
+        d = self.d
+
+        def sig(s):
+            return dataclasses.replace(s, name=self.symbols[s.name], arg_types=tuple(map(self.type, s.arg_types)))
+
+        def action(a: Action) -> Action:
+            v = self.vars
+            return dataclasses.replace(
+                a, name=self.actions[a.name],
+                parameters=tuple(dataclasses.replace(prm, name=v[prm.name], type=self.type(prm.type)
+                                                     if isinstance(prm.type, str) else self.expr(prm.type))
+                                 for prm in a.parameters),
+                precondition=self.expr(a.precondition), effects=tuple(map(self.expr, a.effects)),
+                cost=self.expr(a.cost), distinct=tuple(tuple(v[x] for x in g) for g in a.distinct),
+                unordered=tuple(tuple(v[x] for x in g) for g in a.unordered))
+
+        return dataclasses.replace(
+            d, name=self.dname,
+            types={self.type(t): (self.type(pt) if pt else pt) for t, pt in d.types.items()},
+            constants={self.obj(o): self.type(t) for o, t in d.constants.items()},
+            predicates={self.symbols[k]: sig(s) for k, s in d.predicates.items()},
+            functions={self.symbols[k]: sig(s) for k, s in d.functions.items()},
+            actions={self.actions[k]: action(a) for k, a in d.actions.items()},
+            constraints={k: dataclasses.replace(c, expr=self.expr(c.expr)) for k, c in d.constraints.items()})
+
+    def problem(self) -> Problem:
+        p = self.p
+        return dataclasses.replace(
+            p, name=self.pname, domain_name=self.dname,
+            objects={self.obj(o): self.type(t) for o, t in p.objects.items()},
+            init_facts=frozenset(self.ground(f, self.symbols) for f in p.init_facts),
+            init_values={self.ground(k, self.symbols): v for k, v in p.init_values.items()},
+            goal=self.expr(p.goal))
+
+    def step(self, name: str, args: tuple, state) -> tuple[str, tuple, tuple]:
+        """A tamp step and its pre-state in the PDDL names."""
+        facts, values = state
+        return (self.actions.get(name, name), tuple(map(self.obj, args)),
+                (frozenset(self.ground(f, self.symbols) for f in facts),
+                 {self.ground(k, self.symbols): v for k, v in values.items()}))
 
 
 # ------------------------------------------------------------------ the writer
@@ -259,8 +407,9 @@ class _Hoist:
 
 
 class _Writer:
-    def __init__(self, domain: Domain, problem: Problem):
+    def __init__(self, domain: Domain, problem: Problem, renames: list[str] | None = None):
         self.d, self.p = domain, problem
+        self.renames = renames or []
         self.it = _Interp(domain, problem)
         self.fluent_preds, self.fluent_funcs = _effect_targets(domain)
         self.taken: set[str] = set(domain.types) | set(problem.objects) | set(domain.predicates) | \
@@ -270,7 +419,9 @@ class _Writer:
         self.trivial: dict[str, bool] = {}
         self.used_obj_leq = False
         self.var_counter = 0
-        self.fname = {f: (f if f not in domain.predicates else self._fresh(f"{f}-value")) for f in domain.functions}
+        # a function named like a predicate, or like the cost function, is renamed
+        self.fname = {f: (f if f not in domain.predicates and f != "total-cost" else self._fresh(f"{f}-value"))
+                      for f in domain.functions}
         self.num_type = self._fresh("num")
 
     def _fresh(self, base: str) -> str:
@@ -715,16 +866,20 @@ class _Writer:
         violated = self.it.holds(c.formula, state, {})
         return not violated if c.mode == "forbid" else bool(violated)
 
+    def _specific_comment(self) -> str:
+        """Why the domain file is named after the problem: what of the problem it declares."""
+        parts = (["its number objects"] if self.number_names else []) + \
+            (["its objects (constants here: the ground actions name them)"] if self.ground_any else [])
+        if not parts:
+            return f"; Exported with problem {self.p.name} (the domain file is named after it)."
+        return (f"; Specific to problem {self.p.name}: {' and '.join(parts)} are declared here; "
+                "export the domain again for another problem.")
+
     def _domain_text(self, reqs, actions_text, costs, unsafe_pred) -> str:
         d = self.d
         src = f" from {d.file}" if d.file else ""
         head = [f"; Generated by tamp{src} (domain {d.name}) for problem {self.p.name}.",
-                f"; Specific to problem {self.p.name}: "
-                + ("its number objects and " if self.number_names else "")
-                + ("the problem's objects (constants here, named by the ground actions) "
-                   if self.ground_any else "")
-                + ("are declared here, so " if self.number_names or self.ground_any else "")
-                + "export the domain again for another problem.",
+                self._specific_comment(),
                 "; Compiled: integers are objects of type "
                 f"{self.num_type} ({self.number_names[self.numbers.start]}..{self.number_names[self.numbers.stop - 1]}"
                 f" for {self.numbers.start}..{self.numbers.stop - 1}); a numeric function f(x) is the predicate"
@@ -732,6 +887,7 @@ class _Writer:
                 "; each safety constraint the effects can change is regressed into the action's precondition.",
                 "; Costs: " + ("every action costs 1 (the plan length is the cost; no :action-costs needed)."
                                if costs is None else "(increase (total-cost) ...), :action-costs.")]
+        head += self.renames
         head += [f"; Note: {n}." for n in self.notes]
         children: dict[str, list[str]] = {}
         for t, parent in d.types.items():
