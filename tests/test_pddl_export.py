@@ -300,7 +300,8 @@ domain: counter
 init: [x = 0]
 goal: x = 400
 """)
-    with pytest.raises(ExportError, match="more number objects than the export's limit"):
+    with pytest.raises(ExportError, match=r"number objects for 0\.\.256 or more .*more than its limit of 256\): "
+                                          r"the numeric variable x takes 0\.\.256"):
         export(d, p)
 
 
@@ -408,6 +409,71 @@ goal: total-cost = 2
 """)
     ex = _solves_like_tamp(d, p, tmp_path)
     assert "(total-cost-value ?value - num)" in ex.domain_text and "(total-cost) - number" in ex.domain_text
+
+
+@pytest.mark.parametrize("domain,problem", [
+    ("nb5-d.yaml", "nb5-p.yaml"),  # numbers: {unused: 5000}, never written as an object
+    ("nb-d.yaml", "nb-p.yaml"),  # always x <= big (1000): a comparison, decided per number object
+])
+def test_numbers_only_compared_against_do_not_widen_the_range(domain, problem, tmp_path):
+    d, p = load(REVIEW / domain, REVIEW / problem)
+    ex = _solves_like_tamp(d, p, tmp_path)
+    assert ex.numbers == range(0, 6)
+
+
+def test_a_constraint_that_always_holds_after_adds_nothing_and_says_so():
+    d, p = load(REVIEW / "nb-d.yaml", REVIEW / "nb-p.yaml")
+    text = export(d, p).domain_text
+    assert "constraint cap: holds after the action whatever the state before" in text and "regressed through" not in text
+
+
+def test_equalities_decided_on_sight_are_simplified_away(tmp_path):
+    """Two counters kept apart: regressing the update of v(?c) once wrote (= ?new-v-2 ?new-v-2)."""
+    d, p = load(REVIEW / "q-d.yaml", REVIEW / "q-p.yaml")
+    ex = _solves_like_tamp(d, p, tmp_path)
+    assert not re.search(r"\(= (\S+) \1\)", ex.domain_text)
+
+
+def test_a_goal_on_a_function_value_is_an_atom_and_stays_strips(tmp_path):
+    """goal x = 10 is (x n10), not (exists (?v - num) ...): pyperplan reads it."""
+    d, p = load(REVIEW / "c-d.yaml", REVIEW / "c-p.yaml")
+    ex = _solves_like_tamp(d, p, tmp_path)
+    assert "(:goal (x n10))" in ex.problem_text and ex.fragment == "strips"
+
+
+def test_a_goal_value_outside_the_number_range_is_decided_false_with_a_comment(tmp_path):
+    d, p = load(REVIEW / "c-d.yaml", REVIEW / "c6-p.yaml")  # x = 300 with x <= 10
+    assert not solve_task(d, p)
+    ex = export(d, p)
+    assert "(:goal (or))" in ex.problem_text and "x = 300 is decided false: 300 is outside" in ex.problem_text
+    assert _fd_cost(tmp_path, write_pddl(d, p, tmp_path)) is None
+
+
+def test_a_puzzle_without_integers_has_no_number_machinery():
+    d, p = load(DOMAINS / "river.yaml", PROBLEMS / "default.yaml")
+    ex = export(d, p)
+    assert ex.number_names == {}
+    assert not re.search(r"\bnum\b|\bn0\b|integers are objects", ex.domain_text + ex.problem_text)
+
+
+@pytest.mark.parametrize("domain,problem,message", [
+    ("big-d.yaml", "big-p.yaml",  # a parameter's range forces the numbers: named, with its place
+     r"big-d\.yaml:5:3: the export needs number objects for 0\.\.300 \(301, more than its limit of 256\): "
+     r"the parameter \?k of action look ranges over 0\.\.300 \(narrow that range"),
+    ("cp-d.yaml", "cp-p.yaml",  # user syntax, not Arith(op='+', ...)
+     r"cp-d\.yaml:7:3: action go: an argument that is computed \(\?n \+ 1\) cannot be exported "
+     r"\(.*bind the value to a parameter"),
+    ("du-d.yaml", "du-p.yaml",
+     r"du-d\.yaml:6:3: move\(a, a\) updates v\(a\) twice .*distinct: \[a, b\]"),
+    ("rows-d.yaml", "rows-p.yaml",  # the user's variables, not x0 + (x1 + x2)
+     r"rows-d\.yaml:7:3: action sx: the comparison x \+ y \+ z < 1000 relates 3 numbers .*\(split it"),
+])
+def test_refusals_speak_the_users_syntax_with_a_place_and_a_hint(domain, problem, message):
+    d, p = load(REVIEW / domain, REVIEW / problem)
+    with pytest.raises(ExportError) as info:
+        export(d, p)
+    assert re.search(message, str(info.value)), str(info.value)
+    assert "Arith(" not in str(info.value) and "x0" not in str(info.value)
 
 
 # ------------------------------------------------------------------ regression, by brute force

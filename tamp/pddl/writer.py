@@ -25,12 +25,13 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from tamp.errors import TampError
+from tamp.errors import Location, TampError
 from tamp.lang import expr as E
 from tamp.lang.load import static_int
 from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Problem
@@ -93,6 +94,15 @@ def _not(p):
     if isinstance(p, bool):
         return not p
     return p[1] if p[0] == "not" else ("not", p)
+
+
+def _eq(a: str, b: str):
+    """``(= a b)``, decided on sight: the same term, or two different constants (PDDL's names are unique)."""
+    if a == b:
+        return True
+    if not a.startswith("?") and not b.startswith("?"):
+        return False
+    return ("eq", a, b)
 
 
 def _show(f, indent: int = 0, wrap: bool = False) -> str:
@@ -415,6 +425,7 @@ class _Writer:
         self.taken: set[str] = set(domain.types) | set(problem.objects) | set(domain.predicates) | \
             set(domain.functions) | set(domain.actions) | {ROOT_TYPE, "number", "total-cost"}
         self.notes: list[str] = []
+        self.decided: list[str] = []  # comparisons decided on export, for a comment
         self.relations: dict[str, tuple[str, int, list[tuple[int, ...]], str]] = {}
         self.trivial: dict[str, bool] = {}
         self.used_obj_leq = False
@@ -436,48 +447,114 @@ class _Writer:
         return f"?{base}-{self.var_counter}"
 
     # ---------------------------------------------------------------- numbers
-    def _number_range(self, task) -> range:
-        values = set(self.p.init_values.values()) | set(self.p.numbers.values())
-        for atom in list(self.p.init_facts) + list(self.p.init_values):
-            values.update(a for a in atom[1:] if isinstance(a, int))
+    def _number_sources(self) -> list[tuple[int, int, str, object]]:
+        """What needs number objects, as (lo, hi, why, location): only values written as objects.
+
+        Init values and integer arguments, parameters' and quantifiers' ranges, integer constants
+        written as arguments. A problem number used only in a comparison needs none: the relation is
+        tabulated over the number objects, and an equality with a value outside them is decided (false).
+        """
+        out: list[tuple[int, int, str, object]] = []
+        p, init = self.p, self.p.init_loc
+        for key, v in p.init_values.items():
+            out.append((v, v, f"the initial value {_ground_text(key)} = {v}", init))
+        for atom in list(p.init_facts) + list(p.init_values):
+            for x in atom[1:]:
+                if isinstance(x, int):
+                    out.append((x, x, f"the argument {x} of {atom[0]} in the initial state", init))
+
+        def formulas(e, what: str, loc) -> None:
+            for x in _walk(e):
+                if isinstance(x, E.VarDecl) and isinstance(x.type, E.TypeRange):
+                    lo, hi = (static_int(b, p.numbers) for b in (x.type.low, x.type.high))
+                    if lo is not None and hi is not None and lo <= hi:
+                        out.append((lo, hi, f"?{x.name} in {what} ranges over {_range_text(x.type, lo, hi)}",
+                                    loc))
+                if isinstance(x, (E.Atom, E.FTerm)):
+                    for arg in x.args:
+                        v = None if isinstance(arg, (E.Var, E.Obj)) else static_int(arg, p.numbers)
+                        if v is not None:
+                            out.append((v, v, f"the argument {v} of {E.unparse(x)} in {what}", loc))
+
         for a in self.d.actions.values():
             for prm in a.parameters:
                 if isinstance(prm.type, E.TypeRange):
-                    for b in (prm.type.low, prm.type.high):
-                        v = static_int(b, self.p.numbers)
-                        if v is not None:
-                            values.add(v)
-        if self.fluent_funcs and task.variables:
-            values.update(self._reachable_values(task, values))
-        if not values:
-            values = {0}
-        lo, hi = min(values), max(values)
-        if hi - lo + 1 > MAX_NUMBERS:
-            raise ExportError(f"the numbers of {self.d.name} / {self.p.name} span {lo}..{hi}: "
-                              f"{hi - lo + 1} number objects, more than the export's limit of {MAX_NUMBERS}",
-                              hint="PDDL without numeric fluents has no integers: each is an object, and the "
-                                   "relations between them are tabulated, which needs small numbers")
-        return range(lo, hi + 1)
+                    lo, hi = (static_int(b, p.numbers) for b in (prm.type.low, prm.type.high))
+                    if lo is not None and hi is not None and lo <= hi:
+                        out.append((lo, hi, f"the parameter ?{prm.name} of action {a.name} ranges over "
+                                    f"{_range_text(prm.type, lo, hi)}", a.loc))
+            for e in (a.precondition, *a.effects):
+                formulas(e, f"action {a.name}", a.loc)
+        for c in self.d.constraints.values():
+            formulas(c.formula, f"constraint {c.name}", c.loc)
+        formulas(p.goal, "the goal", Location(p.file) if p.file else None)
+        return out
 
-    def _reachable_values(self, task, known: set[int]) -> set[int]:
+    def _needs_numbers(self) -> bool:
+        """Whether anything is an integer: else no number type, objects or comment at all."""
+        sigs = list(self.d.predicates.values()) + list(self.d.functions.values())
+        return bool(self.d.functions) or any(INT_TYPE in s.arg_types for s in sigs) or any(
+            isinstance(x, E.TypeRange) for x in self._all_exprs() for x in _walk(x)) or any(
+            isinstance(prm.type, E.TypeRange) for a in self.d.actions.values() for prm in a.parameters)
+
+    def _all_exprs(self) -> list:
+        out = [self.p.goal, *(c.formula for c in self.d.constraints.values())]
+        for a in self.d.actions.values():
+            out += [a.precondition, *a.effects]
+        return out
+
+    def _number_range(self, task) -> range:
+        sources = self._number_sources()
+        if not sources and not self._needs_numbers():
+            return range(0)
+        if self.fluent_funcs and task.variables:
+            sources += self._reachable_values(task, sources)
+        if not sources:
+            sources = [(0, 0, "", None)]
+        self._refuse_wide(sources)
+        return range(min(s[0] for s in sources), max(s[1] for s in sources) + 1)
+
+    def _refuse_wide(self, sources, more: bool = False) -> None:
+        """Refuse a range wider than MAX_NUMBERS, naming what forced its ends (and where)."""
+        # the widest source that reaches each end names it (a variable's reachable range, not its initial value)
+        low = min(sources, key=lambda s: (s[0], s[0] - s[1]))
+        high = max(sources, key=lambda s: (s[1], s[1] - s[0]))
+        lo, hi = low[0], high[1]
+        if hi - lo + 1 <= MAX_NUMBERS:
+            return
+        why = low[2] if low is high or low[:3] == high[:3] else f"{low[2]}, and {high[2]}"
+        span = f"{lo}..{hi} or more" if more else f"{lo}..{hi}"
+        raise ExportError(f"the export needs number objects for {span} ({hi - lo + 1}{'+' if more else ''}, more "
+                          f"than its limit of {MAX_NUMBERS}): {why}",
+                          hint=("bound the variable (a precondition, or a constraint 'always x <= N')"
+                                if "numeric variable" in high[2] + low[2] else "narrow that range")
+                          + ": PDDL without numeric fluents has no integers, each is an object and the relations "
+                            "between them are tabulated",
+                          location=high[3] or low[3])
+
+    def _reachable_values(self, task, known) -> list[tuple[int, int, str, object]]:
         """The values numeric state variables take in the reachable safe states (explored by tamp).
 
-        The exploration stops as soon as the values span more than MAX_NUMBERS: then the export is refused.
+        The exploration stops as soon as the values need more than MAX_NUMBERS objects: then the export is refused.
         """
         from tamp.task.graph import start_graph
 
         sg = start_graph(task, MAX_STATES)
-        lo, hi = min(known, default=0), max(known, default=0)
+        names = [_ground_text(v) for v in task.variables]
+        lo = hi = None
+
+        def found():
+            return [(int(lo[j]), int(hi[j]), f"the numeric variable {names[j]} takes {int(lo[j])}..{int(hi[j])} "
+                     "in the reachable states", None) for j in range(len(names))]
+
         try:
             while True:
                 vals = sg.rows[:, task.words:].view(np.int64)
-                if vals.size:
-                    lo, hi = min(lo, int(vals.min())), max(hi, int(vals.max()))
-                if hi - lo + 1 > MAX_NUMBERS:
-                    raise ExportError(f"the numeric state of {self.d.name} / {self.p.name} spans {lo}..{hi} or more: "
-                                      f"more number objects than the export's limit of {MAX_NUMBERS}",
-                                      hint="PDDL without numeric fluents has no integers: each value is an object, "
-                                           "which needs a small, bounded range")
+                if len(vals):
+                    vlo, vhi = vals.min(axis=0), vals.max(axis=0)
+                    lo = vlo if lo is None else np.minimum(lo, vlo)
+                    hi = vhi if hi is None else np.maximum(hi, vhi)
+                    self._refuse_wide(list(known) + found(), more=not sg.complete)
                 if sg.complete:
                     break
                 sg.expand_next(4096)
@@ -486,15 +563,18 @@ class _Writer:
                 raise
             raise ExportError(f"cannot bound the numeric state of {self.d.name} / {self.p.name}: {e.message}",
                               hint="the export explores the reachable states to find the range of each numeric "
-                                   "variable") from e
-        self.notes.append(f"the numeric state variables take values {lo}..{hi} in the {sg.num_states} reachable "
-                          "safe states (explored by tamp to bound them)")
-        return {lo, hi}
+                                   "variable; bound the variables with preconditions or 'always' constraints") from e
+        if lo is None:
+            return []
+        self.notes.append(f"the numeric state variables take values {int(lo.min())}..{int(hi.max())} in the "
+                          f"{sg.num_states} reachable safe states (explored by tamp to bound them)")
+        return found()
 
     def num(self, v: int) -> str:
         if v not in self.number_names:
-            raise ExportError(f"the integer {v} is outside the exported number range "
-                              f"{self.numbers.start}..{self.numbers.stop - 1}")
+            raise ExportError(f"the integer {v} is written as an object but is outside {self._range_text()}",
+                              hint="the number objects cover the values the task needs; this is a bug of the "
+                                   "export's range: please report it with the puzzle")
         return self.number_names[v]
 
     # ---------------------------------------------------------------- terms
@@ -508,8 +588,10 @@ class _Writer:
             return e.name
         v = static_int(e, self.p.numbers)
         if v is None:
-            raise ExportError(f"an argument that is computed ({e!r}) cannot be exported",
-                              hint="arguments of predicates and functions must be objects, parameters or constants")
+            raise ExportError(f"an argument that is computed ({_user(e)}) cannot be exported",
+                              hint="arguments of predicates and functions must be objects, parameters or constants: "
+                                   "bind the value to a parameter (parameters {m: 0..N}, precondition "
+                                   f"?m = {_user(e)}) and use ?m")
         return self.num(v)
 
     def _type_of(self, e: E.Expr, scope) -> str | None:
@@ -555,7 +637,7 @@ class _Writer:
             return ("forall", decls, _or([_not(guard), body]))
         if isinstance(f, E.Compare):
             return self.compare(f, scope, hoist)
-        raise ExportError(f"cannot export the formula {f!r}")
+        raise ExportError(f"cannot export the formula {_user(f)}", hint="not a formula the PDDL export knows")
 
     def compare(self, c: E.Compare, scope, hoist: _Hoist | None):
         if self._is_object(c.left, scope) or self._is_object(c.right, scope):
@@ -563,8 +645,11 @@ class _Writer:
             if ta and tb and not (self.d.is_subtype(ta, tb) or self.d.is_subtype(tb, ta)):
                 eq = False  # types of a tree that share no object: never equal
             else:
-                eq = ("eq", self.term(c.left, scope), self.term(c.right, scope))
+                eq = _eq(self.term(c.left, scope), self.term(c.right, scope))
             return eq if c.op == "=" else _not(eq)
+        value = self._value_atom(c, scope)
+        if value is not None:
+            return value
         # numeric: function values become variables bound by (f args ?v), the rest a static relation
         bound: dict[E.FTerm, str] = {}
         local = []  # (var, binding atom) quantified here
@@ -573,7 +658,8 @@ class _Writer:
         def replace(e):
             if isinstance(e, E.FTerm):
                 if e.func in self.d.functions and any(isinstance(x, E.FTerm) for x in _walk(e) if x is not e):
-                    raise ExportError(f"a function applied to a function value cannot be exported ({e!r})")
+                    raise ExportError(f"a function applied to a function value cannot be exported ({_user(e)})",
+                                      hint="bind the inner value to a parameter first")
                 if e not in bound:
                     if hoist is not None and hoist.can(e):
                         bound[e] = hoist.get(e, scope)
@@ -593,12 +679,39 @@ class _Writer:
             return e
 
         expr = E.Compare(c.op, replace(c.left), replace(c.right))
-        rel = self.relation(expr)
+        rel = self.relation(expr, shown=_user(c))
         if local:
             return ("exists", [(v, self.num_type) for v, _ in local], _and([*(b for _, b in local), rel]))
         return rel
 
-    def relation(self, c: E.Compare):
+    def _value_atom(self, c: E.Compare, scope):
+        """``f(t) = 3`` as the atom ``(f t n3)`` (STRIPS, no quantifier); false for a value no number object has.
+
+        None when ``c`` is not a function term compared by = or != with a constant.
+        """
+        if c.op not in ("=", "!="):
+            return None
+        for term, other in ((c.left, c.right), (c.right, c.left)):
+            if not (isinstance(term, E.FTerm) and term.func in self.d.functions):
+                continue
+            if not all(isinstance(x, (E.Var, E.Obj)) or static_int(x, self.p.numbers) is not None for x in term.args):
+                continue
+            v = static_int(other, self.p.numbers)
+            if v is None:
+                continue
+            if v in self.number_names:
+                atom = ("atom", self.fname[term.func], [*self.args(term.args, scope), self.number_names[v]])
+            else:
+                atom = False
+                self.decided.append(f"{_user(c)} is decided {'false' if c.op == '=' else 'true'}: "
+                                    f"{v} is outside {self._range_text()}, the values {term.func} can take")
+            return atom if c.op == "=" else _not(atom)
+        return None
+
+    def _range_text(self) -> str:
+        return f"the number range {self.numbers.start}..{self.numbers.stop - 1}" if self.numbers else "no number"
+
+    def relation(self, c: E.Compare, shown: str = ""):
         """A comparison over number variables and constants as a tabulated static relation."""
         names: list[str] = []
         for x in _walk(c):
@@ -607,7 +720,7 @@ class _Writer:
         if not names:
             return bool(self.it.holds(c, (frozenset(), {}), {}))
         if c.op in ("=", "!=") and isinstance(c.left, E.Var) and isinstance(c.right, E.Var):
-            eq = ("eq", f"?{c.left.name}", f"?{c.right.name}")
+            eq = _eq(f"?{c.left.name}", f"?{c.right.name}")
             return eq if c.op == "=" else _not(eq)
         if c.op in ("=", "!=") and len(names) == 1:
             var, other = (c.left, c.right) if isinstance(c.left, E.Var) else (c.right, c.left)
@@ -622,9 +735,12 @@ class _Writer:
         if shape not in self.relations:
             k = len(names)
             if len(self.numbers) ** k > MAX_RELATION_ROWS:
-                raise ExportError(f"the comparison '{shape}' relates {k} numbers over {len(self.numbers)} values: "
-                                  f"{len(self.numbers) ** k} tuples, more than the limit of {MAX_RELATION_ROWS}",
-                                  hint="split the comparison, or use smaller numbers")
+                raise ExportError(f"the comparison {shown or _user(c)} relates {k} numbers over the "
+                                  f"{len(self.numbers)} values {self.numbers.start}..{self.numbers.stop - 1}: "
+                                  f"{len(self.numbers) ** k:,} tuples to tabulate, more than the limit of "
+                                  f"{MAX_RELATION_ROWS:,}",
+                                  hint="split it into comparisons of fewer values (each is tabulated over "
+                                       "every combination of number objects), or narrow the number range")
             canon_expr = _rename_vars(c, canon)
             rows = [combo for combo in itertools.product(self.numbers, repeat=k)
                     if self.it.holds(canon_expr, (frozenset(), {}), dict(zip(canon.values(), combo)))]
@@ -712,7 +828,9 @@ class _Writer:
             part = self.formula(reg, scope, hoist)
             pre_parts.append(part)
             comments.append(f"constraint {c.name} ({c.mode} ...): regressed through the effects, "
-                            "so the state after the action is safe")
+                            "so the state after the action is safe" if part is not True else
+                            f"constraint {c.name}: holds after the action whatever the state before "
+                            "(its regression simplifies to true): nothing added")
         pre = _and([*hoist.bindings, *pre_parts])
         cost_text = []
         if costs is not None:
@@ -781,8 +899,13 @@ class _Writer:
                 env = dict(zip(names, ga.args))
                 keys = [(t.func, *(self.it.term(x, None, env) for x in t.args)) for t in ups]
                 if len(set(keys)) < len(keys):
-                    raise ExportError(f"{ga.label} updates one numeric variable twice",
-                                      hint="tamp adds the updates up; the PDDL export cannot", location=a.loc)
+                    i, j = next((i, j) for i, j in itertools.combinations(range(len(keys)), 2) if keys[i] == keys[j])
+                    pair = sorted({x.name for t in (ups[i], ups[j]) for x in t.args if isinstance(x, E.Var)})
+                    fix = f"; if the parameters must differ, say so: distinct: [{', '.join(pair)}]" \
+                        if len(pair) > 1 else ""
+                    raise ExportError(f"{ga.label} updates {_ground_text(keys[i])} twice "
+                                      f"({_user(ups[i])} and {_user(ups[j])} are one variable)",
+                                      hint=f"tamp adds the updates up; the PDDL export cannot{fix}", location=a.loc)
 
     # ---------------------------------------------------------------- the files
     def run(self) -> Export:
@@ -801,7 +924,7 @@ class _Writer:
         for a in self.d.actions.values():
             width = self._regression_width(a)
             if width <= GROUND_WIDTH:
-                text, ea = self.action(a, costs)
+                text, ea = self._located(f"action {a.name}", a.loc, self.action, a, costs)
                 actions_text.append(text)
                 mapping[a.name] = ea
                 continue
@@ -814,10 +937,13 @@ class _Writer:
             for ga in bindings:
                 name = self._fresh("_".join([a.name, *(str(x) for x in ga.args)]))
                 ground_steps[(a.name, tuple(ga.args))] = name
-                text, ea = self.action(self._bind(a, ga, name), costs, quiet=True)
+                text, ea = self._located(f"action {ga.label}", a.loc, self.action, self._bind(a, ga, name), costs, True)
                 actions_text.append(text)
                 mapping[name] = ea
-        goal = self.formula(self.p.goal, {}, None)
+        self.notes += [n for n in dict.fromkeys(self.decided) if n not in self.notes]
+        self.decided = []
+        goal = self._located("the goal", Location(self.p.file) if self.p.file else None,
+                             self.formula, self.p.goal, {}, None)
         unsafe = [c.name for c in self.d.constraints.values() if not self._init_safe(c)]
         unsafe_pred = None
         if unsafe:
@@ -833,6 +959,18 @@ class _Writer:
         return Export(self.d.name, self.p.name, self._domain_text(reqs, actions_text, costs, unsafe_pred),
                       self._problem_text(goal, costs, unsafe, unsafe_pred), mapping, self.numbers,
                       self.number_names, fragment, costs is None, self.notes, ground_steps)
+
+    @staticmethod
+    def _located(where: str, loc, fn, *args):
+        """``fn(*args)``, an ExportError from it told where it is (the action's or the goal's place)."""
+        try:
+            return fn(*args)
+        except ExportError as e:
+            if e.location is None:
+                e.location = loc
+            if not e.message.startswith(where):
+                e.message = f"{where}: {e.message}"
+            raise
 
     def _regression_width(self, a: Action) -> int:
         """How many variables the widest regressed constraint of ``a`` relates (parameters and quantified)."""
@@ -880,11 +1018,13 @@ class _Writer:
         src = f" from {d.file}" if d.file else ""
         head = [f"; Generated by tamp{src} (domain {d.name}) for problem {self.p.name}.",
                 self._specific_comment(),
-                "; Compiled: integers are objects of type "
-                f"{self.num_type} ({self.number_names[self.numbers.start]}..{self.number_names[self.numbers.stop - 1]}"
-                f" for {self.numbers.start}..{self.numbers.stop - 1}); a numeric function f(x) is the predicate"
-                " (f ?x ?value); comparisons and updates are static relations over numbers, listed in the problem;",
-                "; each safety constraint the effects can change is regressed into the action's precondition.",
+                *(["; Compiled: integers are objects of type "
+                   f"{self.num_type} ({self.number_names[self.numbers.start]}..{self.number_names[self.numbers.stop - 1]}"
+                   f" for {self.numbers.start}..{self.numbers.stop - 1}); a numeric function f(x) is the predicate"
+                   " (f ?x ?value); comparisons and updates are static relations over numbers, listed in the problem."]
+                  if self.number_names else []),
+                *(["; Each safety constraint the effects can change is regressed into the action's precondition."]
+                  if d.constraints else []),
                 "; Costs: " + ("every action costs 1 (the plan length is the cost; no :action-costs needed)."
                                if costs is None else "(increase (total-cost) ...), :action-costs.")]
         head += self.renames
@@ -894,14 +1034,16 @@ class _Writer:
             if t == ROOT_TYPE:
                 continue
             children.setdefault(parent or ROOT_TYPE, []).append(t)
-        children.setdefault(ROOT_TYPE, []).append(self.num_type)
+        if self.number_names:
+            children.setdefault(ROOT_TYPE, []).append(self.num_type)
         types = " ".join(f"{' '.join(ts)} - {parent}" for parent, ts in children.items())
         consts_by_type: dict[str, list[str]] = {}
         # a ground action names the problem's objects: then they are all constants of the domain
         for o, t in (self.p.objects if self.ground_any else d.constants).items():
             consts_by_type.setdefault(t, []).append(o)
         consts = [f"{' '.join(os)} - {t}" for t, os in consts_by_type.items()]
-        consts.append(f"{' '.join(self.number_names.values())} - {self.num_type}")
+        if self.number_names:
+            consts.append(f"{' '.join(self.number_names.values())} - {self.num_type}")
 
         def typ(t):
             return self.num_type if t == INT_TYPE else t
@@ -930,7 +1072,7 @@ class _Writer:
         lines = [*head, f"(define (domain {d.name})",
                  f"  (:requirements {' '.join(reqs)})",
                  f"  (:types {types})",
-                 "  (:constants", *(f"    {c}" for c in consts), "  )",
+                 *(["  (:constants", *(f"    {c}" for c in consts), "  )"] if consts else []),
                  "  (:predicates", *(f"    {p}" for p in preds), "  )"]
         if funcs:
             lines += ["  (:functions", *(f"    {f}" for f in funcs), "  )"]
@@ -942,6 +1084,7 @@ class _Writer:
         p, d = self.p, self.d
         src = f" from {p.file}" if p.file else ""
         head = [f"; Generated by tamp{src} (problem {p.name} of domain {d.name})."]
+        head += [f"; The goal's {n}." for n in self.decided]
         if unsafe:
             head.append(f"; The initial state violates {', '.join(unsafe)}: tamp has no safe state and no plan, "
                         f"so the goal asks for ({unsafe_pred}), which never holds.")
@@ -980,6 +1123,40 @@ class _Writer:
             lines.append("  (:metric minimize (total-cost))")
         lines.append(")")
         return "\n".join(lines) + "\n"
+
+
+_PREC = {"+": 1, "-": 1, "*": 2}
+
+
+def _user(e: E.Expr) -> str:
+    """An expression as the user writes it (``x + y + z``, ``?n + 1``), for messages and comments."""
+    if isinstance(e, E.Arith):
+        p = _PREC[e.op]
+
+        def side(x, right: bool) -> str:
+            q = _PREC.get(x.op, 9) if isinstance(x, E.Arith) else 9
+            return f"({_user(x)})" if q < p or (right and q == p and e.op == "-") else _user(x)
+        return f"{side(e.left, False)} {e.op} {side(e.right, True)}"
+    if isinstance(e, E.Compare):
+        return f"{_user(e.left)} {e.op} {_user(e.right)}"
+    if isinstance(e, E.FTerm):
+        return f"{e.func}({', '.join(map(_user, e.args))})" if e.args else e.func
+    if isinstance(e, E.Negate):
+        return f"-{_user(e.operand)}" if isinstance(e.operand, (E.Var, E.Int, E.FTerm, E.Num)) else \
+            f"-({_user(e.operand)})"
+    if isinstance(e, E.Builtin):
+        return f"{e.func}({', '.join(map(_user, e.args))})"
+    return re.sub(r"([\w-]+)\(\)", r"\1", E.unparse(e))
+
+
+def _ground_text(key: tuple) -> str:
+    """A ground atom or function term as the user writes it: ``v(a)``, ``x``."""
+    return f"{key[0]}({', '.join(map(str, key[1:]))})" if len(key) > 1 else str(key[0])
+
+
+def _range_text(t: E.TypeRange, lo: int, hi: int) -> str:
+    shown = E.unparse(t)
+    return shown if shown == f"{lo}..{hi}" else f"{shown} = {lo}..{hi}"
 
 
 def _rename_vars(e: E.Expr, m: dict[str, str]) -> E.Expr:
