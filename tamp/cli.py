@@ -839,7 +839,8 @@ def _convert_parser(sub, common) -> None:
                         epilog="exit codes: 0 written, 2 bad input or a construct the target cannot express.")
     _files(cv)
     cv.add_argument("--to", choices=["yaml", "pddl"], default=None,
-                    help="the syntax to write (default: the other one of the input's)")
+                    help="the syntax to write (default: the other one of the input's; the same one normalises: "
+                         "YAML -> YAML rewrites it commented, PDDL -> PDDL compiles numeric fluents away)")
     cv.add_argument("-o", "--output", metavar="DIR", required=True, help="directory to write into (created)")
 
 
@@ -852,8 +853,6 @@ def _cmd_convert(args) -> int:
     pfile, ptext = read_text(args.problem)
     source = "pddl" if is_pddl(dtext) else "yaml"
     target = args.to or ("yaml" if source == "pddl" else "pddl")
-    if target == source == "yaml":
-        raise TampError(f"{args.domain} is already YAML", "'--to pddl' writes PDDL; YAML -> YAML is not a conversion")
     write = None
     if target == "pddl":
         try:
@@ -886,6 +885,10 @@ def _cmd_convert(args) -> int:
         reqs += [r for r in (requirements_of(ptext, pfile) if is_pddl(ptext) else []) if r not in reqs]
         try:
             paths = write_yaml(domain, problem, out, [dfile, pfile], reqs, (stems[0], stems[1]))
+            if source == "yaml":  # YAML -> YAML normalises: the header about PDDL does not apply
+                for path in paths:
+                    path.write_text(path.read_text().replace(" converted from PDDL by ", " rewritten by ", 1)
+                                    .replace("# PDDL is case-insensitive: every name is lower case here.\n", "", 1))
         except OSError as e:
             raise TampError(f"{out}: cannot write: {e.strerror}", "choose another -o DIR") from None
     else:

@@ -71,11 +71,18 @@ def test_convert_to_pddl_without_the_writer_is_a_clear_error(tmp_path, capsys):
         pytest.skip("this build has the PDDL writer: tests/test_pddl_export.py tests 'convert --to pddl'")
 
 
-def test_yaml_to_yaml_is_refused(tmp_path, capsys):
+def test_yaml_to_yaml_normalises_like_pddl_to_pddl(tmp_path, capsys):
+    """'--to' the input's own syntax is accepted both ways: YAML -> YAML rewrites it, and it still solves."""
+    from tamp.lang.load import load
+    from tamp.task.solve import solve_task
+
     root = Path(__file__).resolve().parent.parent
     code = main(["convert", str(root / "domains" / "hanoi.yaml"), str(root / "problems" / "hanoi-3.yaml"),
                  "--to", "yaml", "-o", str(tmp_path)])
-    assert code == 2 and "already YAML" in capsys.readouterr().err
+    assert code == 0
+    d, p = load(tmp_path / "hanoi.yaml", tmp_path / "hanoi-3.yaml")
+    assert "converted from PDDL" not in (tmp_path / "hanoi.yaml").read_text()
+    assert solve_task(d, p).cost == 7
 
 
 def _fake_writer(monkeypatch, names):
