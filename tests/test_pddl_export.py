@@ -391,6 +391,30 @@ def test_names_that_differ_only_in_case_are_renamed_apart(tmp_path):
     assert names == [n.lower() for n in names]
 
 
+def test_parameters_functions_and_actions_differing_in_case_are_renamed_apart(tmp_path):
+    d, p = load_text("""
+domain: Vars
+types: [T]
+predicates: {P: [T], p: [T]}
+functions: {F: [T]}
+actions:
+  Go:
+    parameters: {X: T, x: T}
+    precondition: P(?X) and p(?x) and F(?X) < 1
+    effect:
+      - F(?X) += 1
+      - not P(?X)
+""", """
+problem: V
+domain: Vars
+objects: {T: [O, o]}
+init: [P(O), p(o), F(O) = 0, F(o) = 0]
+goal: F(O) = 1
+""")
+    ex = _solves_like_tamp(d, p, tmp_path)
+    assert ":parameters (?x-1 - t ?x - t" in ex.domain_text and "(:goal (f o-1 n1))" in ex.problem_text
+
+
 def test_a_user_function_named_total_cost_is_renamed(tmp_path):
     """The cost function is ``(total-cost)``: the user's function of that name must not be declared beside it."""
     d, p = load_text("""
@@ -460,6 +484,9 @@ def test_a_puzzle_without_integers_has_no_number_machinery():
     ("big-d.yaml", "big-p.yaml",  # a parameter's range forces the numbers: named, with its place
      r"big-d\.yaml:5:3: the export needs number objects for 0\.\.300 \(301, more than its limit of 256\): "
      r"the parameter \?k of action look ranges over 0\.\.300 \(narrow that range"),
+    ("c-d.yaml", "c5-p.yaml",  # a numeric variable forces them: named, at its declaration, with a bound to add
+     r"c-d\.yaml:3:3: the export needs number objects for 0\.\.256 \(257, .*\): the numeric variable x takes "
+     r"0\.\.256 in the reachable states \(bound the variable"),
     ("cp-d.yaml", "cp-p.yaml",  # user syntax, not Arith(op='+', ...)
      r"cp-d\.yaml:7:3: action go: an argument that is computed \(\?n \+ 1\) cannot be exported "
      r"\(.*bind the value to a parameter"),

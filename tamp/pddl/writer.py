@@ -545,7 +545,7 @@ class _Writer:
 
         def found():
             return [(int(lo[j]), int(hi[j]), f"the numeric variable {names[j]} takes {int(lo[j])}..{int(hi[j])} "
-                     "in the reachable states", None) for j in range(len(names))]
+                     "in the reachable states", self.d.functions[v[0]].loc) for j, v in enumerate(task.variables)]
 
         try:
             while True:
