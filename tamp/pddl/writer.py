@@ -8,13 +8,20 @@ written file:
   (``regress.py``) and conjoined to its precondition, so an action cannot
   lead to an unsafe state;
 * **integers** (range parameters, function values) become objects of type
-  ``num`` (``n0``, ``n1``, ...) over one contiguous range, a numeric function
+  ``num`` (``n0``, ``n1``, ...) over one contiguous range (the values written
+  as objects: init values, parameter and quantifier ranges, reachable values
+  of numeric state variables; not numbers only compared with), a numeric function
   ``f(x)`` becomes a predicate ``(f ?x ?value)``, and every comparison or
   update becomes a static relation over numbers tabulated in the problem
   (``(less n1 n2)``, ``(plus n3 n2 n1)``: 3 = 2 + 1, ...);
 * **costs** become ``(increase (total-cost) ...)`` (``:action-costs``); a
   cost that reads only parameters and static functions is a static function
   tabulated per binding; a cost that reads the state is refused.
+
+Names are lower-cased, and renamed apart where PDDL's case-insensitivity
+would merge them (``_PddlNames``); ``Export.plan_step`` maps tamp's steps.
+The domain file is named after the problem (``<problem>-domain.pddl``): it
+declares the problem's number objects.
 
 An action whose regressed constraints relate more than ``GROUND_WIDTH``
 variables is written ground instead (one action per binding tamp keeps):
