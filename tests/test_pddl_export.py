@@ -448,7 +448,8 @@ def test_numbers_only_compared_against_do_not_widen_the_range(domain, problem, t
 def test_a_constraint_that_always_holds_after_adds_nothing_and_says_so():
     d, p = load(REVIEW / "nb-d.yaml", REVIEW / "nb-p.yaml")
     text = export(d, p).domain_text
-    assert "constraint cap: holds after the action whatever the state before" in text and "regressed through" not in text
+    assert "constraint cap: holds after the action whatever the state before" in text
+    assert "regressed through" not in text
 
 
 def test_equalities_decided_on_sight_are_simplified_away(tmp_path):
