@@ -840,7 +840,7 @@ init: [x = 0, up]
 goal: x = 1
 """)
     assert solve_task(d, p)
-    with pytest.raises(ExportError, match=r"flip\(\) updates one numeric variable twice") as e:
+    with pytest.raises(ExportError, match=r"flip\(\) updates x twice ") as e:
         export(d, p)
     assert e.value.hint
 

@@ -1068,8 +1068,9 @@ class _Writer:
                     pair = sorted({x.name for t in (ups[i], ups[j]) for x in t.args if isinstance(x, E.Var)})
                     fix = f"; if the parameters must differ, say so: distinct: [{', '.join(pair)}]" \
                         if len(pair) > 1 else ""
-                    raise ExportError(f"{ga.label} updates {_ground_text(keys[i])} twice "
-                                      f"({_user(ups[i])} and {_user(ups[j])} are one variable)",
+                    one, two = _user(ups[i]), _user(ups[j])
+                    why = f" ({one} and {two} are one variable)" if one != two else ""
+                    raise ExportError(f"{ga.label} updates {_ground_text(keys[i])} twice{why}",
                                       hint=f"tamp adds the updates up; the PDDL export cannot{fix}", location=a.loc)
                 for k in keys:
                     if k not in self.p.init_values:
@@ -1188,7 +1189,7 @@ class _Writer:
     def _specific_comment(self) -> str:
         """Why the domain file is named after the problem: what of the problem it declares."""
         parts = (["its number objects"] if self.number_names else []) + \
-            (["its objects (constants here: the ground actions name them)"] if self.ground_any else [])
+            (["its objects (constants here: ground actions or expanded foralls name them)"] if self.objects_in_domain else [])
         if not parts:
             return f"; Exported with problem {self.p.name} (the domain file is named after it)."
         return (f"; Specific to problem {self.p.name}: {' and '.join(parts)} are declared here; "
