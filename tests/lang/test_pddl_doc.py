@@ -11,7 +11,9 @@ DOC = Path(__file__).resolve().parent.parent.parent / "docs" / "pddl.md"
 
 
 def _blocks(lang: str) -> list[str]:
-    return re.findall(rf"```{lang}\n(.*?)```", DOC.read_text(encoding="utf-8"), re.S)
+    text = DOC.read_text(encoding="utf-8")
+    text = text[:text.index("\n## Export")]  # the worked example is the import half's
+    return re.findall(rf"```{lang}\n(.*?)```", text, re.S)
 
 
 def test_the_worked_example_is_what_convert_writes(tmp_path, monkeypatch, capsys):
