@@ -195,18 +195,27 @@ def _children(e: E.Expr):
     return ()
 
 
-def _substitute(e: E.Expr, mapping: dict) -> E.Expr:
-    if e in mapping and isinstance(e, E.FTerm):
-        return mapping[e]
+def map_numeric(e: E.Expr, leaf) -> E.Expr:
+    """``e`` rebuilt through comparisons and arithmetic, with ``leaf(x)`` for every part it does not return None for.
+
+    Function terms' arguments are left alone: they are objects or parameters, never numbers to rewrite.
+    """
+    r = leaf(e)
+    if r is not None:
+        return r
     if isinstance(e, E.Arith):
-        return E.Arith(e.op, _substitute(e.left, mapping), _substitute(e.right, mapping))
+        return E.Arith(e.op, map_numeric(e.left, leaf), map_numeric(e.right, leaf))
     if isinstance(e, E.Compare):
-        return E.Compare(e.op, _substitute(e.left, mapping), _substitute(e.right, mapping))
+        return E.Compare(e.op, map_numeric(e.left, leaf), map_numeric(e.right, leaf))
     if isinstance(e, E.Negate):
-        return E.Negate(_substitute(e.operand, mapping))
+        return E.Negate(map_numeric(e.operand, leaf))
     if isinstance(e, E.Builtin):
-        return E.Builtin(e.func, tuple(_substitute(a, mapping) for a in e.args))
+        return E.Builtin(e.func, tuple(map_numeric(a, leaf) for a in e.args))
     return e
+
+
+def _substitute(e: E.Expr, mapping: dict) -> E.Expr:
+    return map_numeric(e, lambda x: mapping[x] if isinstance(x, E.FTerm) and x in mapping else None)
 
 
 def rename_bound(f: E.Expr, taken: set[str]) -> E.Expr:

@@ -47,7 +47,7 @@ from tamp.errors import Location, TampError
 from tamp.lang import expr as E
 from tamp.lang.load import static_int
 from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Problem
-from tamp.pddl.regress import TRUE, EffectLiteral, NumericUpdate, regress, rename_bound, substitute
+from tamp.pddl.regress import TRUE, EffectLiteral, NumericUpdate, map_numeric, regress, rename_bound, substitute
 from tamp.task.validate import _Interp
 
 MAX_NUMBERS = 256  # number objects: the integers the export can speak about
@@ -1342,17 +1342,7 @@ def _range_text(t: E.TypeRange, lo: int, hi: int) -> str:
 
 
 def _rename_vars(e: E.Expr, m: dict[str, str]) -> E.Expr:
-    if isinstance(e, E.Var):
-        return E.Var(m.get(e.name, e.name))
-    if isinstance(e, E.Compare):
-        return E.Compare(e.op, _rename_vars(e.left, m), _rename_vars(e.right, m))
-    if isinstance(e, E.Arith):
-        return E.Arith(e.op, _rename_vars(e.left, m), _rename_vars(e.right, m))
-    if isinstance(e, E.Negate):
-        return E.Negate(_rename_vars(e.operand, m))
-    if isinstance(e, E.Builtin):
-        return E.Builtin(e.func, tuple(_rename_vars(a, m) for a in e.args))
-    return e
+    return map_numeric(e, lambda x: E.Var(m.get(x.name, x.name)) if isinstance(x, E.Var) else None)
 
 
 def _infix(e: E.Expr, m: dict[str, str]) -> str:
