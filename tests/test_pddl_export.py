@@ -870,3 +870,47 @@ goal: n(p) = 2
     assert solve_task(d, p).cost == 2
     with pytest.raises(ExportError, match=r"drop\(\) may update n\(q\), which has no value"):
         export(d, p)
+
+
+def _shape(d, p):
+    """tamp's safe state graph as a networkx multigraph: which node starts, which are goals, what edges cost."""
+    import networkx as nx
+
+    sg = build_graph(ground(d, p)).expand_all()
+    g = nx.MultiDiGraph()
+    goals = set(sg.goals)
+    g.add_nodes_from((i, {"mark": (i == 0, i in goals)}) for i in range(sg.num_states))
+    src, dst, _act, cost = sg.edge_arrays()
+    g.add_edges_from((s, t, {"cost": float(c)}) for s, t, c in zip(src.tolist(), dst.tolist(), cost.tolist()))
+    return g, sg
+
+
+@pytest.mark.parametrize("domain,problem", [
+    ("river.yaml", "default.yaml"),
+    ("missionaries.yaml", "missionaries-3-3.yaml"),  # numbers: functions become predicates over number objects
+    ("bridge.yaml", "bridge-4.yaml"),  # costs from a static function
+    ("hanoi.yaml", "hanoi-3.yaml"),
+    ("sorting.yaml", "sorting.yaml"),
+])
+def test_yaml_to_pddl_to_yaml_gives_the_same_state_graph(domain, problem, tmp_path, capsys):
+    """The round trip through both halves of 'tamp convert': the same states, transitions, costs and goals."""
+    import networkx as nx
+    from networkx.algorithms.isomorphism import categorical_multiedge_match, categorical_node_match
+
+    from tamp.cli import main
+
+    assert main(["convert", str(DOMAINS / domain), str(PROBLEMS / problem), "-o", str(tmp_path / "pddl")]) == 0
+    dp, pp = capsys.readouterr().out.split()
+    assert main(["convert", dp, pp, "-o", str(tmp_path / "yaml")]) == 0
+    dy, py = capsys.readouterr().out.split()
+    d, p = load(DOMAINS / domain, PROBLEMS / problem)
+    g1, sg1 = _shape(d, p)
+    g2, sg2 = _shape(*load(dy, py))
+    assert g1.number_of_nodes() > 1 and g1.number_of_edges() > 0
+    assert (g2.number_of_nodes(), g2.number_of_edges()) == (g1.number_of_nodes(), g1.number_of_edges())
+    assert nx.is_isomorphic(g1, g2, node_match=categorical_node_match("mark", None),
+                            edge_match=categorical_multiedge_match("cost", None))
+    numbers = d.functions or any(not isinstance(x.type, str) for a in d.actions.values() for x in a.parameters)
+    if not numbers:  # no number machinery: the states are the very same facts
+        assert {sg1.describe(i) for i in range(sg1.num_states)} == {sg2.describe(i) for i in range(sg2.num_states)}
+
