@@ -14,6 +14,7 @@ try:  # Ctrl-C while starting: the one line it gives later, not a traceback
     import argparse
     import json
     import logging
+    import os
     from pathlib import Path
     from typing import TYPE_CHECKING
 
@@ -234,6 +235,9 @@ def _cmd_run(args) -> int:
         code = _cmd_run_recorded(args, domain, problem, scene, recorder)
         done = True
         return code
+    except KeyboardInterrupt:
+        done = True  # an interruption is no error: the file holds what was tried, and the user wants its name
+        raise
     finally:
         _close_recorder(recorder, announce=done)
 
@@ -775,6 +779,9 @@ def _cmd_replay(args) -> int:
     try:
         recorder.replay(tp.graph, steps, data["cost"], data["motions"], args.solution)
         done = True
+    except KeyboardInterrupt:
+        done = True
+        raise
     finally:
         _close_recorder(recorder, announce=done)
     frames = sum(len(m["path"]) for m in data["motions"])
@@ -923,10 +930,20 @@ class _SigintSeen:
         raise KeyboardInterrupt
 
 
+def _late_interrupt(signum, frame) -> None:
+    """A Ctrl-C once the command has finished (the interpreter exiting): the output is complete, end quietly."""
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    finally:
+        os._exit(130)
+
+
 def main(argv: list[str] | None = None) -> int:
     import signal
 
     args = writer = None
+    as_command = argv is None  # the process ends with main: a Ctrl-C after it is still 'interrupted', not a signal death
     _SigintSeen.seen = False
     previous = None
     if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not when a caller installed its own
@@ -979,7 +996,7 @@ def main(argv: list[str] | None = None) -> int:
             except KeyboardInterrupt:  # a second Ctrl-C: the child, in a process group of its own, finishes it
                 pass
         if previous is not None:
-            signal.signal(signal.SIGINT, previous)
+            signal.signal(signal.SIGINT, _late_interrupt if as_command else previous)
 
 
 if __name__ == "__main__":

@@ -225,10 +225,24 @@ def test_an_interrupted_run_still_leaves_a_complete_recording(tmp_path, capsys, 
 
     monkeypatch.setattr(Planner, "plan", plan)
     rrd = tmp_path / "stopped.rrd"
-    code, _, _ = run(capsys, "run", *RIVER, "--rerun", f"save={rrd}")
+    code, _, err = run(capsys, "run", *RIVER, "--rerun", f"save={rrd}")
     assert code == 130
+    assert f"Recording: {rrd}" in err  # the user is told which file holds what was tried
     verify(rrd)
     assert events(rrd)[-1] == ("WARN", "interrupted: interrupted (Ctrl-C)")
+
+
+def test_a_ctrl_c_while_the_recorder_opens_leaves_no_empty_file(tmp_path, capsys, monkeypatch):
+    from tamp.record import recorder
+
+    def interrupted(self, *a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(recorder.RerunRecorder, "__init__", interrupted)
+    rrd = tmp_path / "early.rrd"
+    code, _, err = run(capsys, "run", *RIVER, "--rerun", f"save={rrd}")
+    assert code == 130 and "tamp: interrupted" in err
+    assert not rrd.exists()  # the writability check made it; nothing was sent, so it is gone again
 
 
 # --- where recordings go, and when there is none ------------------------------------

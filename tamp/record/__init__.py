@@ -192,10 +192,23 @@ def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run"
     if kind == "save":
         path = Path(arg) if arg else default_path(problem.name)
         _check_writable(path, created=arg is None)
-    from tamp.record.recorder import RerunRecorder  # rerun itself: in tamp.record.rerun_sink only
+    try:
+        from tamp.record.recorder import RerunRecorder  # rerun itself: in tamp.record.rerun_sink only
 
-    return RerunRecorder(kind, path if kind == "save" else arg, domain=domain, problem=problem, scene=scene,
-                         what=what, writer=writer)
+        return RerunRecorder(kind, path if kind == "save" else arg, domain=domain, problem=problem, scene=scene,
+                             what=what, writer=writer)
+    except BaseException:  # a Ctrl-C before the writer was told of the file: leave no empty file behind
+        if path is not None and writer is not None and not writer.used:
+            _discard_if_empty(path)
+        raise
+
+
+def _discard_if_empty(path: Path) -> None:
+    try:
+        if path.stat().st_size == 0:
+            path.unlink()
+    except OSError:
+        pass
 
 
 def _check_writable(path: Path, created: bool) -> None:

@@ -86,6 +86,11 @@ class RecordingWriter:
     def pid(self) -> int:
         return self._proc.pid
 
+    @property
+    def used(self) -> bool:
+        """Whether anything was sent: from then on the child writes the file, whatever happens here."""
+        return self._used
+
     def send(self, ops: list[tuple]) -> int:
         """Queue a batch for the child; its size in bytes."""
         self._used = True
