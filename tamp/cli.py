@@ -890,7 +890,9 @@ def _cmd_convert(args) -> int:
             if source == "yaml":  # YAML -> YAML normalises: the header about PDDL does not apply
                 for path in paths:
                     path.write_text(path.read_text().replace(" converted from PDDL by ", " rewritten by ", 1)
-                                    .replace("# PDDL is case-insensitive: every name is lower case here.\n", "", 1))
+                                    .replace("# PDDL is case-insensitive: every name is lower case here.\n", "", 1)
+                                    .replace("# The PDDL files' ';' comments are not carried over (the reader keeps "
+                                             "no comments).", "# The YAML files' '#' comments are not carried over.", 1))
         except OSError as e:
             raise TampError(f"{out}: cannot write: {e.strerror}", "choose another -o DIR") from None
     else:

@@ -69,7 +69,8 @@ def test_yaml_to_yaml_normalises_like_pddl_to_pddl(tmp_path, capsys):
                  "--to", "yaml", "-o", str(tmp_path)])
     assert code == 0
     d, p = load(tmp_path / "hanoi.yaml", tmp_path / "hanoi-3.yaml")
-    assert "converted from PDDL" not in (tmp_path / "hanoi.yaml").read_text()
+    text = (tmp_path / "hanoi.yaml").read_text()
+    assert "converted from PDDL" not in text and "PDDL files" not in text and "'#' comments" in text
     assert solve_task(d, p).cost == 7
 
 

@@ -568,7 +568,7 @@ def test_type_and_comparison_errors_of_the_reference(tmp_path):
     assert "objects can only be compared with = and !=, not '<'" in out
     assert "cannot compare a formula with '='" in out
     assert "expected a formula, got the number 'f(?x)'" in out
-    assert "abs() takes 1 argument(s), got 2" in out
+    assert "abs() takes 1 argument, got 2" in out
 
 
 def test_subtypes_are_accepted_where_the_parent_is_expected(tmp_path):

@@ -15,6 +15,7 @@ from collections.abc import Callable, Iterable, Mapping
 from tamp.errors import InputError, Location
 from tamp.lang import expr as E
 from tamp.lang.model import INT_TYPE, ROOT_TYPE, Signature, is_subtype
+from tamp.words import plural
 
 BOOL = "bool"
 
@@ -158,8 +159,8 @@ class Resolver:
             lo, hi = E.BUILTINS[e.name]
             args = tuple(self.term(a, scope) for a in e.args)
             if len(args) < lo or (hi is not None and len(args) > hi):
-                want = f"{lo}" if lo == hi else f"at least {lo}"
-                self._err(f"{e.name}() takes {want} argument(s), got {len(args)}", "", e)
+                want = plural(lo, "argument") if lo == hi else f"at least {plural(lo, 'argument')}"
+                self._err(f"{e.name}() takes {want}, got {len(args)}", "", e)
                 return e, None
             return E.Builtin(e.name, args, pos=e.pos), INT_TYPE
         known = list(self.predicates) + list(self.functions)
@@ -172,7 +173,7 @@ class Resolver:
 
     def _args(self, e, sig: Signature, args, scope, what: str):
         if len(args) != sig.arity:
-            self._err(f"wrong arity: {what} '{sig.name}' takes {sig.arity} argument(s), got {len(args)}",
+            self._err(f"wrong arity: {what} '{sig.name}' takes {plural(sig.arity, 'argument')}, got {len(args)}",
                       f"declared as {sig.name}({', '.join(sig.arg_types)})", e)
             return None
         out = []

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from tamp.errors import ErrorList, InputError, Location
 from tamp.lang import expr as E
+from tamp.words import plural
 from tamp.lang.check import Resolver, located_reporter, located_warner, suggest
 from tamp.lang.symmetry import symmetric_in
 from tamp.lang.model import (
@@ -544,7 +545,11 @@ class _DomainReader(_Reader):
             if parsed is not None:
                 condition = self.resolver(wy, sig, constants).formula(parsed, inner)
         out = []
-        for sub in self.seq(item.get("then"), "'then'", allow_scalar=True):
+        ty = item.get("then")
+        if ty is not None and ty.is_list and not ty.value:
+            located_warner(lambda _offset: ty.loc)("an empty 'then:' does nothing",
+                                                    "give the effects the condition has, or drop the block", 0)
+        for sub in self.seq(ty, "'then'", allow_scalar=True):
             if sub.is_map and "then" in sub.value:
                 self.err("a conditional effect inside 'then' is not supported", "join the conditions with 'and' "
                          "in one 'when'", sub.loc)
@@ -709,7 +714,7 @@ class _Progress:
     def done(self, facts: int, values: int) -> None:
         dt = time.perf_counter() - self.start
         rate = f", {self.total / dt:,.0f} entries/s" if dt > 0.05 else ""
-        _log.debug("read %s: %s facts and %s values in %.3f s%s", self.what, f"{facts:,}", f"{values:,}", dt, rate)
+        _log.debug("read %s: %s and %s in %.3f s%s", self.what, plural(facts, "fact"), plural(values, "value"), dt, rate)
 
 
 class _ProblemReader(_Reader):

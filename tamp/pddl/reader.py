@@ -20,6 +20,7 @@ from tamp.lang import expr as E
 from tamp.lang.check import Resolver, located_reporter, located_warner, suggest
 from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Parameter, Problem, Signature
 from tamp.pddl.sexp import Source, SList, Sym, parse
+from tamp.words import plural
 
 
 SUPPORTED = (":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions", ":equality",
@@ -861,7 +862,7 @@ class _ProblemReader(_Reader):
 
     def args_fit(self, x, args, types, objects, fits, what) -> bool:
         if len(args) != len(types):
-            self.err(f"wrong arity: {what} '{x[0]}' takes {len(types)} argument(s), got {len(args)}", "", x)
+            self.err(f"wrong arity: {what} '{x[0]}' takes {plural(len(types), 'argument')}, got {len(args)}", "", x)
             return False
         for a, want in zip(args, types):
             if not isinstance(a, Sym):

@@ -100,7 +100,7 @@ class CheckReport:
     def message(self) -> str:
         if self.violation is not None:
             return self.violation.message
-        return (f"valid: {self.motions} motion{'' if self.motions == 1 else 's'}, {self.configurations} "
+        return (f"valid: {self.motions} motion{'' if self.motions == 1 else 's'}, {self.configurations:,} "
                 f"configuration{'' if self.configurations == 1 else 's'} checked "
                 f"at {self.spacing:.4g} rad")
 

@@ -32,6 +32,7 @@ from tamp.task import vec as V
 from tamp.task.ground import GroundAction, Task, fmt_atom
 from tamp.task.store import StateStore
 from tamp.task.successors import SuccessorGenerator, ranges
+from tamp.words import plural
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -301,7 +302,7 @@ def start_graph(task: Task, max_states: int = DEFAULT_MAX_STATES) -> StateGraph:
     ones grow only as far as their search needs."""
     sg = StateGraph(task, max_states)
     sg.expand_next(EAGER_STATES, EAGER_BATCHES)
-    log.info("state graph started: %d states, %d edges%s", sg.num_states, sg.num_edges,
+    log.info("state graph, first part: %s, %s%s", plural(sg.num_states, "state"), plural(sg.num_edges, "edge"),
              "" if sg.complete else " (more on demand)")
     return sg
 
@@ -309,8 +310,8 @@ def start_graph(task: Task, max_states: int = DEFAULT_MAX_STATES) -> StateGraph:
 def build_graph(task: Task, max_states: int = DEFAULT_MAX_STATES) -> StateGraph:
     """Every reachable safe state, breadth-first from the initial state."""
     sg = StateGraph(task, max_states).expand_all()
-    log.info("state graph: %d states, %d edges, %d goal states in %.3f s", sg.num_states, sg.num_edges,
-             len(sg.goals), sg.seconds)
+    log.info("state graph: %s, %s, %s in %.3f s", plural(sg.num_states, "state"), plural(sg.num_edges, "edge"),
+             plural(len(sg.goals), "goal state"), sg.seconds)
     return sg
 
 

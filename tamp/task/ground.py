@@ -22,6 +22,7 @@ from tamp.lang import expr as E
 from tamp.lang.load import static_int
 from tamp.lang.model import Action, Domain, Problem
 from tamp.task import vec as V
+from tamp.words import plural
 
 log = logging.getLogger(__name__)
 
@@ -361,7 +362,8 @@ class _Grounder:
         for action, env, decided in raw:
             with _located(action.loc):
                 actions.extend(self.ground_variants(action, env, len(actions), decided))
-        log.debug("grounding: %d bindings tried, %d grounded actions kept", len(raw), len(actions))
+        log.debug("grounding: %s tried, %s kept (conditional effects make one per case)",
+                  plural(len(raw), "binding"), plural(len(actions), "grounded action"))
         with _located(Location(self.p.file)):
             goal = self.fits(self.simp(self.p.goal, {}), "the goal")
         constraints = []
@@ -371,8 +373,8 @@ class _Grounder:
             constraints.append((name, f if c.mode == "forbid" else V.g_not(f)))
         init_facts = tuple(self.facts[f] for f in self.p.init_facts if f in self.facts)
         init_values = tuple(self.p.init_values[k] for k in self.variables)
-        log.info("grounded %d actions over %d fluent facts and %d numeric variables",
-                 len(actions), len(self.facts), len(self.variables))
+        log.info("grounded %s over %s and %s", plural(len(actions), "action"),
+                 plural(len(self.facts), "fluent fact"), plural(len(self.variables), "numeric variable"))
         return Task(self.d, self.p, list(self.facts), list(self.variables), tuple(sorted(init_facts)),
                     init_values, actions, goal, constraints, dict(self.facts), dict(self.variables))
 

@@ -22,6 +22,7 @@ from tamp.task.graph import DEFAULT_MAX_STATES, StateGraph, start_graph
 from tamp.task.ground import DEFAULT_MAX_BINDINGS, ground
 from tamp.task.search import Edge, Outcome, SearchResult, search
 from tamp.task.validate import Validation, validate
+from tamp.words import plural
 
 log = logging.getLogger(__name__)
 
@@ -105,7 +106,8 @@ class TaskPlanner:
         t2 = time.perf_counter()
         grown = self.graph.seconds - built  # graph building done by this search
         seconds = {**self.seconds, "graph": self.graph.seconds, "search": t1 - t0 - grown, "validate": t2 - t1}
-        log.debug("search: %d steps; %.4f s searching, %.4f s validating", len(steps), seconds["search"], t2 - t1)
+        log.debug("search: %s; %.4f s searching, %.4f s validating", plural(len(steps), "step"), seconds["search"],
+                  t2 - t1)
         log.info("%s: %s, cost %g, %d states, %d edges hidden", self.search_name, result.status.value, result.cost,
                  self.graph.num_states, len(excluded))
         return TaskSolution(result.status, steps, self.graph, result, validation, seconds)

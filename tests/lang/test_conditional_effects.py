@@ -130,3 +130,24 @@ def test_the_forget_idiom_needs_no_variants():
     d, p = load_text(FORGET, problem.replace("problem p", "problem: p").replace(" and mark(t5)", ""))
     sol = solve_task(d, p)
     assert sol.cost == 1 and validate(d, p, sol.plan, sol.cost).ok
+
+
+def test_an_empty_then_is_a_located_warning(caplog):
+    import logging
+
+    domain = """\
+domain: ce
+predicates: {p: [], q: []}
+actions:
+  a:
+    precondition: p
+    effect:
+      - not p
+      - when: q
+        then: []
+"""
+    with caplog.at_level(logging.WARNING, logger="tamp.lang"):
+        d, p = load_text(domain, "problem: cep\ndomain: ce\ninit: [p]\ngoal: not p\n")
+    warned = [r.getMessage() for r in caplog.records if "empty 'then:'" in r.getMessage()]
+    assert len(warned) == 1 and "domain.yaml:9:" in warned[0]
+    assert solve_task(d, p).cost == 1  # still a legal domain: the block adds nothing
