@@ -492,7 +492,7 @@ def test_a_puzzle_without_integers_has_no_number_machinery():
      r"cp-d\.yaml:7:3: action go: an argument that is computed \(\?n \+ 1\) cannot be exported "
      r"\(.*bind the value to a parameter"),
     ("du-d.yaml", "du-p.yaml",
-     r"du-d\.yaml:6:3: move\(a, a\) updates v\(a\) twice .*distinct: \[a, b\]"),
+     r"du-d\.yaml:6:3: move\(a, a\) may update v\(a\) twice .*distinct: \[a, b\]"),
     ("rows-d.yaml", "rows-p.yaml",  # the user's variables, not x0 + (x1 + x2)
      r"rows-d\.yaml:7:3: action sx: the comparison x \+ y \+ z < 1000 relates 3 numbers .*\(split it"),
 ])
@@ -840,7 +840,7 @@ init: [x = 0, up]
 goal: x = 1
 """)
     assert solve_task(d, p)
-    with pytest.raises(ExportError, match=r"flip\(\) updates x twice ") as e:
+    with pytest.raises(ExportError, match=r"flip\(\) may update x twice ") as e:
         export(d, p)
     assert e.value.hint
 
@@ -914,3 +914,32 @@ def test_yaml_to_pddl_to_yaml_gives_the_same_state_graph(domain, problem, tmp_pa
     if not numbers:  # no number machinery: the states are the very same facts
         assert {sg1.describe(i) for i in range(sg1.num_states)} == {sg2.describe(i) for i in range(sg2.num_states)}
 
+
+
+def test_a_conditional_second_update_is_refused_with_the_workaround():
+    """Its condition can never hold here (?r != ?s), but the export writes conditional updates unconditionally."""
+    d, p = load_text("""
+domain: heat
+types: [room]
+functions: {temp: [room]}
+actions:
+  heat:
+    parameters: {r: room}
+    precondition: temp(?r) < 2
+    effect:
+      - temp(?r) += 1
+      - forall: ?s - room
+        when: ?r != ?s
+        then:
+          - temp(?s) += 1
+""", """
+problem: two
+domain: heat
+objects: {room: [a, b]}
+init: [temp(a) = 0, temp(b) = 0]
+goal: temp(a) = 2
+""")
+    assert solve_task(d, p).cost == 2  # tamp runs it
+    with pytest.raises(ExportError, match=r"heat\(a\) may update temp\(a\) twice") as e:
+        export(d, p)
+    assert "its own action" in e.value.hint

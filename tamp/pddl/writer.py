@@ -1054,7 +1054,8 @@ class _Writer:
         precondition, which would make the action inapplicable.
         """
         for a in self.d.actions.values():
-            ups = [e.target for e in _expand(a, self.it) if e.kind not in ("add", "del")]
+            effs = [e for e in _expand(a, self.it) if e.kind not in ("add", "del")]
+            ups = [e.target for e in effs]
             if not ups:
                 continue
             names = [p.name for p in a.parameters]
@@ -1066,12 +1067,20 @@ class _Writer:
                 if len(set(keys)) < len(keys):
                     i, j = next((i, j) for i, j in itertools.combinations(range(len(keys)), 2) if keys[i] == keys[j])
                     pair = sorted({x.name for t in (ups[i], ups[j]) for x in t.args if isinstance(x, E.Var)})
-                    fix = f"; if the parameters must differ, say so: distinct: [{', '.join(pair)}]" \
-                        if len(pair) > 1 else ""
                     one, two = _user(ups[i]), _user(ups[j])
                     why = f" ({one} and {two} are one variable)" if one != two else ""
-                    raise ExportError(f"{ga.label} updates {_ground_text(keys[i])} twice{why}",
-                                      hint=f"tamp adds the updates up; the PDDL export cannot{fix}", location=a.loc)
+                    if effs[i].condition is not None or effs[j].condition is not None:
+                        # a conditional update is written unconditionally (its new value is the old one where
+                        # the condition fails), so two writes of one variable would both happen
+                        hint = ("the export writes a conditional update as 'new value = old value where the "
+                                "condition fails', so both would be written, even where a condition can never "
+                                "hold: give each case its own action, with the condition in its precondition")
+                    else:
+                        fix = f"; if the parameters must differ, say so: distinct: [{', '.join(pair)}]" \
+                            if len(pair) > 1 else ""
+                        hint = f"tamp adds the updates up; the PDDL export cannot{fix}"
+                    raise ExportError(f"{ga.label} may update {_ground_text(keys[i])} twice{why}", hint=hint,
+                                      location=a.loc)
                 for k in keys:
                     if k not in self.p.init_values:
                         args = ", ".join(map(str, k[1:]))
