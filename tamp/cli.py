@@ -682,7 +682,12 @@ def _early_writer(argv: list[str], command: str | None):
 
 def _close_recorder(recorder, announce: bool = True) -> None:
     """Flush the recording; say where it is (not after an error, whose one line stays alone)."""
-    recorder.close()
+    try:
+        recorder.close()
+    except KeyboardInterrupt:  # while waiting for the file: the child finishes it anyway, so name it
+        if recorder.path is not None:
+            print(f"Recording: {recorder.path} (open it with: rerun {recorder.path})", file=sys.stderr)
+        raise
     if announce and recorder.path is not None:
         print(f"Recording: {recorder.path} (open it with: rerun {recorder.path})", file=sys.stderr)
 
@@ -972,7 +977,11 @@ def main(argv: list[str] | None = None) -> int:
         root.setLevel(level)
         root.propagate = False
         _refuse_two_stdins(args)
-        return COMMANDS[args.command](args)
+        code = COMMANDS[args.command](args)
+        if _SigintSeen.seen and code != 130:  # a Ctrl-C that a library swallowed (in an import's callback)
+            print("tamp: interrupted", file=sys.stderr)
+            return 130
+        return code
     except ErrorList as e:
         return _report_errors(e.errors, args)
     except TampError as e:

@@ -219,3 +219,16 @@ def test_the_run_report_gets_its_plurals_right(capsys):
     assert code == 0
     assert "Totals: 1 task plan tried, 12 motions planned" in out and "1 goal state;" in out
     assert not WRONG_PLURAL.search(out), WRONG_PLURAL.search(out)
+
+
+def test_a_ctrl_c_a_library_swallowed_is_still_an_interruption(monkeypatch, capsys):
+    """A SIGINT raised inside an import's weakref callback is 'ignored' by Python; the run must not end 0."""
+    from tamp import cli
+
+    def validate(args):
+        cli._SigintSeen.seen = True  # what the handler records before raising into the swallowing callback
+        return 0
+
+    monkeypatch.setitem(cli.COMMANDS, "validate", validate)
+    assert cli.main(["validate", "domains/river.yaml"]) == 130
+    assert "tamp: interrupted" in capsys.readouterr().err

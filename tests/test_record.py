@@ -479,3 +479,19 @@ def test_without_a_child_process_the_file_is_written_from_this_one(tmp_path, cap
     verify(rrd)
     assert events(rrd)[-1][1].startswith("solved: task plan 1 (cost 7)")
     assert len(column(chunks(rrd)["/cspace/trees"], "LineStrips2D:strips")) == 12  # the same views
+
+
+def test_a_ctrl_c_while_waiting_for_the_file_still_names_it(tmp_path, capsys, monkeypatch):
+    from tamp.record import recorder
+
+    real = recorder.RerunRecorder.close
+
+    def close(self):
+        real(self)  # the child has the whole file; the Ctrl-C lands while tamp waits for its answer
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(recorder.RerunRecorder, "close", close)
+    rrd = tmp_path / "late.rrd"
+    code, _, err = run(capsys, "run", *RIVER, "--rerun", f"save={rrd}")
+    assert code == 130 and f"Recording: {rrd}" in err and "tamp: interrupted" in err
+    verify(rrd)

@@ -1074,10 +1074,11 @@ class _Writer:
                         # the condition fails), so two writes of one variable would both happen
                         hint = ("the export writes a conditional update as 'new value = old value where the "
                                 "condition fails', so both would be written, even where a condition can never "
-                                "hold: give each case its own action, with the condition in its precondition")
+                                "hold: give each case its own action, with the condition in its precondition, "
+                                "and one update per variable")
                     else:
                         fix = f"; if the parameters must differ, say so: distinct: [{', '.join(pair)}]" \
-                            if len(pair) > 1 else ""
+                            if len(pair) > 1 else "; write them as one update" if one == two else ""
                         hint = f"tamp adds the updates up; the PDDL export cannot{fix}"
                     raise ExportError(f"{ga.label} may update {_ground_text(keys[i])} twice{why}", hint=hint,
                                       location=a.loc)

@@ -362,8 +362,8 @@ class _Grounder:
         for action, env, decided in raw:
             with _located(action.loc):
                 actions.extend(self.ground_variants(action, env, len(actions), decided))
-        log.debug("grounding: %s tried, %s kept (conditional effects make one per case)",
-                  plural(len(raw), "binding"), plural(len(actions), "grounded action"))
+        log.debug("grounding: %s tried, %s kept%s", plural(len(raw), "binding"), plural(len(actions), "grounded action"),
+                  " (conditional effects make one per case)" if len(actions) > len(raw) else "")
         with _located(Location(self.p.file)):
             goal = self.fits(self.simp(self.p.goal, {}), "the goal")
         constraints = []

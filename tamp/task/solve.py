@@ -108,8 +108,9 @@ class TaskPlanner:
         seconds = {**self.seconds, "graph": self.graph.seconds, "search": t1 - t0 - grown, "validate": t2 - t1}
         log.debug("search: %s; %.4f s searching, %.4f s validating", plural(len(steps), "step"), seconds["search"],
                   t2 - t1)
-        log.info("%s: %s, cost %g, %d states, %d edges hidden", self.search_name, result.status.value, result.cost,
-                 self.graph.num_states, len(excluded))
+        log.info("%s: %s%s, %s, %s hidden", self.search_name, result.status.value,
+                 f", cost {result.cost:g}" if result else "", plural(self.graph.num_states, "state"),
+                 plural(len(excluded), "edge"))
         return TaskSolution(result.status, steps, self.graph, result, validation, seconds)
 
 
