@@ -273,13 +273,21 @@ def substitute(e, mapping: dict[str, E.Expr]):
         return E.Quantified(e.kind, decls, substitute(e.body, inner))
     if not isinstance(e, E.Expr):
         return e
+    return dataclasses.replace(e, **child_changes(e, lambda x: substitute(x, mapping)))
+
+
+def child_changes(e: E.Expr, fn) -> dict:
+    """``fn`` applied to every expression field of ``e`` (and to each element of its tuple fields), by field name.
+
+    A generic walk: new expression kinds need no new case here; ``pos`` (where it was written) is kept.
+    """
     changes = {}
     for f in dataclasses.fields(e):
         if f.name == "pos":
             continue
         v = getattr(e, f.name)
         if isinstance(v, E.Expr):
-            changes[f.name] = substitute(v, mapping)
+            changes[f.name] = fn(v)
         elif isinstance(v, tuple):
-            changes[f.name] = tuple(substitute(x, mapping) for x in v)
-    return dataclasses.replace(e, **changes)
+            changes[f.name] = tuple(fn(x) for x in v)
+    return changes

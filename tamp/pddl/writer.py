@@ -47,7 +47,8 @@ from tamp.errors import Location, TampError
 from tamp.lang import expr as E
 from tamp.lang.load import static_int
 from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Problem
-from tamp.pddl.regress import TRUE, EffectLiteral, NumericUpdate, map_numeric, regress, rename_bound, substitute
+from tamp.pddl.regress import (TRUE, EffectLiteral, NumericUpdate, child_changes, map_numeric, regress, rename_bound,
+                               substitute)
 from tamp.task.validate import _Interp
 
 MAX_NUMBERS = 256  # number objects: the integers the export can speak about
@@ -319,15 +320,7 @@ class _PddlNames:
         """``e`` in the PDDL names (a generic walk: every field that is an expression is renamed too)."""
         if not isinstance(e, E.Expr):
             return e
-        changes = {}
-        for f in dataclasses.fields(e):
-            if f.name == "pos":
-                continue
-            v = getattr(e, f.name)
-            if isinstance(v, E.Expr):
-                changes[f.name] = self.expr(v)
-            elif isinstance(v, tuple):
-                changes[f.name] = tuple(self.expr(x) for x in v)
+        changes = child_changes(e, self.expr)
         if isinstance(e, E.Atom):
             changes["pred"] = self.symbols.get(e.pred, e.pred)
         elif isinstance(e, E.FTerm):
