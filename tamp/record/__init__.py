@@ -61,6 +61,17 @@ class Recorder:
         """Flush and finish the recording (called in a ``finally``: also after a failure or Ctrl-C)."""
 
 
+def _to_all(name: str):
+    """A Tee method that hands the call to every recorder, in order."""
+
+    def method(self, *a, **k) -> None:
+        for r in self.recorders:
+            getattr(r, name)(*a, **k)
+
+    method.__name__ = name
+    return method
+
+
 class Tee(Recorder):
     """Hands every call to several recorders, in order."""
 
@@ -68,37 +79,11 @@ class Tee(Recorder):
         self.recorders = list(recorders)
         self.path = next((r.path for r in recorders if r.path is not None), None)
 
-    def graph(self, *a, **k) -> None:
-        for r in self.recorders:
-            r.graph(*a, **k)
 
-    def plan_found(self, *a, **k) -> None:
-        for r in self.recorders:
-            r.plan_found(*a, **k)
-
-    def motion(self, *a, **k) -> None:
-        for r in self.recorders:
-            r.motion(*a, **k)
-
-    def step_failed(self, *a, **k) -> None:
-        for r in self.recorders:
-            r.step_failed(*a, **k)
-
-    def finished(self, *a, **k) -> None:
-        for r in self.recorders:
-            r.finished(*a, **k)
-
-    def task_solved(self, *a, **k) -> None:
-        for r in self.recorders:
-            r.task_solved(*a, **k)
-
-    def replay(self, *a, **k) -> None:
-        for r in self.recorders:
-            r.replay(*a, **k)
-
-    def close(self) -> None:
-        for r in self.recorders:
-            r.close()
+# every method of the interface, so that a hook added to Recorder reaches the recorders behind a Tee too
+for _name in [n for n, v in vars(Recorder).items() if callable(v) and not n.startswith("_")]:
+    setattr(Tee, _name, _to_all(_name))
+del _name
 
 
 def motion_key(role: str, path: np.ndarray) -> tuple:
