@@ -12,6 +12,7 @@ import sys
 
 try:  # Ctrl-C while starting: the one line it gives later, not a traceback
     import argparse
+    import contextlib
     import json
     import logging
     import os
@@ -20,6 +21,7 @@ try:  # Ctrl-C while starting: the one line it gives later, not a traceback
 
     from tamp import __version__
     from tamp.errors import ErrorList, TampError
+    from tamp.words import plural
 except KeyboardInterrupt:
     sys.stderr.write("tamp: interrupted\n")
     raise SystemExit(130) from None
@@ -229,17 +231,8 @@ def _cmd_run(args) -> int:
     domain, problem, scene = _load(args)
     if args.plot:
         _plot_ready(args.plot, args)
-    recorder = _open_recorder(args, domain, problem, scene)
-    done = False
-    try:
-        code = _cmd_run_recorded(args, domain, problem, scene, recorder)
-        done = True
-        return code
-    except KeyboardInterrupt:
-        done = True  # an interruption is no error: the file holds what was tried, and the user wants its name
-        raise
-    finally:
-        _close_recorder(recorder, announce=done)
+    with _recording(_open_recorder(args, domain, problem, scene)) as recorder:
+        return _cmd_run_recorded(args, domain, problem, scene, recorder)
 
 
 def _cmd_run_recorded(args, domain, problem, scene, recorder) -> int:
@@ -413,17 +406,13 @@ def _state_json(sg, node: int) -> dict:
                        for j, v in enumerate(sg.task.variables)]}
 
 
-def _count(n: int, noun: str) -> str:
-    return f"{n:,} {noun}{'' if n == 1 else 's'}"
-
-
 def _print_graph_line(dname: str, pname: str, sg) -> None:
     pruned = ""
     if sg.pruned:
         pruned = "; unsafe transitions pruned: " + ", ".join(f"{k} {v}" for k, v in sorted(sg.pruned.items()))
     partial = "" if getattr(sg, "complete", True) else " (the part of the graph the search built)"
-    print(f"{dname} / {pname}: {_count(sg.num_states, 'safe state')}, {_count(sg.num_edges, 'transition')}, "
-          f"{_count(len(sg.goals), 'goal state')}{pruned}{partial}")
+    print(f"{dname} / {pname}: {plural(sg.num_states, 'safe state')}, {plural(sg.num_edges, 'transition')}, "
+          f"{plural(len(sg.goals), 'goal state')}{pruned}{partial}")
 
 
 def _print_solution(dname: str, pname: str, sol: TaskSolution) -> None:
@@ -444,7 +433,7 @@ def _explain_hint(domain, problem) -> str:
 def _print_plan(sol: TaskSolution) -> None:
     sg = sol.graph
     what = sol.result.search + (f" + {sol.result.heuristic}" if sol.result.heuristic else "")
-    print(f"Plan ({what}): {_count(len(sol.steps), 'step')}, cost {sol.cost:g}")
+    print(f"Plan ({what}): {plural(len(sol.steps), 'step')}, cost {sol.cost:g}")
     print(f"   0. initial state\n        {sg.describe(0)}")
     width = len(str(len(sol.steps)))
     for i, s in enumerate(sol.steps, 1):
@@ -461,11 +450,11 @@ def _cmd_validate(args) -> int:
         task = ground(domain, problem, args.max_bindings)
         where = ""
         if scene is not None:
-            where = (f", scene ({scene.arm.dof}-link arm, {_count(len(scene.locations), 'location')}, "
-                     f"{_count(len(scene.objects), 'object')}, {_count(len(scene.obstacles), 'obstacle')})")
-        print(f"ok: domain '{domain.name}' ({_count(len(domain.actions), 'action')}, "
-              f"{_count(len(domain.constraints), 'constraint')}), problem '{problem.name}' "
-              f"({_count(len(problem.objects), 'object')}, {_count(len(task.actions), 'grounded action')}){where}")
+            where = (f", scene ({scene.arm.dof}-link arm, {plural(len(scene.locations), 'location')}, "
+                     f"{plural(len(scene.objects), 'object')}, {plural(len(scene.obstacles), 'obstacle')})")
+        print(f"ok: domain '{domain.name}' ({plural(len(domain.actions), 'action')}, "
+              f"{plural(len(domain.constraints), 'constraint')}), problem '{problem.name}' "
+              f"({plural(len(problem.objects), 'object')}, {plural(len(task.actions), 'grounded action')}){where}")
     else:
         from tamp.lang.load import load_domain
         from tamp.refine.skills import check_skill_names
@@ -474,8 +463,8 @@ def _cmd_validate(args) -> int:
         errors = check_skill_names(domain)
         if errors:
             raise ErrorList(errors)
-        print(f"ok: domain '{domain.name}' ({_count(len(domain.actions), 'action')}, "
-              f"{_count(len(domain.constraints), 'constraint')})")
+        print(f"ok: domain '{domain.name}' ({plural(len(domain.actions), 'action')}, "
+              f"{plural(len(domain.constraints), 'constraint')})")
     return 0
 
 
@@ -509,7 +498,7 @@ def _cmd_graph(args) -> int:
         except OSError as e:
             print(f"tamp: error: {args.output}: cannot write: {e.strerror}", file=sys.stderr)
             return 2
-        print(f"wrote {_count(sg.num_states, 'state')} and {_count(sg.num_edges, 'transition')} to {args.output}",
+        print(f"wrote {plural(sg.num_states, 'state')} and {plural(sg.num_edges, 'transition')} to {args.output}",
               file=sys.stderr)
     else:
         sys.stdout.write(text)
@@ -680,15 +669,29 @@ def _early_writer(argv: list[str], command: str | None):
     return start_writer(mode)
 
 
-def _close_recorder(recorder, announce: bool = True) -> None:
-    """Flush the recording; say where it is (not after an error, whose one line stays alone)."""
+@contextlib.contextmanager
+def _recording(recorder):
+    """Close the recording whatever happens; name its file after success or a Ctrl-C (the file holds what
+    was tried, also when the Ctrl-C lands while waiting for it), not after an error, whose line stays alone."""
+    announce = False
     try:
-        recorder.close()
-    except KeyboardInterrupt:  # while waiting for the file: the child finishes it anyway, so name it
-        if recorder.path is not None:
-            print(f"Recording: {recorder.path} (open it with: rerun {recorder.path})", file=sys.stderr)
+        yield recorder
+        announce = True
+    except KeyboardInterrupt:
+        announce = True
         raise
-    if announce and recorder.path is not None:
+    finally:
+        try:
+            recorder.close()
+        except KeyboardInterrupt:
+            _say_where(recorder)
+            raise
+        if announce:
+            _say_where(recorder)
+
+
+def _say_where(recorder) -> None:
+    if recorder.path is not None:
         print(f"Recording: {recorder.path} (open it with: rerun {recorder.path})", file=sys.stderr)
 
 
@@ -779,19 +782,11 @@ def _cmd_replay(args) -> int:
     data = _checked_solution(args, domain, problem, scene, "replay")
     tp = TaskPlanner(domain, problem, max_states=args.max_states, max_bindings=args.max_bindings)
     steps = _plan_steps(tp.graph, data["plan"])
-    recorder = _open_recorder(args, domain, problem, scene, what="replay")
-    done = False
-    try:
+    with _recording(_open_recorder(args, domain, problem, scene, what="replay")) as recorder:
         recorder.replay(tp.graph, steps, data["cost"], data["motions"], args.solution)
-        done = True
-    except KeyboardInterrupt:
-        done = True
-        raise
-    finally:
-        _close_recorder(recorder, announce=done)
     frames = sum(len(m["path"]) for m in data["motions"])
-    print(f"replayed {args.solution}: {_count(len(steps), 'step')}, {_count(len(data['motions']), 'motion')}, "
-          f"{_count(frames, 'configuration')}")
+    print(f"replayed {args.solution}: {plural(len(steps), 'step')}, {plural(len(data['motions']), 'motion')}, "
+          f"{plural(frames, 'configuration')}")
     return 0
 
 

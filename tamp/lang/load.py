@@ -924,7 +924,7 @@ def problem_from_text(text: str, file: str, domain: Domain) -> tuple[Problem, bo
 
 def _counts(**counts: int) -> str:
     """'2 types, 1 constraint': the -vv summary of what was read."""
-    return ", ".join(f"{n:,} {noun}{'' if n == 1 else 's'}" for noun, n in counts.items())
+    return ", ".join(plural(n, noun) for noun, n in counts.items())
 
 
 def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Problem]:

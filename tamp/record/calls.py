@@ -25,6 +25,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from tamp.words import plural
+
 log = logging.getLogger(__name__)
 
 __all__ = ["Call", "R", "T", "ChildSink", "RecordingWriter"]
@@ -184,13 +186,9 @@ class ChildSink:
         try:
             why = self.writer.finished()
             log.debug("recording %s: %s in %s (%s KiB) sent; the writer finished %.0f ms after the last", self.path,
-                      _count(self.sent[0], "operation"), _count(self.sent[1], "batch"), f"{self.sent[2] / 1024:,.0f}",
-                      (time.perf_counter() - t) * 1e3)
+                      plural(self.sent[0], "operation"), plural(self.sent[1], "batch", "batches"),
+                      f"{self.sent[2] / 1024:,.0f}", (time.perf_counter() - t) * 1e3)
             return why
         finally:
             if self._own:
                 self.writer.close()
-
-
-def _count(n: int, noun: str) -> str:
-    return f"{n:,} {noun}{'' if n == 1 else 'es' if noun.endswith('ch') else 's'}"

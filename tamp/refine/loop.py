@@ -29,6 +29,7 @@ from tamp.refine.records import Attempt, MotionRecord, StepFailure
 from tamp.refine.skills import SKILLS, Infeasible
 from tamp.task.search import Edge
 from tamp.task.solve import PlanStep, TaskPlanner, TaskSolution
+from tamp.words import plural
 
 log = logging.getLogger(__name__)
 
@@ -137,8 +138,8 @@ class Refiner:
             self._motions[ident] = rec
         log.debug("step %d %s: %s motion to %s with %s (budget %s iterations, %.3g s; %s): %s, %s, %s, %.1f ms%s",
                   c.step, rec.label, role, goal, self.planner.NAME, f"{s.iterations:,}" if s.iterations else "no",
-                  seconds, _count(len(goals), "goal configuration"), rec.status.value, _count(rec.nodes, "node"),
-                  _count(rec.checks, "collision check"), rec.seconds * 1e3,
+                  seconds, plural(len(goals), "goal configuration"), rec.status.value, plural(rec.nodes, "node"),
+                  plural(rec.checks, "collision check"), rec.seconds * 1e3,
                   f", {rec.length:.2f} rad" if rec.length is not None else f" ({reason})" if reason else "")
         c.tried.append(rec)
         self.recorder.motion(rec, world, query, res)
@@ -164,8 +165,8 @@ class Refiner:
             ref = Refinement(status, sol, motions, attempts, self.settings, self.planned, self.cached,
                              time.perf_counter() - t0, reason)
             log.debug("refinement %s after %.3f s: %s tried, %s planned, %d answered from the cache%s",
-                      status.value, ref.seconds, _count(len(attempts), "task plan"), _count(self.planned, "motion"),
-                      self.cached, f", {_count(len(motions), 'motion')} in the trajectory" if sol else "")
+                      status.value, ref.seconds, plural(len(attempts), "task plan"), plural(self.planned, "motion"),
+                      self.cached, f", {plural(len(motions), 'motion')} in the trajectory" if sol else "")
             self.recorder.finished(ref)
             return ref
 
@@ -199,7 +200,7 @@ class Refiner:
                 attempt.seconds = time.perf_counter() - t
                 log.debug("task plan %d: %s after %.0f ms, %s (%s reused from earlier plans)", attempt.index,
                           "refined" if failure is None else f"step {failure.step} failed", attempt.seconds * 1e3,
-                          _count(attempt.motions, "motion"), _count(attempt.reused_steps, "step"))
+                          plural(attempt.motions, "motion"), plural(attempt.reused_steps, "step"))
                 if failure is None:
                     return done(Status.SOLVED, sol, motions)
                 excluded |= self._hide(sol, failure)
@@ -251,7 +252,7 @@ class Refiner:
             for attempt in range(self.settings.retries + 1):
                 for choice in spec.run(self, geo, args, attempt):
                     self._agree(sol, step, choice.geo)
-                    log.debug("step %d %s: refined into %s%s", i + 1, step.label, _count(len(choice.motions), "motion"),
+                    log.debug("step %d %s: refined into %s%s", i + 1, step.label, plural(len(choice.motions), "motion"),
                               f" (retry {attempt})" if attempt else "")
                     return _StepDone(choice.geo, choice.motions)
                 if time.perf_counter() > self._deadline:
@@ -312,7 +313,7 @@ class Refiner:
             call = sol.graph.action(step.index).skill
             edges |= set(self._edges_with(call))
         failure.hidden = sorted({sol.graph.action(k).label for _, _, k in edges})
-        log.info("hiding %s of %s; searching again", _count(len(edges), "edge"), ", ".join(failure.hidden))
+        log.info("hiding %s of %s; searching again", plural(len(edges), "edge"), ", ".join(failure.hidden))
         self.recorder.step_failed(failure, edges)
         return edges
 
@@ -326,8 +327,3 @@ class Refiner:
                     index[(skill[0], tuple(skill[1]))].append((u, v, k))
             self._edges_by_call = index
         return self._edges_by_call.get((call[0], tuple(call[1])), [])
-
-
-def _count(n: int, noun: str) -> str:
-    """``1 node``, ``2 nodes``: plurals right in the log."""
-    return f"{n:,} {noun}{'' if n == 1 else 's'}"
