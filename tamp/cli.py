@@ -886,13 +886,7 @@ def _cmd_convert(args) -> int:
         reqs += [r for r in (requirements_of(ptext, pfile) if is_pddl(ptext) else []) if r not in reqs]
         try:
             paths = write_yaml(domain, problem, out, [dfile, pfile], reqs, (stems[0], stems[1]),
-                               [(dfile, dtext), (pfile, ptext)], dropped)
-            if source == "yaml":  # YAML -> YAML normalises: the header about PDDL does not apply
-                for path in paths:
-                    path.write_text(path.read_text().replace(" converted from PDDL by ", " rewritten by ", 1)
-                                    .replace("# PDDL is case-insensitive: every name is lower case here.\n", "", 1)
-                                    .replace("# The PDDL files' ';' comments are not carried over (the reader keeps "
-                                             "no comments).", "# The YAML files' '#' comments are not carried over.", 1))
+                               [(dfile, dtext), (pfile, ptext)], dropped, from_pddl=source == "pddl")
         except OSError as e:
             raise TampError(f"{out}: cannot write: {e.strerror}", "choose another -o DIR") from None
     else:

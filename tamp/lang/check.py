@@ -20,13 +20,20 @@ from tamp.words import plural
 BOOL = "bool"
 
 
-def suggest(name: str, candidates: Iterable[str]) -> str:
-    """A 'did you mean' hint, or a list of what is known."""
+def closest(name: str, candidates: Iterable[str]) -> str | None:
+    """The candidate ``name`` is most likely a misspelling of, if any (one differing only in case first)."""
     cands = sorted(set(candidates))
     same = [c for c in cands if c.lower() == name.lower()]  # 'RoomB' for 'roomb'
     close = same or difflib.get_close_matches(name, cands, n=1)
+    return close[0] if close else None
+
+
+def suggest(name: str, candidates: Iterable[str]) -> str:
+    """A 'did you mean' hint, or a list of what is known."""
+    cands = sorted(set(candidates))
+    close = closest(name, cands)
     if close:
-        return f"did you mean '{close[0]}'?"
+        return f"did you mean '{close}'?"
     if not cands:
         return "none is declared"
     shown = ", ".join(cands[:8]) + (", ..." if len(cands) > 8 else "")

@@ -8,7 +8,6 @@ can then trust the model.
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import logging
 import re
 import time
@@ -18,7 +17,7 @@ from pathlib import Path
 from tamp.errors import ErrorList, InputError, Location
 from tamp.lang import expr as E
 from tamp.words import plural
-from tamp.lang.check import Resolver, located_reporter, located_warner, suggest
+from tamp.lang.check import Resolver, closest, located_reporter, located_warner, suggest
 from tamp.lang.symmetry import symmetric_in
 from tamp.lang.model import (
     INT_TYPE,
@@ -57,8 +56,9 @@ class _Reader:
         misspelt: set[str] = set()  # a required field written under a near name: one error, not two
         for k, kloc in y.keys.items():
             if k not in allowed:
-                close = difflib.get_close_matches(k, sorted(allowed), n=1)
-                misspelt.update(c for c in close if c in required and c not in y.value)
+                close = closest(k, allowed)
+                if close in required and close not in y.value:
+                    misspelt.add(close)
                 self.err(f"unknown key '{k}' in {what}", suggest(k, allowed), kloc)
         for k in required:
             if k not in y.value and k not in misspelt:

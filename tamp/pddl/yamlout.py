@@ -148,10 +148,15 @@ def _type(t) -> str:
     return _word(t) if isinstance(t, str) else _text(t)
 
 
-def _header(sources: list[str], requirements: list[str], what: str, unit_costs: bool = False) -> list[str]:
-    lines = [f"# {what} converted from PDDL by 'tamp convert' from {', '.join(sources)}.",
-             "# PDDL is case-insensitive: every name is lower case here.",
-             "# The PDDL files' ';' comments are not carried over (the reader keeps no comments)."]
+def _header(sources: list[str], requirements: list[str], what: str, unit_costs: bool = False,
+            from_pddl: bool = True) -> list[str]:
+    if from_pddl:
+        lines = [f"# {what} converted from PDDL by 'tamp convert' from {', '.join(sources)}.",
+                 "# PDDL is case-insensitive: every name is lower case here.",
+                 "# The PDDL files' ';' comments are not carried over (the reader keeps no comments)."]
+    else:  # YAML -> YAML: a normalised rewrite
+        lines = [f"# {what} rewritten by 'tamp convert' from {', '.join(sources)}.",
+                 "# The YAML files' '#' comments are not carried over."]
     if unit_costs:
         lines += ["# The PDDL problem has no '(:metric minimize (total-cost))', so PDDL asks for the fewest steps:",
                   "# every action costs 1 here, and the domain's '(increase (total-cost) ...)' effects are left out,",
@@ -162,8 +167,9 @@ def _header(sources: list[str], requirements: list[str], what: str, unit_costs: 
     return lines
 
 
-def domain_yaml(d: Domain, sources: list[str], requirements: list[str], unit_costs: bool = False) -> str:
-    out = _header(sources, requirements, f"The domain '{d.name}'", unit_costs)
+def domain_yaml(d: Domain, sources: list[str], requirements: list[str], unit_costs: bool = False,
+                from_pddl: bool = True) -> str:
+    out = _header(sources, requirements, f"The domain '{d.name}'", unit_costs, from_pddl)
     out.append(f"domain: {_key(d.name, 'domain name')}")
     types = {t: p for t, p in d.types.items() if t != ROOT_TYPE}
     if types:
@@ -237,8 +243,9 @@ def _atom(key: tuple) -> str:
     return f"{key[0]}({', '.join(map(str, key[1:]))})" if len(key) > 1 else str(key[0])
 
 
-def problem_yaml(d: Domain, p: Problem, sources: list[str], requirements: list[str], unit_costs: bool = False) -> str:
-    out = _header(sources, requirements, f"The problem '{p.name}'", unit_costs)
+def problem_yaml(d: Domain, p: Problem, sources: list[str], requirements: list[str], unit_costs: bool = False,
+                 from_pddl: bool = True) -> str:
+    out = _header(sources, requirements, f"The problem '{p.name}'", unit_costs, from_pddl)
     out.append(f"problem: {_key(p.name, 'problem name')}")
     out.append(f"domain: {_word(d.name)}")
     own = {o: t for o, t in p.objects.items() if o not in d.constants}
@@ -258,14 +265,15 @@ def problem_yaml(d: Domain, p: Problem, sources: list[str], requirements: list[s
 
 
 def write_yaml(d: Domain, p: Problem, out_dir: Path, sources: list[str], requirements: list[str],
-               stems: tuple[str, str], texts_in: list[tuple[str, str]] = (), unit_costs: bool = False) -> list[Path]:
+               stems: tuple[str, str], texts_in: list[tuple[str, str]] = (), unit_costs: bool = False,
+               from_pddl: bool = True) -> list[Path]:
     """Write DIR/STEM.yaml for the domain and the problem; every name is checked before a file is written.
 
     ``texts_in`` are the input files' (name, text), to locate a name that YAML cannot hold; ``unit_costs``
     says that the PDDL problem had no metric (the header says why the costs are gone)."""
     try:
-        texts = [domain_yaml(d, sources, requirements, unit_costs),
-                 problem_yaml(d, p, sources, requirements, unit_costs)]
+        texts = [domain_yaml(d, sources, requirements, unit_costs, from_pddl),
+                 problem_yaml(d, p, sources, requirements, unit_costs, from_pddl)]
     except NotExpressible as e:
         e.location = locate_name(e.name, list(texts_in))
         raise
