@@ -185,7 +185,7 @@ def _timed(argv: list[str], cwd: Path, timeout: float) -> tuple[int | None, floa
         timed_out.set()
         try:
             os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
+        except ProcessLookupError:  # it ended on its own just before the timer fired: nothing to kill
             pass
 
     timer = threading.Timer(timeout, kill)
@@ -205,7 +205,7 @@ def _timed(argv: list[str], cwd: Path, timeout: float) -> tuple[int | None, floa
     rss = usage.ru_maxrss / 1024  # KiB on Linux; an upper bound (see the module's docstring)
     try:
         rss = int(rss_file.read_text().split()[-1]) / 1024
-    except (OSError, ValueError, IndexError):
+    except (OSError, ValueError, IndexError):  # GNU time wrote nothing readable: keep the rusage bound above
         pass
     return (None if timed_out.is_set() else proc.returncode), seconds, rss, "".join(out_chunks)
 

@@ -123,7 +123,7 @@ def _try_write(flag: str, p: Path) -> None:
     existed = p.exists()
     try:
         with p.open("a", encoding="utf-8"):
-            pass
+            pass  # opening is the test; nothing is written
     except OSError as e:
         raise InputError(f"{flag} {p}: cannot write here ({e.strerror or e})", "choose another path") from None
     if not existed:

@@ -406,7 +406,7 @@ def _parser() -> Lark:
         with open(PARSER_FILE, "rb") as f:
             if f.readline().rstrip(b"\n") == parser_key():
                 return Lark.load(f)
-    except (OSError, EOFError, ValueError, LarkError):
+    except (OSError, EOFError, ValueError, LarkError):  # missing, stale or damaged table: build the parser
         pass
     return _build()
 

@@ -340,7 +340,7 @@ def _compose(text: str) -> yaml.Node | None:
         if len(text) >= FAST_YAML_CHARS and _FAST_LOADER is not yaml.SafeLoader:
             try:
                 return yaml.compose(text, Loader=_FAST_LOADER)
-            except yaml.YAMLError:
+            except yaml.YAMLError:  # the pure-Python loader below says where, with the same message as always
                 pass
         return yaml.compose(text, Loader=yaml.SafeLoader)
 
