@@ -188,9 +188,7 @@ def test_vv_shows_debug_messages_of_every_stage_with_counts(capsys, tmp_path):
             r"tamp\.lang: problem 'default': 5 objects",
             r"tamp\.refine\.loop: refining with rrt-connect \(seed 0\): per motion [\d,]+ iterations",
             r"tamp\.refine\.loop: step 1 carry\(goat, left, right\): skill transfer\(goat, left, right\)",
-            r"tamp\.refine\.loop: step 1 carry\(goat, left, right\): approach motion to .* with rrt-connect "
-            r"\(budget [\d,]+ iterations, [\d.]+ s; \d+ goal configurations?\): solved, \d+ nodes?, [\d,]+ collision "
-            r"checks?, [\d.]+ ms, [\d.]+ rad",
+            r"tamp\.motion\.planners\.base: rrt-connect: solved after [\d,]+ iterations?, \d+ nodes?",  # the planner's
             r"tamp\.refine\.loop: step 2 cross\(right, left\): refined into 1 motion$",
             r"tamp\.refine\.loop: task plan 1: refined after \d+ ms, 12 motions",
             r"tamp\.refine\.loop: refinement solved after [\d.]+ s: 1 task plan tried, 12 motions planned",
@@ -212,6 +210,17 @@ def test_vv_shows_debug_messages_of_every_stage_with_counts(capsys, tmp_path):
 def test_v_shows_no_debug_messages(capsys):
     code, _, err = run(capsys, "-v", "run", *RIVER, "--rerun", "off")
     assert code == 0 and "tamp: info: task plan 1 (cost 7)" in err and "debug" not in err
+
+
+def test_v_names_the_step_of_every_motion(capsys):
+    code, _, err = run(capsys, "-v", "run", *RIVER, "--rerun", "off")
+    motions = [ln for ln in err.splitlines() if " motion to " in ln]
+    assert code == 0 and len(motions) == 12, motions  # one line per motion planned, none from the planner alone
+    assert re.fullmatch(r"tamp: info: step 1 carry\(goat, left, right\): approach motion to .* with rrt-connect "
+                        r"\(budget [\d,]+ iterations, [\d.]+ s; \d+ goal configurations?\): solved, \d+ nodes?, "
+                        r"[\d,]+ collision checks?, [\d.]+ ms, [\d.]+ rad", motions[0]), motions[0]
+    assert all(re.match(r"tamp: info: step [1-7] ", ln) for ln in motions)
+    assert "rrt-connect: solved after" not in err  # the planner's own line is for -vv
 
 
 def test_the_run_report_gets_its_plurals_right(capsys):

@@ -106,7 +106,7 @@ class Refiner:
         if hit is not None:
             self.cached += 1
             rec = replace(hit, step=c.step, action=c.action, args=c.args, skill=c.skill, cached=True, edits=[])
-            log.debug("step %d %s: %s motion to %s answered from the cache: %s", c.step, rec.label, role, goal,
+            log.info("step %d %s: %s motion to %s answered from the cache: %s", c.step, rec.label, role, goal,
                       rec.status.value)
             c.tried.append(rec)
             self.recorder.motion(rec)
@@ -136,7 +136,7 @@ class Refiner:
                            holding, [], False, reason, goal, timed)
         if not timed or seconds == s.seconds:  # one cut short by the total time limit is not the answer
             self._motions[ident] = rec
-        log.debug("step %d %s: %s motion to %s with %s (budget %s iterations, %.3g s; %s): %s, %s, %s, %.1f ms%s",
+        log.info("step %d %s: %s motion to %s with %s (budget %s iterations, %.3g s; %s): %s, %s, %s, %.1f ms%s",
                   c.step, rec.label, role, goal, self.planner.NAME, f"{s.iterations:,}" if s.iterations else "no",
                   seconds, plural(len(goals), "goal configuration"), rec.status.value, plural(rec.nodes, "node"),
                   plural(rec.checks, "collision check"), rec.seconds * 1e3,

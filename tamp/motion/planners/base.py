@@ -242,8 +242,8 @@ class Planner(abc.ABC):
         def result(status: Status, **kw: Any) -> MotionResult:
             r = MotionResult(status, self.NAME, kw.pop("path", np.empty((0, si.dim))),
                              checks=si.checks - checks0, metric=si.space.metric_name, **kw)
-            if log.isEnabledFor(logging.INFO):
-                log.info("%s: %s after %s, %s, %s, %.4f s", self.NAME, status.value, plural(r.iterations, "iteration"),
+            if log.isEnabledFor(logging.DEBUG):  # the refinement names the step at INFO; this is the planner's own
+                log.debug("%s: %s after %s, %s, %s, %.4f s", self.NAME, status.value, plural(r.iterations, "iteration"),
                          plural(r.nodes, "node"), plural(r.checks, "check"), r.seconds)
             return r
 
