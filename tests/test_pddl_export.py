@@ -516,11 +516,11 @@ def test_regression_holds_before_exactly_when_the_constraint_holds_after(domain,
 
     from tamp.lang import expr as E
     from tamp.pddl.regress import EffectLiteral, NumericUpdate, regress, rename_bound
-    from tamp.task.validate import _Interp
+    from tamp.task.validate import Interpreter
 
     d, p = load(DOMAINS / domain, PROBLEMS / problem)
     task = ground(d, p)
-    it = _Interp(d, p)
+    it = Interpreter(d, p)
     statics = frozenset(f for f in p.init_facts if f not in set(task.facts))
     checked = 0
     for c in d.constraints.values():
@@ -782,7 +782,7 @@ def test_regression_through_conditional_effects_by_brute_force(case):
 
     from tamp.lang import expr as E
     from tamp.pddl.regress import TRUE, EffectLiteral, regress, rename_bound
-    from tamp.task.validate import _instances, _Interp
+    from tamp.task.validate import _instances, Interpreter
 
     d, p = CONDITIONAL[case]()
     if case == "briefcase-yaml":  # give it a constraint the forall + when touches
@@ -792,7 +792,7 @@ constraints:
     forbid exists ?x ?y - portable, ?p - place: ?x != ?y and at(?x, ?p) and at(?y, ?p) and not case-at(?p)
 """, _doc_file("briefcase-problem.yaml"))
     task = ground(d, p)
-    it = _Interp(d, p)
+    it = Interpreter(d, p)
     statics = frozenset(f for f in p.init_facts if f not in set(task.facts))
     checked = 0
     for c in d.constraints.values():

@@ -49,7 +49,7 @@ from tamp.lang.load import static_int
 from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Problem
 from tamp.pddl.regress import (TRUE, EffectLiteral, NumericUpdate, child_changes, map_numeric, regress, rename_bound,
                                substitute)
-from tamp.task.validate import _Interp
+from tamp.task.validate import Interpreter
 
 MAX_NUMBERS = 256  # number objects: the integers the export can speak about
 MAX_RELATION_ROWS = 2_000_000  # number tuples tried to tabulate one relation
@@ -213,7 +213,7 @@ class Export:
         if self.names is not None and self.model is not None:
             name, args, state = self.names.step(name, tuple(args), state)
             domain, problem = self.model
-        it = _Interp(domain, problem)
+        it = Interpreter(domain, problem)
         ground = self.ground_steps.get((name, tuple(args)))
         if ground is not None:
             name, args = ground, ()
@@ -417,7 +417,7 @@ class _Eff:
     variables: tuple[E.VarDecl, ...] = ()  # an add/delete's effect-level forall, written (forall ...)
 
 
-def _expand(a: Action, it: _Interp) -> list[_Eff]:
+def _expand(a: Action, it: Interpreter) -> list[_Eff]:
     """``a``'s effects, each numeric update under a ``forall`` once per binding over the problem's objects.
 
     An add or delete keeps its ``forall`` (written as PDDL's, regressed with an ``exists``); an update
@@ -473,7 +473,7 @@ class _Writer:
     def __init__(self, domain: Domain, problem: Problem, renames: list[str] | None = None):
         self.d, self.p = domain, problem
         self.renames = renames or []
-        self.it = _Interp(domain, problem)
+        self.it = Interpreter(domain, problem)
         self.fluent_preds, self.fluent_funcs = _effect_targets(domain)
         self.taken: set[str] = set(domain.types) | set(problem.objects) | set(domain.predicates) | \
             set(domain.functions) | set(domain.actions) | {ROOT_TYPE, "number", "total-cost"}

@@ -30,7 +30,12 @@ class Validation:
         return self.ok
 
 
-class _Interp:
+class Interpreter:
+    """The lifted expressions evaluated directly, never through grounding: what keeps the validator independent.
+
+    The PDDL exporter uses it too, to tabulate static relations and ranges the same way the validator reads them.
+    """
+
     def __init__(self, domain: Domain, problem: Problem):
         self.d, self.p = domain, problem
 
@@ -98,7 +103,7 @@ class _Interp:
 
 def validate(domain: Domain, problem: Problem, plan: list[PlanStep], claimed_cost: float | None = None) -> Validation:
     """Check a plan step by step; the first failing step ends the check."""
-    it = _Interp(domain, problem)
+    it = Interpreter(domain, problem)
     fluent_funcs = {eff.target.func for a in domain.actions.values() for eff in a.effects
                     if eff.kind not in ("add", "del")}
     state = (frozenset(problem.init_facts), {k: v for k, v in problem.init_values.items() if k[0] in fluent_funcs})
@@ -163,7 +168,7 @@ def validate(domain: Domain, problem: Problem, plan: list[PlanStep], claimed_cos
     return result
 
 
-def _instances(it: "_Interp", effects, state, env: dict):
+def _instances(it: "Interpreter", effects, state, env: dict):
     """Each effect once per binding of its 'forall' variables whose condition holds in the state before."""
     for eff in effects:
         envs = [env]
@@ -178,7 +183,7 @@ def _instances(it: "_Interp", effects, state, env: dict):
 
 def witness(domain: Domain, problem: Problem, formula: E.Expr, state: tuple[frozenset, dict]) -> dict | None:
     """For ``exists ?a ?b ...: body`` true in a state, the first binding that makes it true (for messages)."""
-    it = _Interp(domain, problem)
+    it = Interpreter(domain, problem)
     env: dict = {}
     while isinstance(formula, E.Quantified) and formula.kind == "exists":
         names = [v.name for v in formula.variables]
