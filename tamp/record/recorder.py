@@ -72,9 +72,9 @@ class RerunRecorder(Recorder):
             except OSError as e:  # no process to be had: write it from here, as a viewer is fed
                 log.debug("recording %s: no child process (%s); writing it from this process", self.path, e)
         if self.out is None:  # a viewer: in this process, so that a missing viewer is an error at once
-            from tamp.record.rerun_sink import DirectSink
+            from tamp.record.rerun_sink import DirectSink, FileSink
 
-            self.out = DirectSink(kind, target, timeline)
+            self.out = FileSink(self.path, timeline) if kind == "save" else DirectSink(kind, target, timeline)
             log.debug("recording from this process to %s%s", kind, f" {target}" if target else "")
         self.out.op("name", f"{what} {domain.name} / {problem.name}")
         self._attempt = self._motion = 0

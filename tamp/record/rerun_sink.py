@@ -1,6 +1,11 @@
 """The one module of tamp that imports rerun: it makes the recorder's calls (``tamp.record.calls``).
 
-In the ``tamp`` process for a viewer (``--rerun spawn`` / ``connect``), as
+A file is written by ``FileSink`` through rerun's native module
+(``rerun_bindings``, with the Arrow arrays of ``tamp.record.archetypes``):
+the Python package ``rerun`` costs ~0.3 s to import, three times the native
+module and pyarrow, and the recording's child process is the critical path
+of a short ``tamp run``. A viewer (``--rerun spawn`` / ``connect``) is fed
+by ``DirectSink``, rerun's own API, imported only then. As
 ``python -m tamp.record.rerun_sink`` for files: the child reads pickled
 batches of operations on stdin until the pipe ends (or breaks) and always
 finishes an open file, so a run that fails, crashes or is interrupted still
@@ -17,47 +22,50 @@ if __name__ == "__main__":  # before the slow imports: Ctrl-C is the parent's to
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 import pickle  # noqa: E402
+import uuid  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
-import rerun as rr  # noqa: E402
-import rerun.blueprint as rrb  # noqa: E402
+import rerun_bindings as bindings  # noqa: E402
 
 from tamp.errors import TampError  # noqa: E402
+from tamp.record.archetypes import Batches, archetype_batches, archetype_columns, time_column  # noqa: E402
 from tamp.record.calls import Call  # noqa: E402
+from tamp.record.layout import LAYOUT, Container, blueprint_calls  # noqa: E402
 
 from tamp.record import DEFAULT_ADDR  # noqa: E402
 
+APPLICATION_ID = "tamp"
+VIEW_CLASSES = {"Graph": "GraphView", "2D": "Spatial2DView", "TextLog": "TextLogView",
+                "TextDocument": "TextDocumentView", "TimeSeries": "TimeSeriesView"}  # rerun.blueprint's names
 
-def blueprint(timeline: str) -> rrb.Blueprint:
-    """The graph, the workspace and the C-space side by side; events, states and statistics below them."""
-    return rrb.Blueprint(
-        rrb.Vertical(
-            rrb.Horizontal(
-                rrb.GraphView(origin="/task/graph", name="State graph (task level)"),
-                rrb.Spatial2DView(origin="/workspace", name="Workspace"),
-                rrb.Spatial2DView(origin="/cspace", name="C-space of the motion"),
-            ),
-            rrb.Horizontal(
-                rrb.TextLogView(origin="/log", name="Events"),
-                rrb.Tabs(rrb.TextDocumentView(origin="/task/state", name="Symbolic state"),
-                         rrb.TextDocumentView(origin="/task/plan", name="Task plan tried")),
-                rrb.TimeSeriesView(origin="/stats", name="Planner statistics per motion"),
-                column_shares=[2, 1, 1],
-            ),
-            row_shares=[3, 2],
-        ),
-        rrb.TimePanel(timeline=timeline),
-        collapse_panels=False,
-    )
+
+def blueprint(timeline: str):
+    """``tamp.record.layout.LAYOUT`` as rerun's ``rrb.Blueprint``, with the time panel on ``timeline``."""
+    import rerun.blueprint as rrb
+
+    def part(p):
+        if isinstance(p, Container):
+            kind = {"horizontal": rrb.Horizontal, "vertical": rrb.Vertical, "tabs": rrb.Tabs}[p.kind]
+            shares = {k: list(v) for k, v in (("column_shares", p.column_shares), ("row_shares", p.row_shares))
+                      if v is not None}
+            return kind(*[part(q) for q in p.parts], **shares)
+        return getattr(rrb, VIEW_CLASSES[p.cls])(origin=p.origin, name=p.name)
+
+    return rrb.Blueprint(part(LAYOUT), rrb.TimePanel(timeline=timeline), collapse_panels=False)
 
 
 class Resolver:
-    """Makes ``Call`` values: rerun's own, and tamp's (``T.occupancy``, ``T.stack``), with the C-space grids kept."""
+    """Makes ``Call`` values: tamp's (``T.occupancy``, ``T.stack``), with the C-space grids kept, and rerun's.
 
-    def __init__(self) -> None:
+    With ``rr`` (the rerun package) rerun's calls are made; without, they stay
+    calls (their arguments made), for ``tamp.record.archetypes`` to convert.
+    """
+
+    def __init__(self, rr: Any = None) -> None:
         self._grids: dict = {}
+        self._rr = rr
 
     def __call__(self, value: Any) -> Any:
         """A ``Call`` made (its arguments first); a list or tuple of them, each; anything else as it is."""
@@ -67,7 +75,9 @@ class Resolver:
             head, _, rest = value.path.partition(".")
             if head == "tamp":
                 return getattr(self, f"_{rest}")(*args, **kwargs)
-            fn: Any = rr
+            if self._rr is None:
+                return Call(value.path, tuple(args), kwargs)
+            fn: Any = self._rr
             for part in value.path.split("."):
                 fn = getattr(fn, part)
             return fn(*args, **kwargs)
@@ -90,12 +100,91 @@ class Resolver:
         return np.stack(images)
 
 
+def _described(batches: Batches) -> dict:
+    """rerun's ``ComponentDescriptor`` for each array; a component given twice is an error (rerun warns)."""
+    out: dict = {}
+    for comp, array in batches:
+        d = bindings.ComponentDescriptor(comp.component, archetype=comp.archetype, component_type=comp.component_type)
+        if d in out:
+            raise ValueError(f"component {comp.component} given twice in one log call")
+        out[d] = array
+    return out
+
+
+def _close(rec) -> str | None:
+    """Flush and close a stream's sinks; the reason if the data could not be written or sent."""
+    try:
+        bindings.flush(timeout_sec=10.0, recording=rec)
+    except RuntimeError as e:
+        return " ".join(str(e).split())[:200]
+    finally:
+        bindings.disconnect(recording=rec)
+    return None
+
+
+class FileSink:
+    """The recorder's operations written to an .rrd file with rerun's native module: what rerun's API writes,
+    without importing it (see the module's docstring; ``tests/test_thin_writer.py`` compares the two)."""
+
+    def __init__(self, path: Path, timeline: str) -> None:
+        self.resolve = Resolver()
+        self.rec = bindings.new_recording(application_id=APPLICATION_ID, recording_id=uuid.uuid4().hex,
+                                          make_default=False, make_thread_default=False, default_enabled=True,
+                                          send_properties=True, batcher_config=None)
+        try:
+            bindings.save(path=str(path), default_blueprint=self._blueprint(timeline), recording=self.rec,
+                          write_footer=True)
+        except Exception as e:  # rerun's own errors (an unwritable file)
+            raise TampError(f"cannot open the rerun save sink: {e}", "use --rerun save=FILE.rrd or --rerun off")
+
+    @staticmethod
+    def _blueprint(timeline: str):
+        """The default blueprint as rerun stores it: a blueprint stream of its own, in memory, at blueprint 0."""
+        bp = bindings.new_blueprint(application_id=APPLICATION_ID, make_default=False, make_thread_default=False,
+                                    default_enabled=True)
+        bindings.set_time_sequence("blueprint", 0, recording=bp)
+        for entity, call in blueprint_calls(timeline):
+            bindings.log_arrow_msg(entity, components=_described(archetype_batches(call)), static_=False,
+                                   recording=bp)
+        return bindings.memory_recording(bp)
+
+    def op(self, kind: str, *a: Any) -> None:
+        if kind == "time":
+            bindings.set_time_sequence(a[0], int(a[1]), recording=self.rec)
+        elif kind == "log":
+            entity, calls, static = a
+            batches = [b for c in calls for b in archetype_batches(self.resolve(c))]
+            bindings.log_arrow_msg(entity, components=_described(batches), static_=static, recording=self.rec)
+        elif kind == "columns":
+            entity, indexes, columns, lengths = a
+            timelines = dict(time_column(self.resolve(i)) for i in indexes)
+            cols = archetype_columns(self.resolve(columns), lengths)
+            rows = {len(v) for v in timelines.values()} | {len(v) for _, v in cols}
+            if len(rows) > 1:
+                raise ValueError(f"send_columns {entity}: columns of different lengths {sorted(rows)}")
+            bindings.send_arrow_chunk(entity, timelines=timelines, components=_described(cols), recording=self.rec)
+        elif kind == "name":
+            bindings.send_recording_name(a[0], recording=self.rec)
+        else:
+            raise ValueError(f"unknown recording operation {kind!r}")
+
+    def commit(self) -> None:
+        """Made already."""
+
+    def close(self) -> str | None:
+        """Flush and finish the file; the reason if it could not be written."""
+        return _close(self.rec)
+
+
 class DirectSink:
-    """The recorder's operations made at once, on a recording stream of this process."""
+    """The recorder's operations made at once with rerun's own API (imported here): for a viewer."""
 
     def __init__(self, kind: str, target, timeline: str) -> None:
-        self.rec = rr.RecordingStream("tamp")
-        self.resolve = Resolver()
+        import rerun as rr
+
+        self.rr = rr
+        self.rec = rr.RecordingStream(APPLICATION_ID)
+        self.resolve = Resolver(rr)
         bp = blueprint(timeline)
         try:
             if kind == "save":
@@ -120,8 +209,7 @@ class DirectSink:
             cols = self.resolve(columns)
             if lengths is not None:
                 cols = cols.partition(np.asarray(lengths, dtype=int))
-            rr.send_columns(entity, indexes=self.resolve(list(indexes)), columns=cols,
-                            recording=self.rec)
+            self.rr.send_columns(entity, indexes=self.resolve(list(indexes)), columns=cols, recording=self.rec)
         elif kind == "name":
             self.rec.send_recording_name(a[0])
         else:
@@ -132,13 +220,7 @@ class DirectSink:
 
     def close(self) -> str | None:
         """Flush; the reason if the recording could not be sent (a viewer that was never there, or went away)."""
-        try:
-            self.rec.flush(timeout_sec=10.0)
-        except RuntimeError as e:
-            return " ".join(str(e).split())[:200]
-        finally:
-            self.rec.disconnect()
-        return None
+        return _close(self.rec.to_native())
 
 
 def child() -> int:
@@ -157,7 +239,7 @@ def child() -> int:
             for op in batch:
                 if op[0] == "open":
                     try:
-                        sink = DirectSink("save", op[1], op[2])
+                        sink = FileSink(op[1], op[2])
                     except TampError as e:
                         print(f"tamp recording: {e.message}", file=sys.stderr)
                         return 1
@@ -183,4 +265,4 @@ if __name__ == "__main__":
     status = child()
     sys.stdout.flush()
     sys.stderr.flush()
-    os._exit(status)  # every file is closed: skip the interpreter's teardown (~0.1 s with rerun loaded)
+    os._exit(status)  # every file is closed: skip the interpreter's teardown
