@@ -2,7 +2,15 @@
 
 The machine is shared and noisy, so the commands are interleaved (one run of
 each per round) and ``python -c pass`` is measured in the same rounds: the
-ratio to it says more than the absolute figure.
+ratio to it says more than the absolute figure. ``tamp run river --rerun
+off`` in the same rounds shows what the default recording adds.
+
+Bytecode: tamp's modules are compiled into their ``__pycache__`` first
+(``compileall``), as ``pip install .`` does. Without that, an editable
+install under ``PYTHONDONTWRITEBYTECODE=1`` (set in some sandboxes and CI)
+compiles every tamp module again on every run, about 0.13 s that a user's
+install never pays; Python reads the compiled files even with that
+variable set.
 
     python benchmarks/startup.py [--repeat 10] [--json FILE]
     python benchmarks/startup.py --breakdown [--repeat 10]   # where 'tamp run' on the river spends its time
@@ -37,8 +45,18 @@ COMMANDS: list[tuple[str, list[str], float | None]] = [
     ("tamp --help", TAMP + ["--help"], 0.15),
     ("tamp validate river", TAMP + ["validate", *RIVER], 0.35),
     ("tamp run river", TAMP + ["run", *RIVER], 0.45),
+    ("tamp run river --rerun off", TAMP + ["run", *RIVER, "--rerun", "off"], None),
     ("tamp run river --task-only", TAMP + ["run", *RIVER, "--task-only"], None),
 ]
+
+
+def compile_bytecode() -> str:
+    """tamp's bytecode in its ``__pycache__``, as an installed package has it (see the module's docstring)."""
+    import compileall
+
+    if not compileall.compile_dir(str(ROOT / "tamp"), quiet=1):
+        sys.exit("compiling tamp's bytecode failed")
+    return "bytecode: tamp/ compiled into __pycache__ first (compileall), as 'pip install .' does"
 
 
 def time_once(argv: list[str]) -> float:
@@ -145,10 +163,11 @@ def main() -> None:
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     ap.add_argument("--breakdown", action="store_true", help="where 'tamp run' on the river spends its time")
     args = ap.parse_args()
+    print(compile_bytecode())
     if args.breakdown:
         out = breakdown(args.repeat)
         if args.json:
-            Path(args.json).write_text(json.dumps({"repeat": args.repeat, "breakdown": out}, indent=1) + "\n")
+            Path(args.json).write_text(json.dumps({"repeat": args.repeat, "bytecode": "compiled first", "breakdown": out}, indent=1) + "\n")
         return
     times = measure(args.repeat)
     base = statistics.median(times["python -c pass"])
@@ -161,7 +180,7 @@ def main() -> None:
         t = f"{target:.2f}" if target else "-"
         print(f"{label:<30} {med:>9.3f} {min(times[label]):>7.3f} {med / base:>7.1f} {t:>9}")
     if args.json:
-        Path(args.json).write_text(json.dumps({"repeat": args.repeat, "rows": rows}, indent=1) + "\n")
+        Path(args.json).write_text(json.dumps({"repeat": args.repeat, "bytecode": "compiled first", "rows": rows}, indent=1) + "\n")
 
 
 if __name__ == "__main__":

@@ -231,3 +231,10 @@ def test_the_recording_child_imports_neither_rerun_nor_the_motion_geometry():
             "print(sorted(m for m in sys.modules if m.split('.')[0] == 'rerun' or m.startswith('tamp.motion')))")
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     assert r.stdout.strip() == "[]"
+
+
+def test_only_rerun_sink_imports_rerun_or_its_native_module():
+    """The project's rule: one module makes rerun's calls, so that everything else stays free of its import."""
+    pattern = re.compile(r"^\s*(import|from)\s+(rerun|rerun_bindings)\b", re.M)
+    offenders = [str(p.relative_to(ROOT)) for p in (ROOT / "tamp").rglob("*.py") if pattern.search(p.read_text())]
+    assert offenders == ["tamp/record/rerun_sink.py"]

@@ -4,9 +4,10 @@ The stages call a ``Recorder`` at the points that matter (the graph built, a
 task plan found, a motion planned or answered from the cache, a step failed
 and its edges hidden, the run finished). The base class records nothing and
 costs nothing; ``open_recorder`` gives the rerun recorder. Only
-``tamp.record.rerun_sink`` imports rerun: in a child process that writes a
-file (started by ``start_writer`` before the work, so that the import runs
-on the other core), or in this process for a viewer. ``tamp validate`` and
+``tamp.record.rerun_sink`` imports rerun: its native module in a child
+process that writes a file (started by ``start_writer`` before the work, so
+that the import runs on the other core), rerun's Python API in this process
+for a viewer. ``tamp validate`` and
 ``--rerun off`` never pay for it.
 """
 
@@ -135,10 +136,11 @@ def default_path(problem_name: str, folder: str | Path = "logs") -> Path:
 
 
 def start_writer(mode: str | None):
-    """A ``RecordingWriter`` (its child importing rerun at once, on the other core) if ``mode`` writes a file.
+    """A ``RecordingWriter`` (its child importing rerun's native module at once, on the other core) if ``mode``
+    writes a file.
 
-    Called first thing by the commands that record, so that rerun's import
-    overlaps with loading and planning; None for a viewer, ``off`` or a bad
+    Called first thing by the commands that record, so that the writer's
+    imports overlap with loading and planning; None for a viewer, ``off`` or a bad
     ``$TAMP_RERUN`` (``open_recorder`` says what is wrong with it).
     """
     if mode is None:

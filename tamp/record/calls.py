@@ -4,10 +4,11 @@ The recorder builds ``Call`` values (``R.TextLog("x", level="INFO")`` is
 ``Call("TextLog", ("x",), {"level": "INFO"})``) and hands them to a sink as
 operations. The sink either makes the calls at once in this process
 (``tamp.record.rerun_sink``, for a viewer: errors are seen at once) or
-pickles them down a pipe to a child process that imports rerun and writes
-the file (``ChildSink``, for ``--rerun save``): rerun's import (~0.3 s) and
-its encoding then run on the other core while this one plans, and a crash or
-Ctrl-C here leaves the child to finish the file from what it was sent.
+pickles them down a pipe to a child process that writes the file with
+rerun's native module (``ChildSink``, for ``--rerun save``; see
+``tamp.record.rerun_sink.FileSink``): its imports (~0.1 s) and the encoding
+then run on the other core while this one plans, and a crash or Ctrl-C here
+leaves the child to finish the file from what it was sent.
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ CHILD_TIMEOUT = 60.0  # seconds to wait for the child to finish the file once ev
 
 @dataclass(frozen=True)
 class Call:
-    """``rerun.<path>(*args, **kwargs)``, resolved in the process that imports rerun."""
+    """``rerun.<path>(*args, **kwargs)``: made by rerun's API (a viewer) or converted to Arrow (a file)."""
 
     path: str
     args: tuple = ()
@@ -66,7 +67,7 @@ class RecordingWriter:
     """A child process, ``python -m tamp.record.rerun_sink``, that writes recordings from pickled operations.
 
     Started before it is needed (the CLI starts it before loading the
-    files), so that rerun's import overlaps with the work here; one writer
+    files), so that its imports overlap with the work here; one writer
     can write several files in turn (the benchmark's runs). Batches go
     through a writer thread, so that planning never waits for the pipe.
     """
