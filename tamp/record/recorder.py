@@ -92,6 +92,7 @@ class RerunRecorder(Recorder):
         self._views: list[tuple] = []  # otherwise (a file): sent as columns at the end, like the rest below
         self._stats: list[tuple] = []  # per motion planned, sent as columns at the end
         self._quiet: list[tuple] = []  # DEBUG events (each solved motion), likewise
+        self._keys = 0  # values kept by the sink (``_kept``)
         self.grid = CSpaceGrid(scene.arm) if scene is not None else None
         self._at(attempt=0, motion=0, frame=0, step=0)
         if scene is not None:
@@ -301,6 +302,8 @@ class RerunRecorder(Recorder):
                  + [(f"object {n!r}", b) for n, b in world.resting.items()])
         allowed = frozenset(f"object {n!r}" for n in world.allowed)
         occ = self._occupancy(query.start, fixed, world.held, allowed, world.self_collision)
+        if not self._live:  # its columns go at the end: the sink makes the image now, while planning goes on
+            occ = self._kept(occ)
         view = self._cspace_view(occ, result.trees, result.raw_path, rec.path if rec else None, query.start,
                                  query.goals)
         if self._live:
@@ -319,6 +322,12 @@ class RerunRecorder(Recorder):
             state = self._describe(self._steps[rec.step - 1].source) if self._sg and self._steps else "?"
             self._event(f"motion {self._motion} failed: {where} from state {{{state}}}: {rec.reason} ({stats})",
                         "WARN")
+
+    def _kept(self, call):
+        """``call`` made by the sink at once and kept there: a ``T.kept`` call that stands for its value."""
+        self._keys += 1
+        self.out.op("keep", self._keys, call)
+        return T.kept(self._keys)
 
     def _occupancy(self, q_start, fixed, held=None, allowed=frozenset(), self_collision=True):
         """The C-space image of a motion, as a call: made by the sink, on the writer's core (see cspace.py)."""

@@ -66,6 +66,13 @@ class Resolver:
     def __init__(self, rr: Any = None) -> None:
         self._grids: dict = {}
         self._rr = rr
+        self._values: dict = {}  # the recorder's ``keep`` operations: made early, used by ``T.kept(key)``
+
+    def keep(self, key: Any, value: Any) -> None:
+        self._values[key] = self(value)
+
+    def _kept(self, key: Any) -> Any:
+        return self._values[key]
 
     def __call__(self, value: Any) -> Any:
         """A ``Call`` made (its arguments first); a list or tuple of them, each; anything else as it is."""
@@ -151,6 +158,8 @@ class FileSink:
     def op(self, kind: str, *a: Any) -> None:
         if kind == "time":
             bindings.set_time_sequence(a[0], int(a[1]), recording=self.rec)
+        elif kind == "keep":
+            self.resolve.keep(*a)
         elif kind == "log":
             entity, calls, static = a
             batches = [b for c in calls for b in archetype_batches(self.resolve(c))]
@@ -201,6 +210,8 @@ class DirectSink:
     def op(self, kind: str, *a: Any) -> None:
         if kind == "time":
             self.rec.set_time(a[0], sequence=a[1])
+        elif kind == "keep":
+            self.resolve.keep(*a)
         elif kind == "log":
             entity, calls, static = a
             self.rec.log(entity, *[self.resolve(c) for c in calls], static=static)
