@@ -167,7 +167,8 @@ def main() -> None:
     if args.breakdown:
         out = breakdown(args.repeat)
         if args.json:
-            Path(args.json).write_text(json.dumps({"repeat": args.repeat, "bytecode": "compiled first", "breakdown": out}, indent=1) + "\n")
+            Path(args.json).write_text(json.dumps({"repeat": args.repeat, "bytecode": "compiled first",
+                                                   "breakdown": out}, indent=1) + "\n")
         return
     times = measure(args.repeat)
     base = statistics.median(times["python -c pass"])
@@ -180,7 +181,8 @@ def main() -> None:
         t = f"{target:.2f}" if target else "-"
         print(f"{label:<30} {med:>9.3f} {min(times[label]):>7.3f} {med / base:>7.1f} {t:>9}")
     if args.json:
-        Path(args.json).write_text(json.dumps({"repeat": args.repeat, "bytecode": "compiled first", "rows": rows}, indent=1) + "\n")
+        Path(args.json).write_text(json.dumps({"repeat": args.repeat, "bytecode": "compiled first", "rows": rows},
+                                              indent=1) + "\n")
 
 
 if __name__ == "__main__":

@@ -57,9 +57,9 @@ _CLASS = pa.struct([
         pa.field("keypoint_connections", pa.list_(pa.field("item", _KEYPAIR, nullable=False)), nullable=False),
     ]), nullable=False)])
 _CONTEXT = pa.list_(pa.field("item", _CLASS, nullable=False))
-_IMAGE_FORMAT = pa.struct([pa.field("width", pa.uint32(), nullable=False), pa.field("height", pa.uint32(), nullable=False),
-                           pa.field("pixel_format", pa.uint8()), pa.field("color_model", pa.uint8()),
-                           pa.field("channel_datatype", pa.uint8())])
+_IMAGE_FORMAT = pa.struct([pa.field("width", pa.uint32(), nullable=False),
+                           pa.field("height", pa.uint32(), nullable=False), pa.field("pixel_format", pa.uint8()),
+                           pa.field("color_model", pa.uint8()), pa.field("channel_datatype", pa.uint8())])
 _UUID = pa.list_(pa.field("item", pa.uint8(), nullable=False), 16)
 COLOR_MODELS = {"L": 1, "RGB": 2, "RGBA": 3, "BGR": 4, "BGRA": 5}
 CHANNEL_DATATYPES = {"U8": 6, "I8": 7, "U16": 8, "I16": 9, "U32": 10, "I32": 11, "U64": 12, "I64": 13, "F16": 33,

@@ -69,9 +69,9 @@ class RerunRecorder(Recorder):
             self.path = Path(target)
             try:
                 self.out = ChildSink(self.path, timeline, writer)
-            except OSError as e:  # no process to be had: write it from here, as a viewer is fed
+            except OSError as e:  # no process to be had: write it from here, with the same thin writer
                 log.debug("recording %s: no child process (%s); writing it from this process", self.path, e)
-        if self.out is None:  # a viewer: in this process, so that a missing viewer is an error at once
+        if self.out is None:  # a viewer (here, so that a missing one is an error at once), or a file without a child
             from tamp.record.rerun_sink import DirectSink, FileSink
 
             self.out = FileSink(self.path, timeline) if kind == "save" else DirectSink(kind, target, timeline)

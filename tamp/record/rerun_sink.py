@@ -186,7 +186,8 @@ class FileSink:
 
 
 class DirectSink:
-    """The recorder's operations made at once with rerun's own API (imported here): for a viewer."""
+    """The recorder's operations made at once with rerun's own API (imported here): for a viewer, and the
+    reference ``FileSink`` is tested against (``save``)."""
 
     def __init__(self, kind: str, target, timeline: str) -> None:
         import rerun as rr
