@@ -27,6 +27,7 @@ import pytest
 from tamp.cli import main
 from tamp.record.archetypes import ARCHETYPES, Unsupported
 from tamp.record.calls import R, RecordingWriter, T
+from tamp.record.layout import blueprint_calls
 from tamp.record.rerun_sink import DirectSink, FileSink
 from tests.conftest import DOMAINS, PROBLEMS, ROOT
 
@@ -189,7 +190,7 @@ def test_every_call_kind_is_written_as_rerun_writes_it(tmp_path):
 
 
 def test_the_hand_made_batch_uses_every_field_the_thin_writer_knows():
-    """A field added to the table without a case in the batch above is a field the equivalence test never saw."""
+    """A field added to the table without a case here (or in the blueprint) is one the equivalence tests never saw."""
     used: set[str] = set()
 
     def walk(v):
@@ -205,8 +206,8 @@ def test_the_hand_made_batch_uses_every_field_the_thin_writer_knows():
                 walk(x)
 
     walk(every_call())
-    known = {f"{name}:{f}" for name, (module, _, table) in ARCHETYPES.items() if module == "rerun.archetypes"
-             for f in table}
+    walk([call for _, call in blueprint_calls("frame")])  # the blueprint's, compared in the run's test
+    known = {f"{name}:{f}" for name, (_, _, table) in ARCHETYPES.items() for f in table}
     assert known - used == set()
 
 

@@ -66,7 +66,6 @@ CHANNEL_DATATYPES = {"U8": 6, "I8": 7, "U16": 8, "I16": 9, "U32": 10, "I32": 11,
                      "F32": 34, "F64": 35}
 GRAPH_TYPES = {"undirected": 1, "directed": 2}
 CONTAINER_KINDS = {"tabs": 1, "horizontal": 2, "vertical": 3, "grid": 4}
-PANEL_STATES = {"hidden": 1, "collapsed": 2, "expanded": 3}
 
 
 def _scalars(arrow: pa.DataType, numpy: Any) -> Callable[[Any], pa.Array]:
@@ -191,7 +190,7 @@ def _uuid(data: Any) -> pa.Array:
 
 
 _F32, _F64 = _scalars(pa.float32(), np.float32), _scalars(pa.float64(), np.float64)
-_U16, _U32, _BOOL = _scalars(pa.uint16(), np.uint16), _scalars(pa.uint32(), np.uint32), _scalars(pa.bool_(), bool)
+_U16, _BOOL = _scalars(pa.uint16(), np.uint16), _scalars(pa.bool_(), bool)
 
 # --- the archetypes: name -> (module, positional fields, {field: (component type, converter)}) --------------------
 
@@ -223,24 +222,17 @@ ARCHETYPES: dict[str, tuple[str, tuple[str, ...] | None, Fields]] = {
     "AnnotationContext": ("rerun.archetypes", ("context",), {
         "context": (C + "AnnotationContext", _annotation_context)}),
     "Scalars": ("rerun.archetypes", ("scalars",), {"scalars": (C + "Scalar", _F64)}),
-    # the blueprint's (tamp.record.layout)
+    # the blueprint's (tamp.record.layout), for the fields it uses
     "ContainerBlueprint": ("rerun.blueprint.archetypes", None, {
-        "container_kind": (B + "ContainerKind", _enum(CONTAINER_KINDS)), "display_name": (C + "Name", _strings),
+        "container_kind": (B + "ContainerKind", _enum(CONTAINER_KINDS)),
         "contents": (B + "IncludedContent", _strings), "col_shares": (B + "ColumnShare", _F32),
-        "row_shares": (B + "RowShare", _F32), "active_tab": (B + "ActiveTab", _strings),
-        "visible": (C + "Visible", _BOOL), "grid_columns": (B + "GridColumns", _U32)}),
+        "row_shares": (B + "RowShare", _F32)}),
     "ViewBlueprint": ("rerun.blueprint.archetypes", None, {
         "class_identifier": (B + "ViewClass", _strings), "display_name": (C + "Name", _strings),
-        "space_origin": (B + "ViewOrigin", _strings), "visible": (C + "Visible", _BOOL),
-        "titlebar": (B + "Enabled", _BOOL)}),
+        "space_origin": (B + "ViewOrigin", _strings)}),
     "ViewContents": ("rerun.blueprint.archetypes", None, {"query": (B + "QueryExpression", _strings)}),
-    "ViewportBlueprint": ("rerun.blueprint.archetypes", None, {
-        "root_container": (B + "RootContainer", _uuid), "auto_layout": (B + "AutoLayout", _BOOL),
-        "auto_views": (B + "AutoViews", _BOOL)}),
-    "PanelBlueprint": ("rerun.blueprint.archetypes", None, {"state": (B + "PanelState", _enum(PANEL_STATES))}),
-    "TimePanelBlueprint": ("rerun.blueprint.archetypes", None, {
-        "state": (B + "PanelState", _enum(PANEL_STATES)), "timeline": (B + "TimelineName", _strings),
-        "playback_speed": (B + "PlaybackSpeed", _F64), "fps": (B + "Fps", _F64)}),
+    "ViewportBlueprint": ("rerun.blueprint.archetypes", None, {"root_container": (B + "RootContainer", _uuid)}),
+    "TimePanelBlueprint": ("rerun.blueprint.archetypes", None, {"timeline": (B + "TimelineName", _strings)}),
 }
 
 
