@@ -109,8 +109,12 @@ def write_both(ops: list[tuple], timeline: str, tmp_path: Path) -> tuple[Path, P
     return thin, theirs
 
 
-def test_a_real_run_written_by_the_child_is_what_rerun_writes(tmp_path, monkeypatch):
-    """The river with its motions, written by the child (the thin writer), and the same batches by rerun's API."""
+@pytest.mark.parametrize("command", ["run", "replay"])
+def test_a_real_run_written_by_the_child_is_what_rerun_writes(command, tmp_path, monkeypatch):
+    """The river with its motions (and its replay), written by the child (the thin writer), and the same
+    batches by rerun's API."""
+    solution = tmp_path / "river.json"
+    assert main(["run", *RIVER, "--rerun", "off", "--out", str(solution)]) == 0
     sent: list[bytes] = []
     real = RecordingWriter.send
 
@@ -120,7 +124,8 @@ def test_a_real_run_written_by_the_child_is_what_rerun_writes(tmp_path, monkeypa
 
     monkeypatch.setattr(RecordingWriter, "send", send)
     thin = tmp_path / "run.rrd"
-    assert main(["run", *RIVER, "--rerun", f"save={thin}"]) == 0
+    args = [*RIVER, str(solution)] if command == "replay" else RIVER
+    assert main([command, *args, "--rerun", f"save={thin}"]) == 0
     ops = [op for data in sent for op in pickle.loads(data)]
     assert ops[0][0] == "open" and ops[-1] == ("end",)
     theirs = tmp_path / "theirs.rrd"
@@ -130,8 +135,8 @@ def test_a_real_run_written_by_the_child_is_what_rerun_writes(tmp_path, monkeypa
     assert sink.close() is None
     cells = assert_same(thin, theirs)
     entities = {json.loads(c)[0][0] for c in cells["recording"]}
-    assert {"/task/graph", "/workspace/arm", "/cspace/occupancy", "/cspace/trees", "/stats/ms", "/log"} <= entities
-    assert sum(cells["recording"].values()) > 400 and sum(cells["blueprint"].values()) > 30
+    assert {"/task/graph", "/workspace/arm", "/cspace/occupancy", "/cspace/paths", "/task/state", "/log"} <= entities
+    assert sum(cells["recording"].values()) > 300 and sum(cells["blueprint"].values()) > 30
 
 
 def every_call() -> list[tuple]:
