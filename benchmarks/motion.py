@@ -17,6 +17,12 @@ batches motion checks (``World.first_invalid``) and certifies returned
 paths whole (``SpaceInfo.certify_path``); OMPL does neither. Seeds are
 outermost, so the machine's load drifts over both libraries alike.
 
+Goal bias: OMPL's RRT and RRTstar default to 0.05, tamp's ``rrt`` to 0.0
+(vanilla) and ``goal-bias-rrt`` / ``rrt-star`` to 0.05. So OMPL's RRT and
+RRTstar are run with ``setGoalBias`` set to each compared tamp planner's
+bias, once per bias (``RRT(bias 0)`` beside ``rrt``, ``RRT(bias 0.05)``
+beside ``goal-bias-rrt``); without a tamp counterpart, at OMPL's 0.05.
+
 ``time`` is the time to the first solution (tamp: including certification,
 except rrt-star, timed when found, as OMPL's RRTstar, stopped at its first
 solution by its own cost-threshold condition). Unsolved runs count with the
@@ -46,6 +52,33 @@ from tamp.motion.world import World
 RESOLUTION = 0.02
 OURS_VS_OMPL = {"rrt-connect": "RRTConnect", "rrt": "RRT", "goal-bias-rrt": "RRT", "rrt-star": "RRTstar"}
 OMPL_PLANNERS = ("RRT", "RRTConnect", "RRTstar")
+OMPL_GOAL_BIAS = {"RRT": 0.05, "RRTstar": 0.05}  # OMPL's defaults; RRTConnect has none
+
+
+def goal_bias(tamp_planner: str) -> float | None:
+    """A tamp planner's goal bias (None: it has none)."""
+    return make_planner(tamp_planner).params.get("goal_bias")
+
+
+def ompl_label(name: str, bias: float | None) -> str:
+    """How an OMPL planner run at a goal bias is named in the report: ``RRT(bias 0.05)``."""
+    return name if bias is None else f"{name}(bias {bias:g})"
+
+
+def ompl_runs(ompl_planners: list[str], tamp_planners: list[str]) -> list[tuple[str, float | None]]:
+    """(OMPL planner, goal bias) to run: once per bias of the tamp planners compared with it.
+
+    An OMPL planner with no tamp counterpart in the run keeps OMPL's own default bias.
+    """
+    out: list[tuple[str, float | None]] = []
+    for name in ompl_planners:
+        if name not in OMPL_GOAL_BIAS:
+            out.append((name, None))
+            continue
+        biases = [goal_bias(p) for p in tamp_planners if OURS_VS_OMPL.get(p) == name]
+        for bias in dict.fromkeys(biases or [OMPL_GOAL_BIAS[name]]):
+            out.append((name, bias))
+    return out
 
 
 @dataclass
@@ -119,6 +152,18 @@ def check_costs(scene: Scene, step: float, metric: str, rng: np.random.Generator
             "free_motions": len(fm), "motions": len(motions)}
 
 
+def bias_note(runs: list[tuple[str, float | None]], tamp_planners: list[str]) -> str:
+    """The header's words for the goal bias set on each OMPL run, and whose it is."""
+    out = []
+    for name, bias in runs:
+        if bias is None:
+            continue
+        same = [p for p in tamp_planners if OURS_VS_OMPL.get(p) == name and goal_bias(p) == bias]
+        out.append(f"; OMPL {name} goal bias set to {bias:g} " + (f"(tamp {', '.join(same)}'s)" if same
+                                                                   else "(OMPL's default)"))
+    return "".join(out)
+
+
 # --- tamp ----------------------------------------------------------------------
 
 def run_ours(scene: Scene, name: str, seed: int, step: float, metric: str, budget_s: float,
@@ -157,8 +202,9 @@ def certify_vs_fine(si: SpaceInfo, path: np.ndarray, repeats: int = 3) -> dict:
 
 # --- OMPL ----------------------------------------------------------------------
 
-def run_ompl(scene: Scene, name: str, seed: int, step: float, budget_s: float, audit: float | None) -> Record:
-    """One OMPL solve; every OMPL object lives and dies inside this function."""
+def run_ompl(scene: Scene, name: str, seed: int, step: float, budget_s: float, audit: float | None,
+             bias: float | None = None) -> Record:
+    """One OMPL solve (``bias``: the goal bias set on RRT / RRTstar); every OMPL object lives and dies here."""
     from ompl import base as ob, geometric as og, util as ou
 
     ou.RNG.setSeed(seed)
@@ -185,6 +231,8 @@ def run_ompl(scene: Scene, name: str, seed: int, step: float, budget_s: float, a
     ss.setStartAndGoalStates(start, goal)
     planner = getattr(og, name)(si)
     planner.setRange(step)
+    if bias is not None:
+        planner.setGoalBias(bias)
     ss.setPlanner(planner)
     if name == "RRTstar":  # stop at the first solution with OMPL's own cost threshold, not a Python callback
         objective = ob.PathLengthOptimizationObjective(si)
@@ -202,7 +250,7 @@ def run_ompl(scene: Scene, name: str, seed: int, step: float, budget_s: float, a
         return np.array([[path.getState(k)[i].value for i in range(n)] for k in range(path.getStateCount())])
 
     raw = states(ss.getSolutionPath()) if solved else None
-    rec = Record(scene.name, "ompl", name, seed, solved, elapsed, data.numVertices(), count[0], None,
+    rec = Record(scene.name, "ompl", ompl_label(name, bias), seed, solved, elapsed, data.numVertices(), count[0], None,
                  torus_length(raw, "l1") if solved else None, extra={"status": str(status)})
     if solved:
         t1 = time.perf_counter()
@@ -247,19 +295,25 @@ def summarize(records: list[Record]) -> list[dict]:
 def ratios(rows: list[dict]) -> dict[str, dict[str, dict]]:
     """Per scene: tamp planner's median time / its OMPL counterpart's, both from this run.
 
-    A ratio only means something when at least half the runs of both solved
-    (else both medians are the budget): ``meaningful`` says so.
+    A ratio only means something when at least half the runs of one side
+    solved (else both medians are the budget): ``meaningful`` says so. When
+    only one side mostly solved, the other's median is the budget and the
+    ratio a bound: ``bound`` says so (OMPL's RRT at goal bias 0 stops only at
+    a state within its goal's threshold, machine epsilon, so it hardly ever
+    solves; tamp's ``rrt`` joins a goal within ``range`` by a checked motion).
     """
     by = {(r["scene"], r["library"], r["planner"]): r for r in rows}
     out: dict[str, dict[str, dict]] = {}
     for scene in dict.fromkeys(r["scene"] for r in rows):
-        for ours, theirs in OURS_VS_OMPL.items():
+        for ours, name in OURS_VS_OMPL.items():
+            theirs = ompl_label(name, goal_bias(ours) if name in OMPL_GOAL_BIAS else None)
             a, b = by.get((scene, "tamp", ours)), by.get((scene, "ompl", theirs))
             if a and b and b["median_time_s"]:
                 out.setdefault(scene, {})[f"{ours}/{theirs}"] = {
                     "ratio": a["median_time_s"] / b["median_time_s"],
                     "solved": f"{a['solved']}/{a['runs']} vs {b['solved']}/{b['runs']}",
-                    "meaningful": 2 * a["solved"] >= a["runs"] or 2 * b["solved"] >= b["runs"]}
+                    "meaningful": 2 * a["solved"] >= a["runs"] or 2 * b["solved"] >= b["runs"],
+                    "bound": (2 * a["solved"] >= a["runs"]) != (2 * b["solved"] >= b["runs"])}
     return out
 
 
@@ -283,7 +337,8 @@ def print_report(rows: list[dict], ratio: dict, costs: dict, metric: str) -> Non
               f"{c['check_motion_us']:.2f}, in free check_motion {f(c['check_motion_free_us'])}")
     for scene, rs in ratio.items():
         print(f"{scene}: tamp / OMPL median time " + ", ".join(
-            f"{k} {v['ratio']:.2f}" + (f" (solved {v['solved']})" if v["meaningful"] else
+            f"{k} {v['ratio']:.2f}" + (f" (solved {v['solved']}" + (": one side mostly unsolved, a bound)"
+                                                                   if v["bound"] else ")") if v["meaningful"] else
                                       f" (both mostly unsolved, {v['solved']}: not a ratio)")
             for k, v in rs.items()))
 
@@ -360,6 +415,7 @@ def main(argv: list[str] | None = None) -> int:
         else:
             ou.setLogLevel(ou.LogLevel.LOG_NONE)  # reseeding logs an error each time, though it does reseed
     kd_tree_class()  # scipy.spatial's one-time import (~0.25 s) outside the timed solves, as OMPL's own import is
+    runs = ompl_runs(args.ompl_planners, args.planners) if have_ompl else []
     records: list[Record] = []
     costs: dict[str, dict] = {}
     steps: dict[str, float] = {}
@@ -371,14 +427,15 @@ def main(argv: list[str] | None = None) -> int:
         for seed in range(args.runs):  # seeds outermost: load drifts over both libraries alike
             for name in args.planners:
                 records.append(run_ours(scene, name, seed, step, args.metric, args.budget, args.audit))
-            for name in args.ompl_planners if have_ompl else ():
-                records.append(run_ompl(scene, name, seed, step, args.budget, args.audit))
+            for name, bias in runs:
+                records.append(run_ompl(scene, name, seed, step, args.budget, args.audit, bias))
     rows = summarize(records)
     ratio = ratios(rows)
     fairness = (f"same checker for both: World.is_valid (OMPL's state validity checker; tamp also batches with "
                 f"World.first_invalid and certifies with World.uncertified); motions checked every {RESOLUTION} rad "
                 f"per joint by both; step (range) in {args.metric}, set on both: "
-                + ", ".join(f"{s} {v:.4f}" for s, v in steps.items()) + f"; {args.runs} seeds interleaved per seed")
+                + ", ".join(f"{s} {v:.4f}" for s, v in steps.items()) + f"; {args.runs} seeds interleaved per seed"
+                + bias_note(runs, args.planners))
     print(fairness)
     print_report(rows, ratio, costs, args.metric)
     if args.json:
