@@ -144,6 +144,10 @@ class JointSpace:
         """Uniform in the box of limits (one draw per joint from ``rng``)."""
         return self.low + self._span * rng.random(self.low.size)
 
+    def samples(self, rng: np.random.Generator, k: int) -> np.ndarray:
+        """k uniform samples as rows: the same numbers as k calls of ``sample`` (the generator fills in order)."""
+        return self.low + self._span * rng.random((k, self.low.size))
+
     def contains(self, q: np.ndarray) -> bool:
         """Within the limits of every bounded joint (continuous joints always are)."""
         q = np.asarray(q, dtype=float)

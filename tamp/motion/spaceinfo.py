@@ -25,6 +25,7 @@ _PROBES, _PROBE_DEN = (4, 2, 6), 8  # the middle, then the quarters (OMPL's bise
 
 
 FINE_FACTOR = 4  # without a certifying checker, "certified" means checked at resolution / FINE_FACTOR
+_TWO_PI = 2.0 * math.pi
 _CERT_SPLIT = 4  # an unproven interval is cut into this many: fewer rounds of batched calls than halving
 _CERT_FLOOR = 1e-7  # rad: an interval this short (per joint) that still cannot be proven free is refused
 
@@ -63,6 +64,8 @@ class SpaceInfo:
         self._uncertified = checker.uncertified if isinstance(checker, CertifyingChecker) else None
         # A checker that only uses angles through cos/sin needs no wrapping of interpolated rows.
         self._periodic = bool(getattr(checker, "periodic", False)) and not bool(np.any(~space.continuous))
+        self._l1 = space.l1
+        self._plans: dict[int, tuple[tuple[float, ...], tuple[float, ...]]] = {}  # see ``_plan``
 
     def _scalar_rows(self) -> int:
         """Rows below which a motion's configurations are checked one at a time (the checker's, if it says)."""
@@ -152,7 +155,8 @@ class SpaceInfo:
         knows target is valid (a tree node), so a motion that reaches it skips that one check.
         """
         if self._periodic:
-            return self._extend_floats(a, target, step, target_valid)
+            b, reached, ok = self._extend_floats(a.tolist(), target.tolist(), step, target_valid)
+            return np.array(b), reached, ok
         a = np.asarray(a, dtype=float)
         d = self.space.difference(a, target)
         norm = self.space.norm(d)
@@ -163,54 +167,66 @@ class SpaceInfo:
             b, reached = self.space.wrap(a + d), False
         return b, reached, self._motion_ok(a, d, b, self._steps(d, None, "SpaceInfo.extend", a=a, target=target))
 
-    def _extend_floats(self, a: np.ndarray, target: np.ndarray, step: float,
-                       target_valid: bool = False) -> tuple[np.ndarray, bool, bool]:
+    def extend_list(self, a: list[float], target: list[float], step: float,
+                    target_valid: bool = False) -> tuple[list[float], bool, bool]:
+        """``extend`` from and to plain lists of floats (a tree's ``rows``), giving a list.
+
+        The planners' hot path: on a torus with a periodic checker no array
+        is made unless a motion is long enough for a batch.
+        """
+        if self._periodic:
+            return self._extend_floats(a, target, step, target_valid)
+        b, reached, ok = self.extend(np.array(a, dtype=float), np.array(target, dtype=float), step, target_valid)
+        return b.tolist(), reached, ok
+
+    def _extend_floats(self, a: list[float], target: list[float], step: float,
+                       target_valid: bool = False) -> tuple[list[float], bool, bool]:
         """``extend`` on a torus with a periodic checker, in plain floats up to the batched check.
 
         A planner calls this once per tree step, so its numpy calls on
         vectors of a few joints (each a microsecond or more) were most of
         an iteration's cost.
         """
-        pi, two_pi = math.pi, 2.0 * math.pi
-        al = a.tolist()
-        d = [(y - x + pi) % two_pi - pi for x, y in zip(al, target.tolist())]
-        norm = sum(map(abs, d)) if self.space.l1 else math.sqrt(sum(v * v for v in d))
+        pi, two_pi = math.pi, _TWO_PI
+        d = [(y - x + pi) % two_pi - pi for x, y in zip(a, target)]
+        norm = sum(map(abs, d)) if self._l1 else math.sqrt(sum(v * v for v in d))
         if not math.isfinite(norm):
-            _refuse("SpaceInfo.extend", a=a, target=target)
+            _refuse("SpaceInfo.extend", a=np.array(a), target=np.array(target))
         if norm <= step:
-            b, reached = target.tolist(), True
+            b, reached = list(target), True
         else:
             f = step / norm
             d = [v * f for v in d]
-            b, reached = [(x + v + pi) % two_pi - pi for x, v in zip(al, d)], False
-        n = max(1, math.ceil(max(map(abs, d)) / self.resolution - 1e-9))
-        ok = self._motion_ok_floats(al, d, b, n, reached and target_valid)
-        return np.array(b), reached, ok
-
-    def _motion_ok_floats(self, a: list[float], d: list[float], b: list[float], n: int,
-                          end_valid: bool = False) -> bool:
-        """``_motion_ok`` with the end and probes checked from plain floats."""
-        is_valid = self.checker.is_valid
-        if not end_valid:
+            b, reached = [(x + v + pi) % two_pi - pi for x, v in zip(a, d)], False
+        if not (reached and target_valid):  # the end first: most blocked motions fail here, before any set-up
             self.checks += 1
-            if not is_valid(b):
+            if not self.checker.is_valid(b):
+                return b, reached, False
+        n = math.ceil(max(map(abs, d)) / self.resolution - 1e-9)
+        return b, reached, n <= 1 or self._between_ok(a, d, n)
+
+    def _plan(self, n: int) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """For a motion of n segments: the probes' fractions in bisection order, then the others' in order."""
+        plan = self._plans.get(n)
+        if plan is None:
+            probes = tuple(dict.fromkeys(i for i in ((num * n) // _PROBE_DEN for num in _PROBES) if 0 < i < n))
+            rest = tuple(i / n for i in range(1, n) if i not in probes)
+            plan = self._plans[n] = (tuple(i / n for i in probes), rest)
+        return plan
+
+    def _between_ok(self, a: list[float], d: list[float], n: int) -> bool:
+        """The configurations strictly between a and a + d (n segments): probes from plain floats, then batches."""
+        is_valid = self.checker.is_valid
+        probes, rest = self._plans.get(n) or self._plan(n)
+        for f in probes:
+            self.checks += 1
+            if not is_valid([x + v * f for x, v in zip(a, d)]):
                 return False
-        for num in _PROBES:
-            i = (num * n) // _PROBE_DEN
-            if 0 < i < n:
-                self.checks += 1
-                f = i / n
-                if not is_valid([x + v * f for x, v in zip(a, d)]):
-                    return False
-        if n <= 1:
+        if not rest:
             return True
-        if n - 1 <= self._scalar_rows():  # a short motion: the rest one at a time, no arrays
-            probed = {(num * n) // _PROBE_DEN for num in _PROBES}
-            for i in range(1, n):
-                if i in probed:
-                    continue
+        if len(rest) <= self._scalar_rows():  # a short motion: the rest one at a time, no arrays
+            for f in rest:
                 self.checks += 1
-                f = i / n
                 if not is_valid([x + v * f for x, v in zip(a, d)]):
                     return False
             return True

@@ -106,3 +106,17 @@ def test_a_budgeted_plan_charges_the_import_and_still_ends_in_time(monkeypatch):
     res = make_planner("rrt").plan(query, Budget(max_seconds=0.2), np.random.default_rng(0))
     assert time.perf_counter() - t < 0.2 + 0.1
     assert res.status.value == "time budget exhausted" and res.nodes > 20 and not calls
+
+
+def test_tree_rows_mirror_the_arrays_through_growth():
+    """``rows`` (lists the planners step from), ``q`` and ``cols`` hold the same nodes, past several doublings."""
+    space = JointSpace.torus(3)
+    tree = Tree(space, capacity=4)
+    rng = np.random.default_rng(5)
+    for k in range(40):
+        q = space.sample(rng)
+        assert tree.add(q if k % 2 else q.tolist(), k - 1) == k
+    assert len(tree.rows) == tree.n == 40
+    assert np.array_equal(np.array(tree.rows), tree.q[:40]) and np.array_equal(tree.q[:40], tree.cols[:, :40].T)
+    assert all(type(v) is float for row in tree.rows for v in row)
+    assert tree.nearest(np.array(tree.rows[17])) == 17

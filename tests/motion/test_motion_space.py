@@ -94,3 +94,47 @@ def test_batched_path_check_finds_the_same_first_bad_segment():
         path = np.array(pts)
         one_by_one = next((i for i in range(len(path) - 1) if not si.check_motion(path[i], path[i + 1], 0.005)), -1)
         assert si.check_path(path, 0.005) == one_by_one
+
+
+def test_block_sampling_gives_the_per_call_samples_in_order():
+    """Blocks from the generator are the same configurations as one ``sample`` per iteration, only cheaper."""
+    from tamp.motion.planners.sampling import BlockSampler
+    space = JointSpace(np.array([-1.0, -math.pi, 0.5]), np.array([2.0, math.pi, 0.75]), np.array([False, True, False]))
+    rng = np.random.default_rng(7)
+    one_by_one = [space.sample(rng) for _ in range(300)]
+    sampler = BlockSampler(space, np.random.default_rng(7), block=64)
+    for want in one_by_one:  # across several block refills
+        row, arr = sampler.next()
+        assert row == want.tolist() and np.array_equal(arr, want) and all(type(v) is float for v in row)
+    again = BlockSampler(space, np.random.default_rng(7), block=64)
+    assert [again.next()[0] for _ in range(300)] == [w.tolist() for w in one_by_one]
+
+
+def test_extend_from_lists_agrees_with_the_array_path():
+    """The planners' list path (periodic checker, plain floats) steps and decides as the generic numpy path."""
+    from tamp.motion.scenes import SCENES
+    world = SCENES["clutter-3"]().world
+
+    class Plain:  # the same checks, without ``periodic``: SpaceInfo takes its numpy path
+        def is_valid(self, q):
+            return world.is_valid(q)
+
+        def first_invalid(self, qs):
+            return world.first_invalid(qs)
+
+    space = JointSpace.for_arm(world.arm, "l1")
+    fast, plain = SpaceInfo(space, world), SpaceInfo(space, Plain())
+    rng = np.random.default_rng(3)
+    outcomes = set()
+    for _ in range(400):
+        a, target = space.sample(rng), space.sample(rng)
+        step = float(rng.uniform(0.05, 3.0))
+        b, reached, ok = fast.extend_list(a.tolist(), target.tolist(), step)
+        b2, reached2, ok2 = plain.extend(a, target, step)
+        assert type(b) is list and all(type(v) is float for v in b)
+        assert np.allclose(space.difference(b2, np.array(b)), 0.0, atol=1e-12)
+        assert (reached, ok) == (reached2, ok2)
+        outcomes.add((reached, ok))
+        b3, reached3, ok3 = plain.extend_list(a.tolist(), target.tolist(), step)  # the fallback, lists in and out
+        assert type(b3) is list and (reached3, ok3) == (reached, ok)
+    assert outcomes == {(True, True), (True, False), (False, True), (False, False)}  # every branch was taken

@@ -71,6 +71,7 @@ class Neighbours:
         self._any_cont = bool(space.continuous.any())
         self._l1 = space.l1
         self._ones = np.ones(space.dim)
+        self._two = space.dim == 2
         self._dim_pi = space.dim * math.pi
         self._p = 1 if space.l1 else 2
         self._low = space.low
@@ -116,7 +117,7 @@ class Neighbours:
             np.abs(d, out=d)
             d -= math.pi
             np.abs(d, out=d)
-            s = self._ones @ d
+            s = d[0] + d[1] if self._two else self._ones @ d  # two rows: one add beats the product by ~1 us
             j = int(s.argmax())
             return j, self._dim_pi - float(s[j])
         keys = self.keys(cols, q)

@@ -13,6 +13,7 @@ import enum
 import numpy as np
 
 from tamp.motion.planners.base import Budget, Capabilities, Planner, Solution, Status, Verifier
+from tamp.motion.planners.sampling import BlockSampler
 from tamp.motion.planners.tree import Tree
 from tamp.motion.spaceinfo import SpaceInfo
 
@@ -25,26 +26,29 @@ class Growth(enum.Enum):
     REACHED = 2
 
 
-def extend(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float) -> tuple[Growth, int]:
-    """One step of at most ``step`` from the nearest node towards target."""
+def extend(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float,
+           row: list[float] | None = None) -> tuple[Growth, int]:
+    """One step of at most ``step`` from the nearest node towards target (``row``: target as a list, if at hand)."""
     near = tree.nearest(target)
-    q_new, reached, ok = si.extend(tree.q[near], target, step)
+    q_new, reached, ok = si.extend_list(tree.rows[near], target.tolist() if row is None else row, step)
     if not ok:
         return Growth.TRAPPED, -1
     i = tree.add(q_new, near)
     return (Growth.REACHED if reached else Growth.ADVANCED), i
 
 
-def connect(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float) -> tuple[Growth, int]:
+def connect(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float,
+            row: list[float] | None = None) -> tuple[Growth, int]:
     """Repeated EXTEND towards target until it is reached or a step is blocked.
 
     The target is a node of the other tree, so it is valid: the step that reaches it does
     not check it again.
     """
     last = tree.nearest(target)
+    row = target.tolist() if row is None else row
     status = Growth.TRAPPED
     while True:
-        q_new, reached, ok = si.extend(tree.q[last], target, step, target_valid=True)
+        q_new, reached, ok = si.extend_list(tree.rows[last], row, step, target_valid=True)
         if not ok:
             return status, last
         last = tree.add(q_new, last)
@@ -67,11 +71,13 @@ class RRTConnect(Planner):
         for g in goals:
             goal_tree.add(g)
         a, b = start_tree, goal_tree
+        samples = BlockSampler(si.space, rng)
         while (stop := budget.exhausted()) is None:
             budget.iterations += 1
-            status, ia = extend(si, a, si.sample(rng), step)
+            row, target = samples.next()
+            status, ia = extend(si, a, target, step, row)
             if status is not Growth.TRAPPED:
-                status, ib = connect(si, b, a.q[ia], step)
+                status, ib = connect(si, b, a.q[ia], step, a.rows[ia])
                 if status is Growth.REACHED:
                     i_start, i_goal = (ia, ib) if a is start_tree else (ib, ia)
                     sol = self._joined(start_tree, i_start, goal_tree, i_goal, verify)

@@ -4,6 +4,10 @@ Neighbour queries go to ``Neighbours`` (a linear scan for small trees, a
 periodic KD-tree past ``kd_from_dim`` nodes, 11,000 or more). Nodes can be marked dead (a
 lazily found bad edge): they stay in the arrays but are never returned by a
 query again.
+
+Each node is kept twice: in ``cols`` (joints x nodes, the scan's layout;
+``q`` is the same memory seen as rows) and in ``rows`` as a list of Python
+floats, which the planners step from without making small arrays.
 """
 
 from __future__ import annotations
@@ -26,8 +30,9 @@ class Tree:
     def __init__(self, space: JointSpace, capacity: int = 256, kd_from: int | None = None,
                  seconds_left: Callable[[], float] | None = None) -> None:
         self.space = space
-        self.q = np.empty((capacity, space.dim))
-        self.cols = np.empty((space.dim, capacity))  # the same nodes as columns: the neighbour scan's layout
+        self.cols = np.empty((space.dim, capacity))  # nodes as columns: the neighbour scan's layout
+        self.q = self.cols.T  # the same memory as rows (one write per node)
+        self.rows: list[list[float]] = []  # the same nodes as lists of floats
         self.parent = np.full(capacity, -1, dtype=np.int64)
         self.cost = np.zeros(capacity)
         self.n = 0
@@ -41,18 +46,20 @@ class Tree:
     def alive(self) -> int:
         return self.n if self._dead is None else int(self.n - self._dead[: self.n].sum())
 
-    def add(self, q: np.ndarray, parent: int = -1, cost: float = 0.0) -> int:
+    def add(self, q: np.ndarray | list[float], parent: int = -1, cost: float = 0.0) -> int:
+        """Append a node (an array, or a list of floats that the tree then keeps as its row) and return its index."""
         if self.n == len(self.q):
             grow = len(self.q)
-            self.q = np.concatenate((self.q, np.empty_like(self.q)))
             self.cols = np.concatenate((self.cols, np.empty_like(self.cols)), axis=1)
+            self.q = self.cols.T
             self.parent = np.concatenate((self.parent, np.full(grow, -1, dtype=np.int64)))
             self.cost = np.concatenate((self.cost, np.zeros(grow)))
             if self._dead is not None:
                 self._dead = np.concatenate((self._dead, np.zeros(grow, dtype=bool)))
         i = self.n
-        self.q[i] = q
-        self.cols[:, i] = q
+        row = q if type(q) is list else np.asarray(q, dtype=float).tolist()
+        self.q[i] = row
+        self.rows.append(row)
         self.parent[i] = parent
         self.cost[i] = cost
         self.n += 1
