@@ -7,11 +7,14 @@ configuration is joined to it if that motion is valid.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from tamp.motion.planners.base import (
-    Budget, Capabilities, Param, Planner, Solution, Status, Verifier, biased_sample,
+    Budget, Capabilities, Param, Planner, Solution, Status, Verifier,
 )
+from tamp.motion.planners.sampling import BlockSampler
 from tamp.motion.planners.tree import Tree
 from tamp.motion.spaceinfo import SpaceInfo
 
@@ -30,14 +33,24 @@ class RRT(Planner):
         verify = Verifier(si)
         tree = Tree(si.space, seconds_left=budget.seconds_left)
         tree.add(start)
+        samples = BlockSampler(si.space, rng)
+        goal_rows = goals.tolist()
+        near_goal = NearGoal(si, goal_rows, step)
         while (stop := budget.exhausted()) is None:
             budget.iterations += 1
-            target = biased_sample(si, goals, bias, rng)
+            if bias > 0.0 and rng.random() < bias:  # as ``biased_sample``, the uniform draws from blocks
+                g = int(rng.integers(len(goals)))
+                row, target = goal_rows[g], goals[g]
+            else:
+                row, target = samples.next()
             near = tree.nearest(target)
-            q_new, _, ok = si.extend(tree.q[near], target, step)
+            row_new, _, ok = si.extend_list(tree.rows[near], row, step)
             if not ok:
                 continue
-            i = tree.add(q_new, near)
+            i = tree.add(row_new, near)
+            if not near_goal(row_new):
+                continue
+            q_new = tree.q[i]
             dg = si.space.distances(q_new, goals)
             for g in np.flatnonzero(dg <= step)[np.argsort(dg[dg <= step], kind="stable")]:
                 if dg[g] > 0.0 and not si.check_motion(q_new, goals[g]):
@@ -53,6 +66,31 @@ class RRT(Planner):
                     break
         return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds,
                         trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
+
+
+class NearGoal:
+    """Whether a new node may be within ``step`` of some goal: a per-joint test in plain floats.
+
+    A distance (L1 or euclidean) is at least its largest joint difference,
+    so a node with a joint farther than ``step`` from every goal's is not
+    within reach; the exact distances are computed only for the rest.
+    """
+
+    def __init__(self, si: SpaceInfo, goal_rows: list[list[float]], step: float) -> None:
+        self._goals = goal_rows
+        self._step = step * (1.0 + 1e-9)  # a margin for rounding: this only ever lets more nodes through
+        self._wraps = si.space.continuous.tolist()
+
+    def __call__(self, row: list[float]) -> bool:
+        pi, two_pi, step = math.pi, 2.0 * math.pi, self._step
+        for goal in self._goals:
+            for x, y, wraps in zip(row, goal, self._wraps):
+                d = (y - x + pi) % two_pi - pi if wraps else y - x
+                if d > step or -d > step:
+                    break
+            else:
+                return True
+        return False
 
 
 class GoalBiasRRT(RRT):
