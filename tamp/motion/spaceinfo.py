@@ -26,7 +26,7 @@ _PROBES, _PROBE_DEN = (4, 2, 6), 8  # the middle, then the quarters (OMPL's bise
 
 FINE_FACTOR = 4  # without a certifying checker, "certified" means checked at resolution / FINE_FACTOR
 _TWO_PI = 2.0 * math.pi
-_CERT_SPLIT = 4  # an unproven interval is cut into this many: fewer rounds of batched calls than halving
+_CERT_SPLIT = 8  # an unproven interval is cut into this many: fewer rounds of batched calls than halving
 _CERT_FLOOR = 1e-7  # rad: an interval this short (per joint) that still cannot be proven free is refused
 
 

@@ -9,6 +9,7 @@ from hypothesis import given, settings, strategies as st
 from tamp.motion import PLANNERS, ArmSpec, Box, Budget, MotionQuery, World, make_planner, space_info
 from tamp.motion.audit import path_touches, touching_rows
 from tamp.motion.scenes import SCENES
+from tamp.motion.spaceinfo import _CERT_SPLIT
 
 ALL = sorted(PLANNERS)
 QUICK = {"rrt-star": {"max_iterations": 200}}  # the first solution is what matters here
@@ -99,12 +100,13 @@ def test_certify_path_names_the_first_bad_segment():
 ])
 def test_a_segment_through_an_obstacle_is_refused_after_few_checks(scene, path):
     """The exact check at the centers is skipped while the unproven set shrinks; over a collision it
-    stops shrinking, so the collision is found within a round or two, not at the 1e-7 floor."""
+    stops shrinking, so the collision is found within a round or two, not at the 1e-7 floor (each round
+    after the first checks _CERT_SPLIT pieces of each unproven interval, hence the bound)."""
     si = space_info(SCENES[scene]().world)
     path = np.array(path)
     n0 = si.steps(path[0], path[1])  # intervals of the first round
     assert si.certify_path(path) == 0
-    assert si.checks <= 6 * n0
+    assert si.checks <= (2 + _CERT_SPLIT) * n0
 
 
 def test_certification_without_a_certifying_checker_falls_back_to_fine_checks():
