@@ -281,3 +281,25 @@ def test_rrt_star_says_when_its_own_cap_stopped_it():
     res = make_planner("rrt-star", max_iterations=50).plan(query, budget, np.random.default_rng(0))
     assert res.status is Status.ITERATION_BUDGET and res.iterations == 50
     assert "own max_iterations (50)" in res.reason
+
+
+@pytest.mark.parametrize("metric", ["l1", "euclidean"])
+def test_near_goal_prefilter_never_drops_a_node_within_reach(metric):
+    """RRT's per-joint float test only skips nodes whose exact distance to every goal exceeds the step."""
+    from tamp.motion.planners.rrt import NearGoal
+    space = JointSpace(np.array([-3.0, -math.pi, -1.0]), np.array([3.0, math.pi, 2.0]), np.array([False, True, False]),
+                       metric)
+    si = SpaceInfo(space, type("Free", (), {"is_valid": lambda self, q: True})())
+    rng = np.random.default_rng(11)
+    goals = space.samples(rng, 3)
+    kept = dropped = 0
+    for step in (0.3, 1.0, 2.5):
+        test = NearGoal(si, goals.tolist(), step)
+        for q in space.samples(rng, 2000):
+            within = bool((space.distances(q, goals) <= step).any())
+            if test(q.tolist()):
+                kept += 1
+            else:
+                assert not within
+                dropped += 1
+    assert kept and dropped  # both answers occur
