@@ -66,6 +66,8 @@ class SpaceInfo:
         self._periodic = bool(getattr(checker, "periodic", False)) and not bool(np.any(~space.continuous))
         self._l1 = space.l1
         self._plans: dict[int, tuple[tuple[float, ...], tuple[float, ...]]] = {}  # see ``_plan``
+        if self._periodic:  # the planners' hot path straight to its float version (one call less per step)
+            self.extend_list = self._extend_floats
 
     def _scalar_rows(self) -> int:
         """Rows below which a motion's configurations are checked one at a time (the checker's, if it says)."""

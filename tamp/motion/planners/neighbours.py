@@ -110,14 +110,24 @@ class Neighbours:
         d *= d
         return self._ones @ d
 
+    def _torus_l1_scores(self, cols: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """dim x pi minus the L1 distance from q to every column, on a torus: the nearest has the largest."""
+        d = cols - q[:, None]
+        np.abs(d, out=d)
+        d -= math.pi
+        np.abs(d, out=d)
+        return d[0] + d[1] if self._two else self._ones @ d  # two rows: one add beats the product by ~1 us
+
+    def scan_index(self, cols: np.ndarray, q: np.ndarray) -> int:
+        """Index of the nearest column, none dead (a tree's common case: its key is not needed)."""
+        if self._all_cont and self._l1:
+            return int(self._torus_l1_scores(cols, q).argmax())
+        return int(self.keys(cols, q).argmin())
+
     def scan_nearest(self, cols: np.ndarray, dead: np.ndarray | None, q: np.ndarray) -> tuple[int, float]:
         """(index, key) of the nearest live column: for L1 on a torus, the largest sum of ||d| - pi|."""
         if self._all_cont and self._l1 and dead is None:
-            d = cols - q[:, None]
-            np.abs(d, out=d)
-            d -= math.pi
-            np.abs(d, out=d)
-            s = d[0] + d[1] if self._two else self._ones @ d  # two rows: one add beats the product by ~1 us
+            s = self._torus_l1_scores(cols, q)
             j = int(s.argmax())
             return j, self._dim_pi - float(s[j])
         keys = self.keys(cols, q)

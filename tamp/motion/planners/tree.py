@@ -68,7 +68,7 @@ class Tree:
     def nearest(self, q: np.ndarray) -> int:
         index = self._index
         if self._dead is None and self.n < index.kd_from:  # the common case: a small tree, one scan
-            return index.scan_nearest(self.cols[:, :self.n], None, q)[0]
+            return index.scan_index(self.cols[:, :self.n], q)
         return index.nearest(self.q, self.cols, self.n, self._dead, q)
 
     def near(self, q: np.ndarray, radius: float) -> np.ndarray:
