@@ -187,8 +187,12 @@ def run_ours(scene: Scene, name: str, seed: int, step: float, metric: str, budge
     return rec
 
 
-def certify_vs_fine(si: SpaceInfo, path: np.ndarray, repeats: int = 3) -> dict:
-    """Seconds to certify a path whole vs to check it at resolution / 4 (the former guarantee)."""
+def certify_vs_fine(si: SpaceInfo, path: np.ndarray, repeats: int = 5) -> dict:
+    """Seconds to certify a path whole vs to check it at resolution / 4 (the former guarantee).
+
+    The minimum of interleaved repeats: a sub-millisecond call that is preempted on a shared
+    machine comes out a whole time slice (~8 ms) slower, and only ever slower.
+    """
     cert, fine = [], []
     for _ in range(repeats):
         t = time.perf_counter()
@@ -197,7 +201,7 @@ def certify_vs_fine(si: SpaceInfo, path: np.ndarray, repeats: int = 3) -> dict:
         t = time.perf_counter()
         si.check_path(path, si.resolution / 4)
         fine.append(time.perf_counter() - t)
-    return {"certify_path_s": statistics.median(cert), "fine_check_path_s": statistics.median(fine)}
+    return {"certify_path_s": min(cert), "fine_check_path_s": min(fine)}
 
 
 # --- OMPL ----------------------------------------------------------------------
@@ -362,7 +366,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                                         "path length before / after shortcutting (OMPL: simplifySolution) in "
                                         "the run's metric; touching = returned paths that touch something in "
                                         "the independent audit (--audit); certify ms / fine ms = tamp's time to "
-                                        "certify its returned path vs to check it at resolution / 4.")
+                                        "certify its returned path vs to check it at resolution / 4 (each the "
+                                        "minimum of 5 interleaved repeats, median over the solved runs).")
     ap.add_argument("--scene", nargs="+", default=["report"], metavar="NAME",
                     help=f"scenes to run: {', '.join(SCENES)}, or all (default: report)")
     ap.add_argument("--runs", type=positive(int), default=20, help="seeds 0..RUNS-1 (default %(default)s)")
