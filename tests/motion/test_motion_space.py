@@ -138,3 +138,53 @@ def test_extend_from_lists_agrees_with_the_array_path():
         b3, reached3, ok3 = plain.extend_list(a.tolist(), target.tolist(), step)  # the fallback, lists in and out
         assert type(b3) is list and (reached3, ok3) == (reached, ok)
     assert outcomes == {(True, True), (True, False), (False, True), (False, False)}  # every branch was taken
+
+
+def test_closing_a_block_sampler_steps_the_generator_back_over_the_unused_rows():
+    """After close() the generator is where one ``sample`` per draw leaves it; after a foreign draw it keeps its lead."""
+    from tamp.motion.planners.sampling import BlockSampler
+    space = JointSpace.torus(3)
+    for k in (0, 1, 63, 64, 65, 200):
+        rng, ref = np.random.default_rng(9), np.random.default_rng(9)
+        with BlockSampler(space, rng, block=64) as sampler:
+            for _ in range(k):
+                sampler.next()
+        for _ in range(k):
+            space.sample(ref)
+        assert rng.bit_generator.state == ref.bit_generator.state and rng.random() == ref.random()
+    rng = np.random.default_rng(9)
+    with BlockSampler(space, rng, block=64) as sampler:
+        sampler.next()
+        rng.random()  # someone else draws: stepping back would undo their draw, so it is not done
+    again = np.random.default_rng(9)
+    with BlockSampler(space, again, block=64) as sampler:
+        sampler.next()
+        again.random()
+    assert rng.bit_generator.state == again.bit_generator.state  # still the same for the same seed
+
+
+@pytest.mark.parametrize("name", ["rrt", "rrt-connect"])
+def test_blocks_change_nothing_a_planner_returns(name, monkeypatch):
+    """Sampling in blocks of 128 gives the same trees, paths (shortcut included) and generator state afterwards
+    as one draw per sample (a block of 1)."""
+    from tamp.motion import make_planner, MotionQuery, Budget
+    from tamp.motion.planners import rrt, rrt_connect, sampling
+    from tamp.motion.scenes import SCENES
+    scene = SCENES["clutter-3"]()
+    space = JointSpace.for_arm(scene.world.arm, "l1")
+
+    def plan(seed: int):
+        rng = np.random.default_rng(seed)
+        res = make_planner(name).plan(MotionQuery(SpaceInfo(space, scene.world), scene.start, scene.goal),
+                                      Budget(max_iterations=3000), rng)
+        return res, rng.random()
+
+    blocks = [plan(seed) for seed in range(3)]
+    one = lambda space, rng: sampling.BlockSampler(space, rng, block=1)  # noqa: E731
+    monkeypatch.setattr(rrt, "BlockSampler", one)
+    monkeypatch.setattr(rrt_connect, "BlockSampler", one)
+    singles = [plan(seed) for seed in range(3)]
+    for (a, after_a), (b, after_b) in zip(blocks, singles):
+        assert a.status == b.status and a.nodes == b.nodes and a.checks == b.checks and after_a == after_b
+        assert np.array_equal(a.path, b.path) and np.array_equal(a.raw_path, b.raw_path)
+    assert any(r for r, _ in blocks)

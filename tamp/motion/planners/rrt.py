@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from tamp.motion.planners.base import (
-    Budget, Capabilities, Param, Planner, Solution, Status, Verifier,
+    Budget, Capabilities, Param, Planner, Solution, Status, Verifier, biased_sample,
 )
 from tamp.motion.planners.sampling import BlockSampler
 from tamp.motion.planners.tree import Tree
@@ -33,37 +33,38 @@ class RRT(Planner):
         verify = Verifier(si)
         tree = Tree(si.space, seconds_left=budget.seconds_left)
         tree.add(start)
-        samples = BlockSampler(si.space, rng)
-        goal_rows = goals.tolist()
-        near_goal = NearGoal(si, goal_rows, step)
-        while (stop := budget.exhausted()) is None:
-            budget.iterations += 1
-            if bias > 0.0 and rng.random() < bias:  # as ``biased_sample``, the uniform draws from blocks
-                g = int(rng.integers(len(goals)))
-                row, target = goal_rows[g], goals[g]
-            else:
-                row, target = samples.next()
-            near = tree.nearest(target)
-            row_new, _, ok = si.extend_list(tree.rows[near], row, step)
-            if not ok:
-                continue
-            i = tree.add(row_new, near)
-            if not near_goal(row_new):
-                continue
-            q_new = tree.q[i]
-            dg = si.space.distances(q_new, goals)
-            for g in np.flatnonzero(dg <= step)[np.argsort(dg[dg <= step], kind="stable")]:
-                if dg[g] > 0.0 and not si.check_motion(q_new, goals[g]):
+        near_goal = NearGoal(si, goals.tolist(), step)
+        # Without goal bias the uniform samples come in blocks; with it, one draw at a time as before, since the
+        # bias draws come in between (the same samples, in the same order, as before either way).
+        with BlockSampler(si.space, rng) as samples:
+            while (stop := budget.exhausted()) is None:
+                budget.iterations += 1
+                if bias > 0.0:
+                    target = biased_sample(si, goals, bias, rng)
+                    row = target.tolist()
+                else:
+                    row, target = samples.next()
+                near = tree.nearest(target)
+                row_new, _, ok = si.extend_list(tree.rows[near], row, step)
+                if not ok:
                     continue
-                idx = tree.path_to_root(i)
-                points = [tree.q[j] for j in idx] + ([goals[g]] if dg[g] > 0.0 else [])
-                bad = verify.first_bad(points)
-                if bad < 0:
-                    return Solution(Status.SOLVED, np.array(points), int(g), nodes=tree.n,
-                                    verify_seconds=verify.seconds, trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
-                if bad < len(idx) - 1:  # a tree edge clips at the fine resolution: drop it
-                    tree.kill_subtree(idx[bad + 1])
-                    break
+                i = tree.add(row_new, near)
+                if not near_goal(row_new):
+                    continue
+                q_new = tree.q[i]
+                dg = si.space.distances(q_new, goals)
+                for g in np.flatnonzero(dg <= step)[np.argsort(dg[dg <= step], kind="stable")]:
+                    if dg[g] > 0.0 and not si.check_motion(q_new, goals[g]):
+                        continue
+                    idx = tree.path_to_root(i)
+                    points = [tree.q[j] for j in idx] + ([goals[g]] if dg[g] > 0.0 else [])
+                    bad = verify.first_bad(points)
+                    if bad < 0:
+                        return Solution(Status.SOLVED, np.array(points), int(g), nodes=tree.n,
+                                        verify_seconds=verify.seconds, trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
+                    if bad < len(idx) - 1:  # a tree edge clips at the fine resolution: drop it
+                        tree.kill_subtree(idx[bad + 1])
+                        break
         return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds,
                         trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
 

@@ -71,21 +71,21 @@ class RRTConnect(Planner):
         for g in goals:
             goal_tree.add(g)
         a, b = start_tree, goal_tree
-        samples = BlockSampler(si.space, rng)
-        while (stop := budget.exhausted()) is None:
-            budget.iterations += 1
-            row, target = samples.next()
-            status, ia = extend(si, a, target, step, row)
-            if status is not Growth.TRAPPED:
-                status, ib = connect(si, b, a.q[ia], step, a.rows[ia])
-                if status is Growth.REACHED:
-                    i_start, i_goal = (ia, ib) if a is start_tree else (ib, ia)
-                    sol = self._joined(start_tree, i_start, goal_tree, i_goal, verify)
-                    if sol is not None:
-                        sol.nodes, sol.verify_seconds = start_tree.n + goal_tree.n, verify.seconds
-                        sol.trees = tuple((t.q[:t.n], t.parent[:t.n]) for t in (start_tree, goal_tree))
-                        return sol
-            a, b = b, a
+        with BlockSampler(si.space, rng) as samples:
+            while (stop := budget.exhausted()) is None:
+                budget.iterations += 1
+                row, target = samples.next()
+                status, ia = extend(si, a, target, step, row)
+                if status is not Growth.TRAPPED:
+                    status, ib = connect(si, b, a.q[ia], step, a.rows[ia])
+                    if status is Growth.REACHED:
+                        i_start, i_goal = (ia, ib) if a is start_tree else (ib, ia)
+                        sol = self._joined(start_tree, i_start, goal_tree, i_goal, verify)
+                        if sol is not None:
+                            sol.nodes, sol.verify_seconds = start_tree.n + goal_tree.n, verify.seconds
+                            sol.trees = tuple((t.q[:t.n], t.parent[:t.n]) for t in (start_tree, goal_tree))
+                            return sol
+                a, b = b, a
         return Solution(stop, nodes=start_tree.n + goal_tree.n, verify_seconds=verify.seconds,
                         trees=tuple((t.q[:t.n], t.parent[:t.n]) for t in (start_tree, goal_tree)))
 
