@@ -164,7 +164,7 @@ def test_levers_bound_how_far_parts_move():
 @given(seed=st.integers(0, 2**31), scene=st.sampled_from(["narrow", "clutter-3", "report", "clutter-6"]),
        scale=st.sampled_from([0.05, 0.3, 1.0]), past=st.booleans())
 def test_a_certified_segment_is_free_everywhere_and_a_touching_one_is_refused(seed, scene, scale, past):
-    """Coarse-to-fine certification (pieces of 4, exact checks only while the unproven set stops
+    """Coarse-to-fine certification (pieces of _CERT_SPLIT, exact checks only while the unproven set stops
     shrinking) against the independent audit at 0.001 rad, on random short and long segments from
     free configurations; a segment that runs into something is cut just before or just after its
     first contact (at 1/4000 of its length), so that it grazes or ends touching."""
