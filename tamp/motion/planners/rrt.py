@@ -7,11 +7,14 @@ configuration is joined to it if that motion is valid.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from tamp.motion.planners.base import (
     Budget, Capabilities, Param, Planner, Solution, Status, Verifier, biased_sample,
 )
+from tamp.motion.planners.sampling import BlockSampler
 from tamp.motion.planners.tree import Tree
 from tamp.motion.spaceinfo import SpaceInfo
 
@@ -30,29 +33,65 @@ class RRT(Planner):
         verify = Verifier(si)
         tree = Tree(si.space, seconds_left=budget.seconds_left)
         tree.add(start)
-        while (stop := budget.exhausted()) is None:
-            budget.iterations += 1
-            target = biased_sample(si, goals, bias, rng)
-            near = tree.nearest(target)
-            q_new, _, ok = si.extend(tree.q[near], target, step)
-            if not ok:
-                continue
-            i = tree.add(q_new, near)
-            dg = si.space.distances(q_new, goals)
-            for g in np.flatnonzero(dg <= step)[np.argsort(dg[dg <= step], kind="stable")]:
-                if dg[g] > 0.0 and not si.check_motion(q_new, goals[g]):
+        near_goal = NearGoal(si, goals.tolist(), step)
+        # Without goal bias the uniform samples come in blocks; with it, one draw at a time as before, since the
+        # bias draws come in between (the same samples, in the same order, as before either way).
+        with BlockSampler(si.space, rng) as samples:
+            while (stop := budget.exhausted()) is None:
+                budget.iterations += 1
+                if bias > 0.0:
+                    target = biased_sample(si, goals, bias, rng)
+                    row = target.tolist()
+                else:
+                    row, target = samples.next()
+                near = tree.nearest(target)
+                row_new, _, ok = si.extend_list(tree.rows[near], row, step)
+                if not ok:
                     continue
-                idx = tree.path_to_root(i)
-                points = [tree.q[j] for j in idx] + ([goals[g]] if dg[g] > 0.0 else [])
-                bad = verify.first_bad(points)
-                if bad < 0:
-                    return Solution(Status.SOLVED, np.array(points), int(g), nodes=tree.n,
-                                    verify_seconds=verify.seconds, trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
-                if bad < len(idx) - 1:  # a tree edge clips at the fine resolution: drop it
-                    tree.kill_subtree(idx[bad + 1])
-                    break
+                i = tree.add(row_new, near)
+                if not near_goal(row_new):
+                    continue
+                q_new = tree.q[i]
+                dg = si.space.distances(q_new, goals)
+                for g in np.flatnonzero(dg <= step)[np.argsort(dg[dg <= step], kind="stable")]:
+                    if dg[g] > 0.0 and not si.check_motion(q_new, goals[g]):
+                        continue
+                    idx = tree.path_to_root(i)
+                    points = [tree.q[j] for j in idx] + ([goals[g]] if dg[g] > 0.0 else [])
+                    bad = verify.first_bad(points)
+                    if bad < 0:
+                        return Solution(Status.SOLVED, np.array(points), int(g), nodes=tree.n,
+                                        verify_seconds=verify.seconds, trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
+                    if bad < len(idx) - 1:  # a tree edge clips at the fine resolution: drop it
+                        tree.kill_subtree(idx[bad + 1])
+                        break
         return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds,
                         trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
+
+
+class NearGoal:
+    """Whether a new node may be within ``step`` of some goal: a per-joint test in plain floats.
+
+    A distance (L1 or euclidean) is at least its largest joint difference,
+    so a node with a joint farther than ``step`` from every goal's is not
+    within reach; the exact distances are computed only for the rest.
+    """
+
+    def __init__(self, si: SpaceInfo, goal_rows: list[list[float]], step: float) -> None:
+        self._goals = goal_rows
+        self._step = step * (1.0 + 1e-9)  # a margin for rounding: this only ever lets more nodes through
+        self._wraps = si.space.continuous.tolist()
+
+    def __call__(self, row: list[float]) -> bool:
+        pi, two_pi, step = math.pi, 2.0 * math.pi, self._step
+        for goal in self._goals:
+            for x, y, wraps in zip(row, goal, self._wraps):
+                d = (y - x + pi) % two_pi - pi if wraps else y - x
+                if d > step or -d > step:
+                    break
+            else:
+                return True
+        return False
 
 
 class GoalBiasRRT(RRT):
