@@ -27,6 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
+from benchcli import check_output, positive  # sibling module: this folder is sys.path[0]
+
 from tamp.motion import JointSpace, SpaceInfo
 from tamp.motion.collide import Collider
 from tamp.motion.scenes import SCENES, Scene
@@ -78,10 +80,11 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scene", nargs="+", default=["all"], metavar="NAME",
                     help=f"scenes: {', '.join(SCENES)}, or all (default)")
-    ap.add_argument("--repeats", type=int, default=9, help="interleaved repeats (default %(default)s)")
+    ap.add_argument("--repeats", type=positive(int), default=9, help="interleaved repeats (default %(default)s)")
     ap.add_argument("--against", metavar="REV", help="also time the Collider of this git revision")
     ap.add_argument("--json", metavar="FILE")
     args = ap.parse_args(argv)
+    check_output(ap, "--json", args.json)
     scenes = list(SCENES) if "all" in args.scene else list(dict.fromkeys(args.scene))
     unknown = [s for s in scenes if s not in SCENES]
     if unknown:

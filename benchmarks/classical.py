@@ -38,6 +38,8 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from benchcli import check_output  # sibling module: this folder is sys.path[0]
+
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
@@ -380,6 +382,8 @@ def main(argv=None) -> int:
     ap.add_argument("--runs", metavar="FILE", help="append every run to FILE as it finishes (JSON lines)")
     ap.add_argument("--from-runs", metavar="FILE", help="do not run: summarise the runs recorded in FILE")
     args = ap.parse_args(argv)
+    check_output(ap, "--json", args.json)
+    check_output(ap, "--runs", args.runs)
     if args.repeat < 1 or args.timeout <= 0:
         ap.error("--repeat must be at least 1 and --timeout positive")
     os.environ["TAMP_RERUN"] = "off"  # tamp records a rerun file by default: not part of planning

@@ -29,8 +29,11 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+from benchcli import check_output, positive  # sibling module: this folder is sys.path[0]
+
 from rich.console import Console
 from rich.table import Table
+
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -102,7 +105,7 @@ def main(argv=None) -> int:
                                  epilog="columns: total = task + refine + check seconds (medians); nodes and checks "
                                         "are summed over the trajectory's motions; length in rad (Euclidean on the "
                                         "torus)")
-    ap.add_argument("--runs", type=int, default=20, help="runs (seeds 0..N-1) per problem and planner (default 20)")
+    ap.add_argument("--runs", type=positive(int), default=20, help="runs (seeds 0..N-1) per problem and planner (default 20)")
     ap.add_argument("--planners", default=",".join(PLANNERS), help="comma-separated (default: all)")
     ap.add_argument("--problems", default=",".join(PROBLEMS), help=f"comma-separated from {', '.join(PROBLEMS)}")
     ap.add_argument("--json", metavar="FILE", help="write every run and the medians as JSON")
@@ -110,6 +113,7 @@ def main(argv=None) -> int:
                     help="measure the rerun recording's cost: each seed with and without it, interleaved "
                          "(default problem: default, planner: the scene's)")
     args = ap.parse_args(argv)
+    check_output(ap, "--json", args.json)
     if args.recording:
         return recording_cost(args)
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]

@@ -42,12 +42,15 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from benchcli import check_output, positive  # sibling module: this folder is sys.path[0]
+
 from tamp.motion import PLANNERS, Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
 from tamp.motion.audit import path_touches
 from tamp.motion.planners.neighbours import kd_tree_class
 from tamp.motion.scenes import SCENES, Scene
 from tamp.motion.space import METRICS
 from tamp.motion.world import World
+from tamp.words import plural
 
 RESOLUTION = 0.02
 OURS_VS_OMPL = {"rrt-connect": "RRTConnect", "rrt": "RRT", "goal-bias-rrt": "RRT", "rrt-star": "RRTstar"}
@@ -317,7 +320,8 @@ def ratios(rows: list[dict]) -> dict[str, dict[str, dict]]:
                     "ratio": a["median_time_s"] / b["median_time_s"],
                     "solved": f"{a['solved']}/{a['runs']} vs {b['solved']}/{b['runs']}",
                     "meaningful": 2 * a["solved"] >= a["runs"] or 2 * b["solved"] >= b["runs"],
-                    "bound": (2 * a["solved"] >= a["runs"]) != (2 * b["solved"] >= b["runs"])}
+                    "bound": (2 * a["solved"] >= a["runs"]) != (2 * b["solved"] >= b["runs"]),
+                    "tamp_mostly_solved": 2 * a["solved"] >= a["runs"]}
     return out
 
 
@@ -340,23 +344,25 @@ def print_report(rows: list[dict], ratio: dict, costs: dict, metric: str) -> Non
               f"{c['is_valid_free_us']:.2f}, uniform {c['is_valid_uniform_us']:.2f}, in check_motion "
               f"{c['check_motion_us']:.2f}, in free check_motion {f(c['check_motion_free_us'])}")
     for scene, rs in ratio.items():
-        print(f"{scene}: tamp / OMPL median time " + ", ".join(
-            f"{k} {v['ratio']:.2f}" + (f" (solved {v['solved']}" + (": one side mostly unsolved, a bound)"
-                                                                   if v["bound"] else ")") if v["meaningful"] else
-                                      f" (both mostly unsolved, {v['solved']}: not a ratio)")
-            for k, v in rs.items()))
+        print(f"{scene}: tamp / OMPL median time " + ", ".join(f"{k} {ratio_text(v)}" for k, v in rs.items()))
 
 
-def positive(kind: type):
-    def parse(text: str):
-        try:
-            value = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-        if not value > 0 or (kind is float and not math.isfinite(value)):
-            raise argparse.ArgumentTypeError(f"must be positive, got {text}")
-        return value
-    return parse
+def ratio_text(v: dict) -> str:
+    """A ratio as a reader should take it: a number, a bound (and which way), or none when both sides mostly failed.
+
+    The mostly unsolved side's median is the budget, below its true time: when
+    that is OMPL's, tamp / OMPL can only be smaller than printed (at most); when
+    it is tamp's, only larger (at least).
+    """
+    if not v["meaningful"]:
+        return f"- (both mostly unsolved, {v['solved']}: not a ratio)"
+    r = v["ratio"]
+    number = f"{r:.2f}" if r >= 0.1 else f"{r:.2g}"
+    if not v["bound"]:
+        return f"{number} (solved {v['solved']})"
+    tamp_solved = v["tamp_mostly_solved"]
+    return (f"{'at most' if tamp_solved else 'at least'} {number} (solved {v['solved']}: "
+            f"{'OMPL' if tamp_solved else 'tamp'} mostly unsolved, its median is the budget)")
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
@@ -379,13 +385,18 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                     help="step for both libraries, in --metric (default 0.2 x the sum of the joints' extents)")
     ap.add_argument("--planners", nargs="*", default=sorted(PLANNERS), metavar="NAME",
                     help=f"tamp planners (default: all of {', '.join(sorted(PLANNERS))})")
-    ap.add_argument("--ompl-planners", nargs="*", default=list(OMPL_PLANNERS), metavar="NAME",
+    ap.add_argument("--ompl-planners", nargs="*", default=None, metavar="NAME",
                     help=f"OMPL planners (default: {' '.join(OMPL_PLANNERS)})")
     ap.add_argument("--no-ompl", action="store_true", help="run tamp's planners only")
     ap.add_argument("--audit", type=positive(float), default=None, metavar="RES",
                     help="re-check every returned path at RES rad with the independent geometry (e.g. 0.001)")
     ap.add_argument("--json", metavar="FILE", help="write every run's record and the summary to FILE")
     args = ap.parse_args(argv)
+    check_output(ap, "--json", args.json)
+    if args.no_ompl and args.ompl_planners:
+        ap.error("--no-ompl runs tamp's planners only: drop --ompl-planners, or --no-ompl")
+    if args.ompl_planners is None:
+        args.ompl_planners = [] if args.no_ompl else list(OMPL_PLANNERS)
     scenes = list(SCENES) if "all" in args.scene else list(dict.fromkeys(args.scene))
     unknown = [s for s in scenes if s not in SCENES]
     if unknown:
@@ -424,23 +435,36 @@ def main(argv: list[str] | None = None) -> int:
     records: list[Record] = []
     costs: dict[str, dict] = {}
     steps: dict[str, float] = {}
-    for scene_name in args.scene:
-        scene = SCENES[scene_name]()
-        step = args.range if args.range is not None else default_step(scene)
-        steps[scene_name] = step
-        costs[scene_name] = check_costs(scene, step, args.metric, np.random.default_rng(0))
-        for seed in range(args.runs):  # seeds outermost: load drifts over both libraries alike
-            for name in args.planners:
-                records.append(run_ours(scene, name, seed, step, args.metric, args.budget, args.audit))
-            for name, bias in runs:
-                records.append(run_ompl(scene, name, seed, step, args.budget, args.audit, bias))
+    interrupted = False
+    try:
+        for scene_name in args.scene:
+            scene = SCENES[scene_name]()
+            step = args.range if args.range is not None else default_step(scene)
+            steps[scene_name] = step
+            costs[scene_name] = check_costs(scene, step, args.metric, np.random.default_rng(0))
+            for seed in range(args.runs):  # seeds outermost: load drifts over both libraries alike
+                for name in args.planners:
+                    records.append(run_ours(scene, name, seed, step, args.metric, args.budget, args.audit))
+                for name, bias in runs:
+                    records.append(run_ompl(scene, name, seed, step, args.budget, args.audit, bias))
+    except KeyboardInterrupt:  # report what has run (a half-run scene's seeds are fewer: said below)
+        interrupted = True
+        costs = {k: v for k, v in costs.items() if k in steps}
     rows = summarize(records)
     ratio = ratios(rows)
-    fairness = (f"same checker for both: World.is_valid (OMPL's state validity checker; tamp also batches with "
-                f"World.first_invalid and certifies with World.uncertified); motions checked every {RESOLUTION} rad "
-                f"per joint by both; step (range) in {args.metric}, set on both: "
-                + ", ".join(f"{s} {v:.4f}" for s, v in steps.items()) + f"; {args.runs} seeds interleaved per seed"
-                + bias_note(runs, args.planners))
+    seeds = plural(args.runs, "seed")
+    if runs:
+        fairness = (f"same checker for both: World.is_valid (OMPL's state validity checker; tamp also batches with "
+                    f"World.first_invalid and certifies with World.uncertified); motions checked every {RESOLUTION} "
+                    f"rad per joint by both; step (range) in {args.metric}, set on both: "
+                    + ", ".join(f"{s} {v:.4f}" for s, v in steps.items()) + f"; {seeds} interleaved per seed"
+                    + bias_note(runs, args.planners))
+    else:
+        fairness = (f"tamp's planners only (no OMPL run); motions checked every {RESOLUTION} rad per joint; step "
+                    f"(range) in {args.metric}: " + ", ".join(f"{s} {v:.4f}" for s, v in steps.items())
+                    + f"; {seeds}")
+    if interrupted:
+        fairness += "; INTERRUPTED (Ctrl-C): the figures cover the runs finished before it"
     print(fairness)
     print_report(rows, ratio, costs, args.metric)
     if args.json:
@@ -448,8 +472,9 @@ def main(argv: list[str] | None = None) -> int:
             json.dump({"scenes": {s: SCENES[s]().about for s in args.scene}, "resolution": RESOLUTION,
                        "metric": args.metric, "steps": steps, "budget_s": args.budget, "runs": args.runs,
                        "ompl": have_ompl, "note": note, "fairness": fairness, "check_costs": costs, "summary": rows,
-                       "ratios_tamp_over_ompl": ratio, "records": [asdict(r) for r in records]}, fh, indent=1)
-    return 0
+                       "ratios_tamp_over_ompl": ratio, "interrupted": interrupted,
+                       "records": [asdict(r) for r in records]}, fh, indent=1)
+    return 130 if interrupted else 0
 
 
 if __name__ == "__main__":

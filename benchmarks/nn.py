@@ -18,6 +18,8 @@ import time
 
 import numpy as np
 
+from benchcli import check_output  # sibling module: this folder is sys.path[0]
+
 from tamp.motion import JointSpace
 from tamp.motion.planners.neighbours import kd_tree_class
 from tamp.motion.planners.tree import Tree
@@ -46,6 +48,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--json", metavar="FILE")
     args = ap.parse_args(argv)
+    check_output(ap, "--json", args.json)
     if min(args.dims) < 1 or min(args.sizes) < 2 or args.repeats < 1:
         ap.error("dims must be >= 1, sizes >= 2, repeats >= 1")
     kd_tree_class()  # scipy.spatial's one-time import (~0.25 s), not inside the first KD timing

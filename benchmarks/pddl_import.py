@@ -18,6 +18,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from benchcli import check_output, positive  # sibling module: this folder is sys.path[0]
+
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
@@ -43,10 +45,11 @@ def problem_text(facts: int) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--facts", type=int, default=10_000)
-    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--facts", type=positive(int), default=10_000)
+    ap.add_argument("--repeat", type=positive(int), default=7)
     ap.add_argument("--json", metavar="FILE")
     args = ap.parse_args()
+    check_output(ap, "--json", args.json)
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         pp = tmp / "big.pddl"

@@ -28,14 +28,17 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+from benchcli import check_output, positive  # sibling module: this folder is sys.path[0]
+
 ROOT = Path(__file__).resolve().parent.parent
-RIVER = ["domains/river.yaml", "problems/default.yaml"]
+RIVER = [str(ROOT / "domains/river.yaml"), str(ROOT / "problems/default.yaml")]
 TAMP = [sys.executable, "-m", "tamp.cli"]
 
 # (label, argv, target in seconds from issue 9, or None)
@@ -59,10 +62,15 @@ def compile_bytecode() -> str:
     return "bytecode: tamp/ compiled into __pycache__ first (compileall), as 'pip install .' does"
 
 
-def time_once(argv: list[str]) -> float:
-    """Wall time of one run, from fork to exit; a failure stops the benchmark."""
+def time_once(argv: list[str], cwd: str | Path = ROOT) -> float:
+    """Wall time of one run, from fork to exit; a failure stops the benchmark.
+
+    ``cwd``: where the default recording's ``logs/`` goes (``measure`` gives a
+    scratch folder); this checkout's tamp is imported from any folder.
+    """
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH")))))
     t = time.perf_counter()
-    proc = subprocess.run(argv, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    proc = subprocess.run(argv, cwd=cwd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     dt = time.perf_counter() - t
     if proc.returncode != 0:
         sys.exit(f"{' '.join(argv)} failed ({proc.returncode}): {proc.stderr.decode()[-500:]}")
@@ -70,12 +78,16 @@ def time_once(argv: list[str]) -> float:
 
 
 def measure(repeat: int) -> dict[str, list[float]]:
+    """Each command once per round; run in a scratch folder, so the default recordings leave no files behind."""
+    import tempfile
+
     times: dict[str, list[float]] = {label: [] for label, _, _ in COMMANDS}
-    for label, argv, _ in COMMANDS:  # warm the file cache once, untimed
-        time_once(argv)
-    for _ in range(repeat):
-        for label, argv, _ in COMMANDS:
-            times[label].append(time_once(argv))
+    with tempfile.TemporaryDirectory() as scratch:
+        for label, argv, _ in COMMANDS:  # warm the file cache once, untimed
+            time_once(argv, scratch)
+        for _ in range(repeat):
+            for label, argv, _ in COMMANDS:
+                times[label].append(time_once(argv, scratch))
     return times
 
 
@@ -159,10 +171,11 @@ def breakdown(repeat: int) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=10)
+    ap.add_argument("--repeat", type=positive(int), default=10, help="rounds, each command once per round (default %(default)s)")
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     ap.add_argument("--breakdown", action="store_true", help="where 'tamp run' on the river spends its time")
     args = ap.parse_args()
+    check_output(ap, "--json", args.json)
     print(compile_bytecode())
     if args.breakdown:
         out = breakdown(args.repeat)
@@ -186,4 +199,8 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except KeyboardInterrupt:  # the rounds are interleaved: a partial set of them would mislead
+        print("startup.py: interrupted (Ctrl-C); no figures (every command needs the same rounds)", file=sys.stderr)
+        sys.exit(130)

@@ -17,8 +17,11 @@ import sys
 import time
 from pathlib import Path
 
+from benchcli import check_output, positive  # sibling module: this folder is sys.path[0]
+
 from rich.console import Console
 from rich.table import Table
+
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -95,10 +98,11 @@ def run_once(domain_file: str, problem_text: str, name: str) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=3, help="runs per instance; medians are reported (default 3)")
+    ap.add_argument("--repeat", type=positive(int), default=3, help="runs per instance; medians are reported (default 3)")
     ap.add_argument("--json", metavar="FILE", help="write all runs and medians as JSON")
     ap.add_argument("--quick", action="store_true", help="small instances only (a smoke test)")
     args = ap.parse_args(argv)
+    check_output(ap, "--json", args.json)
     console = Console(width=max(Console().width, 130))
     table = Table(title="tamp task level: ground + graph + search (medians)")
     for col in ("instance", "actions", "states", "edges", "cost", "ground s", "graph s", "search s", "total s",
