@@ -935,9 +935,20 @@ def _late_interrupt(signum, frame) -> None:
         os._exit(130)
 
 
+# commands that run many solves in one process: their cyclic garbage is collected as usual
+GC_KEPT_ON = frozenset({"bench"})
+
+
 def main(argv: list[str] | None = None) -> int:
+    import gc
     import signal
 
+    gc_was_on = gc.isenabled()
+    # one command, then exit: collecting cycles costs ~40 ms of a 0.6 s river run (the heap of
+    # imported modules walked again and again) and frees ~1 MB, even after a 16 s rrt-star run; as the
+    # process it stays off to the end (turned on, it would walk that heap once more, and again at exit)
+    if gc_was_on and _command_of(sys.argv[1:] if argv is None else argv) not in GC_KEPT_ON:
+        gc.disable()
     args = writer = None
     as_command = argv is None  # the process ends with main: a Ctrl-C after it is still 'interrupted', not a signal death
     _SigintSeen.seen = False
@@ -997,6 +1008,8 @@ def main(argv: list[str] | None = None) -> int:
                 pass
         if previous is not None:
             signal.signal(signal.SIGINT, _late_interrupt if as_command else previous)
+        if gc_was_on and not as_command:  # a caller's collection as it was (the tests call main in-process)
+            gc.enable()
 
 
 if __name__ == "__main__":

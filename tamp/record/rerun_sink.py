@@ -14,12 +14,14 @@ leaves a complete recording of what it sent.
 
 from __future__ import annotations
 
+import gc
 import os
 import signal
 import sys
 
 if __name__ == "__main__":  # before the slow imports: Ctrl-C is the parent's to handle
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    gc.disable()  # nothing the imports make is garbage: collecting while they run costs ~15 ms (see the end)
 
 import pickle  # noqa: E402
 import uuid  # noqa: E402
@@ -274,6 +276,8 @@ def child() -> int:
 
 
 if __name__ == "__main__":
+    gc.freeze()  # the imported modules, alive till exit, out of every later collection
+    gc.enable()  # one writer can write many files (the benchmarks'): their cycles are collected
     status = child()
     sys.stdout.flush()
     sys.stderr.flush()
