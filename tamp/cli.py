@@ -940,6 +940,37 @@ GC_KEPT_ON = frozenset({"bench"})
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command; with ``argv`` None (the ``tamp`` script, ``python -m tamp.cli``) it ends the process."""
+    code = _main(argv)
+    if argv is None:
+        _exit_now(code)
+    return code
+
+
+def _exit_now(code: int) -> None:
+    """End the process without the interpreter's teardown: every module freed and collected one by one,
+    ~60 ms after a river run for nothing (the recording's child does the same).
+
+    What the teardown would do that matters is done first: the ``atexit``
+    handlers (logging's flush among them) and the flush of the standard
+    streams. With a thread of someone else's still running (``--cluster``'s
+    client), the interpreter ends as usual, joining it.
+    """
+    import atexit
+    import threading
+
+    if any(not t.daemon for t in threading.enumerate() if t is not threading.main_thread()):
+        sys.exit(code)
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a reader gone (piped into head) or a stream closed: nothing to keep
+            pass
+    os._exit(code)
+
+
+def _main(argv: list[str] | None) -> int:
     import gc
     import signal
 
