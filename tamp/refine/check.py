@@ -371,6 +371,7 @@ class _Checker:
         self.resting: dict[str, Box] = {}
         self.held: Held | None = None
         self.released: set[str] = set()  # objects the next motion's last link may touch
+        self._boxes: dict = {}  # each fixed box's geometry, made once for every motion (see SceneGeometry)
         self.q = np.asarray(sol.start, dtype=float)
         self.states: list = []
         self.report = CheckReport(ok=True, resolution=self.resolution, spacing=self.spacing)
@@ -481,7 +482,7 @@ class _Checker:
         if bad is not None:
             raise self.stop("limits", f"start configuration {_fmt_q(q)}: {self._limit_text(q, bad[1])}",
                             configuration=q.tolist(), part=f"joint {bad[1]}")
-        hit = SceneGeometry(self.arm, self._fixed(), None, frozenset()).first_hit(q[None])
+        hit = SceneGeometry(self.arm, self._fixed(), None, frozenset(), self._boxes).first_hit(q[None])
         self.report.configurations += 1
         if hit is not None:
             raise self.stop("collision", f"start configuration {_fmt_q(q)}: {hit.part} hits {hit.other}",
@@ -558,7 +559,7 @@ class _Checker:
         """This motion's scene: what rests, what is held, which contacts the last link may make."""
         picked = {e.obj for e in m.edits if e.kind == "pick"}
         allowed = frozenset(f"object {n!r}" for n in (picked | self.released) if n in self.resting)
-        return SceneGeometry(self.arm, self._fixed(), self.held, allowed)
+        return SceneGeometry(self.arm, self._fixed(), self.held, allowed, self._boxes)
 
     def _fixed(self) -> list[Fixed]:
         return self.obstacles + [Fixed(f"object {n!r}", b) for n, b in self.resting.items()]

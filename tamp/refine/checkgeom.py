@@ -99,18 +99,38 @@ def edge_normals(quad: np.ndarray) -> np.ndarray:
     return axes / np.linalg.norm(axes, axis=-1, keepdims=True)
 
 
-def overlap_depth(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def overlap_depth(a: np.ndarray, b: np.ndarray, b_axes: np.ndarray | None = None,
+                  b_lohi: np.ndarray | None = None) -> np.ndarray:
     """Separating-axis test of broadcast rectangles a, b (..., 4, 2): the smallest overlap of their projections.
 
     Negative or zero means a separating axis exists (or they only touch).
+    ``b_axes`` (``edge_normals(b)``) and ``b_lohi`` (b's extent on them, from
+    ``extent``) may be given when b is fixed: the same values, computed once.
     """
-    axes = np.concatenate(np.broadcast_arrays(edge_normals(a), edge_normals(b)), axis=-2)[..., :, None, :]
+    na = edge_normals(a)
+    nb = edge_normals(b) if b_axes is None else b_axes
+    na_, nb_ = np.broadcast_arrays(na, nb)
+    axes = np.concatenate((na_, nb_), axis=-2)[..., :, None, :]
     pa = axes[..., 0] * a[..., None, :, 0] + axes[..., 1] * a[..., None, :, 1]  # (..., axis, corner)
-    pb = axes[..., 0] * b[..., None, :, 0] + axes[..., 1] * b[..., None, :, 1]
-    lo = np.maximum(_min4(pa), _min4(pb))
-    hi = np.minimum(_max4(pa), _max4(pb))
+    if b_lohi is None:
+        pb = axes[..., 0] * b[..., None, :, 0] + axes[..., 1] * b[..., None, :, 1]
+        lo = np.maximum(_min4(pa), _min4(pb))
+        hi = np.minimum(_max4(pa), _max4(pb))
+    else:  # b's extent on its own two axes is given; on a's two it is projected here
+        ab = na_[..., :, None, :]
+        pb = ab[..., 0] * b[..., None, :, 0] + ab[..., 1] * b[..., None, :, 1]  # (..., 2 axes, corner)
+        lo_b, hi_b = np.broadcast_arrays(b_lohi[..., 0, :], b_lohi[..., 1, :])
+        lo = np.maximum(_min4(pa), np.concatenate((_min4(pb), lo_b), axis=-1))
+        hi = np.minimum(_max4(pa), np.concatenate((_max4(pb), hi_b), axis=-1))
     gap = hi - lo  # (..., 4 axes)
     return np.minimum(np.minimum(gap[..., 0], gap[..., 1]), np.minimum(gap[..., 2], gap[..., 3]))
+
+
+def extent(quad: np.ndarray, axes: np.ndarray) -> np.ndarray:
+    """Rectangles' (..., 4, 2) lowest and highest projections (..., 2, 2 axes) on their axes (..., 2, 2)."""
+    ax = axes[..., :, None, :]
+    p = ax[..., 0] * quad[..., None, :, 0] + ax[..., 1] * quad[..., None, :, 1]
+    return np.stack((_min4(p), _max4(p)), axis=-2)
 
 
 def _min4(p: np.ndarray) -> np.ndarray:
@@ -126,6 +146,13 @@ def box_quad(box: Box) -> np.ndarray:
     """Corners (4, 2) of a scene box."""
     return corners(np.asarray(box.center, dtype=float), np.asarray(box.angle, dtype=float),
                    np.asarray(box.size, dtype=float) / 2.0)
+
+
+def _box_geometry(box: Box) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A fixed box's corners, edge normals and extent on them: what ``overlap_depth`` needs of it."""
+    quad = box_quad(box)
+    axes = edge_normals(quad)
+    return quad, axes, extent(quad, axes)
 
 
 def boxes_overlap(a: Box, b: Box) -> bool:
@@ -167,7 +194,10 @@ class SceneGeometry:
     object about to be grasped, or one just released).
     """
 
-    def __init__(self, arm: ArmSpec, fixed: list[Fixed], held: Held | None, allowed: frozenset[str]) -> None:
+    def __init__(self, arm: ArmSpec, fixed: list[Fixed], held: Held | None, allowed: frozenset[str],
+                 boxes: dict[Box, tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None) -> None:
+        """``boxes``: a cache of each box's corners, edge normals and extent on them, kept by the caller
+        across the motions of one solution (the obstacles are the same in every one)."""
         self.arm = arm
         self.fixed = fixed
         self.held = held
@@ -175,7 +205,11 @@ class SceneGeometry:
         self.labels = [f"link {i}" for i in range(n)] + ([f"held {held.name!r}"] if held else [])
         self._half = np.array([(length / 2.0, width / 2.0) for length, width in zip(arm.lengths, arm.widths)]
                               + ([(held.size[0] / 2.0, held.size[1] / 2.0)] if held else []))
-        self._fixed_quads = (np.stack([box_quad(f.box) for f in fixed]) if fixed else np.zeros((0, 4, 2)))
+        boxes = {} if boxes is None else boxes
+        geo = [boxes[f.box] if f.box in boxes else boxes.setdefault(f.box, _box_geometry(f.box)) for f in fixed]
+        self._fixed_quads = np.stack([g[0] for g in geo]) if fixed else np.zeros((0, 4, 2))
+        self._fixed_axes = np.stack([g[1] for g in geo]) if fixed else np.zeros((0, 2, 2))
+        self._fixed_lohi = np.stack([g[2] for g in geo]) if fixed else np.zeros((0, 2, 2))
         self._fixed_xy = np.array([f.box.center for f in fixed], dtype=float).reshape(-1, 2)
         self._fixed_r = np.array([math.hypot(*f.box.size) / 2.0 for f in fixed])
         self._part_r = np.hypot(self._half[:, 0], self._half[:, 1])
@@ -221,7 +255,7 @@ class SceneGeometry:
             r, p, f = np.nonzero(near & self._keep[None])
             if r.size:
                 quads = corners(centers[r, p], angles[r, p], self._half[p])
-                fixed[r, p, f] = overlap_depth(quads, self._fixed_quads[f])
+                fixed[r, p, f] = overlap_depth(quads, self._fixed_quads[f], self._fixed_axes[f], self._fixed_lohi[f])
         selfd = np.full((k, len(self._pairs)), -np.inf)
         if self._pairs:
             pa, pb = self._pa, self._pb
