@@ -941,10 +941,28 @@ GC_KEPT_ON = frozenset({"bench"})
 
 def main(argv: list[str] | None = None) -> int:
     """The command; with ``argv`` None (the ``tamp`` script, ``python -m tamp.cli``) it ends the process."""
+    if argv is None:
+        _one_blas_thread()
     code = _main(argv)
     if argv is None:
         _exit_now(code)
     return code
+
+
+BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")  # what OpenBLAS reads, in order
+
+
+def _one_blas_thread() -> None:
+    """numpy's OpenBLAS without its thread pool, unless the user chose a number of threads.
+
+    Before numpy is imported (here and in the recording's child, which
+    inherits the environment): starting the pool costs 35-60 ms of every
+    numpy import on this project's machine, and tamp's arrays (a few
+    thousand rows, elementwise work) never reach BLAS's threaded paths;
+    every plan, path and recording is the same with one thread.
+    """
+    if not any(os.environ.get(name) for name in BLAS_THREADS):
+        os.environ["OPENBLAS_NUM_THREADS"] = "1"
 
 
 def _exit_now(code: int) -> None:
