@@ -241,6 +241,32 @@ def test_the_recording_child_imports_neither_rerun_nor_the_motion_geometry():
     assert r.stdout.strip() == "[]"
 
 
+def test_writing_a_real_run_the_child_never_imports_the_motion_level(tmp_path, monkeypatch):
+    """The C-space images use the checker's geometry: the arm and the boxes reach the child as plain data,
+    since unpickling tamp.motion's ArmSpec or Box would import every planner and python-fcl there."""
+    sent: list[bytes] = []
+    real = RecordingWriter.send
+
+    def send(self, ops):
+        sent.append(pickle.dumps(ops))
+        return real(self, ops)
+
+    monkeypatch.setattr(RecordingWriter, "send", send)
+    assert main(["run", *RIVER, "--rerun", f"save={tmp_path / 'run.rrd'}"]) == 0
+    assert any(b"occupancy" in data for data in sent)
+    code = ("import sys, tamp.record.rerun_sink as sink\n"
+            "sink.child()\n"
+            "print(sorted(m for m in sys.modules if m.startswith('tamp.motion') or m == 'fcl'), file=sys.stderr)")
+    batches = [pickle.loads(d) for d in sent]
+    assert batches[0][0][0] == "open"
+    batches[0][0] = ("open", str(tmp_path / "again.rrd"), batches[0][0][2])  # the same run, written again
+    data = b"".join(pickle.dumps(b) for b in batches)
+    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, input=data, capture_output=True, check=True)
+    assert r.stdout.decode().split() == ["ok"]
+    assert r.stderr.decode().strip() == "[]"
+    assert (tmp_path / "again.rrd").stat().st_size > 10_000
+
+
 def test_only_rerun_sink_imports_rerun_or_its_native_module():
     """The project's rule: one module makes rerun's calls, so that everything else stays free of its import."""
     pattern = re.compile(r"^\s*(import|from)\s+(rerun|rerun_bindings)\b", re.M)

@@ -13,16 +13,54 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
-from tamp.motion import ArmSpec, Box
 from tamp.refine.checkgeom import DEPTH, arm_poses
 
-__all__ = ["CSpaceGrid", "DEFAULT_SIZE", "to_pixels"]
+if TYPE_CHECKING:
+    from tamp.motion import ArmSpec, Box
+
+__all__ = ["ArmShape", "BoxShape", "CSpaceGrid", "DEFAULT_SIZE", "to_pixels"]
 
 DEFAULT_SIZE = 64
 TWO_PI = 2.0 * math.pi
+
+
+class ArmShape(NamedTuple):
+    """What the images need of an arm (an ``ArmSpec``), as plain data.
+
+    The recorder sends the recording's child this, not the ``ArmSpec``:
+    unpickling one imports ``tamp.motion``, whose package imports every
+    planner and python-fcl (~45 ms of the child's CPU for nothing: the
+    images use the checker's geometry).
+    """
+
+    lengths: tuple[float, ...]
+    widths: tuple[float, ...]
+    base: tuple[float, float, float]
+    limits: tuple
+
+    @property
+    def dof(self) -> int:
+        return len(self.lengths)
+
+    @classmethod
+    def of(cls, arm: Any) -> "ArmShape":
+        return cls(tuple(arm.lengths), tuple(arm.widths), tuple(arm.base), tuple(arm.limits))
+
+
+class BoxShape(NamedTuple):
+    """A fixed box (a ``Box``) as plain data, for the same reason."""
+
+    center: tuple[float, float]
+    size: tuple[float, float]
+    angle: float
+
+    @classmethod
+    def of(cls, box: Any) -> "BoxShape":
+        return cls(box.center, box.size, box.angle)
 
 
 def fixed_joints(dof: int) -> str:
@@ -38,7 +76,7 @@ def to_pixels(q: np.ndarray, size: int) -> np.ndarray:
 class CSpaceGrid:
     """Occupancy images of one arm, with per (part, box) grids cached across motions."""
 
-    def __init__(self, arm: ArmSpec, size: int = DEFAULT_SIZE) -> None:
+    def __init__(self, arm: "ArmSpec | ArmShape", size: int = DEFAULT_SIZE) -> None:
         self.arm = arm
         self.size = size
         a = -math.pi + (np.arange(size) + 0.5) * (TWO_PI / size)
@@ -57,7 +95,7 @@ class CSpaceGrid:
                     f"{fixed_joints(self.arm.dof)} fixed (the path leaves the slice where those move)")
         return f"C-space: {what}; {self.size}x{self.size} px, dark = in collision"
 
-    def occupancy(self, q_start, fixed: list[tuple[str, Box]], held: tuple | None = None,
+    def occupancy(self, q_start, fixed: "list[tuple[str, Box | BoxShape]]", held: tuple | None = None,
                   allowed: frozenset[str] = frozenset(), self_collision: bool = True) -> np.ndarray:
         """A (size, size) bool image, True where the configuration collides.
 
@@ -127,7 +165,7 @@ class CSpaceGrid:
             self._fk[rest] = got
         return got
 
-    def _hit(self, key: tuple, rest: tuple[float, ...], box: Box) -> np.ndarray:
+    def _hit(self, key: tuple, rest: tuple[float, ...], box: "Box | BoxShape") -> np.ndarray:
         bkey = (key, box.center, box.size, box.angle)
         hit = self._hits.get(bkey)
         if hit is None:

@@ -33,7 +33,7 @@ import numpy as np
 
 from tamp.record import Recorder, motion_key
 from tamp.record.calls import ChildSink, R, T
-from tamp.record.cspace import CSpaceGrid, to_pixels
+from tamp.record.cspace import ArmShape, BoxShape, CSpaceGrid, to_pixels
 from tamp.record.frames import box_strip, held_corners, joint_points, motion_scenes, tree_segments
 
 log = logging.getLogger(__name__)
@@ -331,8 +331,8 @@ class RerunRecorder(Recorder):
 
     def _occupancy(self, q_start, fixed, held=None, allowed=frozenset(), self_collision=True):
         """The C-space image of a motion, as a call: made by the sink, on the writer's core (see cspace.py)."""
-        return T.occupancy(self.scene.arm, self.grid.size, np.asarray(q_start, dtype=float), fixed, held, allowed,
-                           self_collision)
+        return T.occupancy(ArmShape.of(self.scene.arm), self.grid.size, np.asarray(q_start, dtype=float),
+                           [(label, BoxShape.of(box)) for label, box in fixed], held, allowed, self_collision)
 
     def _cspace_view(self, occ, trees, raw, path, start, goals) -> dict:
         """One motion's C-space as arrays: the image, tree segments with their tree, path pieces, start and goals."""

@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from tamp.motion import ArmSpec, Box
+if TYPE_CHECKING:  # annotations only: the recording's child draws with this module without importing tamp.motion
+    from tamp.motion import ArmSpec, Box
 
 TWO_PI = 2.0 * math.pi
 DEPTH = 1e-9  # overlap (along every axis) beyond which two boxes collide: touching is not a collision
