@@ -3,7 +3,10 @@
 The machine is shared and noisy, so the commands are interleaved (one run of
 each per round) and ``python -c pass`` is measured in the same rounds: the
 ratio to it says more than the absolute figure. ``tamp run river --rerun
-off`` in the same rounds shows what the default recording adds.
+off`` in the same rounds shows what the default recording adds, and the
+"stack" row (``import numpy, networkx, yaml, lark, fcl`` as tamp makes
+those imports: no cyclic GC, one OpenBLAS thread) is the floor under every
+``tamp`` command that plans.
 
 Bytecode: tamp's modules are compiled into their ``__pycache__`` first
 (``compileall``), as ``pip install .`` does. Without that, an editable
@@ -17,7 +20,8 @@ variable set.
 
 ``--breakdown`` runs the stages of ``tamp run`` one by one in a fresh
 process each round (as the command does, the recording's writer started
-first) with ``-X importtime``, and gives medians per stage: imports by
+first, no cyclic GC, one OpenBLAS thread) with ``-X importtime``, and gives
+medians per stage: imports by
 package (self time, as importtime reports it), load, ground and the first
 graph, search, the motions, the check, and the wait for the recording's
 writer at the end; "python start" is ``python -c pass`` and "exit" the
@@ -28,6 +32,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -38,9 +43,13 @@ ROOT = Path(__file__).resolve().parent.parent
 RIVER = ["domains/river.yaml", "problems/default.yaml"]
 TAMP = [sys.executable, "-m", "tamp.cli"]
 
+# the stack's imports as tamp makes them (no cyclic GC, one OpenBLAS thread: see tamp.cli.main): its floor
+STACK = "import gc; gc.disable(); import numpy, networkx, yaml, lark, fcl"
+
 # (label, argv, target in seconds from issue 9, or None)
 COMMANDS: list[tuple[str, list[str], float | None]] = [
     ("python -c pass", [sys.executable, "-c", "pass"], None),
+    ("stack imports (the floor)", [sys.executable, "-c", STACK], None),
     ("tamp --version", TAMP + ["--version"], 0.15),
     ("tamp --help", TAMP + ["--help"], 0.15),
     ("tamp validate river", TAMP + ["validate", *RIVER], 0.35),
@@ -59,10 +68,23 @@ def compile_bytecode() -> str:
     return "bytecode: tamp/ compiled into __pycache__ first (compileall), as 'pip install .' does"
 
 
+def as_tamp_env() -> dict[str, str]:
+    """The environment as ``tamp`` makes it for itself before numpy loads (one OpenBLAS thread unless chosen):
+    for the stack's row and the breakdown's stages, which do not run tamp's ``main``."""
+    from tamp.cli import BLAS_THREADS
+
+    env = dict(os.environ)
+    if not any(env.get(name) for name in BLAS_THREADS):
+        env["OPENBLAS_NUM_THREADS"] = "1"
+    return env
+
+
 def time_once(argv: list[str]) -> float:
-    """Wall time of one run, from fork to exit; a failure stops the benchmark."""
+    """Wall time of one run, from fork to exit; a failure stops the benchmark. The stack's row gets the
+    environment tamp makes for itself; every other command runs in this one."""
     t = time.perf_counter()
-    proc = subprocess.run(argv, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    proc = subprocess.run(argv, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                          env=as_tamp_env() if argv[-1] == STACK else None)
     dt = time.perf_counter() - t
     if proc.returncode != 0:
         sys.exit(f"{' '.join(argv)} failed ({proc.returncode}): {proc.stderr.decode()[-500:]}")
@@ -80,8 +102,9 @@ def measure(repeat: int) -> dict[str, list[float]]:
 
 
 STAGES = r"""
-import json, sys, time
+import gc, json, sys, time
 t0 = time.perf_counter()
+gc.disable()  # as tamp's main
 from tamp.record import start_writer
 writer = start_writer(None)  # as tamp run: first thing
 from tamp.lang.load import load
@@ -127,7 +150,7 @@ def breakdown(repeat: int) -> dict:
             base.append(time_once([sys.executable, "-c", "pass"]))
             wall.append(time_once(TAMP + ["run", *RIVER, "--rerun", f"save={tmp}/w{r}.rrd"]))
             proc = subprocess.run([sys.executable, "-X", "importtime", "-c", STAGES, *RIVER, f"{tmp}/b{r}.rrd"],
-                                  cwd=ROOT, capture_output=True, text=True)
+                                  cwd=ROOT, capture_output=True, text=True, env=as_tamp_env())
             if proc.returncode != 0:
                 sys.exit(f"the stages failed: {proc.stderr[-800:]}")
             if r == 0:  # warm-up
