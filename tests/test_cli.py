@@ -241,3 +241,46 @@ def test_a_ctrl_c_a_library_swallowed_is_still_an_interruption(monkeypatch, caps
     monkeypatch.setitem(cli.COMMANDS, "validate", validate)
     assert cli.main(["validate", "domains/river.yaml"]) == 130
     assert "tamp: interrupted" in capsys.readouterr().err
+
+
+def test_as_the_process_tamp_ends_with_its_output_logs_and_exit_code_complete(tmp_path):
+    """The process ends without the interpreter's teardown (start-up time): stdout, the -v log on stderr,
+    the --out file and the exit code are all still there, for a success and for bad input."""
+    out = tmp_path / "river.json"
+    proc = subprocess.run([sys.executable, "-m", "tamp.cli", "run", *RIVER, "--rerun", "off", "--json", "-v",
+                           "--out", str(out)], capture_output=True, text=True, cwd=ROOT, check=False)
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)  # the whole object, flushed
+    assert data["status"] == "solved" and len(data["motions"]) == 12
+    assert "tamp: info: grounded" in proc.stderr and "wrote the solution" in proc.stderr  # -v's lines, to the last
+    assert json.loads(out.read_text())["status"] == "solved"
+    bad = subprocess.run([sys.executable, "-m", "tamp.cli", "validate", str(tmp_path / "missing.yaml")],
+                         capture_output=True, text=True, cwd=ROOT, check=False)
+    assert bad.returncode == 2 and bad.stderr.startswith("tamp: error:") and "no such file" in bad.stderr
+
+
+@pytest.mark.parametrize("enabled", [True, False])
+def test_called_in_process_main_leaves_the_callers_garbage_collection_as_it_was(enabled, capsys):
+    """tamp turns cyclic GC off for a command (start-up time); a caller's setting is restored after it."""
+    import gc
+
+    was = gc.isenabled()
+    try:
+        (gc.enable if enabled else gc.disable)()
+        assert main(["validate", *RIVER]) == 0
+        assert gc.isenabled() is enabled
+    finally:
+        (gc.enable if was else gc.disable)()
+
+
+def test_openblas_gets_one_thread_unless_the_user_chose_a_number(monkeypatch):
+    from tamp.cli import BLAS_THREADS, _one_blas_thread
+
+    for name in BLAS_THREADS:
+        monkeypatch.delenv(name, raising=False)
+    _one_blas_thread()
+    assert os.environ["OPENBLAS_NUM_THREADS"] == "1"
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS")
+    monkeypatch.setenv("OMP_NUM_THREADS", "4")  # OpenBLAS reads this one too: the user's choice stands
+    _one_blas_thread()
+    assert "OPENBLAS_NUM_THREADS" not in os.environ
