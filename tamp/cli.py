@@ -935,9 +935,69 @@ def _late_interrupt(signum, frame) -> None:
         os._exit(130)
 
 
+# commands that run many solves in one process: their cyclic garbage is collected as usual
+GC_KEPT_ON = frozenset({"bench"})
+
+
 def main(argv: list[str] | None = None) -> int:
+    """The command; with ``argv`` None (the ``tamp`` script, ``python -m tamp.cli``) it ends the process."""
+    if argv is None:
+        _one_blas_thread()
+    code = _main(argv)
+    if argv is None:
+        _exit_now(code)
+    return code
+
+
+BLAS_THREADS = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")  # what OpenBLAS reads, in order
+
+
+def _one_blas_thread() -> None:
+    """numpy's OpenBLAS without its thread pool, unless the user chose a number of threads.
+
+    Before numpy is imported (here and in the recording's child, which
+    inherits the environment): starting the pool costs 35-60 ms of every
+    numpy import on this project's machine, and tamp's arrays (a few
+    thousand rows, elementwise work) never reach BLAS's threaded paths;
+    every plan, path and recording is the same with one thread.
+    """
+    if not any(os.environ.get(name) for name in BLAS_THREADS):
+        os.environ["OPENBLAS_NUM_THREADS"] = "1"
+
+
+def _exit_now(code: int) -> None:
+    """End the process without the interpreter's teardown: every module freed and collected one by one,
+    ~60 ms after a river run for nothing (the recording's child does the same).
+
+    What the teardown would do that matters is done first: the ``atexit``
+    handlers (logging's flush among them) and the flush of the standard
+    streams. With a thread of someone else's still running (``--cluster``'s
+    client), the interpreter ends as usual, joining it.
+    """
+    import atexit
+    import threading
+
+    if any(not t.daemon for t in threading.enumerate() if t is not threading.main_thread()):
+        sys.exit(code)
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a reader gone (piped into head) or a stream closed: nothing to keep
+            pass
+    os._exit(code)
+
+
+def _main(argv: list[str] | None) -> int:
+    import gc
     import signal
 
+    gc_was_on = gc.isenabled()
+    # one command, then exit: collecting cycles costs ~40 ms of a 0.6 s river run (the heap of
+    # imported modules walked again and again) and frees ~1 MB, even after a 16 s rrt-star run; as the
+    # process it stays off to the end (turned on, it would walk that heap once more, and again at exit)
+    if gc_was_on and _command_of(sys.argv[1:] if argv is None else argv) not in GC_KEPT_ON:
+        gc.disable()
     args = writer = None
     as_command = argv is None  # the process ends with main: a Ctrl-C after it is still 'interrupted', not a signal death
     _SigintSeen.seen = False
@@ -997,6 +1057,8 @@ def main(argv: list[str] | None = None) -> int:
                 pass
         if previous is not None:
             signal.signal(signal.SIGINT, _late_interrupt if as_command else previous)
+        if gc_was_on and not as_command:  # a caller's collection as it was (the tests call main in-process)
+            gc.enable()
 
 
 if __name__ == "__main__":
