@@ -228,6 +228,7 @@ def _cmd_run(args) -> int:
         raise TampError("--out - and --json would both write to stdout", "drop one, or give --out a FILE")
     if args.out and args.out != "-":
         _refuse_inputs(args.out, args)
+        _refuse_same_outputs(args)
     domain, problem, scene = _load(args)
     if args.plot:
         _plot_ready(args.plot, args)
@@ -340,6 +341,19 @@ def _refuse_inputs(path: str, args, hint: str = "choose another --out FILE") -> 
                                                           and os.path.samefile(target, p)) for p in inputs)
     if same:  # also through a hard link
         raise TampError(f"{path}: refusing to overwrite an input file", hint)
+
+
+def _refuse_same_outputs(args) -> None:
+    """``--out`` and ``--rerun save=`` naming one file would write it twice over: refused before any work."""
+    import os
+
+    rerun = args.rerun or ""
+    if not rerun.startswith("save="):
+        return
+    out, rrd = Path(args.out), Path(rerun[5:])
+    if out.resolve() == rrd.resolve() or (out.exists() and rrd.exists() and os.path.samefile(out, rrd)):
+        raise TampError(f"{args.out}: --out and --rerun save= name the same file",
+                        "give the solution (JSON) and the recording (.rrd) different paths")
 
 
 def _write_json(path: str, data: dict, args) -> None:
@@ -671,28 +685,36 @@ def _early_writer(argv: list[str], command: str | None):
 
 @contextlib.contextmanager
 def _recording(recorder):
-    """Close the recording whatever happens; name its file after success or a Ctrl-C (the file holds what
-    was tried, also when the Ctrl-C lands while waiting for it), not after an error, whose line stays alone."""
-    announce = False
+    """Close the recording whatever happens and name its file (it holds what was tried: after an error or a
+    Ctrl-C too, also one landing while waiting for it); the log's last event is the status the command ends
+    with (an error or a Ctrl-C after ``finished`` logged another is logged again, as the command reports it)."""
     try:
         yield recorder
-        announce = True
     except KeyboardInterrupt:
-        announce = True
+        recorder.outcome("interrupted", "interrupted (Ctrl-C)")
+        raise
+    except ErrorList as e:
+        recorder.outcome("error", "; ".join(err.render() for err in e.errors))
+        raise
+    except TampError as e:
+        recorder.outcome("error", e.render())
+        raise
+    except Exception as e:
+        recorder.outcome("error", f"internal error: {e}")
         raise
     finally:
         try:
             recorder.close()
-        except KeyboardInterrupt:
-            _say_where(recorder)
-            raise
-        if announce:
+        finally:
             _say_where(recorder)
 
 
 def _say_where(recorder) -> None:
+    """The recording's path, shell-quoted in the command that opens it; nothing if no file was written."""
+    import shlex
+
     if recorder.path is not None:
-        print(f"Recording: {recorder.path} (open it with: rerun {recorder.path})", file=sys.stderr)
+        print(f"Recording: {recorder.path} (open it with: rerun {shlex.quote(str(recorder.path))})", file=sys.stderr)
 
 
 def _tree_keeper(args):
@@ -778,6 +800,11 @@ def _plan_steps(sg, plan: list[dict]):
 def _cmd_replay(args) -> int:
     from tamp.task.solve import TaskPlanner
 
+    mode = args.rerun or os.environ.get("TAMP_RERUN") or None
+    if mode == "off":  # a replay's only job is to record
+        flag = "--rerun off" if args.rerun else "TAMP_RERUN=off"
+        raise TampError(f"{flag}: a replay only records the solution, so there would be nothing to do",
+                        "give --rerun save=FILE.rrd, spawn or connect (or check the solution with 'tamp check')")
     domain, problem, scene = _load(args)
     data = _checked_solution(args, domain, problem, scene, "replay")
     tp = TaskPlanner(domain, problem, max_states=args.max_states, max_bindings=args.max_bindings)
@@ -917,11 +944,18 @@ COMMANDS = {"convert": _cmd_convert, "run": _cmd_run, "check": _cmd_check, "expl
 
 class _SigintSeen:
     """Remembers a Ctrl-C: a library may turn the KeyboardInterrupt into another error (numpy's
-    import makes it an ImportError), and that is still an interruption, not a bug to show."""
+    import makes it an ImportError), and that is still an interruption, not a bug to show.
+
+    Only the first Ctrl-C interrupts: a second one, while the first is being handled (the recording
+    finished, the report printed), is ignored, so that "tamp: interrupted" is said once and the exit
+    status stays 130 (not a death by the signal).
+    """
 
     seen = False
 
     def __call__(self, signum, frame) -> None:
+        if _SigintSeen.seen:
+            return
         _SigintSeen.seen = True
         raise KeyboardInterrupt
 

@@ -58,6 +58,9 @@ class Recorder:
     def replay(self, sg: "StateGraph", steps: list["PlanStep"], cost: float, motions: list[dict], source: str) -> None:
         """A saved, checked solution: its plan and trajectory, without planning."""
 
+    def outcome(self, status: str, text: str) -> None:
+        """The status the command ends with (an error, a Ctrl-C) when ``finished`` did not log it last."""
+
     def close(self) -> None:
         """Flush and finish the recording (called in a ``finally``: also after a failure or Ctrl-C)."""
 
@@ -126,10 +129,10 @@ def parse_mode(text: str) -> tuple[str, str | None]:
 
 
 def default_path(problem_name: str, folder: str | Path = "logs") -> Path:
-    """``logs/<problem>-<timestamp>.rrd``, never an existing file."""
+    """``logs/<problem>-<timestamp>.rrd``, never an existing file (a dot in the name is kept: no ``with_suffix``)."""
     stem = re.sub(r"[^A-Za-z0-9_.-]+", "-", problem_name).strip("-") or "run"
-    base = Path(folder) / f"{stem}-{time.strftime('%Y%m%d-%H%M%S')}"
-    path, n = base.with_suffix(".rrd"), 2
+    base = f"{Path(folder) / stem}-{time.strftime('%Y%m%d-%H%M%S')}"
+    path, n = Path(f"{base}.rrd"), 2
     while path.exists():
         path, n = Path(f"{base}-{n}.rrd"), n + 1
     return path
@@ -163,7 +166,9 @@ def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run"
     """The recorder a ``--rerun`` mode asks for (None: ``$TAMP_RERUN``, else the default file under logs/).
 
     A file is written by ``writer`` (from ``start_writer``) if given, else by a child started here.
-    Raises TampError (one line, exit 2) when the file cannot be written or ``$TAMP_RERUN`` is not a mode.
+    Raises TampError (one line, exit 2) when an asked-for file cannot be written, a viewer is not there or
+    ``$TAMP_RERUN`` is not a mode. The default recording, which nobody asked for, is only a warning when
+    ``logs/`` cannot be written: the run goes on without it.
     """
     if mode is None:
         mode = os.environ.get("TAMP_RERUN") or None
@@ -178,34 +183,99 @@ def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run"
     path = None
     if kind == "save":
         path = Path(arg) if arg else default_path(problem.name)
-        _check_writable(path, created=arg is None)
-    try:
-        from tamp.record.recorder import RerunRecorder  # rerun itself: in tamp.record.rerun_sink only
+        try:
+            check_writable(path, created=arg is None)
+        except TampError as e:
+            if arg is not None:
+                raise
+            import logging
 
-        return RerunRecorder(kind, path if kind == "save" else arg, domain=domain, problem=problem, scene=scene,
-                             what=what, writer=writer)
-    except BaseException:  # a Ctrl-C before the writer was told of the file: leave no empty file behind
-        if path is not None and writer is not None and not writer.used:
-            _discard_if_empty(path)
-        raise
+            logging.getLogger("tamp").warning("no recording: %s (--rerun off says nothing; --rerun save=FILE.rrd "
+                                              "records elsewhere)", e.message)
+            return Recorder()
+    elif kind == "spawn":
+        check_viewer_binary()
+    else:
+        check_viewer_listening(arg or DEFAULT_ADDR)
+    from tamp.record.recorder import RerunRecorder  # rerun itself: in tamp.record.rerun_sink only
+
+    return RerunRecorder(kind, path if kind == "save" else arg, domain=domain, problem=problem, scene=scene,
+                         what=what, writer=writer)
 
 
-def _discard_if_empty(path: Path) -> None:
-    try:
-        if path.stat().st_size == 0:
-            path.unlink()
-    except OSError:
-        pass
+def check_writable(path: Path, created: bool) -> None:
+    """Before any planning: ``path`` can become a recording (a TampError naming what is wrong if not).
 
-
-def _check_writable(path: Path, created: bool) -> None:
-    if path.suffix != ".rrd":
+    Nothing is created at ``path`` itself: the file is written beside it and renamed into place when
+    complete (``rerun_sink.staging``), so that a run never truncates a file another run is writing.
+    """
+    hint = "choose another --rerun save=FILE.rrd, or --rerun off"
+    if path.is_dir():
+        raise TampError(f"{path}: is a directory, not a recording file", "write --rerun save=DIR/FILE.rrd")
+    if path.suffix.lower() != ".rrd":
+        if path.name.lower() == ".rrd":
+            raise TampError(f"{path}: the recording needs a name before .rrd", "write --rerun save=NAME.rrd")
         raise TampError(f"{path}: a rerun recording must end in .rrd", "write --rerun save=FILE.rrd")
+    folder = path.parent
     try:
         if created:
-            path.parent.mkdir(parents=True, exist_ok=True)
-        with open(path, "wb"):
-            pass
+            if folder.exists() and not folder.is_dir():
+                raise TampError(f"{folder}: is not a directory, so the recording {path} cannot be written there",
+                                f"remove or rename the file {folder}, or use --rerun off or --rerun save=FILE.rrd")
+            folder.mkdir(parents=True, exist_ok=True)
+        real = path.resolve()
+        if real.exists() and not real.is_file():  # a device or a pipe: written in place
+            with open(real, "ab"):
+                pass
+            return
+        if real.exists() and not os.access(real, os.W_OK):
+            raise OSError(13, "Permission denied")
+        import tempfile
+
+        fd, probe = tempfile.mkstemp(dir=real.parent, prefix=f".{real.name}.", suffix=".check")
+        os.close(fd)
+        os.unlink(probe)
     except OSError as e:
-        raise TampError(f"{path}: cannot write the recording: {e.strerror}",
-                        "choose another --rerun save=FILE.rrd, or --rerun off") from None
+        why = e.strerror or str(e)
+        if isinstance(e, NotADirectoryError) or (e.errno == 20):
+            why = "a part of the path is a file, not a directory"
+        raise TampError(f"{path}: cannot write the recording: {why}", hint) from None
+
+
+def check_viewer_binary() -> None:
+    """``--rerun spawn`` needs the ``rerun`` viewer on PATH and a display: refused before any planning."""
+    import shutil
+    import sys
+
+    hint = "use --rerun save=FILE.rrd and open the file later with 'rerun FILE.rrd'"
+    if shutil.which("rerun") is None:
+        raise TampError("--rerun spawn: no 'rerun' viewer executable on PATH", f"install rerun-sdk there, or {hint}")
+    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise TampError("--rerun spawn: no display to open a viewer on (DISPLAY and WAYLAND_DISPLAY are unset)", hint)
+
+
+def viewer_address(addr: str) -> tuple[str, int]:
+    """``host:port`` of a ``--rerun connect`` address (``rerun+http://host:port/proxy`` too); ValueError if none."""
+    from urllib.parse import urlsplit
+
+    u = urlsplit(addr if "://" in addr else f"tcp://{addr}")
+    if not u.hostname or u.port is None:
+        raise ValueError(f"expected HOST:PORT, got {addr!r}")
+    return u.hostname, u.port
+
+
+def check_viewer_listening(addr: str, timeout: float = 1.0) -> None:
+    """``--rerun connect``: something listens at ``addr`` (a plain TCP connect), else an error before planning."""
+    import socket
+
+    try:
+        host, port = viewer_address(addr)
+    except ValueError as e:
+        raise TampError(f"--rerun connect={addr}: {e}", "e.g. --rerun connect=127.0.0.1:9876") from None
+    try:
+        socket.create_connection((host, port), timeout=timeout).close()
+    except OSError as e:
+        why = "timed out" if isinstance(e, TimeoutError) else (e.strerror or str(e)).lower()
+        raise TampError(f"--rerun connect={addr}: no viewer is listening there ({why})",
+                        "start one first with 'rerun' (it listens on 127.0.0.1:9876), or use --rerun save=FILE.rrd"
+                        ) from None

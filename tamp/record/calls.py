@@ -118,8 +118,15 @@ class RecordingWriter:
 
     def finished(self) -> str | None:
         """Wait for the child to finish the file of the last ``end``: None, or why it could not."""
-        if self.failed:
-            return self.failed
+        if self.failed:  # the pipe broke: the child's own words say why, when it left any
+            try:
+                self._proc.wait(timeout=5.0)
+            except subprocess.TimeoutExpired:
+                pass
+            self._errors.seek(0)
+            said = [ln.removeprefix("tamp recording: ") for ln in
+                    self._errors.read().decode("utf-8", "replace").splitlines() if ln.startswith("tamp recording: ")]
+            return said[-1] if said else self.failed
         out = self._proc.stdout
         ready, _, _ = select.select([out], [], [], CHILD_TIMEOUT)
         line = out.readline().decode("utf-8", "replace").strip() if ready else ""

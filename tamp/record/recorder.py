@@ -35,6 +35,7 @@ from tamp.record import Recorder, motion_key
 from tamp.record.calls import ChildSink, R, T
 from tamp.record.cspace import CSpaceGrid, to_pixels
 from tamp.record.frames import box_strip, held_corners, joint_points, motion_scenes, tree_segments
+from tamp.words import plural
 
 log = logging.getLogger(__name__)
 
@@ -93,6 +94,7 @@ class RerunRecorder(Recorder):
         self._stats: list[tuple] = []  # per motion planned, sent as columns at the end
         self._quiet: list[tuple] = []  # DEBUG events (each solved motion), likewise
         self._keys = 0  # values kept by the sink (``_kept``)
+        self._status: str | None = None  # the final status logged last (``finished``, ``outcome``)
         self.grid = CSpaceGrid(scene.arm) if scene is not None else None
         self._at(attempt=0, motion=0, frame=0, step=0)
         if scene is not None:
@@ -128,7 +130,7 @@ class RerunRecorder(Recorder):
         self._sg = sg
         n, e = sg.num_states, sg.num_edges
         pruned = ", ".join(f"{k} {v}" for k, v in sorted(sg.pruned.items())) or "none"
-        self._event(f"state graph built: {n:,} safe states, {e:,} transitions, {len(sg.goals):,} goal states; "
+        self._event(f"state graph built: {n:,} safe states, {e:,} transitions, {plural(len(sg.goals), 'goal state')}; "
                     f"unsafe transitions pruned by constraint: {pruned}")
         if n > MAX_GRAPH_STATES:
             self._shown = set()
@@ -240,9 +242,11 @@ class RerunRecorder(Recorder):
         if sol:
             self.plan_found(Attempt(1, [s.label for s in sol.steps], sol.cost), sol.steps)
             self._event(f"solved: a plan of {len(sol.steps)} steps, cost {sol.cost:g} (task level only)")
+            self._status = "solved"
             self._state_docs(sol.steps, [0] * (len(sol.steps) + 1))
         else:
             self._event(f"no plan: {sol.result.reason}", "ERROR")
+            self._status = sol.status.value
 
     def _state_docs(self, steps, frames: list[int]) -> None:
         docs = [f"**Initial state**\n\n{self._describe(0)}"]
@@ -409,7 +413,7 @@ class RerunRecorder(Recorder):
 
     @_committed
     def finished(self, ref) -> None:
-        s = ref.status.value
+        s = self._status = ref.status.value
         if ref:
             self._event(f"solved: task plan {len(ref.attempts)} (cost {ref.solution.cost:g}) refined into "
                         f"{len(ref.motions)} motions; {ref.planned} planned, {ref.cached} answered from the cache, "
@@ -517,14 +521,25 @@ class RerunRecorder(Recorder):
         if self._sg is not None:
             self._state_docs(steps, frames)
 
+    @_committed
+    def outcome(self, status: str, text: str) -> None:
+        """The command's final status, as the log's last event, unless ``finished`` logged that status last."""
+        if status == self._status:
+            return
+        self._flush_batches()
+        self._status = status
+        self._event(f"{status}: {text}", "WARN" if status == "interrupted" else "ERROR")
+
     def close(self) -> None:
         try:
             self._flush_batches()
         finally:
             why = self.out.close()
         if why:  # the plan and its check stand: a lost recording is a warning, not a failed run
-            log.warning("the recording could not be %s: %s (%s)", "written" if self.path else "sent", why,
-                        "start a viewer first with 'rerun', or use --rerun save=FILE.rrd" if self.path is None
-                        else "try again, or use --rerun off")
+            file = self.path
+            self.path = None  # not written: not to be advertised
+            log.warning("the recording could not be %s: %s (%s)", "written" if file else "sent", why,
+                        "start a viewer first with 'rerun', or use --rerun save=FILE.rrd" if file is None
+                        else "free some space or choose another --rerun save=FILE.rrd, or use --rerun off")
         elif self.path is not None:
             log.info("wrote the recording to %s", self.path)

@@ -123,10 +123,31 @@ def _close(rec) -> str | None:
     try:
         bindings.flush(timeout_sec=10.0, recording=rec)
     except RuntimeError as e:
-        return " ".join(str(e).split())[:200]
+        return os_reason(str(e))
     finally:
         bindings.disconnect(recording=rec)
     return None
+
+
+def os_reason(text: str) -> str:
+    """rerun's error text in a person's words: ``... (os error 28)`` becomes "no space left on the device"."""
+    import re
+
+    m = re.search(r"\(os error (\d+)\)", text)
+    if m:
+        errno = int(m.group(1))
+        return {28: "no space left on the device"}.get(errno, os.strerror(errno).lower())
+    return " ".join(text.split())[:200]
+
+
+def staging(path: Path) -> Path | None:
+    """Where ``path`` is written until complete, beside it (then renamed into place, atomically: two runs
+    saving to the same file never mix, the last one to finish wins); None to write ``path`` itself (a
+    device or a pipe, which cannot be renamed over)."""
+    real = Path(path).resolve()
+    if real.exists() and not real.is_file():
+        return None
+    return real.with_name(f".{real.name}.{uuid.uuid4().hex[:12]}.part")
 
 
 class FileSink:
@@ -135,14 +156,17 @@ class FileSink:
 
     def __init__(self, path: Path, timeline: str) -> None:
         self.resolve = Resolver()
+        self.path, self.part = Path(path).resolve(), staging(path)
         self.rec = bindings.new_recording(application_id=APPLICATION_ID, recording_id=uuid.uuid4().hex,
                                           make_default=False, make_thread_default=False, default_enabled=True,
                                           send_properties=True, batcher_config=None)
         try:
-            bindings.save(path=str(path), default_blueprint=self._blueprint(timeline), recording=self.rec,
-                          write_footer=True)
-        except Exception as e:  # rerun's own errors (an unwritable file)
-            raise TampError(f"cannot open the rerun save sink: {e}", "use --rerun save=FILE.rrd or --rerun off")
+            bindings.save(path=str(self.part or self.path), default_blueprint=self._blueprint(timeline),
+                          recording=self.rec, write_footer=True)
+        except Exception as e:  # rerun's own errors (an unwritable file, a full disk)
+            self._discard()
+            raise TampError(f"cannot write {path}: {os_reason(str(e))}",
+                            "free some space or choose another --rerun save=FILE.rrd, or --rerun off") from None
 
     @staticmethod
     def _blueprint(timeline: str):
@@ -181,8 +205,25 @@ class FileSink:
         """Made already."""
 
     def close(self) -> str | None:
-        """Flush and finish the file; the reason if it could not be written."""
-        return _close(self.rec)
+        """Flush and finish the file, and rename it into place; the reason if it could not be written."""
+        why = _close(self.rec)
+        if self.part is None:
+            return why
+        if why is None:
+            try:
+                os.replace(self.part, self.path)
+            except OSError as e:
+                why = f"cannot rename the finished file into place: {e.strerror or e}"
+        self._discard()
+        return why
+
+    def _discard(self) -> None:
+        """Remove the staging file (left after a failure, or by a failed rename)."""
+        if self.part is not None:
+            try:
+                self.part.unlink(missing_ok=True)
+            except OSError:
+                pass
 
 
 class DirectSink:
@@ -190,6 +231,7 @@ class DirectSink:
     reference ``FileSink`` is tested against (``save``)."""
 
     def __init__(self, kind: str, target, timeline: str) -> None:
+        os.environ.setdefault("RUST_LOG", "off")  # rerun's own log lines (colours and all) stay off tamp's stderr
         import rerun as rr
 
         self.rr = rr
@@ -242,6 +284,7 @@ def child() -> int:
     """
     stdin, stdout = sys.stdin.buffer, sys.stdout
     sink, code = None, 0
+    refused: str | None = None  # why the file being sent could not be opened: its operations are skipped
     try:
         while True:
             try:
@@ -251,15 +294,16 @@ def child() -> int:
             for op in batch:
                 if op[0] == "open":
                     try:
-                        sink = FileSink(op[1], op[2])
-                    except TampError as e:
+                        sink, refused = FileSink(op[1], op[2]), None
+                    except TampError as e:  # answered at its "end", so that the parent reports the real reason
                         print(f"tamp recording: {e.message}", file=sys.stderr)
-                        return 1
+                        sink, refused, code = None, e.message, 1
                 elif op[0] == "end":
-                    why, sink = sink.close(), None
+                    why = refused if sink is None else sink.close()
+                    sink, refused = None, None
                     stdout.write(f"{why or 'ok'}\n")
                     stdout.flush()
-                else:
+                elif sink is not None:
                     sink.op(*op)
     except Exception as e:  # a batch cut short (the parent died mid-write) or a bad call: keep what came
         print(f"tamp recording: {type(e).__name__}: {e}", file=sys.stderr)

@@ -324,7 +324,10 @@ def load_solution(path: str | Path) -> dict:
     """
     from tamp.lang.yamlio import read_text
 
-    name, text = read_text(path)
+    try:
+        name, text = read_text(path)
+    except InputError as e:  # read_text's hints name puzzle files: this one is a solution
+        raise _solution_read_error(e, path) from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as e:
@@ -336,6 +339,28 @@ def load_solution(path: str | Path) -> dict:
                          hint=f"a {FORMAT} file is what `tamp run --out FILE` writes", location=Location(name)) from None
     parse_solution(data, name)
     return data
+
+
+RRD_MAGIC = (b"RRF0", b"RRF1", b"RRF2", b"RRIS")  # the first bytes of a rerun recording
+
+
+def _solution_read_error(e: InputError, path: str | Path) -> InputError:
+    """``read_text``'s error, saying that a solution JSON was expected (and when it is a recording, that)."""
+    want = "expected the solution JSON that `tamp run --out FILE` writes"
+    if e.message.startswith("the file is not UTF-8"):
+        try:
+            with open(path, "rb") as f:
+                head = f.read(4)
+        except OSError:
+            head = b""
+        if head in RRD_MAGIC:
+            return InputError("this is a rerun recording, not a solution",
+                              f"{want}; open a recording with 'rerun FILE.rrd'", e.location)
+        return InputError(f"{e.message}, not a solution", want, e.location)
+    if e.hint.startswith("give the path of a .yaml or .pddl file"):
+        return InputError(e.message, want + (" (or '-' for standard input)" if "'-'" in e.hint else ""),
+                          e.location)
+    return e
 
 
 # --- the checks ------------------------------------------------------------
