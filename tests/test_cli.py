@@ -218,7 +218,7 @@ def test_v_names_the_step_of_every_motion(capsys):
     assert code == 0 and len(motions) == 12, motions  # one line per motion planned, none from the planner alone
     assert re.fullmatch(r"tamp: info: step 1 carry\(goat, left, right\): approach motion to .* with rrt-connect "
                         r"\(budget [\d,]+ iterations, [\d.]+ s; \d+ goal configurations?\): solved, \d+ nodes?, "
-                        r"[\d,]+ collision checks?, [\d.]+ ms, [\d.]+ rad", motions[0]), motions[0]
+                        r"[\d,]+ collision checks?, [\d.]+ ms planning and shortcutting, [\d.]+ rad", motions[0]), motions[0]
     assert all(re.match(r"tamp: info: step [1-7] ", ln) for ln in motions)
     assert "rrt-connect: solved after" not in err  # the planner's own line is for -vv
 

@@ -76,6 +76,19 @@ class _TimeUp(Exception):
     """The total time limit ran out: stop, and hide no edge for it."""
 
 
+SEED_FREE = (Status.INVALID_GOAL, Status.INVALID_START)  # failures decided before any sampling
+
+
+def _seed_matters(tried: list[MotionRecord]) -> bool:
+    """Whether a retry with a fresh seed could end otherwise than this round: some motion ran out of budget.
+
+    A round whose failures are all decided by the geometry alone (every IK solution of a goal, or the start,
+    in collision) fails the same way again: the other choices of the round are the same IK branches and
+    slots, tried in full.
+    """
+    return any(not r and r.status not in SEED_FREE for r in tried)
+
+
 class Refiner:
     """Refines the task plans of one problem with one scene; implements the skills' ``MotionContext``."""
 
@@ -98,16 +111,23 @@ class Refiner:
     # --- MotionContext ---------------------------------------------------------------
 
     def motion(self, geo: GeoState, goals: np.ndarray, world: World, *, role: str, holding: str | None,
-               attempt: int, goal: str) -> MotionRecord:
-        """Plan one motion, or answer it from the cache: a query is never planned twice."""
+               attempt: int, goal: str, detail: str = "") -> MotionRecord:
+        """Plan one motion, or answer it from the cache: a query is never planned twice.
+
+        ``detail`` (which IK branch, which free slot) and the retry go into the log line only: the motion's
+        identity, and so its seed, are the same as without them.
+        """
         c = self._ctx
+        which = [x for x in (detail, f"retry {attempt} of {self.settings.retries} (new seed)" if attempt else "")
+                 if x]
+        which_text = f" [{'; '.join(which)}]" if which else ""
         ident = self._identity(geo, goals, role, goal, attempt)
         hit = self._motions.get(ident)
         if hit is not None:
             self.cached += 1
             rec = replace(hit, step=c.step, action=c.action, args=c.args, skill=c.skill, cached=True, edits=[])
-            log.info("step %d %s: %s motion to %s answered from the cache: %s", c.step, rec.label, role, goal,
-                      rec.status.value)
+            log.info("step %d %s: %s motion to %s%s answered from the cache: %s", c.step, rec.label, role, goal,
+                     which_text, rec.status.value)
             c.tried.append(rec)
             self.recorder.motion(rec)
             return rec
@@ -136,8 +156,9 @@ class Refiner:
                            holding, [], False, reason, goal, timed)
         if not timed or seconds == s.seconds:  # one cut short by the total time limit is not the answer
             self._motions[ident] = rec
-        log.info("step %d %s: %s motion to %s with %s (budget %s iterations, %.3g s; %s): %s, %s, %s, %.1f ms%s",
-                  c.step, rec.label, role, goal, self.planner.NAME, f"{s.iterations:,}" if s.iterations else "no",
+        log.info("step %d %s: %s motion to %s%s with %s (budget %s iterations, %.3g s; %s): %s, %s, %s, "
+                 "%.1f ms planning and shortcutting%s",
+                  c.step, rec.label, role, goal, which_text, self.planner.NAME, f"{s.iterations:,}" if s.iterations else "no",
                   seconds, plural(len(goals), "goal configuration"), rec.status.value, plural(rec.nodes, "node"),
                   plural(rec.checks, "collision check"), rec.seconds * 1e3,
                   f", {rec.length:.2f} rad" if rec.length is not None else f" ({reason})" if reason else "")
@@ -250,12 +271,17 @@ class Refiner:
         reason, static = "", False
         try:
             for attempt in range(self.settings.retries + 1):
+                start = len(self._ctx.tried)
                 for choice in spec.run(self, geo, args, attempt):
                     self._agree(sol, step, choice.geo)
                     log.debug("step %d %s: refined into %s%s", i + 1, step.label, plural(len(choice.motions), "motion"),
                               f" (retry {attempt})" if attempt else "")
                     return _StepDone(choice.geo, choice.motions)
                 if time.perf_counter() > self._deadline:
+                    break
+                if attempt < self.settings.retries and not _seed_matters(self._ctx.tried[start:]):
+                    log.info("step %d %s: no retry with a new seed: every motion that failed did so for a reason "
+                             "no seed changes (goal or start configurations in collision)", i + 1, step.label)
                     break
             if time.perf_counter() > self._deadline:
                 raise _TimeUp

@@ -45,7 +45,7 @@ class MotionContext(Protocol):
     geometry: Geometry
 
     def motion(self, geo: GeoState, goals: np.ndarray, world: World, *, role: str, holding: str | None,
-               attempt: int, goal: str) -> MotionRecord: ...
+               attempt: int, goal: str, detail: str = "") -> MotionRecord: ...
 
 
 @dataclass
@@ -54,6 +54,7 @@ class Choice:
 
     motions: list[MotionRecord]
     geo: GeoState
+    note: str = ""  # which choice this is, for the log (the IK branch of a grasp)
 
 
 @dataclass(frozen=True)
@@ -97,14 +98,20 @@ def _grasps(ctx: MotionContext, geo: GeoState, obj: str, p: Placement, attempt: 
     world = g.world(geo, allow=frozenset({obj}))
     what = f"grasp '{obj}' at {p.location} slot {p.slot}"
 
+    n = len(goals)
+
     def grasp(idx: np.ndarray) -> tuple[Choice | None, int]:
-        rec = ctx.motion(geo, goals[idx], world, role="approach", holding=None, attempt=attempt, goal=what)
+        detail = (f"IK branch {int(idx[0]) + 1} of {n} on its own" if len(idx) == 1 and n > 1
+                  else f"any of its {n} IK branches" if n > 1 else "")
+        rec = ctx.motion(geo, goals[idx], world, role="approach", holding=None, attempt=attempt, goal=what,
+                         detail=detail)
         if not rec:
             return None, -1
         end = tuple(float(v) for v in rec.path[-1])
         rec.edits = [{"pick": obj}]
         reached = int(idx[np.argmin(np.abs(goals[idx] - rec.path[-1]).max(axis=1))])
-        return Choice([rec], geo.picked(obj, end, g.grasp_of(end, p))), reached
+        note = f"grasped in IK branch {reached + 1} of {n}" if n > 1 else ""
+        return Choice([rec], geo.picked(obj, end, g.grasp_of(end, p)), note), reached
 
     first, reached = grasp(np.arange(len(goals)))
     if first is None:  # the planner had every branch to aim at
@@ -148,16 +155,19 @@ def _disc_hits_box(x: float, y: float, r: float, box) -> bool:
     return ex * ex + ey * ey < r * r - 1e-12
 
 
-def _placements(ctx: MotionContext, geo: GeoState, location: str, attempt: int) -> Iterator[Choice]:
-    """Carry the held object to each free slot of ``location`` in turn, and release it there."""
+def _placements(ctx: MotionContext, geo: GeoState, location: str, attempt: int, after: str = "") -> Iterator[Choice]:
+    """Carry the held object to each free slot of ``location`` in turn, and release it there (``after``: which
+    grasp it follows, for the log)."""
     g = ctx.geometry
     assert geo.held is not None
     obj, grasp = geo.held
     world = g.world(geo)
-    for slot in _free_slots(g, geo, obj, location):
+    free = _free_slots(g, geo, obj, location)
+    for k, slot in enumerate(free, 1):
         pose = g.scene.locations[location].slots[slot]  # with an angle, the hand turns to it (3+ links)
+        detail = ", ".join(x for x in (after, f"free slot {k} of {len(free)}" if len(free) > 1 else "") if x)
         rec = ctx.motion(geo, g.goals(pose), world, role="carry", holding=obj, attempt=attempt,
-                         goal=f"put '{obj}' on {location} slot {slot}")
+                         goal=f"put '{obj}' on {location} slot {slot}", detail=detail)
         if not rec:
             continue
         end = tuple(float(v) for v in rec.path[-1])
@@ -174,7 +184,7 @@ def _transfer(ctx: MotionContext, geo: GeoState, args: tuple, attempt: int) -> I
     p = _resting_at(geo, obj, frm)
     _free_slots(ctx.geometry, geo, obj, to)  # fail before any planning when nothing could work
     for grasp in _grasps(ctx, geo, obj, p, attempt):
-        for put in _placements(ctx, grasp.geo, to, attempt):
+        for put in _placements(ctx, grasp.geo, to, attempt, grasp.note):
             yield Choice(grasp.motions + put.motions, put.geo)
 
 

@@ -157,6 +157,14 @@ SEARCHES: dict[str, SearchSpec] = {
 }
 
 
+def prepare(sg: StateGraph, name: str) -> None:
+    """Import what ``search(sg, name)`` will need (networkx on small graphs), so that a caller's clock started
+    after this measures searching, not the first import of networkx (~0.15 s)."""
+    spec = SEARCHES.get(name)
+    if spec is not None and uses_networkx(sg, spec):
+        import networkx  # noqa: F401
+
+
 def uses_networkx(sg: StateGraph, spec: SearchSpec) -> bool:
     """Whether ``search`` runs networkx on this graph (else the compact, on-the-fly form)."""
     return spec.run is not None and sg.complete and sg.num_states <= NETWORKX_UP_TO
@@ -178,11 +186,13 @@ def search(sg: StateGraph, name: str = "dijkstra", heuristic: str = "hmax",
     hname = heuristic if spec.uses_heuristic else None
     if hname is not None and hname not in HEURISTICS:
         raise InputError(f"unknown heuristic '{hname}'", f"choose one of: {', '.join(HEURISTICS)}")
-    t0 = time.perf_counter()
     if sg.init_violations:
         return SearchResult(Status.UNSOLVABLE, [], name, hname, 0.0,
                             f"the initial state violates the constraint(s) {', '.join(sg.init_violations)}")
     networkx = uses_networkx(sg, spec) if compact is None else not compact
+    if networkx:  # imported before the clock starts: its first import (~0.15 s) is not searching
+        import networkx as nx  # noqa: F401
+    t0 = time.perf_counter()
     if networkx and (spec.run is None or not sg.complete):
         raise ValueError(f"{name} cannot run on networkx here: it needs a complete graph and a networkx form")
     if networkx and not sg.goals:

@@ -20,7 +20,7 @@ from tamp.lang.model import Domain, Problem
 from tamp.outcome import Status
 from tamp.task.graph import DEFAULT_MAX_STATES, StateGraph, start_graph
 from tamp.task.ground import DEFAULT_MAX_BINDINGS, ground
-from tamp.task.search import Edge, Outcome, SearchResult, search
+from tamp.task.search import Edge, Outcome, SearchResult, prepare, search
 from tamp.task.validate import Validation, validate
 from tamp.words import plural
 
@@ -97,6 +97,7 @@ class TaskPlanner:
 
     def plan(self, excluded: Collection[Edge] = frozenset()) -> TaskSolution:
         """A plan that uses none of the ``excluded`` edges, validated independently."""
+        prepare(self.graph, self.search_name)  # imports before the clock: "search" is searching
         t0 = time.perf_counter()
         built = self.graph.seconds
         result = search(self.graph, self.search_name, self.heuristic, excluded, self._heuristics)
