@@ -96,7 +96,8 @@ class _SceneReader:
             v = int(v)  # 5.0e3 is a whole number too
         if not _is_number(v) or (integer and not isinstance(v, int)):
             kind = "a whole number" if integer else "a finite number"
-            self.err(f"{what} must be {kind}", f"got {_describe(y)}", y.loc)
+            example = "5000" if integer else "0.3" if positive else "0.5"
+            self.err(f"{what} must be {kind}", f"got {_describe(y)}; write a number such as {example}", y.loc)
             return None
         if positive and v <= 0:
             self.err(f"{what} must be positive", f"got {v}", y.loc)
@@ -184,13 +185,13 @@ class _SceneReader:
         if sy is not None:
             s = self.numbers(sy, (arm.dof,), f"the arm's start (one angle per joint, {arm.dof} joints)",
                              shape="[" + ", ".join(f"q{i}" for i in range(arm.dof)) + "] in radians")
-            if s is None:
-                return None, ()
+            if s is None:  # reported; the arm itself is good, so the slots' reach is still checked
+                return arm, start
             for i, (q, lim) in enumerate(zip(s, arm.limits)):
                 if lim is not None and not lim[0] <= q <= lim[1]:
                     self.err(f"the start angle {q:g} of joint {i} is outside its limits [{lim[0]:g}, {lim[1]:g}]",
                              "change the start or the limits", sy.value[i].loc)
-                    return None, ()
+                    return arm, start
             start = s
         return arm, start
 
@@ -219,8 +220,11 @@ class _SceneReader:
                 continue
             slots_y = py.get("slots")
             items = slots_y.value if slots_y.is_list else []
-            if items and all(_is_number(v.value) for v in items):  # one slot written without the outer list
-                items = [slots_y]
+            if items and all(not v.is_list for v in items):  # one slot written without the outer list
+                flat = ", ".join(str(v.value) for v in items)
+                self.err(f"the slots of '{name}' must be a list of slots, each a list [x, y] or [x, y, theta]",
+                         f"got a flat list; for one slot write 'slots: [[{flat}]]'", slots_y.loc)
+                continue
             if not items:
                 self.err(f"location '{name}' needs a list of slots", "e.g. 'slots: [[1.9, 0.0], [1.6, 0.9]]'",
                          slots_y.loc)
@@ -269,8 +273,12 @@ class _SceneReader:
         for name, oy in self.mapping(y, "the scene's objects").items():
             kloc = y.keys[name]
             if name not in self.problem.objects:
+                places = set(self.mapping(self.y.get("locations"), "the scene's locations"))
+                carried = [o for o in self.problem.objects if o not in places]
+                also = f"; the locations are {', '.join(sorted(places))}" if places else ""
                 self.err(f"scene object '{name}' is not an object of the problem",
-                         "declare it under 'objects:' first; " + suggest(name, self.problem.objects), kloc)
+                         "declare it under 'objects:' first; " + suggest(name, carried).replace("known:", "objects:")
+                         + also, kloc)
                 continue
             if name in obstacles:
                 self.err(f"'{name}' is both an object and an obstacle", "rename the obstacle", kloc)
@@ -453,8 +461,30 @@ class _SceneReader:
         if not world.is_valid(q):
             ay = self.y.get("arm")
             where = ay.get("start").loc if ay.get("start") is not None else ay.loc
+            covering = self.covering_base(world, arm, start)
+            if covering:
+                self.err(f"the arm's start configuration {list(start)} is in collision: {world.why(q)}; no start "
+                         f"angle can clear it: {', '.join(covering)} covers the arm's base at "
+                         f"({arm.base[0]:g}, {arm.base[1]:g}), where link 0 hits it at every angle",
+                         f"move {' and '.join(covering)} off the base, or move the base ('base: [x, y]')", where)
+                return
             self.err(f"the arm's start configuration {list(start)} is in collision: {world.why(q)}",
                      "choose other start angles (radians, one per joint)", where)
+
+    @staticmethod
+    def covering_base(world: World, arm: ArmSpec, start: tuple, samples: int = 360) -> list[str]:
+        """What link 0 hits at every angle of joint 0 (within its limits): what sits on the base, that no start
+        angle can clear."""
+        lim = arm.limits[0]
+        lo, hi = lim if lim is not None else (-math.pi, math.pi)
+        common: set[str] | None = None
+        for a in np.linspace(lo, hi, samples, endpoint=lim is not None):
+            q = np.array([a, *start[1:]], dtype=float)
+            hit = {c.other for c in world.contacts(q) if c.part == "link 0"}
+            common = hit if common is None else common & hit
+            if not common:
+                return []
+        return sorted(common or ())
 
 
 def load_scene(domain: Domain, problem: Problem) -> Scene | None:

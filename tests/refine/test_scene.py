@@ -218,3 +218,52 @@ def test_a_location_listed_as_an_object_is_said_so():
     text = DEFAULT.replace("    wolf: {size: [0.5, 0.5]}", "    wolf: {size: [0.5, 0.5]}\n    left: {size: [0.5, 0.5]}")
     errs = scene_errors(text)
     assert any("'left' is a location of the scene, not an object" in e for e in errs), errs
+
+
+# --- found by the second review -------------------------------------------------------------
+
+SECOND_REVIEW = [
+    # (replaced, by, the line the error points at, fragments)
+    ("bottom: {center: [0, -1.7], size: [1.2, 1.2]}", "bottom: {center: [0.02, 0.01], size: [0.2, 0.2]}", "start:",
+     ["no start angle can clear it", "obstacle 'bottom' covers the arm's base at (0, 0)", "move the base"]),
+    ("bottom: {center: [0, -1.7], size: [1.2, 1.2]}", "bottom: {center: [0.3, 0.2], size: [0.62, 0.41]}", "start:",
+     ["no start angle can clear it", "obstacle 'bottom'"]),  # its corner just over the base point
+    ("right: {slots: [[-1.9, 0.0], [-1.6, 0.9], [-1.6, -0.9]]", "right: {slots: [-1.9, 0.0]", "right: {slots",
+     ["the slots of 'right' must be a list of slots", "slots: [[-1.9, 0.0]]"]),
+    ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [.nan, 0.5]}", "wolf: {size",
+     ["the size of 'wolf' must be a finite number", "got nan; write a number such as 0.3"]),
+    ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [0.5, .inf]}", "wolf: {size", ["got inf; write a number such as"]),
+    ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [0.5, 0.5]}\n    wofl: {size: [0.5, 0.5]}", "wofl:",
+     ["scene object 'wofl' is not an object of the problem", "did you mean 'wolf'?"]),
+    ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [0.5, 0.5]}\n    zebra: {size: [0.5, 0.5]}", "zebra:",
+     ["objects: cabbage, goat, wolf; the locations are left, right"]),
+]
+
+
+@pytest.mark.parametrize("old,new,where,fragments", SECOND_REVIEW, ids=[m[1][:34] for m in SECOND_REVIEW])
+def test_second_review_messages(old, new, where, fragments):
+    assert old in DEFAULT
+    text = DEFAULT.replace(old, new, 1)
+    errs = scene_errors(text)
+    hit = [e for e in errs if all(f in e for f in fragments)]
+    assert hit, errs
+    assert hit[0].startswith(f"problem.yaml:{line_of(text, where)}:"), (hit[0], where)
+
+
+def test_a_start_in_collision_away_from_the_base_keeps_its_hint():
+    errs = scene_errors(DEFAULT.replace("start: [-0.72, 1.45]", "start: [0, 0]"))
+    assert any("choose other start angles" in e for e in errs) and not any("no start angle" in e for e in errs)
+
+
+def test_a_base_without_theta_is_theta_zero():
+    scene = load_scene_text(DEFAULT.replace("base: [0, 0, 0]", "base: [0, 0]"))
+    assert scene.arm.base == (0.0, 0.0, 0.0)
+
+
+def test_a_bad_start_angle_still_has_the_slots_reach_checked():
+    text = DEFAULT.replace("start: [-0.72, 1.45]", "start: [-0.72, x]").replace("[-1.9, 0.0]", "[-9, 0]")
+    text = text.replace("name: rrt-connect", "name: rrt-conect").replace("goat: {size: [0.5, 0.5]}",
+                                                                         "goat: {size: [.nan, 0.5]}")
+    errs = scene_errors(text)
+    assert len(errs) == 4, errs
+    assert any("out of the arm's reach" in e for e in errs), errs
