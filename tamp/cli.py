@@ -960,16 +960,33 @@ class _SigintSeen:
         raise KeyboardInterrupt
 
 
-def _late_interrupt(signum, frame) -> None:
-    """A Ctrl-C once the command has finished (the interpreter exiting): the output is complete, end quietly."""
-    try:
-        sys.stdout.flush()
-        sys.stderr.flush()
-    finally:
-        os._exit(130)
+class _LateInterrupt:
+    """A Ctrl-C once the command has finished (the interpreter exiting): the output and the recording are
+    complete and say how it ended, so end quietly with the command's own exit status (not 130)."""
+
+    def __init__(self, code: int) -> None:
+        self.code = code
+
+    def __call__(self, signum, frame) -> None:
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        finally:
+            os._exit(self.code)
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command; a Ctrl-C after it has finished ends the process with its exit status (``_LateInterrupt``)."""
+    import signal
+
+    code = _main(argv)
+    late = signal.getsignal(signal.SIGINT)
+    if isinstance(late, _LateInterrupt):
+        late.code = code
+    return code
+
+
+def _main(argv: list[str] | None) -> int:
     import signal
 
     args = writer = None
@@ -1030,7 +1047,7 @@ def main(argv: list[str] | None = None) -> int:
             except KeyboardInterrupt:  # a second Ctrl-C: the child, in a process group of its own, finishes it
                 pass
         if previous is not None:
-            signal.signal(signal.SIGINT, _late_interrupt if as_command else previous)
+            signal.signal(signal.SIGINT, _LateInterrupt(130) if as_command else previous)
 
 
 if __name__ == "__main__":

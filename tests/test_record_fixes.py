@@ -399,3 +399,41 @@ def test_a_replay_that_would_record_nothing_is_refused(tmp_path, capsys, monkeyp
     code, out, err = run(capsys, *argv)
     assert code == 2 and out == "" and err.count("\n") == 1
     assert f"{how}: a replay only records the solution" in err and "save=FILE.rrd" in err
+
+
+# --- 12: the log's words -------------------------------------------------------------------
+
+
+def test_the_graph_event_counts_one_goal_state_in_the_singular(tmp_path, capsys):
+    rrd = tmp_path / "words.rrd"
+    code, _, _ = run(capsys, "run", *RIVER, "--task-only", "--rerun", f"save={rrd}")
+    assert code == 0
+    built = next(t for _, t in events(rrd) if t.startswith("state graph built"))
+    assert "1 goal state;" in built and "1 goal states" not in built
+
+
+# --- a Ctrl-C after the command finished ------------------------------------------------------
+
+LATE = r"""
+import os, signal, sys, time
+sys.argv = ["tamp", *sys.argv[1:]]
+from tamp.cli import main
+code = main()
+os.kill(os.getpid(), signal.SIGINT)  # after everything is printed and recorded
+time.sleep(5)
+sys.exit(99)
+"""
+
+
+def test_a_ctrl_c_after_the_command_finished_keeps_its_exit_status(tmp_path):
+    import subprocess
+    import sys
+
+    from tests.conftest import ROOT
+
+    rrd = tmp_path / "late.rrd"
+    proc = subprocess.run([sys.executable, "-c", LATE, "run", *RIVER, "--rerun", f"save={rrd}"], cwd=ROOT,
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr  # solved, reported and recorded as solved: not 130
+    assert "interrupted" not in proc.stderr
+    assert events(rrd)[-1][1].startswith("solved:")
