@@ -387,6 +387,8 @@ def test_a_solution_argument_that_is_no_solution_names_what_was_expected(tmp_pat
     code, out, err = run(capsys, *argv)
     assert code == 2 and err.count("\n") == 1 and message in err and hint in err, err
     assert ".yaml or .pddl" not in err and "puzzle files" not in err
+    if what == "recording":  # the file, not the position of a byte that is no UTF-8
+        assert err.startswith(f"tamp: error: {path}: this is")
 
 
 @pytest.mark.parametrize("how", ["--rerun off", "TAMP_RERUN=off"])

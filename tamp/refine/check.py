@@ -354,8 +354,9 @@ def _solution_read_error(e: InputError, path: str | Path) -> InputError:
         except OSError:
             head = b""
         if head in RRD_MAGIC:
+            where = Location(e.location.file) if e.location else None  # not the byte that is no UTF-8
             return InputError("this is a rerun recording, not a solution",
-                              f"{want}; open a recording with 'rerun FILE.rrd'", e.location)
+                              f"{want}; open a recording with 'rerun FILE.rrd'", where)
         return InputError(f"{e.message}, not a solution", want, e.location)
     if e.hint.startswith("give the path of a .yaml or .pddl file"):
         return InputError(e.message, want + (" (or '-' for standard input)" if "'-'" in e.hint else ""),
