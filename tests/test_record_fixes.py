@@ -439,3 +439,42 @@ def test_a_ctrl_c_after_the_command_finished_keeps_its_exit_status(tmp_path):
     assert proc.returncode == 0, proc.stderr  # solved, reported and recorded as solved: not 130
     assert "interrupted" not in proc.stderr
     assert events(rrd)[-1][1].startswith("solved:")
+
+
+def test_a_viewer_that_goes_away_is_one_tamp_line_without_rerun_s_own_logs(tmp_path):
+    """Something listens but is no viewer (it hangs up): one tamp warning, none of rerun's coloured log lines."""
+    import subprocess
+    import sys
+
+    from tests.conftest import ROOT
+
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen()
+    stop = threading.Event()
+
+    def hang_up() -> None:
+        srv.settimeout(0.2)
+        while not stop.is_set():
+            try:
+                srv.accept()[0].close()
+            except OSError:
+                pass
+
+    t = threading.Thread(target=hang_up, daemon=True)
+    t.start()
+    env = {k: v for k, v in os.environ.items() if k != "RUST_LOG"}
+    try:
+        proc = subprocess.run([sys.executable, "-m", "tamp.cli", "run", *RIVER, "--task-only", "--rerun",
+                               f"connect=127.0.0.1:{srv.getsockname()[1]}"], cwd=ROOT, capture_output=True,
+                              text=True, timeout=120, env=env)
+    finally:
+        stop.set()
+        t.join()
+        srv.close()
+    assert proc.returncode == 0, proc.stderr
+    assert "tamp: warning: the recording could not be sent" in proc.stderr, proc.stderr
+    assert "\x1b[" not in proc.stderr and "re_grpc" not in proc.stderr and "re_sdk" not in proc.stderr, proc.stderr
+    assert [ln for ln in proc.stderr.splitlines() if ln] == [ln for ln in proc.stderr.splitlines()
+                                                            if ln.startswith("tamp: warning: the recording could "
+                                                                             "not be sent")], proc.stderr

@@ -21,6 +21,9 @@ import sys
 if __name__ == "__main__":  # before the slow imports: Ctrl-C is the parent's to handle
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
+os.environ.setdefault("RUST_LOG", "off")  # before rerun_bindings: rerun's own log lines (colours and all) stay off
+# tamp's stderr; what goes wrong reaches tamp as errors, said in one tamp line
+
 import pickle  # noqa: E402
 import uuid  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -231,7 +234,6 @@ class DirectSink:
     reference ``FileSink`` is tested against (``save``)."""
 
     def __init__(self, kind: str, target, timeline: str) -> None:
-        os.environ.setdefault("RUST_LOG", "off")  # rerun's own log lines (colours and all) stay off tamp's stderr
         import rerun as rr
 
         self.rr = rr
