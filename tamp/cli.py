@@ -344,16 +344,21 @@ def _refuse_inputs(path: str, args, hint: str = "choose another --out FILE") -> 
 
 
 def _refuse_same_outputs(args) -> None:
-    """``--out`` and ``--rerun save=`` naming one file would write it twice over: refused before any work."""
+    """``--out`` and ``--rerun save=`` (or ``--plot``) naming one file would write it twice over: refused
+    before any work."""
     import os
 
+    out = Path(args.out)
     rerun = args.rerun or ""
-    if not rerun.startswith("save="):
-        return
-    out, rrd = Path(args.out), Path(rerun[5:])
-    if out.resolve() == rrd.resolve() or (out.exists() and rrd.exists() and os.path.samefile(out, rrd)):
-        raise TampError(f"{args.out}: --out and --rerun save= name the same file",
-                        "give the solution (JSON) and the recording (.rrd) different paths")
+    others = [("--rerun save=", "the recording (.rrd)", rerun[5:] if rerun.startswith("save=") else None),
+              ("--plot", "the picture (.png)", getattr(args, "plot", None))]
+    for flag, what, other in others:
+        if not other:
+            continue
+        p = Path(other)
+        if out.resolve() == p.resolve() or (out.exists() and p.exists() and os.path.samefile(out, p)):
+            raise TampError(f"{args.out}: --out and {flag} name the same file",
+                            f"give the solution (JSON) and {what} different paths")
 
 
 def _write_json(path: str, data: dict, args) -> None:

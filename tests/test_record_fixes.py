@@ -86,6 +86,13 @@ def test_out_and_save_naming_one_file_are_refused_before_any_work(tmp_path, caps
     assert not target.exists() or target.read_text() == ""  # nothing written
 
 
+def test_out_and_plot_naming_one_file_are_refused_too(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    target = tmp_path / "same.png"
+    code, out, err = run(capsys, "run", *RIVER, "--rerun", "off", "--plot", target, "--out", target)
+    assert code == 2 and out == "" and "--out and --plot name the same file" in err and not target.exists()
+
+
 # --- 2: two runs saving to one path at once ---------------------------------------------
 
 
