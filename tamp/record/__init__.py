@@ -190,8 +190,7 @@ def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run"
                 raise
             import logging
 
-            logging.getLogger("tamp").warning("no recording: %s (--rerun off says nothing; --rerun save=FILE.rrd "
-                                              "records elsewhere)", e.message)
+            logging.getLogger("tamp").warning("no recording: %s (%s)", e.message, e.hint)
             return Recorder()
     elif kind == "spawn":
         check_viewer_binary()
@@ -221,7 +220,8 @@ def check_writable(path: Path, created: bool) -> None:
         if created:
             if folder.exists() and not folder.is_dir():
                 raise TampError(f"{folder}: is not a directory, so the recording {path} cannot be written there",
-                                f"remove or rename the file {folder}, or use --rerun off or --rerun save=FILE.rrd")
+                                f"remove or rename the file {folder}, or use --rerun save=FILE.rrd, or --rerun off "
+                                "(no recording, no warning)")
             folder.mkdir(parents=True, exist_ok=True)
         real = path.resolve()
         if real.exists() and not real.is_file():  # a device or a pipe: written in place
