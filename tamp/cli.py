@@ -228,6 +228,7 @@ def _cmd_run(args) -> int:
         raise TampError("--out - and --json would both write to stdout", "drop one, or give --out a FILE")
     if args.out and args.out != "-":
         _refuse_inputs(args.out, args)
+        _refuse_same_outputs(args)
     domain, problem, scene = _load(args)
     if args.plot:
         _plot_ready(args.plot, args)
@@ -340,6 +341,24 @@ def _refuse_inputs(path: str, args, hint: str = "choose another --out FILE") -> 
                                                           and os.path.samefile(target, p)) for p in inputs)
     if same:  # also through a hard link
         raise TampError(f"{path}: refusing to overwrite an input file", hint)
+
+
+def _refuse_same_outputs(args) -> None:
+    """``--out`` and ``--rerun save=`` (or ``--plot``) naming one file would write it twice over: refused
+    before any work."""
+    import os
+
+    out = Path(args.out)
+    rerun = args.rerun or ""
+    others = [("--rerun save=", "the recording (.rrd)", rerun[5:] if rerun.startswith("save=") else None),
+              ("--plot", "the picture (.png)", getattr(args, "plot", None))]
+    for flag, what, other in others:
+        if not other:
+            continue
+        p = Path(other)
+        if out.resolve() == p.resolve() or (out.exists() and p.exists() and os.path.samefile(out, p)):
+            raise TampError(f"{args.out}: --out and {flag} name the same file",
+                            f"give the solution (JSON) and {what} different paths")
 
 
 def _write_json(path: str, data: dict, args) -> None:
@@ -671,28 +690,36 @@ def _early_writer(argv: list[str], command: str | None):
 
 @contextlib.contextmanager
 def _recording(recorder):
-    """Close the recording whatever happens; name its file after success or a Ctrl-C (the file holds what
-    was tried, also when the Ctrl-C lands while waiting for it), not after an error, whose line stays alone."""
-    announce = False
+    """Close the recording whatever happens and name its file (it holds what was tried: after an error or a
+    Ctrl-C too, also one landing while waiting for it); the log's last event is the status the command ends
+    with (an error or a Ctrl-C after ``finished`` logged another is logged again, as the command reports it)."""
     try:
         yield recorder
-        announce = True
     except KeyboardInterrupt:
-        announce = True
+        recorder.outcome("interrupted", "interrupted (Ctrl-C)")
+        raise
+    except ErrorList as e:
+        recorder.outcome("error", "; ".join(err.render() for err in e.errors))
+        raise
+    except TampError as e:
+        recorder.outcome("error", e.render())
+        raise
+    except Exception as e:
+        recorder.outcome("error", f"internal error: {e}")
         raise
     finally:
         try:
             recorder.close()
-        except KeyboardInterrupt:
-            _say_where(recorder)
-            raise
-        if announce:
+        finally:
             _say_where(recorder)
 
 
 def _say_where(recorder) -> None:
+    """The recording's path, shell-quoted in the command that opens it; nothing if no file was written."""
+    import shlex
+
     if recorder.path is not None:
-        print(f"Recording: {recorder.path} (open it with: rerun {recorder.path})", file=sys.stderr)
+        print(f"Recording: {recorder.path} (open it with: rerun {shlex.quote(str(recorder.path))})", file=sys.stderr)
 
 
 def _tree_keeper(args):
@@ -778,6 +805,11 @@ def _plan_steps(sg, plan: list[dict]):
 def _cmd_replay(args) -> int:
     from tamp.task.solve import TaskPlanner
 
+    mode = args.rerun or os.environ.get("TAMP_RERUN") or None
+    if mode == "off":  # a replay's only job is to record
+        flag = "--rerun off" if args.rerun else "TAMP_RERUN=off"
+        raise TampError(f"{flag}: a replay only records the solution, so there would be nothing to do",
+                        "give --rerun save=FILE.rrd, spawn or connect (or check the solution with 'tamp check')")
     domain, problem, scene = _load(args)
     data = _checked_solution(args, domain, problem, scene, "replay")
     tp = TaskPlanner(domain, problem, max_states=args.max_states, max_bindings=args.max_bindings)
@@ -917,22 +949,35 @@ COMMANDS = {"convert": _cmd_convert, "run": _cmd_run, "check": _cmd_check, "expl
 
 class _SigintSeen:
     """Remembers a Ctrl-C: a library may turn the KeyboardInterrupt into another error (numpy's
-    import makes it an ImportError), and that is still an interruption, not a bug to show."""
+    import makes it an ImportError), and that is still an interruption, not a bug to show.
+
+    Only the first Ctrl-C interrupts: a second one, while the first is being handled (the recording
+    finished, the report printed), is ignored, so that "tamp: interrupted" is said once and the exit
+    status stays 130 (not a death by the signal).
+    """
 
     seen = False
 
     def __call__(self, signum, frame) -> None:
+        if _SigintSeen.seen:
+            return
         _SigintSeen.seen = True
         raise KeyboardInterrupt
 
 
-def _late_interrupt(signum, frame) -> None:
-    """A Ctrl-C once the command has finished (the interpreter exiting): the output is complete, end quietly."""
-    try:
-        sys.stdout.flush()
-        sys.stderr.flush()
-    finally:
-        os._exit(130)
+class _LateInterrupt:
+    """A Ctrl-C once the command has finished (the interpreter exiting): the output and the recording are
+    complete and say how it ended, so end quietly with the command's own exit status (not 130)."""
+
+    def __init__(self, code: int) -> None:
+        self.code = code
+
+    def __call__(self, signum, frame) -> None:
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        finally:
+            os._exit(self.code)
 
 
 # commands that run many solves in one process: their cyclic garbage is collected as usual
@@ -940,10 +985,19 @@ GC_KEPT_ON = frozenset({"bench"})
 
 
 def main(argv: list[str] | None = None) -> int:
-    """The command; with ``argv`` None (the ``tamp`` script, ``python -m tamp.cli``) it ends the process."""
+    """The command; with ``argv`` None (the ``tamp`` script, ``python -m tamp.cli``) it ends the process.
+
+    A Ctrl-C after the command has finished ends it with the command's exit
+    status (``_LateInterrupt``), as its output and recording say.
+    """
+    import signal
+
     if argv is None:
         _one_blas_thread()
     code = _main(argv)
+    late = signal.getsignal(signal.SIGINT)
+    if isinstance(late, _LateInterrupt):
+        late.code = code
     if argv is None:
         _exit_now(code)
     return code
@@ -1056,7 +1110,7 @@ def _main(argv: list[str] | None) -> int:
             except KeyboardInterrupt:  # a second Ctrl-C: the child, in a process group of its own, finishes it
                 pass
         if previous is not None:
-            signal.signal(signal.SIGINT, _late_interrupt if as_command else previous)
+            signal.signal(signal.SIGINT, _LateInterrupt(130) if as_command else previous)
         if gc_was_on and not as_command:  # a caller's collection as it was (the tests call main in-process)
             gc.enable()
 
