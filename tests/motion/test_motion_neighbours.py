@@ -120,3 +120,56 @@ def test_tree_rows_mirror_the_arrays_through_growth():
     assert np.array_equal(np.array(tree.rows), tree.q[:40]) and np.array_equal(tree.q[:40], tree.cols[:, :40].T)
     assert all(type(v) is float for row in tree.rows for v in row)
     assert tree.nearest(np.array(tree.rows[17])) == 17
+
+
+@pytest.mark.parametrize("metric", ["euclidean", "l1"])
+@pytest.mark.parametrize("space_name", sorted(SPACES))
+def test_block_queries_answer_what_single_queries_answer(space_name, metric):
+    """``nearest_of`` (the KD-tree asked for a block at once) gives the very index ``nearest`` gives, through
+    insertions, KD rebuilds, dead subtrees and duplicate nodes (exact ties)."""
+    space = SPACES[space_name](metric)
+    rng = np.random.default_rng(5)
+    single, batched = Tree(space, kd_from=64), Tree(space, kd_from=64)
+    root = space.sample(rng)
+    single.add(root), batched.add(root)
+    asked = 0
+    for block_no in range(40):
+        block = space.samples(rng, 32)
+        for k in range(len(block)):
+            a, b = single.nearest(block[k]), batched.nearest_of(block, k)
+            assert a == b
+            asked += 1
+            q = space.sample(rng) if k % 5 else batched.q[b].copy()  # every fifth node a duplicate of another
+            for tree in (single, batched):
+                tree.add(q, a)
+            if block_no in (10, 25) and k == 3:  # a bad edge found lazily, mid-block
+                for tree in (single, batched):
+                    tree.kill_subtree(single.n // 2)
+    assert batched._index._kd is not None and batched.n > 1000 and asked == 40 * 32
+
+
+@pytest.mark.parametrize("name", ["rrt", "goal-bias-rrt"])
+@pytest.mark.parametrize("scene_name", ["narrow", "clutter-3", "clutter-6"])
+def test_block_nearest_changes_nothing_a_planner_returns(name, scene_name, monkeypatch):
+    """The single-tree planners with the KD-tree from 64 nodes on: answering a block of targets at once gives
+    the same trees, paths and generator state as one query per target."""
+    from tamp.motion import MotionQuery, SpaceInfo
+    from tamp.motion.scenes import SCENES
+    monkeypatch.setattr(neighbours, "kd_from_dim", lambda dim: 64)
+    scene = SCENES[scene_name]()
+    space = JointSpace.for_arm(scene.world.arm, "l1")
+
+    def plan(seed: int):
+        rng = np.random.default_rng(seed)
+        res = make_planner(name, range=0.2 * math.pi * scene.links).plan(
+            MotionQuery(SpaceInfo(space, scene.world), scene.start, scene.goal), Budget(max_iterations=1500), rng)
+        return res, rng.random()
+
+    batched = [plan(seed) for seed in range(4)]
+    monkeypatch.setattr(Tree, "nearest_of", lambda self, block, k: self.nearest(block[k]))
+    single = [plan(seed) for seed in range(4)]
+    for (a, after_a), (b, after_b) in zip(batched, single):
+        assert a.status == b.status and a.nodes == b.nodes and a.checks == b.checks and after_a == after_b
+        assert np.array_equal(a.path, b.path) and len(a.trees) == len(b.trees)
+        assert all(np.array_equal(x, y) for x, y in zip(a.trees, b.trees))
+    assert max(r.nodes for r, _ in batched) > 128  # the KD-tree answered most of some run's queries

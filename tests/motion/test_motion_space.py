@@ -180,7 +180,7 @@ def test_blocks_change_nothing_a_planner_returns(name, monkeypatch):
         return res, rng.random()
 
     blocks = [plan(seed) for seed in range(3)]
-    one = lambda space, rng: sampling.BlockSampler(space, rng, block=1)  # noqa: E731
+    one = lambda space, rng, **kw: sampling.BlockSampler(space, rng, block=1, **kw)  # noqa: E731
     monkeypatch.setattr(rrt, "BlockSampler", one)
     monkeypatch.setattr(rrt_connect, "BlockSampler", one)
     singles = [plan(seed) for seed in range(3)]
@@ -188,3 +188,30 @@ def test_blocks_change_nothing_a_planner_returns(name, monkeypatch):
         assert a.status == b.status and a.nodes == b.nodes and a.checks == b.checks and after_a == after_b
         assert np.array_equal(a.path, b.path) and np.array_equal(a.raw_path, b.raw_path)
     assert any(r for r, _ in blocks)
+
+
+@pytest.mark.parametrize("goals_n", [1, 3])
+@pytest.mark.parametrize("bias", [0.05, 0.5, 1.0])
+def test_goal_biased_blocks_give_the_per_iteration_targets_and_generator(goals_n, bias):
+    """Goal-biased targets in blocks are ``biased_sample``'s, one per iteration, in order, and closing the
+    sampler leaves the generator (its buffered 32-bit half too) where those draws leave it."""
+    from tamp.motion.planners.base import biased_sample
+    from tamp.motion.planners.sampling import BlockSampler
+    space = JointSpace(np.array([-1.0, -math.pi, 0.5]), np.array([2.0, math.pi, 0.75]), np.array([False, True, False]))
+    si = SpaceInfo(space, type("Free", (), {"is_valid": lambda self, q: True})())
+    goals = space.samples(np.random.default_rng(1), goals_n)
+    for k in (0, 1, 5, 63, 64, 65, 300):
+        rng, ref = np.random.default_rng(9), np.random.default_rng(9)
+        rng.integers(5), ref.integers(5)  # leaves a buffered 32-bit half in both
+        with BlockSampler(space, rng, block=64, goals=goals, bias=bias) as sampler:
+            got = []
+            for _ in range(k):
+                row, arr = sampler.next()
+                got.append((row, arr))
+                if sampler.k >= 0:
+                    assert np.array_equal(sampler.block[sampler.k], arr)
+        want = [biased_sample(si, goals, bias, ref) for _ in range(k)]
+        for (row, arr), w in zip(got, want):
+            assert row == w.tolist() and np.array_equal(arr, w) and all(type(v) is float for v in row)
+        assert rng.bit_generator.state == ref.bit_generator.state
+        assert rng.integers(1000) == ref.integers(1000) and rng.random() == ref.random()

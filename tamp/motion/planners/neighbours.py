@@ -82,6 +82,12 @@ class Neighbours:
         self._kd = None
         self._kd_ids: np.ndarray | None = None  # KD row -> node index
         self._indexed = 0  # nodes 0..indexed-1 are in the KD-tree (unless dead)
+        # The KD-tree's answers for a block of targets asked in order (``nearest_of``): the block, the
+        # KD-tree they came from, the block index of the first, and (distance, KD row) per target.
+        self._pre_block: np.ndarray | None = None
+        self._pre_kd = None
+        self._pre_lo = 0
+        self._pre: list[tuple[float, int]] = []
 
     # --- keys for the linear scan -----------------------------------------
 
@@ -182,6 +188,32 @@ class Neighbours:
         lo = self._indexed
         if lo < n:
             j, key = self.scan_nearest(cols[:, lo:n], None if dead is None else dead[lo:n], q)
+            if key < best_key:
+                best = lo + j
+        return best
+
+    def nearest_of(self, data: np.ndarray, cols: np.ndarray, n: int, dead: np.ndarray | None,
+                   block: np.ndarray, k: int) -> int:
+        """``nearest(..., block[k])`` for targets asked in order: the KD-tree answers the rest of the block at once.
+
+        One scipy call costs ~20 us however few points it is given, ~1 us a point in a batch. The answers
+        are the KD-tree's for the same points, kept while that KD-tree is (a rebuild, or dead nodes, ask
+        again), and the unindexed tail is scanned per target as in ``nearest``: the same answer, ties too.
+        """
+        self._refresh(data, n, dead)
+        kd = self._kd
+        if kd is None:
+            return self.scan_nearest(cols[:, :n], None if dead is None else dead[:n], block[k])[0]
+        j = k - self._pre_lo
+        if block is not self._pre_block or kd is not self._pre_kd or not 0 <= j < len(self._pre):
+            dist, rows = kd.query(self._embed(block[k:]), p=self._p)
+            self._pre = list(zip(dist.tolist(), rows.tolist()))
+            self._pre_block, self._pre_kd, self._pre_lo, j = block, kd, k, 0
+        dist, row = self._pre[j]
+        best, best_key = int(self._kd_ids[row]), (dist if self._l1 else dist * dist)
+        lo = self._indexed
+        if lo < n:
+            j, key = self.scan_nearest(cols[:, lo:n], None if dead is None else dead[lo:n], block[k])
             if key < best_key:
                 best = lo + j
         return best

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from tamp.motion.planners.base import (
-    Budget, Capabilities, Param, Planner, Solution, Status, Verifier, biased_sample,
+    Budget, Capabilities, Param, Planner, Solution, Status, Verifier,
 )
 from tamp.motion.planners.sampling import BlockSampler
 from tamp.motion.planners.tree import Tree
@@ -34,17 +34,14 @@ class RRT(Planner):
         tree = Tree(si.space, seconds_left=budget.seconds_left)
         tree.add(start)
         near_goal = NearGoal(si, goals.tolist(), step)
-        # Without goal bias the uniform samples come in blocks; with it, one draw at a time as before, since the
-        # bias draws come in between (the same samples, in the same order, as before either way).
-        with BlockSampler(si.space, rng) as samples:
+        # Targets come in blocks (the same ones, in the same order, as one draw per iteration: see sampling.py),
+        # so past the KD-tree's crossover the tree answers a block's nearest neighbours in one call.
+        with BlockSampler(si.space, rng, goals=goals, bias=bias) as samples:
             while (stop := budget.exhausted()) is None:
                 budget.iterations += 1
-                if bias > 0.0:
-                    target = biased_sample(si, goals, bias, rng)
-                    row = target.tolist()
-                else:
-                    row, target = samples.next()
-                near = tree.nearest(target)
+                row, target = samples.next()
+                k = samples.k
+                near = tree.nearest_of(samples.block, k) if k >= 0 else tree.nearest(target)
                 row_new, _, ok = si.extend_list(tree.rows[near], row, step)
                 if not ok:
                     continue

@@ -71,6 +71,14 @@ class Tree:
             return index.scan_index(self.cols[:, :self.n], q)
         return index.nearest(self.q, self.cols, self.n, self._dead, q)
 
+    def nearest_of(self, block: np.ndarray, k: int) -> int:
+        """``nearest(block[k])``, for a caller that asks for the rows of ``block`` in order (a sampler's block):
+        past the KD-tree's crossover the whole rest of the block is answered in one call. Same answer."""
+        index = self._index
+        if self._dead is None and self.n < index.kd_from:
+            return index.scan_index(self.cols[:, :self.n], block[k])
+        return index.nearest_of(self.q, self.cols, self.n, self._dead, block, k)
+
     def near(self, q: np.ndarray, radius: float) -> np.ndarray:
         """Indices of live nodes within radius of q, nearest first."""
         return self._index.near(self.q, self.cols, self.n, self._dead, q, radius)
