@@ -4,8 +4,11 @@
 
 For each tree size n: grow a tree to n/2 nodes, then time n/2 rounds of one
 nearest query plus one insertion (what an RRT iteration does), once with
-the linear scan only and once with the KD-tree index from the start.
-Reports microseconds per round (median of --repeats) and the ratio.
+the linear scan only, once with the KD-tree index from the start asked one
+target at a time (``Tree.nearest``, as rrt-connect and rrt-star ask), and
+once asked for blocks of 128 targets (``Tree.nearest_of``, as rrt and
+goal-bias-rrt ask). Reports microseconds per round (median of --repeats)
+and the ratios to the scan.
 """
 
 from __future__ import annotations
@@ -20,21 +23,31 @@ import numpy as np
 
 from tamp.motion import JointSpace
 from tamp.motion.planners.neighbours import kd_tree_class
+from tamp.motion.planners.sampling import BLOCK
 from tamp.motion.planners.tree import Tree
 from tamp.motion.space import METRICS
 
 
-def per_round(space: JointSpace, n: int, kd_from: float, seed: int) -> float:
+def per_round(space: JointSpace, n: int, kd_from: float, seed: int, block: int = 0) -> float:
+    """Microseconds per (nearest, insertion) round; ``block`` > 0: targets asked in blocks (``nearest_of``)."""
     rng = np.random.default_rng(seed)
     pts = space.low + (space.high - space.low) * rng.random((n, space.dim))
     targets = space.low + (space.high - space.low) * rng.random((n // 2, space.dim))
     tree = Tree(space, capacity=n, kd_from=int(min(kd_from, 2**62)))
     for q in pts[: n // 2]:
         tree.add(q)
+    rows = pts[n // 2:].tolist()
     t = time.perf_counter()
-    for q, target in zip(pts[n // 2:], targets):
-        tree.nearest(target)
-        tree.add(q)
+    if block:
+        for lo in range(0, len(targets), block):
+            chunk = targets[lo:lo + block]
+            for k, q in enumerate(rows[lo:lo + block]):
+                tree.nearest_of(chunk, k)
+                tree.add(q)
+    else:
+        for q, target in zip(rows, targets):
+            tree.nearest(target)
+            tree.add(q)
     return (time.perf_counter() - t) / (n - n // 2) * 1e6
 
 
@@ -50,14 +63,16 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("dims must be >= 1, sizes >= 2, repeats >= 1")
     kd_tree_class()  # scipy.spatial's one-time import (~0.25 s), not inside the first KD timing
     rows = []
-    print("dims | nodes | linear us | kd us | kd / linear")
+    print("dims | nodes | linear us | kd us | kd block us | kd / linear | kd block / linear")
     for d in args.dims:
         space = JointSpace.torus(d, args.metric)
         for n in args.sizes:
             lin = statistics.median(per_round(space, n, float("inf"), s) for s in range(args.repeats))
             kd = statistics.median(per_round(space, n, 0, s) for s in range(args.repeats))
-            rows.append({"dims": d, "nodes": n, "linear_us": lin, "kd_us": kd, "ratio": kd / lin})
-            print(f"{d} | {n} | {lin:.1f} | {kd:.1f} | {kd / lin:.2f}", flush=True)
+            kdb = statistics.median(per_round(space, n, 0, s, BLOCK) for s in range(args.repeats))
+            rows.append({"dims": d, "nodes": n, "linear_us": lin, "kd_us": kd, "kd_block_us": kdb,
+                         "ratio": kd / lin, "block_ratio": kdb / lin})
+            print(f"{d} | {n} | {lin:.1f} | {kd:.1f} | {kdb:.1f} | {kd / lin:.2f} | {kdb / lin:.2f}", flush=True)
     if args.json:
         with open(args.json, "w") as fh:
             json.dump({"metric": args.metric, "rows": rows}, fh, indent=1)

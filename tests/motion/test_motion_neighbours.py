@@ -98,7 +98,7 @@ def test_a_budgeted_plan_charges_the_import_and_still_ends_in_time(monkeypatch):
     calls = []
     monkeypatch.setattr(neighbours, "kd_tree_loaded", lambda: False)
     monkeypatch.setattr(neighbours, "kd_tree_class", lambda: calls.append(1) or time.sleep(0.3))
-    monkeypatch.setattr(neighbours, "kd_from_dim", lambda dim: 20)
+    monkeypatch.setattr(neighbours, "kd_from_dim", lambda dim, blocks=False: 20)
     world = World(ArmSpec(lengths=(1.0, 1.0)), {"up": Box(center=(0, 0.6), size=(0.3, 0.6)),
                                                 "down": Box(center=(0, -0.6), size=(0.3, 0.6))})
     query = motion_query(world, np.zeros(2), (-2.0, 0.0))  # walled in: no path, the trees grow to the end
@@ -148,14 +148,14 @@ def test_block_queries_answer_what_single_queries_answer(space_name, metric):
     assert batched._index._kd is not None and batched.n > 1000 and asked == 40 * 32
 
 
-@pytest.mark.parametrize("name", ["rrt", "goal-bias-rrt"])
+@pytest.mark.parametrize("name", ["rrt", "goal-bias-rrt", "rrt-star"])
 @pytest.mark.parametrize("scene_name", ["narrow", "clutter-3", "clutter-6"])
 def test_block_nearest_changes_nothing_a_planner_returns(name, scene_name, monkeypatch):
     """The single-tree planners with the KD-tree from 64 nodes on: answering a block of targets at once gives
     the same trees, paths and generator state as one query per target."""
     from tamp.motion import MotionQuery, SpaceInfo
     from tamp.motion.scenes import SCENES
-    monkeypatch.setattr(neighbours, "kd_from_dim", lambda dim: 64)
+    monkeypatch.setattr(neighbours, "kd_from_dim", lambda dim, blocks=False: 64)
     scene = SCENES[scene_name]()
     space = JointSpace.for_arm(scene.world.arm, "l1")
 

@@ -36,15 +36,21 @@ __all__ = ["Neighbours", "kd_from_dim", "IMPORT_HEADROOM"]
 IMPORT_HEADROOM = 1.0  # s of budget left for scipy.spatial's import (0.25 s idle, up to ~0.6 s on a loaded machine)
 
 
-def kd_from_dim(dim: int) -> int:
+def kd_from_dim(dim: int, blocks: bool = False) -> int:
     """Tree size past which the KD-tree beats the scan (benchmarks/nn.py, uniform nodes, joints x nodes scan).
 
-    Measured crossovers: about 14,000 nodes at 2 joints, 11,000 at 6; at 10 joints the KD-tree was still 2.5x
-    slower at 32,000 (KD-trees degrade with the dimension), so it is left to much larger trees there.
+    One target at a time (rrt-connect, rrt-star): about 14,000 nodes at 2 joints, 11,000 at 6; at 10 joints
+    the KD-tree was still 2.5x slower at 32,000 (KD-trees degrade with the dimension), so it is left to much
+    larger trees there. Targets asked in blocks (``blocks``: rrt, goal-bias-rrt through ``nearest_of``) cost
+    scipy's ~20 us per call once per block, which moves the crossover to about 2,000-4,000 nodes at 2-3 joints;
+    at 6 and 10 joints the block figures cross where the single ones do, so those stay.
     """
+    if blocks and dim <= 3:
+        return 4000
     return 14000 if dim <= 3 else 11000 if dim <= 7 else 64000
 
 TWO_PI = 2.0 * math.pi
+TAIL_SHARE = 8  # the KD-tree is rebuilt when the unindexed newest nodes outgrow 1/TAIL_SHARE of the indexed ones
 
 def kd_tree_loaded() -> bool:
     """Whether scipy.spatial is imported already (by us or anyone): then the KD-tree costs no import."""
@@ -65,7 +71,7 @@ class Neighbours:
     """Nearest and radius queries over the first ``n`` rows of a growing array, skipping dead rows."""
 
     def __init__(self, space: JointSpace, kd_from: int | None = None,
-                 seconds_left: Callable[[], float] | None = None) -> None:
+                 seconds_left: Callable[[], float] | None = None, blocks: bool = False) -> None:
         self._cont = space.continuous
         self._all_cont = bool(space.continuous.all())
         self._any_cont = bool(space.continuous.any())
@@ -76,7 +82,7 @@ class Neighbours:
         self._p = 1 if space.l1 else 2
         self._low = space.low
         self._box = np.where(space.continuous, TWO_PI, 2.0 * (space.high - space.low) + 1.0)
-        start = kd_from_dim(space.dim) if kd_from is None else kd_from
+        start = kd_from_dim(space.dim, blocks) if kd_from is None else kd_from
         self._kd_from = start
         self._seconds_left = seconds_left  # the budget's time left: gates scipy's import (None: no budget)
         self._kd = None
@@ -155,7 +161,7 @@ class Neighbours:
         """Index every node when the unindexed tail outgrows an eighth of the indexed ones."""
         if n < self._kd_from:
             return
-        if self._kd is not None and n - self._indexed <= max(256, self._indexed // 8):
+        if self._kd is not None and n - self._indexed <= max(256, self._indexed // TAIL_SHARE):
             return
         if (self._kd is None and self._seconds_left is not None and not kd_tree_loaded()
                 and self._seconds_left() < IMPORT_HEADROOM):

@@ -31,7 +31,7 @@ class RRT(Planner):
         step = self.step_size(si)
         bias = self.params["goal_bias"]
         verify = Verifier(si)
-        tree = Tree(si.space, seconds_left=budget.seconds_left)
+        tree = Tree(si.space, seconds_left=budget.seconds_left, blocks=True)
         tree.add(start)
         near_goal = NearGoal(si, goals.tolist(), step)
         # Targets come in blocks (the same ones, in the same order, as one draw per iteration: see sampling.py),

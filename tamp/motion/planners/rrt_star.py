@@ -14,8 +14,9 @@ import time
 import numpy as np
 
 from tamp.motion.planners.base import (
-    Budget, Capabilities, Param, Planner, Solution, Status, Verifier, biased_sample, rewire_gamma,
+    Budget, Capabilities, Param, Planner, Solution, Status, Verifier, rewire_gamma,
 )
+from tamp.motion.planners.sampling import BlockSampler
 from tamp.motion.planners.tree import Tree
 from tamp.motion.spaceinfo import SpaceInfo
 
@@ -52,55 +53,60 @@ class RRTStar(Planner):
         own = 0
         stop: Status | None = None
         own_cap = ""
-        while True:
-            stop = budget.exhausted()
-            if stop is None and own >= self.params["max_iterations"]:
-                stop = Status.ITERATION_BUDGET
-                own_cap = f"rrt-star's own max_iterations ({self.params['max_iterations']}) reached without a solution"
-            if stop is not None:
-                break
-            budget.iterations += 1
-            own += 1
-            target = biased_sample(si, goals, bias, rng)
-            nearest = tree.nearest(target)
-            q_new, _, ok = si.extend(tree.q[nearest], target, step)
-            if not ok:
-                continue
-            n = tree.alive + 1
-            radius = min(step, gamma * (math.log(n) / n) ** (1.0 / d)) if n > 1 else step
-            near = tree.near(q_new, radius)
-            if nearest not in near:
-                near = np.append(near, nearest)
-            dists = space.distances(q_new, tree.q[near])
-            through = tree.cost[near] + dists
-            order = np.argsort(through, kind="stable")
-            parent, parent_cost, checked_ok = nearest, 0.0, {}
-            for k in order:  # cheapest valid parent; the nearest node's motion is known valid
-                j = int(near[k])
-                ok = True if j == nearest else si.check_motion(tree.q[j], q_new)
-                checked_ok[j] = ok
-                if ok:
-                    parent, parent_cost = j, float(through[k])
+        # Targets in blocks (the same ones, in the same order, as biased_sample per iteration: sampling.py), so
+        # past the KD-tree's crossover a block's nearest neighbours come from one call.
+        with BlockSampler(space, rng, goals=goals, bias=bias) as samples:
+            while True:
+                stop = budget.exhausted()
+                if stop is None and own >= self.params["max_iterations"]:
+                    stop = Status.ITERATION_BUDGET
+                    own_cap = f"rrt-star's own max_iterations ({self.params['max_iterations']}) reached without a solution"
+                if stop is not None:
                     break
-            i = tree.add(q_new, parent, parent_cost)
-            children.append([])
-            children[parent].append(i)
-            self._rewire(si, tree, children, i, near, dists, checked_ok)
-            dg = space.distances(q_new, goals)
-            for g in np.flatnonzero(dg <= step):
-                if dg[g] == 0.0 or si.check_motion(q_new, goals[g]):
-                    links.append((i, int(g), float(dg[g])))
-            if first_cost is None and links:
-                if self.params["stop_at_first"]:
-                    sol = self._certified_best(tree, links, goals, verify)
-                    if sol is not None:
-                        sol.first_seconds = time.perf_counter() - t0
-                        sol.first_cost = self._best(tree, links)[0]
-                        return sol
+                budget.iterations += 1
+                own += 1
+                row, target = samples.next()
+                k = samples.k
+                nearest = tree.nearest_of(samples.block, k) if k >= 0 else tree.nearest(target)
+                row_new, _, ok = si.extend_list(tree.rows[nearest], row, step)
+                if not ok:
                     continue
-                best = self._best(tree, links)
-                if best is not None:
-                    first_cost, first_seconds = best[0], time.perf_counter() - t0
+                q_new = np.array(row_new)
+                n = tree.alive + 1
+                radius = min(step, gamma * (math.log(n) / n) ** (1.0 / d)) if n > 1 else step
+                near = tree.near(q_new, radius)
+                if nearest not in near:
+                    near = np.append(near, nearest)
+                dists = space.distances(q_new, tree.q[near])
+                through = tree.cost[near] + dists
+                order = np.argsort(through, kind="stable")
+                parent, parent_cost, checked_ok = nearest, 0.0, {}
+                for o in order:  # cheapest valid parent; the nearest node's motion is known valid
+                    j = int(near[o])
+                    ok = True if j == nearest else si.check_motion(tree.q[j], q_new)
+                    checked_ok[j] = ok
+                    if ok:
+                        parent, parent_cost = j, float(through[o])
+                        break
+                i = tree.add(row_new, parent, parent_cost)
+                children.append([])
+                children[parent].append(i)
+                self._rewire(si, tree, children, i, near, dists, checked_ok)
+                dg = space.distances(q_new, goals)
+                for g in np.flatnonzero(dg <= step):
+                    if dg[g] == 0.0 or si.check_motion(q_new, goals[g]):
+                        links.append((i, int(g), float(dg[g])))
+                if first_cost is None and links:
+                    if self.params["stop_at_first"]:
+                        sol = self._certified_best(tree, links, goals, verify)
+                        if sol is not None:
+                            sol.first_seconds = time.perf_counter() - t0
+                            sol.first_cost = self._best(tree, links)[0]
+                            return sol
+                        continue
+                    best = self._best(tree, links)
+                    if best is not None:
+                        first_cost, first_seconds = best[0], time.perf_counter() - t0
         sol = self._certified_best(tree, links, goals, verify)
         if sol is None:
             return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds, reason=own_cap, trees=((tree.q[:tree.n], tree.parent[:tree.n]),))

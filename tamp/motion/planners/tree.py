@@ -1,7 +1,7 @@
 """A search tree over a preallocated, growing array, with wrap-aware neighbour queries.
 
 Neighbour queries go to ``Neighbours`` (a linear scan for small trees, a
-periodic KD-tree past ``kd_from_dim`` nodes, 11,000 or more). Nodes can be marked dead (a
+periodic KD-tree past ``kd_from_dim`` nodes: 4,000 to 64,000, by the dimension and how it is asked). Nodes can be marked dead (a
 lazily found bad edge): they stay in the arrays but are never returned by a
 query again.
 
@@ -28,7 +28,8 @@ class Tree:
     """Nodes (configurations), parent links, and optional per-node cost."""
 
     def __init__(self, space: JointSpace, capacity: int = 256, kd_from: int | None = None,
-                 seconds_left: Callable[[], float] | None = None) -> None:
+                 seconds_left: Callable[[], float] | None = None, blocks: bool = False) -> None:
+        """``blocks``: the caller asks its targets in blocks (``nearest_of``), so the KD-tree pays sooner."""
         self.space = space
         self.cols = np.empty((space.dim, capacity))  # nodes as columns: the neighbour scan's layout
         self.q = self.cols.T  # the same memory as rows (one write per node)
@@ -37,7 +38,7 @@ class Tree:
         self.cost = np.zeros(capacity)
         self.n = 0
         self._dead: np.ndarray | None = None
-        self._index = Neighbours(space, kd_from, seconds_left)
+        self._index = Neighbours(space, kd_from, seconds_left, blocks)
 
     def __len__(self) -> int:
         return self.n
