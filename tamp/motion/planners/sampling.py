@@ -21,9 +21,9 @@ block back: PCG64's state is a position modulo 2**128, so advancing it by
 draw per iteration would have left it (what the planner draws next, e.g.
 for shortcutting, is unchanged; ``advance`` clears the generator's buffered
 32-bit half, which is put back for goal-biased blocks; uniform blocks leave
-it cleared, as they did before goal-biased blocks existed). That holds only if nothing else drew from
-the generator since the last block; if something did, the generator keeps
-its lead (the same seed still gives the same result, only other numbers
+it cleared, as they did before goal-biased blocks existed). That holds only
+if nothing else drew from the generator since the last block; if something
+did, the generator keeps its lead (the same seed still gives the same result, only other numbers
 than one draw per target). With another bit generator, goal-biased targets
 are drawn one at a time (exact), uniform ones in blocks (keeping the lead).
 """
@@ -81,6 +81,7 @@ class BlockSampler:
         self._goals = goals
         self._goal_rows = [] if goals is None else goals.tolist()
         self._dim = space.dim
+        self._span = space.high - space.low  # as JointSpace.sample scales its doubles (the same numbers)
         self.block = np.empty((0, space.dim))
         self.k = -1
         self._rows: list[list[float]] = []
@@ -168,7 +169,7 @@ class BlockSampler:
         self._state_after = _step_back(rng, total - p) if p < total else rng.bit_generator.state
         self._drawn = p
         sample_at = [s for s in picks if s >= 0]
-        samples = (self._space.low + self._space._span * raw[np.add.outer(sample_at, np.arange(dim))]
+        samples = (self._space.low + self._span * raw[np.add.outer(sample_at, np.arange(dim))]
                    if sample_at else np.empty((0, dim)))
         block = np.empty((len(picks), dim))
         mask = np.array(picks) >= 0

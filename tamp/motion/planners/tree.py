@@ -1,9 +1,10 @@
 """A search tree over a preallocated, growing array, with wrap-aware neighbour queries.
 
 Neighbour queries go to ``Neighbours`` (a linear scan for small trees, a
-periodic KD-tree past ``kd_from_dim`` nodes: 4,000 to 64,000, by the dimension and how it is asked). Nodes can be marked dead (a
-lazily found bad edge): they stay in the arrays but are never returned by a
-query again.
+periodic KD-tree past ``kd_from_dim`` nodes: 4,000 to 64,000, by the dimension
+and whether targets are asked in blocks). Nodes can be marked dead (a lazily
+found bad edge): they stay in the arrays but are never returned by a query
+again.
 
 Each node is kept twice: in ``cols`` (joints x nodes, the scan's layout;
 ``q`` is the same memory seen as rows) and in ``rows`` as a list of Python
