@@ -36,15 +36,21 @@ __all__ = ["Neighbours", "kd_from_dim", "IMPORT_HEADROOM"]
 IMPORT_HEADROOM = 1.0  # s of budget left for scipy.spatial's import (0.25 s idle, up to ~0.6 s on a loaded machine)
 
 
-def kd_from_dim(dim: int) -> int:
+def kd_from_dim(dim: int, blocks: bool = False) -> int:
     """Tree size past which the KD-tree beats the scan (benchmarks/nn.py, uniform nodes, joints x nodes scan).
 
-    Measured crossovers: about 14,000 nodes at 2 joints, 11,000 at 6; at 10 joints the KD-tree was still 2.5x
-    slower at 32,000 (KD-trees degrade with the dimension), so it is left to much larger trees there.
+    One target at a time (rrt-connect, rrt-star): about 14,000 nodes at 2 joints, 11,000 at 6; at 10 joints
+    the KD-tree was still 2.5x slower at 32,000 (KD-trees degrade with the dimension), so it is left to much
+    larger trees there. Targets asked in blocks (``blocks``: rrt, goal-bias-rrt through ``nearest_of``) cost
+    scipy's ~20 us per call once per block, which moves the crossover to about 2,000-4,000 nodes at 2-3 joints;
+    at 6 and 10 joints the block figures cross where the single ones do, so those stay.
     """
+    if blocks and dim <= 3:
+        return 4000
     return 14000 if dim <= 3 else 11000 if dim <= 7 else 64000
 
 TWO_PI = 2.0 * math.pi
+TAIL_SHARE = 8  # the KD-tree is rebuilt when the unindexed newest nodes outgrow 1/TAIL_SHARE of the indexed ones
 
 def kd_tree_loaded() -> bool:
     """Whether scipy.spatial is imported already (by us or anyone): then the KD-tree costs no import."""
@@ -65,7 +71,7 @@ class Neighbours:
     """Nearest and radius queries over the first ``n`` rows of a growing array, skipping dead rows."""
 
     def __init__(self, space: JointSpace, kd_from: int | None = None,
-                 seconds_left: Callable[[], float] | None = None) -> None:
+                 seconds_left: Callable[[], float] | None = None, blocks: bool = False) -> None:
         self._cont = space.continuous
         self._all_cont = bool(space.continuous.all())
         self._any_cont = bool(space.continuous.any())
@@ -76,12 +82,18 @@ class Neighbours:
         self._p = 1 if space.l1 else 2
         self._low = space.low
         self._box = np.where(space.continuous, TWO_PI, 2.0 * (space.high - space.low) + 1.0)
-        start = kd_from_dim(space.dim) if kd_from is None else kd_from
+        start = kd_from_dim(space.dim, blocks) if kd_from is None else kd_from
         self._kd_from = start
         self._seconds_left = seconds_left  # the budget's time left: gates scipy's import (None: no budget)
         self._kd = None
         self._kd_ids: np.ndarray | None = None  # KD row -> node index
         self._indexed = 0  # nodes 0..indexed-1 are in the KD-tree (unless dead)
+        # The KD-tree's answers for a block of targets asked in order (``nearest_of``): the block, the
+        # KD-tree they came from, the block index of the first, and (distance, KD row) per target.
+        self._pre_block: np.ndarray | None = None
+        self._pre_kd = None
+        self._pre_lo = 0
+        self._pre: list[tuple[float, int]] = []
 
     # --- keys for the linear scan -----------------------------------------
 
@@ -149,7 +161,7 @@ class Neighbours:
         """Index every node when the unindexed tail outgrows an eighth of the indexed ones."""
         if n < self._kd_from:
             return
-        if self._kd is not None and n - self._indexed <= max(256, self._indexed // 8):
+        if self._kd is not None and n - self._indexed <= max(256, self._indexed // TAIL_SHARE):
             return
         if (self._kd is None and self._seconds_left is not None and not kd_tree_loaded()
                 and self._seconds_left() < IMPORT_HEADROOM):
@@ -182,6 +194,32 @@ class Neighbours:
         lo = self._indexed
         if lo < n:
             j, key = self.scan_nearest(cols[:, lo:n], None if dead is None else dead[lo:n], q)
+            if key < best_key:
+                best = lo + j
+        return best
+
+    def nearest_of(self, data: np.ndarray, cols: np.ndarray, n: int, dead: np.ndarray | None,
+                   block: np.ndarray, k: int) -> int:
+        """``nearest(..., block[k])`` for targets asked in order: the KD-tree answers the rest of the block at once.
+
+        One scipy call costs ~20 us however few points it is given, ~1 us a point in a batch. The answers
+        are the KD-tree's for the same points, kept while that KD-tree is (a rebuild, or dead nodes, ask
+        again), and the unindexed tail is scanned per target as in ``nearest``: the same answer, ties too.
+        """
+        self._refresh(data, n, dead)
+        kd = self._kd
+        if kd is None:
+            return self.scan_nearest(cols[:, :n], None if dead is None else dead[:n], block[k])[0]
+        j = k - self._pre_lo
+        if block is not self._pre_block or kd is not self._pre_kd or not 0 <= j < len(self._pre):
+            dist, rows = kd.query(self._embed(block[k:]), p=self._p)
+            self._pre = list(zip(dist.tolist(), rows.tolist()))
+            self._pre_block, self._pre_kd, self._pre_lo, j = block, kd, k, 0
+        dist, row = self._pre[j]
+        best, best_key = int(self._kd_ids[row]), (dist if self._l1 else dist * dist)
+        lo = self._indexed
+        if lo < n:
+            j, key = self.scan_nearest(cols[:, lo:n], None if dead is None else dead[lo:n], block[k])
             if key < best_key:
                 best = lo + j
         return best

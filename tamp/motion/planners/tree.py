@@ -1,9 +1,10 @@
 """A search tree over a preallocated, growing array, with wrap-aware neighbour queries.
 
 Neighbour queries go to ``Neighbours`` (a linear scan for small trees, a
-periodic KD-tree past ``kd_from_dim`` nodes, 11,000 or more). Nodes can be marked dead (a
-lazily found bad edge): they stay in the arrays but are never returned by a
-query again.
+periodic KD-tree past ``kd_from_dim`` nodes: 4,000 to 64,000, by the dimension
+and whether targets are asked in blocks). Nodes can be marked dead (a lazily
+found bad edge): they stay in the arrays but are never returned by a query
+again.
 
 Each node is kept twice: in ``cols`` (joints x nodes, the scan's layout;
 ``q`` is the same memory seen as rows) and in ``rows`` as a list of Python
@@ -28,7 +29,8 @@ class Tree:
     """Nodes (configurations), parent links, and optional per-node cost."""
 
     def __init__(self, space: JointSpace, capacity: int = 256, kd_from: int | None = None,
-                 seconds_left: Callable[[], float] | None = None) -> None:
+                 seconds_left: Callable[[], float] | None = None, blocks: bool = False) -> None:
+        """``blocks``: the caller asks its targets in blocks (``nearest_of``), so the KD-tree pays sooner."""
         self.space = space
         self.cols = np.empty((space.dim, capacity))  # nodes as columns: the neighbour scan's layout
         self.q = self.cols.T  # the same memory as rows (one write per node)
@@ -37,7 +39,7 @@ class Tree:
         self.cost = np.zeros(capacity)
         self.n = 0
         self._dead: np.ndarray | None = None
-        self._index = Neighbours(space, kd_from, seconds_left)
+        self._index = Neighbours(space, kd_from, seconds_left, blocks)
 
     def __len__(self) -> int:
         return self.n
@@ -70,6 +72,14 @@ class Tree:
         if self._dead is None and self.n < index.kd_from:  # the common case: a small tree, one scan
             return index.scan_index(self.cols[:, :self.n], q)
         return index.nearest(self.q, self.cols, self.n, self._dead, q)
+
+    def nearest_of(self, block: np.ndarray, k: int) -> int:
+        """``nearest(block[k])``, for a caller that asks for the rows of ``block`` in order (a sampler's block):
+        past the KD-tree's crossover the whole rest of the block is answered in one call. Same answer."""
+        index = self._index
+        if self._dead is None and self.n < index.kd_from:
+            return index.scan_index(self.cols[:, :self.n], block[k])
+        return index.nearest_of(self.q, self.cols, self.n, self._dead, block, k)
 
     def near(self, q: np.ndarray, radius: float) -> np.ndarray:
         """Indices of live nodes within radius of q, nearest first."""
