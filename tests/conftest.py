@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 from pathlib import Path
 
 import pytest
@@ -14,6 +15,11 @@ from tamp.task.validate import validate
 
 ROOT = Path(__file__).resolve().parent.parent
 os.environ.setdefault("TAMP_RERUN", "off")  # tests write a rerun recording only where they ask for one
+if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+    # run as a background job of a non-interactive shell, pytest inherits SIGINT ignored, and so would every
+    # tamp the tests start (an ignored signal stays ignored across exec): the Ctrl-C tests could never
+    # interrupt it. A handler of our own is reset to the default in each child.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 DOMAINS = ROOT / "domains"
 PROBLEMS = ROOT / "problems"
 
