@@ -83,6 +83,7 @@ def test_finite_numbers_pass_every_entry_point(name):
         assert "finite" not in e.message
 
 
+@pytest.mark.filterwarnings("ignore:invalid value encountered in remainder:RuntimeWarning")  # NaN differenced before the check refuses it
 @pytest.mark.parametrize("name", sorted(ENTRY_POINTS))
 @settings(max_examples=12, deadline=None)
 @given(bad=BAD, where=st.integers(0, 1), other=st.floats(-3, 3))

@@ -29,6 +29,7 @@ def si():
     (lambda si: si.is_valid(np.array(NAN)), "SpaceInfo.is_valid", "q"),
     (lambda si: shortcut(si, np.array([[0.0, 0.0], [1.0, 0.0], NAN]), np.random.default_rng(0)), "shortcut", "path"),
 ])
+@pytest.mark.filterwarnings("ignore:invalid value encountered in remainder:RuntimeWarning")  # NaN differenced before the check refuses it
 def test_nan_and_inf_motions_are_refused_by_name(si, call, where, arg):
     with pytest.raises(InputError) as e:
         call(si)
