@@ -9,11 +9,13 @@ first on ``sys.path``).
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
+import sys
 from pathlib import Path
 
-__all__ = ["positive", "check_output"]
+__all__ = ["positive", "check_output", "write_json"]
 
 
 def positive(kind: type):
@@ -47,3 +49,15 @@ def check_output(ap: argparse.ArgumentParser, flag: str, path: str | None) -> No
         ap.error(f"{flag} {path}: cannot write here ({e.strerror or e})")
     if not existed:
         os.unlink(p)
+
+
+def write_json(path: str, data: object) -> None:
+    """Write the figures as JSON; a write that fails after the work (a disk full) is one line on stderr and
+    exit 1, not a traceback: the figures are printed above it already."""
+    text = json.dumps(data, indent=1) + "\n"  # serialised first: an error here leaves the file as it was
+    try:
+        Path(path).write_text(text, encoding="utf-8")
+    except OSError as e:
+        print(f"{Path(sys.argv[0]).name}: the figures (printed above) were not written to {path}: "
+              f"{e.strerror or e}", file=sys.stderr)
+        sys.exit(1)

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
-import json
 import math
 import subprocess
 import sys
@@ -27,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchcli import check_output, positive  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
 
 from tamp.motion import JointSpace, SpaceInfo
 from tamp.motion.collide import Collider
@@ -123,8 +122,7 @@ def main(argv: list[str] | None = None) -> int:
             line += "  ratio " + " ".join(f"{m.replace('_us', '')} {v:.2f}" for m, v in ratio.items())
         print(line, flush=True)
     if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(result, fh, indent=1)
+        write_json(args.json, result)
     return 0
 
 

@@ -38,7 +38,7 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from benchcli import check_output  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, write_json  # sibling module: this folder is sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -437,10 +437,10 @@ def main(argv=None) -> int:
     if disagree:
         print(f"optimal plan costs or lengths disagree on: {', '.join(disagree)}", file=sys.stderr)
     if args.json:
-        Path(args.json).write_text(json.dumps({
+        write_json(args.json, {
             "benchmark": "classical", "repeat": args.repeat, "timeout": args.timeout,
             "python": platform.python_version(), "machine": platform.machine(), "cpus": os.cpu_count(),
-            "runs": [asdict(r) for r in runs], "summary": table}, indent=1))
+            "runs": [asdict(r) for r in runs], "summary": table})
         print(f"wrote {args.json}", file=sys.stderr)
     return 1 if disagree else 0
 

@@ -19,7 +19,6 @@ the table gives both medians and the median of the per-seed ratios.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import statistics
@@ -29,7 +28,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from benchcli import check_output, positive  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
 
 from rich.console import Console
 from rich.table import Table
@@ -150,8 +149,8 @@ def main(argv=None) -> int:
     console.print(f"{platform.python_implementation()} {platform.python_version()}; the report: 69.64 s and 1098 "
                   "nodes per solve (goal-bias RRT)")
     if args.json:
-        Path(args.json).write_text(json.dumps({"benchmark": "end_to_end", "runs": args.runs,
-                                               "python": platform.python_version(), "results": records}, indent=1))
+        write_json(args.json, {"benchmark": "end_to_end", "runs": args.runs,
+                               "python": platform.python_version(), "results": records})
         console.print(f"wrote {args.json}")
     return 0
 
@@ -200,8 +199,8 @@ def recording_cost(args) -> int:
                   "on the other core, which closing the recorder waits for")
     console.print(table)
     if args.json:
-        Path(args.json).write_text(json.dumps({"benchmark": "recording_cost", "runs": args.runs,
-                                               "python": platform.python_version(), "results": records}, indent=1))
+        write_json(args.json, {"benchmark": "recording_cost", "runs": args.runs,
+                               "python": platform.python_version(), "results": records})
         console.print(f"wrote {args.json}")
     return 0
 

@@ -32,7 +32,6 @@ time they used.
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import math
 import statistics
@@ -42,14 +41,13 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from benchcli import check_output, positive  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
 
 from tamp.motion import PLANNERS, Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
 from tamp.motion.audit import path_touches
 from tamp.motion.planners.neighbours import kd_tree_class
 from tamp.motion.scenes import SCENES, Scene
 from tamp.motion.space import METRICS
-from tamp.motion.world import World
 from tamp.words import plural
 
 RESOLUTION = 0.02
@@ -299,10 +297,16 @@ def summarize(records: list[Record]) -> list[dict]:
     return rows
 
 
+def mostly_solved(row: dict) -> bool:
+    """More than half the runs solved: only then is the median a solved run's time (with half, an even
+    count's median averages in a run stopped at the budget)."""
+    return 2 * row["solved"] > row["runs"]
+
+
 def ratios(rows: list[dict]) -> dict[str, dict[str, dict]]:
     """Per scene: tamp planner's median time / its OMPL counterpart's, both from this run.
 
-    A ratio only means something when at least half the runs of one side
+    A ratio only means something when more than half the runs of one side
     solved (else both medians are the budget): ``meaningful`` says so. When
     only one side mostly solved, the other's median is the budget and the
     ratio a bound: ``bound`` says so (OMPL's RRT at goal bias 0 stops only at
@@ -319,9 +323,9 @@ def ratios(rows: list[dict]) -> dict[str, dict[str, dict]]:
                 out.setdefault(scene, {})[f"{ours}/{theirs}"] = {
                     "ratio": a["median_time_s"] / b["median_time_s"],
                     "solved": f"{a['solved']}/{a['runs']} vs {b['solved']}/{b['runs']}",
-                    "meaningful": 2 * a["solved"] >= a["runs"] or 2 * b["solved"] >= b["runs"],
-                    "bound": (2 * a["solved"] >= a["runs"]) != (2 * b["solved"] >= b["runs"]),
-                    "tamp_mostly_solved": 2 * a["solved"] >= a["runs"]}
+                    "meaningful": mostly_solved(a) or mostly_solved(b),
+                    "bound": mostly_solved(a) != mostly_solved(b),
+                    "tamp_mostly_solved": mostly_solved(a)}
     return out
 
 
@@ -463,17 +467,24 @@ def main(argv: list[str] | None = None) -> int:
         fairness = (f"tamp's planners only (no OMPL run); motions checked every {RESOLUTION} rad per joint; step "
                     f"(range) in {args.metric}: " + ", ".join(f"{s} {v:.4f}" for s, v in steps.items())
                     + f"; {seeds}")
+    planned = len(args.scene) * args.runs * (len(args.planners) + len(runs))
     if interrupted:
-        fairness += "; INTERRUPTED (Ctrl-C): the figures cover the runs finished before it"
+        reached = {(r.scene, r.library, r.planner) for r in records}
+        missing = [f"{s} {lib} {p}" for s in args.scene for lib, p in
+                   [("tamp", p) for p in args.planners] + [("ompl", ompl_label(n, b)) for n, b in runs]
+                   if (s, lib, p) not in reached]
+        print(f"INTERRUPTED (Ctrl-C): {len(records)} of {plural(planned, 'run')} finished; the figures below cover "
+              "those (each row's 'solved' says of how many)"
+              + (f"; never reached: {', '.join(missing)}" if missing else ""))
     print(fairness)
     print_report(rows, ratio, costs, args.metric)
     if args.json:
-        with open(args.json, "w") as fh:
-            json.dump({"scenes": {s: SCENES[s]().about for s in args.scene}, "resolution": RESOLUTION,
-                       "metric": args.metric, "steps": steps, "budget_s": args.budget, "runs": args.runs,
-                       "ompl": have_ompl, "note": note, "fairness": fairness, "check_costs": costs, "summary": rows,
-                       "ratios_tamp_over_ompl": ratio, "interrupted": interrupted,
-                       "records": [asdict(r) for r in records]}, fh, indent=1)
+        write_json(args.json, {"scenes": {s: SCENES[s]().about for s in args.scene}, "resolution": RESOLUTION,
+                               "metric": args.metric, "steps": steps, "budget_s": args.budget, "runs": args.runs,
+                               "ompl": have_ompl, "note": note, "fairness": fairness, "check_costs": costs,
+                               "summary": rows, "ratios_tamp_over_ompl": ratio, "interrupted": interrupted,
+                               "runs_planned": planned, "runs_finished": len(records),
+                               "records": [asdict(r) for r in records]})
     return 130 if interrupted else 0
 
 

@@ -14,14 +14,13 @@ and the ratios to the scan.
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import sys
 import time
 
 import numpy as np
 
-from benchcli import check_output  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, write_json  # sibling module: this folder is sys.path[0]
 
 from tamp.motion import JointSpace
 from tamp.motion.planners.neighbours import kd_tree_class
@@ -77,8 +76,7 @@ def main(argv: list[str] | None = None) -> int:
                          "ratio": kd / lin, "block_ratio": kdb / lin})
             print(f"{d} | {n} | {lin:.1f} | {kd:.1f} | {kdb:.1f} | {kd / lin:.2f} | {kdb / lin:.2f}", flush=True)
     if args.json:
-        with open(args.json, "w") as fh:
-            json.dump({"metric": args.metric, "rows": rows}, fh, indent=1)
+        write_json(args.json, {"metric": args.metric, "rows": rows})
     return 0
 
 

@@ -18,7 +18,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from benchcli import check_output, positive  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -67,7 +67,7 @@ def main() -> None:
            "ratio_pddl_over_yaml": med["pddl"] / med["yaml"], "runs_s": times}
     print(json.dumps(out, indent=1))
     if args.json:
-        Path(args.json).write_text(json.dumps(out, indent=1) + "\n")
+        write_json(args.json, out)
 
 
 if __name__ == "__main__":

@@ -39,7 +39,7 @@ import sys
 import time
 from pathlib import Path
 
-from benchcli import check_output, positive  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 RIVER = [str(ROOT / "domains/river.yaml"), str(ROOT / "problems/default.yaml")]
@@ -203,8 +203,7 @@ def main() -> None:
     if args.breakdown:
         out = breakdown(args.repeat)
         if args.json:
-            Path(args.json).write_text(json.dumps({"repeat": args.repeat, "bytecode": "compiled first",
-                                                   "breakdown": out}, indent=1) + "\n")
+            write_json(args.json, {"repeat": args.repeat, "bytecode": "compiled first", "breakdown": out})
         return
     times = measure(args.repeat)
     base = statistics.median(times["python -c pass"])
@@ -217,8 +216,7 @@ def main() -> None:
         t = f"{target:.2f}" if target else "-"
         print(f"{label:<30} {med:>9.3f} {min(times[label]):>7.3f} {med / base:>7.1f} {t:>9}")
     if args.json:
-        Path(args.json).write_text(json.dumps({"repeat": args.repeat, "bytecode": "compiled first", "rows": rows},
-                                              indent=1) + "\n")
+        write_json(args.json, {"repeat": args.repeat, "bytecode": "compiled first", "rows": rows})
 
 
 if __name__ == "__main__":

@@ -10,14 +10,13 @@ run --repeat times; the table shows medians.
 from __future__ import annotations
 
 import argparse
-import json
 import platform
 import statistics
 import sys
 import time
 from pathlib import Path
 
-from benchcli import check_output, positive  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
 
 from rich.console import Console
 from rich.table import Table
@@ -126,8 +125,8 @@ def main(argv=None) -> int:
     console.print("total = ground + graph + search (loading and validation excluded); "
                   f"{args.repeat} runs per instance, {platform.python_implementation()} {platform.python_version()}")
     if args.json:
-        Path(args.json).write_text(json.dumps({"benchmark": "task_graph", "repeat": args.repeat,
-                                               "python": platform.python_version(), "results": records}, indent=1))
+        write_json(args.json, {"benchmark": "task_graph", "repeat": args.repeat,
+                               "python": platform.python_version(), "results": records})
         console.print(f"wrote {args.json}")
     return 0
 
