@@ -99,6 +99,20 @@ def assert_same(thin: Path, theirs: Path) -> dict[str, Counter]:
     return a
 
 
+@pytest.fixture
+def sent(monkeypatch) -> list[bytes]:
+    """Every batch the recorder hands to its child, pickled as it goes down the pipe."""
+    batches: list[bytes] = []
+    real = RecordingWriter.send
+
+    def send(self, ops):
+        batches.append(pickle.dumps(ops))
+        return real(self, ops)
+
+    monkeypatch.setattr(RecordingWriter, "send", send)
+    return batches
+
+
 def write_both(ops: list[tuple], timeline: str, tmp_path: Path) -> tuple[Path, Path]:
     """The operations written by the thin writer and by rerun's API."""
     thin, theirs = tmp_path / "thin.rrd", tmp_path / "theirs.rrd"
@@ -110,19 +124,11 @@ def write_both(ops: list[tuple], timeline: str, tmp_path: Path) -> tuple[Path, P
 
 
 @pytest.mark.parametrize("command", ["run", "replay"])
-def test_a_real_run_written_by_the_child_is_what_rerun_writes(command, tmp_path, monkeypatch):
+def test_a_real_run_written_by_the_child_is_what_rerun_writes(command, tmp_path, sent):
     """The river with its motions (and its replay), written by the child (the thin writer), and the same
     batches by rerun's API."""
     solution = tmp_path / "river.json"
     assert main(["run", *RIVER, "--rerun", "off", "--out", str(solution)]) == 0
-    sent: list[bytes] = []
-    real = RecordingWriter.send
-
-    def send(self, ops):
-        sent.append(pickle.dumps(ops))
-        return real(self, ops)
-
-    monkeypatch.setattr(RecordingWriter, "send", send)
     thin = tmp_path / "run.rrd"
     args = [*RIVER, str(solution)] if command == "replay" else RIVER
     assert main([command, *args, "--rerun", f"save={thin}"]) == 0
@@ -241,17 +247,9 @@ def test_the_recording_child_imports_neither_rerun_nor_the_motion_geometry():
     assert r.stdout.strip() == "[]"
 
 
-def test_writing_a_real_run_the_child_never_imports_the_motion_level(tmp_path, monkeypatch):
+def test_writing_a_real_run_the_child_never_imports_the_motion_level(tmp_path, sent):
     """The C-space images use the checker's geometry: the arm and the boxes reach the child as plain data,
     since unpickling tamp.motion's ArmSpec or Box would import every planner and python-fcl there."""
-    sent: list[bytes] = []
-    real = RecordingWriter.send
-
-    def send(self, ops):
-        sent.append(pickle.dumps(ops))
-        return real(self, ops)
-
-    monkeypatch.setattr(RecordingWriter, "send", send)
     assert main(["run", *RIVER, "--rerun", f"save={tmp_path / 'run.rrd'}"]) == 0
     assert any(b"occupancy" in data for data in sent)
     code = ("import sys, tamp.record.rerun_sink as sink\n"
