@@ -226,9 +226,6 @@ def _load(args):
 def _cmd_run(args) -> int:
     if args.out == "-" and args.json:
         raise TampError("--out - and --json would both write to stdout", "drop one, or give --out a FILE")
-    if args.out and args.out != "-":
-        _refuse_inputs(args.out, args)
-        _refuse_same_outputs(args)
     domain, problem, scene = _load(args)
     if args.plot:
         _plot_ready(args.plot, args)
@@ -333,44 +330,58 @@ def _report_run(args, domain, problem, tp, ref, data, settings) -> None:
 
 
 def _refuse_inputs(path: str, args, hint: str = "choose another --out FILE") -> None:
-    import os
+    from tamp.outfiles import check_path, same_file
 
+    check_path(path, hint.removeprefix("choose another "))
     inputs = [p for p in (args.domain, args.problem, getattr(args, "solution", None)) if p and p != "-"]
-    target = Path(path)
-    same = any(target.resolve() == Path(p).resolve() or (target.exists() and Path(p).exists()
-                                                          and os.path.samefile(target, p)) for p in inputs)
-    if same:  # also through a hard link
+    if any(same_file(path, p) for p in inputs):  # also through a symlink or a hard link
         raise TampError(f"{path}: refusing to overwrite an input file", hint)
 
 
-def _refuse_same_outputs(args) -> None:
-    """``--out`` and ``--rerun save=`` (or ``--plot``) naming one file would write it twice over: refused
-    before any work."""
-    import os
+# the output files each command writes: (flag, the attribute of args holding the path)
+OUTPUT_FLAGS = {"run": [("--out", "out"), ("--plot", "plot"), ("--rerun save=", "rerun")],
+                "replay": [("--rerun save=", "rerun")],
+                "plot": [("-o", "output")],
+                "graph": [("-o", "output")],
+                "bench": [("--json", "json_file"), ("--csv", "csv"), ("--plot", "plot")]}
 
-    out = Path(args.out)
-    rerun = args.rerun or ""
-    others = [("--rerun save=", "the recording (.rrd)", rerun[5:] if rerun.startswith("save=") else None),
-              ("--plot", "the picture (.png)", getattr(args, "plot", None))]
-    for flag, what, other in others:
-        if not other:
-            continue
-        p = Path(other)
-        if out.resolve() == p.resolve() or (out.exists() and p.exists() and os.path.samefile(out, p)):
-            raise TampError(f"{args.out}: --out and {flag} name the same file",
-                            f"give the solution (JSON) and {what} different paths")
+
+def _outputs(args) -> list[tuple[str, str]]:
+    """The files the command will write, as (flag, path): ``--rerun save=`` (or ``$TAMP_RERUN``'s) included."""
+    out = []
+    for flag, attr in OUTPUT_FLAGS.get(args.command, []):
+        path = getattr(args, attr, None)
+        if attr == "rerun":
+            mode = path if path is not None else os.environ.get("TAMP_RERUN") or ""
+            path = mode[5:] if mode.startswith("save=") else None
+        if path and path != "-":
+            out.append((flag, path))
+    return out
+
+
+def _refuse_clashing_outputs(args) -> None:
+    """Before any work: every output can name a file, none is an input, no two name one file (also through a
+    symlink or a hard link), checked every one against every other."""
+    from tamp.outfiles import check_path, refuse_clashes
+
+    inputs = [p for p in (getattr(args, k, None) for k in ("domain", "problem", "solution")) if p and p != "-"]
+    refuse_clashes(_outputs(args), inputs)
+    if args.command == "convert":
+        check_path(args.output, "-o DIR", "directory")
 
 
 def _write_json(path: str, data: dict, args) -> None:
+    from tamp.outfiles import write_atomic
+
     if path == "-":
         sys.stdout.write(json.dumps(data, indent=1) + "\n")
         sys.stdout.flush()
         return
     _refuse_inputs(path, args)
     try:
-        Path(path).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+        write_atomic(path, json.dumps(data, indent=1) + "\n")
     except OSError as e:
-        raise TampError(f"{path}: cannot write: {e.strerror}", "choose another --out FILE") from None
+        raise TampError(f"{path}: cannot write: {e.strerror or e}", "choose another --out FILE") from None
     logging.getLogger("tamp").info("wrote the solution to %s", path)
 
 
@@ -512,8 +523,10 @@ def _cmd_graph(args) -> int:
     sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states)
     text = FORMATS[args.format](sg)
     if args.output:
+        from tamp.outfiles import write_atomic
+
         try:
-            Path(args.output).write_text(text, encoding="utf-8")
+            write_atomic(args.output, text)
         except OSError as e:
             print(f"tamp: error: {args.output}: cannot write: {e.strerror}", file=sys.stderr)
             return 2
@@ -764,8 +777,11 @@ def _plot_run(args, scene, ref, keeper) -> None:
     if not ref:
         logging.getLogger("tamp").warning("--plot %s: no solution to draw", args.plot)
         return
-    w, h = plot_solution(scene, [m.to_json(with_time=False) for m in ref.motions], args.plot,
-                         trees=keeper.trees if keeper else None, title=f"{args.domain} {args.problem}")
+    from tamp.outfiles import staged
+
+    with staged(args.plot) as tmp:
+        w, h = plot_solution(scene, [m.to_json(with_time=False) for m in ref.motions], str(tmp),
+                             trees=keeper.trees if keeper else None, title=f"{args.domain} {args.problem}")
     print(f"Picture: {args.plot} ({w}x{h} px)", file=sys.stderr)
 
 
@@ -853,7 +869,10 @@ def _cmd_plot(args) -> int:
             print(f"No solution to draw: {ref.reason}.")
             return 1
         motions, trees = [m.to_json(with_time=False) for m in ref.motions], keeper.trees
-    w, h = plot_solution(scene, motions, args.output, trees=trees, title=f"{domain.name} / {problem.name}")
+    from tamp.outfiles import staged
+
+    with staged(args.output) as tmp:
+        w, h = plot_solution(scene, motions, str(tmp), trees=trees, title=f"{domain.name} / {problem.name}")
     print(f"wrote {args.output} ({w}x{h} px)")
     return 0
 
@@ -1080,6 +1099,7 @@ def _main(argv: list[str] | None) -> int:
         root.setLevel(level)
         root.propagate = False
         _refuse_two_stdins(args)
+        _refuse_clashing_outputs(args)
         code = COMMANDS[args.command](args)
         if _SigintSeen.seen and code != 130:  # a Ctrl-C that a library swallowed (in an import's callback)
             print("tamp: interrupted", file=sys.stderr)

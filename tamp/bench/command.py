@@ -193,14 +193,13 @@ def _collect(runs: Iterator[RunRecord], jobs: list[Job], errors: Console) -> tup
 
 
 def _write(opts: Options, result: BenchResult, errors: Console) -> None:
-    try:
-        if opts.json:
-            output.write_text(opts.json, output.json_text(result))
-        if opts.csv:
-            output.write_text(opts.csv, output.csv_text(result.records))
-        if opts.plot:
-            output.plot(result, opts.plot)
-    except OSError as e:
-        raise TampError(f"cannot write: {e.filename or ''}: {e.strerror}", "choose another path") from None
+    writers = {"--json": lambda p: output.write_text(p, output.json_text(result)),
+               "--csv": lambda p: output.write_text(p, output.csv_text(result.records)),
+               "--plot": lambda p: output.plot(result, p)}
+    for flag, path in opts.outputs:
+        try:
+            writers[flag](path)
+        except OSError as e:  # the error may name the temporary file beside it: name the output asked for
+            raise TampError(f"{flag} {path}: cannot write: {e.strerror or e}", "choose another path") from None
     for flag, path in opts.outputs:
         errors.print(f"wrote {path}", highlight=False)

@@ -69,7 +69,9 @@ def csv_text(records: Sequence[RunRecord]) -> str:
 
 def write_text(path: str | Path, text: str) -> None:
     """Write, raising ``OSError`` as the caller's business (the command turns it into one error line)."""
-    Path(path).write_text(text, encoding="utf-8")
+    from tamp.outfiles import write_atomic
+
+    write_atomic(path, text)
 
 
 def table(result: BenchResult) -> Table:
@@ -146,5 +148,8 @@ def plot(result: BenchResult, path: str | Path) -> None:
     fig.suptitle(f"tamp bench {result.problem}: {'one motion query' if result.mode == MOTION else 'whole solve'}, "
                  f"{len(result.seeds)} seeds")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    from tamp.outfiles import staged
+
+    with staged(path) as tmp:
+        fig.savefig(tmp, dpi=110)
     plt.close(fig)

@@ -278,6 +278,8 @@ def write_yaml(d: Domain, p: Problem, out_dir: Path, sources: list[str], require
         e.location = locate_name(e.name, list(texts_in))
         raise
     paths = [out_dir / f"{stems[0]}.yaml", out_dir / f"{stems[1]}.yaml"]
+    from tamp.outfiles import write_atomic
+
     for path, text in zip(paths, texts):
-        path.write_text(text, encoding="utf-8")
+        write_atomic(path, text)
     return paths

@@ -128,14 +128,40 @@ def parse_mode(text: str) -> tuple[str, str | None]:
     raise ValueError(f"expected spawn, connect[=ADDR], save=PATH or off, got {text!r}")
 
 
-def default_path(problem_name: str, folder: str | Path = "logs") -> Path:
-    """``logs/<problem>-<timestamp>.rrd``, never an existing file (a dot in the name is kept: no ``with_suffix``)."""
-    stem = re.sub(r"[^A-Za-z0-9_.-]+", "-", problem_name).strip("-") or "run"
+# at most this many characters of the problem's name in a default file name: with the timestamp, a
+# counter and ".rrd" it stays well within the 255 bytes a file name may have
+MAX_STEM = 200
+
+
+def default_path(problem_name: str, folder: str | Path = "logs", reserve: bool = False) -> Path:
+    """``logs/<problem>-<timestamp>.rrd``, never an existing file (a dot in the name is kept: no ``with_suffix``).
+
+    With ``reserve``, the name is taken atomically: created empty (``O_CREAT | O_EXCL``) as a placeholder
+    that the finished recording is renamed onto, so that runs starting in the same second never pick the
+    same name (the file itself appears only at the end). OSError if the folder cannot be written.
+    """
+    stem = (re.sub(r"[^A-Za-z0-9_.-]+", "-", problem_name).strip("-") or "run")[:MAX_STEM]
     base = f"{Path(folder) / stem}-{time.strftime('%Y%m%d-%H%M%S')}"
     path, n = Path(f"{base}.rrd"), 2
-    while path.exists():
+    while True:
+        if reserve:
+            try:
+                os.close(os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666))
+                return path
+            except FileExistsError:
+                pass
+        elif not os.path.lexists(path):
+            return path
         path, n = Path(f"{base}-{n}.rrd"), n + 1
-    return path
+
+
+def release(path: Path) -> None:
+    """Remove a name reserved by ``default_path`` if it is still the empty placeholder (no recording came)."""
+    try:
+        if path.is_file() and not path.is_symlink() and path.stat().st_size == 0:
+            path.unlink()
+    except OSError:
+        pass
 
 
 def start_writer(mode: str | None):
@@ -185,6 +211,12 @@ def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run"
         path = Path(arg) if arg else default_path(problem.name)
         try:
             check_writable(path, created=arg is None)
+            if arg is None:
+                try:
+                    path = default_path(problem.name, reserve=True)
+                except OSError as e:
+                    raise TampError(f"{path}: cannot write the recording: {e.strerror or e}",
+                                    "use --rerun save=FILE.rrd, or --rerun off") from None
         except TampError as e:
             if arg is not None:
                 raise
@@ -198,8 +230,15 @@ def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run"
         check_viewer_listening(arg or DEFAULT_ADDR)
     from tamp.record.recorder import RerunRecorder  # rerun itself: in tamp.record.rerun_sink only
 
-    return RerunRecorder(kind, path if kind == "save" else arg, domain=domain, problem=problem, scene=scene,
-                         what=what, writer=writer)
+    try:
+        rec = RerunRecorder(kind, path if kind == "save" else arg, domain=domain, problem=problem, scene=scene,
+                            what=what, writer=writer)
+    except BaseException:
+        if kind == "save" and arg is None:
+            release(path)
+        raise
+    rec.reserved = path if kind == "save" and arg is None else None
+    return rec
 
 
 def check_writable(path: Path, created: bool) -> None:
@@ -209,6 +248,11 @@ def check_writable(path: Path, created: bool) -> None:
     complete (``rerun_sink.staging``), so that a run never truncates a file another run is writing.
     """
     hint = "choose another --rerun save=FILE.rrd, or --rerun off"
+    from tamp.outfiles import path_problem
+
+    why = path_problem(path)
+    if why is not None:
+        raise TampError(f"{path}: cannot write the recording: {why}", hint)
     if path.is_dir():
         raise TampError(f"{path}: is a directory, not a recording file", "write --rerun save=DIR/FILE.rrd")
     if path.suffix.lower() != ".rrd":
@@ -223,7 +267,7 @@ def check_writable(path: Path, created: bool) -> None:
                                 f"remove or rename the file {folder}, or use --rerun save=FILE.rrd, or --rerun off "
                                 "(no recording, no warning)")
             folder.mkdir(parents=True, exist_ok=True)
-        real = path.resolve()
+        real = Path(os.path.realpath(path))
         if real.exists() and not real.is_file():  # a device or a pipe: written in place
             with open(real, "ab"):
                 pass

@@ -62,6 +62,8 @@ OBJECT_C = (160, 100, 40)
 
 
 class RerunRecorder(Recorder):
+    reserved: Path | None = None  # the default name's empty placeholder (record.default_path), if one was made
+
     def __init__(self, kind: str, target, *, domain, problem, scene, what: str = "run", writer=None) -> None:
         self.domain, self.problem, self.scene = domain, problem, scene
         timeline = "frame" if scene is not None else "attempt"
@@ -538,6 +540,10 @@ class RerunRecorder(Recorder):
         if why:  # the plan and its check stand: a lost recording is a warning, not a failed run
             file = self.path
             self.path = None  # not written: not to be advertised
+            if self.reserved is not None:
+                from tamp.record import release
+
+                release(self.reserved)
             log.warning("the recording could not be %s: %s (%s)", "written" if file else "sent", why,
                         "start a viewer first with 'rerun', or use --rerun save=FILE.rrd" if file is None
                         else "free some space or choose another --rerun save=FILE.rrd, or use --rerun off")

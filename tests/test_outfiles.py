@@ -1,0 +1,137 @@
+"""Output paths and writes where the review found them wrong: names the OS refuses, default recordings
+colliding, failed writes truncating the old file, two outputs naming one file through a symlink."""
+
+from __future__ import annotations
+
+import errno
+import io
+import os
+from pathlib import Path
+
+import pytest
+
+from tamp import outfiles
+from tamp.record import default_path, release
+from tests.conftest import DOMAINS, PROBLEMS
+from tests.test_record import RIVER, run
+
+HANOI = [str(DOMAINS / "hanoi.yaml"), str(PROBLEMS / "hanoi-3.yaml")]
+
+
+def _bad_path(tmp_path: Path, kind: str, suffix: str) -> str:
+    """A path the OS cannot use: a name over 255 bytes, or a symlink pointing at itself."""
+    if kind == "long":
+        return str(tmp_path / ("q" * 300 + suffix))
+    loop = tmp_path / f"loop{suffix}"
+    loop.symlink_to(loop)
+    return str(loop)
+
+
+COMMANDS = {
+    "run --out": lambda p: ["run", *RIVER, "--rerun", "off", "--out", p(".json")],
+    "run --plot": lambda p: ["run", *RIVER, "--rerun", "off", "--plot", p(".png")],
+    "run --rerun save=": lambda p: ["run", *RIVER, "--rerun", f"save={p('.rrd')}"],
+    "plot -o": lambda p: ["plot", *RIVER, "-o", p(".png")],
+    "graph -o": lambda p: ["graph", *HANOI, "--format", "dot", "-o", p(".dot")],
+    "bench --json": lambda p: ["bench", *RIVER, "--runs", "1", "--json", p(".json")],
+    "replay --rerun save=": lambda p: ["replay", *RIVER, "sol.json", "--rerun", f"save={p('.rrd')}"],
+    "convert -o": lambda p: ["convert", *HANOI, "-o", p("")],
+}
+
+
+@pytest.mark.parametrize("kind, words", [("long", "file name too long"),
+                                         ("loop", "too many levels of symbolic links")])
+@pytest.mark.parametrize("command", list(COMMANDS))
+def test_an_unusable_output_path_is_one_error_line_not_a_traceback(tmp_path, capsys, monkeypatch, command, kind,
+                                                                    words):
+    monkeypatch.chdir(tmp_path)
+    argv = COMMANDS[command](lambda suffix: _bad_path(tmp_path, kind, suffix))
+    code, out, err = run(capsys, *argv)
+    assert code == 2, err
+    assert err.count("\n") == 1 and err.startswith("tamp: error: ") and words in err
+
+
+def test_a_long_problem_name_still_gives_a_default_recording_name(tmp_path):
+    path = default_path("p" * 245, tmp_path, reserve=True)
+    assert path.exists() and len(path.name) < 255 and path.name.startswith("ppp")
+
+
+@pytest.mark.parametrize("times", [2, 5])
+def test_default_names_reserved_in_the_same_second_never_collide(tmp_path, times):
+    paths = [default_path("default", tmp_path, reserve=True) for _ in range(times)]
+    assert len(set(paths)) == times and all(p.exists() and p.stat().st_size == 0 for p in paths)
+    release(paths[0])  # an empty placeholder (no recording came) is removed; a written one is kept
+    paths[1].write_bytes(b"rrd")
+    release(paths[1])
+    assert not paths[0].exists() and paths[1].read_bytes() == b"rrd"
+
+
+def test_concurrent_default_recordings_get_distinct_files(tmp_path):
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "TAMP_RERUN"}  # the default recording, under logs/
+    procs = [subprocess.Popen([sys.executable, "-m", "tamp.cli", "run", *HANOI], cwd=tmp_path, env=env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True) for _ in range(3)]
+    errs = [p.communicate()[1] for p in procs]
+    said = [line.split()[1] for e in errs for line in e.splitlines() if line.startswith("Recording: ")]
+    assert len(said) == 3 and len(set(said)) == 3, errs
+    assert sorted(p.name for p in (tmp_path / "logs").iterdir()) == sorted(Path(s).name for s in said)
+
+
+class _FullDisk(io.BytesIO):
+    """A file whose write stores half of the data, then fails as a full disk does."""
+
+    def __init__(self, path, mode="wb") -> None:
+        super().__init__()
+        self.file = open(path, mode)
+
+    def write(self, data) -> int:
+        self.file.write(data[: len(data) // 2])
+        self.file.flush()
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    def close(self) -> None:
+        self.file.close()
+        super().close()
+
+
+@pytest.mark.parametrize("existed", [True, False])
+@pytest.mark.parametrize("command", ["run --out", "graph -o", "convert -o"])
+def test_a_failed_write_keeps_the_old_file_and_leaves_no_partial_one(tmp_path, capsys, monkeypatch, command,
+                                                                      existed):
+    monkeypatch.setattr(outfiles, "open", _FullDisk, raising=False)
+    target = {"run --out": tmp_path / "sol.json", "graph -o": tmp_path / "g.dot",
+              "convert -o": tmp_path / "out" / "hanoi.yaml"}[command]
+    target.parent.mkdir(exist_ok=True)
+    if existed:
+        target.write_text("the old file\n")
+    argv = {"run --out": ["run", *RIVER, "--rerun", "off", "--out", target],
+            "graph -o": ["graph", *HANOI, "--format", "dot", "-o", target],
+            "convert -o": ["convert", *HANOI, "-o", target.parent, "--to", "yaml"]}[command]
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and "No space left on device" in err, err
+    if existed:
+        assert target.read_text() == "the old file\n"
+    else:
+        assert not target.exists()
+    assert [p.name for p in target.parent.iterdir() if ".tmp" in p.name] == []
+
+
+@pytest.mark.parametrize("link, flags", [
+    ("rrd->png", lambda d: ["--plot", d / "pl.png", "--rerun", f"save={d / 'pl.rrd'}"]),
+    ("json->png", lambda d: ["--plot", d / "pl.png", "--out", d / "pl.json", "--rerun", "off"]),
+    ("rrd->json", lambda d: ["--out", d / "pl.json", "--rerun", f"save={d / 'pl.rrd'}"]),
+])
+def test_two_outputs_naming_one_file_through_a_symlink_are_refused(tmp_path, capsys, link, flags):
+    src, dst = link.split("->")
+    (tmp_path / f"pl.{src}").symlink_to(tmp_path / f"pl.{dst}")
+    code, out, err = run(capsys, "run", *RIVER, *flags(tmp_path))
+    assert code == 2 and out == "" and "name the same file" in err, err
+    assert not (tmp_path / f"pl.{dst}").exists()
+
+
+def test_an_output_that_is_an_input_through_a_symlink_is_refused(tmp_path, capsys):
+    (tmp_path / "x.rrd").symlink_to(Path(RIVER[1]).resolve())
+    code, out, err = run(capsys, "run", *RIVER, "--rerun", f"save={tmp_path / 'x.rrd'}")
+    assert code == 2 and "refusing to overwrite an input file" in err
