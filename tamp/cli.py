@@ -900,6 +900,8 @@ def _convert_parser(sub, common) -> None:
                     help="the syntax to write (default: the other one of the input's; the same one normalises: "
                          "YAML -> YAML rewrites it commented, PDDL -> PDDL compiles numeric fluents away)")
     cv.add_argument("-o", "--output", metavar="DIR", required=True, help="directory to write into (created)")
+    cv.add_argument("--force", action="store_true",
+                    help="overwrite files already in DIR (never an input file); without it they are refused")
 
 
 def _cmd_convert(args) -> int:
@@ -924,6 +926,7 @@ def _cmd_convert(args) -> int:
     if target == "yaml":
         for stem in stems:
             _refuse_inputs(str(out / f"{stem}.yaml"), args, "choose another -o DIR")
+        _refuse_existing([out / f"{stem}.yaml" for stem in stems], args)
     domain, problem, dropped = load_texts_costs(dtext, dfile, ptext, pfile)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -947,6 +950,14 @@ def _cmd_convert(args) -> int:
     return 0
 
 
+def _refuse_existing(paths: list[Path], args) -> None:
+    """``convert`` never replaces a file already in DIR (an earlier, hand-edited conversion) without --force."""
+    there = [str(p) for p in paths if os.path.lexists(p)]
+    if there and not args.force:
+        raise TampError(f"{', '.join(there)}: {'exists' if len(there) == 1 else 'exist'} already, refusing to "
+                        "overwrite", "add --force to overwrite, or choose another -o DIR")
+
+
 def _write_through_scratch(write, domain, problem, out: Path, args) -> list[Path]:
     """Let the writer name its files in a scratch directory; move them into DIR unless one would replace an input."""
     import shutil
@@ -957,6 +968,7 @@ def _write_through_scratch(write, domain, problem, out: Path, args) -> list[Path
         final = [out / Path(p).name for p in written]
         for path in final:
             _refuse_inputs(str(path), args, "choose another -o DIR")
+        _refuse_existing(final, args)
         for src, dst in zip(written, final):
             shutil.move(str(src), str(dst))
     return final

@@ -108,7 +108,7 @@ def test_a_failed_write_keeps_the_old_file_and_leaves_no_partial_one(tmp_path, c
         target.write_text("the old file\n")
     argv = {"run --out": ["run", *RIVER, "--rerun", "off", "--out", target],
             "graph -o": ["graph", *HANOI, "--format", "dot", "-o", target],
-            "convert -o": ["convert", *HANOI, "-o", target.parent, "--to", "yaml"]}[command]
+            "convert -o": ["convert", *HANOI, "-o", target.parent, "--to", "yaml", "--force"]}[command]
     code, out, err = run(capsys, *argv)
     assert code == 2 and "No space left on device" in err, err
     if existed:
@@ -135,3 +135,14 @@ def test_an_output_that_is_an_input_through_a_symlink_is_refused(tmp_path, capsy
     (tmp_path / "x.rrd").symlink_to(Path(RIVER[1]).resolve())
     code, out, err = run(capsys, "run", *RIVER, "--rerun", f"save={tmp_path / 'x.rrd'}")
     assert code == 2 and "refusing to overwrite an input file" in err
+
+
+@pytest.mark.parametrize("to, names", [("yaml", ["hanoi.yaml", "hanoi-3.yaml"]),
+                                       ("pddl", ["hanoi-3-domain.pddl", "hanoi-3.pddl"])])
+def test_convert_refuses_to_overwrite_files_in_dir_without_force(tmp_path, capsys, to, names):
+    (tmp_path / names[1]).write_text("hand-edited\n")
+    code, out, err = run(capsys, "convert", *HANOI, "--to", to, "-o", tmp_path)
+    assert code == 2 and names[1] in err and "--force" in err and err.count("\n") == 1, err
+    assert (tmp_path / names[1]).read_text() == "hand-edited\n" and not (tmp_path / names[0]).exists()
+    code, out, err = run(capsys, "convert", *HANOI, "--to", to, "-o", tmp_path, "--force")
+    assert code == 0 and (tmp_path / names[1]).read_text() != "hand-edited\n"
