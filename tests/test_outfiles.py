@@ -146,3 +146,23 @@ def test_convert_refuses_to_overwrite_files_in_dir_without_force(tmp_path, capsy
     assert (tmp_path / names[1]).read_text() == "hand-edited\n" and not (tmp_path / names[0]).exists()
     code, out, err = run(capsys, "convert", *HANOI, "--to", to, "-o", tmp_path, "--force")
     assert code == 0 and (tmp_path / names[1]).read_text() != "hand-edited\n"
+
+
+@pytest.mark.parametrize("avail, said", [(0, "no space left on the device"),
+                                         (10**6, "File-writer thread shut down prematurely")])
+def test_a_full_disk_is_named_when_rerun_hides_the_errno(tmp_path, monkeypatch, avail, said):
+    from tamp.record import rerun_sink
+
+    sink = rerun_sink.FileSink(tmp_path / "x.rrd", "frame")
+    real_statvfs = os.statvfs
+
+    class Full:
+        def __init__(self, st) -> None:
+            self.f_frsize, self.f_files, self.f_favail, self.f_bavail = st.f_frsize, st.f_files, st.f_favail, avail
+
+    monkeypatch.setattr(rerun_sink.os, "statvfs", lambda p: Full(real_statvfs(p)))
+    real_close = rerun_sink._close
+    monkeypatch.setattr(rerun_sink, "_close", lambda rec: real_close(rec) or
+                        "File-writer thread shut down prematurely")
+    assert sink.close() == said
+    assert not (tmp_path / "x.rrd").exists() and list(tmp_path.iterdir()) == []

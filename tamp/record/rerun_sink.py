@@ -141,8 +141,23 @@ def os_reason(text: str) -> str:
     m = re.search(r"\(os error (\d+)\)", text)
     if m:
         errno = int(m.group(1))
-        return {28: "no space left on the device"}.get(errno, os.strerror(errno).lower())
+        return {28: NO_SPACE}.get(errno, os.strerror(errno).lower())
     return " ".join(text.split())[:200]
+
+
+NO_SPACE = "no space left on the device"
+
+
+def disk_full_reason(path: Path) -> str | None:
+    """``NO_SPACE`` if the file system holding ``path`` (before its partial file is removed) has no room
+    left, blocks or inodes; None if it has room or cannot be asked."""
+    try:
+        st = os.statvfs(Path(path).parent)
+    except OSError:
+        return None
+    if st.f_bavail * st.f_frsize < 64 * 1024 or (st.f_files and st.f_favail == 0):
+        return NO_SPACE
+    return None
 
 
 def staging(path: Path) -> Path | None:
@@ -212,6 +227,8 @@ class FileSink:
     def close(self) -> str | None:
         """Flush and finish the file, and rename it into place; the reason if it could not be written."""
         why = _close(self.rec)
+        if why is not None and why != NO_SPACE:  # rerun's words may hide the errno ("thread shut down")
+            why = disk_full_reason(self.part or self.path) or why
         if self.part is None:
             return why
         if why is None:
