@@ -708,6 +708,9 @@ def _recording(recorder):
     with (an error or a Ctrl-C after ``finished`` logged another is logged again, as the command reports it)."""
     try:
         yield recorder
+        # the work and its output are complete and recorded: a Ctrl-C while the file is being finished (the
+        # child finishes it anyway) must not turn the result into "interrupted"
+        _SigintSeen.done = True
     except KeyboardInterrupt:
         recorder.outcome("interrupted", "interrupted (Ctrl-C)")
         raise
@@ -988,9 +991,10 @@ class _SigintSeen:
     """
 
     seen = False
+    done = False  # the command's work and output are complete: a Ctrl-C from now on is a late one, ignored
 
     def __call__(self, signum, frame) -> None:
-        if _SigintSeen.seen:
+        if _SigintSeen.seen or _SigintSeen.done:
             return
         _SigintSeen.seen = True
         raise KeyboardInterrupt
@@ -1085,7 +1089,7 @@ def _main(argv: list[str] | None) -> int:
         gc.disable()
     args = writer = None
     as_command = argv is None  # the process ends with main: a Ctrl-C after it is still 'interrupted', not a signal death
-    _SigintSeen.seen = False
+    _SigintSeen.seen = _SigintSeen.done = False
     previous = None
     if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not when a caller installed its own
         try:
@@ -1113,6 +1117,7 @@ def _main(argv: list[str] | None) -> int:
         _refuse_two_stdins(args)
         _refuse_clashing_outputs(args)
         code = COMMANDS[args.command](args)
+        _SigintSeen.done = True  # first: a Ctrl-C from here on cannot make a finished command "interrupted"
         if _SigintSeen.seen and code != 130:  # a Ctrl-C that a library swallowed (in an import's callback)
             print("tamp: interrupted", file=sys.stderr)
             return 130
@@ -1143,6 +1148,7 @@ def _main(argv: list[str] | None) -> int:
                 pass
         if previous is not None:
             signal.signal(signal.SIGINT, _LateInterrupt(130) if as_command else previous)
+        _SigintSeen.done = False  # the handler is gone: the next command (the tests run several) starts afresh
         if gc_was_on and not as_command:  # a caller's collection as it was (the tests call main in-process)
             gc.enable()
 

@@ -166,3 +166,40 @@ def test_a_full_disk_is_named_when_rerun_hides_the_errno(tmp_path, monkeypatch, 
                         "File-writer thread shut down prematurely")
     assert sink.close() == said
     assert not (tmp_path / "x.rrd").exists() and list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("when, code_said", [("while the recording is finished", (0, False)),
+                                             ("swallowed during the work", (130, True))])
+def test_a_ctrl_c_after_the_work_is_not_an_interruption(tmp_path, capsys, monkeypatch, when, code_said):
+    import signal
+    import time
+
+    from tamp import cli
+
+    if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        pytest.skip("SIGINT is not Python's here")
+    if when == "while the recording is finished":
+        say = cli._say_where
+
+        def late(recorder) -> None:  # the output printed, the recording being closed: a Ctrl-C lands
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+            say(recorder)
+
+        monkeypatch.setattr(cli, "_say_where", late)
+        argv = ["run", *HANOI, "--rerun", f"save={tmp_path / 'x.rrd'}"]
+    else:
+        real = cli.COMMANDS["validate"]
+
+        def swallowing(args) -> int:  # a library turning the KeyboardInterrupt into nothing
+            try:
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(0.05)
+            except KeyboardInterrupt:
+                pass
+            return real(args)
+
+        monkeypatch.setitem(cli.COMMANDS, "validate", swallowing)
+        argv = ["validate", *HANOI]
+    code, out, err = run(capsys, *argv)
+    assert (code, "tamp: interrupted" in err) == code_said, err
