@@ -203,3 +203,35 @@ def test_a_ctrl_c_after_the_work_is_not_an_interruption(tmp_path, capsys, monkey
         argv = ["validate", *HANOI]
     code, out, err = run(capsys, *argv)
     assert (code, "tamp: interrupted" in err) == code_said, err
+
+
+@pytest.mark.parametrize("env, up", [({"DISPLAY": ":4242"}, False), ({"DISPLAY": "127.0.0.1:4242.0"}, False),
+                                     ({"WAYLAND_DISPLAY": "wayland-tamp-test"}, False),
+                                     ({"DISPLAY": ":4243"}, True)])
+def test_spawn_without_a_display_server_is_refused_at_once(tmp_path, capsys, monkeypatch, env, up):
+    import socket
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        pytest.skip("the display probe is Linux's")
+    from tamp.errors import TampError
+    from tamp.record import check_viewer_binary
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setenv("XDG_RUNTIME_DIR", str(tmp_path))
+    for k, v in env.items():
+        monkeypatch.setenv(k, v)
+    monkeypatch.setattr("shutil.which", lambda name, *a, **k: "/usr/bin/rerun")
+    server = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    server.bind("\0/tmp/.X11-unix/X4243")  # an abstract X socket, as X servers on Linux also listen on
+    server.listen(1)
+    try:
+        if up:
+            check_viewer_binary()
+        else:
+            with pytest.raises(TampError) as e:
+                check_viewer_binary()
+            assert "no display server answers" in e.value.message and "--rerun save=" in e.value.hint
+    finally:
+        server.close()

@@ -294,8 +294,57 @@ def check_viewer_binary() -> None:
     hint = "use --rerun save=FILE.rrd and open the file later with 'rerun FILE.rrd'"
     if shutil.which("rerun") is None:
         raise TampError("--rerun spawn: no 'rerun' viewer executable on PATH", f"install rerun-sdk there, or {hint}")
-    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        raise TampError("--rerun spawn: no display to open a viewer on (DISPLAY and WAYLAND_DISPLAY are unset)", hint)
+    if sys.platform.startswith("linux"):
+        x, wayland = os.environ.get("DISPLAY"), os.environ.get("WAYLAND_DISPLAY")
+        if not (x or wayland):
+            raise TampError("--rerun spawn: no display to open a viewer on (DISPLAY and WAYLAND_DISPLAY are unset)",
+                            hint)
+        if not ((x and x_display_up(x)) or (wayland and wayland_display_up(wayland))):
+            names = " and ".join(f"{k}={v}" for k, v in (("DISPLAY", x), ("WAYLAND_DISPLAY", wayland)) if v)
+            raise TampError(f"--rerun spawn: no display server answers at {names}", hint)
+
+
+def _connects(family: int, address) -> bool:
+    """Whether a stream socket connects to ``address`` (a display server listening), within half a second."""
+    import socket
+
+    try:
+        with socket.socket(family, socket.SOCK_STREAM) as s:
+            s.settimeout(0.5)
+            s.connect(address)
+        return True
+    except OSError:
+        return False
+
+
+def x_display_up(display: str) -> bool:
+    """An X server listens for ``display`` (``:N[.S]`` on its socket, ``HOST:N`` on TCP port 6000+N).
+
+    Probed before spawning: a viewer started without one fails only after ~18 s, with winit's raw error.
+    A display that cannot be parsed counts as up (the viewer says what is wrong with it).
+    """
+    import socket
+
+    host, _, rest = display.rpartition(":")
+    number = rest.split(".")[0]
+    if not number.isdigit():
+        return True
+    if host in ("", "unix") or host.startswith("/"):
+        path = display if host.startswith("/") else f"/tmp/.X11-unix/X{number}"  # XQuartz: the socket itself
+        return _connects(socket.AF_UNIX, path) or _connects(socket.AF_UNIX, "\0" + f"/tmp/.X11-unix/X{number}")
+    return _connects(socket.AF_INET, (host, 6000 + int(number)))
+
+
+def wayland_display_up(name: str) -> bool:
+    """A Wayland compositor's socket exists: ``name`` itself if absolute, else under ``$XDG_RUNTIME_DIR``."""
+    import stat
+
+    folder = os.environ.get("XDG_RUNTIME_DIR")
+    path = Path(name) if os.path.isabs(name) else Path(folder, name) if folder else None
+    try:
+        return path is not None and stat.S_ISSOCK(path.stat().st_mode)
+    except OSError:
+        return False
 
 
 def viewer_address(addr: str) -> tuple[str, int]:
