@@ -235,3 +235,24 @@ def test_spawn_without_a_display_server_is_refused_at_once(tmp_path, capsys, mon
             assert "no display server answers" in e.value.message and "--rerun save=" in e.value.hint
     finally:
         server.close()
+
+
+@pytest.mark.parametrize("search", ["dijkstra", "astar"])
+def test_the_refinements_clock_starts_after_the_searchs_imports(monkeypatch, search):
+    import time
+
+    from tamp.lang.load import load
+    from tamp.refine.loop import Refiner
+    from tamp.refine.scene import load_with_scene
+    from tamp.task.solve import TaskPlanner
+
+    d, p = load(DOMAINS / "river.yaml", PROBLEMS / "default.yaml")
+    scene = load_with_scene(d, p)
+    slow = 1.5  # an import far slower than the whole river refinement
+
+    def prepare(self) -> None:
+        time.sleep(slow)
+
+    monkeypatch.setattr(TaskPlanner, "prepare", prepare)
+    ref = Refiner(TaskPlanner(d, p, search), scene).run()
+    assert ref and sum(a.seconds for a in ref.attempts) <= ref.seconds < slow

@@ -176,6 +176,9 @@ class Refiner:
     # --- the loop ---------------------------------------------------------------------------
 
     def run(self) -> Refinement:
+        prepare = getattr(self.task, "prepare", None)
+        if prepare is not None:  # networkx's first import (~0.1 s) before the clock: the totals time the work
+            prepare()
         t0 = time.perf_counter()
         limit = self.settings.time_limit
         self._deadline = t0 + limit if limit is not None else float("inf")

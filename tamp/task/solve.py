@@ -95,6 +95,10 @@ class TaskPlanner:
         self.seconds = {"ground": t1 - t0}
         self._heuristics: dict = {}  # built once, reused by every search
 
+    def prepare(self) -> None:
+        """Import what the search will need, so that a caller's clock started after this measures planning."""
+        prepare(self.graph, self.search_name)
+
     def plan(self, excluded: Collection[Edge] = frozenset()) -> TaskSolution:
         """A plan that uses none of the ``excluded`` edges, validated independently."""
         prepare(self.graph, self.search_name)  # imports before the clock: "search" is searching
