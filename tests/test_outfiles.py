@@ -256,3 +256,13 @@ def test_the_refinements_clock_starts_after_the_searchs_imports(monkeypatch, sea
     monkeypatch.setattr(TaskPlanner, "prepare", prepare)
     ref = Refiner(TaskPlanner(d, p, search), scene).run()
     assert ref and sum(a.seconds for a in ref.attempts) <= ref.seconds < slow
+
+
+@pytest.mark.parametrize("link, words", [("gone", "a symbolic link to gone, which does not exist"),
+                                         ("logs", "a symbolic link loop")])
+def test_a_logs_that_is_a_broken_symlink_says_what_it_is(tmp_path, capsys, monkeypatch, link, words):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("TAMP_RERUN", raising=False)
+    (tmp_path / "logs").symlink_to(link)
+    code, out, err = run(capsys, "run", *HANOI)
+    assert code == 0 and "no recording: logs: is " + words in err and "File exists" not in err, err

@@ -250,6 +250,12 @@ def check_writable(path: Path, created: bool) -> None:
     hint = "choose another --rerun save=FILE.rrd, or --rerun off"
     from tamp.outfiles import path_problem
 
+    folder = path.parent
+    if created and folder.is_symlink() and not folder.exists():  # mkdir would say only "File exists"
+        what = ("a symbolic link loop" if path_problem(folder) else
+                f"a symbolic link to {os.readlink(folder)}, which does not exist")
+        raise TampError(f"{folder}: is {what}, so the recording {path} cannot be written there",
+                        f"remove or fix the link {folder}, or use --rerun save=FILE.rrd, or --rerun off")
     why = path_problem(path)
     if why is not None:
         raise TampError(f"{path}: cannot write the recording: {why}", hint)
