@@ -735,7 +735,9 @@ def _say_where(recorder) -> None:
     import shlex
 
     if recorder.path is not None:
-        print(f"Recording: {recorder.path} (open it with: rerun {shlex.quote(str(recorder.path))})", file=sys.stderr)
+        shown = str(recorder.path)
+        shown = f"./{shown}" if shown.startswith("-") else shown  # else rerun reads it as an option
+        print(f"Recording: {recorder.path} (open it with: rerun {shlex.quote(shown)})", file=sys.stderr)
 
 
 def _tree_keeper(args):

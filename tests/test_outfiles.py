@@ -266,3 +266,28 @@ def test_a_logs_that_is_a_broken_symlink_says_what_it_is(tmp_path, capsys, monke
     (tmp_path / "logs").symlink_to(link)
     code, out, err = run(capsys, "run", *HANOI)
     assert code == 0 and "no recording: logs: is " + words in err and "File exists" not in err, err
+
+
+@pytest.mark.parametrize("argv, said, unsaid", [
+    (["run", *HANOI, "--max-states", "1"], "more than 1 state (", "1 states"),
+    (["run", *HANOI, "--max-bindings", "1"], "more than 1 parameter binding", "1 parameter bindings"),
+    (["run", *HANOI, "--rerun", "connect=127.0.0.1:abc"], "whole number from 1 to 65535", "cast"),
+    (["run", *HANOI, "--rerun", "connect=127.0.0.1:1"], "rerun --port 1", "127.0.0.1:9876)"),
+    (["run", *HANOI, "--rerun", "save=sub/x.rrd/"], "a trailing '/' names a directory", "Recording:"),
+    (["run", *HANOI, "--rerun", "save=-.rrd"], "open it with: rerun ./-.rrd", "rerun -.rrd"),
+])
+def test_small_messages_say_the_right_thing(tmp_path, capsys, monkeypatch, argv, said, unsaid):
+    monkeypatch.chdir(tmp_path)
+    try:
+        code, out, err = run(capsys, *argv)
+    except SystemExit as e:  # argparse's usage error: exit 2
+        code, (out, err) = e.code, capsys.readouterr()
+    assert code in (0, 2) and said in err and unsaid not in err, err
+
+
+@pytest.mark.parametrize("status, text, shown", [("interrupted", "interrupted (Ctrl-C)", "interrupted (Ctrl-C)"),
+                                                 ("error", "x.yaml:1:1: bad", "error: x.yaml:1:1: bad")])
+def test_a_status_is_not_said_twice_in_the_log(status, text, shown):
+    from tamp.record.recorder import _status_text
+
+    assert _status_text(status, text) == shown

@@ -229,7 +229,7 @@ def test_an_interrupted_run_still_leaves_a_complete_recording(tmp_path, capsys, 
     assert code == 130
     assert f"Recording: {rrd}" in err  # the user is told which file holds what was tried
     verify(rrd)
-    assert events(rrd)[-1] == ("WARN", "interrupted: interrupted (Ctrl-C)")
+    assert events(rrd)[-1] == ("WARN", "interrupted (Ctrl-C)")
 
 
 def test_a_ctrl_c_while_the_recorder_opens_leaves_no_empty_file(tmp_path, capsys, monkeypatch):
@@ -412,7 +412,7 @@ def test_a_real_ctrl_c_to_the_process_group_still_leaves_a_complete_recording(tm
     assert r.returncode == 130, r.stderr
     assert "tamp: interrupted" in r.stderr and "Traceback" not in r.stderr
     verify(rrd)  # complete when the command has returned
-    assert events(rrd)[-1] == ("WARN", "interrupted: interrupted (Ctrl-C)")
+    assert events(rrd)[-1] == ("WARN", "interrupted (Ctrl-C)")
 
 
 def test_a_parent_that_dies_abruptly_leaves_the_child_to_finish_the_file(tmp_path):

@@ -199,7 +199,7 @@ def test_a_ctrl_c_at_any_point_ends_the_log_with_interrupted(tmp_path, capsys, m
     code, _, err = run(capsys, "run", *RIVER, "--rerun", f"save={rrd}")
     assert code == 130 and "tamp: interrupted" in err and f"Recording: {rrd}" in err
     verify(rrd)
-    assert events(rrd)[-1] == ("WARN", "interrupted: interrupted (Ctrl-C)")
+    assert events(rrd)[-1] == ("WARN", "interrupted (Ctrl-C)")
 
 
 def test_a_ctrl_c_during_a_motion_is_logged_once(tmp_path, capsys, monkeypatch):
@@ -217,7 +217,7 @@ def test_a_ctrl_c_during_a_motion_is_logged_once(tmp_path, capsys, monkeypatch):
     rrd = tmp_path / "once.rrd"
     code, _, _ = run(capsys, "run", *RIVER, "--rerun", f"save={rrd}")
     assert code == 130
-    assert [t for _, t in events(rrd)].count("interrupted: interrupted (Ctrl-C)") == 1
+    assert [t for _, t in events(rrd)].count("interrupted (Ctrl-C)") == 1
 
 
 # --- 25: a second Ctrl-C ------------------------------------------------------------------

@@ -124,6 +124,9 @@ def parse_mode(text: str) -> tuple[str, str | None]:
     if kind == "save":
         if not arg:
             raise ValueError("save needs a file, e.g. save=run.rrd")
+        if arg.endswith(("/", os.sep)):  # Path() would drop the slash and take it for a file
+            raise ValueError(f"save={arg}: a trailing '/' names a directory, not a recording file; "
+                             "write save=DIR/FILE.rrd")
         return kind, arg
     raise ValueError(f"expected spawn, connect[=ADDR], save=PATH or off, got {text!r}")
 
@@ -358,9 +361,12 @@ def viewer_address(addr: str) -> tuple[str, int]:
     from urllib.parse import urlsplit
 
     u = urlsplit(addr if "://" in addr else f"tcp://{addr}")
-    if not u.hostname or u.port is None:
+    port = u.netloc.rpartition(":")[2] if ":" in u.netloc else ""
+    if not u.hostname or not port:
         raise ValueError(f"expected HOST:PORT, got {addr!r}")
-    return u.hostname, u.port
+    if not port.isdigit() or not 1 <= int(port) <= 65535:
+        raise ValueError(f"the port must be a whole number from 1 to 65535, got {port!r}")
+    return u.hostname, int(port)
 
 
 def check_viewer_listening(addr: str, timeout: float = 1.0) -> None:
@@ -375,6 +381,8 @@ def check_viewer_listening(addr: str, timeout: float = 1.0) -> None:
         socket.create_connection((host, port), timeout=timeout).close()
     except OSError as e:
         why = "timed out" if isinstance(e, TimeoutError) else (e.strerror or str(e)).lower()
+        start = ("start one first with 'rerun' (it listens on 127.0.0.1:9876)" if (host, port) == ("127.0.0.1", 9876)
+                 else f"start one first with 'rerun --port {port}'" if host in ("127.0.0.1", "localhost")
+                 else f"start one on {host} listening on port {port}")
         raise TampError(f"--rerun connect={addr}: no viewer is listening there ({why})",
-                        "start one first with 'rerun' (it listens on 127.0.0.1:9876), or use --rerun save=FILE.rrd"
-                        ) from None
+                        f"{start}, or use --rerun save=FILE.rrd") from None

@@ -61,6 +61,11 @@ RAW_C, PATH_C = (240, 140, 0), (20, 170, 60)
 OBJECT_C = (160, 100, 40)
 
 
+def _status_text(status: str, text: str) -> str:
+    """``status: text``, without saying the status twice ("interrupted: interrupted (Ctrl-C)")."""
+    return text if text.startswith(status) else f"{status}: {text}"
+
+
 class RerunRecorder(Recorder):
     reserved: Path | None = None  # the default name's empty placeholder (record.default_path), if one was made
 
@@ -423,7 +428,7 @@ class RerunRecorder(Recorder):
             self._trajectory([m.to_json(with_time=False) for m in ref.motions], ref.solution.steps)
         else:
             level = "WARN" if s == "interrupted" else "ERROR"
-            self._event(f"{s}: {ref.reason}", level)
+            self._event(_status_text(s, ref.reason), level)
         self._flush_batches()
 
     @_committed
@@ -530,7 +535,7 @@ class RerunRecorder(Recorder):
             return
         self._flush_batches()
         self._status = status
-        self._event(f"{status}: {text}", "WARN" if status == "interrupted" else "ERROR")
+        self._event(_status_text(status, text), "WARN" if status == "interrupted" else "ERROR")
 
     def close(self) -> None:
         try:
@@ -547,5 +552,5 @@ class RerunRecorder(Recorder):
             log.warning("the recording could not be %s: %s (%s)", "written" if file else "sent", why,
                         "start a viewer first with 'rerun', or use --rerun save=FILE.rrd" if file is None
                         else "free some space or choose another --rerun save=FILE.rrd, or use --rerun off")
-        elif self.path is not None:
-            log.info("wrote the recording to %s", self.path)
+        elif self.path is not None:  # the command's "Recording: PATH" line says where; -vv says it was finished
+            log.debug("wrote the recording to %s", self.path)

@@ -275,10 +275,11 @@ class _SceneReader:
             if name not in self.problem.objects:
                 places = set(self.mapping(self.y.get("locations"), "the scene's locations"))
                 carried = [o for o in self.problem.objects if o not in places]
-                also = f"; the locations are {', '.join(sorted(places))}" if places else ""
+                known = suggest(name, carried).replace("known:", "objects:")
+                where = f"the locations are {', '.join(sorted(places))}"
+                also = "" if not places else f" ({where})" if known.endswith("?") else f"; {where}"  # no "?;"
                 self.err(f"scene object '{name}' is not an object of the problem",
-                         "declare it under 'objects:' first; " + suggest(name, carried).replace("known:", "objects:")
-                         + also, kloc)
+                         "declare it under 'objects:' first; " + known + also, kloc)
                 continue
             if name in obstacles:
                 self.err(f"'{name}' is both an object and an obstacle", "rename the obstacle", kloc)
@@ -358,7 +359,7 @@ class _SceneReader:
                 close = suggest(k, declared)
                 listed = f"its parameters: {', '.join(sorted(declared))}"
                 self.err(f"planner '{name}' has no parameter '{k}'",
-                         f"{close}; {listed}" if close.startswith("did you mean") else listed, py.keys[k])
+                         f"{close} ({listed})" if close.startswith("did you mean") else listed, py.keys[k])
                 continue
             if isinstance(p.default, bool):
                 if not isinstance(vy.value, bool):

@@ -282,7 +282,7 @@ class StateGraph:
         n = self._store.n
         if n > self.max_states:
             raise LimitExceeded(
-                f"the state graph has more than {self.max_states:,} states (after expanding {expanded:,})",
+                f"the state graph has more than {plural(self.max_states, 'state')} (after expanding {expanded:,})",
                 "raise --max-states, or add constraints that rule states out", self.location)
         if n > before:
             for col in (self._expanded, self._goal, self._first, self._count):

@@ -142,7 +142,7 @@ class _Grounder:
                 raise InputError(f"the range {E.unparse(t)} in {where} is not constant",
                                  "bounds may use integers and problem numbers only")
             if hi - lo + 1 > self.max_bindings:
-                raise LimitExceeded(f"the range {lo}..{hi} in {where} has more than {self.max_bindings:,} values",
+                raise LimitExceeded(f"the range {lo}..{hi} in {where} has more than {plural(self.max_bindings, 'value')}",
                                     "narrow the range, or raise --max-bindings")
             if hi < lo and (where, lo, hi) not in self.warned:
                 self.warned.add((where, lo, hi))
@@ -281,8 +281,8 @@ class _Grounder:
                     continue
                 self.tried += 1
                 if self.tried > self.max_bindings:
-                    raise LimitExceeded(f"grounding '{action.name}' tried more than {self.max_bindings:,} "
-                                        "parameter bindings", "narrow the parameter types or ranges, "
+                    raise LimitExceeded(f"grounding '{action.name}' tried more than "
+                                        f"{plural(self.max_bindings, 'parameter binding')}", "narrow the parameter types or ranges, "
                                         "or raise --max-bindings")
                 env[params[i].name] = v
                 values[i] = v

@@ -234,7 +234,7 @@ SECOND_REVIEW = [
      ["the size of 'wolf' must be a finite number", "got nan; write a number such as 0.3"]),
     ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [0.5, .inf]}", "wolf: {size", ["got inf; write a number such as"]),
     ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [0.5, 0.5]}\n    wofl: {size: [0.5, 0.5]}", "wofl:",
-     ["scene object 'wofl' is not an object of the problem", "did you mean 'wolf'?"]),
+     ["scene object 'wofl' is not an object of the problem", "did you mean 'wolf'? (the locations are"]),
     ("wolf: {size: [0.5, 0.5]}", "wolf: {size: [0.5, 0.5]}\n    zebra: {size: [0.5, 0.5]}", "zebra:",
      ["objects: cabbage, goat, wolf; the locations are left, right"]),
 ]
