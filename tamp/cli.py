@@ -590,7 +590,20 @@ def _cmd_bench(args) -> int:
 
 
 def _report_errors(errors: list[TampError], args) -> int:
-    """One line per error on stderr; with --json, the same as one JSON object on stdout. Exit code 2."""
+    """One line per error on stderr; with --json, the same as one JSON object on stdout. Exit code 2.
+
+    Each file's errors in line and column order (the checks find them section by section), the files in
+    the order their first error came."""
+    files: dict = {}
+    for err in errors:
+        files.setdefault(err.location.file if err.location else None, len(files))
+
+    def order(err: TampError) -> tuple:
+        loc = err.location
+        return (files[loc.file if loc else None], loc.line if loc and loc.line > 0 else float("inf"),
+                loc.col if loc else 0)
+
+    errors = sorted(errors, key=order)
     for err in errors:
         print(f"tamp: error: {err.render()}", file=sys.stderr)
     if getattr(args, "json", False):

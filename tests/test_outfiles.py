@@ -291,3 +291,38 @@ def test_a_status_is_not_said_twice_in_the_log(status, text, shown):
     from tamp.record.recorder import _status_text
 
     assert _status_text(status, text) == shown
+
+
+RIVER_PROBLEM = (PROBLEMS / "default.yaml").read_text()
+
+
+@pytest.mark.parametrize("base", ["[0.5]", "0.5", "{x: 1}", "[0, 0, 0, 0]"])
+def test_a_bad_base_is_reported_without_bogus_reach_errors(tmp_path, capsys, base):
+    # the slot is in reach of the base meant (x = 5), not of the (0, 0) a bad base would fall back to
+    text = RIVER_PROBLEM.replace("base: [0, 0, 0]", f"base: {base}", 1).replace("[[1.9, 0.0],", "[[6.9, 0.0],")
+    assert text != RIVER_PROBLEM
+    (tmp_path / "p.yaml").write_text(text)
+    code, out, err = run(capsys, "validate", RIVER[0], tmp_path / "p.yaml")
+    assert code == 2 and "the arm's base must be" in err and "reach" not in err, err
+
+
+@pytest.mark.parametrize("slots, hint", [("[2.2]", "slots: [[x, y]]"), ("[2.2, 0.5]", "slots: [[2.2, 0.5]]")])
+def test_a_flat_slot_list_gets_a_hint_that_is_valid(tmp_path, capsys, slots, hint):
+    import re
+
+    text = re.sub(r"slots: \[\[[^\n]*\]\]", f"slots: {slots}", RIVER_PROBLEM, count=1)
+    assert text != RIVER_PROBLEM
+    (tmp_path / "p.yaml").write_text(text)
+    code, out, err = run(capsys, "validate", RIVER[0], tmp_path / "p.yaml")
+    assert code == 2 and f"write '{hint}'" in err, err
+
+
+@pytest.mark.parametrize("order", [(1, 2), (2, 1)])
+def test_errors_of_a_file_are_listed_in_line_order(capsys, order):
+    from tamp import cli
+    from tamp.errors import Location, TampError
+
+    errs = {n: TampError(f"e{n}", "h", Location("f.yaml", 10 * n, 3)) for n in (1, 2)}
+    cli._report_errors([errs[n] for n in order], None)
+    err = capsys.readouterr().err
+    assert err.index("f.yaml:10:") < err.index("f.yaml:20:")

@@ -145,10 +145,10 @@ class _SceneReader:
     def arm(self, y: Y | None) -> tuple[ArmSpec | None, tuple[float, ...]]:
         if y is None or not self.keys(y, ARM_KEYS, ("links",), "the arm"):
             return None, ()
-        base = (0.0, 0.0, 0.0)
+        base, base_ok = (0.0, 0.0, 0.0), True
         if y.get("base") is not None:
             b = self.numbers(y.get("base"), (2, 3), "the arm's base")
-            base = (b + (0.0,))[:3] if b else base
+            base, base_ok = ((b + (0.0,))[:3], True) if b else (base, False)
         lengths, widths, limits = [], [], []
         links = y.get("links")
         if not links.is_list or not links.value:
@@ -178,6 +178,8 @@ class _SceneReader:
             widths.append(width)
             limits.append(lim)
         if not ok:
+            return None, ()
+        if not base_ok:  # reported: without a base no reach is known, so no slot is said to be out of it
             return None, ()
         arm = ArmSpec(tuple(lengths), tuple(widths), base, tuple(limits))
         start = tuple(0.0 for _ in lengths)
@@ -222,8 +224,9 @@ class _SceneReader:
             items = slots_y.value if slots_y.is_list else []
             if items and all(not v.is_list for v in items):  # one slot written without the outer list
                 flat = ", ".join(str(v.value) for v in items)
+                one = f"[[{flat}]]" if len(items) in (2, 3) else "[[x, y]]"  # [[2.2]] would be wrong again
                 self.err(f"the slots of '{name}' must be a list of slots, each a list [x, y] or [x, y, theta]",
-                         f"got a flat list; for one slot write 'slots: [[{flat}]]'", slots_y.loc)
+                         f"got a flat list; for one slot write 'slots: {one}'", slots_y.loc)
                 continue
             if not items:
                 self.err(f"location '{name}' needs a list of slots", "e.g. 'slots: [[1.9, 0.0], [1.6, 0.9]]'",
