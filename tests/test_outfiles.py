@@ -326,3 +326,25 @@ def test_errors_of_a_file_are_listed_in_line_order(capsys, order):
     cli._report_errors([errs[n] for n in order], None)
     err = capsys.readouterr().err
     assert err.index("f.yaml:10:") < err.index("f.yaml:20:")
+
+
+@pytest.mark.parametrize("k, word", [(1, "1st"), (2, "2nd"), (3, "3rd"), (4, "4th"), (11, "11th"), (22, "22nd")])
+def test_free_slot_choices_are_ordinals_not_slot_numbers(k, word):
+    from tamp.refine.skills import _ordinal
+
+    assert _ordinal(k) == word
+
+
+@pytest.mark.parametrize("hide_all, said", [(True, "search: no plan;"), (False, "search: 7 steps;")])
+def test_an_unsolvable_search_is_logged_as_no_plan(caplog, hide_all, said):
+    import logging
+
+    from tamp.lang.load import load
+    from tamp.task.solve import TaskPlanner
+
+    tp = TaskPlanner(*load(*HANOI))
+    tp.plan()
+    edges = frozenset((u, v, k) for u, v, k in tp.graph.graph.edges(keys=True)) if hide_all else frozenset()
+    caplog.set_level(logging.DEBUG, logger="tamp")
+    tp.plan(edges)
+    assert said in caplog.text and "0 steps" not in caplog.text, caplog.text

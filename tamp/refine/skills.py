@@ -155,6 +155,12 @@ def _disc_hits_box(x: float, y: float, r: float, box) -> bool:
     return ex * ex + ey * ey < r * r - 1e-12
 
 
+def _ordinal(k: int) -> str:
+    """1st, 2nd, 3rd, 4th, ..., 11th, 12th, 13th, 21st."""
+    suffix = "th" if 10 <= k % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(k % 10, "th")
+    return f"{k}{suffix}"
+
+
 def _placements(ctx: MotionContext, geo: GeoState, location: str, attempt: int, after: str = "") -> Iterator[Choice]:
     """Carry the held object to each free slot of ``location`` in turn, and release it there (``after``: which
     grasp it follows, for the log)."""
@@ -165,7 +171,10 @@ def _placements(ctx: MotionContext, geo: GeoState, location: str, attempt: int, 
     free = _free_slots(g, geo, obj, location)
     for k, slot in enumerate(free, 1):
         pose = g.scene.locations[location].slots[slot]  # with an angle, the hand turns to it (3+ links)
-        detail = ", ".join(x for x in (after, f"free slot {k} of {len(free)}" if len(free) > 1 else "") if x)
+        # slots are named by their index in 'slots:' (from 0), as everywhere; the choice is counted from 1, in
+        # words that cannot be read as a slot's index ("slot 0 [free slot 1 of 3]" could)
+        detail = ", ".join(x for x in (after, f"{_ordinal(k)} of {len(free)} free slots" if len(free) > 1 else "")
+                           if x)
         rec = ctx.motion(geo, g.goals(pose), world, role="carry", holding=obj, attempt=attempt,
                          goal=f"put '{obj}' on {location} slot {slot}", detail=detail)
         if not rec:

@@ -111,7 +111,8 @@ class TaskPlanner:
         t2 = time.perf_counter()
         grown = self.graph.seconds - built  # graph building done by this search
         seconds = {**self.seconds, "graph": self.graph.seconds, "search": t1 - t0 - grown, "validate": t2 - t1}
-        log.debug("search: %s; %.4f s searching, %.4f s validating", plural(len(steps), "step"), seconds["search"],
+        log.debug("search: %s; %.4f s searching, %.4f s validating",
+                  plural(len(steps), "step") if result else "no plan", seconds["search"],
                   t2 - t1)
         log.info("%s: %s%s, %s, %s hidden", self.search_name, result.status.value,
                  f", cost {result.cost:g}" if result else "", plural(self.graph.num_states, "state"),

@@ -29,7 +29,7 @@ def test_each_motion_line_says_which_ik_branch_and_slot_it_is(capsys):
     assert len(set(motions)) == len(motions)  # no two rounds look alike
     assert any("[any of its 2 IK branches]" in ln for ln in motions)
     assert any("[IK branch 2 of 2 on its own]" in ln for ln in motions)
-    assert any("[grasped in IK branch 2 of 2, free slot 3 of 3]" in ln for ln in motions)
+    assert any("[grasped in IK branch 2 of 2, 3rd of 3 free slots]" in ln for ln in motions)
     assert all("ms planning and shortcutting" in ln for ln in motions)
 
 
