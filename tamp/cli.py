@@ -243,8 +243,9 @@ def _cmd_run_recorded(args, domain, problem, scene, recorder) -> int:
     if scene is None or args.task_only:
         for flag in ("planner", "seed", "out", "plot"):
             if getattr(args, flag) is not None:
-                log.warning("--%s is ignored: %s", flag, "--task-only plans no motion" if scene is not None
-                            else "the problem has no scene, so no motion is planned")
+                log.warning("--%s is ignored: %s%s", flag, "--task-only plans no motion" if scene is not None
+                            else "the problem has no scene, so no motion is planned",
+                            " (the task-level solution: --json)" if flag == "out" else "")
         sol = solve_task(domain, problem, args.search, args.heuristic or "hmax", args.max_states, args.max_bindings)
         recorder.task_solved(sol)
         if args.json:

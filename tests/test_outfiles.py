@@ -348,3 +348,9 @@ def test_an_unsolvable_search_is_logged_as_no_plan(caplog, hide_all, said):
     caplog.set_level(logging.DEBUG, logger="tamp")
     tp.plan(edges)
     assert said in caplog.text and "0 steps" not in caplog.text, caplog.text
+
+
+@pytest.mark.parametrize("argv", [["run", *HANOI], ["run", *RIVER, "--task-only"]])
+def test_out_without_motions_writes_nothing_and_says_where_the_task_solution_is(tmp_path, capsys, argv):
+    code, out, err = run(capsys, *argv, "--out", tmp_path / "s.json")
+    assert code == 0 and "--out is ignored" in err and "--json" in err and not (tmp_path / "s.json").exists()
