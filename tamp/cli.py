@@ -289,8 +289,8 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
     if getattr(args, "plot", None):
         _plot_run(args, scene, ref, keeper)
     if ref.status is Status.INTERRUPTED:
-        print("tamp: interrupted", file=sys.stderr)  # as everywhere else Ctrl-C lands
-        return 130
+        print(_SigintSeen.line(), file=sys.stderr)  # as everywhere else Ctrl-C lands
+        return _SigintSeen.code()
     if ref.status is Status.TIME_BUDGET:
         return 2  # a limit was hit, as with --max-states
     return 0 if ref else 1
@@ -726,7 +726,7 @@ def _recording(recorder):
         # child finishes it anyway) must not turn the result into "interrupted"
         _SigintSeen.done = True
     except KeyboardInterrupt:
-        recorder.outcome("interrupted", "interrupted (Ctrl-C)")
+        recorder.outcome("interrupted", "terminated (SIGTERM)" if _SigintSeen.terminated else "interrupted (Ctrl-C)")
         raise
     except ErrorList as e:
         recorder.outcome("error", "; ".join(err.render() for err in e.errors))
@@ -1008,12 +1008,24 @@ class _SigintSeen:
 
     seen = False
     done = False  # the command's work and output are complete: a Ctrl-C from now on is a late one, ignored
+    terminated = False  # the interruption was a SIGTERM (kill): said so, exit 143, the recording closed the same
 
     def __call__(self, signum, frame) -> None:
         if _SigintSeen.seen or _SigintSeen.done:
             return
         _SigintSeen.seen = True
-        raise KeyboardInterrupt
+        import signal
+
+        _SigintSeen.terminated = signum == signal.SIGTERM
+        raise KeyboardInterrupt("terminated (SIGTERM)" if _SigintSeen.terminated else "")
+
+    @staticmethod
+    def line() -> str:
+        return "tamp: terminated (SIGTERM)" if _SigintSeen.terminated else "tamp: interrupted"
+
+    @staticmethod
+    def code() -> int:
+        return 143 if _SigintSeen.terminated else 130
 
 
 class _LateInterrupt:
@@ -1105,11 +1117,13 @@ def _main(argv: list[str] | None) -> int:
         gc.disable()
     args = writer = None
     as_command = argv is None  # the process ends with main: a Ctrl-C after it is still 'interrupted', not a signal death
-    _SigintSeen.seen = _SigintSeen.done = False
-    previous = None
+    _SigintSeen.seen = _SigintSeen.done = _SigintSeen.terminated = False
+    previous = previous_term = None
     if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not when a caller installed its own
         try:
             previous = signal.signal(signal.SIGINT, _SigintSeen())
+            if signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:  # a kill: the recording ends with a status too
+                previous_term = signal.signal(signal.SIGTERM, _SigintSeen())
         except ValueError:  # not the main thread: signals are not ours to handle
             pass
     try:  # from the first line: Ctrl-C while parsing or importing is an interruption too
@@ -1135,8 +1149,8 @@ def _main(argv: list[str] | None) -> int:
         code = COMMANDS[args.command](args)
         _SigintSeen.done = True  # first: a Ctrl-C from here on cannot make a finished command "interrupted"
         if _SigintSeen.seen and code != 130:  # a Ctrl-C that a library swallowed (in an import's callback)
-            print("tamp: interrupted", file=sys.stderr)
-            return 130
+            print(_SigintSeen.line(), file=sys.stderr)
+            return _SigintSeen.code()
         return code
     except ErrorList as e:
         return _report_errors(e.errors, args)
@@ -1147,15 +1161,15 @@ def _main(argv: list[str] | None) -> int:
         return 0
     except Exception as e:
         if _SigintSeen.seen:
-            print("tamp: interrupted", file=sys.stderr)
-            return 130
+            print(_SigintSeen.line(), file=sys.stderr)
+            return _SigintSeen.code()
         if not _is_internal(e):
             raise
         print(f"tamp: internal error: {e} (please report this with the two files)", file=sys.stderr)
         return 3
     except KeyboardInterrupt:
-        print("tamp: interrupted", file=sys.stderr)
-        return 130
+        print(_SigintSeen.line(), file=sys.stderr)
+        return _SigintSeen.code()
     finally:
         if writer is not None:
             try:
@@ -1164,6 +1178,8 @@ def _main(argv: list[str] | None) -> int:
                 pass
         if previous is not None:
             signal.signal(signal.SIGINT, _LateInterrupt(130) if as_command else previous)
+        if previous_term is not None:
+            signal.signal(signal.SIGTERM, previous_term)
         _SigintSeen.done = False  # the handler is gone: the next command (the tests run several) starts afresh
         if gc_was_on and not as_command:  # a caller's collection as it was (the tests call main in-process)
             gc.enable()

@@ -354,3 +354,27 @@ def test_an_unsolvable_search_is_logged_as_no_plan(caplog, hide_all, said):
 def test_out_without_motions_writes_nothing_and_says_where_the_task_solution_is(tmp_path, capsys, argv):
     code, out, err = run(capsys, *argv, "--out", tmp_path / "s.json")
     assert code == 0 and "--out is ignored" in err and "--json" in err and not (tmp_path / "s.json").exists()
+
+
+@pytest.mark.parametrize("sig, code, said", [("SIGTERM", 143, "tamp: terminated (SIGTERM)"),
+                                             ("SIGINT", 130, "tamp: interrupted")])
+def test_a_killed_run_ends_its_recording_with_a_status(tmp_path, sig, code, said):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from tests.test_record import events
+
+    rrd = tmp_path / "x.rrd"
+    p = subprocess.Popen([sys.executable, "-m", "tamp.cli", "run", *RIVER, "--planner", "rrt-star", "--rerun",
+                          f"save={rrd}"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                         env={**os.environ, "TAMP_RERUN": ""})
+    time.sleep(2.0)  # planning by then (rrt-star's river takes ~10 s)
+    p.send_signal(getattr(signal, sig))
+    err = p.communicate(timeout=60)[1]
+    if p.returncode == 0:
+        pytest.skip("the run finished before the signal")
+    assert p.returncode == code and said in err, err
+    level, text = events(rrd)[-1]
+    assert level == "WARN" and text.startswith("interrupted") and (sig == "SIGINT") != ("SIGTERM" in text), text

@@ -229,10 +229,11 @@ class Refiner:
                     return done(Status.SOLVED, sol, motions)
                 excluded |= self._hide(sol, failure)
             return done(Status.INFEASIBLE, None, [], f"gave up after {MAX_ATTEMPTS} task plans")
-        except KeyboardInterrupt:
+        except KeyboardInterrupt as e:  # its text says what it was when not a Ctrl-C (the CLI's SIGTERM)
+            why = str(e) or "interrupted (Ctrl-C)"
             if attempts and attempts[-1].failure is None and self._ctx.step:
-                self._stopped(attempts[-1], None, "interrupted (Ctrl-C)")
-            return done(Status.INTERRUPTED, None, [], "interrupted (Ctrl-C)")
+                self._stopped(attempts[-1], None, why)
+            return done(Status.INTERRUPTED, None, [], why)
 
     def _stopped(self, attempt: Attempt, sol: TaskSolution | None, why: str) -> None:
         """Mark the step in progress of an attempt that was cut short (nothing is hidden for it)."""
