@@ -378,3 +378,14 @@ def test_a_killed_run_ends_its_recording_with_a_status(tmp_path, sig, code, said
     assert p.returncode == code and said in err, err
     level, text = events(rrd)[-1]
     assert level == "WARN" and text.startswith("interrupted") and (sig == "SIGINT") != ("SIGTERM" in text), text
+
+
+@pytest.mark.parametrize("flag, name", [("--json", "b.json"), ("--csv", "b.csv")])
+def test_bench_names_the_file_it_could_not_write(tmp_path, capsys, monkeypatch, flag, name):
+    monkeypatch.setattr(outfiles, "open", _FullDisk, raising=False)
+    (tmp_path / name).write_text("old\n")
+    code, out, err = run(capsys, "bench", *RIVER, "--runs", "1", "--motion-only", "--jobs", "1", flag,
+                         tmp_path / name)
+    assert code == 2 and f"{flag} {tmp_path / name}: cannot write: No space left on device" in err, err
+    assert (tmp_path / name).read_text() == "old\n"
+    assert [p.name for p in tmp_path.iterdir()] == [name]
