@@ -3,7 +3,7 @@
 Exit codes: 0 solved / valid, 1 unsolvable or not refinable (or, for
 ``check``, a violation), 2 bad input or a limit hit (one
 ``tamp: error: FILE:LINE:COL: message (hint)`` line per error on stderr,
-never a traceback), 3 an internal error, 130 interrupted.
+never a traceback), 3 an internal error, 130 interrupted (143: by a SIGTERM).
 """
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ examples:
 
 exit codes: 0 solved or valid, 1 no plan exists or none could be refined into motions,
 2 bad input or a limit was hit, 3 an internal error (a plan failed the independent
-validator or checker: please report it), 130 interrupted.
+validator or checker: please report it), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM).
 The language is documented in docs/language.md."""
 
 
