@@ -3,7 +3,7 @@
 Exit codes: 0 solved / valid, 1 unsolvable or not refinable (or, for
 ``check``, a violation), 2 bad input or a limit hit (one
 ``tamp: error: FILE:LINE:COL: message (hint)`` line per error on stderr,
-never a traceback), 3 an internal error, 130 interrupted.
+never a traceback), 3 an internal error, 130 interrupted (143: by a SIGTERM).
 """
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ examples:
 
 exit codes: 0 solved or valid, 1 no plan exists or none could be refined into motions,
 2 bad input or a limit was hit, 3 an internal error (a plan failed the independent
-validator or checker: please report it), 130 interrupted.
+validator or checker: please report it), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM).
 The language is documented in docs/language.md."""
 
 
@@ -226,9 +226,6 @@ def _load(args):
 def _cmd_run(args) -> int:
     if args.out == "-" and args.json:
         raise TampError("--out - and --json would both write to stdout", "drop one, or give --out a FILE")
-    if args.out and args.out != "-":
-        _refuse_inputs(args.out, args)
-        _refuse_same_outputs(args)
     domain, problem, scene = _load(args)
     if args.plot:
         _plot_ready(args.plot, args)
@@ -246,8 +243,9 @@ def _cmd_run_recorded(args, domain, problem, scene, recorder) -> int:
     if scene is None or args.task_only:
         for flag in ("planner", "seed", "out", "plot"):
             if getattr(args, flag) is not None:
-                log.warning("--%s is ignored: %s", flag, "--task-only plans no motion" if scene is not None
-                            else "the problem has no scene, so no motion is planned")
+                log.warning("--%s is ignored: %s%s", flag, "--task-only plans no motion" if scene is not None
+                            else "the problem has no scene, so no motion is planned",
+                            " (the task-level solution: --json)" if flag == "out" else "")
         sol = solve_task(domain, problem, args.search, args.heuristic or "hmax", args.max_states, args.max_bindings)
         recorder.task_solved(sol)
         if args.json:
@@ -291,8 +289,8 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
     if getattr(args, "plot", None):
         _plot_run(args, scene, ref, keeper)
     if ref.status is Status.INTERRUPTED:
-        print("tamp: interrupted", file=sys.stderr)  # as everywhere else Ctrl-C lands
-        return 130
+        print(_SigintSeen.line(), file=sys.stderr)  # as everywhere else Ctrl-C lands
+        return _SigintSeen.code()
     if ref.status is Status.TIME_BUDGET:
         return 2  # a limit was hit, as with --max-states
     return 0 if ref else 1
@@ -333,44 +331,58 @@ def _report_run(args, domain, problem, tp, ref, data, settings) -> None:
 
 
 def _refuse_inputs(path: str, args, hint: str = "choose another --out FILE") -> None:
-    import os
+    from tamp.outfiles import check_path, same_file
 
+    check_path(path, hint.removeprefix("choose another "))
     inputs = [p for p in (args.domain, args.problem, getattr(args, "solution", None)) if p and p != "-"]
-    target = Path(path)
-    same = any(target.resolve() == Path(p).resolve() or (target.exists() and Path(p).exists()
-                                                          and os.path.samefile(target, p)) for p in inputs)
-    if same:  # also through a hard link
+    if any(same_file(path, p) for p in inputs):  # also through a symlink or a hard link
         raise TampError(f"{path}: refusing to overwrite an input file", hint)
 
 
-def _refuse_same_outputs(args) -> None:
-    """``--out`` and ``--rerun save=`` (or ``--plot``) naming one file would write it twice over: refused
-    before any work."""
-    import os
+# the output files each command writes: (flag, the attribute of args holding the path)
+OUTPUT_FLAGS = {"run": [("--out", "out"), ("--plot", "plot"), ("--rerun save=", "rerun")],
+                "replay": [("--rerun save=", "rerun")],
+                "plot": [("-o", "output")],
+                "graph": [("-o", "output")],
+                "bench": [("--json", "json_file"), ("--csv", "csv"), ("--plot", "plot")]}
 
-    out = Path(args.out)
-    rerun = args.rerun or ""
-    others = [("--rerun save=", "the recording (.rrd)", rerun[5:] if rerun.startswith("save=") else None),
-              ("--plot", "the picture (.png)", getattr(args, "plot", None))]
-    for flag, what, other in others:
-        if not other:
-            continue
-        p = Path(other)
-        if out.resolve() == p.resolve() or (out.exists() and p.exists() and os.path.samefile(out, p)):
-            raise TampError(f"{args.out}: --out and {flag} name the same file",
-                            f"give the solution (JSON) and {what} different paths")
+
+def _outputs(args) -> list[tuple[str, str]]:
+    """The files the command will write, as (flag, path): ``--rerun save=`` (or ``$TAMP_RERUN``'s) included."""
+    out = []
+    for flag, attr in OUTPUT_FLAGS.get(args.command, []):
+        path = getattr(args, attr, None)
+        if attr == "rerun":
+            mode = path if path is not None else os.environ.get("TAMP_RERUN") or ""
+            path = mode[5:] if mode.startswith("save=") else None
+        if path and path != "-":
+            out.append((flag, path))
+    return out
+
+
+def _refuse_clashing_outputs(args) -> None:
+    """Before any work: every output can name a file, none is an input, no two name one file (also through a
+    symlink or a hard link), checked every one against every other."""
+    from tamp.outfiles import check_path, refuse_clashes
+
+    inputs = [p for p in (getattr(args, k, None) for k in ("domain", "problem", "solution")) if p and p != "-"]
+    refuse_clashes(_outputs(args), inputs)
+    if args.command == "convert":
+        check_path(args.output, "-o DIR", "directory")
 
 
 def _write_json(path: str, data: dict, args) -> None:
+    from tamp.outfiles import write_atomic
+
     if path == "-":
         sys.stdout.write(json.dumps(data, indent=1) + "\n")
         sys.stdout.flush()
         return
     _refuse_inputs(path, args)
     try:
-        Path(path).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+        write_atomic(path, json.dumps(data, indent=1) + "\n")
     except OSError as e:
-        raise TampError(f"{path}: cannot write: {e.strerror}", "choose another --out FILE") from None
+        raise TampError(f"{path}: cannot write: {e.strerror or e}", "choose another --out FILE") from None
     logging.getLogger("tamp").info("wrote the solution to %s", path)
 
 
@@ -512,8 +524,10 @@ def _cmd_graph(args) -> int:
     sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states)
     text = FORMATS[args.format](sg)
     if args.output:
+        from tamp.outfiles import write_atomic
+
         try:
-            Path(args.output).write_text(text, encoding="utf-8")
+            write_atomic(args.output, text)
         except OSError as e:
             print(f"tamp: error: {args.output}: cannot write: {e.strerror}", file=sys.stderr)
             return 2
@@ -577,7 +591,20 @@ def _cmd_bench(args) -> int:
 
 
 def _report_errors(errors: list[TampError], args) -> int:
-    """One line per error on stderr; with --json, the same as one JSON object on stdout. Exit code 2."""
+    """One line per error on stderr; with --json, the same as one JSON object on stdout. Exit code 2.
+
+    Each file's errors in line and column order (the checks find them section by section), the files in
+    the order their first error came."""
+    files: dict = {}
+    for err in errors:
+        files.setdefault(err.location.file if err.location else None, len(files))
+
+    def order(err: TampError) -> tuple:
+        loc = err.location
+        return (files[loc.file if loc else None], loc.line if loc and loc.line > 0 else float("inf"),
+                loc.col if loc else 0)
+
+    errors = sorted(errors, key=order)
     for err in errors:
         print(f"tamp: error: {err.render()}", file=sys.stderr)
     if getattr(args, "json", False):
@@ -695,8 +722,11 @@ def _recording(recorder):
     with (an error or a Ctrl-C after ``finished`` logged another is logged again, as the command reports it)."""
     try:
         yield recorder
+        # the work and its output are complete and recorded: a Ctrl-C while the file is being finished (the
+        # child finishes it anyway) must not turn the result into "interrupted"
+        _SigintSeen.done = True
     except KeyboardInterrupt:
-        recorder.outcome("interrupted", "interrupted (Ctrl-C)")
+        recorder.outcome("interrupted", "terminated (SIGTERM)" if _SigintSeen.terminated else "interrupted (Ctrl-C)")
         raise
     except ErrorList as e:
         recorder.outcome("error", "; ".join(err.render() for err in e.errors))
@@ -719,7 +749,9 @@ def _say_where(recorder) -> None:
     import shlex
 
     if recorder.path is not None:
-        print(f"Recording: {recorder.path} (open it with: rerun {shlex.quote(str(recorder.path))})", file=sys.stderr)
+        shown = str(recorder.path)
+        shown = f"./{shown}" if shown.startswith("-") else shown  # else rerun reads it as an option
+        print(f"Recording: {recorder.path} (open it with: rerun {shlex.quote(shown)})", file=sys.stderr)
 
 
 def _tree_keeper(args):
@@ -764,8 +796,11 @@ def _plot_run(args, scene, ref, keeper) -> None:
     if not ref:
         logging.getLogger("tamp").warning("--plot %s: no solution to draw", args.plot)
         return
-    w, h = plot_solution(scene, [m.to_json(with_time=False) for m in ref.motions], args.plot,
-                         trees=keeper.trees if keeper else None, title=f"{args.domain} {args.problem}")
+    from tamp.outfiles import staged
+
+    with staged(args.plot) as tmp:
+        w, h = plot_solution(scene, [m.to_json(with_time=False) for m in ref.motions], str(tmp),
+                             trees=keeper.trees if keeper else None, title=f"{args.domain} {args.problem}")
     print(f"Picture: {args.plot} ({w}x{h} px)", file=sys.stderr)
 
 
@@ -853,7 +888,10 @@ def _cmd_plot(args) -> int:
             print(f"No solution to draw: {ref.reason}.")
             return 1
         motions, trees = [m.to_json(with_time=False) for m in ref.motions], keeper.trees
-    w, h = plot_solution(scene, motions, args.output, trees=trees, title=f"{domain.name} / {problem.name}")
+    from tamp.outfiles import staged
+
+    with staged(args.output) as tmp:
+        w, h = plot_solution(scene, motions, str(tmp), trees=trees, title=f"{domain.name} / {problem.name}")
     print(f"wrote {args.output} ({w}x{h} px)")
     return 0
 
@@ -881,6 +919,8 @@ def _convert_parser(sub, common) -> None:
                     help="the syntax to write (default: the other one of the input's; the same one normalises: "
                          "YAML -> YAML rewrites it commented, PDDL -> PDDL compiles numeric fluents away)")
     cv.add_argument("-o", "--output", metavar="DIR", required=True, help="directory to write into (created)")
+    cv.add_argument("--force", action="store_true",
+                    help="overwrite files already in DIR (never an input file); without it they are refused")
 
 
 def _cmd_convert(args) -> int:
@@ -905,6 +945,7 @@ def _cmd_convert(args) -> int:
     if target == "yaml":
         for stem in stems:
             _refuse_inputs(str(out / f"{stem}.yaml"), args, "choose another -o DIR")
+        _refuse_existing([out / f"{stem}.yaml" for stem in stems], args)
     domain, problem, dropped = load_texts_costs(dtext, dfile, ptext, pfile)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -928,6 +969,14 @@ def _cmd_convert(args) -> int:
     return 0
 
 
+def _refuse_existing(paths: list[Path], args) -> None:
+    """``convert`` never replaces a file already in DIR (an earlier, hand-edited conversion) without --force."""
+    there = [str(p) for p in paths if os.path.lexists(p)]
+    if there and not args.force:
+        raise TampError(f"{', '.join(there)}: {'exists' if len(there) == 1 else 'exist'} already, refusing to "
+                        "overwrite", "add --force to overwrite, or choose another -o DIR")
+
+
 def _write_through_scratch(write, domain, problem, out: Path, args) -> list[Path]:
     """Let the writer name its files in a scratch directory; move them into DIR unless one would replace an input."""
     import shutil
@@ -938,6 +987,7 @@ def _write_through_scratch(write, domain, problem, out: Path, args) -> list[Path
         final = [out / Path(p).name for p in written]
         for path in final:
             _refuse_inputs(str(path), args, "choose another -o DIR")
+        _refuse_existing(final, args)
         for src, dst in zip(written, final):
             shutil.move(str(src), str(dst))
     return final
@@ -957,12 +1007,25 @@ class _SigintSeen:
     """
 
     seen = False
+    done = False  # the command's work and output are complete: a Ctrl-C from now on is a late one, ignored
+    terminated = False  # the interruption was a SIGTERM (kill): said so, exit 143, the recording closed the same
 
     def __call__(self, signum, frame) -> None:
-        if _SigintSeen.seen:
+        if _SigintSeen.seen or _SigintSeen.done:
             return
         _SigintSeen.seen = True
-        raise KeyboardInterrupt
+        import signal
+
+        _SigintSeen.terminated = signum == signal.SIGTERM
+        raise KeyboardInterrupt("terminated (SIGTERM)" if _SigintSeen.terminated else "")
+
+    @staticmethod
+    def line() -> str:
+        return "tamp: terminated (SIGTERM)" if _SigintSeen.terminated else "tamp: interrupted"
+
+    @staticmethod
+    def code() -> int:
+        return 143 if _SigintSeen.terminated else 130
 
 
 class _LateInterrupt:
@@ -1054,11 +1117,13 @@ def _main(argv: list[str] | None) -> int:
         gc.disable()
     args = writer = None
     as_command = argv is None  # the process ends with main: a Ctrl-C after it is still 'interrupted', not a signal death
-    _SigintSeen.seen = False
-    previous = None
+    _SigintSeen.seen = _SigintSeen.done = _SigintSeen.terminated = False
+    previous = previous_term = None
     if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not when a caller installed its own
         try:
             previous = signal.signal(signal.SIGINT, _SigintSeen())
+            if signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:  # a kill: the recording ends with a status too
+                previous_term = signal.signal(signal.SIGTERM, _SigintSeen())
         except ValueError:  # not the main thread: signals are not ours to handle
             pass
     try:  # from the first line: Ctrl-C while parsing or importing is an interruption too
@@ -1080,10 +1145,12 @@ def _main(argv: list[str] | None) -> int:
         root.setLevel(level)
         root.propagate = False
         _refuse_two_stdins(args)
+        _refuse_clashing_outputs(args)
         code = COMMANDS[args.command](args)
+        _SigintSeen.done = True  # first: a Ctrl-C from here on cannot make a finished command "interrupted"
         if _SigintSeen.seen and code != 130:  # a Ctrl-C that a library swallowed (in an import's callback)
-            print("tamp: interrupted", file=sys.stderr)
-            return 130
+            print(_SigintSeen.line(), file=sys.stderr)
+            return _SigintSeen.code()
         return code
     except ErrorList as e:
         return _report_errors(e.errors, args)
@@ -1094,15 +1161,15 @@ def _main(argv: list[str] | None) -> int:
         return 0
     except Exception as e:
         if _SigintSeen.seen:
-            print("tamp: interrupted", file=sys.stderr)
-            return 130
+            print(_SigintSeen.line(), file=sys.stderr)
+            return _SigintSeen.code()
         if not _is_internal(e):
             raise
         print(f"tamp: internal error: {e} (please report this with the two files)", file=sys.stderr)
         return 3
     except KeyboardInterrupt:
-        print("tamp: interrupted", file=sys.stderr)
-        return 130
+        print(_SigintSeen.line(), file=sys.stderr)
+        return _SigintSeen.code()
     finally:
         if writer is not None:
             try:
@@ -1111,6 +1178,9 @@ def _main(argv: list[str] | None) -> int:
                 pass
         if previous is not None:
             signal.signal(signal.SIGINT, _LateInterrupt(130) if as_command else previous)
+        if previous_term is not None:
+            signal.signal(signal.SIGTERM, previous_term)
+        _SigintSeen.done = False  # the handler is gone: the next command (the tests run several) starts afresh
         if gc_was_on and not as_command:  # a caller's collection as it was (the tests call main in-process)
             gc.enable()
 

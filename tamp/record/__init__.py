@@ -124,18 +124,47 @@ def parse_mode(text: str) -> tuple[str, str | None]:
     if kind == "save":
         if not arg:
             raise ValueError("save needs a file, e.g. save=run.rrd")
+        if arg.endswith(("/", os.sep)):  # Path() would drop the slash and take it for a file
+            raise ValueError(f"save={arg}: a trailing '/' names a directory, not a recording file; "
+                             "write save=DIR/FILE.rrd")
         return kind, arg
     raise ValueError(f"expected spawn, connect[=ADDR], save=PATH or off, got {text!r}")
 
 
-def default_path(problem_name: str, folder: str | Path = "logs") -> Path:
-    """``logs/<problem>-<timestamp>.rrd``, never an existing file (a dot in the name is kept: no ``with_suffix``)."""
-    stem = re.sub(r"[^A-Za-z0-9_.-]+", "-", problem_name).strip("-") or "run"
+# at most this many characters of the problem's name in a default file name: with the timestamp, a
+# counter and ".rrd" it stays well within the 255 bytes a file name may have
+MAX_STEM = 200
+
+
+def default_path(problem_name: str, folder: str | Path = "logs", reserve: bool = False) -> Path:
+    """``logs/<problem>-<timestamp>.rrd``, never an existing file (a dot in the name is kept: no ``with_suffix``).
+
+    With ``reserve``, the name is taken atomically: created empty (``O_CREAT | O_EXCL``) as a placeholder
+    that the finished recording is renamed onto, so that runs starting in the same second never pick the
+    same name (the file itself appears only at the end). OSError if the folder cannot be written.
+    """
+    stem = (re.sub(r"[^A-Za-z0-9_.-]+", "-", problem_name).strip("-") or "run")[:MAX_STEM]
     base = f"{Path(folder) / stem}-{time.strftime('%Y%m%d-%H%M%S')}"
     path, n = Path(f"{base}.rrd"), 2
-    while path.exists():
+    while True:
+        if reserve:
+            try:
+                os.close(os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666))
+                return path
+            except FileExistsError:
+                pass
+        elif not os.path.lexists(path):
+            return path
         path, n = Path(f"{base}-{n}.rrd"), n + 1
-    return path
+
+
+def release(path: Path) -> None:
+    """Remove a name reserved by ``default_path`` if it is still the empty placeholder (no recording came)."""
+    try:
+        if path.is_file() and not path.is_symlink() and path.stat().st_size == 0:
+            path.unlink()
+    except OSError:
+        pass
 
 
 def start_writer(mode: str | None):
@@ -185,6 +214,12 @@ def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run"
         path = Path(arg) if arg else default_path(problem.name)
         try:
             check_writable(path, created=arg is None)
+            if arg is None:
+                try:
+                    path = default_path(problem.name, reserve=True)
+                except OSError as e:
+                    raise TampError(f"{path}: cannot write the recording: {e.strerror or e}",
+                                    "use --rerun save=FILE.rrd, or --rerun off") from None
         except TampError as e:
             if arg is not None:
                 raise
@@ -198,8 +233,15 @@ def open_recorder(mode: str | None, *, domain, problem, scene, what: str = "run"
         check_viewer_listening(arg or DEFAULT_ADDR)
     from tamp.record.recorder import RerunRecorder  # rerun itself: in tamp.record.rerun_sink only
 
-    return RerunRecorder(kind, path if kind == "save" else arg, domain=domain, problem=problem, scene=scene,
-                         what=what, writer=writer)
+    try:
+        rec = RerunRecorder(kind, path if kind == "save" else arg, domain=domain, problem=problem, scene=scene,
+                            what=what, writer=writer)
+    except BaseException:
+        if kind == "save" and arg is None:
+            release(path)
+        raise
+    rec.reserved = path if kind == "save" and arg is None else None
+    return rec
 
 
 def check_writable(path: Path, created: bool) -> None:
@@ -209,6 +251,17 @@ def check_writable(path: Path, created: bool) -> None:
     complete (``rerun_sink.staging``), so that a run never truncates a file another run is writing.
     """
     hint = "choose another --rerun save=FILE.rrd, or --rerun off"
+    from tamp.outfiles import path_problem
+
+    folder = path.parent
+    if created and folder.is_symlink() and not folder.exists():  # mkdir would say only "File exists"
+        what = ("a symbolic link loop" if path_problem(folder) else
+                f"a symbolic link to {os.readlink(folder)}, which does not exist")
+        raise TampError(f"{folder}: is {what}, so the recording {path} cannot be written there",
+                        f"remove or fix the link {folder}, or use --rerun save=FILE.rrd, or --rerun off")
+    why = path_problem(path)
+    if why is not None:
+        raise TampError(f"{path}: cannot write the recording: {why}", hint)
     if path.is_dir():
         raise TampError(f"{path}: is a directory, not a recording file", "write --rerun save=DIR/FILE.rrd")
     if path.suffix.lower() != ".rrd":
@@ -223,7 +276,7 @@ def check_writable(path: Path, created: bool) -> None:
                                 f"remove or rename the file {folder}, or use --rerun save=FILE.rrd, or --rerun off "
                                 "(no recording, no warning)")
             folder.mkdir(parents=True, exist_ok=True)
-        real = path.resolve()
+        real = Path(os.path.realpath(path))
         if real.exists() and not real.is_file():  # a device or a pipe: written in place
             with open(real, "ab"):
                 pass
@@ -250,8 +303,57 @@ def check_viewer_binary() -> None:
     hint = "use --rerun save=FILE.rrd and open the file later with 'rerun FILE.rrd'"
     if shutil.which("rerun") is None:
         raise TampError("--rerun spawn: no 'rerun' viewer executable on PATH", f"install rerun-sdk there, or {hint}")
-    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        raise TampError("--rerun spawn: no display to open a viewer on (DISPLAY and WAYLAND_DISPLAY are unset)", hint)
+    if sys.platform.startswith("linux"):
+        x, wayland = os.environ.get("DISPLAY"), os.environ.get("WAYLAND_DISPLAY")
+        if not (x or wayland):
+            raise TampError("--rerun spawn: no display to open a viewer on (DISPLAY and WAYLAND_DISPLAY are unset)",
+                            hint)
+        if not ((x and x_display_up(x)) or (wayland and wayland_display_up(wayland))):
+            names = " and ".join(f"{k}={v}" for k, v in (("DISPLAY", x), ("WAYLAND_DISPLAY", wayland)) if v)
+            raise TampError(f"--rerun spawn: no display server answers at {names}", hint)
+
+
+def _connects(family: int, address) -> bool:
+    """Whether a stream socket connects to ``address`` (a display server listening), within half a second."""
+    import socket
+
+    try:
+        with socket.socket(family, socket.SOCK_STREAM) as s:
+            s.settimeout(0.5)
+            s.connect(address)
+        return True
+    except OSError:
+        return False
+
+
+def x_display_up(display: str) -> bool:
+    """An X server listens for ``display`` (``:N[.S]`` on its socket, ``HOST:N`` on TCP port 6000+N).
+
+    Probed before spawning: a viewer started without one fails only after ~18 s, with winit's raw error.
+    A display that cannot be parsed counts as up (the viewer says what is wrong with it).
+    """
+    import socket
+
+    host, _, rest = display.rpartition(":")
+    number = rest.split(".")[0]
+    if not number.isdigit():
+        return True
+    if host in ("", "unix") or host.startswith("/"):
+        path = display if host.startswith("/") else f"/tmp/.X11-unix/X{number}"  # XQuartz: the socket itself
+        return _connects(socket.AF_UNIX, path) or _connects(socket.AF_UNIX, "\0" + f"/tmp/.X11-unix/X{number}")
+    return _connects(socket.AF_INET, (host, 6000 + int(number)))
+
+
+def wayland_display_up(name: str) -> bool:
+    """A Wayland compositor's socket exists: ``name`` itself if absolute, else under ``$XDG_RUNTIME_DIR``."""
+    import stat
+
+    folder = os.environ.get("XDG_RUNTIME_DIR")
+    path = Path(name) if os.path.isabs(name) else Path(folder, name) if folder else None
+    try:
+        return path is not None and stat.S_ISSOCK(path.stat().st_mode)
+    except OSError:
+        return False
 
 
 def viewer_address(addr: str) -> tuple[str, int]:
@@ -259,9 +361,12 @@ def viewer_address(addr: str) -> tuple[str, int]:
     from urllib.parse import urlsplit
 
     u = urlsplit(addr if "://" in addr else f"tcp://{addr}")
-    if not u.hostname or u.port is None:
+    port = u.netloc.rpartition(":")[2] if ":" in u.netloc else ""
+    if not u.hostname or not port:
         raise ValueError(f"expected HOST:PORT, got {addr!r}")
-    return u.hostname, u.port
+    if not port.isdigit() or not 1 <= int(port) <= 65535:
+        raise ValueError(f"the port must be a whole number from 1 to 65535, got {port!r}")
+    return u.hostname, int(port)
 
 
 def check_viewer_listening(addr: str, timeout: float = 1.0) -> None:
@@ -276,6 +381,8 @@ def check_viewer_listening(addr: str, timeout: float = 1.0) -> None:
         socket.create_connection((host, port), timeout=timeout).close()
     except OSError as e:
         why = "timed out" if isinstance(e, TimeoutError) else (e.strerror or str(e)).lower()
+        start = ("start one first with 'rerun' (it listens on 127.0.0.1:9876)" if (host, port) == ("127.0.0.1", 9876)
+                 else f"start one first with 'rerun --port {port}'" if host in ("127.0.0.1", "localhost")
+                 else f"start one on {host} listening on port {port}")
         raise TampError(f"--rerun connect={addr}: no viewer is listening there ({why})",
-                        "start one first with 'rerun' (it listens on 127.0.0.1:9876), or use --rerun save=FILE.rrd"
-                        ) from None
+                        f"{start}, or use --rerun save=FILE.rrd") from None

@@ -61,7 +61,14 @@ RAW_C, PATH_C = (240, 140, 0), (20, 170, 60)
 OBJECT_C = (160, 100, 40)
 
 
+def _status_text(status: str, text: str) -> str:
+    """``status: text``, without saying the status twice ("interrupted: interrupted (Ctrl-C)")."""
+    return text if text.startswith(status) else f"{status}: {text}"
+
+
 class RerunRecorder(Recorder):
+    reserved: Path | None = None  # the default name's empty placeholder (record.default_path), if one was made
+
     def __init__(self, kind: str, target, *, domain, problem, scene, what: str = "run", writer=None) -> None:
         self.domain, self.problem, self.scene = domain, problem, scene
         timeline = "frame" if scene is not None else "attempt"
@@ -421,7 +428,7 @@ class RerunRecorder(Recorder):
             self._trajectory([m.to_json(with_time=False) for m in ref.motions], ref.solution.steps)
         else:
             level = "WARN" if s == "interrupted" else "ERROR"
-            self._event(f"{s}: {ref.reason}", level)
+            self._event(_status_text(s, ref.reason), level)
         self._flush_batches()
 
     @_committed
@@ -528,7 +535,7 @@ class RerunRecorder(Recorder):
             return
         self._flush_batches()
         self._status = status
-        self._event(f"{status}: {text}", "WARN" if status == "interrupted" else "ERROR")
+        self._event(_status_text(status, text), "WARN" if status == "interrupted" else "ERROR")
 
     def close(self) -> None:
         try:
@@ -538,8 +545,12 @@ class RerunRecorder(Recorder):
         if why:  # the plan and its check stand: a lost recording is a warning, not a failed run
             file = self.path
             self.path = None  # not written: not to be advertised
+            if self.reserved is not None:
+                from tamp.record import release
+
+                release(self.reserved)
             log.warning("the recording could not be %s: %s (%s)", "written" if file else "sent", why,
                         "start a viewer first with 'rerun', or use --rerun save=FILE.rrd" if file is None
                         else "free some space or choose another --rerun save=FILE.rrd, or use --rerun off")
-        elif self.path is not None:
-            log.info("wrote the recording to %s", self.path)
+        elif self.path is not None:  # the command's "Recording: PATH" line says where; -vv says it was finished
+            log.debug("wrote the recording to %s", self.path)
