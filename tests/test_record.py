@@ -212,18 +212,27 @@ def test_backtracking_to_a_second_task_plan_is_recorded_per_attempt(tmp_path, ca
     assert text[-1].startswith("solved: task plan 2 (cost 3)")
 
 
-def test_an_interrupted_run_still_leaves_a_complete_recording(tmp_path, capsys, monkeypatch):
+def at_motion(monkeypatch, n: int, act) -> None:
+    """Call ``act`` as the n-th motion query starts (a Ctrl-C at a known point of a run, without timing)."""
     from tamp.motion.planners.base import Planner
 
     real, calls = Planner.plan, []
 
     def plan(self, *a, **k):
         calls.append(1)
-        if len(calls) == 3:
-            raise KeyboardInterrupt
+        if len(calls) == n:
+            act()
         return real(self, *a, **k)
 
     monkeypatch.setattr(Planner, "plan", plan)
+
+
+def interrupt() -> None:
+    raise KeyboardInterrupt
+
+
+def test_an_interrupted_run_still_leaves_a_complete_recording(tmp_path, capsys, monkeypatch):
+    at_motion(monkeypatch, 3, interrupt)
     rrd = tmp_path / "stopped.rrd"
     code, _, err = run(capsys, "run", *RIVER, "--rerun", f"save={rrd}")
     assert code == 130

@@ -14,7 +14,7 @@ import pytest
 
 from tamp.cli import main
 from tests.conftest import DOMAINS, PROBLEMS
-from tests.test_record import RIVER, events, run, verify
+from tests.test_record import RIVER, at_motion, events, interrupt, run, verify
 
 DOMAIN_NO_SKILL = """\
 domain: kitchen
@@ -203,17 +203,7 @@ def test_a_ctrl_c_at_any_point_ends_the_log_with_interrupted(tmp_path, capsys, m
 
 
 def test_a_ctrl_c_during_a_motion_is_logged_once(tmp_path, capsys, monkeypatch):
-    from tamp.motion.planners.base import Planner
-
-    real, calls = Planner.plan, []
-
-    def plan(self, *a, **k):
-        calls.append(1)
-        if len(calls) == 3:
-            raise KeyboardInterrupt
-        return real(self, *a, **k)
-
-    monkeypatch.setattr(Planner, "plan", plan)
+    at_motion(monkeypatch, 3, interrupt)
     rrd = tmp_path / "once.rrd"
     code, _, _ = run(capsys, "run", *RIVER, "--rerun", f"save={rrd}")
     assert code == 130
@@ -236,18 +226,11 @@ def test_a_second_ctrl_c_while_the_first_is_handled_is_ignored():
 
 
 def test_two_ctrl_cs_in_a_row_say_interrupted_once(tmp_path, capsys, monkeypatch):
-    from tamp.motion.planners.base import Planner
+    def two_ctrl_cs() -> None:
+        os.kill(os.getpid(), signal.SIGINT)
+        os.kill(os.getpid(), signal.SIGINT)  # the second lands while the first is handled
 
-    real, calls = Planner.plan, []
-
-    def plan(self, *a, **k):
-        calls.append(1)
-        if len(calls) == 3:
-            os.kill(os.getpid(), signal.SIGINT)
-            os.kill(os.getpid(), signal.SIGINT)  # the second lands while the first is handled
-        return real(self, *a, **k)
-
-    monkeypatch.setattr(Planner, "plan", plan)
+    at_motion(monkeypatch, 3, two_ctrl_cs)
     code, _, err = run(capsys, "run", *RIVER, "--rerun", "off")
     assert code == 130 and err.count("tamp: interrupted") == 1
 
