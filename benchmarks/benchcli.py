@@ -11,9 +11,11 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
 from pathlib import Path
+
+from tamp.errors import TampError
+from tamp.outfiles import check_writable_file, write_atomic
 
 __all__ = ["positive", "check_output", "write_json"]
 
@@ -32,31 +34,20 @@ def positive(kind: type):
 
 
 def check_output(ap: argparse.ArgumentParser, flag: str, path: str | None) -> None:
-    """Refuse (argparse's usage error, exit 2) an output file that cannot be written, leaving no file behind."""
+    """Refuse (argparse's usage error, exit 2) an output file that cannot be written, as ``tamp bench`` does."""
     if path is None:
         return
-    p = Path(path)
-    parent = p.parent if str(p.parent) else Path(".")
-    if p.is_dir():
-        ap.error(f"{flag} {path}: is a directory (give a file name)")
-    if not parent.is_dir():
-        ap.error(f"{flag} {path}: no such directory {str(parent)!r} (create it or choose another path)")
-    existed = p.exists()
     try:
-        with p.open("a", encoding="utf-8"):
-            pass  # opening for appending is the test (permissions, read-only mounts); nothing is written
-    except OSError as e:
-        ap.error(f"{flag} {path}: cannot write here ({e.strerror or e})")
-    if not existed:
-        os.unlink(p)
+        check_writable_file(path, flag)
+    except TampError as e:
+        ap.error(f"{e.message} ({e.hint})")
 
 
 def write_json(path: str, data: object) -> None:
-    """Write the figures as JSON; a write that fails after the work (a disk full) is one line on stderr and
-    exit 1, not a traceback: the figures are printed above it already."""
-    text = json.dumps(data, indent=1) + "\n"  # serialised first: an error here leaves the file as it was
+    """Write the figures as JSON, whole or not at all; a write that fails after the work (a disk full) is one
+    line on stderr and exit 1, not a traceback: the figures are printed above it already."""
     try:
-        Path(path).write_text(text, encoding="utf-8")
+        write_atomic(path, json.dumps(data, indent=1) + "\n")
     except OSError as e:
         print(f"{Path(sys.argv[0]).name}: the figures (printed above) were not written to {path}: "
               f"{e.strerror or e}", file=sys.stderr)

@@ -330,13 +330,17 @@ def _report_run(args, domain, problem, tp, ref, data, settings) -> None:
                 print(_explain_hint(domain, problem))
 
 
-def _refuse_inputs(path: str, args, hint: str = "choose another --out FILE") -> None:
-    from tamp.outfiles import check_path, same_file
+def _inputs(args) -> list[str]:
+    """The files the command reads (standard input aside): no output may name one of them."""
+    return [p for p in (getattr(args, k, None) for k in ("domain", "problem", "solution")) if p and p != "-"]
 
-    check_path(path, hint.removeprefix("choose another "))
-    inputs = [p for p in (args.domain, args.problem, getattr(args, "solution", None)) if p and p != "-"]
-    if any(same_file(path, p) for p in inputs):  # also through a symlink or a hard link
-        raise TampError(f"{path}: refusing to overwrite an input file", hint)
+
+def _refuse_inputs(path: str, args, flag: str = "--out FILE") -> None:
+    """One output named only as the command runs (``convert``'s files), checked as ``_refuse_clashing_outputs``
+    checks those known from the arguments."""
+    from tamp.outfiles import refuse_clashes
+
+    refuse_clashes([(flag, path)], _inputs(args))
 
 
 # the output files each command writes: (flag, the attribute of args holding the path)
@@ -365,8 +369,7 @@ def _refuse_clashing_outputs(args) -> None:
     symlink or a hard link), checked every one against every other."""
     from tamp.outfiles import check_path, refuse_clashes
 
-    inputs = [p for p in (getattr(args, k, None) for k in ("domain", "problem", "solution")) if p and p != "-"]
-    refuse_clashes(_outputs(args), inputs)
+    refuse_clashes(_outputs(args), _inputs(args))
     if args.command == "convert":
         check_path(args.output, "-o DIR", "directory")
 
@@ -378,8 +381,7 @@ def _write_json(path: str, data: dict, args) -> None:
         sys.stdout.write(json.dumps(data, indent=1) + "\n")
         sys.stdout.flush()
         return
-    _refuse_inputs(path, args)
-    try:
+    try:  # the path was checked against the inputs and the other outputs before any work (main)
         write_atomic(path, json.dumps(data, indent=1) + "\n")
     except OSError as e:
         raise TampError(f"{path}: cannot write: {e.strerror or e}", "choose another --out FILE") from None
@@ -518,8 +520,6 @@ def _cmd_graph(args) -> int:
 
     if args.output == "-":
         args.output = None  # '-' is stdout, as without -o
-    if args.output:
-        _refuse_inputs(args.output, args, "choose another -o FILE")
     domain, problem, _scene = _load(args)
     sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states)
     text = FORMATS[args.format](sg)
@@ -687,8 +687,6 @@ def _replay_and_plot_parsers(sub, common, PLANNER_NAMES: dict) -> None:
 def _open_recorder(args, domain, problem, scene, what: str = "run"):
     from tamp.record import open_recorder
 
-    if args.rerun and args.rerun.startswith("save="):
-        _refuse_inputs(args.rerun[5:], args, "write --rerun save=FILE.rrd")
     return open_recorder(args.rerun, domain=domain, problem=problem, scene=scene, what=what,
                          writer=getattr(args, "writer", None))
 
@@ -783,7 +781,6 @@ def _png_target(path: str, args, flag: str) -> None:
 
     if not path.lower().endswith(".png"):
         raise TampError(f"{path}: the picture must be a .png file", f"write {flag}")
-    _refuse_inputs(path, args)
     folder = Path(path).resolve().parent
     if not folder.is_dir() or not os.access(folder, os.W_OK):
         why = "no such folder" if not folder.is_dir() else "the folder is not writable"
@@ -944,7 +941,7 @@ def _cmd_convert(args) -> int:
         stems = [stems[0] + "-domain", stems[1] + "-problem"]
     if target == "yaml":
         for stem in stems:
-            _refuse_inputs(str(out / f"{stem}.yaml"), args, "choose another -o DIR")
+            _refuse_inputs(str(out / f"{stem}.yaml"), args, "-o DIR")
         _refuse_existing([out / f"{stem}.yaml" for stem in stems], args)
     domain, problem, dropped = load_texts_costs(dtext, dfile, ptext, pfile)
     try:
@@ -986,7 +983,7 @@ def _write_through_scratch(write, domain, problem, out: Path, args) -> list[Path
         written = write(domain, problem, Path(tmp))
         final = [out / Path(p).name for p in written]
         for path in final:
-            _refuse_inputs(str(path), args, "choose another -o DIR")
+            _refuse_inputs(str(path), args, "-o DIR")
         _refuse_existing(final, args)
         for src, dst in zip(written, final):
             shutil.move(str(src), str(dst))

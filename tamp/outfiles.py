@@ -20,7 +20,8 @@ from typing import Iterator, Sequence
 
 from tamp.errors import TampError
 
-__all__ = ["path_problem", "check_path", "real", "same_file", "refuse_clashes", "staged", "write_atomic"]
+__all__ = ["path_problem", "check_path", "check_writable_file", "real", "same_file", "refuse_clashes", "staged",
+           "write_atomic"]
 
 _REASONS = {errno.ENAMETOOLONG: "file name too long", errno.ELOOP: "too many levels of symbolic links"}
 
@@ -44,6 +45,25 @@ def check_path(path: str | Path, flag: str, what: str = "file") -> None:
     why = path_problem(path)
     if why is not None:
         raise TampError(f"{path}: cannot write the {what}: {why}", f"give {flag} another path")
+
+
+def check_writable_file(path: str | Path, flag: str) -> None:
+    """A TampError unless ``path`` can be written as a file: not a directory, in an existing folder, openable
+    for appending (what permissions, read-only mounts and /proc really allow), leaving no trace."""
+    p = Path(path)
+    parent = p.parent if str(p.parent) else Path(".")
+    if p.is_dir():
+        raise TampError(f"{flag} {path}: is a directory", f"give {flag} a file name")
+    if not parent.is_dir():
+        raise TampError(f"{flag} {path}: no such directory {str(parent)!r}", "create it or choose another path")
+    existed = p.exists()
+    try:
+        with p.open("a", encoding="utf-8"):
+            pass  # opening is the test; nothing is written
+    except OSError as e:
+        raise TampError(f"{flag} {path}: cannot write here ({e.strerror or e})", "choose another path") from None
+    if not existed:
+        p.unlink()
 
 
 def real(path: str | Path) -> Path:

@@ -20,6 +20,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
     TimeRemainingColumn
 
 from tamp.errors import InputError, TampError
+from tamp.outfiles import check_writable_file, refuse_clashes
 from tamp.motion import PLANNERS
 
 from tamp.bench import DEFAULT_RUNS, engine, output
@@ -100,34 +101,10 @@ def options(args) -> Options:
 
 
 def _check_outputs(opts: Options) -> None:
-    """Every output file writable and none an input, before the first run (not after fifty)."""
-    inputs = {Path(opts.domain).resolve(), Path(opts.problem).resolve()}
-    seen: set[Path] = set()
+    """Every output file writable and none an input or another output, before the first run (not after fifty)."""
+    refuse_clashes(opts.outputs, [opts.domain, opts.problem])
     for flag, path in opts.outputs:
-        p = Path(path)
-        if p.resolve() in inputs:
-            raise InputError(f"{flag} {path}: refusing to overwrite an input file", f"choose another {flag} FILE")
-        if p.resolve() in seen:
-            raise InputError(f"{flag} {path}: the same file is given for two outputs", "give each its own file")
-        seen.add(p.resolve())
-        parent = p.parent if str(p.parent) else Path(".")
-        if p.is_dir():
-            raise InputError(f"{flag} {path}: is a directory", f"give {flag} a file name")
-        if not parent.is_dir():
-            raise InputError(f"{flag} {path}: no such directory {str(parent)!r}", "create it or choose another path")
-        _try_write(flag, p)
-
-
-def _try_write(flag: str, p: Path) -> None:
-    """Open for appending (what permissions, read-only mounts and /proc really allow), leaving no trace."""
-    existed = p.exists()
-    try:
-        with p.open("a", encoding="utf-8"):
-            pass  # opening is the test; nothing is written
-    except OSError as e:
-        raise InputError(f"{flag} {p}: cannot write here ({e.strerror or e})", "choose another path") from None
-    if not existed:
-        p.unlink()
+        check_writable_file(path, flag)
 
 
 def bench(args, console: Console | None = None, errors: Console | None = None) -> int:

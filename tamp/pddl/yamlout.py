@@ -94,7 +94,7 @@ def _word(n: str) -> str:
     try:
         if yaml.safe_load(f"{n}: [{n}]") == {n: [n]}:
             return n
-    except yaml.YAMLError:
+    except yaml.YAMLError:  # not plain YAML at all: quoted below, as a name YAML would misread is
         pass
     return json.dumps(n)
 
@@ -104,7 +104,7 @@ def _scalar(s: str) -> str:
     try:
         if yaml.safe_load(f"k: {s}") == {"k": s}:
             return s
-    except yaml.YAMLError:
+    except yaml.YAMLError:  # not plain YAML at all: quoted below, as a scalar YAML would misread is
         pass
     return json.dumps(s)
 

@@ -151,7 +151,7 @@ def default_path(problem_name: str, folder: str | Path = "logs", reserve: bool =
             try:
                 os.close(os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666))
                 return path
-            except FileExistsError:
+            except FileExistsError:  # taken, by an earlier run or one starting this second: the next suffix
                 pass
         elif not os.path.lexists(path):
             return path
@@ -251,7 +251,7 @@ def check_writable(path: Path, created: bool) -> None:
     complete (``rerun_sink.staging``), so that a run never truncates a file another run is writing.
     """
     hint = "choose another --rerun save=FILE.rrd, or --rerun off"
-    from tamp.outfiles import path_problem
+    from tamp.outfiles import path_problem, real as followed
 
     folder = path.parent
     if created and folder.is_symlink() and not folder.exists():  # mkdir would say only "File exists"
@@ -276,10 +276,10 @@ def check_writable(path: Path, created: bool) -> None:
                                 f"remove or rename the file {folder}, or use --rerun save=FILE.rrd, or --rerun off "
                                 "(no recording, no warning)")
             folder.mkdir(parents=True, exist_ok=True)
-        real = Path(os.path.realpath(path))
+        real = followed(path)
         if real.exists() and not real.is_file():  # a device or a pipe: written in place
             with open(real, "ab"):
-                pass
+                pass  # opening is the test
             return
         if real.exists() and not os.access(real, os.W_OK):
             raise OSError(13, "Permission denied")
