@@ -35,6 +35,8 @@ EXAMPLES = 3  # dead-end states shown
 
 @dataclass
 class GoalFact:
+    """One goal fact, and whether any reachable state makes it true (else why not)."""
+
     text: str
     reachable: bool
     why: str = ""
@@ -53,6 +55,8 @@ class Relaxation:
 
 @dataclass
 class Explanation:
+    """Why a problem has no plan: what the graph holds, and which constraints stand in the way."""
+
     domain: str
     problem: str
     solvable: bool

@@ -97,16 +97,22 @@ KEYWORDS = frozenset({"and", "or", "not", "implies", "exists", "forall", "true",
 
 @dataclass(frozen=True)
 class Expr:
+    """The base of every expression node: where in its source string it starts."""
+
     pos: int = field(default=0, compare=False, repr=False, kw_only=True)
 
 
 @dataclass(frozen=True)
 class Int(Expr):
+    """An integer literal."""
+
     value: int
 
 
 @dataclass(frozen=True)
 class Var(Expr):
+    """A variable, ``?name``: an action's parameter or a quantified variable."""
+
     name: str  # without the leading '?'
 
 
@@ -127,6 +133,8 @@ class Call(Expr):
 
 @dataclass(frozen=True)
 class Arith(Expr):
+    """``left op right`` on integer terms."""
+
     op: str  # + - *
     left: Expr
     right: Expr
@@ -134,11 +142,15 @@ class Arith(Expr):
 
 @dataclass(frozen=True)
 class Negate(Expr):
+    """``-operand``: unary minus."""
+
     operand: Expr
 
 
 @dataclass(frozen=True)
 class Compare(Expr):
+    """``left op right``: a comparison of terms, or ``=`` between objects."""
+
     op: str  # = != < <= > >=
     left: Expr
     right: Expr
@@ -146,26 +158,36 @@ class Compare(Expr):
 
 @dataclass(frozen=True)
 class BoolConst(Expr):
+    """``true`` or ``false``."""
+
     value: bool
 
 
 @dataclass(frozen=True)
 class Not(Expr):
+    """``not operand``."""
+
     operand: Expr
 
 
 @dataclass(frozen=True)
 class And(Expr):
+    """A conjunction; chains are flat (``a and b and c`` is one node)."""
+
     operands: tuple[Expr, ...]
 
 
 @dataclass(frozen=True)
 class Or(Expr):
+    """A disjunction; chains are flat."""
+
     operands: tuple[Expr, ...]
 
 
 @dataclass(frozen=True)
 class Implies(Expr):
+    """``left implies right``."""
+
     left: Expr
     right: Expr
 
@@ -180,12 +202,16 @@ class TypeRange(Expr):
 
 @dataclass(frozen=True)
 class VarDecl(Expr):
+    """One declared variable of a quantifier: its name and its type (a type name or a range)."""
+
     name: str
     type: str | TypeRange  # a type name, or an integer range
 
 
 @dataclass(frozen=True)
 class Quantified(Expr):
+    """``exists`` or ``forall`` over declared variables."""
+
     kind: str  # exists | forall
     variables: tuple[VarDecl, ...]
     body: Expr
@@ -209,12 +235,16 @@ class Effect(Expr):
 
 @dataclass(frozen=True)
 class InitEntry(Expr):
+    """One entry of a problem's ``init:``: a fact, or a function's value."""
+
     target: Call
     value: Expr | None = None  # None: a fact; else a function value
 
 
 @dataclass(frozen=True)
 class ConstraintExpr(Expr):
+    """``forbid <formula>`` or ``always <formula>``, as a domain constraint is written."""
+
     mode: str  # forbid | always
     formula: Expr
 

@@ -63,6 +63,8 @@ class SkillCall:
 
 @dataclass(frozen=True)
 class Action:
+    """A checked action schema: parameters, precondition, effects, cost and the skill it binds."""
+
     name: str
     parameters: tuple[Parameter, ...]
     precondition: Expr
@@ -94,6 +96,8 @@ class Constraint:
 
 @dataclass(frozen=True)
 class Domain:
+    """A checked domain: its signature (types, predicates, functions, numbers), actions and constraints."""
+
     name: str
     types: dict[str, str | None]  # type -> parent (None for the root)
     constants: dict[str, str]  # object -> type
@@ -110,6 +114,8 @@ class Domain:
 
 @dataclass(frozen=True)
 class Problem:
+    """A checked problem: objects, numbers, the initial state, the goal and the raw scene."""
+
     name: str
     domain_name: str
     objects: dict[str, str]  # object -> type, domain constants included

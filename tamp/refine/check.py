@@ -129,6 +129,8 @@ class Edit:
 
 @dataclass(frozen=True)
 class MotionData:
+    """One motion of a solution file, as the check reads it (not the planner's record)."""
+
     index: int  # 1-based
     step: int
     action: str
@@ -142,6 +144,8 @@ class MotionData:
 
 @dataclass(frozen=True)
 class InitialEntry:
+    """Where one object rests before the first motion, as the solution file says."""
+
     obj: str
     location: str
     slot: int

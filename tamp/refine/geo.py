@@ -23,6 +23,8 @@ Grasp = tuple[float, float, float]  # the held object's pose in the end-effector
 
 @dataclass(frozen=True)
 class GeoState:
+    """The geometric state between motions: a value (hashable, never mutated) so states can key caches."""
+
     q: tuple[float, ...]  # the arm's configuration
     placed: tuple[tuple[str, Placement], ...]  # resting objects, sorted by name
     held: tuple[str, Grasp] | None = None

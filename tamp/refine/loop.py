@@ -57,6 +57,8 @@ class Refinement:
 
 @dataclass
 class _StepDone:
+    """A refined plan prefix: the state it ends in and its motions, for reuse by later task plans."""
+
     geo: GeoState
     motions: list[MotionRecord]
 

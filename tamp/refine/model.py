@@ -66,6 +66,8 @@ class PlannerSettings:
 
 @dataclass(frozen=True)
 class Scene:
+    """A checked scene: the arm, locations and their slots, objects, obstacles and planner settings."""
+
     arm: ArmSpec
     start: tuple[float, ...]  # the arm's configuration before the first motion
     locations: dict[str, Place]

@@ -24,6 +24,8 @@ BatchHeuristic = Callable[[np.ndarray], np.ndarray]  # state ids -> estimates
 
 @dataclass(frozen=True)
 class HeuristicSpec:
+    """A heuristic by name: what it promises (admissible or not) and how to build it for a graph."""
+
     name: str
     admissible: bool
     description: str

@@ -61,6 +61,8 @@ class Outcome:
 
 @dataclass
 class SearchResult(Outcome):
+    """What one search found: the steps of a plan (none when unsolvable), and what it cost to find."""
+
     status: Status  # SOLVED or UNSOLVABLE
     steps: list[Step] = field(default_factory=list)
     search: str = ""
@@ -78,6 +80,8 @@ class SearchResult(Outcome):
 
 @dataclass(frozen=True)
 class SearchSpec:
+    """A search by name: what it minimises, whether it uses a heuristic, and its two implementations."""
+
     name: str
     optimal: str  # what it minimises: "cost", "steps", or "none"
     uses_heuristic: bool

@@ -53,6 +53,8 @@ class PlanStep:
 
 @dataclass
 class TaskSolution(Outcome):
+    """A task-level answer: the plan's steps, the graph it was found in, and its validation."""
+
     status: Status  # SOLVED or UNSOLVABLE
     steps: list[PlanStep]
     graph: StateGraph

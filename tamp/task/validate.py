@@ -21,6 +21,8 @@ PlanStep = tuple[str, tuple]  # (action name, args)
 
 @dataclass
 class Validation:
+    """The result of replaying a plan from the initial state: ok, or the errors found."""
+
     ok: bool
     errors: list[str] = field(default_factory=list)
     cost: float = 0.0

@@ -36,21 +36,29 @@ class Value:
 
 @dataclass(frozen=True)
 class GNot:
+    """A ground negation."""
+
     operand: object
 
 
 @dataclass(frozen=True)
 class GAnd:
+    """A ground conjunction."""
+
     operands: tuple
 
 
 @dataclass(frozen=True)
 class GOr:
+    """A ground disjunction."""
+
     operands: tuple
 
 
 @dataclass(frozen=True)
 class GCmp:
+    """A ground comparison of integer terms."""
+
     op: str
     left: object
     right: object
@@ -58,6 +66,8 @@ class GCmp:
 
 @dataclass(frozen=True)
 class GArith:
+    """A ground arithmetic term (or max, min, abs)."""
+
     op: str  # + - * neg max min abs
     args: tuple
 
