@@ -9,6 +9,7 @@ because the grammar cannot know the domain's signature.
 from __future__ import annotations
 
 import dataclasses
+import re
 import zlib
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -88,6 +89,18 @@ INT: /[0-9]+/
 """
 
 KEYWORDS = frozenset({"and", "or", "not", "implies", "exists", "forall", "true", "false", "forbid", "always"})
+# the grammar's NAME terminal, from the grammar itself: a text it matches whole is one NAME token, unless a keyword
+_NAME = re.compile(re.search(r"^NAME: /(.*)/$", GRAMMAR, re.M).group(1))
+
+
+def is_plain_name(text: str) -> bool:
+    """Whether ``parse(text, "term")`` is ``Name(text)`` for certain, known without running the parser.
+
+    Checking every declared name with the parser was over half of the parses
+    of a small domain; a text this says False about still goes to the parser
+    (which also accepts ``(name)``), so what is accepted does not change.
+    """
+    return text not in KEYWORDS and _NAME.fullmatch(text) is not None
 
 
 # --------------------------------------------------------------------- AST

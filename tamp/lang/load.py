@@ -91,6 +91,8 @@ class _Reader:
         if n in E.KEYWORDS:
             self.err(f"'{n}' is a keyword and cannot be used as {what}", "choose another name", y.loc)
             return None
+        if E.is_plain_name(n):  # the common case, without the parser: see is_plain_name
+            return n
         try:
             parsed = E.parse(n, "term")
         except E.ExprSyntaxError:
