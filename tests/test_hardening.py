@@ -412,7 +412,9 @@ def test_cli_defaults_are_the_task_levels():
 @pytest.mark.parametrize("argv,absent", [
     (["--version"], ["numpy", "networkx", "lark", "yaml", "fcl", "tamp.lang.load"]),
     (["--help"], ["numpy", "networkx", "lark", "yaml", "fcl"]),
-    (["validate", "domains/river.yaml"], ["networkx", "tamp.task.search", "tamp.refine.loop"]),
+    (["validate", "domains/river.yaml"], ["networkx", "tamp.task.search", "tamp.refine.loop", "difflib"]),
+    # difflib makes "did you mean" hints: only a file with a mistake needs it
+    (["run", "domains/river.yaml", "problems/default.yaml", "--rerun", "off"], ["difflib"]),
 ])
 def test_a_command_imports_only_what_it_needs(argv, absent):
     code = ("import sys, contextlib, io\nfrom tamp.cli import main\n"

@@ -8,7 +8,6 @@ formula or a number is expected where each piece stands. Errors are collected
 
 from __future__ import annotations
 
-import difflib
 import logging
 from collections.abc import Callable, Iterable, Mapping
 
@@ -24,7 +23,11 @@ def closest(name: str, candidates: Iterable[str]) -> str | None:
     """The candidate ``name`` is most likely a misspelling of, if any (one differing only in case first)."""
     cands = sorted(set(candidates))
     same = [c for c in cands if c.lower() == name.lower()]  # 'RoomB' for 'roomb'
-    close = same or difflib.get_close_matches(name, cands, n=1)
+    if same:
+        return same[0]
+    import difflib  # only a misspelling gets here: a correct file never imports it
+
+    close = difflib.get_close_matches(name, cands, n=1)
     return close[0] if close else None
 
 
@@ -171,6 +174,8 @@ class Resolver:
                 return e, None
             return E.Builtin(e.name, args, pos=e.pos), INT_TYPE
         known = list(self.predicates) + list(self.functions)
+        import difflib  # an error's hint, never on a correct file's path
+
         close = difflib.get_close_matches(e.name, known + list(E.BUILTINS), n=1)
         hint = f"did you mean '{close[0]}'?" if close else suggest(e.name, known)  # built-ins suggested, never listed
         self._err(f"unknown predicate or function '{e.name}'", hint, e)
