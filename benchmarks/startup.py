@@ -16,6 +16,7 @@ install never pays; Python reads the compiled files even with that
 variable set.
 
     python benchmarks/startup.py [--repeat 10] [--json FILE]
+    python benchmarks/startup.py --python X/bin/python           # the tamp installed in venv X, as a user has it
     python benchmarks/startup.py --breakdown [--repeat 10]   # where 'tamp run' on the river spends its time
 
 ``--breakdown`` runs the stages of ``tamp run`` one by one in a fresh
@@ -26,6 +27,12 @@ package (self time, as importtime reports it), load, ground and the first
 graph, search, the motions, the check, and the wait for the recording's
 writer at the end; "python start" is ``python -c pass`` and "exit" the
 rest of the whole command's wall time, both from the same rounds.
+
+``--python X/bin/python`` times the commands with another interpreter and
+the tamp installed there (``python3.11 -m venv X && X/bin/pip install .``,
+as the README says: tamp's own dependencies only, no editable-install
+finder, bytecode written by pip), not this checkout's; every row, ``python
+-c pass`` and the stack's included, uses that interpreter.
 """
 
 from __future__ import annotations
@@ -48,17 +55,20 @@ TAMP = [sys.executable, "-m", "tamp.cli"]
 # the stack's imports as tamp makes them (no cyclic GC, one OpenBLAS thread: see tamp.cli.main): its floor
 STACK = "import gc; gc.disable(); import numpy, networkx, yaml, lark, fcl"
 
-# (label, argv, target in seconds from issue 9, or None)
-COMMANDS: list[tuple[str, list[str], float | None]] = [
-    ("python -c pass", [sys.executable, "-c", "pass"], None),
-    ("stack imports (the floor)", [sys.executable, "-c", STACK], None),
-    ("tamp --version", TAMP + ["--version"], 0.15),
-    ("tamp --help", TAMP + ["--help"], 0.15),
-    ("tamp validate river", TAMP + ["validate", *RIVER], 0.35),
-    ("tamp run river", TAMP + ["run", *RIVER], 0.45),
-    ("tamp run river --rerun off", TAMP + ["run", *RIVER, "--rerun", "off"], None),
-    ("tamp run river --task-only", TAMP + ["run", *RIVER, "--task-only"], None),
-]
+
+def commands(python: str = sys.executable) -> list[tuple[str, list[str], float | None]]:
+    """(label, argv, target in seconds from issue 9, or None), each run with ``python``."""
+    tamp = [python, "-m", "tamp.cli"]
+    return [
+        ("python -c pass", [python, "-c", "pass"], None),
+        ("stack imports (the floor)", [python, "-c", STACK], None),
+        ("tamp --version", tamp + ["--version"], 0.15),
+        ("tamp --help", tamp + ["--help"], 0.15),
+        ("tamp validate river", tamp + ["validate", *RIVER], 0.35),
+        ("tamp run river", tamp + ["run", *RIVER], 0.45),
+        ("tamp run river --rerun off", tamp + ["run", *RIVER, "--rerun", "off"], None),
+        ("tamp run river --task-only", tamp + ["run", *RIVER, "--task-only"], None),
+    ]
 
 
 def compile_bytecode() -> str:
@@ -81,16 +91,17 @@ def as_tamp_env() -> dict[str, str]:
     return env
 
 
-def time_once(argv: list[str], cwd: str | Path = ROOT) -> float:
+def time_once(argv: list[str], cwd: str | Path = ROOT, checkout: bool = True) -> float:
     """Wall time of one run, from fork to exit; a failure stops the benchmark.
 
     The stack's row gets the environment tamp makes for itself; every other
     command runs in this one. ``cwd``: where the default recording's
     ``logs/`` goes (``measure`` gives a scratch folder); this checkout's tamp
-    is imported from any folder.
+    is imported from any folder (``checkout``; else the interpreter's own tamp).
     """
     env = as_tamp_env() if argv[-1] == STACK else dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH"))))
+    if checkout:
+        env["PYTHONPATH"] = os.pathsep.join(filter(None, (str(ROOT), os.environ.get("PYTHONPATH"))))
     t = time.perf_counter()
     proc = subprocess.run(argv, cwd=cwd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     dt = time.perf_counter() - t
@@ -99,18 +110,33 @@ def time_once(argv: list[str], cwd: str | Path = ROOT) -> float:
     return dt
 
 
-def measure(repeat: int) -> dict[str, list[float]]:
-    """Each command once per round; run in a scratch folder, so the default recordings leave no files behind."""
+def measure(repeat: int, python: str | None = None) -> dict[str, list[float]]:
+    """Each command once per round; run in a scratch folder, so the default recordings leave no files behind.
+
+    ``python``: another interpreter, with its own installed tamp (see the module's docstring)."""
     import tempfile
 
-    times: dict[str, list[float]] = {label: [] for label, _, _ in COMMANDS}
+    rows = commands(python or sys.executable)
+    times: dict[str, list[float]] = {label: [] for label, _, _ in rows}
     with tempfile.TemporaryDirectory() as scratch:
-        for label, argv, _ in COMMANDS:  # warm the file cache once, untimed
-            time_once(argv, scratch)
+        for label, argv, _ in rows:  # warm the file cache once, untimed
+            time_once(argv, scratch, python is None)
         for _ in range(repeat):
-            for label, argv, _ in COMMANDS:
-                times[label].append(time_once(argv, scratch))
+            for label, argv, _ in rows:
+                times[label].append(time_once(argv, scratch, python is None))
     return times
+
+
+def installed_tamp(python: str) -> str:
+    """Where ``python`` imports tamp from, run from a folder outside this checkout: what ``--python`` measures."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as scratch:
+        proc = subprocess.run([python, "-c", "import tamp; print(tamp.__file__)"], cwd=scratch,
+                              capture_output=True, text=True)
+    if proc.returncode != 0:
+        sys.exit(f"{python} cannot import tamp: {proc.stderr.strip()[-300:]}")
+    return proc.stdout.strip()
 
 
 STAGES = r"""
@@ -197,26 +223,36 @@ def main() -> None:
     ap.add_argument("--repeat", type=positive(int), default=10, help="rounds, each command once per round (default %(default)s)")
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     ap.add_argument("--breakdown", action="store_true", help="where 'tamp run' on the river spends its time")
+    ap.add_argument("--python", metavar="PYTHON", help="time the tamp installed for this interpreter (a venv's "
+                    "bin/python, 'pip install .' as the README says) instead of this checkout's")
     args = ap.parse_args()
     check_output(ap, "--json", args.json)
-    print(compile_bytecode())
+    if args.python and args.breakdown:
+        ap.error("--breakdown runs this checkout's stages: no --python with it")
+    if args.python:
+        where = installed_tamp(args.python)
+        print(f"interpreter: {args.python}; tamp from {where} (bytecode as installed)")
+    else:
+        print(compile_bytecode())
     if args.breakdown:
         out = breakdown(args.repeat)
         if args.json:
             write_json(args.json, {"repeat": args.repeat, "bytecode": "compiled first", "breakdown": out})
         return
-    times = measure(args.repeat)
+    times = measure(args.repeat, args.python)
     base = statistics.median(times["python -c pass"])
     rows = []
     print(f"{'command':<30} {'median s':>9} {'min s':>7} {'x pass':>7} {'target s':>9}")
-    for label, _, target in COMMANDS:
+    for label, _, target in commands():
         med = statistics.median(times[label])
         rows.append({"command": label, "median": med, "min": min(times[label]), "ratio": med / base,
                      "target": target, "runs": times[label]})
         t = f"{target:.2f}" if target else "-"
         print(f"{label:<30} {med:>9.3f} {min(times[label]):>7.3f} {med / base:>7.1f} {t:>9}")
     if args.json:
-        write_json(args.json, {"repeat": args.repeat, "bytecode": "compiled first", "rows": rows})
+        where = {"python": args.python, "tamp": installed_tamp(args.python), "bytecode": "as installed"} \
+            if args.python else {"python": sys.executable, "tamp": str(ROOT / "tamp"), "bytecode": "compiled first"}
+        write_json(args.json, {"repeat": args.repeat, **where, "load": os.getloadavg(), "rows": rows})
 
 
 if __name__ == "__main__":
