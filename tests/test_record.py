@@ -445,7 +445,8 @@ def test_a_parent_that_dies_abruptly_leaves_the_child_to_finish_the_file(tmp_pat
 
 
 def test_a_writer_that_fails_is_a_reason_not_an_exception(tmp_path):
-    from tamp.record.calls import ChildSink, R
+    from tamp.record.calls import R
+    from tamp.record.writer import ChildSink
 
     sink = ChildSink(tmp_path / "bad.rrd", "frame")
     sink.op("log", "/log", (R.TextLog("before", level="INFO"),), False)
@@ -457,7 +458,7 @@ def test_a_writer_that_fails_is_a_reason_not_an_exception(tmp_path):
 
 
 def test_a_writer_started_for_nothing_is_stopped_at_once(tmp_path):
-    from tamp.record.calls import RecordingWriter
+    from tamp.record.writer import RecordingWriter
 
     w = RecordingWriter()
     w.close()

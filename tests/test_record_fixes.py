@@ -97,7 +97,8 @@ def test_out_and_plot_naming_one_file_are_refused_too(tmp_path, capsys):
 
 
 def test_two_recordings_of_one_path_at_once_leave_one_whole_file(tmp_path):
-    from tamp.record.calls import ChildSink, R
+    from tamp.record.calls import R
+    from tamp.record.writer import ChildSink
 
     path = tmp_path / "shared.rrd"
     a, b = ChildSink(path, "frame"), ChildSink(path, "frame")
@@ -116,7 +117,8 @@ def test_two_recordings_of_one_path_at_once_leave_one_whole_file(tmp_path):
 
 
 def test_a_recording_replaces_an_older_file_only_once_complete(tmp_path, capsys):
-    from tamp.record.calls import ChildSink, R
+    from tamp.record.calls import R
+    from tamp.record.writer import ChildSink
 
     path = tmp_path / "old.rrd"
     path.write_bytes(b"an older recording")

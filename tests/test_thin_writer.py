@@ -26,7 +26,8 @@ import pytest
 
 from tamp.cli import main
 from tamp.record.archetypes import ARCHETYPES, Unsupported
-from tamp.record.calls import R, RecordingWriter, T
+from tamp.record.calls import R, T
+from tamp.record.writer import RecordingWriter
 from tamp.record.layout import blueprint_calls
 from tamp.record.rerun_sink import DirectSink, FileSink
 from tests.conftest import DOMAINS, PROBLEMS, ROOT
@@ -243,6 +244,15 @@ def test_the_recording_child_imports_neither_rerun_nor_the_motion_geometry():
     """rerun's Python package (~0.3 s) and tamp.motion (the C-space grids) are imported only when needed."""
     code = ("import sys, tamp.record.rerun_sink\n"
             "print(sorted(m for m in sys.modules if m.split('.')[0] == 'rerun' or m.startswith('tamp.motion')))")
+    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
+    assert r.stdout.strip() == "[]"
+
+
+def test_the_recording_child_imports_no_process_machinery():
+    """The child only reads calls (tamp.record.calls); starting and feeding it (tamp.record.writer: subprocess,
+    tempfile) is the parent's, and costs the child ~8 ms of CPU it would spend beside the command."""
+    code = ("import sys, tamp.record.rerun_sink\n"
+            "print(sorted(m for m in ('subprocess', 'tempfile', 'tamp.record.writer') if m in sys.modules))")
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True)
     assert r.stdout.strip() == "[]"
 

@@ -183,7 +183,7 @@ def start_writer(mode: str | None):
         return None
     if kind != "save":
         return None
-    from tamp.record.calls import RecordingWriter
+    from tamp.record.writer import RecordingWriter
 
     try:
         return RecordingWriter()

@@ -32,7 +32,8 @@ from pathlib import Path
 import numpy as np
 
 from tamp.record import Recorder, motion_key
-from tamp.record.calls import ChildSink, R, T
+from tamp.record.calls import R, T
+from tamp.record.writer import ChildSink
 from tamp.record.cspace import ArmShape, BoxShape, CSpaceGrid, to_pixels
 from tamp.record.frames import box_strip, held_corners, joint_points, motion_scenes, tree_segments
 from tamp.words import plural
@@ -73,7 +74,7 @@ class RerunRecorder(Recorder):
         self.domain, self.problem, self.scene = domain, problem, scene
         timeline = "frame" if scene is not None else "attempt"
         self.out = None
-        if kind == "save":  # a file: written by a child process, on the other core (tamp.record.calls)
+        if kind == "save":  # a file: written by a child process, on the other core (tamp.record.writer)
             self.path = Path(target)
             try:
                 self.out = ChildSink(self.path, timeline, writer)
