@@ -193,8 +193,8 @@ def test_vv_shows_debug_messages_of_every_stage_with_counts(capsys, tmp_path):
             r"tamp\.refine\.loop: task plan 1: refined after \d+ ms, 12 motions",
             r"tamp\.refine\.loop: refinement solved after [\d.]+ s: 1 task plan tried, 12 motions planned",
             r"tamp: independent check: valid: 12 motions",
-            r"tamp\.record\.calls: recording .*v\.rrd: written by a child process \(pid \d+\)",
-            r"tamp\.record\.calls: recording .*v\.rrd: \d+ operations in \d+ batch(es)? \([\d,]+ KiB\) sent"]
+            r"tamp\.record\.writer: recording .*v\.rrd: written by a child process \(pid \d+\)",
+            r"tamp\.record\.writer: recording .*v\.rrd: \d+ operations in \d+ batch(es)? \([\d,]+ KiB\) sent"]
     for pattern in want:
         assert any(re.search(pattern, ln) for ln in debug), pattern
     # the task level's stages at info (shown with -vv too): grounding, the graph, the search
