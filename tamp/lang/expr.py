@@ -9,6 +9,7 @@ because the grammar cannot know the domain's signature.
 from __future__ import annotations
 
 import dataclasses
+import re
 import zlib
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -88,6 +89,18 @@ INT: /[0-9]+/
 """
 
 KEYWORDS = frozenset({"and", "or", "not", "implies", "exists", "forall", "true", "false", "forbid", "always"})
+# the grammar's NAME terminal, from the grammar itself: a text it matches whole is one NAME token, unless a keyword
+_NAME = re.compile(re.search(r"^NAME: /(.*)/$", GRAMMAR, re.M).group(1))
+
+
+def is_plain_name(text: str) -> bool:
+    """Whether ``parse(text, "term")`` is ``Name(text)`` for certain, known without running the parser.
+
+    Checking every declared name with the parser was over half of the parses
+    of a small domain; a text this says False about still goes to the parser
+    (which also accepts ``(name)``), so what is accepted does not change.
+    """
+    return text not in KEYWORDS and _NAME.fullmatch(text) is not None
 
 
 # --------------------------------------------------------------------- AST
@@ -97,16 +110,22 @@ KEYWORDS = frozenset({"and", "or", "not", "implies", "exists", "forall", "true",
 
 @dataclass(frozen=True)
 class Expr:
+    """The base of every expression node: where in its source string it starts."""
+
     pos: int = field(default=0, compare=False, repr=False, kw_only=True)
 
 
 @dataclass(frozen=True)
 class Int(Expr):
+    """An integer literal."""
+
     value: int
 
 
 @dataclass(frozen=True)
 class Var(Expr):
+    """A variable, ``?name``: an action's parameter or a quantified variable."""
+
     name: str  # without the leading '?'
 
 
@@ -127,6 +146,8 @@ class Call(Expr):
 
 @dataclass(frozen=True)
 class Arith(Expr):
+    """``left op right`` on integer terms."""
+
     op: str  # + - *
     left: Expr
     right: Expr
@@ -134,11 +155,15 @@ class Arith(Expr):
 
 @dataclass(frozen=True)
 class Negate(Expr):
+    """``-operand``: unary minus."""
+
     operand: Expr
 
 
 @dataclass(frozen=True)
 class Compare(Expr):
+    """``left op right``: a comparison of terms, or ``=`` between objects."""
+
     op: str  # = != < <= > >=
     left: Expr
     right: Expr
@@ -146,26 +171,36 @@ class Compare(Expr):
 
 @dataclass(frozen=True)
 class BoolConst(Expr):
+    """``true`` or ``false``."""
+
     value: bool
 
 
 @dataclass(frozen=True)
 class Not(Expr):
+    """``not operand``."""
+
     operand: Expr
 
 
 @dataclass(frozen=True)
 class And(Expr):
+    """A conjunction; chains are flat (``a and b and c`` is one node)."""
+
     operands: tuple[Expr, ...]
 
 
 @dataclass(frozen=True)
 class Or(Expr):
+    """A disjunction; chains are flat."""
+
     operands: tuple[Expr, ...]
 
 
 @dataclass(frozen=True)
 class Implies(Expr):
+    """``left implies right``."""
+
     left: Expr
     right: Expr
 
@@ -180,12 +215,16 @@ class TypeRange(Expr):
 
 @dataclass(frozen=True)
 class VarDecl(Expr):
+    """One declared variable of a quantifier: its name and its type (a type name or a range)."""
+
     name: str
     type: str | TypeRange  # a type name, or an integer range
 
 
 @dataclass(frozen=True)
 class Quantified(Expr):
+    """``exists`` or ``forall`` over declared variables."""
+
     kind: str  # exists | forall
     variables: tuple[VarDecl, ...]
     body: Expr
@@ -209,12 +248,16 @@ class Effect(Expr):
 
 @dataclass(frozen=True)
 class InitEntry(Expr):
+    """One entry of a problem's ``init:``: a fact, or a function's value."""
+
     target: Call
     value: Expr | None = None  # None: a fact; else a function value
 
 
 @dataclass(frozen=True)
 class ConstraintExpr(Expr):
+    """``forbid <formula>`` or ``always <formula>``, as a domain constraint is written."""
+
     mode: str  # forbid | always
     formula: Expr
 
