@@ -279,6 +279,8 @@ class Collider:
         """True when no part of the arm or its load touches anything."""
         return self._free(q.tolist() if isinstance(q, np.ndarray) else q)
 
+    free = _free  # ``is_valid`` for a sequence of plain floats (``World.trusted_is_valid``): no conversion, no call more
+
     # --- labelled contacts, through FCL (independent of the checks above) -----
 
     def _hits(self, q, stop_at_first: bool) -> list[Contact]:

@@ -62,6 +62,9 @@ class SpaceInfo:
         self.checks = 0
         self._first_invalid = checker.first_invalid if isinstance(checker, BatchChecker) else self._first_invalid_loop
         self._uncertified = checker.uncertified if isinstance(checker, CertifyingChecker) else None
+        # The float hot path's checker: configurations it makes are finite by construction (start and goals
+        # are checked where they come in), so a checker may offer an entry without its input check.
+        self._valid_floats = getattr(checker, "trusted_is_valid", None) or checker.is_valid
         # A checker that only uses angles through cos/sin needs no wrapping of interpolated rows.
         self._periodic = bool(getattr(checker, "periodic", False)) and not bool(np.any(~space.continuous))
         self._l1 = space.l1
@@ -202,7 +205,7 @@ class SpaceInfo:
             b, reached = [(x + v + pi) % two_pi - pi for x, v in zip(a, d)], False
         if not (reached and target_valid):  # the end first: most blocked motions fail here, before any set-up
             self.checks += 1
-            if not self.checker.is_valid(b):
+            if not self._valid_floats(b):
                 return b, reached, False
         n = math.ceil(max(map(abs, d)) / self.resolution - 1e-9)
         return b, reached, n <= 1 or self._between_ok(a, d, n)
@@ -218,7 +221,7 @@ class SpaceInfo:
 
     def _between_ok(self, a: list[float], d: list[float], n: int) -> bool:
         """The configurations strictly between a and a + d (n segments): probes from plain floats, then batches."""
-        is_valid = self.checker.is_valid
+        is_valid = self._valid_floats
         probes, rest = self._plans.get(n) or self._plan(n)
         for f in probes:
             self.checks += 1

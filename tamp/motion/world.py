@@ -216,6 +216,17 @@ class World:
         require_configuration("World.is_valid", q, self._dof)
         return self._collider.is_valid(q)
 
+    def trusted_is_valid(self, q: list[float]) -> bool:
+        """``is_valid`` without the input check, for SpaceInfo's own configurations.
+
+        A planner's configurations are made from a start and goals that were
+        checked (``MotionQuery``, ``SpaceInfo.is_valid``) by finite arithmetic, so
+        they are ``dof`` finite floats by construction: checking each again cost
+        a quarter of a check (0.65 of 2.55 us at 2 links). Callers outside
+        ``SpaceInfo`` use ``is_valid``, which refuses NaN and infinity.
+        """
+        return self._collider.free(q)
+
     @property
     def scalar_rows(self) -> int:
         """Up to this many rows, one-at-a-time checks beat a batch (the scene's measured crossover)."""
