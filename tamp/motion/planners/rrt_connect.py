@@ -27,9 +27,13 @@ class Growth(enum.Enum):
 
 
 def extend(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float,
-           row: list[float] | None = None) -> tuple[Growth, int]:
-    """One step of at most ``step`` from the nearest node towards target (``row``: target as a list, if at hand)."""
-    near = tree.nearest(target)
+           row: list[float] | None = None, near: int | None = None) -> tuple[Growth, int]:
+    """One step of at most ``step`` from the nearest node towards target.
+
+    ``row``: target as a list, if at hand; ``near``: its nearest node, if known.
+    """
+    if near is None:
+        near = tree.nearest(target)
     q_new, reached, ok = si.extend_list(tree.rows[near], target.tolist() if row is None else row, step)
     if not ok:
         return Growth.TRAPPED, -1
@@ -75,7 +79,9 @@ class RRTConnect(Planner):
             while (stop := budget.exhausted()) is None:
                 budget.iterations += 1
                 row, target = samples.next()
-                status, ia = extend(si, a, target, step, row)
+                k = samples.k  # the trees take turns, so a tree's next target is two rows on
+                near = a.nearest_ahead(samples.block, k, 2) if k >= 0 else a.nearest(target)
+                status, ia = extend(si, a, target, step, row, near)
                 if status is not Growth.TRAPPED:
                     status, ib = connect(si, b, a.q[ia], step, a.rows[ia])
                     if status is Growth.REACHED:

@@ -18,6 +18,7 @@ from typing import Callable
 
 import numpy as np
 
+from tamp.motion.planners.ahead import Ahead
 from tamp.motion.planners.neighbours import Neighbours
 from tamp.motion.space import JointSpace
 
@@ -40,6 +41,8 @@ class Tree:
         self.n = 0
         self._dead: np.ndarray | None = None
         self._index = Neighbours(space, kd_from, seconds_left, blocks)
+        # Targets known ahead, answered a window at a time, where that is exactly the scan (see ahead.py).
+        self._ahead = Ahead() if space.dim == 2 and space.l1 and bool(space.continuous.all()) else None
 
     def __len__(self) -> int:
         return self.n
@@ -78,8 +81,17 @@ class Tree:
         past the KD-tree's crossover the whole rest of the block is answered in one call. Same answer."""
         index = self._index
         if self._dead is None and self.n < index.kd_from:
+            if self._ahead is not None:
+                return self._ahead.nearest(self.cols, self.rows, self.n, block, k, 1)
             return index.scan_index(self.cols[:, :self.n], block[k])
         return index.nearest_of(self.q, self.cols, self.n, self._dead, block, k)
+
+    def nearest_ahead(self, block: np.ndarray, k: int, stride: int) -> int:
+        """``nearest(block[k])`` for a caller that asks for every ``stride``-th row of ``block`` in order
+        (rrt-connect's two trees take turns): a window of them answered at once where that is exact."""
+        if self._ahead is not None and self._dead is None and self.n < self._index.kd_from:
+            return self._ahead.nearest(self.cols, self.rows, self.n, block, k, stride)
+        return self.nearest(block[k])
 
     def near(self, q: np.ndarray, radius: float) -> np.ndarray:
         """Indices of live nodes within radius of q, nearest first."""

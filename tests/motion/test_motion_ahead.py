@@ -1,0 +1,75 @@
+"""Nearest neighbours of targets known ahead (planners/ahead.py) are the one-target scan's, index for index."""
+
+import math
+
+import numpy as np
+import pytest
+
+from tamp.motion import JointSpace
+from tamp.motion.planners.ahead import Ahead
+from tamp.motion.planners.tree import Tree
+
+
+def _grid_block(rng, size):
+    """Targets and nodes on a coarse grid: many exactly equal distances, so ties are common."""
+    return rng.integers(-6, 6, (size, 2)) * (math.pi / 6)
+
+
+@pytest.mark.parametrize("stride", [1, 2, 3])
+@pytest.mark.parametrize("window", [1, 4, 16])
+@pytest.mark.parametrize("grid", [False, True])
+def test_ahead_is_the_scan_through_growth_and_ties(stride, window, grid):
+    space = JointSpace.torus(2, "l1")
+    rng = np.random.default_rng(11 + stride + window)
+    tree = Tree(space)
+    tree.add(np.zeros(2))
+    ahead = Ahead(window)
+    ties = 0
+    for _ in range(6):
+        block = _grid_block(rng, 60) if grid else space.samples(rng, 60)
+        for k in range(int(rng.integers(stride)), len(block), stride):
+            expected = tree._index.scan_index(tree.cols[:, :tree.n], block[k])
+            assert ahead.nearest(tree.cols, tree.rows, tree.n, block, k, stride) == expected
+            d = space.distances(block[k], tree.q[:tree.n])
+            ties += int(np.sum(d == d[expected]) > 1)
+            for _ in range(int(rng.integers(3))):  # nodes added between targets: the tail
+                tree.add(_grid_block(rng, 1)[0] if grid else space.sample(rng), 0)
+    assert not grid or ties > 20  # the tie-breaking was exercised
+
+
+def test_tree_falls_back_to_the_scan_after_a_kill():
+    space = JointSpace.torus(2, "l1")
+    rng = np.random.default_rng(5)
+    tree, plain = Tree(space), Tree(space, kd_from=10**9)
+    for i in range(300):
+        q = space.sample(rng)
+        tree.add(q, i - 1)
+        plain.add(q, i - 1)
+    block = space.samples(rng, 40)
+    assert tree.nearest_ahead(block, 0, 2) == plain.nearest(block[0])
+    tree.kill_subtree(150)  # nodes 150.. are dead: the window's answers must not be used
+    plain.kill_subtree(150)
+    for k in range(2, 40, 2):
+        near = tree.nearest_ahead(block, k, 2)
+        assert near == plain.nearest(block[k]) and not tree.is_dead(near)
+
+
+def test_ahead_only_where_it_is_exact():
+    assert Tree(JointSpace.torus(2, "l1"))._ahead is not None
+    assert Tree(JointSpace.torus(2, "euclidean"))._ahead is None
+    assert Tree(JointSpace.torus(3, "l1"))._ahead is None
+
+
+def test_ahead_off_its_stride_still_answers_exactly():
+    """A caller that skips off the stride (a turn missed) gets targets the window never scanned: rescanned."""
+    space = JointSpace.torus(2, "l1")
+    rng = np.random.default_rng(2)
+    tree = Tree(space)
+    for _ in range(50):
+        tree.add(space.sample(rng))
+    ahead, block, k = Ahead(8), space.samples(rng, 200), 0
+    while k < len(block):
+        assert ahead.nearest(tree.cols, tree.rows, tree.n, block, k, 2) == tree._index.scan_index(
+            tree.cols[:, :tree.n], block[k])
+        tree.add(space.sample(rng))
+        k += int(rng.integers(1, 4))
