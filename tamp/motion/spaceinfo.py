@@ -223,18 +223,13 @@ class SpaceInfo:
         """The configurations strictly between a and a + d (n segments): probes from plain floats, then batches."""
         is_valid = self._valid_floats
         probes, rest = self._plans.get(n) or self._plan(n)
-        for f in probes:
-            self.checks += 1
-            if not is_valid([x + v * f for x, v in zip(a, d)]):
-                return False
+        pairs = list(zip(a, d))
+        if not self._scalar_ok(pairs, probes):
+            return False
         if not rest:
             return True
         if len(rest) <= self._scalar_rows():  # a short motion: the rest one at a time, no arrays
-            for f in rest:
-                self.checks += 1
-                if not is_valid([x + v * f for x, v in zip(a, d)]):
-                    return False
-            return True
+            return self._scalar_ok(pairs, rest)
         a_, d_ = np.array(a), np.array(d)
         for lo in range(1, n, _CHUNK):
             hi = min(n, lo + _CHUNK)
@@ -243,6 +238,18 @@ class SpaceInfo:
                 self.checks += bad + 1
                 return False
             self.checks += hi - lo
+        return True
+
+    def _scalar_ok(self, pairs: list[tuple[float, float]], fractions: tuple[float, ...]) -> bool:
+        """Check x + v f per joint ((x, v) in ``pairs``) for each f in order, one at a time; count what was checked."""
+        is_valid = self._valid_floats
+        done = 0
+        for f in fractions:
+            done += 1
+            if not is_valid([x + v * f for x, v in pairs]):
+                self.checks += done
+                return False
+        self.checks += done
         return True
 
     def _motion_ok(self, a: np.ndarray, d: np.ndarray, b: np.ndarray, n: int) -> bool:

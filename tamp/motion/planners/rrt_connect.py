@@ -26,21 +26,6 @@ class Growth(enum.Enum):
     REACHED = 2
 
 
-def extend(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float,
-           row: list[float] | None = None, near: int | None = None) -> tuple[Growth, int]:
-    """One step of at most ``step`` from the nearest node towards target.
-
-    ``row``: target as a list, if at hand; ``near``: its nearest node, if known.
-    """
-    if near is None:
-        near = tree.nearest(target)
-    q_new, reached, ok = si.extend_list(tree.rows[near], target.tolist() if row is None else row, step)
-    if not ok:
-        return Growth.TRAPPED, -1
-    i = tree.add(q_new, near)
-    return (Growth.REACHED if reached else Growth.ADVANCED), i
-
-
 def connect(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float,
             row: list[float] | None = None) -> tuple[Growth, int]:
     """Repeated EXTEND towards target until it is reached or a step is blocked.
@@ -75,14 +60,16 @@ class RRTConnect(Planner):
         for g in goals:
             goal_tree.add(g)
         a, b = start_tree, goal_tree
+        step_to = si.extend_list
         with BlockSampler(si.space, rng) as samples:
             while (stop := budget.exhausted()) is None:
                 budget.iterations += 1
                 row, target = samples.next()
                 k = samples.k  # the trees take turns, so a tree's next target is two rows on
                 near = a.nearest_ahead(samples.block, k, 2) if k >= 0 else a.nearest(target)
-                status, ia = extend(si, a, target, step, row, near)
-                if status is not Growth.TRAPPED:
+                row_new, _, ok = step_to(a.rows[near], row, step)  # EXTEND (``extend``, inlined: once per iteration)
+                if ok:
+                    ia = a.add(row_new, near)
                     status, ib = connect(si, b, a.q[ia], step, a.rows[ia])
                     if status is Growth.REACHED:
                         i_start, i_goal = (ia, ib) if a is start_tree else (ib, ia)
