@@ -14,7 +14,11 @@ most ``range`` in the SAME metric: by default L1, the sum of joint
 distances (OMPL's compound-space metric), 0.2 x the sum of the joints'
 extents (OMPL's default range), set explicitly on both. tamp additionally
 batches motion checks (``World.first_invalid``) and certifies returned
-paths whole (``SpaceInfo.certify_path``); OMPL does neither. Seeds are
+paths whole (``SpaceInfo.certify_path``); OMPL does neither. And tamp's
+single checks from its float hot path go through ``World.trusted_is_valid``,
+the same collision code without ``is_valid``'s NaN/inf input check (its
+configurations are finite by construction): 0.65 us of 2.55 per check at 2
+links that OMPL's calls still pay. Seeds are
 outermost, so the machine's load drifts over both libraries alike.
 
 Goal bias: OMPL's RRT and RRTstar default to 0.05, tamp's ``rrt`` to 0.0
@@ -459,7 +463,8 @@ def main(argv: list[str] | None = None) -> int:
     seeds = plural(args.runs, "seed")
     if runs:
         fairness = (f"same checker for both: World.is_valid (OMPL's state validity checker; tamp also batches with "
-                    f"World.first_invalid and certifies with World.uncertified); motions checked every {RESOLUTION} "
+                    f"World.first_invalid, certifies with World.uncertified and makes its single checks through "
+                    f"World.trusted_is_valid, the same code without the input check); motions checked every {RESOLUTION} "
                     f"rad per joint by both; step (range) in {args.metric}, set on both: "
                     + ", ".join(f"{s} {v:.4f}" for s, v in steps.items()) + f"; {seeds} interleaved per seed"
                     + bias_note(runs, args.planners))
