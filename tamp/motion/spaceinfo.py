@@ -244,11 +244,19 @@ class SpaceInfo:
         """Check x + v f per joint ((x, v) in ``pairs``) for each f in order, one at a time; count what was checked."""
         is_valid = self._valid_floats
         done = 0
-        for f in fractions:
-            done += 1
-            if not is_valid([x + v * f for x, v in pairs]):
-                self.checks += done
-                return False
+        if len(pairs) == 2:  # two joints (the 2-link scenes): the same sums without a comprehension per check
+            (x0, v0), (x1, v1) = pairs
+            for f in fractions:
+                done += 1
+                if not is_valid([x0 + v0 * f, x1 + v1 * f]):
+                    self.checks += done
+                    return False
+        else:
+            for f in fractions:
+                done += 1
+                if not is_valid([x + v * f for x, v in pairs]):
+                    self.checks += done
+                    return False
         self.checks += done
         return True
 

@@ -29,7 +29,8 @@ def test_ahead_is_the_scan_through_growth_and_ties(stride, window, grid):
         block = _grid_block(rng, 60) if grid else space.samples(rng, 60)
         for k in range(int(rng.integers(stride)), len(block), stride):
             expected = tree._index.scan_index(tree.cols[:, :tree.n], block[k])
-            assert ahead.nearest(tree.cols, tree.rows, tree.n, block, k, stride) == expected
+            row = block[k].tolist() if k % 2 else None  # the caller's list of the target, or none
+            assert ahead.nearest(tree.cols, tree.rows, tree.n, block, k, stride, row) == expected
             d = space.distances(block[k], tree.q[:tree.n])
             ties += int(np.sum(d == d[expected]) > 1)
             for _ in range(int(rng.integers(3))):  # nodes added between targets: the tail

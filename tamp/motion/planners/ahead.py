@@ -38,10 +38,11 @@ class Ahead:
         self._score: list[float] = []
 
     def nearest(self, cols: np.ndarray, rows: list[list[float]], n: int, block: np.ndarray, k: int,
-                stride: int) -> int:
+                stride: int, row: list[float] | None = None) -> int:
         """Index of the node of ``cols[:, :n]`` nearest to ``block[k]`` (L1 on a 2-torus), the scan's answer.
 
-        ``stride``: the caller asks for every stride-th target of the block (two trees take turns).
+        ``stride``: the caller asks for every stride-th target of the block (two trees take turns);
+        ``row``: ``block[k]`` as a list, if the caller has it.
         """
         j, r = divmod(k - self._k0, stride)
         if block is not self._block or stride != self._stride or r or not 0 <= j < len(self._best) or n < self._base:
@@ -50,7 +51,7 @@ class Ahead:
         best, score = self._best[j], self._score[j]
         if self._base < n:  # the nodes added since the window was scanned, in ascending order: a tie keeps best
             pi = math.pi
-            q0, q1 = block[k].tolist()
+            q0, q1 = block[k].tolist() if row is None else row
             for i in range(self._base, n):
                 c0, c1 = rows[i]
                 s = abs(abs(c0 - q0) - pi) + abs(abs(c1 - q1) - pi)

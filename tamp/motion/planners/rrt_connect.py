@@ -66,7 +66,7 @@ class RRTConnect(Planner):
                 budget.iterations += 1
                 row, target = samples.next()
                 k = samples.k  # the trees take turns, so a tree's next target is two rows on
-                near = a.nearest_ahead(samples.block, k, 2) if k >= 0 else a.nearest(target)
+                near = a.nearest_ahead(samples.block, k, 2, row) if k >= 0 else a.nearest(target)
                 row_new, _, ok = step_to(a.rows[near], row, step)  # EXTEND (``extend``, inlined: once per iteration)
                 if ok:
                     ia = a.add(row_new, near)

@@ -86,11 +86,12 @@ class Tree:
             return index.scan_index(self.cols[:, :self.n], block[k])
         return index.nearest_of(self.q, self.cols, self.n, self._dead, block, k)
 
-    def nearest_ahead(self, block: np.ndarray, k: int, stride: int) -> int:
+    def nearest_ahead(self, block: np.ndarray, k: int, stride: int, row: list[float] | None = None) -> int:
         """``nearest(block[k])`` for a caller that asks for every ``stride``-th row of ``block`` in order
-        (rrt-connect's two trees take turns): a window of them answered at once where that is exact."""
+        (rrt-connect's two trees take turns): a window of them answered at once where that is exact.
+        ``row``: ``block[k]`` as a list, if at hand."""
         if self._ahead is not None and self._dead is None and self.n < self._index.kd_from:
-            return self._ahead.nearest(self.cols, self.rows, self.n, block, k, stride)
+            return self._ahead.nearest(self.cols, self.rows, self.n, block, k, stride, row)
         return self.nearest(block[k])
 
     def near(self, q: np.ndarray, radius: float) -> np.ndarray:
