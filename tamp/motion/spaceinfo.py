@@ -195,8 +195,9 @@ class SpaceInfo:
         pi, two_pi = math.pi, _TWO_PI
         d = [(y - x + pi) % two_pi - pi for x, y in zip(a, target)]
         norm = sum(map(abs, d)) if self._l1 else math.sqrt(sum(v * v for v in d))
-        if not math.isfinite(norm):
-            _refuse("SpaceInfo.extend", a=np.array(a), target=np.array(target))
+        if not math.isfinite(norm) or math.isnan(step):  # a NaN step makes a NaN configuration: the trusted entry
+            # would pass it (an infinite step is a whole step to the target)
+            _refuse("SpaceInfo.extend", a=np.array(a), target=np.array(target), step=step)
         if norm <= step:
             b, reached = list(target), True
         else:
@@ -221,7 +222,6 @@ class SpaceInfo:
 
     def _between_ok(self, a: list[float], d: list[float], n: int) -> bool:
         """The configurations strictly between a and a + d (n segments): probes from plain floats, then batches."""
-        is_valid = self._valid_floats
         probes, rest = self._plans.get(n) or self._plan(n)
         pairs = list(zip(a, d))
         if not self._scalar_ok(pairs, probes):

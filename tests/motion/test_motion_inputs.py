@@ -22,6 +22,7 @@ def si():
     (lambda si: si.check_motion(np.array([0.0, math.inf]), np.zeros(2)), "SpaceInfo.check_motion", "a"),
     (lambda si: si.check_motion(np.array(NAN), np.zeros(2), 0.001), "SpaceInfo.check_motion", "a"),
     (lambda si: si.extend(np.zeros(2), np.array(NAN), 0.5), "SpaceInfo.extend", "target"),
+    (lambda si: si.extend_list([0.0, 0.0], [1.0, 0.0], math.nan), "SpaceInfo.extend", "step"),
     (lambda si: si.steps(np.zeros(2), np.array(NAN)), "SpaceInfo.steps", "b"),
     (lambda si: si.certify_motion(np.zeros(2), np.array(NAN)), "SpaceInfo.certify_motion", "b"),
     (lambda si: si.certify_path(np.array([[0.0, 0.0], NAN])), "SpaceInfo.certify_path", "path"),
@@ -67,3 +68,8 @@ def test_plain_numbers_of_any_kind_still_pass():
     world = report_world()
     assert world.is_valid([0, 0]) and world.is_valid((0.0, np.float32(0.0))) and world.is_valid(np.zeros(2))
     assert world.first_invalid([[0, 0], [0.0, 0.0]]) == -1
+
+
+def test_an_infinite_step_goes_the_whole_way(si):
+    b, reached, ok = si.extend_list([0.0, 0.0], [0.1, 0.0], math.inf)
+    assert b == [0.1, 0.0] and reached and ok

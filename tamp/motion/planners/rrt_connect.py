@@ -67,7 +67,7 @@ class RRTConnect(Planner):
                 row, target = samples.next()
                 k = samples.k  # the trees take turns, so a tree's next target is two rows on
                 near = a.nearest_ahead(samples.block, k, 2, row) if k >= 0 else a.nearest(target)
-                row_new, _, ok = step_to(a.rows[near], row, step)  # EXTEND (``extend``, inlined: once per iteration)
+                row_new, _, ok = step_to(a.rows[near], row, step)  # EXTEND: one step towards the target
                 if ok:
                     ia = a.add(row_new, near)
                     status, ib = connect(si, b, a.q[ia], step, a.rows[ia])
