@@ -62,6 +62,9 @@ class SpaceInfo:
         self.checks = 0
         self._first_invalid = checker.first_invalid if isinstance(checker, BatchChecker) else self._first_invalid_loop
         self._uncertified = checker.uncertified if isinstance(checker, CertifyingChecker) else None
+        # The float hot path's checker: configurations it makes are finite by construction (start and goals
+        # are checked where they come in), so a checker may offer an entry without its input check.
+        self._valid_floats = getattr(checker, "trusted_is_valid", None) or checker.is_valid
         # A checker that only uses angles through cos/sin needs no wrapping of interpolated rows.
         self._periodic = bool(getattr(checker, "periodic", False)) and not bool(np.any(~space.continuous))
         self._l1 = space.l1
@@ -192,8 +195,9 @@ class SpaceInfo:
         pi, two_pi = math.pi, _TWO_PI
         d = [(y - x + pi) % two_pi - pi for x, y in zip(a, target)]
         norm = sum(map(abs, d)) if self._l1 else math.sqrt(sum(v * v for v in d))
-        if not math.isfinite(norm):
-            _refuse("SpaceInfo.extend", a=np.array(a), target=np.array(target))
+        if not math.isfinite(norm) or math.isnan(step):  # a NaN step makes a NaN configuration: the trusted entry
+            # would pass it (an infinite step is a whole step to the target)
+            _refuse("SpaceInfo.extend", a=np.array(a), target=np.array(target), step=step)
         if norm <= step:
             b, reached = list(target), True
         else:
@@ -202,7 +206,7 @@ class SpaceInfo:
             b, reached = [(x + v + pi) % two_pi - pi for x, v in zip(a, d)], False
         if not (reached and target_valid):  # the end first: most blocked motions fail here, before any set-up
             self.checks += 1
-            if not self.checker.is_valid(b):
+            if not self._valid_floats(b):
                 return b, reached, False
         n = math.ceil(max(map(abs, d)) / self.resolution - 1e-9)
         return b, reached, n <= 1 or self._between_ok(a, d, n)
@@ -218,20 +222,14 @@ class SpaceInfo:
 
     def _between_ok(self, a: list[float], d: list[float], n: int) -> bool:
         """The configurations strictly between a and a + d (n segments): probes from plain floats, then batches."""
-        is_valid = self.checker.is_valid
         probes, rest = self._plans.get(n) or self._plan(n)
-        for f in probes:
-            self.checks += 1
-            if not is_valid([x + v * f for x, v in zip(a, d)]):
-                return False
+        pairs = list(zip(a, d))
+        if not self._scalar_ok(pairs, probes):
+            return False
         if not rest:
             return True
         if len(rest) <= self._scalar_rows():  # a short motion: the rest one at a time, no arrays
-            for f in rest:
-                self.checks += 1
-                if not is_valid([x + v * f for x, v in zip(a, d)]):
-                    return False
-            return True
+            return self._scalar_ok(pairs, rest)
         a_, d_ = np.array(a), np.array(d)
         for lo in range(1, n, _CHUNK):
             hi = min(n, lo + _CHUNK)
@@ -240,6 +238,26 @@ class SpaceInfo:
                 self.checks += bad + 1
                 return False
             self.checks += hi - lo
+        return True
+
+    def _scalar_ok(self, pairs: list[tuple[float, float]], fractions: tuple[float, ...]) -> bool:
+        """Check x + v f per joint ((x, v) in ``pairs``) for each f in order, one at a time; count what was checked."""
+        is_valid = self._valid_floats
+        done = 0
+        if len(pairs) == 2:  # two joints (the 2-link scenes): the same sums without a comprehension per check
+            (x0, v0), (x1, v1) = pairs
+            for f in fractions:
+                done += 1
+                if not is_valid([x0 + v0 * f, x1 + v1 * f]):
+                    self.checks += done
+                    return False
+        else:
+            for f in fractions:
+                done += 1
+                if not is_valid([x + v * f for x, v in pairs]):
+                    self.checks += done
+                    return False
+        self.checks += done
         return True
 
     def _motion_ok(self, a: np.ndarray, d: np.ndarray, b: np.ndarray, n: int) -> bool:
