@@ -91,13 +91,7 @@ class _Reader:
         if n in E.KEYWORDS:
             self.err(f"'{n}' is a keyword and cannot be used as {what}", "choose another name", y.loc)
             return None
-        if E.is_plain_name(n):  # the common case, without the parser: see is_plain_name
-            return n
-        try:
-            parsed = E.parse(n, "term")
-        except E.ExprSyntaxError:
-            parsed = None
-        if not isinstance(parsed, E.Name):
+        if not E.is_plain_name(n):  # exactly the grammar's NAME token: '(wolf)' parses as a name but is not one
             self.err(f"'{n}' is not a valid {what}", "use letters, digits, '_' and inner '-'", y.loc)
             return None
         return n

@@ -1,10 +1,11 @@
-"""``is_plain_name``: the loader's shortcut past the parser for declared names must never change a verdict.
+"""``is_plain_name``: the loader's test of declared names, held to the parser.
 
 The loader accepts a declared name (an object, a type, an action) when
-``parse(text, "term")`` is a ``Name``; for texts ``is_plain_name`` says yes
-to, it no longer runs the parser. These tests hold the shortcut to the
-parser: every text it takes must parse as exactly ``Name(text)``, and the
-loader's verdict on any text is the one the parser alone gives.
+``is_plain_name`` says so, without running the parser. These tests hold it
+to the parser: every text it takes parses as exactly ``Name(text)``, and
+the loader accepts exactly the texts the parser reads as a name spelt as
+written (``(wolf)`` parses as the name ``wolf``, so it is refused: an object
+called ``(wolf)`` could never be referred to).
 """
 
 from __future__ import annotations
@@ -25,9 +26,10 @@ TEXTS = st.text(alphabet="ab_Z09-?() \t\n.,:=+*é", max_size=12) | st.sampled_fr
 
 def _parser_says_name(text: str) -> bool:
     try:
-        return isinstance(E.parse(text, "term"), E.Name)
+        parsed = E.parse(text, "term")
     except E.ExprSyntaxError:
         return False
+    return isinstance(parsed, E.Name) and parsed.name == text
 
 
 @settings(max_examples=600, deadline=None)
@@ -55,7 +57,8 @@ def test_examples() -> None:
     assert E.is_plain_name("wolf") and E.is_plain_name("not-x") and E.is_plain_name("slot-2_b")
     for text in ("true", "and", "1a", "a b", "a-", "-a", "(a)", "a\n", "é", ""):
         assert not E.is_plain_name(text), text
-    assert _reader_name("(wolf)") == "(wolf)"  # the parser's verdict, as before: the shortcut does not take it
+    for text in ("(wolf)", "((wolf))", "( wolf )"):  # the parser reads the name wolf: refused, not kept as written
+        assert _reader_name(text) is None, text
 
 
 def test_every_word_of_the_grammar_is_a_keyword() -> None:
