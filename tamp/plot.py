@@ -30,7 +30,7 @@ def require_matplotlib():
         import matplotlib
     except ImportError:
         raise TampError("drawing pictures needs matplotlib, which is not installed",
-                        "pip install 'tamp[plot]' (or pip install matplotlib)") from None
+                        "pip install 'tamp[plot]', or pip install matplotlib") from None
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

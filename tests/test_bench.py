@@ -234,3 +234,12 @@ def test_summary_statistics_and_ratio():
     assert tamp.median_length == 2.5  # the solved runs only
     assert tamp.vs_ompl == pytest.approx(2.0) and ompl.vs_ompl is None
     assert p90([3.0]) == 3.0
+
+
+def test_plot_without_matplotlib_is_refused_before_any_run(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib now raises ImportError
+    code, out, err = bench(capsys, *RIVER, "--runs", "2", "--jobs", "1", "--planners", "rrt",
+                           "--plot", str(tmp_path / "b.png"), "--json", str(tmp_path / "b.json"))
+    assert code == 2 and out == ""  # no table: nothing ran
+    assert err.count("\n") == 1 and "needs matplotlib" in err and "pip install 'tamp[plot]'" in err
+    assert list(tmp_path.iterdir()) == []

@@ -93,6 +93,9 @@ def test_nan_and_inf_are_refused_at_every_entry_point(name, bad, where, other):
     v[where] = bad
     with pytest.raises(InputError) as e:
         call(v)
+    if name == "Budget":  # a time, not a coordinate: said in its own words
+        assert "max_seconds must be a number of seconds >= 0" in e.value.message
+        return
     assert "must be finite numbers" in e.value.message
     if arg is not None:
         assert f": {arg} must be" in e.value.message
@@ -462,3 +465,35 @@ def test_help_says_dash_is_stdout(capsys):
         with pytest.raises(SystemExit):
             main([cmd, "--help"])
         assert "'-': " in " ".join(capsys.readouterr().out.split())
+
+
+@pytest.mark.parametrize("rng", [None, 0, "seed"])
+def test_plan_refuses_a_missing_generator_by_name(rng):
+    with pytest.raises(InputError) as e:
+        make_planner("rrt-connect").plan(_impossible(), Budget(max_iterations=5), rng)
+    assert "needs a numpy random Generator" in e.value.message and "default_rng" in e.value.hint
+
+
+@pytest.mark.parametrize("budget", [None, 5, {"max_iterations": 5}])
+def test_plan_refuses_what_is_not_a_budget(budget):
+    with pytest.raises(InputError) as e:
+        make_planner("rrt").plan(_impossible(), budget, np.random.default_rng(0))
+    assert "needs a Budget" in e.value.message
+
+
+@pytest.mark.parametrize("seconds", ["2", True, -1.0, math.nan])
+def test_budget_seconds_are_a_number_of_seconds(seconds):
+    with pytest.raises(InputError) as e:
+        Budget(max_seconds=seconds)
+    assert "max_seconds must be a number of seconds >= 0" in e.value.message
+
+
+def test_an_iteration_budget_gets_the_documented_time_limit():
+    from tamp.motion.planners.base import DEFAULT_MAX_SECONDS
+
+    b = Budget(max_iterations=1)
+    make_planner("rrt").plan(_impossible(), b, np.random.default_rng(0))
+    assert b.max_seconds is not None and abs(b.max_seconds - DEFAULT_MAX_SECONDS) < 1.0
+    b = Budget(max_iterations=1, max_seconds=math.inf)
+    make_planner("rrt").plan(_impossible(), b, np.random.default_rng(0))
+    assert b.max_seconds == math.inf

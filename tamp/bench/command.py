@@ -8,6 +8,7 @@ and exit 2 before any run starts.
 from __future__ import annotations
 
 import difflib
+import importlib.util
 import logging
 import os
 from collections.abc import Iterator
@@ -96,6 +97,8 @@ def options(args) -> Options:
         raise InputError("--compare-ompl compares planners on one motion query", "add --motion-only")
     if opts.plot and Path(opts.plot).suffix.lower() != ".png":
         raise InputError(f"--plot {opts.plot}: the plot is written as PNG", "give a file name ending in .png")
+    if opts.plot and importlib.util.find_spec("matplotlib") is None:  # known before the runs, not after them
+        raise InputError(output.NO_MATPLOTLIB, output.MATPLOTLIB_HINT)
     _check_outputs(opts)
     return opts
 

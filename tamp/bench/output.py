@@ -122,6 +122,10 @@ def _caption(result: BenchResult) -> str:
     return "\n".join(lines)
 
 
+NO_MATPLOTLIB = "--plot needs matplotlib, which is not installed"
+MATPLOTLIB_HINT = "pip install 'tamp[plot]', or pip install matplotlib"
+
+
 def plot(result: BenchResult, path: str | Path) -> None:
     """Box plots of seconds and nodes per planner, one box per planner as in OMPL's Planner Arena."""
     try:
@@ -129,7 +133,7 @@ def plot(result: BenchResult, path: str | Path) -> None:
     except ImportError:
         from tamp.errors import TampError
 
-        raise TampError("--plot needs matplotlib, which is not installed", "pip install 'tamp[plot]'") from None
+        raise TampError(NO_MATPLOTLIB, MATPLOTLIB_HINT) from None
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

@@ -150,7 +150,7 @@ class Refiner:
             branches = "the IK solution is" if len(goals) == 1 else f"every IK solution ({len(goals)}) is"
             reason = f"{branches} in collision: {', '.join(hits)}"
         elif res.status is Status.ITERATION_BUDGET:  # no clock in reasons: they go into solution files
-            reason = f"{res.status.value} ({res.iterations:,} iterations)"
+            reason = f"{res.status.value} ({plural(res.iterations, 'iteration')})"
         elif res.status is Status.TIME_BUDGET:
             reason = f"{res.status.value} ({seconds:g} s)"
         rec = MotionRecord(c.step, c.action, c.args, c.skill, role, self.planner.NAME, res.status, res.path,

@@ -90,13 +90,14 @@ class _SceneReader:
                 self.err(f"missing field '{k}' in {what}", f"add '{k}: ...'; {DOC}", y.loc)
         return all(k in y.value for k in required)
 
-    def number(self, y: Y, what: str, positive: bool = False, integer: bool = False) -> float | None:
+    def number(self, y: Y, what: str, positive: bool = False, integer: bool = False,
+               example: str | None = None) -> float | None:
         v = _as_number(y.value)
         if integer and isinstance(v, float) and math.isfinite(v) and v.is_integer() and abs(v) <= 2 ** 62:
             v = int(v)  # 5.0e3 is a whole number too
         if not _is_number(v) or (integer and not isinstance(v, int)):
             kind = "a whole number" if integer else "a finite number"
-            example = "5000" if integer else "0.3" if positive else "0.5"
+            example = example or ("5000" if integer else "0.3" if positive else "0.5")
             self.err(f"{what} must be {kind}", f"got {_describe(y)}; write a number such as {example}", y.loc)
             return None
         if positive and v <= 0:
@@ -336,7 +337,8 @@ class _SceneReader:
             vy = y.get(key)
             if vy is None:
                 continue
-            v = self.number(vy, f"the planner's {key}", positive=positive, integer=integer)
+            v = self.number(vy, f"the planner's {key}", positive=positive, integer=integer,
+                            example={"seed": "0", "retries": "2"}.get(key))
             if v is not None and not positive and v < 0:
                 self.err(f"the planner's {key} must be >= 0", f"got {v}", vy.loc)
                 continue

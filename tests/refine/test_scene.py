@@ -267,3 +267,9 @@ def test_a_bad_start_angle_still_has_the_slots_reach_checked():
     errs = scene_errors(text)
     assert len(errs) == 4, errs
     assert any("out of the arm's reach" in e for e in errs), errs
+
+
+@pytest.mark.parametrize("value,example", [("abc", "such as 0"), ("1.5", "such as 0")])
+def test_a_bad_seed_gets_an_example_seed(value, example):
+    (err,) = scene_errors(DEFAULT.replace("seed: 0}", f"seed: {value}}}"))
+    assert "the planner's seed must be a whole number" in err and example in err and "5000" not in err

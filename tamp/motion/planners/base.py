@@ -34,11 +34,18 @@ MIN_RANGE = 1e-3  # rad: the smallest step a planner may take (0 means the defau
 DEFAULT_MAX_SECONDS = 10.0  # a budget without max_seconds gets this from its first plan(); math.inf: no limit
 
 
+def _seconds_ok(v: object) -> bool:
+    return not isinstance(v, bool) and isinstance(v, (int, float, np.integer, np.floating)) and v >= 0
+
+
 class Budget:
     """Iterations and/or seconds, whichever runs out first; shared across calls.
 
     A caller hands what is left of its budget to the next motion with
-    ``remaining()``. Iteration budgets are deterministic, time budgets not.
+    ``remaining()``. Iteration budgets are deterministic, time budgets not;
+    a budget without ``max_seconds`` gets ``DEFAULT_MAX_SECONDS`` at its
+    first ``plan()`` (every query ends), so an iteration budget that must be
+    reproducible on any machine says ``max_seconds=math.inf``.
     """
 
     def __init__(self, max_iterations: int | None = None, max_seconds: float | None = None) -> None:
@@ -47,9 +54,9 @@ class Budget:
         if max_iterations is not None and (isinstance(max_iterations, bool) or not isinstance(max_iterations, int)
                                            or max_iterations < 0):
             raise InputError(f"max_iterations must be a whole number >= 0, got {max_iterations!r}")
-        require_finite("Budget", max_seconds=None if max_seconds == math.inf else max_seconds)  # inf: no limit
-        if max_seconds is not None and max_seconds < 0:
-            raise InputError(f"max_seconds must be >= 0, got {max_seconds}")
+        if max_seconds is not None and not _seconds_ok(max_seconds):  # NaN compares false; inf: no limit
+            raise InputError(f"Budget: max_seconds must be a number of seconds >= 0, got {max_seconds!r}",
+                             "math.inf for no time limit")
         self.max_iterations = max_iterations
         self.max_seconds = max_seconds
         self.iterations = 0
@@ -232,6 +239,12 @@ class Planner(abc.ABC):
 
     def plan(self, query: MotionQuery, budget: Budget, rng: np.random.Generator) -> MotionResult:
         """Plan from query.start to any configuration of query.goals within budget."""
+        if not isinstance(rng, np.random.Generator):  # a bare AttributeError deep in a planner otherwise
+            raise InputError(f"{self.NAME}: plan() needs a numpy random Generator, got {type(rng).__name__}",
+                             "pass np.random.default_rng(seed): every random choice takes an explicit generator")
+        if not isinstance(budget, Budget):
+            raise InputError(f"{self.NAME}: plan() needs a Budget, got {type(budget).__name__}",
+                             "e.g. Budget(max_iterations=5000) or Budget(max_seconds=2.0)")
         si = query.si
         checks0 = si.checks
         t0 = time.perf_counter()
