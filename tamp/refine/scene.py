@@ -72,6 +72,7 @@ class _SceneReader:
         self.domain, self.problem, self.y = domain, problem, y
         self.file = problem.file
         self.errors: list[InputError] = []
+        self.refused_slots: set[str] = set()  # locations with a slot reported bad: their slot count is not a cause
 
     def err(self, msg: str, hint: str, loc: Location) -> None:
         self.errors.append(InputError(msg, hint, loc))
@@ -238,6 +239,8 @@ class _SceneReader:
                 pose = self.numbers(sy, (2, 3), f"a slot of '{name}'")
                 if pose is not None and self.reachable(arm, pose, f"slot {list(pose)} of '{name}'", sy.loc):
                     slots.append(pose)
+                else:
+                    self.refused_slots.add(name)
             rest = None
             if py.get("rest") is not None:
                 rest = self.numbers(py.get("rest"), (2, 3), f"the rest pose of '{name}'")
@@ -436,6 +439,8 @@ class _SceneReader:
             place = locations[lname]
             i = used.get(lname, 0)
             if i >= len(place.slots):
+                if lname in self.refused_slots:  # too few only because a slot was refused: that error says it
+                    continue
                 self.err(f"the init facts place {i + 1} objects at '{lname}' but it has {len(place.slots)} "
                          f"slot{'' if len(place.slots) == 1 else 's'}: '{name}' has no free slot",
                          f"add a slot to '{lname}' or start '{name}' elsewhere", place.loc or obj.loc)

@@ -427,7 +427,7 @@ def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):
     if len(c.dynamic):
         _apply_dynamic(c, W, N, si, ai, newN, cost)
     if c.nv:
-        _check_range(c, newN)
+        _check_range(c, newN, ai)
     new = np.concatenate([newW, newN.view(np.uint64)], axis=1) if c.nv else newW
     if not c.constraints:
         return si, new, ai, cost
@@ -479,11 +479,15 @@ def _apply_dynamic(c: _Compiled, W, N, si, ai, newN, cost) -> None:
             cost[sel] = cv
 
 
-def _check_range(c: _Compiled, newN: np.ndarray) -> None:
-    """Stop before numeric state leaves the range in which int64 arithmetic cannot wrap."""
+def _check_range(c: _Compiled, newN: np.ndarray, ai: np.ndarray) -> None:
+    """Stop before numeric state leaves the range in which int64 arithmetic cannot wrap.
+
+    The message names the grounded action whose effect goes out of range, at its line.
+    """
     big = np.abs(newN) > V.VALUE_LIMIT
     if big.any():
         row, col = np.argwhere(big)[0]
-        raise LimitExceeded(f"the numeric state variable {c.variables[col]} would reach {int(newN[row, col]):,}, "
-                            f"beyond +-{V.VALUE_LIMIT:,}", "bound it with a precondition or a constraint",
-                            c.location)
+        a = int(ai[row])
+        raise LimitExceeded(f"{c.labels[a]} would take the numeric state variable {c.variables[col]} to "
+                            f"{int(newN[row, col]):,}, beyond +-{V.VALUE_LIMIT:,}",
+                            "bound it with a precondition or a constraint", c.locations[a] or c.location)

@@ -273,3 +273,8 @@ def test_a_bad_start_angle_still_has_the_slots_reach_checked():
 def test_a_bad_seed_gets_an_example_seed(value, example):
     (err,) = scene_errors(DEFAULT.replace("seed: 0}", f"seed: {value}}}"))
     assert "the planner's seed must be a whole number" in err and example in err and "5000" not in err
+
+
+def test_a_refused_slot_is_the_one_error_not_a_slot_count_too():
+    errors = scene_errors(DEFAULT.replace("[1.9, 0.0]", "[1e308, 0.0]", 1))
+    assert len(errors) == 1 and "out of the arm's reach" in errors[0], errors

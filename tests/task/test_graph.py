@@ -266,8 +266,9 @@ def test_numeric_state_never_wraps_around():
     # 46341 ** 2 > 2**31: the grower must stop with a clear error, not wrap to a negative number
     d, p = load_text(SQUARE.replace("precondition: x * x > 0", "precondition: x < 0"),
                      "problem: p\ninit: [x = 2]\ngoal: done\n")
-    with pytest.raises(LimitExceeded, match="would reach"):
+    with pytest.raises(LimitExceeded, match=r"grow\(\) would take the numeric state variable x to") as e:
         build_graph(ground(d, p))
+    assert e.value.location is not None and e.value.location.line == 8  # the action 'grow', not the file
 
 
 def test_large_initial_values_and_overflowing_expressions_are_refused():
