@@ -53,12 +53,19 @@ class _Reader:
         self.errors.append(InputError(msg, hint, loc))
 
     def keys(self, y: Y, allowed: set[str], required: tuple[str, ...], what: str) -> None:
+        """Report unknown and missing keys; read a misspelt key as the one it is closest to.
+
+        The file is refused either way; reading ``predicate:`` as ``predicates:``
+        (when there is none) spares the user a follow-on error for every use of
+        what it declares.
+        """
         misspelt: set[str] = set()  # a required field written under a near name: one error, not two
-        for k, kloc in y.keys.items():
+        for k, kloc in list(y.keys.items()):
             if k not in allowed:
                 close = closest(k, allowed)
-                if close in required and close not in y.value:
+                if close is not None and close not in y.value:
                     misspelt.add(close)
+                    y.value[close] = y.value[k]  # error recovery: the rest is checked against what was meant
                 self.err(f"unknown key '{k}' in {what}", suggest(k, allowed), kloc)
         for k in required:
             if k not in y.value and k not in misspelt:

@@ -275,3 +275,22 @@ def test_objects_written_object_first_get_the_order_and_no_cascade():
     errs = errors_of(RIVER, problem)
     assert [e.location.line for e in errs] == [4, 5, 6], [e.render() for e in errs]
     assert "'wolf: item'" in errs[0].message and "'item: [wolf]'" in errs[0].hint
+
+
+def test_a_misspelt_section_is_one_error_and_read_as_meant():
+    # 'predicate:' for 'predicates:' was followed by a "none is declared" error for every use
+    text = RIVER.replace("predicates:", "predicate:", 1)
+    assert text != RIVER
+    e = one(text, PROBLEM)
+    assert "unknown key 'predicate'" in e.message and "predicates" in e.hint
+
+
+def test_a_misspelt_effect_is_still_checked():
+    text = RIVER.replace("effect:", "efect:", 1)
+    assert text != RIVER
+    e = one(text, PROBLEM)  # not also "missing field 'effect'"
+    assert "unknown key 'efect'" in e.message
+    bad = text.replace("efect:\n", "efect:\n      - nosuch(?from)\n", 1)
+    assert bad != text
+    msgs = [x.message for x in errors_of(bad, PROBLEM)]
+    assert any("nosuch" in m for m in msgs), msgs  # what was written under the misspelt key is read
