@@ -10,6 +10,33 @@ from __future__ import annotations
 
 import sys
 
+
+def _unraisable(info) -> None:
+    """A Ctrl-C that lands in a callback Python cannot raise from (importlib's module-lock weakref callback,
+    a __del__) is printed as 'Exception ignored ... Traceback' and lost; say nothing and deliver it again,
+    so that it interrupts as any other Ctrl-C does (one line, 130). Anything else goes to Python's hook.
+
+    Again from a timer, a few ms on: a signal raised here is handled before this hook returns, inside it,
+    where it would be lost the same way."""
+    if not (isinstance(info.exc_value, KeyboardInterrupt) or info.exc_type is KeyboardInterrupt):
+        sys.__unraisablehook__(info)
+        return
+    import signal
+    import threading
+
+    sigint = globals().get("_SigintSeen")
+    again = signal.SIGINT
+    if sigint is not None:
+        again = signal.SIGTERM if sigint.terminated else signal.SIGINT
+        sigint.seen = False  # not delivered yet: the handler raises it this time
+    timer = threading.Timer(0.005, signal.raise_signal, (again,))
+    timer.daemon = True
+    timer.start()
+
+
+if sys.unraisablehook is sys.__unraisablehook__:  # not when a caller installed its own
+    sys.unraisablehook = _unraisable
+
 try:  # Ctrl-C while starting: the one line it gives later, not a traceback
     import argparse
     import contextlib

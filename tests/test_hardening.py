@@ -497,3 +497,30 @@ def test_an_iteration_budget_gets_the_documented_time_limit():
     b = Budget(max_iterations=1, max_seconds=math.inf)
     make_planner("rrt").plan(_impossible(), b, np.random.default_rng(0))
     assert b.max_seconds == math.inf
+
+
+def test_a_ctrl_c_lost_in_a_callback_is_delivered_again():
+    """A KeyboardInterrupt raised where Python cannot raise it (importlib's module-lock weakref callback, a
+    __del__) was printed as 'Exception ignored ... Traceback' and lost, the command running on (seen once in
+    the test above); tamp's unraisable hook says nothing and delivers the Ctrl-C again."""
+    code = ("import tamp.cli\n"
+            "class Lost:\n"
+            "    def __del__(self):\n"
+            "        raise KeyboardInterrupt\n"
+            "try:\n"
+            "    Lost()\n"
+            "    import time\n"
+            "    start = time.monotonic()\n"
+            "    while time.monotonic() - start < 5:\n"
+            "        pass\n"
+            "    print('lost')\n"
+            "except KeyboardInterrupt:\n"
+            "    print('delivered')\n"
+            "class Other:\n"
+            "    def __del__(self):\n"
+            "        raise ValueError('not ours')\n"
+            "Other()\n")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert proc.stdout == "delivered\n", (proc.stdout, proc.stderr)
+    assert "KeyboardInterrupt" not in proc.stderr
+    assert "ValueError: not ours" in proc.stderr  # any other exception is still Python's to report
