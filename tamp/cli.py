@@ -948,19 +948,26 @@ def _cmd_convert(args) -> int:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
         raise TampError(f"{out}: cannot create the directory: {e.strerror}", "choose another -o DIR") from None
+    from tamp.pddl.convert import left_out, yaml_notes
+
+    problem_pddl = is_pddl(ptext, pfile)
+    notes = yaml_notes(None if source == "pddl" else (dfile, dtext), None if problem_pddl else (pfile, ptext))
     if target == "yaml":
         from tamp.pddl.reader import requirements_of
         from tamp.pddl.yamlout import write_yaml
 
         reqs = requirements_of(dtext, dfile) if source == "pddl" else []
-        reqs += [r for r in (requirements_of(ptext, pfile) if is_pddl(ptext) else []) if r not in reqs]
+        reqs += [r for r in (requirements_of(ptext, pfile) if problem_pddl else []) if r not in reqs]
         try:
             paths = write_yaml(domain, problem, out, [dfile, pfile], reqs, (stems[0], stems[1]),
-                               [(dfile, dtext), (pfile, ptext)], dropped, from_pddl=source == "pddl")
+                               [(dfile, dtext), (pfile, ptext)], dropped, from_pddl=source == "pddl", notes=notes)
         except OSError as e:
             raise TampError(f"{out}: cannot write: {e.strerror}", "choose another -o DIR") from None
     else:
         paths = _write_through_scratch(write, domain, problem, out, args)
+        missing = left_out(domain, problem, notes)
+        if missing:
+            logging.getLogger("tamp.pddl").warning("%s", missing)
     for path in paths:
         print(path)
     return 0
