@@ -20,15 +20,23 @@ from tamp.outfiles import check_writable_file, write_atomic
 __all__ = ["positive", "check_output", "write_json"]
 
 
-def positive(kind: type):
-    """An argparse type: a number of ``kind`` above zero (and finite, for floats)."""
+def positive(kind: type, unit: str | None = None, at_most: int | float | None = None):
+    """An argparse type: a number of ``kind`` above zero (and finite, for floats), and at most ``at_most`` if given.
+
+    ``unit`` names what the number counts ("seconds") in the message, which says what is wanted, not only
+    what was given: ``must be a finite positive number of seconds, got inf``.
+    """
+    wanted = ("a positive whole number" if kind is int else "a finite positive number") + (f" of {unit}" if unit else "")
+
     def parse(text: str):
         try:
             value = kind(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not {'an integer' if kind is int else 'a number'}") from None
+            raise argparse.ArgumentTypeError(f"must be {wanted}, got {text!r}") from None
         if not value > 0 or (kind is float and not math.isfinite(value)):
-            raise argparse.ArgumentTypeError(f"must be positive, got {text}")
+            raise argparse.ArgumentTypeError(f"must be {wanted}, got {text}")
+        if at_most is not None and value > at_most:
+            raise argparse.ArgumentTypeError(f"must be {wanted} at most {at_most:g}, got {text}")
         return value
     return parse
 

@@ -385,18 +385,18 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--scene", nargs="+", default=["report"], metavar="NAME",
                     help=f"scenes to run: {', '.join(SCENES)}, or all (default: report)")
     ap.add_argument("--runs", type=positive(int), default=20, help="seeds 0..RUNS-1 (default %(default)s)")
-    ap.add_argument("--budget", type=positive(float), default=2.0, help="seconds per solve (default %(default)s)")
+    ap.add_argument("--budget", type=positive(float, "seconds"), default=2.0, help="seconds per solve (default %(default)s)")
     ap.add_argument("--metric", choices=METRICS, default="l1",
                     help="metric of the step (range) and of lengths, for both libraries (default %(default)s; "
                          "OMPL only steps in l1, so euclidean is for tamp alone and needs --no-ompl)")
-    ap.add_argument("--range", type=positive(float), default=None,
+    ap.add_argument("--range", type=positive(float, "radians"), default=None,
                     help="step for both libraries, in --metric (default 0.2 x the sum of the joints' extents)")
     ap.add_argument("--planners", nargs="*", default=sorted(PLANNERS), metavar="NAME",
                     help=f"tamp planners (default: all of {', '.join(sorted(PLANNERS))})")
     ap.add_argument("--ompl-planners", nargs="*", default=None, metavar="NAME",
                     help=f"OMPL planners (default: {' '.join(OMPL_PLANNERS)})")
     ap.add_argument("--no-ompl", action="store_true", help="run tamp's planners only")
-    ap.add_argument("--audit", type=positive(float), default=None, metavar="RES",
+    ap.add_argument("--audit", type=positive(float, "radians"), default=None, metavar="RES",
                     help="re-check every returned path at RES rad with the independent geometry (e.g. 0.001)")
     ap.add_argument("--json", metavar="FILE", help="write every run's record and the summary to FILE")
     args = ap.parse_args(argv)

@@ -1,0 +1,43 @@
+"""benchmarks/*.py: bad input is one argparse line and exit 2, before any timing starts; never a traceback.
+
+Each script is run as a user runs it (``python benchmarks/NAME.py ...``), with settings that fail in argument
+checking, so every case costs a process start and no benchmark.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+BENCH = ROOT / "benchmarks"
+
+
+def script(name: str, *argv: str, timeout: float = 60) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, str(BENCH / name), *argv], cwd=ROOT, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def refused(name: str, *argv: str) -> str:
+    """The script's one error line for ``argv``, asserting exit 2, no traceback and nothing timed (no stdout)."""
+    proc = script(name, *argv)
+    assert "Traceback" not in proc.stderr, proc.stderr
+    assert proc.returncode == 2, (proc.returncode, proc.stdout, proc.stderr)
+    assert proc.stdout == "", proc.stdout
+    last = proc.stderr.strip().splitlines()[-1]
+    assert last.startswith(f"{name}: error: "), proc.stderr
+    return last
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--budget", "inf"], "argument --budget: must be a finite positive number of seconds, got inf"),
+    (["--budget", "nan"], "argument --budget: must be a finite positive number of seconds, got nan"),
+    (["--budget", "0"], "argument --budget: must be a finite positive number of seconds, got 0"),
+    (["--range", "nan"], "argument --range: must be a finite positive number of radians, got nan"),
+    (["--runs", "0"], "argument --runs: must be a positive whole number, got 0"),
+])
+def test_motion_says_what_a_number_must_be(argv, says):
+    assert refused("motion.py", "--scene", "narrow", "--runs", "1", *argv).endswith(says)
