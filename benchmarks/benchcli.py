@@ -36,7 +36,8 @@ def positive(kind: type, unit: str | None = None, at_most: int | float | None = 
         if not value > 0 or (kind is float and not math.isfinite(value)):
             raise argparse.ArgumentTypeError(f"must be {wanted}, got {text}")
         if at_most is not None and value > at_most:
-            raise argparse.ArgumentTypeError(f"must be {wanted} at most {at_most:g}, got {text}")
+            raise argparse.ArgumentTypeError(f"must be {wanted} at most {at_most:{'g' if kind is float else ''}}, "
+                                             f"got {text}")
         return value
     return parse
 

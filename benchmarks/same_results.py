@@ -20,10 +20,14 @@ import sys
 
 import numpy as np
 
+from benchcli import positive  # sibling module: this folder is sys.path[0]
+
 from tamp.motion import Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
 from tamp.motion.scenes import SCENES
 
 PLANNERS = ("rrt-connect", "rrt", "goal-bias-rrt", "rrt-star")
+# rrt-star is given the budget as its own max_iterations too, which it bounds
+MAX_ITERATIONS = next(p.high for p in make_planner("rrt-star").declared_params() if p.name == "max_iterations")
 
 
 def fingerprint(scene_name: str, planner: str, metric: str, seed: int, iterations: int) -> list:
@@ -46,8 +50,11 @@ def fingerprint(scene_name: str, planner: str, metric: str, seed: int, iteration
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=8)
-    ap.add_argument("--iterations", type=int, default=3000)
+    ap.add_argument("--seeds", type=positive(int), default=8,
+                    help="seeds 0..SEEDS-1 per scene, planner and metric (default %(default)s)")
+    ap.add_argument("--iterations", type=positive(int, at_most=MAX_ITERATIONS), default=3000,
+                    help="iteration budget of every plan, the same in both checkouts (default %(default)s, "
+                         f"at most {MAX_ITERATIONS})")
     args = ap.parse_args(argv)
     out = {f"{s}/{p}/{m}/{seed}": fingerprint(s, p, m, seed, args.iterations)
            for s in SCENES for p in PLANNERS for m in ("l1", "euclidean") for seed in range(args.seeds)}

@@ -41,3 +41,23 @@ def refused(name: str, *argv: str) -> str:
 ])
 def test_motion_says_what_a_number_must_be(argv, says):
     assert refused("motion.py", "--scene", "narrow", "--runs", "1", *argv).endswith(says)
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--iterations", "0"], "argument --iterations: must be a positive whole number, got 0"),
+    (["--iterations", "-5"], "argument --iterations: must be a positive whole number, got -5"),
+    (["--iterations", "20000000"], "argument --iterations: must be a positive whole number at most 10000000, "
+                                   "got 20000000"),
+    (["--seeds", "0"], "argument --seeds: must be a positive whole number, got 0"),
+    (["--seeds", "-1"], "argument --seeds: must be a positive whole number, got -1"),
+])
+def test_same_results_refuses_a_run_with_no_results(argv, says):
+    assert refused("same_results.py", *argv).endswith(says)
+
+
+def test_same_results_help_has_text_for_every_option():
+    out = script("same_results.py", "--help").stdout
+    for flag in ("--seeds SEEDS", "--iterations ITERATIONS"):
+        line = next(line for line in out.splitlines() if line.strip().startswith(flag))
+        text = line.strip()[len(flag):].strip() or out.split(line, 1)[1].splitlines()[1].strip()
+        assert text and not text.startswith("-"), out
