@@ -127,16 +127,37 @@ def measure(repeat: int, python: str | None = None) -> dict[str, list[float]]:
     return times
 
 
-def installed_tamp(python: str) -> str:
-    """Where ``python`` imports tamp from, run from a folder outside this checkout: what ``--python`` measures."""
+def installed_tamp(ap: argparse.ArgumentParser, python: str) -> str:
+    """Where ``python`` imports tamp from, run from a folder outside this checkout: what ``--python`` measures.
+
+    Checked before any timing: a path that is not there, a folder, a file that cannot be run, an interpreter
+    without tamp (or the stack tamp imports) installed is argparse's usage error (exit 2), one line with a hint.
+    """
+    import shutil
     import tempfile
 
+    exe = python if os.sep in python else (shutil.which(python) or python)  # a bare name: found on PATH, as run
+    venv = f"a venv's bin/python with tamp installed: python3.11 -m venv X && X/bin/pip install {ROOT}"
+    if not os.path.lexists(exe):
+        ap.error(f"--python {python}: no such file (give {venv})")
+    if os.path.isdir(exe):
+        ap.error(f"--python {python}: is a directory, not an interpreter (give {venv})")
+    if not os.access(exe, os.X_OK):
+        ap.error(f"--python {python}: not an executable file (give {venv})")
     with tempfile.TemporaryDirectory() as scratch:
-        proc = subprocess.run([python, "-c", "import tamp; print(tamp.__file__)"], cwd=scratch,
-                              capture_output=True, text=True)
+        try:
+            proc = subprocess.run([exe, "-c", "import tamp.cli, numpy, networkx, yaml, lark, fcl; print(tamp.__file__)"],
+                                  cwd=scratch, capture_output=True, text=True, timeout=120)
+        except (OSError, subprocess.TimeoutExpired) as e:
+            ap.error(f"--python {python}: cannot run it ({getattr(e, 'strerror', None) or e}; give {venv})")
+    where = proc.stdout.strip().splitlines()[-1:] or [""]
     if proc.returncode != 0:
-        sys.exit(f"{python} cannot import tamp: {proc.stderr.strip()[-300:]}")
-    return proc.stdout.strip()
+        why = (proc.stderr.strip().splitlines() or [f"exit {proc.returncode}"])[-1]
+        ap.error(f"--python {python}: cannot import tamp and its stack ({why}); "
+                 f"install tamp there: {exe} -m pip install {ROOT}")
+    if not where[0].endswith(".py"):
+        ap.error(f"--python {python}: printed no tamp module path: not a Python interpreter? (give {venv})")
+    return where[0]
 
 
 STAGES = r"""
@@ -230,8 +251,8 @@ def main() -> None:
     if args.python and args.breakdown:
         ap.error("--breakdown runs this checkout's stages: no --python with it")
     if args.python:
-        where = installed_tamp(args.python)
-        print(f"interpreter: {args.python}; tamp from {where} (bytecode as installed)")
+        tamp_from = installed_tamp(ap, args.python)
+        print(f"interpreter: {args.python}; tamp from {tamp_from} (bytecode as installed)")
     else:
         print(compile_bytecode())
     if args.breakdown:
@@ -250,7 +271,7 @@ def main() -> None:
         t = f"{target:.2f}" if target else "-"
         print(f"{label:<30} {med:>9.3f} {min(times[label]):>7.3f} {med / base:>7.1f} {t:>9}")
     if args.json:
-        where = {"python": args.python, "tamp": installed_tamp(args.python), "bytecode": "as installed"} \
+        where = {"python": args.python, "tamp": tamp_from, "bytecode": "as installed"} \
             if args.python else {"python": sys.executable, "tamp": str(ROOT / "tamp"), "bytecode": "compiled first"}
         write_json(args.json, {"repeat": args.repeat, **where, "load": os.getloadavg(), "rows": rows})
 

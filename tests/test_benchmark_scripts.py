@@ -61,3 +61,19 @@ def test_same_results_help_has_text_for_every_option():
         line = next(line for line in out.splitlines() if line.strip().startswith(flag))
         text = line.strip()[len(flag):].strip() or out.split(line, 1)[1].splitlines()[1].strip()
         assert text and not text.startswith("-"), out
+
+
+def test_startup_refuses_a_python_it_cannot_time(tmp_path):
+    plain = tmp_path / "plain.txt"
+    plain.write_text("not a program\n")
+    no_tamp = tmp_path / "no-tamp-python"  # this interpreter without site-packages or PYTHONPATH: no tamp
+    no_tamp.write_text(f'#!/bin/sh\nexec "{sys.executable}" -I -S "$@"\n')
+    no_tamp.chmod(0o755)
+    for python, says in ((tmp_path / "nonexistent" / "python", "no such file"),
+                         (tmp_path, "is a directory, not an interpreter"),
+                         (plain, "not an executable file"),
+                         (no_tamp, "cannot import tamp and its stack (ModuleNotFoundError: No module named 'tamp'); "
+                                   f"install tamp there: {no_tamp} -m pip install {ROOT}")):
+        line = refused("startup.py", "--python", str(python), "--repeat", "1")
+        assert line.startswith(f"startup.py: error: --python {python}: {says}"), line
+        assert "pip install" in line, line  # the hint
