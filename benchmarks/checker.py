@@ -33,20 +33,31 @@ from tamp.motion.collide import Collider
 from tamp.motion.scenes import SCENES, Scene
 
 
-def _old_collider_class(rev: str):
+def _old_collider_class(ap: argparse.ArgumentParser, rev: str):
+    """The ``Collider`` of ``tamp/motion/collide.py`` at git revision ``rev``; a revision that cannot give one is
+    argparse's usage error (exit 2), checked before any timing."""
     root = Path(__file__).resolve().parent.parent
+    hint = "give a commit, branch or tag of this checkout's repository, e.g. main or HEAD~1"
     try:
-        text = subprocess.run(["git", "show", f"{rev}:tamp/motion/collide.py"], cwd=root, check=True,
-                              capture_output=True, text=True).stdout
-    except subprocess.CalledProcessError as err:
-        raise SystemExit(f"checker.py: cannot read tamp/motion/collide.py at {rev!r}: {err.stderr.strip()}")
+        proc = subprocess.run(["git", "show", f"{rev}:tamp/motion/collide.py"], cwd=root, capture_output=True,
+                              text=True)
+    except OSError as err:
+        ap.error(f"--against {rev}: cannot run git ({err.strerror or err}); --against needs git and a git "
+                 "checkout of tamp")
+    if proc.returncode != 0:
+        why = (proc.stderr.strip().splitlines() or [f"git exit {proc.returncode}"])[-1].removeprefix("fatal: ").rstrip(".")
+        ap.error(f"--against {rev}: cannot read tamp/motion/collide.py at that revision ({why}; {hint})")
     path = Path(tempfile.mkdtemp()) / "collide_ref.py"
-    path.write_text(text)
+    path.write_text(proc.stdout)
     spec = importlib.util.spec_from_file_location("collide_ref", path)
     module = importlib.util.module_from_spec(spec)
     sys.modules["collide_ref"] = module  # dataclasses look their module up while it loads
-    spec.loader.exec_module(module)
-    return module.Collider
+    try:
+        spec.loader.exec_module(module)
+        return module.Collider
+    except Exception as err:  # noqa: BLE001 - any failure of another revision's code is the revision's
+        ap.error(f"--against {rev}: its tamp/motion/collide.py gives no Collider this checkout can load "
+                 f"({type(err).__name__}: {err})")
 
 
 def _collider(cls, scene: Scene):
@@ -81,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
                     help=f"scenes: {', '.join(SCENES)}, or all (default)")
     ap.add_argument("--repeats", type=positive(int), default=9, help="interleaved repeats (default %(default)s)")
     ap.add_argument("--against", metavar="REV", help="also time the Collider of this git revision")
-    ap.add_argument("--json", metavar="FILE")
+    ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     args = ap.parse_args(argv)
     check_output(ap, "--json", args.json)
     scenes = list(SCENES) if "all" in args.scene else list(dict.fromkeys(args.scene))
@@ -90,7 +101,13 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(f"unknown scene {', '.join(unknown)} (choose from {', '.join(SCENES)}, or all)")
     if args.repeats < 1:
         ap.error("--repeats must be at least 1")
-    ref = _old_collider_class(args.against) if args.against else None
+    ref = _old_collider_class(ap, args.against) if args.against else None
+    if ref:
+        try:  # built as this checkout builds its own, before any timing
+            _collider(ref, SCENES[scenes[0]]())
+        except Exception as err:  # noqa: BLE001 - another revision's constructor
+            ap.error(f"--against {args.against}: its Collider cannot be built as this checkout builds one "
+                     f"({type(err).__name__}: {err})")
     result = {}
     for name in scenes:
         scene = SCENES[name]()

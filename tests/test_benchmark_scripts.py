@@ -77,3 +77,9 @@ def test_startup_refuses_a_python_it_cannot_time(tmp_path):
         line = refused("startup.py", "--python", str(python), "--repeat", "1")
         assert line.startswith(f"startup.py: error: --python {python}: {says}"), line
         assert "pip install" in line, line  # the hint
+
+
+def test_checker_refuses_a_revision_it_cannot_read():
+    line = refused("checker.py", "--scene", "report", "--repeats", "1", "--against", "nosuchrev")
+    assert line.startswith("checker.py: error: --against nosuchrev: cannot read tamp/motion/collide.py at that "
+                           "revision (invalid object name 'nosuchrev'; give a commit"), line
