@@ -38,7 +38,7 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from benchcli import check_output, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -371,8 +371,9 @@ def print_tables(table: dict, planners: list[Planner], repeat: int) -> None:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=3, help="runs per planner and instance (default 3)")
-    ap.add_argument("--timeout", type=float, default=120.0, help="seconds before a run is killed (default 120)")
+    ap.add_argument("--repeat", type=positive(int), default=3, help="runs per planner and instance (default 3)")
+    ap.add_argument("--timeout", type=positive(float, "seconds", threading.TIMEOUT_MAX), default=120.0,
+                    help="seconds before a run is killed (default 120)")
     ap.add_argument("--json", metavar="FILE", help="write every run, the medians and the ratios as JSON")
     ap.add_argument("--quick", action="store_true", help="small instances only (a smoke test)")
     ap.add_argument("--large", action="store_true", help="add hanoi-13 and hanoi-14")
@@ -384,8 +385,6 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     check_output(ap, "--json", args.json)
     check_output(ap, "--runs", args.runs)
-    if args.repeat < 1 or args.timeout <= 0:
-        ap.error("--repeat must be at least 1 and --timeout positive")
     os.environ["TAMP_RERUN"] = "off"  # tamp records a rerun file by default: not part of planning
     insts = instances(args.quick, args.large)
     if args.only:

@@ -83,3 +83,13 @@ def test_checker_refuses_a_revision_it_cannot_read():
     line = refused("checker.py", "--scene", "report", "--repeats", "1", "--against", "nosuchrev")
     assert line.startswith("checker.py: error: --against nosuchrev: cannot read tamp/motion/collide.py at that "
                            "revision (invalid object name 'nosuchrev'; give a commit"), line
+
+
+@pytest.mark.parametrize("argv, says", [
+    # nan: every run "timed out" at once, exit 0; inf: an OverflowError traceback from each run's timer
+    (["--timeout", "nan"], "argument --timeout: must be a finite positive number of seconds"),
+    (["--timeout", "inf"], "argument --timeout: must be a finite positive number of seconds"),
+])
+def test_classical_refuses_a_timeout_that_is_no_number_of_seconds(argv, says):
+    assert says in refused("classical.py", "--quick", "--only", "hanoi-3", "--repeat", "1", "--planners", "tamp",
+                           *argv)
