@@ -113,13 +113,19 @@ def main(argv=None) -> int:
                          "(default problem: default, planner: the scene's)")
     args = ap.parse_args(argv)
     check_output(ap, "--json", args.json)
-    if args.recording:
-        return recording_cost(args)
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]
     problems = [p.strip() for p in args.problems.split(",") if p.strip()]
     bad = [p for p in planners if p not in PLANNERS] + [p for p in problems if p not in PROBLEMS]
-    if bad or args.runs < 1:
-        ap.error(f"unknown planner or problem: {', '.join(bad)}" if bad else "--runs must be at least 1")
+    if bad:
+        ap.error(f"unknown planner or problem: {', '.join(bad)} (planners: {', '.join(PLANNERS)}; "
+                 f"problems: {', '.join(PROBLEMS)})")
+    for flag, names in (("--planners", planners), ("--problems", problems)):
+        if not names:
+            ap.error(f"nothing to run: {flag} {getattr(args, flag[2:])!r} names none (comma-separated names)")
+    if args.recording:
+        if args.planners != ",".join(PLANNERS):
+            ap.error("--recording runs each problem with its scene's planner: no --planners with it")
+        return recording_cost(args)
     console = Console(width=max(Console().width, 140))
     table = Table(title=f"tamp end to end: task search + every motion + independent check, medians of {args.runs} runs")
     for col in ("problem", "planner", "solved", "total s", "task s", "refine s", "check s", "motions", "nodes",

@@ -93,3 +93,11 @@ def test_checker_refuses_a_revision_it_cannot_read():
 def test_classical_refuses_a_timeout_that_is_no_number_of_seconds(argv, says):
     assert says in refused("classical.py", "--quick", "--only", "hanoi-3", "--repeat", "1", "--planners", "tamp",
                            *argv)
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--planners", ","], "nothing to run: --planners ',' names none"),  # was an empty table, exit 0
+    (["--recording", "--problems", "nosuch"], "unknown planner or problem: nosuch"),  # was a KeyError traceback
+])
+def test_end_to_end_refuses_names_it_cannot_run(argv, says):
+    assert says in refused("end_to_end.py", "--runs", "1", *argv)
