@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from benchcli import check_output, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
 
 from tamp.motion import JointSpace
 from tamp.motion.planners.neighbours import kd_tree_class
@@ -33,7 +33,7 @@ def per_round(space: JointSpace, n: int, kd_from: float, seed: int, block: int =
     """Microseconds per (nearest, insertion) round; ``block`` > 0: targets asked in blocks (``nearest_of``)."""
     rng = np.random.default_rng(seed)
     pts = space.low + (space.high - space.low) * rng.random((n, space.dim))
-    targets = space.low + (space.high - space.low) * rng.random((n // 2, space.dim))
+    targets = space.low + (space.high - space.low) * rng.random((n - n // 2, space.dim))  # one per round
     tree = Tree(space, capacity=n, kd_from=int(min(kd_from, 2**62)))
     for q in pts[: n // 2]:
         tree.add(q)
@@ -54,15 +54,19 @@ def per_round(space: JointSpace, n: int, kd_from: float, seed: int, block: int =
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dims", type=int, nargs="+", default=[2, 6, 10])
-    ap.add_argument("--sizes", type=int, nargs="+", default=[500, 1000, 2000, 4000, 8000, 16000, 32000])
-    ap.add_argument("--metric", choices=METRICS, default="l1")
-    ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--json", metavar="FILE")
+    ap.add_argument("--dims", type=positive(int), nargs="+", default=[2, 6, 10], metavar="D",
+                    help="dimensions of the torus (default %(default)s)")
+    ap.add_argument("--sizes", type=positive(int), nargs="+", default=[500, 1000, 2000, 4000, 8000, 16000, 32000],
+                    metavar="N", help="tree sizes, each at least 2: n/2 nodes grown, then n/2 rounds timed "
+                                      "(default %(default)s)")
+    ap.add_argument("--metric", choices=METRICS, default="l1", help="the space's metric (default %(default)s)")
+    ap.add_argument("--repeats", type=positive(int), default=3, help="repeats per size; medians (default %(default)s)")
+    ap.add_argument("--json", metavar="FILE", help="also write the rows as JSON")
     args = ap.parse_args(argv)
     check_output(ap, "--json", args.json)
-    if min(args.dims) < 1 or min(args.sizes) < 2 or args.repeats < 1:
-        ap.error("dims must be >= 1, sizes >= 2, repeats >= 1")
+    if min(args.sizes) < 2:
+        ap.error(f"argument --sizes: each must be at least 2 (n/2 nodes grown, then n/2 rounds), "
+                 f"got {min(args.sizes)}")
     kd_tree_class()  # scipy.spatial's one-time import (~0.25 s), not inside the first KD timing
     rows = []
     print("dims | nodes | linear us | kd us | kd block us | kd / linear | kd block / linear")

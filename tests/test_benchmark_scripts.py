@@ -101,3 +101,10 @@ def test_classical_refuses_a_timeout_that_is_no_number_of_seconds(argv, says):
 ])
 def test_end_to_end_refuses_names_it_cannot_run(argv, says):
     assert says in refused("end_to_end.py", "--runs", "1", *argv)
+
+
+def test_nn_times_an_odd_size():
+    # an odd n grew n//2 nodes and then asked one target more than it drew: an IndexError in the blocks' timing
+    proc = script("nn.py", "--dims", "1", "--sizes", "3", "--repeats", "1")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines()[-1].startswith("1 | 3 | "), proc.stdout
