@@ -20,8 +20,10 @@ from tamp.outfiles import check_writable_file, write_atomic
 __all__ = ["positive", "check_output", "write_json"]
 
 
-def positive(kind: type, unit: str | None = None, at_most: int | float | None = None):
-    """An argparse type: a number of ``kind`` above zero (and finite, for floats), and at most ``at_most`` if given.
+def positive(kind: type, unit: str | None = None, at_most: int | float | None = None,
+             at_least: int | float | None = None):
+    """An argparse type: a number of ``kind`` above zero (and finite, for floats), within ``at_least`` and
+    ``at_most`` where given (a limit where a smaller or larger value would break the work, not a taste).
 
     ``unit`` names what the number counts ("seconds") in the message, which says what is wanted, not only
     what was given: ``must be a finite positive number of seconds, got inf``.
@@ -38,6 +40,9 @@ def positive(kind: type, unit: str | None = None, at_most: int | float | None = 
         if at_most is not None and value > at_most:
             raise argparse.ArgumentTypeError(f"must be {wanted} at most {at_most:{'g' if kind is float else ''}}, "
                                              f"got {text}")
+        if at_least is not None and value < at_least:
+            raise argparse.ArgumentTypeError(f"must be at least {at_least:{'g' if kind is float else ''}}"
+                                             f"{' ' + unit if unit else ''}, got {text}")
         return value
     return parse
 

@@ -49,6 +49,7 @@ from benchcli import check_output, positive, write_json  # sibling module: this 
 
 from tamp.motion import PLANNERS, Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
 from tamp.motion.audit import path_touches
+from tamp.motion.planners.base import MIN_RANGE
 from tamp.motion.planners.neighbours import kd_tree_class
 from tamp.motion.scenes import SCENES, Scene
 from tamp.motion.space import METRICS
@@ -385,11 +386,14 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--scene", nargs="+", default=["report"], metavar="NAME",
                     help=f"scenes to run: {', '.join(SCENES)}, or all (default: report)")
     ap.add_argument("--runs", type=positive(int), default=20, help="seeds 0..RUNS-1 (default %(default)s)")
-    ap.add_argument("--budget", type=positive(float, "seconds"), default=2.0, help="seconds per solve (default %(default)s)")
+    # OMPL's deadline overflows past ~1e6 s (its solves then "fail" at once); a step below 1e-3 rad takes the
+    # planner's own refusal (MIN_RANGE; a traceback mid-run)
+    ap.add_argument("--budget", type=positive(float, "seconds", at_most=1e6), default=2.0,
+                    help="seconds per solve, at most 1e6 (default %(default)s)")
     ap.add_argument("--metric", choices=METRICS, default="l1",
                     help="metric of the step (range) and of lengths, for both libraries (default %(default)s; "
                          "OMPL only steps in l1, so euclidean is for tamp alone and needs --no-ompl)")
-    ap.add_argument("--range", type=positive(float, "radians"), default=None,
+    ap.add_argument("--range", type=positive(float, "radians", at_least=MIN_RANGE), default=None,
                     help="step for both libraries, in --metric (default 0.2 x the sum of the joints' extents)")
     ap.add_argument("--planners", nargs="*", default=sorted(PLANNERS), metavar="NAME",
                     help=f"tamp planners (default: all of {', '.join(sorted(PLANNERS))})")

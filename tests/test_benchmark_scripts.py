@@ -38,9 +38,12 @@ def refused(name: str, *argv: str) -> str:
     (["--budget", "0"], "argument --budget: must be a finite positive number of seconds, got 0"),
     (["--range", "nan"], "argument --range: must be a finite positive number of radians, got nan"),
     (["--runs", "0"], "argument --runs: must be a positive whole number, got 0"),
+    # OMPL's deadline overflowed: its solves "failed" at once, and the table gave tamp a ratio against them
+    (["--budget", "1e10"], "argument --budget: must be a finite positive number of seconds at most 1e+06, got 1e10"),
+    (["--range", "1e-9"], "argument --range: must be at least 0.001 radians"),  # was the planner's traceback
 ])
 def test_motion_says_what_a_number_must_be(argv, says):
-    assert refused("motion.py", "--scene", "narrow", "--runs", "1", *argv).endswith(says)
+    assert says in refused("motion.py", "--scene", "narrow", "--runs", "1", *argv)
 
 
 @pytest.mark.parametrize("argv, says", [
