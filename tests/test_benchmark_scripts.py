@@ -1,0 +1,113 @@
+"""benchmarks/*.py: bad input is one argparse line and exit 2, before any timing starts; never a traceback.
+
+Each script is run as a user runs it (``python benchmarks/NAME.py ...``), with settings that fail in argument
+checking, so every case costs a process start and no benchmark.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+BENCH = ROOT / "benchmarks"
+
+
+def script(name: str, *argv: str, timeout: float = 60) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, str(BENCH / name), *argv], cwd=ROOT, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def refused(name: str, *argv: str) -> str:
+    """The script's one error line for ``argv``, asserting exit 2, no traceback and nothing timed (no stdout)."""
+    proc = script(name, *argv)
+    assert "Traceback" not in proc.stderr, proc.stderr
+    assert proc.returncode == 2, (proc.returncode, proc.stdout, proc.stderr)
+    assert proc.stdout == "", proc.stdout
+    last = proc.stderr.strip().splitlines()[-1]
+    assert last.startswith(f"{name}: error: "), proc.stderr
+    return last
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--budget", "inf"], "argument --budget: must be a finite positive number of seconds, got inf"),
+    (["--budget", "nan"], "argument --budget: must be a finite positive number of seconds, got nan"),
+    (["--budget", "0"], "argument --budget: must be a finite positive number of seconds, got 0"),
+    (["--range", "nan"], "argument --range: must be a finite positive number of radians, got nan"),
+    (["--runs", "0"], "argument --runs: must be a positive whole number, got 0"),
+    # OMPL's deadline overflowed: its solves "failed" at once, and the table gave tamp a ratio against them
+    (["--budget", "1e10"], "argument --budget: must be a finite positive number of seconds at most 1e+06, got 1e10"),
+    (["--range", "1e-9"], "argument --range: must be at least 0.001 radians"),  # was the planner's traceback
+])
+def test_motion_says_what_a_number_must_be(argv, says):
+    assert says in refused("motion.py", "--scene", "narrow", "--runs", "1", *argv)
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--iterations", "0"], "argument --iterations: must be a positive whole number, got 0"),
+    (["--iterations", "-5"], "argument --iterations: must be a positive whole number, got -5"),
+    (["--iterations", "20000000"], "argument --iterations: must be a positive whole number at most 10000000, "
+                                   "got 20000000"),
+    (["--seeds", "0"], "argument --seeds: must be a positive whole number, got 0"),
+    (["--seeds", "-1"], "argument --seeds: must be a positive whole number, got -1"),
+])
+def test_same_results_refuses_a_run_with_no_results(argv, says):
+    assert refused("same_results.py", *argv).endswith(says)
+
+
+def test_same_results_help_has_text_for_every_option():
+    out = script("same_results.py", "--help").stdout
+    for flag in ("--seeds SEEDS", "--iterations ITERATIONS"):
+        line = next(line for line in out.splitlines() if line.strip().startswith(flag))
+        text = line.strip()[len(flag):].strip() or out.split(line, 1)[1].splitlines()[1].strip()
+        assert text and not text.startswith("-"), out
+
+
+def test_startup_refuses_a_python_it_cannot_time(tmp_path):
+    plain = tmp_path / "plain.txt"
+    plain.write_text("not a program\n")
+    no_tamp = tmp_path / "no-tamp-python"  # this interpreter without site-packages or PYTHONPATH: no tamp
+    no_tamp.write_text(f'#!/bin/sh\nexec "{sys.executable}" -I -S "$@"\n')
+    no_tamp.chmod(0o755)
+    for python, says in ((tmp_path / "nonexistent" / "python", "no such file"),
+                         (tmp_path, "is a directory, not an interpreter"),
+                         (plain, "not an executable file"),
+                         (no_tamp, "cannot import tamp and its stack (ModuleNotFoundError: No module named 'tamp'); "
+                                   f"install tamp there: {no_tamp} -m pip install {ROOT}")):
+        line = refused("startup.py", "--python", str(python), "--repeat", "1")
+        assert line.startswith(f"startup.py: error: --python {python}: {says}"), line
+        assert "pip install" in line, line  # the hint
+
+
+def test_checker_refuses_a_revision_it_cannot_read():
+    line = refused("checker.py", "--scene", "report", "--repeats", "1", "--against", "nosuchrev")
+    assert line.startswith("checker.py: error: --against nosuchrev: cannot read tamp/motion/collide.py at that "
+                           "revision (invalid object name 'nosuchrev'; give a commit"), line
+
+
+@pytest.mark.parametrize("argv, says", [
+    # nan: every run "timed out" at once, exit 0; inf: an OverflowError traceback from each run's timer
+    (["--timeout", "nan"], "argument --timeout: must be a finite positive number of seconds"),
+    (["--timeout", "inf"], "argument --timeout: must be a finite positive number of seconds"),
+])
+def test_classical_refuses_a_timeout_that_is_no_number_of_seconds(argv, says):
+    assert says in refused("classical.py", "--quick", "--only", "hanoi-3", "--repeat", "1", "--planners", "tamp",
+                           *argv)
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--planners", ","], "nothing to run: --planners ',' names none"),  # was an empty table, exit 0
+    (["--recording", "--problems", "nosuch"], "unknown planner or problem: nosuch"),  # was a KeyError traceback
+])
+def test_end_to_end_refuses_names_it_cannot_run(argv, says):
+    assert says in refused("end_to_end.py", "--runs", "1", *argv)
+
+
+def test_nn_times_an_odd_size():
+    # an odd n grew n//2 nodes and then asked one target more than it drew: an IndexError in the blocks' timing
+    proc = script("nn.py", "--dims", "1", "--sizes", "3", "--repeats", "1")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines()[-1].startswith("1 | 3 | "), proc.stdout
