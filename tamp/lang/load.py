@@ -48,6 +48,7 @@ class _Reader:
         self.file = file
         self.errors: list[InputError] = []
         self.types_broken = False  # after a malformed 'types', unknown types are not reported again
+        self.refused: set[str] = set()  # object names refused where declared: their uses are not reported again
 
     def err(self, msg: str, hint: str, loc: Location) -> None:
         self.errors.append(InputError(msg, hint, loc))
@@ -107,13 +108,28 @@ class _Reader:
         """Check a name given as a mapping key (types, predicates, actions, ...)."""
         return self.name(Y(n, loc), what) is not None
 
-    def name_list(self, y: Y | None, what: str) -> list[tuple[str, Y]]:
+    def name_list(self, y: Y | None, what: str, refused: set[str] | None = None) -> list[tuple[str, Y]]:
+        """The valid names of a list; the text of each refused one goes into ``refused`` where given."""
         out = []
         for item in self.seq(y, f"the {what} list", allow_scalar=True):
             n = self.name(item, what)
             if n is not None:
                 out.append((n, item))
+            elif refused is not None and isinstance(item.value, str) and item.value.strip():
+                refused.add(item.value.strip())
         return out
+
+    def mentions_refused(self, item: Y) -> bool:
+        """Whether an entry names an object refused where it was declared: that one error is its cause, and the
+        entry's own errors (a keyword where a name belongs, '-wolf' read as a negation) would only repeat it."""
+        if not self.refused or not isinstance(item.value, str):
+            return False
+        if self._refused_pattern is None or self._refused_pattern[0] != self.refused:
+            names = "|".join(re.escape(n) for n in sorted(self.refused, key=len, reverse=True))
+            self._refused_pattern = (set(self.refused), re.compile(rf"(?<![\w?-])(?:{names})(?![\w-])"))
+        return self._refused_pattern[1].search(item.value) is not None
+
+    _refused_pattern: tuple[set[str], re.Pattern] | None = None
 
     def expression(self, y: Y, kind: str) -> E.Expr | None:
         """Parse a scalar as an expression of ``kind``; ints are accepted as terms."""
@@ -158,7 +174,7 @@ class _Reader:
                 if not self.types_broken:
                     self.err(f"unknown type '{tname}' in {what}", suggest(tname, types), tloc)
                 tname = None  # still declare the objects, so that their uses raise no further errors
-            for n, item in self.name_list(items, "object name"):
+            for n, item in self.name_list(items, "object name", self.refused):
                 if n in into:
                     prev = locs[n]
                     self.err(f"duplicate object '{n}'", f"first declared at {prev}", item.loc)
@@ -750,11 +766,14 @@ class _ProblemReader(_Reader):
         for n in sorted((set(d.predicates) | set(d.functions)) & set(objects)):
             if n not in d.constants:
                 self.err(f"the object '{n}' has the name of a predicate or function", "rename the object", locs[n])
+                self.refused.add(n)
         sig = {"types": d.types, "predicates": d.predicates, "functions": d.functions, "numbers": d.numbers}
         facts, values = self.init(y.get("init"), sig, objects, numbers)
         goal_parts = []
         gy = y.get("goal")
         for item in self.seq(gy, "the goal", allow_scalar=True):
+            if self.mentions_refused(item):
+                continue
             parsed = self.expression(item, "formula")
             if parsed is not None:
                 goal_parts.append(self.resolver(item, sig, objects).formula(parsed, {}))
@@ -800,6 +819,8 @@ class _ProblemReader(_Reader):
         items = self.seq(y, "init")
         progress = _Progress("init", len(items))
         for item in _FastInit(sig, objects, self.domain).take(items, facts, values, progress):
+            if self.mentions_refused(item):
+                continue
             if isinstance(item.value, str) and item.value.split("(")[0].split()[:1] == ["not"]:
                 self.err("init lists only the facts that are true: leave out 'not ...'",
                          "a fact that init does not list is false", item.loc)

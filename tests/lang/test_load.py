@@ -294,3 +294,42 @@ def test_a_misspelt_effect_is_still_checked():
     assert bad != text
     msgs = [x.message for x in errors_of(bad, PROBLEM)]
     assert any("nosuch" in m for m in msgs), msgs  # what was written under the misspelt key is read
+
+
+FULL_PROBLEM = """\
+problem: p
+domain: river-crossing
+objects:
+  item: [wolf, goat, cabbage]
+  bank: [left, right]
+init:
+  - farmer-at(left)
+  - at(wolf, left)
+  - at(goat, left)
+  - eats(wolf, goat)
+  - opposite(left, right)
+goal:
+  - at(wolf, right)
+  - at(goat, right)
+"""
+
+
+@pytest.mark.parametrize("name, says", [
+    ("and", "'and' is a keyword and cannot be used as object name"),
+    ("not", "'not' is a keyword and cannot be used as object name"),
+    ("-wolf", "'-wolf' is not a valid object name"),
+    ("at", "the object 'at' has the name of a predicate or function"),
+])
+def test_a_refused_object_name_is_one_error_not_one_per_use(name, says):
+    # its uses were reported again: "'and' is a keyword and cannot stand here" per fact, or '-wolf' read as a
+    # negated number and 'wolf' as unknown (7 errors for -wolf), or at(at, right) as a wrong arity
+    text = FULL_PROBLEM.replace("[wolf,", f"[{name},").replace("(wolf,", f"({name},")
+    e = one(RIVER, text)
+    assert says in e.message and e.location.line == 4
+
+
+def test_the_uses_of_a_refused_name_hide_no_other_entry():
+    text = FULL_PROBLEM.replace("[wolf,", "[and,").replace("(wolf,", "(and,").replace("at(goat, right)",
+                                                                                       "at(goat, nowhere)")
+    msgs = [x.message for x in errors_of(RIVER, text)]
+    assert len(msgs) == 2 and "unknown name 'nowhere'" in msgs[1], msgs
