@@ -182,11 +182,23 @@ class _Parser(argparse.ArgumentParser):
     """argparse's parser; with --json on the command line, a usage error is a JSON error object on stdout too."""
 
     json_errors = False
+    command: str | None = None  # the sub-command named on the command line, once known
 
     def error(self, message: str):
+        sub = self._sub_command_parser()
+        if sub is not None and message.startswith("unrecognized arguments"):
+            sub.error(message)  # argparse finds extras at the top: its usage and help are the sub-command's
         if _Parser.json_errors:
             print(json.dumps(error_json([TampError(message, f"see '{self.prog} --help'")]), indent=1))
         super().error(message)
+
+    def _sub_command_parser(self) -> "argparse.ArgumentParser | None":
+        if self._subparsers is None or _Parser.command not in COMMANDS:
+            return None
+        for action in self._subparsers._group_actions:
+            if isinstance(action, argparse._SubParsersAction):
+                return action.choices.get(_Parser.command)
+        return None
 
 
 def _registries(command: str | None) -> tuple[dict, dict, dict, dict]:
@@ -1160,7 +1172,7 @@ def _main(argv: list[str] | None) -> int:
     try:  # from the first line: Ctrl-C while parsing or importing is an interruption too
         argv = sys.argv[1:] if argv is None else argv
         _Parser.json_errors = "--json" in argv
-        command = _command_of(argv)
+        command = _Parser.command = _command_of(argv)
         writer = _early_writer(argv, command)  # the recording writer's imports begin now, on the other core
         parser = build_parser(command)
         args = parser.parse_args(argv)

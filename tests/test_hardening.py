@@ -300,6 +300,22 @@ def test_a_usage_error_with_json_is_an_object_too(capsys):
     assert capsys.readouterr().out == ""
 
 
+@pytest.mark.parametrize("argv, prog", [
+    (["validate", *RIVER, "--json", "--nosuch"], "tamp validate"),  # validate has no --json: still asked for JSON
+    (["run", *RIVER, "--bogus"], "tamp run"),
+    (["--bogus"], "tamp"),
+])
+def test_an_unknown_option_names_the_sub_command_it_was_given_to(capsys, argv, prog):
+    # argparse finds extras at the top: it said 'usage: tamp ...' and "see 'tamp --help'" for 'tamp validate'
+    with pytest.raises(SystemExit) as e:
+        main(argv)
+    out, err = capsys.readouterr()
+    assert e.value.code == 2 and f"{prog}: error: unrecognized arguments: " in err
+    assert err.startswith(f"usage: {prog} ")
+    if "--json" in argv:
+        assert json.loads(out)["errors"][0]["hint"] == f"see '{prog} --help'"
+
+
 def test_error_json_of_an_error_without_a_place():
     assert error_json([TampError("boom", "do this")]) == {
         "status": "error", "errors": [{"file": None, "line": None, "column": None, "message": "boom", "hint": "do this"}]}
