@@ -223,6 +223,25 @@ def _command_of(argv: list[str]) -> str | None:
     return None
 
 
+TOP_OPTIONS = frozenset({"-h", "--help", "--version", "-v", "-vv", "-vvv", "--verbose"})  # tamp's own, before a command
+
+
+def _misplaced_option(argv: list[str]) -> tuple[str, str] | None:
+    """(option, command) when a sub-command's option comes before the sub-command ('tamp --json run ...').
+
+    argparse says 'unrecognized arguments: --json' for it (and, for an option with a value, takes the value
+    for the command: 'invalid choice: 3'), which points away from the fix."""
+    for i, a in enumerate(argv):
+        if a == "--":
+            return None
+        if a in COMMANDS:
+            for b in argv[:i]:
+                if b.startswith("-") and b.split("=", 1)[0] not in TOP_OPTIONS:
+                    return b.split("=", 1)[0], a
+            return None
+    return None
+
+
 def _seed(text: str) -> int:
     try:
         v = int(text)
@@ -624,7 +643,7 @@ def _cmd_bench(args) -> int:
     from tamp.bench.runs import CheckRefused
 
     try:
-        return bench(args)
+        return bench(args, stopped=lambda: (_SigintSeen.line(), _SigintSeen.code()))
     except CheckRefused as e:
         raise CheckFailed(str(e)) from None
 
@@ -1071,6 +1090,19 @@ class _SigintSeen:
         return 143 if _SigintSeen.terminated else 130
 
 
+def _interrupted_json() -> None:
+    """With --json, an interruption before the command's own object is one too: a script reading stdout gets
+    ``{"status": "interrupted", "reason": ...}`` whenever it was stopped (after refinement began, the run's
+    solution object says the same, with what was planned)."""
+    if not _Parser.json_errors:
+        return
+    reason = "terminated (SIGTERM)" if _SigintSeen.terminated else "interrupted (Ctrl-C)"
+    try:
+        print(json.dumps({"status": "interrupted", "reason": reason}, indent=1))
+    except (OSError, ValueError):  # the reader has gone
+        pass
+
+
 class _LateInterrupt:
     """A Ctrl-C once the command has finished (the interpreter exiting): the output and the recording are
     complete and say how it ended, so end quietly with the command's own exit status (not 130)."""
@@ -1162,16 +1194,24 @@ def _main(argv: list[str] | None) -> int:
     as_command = argv is None  # the process ends with main: a Ctrl-C after it is still 'interrupted', not a signal death
     _SigintSeen.seen = _SigintSeen.done = _SigintSeen.terminated = False
     previous = previous_term = None
-    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not when a caller installed its own
-        try:
+    try:
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not when a caller installed its own
             previous = signal.signal(signal.SIGINT, _SigintSeen())
-            if signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:  # a kill: the recording ends with a status too
-                previous_term = signal.signal(signal.SIGTERM, _SigintSeen())
-        except ValueError:  # not the main thread: signals are not ours to handle
-            pass
+        # a kill: the recording ends with a status too; also when SIGINT came ignored ('tamp run ... &' in a
+        # script, nohup), where a kill is the only way to stop the run
+        if signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:
+            previous_term = signal.signal(signal.SIGTERM, _SigintSeen())
+    except ValueError:  # not the main thread: signals are not ours to handle
+        pass
     try:  # from the first line: Ctrl-C while parsing or importing is an interruption too
         argv = sys.argv[1:] if argv is None else argv
         _Parser.json_errors = "--json" in argv
+        misplaced = _misplaced_option(argv)
+        if misplaced is not None:
+            _Parser.command = misplaced[1]
+            top = build_parser(misplaced[1])
+            (top._sub_command_parser() or top).error(f"{misplaced[0]} goes after the sub-command: "
+                                                     f"tamp {misplaced[1]} {misplaced[0]} ...")
         command = _Parser.command = _command_of(argv)
         writer = _early_writer(argv, command)  # the recording writer's imports begin now, on the other core
         parser = build_parser(command)
@@ -1191,7 +1231,7 @@ def _main(argv: list[str] | None) -> int:
         _refuse_clashing_outputs(args)
         code = COMMANDS[args.command](args)
         _SigintSeen.done = True  # first: a Ctrl-C from here on cannot make a finished command "interrupted"
-        if _SigintSeen.seen and code != 130:  # a Ctrl-C that a library swallowed (in an import's callback)
+        if _SigintSeen.seen and code != _SigintSeen.code():  # a Ctrl-C that a library swallowed (in an import's callback)
             print(_SigintSeen.line(), file=sys.stderr)
             return _SigintSeen.code()
         return code
@@ -1204,6 +1244,7 @@ def _main(argv: list[str] | None) -> int:
         return 0
     except Exception as e:
         if _SigintSeen.seen:
+            _interrupted_json()
             print(_SigintSeen.line(), file=sys.stderr)
             return _SigintSeen.code()
         if not _is_internal(e):
@@ -1211,6 +1252,7 @@ def _main(argv: list[str] | None) -> int:
         print(f"tamp: internal error: {e} (please report this with the two files)", file=sys.stderr)
         return 3
     except KeyboardInterrupt:
+        _interrupted_json()
         print(_SigintSeen.line(), file=sys.stderr)
         return _SigintSeen.code()
     finally:

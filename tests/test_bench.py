@@ -144,8 +144,10 @@ def test_a_run_that_refines_nothing_has_no_trajectory_but_counts_its_planning(ca
 # --- Ctrl-C ---------------------------------------------------------------------------------------
 
 
+@pytest.mark.parametrize("sig, code, said", [("SIGINT", 130, "tamp: interrupted:"),
+                                             ("SIGTERM", 143, "tamp: terminated (SIGTERM):")])
 @pytest.mark.parametrize("jobs", ["1", "2"])
-def test_sigint_keeps_the_finished_runs_in_the_files(tmp_path, jobs):
+def test_sigint_keeps_the_finished_runs_in_the_files(tmp_path, jobs, sig, code, said):
     js, cs = tmp_path / "b.json", tmp_path / "b.csv"
     cmd = [sys.executable, "-m", "tamp.cli", "-v", "bench", *RIVER, "--runs", "200", "--jobs", jobs,
            "--planners", "rrt-connect", "--json", str(js), "--csv", str(cs)]
@@ -157,14 +159,34 @@ def test_sigint_keeps_the_finished_runs_in_the_files(tmp_path, jobs):
         line = proc.stderr.readline()
         done += " done: " in line
     assert done == 2
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(getattr(signal, sig))
     out, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, err
-    assert "Traceback" not in err and "interrupted" in err
+    assert proc.returncode == code, err  # a SIGTERM was 'interrupted' and 130
+    assert "Traceback" not in err and err.count(said) == 1, err
     data = json.loads(js.read_text())
     assert data["complete"] is False and 2 <= len(data["records"]) < 200
     assert len(list(csv.DictReader(cs.open()))) == len(data["records"])
     assert "interrupted" in out and "rrt-connect" in out
+
+
+def test_workers_start_with_ctrl_c_ignored(monkeypatch):
+    """A Ctrl-C reaches the process group: a worker still starting (before its initializer) printed a
+    traceback. The pool is made while SIGINT is ignored (inherited across exec), the handler restored."""
+    import multiprocessing
+
+    from tamp.bench import engine
+
+    seen = []
+
+    class Context:
+        def Pool(self, workers, initializer=None):
+            seen.append(signal.getsignal(signal.SIGINT))
+            return "pool"
+
+    monkeypatch.setattr(multiprocessing, "get_context", lambda method: Context())
+    before = signal.getsignal(signal.SIGINT)
+    assert engine._pool(2) == "pool"
+    assert seen == [signal.SIG_IGN] and signal.getsignal(signal.SIGINT) is before
 
 
 # --- bad input ----------------------------------------------------------------------------------

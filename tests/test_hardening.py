@@ -316,6 +316,42 @@ def test_an_unknown_option_names_the_sub_command_it_was_given_to(capsys, argv, p
         assert json.loads(out)["errors"][0]["hint"] == f"see '{prog} --help'"
 
 
+@pytest.mark.parametrize("argv, option, prog", [
+    (["--json", "run", *RIVER], "--json", "tamp run"),  # was 'unrecognized arguments: --json'
+    (["--seed", "3", "run", *RIVER], "--seed", "tamp run"),  # was "invalid choice: '3'"
+    (["-v", "--max-states=5", "validate", *RIVER], "--max-states", "tamp validate"),
+])
+def test_an_option_before_its_sub_command_says_where_it_goes(capsys, argv, option, prog):
+    with pytest.raises(SystemExit) as e:
+        main(argv)
+    out, err = capsys.readouterr()
+    assert e.value.code == 2 and err.startswith(f"usage: {prog} ")
+    assert f"{prog}: error: {option} goes after the sub-command: {prog} {option} ..." in err
+    if "--json" in argv:
+        assert json.loads(out)["errors"][0]["hint"] == f"see '{prog} --help'"
+
+
+@pytest.mark.parametrize("json_flag", [True, False])
+def test_an_interruption_before_the_result_is_a_json_object_with_json(capsys, monkeypatch, json_flag):
+    import tamp.cli
+
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(tamp.cli, "_load", interrupted)  # a Ctrl-C while loading (was: nothing on stdout)
+    code, out, err = run(capsys, "run", *RIVER, *(["--json"] if json_flag else []))
+    assert code == 130 and err.strip() == "tamp: interrupted"
+    if json_flag:
+        assert json.loads(out) == {"status": "interrupted", "reason": "interrupted (Ctrl-C)"}
+    else:
+        assert out == ""
+
+
+def test_tamps_own_options_may_come_before_the_sub_command(capsys):
+    code, _, err = run(capsys, "-v", "validate", *RIVER)
+    assert code == 0 and "goes after" not in err
+
+
 def test_error_json_of_an_error_without_a_place():
     assert error_json([TampError("boom", "do this")]) == {
         "status": "error", "errors": [{"file": None, "line": None, "column": None, "message": "boom", "hint": "do this"}]}

@@ -356,9 +356,11 @@ def test_out_without_motions_writes_nothing_and_says_where_the_task_solution_is(
     assert code == 0 and "--out is ignored" in err and "--json" in err and not (tmp_path / "s.json").exists()
 
 
-@pytest.mark.parametrize("sig, code, said", [("SIGTERM", 143, "tamp: terminated (SIGTERM)"),
-                                             ("SIGINT", 130, "tamp: interrupted")])
-def test_a_killed_run_ends_its_recording_with_a_status(tmp_path, sig, code, said):
+@pytest.mark.parametrize("sig, code, said, sigint_ignored", [
+    ("SIGTERM", 143, "tamp: terminated (SIGTERM)", False),
+    ("SIGTERM", 143, "tamp: terminated (SIGTERM)", True),  # 'tamp run ... &' in a script, nohup: a kill stops it
+    ("SIGINT", 130, "tamp: interrupted", False)])
+def test_a_killed_run_ends_its_recording_with_a_status(tmp_path, sig, code, said, sigint_ignored):
     import signal
     import subprocess
     import sys
@@ -367,15 +369,17 @@ def test_a_killed_run_ends_its_recording_with_a_status(tmp_path, sig, code, said
     from tests.test_record import events
 
     rrd = tmp_path / "x.rrd"
+    ignore = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if sigint_ignored else (
+        lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     p = subprocess.Popen([sys.executable, "-m", "tamp.cli", "run", *RIVER, "--planner", "rrt-star", "--rerun",
                           f"save={rrd}"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                         env={**os.environ, "TAMP_RERUN": ""})
+                         env={**os.environ, "TAMP_RERUN": ""}, preexec_fn=ignore)
     time.sleep(2.0)  # planning by then (rrt-star's river takes ~10 s)
     p.send_signal(getattr(signal, sig))
     err = p.communicate(timeout=60)[1]
     if p.returncode == 0:
         pytest.skip("the run finished before the signal")
-    assert p.returncode == code and said in err, err
+    assert p.returncode == code and err.count(said) == 1, err  # said once (a SIGTERM's line was said twice)
     level, text = events(rrd)[-1]
     assert level == "WARN" and text.startswith("interrupted") and (sig == "SIGINT") != ("SIGTERM" in text), text
 

@@ -11,7 +11,7 @@ import difflib
 import importlib.util
 import logging
 import os
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import closing
 from dataclasses import dataclass
 from pathlib import Path
@@ -110,8 +110,13 @@ def _check_outputs(opts: Options) -> None:
         check_writable_file(path, flag)
 
 
-def bench(args, console: Console | None = None, errors: Console | None = None) -> int:
-    """Run the benchmark the arguments ask for; 0 when done, 130 when interrupted (files still written)."""
+def bench(args, console: Console | None = None, errors: Console | None = None,
+          stopped: Callable[[], tuple[str, int]] | None = None) -> int:
+    """Run the benchmark the arguments ask for; 0 when done, 130 when interrupted (files still written).
+
+    ``stopped``: the line and exit code of the interruption that stopped it (the command's signal handler
+    knows whether it was a Ctrl-C or a SIGTERM, 143); by default a Ctrl-C's.
+    """
     opts = options(args)
     spec = BenchSpec(ProblemFiles.read(opts.domain, opts.problem), MOTION if opts.motion_only else SOLVE)
     if opts.compare_ompl:
@@ -134,9 +139,10 @@ def bench(args, console: Console | None = None, errors: Console | None = None) -
     console.print(output.table(result))
     _write(opts, result, errors)
     if interrupted:
-        errors.print(f"tamp: interrupted: {len(records)} of {len(jobs)} runs finished; the table and files "
+        line, code = stopped() if stopped is not None else ("tamp: interrupted", 130)
+        errors.print(f"{line}: {len(records)} of {len(jobs)} runs finished; the table and files "
                      "hold those", highlight=False)
-        return 130
+        return code
     return 0
 
 

@@ -28,9 +28,27 @@ def _worker_init() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def _pool(workers: int):
+    """The spawned pool, its workers started with Ctrl-C ignored.
+
+    A Ctrl-C reaches the whole process group: one landing while a worker is still starting, before its
+    initializer, printed that worker's traceback (multiprocessing's spawn_main). An ignored signal stays
+    ignored across exec, so the workers are started with it ignored here; a Ctrl-C in those few
+    milliseconds of the parent's is lost (press it again).
+    """
+    try:
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the main thread: the signal is not ours to set
+        return multiprocessing.get_context("spawn").Pool(workers, initializer=_worker_init)
+    try:
+        return multiprocessing.get_context("spawn").Pool(workers, initializer=_worker_init)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def processes(spec: BenchSpec, jobs: Sequence[Job], ompl_seconds: float, workers: int) -> Iterator[RunRecord]:
     """``workers`` fresh processes (spawned: nothing inherited from this one, as on a cluster)."""
-    pool = multiprocessing.get_context("spawn").Pool(workers, initializer=_worker_init)
+    pool = _pool(workers)
     try:
         yield from pool.imap_unordered(partial(run_job, spec, ompl_seconds=ompl_seconds), jobs, chunksize=1)
         pool.close()
