@@ -128,7 +128,7 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
     run.add_argument("--seed", type=_seed, default=None, metavar="N",
                      help="seed of every motion's generator, overriding the scene's (default: the scene's, else 0)")
     run.add_argument("--task-only", action="store_true", help="plan at the task level only, even with a scene")
-    run.add_argument("--out", metavar="FILE",
+    run.add_argument("--out", metavar="FILE", type=_not_empty,
                      help="write the whole solution (task plan, motions, scene edits) as JSON, for 'tamp check' "
                           "('-': on stdout, and the report on stderr)")
     _max_states(run)
@@ -170,7 +170,7 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
                         epilog="exit codes: 0 written, 2 bad input or a limit was hit.")
     _files(gr)
     gr.add_argument("--format", default="dot", choices=list(FORMATS), help="output format (default: %(default)s)")
-    gr.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout ('-': stdout)")
+    gr.add_argument("-o", "--output", metavar="FILE", type=_not_empty, help="write to FILE instead of stdout ('-': stdout)")
     _max_states(gr)
     _bench_parser(sub, common)
     _replay_and_plot_parsers(sub, common, PLANNER_NAMES)
@@ -240,6 +240,14 @@ def _misplaced_option(argv: list[str]) -> tuple[str, str] | None:
                     return b.split("=", 1)[0], a
             return None
     return None
+
+
+def _not_empty(text: str) -> str:
+    """A path or an address given as '' (an unset shell variable, "$OUT") meant the default silently: the
+    current folder for convert's -o, a local run for --cluster."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("got an empty string (an unset shell variable?): give a value or leave the option out")
+    return text
 
 
 def _seed(text: str) -> int:
@@ -625,17 +633,17 @@ def _bench_parser(sub, common: argparse.ArgumentParser) -> None:
     b.add_argument("--seed", default="0", metavar="S", help="first seed; run i uses S+i (default: %(default)s)")
     b.add_argument("--jobs", default=None, metavar="N",
                    help="worker processes (default: the number of cores); per-seed results do not depend on it")
-    b.add_argument("--cluster", metavar="ADDRESS",
+    b.add_argument("--cluster", metavar="ADDRESS", type=_not_empty,
                    help="send the runs to the Dask scheduler at ADDRESS (e.g. tcp://host:8786; the [cluster] extra)")
     b.add_argument("--motion-only", action="store_true",
                    help="benchmark one motion query of the problem (its plan's first carry) instead of the solve")
     b.add_argument("--compare-ompl", action="store_true",
                    help="with --motion-only: add OMPL's RRT, RRTConnect and RRTstar on the same query and checker, "
                         "and tamp/OMPL ratios of median times (the [bench] extra)")
-    b.add_argument("--json", dest="json_file", metavar="FILE",
+    b.add_argument("--json", dest="json_file", metavar="FILE", type=_not_empty,
                    help="write every run's record, the table and the machine as JSON")
-    b.add_argument("--csv", metavar="FILE", help="write one CSV row per run")
-    b.add_argument("--plot", metavar="FILE.png", help="box plots of time and nodes per planner (the [plot] extra)")
+    b.add_argument("--csv", metavar="FILE", type=_not_empty, help="write one CSV row per run")
+    b.add_argument("--plot", metavar="FILE.png", type=_not_empty, help="box plots of time and nodes per planner (the [plot] extra)")
 
 
 def _cmd_bench(args) -> int:
@@ -712,7 +720,7 @@ def _recording_flags(p: argparse.ArgumentParser, plot: bool = False) -> None:
                         "running viewer, default 127.0.0.1:9876), save=PATH (an .rrd file) or off (default: "
                         "$TAMP_RERUN if set, else save to logs/<problem>-<timestamp>.rrd)")
     if plot:
-        p.add_argument("--plot", metavar="FILE.png",
+        p.add_argument("--plot", metavar="FILE.png", type=_not_empty,
                        help="also draw the solution as a picture (needs the [plot] extra)")
 
 
@@ -736,7 +744,7 @@ def _replay_and_plot_parsers(sub, common, PLANNER_NAMES: dict) -> None:
                                "pip install 'tamp[plot]').")
     _files(pl)
     pl.add_argument("solution", metavar="SOLUTION", nargs="?", help="solution file (JSON from 'tamp run --out')")
-    pl.add_argument("-o", "--output", metavar="FILE.png", required=True, help="the picture to write")
+    pl.add_argument("-o", "--output", metavar="FILE.png", required=True, type=_not_empty, help="the picture to write")
     pl.add_argument("--planner", choices=list(PLANNER_NAMES), default=None, help="motion planner (without SOLUTION)")
     pl.add_argument("--seed", type=_seed, default=None, metavar="N", help="seed (without SOLUTION)")
     _max_states(pl)
@@ -973,7 +981,7 @@ def _convert_parser(sub, common) -> None:
     cv.add_argument("--to", choices=["yaml", "pddl"], default=None,
                     help="the syntax to write (default: the other one of the input's; the same one normalises: "
                          "YAML -> YAML rewrites it commented, PDDL -> PDDL compiles numeric fluents away)")
-    cv.add_argument("-o", "--output", metavar="DIR", required=True, help="directory to write into (created)")
+    cv.add_argument("-o", "--output", metavar="DIR", required=True, type=_not_empty, help="directory to write into (created)")
     cv.add_argument("--force", action="store_true",
                     help="overwrite files already in DIR (never an input file); without it they are refused")
 

@@ -347,6 +347,20 @@ def test_an_interruption_before_the_result_is_a_json_object_with_json(capsys, mo
         assert out == ""
 
 
+@pytest.mark.parametrize("argv, option", [
+    (["convert", *RIVER, "-o", ""], "-o/--output"),  # wrote into the current folder
+    (["bench", *RIVER, "--cluster", ""], "--cluster"),  # ran locally
+    (["bench", *RIVER, "--json", " "], "--json"),
+    (["run", *RIVER, "--out", ""], "--out"),
+    (["graph", *RIVER, "-o", ""], "-o/--output"),
+])
+def test_an_empty_path_or_address_is_refused(capsys, argv, option):
+    with pytest.raises(SystemExit) as e:
+        main(argv)
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and f"argument {option}: got an empty string" in err, err
+
+
 def test_tamps_own_options_may_come_before_the_sub_command(capsys):
     code, _, err = run(capsys, "-v", "validate", *RIVER)
     assert code == 0 and "goes after" not in err
