@@ -466,6 +466,9 @@ def _cmd_check(args) -> int:
     if verdict:
         print(verdict.message)
         return 0
+    if verdict.violation.kind == "header":  # a solution of another puzzle, or no solution: the inputs, not a plan
+        raise TampError(f"{args.solution}: {verdict.violation.message}",
+                        "check a solved run's --out against the domain and problem it was made with")
     print(f"invalid: {verdict.violation.message}")
     return 1
 

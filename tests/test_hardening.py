@@ -512,6 +512,16 @@ def test_run_out_dash_writes_the_solution_on_stdout_and_the_report_on_stderr(cap
     assert code == 0 and out.startswith("valid")
 
 
+def test_check_of_another_puzzles_solution_is_bad_input(capsys, tmp_path):
+    sol = tmp_path / "sol.json"
+    code, out, _ = run(capsys, "run", *RIVER, "--rerun", "off", "--out", str(sol))
+    data = json.loads(sol.read_text())
+    data["domain"] = "sorting"
+    sol.write_text(json.dumps(data))
+    code, out, err = run(capsys, "check", *RIVER, str(sol))  # was 'invalid: ...', exit 1: a broken plan
+    assert code == 2 and "the solution is for domain 'sorting'" in err and "invalid" not in out
+
+
 def test_run_out_dash_with_json_is_refused(capsys):
     code, out, err = run(capsys, "run", *RIVER, "--rerun", "off", "--out", "-", "--json")
     assert code == 2 and "both write to stdout" in err
