@@ -13,11 +13,14 @@ import json
 import math
 import sys
 from pathlib import Path
+from typing import Callable, NoReturn
 
 from tamp.errors import TampError
 from tamp.outfiles import check_writable_file, write_atomic
 
-__all__ = ["positive", "check_output", "write_json"]
+__all__ = ["positive", "check_output", "write_json", "run_main", "INTERRUPTED"]
+
+INTERRUPTED = 130  # the shell's exit status for a process that SIGINT ended: what Ctrl-C should give
 
 
 def positive(kind: type, unit: str | None = None, at_most: int | float | None = None,
@@ -66,3 +69,16 @@ def write_json(path: str, data: object) -> None:
         print(f"{Path(sys.argv[0]).name}: the figures (printed above) were not written to {path}: "
               f"{e.strerror or e}", file=sys.stderr)
         sys.exit(1)
+
+
+def run_main(main: Callable[[], int | None], note: str = "") -> NoReturn:
+    """Run a script's ``main`` and exit with its status; Ctrl-C is one line on stderr (``NAME: interrupted``
+    and ``note``) and exit 130, not a KeyboardInterrupt traceback: a benchmark runs for minutes, and stopping
+    one is ordinary use. Children started through ``subprocess.run`` are killed by it as the interrupt passes.
+    """
+    try:
+        code = main()
+    except KeyboardInterrupt:
+        print(f"{Path(sys.argv[0]).name}: interrupted (Ctrl-C){note}", file=sys.stderr)
+        sys.exit(INTERRUPTED)
+    sys.exit(code or 0)

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
 
 from tamp.motion import JointSpace, SpaceInfo
 from tamp.motion.collide import Collider
@@ -144,4 +144,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run_main(main, "; the scenes printed above are finished, no --json written")

@@ -38,7 +38,7 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -198,7 +198,9 @@ def _timed(argv: list[str], cwd: Path, timeout: float) -> tuple[int | None, floa
     try:
         _pid, status, usage = os.wait4(proc.pid, 0)
     except BaseException:  # interrupted: take the planner's whole process group down too
+        timer.cancel()  # a live timer thread would hold the interpreter's exit for up to --timeout seconds
         kill()
+        reader.join()
         raise
     seconds = time.perf_counter() - t0
     timer.cancel()
@@ -445,4 +447,4 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run_main(main, "; the planner running was killed, no table (the runs finished are in --runs FILE if given)")

@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
 
 from tamp.motion import JointSpace
 from tamp.motion.planners.neighbours import kd_tree_class
@@ -85,4 +85,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run_main(main, "; the rows printed above are the finished sizes, no --json written")

@@ -18,7 +18,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -71,4 +71,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run_main(main, "; no figures")

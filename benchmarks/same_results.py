@@ -20,7 +20,7 @@ import sys
 
 import numpy as np
 
-from benchcli import positive  # sibling module: this folder is sys.path[0]
+from benchcli import positive, run_main  # sibling module: this folder is sys.path[0]
 
 from tamp.motion import Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
 from tamp.motion.scenes import SCENES
@@ -64,4 +64,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run_main(main, "; no fingerprints (a partial set would not compare)")

@@ -46,7 +46,7 @@ import sys
 import time
 from pathlib import Path
 
-from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 RIVER = [str(ROOT / "domains/river.yaml"), str(ROOT / "problems/default.yaml")]
@@ -277,8 +277,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except KeyboardInterrupt:  # the rounds are interleaved: a partial set of them would mislead
-        print("startup.py: interrupted (Ctrl-C); no figures (every command needs the same rounds)", file=sys.stderr)
-        sys.exit(130)
+    # the rounds are interleaved: a partial set of them would mislead
+    run_main(main, "; no figures (every command needs the same rounds)")

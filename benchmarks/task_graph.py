@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
 
 from rich.console import Console
 from rich.table import Table
@@ -132,4 +132,4 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run_main(main, "; no table, no --json written")

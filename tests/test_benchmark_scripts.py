@@ -6,9 +6,14 @@ checking, so every case costs a process start and no benchmark.
 
 from __future__ import annotations
 
+import json
+import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
+from typing import Callable
 
 import pytest
 
@@ -111,3 +116,78 @@ def test_nn_times_an_odd_size():
     proc = script("nn.py", "--dims", "1", "--sizes", "3", "--repeats", "1")
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.splitlines()[-1].startswith("1 | 3 | "), proc.stdout
+
+
+def cpu_seconds(pid: int) -> float:
+    """CPU seconds process ``pid`` has used (Linux /proc): a busy machine slows the wall clock, not this."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def interrupt(name: str, *argv: str, ready: Callable[[subprocess.Popen], bool] | None = None,
+              env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+    """Run a script with SIGINT at its default (as a terminal gives it), send SIGINT once ``ready`` says it is
+    surely at work (by default: 1.5 CPU seconds used, several times its imports), and return how it ended."""
+    ready = ready or (lambda p: cpu_seconds(p.pid) >= 1.5)
+    proc = subprocess.Popen([sys.executable, str(BENCH / name), *argv], cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=env,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        for _ in range(6000):  # up to ten minutes of a very slow machine; not a timing assertion
+            if proc.poll() is not None or ready(proc):
+                break
+            time.sleep(0.1)
+        assert proc.poll() is None, ("finished before it could be interrupted", proc.communicate())
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=300)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
+
+
+def assert_one_line_130(proc: subprocess.CompletedProcess, name: str) -> str:
+    """Ctrl-C ended the script as it should: exit 130 and one line ``NAME: interrupted ...``, no traceback."""
+    assert "Traceback" not in proc.stderr, proc.stderr
+    assert proc.returncode == 130, (proc.returncode, proc.stderr)
+    last = proc.stderr.strip().splitlines()[-1]
+    assert last.startswith(f"{name}: interrupted"), proc.stderr
+    return last
+
+
+@pytest.mark.parametrize("name, argv", [
+    ("nn.py", ["--repeats", "2"]),
+    ("same_results.py", ["--seeds", "2"]),
+    ("task_graph.py", ["--repeat", "3"]),
+    ("checker.py", ["--repeats", "9"]),
+])
+def test_ctrl_c_is_one_line_and_exit_130(name, argv):
+    # each was a KeyboardInterrupt traceback
+    assert_one_line_130(interrupt(name, *argv), name)
+
+
+def _cwd_under(folder: Path) -> list[int]:
+    """Processes whose working directory is inside ``folder`` (classical.py runs each planner in a temporary one)."""
+    found = []
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                if os.readlink(d / "cwd").startswith(str(folder)):
+                    found.append(int(d.name))
+            except OSError:
+                pass
+    return found
+
+
+def test_classical_ctrl_c_kills_the_planner_and_says_one_line(tmp_path):
+    # was a KeyboardInterrupt traceback in os.wait4; the planner's timer thread then held the exit
+    env = dict(os.environ, TMPDIR=str(tmp_path))
+    proc = interrupt("classical.py", "--only", "hanoi-10", "--planners", "tamp dijkstra", "--repeat", "3",
+                     ready=lambda p: bool(_cwd_under(tmp_path)), env=env)
+    assert_one_line_130(proc, "classical.py")
+    assert _cwd_under(tmp_path) == []  # no orphan planner left running
+
