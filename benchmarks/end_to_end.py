@@ -28,7 +28,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import INTERRUPTED, check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
 
 from rich.console import Console
 from rich.table import Table
@@ -39,6 +39,7 @@ sys.path.insert(0, str(ROOT))
 
 from tamp.lang.load import load  # noqa: E402
 from tamp.motion import PLANNERS  # noqa: E402
+from tamp.outcome import Status  # noqa: E402
 from tamp.record import open_recorder, start_writer  # noqa: E402
 from tamp.refine.check import check_solution  # noqa: E402
 from tamp.refine.loop import Refiner  # noqa: E402
@@ -71,6 +72,10 @@ def run_once(domain, problem, scene, planner: str, seed: int, record: str | None
     t1 = time.perf_counter()
     ref = Refiner(task, scene, settings, recorder).run()
     t2 = time.perf_counter()
+    if ref.status is Status.INTERRUPTED:  # the Refiner takes Ctrl-C as its answer; here it is no run at all
+        if recorder is not None:
+            recorder.close()
+        raise KeyboardInterrupt
     verdict = check_solution(domain, problem, scene, solution_json(domain, problem, scene, ref)) if ref else None
     if recorder is not None:
         recorder.close()
@@ -132,32 +137,43 @@ def main(argv=None) -> int:
                 "checks", "length", "task plans"):
         table.add_column(col, justify="left" if col in ("problem", "planner") else "right")
     records = []
-    for pname in problems:
-        dfile, pfile = PROBLEMS[pname]
-        domain, problem = load(ROOT / "domains" / dfile, ROOT / "problems" / pfile)
-        scene = load_with_scene(domain, problem)
-        runs: dict[str, list[dict]] = {p: [] for p in planners}
-        for seed in range(args.runs):
-            for planner in planners:
-                runs[planner].append(run_once(domain, problem, scene, planner, seed))
-        for planner in planners:
-            rs = runs[planner]
-            med = {k: statistics.median(r[k] for r in rs) for k in ("total_s", "task_s", "refine_s", "check_s",
-                                                                  "motions", "nodes", "checks", "length",
-                                                                  "task_plans")}
-            solved = sum(r["solved"] for r in rs)
-            records.append({"problem": pname, "planner": planner, "runs": rs, "median": med, "solved": solved})
-            table.add_row(pname, planner, f"{solved}/{len(rs)}", f"{med['total_s']:.3f}", f"{med['task_s']:.3f}",
-                          f"{med['refine_s']:.3f}", f"{med['check_s']:.3f}", f"{med['motions']:g}",
-                          f"{med['nodes']:,.0f}", f"{med['checks']:,.0f}", f"{med['length']:.1f}",
-                          f"{med['task_plans']:g}")
+    runs: dict[tuple[str, str], list[dict]] = {}  # (problem, planner) -> its finished runs, in seed order
+    interrupted = False
+    try:
+        for pname in problems:
+            dfile, pfile = PROBLEMS[pname]
+            domain, problem = load(ROOT / "domains" / dfile, ROOT / "problems" / pfile)
+            scene = load_with_scene(domain, problem)
+            for seed in range(args.runs):
+                for planner in planners:
+                    r = run_once(domain, problem, scene, planner, seed)
+                    runs.setdefault((pname, planner), []).append(r)
+    except KeyboardInterrupt:  # report the runs that finished; the one cut short is no run, solved or not
+        interrupted = True
+    for (pname, planner), rs in runs.items():
+        med = {k: statistics.median(r[k] for r in rs) for k in ("total_s", "task_s", "refine_s", "check_s",
+                                                              "motions", "nodes", "checks", "length",
+                                                              "task_plans")}
+        solved = sum(r["solved"] for r in rs)
+        records.append({"problem": pname, "planner": planner, "runs": rs, "median": med, "solved": solved})
+        table.add_row(pname, planner, f"{solved}/{len(rs)}", f"{med['total_s']:.3f}", f"{med['task_s']:.3f}",
+                      f"{med['refine_s']:.3f}", f"{med['check_s']:.3f}", f"{med['motions']:g}",
+                      f"{med['nodes']:,.0f}", f"{med['checks']:,.0f}", f"{med['length']:.1f}",
+                      f"{med['task_plans']:g}")
+    if interrupted:
+        table.title = (f"INTERRUPTED (Ctrl-C): medians of the {sum(map(len, runs.values()))} runs that finished, "
+                       f"of {args.runs} asked per problem and planner")
     console.print(table)
     console.print(f"{platform.python_implementation()} {platform.python_version()}; the report: 69.64 s and 1098 "
                   "nodes per solve (goal-bias RRT)")
     if args.json:
-        write_json(args.json, {"benchmark": "end_to_end", "runs": args.runs,
+        write_json(args.json, {"benchmark": "end_to_end", "runs": args.runs, "interrupted": interrupted,
                                "python": platform.python_version(), "results": records})
         console.print(f"wrote {args.json}")
+    if interrupted:
+        print(f"end_to_end.py: interrupted (Ctrl-C); the table shows the {sum(map(len, runs.values()))} runs "
+              "that finished (the run cut short is not counted)", file=sys.stderr)
+        return INTERRUPTED
     return 0
 
 
@@ -212,4 +228,4 @@ def recording_cost(args) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run_main(main, "; no table (the recording's cost compares whole pairs of runs)" if "--recording" in sys.argv else "")

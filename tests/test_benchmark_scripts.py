@@ -191,3 +191,18 @@ def test_classical_ctrl_c_kills_the_planner_and_says_one_line(tmp_path):
     assert_one_line_130(proc, "classical.py")
     assert _cwd_under(tmp_path) == []  # no orphan planner left running
 
+
+def test_end_to_end_ctrl_c_reports_the_finished_runs_and_exits_130(tmp_path):
+    # Ctrl-C stopped only the run in progress, recorded as an unsolved 'interrupted' run; every seed still ran
+    out = tmp_path / "e2e.json"
+    proc = interrupt("end_to_end.py", "--runs", "200", "--problems", "sorting", "--planners", "rrt-connect",
+                     "--json", str(out), ready=lambda p: cpu_seconds(p.pid) >= 4)
+    last = assert_one_line_130(proc, "end_to_end.py")
+    assert "not counted" in last, last
+    data = json.loads(out.read_text())
+    assert data["interrupted"] is True
+    runs = [r for rec in data["results"] for r in rec["runs"]]
+    assert 0 < len(runs) < 200, len(runs)
+    assert all(r["status"] != "interrupted" for r in runs), runs
+    assert [r["seed"] for r in runs] == list(range(len(runs)))
+    assert "INTERRUPTED" in proc.stdout and f"/{len(runs)}" in proc.stdout
