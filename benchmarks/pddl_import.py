@@ -27,6 +27,10 @@ from tamp.lang.load import load  # noqa: E402
 from tamp.pddl.yamlout import write_yaml  # noqa: E402
 
 DOMAIN = ROOT / "tests" / "pddl" / "logistics-domain.pddl"
+# the fewest facts that make a problem (two places, one package); fewer declared no package ('- package' types
+# nothing: a load error). The most: a load holds about 2 KB per fact, so 1e6 facts are some 2 GB and minutes
+MIN_FACTS = 3
+MAX_FACTS = 1_000_000
 
 
 def problem_text(facts: int) -> str:
@@ -45,9 +49,11 @@ def problem_text(facts: int) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--facts", type=positive(int), default=10_000)
-    ap.add_argument("--repeat", type=positive(int), default=7)
-    ap.add_argument("--json", metavar="FILE")
+    ap.add_argument("--facts", type=positive(int, "init facts", at_least=MIN_FACTS, at_most=MAX_FACTS), default=10_000,
+                    help=f"init facts of the problem, {MIN_FACTS} to {MAX_FACTS:,} (default %(default)s; 100,000 "
+                         "take about 25 s and 200 MB per load)")
+    ap.add_argument("--repeat", type=positive(int), default=7, help="rounds, both loads in each (default %(default)s)")
+    ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     args = ap.parse_args()
     check_output(ap, "--json", args.json)
     with tempfile.TemporaryDirectory() as tmp:

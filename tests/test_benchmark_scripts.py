@@ -206,3 +206,18 @@ def test_end_to_end_ctrl_c_reports_the_finished_runs_and_exits_130(tmp_path):
     assert all(r["status"] != "interrupted" for r in runs), runs
     assert [r["seed"] for r in runs] == list(range(len(runs)))
     assert "INTERRUPTED" in proc.stdout and f"/{len(runs)}" in proc.stdout
+
+
+@pytest.mark.parametrize("facts, says", [
+    ("1", "argument --facts: must be at least 3 init facts, got 1"),  # was the loader's ErrorList traceback
+    ("2", "argument --facts: must be at least 3 init facts, got 2"),
+    ("100000000000", "argument --facts: must be a positive whole number of init facts at most 1000000"),  # grew
+])
+def test_pddl_import_refuses_a_fact_count_it_cannot_make_or_hold(facts, says):
+    assert says in refused("pddl_import.py", "--facts", facts, "--repeat", "1")
+
+
+def test_pddl_import_times_the_smallest_problem():
+    proc = script("pddl_import.py", "--facts", "3", "--repeat", "1")
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["repeat"] == 1
