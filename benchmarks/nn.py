@@ -28,6 +28,11 @@ from tamp.motion.planners.sampling import BLOCK
 from tamp.motion.planners.tree import Tree
 from tamp.motion.space import METRICS
 
+# the arrays are n x D floats, a few of them at once: at these limits some 256 MB each, a size that a
+# machine can hold; beyond them numpy's MemoryError (a tree's joint space is an arm's: tens of links at most)
+MAX_DIMS = 32
+MAX_SIZE = 1_000_000
+
 
 def per_round(space: JointSpace, n: int, kd_from: float, seed: int, block: int = 0) -> float:
     """Microseconds per (nearest, insertion) round; ``block`` > 0: targets asked in blocks (``nearest_of``)."""
@@ -54,10 +59,11 @@ def per_round(space: JointSpace, n: int, kd_from: float, seed: int, block: int =
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dims", type=positive(int), nargs="+", default=[2, 6, 10], metavar="D",
-                    help="dimensions of the torus (default %(default)s)")
-    ap.add_argument("--sizes", type=positive(int), nargs="+", default=[500, 1000, 2000, 4000, 8000, 16000, 32000],
-                    metavar="N", help="tree sizes, each at least 2: n/2 nodes grown, then n/2 rounds timed "
+    ap.add_argument("--dims", type=positive(int, at_most=MAX_DIMS), nargs="+", default=[2, 6, 10], metavar="D",
+                    help=f"dimensions of the torus, at most {MAX_DIMS} (default %(default)s)")
+    ap.add_argument("--sizes", type=positive(int, at_most=MAX_SIZE), nargs="+",
+                    default=[500, 1000, 2000, 4000, 8000, 16000, 32000],
+                    metavar="N", help=f"tree sizes, each 2 to {MAX_SIZE:,}: n/2 nodes grown, then n/2 rounds timed "
                                       "(default %(default)s)")
     ap.add_argument("--metric", choices=METRICS, default="l1", help="the space's metric (default %(default)s)")
     ap.add_argument("--repeats", type=positive(int), default=3, help="repeats per size; medians (default %(default)s)")

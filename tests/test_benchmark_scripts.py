@@ -221,3 +221,13 @@ def test_pddl_import_times_the_smallest_problem():
     proc = script("pddl_import.py", "--facts", "3", "--repeat", "1")
     assert proc.returncode == 0, proc.stderr
     assert json.loads(proc.stdout)["repeat"] == 1
+
+
+@pytest.mark.parametrize("argv, says", [
+    # each was numpy's MemoryError traceback
+    (["--dims", "2", "--sizes", "100000000000"], "argument --sizes: must be a positive whole number at most 1000000"),
+    (["--dims", "10000000000", "--sizes", "2"], "argument --dims: must be a positive whole number at most 32"),
+])
+def test_nn_refuses_a_size_it_cannot_hold(argv, says):
+    assert says in refused("nn.py", *argv, "--repeats", "1")
+    assert "at most 32" in script("nn.py", "--help").stdout  # the limits are documented
