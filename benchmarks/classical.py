@@ -24,6 +24,7 @@ Fast Downward, ``pyperplan`` is pure Python.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import platform
@@ -279,6 +280,56 @@ def _parse(planner: Planner, run: Run, code: int, out: str, tmp: Path) -> None:
     run.status, run.length, run.cost = "solved", len(lines), float(cost.group(1)) if cost else float(len(lines))
 
 
+# instances renamed since runs were recorded: the shipped results/classical-runs.jsonl has the old names, and
+# a file of runs stays as it was recorded (results/classical.json was made from it), so the reader maps them
+RENAMED = {"river": "default", "jealous-husbands-3": "jealous-husbands"}
+
+
+def read_runs(ap: argparse.ArgumentParser, path: str, instance_names: set[str], planner_names: set[str]) -> list[Run]:
+    """The runs a ``--runs FILE`` recorded, old instance names mapped (``RENAMED``). A file that is no such
+    record (unreadable, empty, a line that is not a run) is argparse's usage error, naming the line; runs of an
+    instance or planner this script does not know are left out with a warning on stderr, not silently."""
+    fields = [f.name for f in dataclasses.fields(Run)]
+    required = [f.name for f in dataclasses.fields(Run) if f.default is dataclasses.MISSING]
+    hint = "each line one run as --runs FILE writes it"
+    try:
+        lines = Path(path).read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError) as e:
+        ap.error(f"--from-runs {path}: cannot read it ({getattr(e, 'strerror', None) or e})")
+    runs, unknown = [], {}
+    for n, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            data = json.loads(line)
+        except ValueError as e:
+            ap.error(f"--from-runs {path}: line {n}: not JSON ({e}; {hint})")
+        if not isinstance(data, dict):
+            ap.error(f"--from-runs {path}: line {n}: not a run, a JSON {type(data).__name__} ({hint})")
+        missing = [f for f in required if f not in data]
+        extra = [f for f in data if f not in fields]
+        if missing or extra:
+            what = "; ".join(filter(None, (missing and f"missing {', '.join(missing)}",
+                                           extra and f"unknown field(s) {', '.join(extra)}")))
+            ap.error(f"--from-runs {path}: line {n}: not a run: {what} ({hint})")
+        run = Run(**data)
+        run.instance = RENAMED.get(run.instance, run.instance)
+        if run.instance not in instance_names or run.planner not in planner_names:
+            key = run.instance if run.instance not in instance_names else f"planner {run.planner}"
+            unknown[key] = unknown.get(key, 0) + 1
+            continue
+        runs.append(run)
+    if not runs and not unknown:
+        ap.error(f"--from-runs {path}: no runs in it ({hint})")
+    if unknown:
+        print(f"classical.py: warning: {path}: left out {sum(unknown.values())} run(s) of instances or planners "
+              f"this script does not know: {', '.join(f'{k} ({v})' for k, v in sorted(unknown.items()))}",
+              file=sys.stderr)
+    if not runs:
+        ap.error(f"--from-runs {path}: none of its runs is of an instance and planner this script knows")
+    return runs
+
+
 def _median(values):
     values = [v for v in values if v is not None]
     return statistics.median(values) if values else None
@@ -388,7 +439,7 @@ def main(argv=None) -> int:
     check_output(ap, "--json", args.json)
     check_output(ap, "--runs", args.runs)
     os.environ["TAMP_RERUN"] = "off"  # tamp records a rerun file by default: not part of planning
-    insts = instances(args.quick, args.large)
+    insts = instances(args.quick, args.large or bool(args.from_runs))  # recorded runs: whatever sizes they have
     if args.only:
         unknown = set(args.only) - {i.name for i in insts}
         if unknown:
@@ -404,10 +455,11 @@ def main(argv=None) -> int:
     pddl = export_all(insts) if not args.from_runs else {}
     runs: list[Run] = []
     if args.from_runs:
-        try:
-            runs = [Run(**json.loads(line)) for line in Path(args.from_runs).read_text().splitlines() if line.strip()]
-        except (OSError, ValueError, TypeError) as e:
-            ap.error(f"cannot read runs from {args.from_runs}: {e}")
+        runs = read_runs(ap, args.from_runs, {i.name for i in instances(False, True)}, {p.name for p in PLANNERS})
+        insts = [i for i in insts if any(r.instance == i.name for r in runs)]
+        if not any(r.instance == i.name and r.planner == p.name for r in runs for i in insts for p in planners):
+            ap.error(f"--from-runs {args.from_runs}: no run of the instances and planners chosen "
+                     "(--only, --planners, --quick)")
         args.repeat = max((sum(1 for r in runs if r.planner == p.name and r.instance == i.name)
                            for p in planners for i in insts), default=1)
     gave_up: dict[tuple[str, str], int] = {}  # (planner, family) -> smallest size that timed out

@@ -231,3 +231,42 @@ def test_pddl_import_times_the_smallest_problem():
 def test_nn_refuses_a_size_it_cannot_hold(argv, says):
     assert says in refused("nn.py", *argv, "--repeats", "1")
     assert "at most 32" in script("nn.py", "--help").stdout  # the limits are documented
+
+
+def test_classical_summarises_every_shipped_run(tmp_path):
+    # the shipped file's 17 'river' and 17 'jealous-husbands-3' runs (the instances' old names) were dropped
+    shipped = BENCH / "results" / "classical-runs.jsonl"
+    out = tmp_path / "summary.json"
+    proc = script("classical.py", "--from-runs", str(shipped), "--json", str(out))
+    assert proc.returncode == 0, proc.stderr
+    assert "warning" not in proc.stderr, proc.stderr
+    data = json.loads(out.read_text())
+    assert len(data["runs"]) == sum(1 for line in shipped.read_text().splitlines() if line.strip())
+    assert {"default", "jealous-husbands"} <= set(data["summary"])
+    assert data["summary"]["jealous-husbands"]["planners"]["tamp dijkstra"]["length"] == 11
+
+
+def test_classical_warns_of_runs_it_does_not_know(tmp_path):
+    runs = tmp_path / "runs.jsonl"
+    lines = (BENCH / "results" / "classical-runs.jsonl").read_text().splitlines()[:3]
+    other = json.loads(lines[0]) | {"instance": "no-such-puzzle"}
+    runs.write_text("\n".join(lines + [json.dumps(other)]) + "\n")
+    proc = script("classical.py", "--from-runs", str(runs))
+    assert proc.returncode == 0, proc.stderr
+    assert "warning" in proc.stderr and "no-such-puzzle (1)" in proc.stderr, proc.stderr
+
+
+@pytest.mark.parametrize("text, says", [
+    ("", "no runs in it"),  # was a table of 'median of 0', exit 0
+    ("\n\n", "no runs in it"),
+    ("{}\n", "line 1: not a run: missing planner, instance, status"),  # was Run.__init__()'s TypeError
+    ('{"planner": "tamp bfs", "instance": "hanoi-3", "status": "solved", "colour": 1}\n\n[]\n',
+     "line 1: not a run: unknown field(s) colour"),
+    ('{"planner": "tamp bfs", "instance": "hanoi-3", "status": "solved"}\n\n[]\n', "line 3: not a run, a JSON list"),
+    ("{not json\n", "line 1: not JSON"),
+])
+def test_classical_refuses_a_file_of_no_runs(tmp_path, text, says):
+    runs = tmp_path / "runs.jsonl"
+    runs.write_text(text)
+    line = refused("classical.py", "--from-runs", str(runs))
+    assert f"--from-runs {runs}: {says}" in line, line
