@@ -18,7 +18,7 @@ from typing import Callable, NoReturn
 from tamp.errors import TampError
 from tamp.outfiles import check_writable_file, write_atomic
 
-__all__ = ["positive", "check_output", "write_json", "run_main", "INTERRUPTED"]
+__all__ = ["positive", "nonempty", "check_output", "write_json", "run_main", "INTERRUPTED"]
 
 INTERRUPTED = 130  # the shell's exit status for a process that SIGINT ended: what Ctrl-C should give
 
@@ -50,10 +50,22 @@ def positive(kind: type, unit: str | None = None, at_most: int | float | None = 
     return parse
 
 
+def nonempty(wanted: str):
+    """An argparse type: text that is not empty (nor only blanks). An empty argument (``--python ""``, an unset
+    shell variable) silently meant the option's default; ``wanted`` says what to give instead."""
+    def parse(text: str) -> str:
+        if not text.strip():
+            raise argparse.ArgumentTypeError(f"must not be empty: give {wanted}")
+        return text
+    return parse
+
+
 def check_output(ap: argparse.ArgumentParser, flag: str, path: str | None) -> None:
     """Refuse (argparse's usage error, exit 2) an output file that cannot be written, as ``tamp bench`` does."""
     if path is None:
         return
+    if not path.strip():  # an empty --json "" silently wrote nothing
+        ap.error(f"argument {flag}: must not be empty: give a file name")
     try:
         check_writable_file(path, flag)
     except TampError as e:

@@ -270,3 +270,18 @@ def test_classical_refuses_a_file_of_no_runs(tmp_path, text, says):
     runs.write_text(text)
     line = refused("classical.py", "--from-runs", str(runs))
     assert f"--from-runs {runs}: {says}" in line, line
+
+
+@pytest.mark.parametrize("name, argv, says", [
+    # each ran as if the option were absent
+    ("startup.py", ["--python", "", "--repeat", "1"], "argument --python: must not be empty: give an interpreter"),
+    ("checker.py", ["--against", "", "--repeats", "1", "--scene", "report"],
+     "argument --against: must not be empty: give a git revision"),
+    ("checker.py", ["--against", " ", "--repeats", "1", "--scene", "report"],
+     "argument --against: must not be empty: give a git revision"),
+    ("nn.py", ["--json", "", "--dims", "1", "--sizes", "2", "--repeats", "1"],
+     "argument --json: must not be empty: give a file name"),
+    ("classical.py", ["--from-runs", ""], "argument --from-runs: must not be empty: give a file name"),
+])
+def test_an_empty_argument_is_refused_not_taken_for_the_default(name, argv, says):
+    assert says in refused(name, *argv)
