@@ -55,6 +55,9 @@ def check_writable_file(path: str | Path, flag: str) -> None:
     if p.is_dir():
         raise TampError(f"{flag} {path}: is a directory", f"give {flag} a file name")
     if not parent.is_dir():
+        blocker = next((a for a in (parent, *parent.parents) if a.exists()), None)
+        if blocker is not None and not blocker.is_dir():  # '/tmp/afile/x.json': there is no folder to create
+            raise TampError(f"{flag} {path}: {str(blocker)!r} is a file, not a directory", "choose another path")
         raise TampError(f"{flag} {path}: no such directory {str(parent)!r}", "create it or choose another path")
     existed = p.exists()
     try:

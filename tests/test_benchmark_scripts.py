@@ -285,3 +285,14 @@ def test_classical_refuses_a_file_of_no_runs(tmp_path, text, says):
 ])
 def test_an_empty_argument_is_refused_not_taken_for_the_default(name, argv, says):
     assert says in refused(name, *argv)
+
+
+@pytest.mark.parametrize("name", ["startup.py", "nn.py", "end_to_end.py", "classical.py", "checker.py",
+                                  "task_graph.py", "pddl_import.py"])
+def test_an_output_under_a_file_says_it_is_a_file(tmp_path, name):
+    # was "no such directory '.../afile'": there is one, a file
+    afile = tmp_path / "afile"
+    afile.write_text("")
+    line = refused(name, "--json", str(afile / "x.json"))
+    assert f"'{afile}' is a file, not a directory" in line, line
+    assert afile.read_text() == ""
