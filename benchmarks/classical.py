@@ -428,8 +428,9 @@ def main(argv=None) -> int:
     ap.add_argument("--timeout", type=positive(float, "seconds", threading.TIMEOUT_MAX), default=120.0,
                     help="seconds before a run is killed (default 120)")
     ap.add_argument("--json", metavar="FILE", help="write every run, the medians and the ratios as JSON")
-    ap.add_argument("--quick", action="store_true", help="small instances only (a smoke test)")
-    ap.add_argument("--large", action="store_true", help="add hanoi-13 and hanoi-14")
+    size = ap.add_mutually_exclusive_group()  # --quick --large ran hanoi-13 in a 'smoke test'
+    size.add_argument("--quick", action="store_true", help="small instances only (a smoke test)")
+    size.add_argument("--large", action="store_true", help="add hanoi-13 and hanoi-14")
     ap.add_argument("--only", nargs="+", metavar="NAME", help="instances to run (names as in the table)")
     ap.add_argument("--planners", nargs="+", metavar="NAME",
                     help="planners to run, by name or family (tamp, fd, pyperplan)")

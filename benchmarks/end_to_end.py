@@ -127,6 +127,9 @@ def main(argv=None) -> int:
     for flag, names in (("--planners", planners), ("--problems", problems)):
         if not names:
             ap.error(f"nothing to run: {flag} {getattr(args, flag[2:])!r} names none (comma-separated names)")
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:  # ran and printed each row twice, as if two
+            ap.error(f"{flag} names {', '.join(twice)} more than once (each name once)")
     if args.recording:
         if args.planners != ",".join(PLANNERS):
             ap.error("--recording runs each problem with its scene's planner: no --planners with it")

@@ -296,3 +296,18 @@ def test_an_output_under_a_file_says_it_is_a_file(tmp_path, name):
     line = refused(name, "--json", str(afile / "x.json"))
     assert f"'{afile}' is a file, not a directory" in line, line
     assert afile.read_text() == ""
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--problems", "sorting,sorting", "--planners", "rrt-connect"], "--problems names sorting more than once"),
+    (["--problems", "sorting", "--planners", "rrt,rrt-connect, rrt"], "--planners names rrt more than once"),
+])
+def test_end_to_end_refuses_a_name_given_twice(argv, says):
+    # ran it twice and printed its row twice
+    assert says in refused("end_to_end.py", "--runs", "1", *argv)
+
+
+def test_classical_refuses_quick_and_large_together():
+    # was accepted, and the 'smoke test' ran hanoi-13
+    line = refused("classical.py", "--quick", "--large", "--only", "hanoi-6", "--planners", "tamp")
+    assert "argument --large: not allowed with argument --quick" in line, line
