@@ -70,6 +70,29 @@ def check_output(ap: argparse.ArgumentParser, flag: str, path: str | None) -> No
         check_writable_file(path, flag)
     except TampError as e:
         ap.error(f"{e.message} ({e.hint})")
+    why = _not_json(Path(path), lines=flag == "--runs")
+    if why:  # '--json /etc/passwd' overwrote it (the machine runs as root)
+        ap.error(f"{flag} {path}: refusing to overwrite a file that is {why}, not figures these scripts wrote "
+                 "(remove it or choose another path)")
+
+
+def _not_json(path: Path, lines: bool) -> str | None:
+    """Why the existing regular file ``path`` is not one these scripts write (JSON, or JSON lines for
+    ``--runs``), else None: empty, missing and non-regular files (``/dev/stdout``) are fine to write."""
+    try:
+        if not path.is_file() or path.stat().st_size == 0:
+            return None
+        text = path.read_bytes().decode("utf-8")
+    except OSError:
+        return None  # check_writable_file has opened it: what cannot be read here is no one's text to keep
+    except UnicodeDecodeError:
+        return "not text"
+    try:
+        for part in ([ln for ln in text.splitlines() if ln.strip()] if lines else [text]):
+            json.loads(part)
+    except ValueError:
+        return "not JSON lines" if lines else "not JSON"
+    return None
 
 
 def write_json(path: str, data: object) -> None:

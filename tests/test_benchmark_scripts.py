@@ -311,3 +311,21 @@ def test_classical_refuses_quick_and_large_together():
     # was accepted, and the 'smoke test' ran hanoi-13
     line = refused("classical.py", "--quick", "--large", "--only", "hanoi-6", "--planners", "tamp")
     assert "argument --large: not allowed with argument --quick" in line, line
+
+
+@pytest.mark.parametrize("name, flag", [("startup.py", "--json"), ("nn.py", "--json"), ("classical.py", "--runs")])
+def test_an_output_that_is_no_json_file_is_not_overwritten(tmp_path, name, flag):
+    # --json /etc/passwd overwrote it; a scratch stand-in here, never a real system file
+    passwd = tmp_path / "passwd"
+    passwd.write_text("root:x:0:0:root:/root:/bin/bash\n")
+    line = refused(name, flag, str(passwd))
+    assert "refusing to overwrite a file that is not JSON" in line, line
+    assert passwd.read_text() == "root:x:0:0:root:/root:/bin/bash\n"
+
+
+def test_an_earlier_json_output_is_overwritten(tmp_path):
+    out = tmp_path / "nn.json"
+    out.write_text('{"earlier": 1}\n')
+    proc = script("nn.py", "--dims", "1", "--sizes", "2", "--repeats", "1", "--json", str(out))
+    assert proc.returncode == 0, proc.stderr
+    assert "rows" in json.loads(out.read_text())
