@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from benchcli import check_output, nonempty, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, nonempty, positive, run_main, write_json  # sibling module: sys.path[0]
 
 from tamp.motion import JointSpace, SpaceInfo
 from tamp.motion.collide import Collider
@@ -91,7 +91,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scene", nargs="+", default=["all"], metavar="NAME",
                     help=f"scenes: {', '.join(SCENES)}, or all (default)")
     ap.add_argument("--repeats", type=positive(int), default=9, help="interleaved repeats (default %(default)s)")
-    ap.add_argument("--against", metavar="REV", type=nonempty("a git revision, e.g. main or HEAD~1"), help="also time the Collider of this git revision")
+    ap.add_argument("--against", metavar="REV", type=nonempty("a git revision, e.g. main or HEAD~1"),
+                    help="also time the Collider of this git revision")
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     args = ap.parse_args(argv)
     check_output(ap, "--json", args.json)

@@ -39,7 +39,7 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from benchcli import check_output, nonempty, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, nonempty, positive, run_main, write_json  # sibling module: sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -434,8 +434,10 @@ def main(argv=None) -> int:
     ap.add_argument("--only", nargs="+", metavar="NAME", help="instances to run (names as in the table)")
     ap.add_argument("--planners", nargs="+", metavar="NAME",
                     help="planners to run, by name or family (tamp, fd, pyperplan)")
-    ap.add_argument("--runs", metavar="FILE", type=nonempty("a file name"), help="append every run to FILE as it finishes (JSON lines)")
-    ap.add_argument("--from-runs", metavar="FILE", type=nonempty("a file name"), help="do not run: summarise the runs recorded in FILE")
+    ap.add_argument("--runs", metavar="FILE", type=nonempty("a file name"),
+                    help="append every run to FILE as it finishes (JSON lines)")
+    ap.add_argument("--from-runs", metavar="FILE", type=nonempty("a file name"),
+                    help="do not run: summarise the runs recorded in FILE")
     args = ap.parse_args(argv)
     check_output(ap, "--json", args.json)
     check_output(ap, "--runs", args.runs)

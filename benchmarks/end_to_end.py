@@ -28,7 +28,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from benchcli import INTERRUPTED, check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import INTERRUPTED, check_output, positive, run_main, write_json  # sibling module: sys.path[0]
 
 from rich.console import Console
 from rich.table import Table
@@ -231,4 +231,5 @@ def recording_cost(args) -> int:
 
 
 if __name__ == "__main__":
-    run_main(main, "; no table (the recording's cost compares whole pairs of runs)" if "--recording" in sys.argv else "")
+    recording = "--recording" in sys.argv
+    run_main(main, "; no table (the recording's cost compares whole pairs of runs)" if recording else "")

@@ -46,7 +46,7 @@ import sys
 import time
 from pathlib import Path
 
-from benchcli import check_output, nonempty, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, nonempty, positive, run_main, write_json  # sibling module: sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 RIVER = [str(ROOT / "domains/river.yaml"), str(ROOT / "problems/default.yaml")]
@@ -244,7 +244,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=positive(int), default=10, help="rounds, each command once per round (default %(default)s)")
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     ap.add_argument("--breakdown", action="store_true", help="where 'tamp run' on the river spends its time")
-    ap.add_argument("--python", metavar="PYTHON", type=nonempty("an interpreter, e.g. X/bin/python"), help="time the tamp installed for this interpreter (a venv's "
+    ap.add_argument("--python", metavar="PYTHON", type=nonempty("an interpreter, e.g. X/bin/python"),
+                    help="time the tamp installed for this interpreter (a venv's "
                     "bin/python, 'pip install .' as the README says) instead of this checkout's")
     args = ap.parse_args()
     check_output(ap, "--json", args.json)
