@@ -13,11 +13,14 @@ import json
 import math
 import sys
 from pathlib import Path
+from typing import Callable, NoReturn
 
 from tamp.errors import TampError
 from tamp.outfiles import check_writable_file, write_atomic
 
-__all__ = ["positive", "check_output", "write_json"]
+__all__ = ["positive", "nonempty", "check_output", "write_json", "run_main", "INTERRUPTED"]
+
+INTERRUPTED = 130  # the shell's exit status for a process that SIGINT ended: what Ctrl-C should give
 
 
 def positive(kind: type, unit: str | None = None, at_most: int | float | None = None,
@@ -47,14 +50,49 @@ def positive(kind: type, unit: str | None = None, at_most: int | float | None = 
     return parse
 
 
+def nonempty(wanted: str):
+    """An argparse type: text that is not empty (nor only blanks). An empty argument (``--python ""``, an unset
+    shell variable) silently meant the option's default; ``wanted`` says what to give instead."""
+    def parse(text: str) -> str:
+        if not text.strip():
+            raise argparse.ArgumentTypeError(f"must not be empty: give {wanted}")
+        return text
+    return parse
+
+
 def check_output(ap: argparse.ArgumentParser, flag: str, path: str | None) -> None:
     """Refuse (argparse's usage error, exit 2) an output file that cannot be written, as ``tamp bench`` does."""
     if path is None:
         return
+    if not path.strip():  # an empty --json "" silently wrote nothing
+        ap.error(f"argument {flag}: must not be empty: give a file name")
     try:
         check_writable_file(path, flag)
     except TampError as e:
         ap.error(f"{e.message} ({e.hint})")
+    why = _not_json(Path(path), lines=flag == "--runs")
+    if why:  # '--json /etc/passwd' overwrote it (the machine runs as root)
+        ap.error(f"{flag} {path}: refusing to overwrite a file that is {why}, not figures these scripts wrote "
+                 "(remove it or choose another path)")
+
+
+def _not_json(path: Path, lines: bool) -> str | None:
+    """Why the existing regular file ``path`` is not one these scripts write (JSON, or JSON lines for
+    ``--runs``), else None: empty, missing and non-regular files (``/dev/stdout``) are fine to write."""
+    try:
+        if not path.is_file() or path.stat().st_size == 0:
+            return None
+        text = path.read_bytes().decode("utf-8")
+    except OSError:
+        return None  # check_writable_file has opened it: what cannot be read here is no one's text to keep
+    except UnicodeDecodeError:
+        return "not text"
+    try:
+        for part in ([ln for ln in text.splitlines() if ln.strip()] if lines else [text]):
+            json.loads(part)
+    except ValueError:
+        return "not JSON lines" if lines else "not JSON"
+    return None
 
 
 def write_json(path: str, data: object) -> None:
@@ -66,3 +104,16 @@ def write_json(path: str, data: object) -> None:
         print(f"{Path(sys.argv[0]).name}: the figures (printed above) were not written to {path}: "
               f"{e.strerror or e}", file=sys.stderr)
         sys.exit(1)
+
+
+def run_main(main: Callable[[], int | None], note: str = "") -> NoReturn:
+    """Run a script's ``main`` and exit with its status; Ctrl-C is one line on stderr (``NAME: interrupted``
+    and ``note``) and exit 130, not a KeyboardInterrupt traceback: a benchmark runs for minutes, and stopping
+    one is ordinary use. Children started through ``subprocess.run`` are killed by it as the interrupt passes.
+    """
+    try:
+        code = main()
+    except KeyboardInterrupt:
+        print(f"{Path(sys.argv[0]).name}: interrupted (Ctrl-C){note}", file=sys.stderr)
+        sys.exit(INTERRUPTED)
+    sys.exit(code or 0)

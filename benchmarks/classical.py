@@ -24,6 +24,7 @@ Fast Downward, ``pyperplan`` is pure Python.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import platform
@@ -38,7 +39,7 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, nonempty, positive, run_main, write_json  # sibling module: sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -198,7 +199,9 @@ def _timed(argv: list[str], cwd: Path, timeout: float) -> tuple[int | None, floa
     try:
         _pid, status, usage = os.wait4(proc.pid, 0)
     except BaseException:  # interrupted: take the planner's whole process group down too
+        timer.cancel()  # a live timer thread would hold the interpreter's exit for up to --timeout seconds
         kill()
+        reader.join()
         raise
     seconds = time.perf_counter() - t0
     timer.cancel()
@@ -275,6 +278,56 @@ def _parse(planner: Planner, run: Run, code: int, out: str, tmp: Path) -> None:
     lines = [ln for ln in text.splitlines() if ln.strip() and not ln.startswith(";")]
     cost = re.search(r"; cost = (\d+)", text)  # Fast Downward's; pyperplan's plans are unit-cost
     run.status, run.length, run.cost = "solved", len(lines), float(cost.group(1)) if cost else float(len(lines))
+
+
+# instances renamed since runs were recorded: the shipped results/classical-runs.jsonl has the old names, and
+# a file of runs stays as it was recorded (results/classical.json was made from it), so the reader maps them
+RENAMED = {"river": "default", "jealous-husbands-3": "jealous-husbands"}
+
+
+def read_runs(ap: argparse.ArgumentParser, path: str, instance_names: set[str], planner_names: set[str]) -> list[Run]:
+    """The runs a ``--runs FILE`` recorded, old instance names mapped (``RENAMED``). A file that is no such
+    record (unreadable, empty, a line that is not a run) is argparse's usage error, naming the line; runs of an
+    instance or planner this script does not know are left out with a warning on stderr, not silently."""
+    fields = [f.name for f in dataclasses.fields(Run)]
+    required = [f.name for f in dataclasses.fields(Run) if f.default is dataclasses.MISSING]
+    hint = "each line one run as --runs FILE writes it"
+    try:
+        lines = Path(path).read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError) as e:
+        ap.error(f"--from-runs {path}: cannot read it ({getattr(e, 'strerror', None) or e})")
+    runs, unknown = [], {}
+    for n, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            data = json.loads(line)
+        except ValueError as e:
+            ap.error(f"--from-runs {path}: line {n}: not JSON ({e}; {hint})")
+        if not isinstance(data, dict):
+            ap.error(f"--from-runs {path}: line {n}: not a run, a JSON {type(data).__name__} ({hint})")
+        missing = [f for f in required if f not in data]
+        extra = [f for f in data if f not in fields]
+        if missing or extra:
+            what = "; ".join(filter(None, (missing and f"missing {', '.join(missing)}",
+                                           extra and f"unknown field(s) {', '.join(extra)}")))
+            ap.error(f"--from-runs {path}: line {n}: not a run: {what} ({hint})")
+        run = Run(**data)
+        run.instance = RENAMED.get(run.instance, run.instance)
+        if run.instance not in instance_names or run.planner not in planner_names:
+            key = run.instance if run.instance not in instance_names else f"planner {run.planner}"
+            unknown[key] = unknown.get(key, 0) + 1
+            continue
+        runs.append(run)
+    if not runs and not unknown:
+        ap.error(f"--from-runs {path}: no runs in it ({hint})")
+    if unknown:
+        print(f"classical.py: warning: {path}: left out {sum(unknown.values())} run(s) of instances or planners "
+              f"this script does not know: {', '.join(f'{k} ({v})' for k, v in sorted(unknown.items()))}",
+              file=sys.stderr)
+    if not runs:
+        ap.error(f"--from-runs {path}: none of its runs is of an instance and planner this script knows")
+    return runs
 
 
 def _median(values):
@@ -375,18 +428,21 @@ def main(argv=None) -> int:
     ap.add_argument("--timeout", type=positive(float, "seconds", threading.TIMEOUT_MAX), default=120.0,
                     help="seconds before a run is killed (default 120)")
     ap.add_argument("--json", metavar="FILE", help="write every run, the medians and the ratios as JSON")
-    ap.add_argument("--quick", action="store_true", help="small instances only (a smoke test)")
-    ap.add_argument("--large", action="store_true", help="add hanoi-13 and hanoi-14")
+    size = ap.add_mutually_exclusive_group()  # --quick --large ran hanoi-13 in a 'smoke test'
+    size.add_argument("--quick", action="store_true", help="small instances only (a smoke test)")
+    size.add_argument("--large", action="store_true", help="add hanoi-13 and hanoi-14")
     ap.add_argument("--only", nargs="+", metavar="NAME", help="instances to run (names as in the table)")
     ap.add_argument("--planners", nargs="+", metavar="NAME",
                     help="planners to run, by name or family (tamp, fd, pyperplan)")
-    ap.add_argument("--runs", metavar="FILE", help="append every run to FILE as it finishes (JSON lines)")
-    ap.add_argument("--from-runs", metavar="FILE", help="do not run: summarise the runs recorded in FILE")
+    ap.add_argument("--runs", metavar="FILE", type=nonempty("a file name"),
+                    help="append every run to FILE as it finishes (JSON lines)")
+    ap.add_argument("--from-runs", metavar="FILE", type=nonempty("a file name"),
+                    help="do not run: summarise the runs recorded in FILE")
     args = ap.parse_args(argv)
     check_output(ap, "--json", args.json)
     check_output(ap, "--runs", args.runs)
     os.environ["TAMP_RERUN"] = "off"  # tamp records a rerun file by default: not part of planning
-    insts = instances(args.quick, args.large)
+    insts = instances(args.quick, args.large or bool(args.from_runs))  # recorded runs: whatever sizes they have
     if args.only:
         unknown = set(args.only) - {i.name for i in insts}
         if unknown:
@@ -402,10 +458,11 @@ def main(argv=None) -> int:
     pddl = export_all(insts) if not args.from_runs else {}
     runs: list[Run] = []
     if args.from_runs:
-        try:
-            runs = [Run(**json.loads(line)) for line in Path(args.from_runs).read_text().splitlines() if line.strip()]
-        except (OSError, ValueError, TypeError) as e:
-            ap.error(f"cannot read runs from {args.from_runs}: {e}")
+        runs = read_runs(ap, args.from_runs, {i.name for i in instances(False, True)}, {p.name for p in PLANNERS})
+        insts = [i for i in insts if any(r.instance == i.name for r in runs)]
+        if not any(r.instance == i.name and r.planner == p.name for r in runs for i in insts for p in planners):
+            ap.error(f"--from-runs {args.from_runs}: no run of the instances and planners chosen "
+                     "(--only, --planners, --quick)")
         args.repeat = max((sum(1 for r in runs if r.planner == p.name and r.instance == i.name)
                            for p in planners for i in insts), default=1)
     gave_up: dict[tuple[str, str], int] = {}  # (planner, family) -> smallest size that timed out
@@ -445,4 +502,4 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run_main(main, "; the planner running was killed, no table (the runs finished are in --runs FILE if given)")

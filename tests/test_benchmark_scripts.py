@@ -6,9 +6,14 @@ checking, so every case costs a process start and no benchmark.
 
 from __future__ import annotations
 
+import json
+import os
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
+from typing import Callable
 
 import pytest
 
@@ -111,3 +116,216 @@ def test_nn_times_an_odd_size():
     proc = script("nn.py", "--dims", "1", "--sizes", "3", "--repeats", "1")
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.splitlines()[-1].startswith("1 | 3 | "), proc.stdout
+
+
+def cpu_seconds(pid: int) -> float:
+    """CPU seconds process ``pid`` has used (Linux /proc): a busy machine slows the wall clock, not this."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def interrupt(name: str, *argv: str, ready: Callable[[subprocess.Popen], bool] | None = None,
+              env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+    """Run a script with SIGINT at its default (as a terminal gives it), send SIGINT once ``ready`` says it is
+    surely at work (by default: 1.5 CPU seconds used, several times its imports), and return how it ended."""
+    ready = ready or (lambda p: cpu_seconds(p.pid) >= 1.5)
+    proc = subprocess.Popen([sys.executable, str(BENCH / name), *argv], cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=env,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        for _ in range(6000):  # up to ten minutes of a very slow machine; not a timing assertion
+            if proc.poll() is not None or ready(proc):
+                break
+            time.sleep(0.1)
+        assert proc.poll() is None, ("finished before it could be interrupted", proc.communicate())
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=300)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
+
+
+def assert_one_line_130(proc: subprocess.CompletedProcess, name: str) -> str:
+    """Ctrl-C ended the script as it should: exit 130 and one line ``NAME: interrupted ...``, no traceback."""
+    assert "Traceback" not in proc.stderr, proc.stderr
+    assert proc.returncode == 130, (proc.returncode, proc.stderr)
+    last = proc.stderr.strip().splitlines()[-1]
+    assert last.startswith(f"{name}: interrupted"), proc.stderr
+    return last
+
+
+@pytest.mark.parametrize("name, argv", [
+    ("nn.py", ["--repeats", "2"]),
+    ("same_results.py", ["--seeds", "2"]),
+    ("task_graph.py", ["--repeat", "3"]),
+    ("checker.py", ["--repeats", "9"]),
+])
+def test_ctrl_c_is_one_line_and_exit_130(name, argv):
+    # each was a KeyboardInterrupt traceback
+    assert_one_line_130(interrupt(name, *argv), name)
+
+
+def _cwd_under(folder: Path) -> list[int]:
+    """Processes whose working directory is inside ``folder`` (classical.py runs each planner in a temporary one)."""
+    found = []
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                if os.readlink(d / "cwd").startswith(str(folder)):
+                    found.append(int(d.name))
+            except OSError:
+                pass
+    return found
+
+
+def test_classical_ctrl_c_kills_the_planner_and_says_one_line(tmp_path):
+    # was a KeyboardInterrupt traceback in os.wait4; the planner's timer thread then held the exit
+    env = dict(os.environ, TMPDIR=str(tmp_path))
+    proc = interrupt("classical.py", "--only", "hanoi-10", "--planners", "tamp dijkstra", "--repeat", "3",
+                     ready=lambda p: bool(_cwd_under(tmp_path)), env=env)
+    assert_one_line_130(proc, "classical.py")
+    assert _cwd_under(tmp_path) == []  # no orphan planner left running
+
+
+def test_end_to_end_ctrl_c_reports_the_finished_runs_and_exits_130(tmp_path):
+    # Ctrl-C stopped only the run in progress, recorded as an unsolved 'interrupted' run; every seed still ran
+    out = tmp_path / "e2e.json"
+    proc = interrupt("end_to_end.py", "--runs", "200", "--problems", "sorting", "--planners", "rrt-connect",
+                     "--json", str(out), ready=lambda p: cpu_seconds(p.pid) >= 4)
+    last = assert_one_line_130(proc, "end_to_end.py")
+    assert "not counted" in last, last
+    data = json.loads(out.read_text())
+    assert data["interrupted"] is True
+    runs = [r for rec in data["results"] for r in rec["runs"]]
+    assert 0 < len(runs) < 200, len(runs)
+    assert all(r["status"] != "interrupted" for r in runs), runs
+    assert [r["seed"] for r in runs] == list(range(len(runs)))
+    assert "INTERRUPTED" in proc.stdout and f"/{len(runs)}" in proc.stdout
+
+
+@pytest.mark.parametrize("facts, says", [
+    ("1", "argument --facts: must be at least 3 init facts, got 1"),  # was the loader's ErrorList traceback
+    ("2", "argument --facts: must be at least 3 init facts, got 2"),
+    ("100000000000", "argument --facts: must be a positive whole number of init facts at most 1000000"),  # grew
+])
+def test_pddl_import_refuses_a_fact_count_it_cannot_make_or_hold(facts, says):
+    assert says in refused("pddl_import.py", "--facts", facts, "--repeat", "1")
+
+
+def test_pddl_import_times_the_smallest_problem():
+    proc = script("pddl_import.py", "--facts", "3", "--repeat", "1")
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["repeat"] == 1
+
+
+@pytest.mark.parametrize("argv, says", [
+    # each was numpy's MemoryError traceback
+    (["--dims", "2", "--sizes", "100000000000"], "argument --sizes: must be a positive whole number at most 1000000"),
+    (["--dims", "10000000000", "--sizes", "2"], "argument --dims: must be a positive whole number at most 32"),
+])
+def test_nn_refuses_a_size_it_cannot_hold(argv, says):
+    assert says in refused("nn.py", *argv, "--repeats", "1")
+    assert "at most 32" in script("nn.py", "--help").stdout  # the limits are documented
+
+
+def test_classical_summarises_every_shipped_run(tmp_path):
+    # the shipped file's 17 'river' and 17 'jealous-husbands-3' runs (the instances' old names) were dropped
+    shipped = BENCH / "results" / "classical-runs.jsonl"
+    out = tmp_path / "summary.json"
+    proc = script("classical.py", "--from-runs", str(shipped), "--json", str(out))
+    assert proc.returncode == 0, proc.stderr
+    assert "warning" not in proc.stderr, proc.stderr
+    data = json.loads(out.read_text())
+    assert len(data["runs"]) == sum(1 for line in shipped.read_text().splitlines() if line.strip())
+    assert {"default", "jealous-husbands"} <= set(data["summary"])
+    assert data["summary"]["jealous-husbands"]["planners"]["tamp dijkstra"]["length"] == 11
+
+
+def test_classical_warns_of_runs_it_does_not_know(tmp_path):
+    runs = tmp_path / "runs.jsonl"
+    lines = (BENCH / "results" / "classical-runs.jsonl").read_text().splitlines()[:3]
+    other = json.loads(lines[0]) | {"instance": "no-such-puzzle"}
+    runs.write_text("\n".join(lines + [json.dumps(other)]) + "\n")
+    proc = script("classical.py", "--from-runs", str(runs))
+    assert proc.returncode == 0, proc.stderr
+    assert "warning" in proc.stderr and "no-such-puzzle (1)" in proc.stderr, proc.stderr
+
+
+@pytest.mark.parametrize("text, says", [
+    ("", "no runs in it"),  # was a table of 'median of 0', exit 0
+    ("\n\n", "no runs in it"),
+    ("{}\n", "line 1: not a run: missing planner, instance, status"),  # was Run.__init__()'s TypeError
+    ('{"planner": "tamp bfs", "instance": "hanoi-3", "status": "solved", "colour": 1}\n\n[]\n',
+     "line 1: not a run: unknown field(s) colour"),
+    ('{"planner": "tamp bfs", "instance": "hanoi-3", "status": "solved"}\n\n[]\n', "line 3: not a run, a JSON list"),
+    ("{not json\n", "line 1: not JSON"),
+])
+def test_classical_refuses_a_file_of_no_runs(tmp_path, text, says):
+    runs = tmp_path / "runs.jsonl"
+    runs.write_text(text)
+    line = refused("classical.py", "--from-runs", str(runs))
+    assert f"--from-runs {runs}: {says}" in line, line
+
+
+@pytest.mark.parametrize("name, argv, says", [
+    # each ran as if the option were absent
+    ("startup.py", ["--python", "", "--repeat", "1"], "argument --python: must not be empty: give an interpreter"),
+    ("checker.py", ["--against", "", "--repeats", "1", "--scene", "report"],
+     "argument --against: must not be empty: give a git revision"),
+    ("checker.py", ["--against", " ", "--repeats", "1", "--scene", "report"],
+     "argument --against: must not be empty: give a git revision"),
+    ("nn.py", ["--json", "", "--dims", "1", "--sizes", "2", "--repeats", "1"],
+     "argument --json: must not be empty: give a file name"),
+    ("classical.py", ["--from-runs", ""], "argument --from-runs: must not be empty: give a file name"),
+])
+def test_an_empty_argument_is_refused_not_taken_for_the_default(name, argv, says):
+    assert says in refused(name, *argv)
+
+
+@pytest.mark.parametrize("name", ["startup.py", "nn.py", "end_to_end.py", "classical.py", "checker.py",
+                                  "task_graph.py", "pddl_import.py"])
+def test_an_output_under_a_file_says_it_is_a_file(tmp_path, name):
+    # was "no such directory '.../afile'": there is one, a file
+    afile = tmp_path / "afile"
+    afile.write_text("")
+    line = refused(name, "--json", str(afile / "x.json"))
+    assert f"'{afile}' is a file, not a directory" in line, line
+    assert afile.read_text() == ""
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--problems", "sorting,sorting", "--planners", "rrt-connect"], "--problems names sorting more than once"),
+    (["--problems", "sorting", "--planners", "rrt,rrt-connect, rrt"], "--planners names rrt more than once"),
+])
+def test_end_to_end_refuses_a_name_given_twice(argv, says):
+    # ran it twice and printed its row twice
+    assert says in refused("end_to_end.py", "--runs", "1", *argv)
+
+
+def test_classical_refuses_quick_and_large_together():
+    # was accepted, and the 'smoke test' ran hanoi-13
+    line = refused("classical.py", "--quick", "--large", "--only", "hanoi-6", "--planners", "tamp")
+    assert "argument --large: not allowed with argument --quick" in line, line
+
+
+@pytest.mark.parametrize("name, flag", [("startup.py", "--json"), ("nn.py", "--json"), ("classical.py", "--runs")])
+def test_an_output_that_is_no_json_file_is_not_overwritten(tmp_path, name, flag):
+    # --json /etc/passwd overwrote it; a scratch stand-in here, never a real system file
+    passwd = tmp_path / "passwd"
+    passwd.write_text("root:x:0:0:root:/root:/bin/bash\n")
+    line = refused(name, flag, str(passwd))
+    assert "refusing to overwrite a file that is not JSON" in line, line
+    assert passwd.read_text() == "root:x:0:0:root:/root:/bin/bash\n"
+
+
+def test_an_earlier_json_output_is_overwritten(tmp_path):
+    out = tmp_path / "nn.json"
+    out.write_text('{"earlier": 1}\n')
+    proc = script("nn.py", "--dims", "1", "--sizes", "2", "--repeats", "1", "--json", str(out))
+    assert proc.returncode == 0, proc.stderr
+    assert "rows" in json.loads(out.read_text())
