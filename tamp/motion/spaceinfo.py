@@ -211,6 +211,28 @@ class SpaceInfo:
         n = math.ceil(max(map(abs, d)) / self.resolution - 1e-9)
         return b, reached, n <= 1 or self._between_ok(a, d, n)
 
+    def check_motion_list(self, a: list[float], b: list[float]) -> bool:
+        """``check_motion(a, b)`` at the resolution from and to plain lists of floats (a tree's ``rows``).
+
+        The single-tree planners' joins and RRT*'s parent and rewiring motions: on a torus with a
+        periodic checker it is ``_extend_floats``'s check (the end, the probes, then the rest one at a
+        time when short, else in batches) with no array made for a short motion. The same
+        configurations as ``check_motion`` except a short motion's rest (``x + v (i / n)`` against the
+        batch's ``x + v (i (1 / n))``), and fewer of them counted: the batch re-checks the probes.
+        """
+        if not self._periodic:
+            return self.check_motion(np.array(a, dtype=float), np.array(b, dtype=float))
+        pi, two_pi = math.pi, _TWO_PI
+        d = [(y - x + pi) % two_pi - pi for x, y in zip(a, b)]
+        span = max(map(abs, d))
+        if not math.isfinite(span):
+            _refuse("SpaceInfo.check_motion", a=np.array(a), b=np.array(b))
+        self.checks += 1
+        if not self._valid_floats(b):
+            return False
+        n = max(1, math.ceil(span / self.resolution - 1e-9))
+        return n <= 1 or self._between_ok(a, d, n)
+
     def _plan(self, n: int) -> tuple[tuple[float, ...], tuple[float, ...]]:
         """For a motion of n segments: the probes' fractions in bisection order, then the others' in order."""
         plan = self._plans.get(n)

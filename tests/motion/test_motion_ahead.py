@@ -10,23 +10,24 @@ from tamp.motion.planners.ahead import Ahead
 from tamp.motion.planners.tree import Tree
 
 
-def _grid_block(rng, size):
+def _grid_block(rng, size, dim=2):
     """Targets and nodes on a coarse grid: many exactly equal distances, so ties are common."""
-    return rng.integers(-6, 6, (size, 2)) * (math.pi / 6)
+    return rng.integers(-6, 6, (size, dim)) * (math.pi / 6)
 
 
+@pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("stride", [1, 2, 3])
 @pytest.mark.parametrize("window", [1, 4, 16])
 @pytest.mark.parametrize("grid", [False, True])
-def test_ahead_is_the_scan_through_growth_and_ties(stride, window, grid):
-    space = JointSpace.torus(2, "l1")
+def test_ahead_is_the_scan_through_growth_and_ties(stride, window, grid, dim):
+    space = JointSpace.torus(dim, "l1")
     rng = np.random.default_rng(11 + stride + window)
     tree = Tree(space)
-    tree.add(np.zeros(2))
+    tree.add(np.zeros(dim))
     ahead = Ahead(window)
     ties = 0
     for _ in range(6):
-        block = _grid_block(rng, 60) if grid else space.samples(rng, 60)
+        block = _grid_block(rng, 60, dim) if grid else space.samples(rng, 60)
         for k in range(int(rng.integers(stride)), len(block), stride):
             expected = tree._index.scan_index(tree.cols[:, :tree.n], block[k])
             row = block[k].tolist() if k % 2 else None  # the caller's list of the target, or none
@@ -34,8 +35,8 @@ def test_ahead_is_the_scan_through_growth_and_ties(stride, window, grid):
             d = space.distances(block[k], tree.q[:tree.n])
             ties += int(np.sum(d == d[expected]) > 1)
             for _ in range(int(rng.integers(3))):  # nodes added between targets: the tail
-                tree.add(_grid_block(rng, 1)[0] if grid else space.sample(rng), 0)
-    assert not grid or ties > 20  # the tie-breaking was exercised
+                tree.add(_grid_block(rng, 1, dim)[0] if grid else space.sample(rng), 0)
+    assert not grid or ties > (20 if dim == 2 else 10)  # the tie-breaking was exercised (rarer with 3 joints)
 
 
 def test_tree_falls_back_to_the_scan_after_a_kill():
@@ -58,7 +59,22 @@ def test_tree_falls_back_to_the_scan_after_a_kill():
 def test_ahead_only_where_it_is_exact():
     assert Tree(JointSpace.torus(2, "l1"))._ahead is not None
     assert Tree(JointSpace.torus(2, "euclidean"))._ahead is None
-    assert Tree(JointSpace.torus(3, "l1"))._ahead is None
+    assert Tree(JointSpace.torus(3, "l1"))._ahead is not None
+    assert Tree(JointSpace.torus(4, "l1"))._ahead is None
+    assert Tree(JointSpace.torus(6, "l1"))._ahead is None
+
+
+def test_three_joint_scores_are_the_keys_sum():
+    """The 3-joint scan adds its rows left to right; its nearest is the keys' (BLAS's product) nearest."""
+    space = JointSpace.torus(3, "l1")
+    rng = np.random.default_rng(9)
+    tree = Tree(space, kd_from=10**9)
+    for _ in range(2000):
+        tree.add(space.sample(rng))
+    index = tree._index
+    for q in space.samples(rng, 200):
+        scores = index._torus_l1_scores(tree.cols[:, :tree.n], q)
+        assert np.array_equal(3 * math.pi - scores, index.keys(tree.cols[:, :tree.n], q))
 
 
 def test_ahead_off_its_stride_still_answers_exactly():

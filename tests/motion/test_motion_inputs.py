@@ -23,6 +23,7 @@ def si():
     (lambda si: si.check_motion(np.array(NAN), np.zeros(2), 0.001), "SpaceInfo.check_motion", "a"),
     (lambda si: si.extend(np.zeros(2), np.array(NAN), 0.5), "SpaceInfo.extend", "target"),
     (lambda si: si.extend_list([0.0, 0.0], [1.0, 0.0], math.nan), "SpaceInfo.extend", "step"),
+    (lambda si: si.check_motion_list([0.0, 0.0], NAN), "SpaceInfo.check_motion", "b"),
     (lambda si: si.steps(np.zeros(2), np.array(NAN)), "SpaceInfo.steps", "b"),
     (lambda si: si.certify_motion(np.zeros(2), np.array(NAN)), "SpaceInfo.certify_motion", "b"),
     (lambda si: si.certify_path(np.array([[0.0, 0.0], NAN])), "SpaceInfo.certify_path", "path"),

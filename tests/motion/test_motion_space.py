@@ -140,6 +140,26 @@ def test_extend_from_lists_agrees_with_the_array_path():
     assert outcomes == {(True, True), (True, False), (False, True), (False, False)}  # every branch was taken
 
 
+def test_check_motion_from_lists_agrees_with_check_motion():
+    """``check_motion_list`` (the single-tree planners' joins, RRT*'s parents and rewires) decides as ``check_motion``."""
+    from tamp.motion.scenes import SCENES
+    for name in ("narrow", "clutter-3", "clutter-6"):
+        world = SCENES[name]().world
+        space = JointSpace.for_arm(world.arm, "l1")
+        si = SpaceInfo(space, world)
+        rng = np.random.default_rng(5)
+        answers = []
+        for _ in range(300):
+            a = space.sample(rng)
+            b = space.steer(a, space.sample(rng), float(rng.uniform(0.01, 2.0)))[0]
+            ok = si.check_motion_list(a.tolist(), b.tolist())
+            assert ok == si.check_motion(a, b)
+            answers.append(ok)
+        assert any(answers) and not all(answers)  # both outcomes were exercised
+    plain = SpaceInfo(JointSpace.torus(2), type("Plain", (), {"is_valid": lambda self, q: bool(q[0] < 1.0)})())
+    assert plain.check_motion_list([0.0, 0.0], [0.5, 0.0]) and not plain.check_motion_list([0.0, 0.0], [1.5, 0.0])
+
+
 def test_closing_a_block_sampler_steps_the_generator_back_over_the_unused_rows():
     """After close() the generator is where one ``sample`` per draw leaves it; after a foreign draw it keeps its lead."""
     from tamp.motion.planners.sampling import BlockSampler

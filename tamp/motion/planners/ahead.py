@@ -9,9 +9,9 @@ added since. The arithmetic is the scan's own (``|(|c - q| - pi)|`` summed
 over two joints, the same IEEE operations) and ties go to the lowest index
 as ``argmax`` gives them, so the answer is the one-target scan's, exactly.
 
-Only the case where that identity is plain to see is taken: two continuous
-joints under L1 (the scan adds its two rows; with more joints it sums
-through a matrix product, whose order of additions is BLAS's).
+Only the cases where that identity is plain to see are taken: two or three
+continuous joints under L1 (the scan adds its rows left to right; with more
+joints it sums through a matrix product, whose order of additions is BLAS's).
 """
 
 from __future__ import annotations
@@ -20,7 +20,9 @@ import math
 
 import numpy as np
 
-__all__ = ["Ahead", "WINDOW"]
+__all__ = ["Ahead", "WINDOW", "AHEAD_DIMS"]
+
+AHEAD_DIMS = (2, 3)  # joints for which the window's sums are the scan's (Neighbours._torus_l1_scores adds rows)
 
 WINDOW = 16  # targets scanned together: the calls' cost shared, while the tail scanned per target stays short
 
@@ -39,7 +41,7 @@ class Ahead:
 
     def nearest(self, cols: np.ndarray, rows: list[list[float]], n: int, block: np.ndarray, k: int,
                 stride: int, row: list[float] | None = None) -> int:
-        """Index of the node of ``cols[:, :n]`` nearest to ``block[k]`` (L1 on a 2-torus), the scan's answer.
+        """Index of the node of ``cols[:, :n]`` nearest to ``block[k]`` (L1 on a 2- or 3-torus), the scan's answer.
 
         ``stride``: the caller asks for every stride-th target of the block (two trees take turns);
         ``row``: ``block[k]`` as a list, if the caller has it.
@@ -50,13 +52,7 @@ class Ahead:
             j = 0
         best, score = self._best[j], self._score[j]
         if self._base < n:  # the nodes added since the window was scanned, in ascending order: a tie keeps best
-            pi = math.pi
-            q0, q1 = block[k].tolist() if row is None else row
-            for i in range(self._base, n):
-                c0, c1 = rows[i]
-                s = abs(abs(c0 - q0) - pi) + abs(abs(c1 - q1) - pi)
-                if s > score:
-                    best, score = i, s
+            best = _tail(rows, self._base, n, block[k].tolist() if row is None else row, best, score)
         return best
 
     def _scan(self, cols: np.ndarray, n: int, block: np.ndarray, k: int, stride: int) -> None:
@@ -65,8 +61,28 @@ class Ahead:
         np.abs(d, out=d)
         d -= math.pi
         np.abs(d, out=d)
-        s = d[0] + d[1]
+        s = d[0] + d[1] if len(d) == 2 else d[0] + d[1] + d[2]
         best = s.argmax(axis=1)
         self._best = best.tolist()
         self._score = s[np.arange(len(best)), best].tolist()
         self._block, self._k0, self._stride, self._base = block, k, stride, n
+
+
+def _tail(rows: list[list[float]], lo: int, n: int, q: list[float], best: int, score: float) -> int:
+    """The best of ``best`` (with ``score``) and nodes lo..n-1, in plain floats with the scan's operations."""
+    pi = math.pi
+    if len(q) == 2:
+        q0, q1 = q
+        for i in range(lo, n):
+            c0, c1 = rows[i]
+            s = abs(abs(c0 - q0) - pi) + abs(abs(c1 - q1) - pi)
+            if s > score:
+                best, score = i, s
+        return best
+    q0, q1, q2 = q
+    for i in range(lo, n):
+        c0, c1, c2 = rows[i]
+        s = abs(abs(c0 - q0) - pi) + abs(abs(c1 - q1) - pi) + abs(abs(c2 - q2) - pi)
+        if s > score:
+            best, score = i, s
+    return best

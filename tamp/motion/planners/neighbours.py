@@ -78,6 +78,7 @@ class Neighbours:
         self._l1 = space.l1
         self._ones = np.ones(space.dim)
         self._two = space.dim == 2
+        self._three = space.dim == 3
         self._dim_pi = space.dim * math.pi
         self._p = 1 if space.l1 else 2
         self._low = space.low
@@ -128,7 +129,9 @@ class Neighbours:
         np.abs(d, out=d)
         d -= math.pi
         np.abs(d, out=d)
-        return d[0] + d[1] if self._two else self._ones @ d  # two rows: one add beats the product by ~1 us
+        if self._two:  # two or three rows: adds beat the product by ~1 us, and planners/ahead.py adds the same way
+            return d[0] + d[1]
+        return d[0] + d[1] + d[2] if self._three else self._ones @ d
 
     def scan_index(self, cols: np.ndarray, q: np.ndarray) -> int:
         """Index of the nearest column, none dead (a tree's common case: its key is not needed)."""

@@ -33,7 +33,8 @@ class RRT(Planner):
         verify = Verifier(si)
         tree = Tree(si.space, seconds_left=budget.seconds_left, blocks=True)
         tree.add(start)
-        near_goal = NearGoal(si, goals.tolist(), step)
+        goal_rows = goals.tolist()
+        near_goal = NearGoal(si, goal_rows, step)
         # Targets come in blocks (the same ones, in the same order, as one draw per iteration: see sampling.py),
         # so past the KD-tree's crossover the tree answers a block's nearest neighbours in one call.
         with BlockSampler(si.space, rng, goals=goals, bias=bias) as samples:
@@ -51,7 +52,7 @@ class RRT(Planner):
                 q_new = tree.q[i]
                 dg = si.space.distances(q_new, goals)
                 for g in np.flatnonzero(dg <= step)[np.argsort(dg[dg <= step], kind="stable")]:
-                    if dg[g] > 0.0 and not si.check_motion(q_new, goals[g]):
+                    if dg[g] > 0.0 and not si.check_motion_list(row_new, goal_rows[g]):
                         continue
                     idx = tree.path_to_root(i)
                     points = [tree.q[j] for j in idx] + ([goals[g]] if dg[g] > 0.0 else [])

@@ -47,6 +47,7 @@ class RRTStar(Planner):
             return straight
         tree = Tree(space, seconds_left=budget.seconds_left)
         tree.add(start)
+        goal_rows = goals.tolist()
         children: list[list[int]] = [[]]
         links: list[tuple[int, int, float]] = []  # (node, goal, edge length): node joins goal g
         first_cost = first_seconds = None
@@ -83,7 +84,7 @@ class RRTStar(Planner):
                 parent, parent_cost, checked_ok = nearest, 0.0, {}
                 for o in order:  # cheapest valid parent; the nearest node's motion is known valid
                     j = int(near[o])
-                    ok = True if j == nearest else si.check_motion(tree.q[j], q_new)
+                    ok = True if j == nearest else si.check_motion_list(tree.rows[j], row_new)
                     checked_ok[j] = ok
                     if ok:
                         parent, parent_cost = j, float(through[o])
@@ -94,7 +95,7 @@ class RRTStar(Planner):
                 self._rewire(si, tree, children, i, near, dists, checked_ok)
                 dg = space.distances(q_new, goals)
                 for g in np.flatnonzero(dg <= step):
-                    if dg[g] == 0.0 or si.check_motion(q_new, goals[g]):
+                    if dg[g] == 0.0 or si.check_motion_list(row_new, goal_rows[g]):
                         links.append((i, int(g), float(dg[g])))
                 if first_cost is None and links:
                     if self.params["stop_at_first"]:
@@ -157,7 +158,7 @@ class RRTStar(Planner):
                 continue
             ok = checked_ok.get(j)
             if ok is None:
-                ok = si.check_motion(tree.q[i], tree.q[j])
+                ok = si.check_motion_list(tree.rows[i], tree.rows[j])
             if not ok:
                 continue
             old = int(tree.parent[j])

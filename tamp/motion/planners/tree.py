@@ -18,7 +18,7 @@ from typing import Callable
 
 import numpy as np
 
-from tamp.motion.planners.ahead import Ahead
+from tamp.motion.planners.ahead import AHEAD_DIMS, Ahead
 from tamp.motion.planners.neighbours import Neighbours
 from tamp.motion.space import JointSpace
 
@@ -42,7 +42,7 @@ class Tree:
         self._dead: np.ndarray | None = None
         self._index = Neighbours(space, kd_from, seconds_left, blocks)
         # Targets known ahead, answered a window at a time, where that is exactly the scan (see ahead.py).
-        self._ahead = Ahead() if space.dim == 2 and space.l1 and bool(space.continuous.all()) else None
+        self._ahead = Ahead() if space.dim in AHEAD_DIMS and space.l1 and bool(space.continuous.all()) else None
 
     def __len__(self) -> int:
         return self.n
