@@ -14,6 +14,7 @@ from tamp.motion.planners.tree import Tree
 
 SPACES = {
     "torus-2": lambda m: JointSpace.torus(2, m),
+    "torus-3": lambda m: JointSpace.torus(3, m),
     "torus-6": lambda m: JointSpace.torus(6, m),
     "mixed-3": lambda m: JointSpace(np.array([-math.pi, -1.0, -2.5]), np.array([math.pi, 2.0, 0.5]),
                                     np.array([True, False, False]), m),

@@ -35,7 +35,8 @@ class Ahead:
         self._block: np.ndarray | None = None
         self._k0 = 0
         self._stride = 1
-        self._base = 0  # nodes 0..base-1 were scanned for the window
+        self._lo = 0  # nodes lo..base-1 were scanned for the window (lo > 0: a KD-tree holds the ones before)
+        self._base = 0
         self._best: list[int] = []
         self._score: list[float] = []
 
@@ -46,29 +47,37 @@ class Ahead:
         ``stride``: the caller asks for every stride-th target of the block (two trees take turns);
         ``row``: ``block[k]`` as a list, if the caller has it.
         """
+        return self.nearest_from(cols, rows, 0, n, block, k, stride, row)[0]
+
+    def nearest_from(self, cols: np.ndarray, rows: list[list[float]], lo: int, n: int, block: np.ndarray, k: int,
+                     stride: int, row: list[float] | None = None) -> tuple[int, float]:
+        """(index, score) of the node of ``cols[:, lo:n]`` (lo < n) nearest to ``block[k]``: the scan's
+        ``argmax`` of ``dim pi - distance`` and its value, the first of ties. ``lo``: the nodes before it are
+        answered elsewhere (a KD-tree's), so a window of targets shares the tail's numpy calls."""
         j, r = divmod(k - self._k0, stride)
-        if block is not self._block or stride != self._stride or r or not 0 <= j < len(self._best) or n < self._base:
-            self._scan(cols, n, block, k, stride)
+        if (block is not self._block or stride != self._stride or r or not 0 <= j < len(self._best)
+                or n < self._base or lo != self._lo):
+            self._scan(cols, lo, n, block, k, stride)
             j = 0
         best, score = self._best[j], self._score[j]
         if self._base < n:  # the nodes added since the window was scanned, in ascending order: a tie keeps best
-            best = _tail(rows, self._base, n, block[k].tolist() if row is None else row, best, score)
-        return best
+            return _tail(rows, self._base, n, block[k].tolist() if row is None else row, best, score)
+        return best, score
 
-    def _scan(self, cols: np.ndarray, n: int, block: np.ndarray, k: int, stride: int) -> None:
+    def _scan(self, cols: np.ndarray, lo: int, n: int, block: np.ndarray, k: int, stride: int) -> None:
         targets = block[k:k + stride * self._window:stride]
-        d = cols[:, None, :n] - targets.T[:, :, None]  # joints x targets x nodes: c - q, as the one-target scan
+        d = cols[:, None, lo:n] - targets.T[:, :, None]  # joints x targets x nodes: c - q, as the one-target scan
         np.abs(d, out=d)
         d -= math.pi
         np.abs(d, out=d)
         s = d[0] + d[1] if len(d) == 2 else d[0] + d[1] + d[2]
         best = s.argmax(axis=1)
-        self._best = best.tolist()
         self._score = s[np.arange(len(best)), best].tolist()
-        self._block, self._k0, self._stride, self._base = block, k, stride, n
+        self._best = (best + lo).tolist() if lo else best.tolist()
+        self._block, self._k0, self._stride, self._lo, self._base = block, k, stride, lo, n
 
 
-def _tail(rows: list[list[float]], lo: int, n: int, q: list[float], best: int, score: float) -> int:
+def _tail(rows: list[list[float]], lo: int, n: int, q: list[float], best: int, score: float) -> tuple[int, float]:
     """The best of ``best`` (with ``score``) and nodes lo..n-1, in plain floats with the scan's operations."""
     pi = math.pi
     if len(q) == 2:
@@ -78,11 +87,11 @@ def _tail(rows: list[list[float]], lo: int, n: int, q: list[float], best: int, s
             s = abs(abs(c0 - q0) - pi) + abs(abs(c1 - q1) - pi)
             if s > score:
                 best, score = i, s
-        return best
+        return best, score
     q0, q1, q2 = q
     for i in range(lo, n):
         c0, c1, c2 = rows[i]
         s = abs(abs(c0 - q0) - pi) + abs(abs(c1 - q1) - pi) + abs(abs(c2 - q2) - pi)
         if s > score:
             best, score = i, s
-    return best
+    return best, score

@@ -29,6 +29,7 @@ from typing import Callable
 
 import numpy as np
 
+from tamp.motion.planners.ahead import AHEAD_DIMS, Ahead
 from tamp.motion.space import JointSpace
 
 __all__ = ["Neighbours", "kd_from_dim", "IMPORT_HEADROOM"]
@@ -95,6 +96,9 @@ class Neighbours:
         self._pre_kd = None
         self._pre_lo = 0
         self._pre: list[tuple[float, int]] = []
+        # The unindexed tail for a block's targets, a window of them per numpy pass where that is the scan exactly
+        # (ahead.py): the tail scan's fixed cost (~7 us of calls) was most of a query past the crossover.
+        self._tail = Ahead() if space.dim in AHEAD_DIMS and space.l1 and self._all_cont else None
 
     # --- keys for the linear scan -----------------------------------------
 
@@ -202,12 +206,13 @@ class Neighbours:
         return best
 
     def nearest_of(self, data: np.ndarray, cols: np.ndarray, n: int, dead: np.ndarray | None,
-                   block: np.ndarray, k: int) -> int:
+                   block: np.ndarray, k: int, rows: list[list[float]] | None = None) -> int:
         """``nearest(..., block[k])`` for targets asked in order: the KD-tree answers the rest of the block at once.
 
         One scipy call costs ~20 us however few points it is given, ~1 us a point in a batch. The answers
         are the KD-tree's for the same points, kept while that KD-tree is (a rebuild, or dead nodes, ask
-        again), and the unindexed tail is scanned per target as in ``nearest``: the same answer, ties too.
+        again), and the unindexed tail is scanned as in ``nearest`` (given ``rows``, the nodes as lists, a
+        window of targets at a time, ahead.py): the same answer, ties too.
         """
         self._refresh(data, n, dead)
         kd = self._kd
@@ -222,6 +227,11 @@ class Neighbours:
         best, best_key = int(self._kd_ids[row]), (dist if self._l1 else dist * dist)
         lo = self._indexed
         if lo < n:
+            if self._tail is not None and dead is None and rows is not None:
+                j, score = self._tail.nearest_from(cols, rows, lo, n, block, k, 1)
+                if self._dim_pi - score < best_key:
+                    best = j
+                return best
             j, key = self.scan_nearest(cols[:, lo:n], None if dead is None else dead[lo:n], block[k])
             if key < best_key:
                 best = lo + j

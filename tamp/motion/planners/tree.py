@@ -84,7 +84,7 @@ class Tree:
             if self._ahead is not None:
                 return self._ahead.nearest(self.cols, self.rows, self.n, block, k, 1)
             return index.scan_index(self.cols[:, :self.n], block[k])
-        return index.nearest_of(self.q, self.cols, self.n, self._dead, block, k)
+        return index.nearest_of(self.q, self.cols, self.n, self._dead, block, k, self.rows)
 
     def nearest_ahead(self, block: np.ndarray, k: int, stride: int, row: list[float] | None = None) -> int:
         """``nearest(block[k])`` for a caller that asks for every ``stride``-th row of ``block`` in order
