@@ -56,6 +56,32 @@ def test_tree_falls_back_to_the_scan_after_a_kill():
         assert near == plain.nearest(block[k]) and not tree.is_dead(near)
 
 
+@pytest.mark.parametrize("dim", [2, 3])
+def test_block_queries_skip_dead_nodes_through_kills_and_ties(dim):
+    """``nearest_of`` below the KD crossover with dead nodes (the window masks them): the masked scan's node,
+    never a dead one, through kills in mid-window, growth, and duplicate nodes."""
+    space = JointSpace.torus(dim, "l1")
+    rng = np.random.default_rng(21 + dim)
+    tree = Tree(space, blocks=True)
+    tree.add(np.zeros(dim))
+    kills = asked = 0
+    for block_no in range(12):
+        block = _grid_block(rng, 40, dim) if block_no % 2 else space.samples(rng, 40)
+        for k in range(len(block)):
+            got = tree.nearest_of(block, k)
+            keys = tree._index.keys(tree.cols[:, :tree.n], block[k])
+            if tree._dead is not None:
+                keys[tree._dead[:tree.n]] = np.inf
+            assert not tree.is_dead(got) and keys[got] == keys.min()
+            asked += 1
+            q = tree.q[got].copy() if k % 7 == 0 else space.sample(rng)  # some duplicates: exact ties
+            tree.add(q, got)
+            if k in (5, 23) and tree.n > 20:  # a bad edge found lazily, mid-window
+                tree.kill_subtree(int(rng.integers(1, tree.n)))
+                kills += 1
+    assert kills >= 20 and tree._dead is not None and tree._dead[:tree.n].any() and asked == 480
+
+
 def test_ahead_only_where_it_is_exact():
     assert Tree(JointSpace.torus(2, "l1"))._ahead is not None
     assert Tree(JointSpace.torus(2, "euclidean"))._ahead is None

@@ -50,27 +50,35 @@ class Ahead:
         return self.nearest_from(cols, rows, 0, n, block, k, stride, row)[0]
 
     def nearest_from(self, cols: np.ndarray, rows: list[list[float]], lo: int, n: int, block: np.ndarray, k: int,
-                     stride: int, row: list[float] | None = None) -> tuple[int, float]:
+                     stride: int, row: list[float] | None = None, dead: np.ndarray | None = None) -> tuple[int, float]:
         """(index, score) of the node of ``cols[:, lo:n]`` (lo < n) nearest to ``block[k]``: the scan's
         ``argmax`` of ``dim pi - distance`` and its value, the first of ties. ``lo``: the nodes before it are
-        answered elsewhere (a KD-tree's), so a window of targets shares the tail's numpy calls."""
+        answered elsewhere (a KD-tree's), so a window of targets shares the tail's numpy calls. ``dead``: a
+        mask over the nodes (not all of ``lo:n`` dead) never to answer; the caller ``reset``s when it changes."""
         j, r = divmod(k - self._k0, stride)
         if (block is not self._block or stride != self._stride or r or not 0 <= j < len(self._best)
                 or n < self._base or lo != self._lo):
-            self._scan(cols, lo, n, block, k, stride)
+            self._scan(cols, lo, n, block, k, stride, dead)
             j = 0
         best, score = self._best[j], self._score[j]
         if self._base < n:  # the nodes added since the window was scanned, in ascending order: a tie keeps best
             return _tail(rows, self._base, n, block[k].tolist() if row is None else row, best, score)
         return best, score
 
-    def _scan(self, cols: np.ndarray, lo: int, n: int, block: np.ndarray, k: int, stride: int) -> None:
+    def reset(self) -> None:
+        """Forget the window (nodes died: its answers may be dead nodes)."""
+        self._block = None
+
+    def _scan(self, cols: np.ndarray, lo: int, n: int, block: np.ndarray, k: int, stride: int,
+              dead: np.ndarray | None = None) -> None:
         targets = block[k:k + stride * self._window:stride]
         d = cols[:, None, lo:n] - targets.T[:, :, None]  # joints x targets x nodes: c - q, as the one-target scan
         np.abs(d, out=d)
         d -= math.pi
         np.abs(d, out=d)
         s = d[0] + d[1] if len(d) == 2 else d[0] + d[1] + d[2]
+        if dead is not None:
+            s[:, dead[lo:n]] = -math.inf
         best = s.argmax(axis=1)
         self._score = s[np.arange(len(best)), best].tolist()
         self._best = (best + lo).tolist() if lo else best.tolist()

@@ -80,10 +80,11 @@ class Tree:
         """``nearest(block[k])``, for a caller that asks for the rows of ``block`` in order (a sampler's block):
         past the KD-tree's crossover the whole rest of the block is answered in one call. Same answer."""
         index = self._index
-        if self._dead is None and self.n < index.kd_from:
-            if self._ahead is not None:
-                return self._ahead.nearest(self.cols, self.rows, self.n, block, k, 1)
-            return index.scan_index(self.cols[:, :self.n], block[k])
+        if self.n < index.kd_from:
+            if self._ahead is not None:  # dead nodes too, scored -inf: the nearest live node, the first of ties
+                return self._ahead.nearest_from(self.cols, self.rows, 0, self.n, block, k, 1, None, self._dead)[0]
+            if self._dead is None:
+                return index.scan_index(self.cols[:, :self.n], block[k])
         return index.nearest_of(self.q, self.cols, self.n, self._dead, block, k, self.rows)
 
     def nearest_ahead(self, block: np.ndarray, k: int, stride: int, row: list[float] | None = None) -> int:
@@ -122,3 +123,5 @@ class Tree:
             changed = bool(new.any())
             dead[: self.n] |= new
         self._index.invalidate()
+        if self._ahead is not None:
+            self._ahead.reset()
