@@ -211,8 +211,11 @@ class SpaceInfo:
         n = math.ceil(max(map(abs, d)) / self.resolution - 1e-9)
         return b, reached, n <= 1 or self._between_ok(a, d, n)
 
-    def check_motion_list(self, a: list[float], b: list[float]) -> bool:
+    def check_motion_list(self, a: list[float], b: list[float], end_valid: bool = False) -> bool:
         """``check_motion(a, b)`` at the resolution from and to plain lists of floats (a tree's ``rows``).
+
+        ``end_valid``: the caller knows b is valid (a tree node, a goal the planner was given), so that
+        one check is not made again, as ``extend``'s ``target_valid``.
 
         The single-tree planners' joins and RRT*'s parent and rewiring motions: on a torus with a
         periodic checker it is ``_extend_floats``'s check (the end, the probes, then the rest one at a
@@ -227,9 +230,10 @@ class SpaceInfo:
         span = max(map(abs, d))
         if not math.isfinite(span):
             _refuse("SpaceInfo.check_motion", a=np.array(a), b=np.array(b))
-        self.checks += 1
-        if not self._valid_floats(b):
-            return False
+        if not end_valid:
+            self.checks += 1
+            if not self._valid_floats(b):
+                return False
         n = max(1, math.ceil(span / self.resolution - 1e-9))
         return n <= 1 or self._between_ok(a, d, n)
 

@@ -156,6 +156,13 @@ def test_check_motion_from_lists_agrees_with_check_motion():
             assert ok == si.check_motion(a, b)
             answers.append(ok)
         assert any(answers) and not all(answers)  # both outcomes were exercised
+        a, b = space.sample(rng), space.sample(rng)
+        while not (si.check_motion_list(a.tolist(), b.tolist())):  # a valid motion: a known-valid end skips one check
+            a, b = space.sample(rng), space.steer(a, space.sample(rng), 0.5)[0]
+        before = si.checks
+        assert si.check_motion_list(a.tolist(), b.tolist())
+        full, before = si.checks - before, si.checks
+        assert si.check_motion_list(a.tolist(), b.tolist(), end_valid=True) and si.checks - before == full - 1
     plain = SpaceInfo(JointSpace.torus(2), type("Plain", (), {"is_valid": lambda self, q: bool(q[0] < 1.0)})())
     assert plain.check_motion_list([0.0, 0.0], [0.5, 0.0]) and not plain.check_motion_list([0.0, 0.0], [1.5, 0.0])
 

@@ -51,8 +51,9 @@ class RRT(Planner):
                     continue
                 q_new = tree.q[i]
                 dg = si.space.distances(q_new, goals)
+                # the goals are valid (plan() keeps only those) and so is the new node: neither end is checked again
                 for g in np.flatnonzero(dg <= step)[np.argsort(dg[dg <= step], kind="stable")]:
-                    if dg[g] > 0.0 and not si.check_motion_list(row_new, goal_rows[g]):
+                    if dg[g] > 0.0 and not si.check_motion_list(row_new, goal_rows[g], end_valid=True):
                         continue
                     idx = tree.path_to_root(i)
                     points = [tree.q[j] for j in idx] + ([goals[g]] if dg[g] > 0.0 else [])

@@ -82,9 +82,11 @@ class RRTStar(Planner):
                 through = tree.cost[near] + dists
                 order = np.argsort(through, kind="stable")
                 parent, parent_cost, checked_ok = nearest, 0.0, {}
+                # Motions between tree nodes, the new one and the goals (plan() keeps only valid ones) have valid
+                # ends, which are not checked again (end_valid).
                 for o in order:  # cheapest valid parent; the nearest node's motion is known valid
                     j = int(near[o])
-                    ok = True if j == nearest else si.check_motion_list(tree.rows[j], row_new)
+                    ok = True if j == nearest else si.check_motion_list(tree.rows[j], row_new, end_valid=True)
                     checked_ok[j] = ok
                     if ok:
                         parent, parent_cost = j, float(through[o])
@@ -95,7 +97,7 @@ class RRTStar(Planner):
                 self._rewire(si, tree, children, i, near, dists, checked_ok)
                 dg = space.distances(q_new, goals)
                 for g in np.flatnonzero(dg <= step):
-                    if dg[g] == 0.0 or si.check_motion_list(row_new, goal_rows[g]):
+                    if dg[g] == 0.0 or si.check_motion_list(row_new, goal_rows[g], end_valid=True):
                         links.append((i, int(g), float(dg[g])))
                 if first_cost is None and links:
                     if self.params["stop_at_first"]:
@@ -158,7 +160,7 @@ class RRTStar(Planner):
                 continue
             ok = checked_ok.get(j)
             if ok is None:
-                ok = si.check_motion_list(tree.rows[i], tree.rows[j])
+                ok = si.check_motion_list(tree.rows[i], tree.rows[j], end_valid=True)
             if not ok:
                 continue
             old = int(tree.parent[j])
