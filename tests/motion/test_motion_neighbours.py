@@ -167,7 +167,7 @@ def test_block_nearest_changes_nothing_a_planner_returns(name, scene_name, monke
         return res, rng.random()
 
     batched = [plan(seed) for seed in range(4)]
-    monkeypatch.setattr(Tree, "nearest_of", lambda self, block, k: self.nearest(block[k]))
+    monkeypatch.setattr(Tree, "nearest_of", lambda self, block, k, row=None: self.nearest(block[k]))
     single = [plan(seed) for seed in range(4)]
     for (a, after_a), (b, after_b) in zip(batched, single):
         assert a.status == b.status and a.nodes == b.nodes and a.checks == b.checks and after_a == after_b

@@ -41,13 +41,21 @@ class Ahead:
         self._score: list[float] = []
 
     def nearest(self, cols: np.ndarray, rows: list[list[float]], n: int, block: np.ndarray, k: int,
-                stride: int, row: list[float] | None = None) -> int:
+                stride: int, row: list[float] | None = None, dead: np.ndarray | None = None) -> int:
         """Index of the node of ``cols[:, :n]`` nearest to ``block[k]`` (L1 on a 2- or 3-torus), the scan's answer.
 
         ``stride``: the caller asks for every stride-th target of the block (two trees take turns);
-        ``row``: ``block[k]`` as a list, if the caller has it.
+        ``row``: ``block[k]`` as a list, if the caller has it; ``dead``: as ``nearest_from``'s.
         """
-        return self.nearest_from(cols, rows, 0, n, block, k, stride, row)[0]
+        j, r = divmod(k - self._k0, stride)
+        if (block is not self._block or stride != self._stride or r or not 0 <= j < len(self._best)
+                or n < self._base or self._lo):
+            self._scan(cols, 0, n, block, k, stride, dead)
+            j = 0
+        if self._base < n:  # the nodes added since the window was scanned, in ascending order: a tie keeps best
+            return _tail(rows, self._base, n, block[k].tolist() if row is None else row, self._best[j],
+                         self._score[j])[0]
+        return self._best[j]
 
     def nearest_from(self, cols: np.ndarray, rows: list[list[float]], lo: int, n: int, block: np.ndarray, k: int,
                      stride: int, row: list[float] | None = None, dead: np.ndarray | None = None) -> tuple[int, float]:

@@ -206,13 +206,14 @@ class Neighbours:
         return best
 
     def nearest_of(self, data: np.ndarray, cols: np.ndarray, n: int, dead: np.ndarray | None,
-                   block: np.ndarray, k: int, rows: list[list[float]] | None = None) -> int:
+                   block: np.ndarray, k: int, rows: list[list[float]] | None = None,
+                   target: list[float] | None = None) -> int:
         """``nearest(..., block[k])`` for targets asked in order: the KD-tree answers the rest of the block at once.
 
         One scipy call costs ~20 us however few points it is given, ~1 us a point in a batch. The answers
         are the KD-tree's for the same points, kept while that KD-tree is (a rebuild, or dead nodes, ask
         again), and the unindexed tail is scanned as in ``nearest`` (given ``rows``, the nodes as lists, a
-        window of targets at a time, ahead.py): the same answer, ties too.
+        window of targets at a time, ahead.py; ``target``: ``block[k]`` as a list): the same answer, ties too.
         """
         self._refresh(data, n, dead)
         kd = self._kd
@@ -228,7 +229,7 @@ class Neighbours:
         lo = self._indexed
         if lo < n:
             if self._tail is not None and dead is None and rows is not None:
-                j, score = self._tail.nearest_from(cols, rows, lo, n, block, k, 1)
+                j, score = self._tail.nearest_from(cols, rows, lo, n, block, k, 1, target)
                 if self._dim_pi - score < best_key:
                     best = j
                 return best

@@ -42,7 +42,7 @@ class RRT(Planner):
                 budget.iterations += 1
                 row, target = samples.next()
                 k = samples.k
-                near = tree.nearest_of(samples.block, k) if k >= 0 else tree.nearest(target)
+                near = tree.nearest_of(samples.block, k, row) if k >= 0 else tree.nearest(target)
                 row_new, _, ok = si.extend_list(tree.rows[near], row, step)
                 if not ok:
                     continue

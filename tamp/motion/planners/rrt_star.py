@@ -68,7 +68,7 @@ class RRTStar(Planner):
                 own += 1
                 row, target = samples.next()
                 k = samples.k
-                nearest = tree.nearest_of(samples.block, k) if k >= 0 else tree.nearest(target)
+                nearest = tree.nearest_of(samples.block, k, row) if k >= 0 else tree.nearest(target)
                 row_new, _, ok = si.extend_list(tree.rows[nearest], row, step)
                 if not ok:
                     continue

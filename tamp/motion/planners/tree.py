@@ -76,16 +76,17 @@ class Tree:
             return index.scan_index(self.cols[:, :self.n], q)
         return index.nearest(self.q, self.cols, self.n, self._dead, q)
 
-    def nearest_of(self, block: np.ndarray, k: int) -> int:
+    def nearest_of(self, block: np.ndarray, k: int, row: list[float] | None = None) -> int:
         """``nearest(block[k])``, for a caller that asks for the rows of ``block`` in order (a sampler's block):
-        past the KD-tree's crossover the whole rest of the block is answered in one call. Same answer."""
+        past the KD-tree's crossover the whole rest of the block is answered in one call. Same answer.
+        ``row``: ``block[k]`` as a list, if at hand."""
         index = self._index
         if self.n < index.kd_from:
             if self._ahead is not None:  # dead nodes too, scored -inf: the nearest live node, the first of ties
-                return self._ahead.nearest_from(self.cols, self.rows, 0, self.n, block, k, 1, None, self._dead)[0]
+                return self._ahead.nearest(self.cols, self.rows, self.n, block, k, 1, row, self._dead)
             if self._dead is None:
                 return index.scan_index(self.cols[:, :self.n], block[k])
-        return index.nearest_of(self.q, self.cols, self.n, self._dead, block, k, self.rows)
+        return index.nearest_of(self.q, self.cols, self.n, self._dead, block, k, self.rows, row)
 
     def nearest_ahead(self, block: np.ndarray, k: int, stride: int, row: list[float] | None = None) -> int:
         """``nearest(block[k])`` for a caller that asks for every ``stride``-th row of ``block`` in order
