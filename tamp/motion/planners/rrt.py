@@ -35,6 +35,11 @@ class RRT(Planner):
         tree.add(start)
         goal_rows = goals.tolist()
         near_goal = NearGoal(si, goal_rows, step)
+
+        def certified(j: int, c: int) -> bool:
+            """The motion from node j to node c is valid and certified (a repair's new edge)."""
+            return si.check_motion_list(tree.rows[j], tree.rows[c], end_valid=True) and \
+                verify.first_bad([tree.q[j], tree.q[c]]) < 0
         # Targets come in blocks (the same ones, in the same order, as one draw per iteration: see sampling.py),
         # so past the KD-tree's crossover the tree answers a block's nearest neighbours in one call.
         with BlockSampler(si.space, rng, goals=goals, bias=bias) as samples:
@@ -52,17 +57,30 @@ class RRT(Planner):
                 q_new = tree.q[i]
                 dg = si.space.distances(q_new, goals)
                 # the goals are valid (plan() keeps only those) and so is the new node: neither end is checked again
+                killed = False
                 for g in np.flatnonzero(dg <= step)[np.argsort(dg[dg <= step], kind="stable")]:
                     if dg[g] > 0.0 and not si.check_motion_list(row_new, goal_rows[g], end_valid=True):
                         continue
-                    idx = tree.path_to_root(i)
-                    points = [tree.q[j] for j in idx] + ([goals[g]] if dg[g] > 0.0 else [])
-                    bad = verify.first_bad(points)
-                    if bad < 0:
-                        return Solution(Status.SOLVED, np.array(points), int(g), nodes=tree.n,
-                                        verify_seconds=verify.seconds, trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
-                    if bad < len(idx) - 1:  # a tree edge clips at the fine resolution: drop it
-                        tree.kill_subtree(idx[bad + 1])
+                    while True:
+                        idx = tree.path_to_root(i)
+                        points = [tree.q[j] for j in idx] + ([goals[g]] if dg[g] > 0.0 else [])
+                        bad = verify.first_bad(points)
+                        if bad < 0:
+                            return Solution(Status.SOLVED, np.array(points), int(g), nodes=tree.n,
+                                            verify_seconds=verify.seconds,
+                                            trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
+                        if bad == len(idx) - 1:  # the join to the goal clips: the next goal
+                            break
+                        # A tree edge clips at the fine resolution: its child takes a certified edge from a
+                        # nearby node (and the path is certified again), or it dies with its subtree.
+                        child = idx[bad + 1]
+                        j = tree.repair_parent(child, step, certified)
+                        if j < 0:
+                            tree.kill_subtree(child)
+                            killed = True
+                            break
+                        tree.parent[child] = j
+                    if killed:
                         break
         return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds,
                         trees=((tree.q[:tree.n], tree.parent[:tree.n]),))

@@ -101,7 +101,7 @@ class RRTStar(Planner):
                         links.append((i, int(g), float(dg[g])))
                 if first_cost is None and links:
                     if self.params["stop_at_first"]:
-                        sol = self._certified_best(tree, links, goals, verify)
+                        sol = self._certified_best(si, tree, children, links, goals, verify, step)
                         if sol is not None:
                             sol.first_seconds = time.perf_counter() - t0
                             sol.first_cost = self._best(tree, links)[0]
@@ -110,15 +110,23 @@ class RRTStar(Planner):
                     best = self._best(tree, links)
                     if best is not None:
                         first_cost, first_seconds = best[0], time.perf_counter() - t0
-        sol = self._certified_best(tree, links, goals, verify)
+        sol = self._certified_best(si, tree, children, links, goals, verify, step)
         if sol is None:
             return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds, reason=own_cap, trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
         sol.first_cost, sol.first_seconds = first_cost, first_seconds
         return sol
 
-    def _certified_best(self, tree: Tree, links: list[tuple[int, int, float]], goals: np.ndarray,
-                        verify: Verifier) -> Solution | None:
-        """The cheapest path to a goal whose every segment is certified; bad edges are dropped on the way."""
+    def _certified_best(self, si: SpaceInfo, tree: Tree, children: list[list[int]], links: list[tuple[int, int, float]],
+                        goals: np.ndarray, verify: Verifier, radius: float) -> Solution | None:
+        """The cheapest path to a goal whose every segment is certified; bad edges are replaced or dropped on the way.
+
+        A tree edge that is not certified gives its child the cheapest certified edge from a node within
+        ``radius`` (its subtree's costs updated), or the child dies with its subtree.
+        """
+        def certified(j: int, c: int) -> bool:
+            return si.check_motion_list(tree.rows[j], tree.rows[c], end_valid=True) and \
+                verify.first_bad([tree.q[j], tree.q[c]]) < 0
+
         while True:
             best = self._best(tree, links)
             if best is None:
@@ -131,9 +139,27 @@ class RRTStar(Planner):
                 return Solution(Status.SOLVED, np.array(points), g, nodes=tree.n, verify_seconds=verify.seconds,
                                 trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
             if bad < len(idx) - 1:  # a tree edge is not certified
-                tree.kill_subtree(idx[bad + 1])
+                child = idx[bad + 1]
+                j = tree.repair_parent(child, radius, certified, cost=True)
+                if j < 0:
+                    tree.kill_subtree(child)
+                else:
+                    self._move(tree, children, child, j, si.distance(tree.q[j], tree.q[child]))
             else:  # the edge into the goal is not
                 links.remove((node, g, edge))
+
+    @staticmethod
+    def _move(tree: Tree, children: list[list[int]], c: int, j: int, edge: float) -> None:
+        """Make j the parent of c (edge: their distance) and shift the costs of c's subtree."""
+        children[int(tree.parent[c])].remove(c)
+        children[j].append(c)
+        tree.parent[c] = j
+        delta = tree.cost[j] + edge - tree.cost[c]
+        stack = [c]
+        while stack:
+            k = stack.pop()
+            tree.cost[k] += delta
+            stack.extend(children[k])
 
     @staticmethod
     def _straight(si: SpaceInfo, start: np.ndarray, goals: np.ndarray, verify: Verifier) -> Solution | None:

@@ -110,6 +110,37 @@ class Tree:
     def is_dead(self, i: int) -> bool:
         return self._dead is not None and bool(self._dead[i])
 
+    def subtree(self, i: int) -> np.ndarray:
+        """Mask of node i and its descendants (parents may have higher indices after a rewire or a repair)."""
+        mask = np.zeros(self.n, dtype=bool)
+        mask[i] = True
+        parents = self.parent[: self.n]
+        while True:
+            new = (parents >= 0) & mask[np.maximum(parents, 0)] & ~mask
+            if not new.any():
+                return mask
+            mask |= new
+
+    def repair_parent(self, i: int, radius: float, ok: Callable[[int, int], bool], cost: bool = False,
+                      tries: int = 4) -> int:
+        """A new parent for node i, whose edge from its parent was found bad (lazily, by certification), or -1.
+
+        The live nodes within ``radius`` of i, outside i's subtree and other than its parent, nearest first
+        (``cost``: cheapest cost-to-come through them first, RRT*'s order), up to ``tries`` of them, each
+        asked ``ok(j, i)`` (the motion j -> i valid and certified). The subtree keeps its nodes instead of dying.
+        """
+        near = self.near(self.q[i], radius)
+        if not near.size:
+            return -1
+        below = self.subtree(i)
+        near = near[~below[near] & (near != self.parent[i])]
+        if cost and near.size:
+            near = near[np.argsort(self.cost[near] + self.space.distances(self.q[i], self.q[near]), kind="stable")]
+        for j in near[:tries].tolist():
+            if ok(j, i):
+                return j
+        return -1
+
     def kill_subtree(self, i: int) -> None:
         """Mark node i and every descendant dead (their edge to the tree was bad)."""
         if self._dead is None:

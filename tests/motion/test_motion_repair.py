@@ -1,0 +1,77 @@
+"""A tree edge found bad by certification: its child takes a certified edge from a nearby node, or dies."""
+
+import math
+
+import numpy as np
+import pytest
+
+from tamp.motion import Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
+from tamp.motion.planners.tree import Tree
+from tamp.motion.scenes import SCENES
+
+
+def _chain_tree():
+    """0 -> 1 -> 2 -> 3 on a line, 4 hanging off 0, and 5 a child of 3 whose index is lower than a rewired parent's."""
+    space = JointSpace.torus(2, "l1")
+    tree = Tree(space)
+    for i, x in enumerate([0.0, 0.3, 0.6, 0.9, 0.0, 1.2]):
+        tree.add(np.array([x, 0.1 * (i == 4)]), [-1, 0, 1, 2, 0, 3][i])
+    tree.parent[1] = 4  # a rewire: node 1's parent is now a node with a higher index
+    return tree
+
+
+def test_subtree_follows_parents_in_any_order():
+    tree = _chain_tree()
+    assert np.flatnonzero(tree.subtree(1)).tolist() == [1, 2, 3, 5]
+    assert np.flatnonzero(tree.subtree(4)).tolist() == [1, 2, 3, 4, 5]
+    assert np.flatnonzero(tree.subtree(5)).tolist() == [5]
+
+
+def test_repair_parent_skips_the_subtree_the_old_parent_and_refused_motions():
+    tree = _chain_tree()
+    asked = []
+
+    def ok(j, c):
+        asked.append(j)
+        return j != 0  # the motion from node 0 is refused
+
+    # node 2's edge from 1 is bad: 1 (its parent) and 3, 5 (its subtree) are never asked; 0 is refused; 4 answers
+    assert tree.repair_parent(2, 2.0, ok) == 4 and 1 not in asked and 3 not in asked and 5 not in asked
+    assert asked == [0, 4]  # nearest first
+    assert tree.repair_parent(2, 2.0, lambda j, c: False) == -1
+    assert tree.repair_parent(2, 0.01, ok) == -1  # nothing within the radius
+    tree.cost[:tree.n] = [0.0, 5.0, 5.0, 5.0, 9.0, 5.0]
+    seen = []
+    tree.repair_parent(2, 2.0, lambda j, c: seen.append(j) or False, cost=True)
+    assert seen == [0, 4]  # cheapest cost-to-come through them first
+
+
+@pytest.mark.parametrize("name", ["rrt", "goal-bias-rrt", "rrt-star"])
+def test_planners_repair_bad_edges_and_return_certified_paths(name, monkeypatch):
+    """Over clutter-3 seeds where certification rejects tree edges, some are repaired, and every path is certified."""
+    scene = SCENES["clutter-3"]()
+    space = JointSpace.for_arm(scene.world.arm, "l1")
+    repaired = []
+    original = Tree.repair_parent
+
+    def spy(self, i, radius, ok, cost=False, tries=4):
+        j = original(self, i, radius, ok, cost, tries)
+        repaired.append(j)
+        return j
+
+    monkeypatch.setattr(Tree, "repair_parent", spy)
+    params = {"range": 0.2 * math.pi * scene.links, "shortcut": False}
+    if name == "rrt-star":
+        params.update(stop_at_first=True, max_iterations=6000)
+    for seed in range(12):
+        si = SpaceInfo(space, scene.world)
+        res = make_planner(name, **params).plan(MotionQuery(si, scene.start, scene.goal),
+                                                Budget(max_iterations=6000, max_seconds=math.inf),
+                                                np.random.default_rng(seed))
+        assert res, (name, seed)
+        assert si.certify_path(res.path) == -1
+        again = make_planner(name, **params).plan(MotionQuery(SpaceInfo(space, scene.world), scene.start, scene.goal),
+                                                  Budget(max_iterations=6000, max_seconds=math.inf),
+                                                  np.random.default_rng(seed))
+        assert np.array_equal(again.path, res.path) and again.nodes == res.nodes  # the same seed, the same result
+    assert any(j >= 0 for j in repaired)  # repairs were made (and possibly refused: then the subtree died)
