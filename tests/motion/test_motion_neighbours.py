@@ -14,6 +14,7 @@ from tamp.motion.planners.tree import Tree
 
 SPACES = {
     "torus-2": lambda m: JointSpace.torus(2, m),
+    "torus-3": lambda m: JointSpace.torus(3, m),
     "torus-6": lambda m: JointSpace.torus(6, m),
     "mixed-3": lambda m: JointSpace(np.array([-math.pi, -1.0, -2.5]), np.array([math.pi, 2.0, 0.5]),
                                     np.array([True, False, False]), m),
@@ -166,7 +167,7 @@ def test_block_nearest_changes_nothing_a_planner_returns(name, scene_name, monke
         return res, rng.random()
 
     batched = [plan(seed) for seed in range(4)]
-    monkeypatch.setattr(Tree, "nearest_of", lambda self, block, k: self.nearest(block[k]))
+    monkeypatch.setattr(Tree, "nearest_of", lambda self, block, k, row=None: self.nearest(block[k]))
     single = [plan(seed) for seed in range(4)]
     for (a, after_a), (b, after_b) in zip(batched, single):
         assert a.status == b.status and a.nodes == b.nodes and a.checks == b.checks and after_a == after_b

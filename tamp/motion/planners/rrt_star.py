@@ -47,6 +47,7 @@ class RRTStar(Planner):
             return straight
         tree = Tree(space, seconds_left=budget.seconds_left)
         tree.add(start)
+        goal_rows = goals.tolist()
         children: list[list[int]] = [[]]
         links: list[tuple[int, int, float]] = []  # (node, goal, edge length): node joins goal g
         first_cost = first_seconds = None
@@ -67,7 +68,7 @@ class RRTStar(Planner):
                 own += 1
                 row, target = samples.next()
                 k = samples.k
-                nearest = tree.nearest_of(samples.block, k) if k >= 0 else tree.nearest(target)
+                nearest = tree.nearest_of(samples.block, k, row) if k >= 0 else tree.nearest(target)
                 row_new, _, ok = si.extend_list(tree.rows[nearest], row, step)
                 if not ok:
                     continue
@@ -81,9 +82,11 @@ class RRTStar(Planner):
                 through = tree.cost[near] + dists
                 order = np.argsort(through, kind="stable")
                 parent, parent_cost, checked_ok = nearest, 0.0, {}
+                # Motions between tree nodes, the new one and the goals (plan() keeps only valid ones) have valid
+                # ends, which are not checked again (end_valid).
                 for o in order:  # cheapest valid parent; the nearest node's motion is known valid
                     j = int(near[o])
-                    ok = True if j == nearest else si.check_motion(tree.q[j], q_new)
+                    ok = True if j == nearest else si.check_motion_list(tree.rows[j], row_new, end_valid=True)
                     checked_ok[j] = ok
                     if ok:
                         parent, parent_cost = j, float(through[o])
@@ -94,11 +97,11 @@ class RRTStar(Planner):
                 self._rewire(si, tree, children, i, near, dists, checked_ok)
                 dg = space.distances(q_new, goals)
                 for g in np.flatnonzero(dg <= step):
-                    if dg[g] == 0.0 or si.check_motion(q_new, goals[g]):
+                    if dg[g] == 0.0 or si.check_motion_list(row_new, goal_rows[g], end_valid=True):
                         links.append((i, int(g), float(dg[g])))
                 if first_cost is None and links:
                     if self.params["stop_at_first"]:
-                        sol = self._certified_best(tree, links, goals, verify)
+                        sol = self._certified_best(si, tree, children, links, goals, verify, step)
                         if sol is not None:
                             sol.first_seconds = time.perf_counter() - t0
                             sol.first_cost = self._best(tree, links)[0]
@@ -107,15 +110,23 @@ class RRTStar(Planner):
                     best = self._best(tree, links)
                     if best is not None:
                         first_cost, first_seconds = best[0], time.perf_counter() - t0
-        sol = self._certified_best(tree, links, goals, verify)
+        sol = self._certified_best(si, tree, children, links, goals, verify, step)
         if sol is None:
             return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds, reason=own_cap, trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
         sol.first_cost, sol.first_seconds = first_cost, first_seconds
         return sol
 
-    def _certified_best(self, tree: Tree, links: list[tuple[int, int, float]], goals: np.ndarray,
-                        verify: Verifier) -> Solution | None:
-        """The cheapest path to a goal whose every segment is certified; bad edges are dropped on the way."""
+    def _certified_best(self, si: SpaceInfo, tree: Tree, children: list[list[int]], links: list[tuple[int, int, float]],
+                        goals: np.ndarray, verify: Verifier, radius: float) -> Solution | None:
+        """The cheapest path to a goal whose every segment is certified; bad edges are replaced or dropped on the way.
+
+        A tree edge that is not certified gives its child the cheapest certified edge from a node within
+        ``radius`` (its subtree's costs updated), or the child dies with its subtree.
+        """
+        def certified(j: int, c: int) -> bool:
+            return si.check_motion_list(tree.rows[j], tree.rows[c], end_valid=True) and \
+                verify.first_bad([tree.q[j], tree.q[c]]) < 0
+
         while True:
             best = self._best(tree, links)
             if best is None:
@@ -128,9 +139,27 @@ class RRTStar(Planner):
                 return Solution(Status.SOLVED, np.array(points), g, nodes=tree.n, verify_seconds=verify.seconds,
                                 trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
             if bad < len(idx) - 1:  # a tree edge is not certified
-                tree.kill_subtree(idx[bad + 1])
+                child = idx[bad + 1]
+                j = tree.repair_parent(child, radius, certified, cost=True)
+                if j < 0:
+                    tree.kill_subtree(child)
+                else:
+                    self._move(tree, children, child, j, si.distance(tree.q[j], tree.q[child]))
             else:  # the edge into the goal is not
                 links.remove((node, g, edge))
+
+    @staticmethod
+    def _move(tree: Tree, children: list[list[int]], c: int, j: int, edge: float) -> None:
+        """Make j the parent of c (edge: their distance) and shift the costs of c's subtree."""
+        children[int(tree.parent[c])].remove(c)
+        children[j].append(c)
+        tree.parent[c] = j
+        delta = tree.cost[j] + edge - tree.cost[c]
+        stack = [c]
+        while stack:
+            k = stack.pop()
+            tree.cost[k] += delta
+            stack.extend(children[k])
 
     @staticmethod
     def _straight(si: SpaceInfo, start: np.ndarray, goals: np.ndarray, verify: Verifier) -> Solution | None:
@@ -157,7 +186,7 @@ class RRTStar(Planner):
                 continue
             ok = checked_ok.get(j)
             if ok is None:
-                ok = si.check_motion(tree.q[i], tree.q[j])
+                ok = si.check_motion_list(tree.rows[i], tree.rows[j], end_valid=True)
             if not ok:
                 continue
             old = int(tree.parent[j])

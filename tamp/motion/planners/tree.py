@@ -18,7 +18,7 @@ from typing import Callable
 
 import numpy as np
 
-from tamp.motion.planners.ahead import Ahead
+from tamp.motion.planners.ahead import AHEAD_DIMS, Ahead
 from tamp.motion.planners.neighbours import Neighbours
 from tamp.motion.space import JointSpace
 
@@ -42,7 +42,7 @@ class Tree:
         self._dead: np.ndarray | None = None
         self._index = Neighbours(space, kd_from, seconds_left, blocks)
         # Targets known ahead, answered a window at a time, where that is exactly the scan (see ahead.py).
-        self._ahead = Ahead() if space.dim == 2 and space.l1 and bool(space.continuous.all()) else None
+        self._ahead = Ahead() if space.dim in AHEAD_DIMS and space.l1 and bool(space.continuous.all()) else None
 
     def __len__(self) -> int:
         return self.n
@@ -76,15 +76,17 @@ class Tree:
             return index.scan_index(self.cols[:, :self.n], q)
         return index.nearest(self.q, self.cols, self.n, self._dead, q)
 
-    def nearest_of(self, block: np.ndarray, k: int) -> int:
+    def nearest_of(self, block: np.ndarray, k: int, row: list[float] | None = None) -> int:
         """``nearest(block[k])``, for a caller that asks for the rows of ``block`` in order (a sampler's block):
-        past the KD-tree's crossover the whole rest of the block is answered in one call. Same answer."""
+        past the KD-tree's crossover the whole rest of the block is answered in one call. Same answer.
+        ``row``: ``block[k]`` as a list, if at hand."""
         index = self._index
-        if self._dead is None and self.n < index.kd_from:
-            if self._ahead is not None:
-                return self._ahead.nearest(self.cols, self.rows, self.n, block, k, 1)
-            return index.scan_index(self.cols[:, :self.n], block[k])
-        return index.nearest_of(self.q, self.cols, self.n, self._dead, block, k)
+        if self.n < index.kd_from:
+            if self._ahead is not None:  # dead nodes too, scored -inf: the nearest live node, the first of ties
+                return self._ahead.nearest(self.cols, self.rows, self.n, block, k, 1, row, self._dead)
+            if self._dead is None:
+                return index.scan_index(self.cols[:, :self.n], block[k])
+        return index.nearest_of(self.q, self.cols, self.n, self._dead, block, k, self.rows, row)
 
     def nearest_ahead(self, block: np.ndarray, k: int, stride: int, row: list[float] | None = None) -> int:
         """``nearest(block[k])`` for a caller that asks for every ``stride``-th row of ``block`` in order
@@ -108,6 +110,37 @@ class Tree:
     def is_dead(self, i: int) -> bool:
         return self._dead is not None and bool(self._dead[i])
 
+    def subtree(self, i: int) -> np.ndarray:
+        """Mask of node i and its descendants (parents may have higher indices after a rewire or a repair)."""
+        mask = np.zeros(self.n, dtype=bool)
+        mask[i] = True
+        parents = self.parent[: self.n]
+        while True:
+            new = (parents >= 0) & mask[np.maximum(parents, 0)] & ~mask
+            if not new.any():
+                return mask
+            mask |= new
+
+    def repair_parent(self, i: int, radius: float, ok: Callable[[int, int], bool], cost: bool = False,
+                      tries: int = 4) -> int:
+        """A new parent for node i, whose edge from its parent was found bad (lazily, by certification), or -1.
+
+        The live nodes within ``radius`` of i, outside i's subtree and other than its parent, nearest first
+        (``cost``: cheapest cost-to-come through them first, RRT*'s order), up to ``tries`` of them, each
+        asked ``ok(j, i)`` (the motion j -> i valid and certified). The subtree keeps its nodes instead of dying.
+        """
+        near = self.near(self.q[i], radius)
+        if not near.size:
+            return -1
+        below = self.subtree(i)
+        near = near[~below[near] & (near != self.parent[i])]
+        if cost and near.size:
+            near = near[np.argsort(self.cost[near] + self.space.distances(self.q[i], self.q[near]), kind="stable")]
+        for j in near[:tries].tolist():
+            if ok(j, i):
+                return j
+        return -1
+
     def kill_subtree(self, i: int) -> None:
         """Mark node i and every descendant dead (their edge to the tree was bad)."""
         if self._dead is None:
@@ -122,3 +155,5 @@ class Tree:
             changed = bool(new.any())
             dead[: self.n] |= new
         self._index.invalidate()
+        if self._ahead is not None:
+            self._ahead.reset()
