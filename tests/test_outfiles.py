@@ -371,14 +371,15 @@ def test_a_killed_run_ends_its_recording_with_a_status(tmp_path, sig, code, said
     rrd = tmp_path / "x.rrd"
     ignore = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if sigint_ignored else (
         lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    p = subprocess.Popen([sys.executable, "-m", "tamp.cli", "run", *RIVER, "--planner", "rrt-star", "--rerun",
+    p = subprocess.Popen([sys.executable, "-m", "tamp.cli", "-v", "run", *RIVER, "--planner", "rrt-star", "--rerun",
                           f"save={rrd}"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                          env={**os.environ, "TAMP_RERUN": ""}, preexec_fn=ignore)
-    time.sleep(2.0)  # planning by then (rrt-star's river takes ~10 s)
-    p.send_signal(getattr(signal, sig))
-    err = p.communicate(timeout=60)[1]
-    if p.returncode == 0:
-        pytest.skip("the run finished before the signal")
+    first = ""
+    deadline = time.monotonic() + 60
+    while "step 1 " not in first and time.monotonic() < deadline:  # the first motion is planned: 11 more to go
+        first = p.stderr.readline()
+    p.send_signal(getattr(signal, sig))  # mid-planning (the river's rrt-star run plans ~1 s; this was a 2 s
+    err = first + p.communicate(timeout=60)[1]  # sleep, after which the run had finished: the test skipped)
     assert p.returncode == code and err.count(said) == 1, err  # said once (a SIGTERM's line was said twice)
     level, text = events(rrd)[-1]
     assert level == "WARN" and text.startswith("interrupted") and (sig == "SIGINT") != ("SIGTERM" in text), text

@@ -314,5 +314,5 @@ def test_a_slot_orientation_is_the_hands_and_the_objects_there(tmp_path):
 def test_check_of_a_solution_for_another_problem_says_so(capsys, tmp_path):
     sol = tmp_path / "river.json"
     assert run(capsys, "run", *RIVER, "--out", str(sol))[0] == 0
-    code, out, _ = run(capsys, "check", RIVER[0], str(PROBLEMS / "river-3link.yaml"), str(sol))
-    assert code == 1 and "the solution is for problem 'default', not 'three-links'" in out
+    code, out, err = run(capsys, "check", RIVER[0], str(PROBLEMS / "river-3link.yaml"), str(sol))
+    assert code == 2 and "the solution is for problem 'default', not 'three-links'" in err  # the inputs: exit 2
