@@ -93,6 +93,7 @@ predicates:
   visited: [place]
   road: [place, place]
   holds: [thing]
+  on: [thing, place]
   seen: [int]
   lit: []
 functions:
@@ -165,6 +166,7 @@ init:
   - length(lab, depot) = 2
   - battery = capacity - 2
   - holds(pen)
+  - on(cup, dock)
   - seen(1)
 goal:
   - at(depot)
@@ -172,8 +174,15 @@ goal:
 scene:
   arm:
     base: [0, 0, 0]
-    links: [{length: 1.0, width: 0.1}]
-  note: ["1.5", 1.5, 1e-05, .inf, null, true, "yes", "a: b", 'it''s']
+    links: [{length: 1.0, width: 0.1}, {length: 1.0, width: 0.1}]
+    start: [1.5, 0.0]
+  locations:
+    dock: {slots: [[1.5, 0.0]], rest: [1.2, 1e-05]}
+    lab: {slots: [[-1.5, 0.0]], rest: [-1.2, 0.0]}
+    depot: {slots: [[0.0, 1.5]], rest: [0.0, 1.2]}
+  objects:
+    cup: {size: [0.2, 0.2]}
+  description: ["1.5", 1.5, 1e-05, .inf, null, true, "yes", "a: b", 'it''s']
 """
 
 

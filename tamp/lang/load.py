@@ -960,13 +960,28 @@ def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Pro
 
 def load_texts(domain_text: str, domain_file: str, problem_text: str, problem_file: str) -> tuple[Domain, Problem]:
     """Domain and problem from their texts; a PDDL problem without a cost metric asks for the fewest steps."""
-    domain, problem, _ = load_texts_costs(domain_text, domain_file, problem_text, problem_file)
+    domain, problem, _ = load_texts_costs(domain_text, domain_file, problem_text, problem_file, scene=False)
     return domain, problem
 
 
 def load_texts_costs(domain_text: str, domain_file: str, problem_text: str,
-                     problem_file: str) -> tuple[Domain, Problem, bool]:
-    """``load_texts``, and whether the PDDL domain's costs were replaced by 1 (no metric): convert says so."""
+                     problem_file: str, scene: bool = True) -> tuple[Domain, Problem, bool]:
+    """``load_texts``, and whether the PDDL domain's costs were replaced by 1 (no metric): convert says so.
+
+    With ``scene`` (convert's use) the problem's scene and the skill calls are checked as ``tamp validate``
+    checks them (``load_with_scene``), so that convert never writes a scene that every other command refuses.
+    """
+    domain, problem, dropped = _load_texts_costs(domain_text, domain_file, problem_text, problem_file)
+    if scene:
+        from tamp.refine.scene import load_with_scene  # numpy and the motion code: only when a scene is wanted
+
+        load_with_scene(domain, problem)
+    return domain, problem, dropped
+
+
+def _load_texts_costs(domain_text: str, domain_file: str, problem_text: str,
+                      problem_file: str) -> tuple[Domain, Problem, bool]:
+    """Domain, problem and whether the PDDL costs were replaced by 1, the scene left unread."""
     domain, pddl = domain_from_text(domain_text, domain_file)
     problem, unit = problem_from_text(problem_text, problem_file, domain)
     dropped = pddl and unit and any(a.cost != E.Int(1) for a in domain.actions.values())
