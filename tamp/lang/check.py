@@ -136,6 +136,8 @@ class Resolver:
                 return e, None
             self._err(f"'{n}' is a keyword and cannot stand here", "check the expression's syntax", e)
             return e, None
+        if self.in_args and n in self.objects and self.objects[n] is None and n in self.predicates:
+            return e, None  # an object named like a nullary predicate, refused where declared: not a formula here
         if n in self.predicates:
             return self._atom(e, n, (), scope)
         if n in self.objects:

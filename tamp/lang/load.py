@@ -120,16 +120,31 @@ class _Reader:
         return out
 
     def mentions_refused(self, item: Y) -> bool:
-        """Whether an entry names an object refused where it was declared: that one error is its cause, and the
-        entry's own errors (a keyword where a name belongs, '-wolf' read as a negation) would only repeat it."""
+        """Whether an entry uses an object refused where it was declared as an argument: that one error is its
+        cause, and the entry's own errors (a keyword where a name belongs, '-wolf' read as a negation) would only
+        repeat it.
+
+        Only an object's place counts: an object named like a predicate leaves the entries that call that
+        predicate (``at(q)``) to be checked, or their own mistakes would be hidden behind the name's error.
+        """
         if not self.refused or not isinstance(item.value, str):
             return False
         if self._refused_pattern is None or self._refused_pattern[0] != self.refused:
             names = "|".join(re.escape(n) for n in sorted(self.refused, key=len, reverse=True))
             self._refused_pattern = (set(self.refused), re.compile(rf"(?<![\w?-])(?:{names})(?![\w-])"))
-        return self._refused_pattern[1].search(item.value) is not None
+        text = item.value
+        for m in self._refused_pattern[1].finditer(text):
+            after, before = text[m.end():].lstrip(), text[:m.start()].rstrip()
+            if after.startswith("("):  # a call: the predicate or function of that name, not the object
+                continue
+            in_args = before.endswith(("(", ",", "=")) or after.startswith((",", ")", "=", "!"))
+            if m.group() in self.bare and not in_args:
+                continue  # a nullary predicate or function written bare ('lit', 'battery = 2') is not the object
+            return True
+        return False
 
     _refused_pattern: tuple[set[str], re.Pattern] | None = None
+    bare: frozenset[str] = frozenset()  # nullary predicates and functions: usable without '()'
 
     def expression(self, y: Y, kind: str) -> E.Expr | None:
         """Parse a scalar as an expression of ``kind``; ints are accepted as terms."""
@@ -767,6 +782,7 @@ class _ProblemReader(_Reader):
             if n not in d.constants:
                 self.err(f"the object '{n}' has the name of a predicate or function", "rename the object", locs[n])
                 self.refused.add(n)
+        self.bare = frozenset(n for n, s in (*d.predicates.items(), *d.functions.items()) if s.arity == 0)
         sig = {"types": d.types, "predicates": d.predicates, "functions": d.functions, "numbers": d.numbers}
         facts, values = self.init(y.get("init"), sig, objects, numbers)
         goal_parts = []

@@ -178,6 +178,7 @@ class _Reader:
             if n in clash:
                 self.err(f"the {what} '{n}' has the name of a predicate or function",
                          f"tamp's model keeps one namespace: rename the {what}", n)
+                into[str(n)] = None  # as a reserved name: its uses as an argument raise nothing more
                 continue
             into[str(n)] = t
 

@@ -333,3 +333,45 @@ def test_the_uses_of_a_refused_name_hide_no_other_entry():
                                                                                        "at(goat, nowhere)")
     msgs = [x.message for x in errors_of(RIVER, text)]
     assert len(msgs) == 2 and "unknown name 'nowhere'" in msgs[1], msgs
+
+
+PRED_DOMAIN = """\
+domain: d
+types: [item]
+predicates: {at: [item], lit: []}
+functions: {level: []}
+actions:
+  move:
+    parameters: {x: item, y: item}
+    precondition: at(?x)
+    effect:
+      - not at(?x)
+      - at(?y)
+"""
+
+
+@pytest.mark.parametrize("init, goal, expected", [
+    # the facts and goals that call the predicate are still checked: only the object's uses are skipped
+    ("[at(a), at(q)]", "[at(zz)]", ["unknown name 'q'", "unknown name 'zz'"]),
+    ("[at(a)]", "[\"at(a, a)\"]", ["wrong arity"]),
+    ("[at(a), level = 2]", "[at(nowhere)]", ["unknown name 'nowhere'"]),
+    # the object in an argument's place: that entry is the declaration's error, and only it
+    ("[at(a), at(at)]", "[at(at)]", []),
+    ("[at(a)]", "[lit, at( at )]", []),
+])
+def test_an_object_named_like_a_predicate_hides_no_other_error(init, goal, expected):
+    problem = f"problem: p\ndomain: d\nobjects: {{item: [a, at]}}\ninit: {init}\ngoal: {goal}\n"
+    msgs = [x.message for x in errors_of(PRED_DOMAIN, problem)]
+    assert msgs[0] == "the object 'at' has the name of a predicate or function", msgs
+    assert len(msgs) == 1 + len(expected), msgs
+    for m, want in zip(msgs[1:], expected):
+        assert want in m, msgs
+
+
+@pytest.mark.parametrize("name", ["lit", "level"])
+def test_an_object_named_like_a_nullary_predicate_or_function_keeps_their_bare_uses(name):
+    # 'lit' or 'level = 2' written bare is the predicate or function, not the object: their errors are reported
+    problem = (f"problem: p\ndomain: d\nobjects: {{item: [a, {name}]}}\ninit: [at(a), level = 2]\n"
+               "goal: [lit and at(a) and level > nope]\n")
+    msgs = [x.message for x in errors_of(PRED_DOMAIN, problem)]
+    assert len(msgs) == 2 and "unknown name 'nope'" in msgs[1], msgs

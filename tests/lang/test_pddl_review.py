@@ -333,3 +333,24 @@ def test_a_problem_closed_early_is_located(tmp_path, capsys):
 ])
 def test_a_misspelt_section_is_read_as_meant(tmp_path, capsys, domain, problem, expected):
     assert _refused(tmp_path, capsys, domain, problem) == expected
+
+
+NULLARY_DOMAIN = """(define (domain d) (:requirements :strips :typing) (:types null)
+  (:predicates (no) (off ?x - null) (on ?x - null))
+  (:action a :parameters (?x - null) :precondition (off ?x) :effect (on ?x)))
+"""
+
+
+@pytest.mark.parametrize("init, goal, more", [
+    ("(off no) (off b)", "(on no)", []),
+    ("(off no) (off b) (off q)", "(and (on no) (on zz) (on b))", ["unknown object 'q'", "unknown name 'zz'"]),
+])
+def test_an_object_named_like_a_predicate_is_one_error_in_pddl(tmp_path, capsys, init, goal, more):
+    # its uses were reported again: 'unknown object' in init, 'a formula' as the goal's argument
+    problem = f"(define (problem p) (:domain d) (:objects no b - null) (:init {init}) (:goal {goal}))\n"
+    code, err = _run(tmp_path, capsys, NULLARY_DOMAIN, problem)
+    lines = err.splitlines()
+    assert code == 2 and len(lines) == 1 + len(more), lines
+    assert "the object 'no' has the name of a predicate or function" in lines[0]
+    for line, want in zip(lines[1:], more):
+        assert want in line, lines
