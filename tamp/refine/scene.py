@@ -15,7 +15,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from tamp.errors import ErrorList, InputError, Location
-from tamp.lang.check import suggest
+from tamp.lang.check import closest, suggest
 from tamp.lang.model import Domain, Problem
 from tamp.lang.yamlio import Y
 from tamp.motion import PLANNERS, ArmSpec, Box, World, reach
@@ -73,6 +73,7 @@ class _SceneReader:
         self.file = problem.file
         self.errors: list[InputError] = []
         self.refused_slots: set[str] = set()  # locations with a slot reported bad: their slot count is not a cause
+        self.not_mappings: set[int] = set()  # the sections reported as not a mapping (by id): said once
 
     def err(self, msg: str, hint: str, loc: Location) -> None:
         self.errors.append(InputError(msg, hint, loc))
@@ -80,11 +81,16 @@ class _SceneReader:
     # --- typed access ---------------------------------------------------------
 
     def keys(self, y: Y, allowed: set[str], required: tuple[str, ...], what: str) -> bool:
+        """Report unknown and missing keys; read a misspelt key as the one it is closest to, when that one is
+        absent (as the domain and problem loader does): 'lenght: 1.0' is one error, not also 'missing length'."""
         if not y.is_map:
             self.err(f"{what} must be a mapping", f"got {_describe(y)}; {DOC}", y.loc)
             return False
-        for k, kloc in y.keys.items():
+        for k, kloc in list(y.keys.items()):
             if k not in allowed:
+                close = closest(k, allowed)
+                if close is not None and close not in y.value:
+                    y.value[close] = y.value[k]  # error recovery: the value is checked as what was meant
                 self.err(f"unknown key '{k}' in {what}", suggest(k, allowed), kloc)
         for k in required:
             if k not in y.value:
@@ -117,10 +123,14 @@ class _SceneReader:
         return None if any(v is None for v in out) else tuple(float(v) for v in out)
 
     def mapping(self, y: Y | None, what: str) -> dict[str, Y]:
+        """The entries of a 'name: ...' section; a section that is no mapping is reported once, however many
+        checks look into it (the locations are read for themselves, for the placement and for each object)."""
         if y is None or y.value is None:
             return {}
         if not y.is_map:
-            self.err(f"{what} must be a mapping", f"got {_describe(y)}; write 'name: ...' lines; {DOC}", y.loc)
+            if id(y) not in self.not_mappings:
+                self.not_mappings.add(id(y))
+                self.err(f"{what} must be a mapping", f"got {_describe(y)}; write 'name: ...' lines; {DOC}", y.loc)
             return {}
         return y.value
 
