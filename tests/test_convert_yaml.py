@@ -228,3 +228,33 @@ def test_a_pddl_domain_with_a_yaml_scene_keeps_the_scene_in_yaml(tmp_path, capsy
     (d1, p1), err = convert(capsys, dpddl, PROBLEMS / "default.yaml", tmp_path / "yaml")
     assert err == ""
     assert load(d1, p1)[1].scene.plain() == load(DOMAINS / "river.yaml", PROBLEMS / "default.yaml")[1].scene.plain()
+
+
+SMALL_DOMAIN = """\
+domain: d
+description: DESC
+types: [item]
+predicates: {at: [item]}
+actions:
+  move:
+    description: DESC
+    parameters: {x: item}
+    precondition: at(?x)
+    effect: not at(?x)
+"""
+SMALL_PROBLEM = "problem: p\ndomain: d\ndescription: DESC\nobjects: {item: [a]}\ninit: [at(a)]\ngoal: not at(a)\n"
+
+
+@pytest.mark.parametrize("desc", [r'"\u2028sep"', r'"a\u2029b"', r'"a\x85b"', r'"a\rb"', r'"two\nlines"',
+                                  r'"\u2028"', "plain text"])
+def test_descriptions_with_any_line_break_are_written_so_they_read_back(tmp_path, capsys, desc):
+    # U+2028 was written raw in a '...' scalar and cut there (str.splitlines): convert refused its own output
+    (tmp_path / "d.yaml").write_text(SMALL_DOMAIN.replace("DESC", desc))
+    (tmp_path / "p.yaml").write_text(SMALL_PROBLEM.replace("DESC", desc))
+    want = yaml.safe_load(f"k: {desc}")["k"]
+    (d1, p1), err = convert(capsys, tmp_path / "d.yaml", tmp_path / "p.yaml", tmp_path / "once")
+    assert err == ""
+    dy, py = yaml.safe_load(d1.read_text()), yaml.safe_load(p1.read_text())
+    assert dy["description"] == dy["actions"]["move"]["description"] == py["description"] == want
+    (d2, p2), _ = convert(capsys, d1, p1, tmp_path / "twice")
+    assert (d2.read_bytes(), p2.read_bytes()) == (d1.read_bytes(), p1.read_bytes())

@@ -317,9 +317,16 @@ class _Dumper(yaml.SafeDumper):
         return super().increase_indent(flow, False)
 
 
+_BREAKS = ("\x85", "\u2028", "\u2029")  # line breaks to YAML 1.1 besides '\n' and '\r': written raw, they fold
+
+
 def _str(dumper: yaml.SafeDumper, s: str):
-    """A text of several lines as a '|' block, as it is written by hand (PyYAML quotes it if it must)."""
-    return dumper.represent_scalar("tag:yaml.org,2002:str", s, style="|" if "\n" in s.rstrip("\n") and not s.endswith("\n\n") else None)
+    """A text of several lines as a '|' block, as it is written by hand (PyYAML quotes it if it must); a text
+    with a line break other than '\n' double-quoted, where PyYAML escapes it ('\\L'), so that it reads back."""
+    if any(b in s for b in _BREAKS) or "\r" in s:
+        return dumper.represent_scalar("tag:yaml.org,2002:str", s, style='"')
+    block = "\n" in s.rstrip("\n") and not s.endswith("\n\n")
+    return dumper.represent_scalar("tag:yaml.org,2002:str", s, style="|" if block else None)
 
 
 _Dumper.add_representer(str, _str)
@@ -329,9 +336,9 @@ def _data(key: str, value, indent: str) -> list[str]:
     """``key: value`` for free-form YAML data (a scene, a description): leaf lists and mappings on one line."""
     options = {"Dumper": _Dumper, "sort_keys": False, "allow_unicode": True, "width": 1_000_000}
     if not isinstance(value, (dict, list)) or not value:
-        lines = yaml.dump({key: value}, default_flow_style=False, **options).splitlines()
+        lines = yaml.dump({key: value}, default_flow_style=False, **options).rstrip("\n").split("\n")
     else:
-        lines = yaml.dump(value, default_flow_style=None, **options).splitlines()
+        lines = yaml.dump(value, default_flow_style=None, **options).rstrip("\n").split("\n")  # not at U+2028
         lines = [f"{key}: {lines[0]}"] if len(lines) == 1 else [f"{key}:"] + ["  " + line for line in lines]
     return [indent + line for line in lines]
 
