@@ -497,8 +497,10 @@ def test_a_puzzle_without_integers_has_no_number_machinery():
      r"rows-d\.yaml:7:3: action sx: the comparison x \+ y \+ z < 1000 relates 3 numbers .*\(split it"),
 ])
 def test_refusals_speak_the_users_syntax_with_a_place_and_a_hint(domain, problem, message):
+    from tamp.errors import ErrorList
+
     d, p = load(REVIEW / domain, REVIEW / problem)
-    with pytest.raises(ExportError) as info:
+    with pytest.raises((ExportError, ErrorList)) as info:  # several refusals are reported together
         export(d, p)
     assert re.search(message, str(info.value)), str(info.value)
     assert "Arith(" not in str(info.value) and "x0" not in str(info.value)
@@ -943,3 +945,49 @@ goal: temp(a) = 2
     with pytest.raises(ExportError, match=r"heat\(a\) may update temp\(a\) twice") as e:
         export(d, p)
     assert "its own action" in e.value.hint
+
+
+ALL_REFUSALS_DOMAIN = """
+domain: c
+functions: {x: []}
+predicates: {up: [], lit: []}
+actions:
+  inc:
+    precondition: x() < 500
+    effect: x() += 1
+    cost: COST
+  flip:
+    effect:
+      - when: up
+        then: [x() += 1]
+      - when: not up
+        then: [x() -= 1]
+  bump:
+    effect: [x() += 1, x() += 2]
+"""
+
+
+@pytest.mark.parametrize("cost, expected", [
+    ("x() + 1", ["the cost of action inc depends on the state", r"flip\(\) may update x twice",
+                 r"bump\(\) may update x twice"]),
+    ("2", [r"flip\(\) may update x twice", r"bump\(\) may update x twice"]),
+])
+def test_every_refusal_of_the_export_is_reported_at_once(cost, expected):
+    """The export stopped at its first refusal: the user fixed one to meet the next."""
+    from tamp.errors import ErrorList
+
+    d, p = load_text(ALL_REFUSALS_DOMAIN.replace("COST", cost), "problem: cp\ndomain: c\ninit: [x() = 0]\n"
+                     "goal: x() = 3\n")
+    with pytest.raises(ErrorList) as e:
+        export(d, p)
+    messages = sorted(x.message for x in e.value.errors)
+    assert len(messages) == len(expected), messages
+    assert all(any(re.match(want, m) for m in messages) for want in expected), messages
+    assert all(x.location is not None and x.location.line > 0 for x in e.value.errors)
+
+
+def test_a_state_dependent_cost_alone_is_still_one_export_error():
+    d, p = load_text(ALL_REFUSALS_DOMAIN.replace("COST", "x() + 1").split("  flip:")[0],
+                     "problem: cp\ndomain: c\ninit: [x() = 0]\ngoal: x() = 3\n")
+    with pytest.raises(ExportError, match="the cost of action inc depends on the state"):
+        export(d, p)

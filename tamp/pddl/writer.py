@@ -69,6 +69,16 @@ class ExportError(TampError):
     """A domain or problem outside the PDDL fragment the exporter writes."""
 
 
+def _raise_all(refusals: list[ExportError]) -> None:
+    """Raise the export's refusals, all at once: the one ExportError, or an ErrorList of several."""
+    if len(refusals) == 1:
+        raise refusals[0]
+    if refusals:
+        from tamp.errors import ErrorList
+
+        raise ErrorList(list(refusals))
+
+
 # ------------------------------------------------------------------ a small PDDL formula IR
 # ('atom', name, args) ('not', f) ('and', [..]) ('or', [..]) ('exists'|'forall', [(var, type)], f)
 # ('eq', a, b); True / False. Built through the simplifying helpers below.
@@ -1038,57 +1048,83 @@ class _Writer:
             out[a.name] = (self._fresh(f"{a.name}-cost"), mentioned, table)
         return out
 
-    def _check_updates(self, task) -> None:
-        """Refuse the updates the export cannot write: two on one variable, or one on a variable without a value.
+    def _cost_refusals(self) -> list[ExportError]:
+        """The costs the export refuses whatever the numbers: negative constants, costs that read the state.
+
+        Checked with the updates, before the numeric range is explored, so that all are reported at once."""
+        out = []
+        for a in self.d.actions.values():
+            if isinstance(a.cost, E.Int):
+                if a.cost.value < 0:
+                    out.append(ExportError(f"action {a.name} has a negative cost", location=a.loc))
+            elif _mentions(a.cost, self.fluent_preds, self.fluent_funcs):
+                out.append(ExportError(f"the cost of action {a.name} depends on the state",
+                                       hint="Fast Downward takes action costs that are constants or static functions "
+                                            "of the parameters only", location=a.loc))
+        return out
+
+    def _check_updates(self, task) -> list[ExportError]:
+        """The updates the export cannot write: two on one variable, or one on a variable without a value.
 
         Two updates of one grounded action on one variable add up in tamp; the export keeps them apart.
         An update whose variable has no value is one tamp skips (its condition is false at grounding, or
         tamp would have refused the task); the export reads every updated variable's value in the
         precondition, which would make the action inapplicable.
+
+        One refusal per action (its first), every action's: all reported at once.
         """
+        refusals: list[ExportError] = []
         for a in self.d.actions.values():
-            effs = [e for e in _expand(a, self.it) if e.kind not in ("add", "del")]
-            ups = [e.target for e in effs]
-            if not ups:
+            try:
+                self._check_action_updates(a, task)
+            except ExportError as e:
+                refusals.append(e)
+        return refusals
+
+    def _check_action_updates(self, a: Action, task) -> None:
+        """``_check_updates`` for one action: raise its first refusal."""
+        effs = [e for e in _expand(a, self.it) if e.kind not in ("add", "del")]
+        ups = [e.target for e in effs]
+        if not ups:
+            return
+        names = [p.name for p in a.parameters]
+        for ga in task.actions:
+            if ga.name != a.name:
                 continue
-            names = [p.name for p in a.parameters]
-            for ga in task.actions:
-                if ga.name != a.name:
-                    continue
-                env = dict(zip(names, ga.args))
-                keys = [(t.func, *(self.it.term(x, None, env) for x in t.args)) for t in ups]
-                if len(set(keys)) < len(keys):
-                    i, j = next((i, j) for i, j in itertools.combinations(range(len(keys)), 2) if keys[i] == keys[j])
-                    pair = sorted({x.name for t in (ups[i], ups[j]) for x in t.args if isinstance(x, E.Var)})
-                    one, two = _user(ups[i]), _user(ups[j])
-                    why = f" ({one} and {two} are one variable)" if one != two else ""
-                    if effs[i].condition is not None or effs[j].condition is not None:
-                        # a conditional update is written unconditionally (its new value is the old one where
-                        # the condition fails), so two writes of one variable would both happen
-                        hint = ("the export writes a conditional update as 'new value = old value where the "
-                                "condition fails', so both would be written, even where a condition can never "
-                                "hold: give each case its own action, with the condition in its precondition, "
-                                "and one update per variable")
-                    else:
-                        fix = f"; if the parameters must differ, say so: distinct: [{', '.join(pair)}]" \
-                            if len(pair) > 1 else "; write them as one update" if one == two else ""
-                        hint = f"tamp adds the updates up; the PDDL export cannot{fix}"
-                    raise ExportError(f"{ga.label} may update {_ground_text(keys[i])} twice{why}", hint=hint,
-                                      location=a.loc)
-                for k in keys:
-                    if k not in self.p.init_values:
-                        args = ", ".join(map(str, k[1:]))
-                        raise ExportError(f"{ga.label} may update {k[0]}({args}), which has no value",
-                                          hint="tamp skips the update where its condition is false when "
-                                               "grounding; the PDDL export reads every updated value: give "
-                                               "it an initial value", location=a.loc)
+            env = dict(zip(names, ga.args))
+            keys = [(t.func, *(self.it.term(x, None, env) for x in t.args)) for t in ups]
+            if len(set(keys)) < len(keys):
+                i, j = next((i, j) for i, j in itertools.combinations(range(len(keys)), 2) if keys[i] == keys[j])
+                pair = sorted({x.name for t in (ups[i], ups[j]) for x in t.args if isinstance(x, E.Var)})
+                one, two = _user(ups[i]), _user(ups[j])
+                why = f" ({one} and {two} are one variable)" if one != two else ""
+                if effs[i].condition is not None or effs[j].condition is not None:
+                    # a conditional update is written unconditionally (its new value is the old one where
+                    # the condition fails), so two writes of one variable would both happen
+                    hint = ("the export writes a conditional update as 'new value = old value where the "
+                            "condition fails', so both would be written, even where a condition can never "
+                            "hold: give each case its own action, with the condition in its precondition, "
+                            "and one update per variable")
+                else:
+                    fix = f"; if the parameters must differ, say so: distinct: [{', '.join(pair)}]" \
+                        if len(pair) > 1 else "; write them as one update" if one == two else ""
+                    hint = f"tamp adds the updates up; the PDDL export cannot{fix}"
+                raise ExportError(f"{ga.label} may update {_ground_text(keys[i])} twice{why}", hint=hint,
+                                  location=a.loc)
+            for k in keys:
+                if k not in self.p.init_values:
+                    args = ", ".join(map(str, k[1:]))
+                    raise ExportError(f"{ga.label} may update {k[0]}({args}), which has no value",
+                                      hint="tamp skips the update where its condition is false when "
+                                           "grounding; the PDDL export reads every updated value: give "
+                                           "it an initial value", location=a.loc)
 
     # ---------------------------------------------------------------- the files
     def run(self) -> Export:
         from tamp.task.ground import ground
 
         task = ground(self.d, self.p)
-        self._check_updates(task)
+        _raise_all(self._check_updates(task) + self._cost_refusals())  # before the range: it explores the states
         self.numbers = self._number_range(task)
         self.number_names = {v: self._fresh(f"n{v}" if v >= 0 else f"n-minus{-v}") for v in self.numbers}
         self.obj_leq = self._fresh("obj-leq")
@@ -1096,29 +1132,19 @@ class _Writer:
         self._pre_features: list = []
         actions_text, mapping = [], {}
         ground_steps: dict[tuple, str] = {}
+        refusals: list[ExportError] = []
         for a in self.d.actions.values():
-            width = self._regression_width(a)
-            if width <= GROUND_WIDTH:
-                text, ea = self._located(f"action {a.name}", a.loc, self.action, a, costs)
-                actions_text.append(text)
-                mapping[a.name] = ea
-                continue
-            # a binding with conditional effects is several variants in tamp's task, one action here
-            bindings = list({tuple(ga.args): ga for ga in task.actions if ga.name == a.name}.values())
-            self.objects_in_domain = True
-            actions_text.append(f"  ; action {a.name}: written ground, one action per binding tamp grounds "
-                                f"({len(bindings)}): its regressed constraints relate {width} variables, which Fast "
-                                f"Downward's translator grounds too slowly in a lifted schema. Each binding's "
-                                f"regression is simplified by the equalities it decides.")
-            for ga in bindings:
-                name = self._fresh("_".join([a.name, *(str(x) for x in ga.args)]))
-                ground_steps[(a.name, tuple(ga.args))] = name
-                text, ea = self._located(f"action {ga.label}", a.loc, self.action, self._bind(a, ga, name), costs, True)
-                actions_text.append(text)
-                mapping[name] = ea
+            try:
+                self._write_action(a, task, costs, actions_text, mapping, ground_steps)
+            except ExportError as e:  # every action's refusal at once, as tamp reports a file's mistakes
+                refusals.append(e)
         self.decided = []  # the goal's are commented (the actions' are parts of regressions, too many to list)
-        goal = self._located("the goal", Location(self.p.file) if self.p.file else None,
-                             self.formula, self.p.goal, {}, None)
+        try:
+            goal = self._located("the goal", Location(self.p.file) if self.p.file else None,
+                                 self.formula, self.p.goal, {}, None)
+        except ExportError as e:
+            refusals.append(e)
+        _raise_all(refusals)
         unsafe = [c.name for c in self.d.constraints.values() if not self._init_safe(c)]
         unsafe_pred = None
         if unsafe:
@@ -1136,6 +1162,28 @@ class _Writer:
         return Export(self.d.name, self.p.name, self._domain_text(reqs, actions_text, costs, unsafe_pred),
                       self._problem_text(goal, costs, unsafe, unsafe_pred), mapping, self.numbers,
                       self.number_names, fragment, costs is None, self.notes, ground_steps)
+
+    def _write_action(self, a: Action, task, costs, actions_text: list, mapping: dict, ground_steps: dict) -> None:
+        """The PDDL of action ``a`` appended to ``actions_text``: lifted, or one ground action per binding."""
+        width = self._regression_width(a)
+        if width <= GROUND_WIDTH:
+            text, ea = self._located(f"action {a.name}", a.loc, self.action, a, costs)
+            actions_text.append(text)
+            mapping[a.name] = ea
+            return
+        # a binding with conditional effects is several variants in tamp's task, one action here
+        bindings = list({tuple(ga.args): ga for ga in task.actions if ga.name == a.name}.values())
+        self.objects_in_domain = True
+        actions_text.append(f"  ; action {a.name}: written ground, one action per binding tamp grounds "
+                            f"({len(bindings)}): its regressed constraints relate {width} variables, which Fast "
+                            f"Downward's translator grounds too slowly in a lifted schema. Each binding's "
+                            f"regression is simplified by the equalities it decides.")
+        for ga in bindings:
+            name = self._fresh("_".join([a.name, *(str(x) for x in ga.args)]))
+            ground_steps[(a.name, tuple(ga.args))] = name
+            text, ea = self._located(f"action {ga.label}", a.loc, self.action, self._bind(a, ga, name), costs, True)
+            actions_text.append(text)
+            mapping[name] = ea
 
     @staticmethod
     def _located(where: str, loc, fn, *args):
