@@ -351,7 +351,7 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
     try:
         node = _compose(text)
     except yaml.MarkedYAMLError as e:
-        raise _syntax_error(e, file) from None
+        raise _syntax_error(e, file, text) from None
     except yaml.reader.ReaderError as e:
         before = text[: e.position]
         loc = Location(file, before.count("\n") + 1, e.position - (before.rfind("\n") + 1) + 1)
@@ -375,14 +375,18 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
                          Location(file)) from None
 
 
-def _syntax_error(e: yaml.MarkedYAMLError, file: str) -> InputError:
+def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputError:
     mark = e.problem_mark or e.context_mark
     loc = _loc(file, mark) if mark else Location(file)
     problem = (e.problem or "syntax error").strip()
     context = f"{e.context}" if e.context else "check the indentation and quoting"
     if "'\\t'" in problem or "\t" in problem:
-        problem = "a tab character where YAML expects indentation or a value"
-        context = "indent with spaces: YAML does not allow tabs for indentation"
+        if _tab_indents(text, mark):
+            problem = "a tab character where YAML expects indentation or a value"
+            context = "indent with spaces: YAML does not allow tabs for indentation"
+        else:  # 'goal:<TAB>at(b)', 'at(a)<TAB># note': the tab separates two tokens, which PyYAML refuses
+            problem = "a tab character between two parts of the line"
+            context = "replace the tab with a space: YAML does not accept a tab here"
     elif "mapping values are not allowed" in problem:
         context = ("a ': ' inside a value starts a mapping: quote the expression, or write it as a '>' block; "
                    "or a key is indented more than the keys beside it")
@@ -395,6 +399,20 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str) -> InputError:
         context += "; inside {...} YAML splits at every comma and '?' starts a key: " \
                    "write one 'key: value' line per entry, or quote each value"
     return InputError(f"YAML syntax error: {problem}", context, loc)
+
+
+def _tab_indents(text: str, mark) -> bool:
+    """Whether the tab a syntax error points at is in the line's indentation (only blanks before it), or the
+    place is unknown: the indentation message is the one that was always given."""
+    if not text or mark is None:
+        return True
+    lines = text.split("\n")
+    if not 0 <= mark.line < len(lines):
+        return True
+    line = lines[mark.line]
+    tab = line.find("\t", max(mark.column - 1, 0))
+    tab = tab if tab >= 0 else line.find("\t")
+    return tab < 0 or not line[:tab].strip()
 
 
 def check_aliases(root: yaml.Node, file: str, limit: int) -> None:
