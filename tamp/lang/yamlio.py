@@ -65,11 +65,14 @@ class Limits:
     @classmethod
     def from_env(cls) -> "Limits":
         """The defaults, raised or lowered by TAMP_MAX_FILE_MB and TAMP_MAX_ALIAS_NODES."""
-        return cls(int(_env_number("TAMP_MAX_FILE_MB", cls.max_bytes / 1e6) * 1_000_000),
+        return cls(int(_env_number("TAMP_MAX_FILE_MB", cls.max_bytes / 1e6, smallest=1e-6) * 1_000_000),
                    int(_env_number("TAMP_MAX_ALIAS_NODES", cls.max_alias_nodes)))
 
 
-def _env_number(name: str, default: float) -> float:
+def _env_number(name: str, default: float, smallest: float = 0.0) -> float:
+    """A limit from the environment; refused, naming the variable, unless a finite number >= ``smallest``.
+
+    A file limit below one byte (0, say) would refuse every file, the user's mistake and not a limit."""
     text = os.environ.get(name, "").strip()
     if not text:
         return default
@@ -77,8 +80,9 @@ def _env_number(name: str, default: float) -> float:
         v = float(text)
     except ValueError:
         v = -1.0
-    if not v >= 0 or v == float("inf"):
-        raise InputError(f"the environment variable {name}={text!r} is not a number >= 0",
+    if not v >= smallest or v == float("inf"):
+        want = "a number >= 0" if smallest == 0 else f"a number of at least {smallest:g} (one byte)"
+        raise InputError(f"the environment variable {name}={text!r} is not {want}",
                          f"unset it to use the default, {default:g}", Location(name))
     return v
 
@@ -279,8 +283,15 @@ def read_text(path: str | Path, limits: Limits | None = None) -> tuple[str, str]
 
 
 def _too_big(file: str, limits: Limits, size: int | None = None) -> InputError:
-    what = f"{size / 1e6:.1f} MB, " if size is not None else ""
-    return InputError(f"the file is {what}larger than the limit of {limits.max_bytes / 1e6:g} MB",
+    """The refusal of a file over the limit, the sizes in a unit that shows the difference: MB for large
+    files, bytes when the limit is under a megabyte or the two would round to one number."""
+    limit = limits.max_bytes
+    if limit >= 1_000_000 and (size is None or f"{size / 1e6:.1f}" != f"{limit / 1e6:.1f}"):
+        what, bound = (f"{size / 1e6:.1f} MB, " if size is not None else ""), f"{limit / 1e6:g} MB"
+    else:
+        what = f"{size:,} byte{'s' * (size != 1)}, " if size is not None else ""
+        bound = f"{limit:,} byte{'s' * (limit != 1)} ({limit / 1e6:g} MB)"
+    return InputError(f"the file is {what}larger than the limit of {bound}",
                       "puzzle files are small; to raise the limit set TAMP_MAX_FILE_MB", Location(file))
 
 

@@ -106,7 +106,7 @@ def test_the_size_limit_can_be_lowered_and_applies_to_stdin(tmp_path):
     text = (DOMAINS / "river.yaml").read_bytes()
     assert len(text) > 1000
     proc = tamp_limited("validate", "-", stdin=text, env={"TAMP_MAX_FILE_MB": "0.001"})
-    assert "<stdin>: the file is larger than the limit of 0.001 MB" in one_error(proc)
+    assert "<stdin>: the file is larger than the limit of 1,000 bytes (0.001 MB)" in one_error(proc)
     proc = tamp_limited("validate", "domains/river.yaml", env={"TAMP_MAX_FILE_MB": "0.001"})
     assert "larger than the limit" in one_error(proc)
     assert "is not a number" in one_error(tamp_limited("validate", "-", env={"TAMP_MAX_FILE_MB": "lots"}))
@@ -304,3 +304,30 @@ def test_a_saved_parser_parses_as_a_fresh_one(tmp_path, monkeypatch):
         assert E._parser().parse("p", start="start_formula") is not None  # stale key: built again
     finally:
         E._parser.cache_clear()
+
+
+@pytest.mark.parametrize("limit, expected", [
+    # 'the file is 0.0 MB, larger than the limit of 0 MB': the sizes now in bytes when MB cannot tell them apart
+    ("0.001", "the file is SIZE bytes, larger than the limit of 1,000 bytes (0.001 MB)"),
+    ("0.000001", "the file is SIZE bytes, larger than the limit of 1 byte (1e-06 MB)"),
+])
+def test_a_small_size_limit_states_both_sizes_in_bytes(limit, expected):
+    expected = expected.replace("SIZE", f"{(DOMAINS / 'river.yaml').stat().st_size:,}")
+    line = one_error(tamp_limited("validate", "domains/river.yaml", env={"TAMP_MAX_FILE_MB": limit}))
+    assert expected in line, line
+
+
+@pytest.mark.parametrize("limit", ["0", "0.0", "-1", "1e-9", "nan", "inf", "lots"])
+def test_a_size_limit_that_would_refuse_every_file_is_refused_itself(limit):
+    # a limit of 0 MB refused every file as 'larger than the limit of 0 MB'
+    line = one_error(tamp_limited("validate", "domains/river.yaml", env={"TAMP_MAX_FILE_MB": limit}))
+    assert f"TAMP_MAX_FILE_MB={limit!r} is not a number of at least 1e-06 (one byte)" in line, line
+    assert "unset it to use the default, 20" in line
+
+
+def test_the_size_of_a_large_file_near_the_limit_is_told_in_bytes(tmp_path):
+    from tamp.lang.yamlio import Limits, _too_big
+
+    err = _too_big("f.yaml", Limits(max_bytes=20_000_000), 20_000_001)
+    assert "the file is 20,000,001 bytes, larger than the limit of 20,000,000 bytes (20 MB)" in err.message
+    assert "21.0 MB, larger than the limit of 20 MB" in _too_big("f.yaml", Limits(), 21_000_000).message
