@@ -9,7 +9,9 @@ formula or a number is expected where each piece stands. Errors are collected
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from contextlib import contextmanager
+from contextvars import ContextVar
 
 from tamp.errors import InputError, Location
 from tamp.lang import expr as E
@@ -316,3 +318,22 @@ def located_reporter(errors: list[InputError], locate: Callable[[int], Location]
         errors.append(InputError(msg, hint, locate(offset)))
 
     return report
+
+
+_COMMAND: ContextVar[str | None] = ContextVar("tamp_command", default=None)
+
+
+@contextmanager
+def for_command(command: str | None) -> Iterator[None]:
+    """Files loaded inside are for ``tamp COMMAND``: a file given in the wrong place names that command."""
+    token = _COMMAND.set(command)
+    try:
+        yield
+    finally:
+        _COMMAND.reset(token)
+
+
+def order_hint(give: str) -> str:
+    """'give the domain first: tamp convert DOMAIN PROBLEM', naming the command the files were given to
+    ('run', the usual one, when the loader was not told it)."""
+    return f"{give}: tamp {_COMMAND.get() or 'run'} DOMAIN PROBLEM"

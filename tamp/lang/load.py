@@ -17,7 +17,7 @@ from pathlib import Path
 from tamp.errors import ErrorList, InputError, Location
 from tamp.lang import expr as E
 from tamp.words import plural
-from tamp.lang.check import Resolver, closest, located_reporter, located_warner, suggest
+from tamp.lang.check import Resolver, closest, for_command, located_reporter, located_warner, order_hint, suggest
 from tamp.lang.symmetry import symmetric_in
 from tamp.lang.model import (
     INT_TYPE,
@@ -287,7 +287,7 @@ class _DomainReader(_Reader):
             self.finish()
         if "problem" in y.value and not set(y.value) & (DOMAIN_KEYS - {"domain", "description", "numbers"}):
             self.err("this is a problem file (it has 'problem:'), given where the domain belongs",
-                     "give the domain first: tamp run DOMAIN PROBLEM", y.keys["problem"])
+                     order_hint("give the domain first"), y.keys["problem"])
             self.finish()
         self.keys(y, DOMAIN_KEYS, ("domain",), "the domain")
         name = self.name(y.get("domain"), "domain name") if y.get("domain") else "unnamed"
@@ -764,7 +764,7 @@ class _ProblemReader(_Reader):
         domain_only = sorted(set(y.value) & (DOMAIN_KEYS - PROBLEM_KEYS))
         if "problem" not in y.value and domain_only:
             self.err(f"this is a domain file (it has '{domain_only[0]}:'), given where the problem belongs",
-                     "give the problem second: tamp run DOMAIN PROBLEM", y.keys[domain_only[0]])
+                     order_hint("give the problem second"), y.keys[domain_only[0]])
             self.finish()
         self.keys(y, PROBLEM_KEYS, ("problem", "goal"), "the problem")
         name = self.name(y.get("problem"), "problem name") if y.get("problem") else "unnamed"
@@ -967,27 +967,30 @@ def _counts(**counts: int) -> str:
     return ", ".join(plural(n, noun) for noun, n in counts.items())
 
 
-def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Problem]:
-    """Domain and problem, each YAML or PDDL."""
+def load(domain_path: str | Path, problem_path: str | Path, command: str | None = None) -> tuple[Domain, Problem]:
+    """Domain and problem, each YAML or PDDL; ``command`` is the 'tamp COMMAND' they are for, which a file
+    given in the wrong place names in its hint."""
     dfile, dtext = read_text(domain_path)
     pfile, ptext = read_text(problem_path)
-    return load_texts(dtext, dfile, ptext, pfile)
+    with for_command(command):
+        return load_texts(dtext, dfile, ptext, pfile)
 
 
 def load_texts(domain_text: str, domain_file: str, problem_text: str, problem_file: str) -> tuple[Domain, Problem]:
     """Domain and problem from their texts; a PDDL problem without a cost metric asks for the fewest steps."""
-    domain, problem, _ = load_texts_costs(domain_text, domain_file, problem_text, problem_file, scene=False)
+    domain, problem, _ = _load_texts_costs(domain_text, domain_file, problem_text, problem_file)
     return domain, problem
 
 
 def load_texts_costs(domain_text: str, domain_file: str, problem_text: str,
-                     problem_file: str, scene: bool = True) -> tuple[Domain, Problem, bool]:
+                     problem_file: str, scene: bool = True, command: str = "convert") -> tuple[Domain, Problem, bool]:
     """``load_texts``, and whether the PDDL domain's costs were replaced by 1 (no metric): convert says so.
 
     With ``scene`` (convert's use) the problem's scene and the skill calls are checked as ``tamp validate``
     checks them (``load_with_scene``), so that convert never writes a scene that every other command refuses.
     """
-    domain, problem, dropped = _load_texts_costs(domain_text, domain_file, problem_text, problem_file)
+    with for_command(command):
+        domain, problem, dropped = _load_texts_costs(domain_text, domain_file, problem_text, problem_file)
     if scene:
         from tamp.refine.scene import load_with_scene  # numpy and the motion code: only when a scene is wanted
 

@@ -17,7 +17,7 @@ from fractions import Fraction
 
 from tamp.errors import ErrorList, InputError
 from tamp.lang import expr as E
-from tamp.lang.check import Resolver, located_reporter, located_warner, suggest
+from tamp.lang.check import Resolver, located_reporter, located_warner, order_hint, suggest
 from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Parameter, Problem, Signature
 from tamp.pddl.sexp import Source, SList, Sym, parse
 from tamp.words import plural
@@ -115,7 +115,7 @@ class _Reader:
         if head[0] != kind:
             other = "problem" if kind == "domain" else "domain"
             if head[0] == other:
-                order = "give the domain first: tamp run DOMAIN PROBLEM"
+                order = order_hint("give the domain first" if kind == "domain" else "give the problem second")
                 self.fatal(f"this is a {other} file, given where the {kind} belongs", order, head)
             self.fatal(f"expected '({kind} NAME)', got '({head[0]} ...)'", "", head)
         self.name(head[1], kind)
