@@ -832,7 +832,7 @@ class _ProblemReader(_Reader):
     def init(self, y: Y | None, sig, objects, numbers):
         facts: set[tuple] = set()
         values: dict[tuple, int] = {}
-        items = self.seq(y, "init")
+        items = self.seq(y, "init", allow_scalar=True)  # one fact may be written bare, as a goal may
         progress = _Progress("init", len(items))
         for item in _FastInit(sig, objects, self.domain).take(items, facts, values, progress):
             if self.mentions_refused(item):
