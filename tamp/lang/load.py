@@ -17,7 +17,7 @@ from pathlib import Path
 from tamp.errors import ErrorList, InputError, Location
 from tamp.lang import expr as E
 from tamp.words import plural
-from tamp.lang.check import Resolver, closest, located_reporter, located_warner, suggest
+from tamp.lang.check import Resolver, closest, for_command, located_reporter, located_warner, order_hint, suggest
 from tamp.lang.symmetry import symmetric_in
 from tamp.lang.model import (
     INT_TYPE,
@@ -120,16 +120,31 @@ class _Reader:
         return out
 
     def mentions_refused(self, item: Y) -> bool:
-        """Whether an entry names an object refused where it was declared: that one error is its cause, and the
-        entry's own errors (a keyword where a name belongs, '-wolf' read as a negation) would only repeat it."""
+        """Whether an entry uses an object refused where it was declared as an argument: that one error is its
+        cause, and the entry's own errors (a keyword where a name belongs, '-wolf' read as a negation) would only
+        repeat it.
+
+        Only an object's place counts: an object named like a predicate leaves the entries that call that
+        predicate (``at(q)``) to be checked, or their own mistakes would be hidden behind the name's error.
+        """
         if not self.refused or not isinstance(item.value, str):
             return False
         if self._refused_pattern is None or self._refused_pattern[0] != self.refused:
             names = "|".join(re.escape(n) for n in sorted(self.refused, key=len, reverse=True))
             self._refused_pattern = (set(self.refused), re.compile(rf"(?<![\w?-])(?:{names})(?![\w-])"))
-        return self._refused_pattern[1].search(item.value) is not None
+        text = item.value
+        for m in self._refused_pattern[1].finditer(text):
+            after, before = text[m.end():].lstrip(), text[:m.start()].rstrip()
+            if after.startswith("("):  # a call: the predicate or function of that name, not the object
+                continue
+            in_args = before.endswith(("(", ",", "=")) or after.startswith((",", ")", "=", "!"))
+            if m.group() in self.bare and not in_args:
+                continue  # a nullary predicate or function written bare ('lit', 'battery = 2') is not the object
+            return True
+        return False
 
     _refused_pattern: tuple[set[str], re.Pattern] | None = None
+    bare: frozenset[str] = frozenset()  # nullary predicates and functions: usable without '()'
 
     def expression(self, y: Y, kind: str) -> E.Expr | None:
         """Parse a scalar as an expression of ``kind``; ints are accepted as terms."""
@@ -272,7 +287,7 @@ class _DomainReader(_Reader):
             self.finish()
         if "problem" in y.value and not set(y.value) & (DOMAIN_KEYS - {"domain", "description", "numbers"}):
             self.err("this is a problem file (it has 'problem:'), given where the domain belongs",
-                     "give the domain first: tamp run DOMAIN PROBLEM", y.keys["problem"])
+                     order_hint("give the domain first"), y.keys["problem"])
             self.finish()
         self.keys(y, DOMAIN_KEYS, ("domain",), "the domain")
         name = self.name(y.get("domain"), "domain name") if y.get("domain") else "unnamed"
@@ -749,7 +764,7 @@ class _ProblemReader(_Reader):
         domain_only = sorted(set(y.value) & (DOMAIN_KEYS - PROBLEM_KEYS))
         if "problem" not in y.value and domain_only:
             self.err(f"this is a domain file (it has '{domain_only[0]}:'), given where the problem belongs",
-                     "give the problem second: tamp run DOMAIN PROBLEM", y.keys[domain_only[0]])
+                     order_hint("give the problem second"), y.keys[domain_only[0]])
             self.finish()
         self.keys(y, PROBLEM_KEYS, ("problem", "goal"), "the problem")
         name = self.name(y.get("problem"), "problem name") if y.get("problem") else "unnamed"
@@ -767,6 +782,7 @@ class _ProblemReader(_Reader):
             if n not in d.constants:
                 self.err(f"the object '{n}' has the name of a predicate or function", "rename the object", locs[n])
                 self.refused.add(n)
+        self.bare = frozenset(n for n, s in (*d.predicates.items(), *d.functions.items()) if s.arity == 0)
         sig = {"types": d.types, "predicates": d.predicates, "functions": d.functions, "numbers": d.numbers}
         facts, values = self.init(y.get("init"), sig, objects, numbers)
         goal_parts = []
@@ -816,7 +832,7 @@ class _ProblemReader(_Reader):
     def init(self, y: Y | None, sig, objects, numbers):
         facts: set[tuple] = set()
         values: dict[tuple, int] = {}
-        items = self.seq(y, "init")
+        items = self.seq(y, "init", allow_scalar=True)  # one fact may be written bare, as a goal may
         progress = _Progress("init", len(items))
         for item in _FastInit(sig, objects, self.domain).take(items, facts, values, progress):
             if self.mentions_refused(item):
@@ -951,22 +967,40 @@ def _counts(**counts: int) -> str:
     return ", ".join(plural(n, noun) for noun, n in counts.items())
 
 
-def load(domain_path: str | Path, problem_path: str | Path) -> tuple[Domain, Problem]:
-    """Domain and problem, each YAML or PDDL."""
+def load(domain_path: str | Path, problem_path: str | Path, command: str | None = None) -> tuple[Domain, Problem]:
+    """Domain and problem, each YAML or PDDL; ``command`` is the 'tamp COMMAND' they are for, which a file
+    given in the wrong place names in its hint."""
     dfile, dtext = read_text(domain_path)
     pfile, ptext = read_text(problem_path)
-    return load_texts(dtext, dfile, ptext, pfile)
+    with for_command(command):
+        return load_texts(dtext, dfile, ptext, pfile)
 
 
 def load_texts(domain_text: str, domain_file: str, problem_text: str, problem_file: str) -> tuple[Domain, Problem]:
     """Domain and problem from their texts; a PDDL problem without a cost metric asks for the fewest steps."""
-    domain, problem, _ = load_texts_costs(domain_text, domain_file, problem_text, problem_file)
+    domain, problem, _ = _load_texts_costs(domain_text, domain_file, problem_text, problem_file)
     return domain, problem
 
 
 def load_texts_costs(domain_text: str, domain_file: str, problem_text: str,
-                     problem_file: str) -> tuple[Domain, Problem, bool]:
-    """``load_texts``, and whether the PDDL domain's costs were replaced by 1 (no metric): convert says so."""
+                     problem_file: str, scene: bool = True, command: str = "convert") -> tuple[Domain, Problem, bool]:
+    """``load_texts``, and whether the PDDL domain's costs were replaced by 1 (no metric): convert says so.
+
+    With ``scene`` (convert's use) the problem's scene and the skill calls are checked as ``tamp validate``
+    checks them (``load_with_scene``), so that convert never writes a scene that every other command refuses.
+    """
+    with for_command(command):
+        domain, problem, dropped = _load_texts_costs(domain_text, domain_file, problem_text, problem_file)
+    if scene:
+        from tamp.refine.scene import load_with_scene  # numpy and the motion code: only when a scene is wanted
+
+        load_with_scene(domain, problem)
+    return domain, problem, dropped
+
+
+def _load_texts_costs(domain_text: str, domain_file: str, problem_text: str,
+                      problem_file: str) -> tuple[Domain, Problem, bool]:
+    """Domain, problem and whether the PDDL costs were replaced by 1, the scene left unread."""
     domain, pddl = domain_from_text(domain_text, domain_file)
     problem, unit = problem_from_text(problem_text, problem_file, domain)
     dropped = pddl and unit and any(a.cost != E.Int(1) for a in domain.actions.values())

@@ -65,11 +65,14 @@ class Limits:
     @classmethod
     def from_env(cls) -> "Limits":
         """The defaults, raised or lowered by TAMP_MAX_FILE_MB and TAMP_MAX_ALIAS_NODES."""
-        return cls(int(_env_number("TAMP_MAX_FILE_MB", cls.max_bytes / 1e6) * 1_000_000),
+        return cls(int(_env_number("TAMP_MAX_FILE_MB", cls.max_bytes / 1e6, smallest=1e-6) * 1_000_000),
                    int(_env_number("TAMP_MAX_ALIAS_NODES", cls.max_alias_nodes)))
 
 
-def _env_number(name: str, default: float) -> float:
+def _env_number(name: str, default: float, smallest: float = 0.0) -> float:
+    """A limit from the environment; refused, naming the variable, unless a finite number >= ``smallest``.
+
+    A file limit below one byte (0, say) would refuse every file, the user's mistake and not a limit."""
     text = os.environ.get(name, "").strip()
     if not text:
         return default
@@ -77,8 +80,9 @@ def _env_number(name: str, default: float) -> float:
         v = float(text)
     except ValueError:
         v = -1.0
-    if not v >= 0 or v == float("inf"):
-        raise InputError(f"the environment variable {name}={text!r} is not a number >= 0",
+    if not v >= smallest or v == float("inf"):
+        want = "a number >= 0" if smallest == 0 else f"a number of at least {smallest:g} (one byte)"
+        raise InputError(f"the environment variable {name}={text!r} is not {want}",
                          f"unset it to use the default, {default:g}", Location(name))
     return v
 
@@ -279,8 +283,15 @@ def read_text(path: str | Path, limits: Limits | None = None) -> tuple[str, str]
 
 
 def _too_big(file: str, limits: Limits, size: int | None = None) -> InputError:
-    what = f"{size / 1e6:.1f} MB, " if size is not None else ""
-    return InputError(f"the file is {what}larger than the limit of {limits.max_bytes / 1e6:g} MB",
+    """The refusal of a file over the limit, the sizes in a unit that shows the difference: MB for large
+    files, bytes when the limit is under a megabyte or the two would round to one number."""
+    limit = limits.max_bytes
+    if limit >= 1_000_000 and (size is None or f"{size / 1e6:.1f}" != f"{limit / 1e6:.1f}"):
+        what, bound = (f"{size / 1e6:.1f} MB, " if size is not None else ""), f"{limit / 1e6:g} MB"
+    else:
+        what = f"{size:,} byte{'s' * (size != 1)}, " if size is not None else ""
+        bound = f"{limit:,} byte{'s' * (limit != 1)} ({limit / 1e6:g} MB)"
+    return InputError(f"the file is {what}larger than the limit of {bound}",
                       "puzzle files are small; to raise the limit set TAMP_MAX_FILE_MB", Location(file))
 
 
@@ -351,7 +362,7 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
     try:
         node = _compose(text)
     except yaml.MarkedYAMLError as e:
-        raise _syntax_error(e, file) from None
+        raise _syntax_error(e, file, text) from None
     except yaml.reader.ReaderError as e:
         before = text[: e.position]
         loc = Location(file, before.count("\n") + 1, e.position - (before.rfind("\n") + 1) + 1)
@@ -375,14 +386,18 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
                          Location(file)) from None
 
 
-def _syntax_error(e: yaml.MarkedYAMLError, file: str) -> InputError:
+def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputError:
     mark = e.problem_mark or e.context_mark
     loc = _loc(file, mark) if mark else Location(file)
     problem = (e.problem or "syntax error").strip()
     context = f"{e.context}" if e.context else "check the indentation and quoting"
     if "'\\t'" in problem or "\t" in problem:
-        problem = "a tab character where YAML expects indentation or a value"
-        context = "indent with spaces: YAML does not allow tabs for indentation"
+        if _tab_indents(text, mark):
+            problem = "a tab character where YAML expects indentation or a value"
+            context = "indent with spaces: YAML does not allow tabs for indentation"
+        else:  # 'goal:<TAB>at(b)', 'at(a)<TAB># note': the tab separates two tokens, which PyYAML refuses
+            problem = "a tab character between two parts of the line"
+            context = "replace the tab with a space: YAML does not accept a tab here"
     elif "mapping values are not allowed" in problem:
         context = ("a ': ' inside a value starts a mapping: quote the expression, or write it as a '>' block; "
                    "or a key is indented more than the keys beside it")
@@ -395,6 +410,20 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str) -> InputError:
         context += "; inside {...} YAML splits at every comma and '?' starts a key: " \
                    "write one 'key: value' line per entry, or quote each value"
     return InputError(f"YAML syntax error: {problem}", context, loc)
+
+
+def _tab_indents(text: str, mark) -> bool:
+    """Whether the tab a syntax error points at is in the line's indentation (only blanks before it), or the
+    place is unknown: the indentation message is the one that was always given."""
+    if not text or mark is None:
+        return True
+    lines = text.split("\n")
+    if not 0 <= mark.line < len(lines):
+        return True
+    line = lines[mark.line]
+    tab = line.find("\t", max(mark.column - 1, 0))
+    tab = tab if tab >= 0 else line.find("\t")
+    return tab < 0 or not line[:tab].strip()
 
 
 def check_aliases(root: yaml.Node, file: str, limit: int) -> None:
