@@ -285,7 +285,7 @@ def _load(args):
     from tamp.lang.load import load
     from tamp.refine.scene import load_with_scene
 
-    domain, problem = load(args.domain, args.problem)
+    domain, problem = load(args.domain, args.problem, command=args.command)
     return domain, problem, load_with_scene(domain, problem)
 
 

@@ -361,6 +361,12 @@ def test_an_empty_path_or_address_is_refused(capsys, argv, option):
     assert e.value.code == 2 and f"argument {option}: got an empty string" in err, err
 
 
+@pytest.mark.parametrize("command", ["validate", "run", "graph"])
+def test_swapped_files_are_told_the_command_used(capsys, command):
+    code, _, err = run(capsys, command, RIVER[1], RIVER[0])  # the hint said 'tamp run' whatever was typed
+    assert code == 2 and f"give the domain first: tamp {command} DOMAIN PROBLEM" in err, err
+
+
 def test_tamps_own_options_may_come_before_the_sub_command(capsys):
     code, _, err = run(capsys, "-v", "validate", *RIVER)
     assert code == 0 and "goes after" not in err
