@@ -23,6 +23,18 @@ if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
 DOMAINS = ROOT / "domains"
 PROBLEMS = ROOT / "problems"
 
+# a river problem with one item, for the scene tests to add a scene: to
+ONE_GOAT = """problem: bad
+domain: river-crossing
+objects: {item: [goat], bank: [left, right]}
+init:
+  - farmer-at(left)
+  - at(goat, left)
+  - opposite(left, right)
+  - opposite(right, left)
+goal: at(goat, right)
+"""
+
 
 def solve_files(domain: str, problem: str, search: str = "dijkstra", heuristic: str = "hmax"):
     """Solve shipped files and re-check the plan with the independent validator."""

@@ -8,22 +8,13 @@ from pathlib import Path
 import pytest
 
 from tamp.cli import main
-from tests.conftest import DOMAINS, PROBLEMS
+from tests.conftest import DOMAINS, ONE_GOAT, PROBLEMS
 
 RIVER = str(DOMAINS / "river.yaml")
 GOOD = (PROBLEMS / "river-3link.yaml").read_text()
 
 BAD_SCENES = {
-    "nonsense": """problem: bad
-domain: river-crossing
-objects: {item: [goat], bank: [left, right]}
-init:
-  - farmer-at(left)
-  - at(goat, left)
-  - opposite(left, right)
-  - opposite(right, left)
-goal: at(goat, right)
-scene:
+    "nonsense": ONE_GOAT + """scene:
   arm: nonsense
   bogus-key: [1, 2]
   locations: 7

@@ -7,21 +7,12 @@ import pytest
 from tamp.errors import ErrorList
 from tamp.lang.load import load_texts
 from tamp.refine.scene import load_with_scene
-from tests.conftest import DOMAINS, PROBLEMS
+from tests.conftest import DOMAINS, ONE_GOAT, PROBLEMS
 
 RIVER = (DOMAINS / "river.yaml").read_text()
 GOOD = (PROBLEMS / "river-3link.yaml").read_text()
 
-SMALL = """problem: bad
-domain: river-crossing
-objects: {item: [goat], bank: [left, right]}
-init:
-  - farmer-at(left)
-  - at(goat, left)
-  - opposite(left, right)
-  - opposite(right, left)
-goal: at(goat, right)
-scene:
+SMALL = ONE_GOAT + """scene:
   arm: {links: [{length: 1.0}, {length: 1.0}]}
   objects: {goat: {size: [0.5, 0.5]}}
   locations: LOCATIONS
