@@ -308,7 +308,7 @@ def _read_file(path: Path, limits: Limits) -> bytes:
         if st.st_size > limits.max_bytes:
             raise _too_big(file, limits, st.st_size)
         with open(path, "rb") as f:
-            data = f.read(limits.max_bytes + 1)
+            data = _read_at_most(f, limits.max_bytes)
     except OSError as e:
         raise InputError(*_os_words(e), Location(file)) from None
     if len(data) > limits.max_bytes:  # it grew after the stat
@@ -316,8 +316,24 @@ def _read_file(path: Path, limits: Limits) -> bytes:
     return data
 
 
+READ_CHUNK = 1 << 20  # bytes read at a time
+
+
+def _read_at_most(stream, limit: int) -> bytes:
+    """Up to ``limit + 1`` bytes (one more says the stream is too large), a chunk at a time: ``read(n)``
+    reserves n bytes first, so a limit raised to 1e9 MB was a MemoryError on any file."""
+    chunks, total = [], 0
+    while total <= limit:
+        chunk = stream.read(min(READ_CHUNK, limit + 1 - total))
+        if not chunk:
+            break
+        chunks.append(chunk)
+        total += len(chunk)
+    return b"".join(chunks)
+
+
 def _read_stdin(limits: Limits) -> bytes:
-    data = sys.stdin.buffer.read(limits.max_bytes + 1)
+    data = _read_at_most(sys.stdin.buffer, limits.max_bytes)
     if len(data) > limits.max_bytes:
         raise _too_big("<stdin>", limits)
     return data

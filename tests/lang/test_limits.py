@@ -112,6 +112,15 @@ def test_the_size_limit_can_be_lowered_and_applies_to_stdin(tmp_path):
     assert "is not a number" in one_error(tamp_limited("validate", "-", env={"TAMP_MAX_FILE_MB": "lots"}))
 
 
+@pytest.mark.parametrize("stdin", [False, True])
+def test_a_raised_size_limit_reads_the_file_as_it_is(stdin):
+    # read(limit + 1) reserved the limit first: 1e9 MB was a MemoryError traceback on any file
+    text = (DOMAINS / "river.yaml").read_bytes()
+    argv = ("validate", "-", "problems/default.yaml") if stdin else ("validate", "domains/river.yaml")
+    proc = tamp_limited(*argv, stdin=text if stdin else None, env={"TAMP_MAX_FILE_MB": "1e9"})
+    assert proc.returncode == 0 and proc.stdout.startswith(b"ok"), proc.stderr
+
+
 @pytest.mark.parametrize("path", ["/dev/zero", "/dev/urandom", "fifo"])
 def test_devices_and_pipes_are_refused_in_a_sentence(tmp_path, path):
     if path == "fifo":
