@@ -653,8 +653,11 @@ def _cmd_bench(args) -> int:
     from tamp.bench.command import bench
     from tamp.bench.runs import CheckRefused
 
+    from tamp.lang.check import for_command
+
     try:
-        return bench(args, stopped=lambda: (_SigintSeen.line(), _SigintSeen.code()))
+        with for_command("bench"):  # files given in the wrong place: the hint names 'tamp bench'
+            return bench(args, stopped=lambda: (_SigintSeen.line(), _SigintSeen.code()))
     except CheckRefused as e:
         raise CheckFailed(str(e)) from None
 
@@ -746,7 +749,7 @@ def _replay_and_plot_parsers(sub, common, PLANNER_NAMES: dict) -> None:
                         epilog="exit codes: 0 written, 1 no solution to draw, 2 bad input (or matplotlib missing: "
                                "pip install 'tamp[plot]').")
     _files(pl)
-    pl.add_argument("solution", metavar="SOLUTION", nargs="?", help="solution file (JSON from 'tamp run --out')")
+    pl.add_argument("solution", metavar="SOLUTION", nargs="?", type=_not_empty, help="solution file (JSON from 'tamp run --out')")
     pl.add_argument("-o", "--output", metavar="FILE.png", required=True, type=_not_empty, help="the picture to write")
     pl.add_argument("--planner", choices=list(PLANNER_NAMES), default=None, help="motion planner (without SOLUTION)")
     pl.add_argument("--seed", type=_seed, default=None, metavar="N", help="seed (without SOLUTION)")

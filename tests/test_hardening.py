@@ -353,6 +353,7 @@ def test_an_interruption_before_the_result_is_a_json_object_with_json(capsys, mo
     (["bench", *RIVER, "--json", " "], "--json"),
     (["run", *RIVER, "--out", ""], "--out"),
     (["graph", *RIVER, "-o", ""], "-o/--output"),
+    (["plot", *RIVER, "", "-o", "x.png"], "SOLUTION"),  # solved from scratch, as if none was given
 ])
 def test_an_empty_path_or_address_is_refused(capsys, argv, option):
     with pytest.raises(SystemExit) as e:
@@ -361,10 +362,13 @@ def test_an_empty_path_or_address_is_refused(capsys, argv, option):
     assert e.value.code == 2 and f"argument {option}: got an empty string" in err, err
 
 
-@pytest.mark.parametrize("command", ["validate", "run", "graph"])
-def test_swapped_files_are_told_the_command_used(capsys, command):
-    code, _, err = run(capsys, command, RIVER[1], RIVER[0])  # the hint said 'tamp run' whatever was typed
-    assert code == 2 and f"give the domain first: tamp {command} DOMAIN PROBLEM" in err, err
+@pytest.mark.parametrize("command, rest", [("validate", ""), ("run", ""), ("graph", ""), ("bench", ""),
+                                           ("check", " SOLUTION"), ("replay", " SOLUTION")])
+def test_swapped_files_are_told_the_command_used(capsys, tmp_path, command, rest):
+    solution = [str(tmp_path / "s.json")] if rest else []
+    solution += ["--rerun", f"save={tmp_path / 'r.rrd'}"] if command == "replay" else []  # the tests' TAMP_RERUN=off
+    code, _, err = run(capsys, command, RIVER[1], RIVER[0], *solution)  # the hint said 'tamp run' whatever was typed
+    assert code == 2 and f"give the domain first: tamp {command} DOMAIN PROBLEM{rest})" in err, err
 
 
 def test_tamps_own_options_may_come_before_the_sub_command(capsys):

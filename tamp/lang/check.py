@@ -336,4 +336,8 @@ def for_command(command: str | None) -> Iterator[None]:
 def order_hint(give: str) -> str:
     """'give the domain first: tamp convert DOMAIN PROBLEM', naming the command the files were given to
     ('run', the usual one, when the loader was not told it)."""
-    return f"{give}: tamp {_COMMAND.get() or 'run'} DOMAIN PROBLEM"
+    command = _COMMAND.get() or "run"
+    return f"{give}: tamp {command} DOMAIN PROBLEM{AFTER_THE_FILES.get(command, '')}"
+
+
+AFTER_THE_FILES = {"check": " SOLUTION", "replay": " SOLUTION", "plot": " [SOLUTION]"}  # their usage's rest
