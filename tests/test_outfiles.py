@@ -274,6 +274,7 @@ def test_a_logs_that_is_a_broken_symlink_says_what_it_is(tmp_path, capsys, monke
     (["run", *HANOI, "--rerun", "connect=127.0.0.1:abc"], "whole number from 1 to 65535", "cast"),
     (["run", *HANOI, "--rerun", "connect=127.0.0.1:1"], "rerun --port 1", "127.0.0.1:9876)"),
     (["run", *HANOI, "--rerun", "save=sub/x.rrd/"], "a trailing '/' names a directory", "Recording:"),
+    (["run", *HANOI, "--rerun", "save= "], "save needs a file, e.g. save=run.rrd", ": a rerun recording"),
     (["run", *HANOI, "--rerun", "save=-.rrd"], "open it with: rerun ./-.rrd", "rerun -.rrd"),
 ])
 def test_small_messages_say_the_right_thing(tmp_path, capsys, monkeypatch, argv, said, unsaid):

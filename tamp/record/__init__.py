@@ -122,7 +122,7 @@ def parse_mode(text: str) -> tuple[str, str | None]:
             raise ValueError("connect= needs an address, e.g. connect=127.0.0.1:9876")
         return kind, arg or None
     if kind == "save":
-        if not arg:
+        if not arg.strip():  # 'save= ' too: its error named a blank path
             raise ValueError("save needs a file, e.g. save=run.rrd")
         if arg.endswith(("/", os.sep)):  # Path() would drop the slash and take it for a file
             raise ValueError(f"save={arg}: a trailing '/' names a directory, not a recording file; "
