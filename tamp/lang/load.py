@@ -93,7 +93,7 @@ class _Reader:
 
     def name(self, y: Y, what: str) -> str | None:
         if not isinstance(y.value, str) or not y.value.strip():
-            self.err(f"{what} must be a name", f"got {_describe(y)}", y.loc)
+            self.err(f"{what} must be a name", f"got {_describe(y)}{_bool_hint(y)}", y.loc)
             return None
         n = y.value.strip()
         if n in E.KEYWORDS:
@@ -149,7 +149,7 @@ class _Reader:
     def expression(self, y: Y, kind: str) -> E.Expr | None:
         """Parse a scalar as an expression of ``kind``; ints are accepted as terms."""
         if isinstance(y.value, bool) or y.value is None or not isinstance(y.value, (str, int)):
-            self.err(f"expected {kind} text", _colon_hint(y) or f"got {_describe(y)}", y.loc)
+            self.err(f"expected {kind} text", _colon_hint(y) or f"got {_describe(y)}{_bool_hint(y)}", y.loc)
             return None
         if isinstance(y.value, int):
             if kind == "term":
@@ -256,6 +256,14 @@ def _looks_like_pddl(text: str) -> bool:
     return (t.startswith("(") and t[1:].lstrip().split(" ")[0] in ("and", "or", "not", "<", ">", "=", "<=", ">=",
                                                                   "exists", "forall", "increase", "decrease")) \
         or any(op in t for op in ("&&", "||", "!(", "! "))
+
+
+def _bool_hint(y: Y) -> str:
+    """YAML 1.1 reads a bare true, false, yes, no, on or off as a boolean: the word written is gone, so say
+    how to keep it (a formula 'true', an object named 'on')."""
+    if isinstance(y.value, bool):
+        return "; YAML reads a bare true, false, yes, no, on or off as a boolean: quote the word, e.g. 'true'"
+    return ""
 
 
 def _describe(y: Y) -> str:

@@ -375,3 +375,18 @@ def test_an_object_named_like_a_nullary_predicate_or_function_keeps_their_bare_u
                "goal: [lit and at(a) and level > nope]\n")
     msgs = [x.message for x in errors_of(PRED_DOMAIN, problem)]
     assert len(msgs) == 2 and "unknown name 'nope'" in msgs[1], msgs
+
+
+@pytest.mark.parametrize("old, new, where", [
+    ("precondition: farmer-at(?from) and opposite(?from, ?to)", "precondition: true", "expected formula text"),
+    ("item: [wolf, goat, cabbage]", "item: [wolf, goat, cabbage, on]", "object name must be a name"),
+])
+def test_a_yaml_boolean_where_a_word_belongs_says_to_quote_it(old, new, where):
+    if old.startswith("precondition"):
+        domain, problem = RIVER.replace(old, new, 1), FULL_PROBLEM
+        assert domain != RIVER
+    else:
+        domain, problem = RIVER, FULL_PROBLEM.replace(old, new, 1)
+        assert problem != FULL_PROBLEM
+    msgs = [e.message + " " + e.hint for e in errors_of(domain, problem)]
+    assert any(where in m and "quote the word" in m for m in msgs), msgs
