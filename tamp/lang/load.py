@@ -789,7 +789,7 @@ class _ProblemReader(_Reader):
         for n in sorted((set(d.predicates) | set(d.functions)) & set(objects)):
             if n not in d.constants:
                 self.err(f"the object '{n}' has the name of a predicate or function", "rename the object", locs[n])
-                self.refused.add(n)
+                objects[n] = None  # its uses as an argument resolve silently (as a PDDL object refused where declared)
         self.bare = frozenset(n for n, s in (*d.predicates.items(), *d.functions.items()) if s.arity == 0)
         sig = {"types": d.types, "predicates": d.predicates, "functions": d.functions, "numbers": d.numbers}
         facts, values = self.init(y.get("init"), sig, objects, numbers)

@@ -358,6 +358,9 @@ actions:
     # the object in an argument's place: that entry is the declaration's error, and only it
     ("[at(a), at(at)]", "[at(at)]", []),
     ("[at(a)]", "[lit, at( at )]", []),
+    # an entry that also names the object as an argument is still checked for the rest (was skipped whole)
+    ("[at(a)]", "[\"at(at) and at(zz)\"]", ["unknown name 'zz'"]),
+    ("[at(at), at(q)]", "[at(a)]", ["unknown name 'q'"]),
 ])
 def test_an_object_named_like_a_predicate_hides_no_other_error(init, goal, expected):
     problem = f"problem: p\ndomain: d\nobjects: {{item: [a, at]}}\ninit: {init}\ngoal: {goal}\n"
