@@ -175,6 +175,12 @@ class _Reader:
     def objects(self, y: Y | None, types: dict, what: str, into: dict[str, str],
                 locs: dict[str, Location]) -> None:
         """Read ``type: [names]`` into ``into`` (object -> type)."""
+        if y is not None and y.is_list:  # '[a, b]' without the types: the mapping error, then its names declared
+            self.mapping(y, what)  # with no type, so that their uses raise nothing more ('unknown name' twice each)
+            for item in y.value:
+                if item.is_scalar and isinstance(item.value, str) and item.value.strip() not in into:
+                    into[item.value.strip()], locs[item.value.strip()] = None, item.loc
+            return
         for tname, items in self.mapping(y, what).items():
             tloc = y.keys[tname]
             if tname not in types and tname != ROOT_TYPE:

@@ -393,3 +393,11 @@ def test_a_yaml_boolean_where_a_word_belongs_says_to_quote_it(old, new, where):
         assert problem != FULL_PROBLEM
     msgs = [e.message + " " + e.hint for e in errors_of(domain, problem)]
     assert any(where in m and "quote the word" in m for m in msgs), msgs
+
+
+def test_objects_written_as_a_list_are_one_error_and_their_uses_raise_nothing_more():
+    problem = FULL_PROBLEM.replace("objects:\n  item: [wolf, goat, cabbage]\n  bank: [left, right]\n",
+                                   "objects: [wolf, goat, cabbage, left, right]\n")
+    assert problem != FULL_PROBLEM
+    msgs = [x.message for x in errors_of(RIVER, problem)]  # was also 'unknown name' for each use in init and goal
+    assert msgs == ["objects must be a mapping"], msgs
