@@ -45,7 +45,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
+from benchcli import check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
 
 from tamp.motion import PLANNERS, Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
 from tamp.motion.audit import path_touches
@@ -482,9 +482,9 @@ def main(argv: list[str] | None = None) -> int:
         missing = [f"{s} {lib} {p}" for s in args.scene for lib, p in
                    [("tamp", p) for p in args.planners] + [("ompl", ompl_label(n, b)) for n, b in runs]
                    if (s, lib, p) not in reached]
-        print(f"INTERRUPTED (Ctrl-C): {len(records)} of {plural(planned, 'run')} finished; the figures below cover "
-              "those (each row's 'solved' says of how many)"
-              + (f"; never reached: {', '.join(missing)}" if missing else ""))
+        stopped = (f"motion.py: interrupted (Ctrl-C): {len(records)} of {plural(planned, 'run')} finished; the "
+                   "figures printed cover those (each row's 'solved' says of how many)"
+                   + (f"; never reached: {', '.join(missing)}" if missing else ""))
     print(fairness)
     print_report(rows, ratio, costs, args.metric)
     if args.json:
@@ -494,8 +494,11 @@ def main(argv: list[str] | None = None) -> int:
                                "summary": rows, "ratios_tamp_over_ompl": ratio, "interrupted": interrupted,
                                "runs_planned": planned, "runs_finished": len(records),
                                "records": [asdict(r) for r in records]})
-    return 130 if interrupted else 0
+    if interrupted:  # last, on stderr as every script's: the figures above are what finished
+        print(stopped, file=sys.stderr)
+        return 130
+    return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run_main(main)

@@ -208,6 +208,17 @@ def test_end_to_end_ctrl_c_reports_the_finished_runs_and_exits_130(tmp_path):
     assert "INTERRUPTED" in proc.stdout and f"/{len(runs)}" in proc.stdout
 
 
+def test_motion_says_it_was_interrupted_on_stderr(tmp_path):
+    # 'INTERRUPTED (Ctrl-C): 5 of 160 runs finished ...' was printed on stdout, among the figures
+    out = tmp_path / "motion.json"
+    proc = interrupt("motion.py", "--scene", "all", "--runs", "20", "--no-ompl", "--json", str(out))
+    last = assert_one_line_130(proc, "motion.py")
+    data = json.loads(out.read_text())
+    assert data["interrupted"] is True and 0 < data["runs_finished"] < data["runs_planned"], data["runs_finished"]
+    assert f"{data['runs_finished']} of {data['runs_planned']} runs finished" in last, last
+    assert "INTERRUPTED" not in proc.stdout and "scene | library" in proc.stdout, proc.stdout
+
+
 @pytest.mark.parametrize("facts, says", [
     ("1", "argument --facts: must be at least 3 init facts, got 1"),  # was the loader's ErrorList traceback
     ("2", "argument --facts: must be at least 3 init facts, got 2"),
