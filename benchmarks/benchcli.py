@@ -8,17 +8,129 @@ first on ``sys.path``).
 
 from __future__ import annotations
 
-import argparse
-import json
-import math
+import signal
 import sys
-from pathlib import Path
-from typing import Callable, NoReturn
 
-from tamp.errors import TampError
-from tamp.outfiles import check_writable_file, write_atomic
 
-__all__ = ["positive", "nonempty", "check_output", "write_json", "run_main", "INTERRUPTED"]
+class Stop:
+    """The interruption the script has had, if any: set by its own signal handler (``_on_signal``), so that a
+    Ctrl-C or kill that a library turned into another error (numpy's import makes it an ImportError) or
+    swallowed is still an interruption, said once (``NAME: interrupted``, 130; ``terminated (SIGTERM)``, 143).
+
+    Only the first signal interrupts: a second, while the first is handled (the finished runs reported), is
+    ignored, so that the line is said once and the exit status is the script's, not a death by the signal.
+    """
+
+    seen = False
+    terminated = False  # the signal was a SIGTERM (kill): said so, exit 143, the same partial results reported
+    done = False  # the script's work and output are complete: a signal from now on is a late one, ignored
+
+    @staticmethod
+    def what() -> str:
+        """How the script was stopped, as its messages say it."""
+        return "terminated (SIGTERM)" if Stop.terminated else "interrupted (Ctrl-C)"
+
+    @staticmethod
+    def code() -> int:
+        """The exit status of a stopped script: the shell's for a process that signal ended."""
+        return 143 if Stop.terminated else 130
+
+    @staticmethod
+    def line(note: str = "") -> str:
+        """The one stderr line of a stopped script (``NAME: interrupted (Ctrl-C)`` and ``note``)."""
+        return f"{_name()}: {Stop.what()}{note}"
+
+
+def _name() -> str:
+    return sys.argv[0].replace("\\", "/").rsplit("/", 1)[-1] if sys.argv and sys.argv[0] else "benchmark"
+
+
+def _on_signal(signum: int, frame) -> None:
+    """SIGINT and SIGTERM alike: a KeyboardInterrupt, so that a kill takes the Ctrl-C path (partial results
+    reported); the flag says which it was."""
+    if Stop.seen or Stop.done:
+        return
+    Stop.seen = True
+    Stop.terminated = signum == signal.SIGTERM
+    raise KeyboardInterrupt(Stop.what())
+
+
+def _unraisable(info) -> None:
+    """A signal that lands in a callback Python cannot raise from (importlib's module-lock weakref callback,
+    a __del__) is printed as 'Exception ignored' and lost: the script ran on to the end, exit 0. Say nothing
+    and deliver it again, a few ms on (raised inside this hook it would be lost the same way)."""
+    if not (isinstance(info.exc_value, KeyboardInterrupt) or info.exc_type is KeyboardInterrupt):
+        sys.__unraisablehook__(info)
+        return
+    import threading
+
+    again = signal.SIGTERM if Stop.terminated else signal.SIGINT
+    Stop.seen = False  # not delivered yet: the handler raises it this time
+    timer = threading.Timer(0.005, signal.raise_signal, (again,))
+    timer.daemon = True
+    timer.start()
+
+
+def _excepthook(kind, value, tb) -> None:
+    """An interruption before ``run_main`` (the script's own imports, ~250 ms): the one line and 130 (143),
+    not a KeyboardInterrupt traceback, nor an ImportError that a library made of it."""
+    if not (issubclass(kind, KeyboardInterrupt) or Stop.seen):
+        sys.__excepthook__(kind, value, tb)
+        return
+    import os
+
+    print(Stop.line(), file=sys.stderr)
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(Stop.code())  # not sys.exit: an uncaught KeyboardInterrupt ends the interpreter by the signal
+
+
+_previous: dict[int, object] = {}  # the handlers found at install(): run_main puts them back
+
+
+def install() -> None:
+    """Take SIGINT (when at Python's default) and SIGTERM (when at SIG_DFL) and the hooks above, before the
+    script's heavy imports (numpy, rich, tamp.motion): done on import of this module when a benchmark script
+    runs as the program, so each script imports it first. Not when imported by other code (the tests load
+    same_results.py in pytest): its signals are not ours to take."""
+    try:
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+            _previous[signal.SIGINT] = signal.signal(signal.SIGINT, _on_signal)
+        if signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:  # a kill: also when SIGINT came ignored (nohup, &)
+            _previous[signal.SIGTERM] = signal.signal(signal.SIGTERM, _on_signal)
+    except ValueError:  # not the main thread
+        return
+    if sys.excepthook is sys.__excepthook__:
+        sys.excepthook = _excepthook
+    if sys.unraisablehook is sys.__unraisablehook__:
+        sys.unraisablehook = _unraisable
+
+
+def _is_script() -> bool:
+    main = getattr(sys.modules.get("__main__"), "__file__", None)
+    if not main:
+        return False
+    from os.path import abspath, dirname
+
+    return dirname(abspath(main)) == dirname(abspath(__file__))
+
+
+if _is_script():  # first, before even this module's own imports below
+    install()
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import math  # noqa: E402
+from pathlib import Path  # noqa: E402
+from typing import Callable, NoReturn  # noqa: E402
+
+from tamp.errors import TampError  # noqa: E402
+from tamp.outfiles import check_writable_file, write_atomic  # noqa: E402
+
+__all__ = ["positive", "nonempty", "check_output", "write_json", "run_main", "INTERRUPTED", "Stop", "install"]
 
 INTERRUPTED = 130  # the shell's exit status for a process that SIGINT ended: what Ctrl-C should give
 
@@ -108,12 +220,31 @@ def write_json(path: str, data: object) -> None:
 
 def run_main(main: Callable[[], int | None], note: str = "") -> NoReturn:
     """Run a script's ``main`` and exit with its status; Ctrl-C is one line on stderr (``NAME: interrupted``
-    and ``note``) and exit 130, not a KeyboardInterrupt traceback: a benchmark runs for minutes, and stopping
-    one is ordinary use. Children started through ``subprocess.run`` are killed by it as the interrupt passes.
+    and ``note``) and exit 130, a kill (SIGTERM) ``NAME: terminated (SIGTERM)`` and 143, not a traceback nor a
+    silent death: a benchmark runs for minutes, and stopping one is ordinary use. Both reach ``main`` as a
+    KeyboardInterrupt, so a script that reports its finished runs on Ctrl-C does so on a kill too (and says
+    the line itself: ``Stop.line``). Children started through ``subprocess.run`` are killed by it as the
+    interrupt passes. The handlers found at the start are put back at the end.
     """
     try:
-        code = main()
-    except KeyboardInterrupt:
-        print(f"{Path(sys.argv[0]).name}: interrupted (Ctrl-C){note}", file=sys.stderr)
-        sys.exit(INTERRUPTED)
+        try:
+            code = main()
+            Stop.done = True  # first: a signal from here on cannot make a finished script "interrupted"
+            if Stop.seen and code != Stop.code():  # one that a library swallowed
+                print(Stop.line(note), file=sys.stderr)
+                code = Stop.code()
+        except KeyboardInterrupt:
+            Stop.done = True
+            print(Stop.line(note), file=sys.stderr)
+            code = Stop.code()
+        except Exception:
+            Stop.done = True
+            if not Stop.seen:  # a bug: its traceback
+                raise
+            print(Stop.line(note), file=sys.stderr)  # a library made the interruption another error
+            code = Stop.code()
+    finally:
+        for signum, handler in _previous.items():
+            signal.signal(signum, handler)
+        _previous.clear()
     sys.exit(code or 0)

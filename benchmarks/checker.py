@@ -15,6 +15,8 @@ on a loaded machine.
 
 from __future__ import annotations
 
+from benchcli import check_output, nonempty, positive, run_main, write_json  # first: signal handlers (sibling)
+
 import argparse
 import importlib.util
 import math
@@ -25,8 +27,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
-from benchcli import check_output, nonempty, positive, run_main, write_json  # sibling module: sys.path[0]
 
 from tamp.motion import JointSpace, SpaceInfo
 from tamp.motion.collide import Collider

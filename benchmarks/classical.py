@@ -23,6 +23,8 @@ Fast Downward, ``pyperplan`` is pure Python.
 
 from __future__ import annotations
 
+from benchcli import check_output, nonempty, positive, run_main, write_json  # first: signal handlers (sibling)
+
 import argparse
 import dataclasses
 import json
@@ -39,7 +41,6 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from benchcli import check_output, nonempty, positive, run_main, write_json  # sibling module: sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))

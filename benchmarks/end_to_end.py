@@ -18,6 +18,8 @@ the table gives both medians and the median of the per-seed ratios.
 
 from __future__ import annotations
 
+from benchcli import Stop, check_output, positive, run_main, write_json  # first: signal handlers (sibling)
+
 import argparse
 import os
 import platform
@@ -27,8 +29,6 @@ import tempfile
 import time
 from dataclasses import replace
 from pathlib import Path
-
-from benchcli import INTERRUPTED, check_output, positive, run_main, write_json  # sibling module: sys.path[0]
 
 from rich.console import Console
 from rich.table import Table
@@ -164,7 +164,8 @@ def main(argv=None) -> int:
                       f"{med['nodes']:,.0f}", f"{med['checks']:,.0f}", f"{med['length']:.1f}",
                       f"{med['task_plans']:g}")
     if interrupted:
-        table.title = (f"INTERRUPTED (Ctrl-C): medians of the {sum(map(len, runs.values()))} runs that finished, "
+        how = "TERMINATED (SIGTERM)" if Stop.terminated else "INTERRUPTED (Ctrl-C)"
+        table.title = (f"{how}: medians of the {sum(map(len, runs.values()))} runs that finished, "
                        f"of {args.runs} asked per problem and planner")
     console.print(table)
     console.print(f"{platform.python_implementation()} {platform.python_version()}; the report: 69.64 s and 1098 "
@@ -174,9 +175,9 @@ def main(argv=None) -> int:
                                "python": platform.python_version(), "results": records})
         console.print(f"wrote {args.json}")
     if interrupted:
-        print(f"end_to_end.py: interrupted (Ctrl-C); the table shows the {sum(map(len, runs.values()))} runs "
-              "that finished (the run cut short is not counted)", file=sys.stderr)
-        return INTERRUPTED
+        print(Stop.line(f"; the table shows the {sum(map(len, runs.values()))} runs that finished (the run cut "
+                        "short is not counted)"), file=sys.stderr)
+        return Stop.code()
     return 0
 
 

@@ -35,6 +35,8 @@ time they used.
 
 from __future__ import annotations
 
+from benchcli import Stop, check_output, positive, run_main, write_json  # first: signal handlers (sibling)
+
 import argparse
 import logging
 import math
@@ -44,8 +46,6 @@ import time
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
-
-from benchcli import check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
 
 from tamp.motion import PLANNERS, Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
 from tamp.motion.audit import path_touches
@@ -482,9 +482,9 @@ def main(argv: list[str] | None = None) -> int:
         missing = [f"{s} {lib} {p}" for s in args.scene for lib, p in
                    [("tamp", p) for p in args.planners] + [("ompl", ompl_label(n, b)) for n, b in runs]
                    if (s, lib, p) not in reached]
-        stopped = (f"motion.py: interrupted (Ctrl-C): {len(records)} of {plural(planned, 'run')} finished; the "
-                   "figures printed cover those (each row's 'solved' says of how many)"
-                   + (f"; never reached: {', '.join(missing)}" if missing else ""))
+        stopped = Stop.line(f": {len(records)} of {plural(planned, 'run')} finished; the figures printed cover "
+                            "those (each row's 'solved' says of how many)"
+                            + (f"; never reached: {', '.join(missing)}" if missing else ""))
     print(fairness)
     print_report(rows, ratio, costs, args.metric)
     if args.json:
@@ -496,7 +496,7 @@ def main(argv: list[str] | None = None) -> int:
                                "records": [asdict(r) for r in records]})
     if interrupted:  # last, on stderr as every script's: the figures above are what finished
         print(stopped, file=sys.stderr)
-        return 130
+        return Stop.code()
     return 0
 
 

@@ -13,14 +13,14 @@ and the ratios to the scan.
 
 from __future__ import annotations
 
+from benchcli import check_output, positive, run_main, write_json  # first: signal handlers (sibling)
+
 import argparse
 import statistics
 import sys
 import time
 
 import numpy as np
-
-from benchcli import check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
 
 from tamp.motion import JointSpace
 from tamp.motion.planners.neighbours import kd_tree_class

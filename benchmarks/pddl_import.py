@@ -10,6 +10,8 @@ and noisy), so the ratio PDDL/YAML says more than either figure.
 
 from __future__ import annotations
 
+from benchcli import check_output, positive, run_main, write_json  # first: signal handlers (sibling)
+
 import argparse
 import json
 import statistics
@@ -18,7 +20,6 @@ import tempfile
 import time
 from pathlib import Path
 
-from benchcli import check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))

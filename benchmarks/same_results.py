@@ -12,6 +12,8 @@ speed-up that keeps the arithmetic gives the same file.
 
 from __future__ import annotations
 
+from benchcli import positive, run_main  # first: signal handlers (sibling)
+
 import argparse
 import hashlib
 import json
@@ -19,8 +21,6 @@ import math
 import sys
 
 import numpy as np
-
-from benchcli import positive, run_main  # sibling module: this folder is sys.path[0]
 
 from tamp.motion import Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
 from tamp.motion.scenes import SCENES

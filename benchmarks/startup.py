@@ -37,6 +37,8 @@ finder, bytecode written by pip), not this checkout's; every row, ``python
 
 from __future__ import annotations
 
+from benchcli import check_output, nonempty, positive, run_main, write_json  # first: signal handlers (sibling)
+
 import argparse
 import json
 import os
@@ -46,7 +48,6 @@ import sys
 import time
 from pathlib import Path
 
-from benchcli import check_output, nonempty, positive, run_main, write_json  # sibling module: sys.path[0]
 
 ROOT = Path(__file__).resolve().parent.parent
 RIVER = [str(ROOT / "domains/river.yaml"), str(ROOT / "problems/default.yaml")]

@@ -9,14 +9,14 @@ run --repeat times; the table shows medians.
 
 from __future__ import annotations
 
+from benchcli import check_output, positive, run_main, write_json  # first: signal handlers (sibling)
+
 import argparse
 import platform
 import statistics
 import sys
 import time
 from pathlib import Path
-
-from benchcli import check_output, positive, run_main, write_json  # sibling module: this folder is sys.path[0]
 
 from rich.console import Console
 from rich.table import Table

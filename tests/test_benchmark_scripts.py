@@ -128,20 +128,22 @@ def cpu_seconds(pid: int) -> float:
 
 
 def interrupt(name: str, *argv: str, ready: Callable[[subprocess.Popen], bool] | None = None,
-              env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
-    """Run a script with SIGINT at its default (as a terminal gives it), send SIGINT once ``ready`` says it is
+              env: dict[str, str] | None = None, sig: int = signal.SIGINT,
+              poll: float = 0.1) -> subprocess.CompletedProcess:
+    """Run a script with SIGINT at its default (as a terminal gives it), send ``sig`` once ``ready`` says it is
     surely at work (by default: 1.5 CPU seconds used, several times its imports), and return how it ended."""
     ready = ready or (lambda p: cpu_seconds(p.pid) >= 1.5)
     proc = subprocess.Popen([sys.executable, str(BENCH / name), *argv], cwd=ROOT, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env=env,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
-        for _ in range(6000):  # up to ten minutes of a very slow machine; not a timing assertion
+        deadline = time.monotonic() + 600  # ten minutes of a very slow machine; not a timing assertion
+        while time.monotonic() < deadline:
             if proc.poll() is not None or ready(proc):
                 break
-            time.sleep(0.1)
+            time.sleep(poll)
         assert proc.poll() is None, ("finished before it could be interrupted", proc.communicate())
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(sig)
         out, err = proc.communicate(timeout=300)
     finally:
         if proc.poll() is None:
@@ -150,13 +152,113 @@ def interrupt(name: str, *argv: str, ready: Callable[[subprocess.Popen], bool] |
     return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
 
 
-def assert_one_line_130(proc: subprocess.CompletedProcess, name: str) -> str:
-    """Ctrl-C ended the script as it should: exit 130 and one line ``NAME: interrupted ...``, no traceback."""
+def assert_one_line_130(proc: subprocess.CompletedProcess, name: str, code: int = 130,
+                        says: str = "interrupted (Ctrl-C)") -> str:
+    """Ctrl-C ended the script as it should: exit 130 and one line ``NAME: interrupted ...``, no traceback
+    (a kill: 143 and ``NAME: terminated (SIGTERM)``)."""
     assert "Traceback" not in proc.stderr, proc.stderr
-    assert proc.returncode == 130, (proc.returncode, proc.stderr)
-    last = proc.stderr.strip().splitlines()[-1]
-    assert last.startswith(f"{name}: interrupted"), proc.stderr
-    return last
+    assert proc.returncode == code, (proc.returncode, proc.stderr)
+    lines = proc.stderr.strip().splitlines()
+    assert lines and lines[-1].startswith(f"{name}: {says}"), proc.stderr
+    assert sum(ln.startswith(f"{name}: ") for ln in lines) == 1, proc.stderr  # said once
+    return lines[-1]
+
+
+def assert_one_line_143(proc: subprocess.CompletedProcess, name: str) -> str:
+    return assert_one_line_130(proc, name, 143, "terminated (SIGTERM)")
+
+
+def has_child(proc: subprocess.Popen) -> bool:
+    """Whether ``proc`` has started a process of its own (startup.py times commands in children)."""
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit():
+            try:
+                if int((d / "stat").read_text().rsplit(")", 1)[1].split()[1]) == proc.pid:
+                    return True
+            except (OSError, ValueError, IndexError):
+                pass
+    return False
+
+
+def catches_sigterm(proc: subprocess.Popen) -> bool:
+    """Whether ``proc`` has a handler of its own for SIGTERM (Linux /proc: SigCgt): benchcli's is installed."""
+    try:
+        for line in Path(f"/proc/{proc.pid}/status").read_text().splitlines():
+            if line.startswith("SigCgt:"):
+                return bool(int(line.split()[1], 16) >> (signal.SIGTERM - 1) & 1)
+    except OSError:
+        pass
+    return False
+
+
+# every script, run so that it works for a while (well beyond 1.5 CPU seconds), and how to tell it is at work
+AT_WORK = {
+    "end_to_end.py": (["--runs", "200", "--problems", "sorting", "--planners", "rrt-connect"], None),
+    "nn.py": (["--repeats", "2"], None),
+    "same_results.py": (["--seeds", "2"], None),
+    "classical.py": (["--only", "hanoi-10", "--planners", "tamp dijkstra", "--repeat", "3"], "planner"),
+    "task_graph.py": (["--repeat", "3"], None),
+    "checker.py": (["--repeats", "9"], None),
+    "pddl_import.py": (["--repeat", "50"], None),
+    "startup.py": (["--repeat", "50"], "child"),
+    "motion.py": (["--scene", "all", "--runs", "20", "--no-ompl"], None),
+}
+
+
+@pytest.mark.parametrize("name", sorted(AT_WORK))
+def test_sigterm_is_one_line_and_exit_143(name, tmp_path):
+    # each died by the signal (rc -15), silently, its finished runs lost
+    argv, how = AT_WORK[name]
+    env = dict(os.environ, TMPDIR=str(tmp_path))
+    ready = {"planner": lambda p: bool(_cwd_under(tmp_path)), "child": has_child}.get(how)
+    assert_one_line_143(interrupt(name, *argv, ready=ready, env=env, sig=signal.SIGTERM), name)
+
+
+@pytest.mark.parametrize("sig, check", [(signal.SIGINT, assert_one_line_130), (signal.SIGTERM, assert_one_line_143)])
+@pytest.mark.parametrize("name", ["nn.py", "end_to_end.py", "motion.py"])
+def test_a_signal_while_importing_is_one_line(name, sig, check):
+    # signalled as soon as the script's handlers are in (its heavy imports follow): was a KeyboardInterrupt
+    # traceback (exit -2 or 1), once nn.py's SIGINT swallowed (exit 0, the whole run done); a kill: exit -15
+    argv, _ = AT_WORK[name]
+    # (or, where no handler ever comes, as the imports end: before the fix, where the test is to fail)
+    ready = lambda p: catches_sigterm(p) or cpu_seconds(p.pid) >= 0.3  # noqa: E731
+    check(interrupt(name, *argv, ready=ready, sig=sig, poll=0.001), name)
+
+
+HEAVY = ("numpy", "scipy", "rich", "yaml", "networkx", "lark", "fcl")
+PROBE = r"""
+import runpy, signal, sys
+heavy, script = set(sys.argv[1].split(",")), sys.argv[2]
+found = []
+class Probe:
+    # at the first heavy import: whether the script's SIGINT and SIGTERM handlers are in
+    def find_spec(self, fullname, path=None, target=None):
+        top = fullname.split(".")[0]
+        if not found and (top in heavy or top == "tamp" and fullname not in ("tamp", "tamp.errors", "tamp.outfiles")):
+            found.append((fullname, signal.getsignal(signal.SIGINT) is not signal.default_int_handler,
+                          signal.getsignal(signal.SIGTERM) != signal.SIG_DFL))
+        return None
+sys.meta_path.insert(0, Probe())
+sys.argv = [script, "--help"]
+sys.path.insert(0, script.rsplit("/", 1)[0])
+try:
+    runpy.run_path(script, run_name="__main__")
+except SystemExit:
+    pass
+print(found[0] if found else None, file=sys.__stderr__)
+"""
+
+
+@pytest.mark.parametrize("name", sorted(AT_WORK))
+def test_the_handlers_are_in_before_the_heavy_imports(name):
+    # a Ctrl-C in the ~250 ms of a script's imports (numpy, rich, tamp.motion) was a KeyboardInterrupt traceback
+    proc = subprocess.run([sys.executable, "-c", PROBE, ",".join(HEAVY), str(BENCH / name)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=120,
+                          preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    first = proc.stderr.strip().splitlines()[-1]
+    if first == "None":
+        pytest.skip(f"{name} makes no heavy import at module level")
+    assert first.endswith("True, True)"), (first, proc.stderr)
 
 
 @pytest.mark.parametrize("name, argv", [
@@ -192,12 +294,14 @@ def test_classical_ctrl_c_kills_the_planner_and_says_one_line(tmp_path):
     assert _cwd_under(tmp_path) == []  # no orphan planner left running
 
 
-def test_end_to_end_ctrl_c_reports_the_finished_runs_and_exits_130(tmp_path):
-    # Ctrl-C stopped only the run in progress, recorded as an unsolved 'interrupted' run; every seed still ran
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_end_to_end_ctrl_c_reports_the_finished_runs_and_exits_130(tmp_path, sig):
+    # Ctrl-C stopped only the run in progress, recorded as an unsolved 'interrupted' run; every seed still ran.
+    # A kill (SIGTERM) was death by the signal, rc -15, nothing reported: now the same report, exit 143
     out = tmp_path / "e2e.json"
     proc = interrupt("end_to_end.py", "--runs", "200", "--problems", "sorting", "--planners", "rrt-connect",
-                     "--json", str(out), ready=lambda p: cpu_seconds(p.pid) >= 4)
-    last = assert_one_line_130(proc, "end_to_end.py")
+                     "--json", str(out), ready=lambda p: cpu_seconds(p.pid) >= 4, sig=sig)
+    last = (assert_one_line_130 if sig == signal.SIGINT else assert_one_line_143)(proc, "end_to_end.py")
     assert "not counted" in last, last
     data = json.loads(out.read_text())
     assert data["interrupted"] is True
@@ -205,18 +309,19 @@ def test_end_to_end_ctrl_c_reports_the_finished_runs_and_exits_130(tmp_path):
     assert 0 < len(runs) < 200, len(runs)
     assert all(r["status"] != "interrupted" for r in runs), runs
     assert [r["seed"] for r in runs] == list(range(len(runs)))
-    assert "INTERRUPTED" in proc.stdout and f"/{len(runs)}" in proc.stdout
+    assert ("INTERRUPTED" if sig == signal.SIGINT else "TERMINATED") in proc.stdout and f"/{len(runs)}" in proc.stdout
 
 
-def test_motion_says_it_was_interrupted_on_stderr(tmp_path):
-    # 'INTERRUPTED (Ctrl-C): 5 of 160 runs finished ...' was printed on stdout, among the figures
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_motion_reports_the_finished_runs_when_stopped(tmp_path, sig):
+    # a kill was death by the signal (rc -15), the finished runs lost; Ctrl-C's line went to stdout
     out = tmp_path / "motion.json"
-    proc = interrupt("motion.py", "--scene", "all", "--runs", "20", "--no-ompl", "--json", str(out))
-    last = assert_one_line_130(proc, "motion.py")
+    proc = interrupt("motion.py", *AT_WORK["motion.py"][0], "--json", str(out), sig=sig)
+    last = (assert_one_line_130 if sig == signal.SIGINT else assert_one_line_143)(proc, "motion.py")
     data = json.loads(out.read_text())
     assert data["interrupted"] is True and 0 < data["runs_finished"] < data["runs_planned"], data["runs_finished"]
     assert f"{data['runs_finished']} of {data['runs_planned']} runs finished" in last, last
-    assert "INTERRUPTED" not in proc.stdout and "scene | library" in proc.stdout, proc.stdout
+    assert "motion.py:" not in proc.stdout and "scene | library" in proc.stdout, proc.stdout
 
 
 @pytest.mark.parametrize("facts, says", [
