@@ -130,7 +130,8 @@ from typing import Callable, NoReturn  # noqa: E402
 from tamp.errors import TampError  # noqa: E402
 from tamp.outfiles import check_writable_file, write_atomic  # noqa: E402
 
-__all__ = ["positive", "nonempty", "check_output", "write_json", "run_main", "INTERRUPTED", "Stop", "install"]
+__all__ = ["positive", "nonempty", "refuse_twice", "check_output", "write_json", "run_main", "INTERRUPTED", "Stop",
+           "install"]
 
 INTERRUPTED = 130  # the shell's exit status for a process that SIGINT ended: what Ctrl-C should give
 
@@ -170,6 +171,14 @@ def nonempty(wanted: str):
             raise argparse.ArgumentTypeError(f"must not be empty: give {wanted}")
         return text
     return parse
+
+
+def refuse_twice(ap: argparse.ArgumentParser, flag: str, names: list) -> None:
+    """Refuse (exit 2) a list option that names something more than once: it ran and printed the row twice,
+    as if two, or dropped the second silently; either way not what was asked (``tamp bench`` refuses too)."""
+    twice = sorted({str(n) for n in names if names.count(n) > 1})
+    if twice:
+        ap.error(f"{flag} names {', '.join(twice)} more than once (each name once)")
 
 
 def check_output(ap: argparse.ArgumentParser, flag: str, path: str | None) -> None:

@@ -15,7 +15,7 @@ on a loaded machine.
 
 from __future__ import annotations
 
-from benchcli import check_output, nonempty, positive, run_main, write_json  # first: signal handlers (sibling)
+from benchcli import check_output, nonempty, positive, refuse_twice, run_main, write_json  # first: signal handlers (sibling)
 
 import argparse
 import importlib.util
@@ -96,7 +96,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     args = ap.parse_args(argv)
     check_output(ap, "--json", args.json)
-    scenes = list(SCENES) if "all" in args.scene else list(dict.fromkeys(args.scene))
+    refuse_twice(ap, "--scene", args.scene)
+    scenes = list(SCENES) if "all" in args.scene else args.scene
     unknown = [s for s in scenes if s not in SCENES]
     if unknown:
         ap.error(f"unknown scene {', '.join(unknown)} (choose from {', '.join(SCENES)}, or all)")

@@ -23,7 +23,7 @@ Fast Downward, ``pyperplan`` is pure Python.
 
 from __future__ import annotations
 
-from benchcli import check_output, nonempty, positive, run_main, write_json  # first: signal handlers (sibling)
+from benchcli import check_output, nonempty, positive, refuse_twice, run_main, write_json  # first: signal handlers (sibling)
 
 import argparse
 import dataclasses
@@ -443,6 +443,8 @@ def main(argv=None) -> int:
     check_output(ap, "--json", args.json)
     check_output(ap, "--runs", args.runs)
     os.environ["TAMP_RERUN"] = "off"  # tamp records a rerun file by default: not part of planning
+    refuse_twice(ap, "--only", args.only or [])
+    refuse_twice(ap, "--planners", args.planners or [])
     insts = instances(args.quick, args.large or bool(args.from_runs))  # recorded runs: whatever sizes they have
     if args.only:
         unknown = set(args.only) - {i.name for i in insts}

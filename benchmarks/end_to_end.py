@@ -18,7 +18,7 @@ the table gives both medians and the median of the per-seed ratios.
 
 from __future__ import annotations
 
-from benchcli import Stop, check_output, positive, run_main, write_json  # first: signal handlers (sibling)
+from benchcli import Stop, check_output, positive, refuse_twice, run_main, write_json  # first: signal handlers (sibling)
 
 import argparse
 import os
@@ -127,9 +127,7 @@ def main(argv=None) -> int:
     for flag, names in (("--planners", planners), ("--problems", problems)):
         if not names:
             ap.error(f"nothing to run: {flag} {getattr(args, flag[2:])!r} names none (comma-separated names)")
-        twice = sorted({n for n in names if names.count(n) > 1})
-        if twice:  # ran and printed each row twice, as if two
-            ap.error(f"{flag} names {', '.join(twice)} more than once (each name once)")
+        refuse_twice(ap, flag, names)  # ran and printed each row twice, as if two
     if args.recording:
         if args.planners != ",".join(PLANNERS):
             ap.error("--recording runs each problem with its scene's planner: no --planners with it")

@@ -35,7 +35,7 @@ time they used.
 
 from __future__ import annotations
 
-from benchcli import Stop, check_output, positive, run_main, write_json  # first: signal handlers (sibling)
+from benchcli import Stop, check_output, positive, refuse_twice, run_main, write_json  # first: signal handlers (sibling)
 
 import argparse
 import logging
@@ -409,13 +409,14 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         ap.error("--no-ompl runs tamp's planners only: drop --ompl-planners, or --no-ompl")
     if args.ompl_planners is None:
         args.ompl_planners = [] if args.no_ompl else list(OMPL_PLANNERS)
-    scenes = list(SCENES) if "all" in args.scene else list(dict.fromkeys(args.scene))
+    for flag, names in (("--scene", args.scene), ("--planners", args.planners),
+                        ("--ompl-planners", args.ompl_planners)):
+        refuse_twice(ap, flag, names)
+    scenes = list(SCENES) if "all" in args.scene else args.scene
     unknown = [s for s in scenes if s not in SCENES]
     if unknown:
         ap.error(f"unknown scene {', '.join(unknown)} (choose from {', '.join(SCENES)}, or all)")
     args.scene = scenes
-    args.planners = list(dict.fromkeys(args.planners))
-    args.ompl_planners = list(dict.fromkeys(args.ompl_planners))
     bad = [p for p in args.planners if p not in PLANNERS]
     if bad:
         ap.error(f"unknown tamp planner {', '.join(bad)} (choose from {', '.join(sorted(PLANNERS))})")

@@ -13,7 +13,7 @@ and the ratios to the scan.
 
 from __future__ import annotations
 
-from benchcli import check_output, positive, run_main, write_json  # first: signal handlers (sibling)
+from benchcli import check_output, positive, refuse_twice, run_main, write_json  # first: signal handlers (sibling)
 
 import argparse
 import statistics
@@ -70,6 +70,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", metavar="FILE", help="also write the rows as JSON")
     args = ap.parse_args(argv)
     check_output(ap, "--json", args.json)
+    refuse_twice(ap, "--dims", args.dims)
+    refuse_twice(ap, "--sizes", args.sizes)
     if min(args.sizes) < 2:
         ap.error(f"argument --sizes: each must be at least 2 (n/2 nodes grown, then n/2 rounds), "
                  f"got {min(args.sizes)}")

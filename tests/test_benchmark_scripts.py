@@ -423,6 +423,20 @@ def test_end_to_end_refuses_a_name_given_twice(argv, says):
     assert says in refused("end_to_end.py", "--runs", "1", *argv)
 
 
+@pytest.mark.parametrize("name, argv, says", [
+    ("nn.py", ["--dims", "2", "2", "--sizes", "10"], "--dims names 2 more than once"),  # ran and printed it twice
+    ("nn.py", ["--dims", "2", "--sizes", "10", "10"], "--sizes names 10 more than once"),
+    ("checker.py", ["--scene", "report", "report"], "--scene names report more than once"),  # dropped silently
+    ("motion.py", ["--scene", "report", "report"], "--scene names report more than once"),
+    ("motion.py", ["--planners", "rrt", "rrt", "--no-ompl"], "--planners names rrt more than once"),
+    ("motion.py", ["--ompl-planners", "RRT", "RRT"], "--ompl-planners names RRT more than once"),
+    ("classical.py", ["--only", "hanoi-6", "hanoi-6"], "--only names hanoi-6 more than once"),
+    ("classical.py", ["--only", "hanoi-6", "--planners", "tamp", "tamp"], "--planners names tamp more than once"),
+])
+def test_a_list_naming_something_twice_is_refused(name, argv, says):
+    assert says in refused(name, *argv)
+
+
 def test_classical_refuses_quick_and_large_together():
     # was accepted, and the 'smoke test' ran hanoi-13
     line = refused("classical.py", "--quick", "--large", "--only", "hanoi-6", "--planners", "tamp")
