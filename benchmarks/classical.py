@@ -28,6 +28,7 @@ from benchcli import check_output, nonempty, positive, refuse_twice, run_main, w
 import argparse
 import dataclasses
 import json
+import math
 import os
 import platform
 import re
@@ -286,6 +287,39 @@ def _parse(planner: Planner, run: Run, code: int, out: str, tmp: Path) -> None:
 RENAMED = {"river": "default", "jealous-husbands-3": "jealous-husbands"}
 
 
+STATUSES = ("solved", "unsolved", "timeout", "error", "skipped")  # what run_one and _parse write
+
+
+def _number(value: object, whole: bool = False) -> bool:
+    """A JSON number (not true/false, which Python counts as ints), finite and not below zero."""
+    if isinstance(value, bool) or not isinstance(value, int if whole else (int, float)):
+        return False
+    return math.isfinite(value) and value >= 0
+
+
+def _wrong_field(data: dict) -> str | None:
+    """What is wrong with a recorded run's fields, as run_one writes them, else None: the summary formats
+    them as numbers. Null where the script writes it: no time nor memory for a skipped run, no length, cost
+    nor states for one that did not solve (tamp's runs give no states count either)."""
+    for name in ("planner", "instance", "note"):
+        if not isinstance(data.get(name, ""), str):
+            return f"field {name!r} must be text, got {data[name]!r}"
+    if data["status"] not in STATUSES:
+        return f"field 'status' must be one of {', '.join(STATUSES)}, got {data['status']!r}"
+    nullable = {"seconds": data["status"] == "skipped", "max_rss_mb": data["status"] == "skipped",
+                "length": data["status"] != "solved", "cost": data["status"] != "solved", "states": True}
+    for name, may_be_null in nullable.items():
+        value = data.get(name)
+        if value is None and may_be_null:
+            continue
+        whole = name in ("length", "states")
+        if not _number(value, whole):
+            return (f"field {name!r} must be a non-negative {'whole number' if whole else 'number'}"
+                    f"{'' if value is not None else ' for a ' + data['status'] + ' run'}, got "
+                    f"{'null' if value is None else repr(value)}")
+    return None
+
+
 def read_runs(ap: argparse.ArgumentParser, path: str, instance_names: set[str], planner_names: set[str]) -> list[Run]:
     """The runs a ``--runs FILE`` recorded, old instance names mapped (``RENAMED``). A file that is no such
     record (unreadable, empty, a line that is not a run) is argparse's usage error, naming the line; runs of an
@@ -313,6 +347,9 @@ def read_runs(ap: argparse.ArgumentParser, path: str, instance_names: set[str], 
             what = "; ".join(filter(None, (missing and f"missing {', '.join(missing)}",
                                            extra and f"unknown field(s) {', '.join(extra)}")))
             ap.error(f"--from-runs {path}: line {n}: not a run: {what} ({hint})")
+        wrong = _wrong_field(data)
+        if wrong:  # was a ValueError / TypeError traceback in the table's formatting, or a figure taken as given
+            ap.error(f"--from-runs {path}: line {n}: {wrong} ({hint})")
         run = Run(**data)
         run.instance = RENAMED.get(run.instance, run.instance)
         if run.instance not in instance_names or run.planner not in planner_names:

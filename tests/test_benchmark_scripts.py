@@ -378,7 +378,9 @@ def test_classical_warns_of_runs_it_does_not_know(tmp_path):
     ("{}\n", "line 1: not a run: missing planner, instance, status"),  # was Run.__init__()'s TypeError
     ('{"planner": "tamp bfs", "instance": "hanoi-3", "status": "solved", "colour": 1}\n\n[]\n',
      "line 1: not a run: unknown field(s) colour"),
-    ('{"planner": "tamp bfs", "instance": "hanoi-3", "status": "solved"}\n\n[]\n', "line 3: not a run, a JSON list"),
+    # (a whole solved run first: one without its figures is refused on its own line now)
+    ('{"planner": "tamp bfs", "instance": "hanoi-3", "status": "solved", "seconds": 1, "max_rss_mb": 40, '
+     '"length": 7, "cost": 7}\n\n[]\n', "line 3: not a run, a JSON list"),
     ("{not json\n", "line 1: not JSON"),
 ])
 def test_classical_refuses_a_file_of_no_runs(tmp_path, text, says):
@@ -435,6 +437,28 @@ def test_end_to_end_refuses_a_name_given_twice(argv, says):
 ])
 def test_a_list_naming_something_twice_is_refused(name, argv, says):
     assert says in refused(name, *argv)
+
+
+@pytest.mark.parametrize("field, value, says", [
+    ("seconds", "fast", "field 'seconds' must be a non-negative number, got 'fast'"),  # were tracebacks
+    ("seconds", None, "field 'seconds' must be a non-negative number for a solved run, got null"),
+    ("max_rss_mb", [1], "field 'max_rss_mb' must be a non-negative number, got [1]"),
+    ("seconds", -1, "field 'seconds' must be a non-negative number, got -1"),  # these were taken as given
+    ("seconds", float("nan"), "field 'seconds' must be a non-negative number, got nan"),
+    ("seconds", True, "field 'seconds' must be a non-negative number, got True"),
+    ("status", "weird", "field 'status' must be one of solved, unsolved, timeout, error, skipped, got 'weird'"),
+    ("length", "x", "field 'length' must be a non-negative whole number, got 'x'"),
+    ("planner", 3, "field 'planner' must be text, got 3"),
+])
+def test_classical_refuses_a_run_with_a_wrongly_typed_field(tmp_path, field, value, says):
+    lines = (BENCH / "results" / "classical-runs.jsonl").read_text().splitlines()
+    run = json.loads(lines[0])
+    assert run["status"] == "solved", run
+    run[field] = value
+    runs = tmp_path / "runs.jsonl"
+    runs.write_text("\n".join([lines[1], json.dumps(run), *lines[2:]]) + "\n")
+    line = refused("classical.py", "--from-runs", str(runs))
+    assert f"--from-runs {runs}: line 2: {says}" in line, line
 
 
 def test_classical_refuses_quick_and_large_together():
