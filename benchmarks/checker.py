@@ -15,6 +15,8 @@ on a loaded machine.
 
 from __future__ import annotations
 
+from benchcli import check_output, nonempty, positive, refuse_twice, run_main, write_json  # first: signal handlers (sibling)
+
 import argparse
 import importlib.util
 import math
@@ -25,8 +27,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
-from benchcli import check_output, nonempty, positive, run_main, write_json  # sibling module: sys.path[0]
 
 from tamp.motion import JointSpace, SpaceInfo
 from tamp.motion.collide import Collider
@@ -96,7 +96,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     args = ap.parse_args(argv)
     check_output(ap, "--json", args.json)
-    scenes = list(SCENES) if "all" in args.scene else list(dict.fromkeys(args.scene))
+    refuse_twice(ap, "--scene", args.scene)
+    scenes = list(SCENES) if "all" in args.scene else args.scene
     unknown = [s for s in scenes if s not in SCENES]
     if unknown:
         ap.error(f"unknown scene {', '.join(unknown)} (choose from {', '.join(SCENES)}, or all)")

@@ -35,6 +35,8 @@ time they used.
 
 from __future__ import annotations
 
+from benchcli import Stop, check_output, positive, refuse_twice, run_main, write_json  # first: signal handlers (sibling)
+
 import argparse
 import logging
 import math
@@ -44,8 +46,6 @@ import time
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
-
-from benchcli import check_output, positive, write_json  # sibling module: this folder is sys.path[0]
 
 from tamp.motion import PLANNERS, Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
 from tamp.motion.audit import path_touches
@@ -409,13 +409,14 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         ap.error("--no-ompl runs tamp's planners only: drop --ompl-planners, or --no-ompl")
     if args.ompl_planners is None:
         args.ompl_planners = [] if args.no_ompl else list(OMPL_PLANNERS)
-    scenes = list(SCENES) if "all" in args.scene else list(dict.fromkeys(args.scene))
+    for flag, names in (("--scene", args.scene), ("--planners", args.planners),
+                        ("--ompl-planners", args.ompl_planners)):
+        refuse_twice(ap, flag, names)
+    scenes = list(SCENES) if "all" in args.scene else args.scene
     unknown = [s for s in scenes if s not in SCENES]
     if unknown:
         ap.error(f"unknown scene {', '.join(unknown)} (choose from {', '.join(SCENES)}, or all)")
     args.scene = scenes
-    args.planners = list(dict.fromkeys(args.planners))
-    args.ompl_planners = list(dict.fromkeys(args.ompl_planners))
     bad = [p for p in args.planners if p not in PLANNERS]
     if bad:
         ap.error(f"unknown tamp planner {', '.join(bad)} (choose from {', '.join(sorted(PLANNERS))})")
@@ -482,9 +483,9 @@ def main(argv: list[str] | None = None) -> int:
         missing = [f"{s} {lib} {p}" for s in args.scene for lib, p in
                    [("tamp", p) for p in args.planners] + [("ompl", ompl_label(n, b)) for n, b in runs]
                    if (s, lib, p) not in reached]
-        print(f"INTERRUPTED (Ctrl-C): {len(records)} of {plural(planned, 'run')} finished; the figures below cover "
-              "those (each row's 'solved' says of how many)"
-              + (f"; never reached: {', '.join(missing)}" if missing else ""))
+        stopped = Stop.line(f": {len(records)} of {plural(planned, 'run')} finished; the figures printed cover "
+                            "those (each row's 'solved' says of how many)"
+                            + (f"; never reached: {', '.join(missing)}" if missing else ""))
     print(fairness)
     print_report(rows, ratio, costs, args.metric)
     if args.json:
@@ -494,8 +495,11 @@ def main(argv: list[str] | None = None) -> int:
                                "summary": rows, "ratios_tamp_over_ompl": ratio, "interrupted": interrupted,
                                "runs_planned": planned, "runs_finished": len(records),
                                "records": [asdict(r) for r in records]})
-    return 130 if interrupted else 0
+    if interrupted:  # last, on stderr as every script's: the figures above are what finished
+        print(stopped, file=sys.stderr)
+        return Stop.code()
+    return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run_main(main)
