@@ -256,8 +256,9 @@ def test_the_handlers_are_in_before_the_heavy_imports(name):
                           capture_output=True, text=True, timeout=120,
                           preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     first = proc.stderr.strip().splitlines()[-1]
-    if first == "None":
-        pytest.skip(f"{name} makes no heavy import at module level")
+    if name == "startup.py":  # it times the others' imports in children: none of its own at module level
+        assert first == "None", (first, proc.stderr)
+        return
     assert first.endswith("True, True)"), (first, proc.stderr)
 
 

@@ -27,6 +27,7 @@ from tests.conftest import DOMAINS, PROBLEMS
 PAIRS = [("river.yaml", "default.yaml"), ("missionaries.yaml", "missionaries-3-3.yaml"),
          ("hanoi.yaml", "hanoi-3.yaml"), ("bridge.yaml", "bridge-4.yaml")]
 ERROR_LINE = re.compile(r"^tamp: error: .+$")
+WARNING_LINE = re.compile(r"^tamp: warning: .+$")  # a refused file may be warned about too (always-true '!=')
 GARBAGE = ["(", ")", "?", "?x", "and", "or not", "::", ",", "[", "]", "{", "}", "- ", ": ", "!!python/object:os.system",
            "\t", "&a", "*a", "'", '"', "#", "0..", "..9", "forbid", "exists ?q - item:", "+=", "9999999999", "-1",
            "\u00e9", "\x00", "\n", "\n  ", "f(", "==", "max(", "%", "|", ">"]
@@ -49,9 +50,9 @@ def check_outcome(code: int, out: str, err: str) -> None:
     assert "Traceback" not in err
     if code == 2:
         lines = err.strip().splitlines()
-        assert lines, "exit 2 without a message"
+        assert any(ERROR_LINE.match(line) for line in lines), "exit 2 without an error line"
         for line in lines:
-            assert ERROR_LINE.match(line), line
+            assert ERROR_LINE.match(line) or WARNING_LINE.match(line), line
     else:
         assert out.strip()
 
