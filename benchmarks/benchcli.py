@@ -12,63 +12,21 @@ import signal
 import sys
 
 
-class Stop:
-    """The interruption the script has had, if any: set by its own signal handler (``_on_signal``), so that a
-    Ctrl-C or kill that a library turned into another error (numpy's import makes it an ImportError) or
-    swallowed is still an interruption, said once (``NAME: interrupted``, 130; ``terminated (SIGTERM)``, 143).
+from tamp.interrupt import Interruption, flush_std  # noqa: E402 (signal and sys only: before the heavy imports)
 
-    Only the first signal interrupts: a second, while the first is handled (the finished runs reported), is
-    ignored, so that the line is said once and the exit status is the script's, not a death by the signal.
-    """
 
-    seen = False
-    terminated = False  # the signal was a SIGTERM (kill): said so, exit 143, the same partial results reported
-    done = False  # the script's work and output are complete: a signal from now on is a late one, ignored
+class Stop(Interruption):
+    """The interruption the script has had, if any, said once: ``NAME: interrupted (Ctrl-C)``, 130, or
+    ``NAME: terminated (SIGTERM)``, 143 (a kill takes the Ctrl-C path: the finished runs reported)."""
 
-    @staticmethod
-    def what() -> str:
-        """How the script was stopped, as its messages say it."""
-        return "terminated (SIGTERM)" if Stop.terminated else "interrupted (Ctrl-C)"
-
-    @staticmethod
-    def code() -> int:
-        """The exit status of a stopped script: the shell's for a process that signal ended."""
-        return 143 if Stop.terminated else 130
-
-    @staticmethod
-    def line(note: str = "") -> str:
+    @classmethod
+    def line(cls, note: str = "") -> str:
         """The one stderr line of a stopped script (``NAME: interrupted (Ctrl-C)`` and ``note``)."""
-        return f"{_name()}: {Stop.what()}{note}"
+        return f"{_name()}: {cls.what()}{note}"
 
 
 def _name() -> str:
     return sys.argv[0].replace("\\", "/").rsplit("/", 1)[-1] if sys.argv and sys.argv[0] else "benchmark"
-
-
-def _on_signal(signum: int, frame) -> None:
-    """SIGINT and SIGTERM alike: a KeyboardInterrupt, so that a kill takes the Ctrl-C path (partial results
-    reported); the flag says which it was."""
-    if Stop.seen or Stop.done:
-        return
-    Stop.seen = True
-    Stop.terminated = signum == signal.SIGTERM
-    raise KeyboardInterrupt(Stop.what())
-
-
-def _unraisable(info) -> None:
-    """A signal that lands in a callback Python cannot raise from (importlib's module-lock weakref callback,
-    a __del__) is printed as 'Exception ignored' and lost: the script ran on to the end, exit 0. Say nothing
-    and deliver it again, a few ms on (raised inside this hook it would be lost the same way)."""
-    if not (isinstance(info.exc_value, KeyboardInterrupt) or info.exc_type is KeyboardInterrupt):
-        sys.__unraisablehook__(info)
-        return
-    import threading
-
-    again = signal.SIGTERM if Stop.terminated else signal.SIGINT
-    Stop.seen = False  # not delivered yet: the handler raises it this time
-    timer = threading.Timer(0.005, signal.raise_signal, (again,))
-    timer.daemon = True
-    timer.start()
 
 
 def _excepthook(kind, value, tb) -> None:
@@ -80,11 +38,7 @@ def _excepthook(kind, value, tb) -> None:
     import os
 
     print(Stop.line(), file=sys.stderr)
-    for stream in (sys.stdout, sys.stderr):
-        try:
-            stream.flush()
-        except (OSError, ValueError):
-            pass
+    flush_std()
     os._exit(Stop.code())  # not sys.exit: an uncaught KeyboardInterrupt ends the interpreter by the signal
 
 
@@ -98,15 +52,15 @@ def install() -> None:
     same_results.py in pytest): its signals are not ours to take."""
     try:
         if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
-            _previous[signal.SIGINT] = signal.signal(signal.SIGINT, _on_signal)
+            _previous[signal.SIGINT] = signal.signal(signal.SIGINT, Stop())
         if signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:  # a kill: also when SIGINT came ignored (nohup, &)
-            _previous[signal.SIGTERM] = signal.signal(signal.SIGTERM, _on_signal)
+            _previous[signal.SIGTERM] = signal.signal(signal.SIGTERM, Stop())
     except ValueError:  # not the main thread
         return
     if sys.excepthook is sys.__excepthook__:
         sys.excepthook = _excepthook
     if sys.unraisablehook is sys.__unraisablehook__:
-        sys.unraisablehook = _unraisable
+        sys.unraisablehook = Stop.unraisable
 
 
 def _is_script() -> bool:

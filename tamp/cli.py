@@ -10,32 +10,20 @@ from __future__ import annotations
 
 import sys
 
+from tamp.interrupt import Interruption, flush_std  # signal and sys only: imported before the try below
 
-def _unraisable(info) -> None:
-    """A Ctrl-C that lands in a callback Python cannot raise from (importlib's module-lock weakref callback,
-    a __del__) is printed as 'Exception ignored ... Traceback' and lost; say nothing and deliver it again,
-    so that it interrupts as any other Ctrl-C does (one line, 130). Anything else goes to Python's hook.
 
-    Again from a timer, a few ms on: a signal raised here is handled before this hook returns, inside it,
-    where it would be lost the same way."""
-    if not (isinstance(info.exc_value, KeyboardInterrupt) or info.exc_type is KeyboardInterrupt):
-        sys.__unraisablehook__(info)
-        return
-    import signal
-    import threading
+class _SigintSeen(Interruption):
+    """The command's interruption: ``tamp: interrupted`` (130) or ``tamp: terminated (SIGTERM)`` (143), said once.
+    A library may turn the KeyboardInterrupt into another error, and that is still an interruption, not a bug."""
 
-    sigint = globals().get("_SigintSeen")
-    again = signal.SIGINT
-    if sigint is not None:
-        again = signal.SIGTERM if sigint.terminated else signal.SIGINT
-        sigint.seen = False  # not delivered yet: the handler raises it this time
-    timer = threading.Timer(0.005, signal.raise_signal, (again,))
-    timer.daemon = True
-    timer.start()
+    @classmethod
+    def line(cls) -> str:
+        return "tamp: terminated (SIGTERM)" if cls.terminated else "tamp: interrupted"
 
 
 if sys.unraisablehook is sys.__unraisablehook__:  # not when a caller installed its own
-    sys.unraisablehook = _unraisable
+    sys.unraisablehook = _SigintSeen.unraisable
 
 try:  # Ctrl-C while starting: the one line it gives later, not a traceback
     import argparse
@@ -796,7 +784,7 @@ def _recording(recorder):
         # child finishes it anyway) must not turn the result into "interrupted"
         _SigintSeen.done = True
     except KeyboardInterrupt:
-        recorder.outcome("interrupted", "terminated (SIGTERM)" if _SigintSeen.terminated else "interrupted (Ctrl-C)")
+        recorder.outcome("interrupted", _SigintSeen.what())
         raise
     except ErrorList as e:
         recorder.outcome("error", "; ".join(err.render() for err in e.errors))
@@ -1073,46 +1061,14 @@ COMMANDS = {"convert": _cmd_convert, "run": _cmd_run, "check": _cmd_check, "expl
             "graph": _cmd_graph, "replay": _cmd_replay, "plot": _cmd_plot, "bench": _cmd_bench}
 
 
-class _SigintSeen:
-    """Remembers a Ctrl-C: a library may turn the KeyboardInterrupt into another error (numpy's
-    import makes it an ImportError), and that is still an interruption, not a bug to show.
-
-    Only the first Ctrl-C interrupts: a second one, while the first is being handled (the recording
-    finished, the report printed), is ignored, so that "tamp: interrupted" is said once and the exit
-    status stays 130 (not a death by the signal).
-    """
-
-    seen = False
-    done = False  # the command's work and output are complete: a Ctrl-C from now on is a late one, ignored
-    terminated = False  # the interruption was a SIGTERM (kill): said so, exit 143, the recording closed the same
-
-    def __call__(self, signum, frame) -> None:
-        if _SigintSeen.seen or _SigintSeen.done:
-            return
-        _SigintSeen.seen = True
-        import signal
-
-        _SigintSeen.terminated = signum == signal.SIGTERM
-        raise KeyboardInterrupt("terminated (SIGTERM)" if _SigintSeen.terminated else "")
-
-    @staticmethod
-    def line() -> str:
-        return "tamp: terminated (SIGTERM)" if _SigintSeen.terminated else "tamp: interrupted"
-
-    @staticmethod
-    def code() -> int:
-        return 143 if _SigintSeen.terminated else 130
-
-
 def _interrupted_json() -> None:
     """With --json, an interruption before the command's own object is one too: a script reading stdout gets
     ``{"status": "interrupted", "reason": ...}`` whenever it was stopped (after refinement began, the run's
     solution object says the same, with what was planned)."""
     if not _Parser.json_errors:
         return
-    reason = "terminated (SIGTERM)" if _SigintSeen.terminated else "interrupted (Ctrl-C)"
     try:
-        print(json.dumps({"status": "interrupted", "reason": reason}, indent=1))
+        print(json.dumps({"status": "interrupted", "reason": _SigintSeen.what()}, indent=1))
     except (OSError, ValueError):  # the reader has gone
         pass
 
@@ -1126,8 +1082,7 @@ class _LateInterrupt:
 
     def __call__(self, signum, frame) -> None:
         try:
-            sys.stdout.flush()
-            sys.stderr.flush()
+            flush_std()
         finally:
             os._exit(self.code)
 
@@ -1186,11 +1141,7 @@ def _exit_now(code: int) -> None:
     if any(not t.daemon for t in threading.enumerate() if t is not threading.main_thread()):
         sys.exit(code)
     atexit._run_exitfuncs()
-    for stream in (sys.stdout, sys.stderr):
-        try:
-            stream.flush()
-        except (OSError, ValueError):  # a reader gone (piped into head) or a stream closed: nothing to keep
-            pass
+    flush_std()
     os._exit(code)
 
 

@@ -234,7 +234,7 @@ class Probe:
     # at the first heavy import: whether the script's SIGINT and SIGTERM handlers are in
     def find_spec(self, fullname, path=None, target=None):
         top = fullname.split(".")[0]
-        if not found and (top in heavy or top == "tamp" and fullname not in ("tamp", "tamp.errors", "tamp.outfiles")):
+        if not found and (top in heavy or top == "tamp" and fullname not in ("tamp", "tamp.errors", "tamp.outfiles", "tamp.interrupt")):
             found.append((fullname, signal.getsignal(signal.SIGINT) is not signal.default_int_handler,
                           signal.getsignal(signal.SIGTERM) != signal.SIG_DFL))
         return None
