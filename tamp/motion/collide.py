@@ -165,6 +165,8 @@ class Collider:
         self._held = None if held is None else (held.x, held.y, math.cos(held.angle), math.sin(held.angle),
                                                 held.hx, held.hy)
         self._against = [[] for _ in self.parts]
+        self._base = (float(self.arm.base[0]), float(self.arm.base[1]), float(self.arm.base[2]))
+        self._keep_poses = bool(self.self_pairs)  # the self pairs need every pose; else none is kept
         for p, f in self.fixed_pairs:
             fx = self.fixed[f]
             self._against[p].append((fx.x, fx.y, fx.c, fx.s, fx.hx, fx.hy, fx.ex, fx.ey))
@@ -254,10 +256,27 @@ class Collider:
         return poses
 
     def _free(self, q) -> bool:
-        """The hot path: bounds, then the exact test, per pair in plain floats, with early exit."""
-        poses = self._poses(q)
-        for pose, against in zip(poses, self._against):
-            px, py, pc, ps, ex, ey, hx, hy = pose
+        """The hot path: per link as its pose is known, bounds then the exact test, in plain floats.
+
+        A link is tested before the next one's pose is computed, so a configuration that collides
+        near the base costs less than a whole chain; the answer is the same (every pair is tested
+        the same way, only the order differs). The held object and self pairs come last.
+        """
+        x, y, th = self._base
+        cos, sin = math.cos, math.sin
+        keep = self._keep_poses
+        poses = []
+        c = s = 0.0
+        for qi, (length, hl, hw), against in zip(q, self._links, self._against):
+            th += qi
+            c = cos(th)
+            s = sin(th)
+            ac = c if c >= 0.0 else -c
+            as_ = s if s >= 0.0 else -s
+            px = x + hl * c
+            py = y + hl * s
+            ex = ac * hl + as_ * hw
+            ey = as_ * hl + ac * hw
             for fx, fy, fc, fs, fhx, fhy, fex, fey in against:
                 dx = fx - px
                 if dx > ex + fex or -dx > ex + fex:
@@ -265,8 +284,33 @@ class Collider:
                 dy = fy - py
                 if dy > ey + fey or -dy > ey + fey:
                     continue
-                if rects_overlap(dx, dy, pc, ps, hx, hy, fc, fs, fhx, fhy):
+                if rects_overlap(dx, dy, c, s, hl, hw, fc, fs, fhx, fhy):
                     return False
+            if keep:
+                poses.append((px, py, c, s, ex, ey, hl, hw))
+            x += length * c
+            y += length * s
+        if self._held is not None:
+            lx, ly, lc, ls, hx, hy = self._held
+            cc = c * lc - s * ls
+            ss = s * lc + c * ls
+            ac = cc if cc >= 0.0 else -cc
+            as_ = ss if ss >= 0.0 else -ss
+            px = x + c * lx - s * ly
+            py = y + s * lx + c * ly
+            ex = ac * hx + as_ * hy
+            ey = as_ * hx + ac * hy
+            for fx, fy, fc, fs, fhx, fhy, fex, fey in self._against[self._n]:
+                dx = fx - px
+                if dx > ex + fex or -dx > ex + fex:
+                    continue
+                dy = fy - py
+                if dy > ey + fey or -dy > ey + fey:
+                    continue
+                if rects_overlap(dx, dy, cc, ss, hx, hy, fc, fs, fhx, fhy):
+                    return False
+            if keep:
+                poses.append((px, py, cc, ss, ex, ey, hx, hy))
         for a, b in self.self_pairs:
             pa, pb = poses[a], poses[b]
             dx, dy = pb[0] - pa[0], pb[1] - pa[1]

@@ -70,7 +70,7 @@ class SpaceInfo:
         self._l1 = space.l1
         self._plans: dict[int, tuple[tuple[float, ...], tuple[float, ...]]] = {}  # see ``_plan``
         if self._periodic:  # the planners' hot path straight to its float version (one call less per step)
-            self.extend_list = self._extend_floats
+            self.extend_list = self._extend_floats2 if space.dim == 2 else self._extend_floats
 
     def _scalar_rows(self) -> int:
         """Rows below which a motion's configurations are checked one at a time (the checker's, if it says)."""
@@ -160,7 +160,7 @@ class SpaceInfo:
         knows target is valid (a tree node), so a motion that reaches it skips that one check.
         """
         if self._periodic:
-            b, reached, ok = self._extend_floats(a.tolist(), target.tolist(), step, target_valid)
+            b, reached, ok = self.extend_list(a.tolist(), target.tolist(), step, target_valid)
             return np.array(b), reached, ok
         a = np.asarray(a, dtype=float)
         d = self.space.difference(a, target)
@@ -179,7 +179,7 @@ class SpaceInfo:
         The planners' hot path: on a torus with a periodic checker no array
         is made unless a motion is long enough for a batch.
         """
-        if self._periodic:
+        if self._periodic:  # pragma: no cover - the instance attribute set in __init__ answers first
             return self._extend_floats(a, target, step, target_valid)
         b, reached, ok = self.extend(np.array(a, dtype=float), np.array(target, dtype=float), step, target_valid)
         return b.tolist(), reached, ok
@@ -210,6 +210,32 @@ class SpaceInfo:
                 return b, reached, False
         n = math.ceil(max(map(abs, d)) / self.resolution - 1e-9)
         return b, reached, n <= 1 or self._between_ok(a, d, n)
+
+    def _extend_floats2(self, a: list[float], target: list[float], step: float,
+                        target_valid: bool = False) -> tuple[list[float], bool, bool]:
+        """``_extend_floats`` for two joints (the 2-link scenes), unrolled: the same operations in the
+        same order, so the same floats, without the comprehensions, whose set-up was a fifth of a step."""
+        pi, two_pi = math.pi, _TWO_PI
+        x0, x1 = a
+        t0, t1 = target
+        d0 = (t0 - x0 + pi) % two_pi - pi
+        d1 = (t1 - x1 + pi) % two_pi - pi
+        norm = abs(d0) + abs(d1) if self._l1 else math.sqrt(d0 * d0 + d1 * d1)
+        if not math.isfinite(norm) or math.isnan(step):
+            _refuse("SpaceInfo.extend", a=np.array(a), target=np.array(target), step=step)
+        if norm <= step:
+            b, reached = [t0, t1], True
+        else:
+            f = step / norm
+            d0 *= f
+            d1 *= f
+            b, reached = [(x0 + d0 + pi) % two_pi - pi, (x1 + d1 + pi) % two_pi - pi], False
+        if not (reached and target_valid):
+            self.checks += 1
+            if not self._valid_floats(b):
+                return b, reached, False
+        n = math.ceil(max(abs(d0), abs(d1)) / self.resolution - 1e-9)
+        return b, reached, n <= 1 or self._between_ok(a, [d0, d1], n)
 
     def check_motion_list(self, a: list[float], b: list[float], end_valid: bool = False) -> bool:
         """``check_motion(a, b)`` at the resolution from and to plain lists of floats (a tree's ``rows``).

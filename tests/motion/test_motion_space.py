@@ -242,3 +242,26 @@ def test_goal_biased_blocks_give_the_per_iteration_targets_and_generator(goals_n
             assert row == w.tolist() and np.array_equal(arr, w) and all(type(v) is float for v in row)
         assert rng.bit_generator.state == ref.bit_generator.state
         assert rng.integers(1000) == ref.integers(1000) and rng.random() == ref.random()
+
+
+@pytest.mark.parametrize("metric", ["l1", "euclidean"])
+def test_two_joint_extend_is_the_general_one_bit_for_bit(metric):
+    """The unrolled 2-joint ``extend_list`` gives the general float path's floats, answers and counts exactly."""
+    from tamp.motion.scenes import SCENES
+    world = SCENES["narrow"]().world
+    space = JointSpace.for_arm(world.arm, metric)
+    unrolled, general = SpaceInfo(space, world), SpaceInfo(space, world)
+    assert unrolled.extend_list == unrolled._extend_floats2  # the 2-joint path is the one planners get
+    rng = np.random.default_rng(11)
+    outcomes = set()
+    for _ in range(2000):
+        a, target = space.sample(rng).tolist(), space.sample(rng).tolist()
+        if rng.uniform() < 0.1:
+            target = [a[0] + float(rng.uniform(-0.01, 0.01)), a[1]]  # short: reached at once
+        step = float(rng.choice([rng.uniform(0.01, 2.0), math.inf]))
+        known = bool(rng.uniform() < 0.5)
+        got = unrolled.extend_list(a, target, step, known)
+        want = general._extend_floats(a, target, step, known)
+        assert got == want and unrolled.checks == general.checks
+        outcomes.add(got[1:])
+    assert outcomes == {(True, True), (True, False), (False, True), (False, False)}
