@@ -235,7 +235,7 @@ class SpaceInfo:
             if not self._valid_floats(b):
                 return b, reached, False
         n = math.ceil(max(abs(d0), abs(d1)) / self.resolution - 1e-9)
-        return b, reached, n <= 1 or self._between_ok(a, [d0, d1], n)
+        return b, reached, n <= 1 or self._between_ok2(x0, x1, d0, d1, n)
 
     def check_motion_list(self, a: list[float], b: list[float], end_valid: bool = False) -> bool:
         """``check_motion(a, b)`` at the resolution from and to plain lists of floats (a tree's ``rows``).
@@ -274,6 +274,8 @@ class SpaceInfo:
 
     def _between_ok(self, a: list[float], d: list[float], n: int) -> bool:
         """The configurations strictly between a and a + d (n segments): probes from plain floats, then batches."""
+        if len(a) == 2:
+            return self._between_ok2(a[0], a[1], d[0], d[1], n)
         probes, rest = self._plans.get(n) or self._plan(n)
         pairs = list(zip(a, d))
         if not self._scalar_ok(pairs, probes):
@@ -282,6 +284,21 @@ class SpaceInfo:
             return True
         if len(rest) <= self._scalar_rows():  # a short motion: the rest one at a time, no arrays
             return self._scalar_ok(pairs, rest)
+        return self._batches_ok(a, d, n)
+
+    def _between_ok2(self, x0: float, x1: float, d0: float, d1: float, n: int) -> bool:
+        """``_between_ok`` for two joints (the 2-link scenes): the same checks, no pairs built."""
+        probes, rest = self._plans.get(n) or self._plan(n)
+        if not self._scalar_ok2(x0, d0, x1, d1, probes):
+            return False
+        if not rest:
+            return True
+        if len(rest) <= self._scalar_rows():
+            return self._scalar_ok2(x0, d0, x1, d1, rest)
+        return self._batches_ok([x0, x1], [d0, d1], n)
+
+    def _batches_ok(self, a: list[float], d: list[float], n: int) -> bool:
+        """Configurations a + (i / n) d for 0 < i < n in batches of ``_CHUNK``, stopping at the first bad one."""
         a_, d_ = np.array(a), np.array(d)
         for lo in range(1, n, _CHUNK):
             hi = min(n, lo + _CHUNK)
@@ -294,21 +311,28 @@ class SpaceInfo:
 
     def _scalar_ok(self, pairs: list[tuple[float, float]], fractions: tuple[float, ...]) -> bool:
         """Check x + v f per joint ((x, v) in ``pairs``) for each f in order, one at a time; count what was checked."""
+        if len(pairs) == 2:
+            (x0, v0), (x1, v1) = pairs
+            return self._scalar_ok2(x0, v0, x1, v1, fractions)
         is_valid = self._valid_floats
         done = 0
-        if len(pairs) == 2:  # two joints (the 2-link scenes): the same sums without a comprehension per check
-            (x0, v0), (x1, v1) = pairs
-            for f in fractions:
-                done += 1
-                if not is_valid([x0 + v0 * f, x1 + v1 * f]):
-                    self.checks += done
-                    return False
-        else:
-            for f in fractions:
-                done += 1
-                if not is_valid([x + v * f for x, v in pairs]):
-                    self.checks += done
-                    return False
+        for f in fractions:
+            done += 1
+            if not is_valid([x + v * f for x, v in pairs]):
+                self.checks += done
+                return False
+        self.checks += done
+        return True
+
+    def _scalar_ok2(self, x0: float, v0: float, x1: float, v1: float, fractions: tuple[float, ...]) -> bool:
+        """``_scalar_ok`` for two joints: the same sums without a comprehension per check."""
+        is_valid = self._valid_floats
+        done = 0
+        for f in fractions:
+            done += 1
+            if not is_valid([x0 + v0 * f, x1 + v1 * f]):
+                self.checks += done
+                return False
         self.checks += done
         return True
 
