@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tamp.errors import InputError, UnreachablePose
-from tamp.motion.finite import require_finite, require_finite_q
+from tamp.motion.finite import require_count, require_finite, require_finite_q, require_numbers
 
 TWO_PI = 2.0 * math.pi
 
@@ -22,6 +22,11 @@ __all__ = ["ArmSpec", "fk", "end_effector", "ik", "reach", "wrap_angles"]
 def wrap_angles(q: np.ndarray) -> np.ndarray:
     """Map angles to [-pi, pi), the representative used everywhere in tamp."""
     return (np.asarray(q, dtype=float) + math.pi) % TWO_PI - math.pi
+
+
+def _pair(lim: object) -> tuple:
+    """A joint limit's entries, or the limit itself when it is not a pair (worded by the checks below)."""
+    return tuple(lim) if isinstance(lim, (tuple, list)) else (lim,)
 
 
 @dataclass(frozen=True)
@@ -38,6 +43,11 @@ class ArmSpec:
     limits: tuple[tuple[float, float] | None, ...] = ()
 
     def __post_init__(self) -> None:
+        if not isinstance(self.limits, (tuple, list)):
+            raise InputError(f"ArmSpec: limits must be one entry per joint, got {self.limits!r}",
+                             "give null for a continuous joint or [low, high], e.g. (None, (-1.5, 1.5))")
+        require_numbers("ArmSpec", lengths=self.lengths, widths=self.widths, base=self.base,
+                        limits=[v for lim in self.limits if lim is not None for v in _pair(lim)])
         require_finite("ArmSpec", lengths=self.lengths, widths=self.widths, base=self.base,
                        limits=[lim for lim in self.limits if lim is not None])
         lengths = tuple(float(v) for v in self.lengths)
@@ -64,6 +74,9 @@ class ArmSpec:
             if lim is None:
                 clean.append(None)
                 continue
+            if not (isinstance(lim, (tuple, list, np.ndarray)) and len(lim) == 2):
+                raise InputError(f"joint {i}: a limit is None (continuous) or (low, high), got {lim!r}",
+                                 "e.g. (-1.5, 1.5)")
             lo, hi = (float(v) for v in lim)
             if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
                 raise InputError(f"joint {i}: limits [{lo}, {hi}] are empty")
@@ -253,6 +266,7 @@ def ik(
     exists, naming the pose and the arm's reach.
     """
     require_finite("ik", x=x, y=y, theta=theta)
+    require_count("ik", seeds=seeds)
     bx, by, bth = spec.base
     c, s = math.cos(bth), math.sin(bth)
     lx, ly = c * (x - bx) + s * (y - by), -s * (x - bx) + c * (y - by)

@@ -15,7 +15,8 @@ import numpy as np
 
 from tamp.errors import InputError
 
-__all__ = ["require_finite", "require_finite_q", "require_configuration", "require_configurations"]
+__all__ = ["require_finite", "require_finite_q", "require_configuration", "require_configurations", "require_count",
+           "require_numbers"]
 
 _F64 = np.dtype(np.float64)
 
@@ -71,6 +72,28 @@ def require_configurations(where: str, qs: Any, dof: int, name: str = "qs") -> n
     return np.asarray(qs, dtype=float)  # pragma: no cover  (an overflowing sum of finite numbers)
 
 
+def require_numbers(where: str, **values: Any) -> None:
+    """Raise InputError unless each value is a sequence of real numbers: float() would take "1" and True."""
+    for name, value in values.items():
+        items = value if isinstance(value, (tuple, list, np.ndarray)) else None
+        bad = "not a list of numbers" if items is None else next(
+            (repr(v) for v in items if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.number))),
+            None)
+        if bad is not None:
+            raise InputError(f"{where}: {name} must be numbers, got {bad} in {value!r}"
+                             if items is not None else f"{where}: {name} must be a list of numbers, got {value!r}",
+                             "write numbers without quotes, e.g. (1.0, 1.0)")
+
+
+def require_count(where: str, **values: Any) -> None:
+    """Raise InputError unless each value is a whole number >= 0 (a count: seeds, attempts, samples)."""
+    for name, value in values.items():
+        if isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= 0:
+            continue
+        raise InputError(f"{where}: {name} must be a whole number >= 0, got {value!r}",
+                         f"e.g. {name}=32")
+
+
 def _refuse_shape(where: str, name: str, value: Any, shape: tuple[int, ...], expected: str) -> None:
     try:
         a = np.asarray(value, dtype=float)
@@ -88,8 +111,10 @@ def _refuse_shape(where: str, name: str, value: Any, shape: tuple[int, ...], exp
 def _finite(value: Any) -> bool:
     if isinstance(value, float):  # the common scalar case, without numpy
         return math.isfinite(value)
-    if type(value) is np.ndarray and value.dtype == _F64 and value.ndim == 1 and math.isfinite(value.sum()):
-        return True  # a configuration on the hot path: one sum (an overflow falls through)
+    if type(value) is np.ndarray and value.dtype == _F64:  # one sum (an overflow falls through to the full test):
+        # a Python sum of a short row's floats costs a fifth of numpy's
+        if math.isfinite(sum(value.tolist()) if value.ndim == 1 and value.size <= 64 else float(value.sum())):
+            return True
     try:
         a = np.asarray(value, dtype=float)
     except (TypeError, ValueError):

@@ -16,7 +16,7 @@ from tamp.motion.planners.base import MotionQuery
 from tamp.motion.space import JointSpace
 from tamp.motion.spaceinfo import DEFAULT_RESOLUTION, SpaceInfo
 from tamp.motion.world import Box, World
-from tamp.motion.finite import require_finite
+from tamp.motion.finite import require_count, require_finite
 
 __all__ = ["build_world", "space_info", "goal_configurations", "motion_query"]
 
@@ -44,6 +44,7 @@ def goal_configurations(arm: ArmSpec, pose: tuple[float, ...], *, seeds: int = 3
                         rng: np.random.Generator | None = None) -> np.ndarray:
     """Every IK solution of an end-effector pose (x, y) or (x, y, theta), as rows."""
     require_finite("goal_configurations", pose=pose)
+    require_count("goal_configurations", seeds=seeds)
     if len(pose) not in (2, 3):
         raise InputError(f"a pose is (x, y) or (x, y, theta), got {list(pose)}")
     theta = pose[2] if len(pose) == 3 else None

@@ -9,11 +9,13 @@ certified again, so every segment of the output is certified.
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
 
-from tamp.motion.finite import require_finite
+from tamp.errors import InputError
+from tamp.motion.finite import require_count, require_finite
 from tamp.motion.spaceinfo import SpaceInfo
 
 __all__ = ["shortcut"]
@@ -36,6 +38,11 @@ def shortcut(
     rest of the path as it was.
     """
     require_finite("shortcut", path=path)
+    require_count("shortcut", attempts=attempts)
+    if deadline is not None and (isinstance(deadline, bool) or not isinstance(deadline, (int, float))
+                                 or math.isnan(deadline)):
+        raise InputError(f"shortcut: deadline must be a time.perf_counter() value or None, got {deadline!r}",
+                         "e.g. time.perf_counter() + 0.05; None (or inf) for no deadline")
     late = (lambda: False) if deadline is None else (lambda: time.perf_counter() >= deadline)
     space = si.space
 

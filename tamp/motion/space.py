@@ -15,10 +15,11 @@ import numpy as np
 
 from tamp.errors import InputError
 from tamp.motion.arm import ArmSpec
+from tamp.motion.finite import require_count, require_finite
 
 TWO_PI = 2.0 * math.pi
 
-__all__ = ["JointSpace", "METRICS"]
+__all__ = ["JointSpace", "METRICS", "require_step"]
 
 METRICS = ("euclidean", "l1")
 
@@ -40,6 +41,8 @@ class JointSpace:
         cont = np.asarray(self.continuous, dtype=bool).copy()
         if not (low.shape == high.shape == cont.shape and low.ndim == 1):
             raise InputError("joint space bounds must be 1-D arrays of equal length")
+        bounded = ~cont
+        require_finite("JointSpace", low=low[bounded], high=high[bounded])  # a continuous joint's are ignored
         low[cont], high[cont] = -math.pi, math.pi
         if np.any(low >= high):
             raise InputError(f"empty joint interval: low {low.tolist()} high {high.tolist()}")
@@ -58,6 +61,7 @@ class JointSpace:
 
     @classmethod
     def torus(cls, dim: int, metric: str = "euclidean") -> "JointSpace":
+        require_count("JointSpace.torus", dim=dim)
         return cls(np.full(dim, -math.pi), np.full(dim, math.pi), np.ones(dim, dtype=bool), metric)
 
     @property
@@ -71,10 +75,18 @@ class JointSpace:
 
     def norm(self, d: np.ndarray) -> float:
         """Length of one difference vector in the space's metric."""
+        require_finite("JointSpace.norm", d=d)
+        return self._norm(d)
+
+    def _norm(self, d: np.ndarray) -> float:
         return float(np.abs(d).sum()) if self.l1 else math.sqrt(float(np.dot(d, d)))
 
     def norms(self, d: np.ndarray) -> np.ndarray:
         """Length of every row of differences."""
+        require_finite("JointSpace.norms", d=d)
+        return self._norms(d)
+
+    def _norms(self, d: np.ndarray) -> np.ndarray:
         return np.abs(d).sum(axis=1) if self.l1 else np.sqrt(np.einsum("ij,ij->i", d, d))
 
     @property
@@ -97,8 +109,16 @@ class JointSpace:
         """Volume of the space (used by RRT*'s rewiring radius)."""
         return float(np.prod(self.high - self.low))
 
+    # The public methods refuse NaN and infinity by name (a NaN angle wraps to NaN, which every
+    # comparison then passes); the underscored ones are the same arithmetic for SpaceInfo and the
+    # planners, whose numbers are finite by construction (their start and goals were checked).
+
     def wrap(self, q: np.ndarray) -> np.ndarray:
         """Continuous joints to [-pi, pi); bounded joints untouched."""
+        require_finite("JointSpace.wrap", q=q)
+        return self._wrap(q)
+
+    def _wrap(self, q: np.ndarray) -> np.ndarray:
         q = np.asarray(q, dtype=float)
         if not self._any_continuous:
             return q
@@ -109,6 +129,10 @@ class JointSpace:
 
     def difference(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """b - a, the short way round on continuous joints (broadcasts)."""
+        require_finite("JointSpace.difference", a=a, b=b)
+        return self._difference(a, b)
+
+    def _difference(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         d = np.subtract(b, a)
         if not self._any_continuous:
             return d
@@ -118,27 +142,41 @@ class JointSpace:
         return np.where(self.continuous, wrapped, d)
 
     def distance(self, a: np.ndarray, b: np.ndarray) -> float:
-        return self.norm(self.difference(a, b))
+        require_finite("JointSpace.distance", a=a, b=b)
+        return self._norm(self._difference(a, b))
 
     def distances(self, a: np.ndarray, qs: np.ndarray) -> np.ndarray:
         """Distance from a to every row of qs."""
-        return self.norms(self.difference(a, qs))
+        require_finite("JointSpace.distances", a=a, qs=qs)
+        return self._distances(a, qs)
+
+    def _distances(self, a: np.ndarray, qs: np.ndarray) -> np.ndarray:
+        return self._norms(self._difference(a, qs))
 
     def interpolate(self, a: np.ndarray, b: np.ndarray, t: float | np.ndarray) -> np.ndarray:
         """Point(s) a fraction t of the way from a to b along the short way."""
+        require_finite("JointSpace.interpolate", a=a, b=b, t=t)
+        return self._interpolate(a, b, t)
+
+    def _interpolate(self, a: np.ndarray, b: np.ndarray, t: float | np.ndarray) -> np.ndarray:
         t = np.asarray(t, dtype=float)
-        d = self.difference(a, b)
+        d = self._difference(a, b)
         if t.ndim == 0:
-            return self.wrap(a + t * d)
-        return self.wrap(a + t[:, None] * d)
+            return self._wrap(a + t * d)
+        return self._wrap(a + t[:, None] * d)
 
     def steer(self, a: np.ndarray, b: np.ndarray, step: float) -> tuple[np.ndarray, bool]:
-        """Move from a towards b by at most ``step``; also say whether b was reached."""
-        d = self.difference(a, b)
-        n = self.norm(d)
+        """Move from a towards b by at most ``step`` (>= 0; infinite: all the way); also say whether b was reached."""
+        require_finite("JointSpace.steer", a=a, b=b)
+        require_step("JointSpace.steer", step)
+        return self._steer(a, b, step)
+
+    def _steer(self, a: np.ndarray, b: np.ndarray, step: float) -> tuple[np.ndarray, bool]:
+        d = self._difference(a, b)
+        n = self._norm(d)
         if n <= step:
             return np.array(b, dtype=float), True
-        return self.wrap(a + d * (step / n)), False
+        return self._wrap(a + d * (step / n)), False
 
     def sample(self, rng: np.random.Generator) -> np.ndarray:
         """Uniform in the box of limits (one draw per joint from ``rng``)."""
@@ -146,10 +184,15 @@ class JointSpace:
 
     def samples(self, rng: np.random.Generator, k: int) -> np.ndarray:
         """k uniform samples as rows: the same numbers as k calls of ``sample`` (the generator fills in order)."""
+        require_count("JointSpace.samples", k=k)
         return self.low + self._span * rng.random((k, self.low.size))
 
     def contains(self, q: np.ndarray) -> bool:
         """Within the limits of every bounded joint (continuous joints always are)."""
+        require_finite("JointSpace.contains", q=q)
+        return self._contains(q)
+
+    def _contains(self, q: np.ndarray) -> bool:
         q = np.asarray(q, dtype=float)
         if q.shape != self.low.shape:
             return False
@@ -157,7 +200,22 @@ class JointSpace:
         return bool(np.all(inside | self.continuous))
 
     def path_length(self, path: np.ndarray) -> float:
+        require_finite("JointSpace.path_length", path=path)
+        return self._path_length(path)
+
+    def _path_length(self, path: np.ndarray) -> float:
         path = np.asarray(path, dtype=float)
         if len(path) < 2:
             return 0.0
-        return float(np.sum(self.norms(self.difference(path[:-1], path[1:]))))
+        return float(np.sum(self._norms(self._difference(path[:-1], path[1:]))))
+
+
+def require_step(where: str, step: float) -> None:
+    """A step is a number >= 0 (infinity: the whole way); NaN or a negative one is refused by name."""
+    try:
+        ok = float(step) >= 0.0
+    except (TypeError, ValueError):
+        ok = False
+    if not ok or isinstance(step, bool):
+        raise InputError(f"{where}: step must be a number >= 0, got {step!r}",
+                         "a step is how far to move towards the target (inf: all the way)")

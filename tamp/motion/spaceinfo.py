@@ -14,7 +14,7 @@ import numpy as np
 
 from tamp.errors import InputError
 from tamp.motion.finite import require_finite, require_finite_q
-from tamp.motion.space import JointSpace
+from tamp.motion.space import JointSpace, require_step
 
 __all__ = ["Checker", "BatchChecker", "CertifyingChecker", "SpaceInfo", "DEFAULT_RESOLUTION", "FINE_FACTOR"]
 
@@ -54,8 +54,9 @@ class SpaceInfo:
     """Space + checker + motion validator. ``first_invalid`` on the checker is optional."""
 
     def __init__(self, space: JointSpace, checker: Checker, resolution: float = DEFAULT_RESOLUTION) -> None:
-        if not resolution > 0:
-            raise InputError(f"collision checking resolution must be positive, got {resolution}")
+        if not 0 < resolution < math.inf:
+            raise InputError(f"collision checking resolution must be a positive finite number (rad), got {resolution}",
+                             f"the default is {DEFAULT_RESOLUTION}")
         self.space = space
         self.checker = checker
         self.resolution = float(resolution)
@@ -83,16 +84,20 @@ class SpaceInfo:
         return self.space.dim
 
     def distance(self, a: np.ndarray, b: np.ndarray) -> float:
-        return self.space.distance(a, b)
+        require_finite("SpaceInfo.distance", a=a, b=b)
+        return self.space._norm(self.space._difference(a, b))
 
     def interpolate(self, a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
-        return self.space.interpolate(a, b, t)
+        require_finite("SpaceInfo.interpolate", a=a, b=b, t=t)
+        return self.space._interpolate(a, b, t)
 
     def sample(self, rng: np.random.Generator) -> np.ndarray:
         return self.space.sample(rng)
 
     def steer(self, a: np.ndarray, b: np.ndarray, step: float) -> tuple[np.ndarray, bool]:
-        return self.space.steer(a, b, step)
+        require_finite("SpaceInfo.steer", a=a, b=b)
+        require_step("SpaceInfo.steer", step)
+        return self.space._steer(a, b, step)
 
     # --- validity -----------------------------------------------------------
 
@@ -106,18 +111,19 @@ class SpaceInfo:
         """Inside the joint limits and collision-free."""
         require_finite_q("SpaceInfo.is_valid", q)
         self.checks += 1
-        return self.space.contains(q) and bool(self.checker.is_valid(np.asarray(q, dtype=float)))
+        return self.space._contains(q) and bool(self.checker.is_valid(np.asarray(q, dtype=float)))
 
     def why(self, q: np.ndarray) -> str:
         """Why q is invalid, for failure messages ('' when the checker cannot say)."""
-        if not self.space.contains(q):
+        require_finite_q("SpaceInfo.why", q)
+        if not self.space._contains(q):
             return f"configuration {np.round(q, 4).tolist()} is outside the joint limits"
         explain = getattr(self.checker, "why", None)
         return explain(q) if explain is not None else ""
 
     def steps(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> int:
         """Number of segments so consecutive checked configurations are within resolution."""
-        return self._steps(self.space.difference(a, b), resolution, "SpaceInfo.steps", a=a, b=b)
+        return self._steps(self.space._difference(a, b), resolution, "SpaceInfo.steps", a=a, b=b)
 
     def _steps(self, d: np.ndarray, resolution: float | None = None, where: str = "SpaceInfo", **args) -> int:
         """The segment count; a non-finite difference is a NaN or infinite argument, refused by name."""
@@ -130,7 +136,7 @@ class SpaceInfo:
     def _rows(self, a: np.ndarray, d: np.ndarray, n: int, lo: int, hi: int) -> np.ndarray:
         """Configurations a + (i/n) d for i in [lo, hi) (wrapped unless the checker is periodic)."""
         rows = a + (np.arange(lo, hi, dtype=float) * (1.0 / n))[:, None] * d
-        return rows if self._periodic else self.space.wrap(rows)
+        return rows if self._periodic else self.space._wrap(rows)
 
     def check_motion(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> bool:
         """OMPL's checkMotion: every configuration along a -> b at the resolution is valid.
@@ -143,7 +149,7 @@ class SpaceInfo:
         motion free, and only the configurations outside them are checked.
         """
         a = np.asarray(a, dtype=float)
-        d = self.space.difference(a, b)
+        d = self.space._difference(a, b)
         n = self._steps(d, resolution, "SpaceInfo.check_motion", a=a, b=b)
         if resolution is not None and resolution < self.resolution:
             if self._uncertified is not None:
@@ -159,17 +165,18 @@ class SpaceInfo:
         Returns (new configuration, target reached, motion valid). ``target_valid``: the caller
         knows target is valid (a tree node), so a motion that reaches it skips that one check.
         """
+        require_step("SpaceInfo.extend", step)
         if self._periodic:
             b, reached, ok = self.extend_list(a.tolist(), target.tolist(), step, target_valid)
             return np.array(b), reached, ok
         a = np.asarray(a, dtype=float)
-        d = self.space.difference(a, target)
-        norm = self.space.norm(d)
+        d = self.space._difference(a, target)
+        norm = self.space._norm(d)
         if norm <= step:
             b, reached = np.array(target, dtype=float), True
         else:
             d = d * (step / norm)
-            b, reached = self.space.wrap(a + d), False
+            b, reached = self.space._wrap(a + d), False
         return b, reached, self._motion_ok(a, d, b, self._steps(d, None, "SpaceInfo.extend", a=a, target=target))
 
     def extend_list(self, a: list[float], target: list[float], step: float,
@@ -195,8 +202,9 @@ class SpaceInfo:
         pi, two_pi = math.pi, _TWO_PI
         d = [(y - x + pi) % two_pi - pi for x, y in zip(a, target)]
         norm = sum(map(abs, d)) if self._l1 else math.sqrt(sum(v * v for v in d))
-        if not math.isfinite(norm) or math.isnan(step):  # a NaN step makes a NaN configuration: the trusted entry
-            # would pass it (an infinite step is a whole step to the target)
+        if not math.isfinite(norm) or not step >= 0.0:  # a NaN step makes a NaN configuration: the trusted entry
+            # would pass it (an infinite step is a whole step to the target); a negative one steps away
+            require_step("SpaceInfo.extend", step)
             _refuse("SpaceInfo.extend", a=np.array(a), target=np.array(target), step=step)
         if norm <= step:
             b, reached = list(target), True
@@ -221,7 +229,8 @@ class SpaceInfo:
         d0 = (t0 - x0 + pi) % two_pi - pi
         d1 = (t1 - x1 + pi) % two_pi - pi
         norm = abs(d0) + abs(d1) if self._l1 else math.sqrt(d0 * d0 + d1 * d1)
-        if not math.isfinite(norm) or math.isnan(step):
+        if not math.isfinite(norm) or not step >= 0.0:
+            require_step("SpaceInfo.extend", step)
             _refuse("SpaceInfo.extend", a=np.array(a), target=np.array(target), step=step)
         if norm <= step:
             b, reached = [t0, t1], True
@@ -254,7 +263,7 @@ class SpaceInfo:
         pi, two_pi = math.pi, _TWO_PI
         d = [(y - x + pi) % two_pi - pi for x, y in zip(a, b)]
         span = max(map(abs, d))
-        if not math.isfinite(span):
+        if not math.isfinite(span + sum(d)):  # max() passes over a NaN that is not first; the sum does not
             _refuse("SpaceInfo.check_motion", a=np.array(a), b=np.array(b))
         if not end_valid:
             self.checks += 1
@@ -348,7 +357,7 @@ class SpaceInfo:
             if 0 < i < n:
                 self.checks += 1
                 q = a + d * (i / n)
-                if not self.checker.is_valid(q if self._periodic else self.space.wrap(q)):
+                if not self.checker.is_valid(q if self._periodic else self.space._wrap(q)):
                     return False
         for lo in range(1, n, _CHUNK):
             hi = min(n, lo + _CHUNK)
@@ -398,7 +407,7 @@ class SpaceInfo:
 
     def _along(self, starts: np.ndarray, diffs: np.ndarray, seg: np.ndarray, t: np.ndarray) -> np.ndarray:
         rows = starts[seg] + t[:, None] * diffs[seg]
-        return rows if self._periodic else self.space.wrap(rows)
+        return rows if self._periodic else self.space._wrap(rows)
 
     # --- certification: whole segments, not sample points ---------------------
 
@@ -411,7 +420,7 @@ class SpaceInfo:
         """Every configuration of the straight motion a -> b is collision-free (proven, see ``certify_path``)."""
         require_finite("SpaceInfo.certify_motion", a=a, b=b)
         a = np.asarray(a, dtype=float)
-        return self._certified(a[None, :], self.space.difference(a, b)[None, :]) < 0
+        return self._certified(a[None, :], self.space._difference(a, b)[None, :]) < 0
 
     def certify_path(self, path: np.ndarray) -> int:
         """Index of the first segment of path not proven collision-free, or -1.
@@ -431,7 +440,7 @@ class SpaceInfo:
             return -1
         if not self.certifies:
             return self.check_path(path, self.resolution / FINE_FACTOR)
-        return self._certified(path[:-1], self.space.difference(path[:-1], path[1:]))
+        return self._certified(path[:-1], self.space._difference(path[:-1], path[1:]))
 
     def _certified(self, starts: np.ndarray, diffs: np.ndarray) -> int:
         """First of the motions starts[i] -> starts[i] + diffs[i] not proven free, or -1."""
@@ -491,7 +500,7 @@ class SpaceInfo:
                 if not self.check_motion(path[i], path[i + 1], resolution):
                     return i
             return -1
-        return self._fine_segments(path[:-1], self.space.difference(path[:-1], path[1:]), 1.0 / resolution)
+        return self._fine_segments(path[:-1], self.space._difference(path[:-1], path[1:]), 1.0 / resolution)
 
 
 def _refuse(where: str, **args) -> None:

@@ -163,6 +163,7 @@ class World:
 
     def pick(self, name: str, q: np.ndarray) -> None:
         """Grasp a resting object where it is, with the arm at q."""
+        require_configuration("World.pick", q, self._dof)  # before anything changes
         if name not in self.resting:
             raise InputError(f"no resting object named {name!r}", hint=f"resting: {sorted(self.resting)}")
         if self.held is not None:
@@ -180,6 +181,7 @@ class World:
 
     def release(self, q: np.ndarray) -> str:
         """Put the held object down where the arm at q holds it."""
+        require_configuration("World.release", q, self._dof)
         if self.held is None:
             raise InputError("the arm holds nothing to release")
         name, size, grasp = self.held
@@ -191,11 +193,13 @@ class World:
         return name
 
     def end_effector(self, q: np.ndarray) -> tuple[float, float, float]:
+        require_configuration("World.end_effector", q, self._dof)
         x, y, th = end_effector(self.arm, np.asarray(q, dtype=float))
         return float(x), float(y), float(th)
 
     def held_box(self, q: np.ndarray) -> Box | None:
         """Where the held object is with the arm at q."""
+        require_configuration("World.held_box", q, self._dof)
         if self.held is None:
             return None
         name, size, grasp = self.held

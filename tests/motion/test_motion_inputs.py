@@ -35,7 +35,8 @@ def si():
 def test_nan_and_inf_motions_are_refused_by_name(si, call, where, arg):
     with pytest.raises(InputError) as e:
         call(si)
-    assert e.value.message.startswith(f"{where}: {arg} must be finite numbers")
+    wanted = "must be a number >= 0" if arg == "step" else "must be finite numbers"  # a step may be infinite
+    assert e.value.message.startswith(f"{where}: {arg} {wanted}")
 
 
 def test_a_nan_row_is_never_certified_free():

@@ -135,7 +135,7 @@ class Tree:
         below = self.subtree(i)
         near = near[~below[near] & (near != self.parent[i])]
         if cost and near.size:
-            near = near[np.argsort(self.cost[near] + self.space.distances(self.q[i], self.q[near]), kind="stable")]
+            near = near[np.argsort(self.cost[near] + self.space._distances(self.q[i], self.q[near]), kind="stable")]
         for j in near[:tries].tolist():
             if ok(j, i):
                 return j
