@@ -62,7 +62,8 @@ class SpaceInfo:
         self.resolution = float(resolution)
         self.checks = 0
         self._first_invalid = checker.first_invalid if isinstance(checker, BatchChecker) else self._first_invalid_loop
-        self._uncertified = checker.uncertified if isinstance(checker, CertifyingChecker) else None
+        self._uncertified = ((getattr(checker, "trusted_uncertified", None) or checker.uncertified)
+                             if isinstance(checker, CertifyingChecker) else None)  # the trusted entry: see below
         # The float hot path's checker: configurations it makes are finite by construction (start and goals
         # are checked where they come in), so a checker may offer an entry without its input check.
         self._valid_floats = getattr(checker, "trusted_is_valid", None) or checker.is_valid

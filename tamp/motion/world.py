@@ -249,6 +249,11 @@ class World:
         require_finite("World.uncertified", spacing=spacing)
         return self._collider.uncertified(qs, spacing)
 
+    def trusted_uncertified(self, qs: np.ndarray, spacing: float | np.ndarray) -> np.ndarray:
+        """``uncertified`` without the input checks, for SpaceInfo's own rows (see ``trusted_is_valid``):
+        the checks cost 10-25 us of a 20-100 us call, made one to three times per certified path."""
+        return self._collider.uncertified(qs, spacing)
+
     def contacts(self, q: np.ndarray) -> list[Contact]:
         require_configuration("World.contacts", q, self._dof)
         return self._collider.contacts(q)

@@ -140,6 +140,7 @@ NO_NUMBERS = {
     "World.scalar_rows": "a property",
     "World.trusted_is_valid": "the documented trusted entry for SpaceInfo's own configurations (no input check "
                               "by design; World.is_valid is the checked one)",
+    "World.trusted_uncertified": "the trusted entry of uncertified, for SpaceInfo's own rows (as trusted_is_valid)",
     "reach": "an ArmSpec, checked when made", "DEFAULT_RESOLUTION": "a constant", "PLANNERS": "a table",
 }
 
