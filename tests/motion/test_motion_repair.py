@@ -75,3 +75,60 @@ def test_planners_repair_bad_edges_and_return_certified_paths(name, monkeypatch)
                                                   np.random.default_rng(seed))
         assert np.array_equal(again.path, res.path) and again.nodes == res.nodes  # the same seed, the same result
     assert any(j >= 0 for j in repaired)  # repairs were made (and possibly refused: then the subtree died)
+
+
+def test_a_detour_around_a_wall_is_refused_and_adds_no_node():
+    """An edge through the middle of a box has no detour 0.1 rad off it: -1, and the tree is unchanged."""
+    from tamp.motion.planners.base import Verifier
+    from tamp.motion.planners.rrt import detour
+    scene = SCENES["report"]()
+    si = SpaceInfo(JointSpace.for_arm(scene.world.arm, "l1"), scene.world)
+    u, c = np.array([math.pi / 2 - 1.0, 0.0]), np.array([math.pi / 2 + 1.0, 0.0])  # the swing through 'top'
+    assert si.is_valid(u) and si.is_valid(c) and not si.check_motion(u, c)
+    tree = Tree(si.space)
+    tree.add(u)
+    tree.add(c, 0)
+    assert detour(si, tree, Verifier(si), 1) == -1 and tree.n == 2 and tree.parent[1] == 0
+
+
+@pytest.mark.parametrize("name", ["goal-bias-rrt", "rrt-star"])
+def test_bad_edges_get_detours_whose_two_motions_are_certified(name, monkeypatch):
+    """On clutter-3 seeds whose first candidate path has an edge that clips a box between the checked
+    configurations (and no nearby node to take it over), a new node beside it carries the subtree: both of its
+    motions are valid and certified, every returned path is certified, and the same seed gives the same path."""
+    from tamp.motion.planners import rrt, rrt_star
+    scene = SCENES["clutter-3"]()
+    space = JointSpace.for_arm(scene.world.arm, "l1")
+    made = []
+    original = rrt.detour
+
+    def spy(si, tree, verify, c, cost=False):
+        j = original(si, tree, verify, c, cost)
+        if j >= 0:
+            assert tree.parent[c] != j and int(tree.parent[j]) == int(tree.parent[c])  # the old parent's child
+            made.append((tree.q[int(tree.parent[j])].copy(), tree.q[j].copy(), tree.q[c].copy(), cost,
+                         float(tree.cost[j]), float(tree.cost[int(tree.parent[j])])))
+        return j
+
+    monkeypatch.setattr(rrt, "detour", spy)
+    monkeypatch.setattr(rrt_star, "detour", spy)
+    params = {"range": 0.2 * math.pi * scene.links, "shortcut": False}
+    if name == "rrt-star":
+        params.update(stop_at_first=True, max_iterations=6000)
+    for seed in (0, 4, 10):  # seeds whose first candidate's rejected edge no nearby node could replace
+        paths = []
+        for _ in range(2):
+            si = SpaceInfo(space, scene.world)
+            res = make_planner(name, **params).plan(MotionQuery(si, scene.start, scene.goal),
+                                                    Budget(max_iterations=6000, max_seconds=math.inf),
+                                                    np.random.default_rng(seed))
+            assert res, (name, seed)
+            assert si.certify_path(res.path) == -1
+            paths.append(res.path)
+        assert np.array_equal(paths[0], paths[1])
+    assert made, "no detour was made"
+    si = SpaceInfo(space, scene.world)
+    for a, m, b, cost, cost_m, cost_a in made:
+        assert si.check_motion(a, m) and si.check_motion(m, b) and si.certify_path(np.array([a, m, b])) == -1
+        if cost:
+            assert cost_m == pytest.approx(cost_a + si.distance(a, m))

@@ -76,6 +76,8 @@ class RRT(Planner):
                         child = idx[bad + 1]
                         j = tree.repair_parent(child, step, certified)
                         if j < 0:
+                            j = detour(si, tree, verify, child)
+                        if j < 0:
                             tree.kill_subtree(child)
                             killed = True
                             break
@@ -84,6 +86,40 @@ class RRT(Planner):
                         break
         return Solution(stop, nodes=tree.n, verify_seconds=verify.seconds,
                         trees=((tree.q[:tree.n], tree.parent[:tree.n]),))
+
+
+DETOUR_PIECES = 8  # the bad edge is certified in this many pieces to find where it clips
+DETOUR_OFFSETS = (0.03, 0.1)  # rad: how far off the edge a detour's new node is tried, per joint and sign
+
+
+def detour(si: SpaceInfo, tree: Tree, verify: Verifier, c: int, cost: bool = False) -> int:
+    """A new node beside the bad edge parent(c) -> c through which both halves are valid and certified, or -1.
+
+    The edge was checked at the resolution but clips something between the checked configurations
+    (certification found it). The piece of it that is not certified is found (the edge certified in
+    ``DETOUR_PIECES`` pieces), and a node is tried off that piece's middle, ``DETOUR_OFFSETS`` along each
+    joint both ways: the first whose two motions are valid and certified becomes c's new parent (a child of
+    the old one; ``cost``: with its cost-to-come, for RRT*). Deterministic: no random draw.
+    """
+    u = int(tree.parent[c])
+    a, b = tree.q[u], tree.q[c]
+    d = si.space.difference(a, b)
+    fractions = np.linspace(0.0, 1.0, DETOUR_PIECES + 1)
+    k = verify.first_bad(list(si.space.wrap(a + fractions[:, None] * d)))
+    if k < 0:  # cannot happen for a rejected edge (the same segment, certified in parts); the middle then
+        k = DETOUR_PIECES // 2
+    center = a + ((k + 0.5) / DETOUR_PIECES) * d
+    for offset in DETOUR_OFFSETS:
+        for joint in range(si.dim):
+            for sign in (1.0, -1.0):
+                m = center.copy()
+                m[joint] += sign * offset
+                m = si.space.wrap(m)
+                row = m.tolist()
+                if (si.check_motion_list(tree.rows[u], row) and si.check_motion_list(row, tree.rows[c], end_valid=True)
+                        and verify.first_bad([a, m, b]) < 0):
+                    return tree.add(row, u, float(tree.cost[u]) + si.distance(a, m) if cost else 0.0)
+    return -1
 
 
 class NearGoal:

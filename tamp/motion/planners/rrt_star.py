@@ -16,6 +16,7 @@ import numpy as np
 from tamp.motion.planners.base import (
     Budget, Capabilities, Param, Planner, Solution, Status, Verifier, rewire_gamma,
 )
+from tamp.motion.planners.rrt import detour
 from tamp.motion.planners.sampling import BlockSampler
 from tamp.motion.planners.tree import Tree
 from tamp.motion.spaceinfo import SpaceInfo
@@ -141,6 +142,11 @@ class RRTStar(Planner):
             if bad < len(idx) - 1:  # a tree edge is not certified
                 child = idx[bad + 1]
                 j = tree.repair_parent(child, radius, certified, cost=True)
+                if j < 0:
+                    j = detour(si, tree, verify, child, cost=True)  # a new node beside the bad edge
+                    if j >= 0:
+                        children.append([])
+                        children[int(tree.parent[j])].append(j)
                 if j < 0:
                     tree.kill_subtree(child)
                 else:
