@@ -221,8 +221,8 @@ class Neighbours:
             return self.scan_nearest(cols[:, :n], None if dead is None else dead[:n], block[k])[0]
         j = k - self._pre_lo
         if block is not self._pre_block or kd is not self._pre_kd or not 0 <= j < len(self._pre):
-            dist, rows = kd.query(self._embed(block[k:]), p=self._p)
-            self._pre = list(zip(dist.tolist(), rows.tolist()))
+            dist, kd_rows = kd.query(self._embed(block[k:]), p=self._p)  # not ``rows``: the nodes, passed on below
+            self._pre = list(zip(dist.tolist(), kd_rows.tolist()))
             self._pre_block, self._pre_kd, self._pre_lo, j = block, kd, k, 0
         dist, row = self._pre[j]
         best, best_key = int(self._kd_ids[row]), (dist if self._l1 else dist * dist)
