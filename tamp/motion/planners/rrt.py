@@ -89,7 +89,7 @@ class RRT(Planner):
 
 
 DETOUR_PIECES = 8  # the bad edge is certified in this many pieces to find where it clips
-DETOUR_OFFSETS = (0.03, 0.1)  # rad: how far off the edge a detour's new node is tried, per joint and sign
+DETOUR_OFFSETS = (0.03, 0.1, 0.25)  # rad: how far off the edge a detour's new node is tried, per joint and sign
 
 
 def detour(si: SpaceInfo, tree: Tree, verify: Verifier, c: int, cost: bool = False) -> int:
