@@ -55,7 +55,7 @@ class RRT(Planner):
                 if not near_goal(row_new):
                     continue
                 q_new = tree.q[i]
-                dg = si.space.distances(q_new, goals)
+                dg = si.space._distances(q_new, goals)
                 # the goals are valid (plan() keeps only those) and so is the new node: neither end is checked again
                 killed = False
                 for g in np.flatnonzero(dg <= step)[np.argsort(dg[dg <= step], kind="stable")]:

@@ -79,7 +79,7 @@ class RRTStar(Planner):
                 near = tree.near(q_new, radius)
                 if nearest not in near:
                     near = np.append(near, nearest)
-                dists = space.distances(q_new, tree.q[near])
+                dists = space._distances(q_new, tree.q[near])
                 through = tree.cost[near] + dists
                 order = np.argsort(through, kind="stable")
                 parent, parent_cost, checked_ok = nearest, 0.0, {}
@@ -96,7 +96,7 @@ class RRTStar(Planner):
                 children.append([])
                 children[parent].append(i)
                 self._rewire(si, tree, children, i, near, dists, checked_ok)
-                dg = space.distances(q_new, goals)
+                dg = space._distances(q_new, goals)
                 for g in np.flatnonzero(dg <= step):
                     if dg[g] == 0.0 or si.check_motion_list(row_new, goal_rows[g], end_valid=True):
                         links.append((i, int(g), float(dg[g])))
