@@ -523,13 +523,13 @@ def _explain_hint(domain, problem) -> str:
 def _print_plan(sol: TaskSolution) -> None:
     sg = sol.graph
     what = sol.result.search + (f" + {sol.result.heuristic}" if sol.result.heuristic else "")
-    print(f"Plan ({what}): {plural(len(sol.steps), 'step')}, cost {sol.cost:g}")
+    print(f"Plan ({what}): {plural(len(sol.steps), 'step')}, cost {sol.cost}")
     print(f"   0. initial state\n        {sg.describe(0)}")
     width = len(str(len(sol.steps)))
     for i, s in enumerate(sol.steps, 1):
-        print(f"  {i:>{max(width, 2)}}. {s.label}   [cost {s.cost:g}]")
+        print(f"  {i:>{max(width, 2)}}. {s.label}   [cost {s.cost}]")
         print(f"        {sg.describe(s.target)}")
-    print(f"Total cost: {sol.cost:g}")
+    print(f"Total cost: {sol.cost}")
 
 
 def _cmd_validate(args) -> int:

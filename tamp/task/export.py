@@ -50,7 +50,7 @@ def to_dot(sg: StateGraph) -> str:
         label = '"' + "\\n".join(_dot_quote(part)[1:-1] for part in _split_top(d["label"])) + '"'
         lines.append(f"  {n} [label={label}{style}];")
     for u, v, d in g.edges(data=True):
-        label = _dot_quote(f"{d['action']} [{d['cost']:g}]")
+        label = _dot_quote(f"{d['action']} [{d['cost']}]")
         lines.append(f"  {u} -> {v} [label={label}];")
     lines.append("}")
     return "\n".join(lines) + "\n"

@@ -88,7 +88,7 @@ class StateGraph:
         self._first = _Column(np.int64, 0)  # where a state's edges start (once expanded)
         self._count = _Column(np.int32, 0)
         self._dst, self._act = _Column(np.int32), _Column(np.int32)
-        self._cost = _Column(np.float64) if c.dynamic else None  # else the action's constant cost
+        self._cost = _Column(np.int64) if c.dynamic else None  # else the action's constant cost (integers, exact)
         self._head = 0  # states below it are expanded
         self._nx: tuple | None = None
         init = np.zeros((1, width), np.uint64)
@@ -172,12 +172,18 @@ class StateGraph:
         return self._cost.view() if self._cost is not None else self._c.cost[act]
 
     @property
-    def uniform_cost(self) -> float | None:
+    def uniform_cost(self) -> int | None:
         """The one cost every action has, if they all have the same constant cost."""
         if self._cost is not None or not len(self._c.cost):
             return None
         c = self._c.cost
-        return float(c[0]) if bool((c == c[0]).all()) else None
+        return int(c[0]) if bool((c == c[0]).all()) else None
+
+    @property
+    def max_cost(self) -> int:
+        """The largest cost of a built transition (0 if there is none)."""
+        cost = self._cost.view() if self._cost is not None else self._c.cost
+        return int(cost.max()) if len(cost) else 0
 
     def targets(self) -> np.ndarray:
         return self._dst.view()
@@ -187,7 +193,7 @@ class StateGraph:
         lo = int(self._first.data[node])
         return range(lo, lo + int(self._count.data[node]))
 
-    def successors(self, node: int) -> list[tuple[int, int, float]]:
+    def successors(self, node: int) -> list[tuple[int, int, int]]:
         """(target, action, cost) of an expanded state's transitions."""
         r = self.out_edges(node)
         act = self._act.data[r.start: r.stop]
@@ -216,7 +222,7 @@ class StateGraph:
             for u, v, k, x in self.state_edges():
                 add_edge(u, v, k, cost=x)
             g.add_node(GOAL)
-            g.add_edges_from((s, GOAL, -1, {"cost": 0.0}) for s in self.goals)
+            g.add_edges_from((s, GOAL, -1, {"cost": 0}) for s in self.goals)
             self._nx = (stamp, g)
         return self._nx[1]
 
@@ -353,7 +359,7 @@ class _Compiled:
         self.delta = np.zeros((A, max(nv, 1)), np.int64)
         self.assign_mask = np.zeros((A, max(nv, 1)), bool)
         self.assign_val = np.zeros((A, max(nv, 1)), np.int64)
-        self.cost = np.zeros(A, np.float64)
+        self.cost = np.zeros(A, np.int64)  # exact: grounding keeps every cost within 2**62
         self.labels = [a.label for a in task.actions]
         self.variables = [fmt_atom(v) for v in task.variables]
         self.location = Location(task.problem.file) if task.problem.file else None
@@ -418,7 +424,7 @@ def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):
                 keep[sel] = group.evaluate(W, N, si[sel], c.group_row[ai[sel]])
         si, ai = si[keep], ai[keep]
     if not len(si):
-        return si, S[:0], ai, np.zeros(0)
+        return si, S[:0], ai, np.zeros(0, np.int64)
     newW = (W[si] & c.keep[ai]) | c.add[ai]
     newN = N[si] + c.delta[ai, : c.nv] if c.nv else N[:0]
     if c.any_assign:
@@ -472,7 +478,7 @@ def _apply_dynamic(c: _Compiled, W, N, si, ai, newN, cost) -> None:
         for j, f in dyn_change:
             newN[sel, j] += f(Wp, Np)
         if dyn_cost is not None:
-            cv = np.asarray(dyn_cost(Wp, Np), dtype=np.float64)
+            cv = np.asarray(dyn_cost(Wp, Np), dtype=np.int64)
             if (cv < 0).any():
                 raise InputError(f"{c.labels[a]} has a negative cost in some state", "costs must be >= 0",
                                  c.locations[a])

@@ -49,8 +49,9 @@ class GroundAction:
         return f"{self.name}({', '.join(str(a) for a in self.args)})"
 
     @property
-    def static_cost(self) -> float | None:
-        return float(self.cost) if V.is_const(self.cost) else None
+    def static_cost(self) -> int | None:
+        """The cost when it does not depend on the state: an exact integer (within 2**62), else None."""
+        return int(self.cost) if V.is_const(self.cost) else None
 
 
 @dataclass

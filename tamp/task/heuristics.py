@@ -32,15 +32,20 @@ class HeuristicSpec:
     batch: Callable[[StateGraph], BatchHeuristic]
 
     def make(self, graph: StateGraph) -> Heuristic:
-        """A cached estimate for one node (0 at the goal sink)."""
-        fn = self.batch(graph)
-        cache: dict[int, float] = {}
+        """A cached estimate for one node (0 at the goal sink): a Python int, or inf for a dead end.
 
-        def h(n: int) -> float:
+        Integers, never floats: networkx adds the estimate to the exact integer cost so far, and a
+        float there would round costs above 2**53 (two plans 1 apart would tie).
+        """
+        fn = self.batch(graph)
+        cache: dict[int, int | float] = {}
+
+        def h(n: int) -> int | float:
             if n == GOAL:
-                return 0.0
+                return 0
             if n not in cache:
-                cache[n] = float(fn(np.array([n]))[0])
+                v = fn(np.array([n]))[0]
+                cache[n] = v if v == np.inf else int(v)
             return cache[n]
 
         return h
@@ -52,17 +57,17 @@ def _words(graph: StateGraph, ids: np.ndarray) -> np.ndarray:
 
 def _blind(graph: StateGraph) -> BatchHeuristic:
     costs = [a.static_cost for a in graph.task.actions]
-    cheapest = min((c for c in costs if c is not None), default=0.0)
+    cheapest = min((c for c in costs if c is not None), default=0)
     if any(c is None for c in costs):
-        cheapest = 0.0
-    return lambda ids: np.where(graph.goal_mask[ids], 0.0, cheapest)
+        cheapest = 0
+    return lambda ids: np.where(graph.goal_mask[ids], 0, cheapest).astype(np.int64)  # exact: costs < 2**62
 
 
 def _goal_count(graph: StateGraph) -> BatchHeuristic:
     pos, _neg, _rest = V.literals(graph.task.goal)
     facts = np.array(sorted(set(pos)), np.int64)
     F = len(graph.task.facts)
-    return lambda ids: (1 - bits_of(_words(graph, ids), F)[:, facts]).sum(axis=1).astype(np.float64)
+    return lambda ids: (1 - bits_of(_words(graph, ids), F)[:, facts]).sum(axis=1).astype(np.int64)
 
 
 def _relaxed(which: str) -> Callable[[StateGraph], BatchHeuristic]:

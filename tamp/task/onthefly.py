@@ -42,9 +42,14 @@ class NoPlan(Exception):
 
 
 def frontier_search(sg: StateGraph, excluded: Collection[Edge], unit: bool, h: BatchHeuristic | None,
-                    c_min: float) -> list[int]:
-    """States of an optimal plan (by cost, or by steps if ``unit``), the initial state first."""
-    step = 1.0 if unit else c_min
+                    c_min: int) -> list[int]:
+    """States of an optimal plan (by cost, or by steps if ``unit``), the initial state first.
+
+    Distances are exact integers (``compact.distances``); so are the bounds: in float64 while
+    that is exact, else in Python integers, without the heuristic (the cheapest action still
+    bounds every way out of the built part).
+    """
+    step = 1 if unit else c_min
     known = np.full(sg.num_states, np.nan)  # heuristic values computed so far
     chunk = max(FIRST_CHUNK, int(sg.expanded.sum()))
     rounds = 0
@@ -52,12 +57,14 @@ def frontier_search(sg: StateGraph, excluded: Collection[Edge], unit: bool, h: B
     while True:
         if sg.goal_mask.any():
             dist, pred = distances(sg, hidden_edges(sg, excluded), unit)
-            goals = np.flatnonzero(sg.goal_mask & np.isfinite(dist))
-            best = float(dist[goals].min()) if len(goals) else np.inf
-            open_ = np.flatnonzero(~sg.expanded & np.isfinite(dist) & ~sg.goal_mask)
+            exact = dist.dtype == object  # Python integers: costs too large for float64 to be exact
+            reached = np.asarray(dist != np.inf, bool)
+            goals = np.flatnonzero(sg.goal_mask & reached)
+            best = dist[goals].min() if len(goals) else np.inf
+            open_ = np.flatnonzero(~sg.expanded & reached & ~sg.goal_mask)
             if best < np.inf:
                 lower = dist[open_] + step
-                if h is not None:
+                if h is not None and not exact:  # float estimates would make exact bounds approximate
                     below = open_[lower < best]
                     if len(known) < sg.num_states:
                         known = np.concatenate([known, np.full(sg.num_states - len(known), np.nan)])
@@ -65,9 +72,9 @@ def frontier_search(sg: StateGraph, excluded: Collection[Edge], unit: bool, h: B
                     if len(todo):
                         known[todo] = h(todo)
                     lower = dist[open_] + np.maximum(np.nan_to_num(known[open_], nan=0.0), step)
-                need = open_[lower < best]
+                need = open_[np.asarray(lower < best, bool)]
                 if not len(need):
-                    target = int(goals[dist[goals] == best].min())
+                    target = int(goals[np.asarray(dist[goals] == best, bool)].min())
                     return path_to(pred, target)
                 rounds += 1
                 at_first_goal = at_first_goal or sg.num_states

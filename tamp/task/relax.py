@@ -10,6 +10,14 @@ calls per iteration. hFF then extracts a relaxed plan from hadd's cheapest
 supporters, also for the whole batch. Only positive preconditions and goal
 facts count, and state-dependent costs count as 0 (the relaxation stays a
 lower bound for hmax).
+
+Costs are integers. The matrices are float64, exact while every value
+hmax can take (at most the facts plus one times the largest cost) is below
+2**53; for larger costs they hold Python integers (object arrays: slower,
+exact), so hmax stays admissible and consistent however large the costs.
+A float64 value below 2**53 is always exact (a sum that rounds is already
+above it, and so is everything built on it), so the float form's hadd and
+hFF are exact wherever they are below 2**53 too.
 """
 
 from __future__ import annotations
@@ -18,6 +26,8 @@ import numpy as np
 
 from tamp.task import vec as V
 from tamp.task.ground import Task
+
+FLOAT_EXACT = 2**53  # float64 holds every integer below it exactly
 from tamp.task.successors import bits_of
 
 
@@ -35,8 +45,11 @@ class Relaxation:
     def __init__(self, task: Task):
         self.F, self.A = F, A = len(task.facts), len(task.actions)
         self.pre = _padded([list(a.pos) for a in task.actions], F)  # column F is a free dummy fact
-        self.cost = np.array([a.static_cost if a.static_cost is not None else 0.0 for a in task.actions],
-                             np.float64).reshape(A)
+        costs = [a.static_cost if a.static_cost is not None else 0 for a in task.actions]
+        self.exact = (F + 2) * max(costs, default=0) >= FLOAT_EXACT  # float64 could round: Python integers
+        self.dtype = object if self.exact else np.float64
+        self.cost = np.empty(A, self.dtype)
+        self.cost[:] = costs
         achievers: list[list[int]] = [[] for _ in range(F)]
         for a in task.actions:
             for f in a.add:
@@ -50,10 +63,10 @@ class Relaxation:
     def fixpoint(self, W: np.ndarray, combine: str) -> tuple[np.ndarray, np.ndarray]:
         """Fact costs (states x F+1, the dummy last) and action costs (states x A+1, the dummy last)."""
         b = W.shape[0]
-        C = np.full((b, self.F + 1), np.inf)
-        C[:, : self.F][bits_of(W, self.F).astype(bool)] = 0.0
-        C[:, self.F] = 0.0
-        pc = np.full((b, self.A + 1), np.inf)
+        C = np.full((b, self.F + 1), np.inf, self.dtype)
+        C[:, : self.F][bits_of(W, self.F).astype(bool)] = 0
+        C[:, self.F] = 0
+        pc = np.full((b, self.A + 1), np.inf, self.dtype)
         for _ in range(self.F + 1):
             gathered = C[:, self.pre]
             pc[:, : self.A] = (gathered.max(axis=2) if combine == "max" else gathered.sum(axis=2)) + self.cost
@@ -74,9 +87,9 @@ class Relaxation:
 
     def _chunked(self, W: np.ndarray, fn) -> np.ndarray:
         if not len(self.goal):
-            return np.zeros(W.shape[0])
+            return np.zeros(W.shape[0], self.dtype)
         return np.concatenate([fn(W[lo: lo + self.chunk]) for lo in range(0, W.shape[0], self.chunk)] or
-                              [np.zeros(0)])
+                              [np.zeros(0, self.dtype)])
 
     def _goal_cost(self, C: np.ndarray, combine: str) -> np.ndarray:
         g = C[:, self.goal]
@@ -91,8 +104,8 @@ class Relaxation:
         true[:, self.F] = True
         best = np.argmin(pc[:, self.ach], axis=2)  # ties: the lowest action index
         support = self.ach[np.arange(self.F)[None, :], best]  # (states x F); A where none
-        h = np.zeros(b)
-        h[~np.isfinite(C[:, self.goal]).all(axis=1)] = np.inf
+        h = np.zeros(b, self.dtype)
+        h[~np.asarray(C[:, self.goal] != np.inf, bool).all(axis=1)] = np.inf
         need = np.zeros((b, self.F + 1), bool)
         need[:, self.goal] = True
         need &= ~true
@@ -108,6 +121,6 @@ class Relaxation:
             pre[acts == self.A] = self.F  # an unreachable fact needs nothing more (h is inf anyway)
             need[np.repeat(rows, pre.shape[1]), pre.ravel()] = True
             need &= ~true & ~done
-        finite = np.isfinite(h)
+        finite = np.asarray(h != np.inf, bool)
         h[finite] = (in_plan[finite, : self.A] * self.cost).sum(axis=1)
         return h

@@ -20,12 +20,14 @@ import time
 from collections.abc import Callable, Collection
 from dataclasses import dataclass, field
 
-from tamp.errors import InputError
+from tamp.errors import InputError, LimitExceeded
 from tamp.outcome import Status
+from tamp.task import vec as V
 from tamp.task.compact import best_edge
 from tamp.task.graph import GOAL, StateGraph
 from tamp.task.heuristics import HEURISTICS, BatchHeuristic
 from tamp.task.onthefly import NoPlan, frontier_search, greedy_search
+from tamp.words import plural
 
 Edge = tuple[int, int, int]
 
@@ -37,7 +39,7 @@ class Step:
     source: int
     target: int
     index: int  # of the grounded action: ``StateGraph.action(index)``
-    cost: float
+    cost: int  # exact: costs are integers
 
     @property
     def edge(self) -> Edge:
@@ -55,8 +57,9 @@ class Outcome:
         return bool(self.status)
 
     @property
-    def cost(self) -> float:
-        return float(sum(s.cost for s in self.steps))
+    def cost(self) -> int:
+        """The sum of the steps' costs, exact (integers; 0 without steps)."""
+        return sum(s.cost for s in self.steps)
 
 
 @dataclass
@@ -129,9 +132,9 @@ def _bfs(sg: StateGraph, excluded, heuristic) -> list[int]:
     return nx.shortest_path(g, 0, GOAL)
 
 
-def _cheapest(sg: StateGraph) -> float:
+def _cheapest(sg: StateGraph) -> int:
     costs = [a.static_cost for a in sg.task.actions]
-    return 0.0 if not costs or any(c is None for c in costs) else min(costs)
+    return 0 if not costs or any(c is None for c in costs) else min(costs)
 
 
 def _dijkstra_compact(sg: StateGraph, excluded, heuristic: BatchHeuristic | None) -> list[int]:
@@ -143,7 +146,7 @@ def _astar_compact(sg: StateGraph, excluded, heuristic: BatchHeuristic | None) -
 
 
 def _bfs_compact(sg: StateGraph, excluded, heuristic: BatchHeuristic | None) -> list[int]:
-    return frontier_search(sg, excluded, True, None, 1.0)
+    return frontier_search(sg, excluded, True, None, 1)
 
 
 def _greedy_compact(sg: StateGraph, excluded, heuristic: BatchHeuristic | None) -> list[int]:
@@ -221,7 +224,20 @@ def search(sg: StateGraph, name: str = "dijkstra", heuristic: str = "hmax",
     for u, v in zip(path[:-1], path[1:]):
         k, cost = best_edge(sg, u, v, excluded)
         steps.append(Step(u, v, k, cost))
+    _check_total(sg, steps)
     return SearchResult(Status.SOLVED, steps, name, hname, time.perf_counter() - t0)
+
+
+def _check_total(sg: StateGraph, steps: list[Step]) -> None:
+    """Refuse a plan whose total cost is beyond 2**62, the 64-bit bound every cost and value keeps."""
+    total = sum(s.cost for s in steps)
+    if total > V.SAFE_LIMIT:
+        dearest = max(steps, key=lambda s: s.cost)
+        a = sg.action(dearest.index)
+        raise LimitExceeded(f"the plan found costs {total:,} in total ({plural(len(steps), 'step')}; {a.label} costs "
+                            f"{dearest.cost:,}), beyond the limit of 2**62 = {V.SAFE_LIMIT:,}",
+                            "costs and plan totals are integers kept exact in 64 bits: scale the costs down",
+                            sg.task.domain.actions[a.name].loc or sg.location)
 
 
 def _heuristic(sg: StateGraph, hname: str | None, form: str, cache: dict | None):

@@ -38,7 +38,7 @@ class PlanStep:
     index: int  # the grounded action: ``StateGraph.action(index)``
     action: str
     args: tuple
-    cost: float
+    cost: int  # exact
     source: int
     target: int
 
@@ -77,7 +77,8 @@ def plan_steps(sg: StateGraph, result: SearchResult) -> list[PlanStep]:
 
 def check(domain: Domain, problem: Problem, steps: list[PlanStep]) -> Validation:
     """Validate independently; a failure is a bug, never a user's outcome."""
-    v = validate(domain, problem, [(s.action, s.args) for s in steps], sum(s.cost for s in steps))
+    v = validate(domain, problem, [(s.action, s.args) for s in steps], sum(s.cost for s in steps),
+                 [s.cost for s in steps])
     if not v:
         raise ValidationFailed("the plan failed independent validation: " + "; ".join(v.errors))
     return v
@@ -117,7 +118,7 @@ class TaskPlanner:
                   plural(len(steps), "step") if result else "no plan", seconds["search"],
                   t2 - t1)
         log.info("%s: %s%s, %s, %s hidden", self.search_name, result.status.value,
-                 f", cost {result.cost:g}" if result else "", plural(self.graph.num_states, "state"),
+                 f", cost {result.cost}" if result else "", plural(self.graph.num_states, "state"),
                  plural(len(excluded), "edge"))
         return TaskSolution(result.status, steps, self.graph, result, validation, seconds)
 

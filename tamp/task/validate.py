@@ -25,7 +25,7 @@ class Validation:
 
     ok: bool
     errors: list[str] = field(default_factory=list)
-    cost: float = 0.0
+    cost: int = 0  # exact: Python integers, never floats
     states: list[tuple[frozenset, dict]] = field(default_factory=list)
 
     def __bool__(self) -> bool:
@@ -103,13 +103,19 @@ class Interpreter:
         raise TypeError(f"not a formula: {e!r}")
 
 
-def validate(domain: Domain, problem: Problem, plan: list[PlanStep], claimed_cost: float | None = None) -> Validation:
-    """Check a plan step by step; the first failing step ends the check."""
+def validate(domain: Domain, problem: Problem, plan: list[PlanStep], claimed_cost: int | None = None,
+             claimed_steps: list | None = None) -> Validation:
+    """Check a plan step by step; the first failing step ends the check.
+
+    The cost is recomputed here in Python's unbounded integers; ``claimed_cost`` (the total) and
+    ``claimed_steps`` (each step's cost) are compared with it exactly: a claim that differs by 1 in
+    2**60 is a mismatch (an int compared with a float is compared exactly too).
+    """
     it = Interpreter(domain, problem)
     fluent_funcs = {eff.target.func for a in domain.actions.values() for eff in a.effects
                     if eff.kind not in ("add", "del")}
     state = (frozenset(problem.init_facts), {k: v for k, v in problem.init_values.items() if k[0] in fluent_funcs})
-    result = Validation(True, [], 0.0, [state])
+    result = Validation(True, [], 0, [state])
 
     def fail(msg: str) -> Validation:
         result.ok = False
@@ -142,6 +148,8 @@ def validate(domain: Domain, problem: Problem, plan: list[PlanStep], claimed_cos
             if not it.holds(action.precondition, state, env):
                 return fail(f"{where}: precondition {E.unparse(action.precondition)} does not hold")
             cost = it.num(action.cost, state, env)
+            if cost < 0:
+                return fail(f"{where}: costs {cost}, a negative cost")
             facts, values = set(state[0]), dict(state[1])
             adds, dels = set(), set()
             for eff, eenv in _instances(it, action.effects, state, env):
@@ -161,12 +169,14 @@ def validate(domain: Domain, problem: Problem, plan: list[PlanStep], claimed_cos
         state = (frozenset((facts - dels) | adds), values)
         result.states.append(state)
         result.cost += cost
+        if claimed_steps is not None and n <= len(claimed_steps) and claimed_steps[n - 1] != cost:
+            return fail(f"{where}: costs {cost}, not the claimed {claimed_steps[n - 1]}")
         if bad := unsafe(state):
             return fail(f"{where}: leads to a state that violates {', '.join(bad)}")
     if not it.holds(problem.goal, state, {}):
         return fail("the goal does not hold at the end of the plan")
-    if claimed_cost is not None and abs(claimed_cost - result.cost) > 1e-9:
-        return fail(f"the plan costs {result.cost:g}, not the claimed {claimed_cost:g}")
+    if claimed_cost is not None and claimed_cost != result.cost:
+        return fail(f"the plan costs {result.cost}, not the claimed {claimed_cost}")
     return result
 
 
