@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import itertools
 import logging
+import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 
@@ -78,10 +79,10 @@ class Task:
         """Each fact's text and its place in the readable order, computed once per task."""
         cached = self.__dict__.get("_text_cache")
         if cached is None or len(cached[0]) != len(self.facts):
-            order = sorted(range(len(self.facts)), key=lambda i: _sort_key(self.facts[i]))
+            where = {f: i for i, f in enumerate(self.facts)}
             rank = [0] * len(self.facts)
-            for r, i in enumerate(order):
-                rank[i] = r
+            for r, f in enumerate(sorted_atoms(self.facts)):
+                rank[where[f]] = r
             cached = self.__dict__["_text_cache"] = ([fmt_atom(f) for f in self.facts], rank)
         return cached
 
@@ -107,6 +108,21 @@ def _sort_key(atom: tuple):
     return tuple((0, a) if isinstance(a, int) else (1, str(a)) for a in atom)
 
 
+def sorted_atoms(atoms) -> list[tuple]:
+    """Ground atoms in the readable order (integers before names at each argument), deterministically.
+
+    Tuples of names compare as ``_sort_key`` orders them, so they are sorted as they are (a million
+    facts: ~1 s instead of ~8 s building keys); only where an integer meets a name at the same
+    argument (a TypeError) is the key built. A sort that completes compared only pairs the two
+    orders agree on, and atoms are distinct, so both give the same list.
+    """
+    atoms = list(atoms)
+    try:
+        return sorted(atoms)
+    except TypeError:
+        return sorted(atoms, key=_sort_key)
+
+
 DEFAULT_MAX_BINDINGS = 1_000_000
 MAX_CONDITIONS = 12  # conditional effects of one ground action: 2**12 variants at most
 
@@ -124,10 +140,14 @@ class _Grounder:
                              if eff.kind in ("add", "del")}
         self.fluent_funcs = {eff.target.func for a in domain.actions.values() for eff in a.effects
                              if eff.kind not in ("add", "del")}
-        self.static_facts = frozenset(f for f in problem.init_facts if f[0] not in self.fluent_preds)
+        # one pass over init (a million facts: ~0.1 s), none when no predicate is fluent; the rest by set difference
+        fp, init = self.fluent_preds, problem.init_facts
+        init = init if isinstance(init, frozenset) else frozenset(init)
+        self.fluent_init = frozenset(f for f in init if f[0] in fp) if fp else frozenset()
+        self.static_facts = init - self.fluent_init if self.fluent_init else init
         self.facts: dict[tuple, int] | None = None  # None until the universe is known
         self.variables: dict[tuple, int] = {}
-        for key in sorted(problem.init_values, key=_sort_key):
+        for key in sorted_atoms(k for k in problem.init_values if k[0] in self.fluent_funcs):
             if key[0] in self.fluent_funcs:
                 self.variables[key] = len(self.variables)
                 if abs(problem.init_values[key]) > V.VALUE_LIMIT:
@@ -345,26 +365,31 @@ class _Grounder:
 
     # ----------------------------------------------------------- ground
     def run(self) -> Task:
+        clock = _Stages()
         raw = []  # (action, env, adds) for the first pass
-        universe: dict[tuple, None] = {}
-        for f in sorted(self.p.init_facts, key=_sort_key):
-            if f[0] in self.fluent_preds:
-                universe[f] = None
+        universe: dict[tuple, None] = dict.fromkeys(sorted_atoms(self.fluent_init))
+        clock.done("grounding: init split into %s and %s", plural(len(self.static_facts), "static fact"),
+                   plural(len(universe), "fluent fact"))
         for action in self.d.actions.values():
             with _located(action.loc):
+                before, self.tried = len(raw), 0
                 for env, decided in self.bindings(action):
                     adds = [(eff.target.pred, *self.ground_args(eff.target, e2))
                             for eff, e2, cond in self.effect_instances(action, env) if eff.kind == "add"]
                     raw.append((action, env, decided))
                     for a in adds:
                         universe.setdefault(a)
+            clock.done("grounding: '%s': %s tried, %s kept", action.name, plural(self.tried, "parameter binding"),
+                       f"{len(raw) - before:,}")
         self.facts = {f: i for i, f in enumerate(universe)}
         actions: list[GroundAction] = []
         for action, env, decided in raw:
             with _located(action.loc):
                 actions.extend(self.ground_variants(action, env, len(actions), decided))
-        log.debug("grounding: %s tried, %s kept%s", plural(len(raw), "binding"), plural(len(actions), "grounded action"),
-                  " (conditional effects make one per case)" if len(actions) > len(raw) else "")
+        clock.done("grounding: %s kept, %s%s; %s in the universe", plural(len(raw), "binding"),
+                   plural(len(actions), "grounded action"),
+                   " (conditional effects make one per case)" if len(actions) > len(raw) else "",
+                   plural(len(self.facts), "fluent fact"))
         with _located(Location(self.p.file)):
             goal = self.fits(self.simp(self.p.goal, {}), "the goal")
         constraints = []
@@ -372,10 +397,13 @@ class _Grounder:
             with _located(c.loc):
                 f = self.fits(self.simp(c.formula, {}), f"the constraint '{name}'")
             constraints.append((name, f if c.mode == "forbid" else V.g_not(f)))
-        init_facts = tuple(self.facts[f] for f in self.p.init_facts if f in self.facts)
+        init_facts = tuple(self.facts[f] for f in self.fluent_init)
         init_values = tuple(self.p.init_values[k] for k in self.variables)
-        log.info("grounded %s over %s and %s", plural(len(actions), "action"),
-                 plural(len(self.facts), "fluent fact"), plural(len(self.variables), "numeric variable"))
+        clock.done("grounding: the goal, %s and the initial state (%s true)", plural(len(constraints), "constraint"),
+                   plural(len(init_facts), "fluent fact"))
+        log.info("grounded %s over %s and %s in %.3f s", plural(len(actions), "action"),
+                 plural(len(self.facts), "fluent fact"), plural(len(self.variables), "numeric variable"),
+                 clock.total())
         return Task(self.d, self.p, list(self.facts), list(self.variables), tuple(sorted(init_facts)),
                     init_values, actions, goal, constraints, dict(self.facts), dict(self.variables))
 
@@ -515,6 +543,22 @@ class _Grounder:
         return GroundAction(index, action.name, args, tuple(sorted(set(pos))), tuple(sorted(set(neg))), rest,
                             tuple(sorted(set(add))), tuple(sorted(set(delete))), tuple(sorted(assign.items())),
                             tuple(sorted(change.items())), cost, skill)
+
+
+class _Stages:
+    """Times the stages of grounding for the -vv log: each line says what the stage did and how long it took."""
+
+    def __init__(self):
+        self.start = self.last = time.perf_counter()
+
+    def done(self, msg: str, *args) -> None:
+        now = time.perf_counter()
+        if log.isEnabledFor(logging.DEBUG):
+            log.debug(msg + " in %.3f s", *args, now - self.last)
+        self.last = now
+
+    def total(self) -> float:
+        return time.perf_counter() - self.start
 
 
 @contextmanager
