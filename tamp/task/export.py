@@ -1,4 +1,8 @@
-"""The state graph in exchange formats: Graphviz dot, GraphML, JSON (node-link)."""
+"""The state graph in exchange formats: Graphviz dot, GraphML, JSON (node-link).
+
+Costs are integers in all three (GraphML ``attr.type="long"``, read back as ints), booleans are
+GraphML's ``true`` and ``false``.
+"""
 
 from __future__ import annotations
 
@@ -20,7 +24,7 @@ def export_graph(sg: StateGraph) -> nx.MultiDiGraph:
     for n in range(sg.num_states):
         g.add_node(n, label=sg.describe(n), init=(n == 0), goal=(n in goals))
     for u, v, k, cost in sg.state_edges():
-        g.add_edge(u, v, key=k, action=sg.action(k).label, cost=cost)
+        g.add_edge(u, v, key=k, action=sg.action(k).label, cost=int(cost))  # an int: GraphML "long", exact
     return g
 
 
