@@ -161,6 +161,8 @@ def test_heuristics_scale_exactly_with_the_costs(heuristic):
         for i, v in enumerate(values):
             if i in to_go:
                 assert v <= to_go[i], (i, v, to_go[i])
+        for u, v, _k, c in sg.state_edges():  # consistent: no edge drops the estimate by more than it costs
+            assert values[u] <= c + values[v], (u, v, c, values[u], values[v])
 
 
 def test_the_validator_catches_a_cost_off_by_one_above_2_53():
@@ -221,3 +223,36 @@ def test_the_command_prints_integer_costs(tmp_path):
     out = subprocess.run(cmd + ["--json"], cwd=tmp_path, capture_output=True, text=True, env=env)
     data = json.loads(out.stdout)
     assert data["plan"] == [{"action": "b-cheaper", "args": [], "cost": BIG}] and data["cost"] == BIG
+
+
+DYN = """domain: dyn
+predicates:
+  done: []
+functions:
+  level: []
+actions:
+  a-pricier:
+    precondition: not done
+    effect:
+      - done
+      - level() += 1
+    cost: level() * 2147483648 + 1
+  b-cheaper:
+    precondition: not done
+    effect:
+      - done
+      - level() += 1
+    cost: level() * 2147483648
+"""
+DYNP = "problem: q\ndomain: dyn\ninit:\n  - level() = 4194304\ngoal: done\n"
+
+
+@pytest.mark.parametrize("name", list(SEARCHES))
+def test_state_dependent_costs_are_exact_too(name):
+    """Costs computed in the state (2**22 * 2**31 = 2**53, and one more) are int64, exact."""
+    d, p = load_texts(DYN, "dyn.yaml", DYNP, "dynp.yaml")
+    sg = build_graph(ground(d, p))
+    assert sorted(c for *_, c in sg.state_edges()) == [BIG, BIG + 1]
+    for compact in _forms(name):
+        r = search(sg, name, "hmax", compact=compact)
+        assert [s.action for s in plan_steps(sg, r)] == ["b-cheaper"] and r.cost == BIG, compact
