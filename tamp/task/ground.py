@@ -379,14 +379,14 @@ class _Grounder:
                     raw.append((action, env, decided))
                     for a in adds:
                         universe.setdefault(a)
-            clock.done("grounding: '%s': %s tried, %s kept", action.name, plural(self.tried, "parameter binding"),
+            clock.done("grounding: '%s': %s enumerated, %s kept", action.name, plural(self.tried, "candidate binding"),
                        f"{len(raw) - before:,}")
         self.facts = {f: i for i, f in enumerate(universe)}
         actions: list[GroundAction] = []
         for action, env, decided in raw:
             with _located(action.loc):
                 actions.extend(self.ground_variants(action, env, len(actions), decided))
-        clock.done("grounding: %s kept, %s%s; %s in the universe", plural(len(raw), "binding"),
+        clock.done("grounding: %s tried, %s kept%s; %s in the universe", plural(len(raw), "binding"),
                    plural(len(actions), "grounded action"),
                    " (conditional effects make one per case)" if len(actions) > len(raw) else "",
                    plural(len(self.facts), "fluent fact"))

@@ -69,7 +69,7 @@ def test_grounding_stages_are_logged_with_counts_and_time(big, caplog):
         task = ground(d, p)
     text = "\n".join(r.getMessage() for r in caplog.records)
     assert "init split into 30,001 static facts and 1 fluent fact in " in text, text  # seen() is static
-    assert f"'go': " in text and f"kept in " in text, text
+    assert "'go': " in text and " candidate bindings enumerated, " in text and " kept in " in text, text
     assert f"{len(task.actions):,} grounded actions" in text, text
     info = [r.getMessage() for r in caplog.records if r.levelno == logging.INFO]
     assert len(info) == 1 and info[0].startswith(f"grounded {len(task.actions):,} actions over "
