@@ -1,4 +1,8 @@
-"""The state graph in exchange formats: Graphviz dot, GraphML, JSON (node-link)."""
+"""The state graph in exchange formats: Graphviz dot, GraphML, JSON (node-link).
+
+Costs are integers in all three (GraphML ``attr.type="long"``, read back as ints), booleans are
+GraphML's ``true`` and ``false``.
+"""
 
 from __future__ import annotations
 
@@ -20,7 +24,7 @@ def export_graph(sg: StateGraph) -> nx.MultiDiGraph:
     for n in range(sg.num_states):
         g.add_node(n, label=sg.describe(n), init=(n == 0), goal=(n in goals))
     for u, v, k, cost in sg.state_edges():
-        g.add_edge(u, v, key=k, action=sg.action(k).label, cost=cost)
+        g.add_edge(u, v, key=k, action=sg.action(k).label, cost=int(cost))  # an int: GraphML "long", exact
     return g
 
 
@@ -50,7 +54,7 @@ def to_dot(sg: StateGraph) -> str:
         label = '"' + "\\n".join(_dot_quote(part)[1:-1] for part in _split_top(d["label"])) + '"'
         lines.append(f"  {n} [label={label}{style}];")
     for u, v, d in g.edges(data=True):
-        label = _dot_quote(f"{d['action']} [{d['cost']:g}]")
+        label = _dot_quote(f"{d['action']} [{d['cost']}]")
         lines.append(f"  {u} -> {v} [label={label}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
