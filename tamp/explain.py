@@ -47,7 +47,7 @@ class Relaxation:
     """Taking these away lets a plan through: its cost and length, and the first state it reaches that they forbid."""
 
     removed: tuple[str, ...]
-    cost: float
+    cost: int
     steps: int
     plan: list[str]
     violation: str = ""
@@ -62,7 +62,7 @@ class Explanation:
     solvable: bool
     states: int
     edges: int
-    cost: float | None = None
+    cost: int | None = None
     goal_facts: list[GoalFact] = field(default_factory=list)
     constraint_sets: list[Relaxation] = field(default_factory=list)
     goal_sets: list[Relaxation] = field(default_factory=list)
@@ -75,7 +75,7 @@ class Explanation:
     always_forbidden: dict[str, list[str]] = field(default_factory=dict)  # applies, but every result is forbidden
     constraints: int = 0  # how many the domain has
     not_tried: list[str] = field(default_factory=list)  # relaxations whose graph exceeded --max-states
-    refined_cost: float | None = None  # with a scene: the cost of the plan that refined
+    refined_cost: int | None = None  # with a scene: the cost of the plan that refined
     init_violations: list[str] = field(default_factory=list)
     geometry: list[str] = field(default_factory=list)  # refinement failures by cause, with the scene entry to change
 
@@ -370,8 +370,8 @@ def geometry_causes(domain: Domain, problem: Problem, scene, tp: TaskPlanner) ->
     failures = [a.failure for a in ref.attempts if a.failure is not None]
     tried = f"{len(ref.attempts)} task plan{'' if len(ref.attempts) == 1 else 's'} tried"
     if ref:
-        out = [f"a plan of cost {ref.solution.cost:g} refines into {len(ref.motions)} motions ({tried})"]
-        out += [f"plan {a.index} (cost {a.cost:g}), step {a.failure.step} {a.failure.action} failed first: "
+        out = [f"a plan of cost {ref.solution.cost} refines into {len(ref.motions)} motions ({tried})"]
+        out += [f"plan {a.index} (cost {a.cost}), step {a.failure.step} {a.failure.action} failed first: "
                 f"{a.failure.reason}" for a in ref.attempts if a.failure is not None]
         return out, ref.solution.cost
     budget = [f for f in failures if not f.static and _BUDGET.search(f.reason) and not _HIT.search(f.reason)]
@@ -425,12 +425,12 @@ def explanation_lines(ex: Explanation, dname: str, pname: str) -> list[str]:
     if ex.solvable:
         refined = ex.refined_cost is not None
         if ex.geometry and not refined:
-            lines.insert(0, f"Solvable at the task level (a plan of cost {ex.cost:g}), but not in the scene.")
+            lines.insert(0, f"Solvable at the task level (a plan of cost {ex.cost}), but not in the scene.")
         elif refined and ex.refined_cost != ex.cost:
-            lines.insert(0, f"Solvable: the cheapest task plan costs {ex.cost:g}; the cheapest that refines into "
-                            f"motions costs {ex.refined_cost:g}.")
+            lines.insert(0, f"Solvable: the cheapest task plan costs {ex.cost}; the cheapest that refines into "
+                            f"motions costs {ex.refined_cost}.")
         else:
-            lines.insert(0, f"Solvable: a plan of cost {ex.cost:g} exists.")
+            lines.insert(0, f"Solvable: a plan of cost {ex.cost} exists.")
         return lines + never + [f"Geometry: {g}" for g in ex.geometry]
     lines.insert(0, "No plan exists.")
     if ex.init_violations:
@@ -443,7 +443,7 @@ def explanation_lines(ex: Explanation, dname: str, pname: str) -> list[str]:
         lines.append(f"Taking away {'this constraint' if size == 1 else 'these constraints together'} would let a "
                      f"plan through (the smallest sets; larger ones that contain them are not listed):")
         for r in ex.constraint_sets:
-            lines.append(f"  without {' and '.join(r.removed)}: a plan of cost {r.cost:g} in {plural(r.steps, 'step')}; "
+            lines.append(f"  without {' and '.join(r.removed)}: a plan of cost {r.cost} in {plural(r.steps, 'step')}; "
                          f"{r.violation or 'it breaks none of them'}")
     else:
         if ex.constraints == 0:
@@ -454,7 +454,7 @@ def explanation_lines(ex: Explanation, dname: str, pname: str) -> list[str]:
         if ex.goal_sets:
             lines.append("Dropping these goal facts would give a plan (the smallest sets):")
             for r in ex.goal_sets:
-                lines.append(f"  without the goal {' and '.join(r.removed)}: a plan of cost {r.cost:g} in "
+                lines.append(f"  without the goal {' and '.join(r.removed)}: a plan of cost {r.cost} in "
                              f"{plural(r.steps, 'step')}")
         elif len(ex.goal_facts) > 1 and all(not g.reachable for g in ex.goal_facts):
             lines.append("No goal fact is reachable on its own: only dropping every goal gives a plan.")

@@ -221,14 +221,14 @@ class RerunRecorder(Recorder):
         if self._sg is not None:
             self._log_graph()
         plan = ", ".join(attempt.plan) or "(no steps: the goal holds already)"
-        self._event(f"task plan {attempt.index} found (cost {attempt.cost:g}, {len(steps)} steps): {plan}")
+        self._event(f"task plan {attempt.index} found (cost {attempt.cost}, {len(steps)} steps): {plan}")
         self._log("/task/plan", R.TextDocument(self._plan_doc(attempt.index, attempt.cost, steps),
                                                     media_type="text/markdown"))
 
     def _plan_doc(self, index: int, cost: float, steps) -> str:
-        lines = [f"# Task plan {index} (cost {cost:g})", "", f"0. initial state: {self._describe(0)}"]
+        lines = [f"# Task plan {index} (cost {cost})", "", f"0. initial state: {self._describe(0)}"]
         for i, s in enumerate(steps, 1):
-            lines.append(f"{i}. **{s.label}** (cost {s.cost:g}) -> {self._describe(s.target)}")
+            lines.append(f"{i}. **{s.label}** (cost {s.cost}) -> {self._describe(s.target)}")
         return "\n".join(lines)
 
     @_committed
@@ -249,7 +249,7 @@ class RerunRecorder(Recorder):
         self.graph(sol.graph)
         if sol:
             self.plan_found(Attempt(1, [s.label for s in sol.steps], sol.cost), sol.steps)
-            self._event(f"solved: a plan of {len(sol.steps)} steps, cost {sol.cost:g} (task level only)")
+            self._event(f"solved: a plan of {len(sol.steps)} steps, cost {sol.cost} (task level only)")
             self._status = "solved"
             self._state_docs(sol.steps, [0] * (len(sol.steps) + 1))
         else:
@@ -258,7 +258,7 @@ class RerunRecorder(Recorder):
 
     def _state_docs(self, steps, frames: list[int]) -> None:
         docs = [f"**Initial state**\n\n{self._describe(0)}"]
-        docs += [f"**Step {i} of {len(steps)}: {s.label}** (cost {s.cost:g})\n\n{self._describe(s.target)}"
+        docs += [f"**Step {i} of {len(steps)}: {s.label}** (cost {s.cost})\n\n{self._describe(s.target)}"
                  for i, s in enumerate(steps, 1)]
         self._columns("/task/state", indexes=[R.TimeColumn("step", sequence=range(len(docs))),
                                                 R.TimeColumn("frame", sequence=frames[: len(docs)])],
@@ -423,7 +423,7 @@ class RerunRecorder(Recorder):
     def finished(self, ref) -> None:
         s = self._status = ref.status.value
         if ref:
-            self._event(f"solved: task plan {len(ref.attempts)} (cost {ref.solution.cost:g}) refined into "
+            self._event(f"solved: task plan {len(ref.attempts)} (cost {ref.solution.cost}) refined into "
                         f"{len(ref.motions)} motions; {ref.planned} planned, {ref.cached} answered from the cache, "
                         f"{ref.seconds:.3f} s")
             self._trajectory([m.to_json(with_time=False) for m in ref.motions], ref.solution.steps)

@@ -428,9 +428,9 @@ class _Checker:
             m = re.match(r"step (\d+) ", msg)
             raise self.stop("plan", f"task plan: {msg}", step=int(m.group(1)) if m else None)
         costs = [c for _, _, c in self.sol.plan]
-        if all(c is not None for c in costs) and abs(sum(costs) - self.sol.cost) > 1e-9:
-            raise self.stop("plan", f"task plan: the step costs add up to {sum(costs):g}, "
-                                    f"not the claimed {self.sol.cost:g}")
+        if all(c is not None for c in costs) and sum(costs) != self.sol.cost:  # integers: exact, also past 2**53
+            raise self.stop("plan", f"task plan: the step costs add up to {sum(costs)}, "
+                                    f"not the claimed {self.sol.cost}")
         self.states = v.states
 
     # --- the initial scene -------------------------------------------------
