@@ -55,6 +55,9 @@ def paused_gc() -> Iterator[None]:
             gc.enable()
 
 
+MAX_ALIAS_NODES_CAP = 10_000_000  # the most TAMP_MAX_ALIAS_NODES may allow: ~10^7 values already take gigabytes
+
+
 @dataclass(frozen=True)
 class Limits:
     """Bounds on what one input file may cost (see the module docstring)."""
@@ -64,13 +67,17 @@ class Limits:
 
     @classmethod
     def from_env(cls) -> "Limits":
-        """The defaults, raised or lowered by TAMP_MAX_FILE_MB and TAMP_MAX_ALIAS_NODES."""
+        """The defaults, raised or lowered by TAMP_MAX_FILE_MB and TAMP_MAX_ALIAS_NODES.
+
+        The alias limit is capped at ``MAX_ALIAS_NODES_CAP``: every value an alias copies becomes an object
+        in memory, so a larger limit only turns the clear refusal into a MemoryError (or hours of copying)."""
         return cls(int(_env_number("TAMP_MAX_FILE_MB", cls.max_bytes / 1e6, smallest=1e-6) * 1_000_000),
-                   int(_env_number("TAMP_MAX_ALIAS_NODES", cls.max_alias_nodes)))
+                   int(_env_number("TAMP_MAX_ALIAS_NODES", cls.max_alias_nodes, largest=MAX_ALIAS_NODES_CAP)))
 
 
-def _env_number(name: str, default: float, smallest: float = 0.0) -> float:
-    """A limit from the environment; refused, naming the variable, unless a finite number >= ``smallest``.
+def _env_number(name: str, default: float, smallest: float = 0.0, largest: float = float("inf")) -> float:
+    """A limit from the environment; refused, naming the variable, unless a finite number in
+    ``[smallest, largest]``.
 
     A file limit below one byte (0, say) would refuse every file, the user's mistake and not a limit."""
     text = os.environ.get(name, "").strip()
@@ -80,8 +87,13 @@ def _env_number(name: str, default: float, smallest: float = 0.0) -> float:
         v = float(text)
     except ValueError:
         v = -1.0
-    if not v >= smallest or v == float("inf"):
-        want = "a number >= 0" if smallest == 0 else f"a number of at least {smallest:g} (one byte)"
+    if not smallest <= v <= largest or v == float("inf"):
+        if largest != float("inf"):
+            want = f"a number from {smallest:,.0f} to {largest:,.0f} (the maximum)"
+        elif smallest == 0:
+            want = "a number >= 0"
+        else:
+            want = f"a number of at least {smallest:g} (one byte)"
         raise InputError(f"the environment variable {name}={text!r} is not {want}",
                          f"unset it to use the default, {default:g}", Location(name))
     return v
@@ -400,6 +412,11 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
     except RecursionError:
         raise InputError("the YAML is nested too deeply", "puzzle files need only a few levels",
                          Location(file)) from None
+    except MemoryError:  # aliases within the limit that still do not fit (a limit raised near its cap, a small ulimit)
+        conv = node = None
+        raise InputError("the file does not fit in memory once its YAML aliases are expanded",
+                         f"the alias limit is {limits.max_alias_nodes:,} values (TAMP_MAX_ALIAS_NODES, at most "
+                         f"{MAX_ALIAS_NODES_CAP:,}): lower it, or write the values out", Location(file)) from None
 
 
 def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputError:
@@ -447,10 +464,13 @@ def check_aliases(root: yaml.Node, file: str, limit: int) -> None:
 
     The composer shares an aliased node instead of copying it, so the walk
     counts each distinct node once, with its expanded size memoised: a billion
-    laughs costs a few hundred steps here instead of a billion later.
+    laughs costs a few hundred steps here instead of a billion later. A refusal
+    names the line of the anchor whose copies cost the most (an aliased node
+    keeps its anchor's position: the aliases themselves leave no trace).
     """
     size: dict[int, int] = {}
-    distinct = 0
+    refs: dict[int, int] = {}  # node -> how many times a distinct parent holds it (2 or more: aliased)
+    nodes: dict[int, yaml.Node] = {}
     stack: list[tuple[yaml.Node, bool]] = [(root, False)]
     open_: set[int] = set()
     while stack:
@@ -458,7 +478,10 @@ def check_aliases(root: yaml.Node, file: str, limit: int) -> None:
         key = id(node)
         if done:
             open_.discard(key)
-            size[key] = 1 + sum(size[id(c)] for c in _kids(node))
+            kids = _kids(node)
+            size[key] = 1 + sum(size[id(c)] for c in kids)
+            for c in kids:
+                refs[id(c)] = refs.get(id(c), 0) + 1
             continue
         if key in size:
             continue
@@ -466,14 +489,17 @@ def check_aliases(root: yaml.Node, file: str, limit: int) -> None:
             raise InputError("a YAML alias refers to the collection that contains it",
                              "remove the alias (*name) or copy the values", _loc(file, node.start_mark))
         open_.add(key)
-        distinct += 1
+        nodes[key] = node
         stack.append((node, True))
         stack.extend((c, False) for c in _kids(node) if id(c) not in size)
-    extra = size[id(root)] - distinct
+    extra = size[id(root)] - len(nodes)
     if extra > limit:
+        worst = max(refs, key=lambda k: (refs[k] - 1) * size[k])
+        anchor = nodes[worst]
         raise InputError(f"YAML aliases expand the file by {extra:,} values, more than the limit of {limit:,}",
-                         "a 'billion laughs'? write the values out, or raise the limit with "
-                         "TAMP_MAX_ALIAS_NODES", Location(file))
+                         f"the value anchored here is copied by {refs[worst] - 1:,} aliases; a 'billion laughs'? "
+                         "write the values out, or raise the limit with TAMP_MAX_ALIAS_NODES (at most "
+                         f"{MAX_ALIAS_NODES_CAP:,})", _loc(file, anchor.start_mark))
 
 
 def _kids(node: yaml.Node) -> list[yaml.Node]:

@@ -1,0 +1,101 @@
+"""Review 47 of issue 9: the loader's messages and limits (defects 5, 8-12, 14-16, 7's loading part).
+
+Each test names the defect it pins down; the reviewer's inputs are rebuilt here from their text.
+"""
+
+from __future__ import annotations
+
+import os
+import resource
+import subprocess
+import sys
+
+import pytest
+
+from tamp.errors import ErrorList, InputError
+from tamp.lang import yamlio
+from tamp.lang.load import load_texts
+from tamp.lang.yamlio import MAX_ALIAS_NODES_CAP, Limits, parse_yaml
+from tests.conftest import DOMAINS, PROBLEMS, ROOT
+from tests.lang.test_limits import laughs
+
+
+def _tamp(*argv: str, env: dict | None = None, memory: int | None = None,
+          timeout: float = 60) -> subprocess.CompletedProcess:
+    """``tamp ARGV`` in a subprocess, with ``memory`` bytes of address space if given."""
+    def limit() -> None:
+        if memory:
+            resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
+
+    return subprocess.run([sys.executable, "-m", "tamp.cli", *argv], cwd=ROOT, capture_output=True, text=True,
+                          timeout=timeout, preexec_fn=limit, env={**os.environ, **(env or {})})
+
+
+def _one_error(proc: subprocess.CompletedProcess) -> str:
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("tamp: error: "), lines
+    return lines[0]
+
+
+def _errors(domain: str, problem: str | None = None) -> list[str]:
+    """The rendered errors of a domain (and problem) text, files named domain.yaml and problem.yaml."""
+    with pytest.raises((ErrorList, InputError)) as info:
+        if problem is None:
+            from tamp.lang.load import domain_from_text
+
+            domain_from_text(domain, "domain.yaml")
+        else:
+            load_texts(domain, "domain.yaml", problem, "problem.yaml")
+    e = info.value
+    return [x.render() for x in (e.errors if isinstance(e, ErrorList) else [e])]
+
+
+# ------------------------------------------------------------------ 5. the alias limit and memory
+
+
+@pytest.mark.parametrize("value", ["99999999999999999999", "1e30", str(MAX_ALIAS_NODES_CAP + 1), "inf", "-1"])
+def test_an_alias_limit_beyond_the_cap_is_refused_naming_the_maximum(tmp_path, value):
+    f = tmp_path / "lol.yaml"
+    f.write_text(laughs())
+    line = _one_error(_tamp("validate", str(f), env={"TAMP_MAX_ALIAS_NODES": value}, timeout=20))
+    assert f"TAMP_MAX_ALIAS_NODES={value!r} is not a number from 0 to {MAX_ALIAS_NODES_CAP:,}" in line
+
+
+def test_the_cap_itself_is_accepted(monkeypatch):
+    monkeypatch.setenv("TAMP_MAX_ALIAS_NODES", str(MAX_ALIAS_NODES_CAP))
+    assert Limits.from_env().max_alias_nodes == MAX_ALIAS_NODES_CAP
+
+
+def test_aliases_within_the_limit_that_do_not_fit_in_memory_are_one_error():
+    """A MemoryError while the aliases are copied is an error naming the limit, not a traceback."""
+    import tempfile
+
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+        f.write(laughs(levels=7, width=8))  # 2.4 million values through aliases, some 400 MB as objects
+    try:
+        proc = _tamp("validate", f.name, env={"TAMP_MAX_ALIAS_NODES": str(MAX_ALIAS_NODES_CAP)},
+                     memory=300_000_000)
+    finally:
+        os.unlink(f.name)
+    line = _one_error(proc)
+    assert "does not fit in memory once its YAML aliases are expanded" in line, line
+    assert f"the alias limit is {MAX_ALIAS_NODES_CAP:,} values (TAMP_MAX_ALIAS_NODES" in line
+
+
+def test_a_memory_error_while_converting_is_an_input_error(monkeypatch):
+    def boom(self, node):
+        raise MemoryError
+
+    monkeypatch.setattr(yamlio._Converter, "convert", boom)
+    with pytest.raises(InputError) as e:
+        parse_yaml("domain: d\n", "d.yaml", Limits(max_alias_nodes=500))
+    assert "does not fit in memory" in e.value.message and "500 values" in e.value.hint
+
+
+def test_the_alias_limit_error_names_the_line_of_the_costliest_anchor():
+    with pytest.raises(InputError) as e:
+        parse_yaml(laughs(), "lol.yaml")
+    # a8 (line 11) is copied by no alias; a7, line 10, by the nine of a8: the biggest share
+    assert str(e.value.location) == "lol.yaml:10:7", e.value.render()
+    assert "copied by 10 aliases" in e.value.hint
