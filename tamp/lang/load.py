@@ -30,7 +30,7 @@ from tamp.lang.model import (
     Signature,
     SkillCall,
 )
-from tamp.lang.yamlio import Y, parse_yaml, paused_gc, read_text
+from tamp.lang.yamlio import DuplicateKey, Y, parse_yaml, paused_gc, read_text
 from tamp.pddl.sexp import is_pddl
 
 DOMAIN_KEYS = {"domain", "description", "types", "constants", "predicates", "functions", "numbers",
@@ -181,8 +181,10 @@ class _Reader:
                 if item.is_scalar and isinstance(item.value, str) and item.value.strip() not in into:
                     into[item.value.strip()], locs[item.value.strip()] = None, item.loc
             return
-        for tname, items in self.mapping(y, what).items():
-            tloc = y.keys[tname]
+        entries = [(tname, items, y.keys[tname], False) for tname, items in self.mapping(y, what).items()]
+        entries += [(d.key, d.value, d.location, True) for d in self.errors  # 'bank:' twice: declare both lists
+                    if isinstance(d, DuplicateKey) and d.mapping is y]
+        for tname, items, tloc, again in entries:
             if tname not in types and tname != ROOT_TYPE:
                 swapped = items is not None and items.is_scalar and isinstance(items.value, str) \
                     and (items.value in types or items.value == ROOT_TYPE)
@@ -196,6 +198,8 @@ class _Reader:
                     self.err(f"unknown type '{tname}' in {what}", suggest(tname, types), tloc)
                 tname = None  # still declare the objects, so that their uses raise no further errors
             for n, item in self.name_list(items, "object name", self.refused):
+                if again and n in into:  # under a key given twice (reported): declared quietly, no new error
+                    continue
                 if n in into:
                     prev = locs[n]
                     self.err(f"duplicate object '{n}'", f"first declared at {prev}", item.loc)

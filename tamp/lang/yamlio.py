@@ -162,6 +162,19 @@ class Y:
         return Location(self.loc.file, self.loc.line, self.loc.col + shift + offset)
 
 
+class DuplicateKey(InputError):
+    """A key given twice in one mapping: the error, and the value given the second time.
+
+    The value is not in the mapping (which keeps the first), but a reader may still take what it declares
+    (objects under a type written twice) so that their uses raise nothing more: the cause is reported once.
+    """
+
+    def __init__(self, message: str, hint: str, location: Location, key: str, value: "Y"):
+        super().__init__(message, hint, location)
+        self.key, self.value = key, value
+        self.mapping: Y | None = None  # the mapping it was given in
+
+
 def _loc(file: str, mark) -> Location:
     return Location(file, mark.line + 1, mark.column + 1)
 
@@ -183,6 +196,7 @@ class _Converter:
                 self._tag_error(node, loc)
             out: dict[str, Y] = {}
             keys: dict[str, Location] = {}
+            dups: list[DuplicateKey] = []
             for knode, vnode in node.value:
                 kloc = _loc(self.file, knode.start_mark)
                 if knode.tag == "tag:yaml.org,2002:merge":
@@ -193,12 +207,16 @@ class _Converter:
                     continue
                 key = str(knode.value)
                 if key in out:
-                    self.errors.append(InputError(f"duplicate key '{key}'",
-                                                  f"first given at line {keys[key].line}", kloc))
+                    dups.append(DuplicateKey(f"duplicate key '{key}'", f"first given at line {keys[key].line}",
+                                             kloc, key, self.convert(vnode)))
                     continue
                 keys[key] = kloc
                 out[key] = self.convert(vnode)
-            return Y(out, loc, keys=keys)
+            y = Y(out, loc, keys=keys)
+            for d in dups:
+                d.mapping = y
+            self.errors.extend(dups)
+            return y
         if isinstance(node, yaml.SequenceNode):
             if node.tag != "tag:yaml.org,2002:seq":
                 self._tag_error(node, loc)

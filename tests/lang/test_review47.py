@@ -99,3 +99,26 @@ def test_the_alias_limit_error_names_the_line_of_the_costliest_anchor():
     # a8 (line 11) is copied by no alias; a7, line 10, by the nine of a8: the biggest share
     assert str(e.value.location) == "lol.yaml:10:7", e.value.render()
     assert "copied by 10 aliases" in e.value.hint
+
+
+# ------------------------------------------------------------------ 11. a type written twice in objects
+
+
+RIVER = (DOMAINS / "river.yaml").read_text()
+DEFAULT = (PROBLEMS / "default.yaml").read_text()
+
+
+def test_a_type_given_twice_in_objects_is_reported_once():
+    """dup2.yaml: 'bank: [wolf]' before 'bank: [left, right]'; the second list's objects are still declared."""
+    problem = DEFAULT.replace("  item: [wolf, goat, cabbage]\n", "  item: [wolf, goat, cabbage]\n  bank: [wolf]\n")
+    assert problem != DEFAULT
+    errors = _errors(RIVER, problem)
+    assert [e.split(": ", 1)[1] for e in errors] == [
+        "duplicate object 'wolf' (first declared at problem.yaml:5:10)",
+        "duplicate key 'bank' (first given at line 6)"], errors
+
+
+def test_a_constants_type_given_twice_declares_both_lists():
+    domain = "domain: d\ntypes: [t]\nconstants:\n  t: [a]\n  t: [b]\npredicates: {p: [t]}\n" \
+             "actions:\n  go: {effect: p(b)}\n"
+    assert _errors(domain) == ["domain.yaml:5:3: duplicate key 't' (first given at line 4)"]
