@@ -22,6 +22,7 @@ from tamp.lang.symmetry import symmetric_in
 from tamp.lang.model import (
     INT_TYPE,
     ROOT_TYPE,
+    SKILL_NAMES,
     Action,
     Constraint,
     Domain,
@@ -503,6 +504,9 @@ class _DomainReader(_Reader):
                         continue
                     args.append(res.term(a, scope, want="any"))
                 skill = SkillCall(parsed.name, tuple(args), sy.loc)
+                if parsed.name not in SKILL_NAMES:  # with the file's other errors, not only once they are fixed
+                    self.err(f"action '{name}' binds the unknown skill '{parsed.name}'",
+                             suggest(parsed.name, SKILL_NAMES), sy.loc)
         if len(self.errors) > n_errors:
             return None
         action = Action(name, tuple(params), precondition, tuple(effects), cost, skill, loc)
@@ -565,7 +569,7 @@ class _DomainReader(_Reader):
                          f"give a fixed range and bound it in the precondition, e.g. "
                          f"'?{pname.lstrip('?')} <= {_bare(r.high)}'", y.offset_loc(e.pos))
                 return False
-            if isinstance(e, E.Call) and e.name in sig["functions"]:
+            if isinstance(e, (E.Call, E.Name)) and e.name in sig["functions"]:  # 'load(?b)', or bare 'load'
                 self.err(f"the range of '{pname}' uses the function '{e.name}': a range may use only integers and "
                          "problem numbers", f"give a fixed range and bound it in the precondition, e.g. "
                          f"'?{pname.lstrip('?')} <= {_bare(r.high)}'", y.offset_loc(e.pos))

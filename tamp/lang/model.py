@@ -17,6 +17,9 @@ ROOT_TYPE = "object"
 # A ground atom or function term: (name, arg, ...), args are objects or ints.
 GroundAtom = tuple
 INT_TYPE = "int"
+# The skills an action may bind (tamp/refine/skills.py's SKILLS, which a test keeps equal): named here so that
+# the domain reader reports an unknown one with the file's other errors, without importing the motion code.
+SKILL_NAMES = frozenset({"transfer", "move-empty", "pick", "place"})
 
 
 def is_subtype(types: dict[str, str | None], sub: str, sup: str) -> bool:

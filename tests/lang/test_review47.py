@@ -122,3 +122,54 @@ def test_a_constants_type_given_twice_declares_both_lists():
     domain = "domain: d\ntypes: [t]\nconstants:\n  t: [a]\n  t: [b]\npredicates: {p: [t]}\n" \
              "actions:\n  go: {effect: p(b)}\n"
     assert _errors(domain) == ["domain.yaml:5:3: duplicate key 't' (first given at line 4)"]
+
+
+# ------------------------------------------------------------------ 12. domain errors with the others
+
+
+MULTI = """domain: multi
+types: [item]
+predicates:
+  at: [itme]
+  held: [item]
+actions:
+  a:
+    parameters: {x: item}
+    effect: held(?x, ?x)
+  b:
+    parameters: {x: item}
+    effect: held(?x)
+    skill: teleport(?x)
+"""
+
+
+def test_an_unknown_skill_is_reported_with_the_files_other_errors():
+    errors = _errors(MULTI)
+    assert "domain.yaml:13:12: action 'b' binds the unknown skill 'teleport' (known: move-empty, pick, place, " \
+           "transfer)" in errors, errors
+    assert len(errors) == 3, errors
+
+
+def test_an_unknown_skill_alone_is_reported_once_by_tamp_validate(tmp_path):
+    f = tmp_path / "sk1.yaml"
+    f.write_text("domain: s\ntypes: [item]\npredicates:\n  held: [item]\nactions:\n  b:\n"
+                 "    parameters: {x: item}\n    effect: held(?x)\n    skill: teleport(?x)\n")
+    assert _one_error(_tamp("validate", str(f))).endswith(
+        "sk1.yaml:9:12: action 'b' binds the unknown skill 'teleport' (known: move-empty, pick, place, transfer)")
+
+
+def test_the_loaders_skill_names_are_the_skills():
+    from tamp.lang.model import SKILL_NAMES
+    from tamp.refine.skills import SKILLS
+
+    assert SKILL_NAMES == set(SKILLS)
+
+
+RANGE_B = "domain: r\nnumbers: {capacity: 3}\nfunctions:\n  load: []\nactions:\n  b:\n    parameters:\n" \
+          "      k: 0..load\n    effect: load += ?k\n"
+
+
+def test_a_range_over_a_bare_nullary_function_is_refused_by_the_domain_alone_at_the_range():
+    assert _errors(RANGE_B) == [
+        "domain.yaml:8:13: the range of 'k' uses the function 'load': a range may use only integers and problem "
+        "numbers (give a fixed range and bound it in the precondition, e.g. '?k <= load')"]
