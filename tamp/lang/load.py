@@ -39,6 +39,7 @@ DOMAIN_KEYS = {"domain", "description", "types", "constants", "predicates", "fun
 ACTION_KEYS = {"parameters", "precondition", "effect", "cost", "skill", "description", "distinct", "unordered"}
 _log = logging.getLogger("tamp.lang")
 _NAME = r"[A-Za-z_][A-Za-z0-9_]*(?:-[A-Za-z0-9_]+)*"
+NUMBER_LIMIT = 2**62  # tamp.task.vec.SAFE_LIMIT (a test keeps them equal): a number beyond it overflows any use
 PROBLEM_KEYS = {"problem", "domain", "description", "objects", "numbers", "init", "goal", "scene"}
 
 
@@ -427,7 +428,10 @@ class _DomainReader(_Reader):
             if v.value is not None and (not isinstance(v.value, int) or isinstance(v.value, bool)):
                 self.err(f"the default of number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
                 continue
-            out[n] = v.value
+            if v.value is not None and abs(v.value) > NUMBER_LIMIT:
+                self.err(f"the default of number '{n}' is {v.value:,}, beyond +-2**62 ({NUMBER_LIMIT:,})",
+                         "the graph builder computes in 64-bit integers: give a smaller value", v.loc)
+            out[n] = v.value  # still declared and set (the file is refused): its uses raise nothing more
         return out
 
     def action(self, name: str, y: Y, loc: Location, sig: dict, constants: dict) -> Action | None:
@@ -841,7 +845,10 @@ class _ProblemReader(_Reader):
             if not isinstance(v.value, int) or isinstance(v.value, bool):
                 self.err(f"number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
                 continue
-            out[n] = v.value
+            if abs(v.value) > NUMBER_LIMIT:
+                self.err(f"number '{n}' is {v.value:,}, beyond +-2**62 ({NUMBER_LIMIT:,})",
+                         "the graph builder computes in 64-bit integers: give a smaller value", v.loc)
+            out[n] = v.value  # still declared and set (the file is refused): its uses raise nothing more
         for n, default in d.numbers.items():
             if n not in out and n not in given:
                 if default is None:

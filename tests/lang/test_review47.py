@@ -173,3 +173,48 @@ def test_a_range_over_a_bare_nullary_function_is_refused_by_the_domain_alone_at_
     assert _errors(RANGE_B) == [
         "domain.yaml:8:13: the range of 'k' uses the function 'load': a range may use only integers and problem "
         "numbers (give a fixed range and bound it in the precondition, e.g. '?k <= load')"]
+
+
+# ------------------------------------------------------------------ 8. a problem number too large
+
+
+KITCHENISH = """domain: k
+types: [tray]
+numbers: [capacity]
+functions:
+  load: [tray]
+actions:
+  put:
+    parameters: {t: tray}
+    effect: load(?t) += 1
+constraints:
+  tray-limit: "forbid exists ?t - tray: load(?t) > capacity"
+"""
+
+
+@pytest.mark.parametrize("value", [5_000_000_000_000_000_000, -(2**62) - 1])
+def test_a_problem_number_beyond_2_62_is_blamed_on_the_problems_numbers_entry(value):
+    problem = f"problem: p\ndomain: k\nobjects: {{tray: [t1]}}\nnumbers: {{capacity: {value}}}\n" \
+              "init: [load(t1) = 0]\ngoal: load(t1) = 1\n"
+    errors = _errors(KITCHENISH, problem)
+    assert errors == [f"problem.yaml:4:21: number 'capacity' is {value:,}, beyond +-2**62 ({2**62:,}) "
+                      "(the graph builder computes in 64-bit integers: give a smaller value)"], errors
+
+
+def test_a_domain_numbers_default_beyond_2_62_is_refused_where_given():
+    errors = _errors(KITCHENISH.replace("numbers: [capacity]", f"numbers: {{capacity: {2**62 + 1}}}"))
+    assert errors == [f"domain.yaml:3:21: the default of number 'capacity' is {2**62 + 1:,}, beyond +-2**62 "
+                      f"({2**62:,}) (the graph builder computes in 64-bit integers: give a smaller value)"], errors
+
+
+def test_the_number_limit_is_the_graph_builders():
+    from tamp.lang.load import NUMBER_LIMIT
+    from tamp.task.vec import SAFE_LIMIT
+
+    assert NUMBER_LIMIT == SAFE_LIMIT
+
+
+def test_a_number_at_the_limit_is_accepted():
+    problem = f"problem: p\ndomain: k\nobjects: {{tray: [t1]}}\nnumbers: {{capacity: 3000000000}}\n" \
+              "init: [load(t1) = 0]\ngoal: load(t1) = 1\n"
+    assert load_texts(KITCHENISH, "domain.yaml", problem, "problem.yaml")[1].numbers == {"capacity": 3_000_000_000}
