@@ -229,8 +229,10 @@ def _errors(domain: str, problem: str | None = None) -> list[str]:
      "domain.yaml:13:9: a conditional effect is written as a block, not as 'when ...' text (write '- when: COND'"),
     (BOAT.replace("      - load(?from) -= ?nm\n", "      - forall ?b - bank: load(?b) += 1\n"), None,
      "an effect-level 'forall' is written as a block, not as 'forall ...' text (write '- forall: ?x - TYPE'"),
-    ("domain: d\ntypes: {a: object, b\n", None,
+    ("domain: d\ntypes: {a: p(?x)}\n", None,
      "inside {...} YAML splits at every comma and '?' starts a key: write one 'key: value' line per entry"),
+    ("domain: d\ntypes: {a: object, b\n", None,
+     "domain.yaml:2:8: YAML syntax error: the '{' of this mapping is never closed: the '}' is missing"),
     ("domain: d\ntypes:\n\t- a\n", None,
      "domain.yaml:3:1: YAML syntax error: a tab character where YAML expects indentation or a value "
      "(indent with spaces"),

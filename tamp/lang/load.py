@@ -64,6 +64,8 @@ class _Reader:
         """
         misspelt: set[str] = set()  # a required field written under a near name: one error, not two
         for k, kloc in list(y.keys.items()):
+            if k not in allowed and _comma_fragment(k, y.value[k]):
+                continue  # 'l)' of '{effect: at(w, l)}': the first half's error says why
             if k not in allowed:
                 close = closest(k, allowed)
                 if close is not None and close not in y.value:
@@ -149,7 +151,12 @@ class _Reader:
     bare: frozenset[str] = frozenset()  # nullary predicates and functions: usable without '()'
 
     def expression(self, y: Y, kind: str) -> E.Expr | None:
-        """Parse a scalar as an expression of ``kind``; ints are accepted as terms."""
+        """Parse a scalar as an expression of ``kind``; ints are accepted as terms.
+
+        A piece of an expression that YAML cut at a comma (see yamlio._mark_flow) is refused without a second
+        error: the first piece's error says why."""
+        if y.in_flow == "[+" and isinstance(y.value, str):
+            return None
         if isinstance(y.value, bool) or y.value is None or not isinstance(y.value, (str, int)):
             self.err(f"expected {kind} text", _colon_hint(y) or f"got {_describe(y)}{_bool_hint(y)}", y.loc)
             return None
@@ -162,8 +169,11 @@ class _Reader:
             return E.parse(y.value, kind)
         except E.ExprSyntaxError as e:
             hint = e.hint
-            if y.in_flow and y.value.count("(") != y.value.count(")"):
+            if y.in_flow.startswith("[") and y.value.count("(") != y.value.count(")"):
                 hint = "YAML splits a '[a, b]' list at every comma: write one '- item' line per expression"
+            elif y.in_flow.startswith("{") and y.value.count("(") != y.value.count(")"):
+                hint = "YAML splits a '{a: b, c: d}' mapping at every comma: write one 'key: value' line per " \
+                       "entry, or quote the value"
             elif _looks_like_pddl(y.value):
                 hint = "tamp expressions are infix: 'a and not b', 'f(?x) < 3', 'p(?x, ?y)', not PDDL's prefix form"
             self.err(e.message, hint, y.offset_loc(e.offset))
@@ -251,6 +261,11 @@ def _unsupported_effect(y: Y) -> tuple[str, str] | None:
         return None
     word = text.strip().split("(")[0].split(" ")[0]
     return _UNSUPPORTED_EFFECTS.get(word)
+
+
+def _comma_fragment(key: str, value: Y) -> bool:
+    """Whether a key of a '{...}' mapping is the tail of a value YAML cut at a comma ('l)' of 'at(w, l)')."""
+    return value.in_flow == "{+" and value.value is None
 
 
 def _colon_hint(y: Y) -> str | None:

@@ -121,7 +121,7 @@ class Y:
     style: str | None = None  # scalar style: None (plain), "'", '"', "|", ">"
     keys: Mapping[str, Location] = field(default_factory=lambda: _NO_KEYS)  # key positions (a mapping's only)
     segments: list[tuple[int, int, int]] | None = None  # multi-line scalars: (line, column, length) per line
-    in_flow: bool = False  # an item of a '[...]' list
+    in_flow: str = ""  # "[": an item of a '[...]' list, "{": a value in a '{...}' mapping; "[+", "{+": see _mark_flow
 
     @property
     def is_map(self) -> bool:
@@ -160,6 +160,17 @@ class Y:
             return self.loc
         shift = 1 if self.style in ("'", '"') else 0
         return Location(self.loc.file, self.loc.line, self.loc.col + shift + offset)
+
+
+def _mark_flow(entries: list[tuple[str, "Y"]], bracket: str) -> None:
+    """Mark the values of a '[...]' or '{...}': ``bracket``, or ``bracket + '+'`` for the pieces of a value that
+    YAML cut at a comma inside parentheses ('b' and 'c)' of '[at(a, b, c)]'): the first piece's error is the one
+    to report."""
+    depth = 0
+    for key, v in entries:
+        v.in_flow = bracket + "+" if depth > 0 else bracket
+        text = key + (v.value if isinstance(v.value, str) else "")
+        depth = max(depth + text.count("(") - text.count(")"), 0)
 
 
 class DuplicateKey(InputError):
@@ -213,6 +224,8 @@ class _Converter:
                 keys[key] = kloc
                 out[key] = self.convert(vnode)
             y = Y(out, loc, keys=keys)
+            if node.flow_style:
+                _mark_flow(list(out.items()), "{")
             for d in dups:
                 d.mapping = y
             self.errors.extend(dups)
@@ -221,8 +234,8 @@ class _Converter:
             if node.tag != "tag:yaml.org,2002:seq":
                 self._tag_error(node, loc)
             items = [self.convert(n) for n in node.value]
-            for item in items:
-                item.in_flow = bool(node.flow_style)
+            if node.flow_style:
+                _mark_flow([("", item) for item in items], "[")
             return Y(items, loc)
         if node.tag not in _SAFE_TAGS:
             self._tag_error(node, loc)
@@ -454,6 +467,9 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
                    "or a key is indented more than the keys beside it")
     elif "expected <block end>" in problem:
         context = "check the indentation: the keys of one mapping must line up"
+    unclosed = _unclosed_flow(e, text)
+    if unclosed is not None:
+        return unclosed(file)
     if "flow sequence" in context:
         context += "; inside [...] YAML splits at every comma and '?' starts a key: " \
                    "write one '- item' line per expression, or quote each item"
@@ -461,6 +477,32 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
         context += "; inside {...} YAML splits at every comma and '?' starts a key: " \
                    "write one 'key: value' line per entry, or quote each value"
     return InputError(f"YAML syntax error: {problem}", context, loc)
+
+
+_CLOSERS = {"flow mapping": ("{", "}", "mapping"), "flow sequence": ("[", "]", "list")}
+
+
+def _unclosed_flow(e: yaml.MarkedYAMLError, text: str):
+    """A '{' or '[' that is never closed, if that is what the error is: the file ends inside it, or the lines
+    after it are read as more of it (the line the error is on follows one that neither closes it nor ends
+    with a comma). Returns a function of the file name making the error, located at the opener."""
+    context, problem, cm, pm = e.context or "", e.problem or "", e.context_mark, e.problem_mark
+    kind = next((k for k in _CLOSERS if k in context), None)
+    if kind is None or cm is None or pm is None or not problem.startswith("expected ','"):
+        return None
+    opener, closer, what = _CLOSERS[kind]
+    lines = text.split("\n")
+    if "<stream end>" not in problem:
+        if pm.line <= cm.line or pm.line - 1 >= len(lines):
+            return None
+        before = lines[pm.line - 1].split(" #")[0].rstrip()
+        if before.endswith((",", "{", "[")):
+            return None
+    return lambda file: InputError(
+        f"YAML syntax error: the '{opener}' of this {what} is never closed: the '{closer}' is missing",
+        f"end the {what} with '{closer}'"
+        + (f"; YAML read line {pm.line + 1} as more of it" if "<stream end>" not in problem else ""),
+        _loc(file, cm))
 
 
 def _tab_indents(text: str, mark) -> bool:

@@ -218,3 +218,46 @@ def test_a_number_at_the_limit_is_accepted():
     problem = f"problem: p\ndomain: k\nobjects: {{tray: [t1]}}\nnumbers: {{capacity: 3000000000}}\n" \
               "init: [load(t1) = 0]\ngoal: load(t1) = 1\n"
     assert load_texts(KITCHENISH, "domain.yaml", problem, "problem.yaml")[1].numbers == {"capacity": 3_000_000_000}
+
+
+# ------------------------------------------------------------------ 9. commas in a flow mapping, an unclosed '{'
+
+
+FM = """domain: f
+types: [item, bank]
+predicates:
+  at: [item, bank]
+constants: {item: [w], bank: [l]}
+actions:
+  a: {effect: at(w, l), cost: 1}
+"""
+
+
+def test_a_comma_inside_a_flow_mapping_gets_the_mapping_hint_once():
+    assert _errors(FM) == [
+        "domain.yaml:7:19: unexpected end of expression in effect (YAML splits a '{a: b, c: d}' mapping at every "
+        "comma: write one 'key: value' line per entry, or quote the value)"]
+
+
+def test_a_comma_inside_a_flow_list_keeps_the_list_hint():
+    errors = _errors(FM.replace("  a: {effect: at(w, l), cost: 1}", "  a:\n    effect: [at(w, l)]"))
+    assert len(errors) == 1 and "YAML splits a '[a, b]' list at every comma" in errors[0], errors
+
+
+@pytest.mark.parametrize("text,where,closer,rest", [
+    ("domain: f\nactions:\n  a:\n    parameters: {x: object, y: object\n    effect: p(?x)\n", "4:17", "}",
+     "; YAML read line 5 as more of it"),
+    ("domain: f\ntypes: {a: object, b\n", "2:8", "}", ""),
+    ("domain: f\ntypes: [a, b\npredicates: {}\n", "2:8", "]", "; YAML read line 3 as more of it"),
+])
+def test_an_unclosed_flow_collection_says_the_closer_is_missing(text, where, closer, rest):
+    what = "mapping" if closer == "}" else "list"
+    opener = "{" if closer == "}" else "["
+    assert _errors(text) == [f"domain.yaml:{where}: YAML syntax error: the '{opener}' of this {what} is never "
+                             f"closed: the '{closer}' is missing (end the {what} with '{closer}'{rest})"]
+
+
+def test_a_flow_mapping_over_several_lines_is_not_called_unclosed():
+    text = "domain: f\nactions:\n  a:\n    parameters: {x: object,\n                 y: p(?x)}\n"
+    errors = _errors(text)
+    assert len(errors) == 1 and "never closed" not in errors[0] and "YAML splits at every comma" in errors[0], errors
