@@ -226,9 +226,11 @@ def _errors(domain: str, problem: str | None = None) -> list[str]:
     (BOAT.replace("load(?from) >= ?nm", "?nm <= capacity-1"), None,
      "unknown name 'capacity-1' (a '-' inside a name is part of it: write 'capacity - 1' with spaces"),
     (BOAT.replace("      - load(?from) -= ?nm\n", "      - 'when load(?from) > 0: load(?from) -= 1'\n"), None,
-     "domain.yaml:13:9: a conditional effect is written as a block, not as 'when ...' text (write '- when: COND'"),
+     "domain.yaml:13:9: a conditional effect is written as a block, not as 'when ...' text (write the block "
+     "'- when: load(?from) > 0', then 'then:' on the next line and below it one '- load(?from) -= 1' line per effect"),
     (BOAT.replace("      - load(?from) -= ?nm\n", "      - forall ?b - bank: load(?b) += 1\n"), None,
-     "an effect-level 'forall' is written as a block, not as 'forall ...' text (write '- forall: ?x - TYPE'"),
+     "an effect-level 'forall' is written as a block, not as 'forall ...' text (write the block '- forall: ?b - bank', "
+     "then 'then:' on the next line and below it one '- load(?b) += 1' line per effect"),
     ("domain: d\ntypes: {a: p(?x)}\n", None,
      "inside {...} YAML splits at every comma and '?' starts a key: write one 'key: value' line per entry"),
     ("domain: d\ntypes: {a: object, b\n", None,

@@ -246,21 +246,34 @@ def _walk(e: E.Expr):
 
 
 _UNSUPPORTED_EFFECTS = {
-    "when": ("a conditional effect is written as a block, not as 'when ...' text",
-             "write '- when: COND' with 'then: [EFFECTS]' below it; see docs/language.md, 'Conditional effects'"),
-    "forall": ("an effect-level 'forall' is written as a block, not as 'forall ...' text",
-               "write '- forall: ?x - TYPE' with 'then: [EFFECTS]' below it (and 'when: COND' if conditional); "
-               "see docs/language.md, 'Conditional effects'"),
+    "when": "a conditional effect is written as a block, not as 'when ...' text",
+    "forall": "an effect-level 'forall' is written as a block, not as 'forall ...' text",
 }
 
 
 def _unsupported_effect(y: Y) -> tuple[str, str] | None:
-    """A known feature that tamp leaves out, recognised by its first word, so the message names it."""
-    text = next(iter(y.value)) if y.is_map and len(y.value) == 1 else y.value  # 'when p: q' unquoted is a mapping
-    if not isinstance(text, str):
+    """A block effect written as text ('when p(?x): q(?x)', 'forall ?y - item: ...'), recognised by its first
+    word: the message names it and the hint shows the block, built from the user's own text where it splits
+    at ': ' (the docs' block list under 'then:', never a 'then: [...]' flow list, which '?' and commas break)."""
+    if y.is_map and len(y.value) == 1:  # 'when p: q' unquoted is a mapping
+        head, body = next(iter(y.value.items()))
+        body = body.value if isinstance(body.value, str) else "EFFECT"
+    elif isinstance(y.value, str):
+        head, _, body = y.value.partition(": ")
+    else:
         return None
-    word = text.strip().split("(")[0].split(" ")[0]
-    return _UNSUPPORTED_EFFECTS.get(word)
+    if not isinstance(head, str):
+        return None
+    word = head.strip().split("(")[0].split(" ")[0]
+    if word not in _UNSUPPORTED_EFFECTS:
+        return None
+    rest = head.strip()[len(word):].strip() or ("COND" if word == "when" else "?x - TYPE")
+    body = body.strip() or "EFFECT"
+    cond = ", with 'when: COND' beside 'forall:' if it is conditional" if word == "forall" else ""
+    return (_UNSUPPORTED_EFFECTS[word],
+            f"write the block '- {word}: {rest}', then 'then:' on the next line and below it one '- {body}' line "
+            f"per effect{cond}; 'then:' takes a block list, not 'then: [...]', which '?' and commas break; "
+            "see docs/language.md, 'Conditional effects'")
 
 
 def _comma_fragment(key: str, value: Y) -> bool:

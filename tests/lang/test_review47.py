@@ -261,3 +261,38 @@ def test_a_flow_mapping_over_several_lines_is_not_called_unclosed():
     text = "domain: f\nactions:\n  a:\n    parameters: {x: object,\n                 y: p(?x)}\n"
     errors = _errors(text)
     assert len(errors) == 1 and "never closed" not in errors[0] and "YAML splits at every comma" in errors[0], errors
+
+
+# ------------------------------------------------------------------ 10. the hint of 'forall'/'when' effect text
+
+
+COND = """domain: c
+types: [item]
+predicates:
+  p: [item]
+actions:
+  b:
+    parameters: {x: item}
+    effect:
+      - EFFECT
+"""
+
+
+@pytest.mark.parametrize("effect,block,body", [
+    ("forall ?y - item: not p(?y)", "- forall: ?y - item", "- not p(?y)"),
+    ("when p(?x): not p(?x)", "- when: p(?x)", "- not p(?x)"),
+    ("'when p(?x): not p(?x)'", "- when: p(?x)", "- not p(?x)"),
+])
+def test_block_effect_text_gets_the_block_list_form_never_a_flow_list(effect, block, body):
+    [error] = _errors(COND.replace("EFFECT", effect))
+    assert f"write the block '{block}', then 'then:' on the next line and below it one '{body}' line" in error
+    assert "then: [EFFECTS]" not in error and "not 'then: [...]'" in error
+
+
+def test_the_hint_followed_literally_is_a_valid_domain():
+    """The block the hint describes, written out, loads (the old hint's 'then: [not p(?y)]' was a syntax error)."""
+    from tamp.lang.load import domain_from_text
+
+    d, _ = domain_from_text(COND.replace("      - EFFECT", "      - forall: ?y - item\n        then:\n"
+                                         "          - not p(?y)"), "domain.yaml")
+    assert d.actions["b"].effects[0].variables
