@@ -276,6 +276,39 @@ def _unsupported_effect(y: Y) -> tuple[str, str] | None:
             "see docs/language.md, 'Conditional effects'")
 
 
+def _not_a_puzzle(y: Y, kind: str, keys: set[str]) -> tuple[str, str]:
+    """The one error for a file that is YAML but not a puzzle (a scalar, a list, a mapping of other keys):
+    the keys it lacks, not one 'unknown key' line per key it has."""
+    if y.is_map:
+        shown = ", ".join(sorted(map(str, y.value))[:5]) + (", ..." if len(y.value) > 5 else "")
+        what = f"a mapping of other keys ({shown})"
+    else:
+        what = _describe(y)
+    return (f"this does not look like a tamp {kind} file: its top level is {what}, not a mapping with "
+            f"'{kind}:'", f"a {kind} file starts with '{kind}: NAME', its keys among {', '.join(sorted(keys))}; "
+            "is this the right file?")
+
+
+_PUZZLE_LINE = re.compile(r"^(?:domain|problem)\s*:", re.M)
+
+
+def _parse_puzzle(text: str, file: str, kind: str) -> tuple[Y, list[InputError]]:
+    """``parse_yaml``, but a file YAML cannot read that has no top-level 'domain:' or 'problem:' line before the
+    error (a README given as the problem) is said not to look like a puzzle file, the YAML error kept as the
+    detail."""
+    try:
+        return parse_yaml(text, file)
+    except InputError as e:
+        prefix = "YAML syntax error: "
+        line = e.location.line if e.location is not None else 0
+        if not e.message.startswith(prefix) or line <= 0 or _PUZZLE_LINE.search("\n".join(text.split("\n", line)[:line])):
+            raise  # a puzzle file with a mistake: 'domain:' or 'problem:' before the error line
+        raise InputError(f"this does not look like a tamp {kind} file: YAML cannot read it "
+                         f"({e.message[len(prefix):]}) and no '{kind}:' line comes before",
+                         f"a {kind} file is YAML starting with '{kind}: NAME', or PDDL; is this the right file?",
+                         e.location) from None
+
+
 def _comma_fragment(key: str, value: Y) -> bool:
     """Whether a key of a '{...}' mapping is the tail of a value YAML cut at a comma ('l)' of 'at(w, l)')."""
     return value.in_flow == "{+" and value.value is None
@@ -330,8 +363,8 @@ class _DomainReader(_Reader):
             self.err(msg, hint, loc)
 
     def read(self, y: Y) -> Domain:
-        if not y.is_map:
-            self.err("a domain file must be a mapping", "start with 'domain: NAME'", y.loc)
+        if not y.is_map or not set(y.value) & DOMAIN_KEYS:
+            self.err(*_not_a_puzzle(y, "domain", DOMAIN_KEYS), y.loc)
             self.finish()
         if "problem" in y.value and not set(y.value) & (DOMAIN_KEYS - {"domain", "description", "numbers"}):
             self.err("this is a problem file (it has 'problem:'), given where the domain belongs",
@@ -812,8 +845,8 @@ class _ProblemReader(_Reader):
 
     def read(self, y: Y) -> Problem:
         d = self.domain
-        if not y.is_map:
-            self.err("a problem file must be a mapping", "start with 'problem: NAME'", y.loc)
+        if not y.is_map or not set(y.value) & (PROBLEM_KEYS | DOMAIN_KEYS):
+            self.err(*_not_a_puzzle(y, "problem", PROBLEM_KEYS), y.loc)
             self.finish()
         domain_only = sorted(set(y.value) & (DOMAIN_KEYS - PROBLEM_KEYS))
         if "problem" not in y.value and domain_only:
@@ -987,7 +1020,7 @@ def domain_from_text(text: str, file: str) -> tuple[Domain, bool]:
 
         d = read_pddl_domain(text, file)
     else:
-        y, errors = parse_yaml(text, file)
+        y, errors = _parse_puzzle(text, file, "domain")
         d = read_domain(y, file, errors)
     _log.debug("domain '%s': %s", d.name, _counts(type=len(d.types) - 1, constant=len(d.constants),
                predicate=len(d.predicates), function=len(d.functions), number=len(d.numbers),
@@ -1011,7 +1044,7 @@ def problem_from_text(text: str, file: str, domain: Domain) -> tuple[Problem, bo
             pp = read_pddl_problem(text, file, domain)
         p, unit = pp.problem, not pp.minimize_cost
     else:
-        y, errors = parse_yaml(text, file)
+        y, errors = _parse_puzzle(text, file, "problem")
         p = read_problem(y, file, domain, errors)
     _log.debug("problem '%s': %s, %s", p.name, _counts(object=len(p.objects), number=len(p.numbers),
                **{"init fact": len(p.init_facts), "init value": len(p.init_values)}),

@@ -296,3 +296,33 @@ def test_the_hint_followed_literally_is_a_valid_domain():
     d, _ = domain_from_text(COND.replace("      - EFFECT", "      - forall: ?y - item\n        then:\n"
                                          "          - not p(?y)"), "domain.yaml")
     assert d.actions["b"].effects[0].variables
+
+
+# ------------------------------------------------------------------ 16. a file that is not a puzzle
+
+
+def test_a_readme_given_as_the_problem_does_not_look_like_a_puzzle_file():
+    line = _one_error(_tamp("run", "domains/river.yaml", "README.md", "--rerun", "off"))
+    assert line.startswith("tamp: error: README.md:"), line
+    assert "this does not look like a tamp problem file: YAML cannot read it (mapping values are not allowed " \
+           "here) and no 'problem:' line comes before (a problem file is YAML starting with 'problem: NAME', " \
+           "or PDDL; is this the right file?)" in line
+
+
+@pytest.mark.parametrize("text,what", [
+    ("hello world\n", "'hello world'"),
+    ("- a\n- b\n", "a list"),
+    ("a: 1\nb: 2\n", "a mapping of other keys (a, b)"),
+])
+def test_yaml_that_is_not_a_puzzle_is_one_error(text, what):
+    assert _errors(text) == [
+        f"domain.yaml:1:1: this does not look like a tamp domain file: its top level is {what}, not a mapping "
+        "with 'domain:' (a domain file starts with 'domain: NAME', its keys among actions, constants, "
+        "constraints, description, domain, functions, numbers, predicates, types; is this the right file?)"]
+    [error] = _errors(RIVER, text)
+    assert error.startswith(f"problem.yaml:1:1: this does not look like a tamp problem file: its top level is {what}")
+
+
+def test_a_puzzle_with_a_syntax_error_keeps_the_syntax_error():
+    [error] = _errors("domain: d\npredicates:\n  p: [object]\n   q: [object]\n")
+    assert "YAML syntax error" in error and "does not look like" not in error
