@@ -33,15 +33,15 @@ def closest(name: str, candidates: Iterable[str]) -> str | None:
     return close[0] if close else None
 
 
-def suggest(name: str, candidates: Iterable[str]) -> str:
-    """A 'did you mean' hint, or a list of what is known."""
+def suggest(name: str, candidates: Iterable[str], limit: int = 8) -> str:
+    """A 'did you mean' hint, or a list of what is known (the first ``limit``)."""
     cands = sorted(set(candidates))
     close = closest(name, cands)
     if close:
         return f"did you mean '{close}'?"
     if not cands:
         return "none is declared"
-    shown = ", ".join(cands[:8]) + (", ..." if len(cands) > 8 else "")
+    shown = ", ".join(cands[:limit]) + (", ..." if len(cands) > limit else "")
     return f"known: {shown}"
 
 
@@ -58,6 +58,7 @@ class Resolver:
         report: Callable[[str, str, int], None],
         permissive_types: bool = False,
         warn: Callable[[str, str, int], None] | None = None,
+        binds: str = "declare it as an action parameter or with exists/forall",
     ):
         self.types = types
         self.predicates = predicates
@@ -69,6 +70,8 @@ class Resolver:
         self.warn = warn or (lambda msg, hint, offset: None)  # (message, hint, offset): legal but surely not meant
         self.ok = True
         self.in_args = 0  # > 0 while resolving the arguments of an atom or function: only objects fit there
+        self.in_term = 0  # > 0 while resolving a term: a number is wanted, never a predicate
+        self.binds = binds  # how a variable gets bound where this resolver reads (a constraint has no parameters)
 
     # -- helpers
     def _err(self, msg: str, hint: str, e: E.Expr) -> None:
@@ -87,7 +90,11 @@ class Resolver:
         return out
 
     def term(self, e: E.Expr, scope: Mapping[str, str | E.TypeRange], want: str = INT_TYPE) -> E.Expr:
-        out, kind = self._resolve(e, scope)
+        self.in_term += want == INT_TYPE
+        try:
+            out, kind = self._resolve(e, scope)
+        finally:
+            self.in_term -= want == INT_TYPE
         if kind is None:
             return out
         if want == INT_TYPE and kind != INT_TYPE:
@@ -121,7 +128,7 @@ class Resolver:
 
     def _r_Var(self, e, scope):
         if e.name not in scope:
-            hint = "declare it as an action parameter or with exists/forall"
+            hint = self.binds
             if "-" in e.name:
                 hint = f"write '?{e.name.split('-')[0]} - ...' with spaces for a subtraction"
             self._err(f"unbound variable '?{e.name}'", hint, e)
@@ -159,6 +166,14 @@ class Resolver:
         known = list(self.objects) + list(self.numbers)
         if self.in_args:  # an argument: suggest objects, numbers and the variables in scope, never a predicate
             known += [f"?{v}" for v in scope]
+        elif self.in_term:  # a number ('cost: abc'): problem numbers, functions and integer variables
+            known = list(self.numbers) + list(self.functions) + \
+                [f"?{v}" for v, t in scope.items() if isinstance(t, E.TypeRange)]
+            close = closest(n, known)
+            self._err(f"unknown name '{n}'", _minus_hint(n, set(known)) or (
+                f"did you mean '{close}'?" if close else "a number is wanted here: an integer, a problem number or "
+                "a function" + (f"; known: {', '.join(sorted(set(known)))}" if known else "")), e)
+            return e, None
         else:
             known += list(self.predicates)
         self._err(f"unknown name '{n}'", _minus_hint(n, set(known) | set(self.functions)) or suggest(n, known), e)

@@ -480,6 +480,41 @@ def _describe(tok: Token) -> str:
     return repr(str(tok))
 
 
+def _exponent(text: str, at: int) -> tuple[str, int, str] | None:
+    """'1e3' read as the integer 1 and the name 'e3' (YAML 1.1 too reads 1e3 as a word, not a number): the
+    error (message, offset, hint) saying that numbers are written out, or None."""
+    m = re.match(r"[eE][+-]?[0-9]+\b", text[at:])
+    digits = re.search(r"[0-9]+$", text[:at])
+    if m is None or digits is None or (digits.start() and (text[digits.start() - 1].isalnum()
+                                                           or text[digits.start() - 1] in "_-")):
+        return None
+    literal = digits.group() + m.group()
+    value = int(digits.group()) * 10 ** int(m.group()[1:]) if int(m.group()[1:]) >= 0 else None
+    hint = f"write {value}" if value is not None and len(str(value)) <= 20 else "write the integer out"
+    return f"'{literal}' is not a number here: numbers are integers written out, no exponent", digits.start(), hint
+
+
+def _char(ch: str) -> str:
+    """A character as the user can find it: beyond ASCII its code point and name ('а' U+0430 CYRILLIC SMALL
+    LETTER A), since a look-alike of a Latin letter is invisible in the message otherwise."""
+    if ch.isascii():
+        return repr(ch)
+    import unicodedata  # an error's detail only
+
+    return f"{ch!r} (U+{ord(ch):04X} {unicodedata.name(ch, 'unnamed')})"
+
+
+def _char_hint(ch: str) -> str | None:
+    """What a character beyond ASCII usually is: a look-alike of an ASCII one."""
+    if ch.isascii():
+        return None
+    import unicodedata
+
+    plain = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode()
+    return f"names and operators are ASCII: did you mean '{plain}'?" if plain else \
+        "names and operators are ASCII; a look-alike from another alphabet? retype it"
+
+
 def parse(text: str, kind: str = "formula") -> Expr:
     """Parse ``text`` as one of ``_STARTS``; raise ExprSyntaxError with an offset."""
     if kind not in _STARTS:
@@ -489,12 +524,21 @@ def parse(text: str, kind: str = "formula") -> Expr:
     except UnexpectedToken as e:
         tok = e.token
         offset = len(text) if tok.type == "$END" else (tok.start_pos or 0)
+        exponent = _exponent(text, offset) if tok.type != "$END" else None
+        if exponent is not None:
+            raise ExprSyntaxError(*exponent) from None
         msg = f"unexpected {_describe(tok)} in {kind}"
         raise ExprSyntaxError(msg, offset, f"expected {_HINTS[kind]}") from None
     except UnexpectedCharacters as e:
-        ch = text[e.pos_in_stream] if e.pos_in_stream < len(text) else "?"
-        raise ExprSyntaxError(f"unexpected character {ch!r} in {kind}", e.pos_in_stream,
-                              f"expected {_HINTS[kind]}") from None
+        at = e.pos_in_stream
+        ch = text[at] if at < len(text) else "?"
+        fraction = re.match(r"[0-9]*\.[0-9]+", text[at:]) if ch == "." and at and text[at - 1].isdigit() else None
+        if fraction:  # '1.5': the integer part is a token already
+            start = at - len(re.search(r"[0-9]+$", text[:at]).group())
+            raise ExprSyntaxError(f"'{text[start:at]}{fraction.group()}' is a fraction: numbers are integers here",
+                                  start, "scale the quantity to whole units, e.g. tenths or cents") from None
+        raise ExprSyntaxError(f"unexpected character {_char(ch)} in {kind}", at,
+                              _char_hint(ch) or f"expected {_HINTS[kind]}") from None
     except UnexpectedInput as e:  # pragma: no cover - other lark input errors
         raise ExprSyntaxError(f"malformed {kind}", getattr(e, "pos_in_stream", 0) or 0,
                               f"expected {_HINTS[kind]}") from None

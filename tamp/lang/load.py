@@ -31,7 +31,7 @@ from tamp.lang.model import (
     Signature,
     SkillCall,
 )
-from tamp.lang.yamlio import DuplicateKey, Y, parse_yaml, paused_gc, read_text
+from tamp.lang.yamlio import DuplicateKey, TagError, Y, parse_yaml, paused_gc, read_text
 from tamp.pddl.sexp import is_pddl
 
 DOMAIN_KEYS = {"domain", "description", "types", "constants", "predicates", "functions", "numbers",
@@ -71,7 +71,7 @@ class _Reader:
                 if close is not None and close not in y.value:
                     misspelt.add(close)
                     y.value[close] = y.value[k]  # error recovery: the rest is checked against what was meant
-                self.err(f"unknown key '{k}' in {what}", suggest(k, allowed), kloc)
+                self.err(f"unknown key '{k}' in {what}", suggest(k, allowed, limit=len(allowed)), kloc)
         for k in required:
             if k not in y.value and k not in misspelt:
                 self.err(f"missing field '{k}' in {what}", f"add '{k}: ...'", y.loc)
@@ -179,10 +179,14 @@ class _Reader:
             self.err(e.message, hint, y.offset_loc(e.offset))
             return None
 
-    def resolver(self, y: Y, domain_like: dict, objects: dict[str, str]) -> Resolver:
+    def resolver(self, y: Y, domain_like: dict, objects: dict[str, str], where: str = "") -> Resolver:
+        """A resolver reporting at ``y``; ``where`` ('a constraint', 'the goal') names a place without parameters,
+        where a variable can only be bound with exists/forall."""
+        binds = f"{where} has no parameters: bind it with exists or forall" if where else \
+            "declare it as an action parameter or with exists/forall"
         return Resolver(domain_like["types"], domain_like["predicates"], domain_like["functions"],
                         domain_like["numbers"], objects, located_reporter(self.errors, y.offset_loc),
-                        self.types_broken, located_warner(y.offset_loc))
+                        self.types_broken, located_warner(y.offset_loc), binds)
 
     def objects(self, y: Y | None, types: dict, what: str, into: dict[str, str],
                 locs: dict[str, Location]) -> None:
@@ -220,6 +224,9 @@ class _Reader:
                 locs[n] = item.loc
 
     def finish(self) -> None:
+        tags = [e for e in self.errors if isinstance(e, TagError)]
+        if tags:  # what a refused tag's value would have meant is no second error
+            self.errors = [e for e in self.errors if e in tags or not any(t.covers(e.location) for t in tags)]
         if self.errors:
             self.errors.sort(key=lambda e: (e.location.line, e.location.col) if e.location else (0, 0))
             raise ErrorList(self.errors)
@@ -403,7 +410,7 @@ class _DomainReader(_Reader):
             parsed = self.expression(c, "constraint")
             if parsed is None:
                 continue
-            res = self.resolver(c, sig, constants)
+            res = self.resolver(c, sig, constants, "a constraint")
             formula = res.formula(parsed.formula, {})
             if res.ok:
                 constraints[cname] = Constraint(cname, E.ConstraintExpr(parsed.mode, formula, pos=parsed.pos),
@@ -630,6 +637,11 @@ class _DomainReader(_Reader):
         for e in _walk(r):
             if isinstance(e, E.Var):
                 what = f"the {'parameter' if e.name in params else 'variable'} '?{e.name}'"
+                if e.name == pname.lstrip("?"):  # '0..?k': the example '?k <= ?k' would say nothing
+                    self.err(f"the range of '{pname}' uses '?{e.name}' itself: a range may use only integers and "
+                             "problem numbers", "give a fixed range of integers and problem numbers, such as "
+                             "'0..capacity'", y.offset_loc(e.pos))
+                    return False
                 self.err(f"the range of '{pname}' uses {what}: a range may use only integers and problem numbers",
                          f"give a fixed range and bound it in the precondition, e.g. "
                          f"'?{pname.lstrip('?')} <= {_bare(r.high)}'", y.offset_loc(e.pos))
@@ -879,7 +891,7 @@ class _ProblemReader(_Reader):
                 continue
             parsed = self.expression(item, "formula")
             if parsed is not None:
-                goal_parts.append(self.resolver(item, sig, objects).formula(parsed, {}))
+                goal_parts.append(self.resolver(item, sig, objects, "the goal").formula(parsed, {}))
         goal = goal_parts[0] if len(goal_parts) == 1 else E.And(tuple(goal_parts)) if goal_parts \
             else E.BoolConst(True)
         scene = y.get("scene")

@@ -173,6 +173,21 @@ def _mark_flow(entries: list[tuple[str, "Y"]], bracket: str) -> None:
         depth = max(depth + text.count("(") - text.count(")"), 0)
 
 
+class TagError(InputError):
+    """A refused YAML tag, with the end of the tagged value: an error inside that value (the text of
+    ``!!python/object/apply:os.system ["echo PWNED"]`` read as an effect) only repeats this one."""
+
+    def __init__(self, message: str, hint: str, location: Location, end: tuple[int, int]):
+        super().__init__(message, hint, location)
+        self.end = end
+
+    def covers(self, where: Location | None) -> bool:
+        """Whether ``where`` is inside the tagged value."""
+        loc = self.location
+        return where is not None and where.file == loc.file and \
+            (loc.line, loc.col) <= (where.line, where.col) < self.end
+
+
 class DuplicateKey(InputError):
     """A key given twice in one mapping: the error, and the value given the second time.
 
@@ -287,8 +302,9 @@ class _Converter:
         return out or None
 
     def _tag_error(self, node: yaml.Node, loc: Location) -> None:
-        self.errors.append(InputError(f"YAML tag '{node.tag}' is not allowed",
-                                      "puzzle files are plain data: remove the tag", loc))
+        end = (node.end_mark.line + 1, node.end_mark.column + 1)
+        self.errors.append(TagError(f"YAML tag '{node.tag}' is not allowed",
+                                    "puzzle files are plain data: remove the tag", loc, end))
 
 
 def read_yaml(path: str | Path, limits: Limits | None = None) -> tuple[Y, list[InputError]]:

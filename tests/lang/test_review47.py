@@ -326,3 +326,100 @@ def test_yaml_that_is_not_a_puzzle_is_one_error(text, what):
 def test_a_puzzle_with_a_syntax_error_keeps_the_syntax_error():
     [error] = _errors("domain: d\npredicates:\n  p: [object]\n   q: [object]\n")
     assert "YAML syntax error" in error and "does not look like" not in error
+
+
+# ------------------------------------------------------------------ 15. messages
+
+
+LAMP = """domain: lamp
+predicates:
+  lit: []
+numbers: {capacity: 3}
+functions:
+  f: []
+actions:
+  on:
+    effect: lit
+    cost: COST
+"""
+
+
+@pytest.mark.parametrize("cost,expected", [
+    ("abc", "domain.yaml:10:11: unknown name 'abc' (a number is wanted here: an integer, a problem number or a "
+            "function; known: capacity, f)"),
+    ("1e3", "domain.yaml:10:11: '1e3' is not a number here: numbers are integers written out, no exponent "
+            "(write 1000)"),
+    ("2 * 5E2 + 1", "domain.yaml:10:15: '5E2' is not a number here: numbers are integers written out, no exponent "
+                    "(write 500)"),
+    ("capacitx", "domain.yaml:10:11: unknown name 'capacitx' (did you mean 'capacity'?)"),
+])
+def test_cost_messages(cost, expected):
+    assert _errors(LAMP.replace("COST", cost)) == [expected]
+
+
+def test_a_fraction_in_an_effect_says_numbers_are_integers():
+    errors = _errors(LAMP.replace("    effect: lit\n", "    effect: f += 1.5\n").replace("    cost: COST\n", ""))
+    assert errors == ["domain.yaml:9:18: '1.5' is a fraction: numbers are integers here (scale the quantity to "
+                      "whole units, e.g. tenths or cents)"]
+
+
+def test_a_look_alike_character_is_named_with_its_code_point():
+    errors = _errors(LAMP.replace("    effect: lit\n", "    precondition: not \u0430\n    effect: lit\n")
+                     .replace("    cost: COST\n", ""))
+    assert errors == ["domain.yaml:9:23: unexpected character '\u0430' (U+0430 CYRILLIC SMALL LETTER A) in formula "
+                      "(names and operators are ASCII; a look-alike from another alphabet? retype it)"]
+
+
+def test_an_unbound_variable_in_a_constraint_or_goal_is_not_told_to_be_a_parameter():
+    domain = LAMP.replace("    cost: COST\n", "") + "constraints:\n  d: \"forbid f > ?x\"\n"
+    assert _errors(domain) == ["domain.yaml:11:18: unbound variable '?x' (a constraint has no parameters: bind it "
+                               "with exists or forall)"]
+    [error] = _errors(LAMP.replace("    cost: COST\n", ""), "problem: p\ndomain: lamp\ninit: [f = 0]\ngoal: f > ?y\n")
+    assert error == "problem.yaml:4:11: unbound variable '?y' (the goal has no parameters: bind it with exists or " \
+                    "forall)"
+
+
+def test_an_unknown_domain_key_lists_every_key():
+    [error] = _errors("domain: d\nfoo: 1\n")
+    assert error == "domain.yaml:2:1: unknown key 'foo' in the domain (known: actions, constants, constraints, " \
+                    "description, domain, functions, numbers, predicates, types)"
+
+
+def test_a_range_bounded_by_its_own_parameter_gets_no_self_referencing_hint():
+    [error] = _errors(LAMP.replace("    cost: COST\n", "    parameters:\n      k: 0..?k\n"))
+    assert "'?k <= ?k'" not in error and error.startswith("domain.yaml:11:13: the range of 'k' uses '?k' itself")
+
+
+def test_a_refused_tag_is_one_error_its_value_unread():
+    text = "domain: lamp\npredicates:\n  lit: []\nactions:\n  on:\n    effect: !!str lit\n  off:\n" \
+           "    effect: !!python/object/apply:os.system [\"echo PWNED\"]\n"
+    assert _errors(text) == ["domain.yaml:8:13: YAML tag 'tag:yaml.org,2002:python/object/apply:os.system' is not "
+                             "allowed (puzzle files are plain data: remove the tag)"]
+
+
+def test_errors_outside_a_refused_tag_are_still_reported():
+    text = "domain: lamp\npredicates:\n  lit: []\nactions:\n  off:\n    effect: !custom lit\n" \
+           "    precondition: lot\n"
+    errors = _errors(text)
+    assert len(errors) == 2 and "unknown name 'lot'" in errors[1], errors
+
+
+# ------------------------------------------------------------------ 14, 15: the docs agree with the behaviour
+
+
+DOC = (ROOT / "docs" / "language.md").read_text()
+
+
+def test_a_one_item_init_loads_and_the_docs_say_so():
+    _, p = load_texts(LAMP.replace("    cost: COST\n", ""), "domain.yaml",
+                      "problem: p\ndomain: lamp\ninit: lit\ngoal: lit\n", "problem.yaml")
+    assert ("lit",) in p.init_facts
+    assert "always a list, even of one item" not in DOC and "the fact alone: `init: at(a)`" in DOC
+
+
+def test_the_docs_say_what_1e3_is():
+    import yaml
+
+    assert yaml.safe_load("x: 1e3")["x"] == "1e3" and yaml.safe_load("x: 0x10")["x"] == 16
+    assert "`1e3` and `0x10` are numbers" not in DOC and "`1e3` is not a number" in DOC
+    assert f"to at most {MAX_ALIAS_NODES_CAP:,}" in DOC
