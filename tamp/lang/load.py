@@ -779,10 +779,23 @@ class _FastInit:
     """
 
     def __init__(self, sig: dict, objects: dict[str, str], domain: Domain):
-        self.preds = {n: g.arg_types for n, g in sig["predicates"].items()}  # name -> argument types
-        self.funcs = {n: g.arg_types for n, g in sig["functions"].items()}
-        self.objects, self.domain = objects, domain
-        self.fits: dict[tuple[str, str], bool] = {}  # (object, wanted type) -> fits
+        self.sig, self.objects, self.domain = sig, objects, domain
+        self.fit: dict[str, frozenset[str]] = {}  # type -> the objects of it or of a subtype (int: none)
+        # name -> for each argument the objects that fit it (one set lookup per argument), filled on first use
+        self.preds: dict[str, tuple[frozenset[str], ...]] = {}
+        self.funcs: dict[str, tuple[frozenset[str], ...]] = {}
+
+    def fitting(self, name: str, predicate: bool) -> tuple[frozenset[str], ...] | None:
+        """The sets of objects that fit each argument of a predicate (or function), None if it is unknown."""
+        g = self.sig["predicates" if predicate else "functions"].get(name)
+        if g is None:
+            return None
+        for want in g.arg_types:
+            if want not in self.fit:
+                ok = {t for t in set(self.objects.values()) if t is not None and self.domain.is_subtype(t, want)}
+                self.fit[want] = frozenset(o for o, t in self.objects.items() if t in ok)
+        out = (self.preds if predicate else self.funcs)[name] = tuple(self.fit[w] for w in g.arg_types)
+        return out
 
     def take(self, items: list[Y], facts: set, values: dict, progress: "_Progress") -> list[Y]:
         """Add every plain entry of ``items`` to facts or values; the others, in order, are returned.
@@ -791,7 +804,8 @@ class _FastInit:
         of a million-fact file that is tamp's own.
         """
         rest: list[Y] = []
-        match, preds, funcs, fits = _FACT.match, self.preds, self.funcs, self.fits
+        match, preds, funcs, strip = _FACT.match, self.preds, self.funcs, str.strip
+        add = facts.add
         for i, item in enumerate(items):
             if not i & 0x3FFF:
                 progress.tick(i)
@@ -801,29 +815,28 @@ class _FastInit:
                 rest.append(item)
                 continue
             name, argtext, value = m.groups()
-            args = tuple([a.strip() for a in argtext.split(",")]) if argtext.strip() else ()
-            types = (preds if value is None else funcs).get(name)
-            ok = types is not None and len(args) == len(types)
+            sets = (preds if value is None else funcs).get(name)  # per argument, the objects that fit
+            if sets is None:
+                sets = self.fitting(name, value is None)
+                if sets is None:
+                    rest.append(item)
+                    continue
+            args = tuple(map(strip, argtext.split(","))) if argtext and not argtext.isspace() else ()
+            ok = len(args) == len(sets)
             if ok:
-                for a, want in zip(args, types):
-                    fit = fits.get((a, want))
-                    if fit is None:
-                        fit = fits[(a, want)] = self.fit(a, want)
-                    if not fit:
+                for a, fit in zip(args, sets):
+                    if a not in fit:
                         ok = False
                         break
-            key = (name, *args)
             if ok and value is None:
-                facts.add(key)
-            elif ok and values.get(key, int(value)) == int(value):
+                add((name, *args))
+                continue
+            key = (name, *args)
+            if ok and values.get(key, int(value)) == int(value):
                 values[key] = int(value)
             else:
                 rest.append(item)
         return rest
-
-    def fit(self, arg: str, want: str) -> bool:
-        t = self.objects.get(arg)
-        return t is not None and self.domain.is_subtype(t, want)
 
 
 class _Progress:
@@ -846,8 +859,9 @@ class _Progress:
 
     def done(self, facts: int, values: int) -> None:
         dt = time.perf_counter() - self.start
-        rate = f", {self.total / dt:,.0f} entries/s" if dt > 0.05 else ""
-        _log.debug("read %s: %s and %s in %.3f s%s", self.what, plural(facts, "fact"), plural(values, "value"), dt, rate)
+        rate = f", {self.total / dt:,.0f} entries/s for this stage alone" if dt > 0.05 else ""
+        _log.debug("read %s: %s and %s checked in %.3f s%s", self.what, plural(facts, "fact"),
+                   plural(values, "value"), dt, rate)
 
 
 class _ProblemReader(_Reader):
@@ -1056,12 +1070,28 @@ def problem_from_text(text: str, file: str, domain: Domain) -> tuple[Problem, bo
             pp = read_pddl_problem(text, file, domain)
         p, unit = pp.problem, not pp.minimize_cost
     else:
+        start = time.perf_counter()
         y, errors = _parse_puzzle(text, file, "problem")
+        parsed = time.perf_counter()
         p = read_problem(y, file, domain, errors)
+        _log_read_time(p, start, parsed)
     _log.debug("problem '%s': %s, %s", p.name, _counts(object=len(p.objects), number=len(p.numbers),
                **{"init fact": len(p.init_facts), "init value": len(p.init_values)}),
                "a scene" if p.scene is not None else "no scene")
     return p, unit
+
+
+def _log_read_time(p: Problem, start: float, parsed: float) -> None:
+    """The whole read of a problem, every stage counted: the honest rate (the init check's own line counts
+    its stage only). In the -v log when it took a while, else in -vv."""
+    now = time.perf_counter()
+    entries = len(p.init_facts) + len(p.init_values)
+    what = plural(len(p.init_facts), "init fact") + (f" and {plural(len(p.init_values), 'value')}"
+                                                    if p.init_values else "")
+    rate = f", {entries / (now - start):,.0f} init entries/s over the whole read" if now - start > 0.05 else ""
+    level = logging.INFO if now - start >= 1.0 else logging.DEBUG
+    _log.log(level, "read %s: %s in %.3f s (YAML %.3f s, checks %.3f s)%s", p.file, what,
+             now - start, parsed - start, now - parsed, rate)
 
 
 def _counts(**counts: int) -> str:

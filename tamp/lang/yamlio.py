@@ -22,6 +22,7 @@ import logging
 import os
 import stat
 import sys
+import time
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -36,6 +37,7 @@ from tamp.errors import InputError, Location
 log = logging.getLogger("tamp.lang")
 STDIN = "-"  # the path that means standard input
 _FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+LOG_STAGES_CHARS = 1_000_000  # from this size on, the -v log says when composing starts and -vv how long it took
 FAST_YAML_CHARS = 64_000  # from this size on (far above a hand-written file), libyaml composes
 
 
@@ -44,7 +46,9 @@ def paused_gc() -> Iterator[None]:
     """No cyclic garbage collection while a file becomes millions of small objects.
 
     The objects made here form no cycles, yet each collection walks them all:
-    with collection on, reading grows faster than linearly with the file.
+    with collection on, reading grows faster than linearly with the file. After a
+    large file they are frozen (moved out of the collected generations): the
+    first collection after the pause, walking millions of them, took seconds.
     """
     was = gc.isenabled()
     gc.disable()
@@ -52,7 +56,12 @@ def paused_gc() -> Iterator[None]:
         yield
     finally:
         if was:
+            if gc.get_count()[0] > FREEZE_AFTER:  # millions of young objects: the next collection would walk
+                gc.freeze()  # them all (seconds), and the ones after it again; they live as long as the model
             gc.enable()
+
+
+FREEZE_AFTER = 200_000  # objects allocated with collection paused above which they are frozen (gc.freeze)
 
 
 MAX_ALIAS_NODES_CAP = 10_000_000  # the most TAMP_MAX_ALIAS_NODES may allow: ~10^7 values already take gigabytes
@@ -328,6 +337,7 @@ def read_text(path: str | Path, limits: Limits | None = None) -> tuple[str, str]
     file = "<stdin>" if str(path) == STDIN else str(path)
     if not file:
         raise InputError("the path is empty", "give the path of a .yaml or .pddl file, or '-' for standard input", Location("''"))
+    start = time.perf_counter()
     data = _read_stdin(limits) if str(path) == STDIN else _read_file(Path(path), limits)
     try:
         text = data.decode("utf-8")
@@ -337,7 +347,7 @@ def read_text(path: str | Path, limits: Limits | None = None) -> tuple[str, str]
         col = e.start - (before.rfind(b"\n") + 1) + 1
         raise InputError(f"the file is not UTF-8 text (byte 0x{data[e.start]:02x})",
                          "puzzle files are UTF-8 text; is this the right file?", Location(file, line, col)) from None
-    log.debug("read %s: %s bytes", file, f"{len(data):,}")
+    log.debug("read %s: %s bytes in %.3f s", file, f"{len(data):,}", time.perf_counter() - start)
     return file, text[1:] if text.startswith("\ufeff") else text
 
 
@@ -434,6 +444,10 @@ def _compose(text: str) -> yaml.Node | None:
 def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, list[InputError]]:
     """Parse YAML text (see ``read_yaml``)."""
     limits = limits or Limits.from_env()
+    big = len(text) >= LOG_STAGES_CHARS
+    if big:  # the next seconds are libyaml's: say so in the -v log, as the init check later shows its progress
+        log.info("%s: composing the YAML (%.1f MB)", file, len(text) / 1e6)
+    start = time.perf_counter()
     try:
         node = _compose(text)
     except yaml.MarkedYAMLError as e:
@@ -452,10 +466,15 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
         raise InputError("the file is empty", "expected a YAML mapping", Location(file, 1, 1))
     if "*" in text and "&" in text:  # no anchor or no alias: nothing shared, skip the walk
         check_aliases(node, file, limits.max_alias_nodes)
+    composed = time.perf_counter()
     conv = _Converter(file, text)
     try:
         with paused_gc():
-            return conv.convert(node), conv.errors
+            y = conv.convert(node)
+        if big:
+            log.debug("%s: YAML composed in %.3f s, its nodes turned into located values in %.3f s", file,
+                      composed - start, time.perf_counter() - composed)
+        return y, conv.errors
     except RecursionError:
         raise InputError("the YAML is nested too deeply", "puzzle files need only a few levels",
                          Location(file)) from None

@@ -423,3 +423,78 @@ def test_the_docs_say_what_1e3_is():
     assert yaml.safe_load("x: 1e3")["x"] == "1e3" and yaml.safe_load("x: 0x10")["x"] == 16
     assert "`1e3` and `0x10` are numbers" not in DOC and "`1e3` is not a number" in DOC
     assert f"to at most {MAX_ALIAS_NODES_CAP:,}" in DOC
+
+
+# ------------------------------------------------------------------ 7. loading a large problem: honest stages
+
+
+def _facts_problem(n: int) -> str:
+    """A hanoi problem of ``n`` plain init facts (on(dI, dJ)), some 20 bytes each."""
+    disks = max(2, int(n ** 0.5) + 1)
+    names = [f"d{i}" for i in range(disks)]
+    rows = [f"  - on({names[i // disks]}, {names[i % disks]})" for i in range(n)]
+    return ("problem: big\ndomain: hanoi\nobjects:\n  disk: [" + ", ".join(names) + "]\n  peg: [left]\ninit:\n"
+            + "\n".join(rows) + "\ngoal: on(d0, left)\n")
+
+
+def test_every_stage_of_a_large_read_is_in_the_log_composing_included(caplog):
+    import logging
+
+    from tamp.lang.load import problem_from_text, load_domain
+
+    text = _facts_problem(60_000)
+    assert len(text) >= yamlio.LOG_STAGES_CHARS
+    domain = load_domain(DOMAINS / "hanoi.yaml")
+    with caplog.at_level(logging.DEBUG, logger="tamp.lang"):
+        problem_from_text(text, "p.yaml", domain)
+    records = [(r.levelname, r.getMessage()) for r in caplog.records]
+    messages = [m for _, m in records]
+    assert ("INFO", f"p.yaml: composing the YAML ({len(text) / 1e6:.1f} MB)") in records  # -v: before the wait
+    assert any(m.startswith("p.yaml: YAML composed in ") and "turned into located values in" in m for m in messages)
+    assert any(m.startswith("read init: 60,000 facts and 0 values checked in ") and "for this stage alone" in m
+               for m in messages), messages
+    [whole] = [m for m in messages if m.startswith("read p.yaml: 60,000 init facts in ")]
+    assert "(YAML " in whole and ", checks " in whole and "init entries/s over the whole read" in whole
+
+
+def test_the_log_order_is_the_order_of_the_stages(caplog):
+    import logging
+
+    from tamp.lang.load import problem_from_text, load_domain
+
+    domain = load_domain(DOMAINS / "hanoi.yaml")
+    with caplog.at_level(logging.DEBUG, logger="tamp.lang"):
+        problem_from_text(_facts_problem(60_000), "p.yaml", domain)
+    messages = [r.getMessage() for r in caplog.records]
+    order = [next(i for i, m in enumerate(messages) if m.startswith(p)) for p in
+             ("p.yaml: composing the YAML", "p.yaml: YAML composed in", "read init:", "read p.yaml:")]
+    assert order == sorted(order)
+
+
+def test_a_small_file_logs_no_composing_line(caplog):
+    import logging
+
+    from tamp.lang.load import load
+
+    with caplog.at_level(logging.DEBUG, logger="tamp.lang"):
+        load(DOMAINS / "river.yaml", PROBLEMS / "default.yaml")
+    assert not any("composing" in r.getMessage() for r in caplog.records)
+
+
+def test_the_objects_of_a_large_read_are_frozen_out_of_later_collections():
+    """The first collection after the pause walked every object of the file (seconds for a million facts)."""
+    import gc
+
+    before = gc.get_freeze_count()
+    try:
+        with yamlio.paused_gc():
+            kept = [(i, str(i)) for i in range(yamlio.FREEZE_AFTER + 10_000)]
+        assert gc.isenabled() and gc.get_freeze_count() >= before + len(kept)
+        assert gc.get_count()[0] < 1000
+    finally:
+        gc.unfreeze()
+
+
+def test_the_docs_say_what_the_size_of_a_million_facts_depends_on():
+    assert "A million init facts\n  take about 19 MB" not in DOC and "take about 19 MB" not in DOC
+    assert "depends on the length of the names" in DOC
