@@ -22,6 +22,7 @@ from tamp.lang.symmetry import symmetric_in
 from tamp.lang.model import (
     INT_TYPE,
     ROOT_TYPE,
+    SKILL_NAMES,
     Action,
     Constraint,
     Domain,
@@ -30,7 +31,7 @@ from tamp.lang.model import (
     Signature,
     SkillCall,
 )
-from tamp.lang.yamlio import Y, parse_yaml, paused_gc, read_text
+from tamp.lang.yamlio import DuplicateKey, TagError, Y, parse_yaml, paused_gc, read_text
 from tamp.pddl.sexp import is_pddl
 
 DOMAIN_KEYS = {"domain", "description", "types", "constants", "predicates", "functions", "numbers",
@@ -38,6 +39,7 @@ DOMAIN_KEYS = {"domain", "description", "types", "constants", "predicates", "fun
 ACTION_KEYS = {"parameters", "precondition", "effect", "cost", "skill", "description", "distinct", "unordered"}
 _log = logging.getLogger("tamp.lang")
 _NAME = r"[A-Za-z_][A-Za-z0-9_]*(?:-[A-Za-z0-9_]+)*"
+NUMBER_LIMIT = 2**62  # tamp.task.vec.SAFE_LIMIT (a test keeps them equal): a number beyond it overflows any use
 PROBLEM_KEYS = {"problem", "domain", "description", "objects", "numbers", "init", "goal", "scene"}
 
 
@@ -62,12 +64,14 @@ class _Reader:
         """
         misspelt: set[str] = set()  # a required field written under a near name: one error, not two
         for k, kloc in list(y.keys.items()):
+            if k not in allowed and _comma_fragment(k, y.value[k]):
+                continue  # 'l)' of '{effect: at(w, l)}': the first half's error says why
             if k not in allowed:
                 close = closest(k, allowed)
                 if close is not None and close not in y.value:
                     misspelt.add(close)
                     y.value[close] = y.value[k]  # error recovery: the rest is checked against what was meant
-                self.err(f"unknown key '{k}' in {what}", suggest(k, allowed), kloc)
+                self.err(f"unknown key '{k}' in {what}", suggest(k, allowed, limit=len(allowed)), kloc)
         for k in required:
             if k not in y.value and k not in misspelt:
                 self.err(f"missing field '{k}' in {what}", f"add '{k}: ...'", y.loc)
@@ -147,7 +151,12 @@ class _Reader:
     bare: frozenset[str] = frozenset()  # nullary predicates and functions: usable without '()'
 
     def expression(self, y: Y, kind: str) -> E.Expr | None:
-        """Parse a scalar as an expression of ``kind``; ints are accepted as terms."""
+        """Parse a scalar as an expression of ``kind``; ints are accepted as terms.
+
+        A piece of an expression that YAML cut at a comma (see yamlio._mark_flow) is refused without a second
+        error: the first piece's error says why."""
+        if y.in_flow == "[+" and isinstance(y.value, str):
+            return None
         if isinstance(y.value, bool) or y.value is None or not isinstance(y.value, (str, int)):
             self.err(f"expected {kind} text", _colon_hint(y) or f"got {_describe(y)}{_bool_hint(y)}", y.loc)
             return None
@@ -160,17 +169,24 @@ class _Reader:
             return E.parse(y.value, kind)
         except E.ExprSyntaxError as e:
             hint = e.hint
-            if y.in_flow and y.value.count("(") != y.value.count(")"):
+            if y.in_flow.startswith("[") and y.value.count("(") != y.value.count(")"):
                 hint = "YAML splits a '[a, b]' list at every comma: write one '- item' line per expression"
+            elif y.in_flow.startswith("{") and y.value.count("(") != y.value.count(")"):
+                hint = "YAML splits a '{a: b, c: d}' mapping at every comma: write one 'key: value' line per " \
+                       "entry, or quote the value"
             elif _looks_like_pddl(y.value):
                 hint = "tamp expressions are infix: 'a and not b', 'f(?x) < 3', 'p(?x, ?y)', not PDDL's prefix form"
             self.err(e.message, hint, y.offset_loc(e.offset))
             return None
 
-    def resolver(self, y: Y, domain_like: dict, objects: dict[str, str]) -> Resolver:
+    def resolver(self, y: Y, domain_like: dict, objects: dict[str, str], where: str = "") -> Resolver:
+        """A resolver reporting at ``y``; ``where`` ('a constraint', 'the goal') names a place without parameters,
+        where a variable can only be bound with exists/forall."""
+        binds = f"{where} has no parameters: bind it with exists or forall" if where else \
+            "declare it as an action parameter or with exists/forall"
         return Resolver(domain_like["types"], domain_like["predicates"], domain_like["functions"],
                         domain_like["numbers"], objects, located_reporter(self.errors, y.offset_loc),
-                        self.types_broken, located_warner(y.offset_loc))
+                        self.types_broken, located_warner(y.offset_loc), binds)
 
     def objects(self, y: Y | None, types: dict, what: str, into: dict[str, str],
                 locs: dict[str, Location]) -> None:
@@ -181,8 +197,10 @@ class _Reader:
                 if item.is_scalar and isinstance(item.value, str) and item.value.strip() not in into:
                     into[item.value.strip()], locs[item.value.strip()] = None, item.loc
             return
-        for tname, items in self.mapping(y, what).items():
-            tloc = y.keys[tname]
+        entries = [(tname, items, y.keys[tname], False) for tname, items in self.mapping(y, what).items()]
+        entries += [(d.key, d.value, d.location, True) for d in self.errors  # 'bank:' twice: declare both lists
+                    if isinstance(d, DuplicateKey) and d.mapping is y]
+        for tname, items, tloc, again in entries:
             if tname not in types and tname != ROOT_TYPE:
                 swapped = items is not None and items.is_scalar and isinstance(items.value, str) \
                     and (items.value in types or items.value == ROOT_TYPE)
@@ -196,6 +214,8 @@ class _Reader:
                     self.err(f"unknown type '{tname}' in {what}", suggest(tname, types), tloc)
                 tname = None  # still declare the objects, so that their uses raise no further errors
             for n, item in self.name_list(items, "object name", self.refused):
+                if again and n in into:  # under a key given twice (reported): declared quietly, no new error
+                    continue
                 if n in into:
                     prev = locs[n]
                     self.err(f"duplicate object '{n}'", f"first declared at {prev}", item.loc)
@@ -204,6 +224,9 @@ class _Reader:
                 locs[n] = item.loc
 
     def finish(self) -> None:
+        tags = [e for e in self.errors if isinstance(e, TagError)]
+        if tags:  # what a refused tag's value would have meant is no second error
+            self.errors = [e for e in self.errors if e in tags or not any(t.covers(e.location) for t in tags)]
         if self.errors:
             self.errors.sort(key=lambda e: (e.location.line, e.location.col) if e.location else (0, 0))
             raise ErrorList(self.errors)
@@ -230,21 +253,72 @@ def _walk(e: E.Expr):
 
 
 _UNSUPPORTED_EFFECTS = {
-    "when": ("a conditional effect is written as a block, not as 'when ...' text",
-             "write '- when: COND' with 'then: [EFFECTS]' below it; see docs/language.md, 'Conditional effects'"),
-    "forall": ("an effect-level 'forall' is written as a block, not as 'forall ...' text",
-               "write '- forall: ?x - TYPE' with 'then: [EFFECTS]' below it (and 'when: COND' if conditional); "
-               "see docs/language.md, 'Conditional effects'"),
+    "when": "a conditional effect is written as a block, not as 'when ...' text",
+    "forall": "an effect-level 'forall' is written as a block, not as 'forall ...' text",
 }
 
 
 def _unsupported_effect(y: Y) -> tuple[str, str] | None:
-    """A known feature that tamp leaves out, recognised by its first word, so the message names it."""
-    text = next(iter(y.value)) if y.is_map and len(y.value) == 1 else y.value  # 'when p: q' unquoted is a mapping
-    if not isinstance(text, str):
+    """A block effect written as text ('when p(?x): q(?x)', 'forall ?y - item: ...'), recognised by its first
+    word: the message names it and the hint shows the block, built from the user's own text where it splits
+    at ': ' (the docs' block list under 'then:', never a 'then: [...]' flow list, which '?' and commas break)."""
+    if y.is_map and len(y.value) == 1:  # 'when p: q' unquoted is a mapping
+        head, body = next(iter(y.value.items()))
+        body = body.value if isinstance(body.value, str) else "EFFECT"
+    elif isinstance(y.value, str):
+        head, _, body = y.value.partition(": ")
+    else:
         return None
-    word = text.strip().split("(")[0].split(" ")[0]
-    return _UNSUPPORTED_EFFECTS.get(word)
+    if not isinstance(head, str):
+        return None
+    word = head.strip().split("(")[0].split(" ")[0]
+    if word not in _UNSUPPORTED_EFFECTS:
+        return None
+    rest = head.strip()[len(word):].strip() or ("COND" if word == "when" else "?x - TYPE")
+    body = body.strip() or "EFFECT"
+    cond = ", with 'when: COND' beside 'forall:' if it is conditional" if word == "forall" else ""
+    return (_UNSUPPORTED_EFFECTS[word],
+            f"write the block '- {word}: {rest}', then 'then:' on the next line and below it one '- {body}' line "
+            f"per effect{cond}; 'then:' takes a block list, not 'then: [...]', which '?' and commas break; "
+            "see docs/language.md, 'Conditional effects'")
+
+
+def _not_a_puzzle(y: Y, kind: str, keys: set[str]) -> tuple[str, str]:
+    """The one error for a file that is YAML but not a puzzle (a scalar, a list, a mapping of other keys):
+    the keys it lacks, not one 'unknown key' line per key it has."""
+    if y.is_map:
+        shown = ", ".join(sorted(map(str, y.value))[:5]) + (", ..." if len(y.value) > 5 else "")
+        what = f"a mapping of other keys ({shown})"
+    else:
+        what = _describe(y)
+    return (f"this does not look like a tamp {kind} file: its top level is {what}, not a mapping with "
+            f"'{kind}:'", f"a {kind} file starts with '{kind}: NAME', its keys among {', '.join(sorted(keys))}; "
+            "is this the right file?")
+
+
+_PUZZLE_LINE = re.compile(r"^(?:domain|problem)\s*:", re.M)
+
+
+def _parse_puzzle(text: str, file: str, kind: str) -> tuple[Y, list[InputError]]:
+    """``parse_yaml``, but a file YAML cannot read that has no top-level 'domain:' or 'problem:' line before the
+    error (a README given as the problem) is said not to look like a puzzle file, the YAML error kept as the
+    detail."""
+    try:
+        return parse_yaml(text, file)
+    except InputError as e:
+        prefix = "YAML syntax error: "
+        line = e.location.line if e.location is not None else 0
+        if not e.message.startswith(prefix) or line <= 0 or _PUZZLE_LINE.search("\n".join(text.split("\n", line)[:line])):
+            raise  # a puzzle file with a mistake: 'domain:' or 'problem:' before the error line
+        raise InputError(f"this does not look like a tamp {kind} file: YAML cannot read it "
+                         f"({e.message[len(prefix):]}) and no '{kind}:' line comes before",
+                         f"a {kind} file is YAML starting with '{kind}: NAME', or PDDL; is this the right file?",
+                         e.location) from None
+
+
+def _comma_fragment(key: str, value: Y) -> bool:
+    """Whether a key of a '{...}' mapping is the tail of a value YAML cut at a comma ('l)' of 'at(w, l)')."""
+    return value.in_flow == "{+" and value.value is None
 
 
 def _colon_hint(y: Y) -> str | None:
@@ -296,8 +370,8 @@ class _DomainReader(_Reader):
             self.err(msg, hint, loc)
 
     def read(self, y: Y) -> Domain:
-        if not y.is_map:
-            self.err("a domain file must be a mapping", "start with 'domain: NAME'", y.loc)
+        if not y.is_map or not set(y.value) & DOMAIN_KEYS:
+            self.err(*_not_a_puzzle(y, "domain", DOMAIN_KEYS), y.loc)
             self.finish()
         if "problem" in y.value and not set(y.value) & (DOMAIN_KEYS - {"domain", "description", "numbers"}):
             self.err("this is a problem file (it has 'problem:'), given where the domain belongs",
@@ -336,7 +410,7 @@ class _DomainReader(_Reader):
             parsed = self.expression(c, "constraint")
             if parsed is None:
                 continue
-            res = self.resolver(c, sig, constants)
+            res = self.resolver(c, sig, constants, "a constraint")
             formula = res.formula(parsed.formula, {})
             if res.ok:
                 constraints[cname] = Constraint(cname, E.ConstraintExpr(parsed.mode, formula, pos=parsed.pos),
@@ -422,7 +496,10 @@ class _DomainReader(_Reader):
             if v.value is not None and (not isinstance(v.value, int) or isinstance(v.value, bool)):
                 self.err(f"the default of number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
                 continue
-            out[n] = v.value
+            if v.value is not None and abs(v.value) > NUMBER_LIMIT:
+                self.err(f"the default of number '{n}' is {v.value:,}, beyond +-2**62 ({NUMBER_LIMIT:,})",
+                         "the graph builder computes in 64-bit integers: give a smaller value", v.loc)
+            out[n] = v.value  # still declared and set (the file is refused): its uses raise nothing more
         return out
 
     def action(self, name: str, y: Y, loc: Location, sig: dict, constants: dict) -> Action | None:
@@ -499,6 +576,9 @@ class _DomainReader(_Reader):
                         continue
                     args.append(res.term(a, scope, want="any"))
                 skill = SkillCall(parsed.name, tuple(args), sy.loc)
+                if parsed.name not in SKILL_NAMES:  # with the file's other errors, not only once they are fixed
+                    self.err(f"action '{name}' binds the unknown skill '{parsed.name}'",
+                             suggest(parsed.name, SKILL_NAMES), sy.loc)
         if len(self.errors) > n_errors:
             return None
         action = Action(name, tuple(params), precondition, tuple(effects), cost, skill, loc)
@@ -557,11 +637,16 @@ class _DomainReader(_Reader):
         for e in _walk(r):
             if isinstance(e, E.Var):
                 what = f"the {'parameter' if e.name in params else 'variable'} '?{e.name}'"
+                if e.name == pname.lstrip("?"):  # '0..?k': the example '?k <= ?k' would say nothing
+                    self.err(f"the range of '{pname}' uses '?{e.name}' itself: a range may use only integers and "
+                             "problem numbers", "give a fixed range of integers and problem numbers, such as "
+                             "'0..capacity'", y.offset_loc(e.pos))
+                    return False
                 self.err(f"the range of '{pname}' uses {what}: a range may use only integers and problem numbers",
                          f"give a fixed range and bound it in the precondition, e.g. "
                          f"'?{pname.lstrip('?')} <= {_bare(r.high)}'", y.offset_loc(e.pos))
                 return False
-            if isinstance(e, E.Call) and e.name in sig["functions"]:
+            if isinstance(e, (E.Call, E.Name)) and e.name in sig["functions"]:  # 'load(?b)', or bare 'load'
                 self.err(f"the range of '{pname}' uses the function '{e.name}': a range may use only integers and "
                          "problem numbers", f"give a fixed range and bound it in the precondition, e.g. "
                          f"'?{pname.lstrip('?')} <= {_bare(r.high)}'", y.offset_loc(e.pos))
@@ -694,10 +779,23 @@ class _FastInit:
     """
 
     def __init__(self, sig: dict, objects: dict[str, str], domain: Domain):
-        self.preds = {n: g.arg_types for n, g in sig["predicates"].items()}  # name -> argument types
-        self.funcs = {n: g.arg_types for n, g in sig["functions"].items()}
-        self.objects, self.domain = objects, domain
-        self.fits: dict[tuple[str, str], bool] = {}  # (object, wanted type) -> fits
+        self.sig, self.objects, self.domain = sig, objects, domain
+        self.fit: dict[str, frozenset[str]] = {}  # type -> the objects of it or of a subtype (int: none)
+        # name -> for each argument the objects that fit it (one set lookup per argument), filled on first use
+        self.preds: dict[str, tuple[frozenset[str], ...]] = {}
+        self.funcs: dict[str, tuple[frozenset[str], ...]] = {}
+
+    def fitting(self, name: str, predicate: bool) -> tuple[frozenset[str], ...] | None:
+        """The sets of objects that fit each argument of a predicate (or function), None if it is unknown."""
+        g = self.sig["predicates" if predicate else "functions"].get(name)
+        if g is None:
+            return None
+        for want in g.arg_types:
+            if want not in self.fit:
+                ok = {t for t in set(self.objects.values()) if t is not None and self.domain.is_subtype(t, want)}
+                self.fit[want] = frozenset(o for o, t in self.objects.items() if t in ok)
+        out = (self.preds if predicate else self.funcs)[name] = tuple(self.fit[w] for w in g.arg_types)
+        return out
 
     def take(self, items: list[Y], facts: set, values: dict, progress: "_Progress") -> list[Y]:
         """Add every plain entry of ``items`` to facts or values; the others, in order, are returned.
@@ -706,7 +804,8 @@ class _FastInit:
         of a million-fact file that is tamp's own.
         """
         rest: list[Y] = []
-        match, preds, funcs, fits = _FACT.match, self.preds, self.funcs, self.fits
+        match, preds, funcs, strip = _FACT.match, self.preds, self.funcs, str.strip
+        add = facts.add
         for i, item in enumerate(items):
             if not i & 0x3FFF:
                 progress.tick(i)
@@ -716,29 +815,28 @@ class _FastInit:
                 rest.append(item)
                 continue
             name, argtext, value = m.groups()
-            args = tuple([a.strip() for a in argtext.split(",")]) if argtext.strip() else ()
-            types = (preds if value is None else funcs).get(name)
-            ok = types is not None and len(args) == len(types)
+            sets = (preds if value is None else funcs).get(name)  # per argument, the objects that fit
+            if sets is None:
+                sets = self.fitting(name, value is None)
+                if sets is None:
+                    rest.append(item)
+                    continue
+            args = tuple(map(strip, argtext.split(","))) if argtext and not argtext.isspace() else ()
+            ok = len(args) == len(sets)
             if ok:
-                for a, want in zip(args, types):
-                    fit = fits.get((a, want))
-                    if fit is None:
-                        fit = fits[(a, want)] = self.fit(a, want)
-                    if not fit:
+                for a, fit in zip(args, sets):
+                    if a not in fit:
                         ok = False
                         break
-            key = (name, *args)
             if ok and value is None:
-                facts.add(key)
-            elif ok and values.get(key, int(value)) == int(value):
+                add((name, *args))
+                continue
+            key = (name, *args)
+            if ok and values.get(key, int(value)) == int(value):
                 values[key] = int(value)
             else:
                 rest.append(item)
         return rest
-
-    def fit(self, arg: str, want: str) -> bool:
-        t = self.objects.get(arg)
-        return t is not None and self.domain.is_subtype(t, want)
 
 
 class _Progress:
@@ -761,8 +859,9 @@ class _Progress:
 
     def done(self, facts: int, values: int) -> None:
         dt = time.perf_counter() - self.start
-        rate = f", {self.total / dt:,.0f} entries/s" if dt > 0.05 else ""
-        _log.debug("read %s: %s and %s in %.3f s%s", self.what, plural(facts, "fact"), plural(values, "value"), dt, rate)
+        rate = f", {self.total / dt:,.0f} entries/s for this stage alone" if dt > 0.05 else ""
+        _log.debug("read %s: %s and %s checked in %.3f s%s", self.what, plural(facts, "fact"),
+                   plural(values, "value"), dt, rate)
 
 
 class _ProblemReader(_Reader):
@@ -772,8 +871,8 @@ class _ProblemReader(_Reader):
 
     def read(self, y: Y) -> Problem:
         d = self.domain
-        if not y.is_map:
-            self.err("a problem file must be a mapping", "start with 'problem: NAME'", y.loc)
+        if not y.is_map or not set(y.value) & (PROBLEM_KEYS | DOMAIN_KEYS):
+            self.err(*_not_a_puzzle(y, "problem", PROBLEM_KEYS), y.loc)
             self.finish()
         domain_only = sorted(set(y.value) & (DOMAIN_KEYS - PROBLEM_KEYS))
         if "problem" not in y.value and domain_only:
@@ -806,7 +905,7 @@ class _ProblemReader(_Reader):
                 continue
             parsed = self.expression(item, "formula")
             if parsed is not None:
-                goal_parts.append(self.resolver(item, sig, objects).formula(parsed, {}))
+                goal_parts.append(self.resolver(item, sig, objects, "the goal").formula(parsed, {}))
         goal = goal_parts[0] if len(goal_parts) == 1 else E.And(tuple(goal_parts)) if goal_parts \
             else E.BoolConst(True)
         scene = y.get("scene")
@@ -833,7 +932,10 @@ class _ProblemReader(_Reader):
             if not isinstance(v.value, int) or isinstance(v.value, bool):
                 self.err(f"number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
                 continue
-            out[n] = v.value
+            if abs(v.value) > NUMBER_LIMIT:
+                self.err(f"number '{n}' is {v.value:,}, beyond +-2**62 ({NUMBER_LIMIT:,})",
+                         "the graph builder computes in 64-bit integers: give a smaller value", v.loc)
+            out[n] = v.value  # still declared and set (the file is refused): its uses raise nothing more
         for n, default in d.numbers.items():
             if n not in out and n not in given:
                 if default is None:
@@ -944,7 +1046,7 @@ def domain_from_text(text: str, file: str) -> tuple[Domain, bool]:
 
         d = read_pddl_domain(text, file)
     else:
-        y, errors = parse_yaml(text, file)
+        y, errors = _parse_puzzle(text, file, "domain")
         d = read_domain(y, file, errors)
     _log.debug("domain '%s': %s", d.name, _counts(type=len(d.types) - 1, constant=len(d.constants),
                predicate=len(d.predicates), function=len(d.functions), number=len(d.numbers),
@@ -968,12 +1070,28 @@ def problem_from_text(text: str, file: str, domain: Domain) -> tuple[Problem, bo
             pp = read_pddl_problem(text, file, domain)
         p, unit = pp.problem, not pp.minimize_cost
     else:
-        y, errors = parse_yaml(text, file)
+        start = time.perf_counter()
+        y, errors = _parse_puzzle(text, file, "problem")
+        parsed = time.perf_counter()
         p = read_problem(y, file, domain, errors)
+        _log_read_time(p, start, parsed)
     _log.debug("problem '%s': %s, %s", p.name, _counts(object=len(p.objects), number=len(p.numbers),
                **{"init fact": len(p.init_facts), "init value": len(p.init_values)}),
                "a scene" if p.scene is not None else "no scene")
     return p, unit
+
+
+def _log_read_time(p: Problem, start: float, parsed: float) -> None:
+    """The whole read of a problem, every stage counted: the honest rate (the init check's own line counts
+    its stage only). In the -v log when it took a while, else in -vv."""
+    now = time.perf_counter()
+    entries = len(p.init_facts) + len(p.init_values)
+    what = plural(len(p.init_facts), "init fact") + (f" and {plural(len(p.init_values), 'value')}"
+                                                    if p.init_values else "")
+    rate = f", {entries / (now - start):,.0f} init entries/s over the whole read" if now - start > 0.05 else ""
+    level = logging.INFO if now - start >= 1.0 else logging.DEBUG
+    _log.log(level, "read %s: %s in %.3f s (YAML %.3f s, checks %.3f s)%s", p.file, what,
+             now - start, parsed - start, now - parsed, rate)
 
 
 def _counts(**counts: int) -> str:

@@ -22,6 +22,7 @@ import logging
 import os
 import stat
 import sys
+import time
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -36,6 +37,7 @@ from tamp.errors import InputError, Location
 log = logging.getLogger("tamp.lang")
 STDIN = "-"  # the path that means standard input
 _FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+LOG_STAGES_CHARS = 1_000_000  # from this size on, the -v log says when composing starts and -vv how long it took
 FAST_YAML_CHARS = 64_000  # from this size on (far above a hand-written file), libyaml composes
 
 
@@ -44,7 +46,9 @@ def paused_gc() -> Iterator[None]:
     """No cyclic garbage collection while a file becomes millions of small objects.
 
     The objects made here form no cycles, yet each collection walks them all:
-    with collection on, reading grows faster than linearly with the file.
+    with collection on, reading grows faster than linearly with the file. After a
+    large file they are frozen (moved out of the collected generations): the
+    first collection after the pause, walking millions of them, took seconds.
     """
     was = gc.isenabled()
     gc.disable()
@@ -52,7 +56,15 @@ def paused_gc() -> Iterator[None]:
         yield
     finally:
         if was:
+            if gc.get_count()[0] > FREEZE_AFTER:  # millions of young objects: the next collection would walk
+                gc.freeze()  # them all (seconds), and the ones after it again; they live as long as the model
             gc.enable()
+
+
+FREEZE_AFTER = 200_000  # objects allocated with collection paused above which they are frozen (gc.freeze)
+
+
+MAX_ALIAS_NODES_CAP = 10_000_000  # the most TAMP_MAX_ALIAS_NODES may allow: ~10^7 values already take gigabytes
 
 
 @dataclass(frozen=True)
@@ -64,13 +76,17 @@ class Limits:
 
     @classmethod
     def from_env(cls) -> "Limits":
-        """The defaults, raised or lowered by TAMP_MAX_FILE_MB and TAMP_MAX_ALIAS_NODES."""
+        """The defaults, raised or lowered by TAMP_MAX_FILE_MB and TAMP_MAX_ALIAS_NODES.
+
+        The alias limit is capped at ``MAX_ALIAS_NODES_CAP``: every value an alias copies becomes an object
+        in memory, so a larger limit only turns the clear refusal into a MemoryError (or hours of copying)."""
         return cls(int(_env_number("TAMP_MAX_FILE_MB", cls.max_bytes / 1e6, smallest=1e-6) * 1_000_000),
-                   int(_env_number("TAMP_MAX_ALIAS_NODES", cls.max_alias_nodes)))
+                   int(_env_number("TAMP_MAX_ALIAS_NODES", cls.max_alias_nodes, largest=MAX_ALIAS_NODES_CAP)))
 
 
-def _env_number(name: str, default: float, smallest: float = 0.0) -> float:
-    """A limit from the environment; refused, naming the variable, unless a finite number >= ``smallest``.
+def _env_number(name: str, default: float, smallest: float = 0.0, largest: float = float("inf")) -> float:
+    """A limit from the environment; refused, naming the variable, unless a finite number in
+    ``[smallest, largest]``.
 
     A file limit below one byte (0, say) would refuse every file, the user's mistake and not a limit."""
     text = os.environ.get(name, "").strip()
@@ -80,8 +96,13 @@ def _env_number(name: str, default: float, smallest: float = 0.0) -> float:
         v = float(text)
     except ValueError:
         v = -1.0
-    if not v >= smallest or v == float("inf"):
-        want = "a number >= 0" if smallest == 0 else f"a number of at least {smallest:g} (one byte)"
+    if not smallest <= v <= largest or v == float("inf"):
+        if largest != float("inf"):
+            want = f"a number from {smallest:,.0f} to {largest:,.0f} (the maximum)"
+        elif smallest == 0:
+            want = "a number >= 0"
+        else:
+            want = f"a number of at least {smallest:g} (one byte)"
         raise InputError(f"the environment variable {name}={text!r} is not {want}",
                          f"unset it to use the default, {default:g}", Location(name))
     return v
@@ -109,7 +130,7 @@ class Y:
     style: str | None = None  # scalar style: None (plain), "'", '"', "|", ">"
     keys: Mapping[str, Location] = field(default_factory=lambda: _NO_KEYS)  # key positions (a mapping's only)
     segments: list[tuple[int, int, int]] | None = None  # multi-line scalars: (line, column, length) per line
-    in_flow: bool = False  # an item of a '[...]' list
+    in_flow: str = ""  # "[": an item of a '[...]' list, "{": a value in a '{...}' mapping; "[+", "{+": see _mark_flow
 
     @property
     def is_map(self) -> bool:
@@ -150,6 +171,45 @@ class Y:
         return Location(self.loc.file, self.loc.line, self.loc.col + shift + offset)
 
 
+def _mark_flow(entries: list[tuple[str, "Y"]], bracket: str) -> None:
+    """Mark the values of a '[...]' or '{...}': ``bracket``, or ``bracket + '+'`` for the pieces of a value that
+    YAML cut at a comma inside parentheses ('b' and 'c)' of '[at(a, b, c)]'): the first piece's error is the one
+    to report."""
+    depth = 0
+    for key, v in entries:
+        v.in_flow = bracket + "+" if depth > 0 else bracket
+        text = key + (v.value if isinstance(v.value, str) else "")
+        depth = max(depth + text.count("(") - text.count(")"), 0)
+
+
+class TagError(InputError):
+    """A refused YAML tag, with the end of the tagged value: an error inside that value (the text of
+    ``!!python/object/apply:os.system ["echo PWNED"]`` read as an effect) only repeats this one."""
+
+    def __init__(self, message: str, hint: str, location: Location, end: tuple[int, int]):
+        super().__init__(message, hint, location)
+        self.end = end
+
+    def covers(self, where: Location | None) -> bool:
+        """Whether ``where`` is inside the tagged value."""
+        loc = self.location
+        return where is not None and where.file == loc.file and \
+            (loc.line, loc.col) <= (where.line, where.col) < self.end
+
+
+class DuplicateKey(InputError):
+    """A key given twice in one mapping: the error, and the value given the second time.
+
+    The value is not in the mapping (which keeps the first), but a reader may still take what it declares
+    (objects under a type written twice) so that their uses raise nothing more: the cause is reported once.
+    """
+
+    def __init__(self, message: str, hint: str, location: Location, key: str, value: "Y"):
+        super().__init__(message, hint, location)
+        self.key, self.value = key, value
+        self.mapping: Y | None = None  # the mapping it was given in
+
+
 def _loc(file: str, mark) -> Location:
     return Location(file, mark.line + 1, mark.column + 1)
 
@@ -171,6 +231,7 @@ class _Converter:
                 self._tag_error(node, loc)
             out: dict[str, Y] = {}
             keys: dict[str, Location] = {}
+            dups: list[DuplicateKey] = []
             for knode, vnode in node.value:
                 kloc = _loc(self.file, knode.start_mark)
                 if knode.tag == "tag:yaml.org,2002:merge":
@@ -181,18 +242,24 @@ class _Converter:
                     continue
                 key = str(knode.value)
                 if key in out:
-                    self.errors.append(InputError(f"duplicate key '{key}'",
-                                                  f"first given at line {keys[key].line}", kloc))
+                    dups.append(DuplicateKey(f"duplicate key '{key}'", f"first given at line {keys[key].line}",
+                                             kloc, key, self.convert(vnode)))
                     continue
                 keys[key] = kloc
                 out[key] = self.convert(vnode)
-            return Y(out, loc, keys=keys)
+            y = Y(out, loc, keys=keys)
+            if node.flow_style:
+                _mark_flow(list(out.items()), "{")
+            for d in dups:
+                d.mapping = y
+            self.errors.extend(dups)
+            return y
         if isinstance(node, yaml.SequenceNode):
             if node.tag != "tag:yaml.org,2002:seq":
                 self._tag_error(node, loc)
             items = [self.convert(n) for n in node.value]
-            for item in items:
-                item.in_flow = bool(node.flow_style)
+            if node.flow_style:
+                _mark_flow([("", item) for item in items], "[")
             return Y(items, loc)
         if node.tag not in _SAFE_TAGS:
             self._tag_error(node, loc)
@@ -244,8 +311,9 @@ class _Converter:
         return out or None
 
     def _tag_error(self, node: yaml.Node, loc: Location) -> None:
-        self.errors.append(InputError(f"YAML tag '{node.tag}' is not allowed",
-                                      "puzzle files are plain data: remove the tag", loc))
+        end = (node.end_mark.line + 1, node.end_mark.column + 1)
+        self.errors.append(TagError(f"YAML tag '{node.tag}' is not allowed",
+                                    "puzzle files are plain data: remove the tag", loc, end))
 
 
 def read_yaml(path: str | Path, limits: Limits | None = None) -> tuple[Y, list[InputError]]:
@@ -269,6 +337,7 @@ def read_text(path: str | Path, limits: Limits | None = None) -> tuple[str, str]
     file = "<stdin>" if str(path) == STDIN else str(path)
     if not file:
         raise InputError("the path is empty", "give the path of a .yaml or .pddl file, or '-' for standard input", Location("''"))
+    start = time.perf_counter()
     data = _read_stdin(limits) if str(path) == STDIN else _read_file(Path(path), limits)
     try:
         text = data.decode("utf-8")
@@ -278,7 +347,7 @@ def read_text(path: str | Path, limits: Limits | None = None) -> tuple[str, str]
         col = e.start - (before.rfind(b"\n") + 1) + 1
         raise InputError(f"the file is not UTF-8 text (byte 0x{data[e.start]:02x})",
                          "puzzle files are UTF-8 text; is this the right file?", Location(file, line, col)) from None
-    log.debug("read %s: %s bytes", file, f"{len(data):,}")
+    log.debug("read %s: %s bytes in %.3f s", file, f"{len(data):,}", time.perf_counter() - start)
     return file, text[1:] if text.startswith("\ufeff") else text
 
 
@@ -375,6 +444,10 @@ def _compose(text: str) -> yaml.Node | None:
 def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, list[InputError]]:
     """Parse YAML text (see ``read_yaml``)."""
     limits = limits or Limits.from_env()
+    big = len(text) >= LOG_STAGES_CHARS
+    if big:  # the next seconds are libyaml's: say so in the -v log, as the init check later shows its progress
+        log.info("%s: composing the YAML (%.1f MB)", file, len(text) / 1e6)
+    start = time.perf_counter()
     try:
         node = _compose(text)
     except yaml.MarkedYAMLError as e:
@@ -393,13 +466,23 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
         raise InputError("the file is empty", "expected a YAML mapping", Location(file, 1, 1))
     if "*" in text and "&" in text:  # no anchor or no alias: nothing shared, skip the walk
         check_aliases(node, file, limits.max_alias_nodes)
+    composed = time.perf_counter()
     conv = _Converter(file, text)
     try:
         with paused_gc():
-            return conv.convert(node), conv.errors
+            y = conv.convert(node)
+        if big:
+            log.debug("%s: YAML composed in %.3f s, its nodes turned into located values in %.3f s", file,
+                      composed - start, time.perf_counter() - composed)
+        return y, conv.errors
     except RecursionError:
         raise InputError("the YAML is nested too deeply", "puzzle files need only a few levels",
                          Location(file)) from None
+    except MemoryError:  # aliases within the limit that still do not fit (a limit raised near its cap, a small ulimit)
+        conv = node = None
+        raise InputError("the file does not fit in memory once its YAML aliases are expanded",
+                         f"the alias limit is {limits.max_alias_nodes:,} values (TAMP_MAX_ALIAS_NODES, at most "
+                         f"{MAX_ALIAS_NODES_CAP:,}): lower it, or write the values out", Location(file)) from None
 
 
 def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputError:
@@ -419,6 +502,9 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
                    "or a key is indented more than the keys beside it")
     elif "expected <block end>" in problem:
         context = "check the indentation: the keys of one mapping must line up"
+    unclosed = _unclosed_flow(e, text)
+    if unclosed is not None:
+        return unclosed(file)
     if "flow sequence" in context:
         context += "; inside [...] YAML splits at every comma and '?' starts a key: " \
                    "write one '- item' line per expression, or quote each item"
@@ -426,6 +512,32 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
         context += "; inside {...} YAML splits at every comma and '?' starts a key: " \
                    "write one 'key: value' line per entry, or quote each value"
     return InputError(f"YAML syntax error: {problem}", context, loc)
+
+
+_CLOSERS = {"flow mapping": ("{", "}", "mapping"), "flow sequence": ("[", "]", "list")}
+
+
+def _unclosed_flow(e: yaml.MarkedYAMLError, text: str):
+    """A '{' or '[' that is never closed, if that is what the error is: the file ends inside it, or the lines
+    after it are read as more of it (the line the error is on follows one that neither closes it nor ends
+    with a comma). Returns a function of the file name making the error, located at the opener."""
+    context, problem, cm, pm = e.context or "", e.problem or "", e.context_mark, e.problem_mark
+    kind = next((k for k in _CLOSERS if k in context), None)
+    if kind is None or cm is None or pm is None or not problem.startswith("expected ','"):
+        return None
+    opener, closer, what = _CLOSERS[kind]
+    lines = text.split("\n")
+    if "<stream end>" not in problem:
+        if pm.line <= cm.line or pm.line - 1 >= len(lines):
+            return None
+        before = lines[pm.line - 1].split(" #")[0].rstrip()
+        if before.endswith((",", "{", "[")):
+            return None
+    return lambda file: InputError(
+        f"YAML syntax error: the '{opener}' of this {what} is never closed: the '{closer}' is missing",
+        f"end the {what} with '{closer}'"
+        + (f"; YAML read line {pm.line + 1} as more of it" if "<stream end>" not in problem else ""),
+        _loc(file, cm))
 
 
 def _tab_indents(text: str, mark) -> bool:
@@ -447,10 +559,13 @@ def check_aliases(root: yaml.Node, file: str, limit: int) -> None:
 
     The composer shares an aliased node instead of copying it, so the walk
     counts each distinct node once, with its expanded size memoised: a billion
-    laughs costs a few hundred steps here instead of a billion later.
+    laughs costs a few hundred steps here instead of a billion later. A refusal
+    names the line of the anchor whose copies cost the most (an aliased node
+    keeps its anchor's position: the aliases themselves leave no trace).
     """
     size: dict[int, int] = {}
-    distinct = 0
+    refs: dict[int, int] = {}  # node -> how many times a distinct parent holds it (2 or more: aliased)
+    nodes: dict[int, yaml.Node] = {}
     stack: list[tuple[yaml.Node, bool]] = [(root, False)]
     open_: set[int] = set()
     while stack:
@@ -458,7 +573,10 @@ def check_aliases(root: yaml.Node, file: str, limit: int) -> None:
         key = id(node)
         if done:
             open_.discard(key)
-            size[key] = 1 + sum(size[id(c)] for c in _kids(node))
+            kids = _kids(node)
+            size[key] = 1 + sum(size[id(c)] for c in kids)
+            for c in kids:
+                refs[id(c)] = refs.get(id(c), 0) + 1
             continue
         if key in size:
             continue
@@ -466,14 +584,17 @@ def check_aliases(root: yaml.Node, file: str, limit: int) -> None:
             raise InputError("a YAML alias refers to the collection that contains it",
                              "remove the alias (*name) or copy the values", _loc(file, node.start_mark))
         open_.add(key)
-        distinct += 1
+        nodes[key] = node
         stack.append((node, True))
         stack.extend((c, False) for c in _kids(node) if id(c) not in size)
-    extra = size[id(root)] - distinct
+    extra = size[id(root)] - len(nodes)
     if extra > limit:
+        worst = max(refs, key=lambda k: (refs[k] - 1) * size[k])
+        anchor = nodes[worst]
         raise InputError(f"YAML aliases expand the file by {extra:,} values, more than the limit of {limit:,}",
-                         "a 'billion laughs'? write the values out, or raise the limit with "
-                         "TAMP_MAX_ALIAS_NODES", Location(file))
+                         f"the value anchored here is copied by {refs[worst] - 1:,} aliases; a 'billion laughs'? "
+                         "write the values out, or raise the limit with TAMP_MAX_ALIAS_NODES (at most "
+                         f"{MAX_ALIAS_NODES_CAP:,})", _loc(file, anchor.start_mark))
 
 
 def _kids(node: yaml.Node) -> list[yaml.Node]:
