@@ -156,7 +156,8 @@ class _Grounder:
                                      problem.init_loc or Location(problem.file))
 
     # ----------------------------------------------------------- domains
-    def values_of(self, t: str | E.TypeRange, where: str) -> list:
+    def values_of(self, t: str | E.TypeRange, where: str, loc: Location | None = None) -> list:
+        """The values a parameter or quantified variable ranges over; ``loc``: where to say an empty range is."""
         if isinstance(t, E.TypeRange):
             lo, hi = static_int(t.low, self.p.numbers), static_int(t.high, self.p.numbers)
             if lo is None or hi is None:
@@ -167,7 +168,10 @@ class _Grounder:
                                     "narrow the range, or raise --max-bindings")
             if hi < lo and (where, lo, hi) not in self.warned:
                 self.warned.add((where, lo, hi))
-                log.warning("the range %s..%s in %s is empty", lo, hi, where)
+                text = f"the range {lo}..{hi} in {where} is empty"
+                log.warning("%s", InputError(text, "it takes no value, so nothing is grounded over it: check its "
+                                             "bounds and the problem numbers they use", loc).render()
+                            if loc is not None else text)
             return list(range(lo, hi + 1))
         return self.p.objects_of(self.d, t)
 
@@ -264,7 +268,7 @@ class _Grounder:
             fv = E.free_vars(c)
             depth = max((order.index(v) for v in fv), default=-1)
             checks.setdefault(depth, []).append((ci, c))
-        domains = [self.values_of(p.type, f"parameter '{p.name}' of '{action.name}'") for p in params]
+        domains = [self.values_of(p.type, f"parameter '{p.name}' of '{action.name}'", action.loc) for p in params]
         rank = [{v: r for r, v in enumerate(dom)} for dom in domains]
         joins = self.static_joins(params, conj, order, rank) if self.join else {}
         after, differ = _group_rules(action, order)
@@ -427,7 +431,8 @@ class _Grounder:
             envs = [env]
             if eff.variables:
                 names = [d.name for d in eff.variables]
-                doms = [self.values_of(d.type, f"'forall' in an effect of '{action.name}'") for d in eff.variables]
+                doms = [self.values_of(d.type, f"'forall' in an effect of '{action.name}'", action.loc)
+                        for d in eff.variables]
                 envs = [{**env, **dict(zip(names, combo))} for combo in itertools.product(*doms)]
             for e2 in envs:
                 cond = True if eff.condition is None else self.simp(eff.condition, e2)
