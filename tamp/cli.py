@@ -10,17 +10,12 @@ from __future__ import annotations
 
 import sys
 
-from tamp.interrupt import Interruption, flush_std  # signal and sys only: imported before the try below
+if __name__ == "__main__":  # python -m tamp.cli: the console script's early signal handlers first (tamp.entry)
+    import tamp.entry
 
+from tamp.interrupt import TampInterruption, flush_std, std_streams  # signal and sys only: before the try below
 
-class _SigintSeen(Interruption):
-    """The command's interruption: ``tamp: interrupted`` (130) or ``tamp: terminated (SIGTERM)`` (143), said once.
-    A library may turn the KeyboardInterrupt into another error, and that is still an interruption, not a bug."""
-
-    @classmethod
-    def line(cls) -> str:
-        return "tamp: terminated (SIGTERM)" if cls.terminated else "tamp: interrupted"
-
+_SigintSeen = TampInterruption  # the command's interruption (shared with tamp.entry, the console script)
 
 if sys.unraisablehook is sys.__unraisablehook__:  # not when a caller installed its own
     sys.unraisablehook = _SigintSeen.unraisable
@@ -37,9 +32,8 @@ try:  # Ctrl-C while starting: the one line it gives later, not a traceback
     from tamp import __version__
     from tamp.errors import ErrorList, TampError
     from tamp.words import plural
-except KeyboardInterrupt:
-    sys.stderr.write("tamp: interrupted\n")
-    raise SystemExit(130) from None
+except KeyboardInterrupt:  # imported by a caller of its own (tamp.entry says it for the console script)
+    raise SystemExit(_SigintSeen.say("--json" in sys.argv[1:])) from None
 
 DEFAULT_MAX_STATES = 1_000_000  # as tamp.task.graph's (a test checks): not imported, for start-up time
 DEFAULT_MAX_BINDINGS = 1_000_000  # as tamp.task.ground's
@@ -1061,16 +1055,9 @@ COMMANDS = {"convert": _cmd_convert, "run": _cmd_run, "check": _cmd_check, "expl
             "graph": _cmd_graph, "replay": _cmd_replay, "plot": _cmd_plot, "bench": _cmd_bench}
 
 
-def _interrupted_json() -> None:
-    """With --json, an interruption before the command's own object is one too: a script reading stdout gets
-    ``{"status": "interrupted", "reason": ...}`` whenever it was stopped (after refinement began, the run's
-    solution object says the same, with what was planned)."""
-    if not _Parser.json_errors:
-        return
-    try:
-        print(json.dumps({"status": "interrupted", "reason": _SigintSeen.what()}, indent=1))
-    except (OSError, ValueError):  # the reader has gone
-        pass
+def _ours(handler) -> bool:
+    """The command's own handler, installed by tamp.entry before tamp.cli was imported."""
+    return isinstance(handler, _SigintSeen)
 
 
 class _LateInterrupt:
@@ -1100,6 +1087,7 @@ def main(argv: list[str] | None = None) -> int:
     import signal
 
     if argv is None:
+        std_streams()  # a stream closed at start (>&-, 2>&-) is /dev/null: no traceback, the exit status kept
         _one_blas_thread()
     code = _main(argv)
     late = signal.getsignal(signal.SIGINT)
@@ -1157,18 +1145,24 @@ def _main(argv: list[str] | None) -> int:
         gc.disable()
     args = writer = None
     as_command = argv is None  # the process ends with main: a Ctrl-C after it is still 'interrupted', not a signal death
-    _SigintSeen.seen = _SigintSeen.done = _SigintSeen.terminated = False
+    if not as_command:  # the tests run several commands in one process; the process keeps what tamp.entry saw
+        _SigintSeen.seen = _SigintSeen.done = _SigintSeen.terminated = False
     previous = previous_term = None
     try:
-        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not when a caller installed its own
+        # not when a caller installed its own; tamp.entry's (the console script's, the same class) is ours
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler or _ours(signal.getsignal(signal.SIGINT)):
             previous = signal.signal(signal.SIGINT, _SigintSeen())
+            previous = signal.default_int_handler if _ours(previous) else previous
         # a kill: the recording ends with a status too; also when SIGINT came ignored ('tamp run ... &' in a
         # script, nohup), where a kill is the only way to stop the run
-        if signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:
+        if signal.getsignal(signal.SIGTERM) == signal.SIG_DFL or _ours(signal.getsignal(signal.SIGTERM)):
             previous_term = signal.signal(signal.SIGTERM, _SigintSeen())
+            previous_term = signal.SIG_DFL if _ours(previous_term) else previous_term
     except ValueError:  # not the main thread: signals are not ours to handle
         pass
     try:  # from the first line: Ctrl-C while parsing or importing is an interruption too
+        if _SigintSeen.seen:  # a signal before this try that something swallowed: the handler ignores any other
+            raise KeyboardInterrupt
         argv = sys.argv[1:] if argv is None else argv
         _Parser.json_errors = "--json" in argv
         misplaced = _misplaced_option(argv)
@@ -1209,17 +1203,17 @@ def _main(argv: list[str] | None) -> int:
         return 0
     except Exception as e:
         if _SigintSeen.seen:
-            _interrupted_json()
-            print(_SigintSeen.line(), file=sys.stderr)
-            return _SigintSeen.code()
+            return _SigintSeen.say(_Parser.json_errors)
         if not _is_internal(e):
             raise
-        print(f"tamp: internal error: {e} (please report this with the two files)", file=sys.stderr)
+        message = f"internal error: {e}"
+        print(f"tamp: {message} (please report this with the two files)", file=sys.stderr)
+        if getattr(args, "json", False):  # a script that asked for JSON gets an object, as for any error
+            with contextlib.suppress(OSError, ValueError):
+                print(json.dumps(error_json([TampError(message, "please report this with the two files")]), indent=1))
         return 3
     except KeyboardInterrupt:
-        _interrupted_json()
-        print(_SigintSeen.line(), file=sys.stderr)
-        return _SigintSeen.code()
+        return _SigintSeen.say(_Parser.json_errors)
     finally:
         if writer is not None:
             try:
@@ -1236,4 +1230,4 @@ def _main(argv: list[str] | None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(tamp.entry.guarded(main))

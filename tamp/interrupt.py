@@ -12,7 +12,7 @@ from __future__ import annotations
 import signal
 import sys
 
-__all__ = ["Interruption", "flush_std"]
+__all__ = ["Interruption", "TampInterruption", "flush_std", "std_streams"]
 
 
 class Interruption:
@@ -64,11 +64,71 @@ class Interruption:
         timer.start()
 
 
+class TampInterruption(Interruption):
+    """The ``tamp`` command's interruption: ``tamp: interrupted`` (130) or ``tamp: terminated (SIGTERM)`` (143),
+    said once. Here, not in tamp.cli, so that the console script (tamp.entry) installs it before tamp.cli's
+    imports. A library may turn the KeyboardInterrupt into another error, and that is still an interruption."""
+
+    @classmethod
+    def line(cls) -> str:
+        return "tamp: terminated (SIGTERM)" if cls.terminated else "tamp: interrupted"
+
+    @classmethod
+    def say(cls, json_too: bool) -> int:
+        """Say so (with ``json_too``, also ``{"status": "interrupted", ...}`` on stdout, for a script that asked
+        for JSON) and give the exit status. A reader gone or a stream closed loses the words, not the status."""
+        if json_too:
+            text = '{\n "status": "interrupted",\n "reason": "%s"\n}\n' % cls.what()  # json.dumps(..., indent=1)
+            _write(sys.stdout, text)
+        _write(sys.stderr, cls.line() + "\n")
+        return cls.code()
+
+
+def _write(stream, text: str) -> None:
+    if stream is None:
+        return
+    try:
+        stream.write(text)
+        stream.flush()
+    except (OSError, ValueError):
+        pass
+
+
 def flush_std() -> None:
     """Flush stdout and stderr before ``os._exit``; a reader gone (piped into head) or a stream closed has
     nothing left to keep."""
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
-        except (OSError, ValueError):
+        except (OSError, ValueError, AttributeError):  # AttributeError: None, a stream closed at start
             pass
+
+
+def std_streams() -> None:
+    """A standard stream closed when the process started (``>&-``, ``2>&-``, ``<&-``) becomes /dev/null.
+
+    Python sets ``sys.stdout`` (or ``sys.stderr``) to None then: ``print`` to a None stderr writes on
+    stdout, ``.write`` and ``.flush`` raise. And the first file tamp opens would take the free descriptor,
+    so that a child process (the recording's writer) or a C library writing to 1 or 2 would write into
+    it. So each closed descriptor 0-2 is opened on /dev/null, in order (the lowest free one is the one
+    wanted), and a None stdout or stderr writes there: output nobody can read is dropped, the exit status
+    stays the command's. A None ``sys.stdin`` stays None, so that reading '-' can say standard input is closed.
+    """
+    import os
+
+    for fd, mode in ((0, os.O_RDONLY), (1, os.O_WRONLY), (2, os.O_WRONLY)):
+        try:
+            os.fstat(fd)
+        except OSError:
+            try:
+                opened = os.open(os.devnull, mode)
+            except OSError:
+                continue
+            if opened != fd:  # another descriptor below was free after all: not ours to move
+                os.close(opened)
+    for name, fd in (("stdout", 1), ("stderr", 2)):
+        if getattr(sys, name) is None:
+            try:
+                setattr(sys, name, open(fd, "w", encoding="utf-8", errors="backslashreplace", closefd=False))
+            except OSError:
+                pass

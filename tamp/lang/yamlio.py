@@ -333,7 +333,15 @@ def _read_at_most(stream, limit: int) -> bytes:
 
 
 def _read_stdin(limits: Limits) -> bytes:
-    data = _read_at_most(sys.stdin.buffer, limits.max_bytes)
+    """Standard input, bounded; closed at start (``<&-``: ``sys.stdin`` is None) or unreadable, an InputError."""
+    stream = getattr(sys.stdin, "buffer", None)
+    if stream is None:
+        raise InputError("standard input is closed, so '-' has nothing to read",
+                         "pipe the file in, or give its path", Location("<stdin>"))
+    try:
+        data = _read_at_most(stream, limits.max_bytes)
+    except OSError as e:
+        raise InputError(*_os_words(e), Location("<stdin>")) from None
     if len(data) > limits.max_bytes:
         raise _too_big("<stdin>", limits)
     return data
