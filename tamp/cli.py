@@ -84,7 +84,8 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
     p.add_argument("-v", "--verbose", action="count", default=0, help="log each stage to stderr (-vv: debug)")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
+    # its own dest: argparse would let a sub-command's count replace the top's ('tamp -v run ... -v' was -v)
+    common.add_argument("-v", "--verbose", action="count", dest="verbose_after", default=0,
                         help="log each stage to stderr (-vv: debug)")
 
     run = sub.add_parser("run", help="solve a problem and print the plan", parents=[common],
@@ -167,12 +168,16 @@ class _Parser(argparse.ArgumentParser):
     command: str | None = None  # the sub-command named on the command line, once known
 
     def error(self, message: str):
+        """``tamp: error: MESSAGE (see 'tamp run --help')`` below the sub-command's usage, as every other error
+        says ``tamp: error:`` (argparse's own was ``tamp run: error: ...``); exit 2."""
         sub = self._sub_command_parser()
         if sub is not None and message.startswith("unrecognized arguments"):
             sub.error(message)  # argparse finds extras at the top: its usage and help are the sub-command's
+        error = TampError(message, f"see '{self.prog} --help'")
         if _Parser.json_errors:
-            print(json.dumps(error_json([TampError(message, f"see '{self.prog} --help'")]), indent=1))
-        super().error(message)
+            print(json.dumps(error_json([error]), indent=1))
+        self.print_usage(sys.stderr)
+        self.exit(2, f"tamp: error: {error.render()}\n")
 
     def _sub_command_parser(self) -> "argparse.ArgumentParser | None":
         if self._subparsers is None or _Parser.command not in COMMANDS:
@@ -1176,6 +1181,7 @@ def _main(argv: list[str] | None) -> int:
         parser = build_parser(command)
         args = parser.parse_args(argv)
         args.writer = writer
+        args.verbose += getattr(args, "verbose_after", 0)  # -v before and after the sub-command, counted together
         if args.command is None:  # bare 'tamp': show what it can do, on stderr (stdout is for results)
             parser.print_help(sys.stderr)
             return 2

@@ -284,3 +284,35 @@ def test_openblas_gets_one_thread_unless_the_user_chose_a_number(monkeypatch):
     monkeypatch.setenv("OMP_NUM_THREADS", "4")  # OpenBLAS reads this one too: the user's choice stands
     _one_blas_thread()
     assert "OPENBLAS_NUM_THREADS" not in os.environ
+
+
+@pytest.mark.parametrize("argv", [["-v", "validate", *RIVER, "-v"], ["-vv", "validate", *RIVER],
+                                  ["validate", "-v", *RIVER, "-v"], ["-v", "-v", "validate", *RIVER]])
+def test_v_before_and_after_the_sub_command_count_together(capsys, argv):
+    """'tamp -v run ... -v' is -vv: debug (argparse let the sub-command's count replace the top's)."""
+    code, _, err = run(capsys, *argv)
+    assert code == 0 and "tamp: debug: tamp.lang: read " in err
+
+
+def test_one_v_either_side_is_info_only(capsys):
+    for argv in (["-v", "validate", *RIVER], ["validate", *RIVER, "-v"]):
+        code, _, err = run(capsys, *argv)
+        assert code == 0 and "tamp: info: " in err and "tamp: debug" not in err
+
+
+@pytest.mark.parametrize("argv,says,prog", [
+    (["run", *RIVER, "--bogus"], "unrecognized arguments: --bogus", "tamp run"),
+    (["run", *RIVER, "--search", "sideways"], "argument --search: invalid choice: 'sideways'", "tamp run"),
+    (["validate"], "the following arguments are required: DOMAIN", "tamp validate"),
+    (["--bogus"], "unrecognized arguments: --bogus", "tamp"),
+    (["nosuch"], "argument COMMAND: invalid choice: 'nosuch'", "tamp"),
+])
+def test_usage_errors_say_tamp_error_as_every_other_error(capsys, argv, says, prog):
+    """argparse said 'tamp run: error: ...'; now the one prefix, the sub-command's usage and help named, exit 2."""
+    with pytest.raises(SystemExit) as e:
+        main(argv)
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and err.startswith(f"usage: {prog} ")
+    last = err.splitlines()[-1]
+    assert last.startswith(f"tamp: error: {says}") and last.endswith(f"(see '{prog} --help')"), last
+    assert ": error:" not in err.replace("tamp: error:", "")

@@ -310,7 +310,7 @@ def test_an_unknown_option_names_the_sub_command_it_was_given_to(capsys, argv, p
     with pytest.raises(SystemExit) as e:
         main(argv)
     out, err = capsys.readouterr()
-    assert e.value.code == 2 and f"{prog}: error: unrecognized arguments: " in err
+    assert e.value.code == 2 and "tamp: error: unrecognized arguments: " in err and f"(see '{prog} --help')" in err
     assert err.startswith(f"usage: {prog} ")
     if "--json" in argv:
         assert json.loads(out)["errors"][0]["hint"] == f"see '{prog} --help'"
@@ -326,7 +326,7 @@ def test_an_option_before_its_sub_command_says_where_it_goes(capsys, argv, optio
         main(argv)
     out, err = capsys.readouterr()
     assert e.value.code == 2 and err.startswith(f"usage: {prog} ")
-    assert f"{prog}: error: {option} goes after the sub-command: {prog} {option} ..." in err
+    assert f"tamp: error: {option} goes after the sub-command: {prog} {option} ... (see '{prog} --help')" in err
     if "--json" in argv:
         assert json.loads(out)["errors"][0]["hint"] == f"see '{prog} --help'"
 
