@@ -102,7 +102,8 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
                      help="; ".join(f"{s.name}: {s.description}" for s in SEARCHES.values())
                      + " (default: %(default)s)")
     run.add_argument("--heuristic", default=None, choices=list(HEURISTICS),
-                     help="for astar; " + "; ".join(
+                     help="for the searches that use one (" + ", ".join(
+                         name for name, spec in SEARCHES.items() if spec.uses_heuristic) + "); " + "; ".join(
                          f"{h.name}: {h.description}{'' if h.admissible else ' (not admissible)'}"
                          for h in HEURISTICS.values()) + " (default: hmax)")
     run.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of text")
@@ -292,7 +293,9 @@ def _cmd_run_recorded(args, domain, problem, scene, recorder) -> int:
 
     log = logging.getLogger("tamp")
     if args.heuristic and not SEARCHES[args.search].uses_heuristic:
-        log.warning("--heuristic %s is ignored: %s uses no heuristic (use --search astar)", args.heuristic, args.search)
+        users = " or ".join(name for name, spec in SEARCHES.items() if spec.uses_heuristic)
+        log.warning("--heuristic %s is ignored: %s uses no heuristic (use --search %s)", args.heuristic, args.search,
+                    users)
     if scene is None or args.task_only:
         for flag in ("planner", "seed", "out", "plot"):
             if getattr(args, flag) is not None:
@@ -324,7 +327,8 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
         settings = replace(settings, name=args.planner, params=())  # the scene's params belong to its planner
     if args.seed is not None:
         settings = replace(settings, seed=args.seed)
-    tp = TaskPlanner(domain, problem, args.search, args.heuristic or "hmax", args.max_states, args.max_bindings)
+    tp = _timed_planner(TaskPlanner)(domain, problem, args.search, args.heuristic or "hmax", args.max_states,
+                                     args.max_bindings)
     keeper = _tree_keeper(args)
     ref = Refiner(tp, scene, settings, _tee(recorder, keeper)).run()
     data = solution_json(domain, problem, scene, ref)
@@ -349,6 +353,40 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
     return 0 if ref else 1
 
 
+def _timed_planner(base):
+    """``base`` (TaskPlanner) that adds up the search and validation time of every task plan it gives, for the
+    JSON's ``seconds`` of a run with a scene (the refinement searches once per task plan tried)."""
+
+    class Timed(base):
+        def __init__(self, *args, **kwargs) -> None:
+            super().__init__(*args, **kwargs)
+            self.searched = {"search": 0.0, "validate": 0.0}
+
+        def plan(self, excluded=frozenset()):
+            sol = super().plan(excluded)
+            for k in self.searched:
+                self.searched[k] += sol.seconds[k]
+            return sol
+
+        def seconds_spent(self) -> dict[str, float]:
+            return {"ground": self.seconds["ground"], "graph": self.graph.seconds, **self.searched}
+
+    return Timed
+
+
+def _task_json(dname: str, pname: str, tp, status: str) -> dict:
+    """The task-level fields of ``run --json`` (docs/language.md §9) for a run with a scene, also when no plan
+    refined: the graph the searches built, the search and its heuristic, the time of every search."""
+    from tamp.task.search import SEARCHES
+
+    sg = tp.graph
+    return {"status": status, "domain": dname, "problem": pname, "search": tp.search_name,
+            "heuristic": tp.heuristic if SEARCHES[tp.search_name].uses_heuristic else None,
+            "plan": [], "cost": None, "states": sg.num_states, "edges": sg.num_edges, "goal_states": len(sg.goals),
+            "pruned_transitions": dict(sg.pruned), "trace": [],
+            "seconds": {k: round(v, 6) for k, v in tp.seconds_spent().items()}}
+
+
 def _report_run(args, domain, problem, tp, ref, data, settings) -> None:
     from tamp.outcome import Status
     from tamp.refine import report
@@ -356,10 +394,11 @@ def _report_run(args, domain, problem, tp, ref, data, settings) -> None:
 
     search = tp.search_name + (f" + {tp.heuristic}" if SEARCHES[tp.search_name].uses_heuristic else "")
     if args.json:
-        out = _solution_json(domain.name, problem.name, ref.solution, args) if ref.solution else {}
+        out = _task_json(domain.name, problem.name, tp, data["status"])
+        if ref.solution:  # its plan and trace; the seconds stay those of every task plan's search
+            out.update({k: v for k, v in _solution_json(domain.name, problem.name, ref.solution, args).items()
+                        if k != "seconds"})
         out.update(data)
-        if not ref.solution:
-            out.update({"states": tp.graph.num_states, "edges": tp.graph.num_edges})
         print(json.dumps(out, indent=1))
     else:
         sg = tp.graph

@@ -316,3 +316,85 @@ def test_usage_errors_say_tamp_error_as_every_other_error(capsys, argv, says, pr
     last = err.splitlines()[-1]
     assert last.startswith(f"tamp: error: {says}") and last.endswith(f"(see '{prog} --help')"), last
     assert ": error:" not in err.replace("tamp: error:", "")
+
+
+def _documented_json() -> tuple[set[str], str]:
+    """The fields of docs/language.md §9's --json table, and the text of its status row."""
+    text = (ROOT / "docs/language.md").read_text(encoding="utf-8")
+    table = text.split("<!-- json-fields -->", 1)[1].split("\n\n", 1)[0]
+    rows = {m.group(1): m.group(0) for m in re.finditer(r"^\| `(\w+)` \|.*$", table, re.M)}
+    return set(rows), rows["status"]
+
+
+TIME_LIMITED = (PROBLEMS / "default.yaml").read_text().replace("seed: 0}", "seed: 0, time-limit: 0.000001}")
+
+
+@pytest.mark.parametrize("problem,code,status", [("default.yaml", 0, "solved"), ("river-fenced.yaml", 1, "infeasible"),
+                                                 ("time-limited", 2, "time budget exhausted")])
+def test_run_json_with_a_scene_has_every_documented_field(capsys, tmp_path, problem, code, status):
+    """Review 47 item 13: a scene run that did not refine lacked search, heuristic, goal_states,
+    pruned_transitions, trace and seconds; its status was documented nowhere."""
+    path = PROBLEMS / problem
+    if problem == "time-limited":
+        path = tmp_path / "time-limited.yaml"
+        path.write_text(TIME_LIMITED)
+    got, out, _ = run(capsys, "run", RIVER[0], str(path), "--json", "--rerun", "off")
+    data = json.loads(out)
+    fields, status_row = _documented_json()
+    assert (got, data["status"]) == (code, status)
+    assert f'`"{status}"`' in status_row and f"exit {code}" in status_row
+    assert fields - {"reason"} <= set(data) and ("reason" in data) == (status != "solved")
+    assert (data["search"], data["heuristic"]) == ("dijkstra", None)
+    assert data["goal_states"] == 1 and data["pruned_transitions"] == {"unattended-meal": 10}
+    assert set(data["seconds"]) == {"ground", "graph", "search", "validate"}
+    assert len(data["trace"]) == (8 if status == "solved" else 0)
+
+
+def test_the_documented_statuses_are_every_one_run_json_can_give():
+    from tamp.outcome import Status
+
+    _, status_row = _documented_json()
+    documented = set(re.findall(r'`"([a-z ]+)"`', status_row))
+    top_level = {Status.SOLVED, Status.UNSOLVABLE, Status.INFEASIBLE, Status.TIME_BUDGET, Status.INTERRUPTED}
+    assert documented == {s.value for s in top_level}
+    text = (ROOT / "docs/language.md").read_text(encoding="utf-8")
+    section = text.split("### `--json`", 1)[1].split("## 10.", 1)[0]
+    assert '{"status": "error", "errors": [...]}' in section and '{"status": "interrupted", "reason"' in section
+
+
+@pytest.mark.parametrize("search,heuristic,shown", [("dijkstra", None, None), ("bfs", None, None),
+                                                    ("astar", None, "hmax"), ("greedy", "hff", "hff"),
+                                                    ("greedy", None, "hmax")])
+@pytest.mark.parametrize("task_only", [True, False])
+def test_json_heuristic_is_the_one_a_search_used(capsys, search, heuristic, shown, task_only):
+    argv = ["run", *RIVER, "--json", "--rerun", "off", "--search", search]
+    argv += ["--heuristic", heuristic] if heuristic else []
+    argv += ["--task-only"] if task_only else []
+    code, out, _ = run(capsys, *argv)
+    assert code == 0 and json.loads(out)["heuristic"] == shown
+
+
+def test_an_ignored_heuristic_names_every_search_that_uses_one(capsys):
+    from tamp.task.search import SEARCHES
+
+    users = [name for name, spec in SEARCHES.items() if spec.uses_heuristic]
+    assert set(users) == {"astar", "greedy"}
+    code, _, err = run(capsys, "run", *RIVER, "--task-only", "--heuristic", "hff", "--search", "bfs")
+    assert code == 0 and "(use --search astar or greedy)" in err
+    with pytest.raises(SystemExit):
+        main(["run", "--help"])
+    assert "for the searches that use one (astar, greedy)" in " ".join(capsys.readouterr().out.split())
+
+
+def test_an_internal_error_with_json_is_an_error_object_too(monkeypatch, capsys):
+    """Exit 3 printed nothing on stdout: a script asking for JSON got no object (docs §9 lists each one)."""
+    from tamp import cli
+
+    def broken(args):
+        raise cli.CheckFailed("the refined solution failed the independent check: boom")
+
+    monkeypatch.setitem(cli.COMMANDS, "run", broken)
+    code, out, err = run(capsys, "run", *RIVER, "--json")
+    error = json.loads(out)["errors"][0]
+    assert code == 3 and json.loads(out)["status"] == "error" and "tamp: internal error: " in err
+    assert error["message"] == "internal error: the refined solution failed the independent check: boom"
