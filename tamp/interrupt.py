@@ -111,8 +111,8 @@ def std_streams() -> None:
     stdout, ``.write`` and ``.flush`` raise. And the first file tamp opens would take the free descriptor,
     so that a child process (the recording's writer) or a C library writing to 1 or 2 would write into
     it. So each closed descriptor 0-2 is opened on /dev/null, in order (the lowest free one is the one
-    wanted), and a None stdout or stderr writes there: output nobody can read is dropped, the exit status
-    stays the command's. A None ``sys.stdin`` stays None, so that reading '-' can say standard input is closed.
+    wanted), and a None stdout or stderr writes to /dev/null: output nobody can read is dropped, the exit
+    status stays the command's. A None ``sys.stdin`` stays None, so that reading '-' can say standard input is closed.
     """
     import os
 
@@ -126,9 +126,9 @@ def std_streams() -> None:
                 continue
             if opened != fd:  # another descriptor below was free after all: not ours to move
                 os.close(opened)
-    for name, fd in (("stdout", 1), ("stderr", 2)):
-        if getattr(sys, name) is None:
+    for name in ("stdout", "stderr"):
+        if getattr(sys, name) is None:  # a /dev/null of its own: descriptor 1 or 2 may not be the one above
             try:
-                setattr(sys, name, open(fd, "w", encoding="utf-8", errors="backslashreplace", closefd=False))
+                setattr(sys, name, open(os.devnull, "w", encoding="utf-8"))
             except OSError:
                 pass
