@@ -36,7 +36,10 @@ class Signal:
             signal.raise_signal(SIG)
 sys.meta_path.insert(0, Signal())
 sys.argv = [SCRIPT, *sys.argv[4:]]
-runpy.run_path(SCRIPT, run_name="__main__")
+if SCRIPT == "-m":  # python -m tamp.cli
+    runpy.run_module("tamp.cli", run_name="__main__", alter_sys=True)
+else:
+    runpy.run_path(SCRIPT, run_name="__main__")
 """
 
 
@@ -49,13 +52,17 @@ def test_the_console_script_is_the_entry_module():
     assert (ROOT / "tamp/__init__.py").read_text().count("import") == 0  # the package stays light
 
 
-@pytest.mark.parametrize("module", ["tamp.interrupt", "tamp.cli", "argparse", "logging", "tamp.errors", "json",
-                                    "tamp.words", "gc"])
+START_UP = ["tamp.interrupt", "tamp.cli", "argparse", "logging", "tamp.errors", "json", "tamp.words", "gc"]
+
+
+# python -m tamp.cli: runpy looks tamp.cli up before any of tamp's code runs, so not that one
+@pytest.mark.parametrize("how,module", [("script", m) for m in START_UP] + [("-m", m) for m in START_UP
+                                                                             if m != "tamp.cli"])
 @pytest.mark.parametrize("sig,code,line", [("SIGINT", 130, "tamp: interrupted"),
                                            ("SIGTERM", 143, "tamp: terminated (SIGTERM)")])
-def test_a_signal_at_each_import_of_start_up_is_one_line(module, sig, code, line):
-    proc = subprocess.run([sys.executable, "-c", SIGNAL_AT_IMPORT, sig, module, str(SCRIPT), "validate", *RIVER],
-                          cwd=ROOT, capture_output=True, text=True, timeout=60)
+def test_a_signal_at_each_import_of_start_up_is_one_line(how, module, sig, code, line):
+    proc = subprocess.run([sys.executable, "-c", SIGNAL_AT_IMPORT, sig, module, str(SCRIPT) if how == "script"
+                           else "-m", "validate", *RIVER], cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert (proc.returncode, proc.stderr, proc.stdout) == (code, line + "\n", "")
 
 
@@ -99,9 +106,9 @@ def test_sigint_to_the_console_script_at_any_moment_of_start_up_is_one_line_and_
 
 
 @pytest.mark.parametrize("with_sigint_ignored", [False, True])
-def test_the_handlers_are_tamps_to_the_end_and_the_command_ends_as_before(with_sigint_ignored):
-    """After the command, a late Ctrl-C is the command's own status (tamp.cli's _LateInterrupt), and a process
-    started with SIGINT ignored keeps it ignored (a kill still stops it)."""
+def test_a_process_started_with_sigint_ignored_keeps_it_ignored(with_sigint_ignored):
+    """tamp.entry takes SIGINT only from Python's default handler ('tamp run ... &' in a script, nohup: a kill
+    stops it, SIGTERM is taken), and the command runs as before either way."""
     code = ("import signal, sys, tamp.entry\n"
             "print(sorted(int(s) for s in tamp.entry._taken))\n")
     preexec = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if with_sigint_ignored else None
