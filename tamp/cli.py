@@ -84,8 +84,7 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
     p.add_argument("-v", "--verbose", action="count", default=0, help="log each stage to stderr (-vv: debug)")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     common = argparse.ArgumentParser(add_help=False)
-    # its own dest: argparse would let a sub-command's count replace the top's ('tamp -v run ... -v' was -v)
-    common.add_argument("-v", "--verbose", action="count", dest="verbose_after", default=0,
+    common.add_argument("-v", "--verbose", action=_VerboseAfter, default=argparse.SUPPRESS,
                         help="log each stage to stderr (-vv: debug)")
 
     run = sub.add_parser("run", help="solve a problem and print the plan", parents=[common],
@@ -160,6 +159,18 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
     _replay_and_plot_parsers(sub, common, PLANNER_NAMES)
     _convert_parser(sub, common)
     return p
+
+
+class _VerboseAfter(argparse.Action):
+    """-v after the sub-command, counted apart (``verbose_after``) and added to the top's -v once parsed: argparse
+    copies the sub-command's namespace over the top's, so a count into ``verbose`` replaced it ('tamp -v run
+    ... -v' was -v, not -vv)."""
+
+    def __init__(self, option_strings, dest, **kwargs) -> None:
+        super().__init__(option_strings, dest, nargs=0, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        namespace.verbose_after = getattr(namespace, "verbose_after", 0) + 1
 
 
 class _Parser(argparse.ArgumentParser):

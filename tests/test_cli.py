@@ -287,7 +287,8 @@ def test_openblas_gets_one_thread_unless_the_user_chose_a_number(monkeypatch):
 
 
 @pytest.mark.parametrize("argv", [["-v", "validate", *RIVER, "-v"], ["-vv", "validate", *RIVER],
-                                  ["validate", "-v", *RIVER, "-v"], ["-v", "-v", "validate", *RIVER]])
+                                  ["validate", "-v", *RIVER, "-v"], ["-v", "-v", "validate", *RIVER],
+                                  ["validate", *RIVER, "-vv"]])
 def test_v_before_and_after_the_sub_command_count_together(capsys, argv):
     """'tamp -v run ... -v' is -vv: debug (argparse let the sub-command's count replace the top's)."""
     code, _, err = run(capsys, *argv)
