@@ -10,17 +10,12 @@ from __future__ import annotations
 
 import sys
 
-from tamp.interrupt import Interruption, flush_std  # signal and sys only: imported before the try below
+if __name__ == "__main__":  # python -m tamp.cli: the console script's early signal handlers first (tamp.entry)
+    import tamp.entry
 
+from tamp.interrupt import TampInterruption, flush_std, std_streams  # signal and sys only: before the try below
 
-class _SigintSeen(Interruption):
-    """The command's interruption: ``tamp: interrupted`` (130) or ``tamp: terminated (SIGTERM)`` (143), said once.
-    A library may turn the KeyboardInterrupt into another error, and that is still an interruption, not a bug."""
-
-    @classmethod
-    def line(cls) -> str:
-        return "tamp: terminated (SIGTERM)" if cls.terminated else "tamp: interrupted"
-
+_SigintSeen = TampInterruption  # the command's interruption (shared with tamp.entry, the console script)
 
 if sys.unraisablehook is sys.__unraisablehook__:  # not when a caller installed its own
     sys.unraisablehook = _SigintSeen.unraisable
@@ -37,9 +32,8 @@ try:  # Ctrl-C while starting: the one line it gives later, not a traceback
     from tamp import __version__
     from tamp.errors import ErrorList, TampError
     from tamp.words import plural
-except KeyboardInterrupt:
-    sys.stderr.write("tamp: interrupted\n")
-    raise SystemExit(130) from None
+except KeyboardInterrupt:  # imported by a caller of its own (tamp.entry says it for the console script)
+    raise SystemExit(_SigintSeen.say("--json" in sys.argv[1:])) from None
 
 DEFAULT_MAX_STATES = 1_000_000  # as tamp.task.graph's (a test checks): not imported, for start-up time
 DEFAULT_MAX_BINDINGS = 1_000_000  # as tamp.task.ground's
@@ -90,7 +84,7 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
     p.add_argument("-v", "--verbose", action="count", default=0, help="log each stage to stderr (-vv: debug)")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("-v", "--verbose", action="count", default=argparse.SUPPRESS,
+    common.add_argument("-v", "--verbose", action=_VerboseAfter, default=argparse.SUPPRESS,
                         help="log each stage to stderr (-vv: debug)")
 
     run = sub.add_parser("run", help="solve a problem and print the plan", parents=[common],
@@ -107,7 +101,8 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
                      help="; ".join(f"{s.name}: {s.description}" for s in SEARCHES.values())
                      + " (default: %(default)s)")
     run.add_argument("--heuristic", default=None, choices=list(HEURISTICS),
-                     help="for astar; " + "; ".join(
+                     help="for the searches that use one (" + ", ".join(
+                         name for name, spec in SEARCHES.items() if spec.uses_heuristic) + "); " + "; ".join(
                          f"{h.name}: {h.description}{'' if h.admissible else ' (not admissible)'}"
                          for h in HEURISTICS.values()) + " (default: hmax)")
     run.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of text")
@@ -166,6 +161,18 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
     return p
 
 
+class _VerboseAfter(argparse.Action):
+    """-v after the sub-command, counted apart (``verbose_after``) and added to the top's -v once parsed: argparse
+    copies the sub-command's namespace over the top's, so a count into ``verbose`` replaced it ('tamp -v run
+    ... -v' was -v, not -vv)."""
+
+    def __init__(self, option_strings, dest, **kwargs) -> None:
+        super().__init__(option_strings, dest, nargs=0, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        namespace.verbose_after = getattr(namespace, "verbose_after", 0) + 1
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse's parser; with --json on the command line, a usage error is a JSON error object on stdout too."""
 
@@ -173,12 +180,16 @@ class _Parser(argparse.ArgumentParser):
     command: str | None = None  # the sub-command named on the command line, once known
 
     def error(self, message: str):
+        """``tamp: error: MESSAGE (see 'tamp run --help')`` below the sub-command's usage, as every other error
+        says ``tamp: error:`` (argparse's own was ``tamp run: error: ...``); exit 2."""
         sub = self._sub_command_parser()
         if sub is not None and message.startswith("unrecognized arguments"):
             sub.error(message)  # argparse finds extras at the top: its usage and help are the sub-command's
+        error = TampError(message, f"see '{self.prog} --help'")
         if _Parser.json_errors:
-            print(json.dumps(error_json([TampError(message, f"see '{self.prog} --help'")]), indent=1))
-        super().error(message)
+            print(json.dumps(error_json([error]), indent=1))
+        self.print_usage(sys.stderr)
+        self.exit(2, f"tamp: error: {error.render()}\n")
 
     def _sub_command_parser(self) -> "argparse.ArgumentParser | None":
         if self._subparsers is None or _Parser.command not in COMMANDS:
@@ -293,7 +304,9 @@ def _cmd_run_recorded(args, domain, problem, scene, recorder) -> int:
 
     log = logging.getLogger("tamp")
     if args.heuristic and not SEARCHES[args.search].uses_heuristic:
-        log.warning("--heuristic %s is ignored: %s uses no heuristic (use --search astar)", args.heuristic, args.search)
+        users = " or ".join(name for name, spec in SEARCHES.items() if spec.uses_heuristic)
+        log.warning("--heuristic %s is ignored: %s uses no heuristic (use --search %s)", args.heuristic, args.search,
+                    users)
     if scene is None or args.task_only:
         for flag in ("planner", "seed", "out", "plot"):
             if getattr(args, flag) is not None:
@@ -325,7 +338,8 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
         settings = replace(settings, name=args.planner, params=())  # the scene's params belong to its planner
     if args.seed is not None:
         settings = replace(settings, seed=args.seed)
-    tp = TaskPlanner(domain, problem, args.search, args.heuristic or "hmax", args.max_states, args.max_bindings)
+    tp = _timed_planner(TaskPlanner)(domain, problem, args.search, args.heuristic or "hmax", args.max_states,
+                                     args.max_bindings)
     keeper = _tree_keeper(args)
     ref = Refiner(tp, scene, settings, _tee(recorder, keeper)).run()
     data = solution_json(domain, problem, scene, ref)
@@ -350,6 +364,40 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
     return 0 if ref else 1
 
 
+def _timed_planner(base):
+    """``base`` (TaskPlanner) that adds up the search and validation time of every task plan it gives, for the
+    JSON's ``seconds`` of a run with a scene (the refinement searches once per task plan tried)."""
+
+    class Timed(base):
+        def __init__(self, *args, **kwargs) -> None:
+            super().__init__(*args, **kwargs)
+            self.searched = {"search": 0.0, "validate": 0.0}
+
+        def plan(self, excluded=frozenset()):
+            sol = super().plan(excluded)
+            for k in self.searched:
+                self.searched[k] += sol.seconds[k]
+            return sol
+
+        def seconds_spent(self) -> dict[str, float]:
+            return {"ground": self.seconds["ground"], "graph": self.graph.seconds, **self.searched}
+
+    return Timed
+
+
+def _task_json(dname: str, pname: str, tp, status: str) -> dict:
+    """The task-level fields of ``run --json`` (docs/language.md §9) for a run with a scene, also when no plan
+    refined: the graph the searches built, the search and its heuristic, the time of every search."""
+    from tamp.task.search import SEARCHES
+
+    sg = tp.graph
+    return {"status": status, "domain": dname, "problem": pname, "search": tp.search_name,
+            "heuristic": tp.heuristic if SEARCHES[tp.search_name].uses_heuristic else None,
+            "plan": [], "cost": None, "states": sg.num_states, "edges": sg.num_edges, "goal_states": len(sg.goals),
+            "pruned_transitions": dict(sg.pruned), "trace": [],
+            "seconds": {k: round(v, 6) for k, v in tp.seconds_spent().items()}}
+
+
 def _report_run(args, domain, problem, tp, ref, data, settings) -> None:
     from tamp.outcome import Status
     from tamp.refine import report
@@ -357,10 +405,11 @@ def _report_run(args, domain, problem, tp, ref, data, settings) -> None:
 
     search = tp.search_name + (f" + {tp.heuristic}" if SEARCHES[tp.search_name].uses_heuristic else "")
     if args.json:
-        out = _solution_json(domain.name, problem.name, ref.solution, args) if ref.solution else {}
+        out = _task_json(domain.name, problem.name, tp, data["status"])
+        if ref.solution:  # its plan and trace; the seconds stay those of every task plan's search
+            out.update({k: v for k, v in _solution_json(domain.name, problem.name, ref.solution, args).items()
+                        if k != "seconds"})
         out.update(data)
-        if not ref.solution:
-            out.update({"states": tp.graph.num_states, "edges": tp.graph.num_edges})
         print(json.dumps(out, indent=1))
     else:
         sg = tp.graph
@@ -1061,16 +1110,9 @@ COMMANDS = {"convert": _cmd_convert, "run": _cmd_run, "check": _cmd_check, "expl
             "graph": _cmd_graph, "replay": _cmd_replay, "plot": _cmd_plot, "bench": _cmd_bench}
 
 
-def _interrupted_json() -> None:
-    """With --json, an interruption before the command's own object is one too: a script reading stdout gets
-    ``{"status": "interrupted", "reason": ...}`` whenever it was stopped (after refinement began, the run's
-    solution object says the same, with what was planned)."""
-    if not _Parser.json_errors:
-        return
-    try:
-        print(json.dumps({"status": "interrupted", "reason": _SigintSeen.what()}, indent=1))
-    except (OSError, ValueError):  # the reader has gone
-        pass
+def _ours(handler) -> bool:
+    """The command's own handler, installed by tamp.entry before tamp.cli was imported."""
+    return isinstance(handler, _SigintSeen)
 
 
 class _LateInterrupt:
@@ -1100,6 +1142,7 @@ def main(argv: list[str] | None = None) -> int:
     import signal
 
     if argv is None:
+        std_streams()  # a stream closed at start (>&-, 2>&-) is /dev/null: no traceback, the exit status kept
         _one_blas_thread()
     code = _main(argv)
     late = signal.getsignal(signal.SIGINT)
@@ -1157,18 +1200,24 @@ def _main(argv: list[str] | None) -> int:
         gc.disable()
     args = writer = None
     as_command = argv is None  # the process ends with main: a Ctrl-C after it is still 'interrupted', not a signal death
-    _SigintSeen.seen = _SigintSeen.done = _SigintSeen.terminated = False
+    if not as_command:  # the tests run several commands in one process; the process keeps what tamp.entry saw
+        _SigintSeen.seen = _SigintSeen.done = _SigintSeen.terminated = False
     previous = previous_term = None
     try:
-        if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not when a caller installed its own
+        # not when a caller installed its own; tamp.entry's (the console script's, the same class) is ours
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler or _ours(signal.getsignal(signal.SIGINT)):
             previous = signal.signal(signal.SIGINT, _SigintSeen())
+            previous = signal.default_int_handler if _ours(previous) else previous
         # a kill: the recording ends with a status too; also when SIGINT came ignored ('tamp run ... &' in a
         # script, nohup), where a kill is the only way to stop the run
-        if signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:
+        if signal.getsignal(signal.SIGTERM) == signal.SIG_DFL or _ours(signal.getsignal(signal.SIGTERM)):
             previous_term = signal.signal(signal.SIGTERM, _SigintSeen())
+            previous_term = signal.SIG_DFL if _ours(previous_term) else previous_term
     except ValueError:  # not the main thread: signals are not ours to handle
         pass
     try:  # from the first line: Ctrl-C while parsing or importing is an interruption too
+        if _SigintSeen.seen:  # a signal before this try that something swallowed: the handler ignores any other
+            raise KeyboardInterrupt
         argv = sys.argv[1:] if argv is None else argv
         _Parser.json_errors = "--json" in argv
         misplaced = _misplaced_option(argv)
@@ -1182,6 +1231,7 @@ def _main(argv: list[str] | None) -> int:
         parser = build_parser(command)
         args = parser.parse_args(argv)
         args.writer = writer
+        args.verbose += getattr(args, "verbose_after", 0)  # -v before and after the sub-command, counted together
         if args.command is None:  # bare 'tamp': show what it can do, on stderr (stdout is for results)
             parser.print_help(sys.stderr)
             return 2
@@ -1209,17 +1259,17 @@ def _main(argv: list[str] | None) -> int:
         return 0
     except Exception as e:
         if _SigintSeen.seen:
-            _interrupted_json()
-            print(_SigintSeen.line(), file=sys.stderr)
-            return _SigintSeen.code()
+            return _SigintSeen.say(_Parser.json_errors)
         if not _is_internal(e):
             raise
-        print(f"tamp: internal error: {e} (please report this with the two files)", file=sys.stderr)
+        message = f"internal error: {e}"
+        print(f"tamp: {message} (please report this with the two files)", file=sys.stderr)
+        if getattr(args, "json", False):  # a script that asked for JSON gets an object, as for any error
+            with contextlib.suppress(OSError, ValueError):
+                print(json.dumps(error_json([TampError(message, "please report this with the two files")]), indent=1))
         return 3
     except KeyboardInterrupt:
-        _interrupted_json()
-        print(_SigintSeen.line(), file=sys.stderr)
-        return _SigintSeen.code()
+        return _SigintSeen.say(_Parser.json_errors)
     finally:
         if writer is not None:
             try:
@@ -1236,4 +1286,4 @@ def _main(argv: list[str] | None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(tamp.entry.guarded(main))

@@ -284,3 +284,118 @@ def test_openblas_gets_one_thread_unless_the_user_chose_a_number(monkeypatch):
     monkeypatch.setenv("OMP_NUM_THREADS", "4")  # OpenBLAS reads this one too: the user's choice stands
     _one_blas_thread()
     assert "OPENBLAS_NUM_THREADS" not in os.environ
+
+
+@pytest.mark.parametrize("argv", [["-v", "validate", *RIVER, "-v"], ["-vv", "validate", *RIVER],
+                                  ["validate", "-v", *RIVER, "-v"], ["-v", "-v", "validate", *RIVER],
+                                  ["validate", *RIVER, "-vv"]])
+def test_v_before_and_after_the_sub_command_count_together(capsys, argv):
+    """'tamp -v run ... -v' is -vv: debug (argparse let the sub-command's count replace the top's)."""
+    code, _, err = run(capsys, *argv)
+    assert code == 0 and "tamp: debug: tamp.lang: read " in err
+
+
+def test_one_v_either_side_is_info_only(capsys):
+    for argv in (["-v", "validate", *RIVER], ["validate", *RIVER, "-v"]):
+        code, _, err = run(capsys, *argv)
+        assert code == 0 and "tamp: info: " in err and "tamp: debug" not in err
+
+
+@pytest.mark.parametrize("argv,says,prog", [
+    (["run", *RIVER, "--bogus"], "unrecognized arguments: --bogus", "tamp run"),
+    (["run", *RIVER, "--search", "sideways"], "argument --search: invalid choice: 'sideways'", "tamp run"),
+    (["validate"], "the following arguments are required: DOMAIN", "tamp validate"),
+    (["--bogus"], "unrecognized arguments: --bogus", "tamp"),
+    (["nosuch"], "argument COMMAND: invalid choice: 'nosuch'", "tamp"),
+])
+def test_usage_errors_say_tamp_error_as_every_other_error(capsys, argv, says, prog):
+    """argparse said 'tamp run: error: ...'; now the one prefix, the sub-command's usage and help named, exit 2."""
+    with pytest.raises(SystemExit) as e:
+        main(argv)
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and err.startswith(f"usage: {prog} ")
+    last = err.splitlines()[-1]
+    assert last.startswith(f"tamp: error: {says}") and last.endswith(f"(see '{prog} --help')"), last
+    assert ": error:" not in err.replace("tamp: error:", "")
+
+
+def _documented_json() -> tuple[set[str], str]:
+    """The fields of docs/language.md §9's --json table, and the text of its status row."""
+    text = (ROOT / "docs/language.md").read_text(encoding="utf-8")
+    table = text.split("<!-- json-fields -->", 1)[1].split("\n\n", 1)[0]
+    rows = {m.group(1): m.group(0) for m in re.finditer(r"^\| `(\w+)` \|.*$", table, re.M)}
+    return set(rows), rows["status"]
+
+
+TIME_LIMITED = (PROBLEMS / "default.yaml").read_text().replace("seed: 0}", "seed: 0, time-limit: 0.000001}")
+
+
+@pytest.mark.parametrize("problem,code,status", [("default.yaml", 0, "solved"), ("river-fenced.yaml", 1, "infeasible"),
+                                                 ("time-limited", 2, "time budget exhausted")])
+def test_run_json_with_a_scene_has_every_documented_field(capsys, tmp_path, problem, code, status):
+    """Review 47 item 13: a scene run that did not refine lacked search, heuristic, goal_states,
+    pruned_transitions, trace and seconds; its status was documented nowhere."""
+    path = PROBLEMS / problem
+    if problem == "time-limited":
+        path = tmp_path / "time-limited.yaml"
+        path.write_text(TIME_LIMITED)
+    got, out, _ = run(capsys, "run", RIVER[0], str(path), "--json", "--rerun", "off")
+    data = json.loads(out)
+    fields, status_row = _documented_json()
+    assert (got, data["status"]) == (code, status)
+    assert f'`"{status}"`' in status_row and f"exit {code}" in status_row
+    assert fields - {"reason"} <= set(data) and ("reason" in data) == (status != "solved")
+    assert (data["search"], data["heuristic"]) == ("dijkstra", None)
+    assert data["goal_states"] == 1 and data["pruned_transitions"] == {"unattended-meal": 10}
+    assert set(data["seconds"]) == {"ground", "graph", "search", "validate"}
+    assert len(data["trace"]) == (8 if status == "solved" else 0)
+
+
+def test_the_documented_statuses_are_every_one_run_json_can_give():
+    from tamp.outcome import Status
+
+    _, status_row = _documented_json()
+    documented = set(re.findall(r'`"([a-z ]+)"`', status_row))
+    top_level = {Status.SOLVED, Status.UNSOLVABLE, Status.INFEASIBLE, Status.TIME_BUDGET, Status.INTERRUPTED}
+    assert documented == {s.value for s in top_level}
+    text = (ROOT / "docs/language.md").read_text(encoding="utf-8")
+    section = text.split("### `--json`", 1)[1].split("## 10.", 1)[0]
+    assert '{"status": "error", "errors": [...]}' in section and '{"status": "interrupted", "reason"' in section
+
+
+@pytest.mark.parametrize("search,heuristic,shown", [("dijkstra", None, None), ("bfs", None, None),
+                                                    ("astar", None, "hmax"), ("greedy", "hff", "hff"),
+                                                    ("greedy", None, "hmax")])
+@pytest.mark.parametrize("task_only", [True, False])
+def test_json_heuristic_is_the_one_a_search_used(capsys, search, heuristic, shown, task_only):
+    argv = ["run", *RIVER, "--json", "--rerun", "off", "--search", search]
+    argv += ["--heuristic", heuristic] if heuristic else []
+    argv += ["--task-only"] if task_only else []
+    code, out, _ = run(capsys, *argv)
+    assert code == 0 and json.loads(out)["heuristic"] == shown
+
+
+def test_an_ignored_heuristic_names_every_search_that_uses_one(capsys):
+    from tamp.task.search import SEARCHES
+
+    users = [name for name, spec in SEARCHES.items() if spec.uses_heuristic]
+    assert set(users) == {"astar", "greedy"}
+    code, _, err = run(capsys, "run", *RIVER, "--task-only", "--heuristic", "hff", "--search", "bfs")
+    assert code == 0 and "(use --search astar or greedy)" in err
+    with pytest.raises(SystemExit):
+        main(["run", "--help"])
+    assert "for the searches that use one (astar, greedy)" in " ".join(capsys.readouterr().out.split())
+
+
+def test_an_internal_error_with_json_is_an_error_object_too(monkeypatch, capsys):
+    """Exit 3 printed nothing on stdout: a script asking for JSON got no object (docs §9 lists each one)."""
+    from tamp import cli
+
+    def broken(args):
+        raise cli.CheckFailed("the refined solution failed the independent check: boom")
+
+    monkeypatch.setitem(cli.COMMANDS, "run", broken)
+    code, out, err = run(capsys, "run", *RIVER, "--json")
+    error = json.loads(out)["errors"][0]
+    assert code == 3 and json.loads(out)["status"] == "error" and "tamp: internal error: " in err
+    assert error["message"] == "internal error: the refined solution failed the independent check: boom"
