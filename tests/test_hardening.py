@@ -112,6 +112,23 @@ def test_an_infinite_time_budget_means_no_limit():
 MARGIN = 0.05  # seconds: one iteration of the slowest planner here plus a shared machine's jitter
 
 
+def _within(call, limit: float, tries: int = 3):
+    """``call()``'s result, from the first of ``tries`` runs that ended within ``limit`` seconds of wall time.
+
+    The same seed makes every run the same work, so a planner that overruns its budget overruns
+    every time and fails; a run descheduled past the margin on a loaded shared machine (seen: 0.57 s
+    for a 0.2 s budget, under load 5, once) is run again instead of failing the suite.
+    """
+    times = []
+    for _ in range(tries):
+        t = time.perf_counter()
+        r = call()
+        times.append(time.perf_counter() - t)
+        if times[-1] <= limit:
+            return r
+    pytest.fail(f"over {limit:.3f} s in all {tries} runs: {', '.join(f'{x:.3f}' for x in times)} s")
+
+
 def _impossible() -> MotionQuery:
     """Two walls beside the base block the first link both ways: start and goal free, no path."""
     walls = {"up": Box(center=(0, 0.6), size=(0.3, 0.6)), "down": Box(center=(0, -0.6), size=(0.3, 0.6))}
@@ -126,9 +143,8 @@ def _warm():
 @pytest.mark.parametrize("name", sorted(PLANNERS))
 @pytest.mark.parametrize("seconds", [0.01, 0.05])
 def test_plan_returns_within_its_time_budget(name, seconds):
-    t = time.perf_counter()
-    r = make_planner(name).plan(_impossible(), Budget(max_seconds=seconds), np.random.default_rng(1))
-    assert time.perf_counter() - t <= seconds + MARGIN
+    r = _within(lambda: make_planner(name).plan(_impossible(), Budget(max_seconds=seconds), np.random.default_rng(1)),
+                seconds + MARGIN)
     assert r.status.value == "time budget exhausted"
 
 
@@ -136,9 +152,8 @@ def test_plan_returns_within_its_time_budget(name, seconds):
 def test_an_iteration_budget_alone_still_ends_at_the_default_time_limit(name, monkeypatch):
     monkeypatch.setattr(planner_base, "DEFAULT_MAX_SECONDS", 0.1)
     planner = make_planner(name, max_iterations=10_000_000) if name == "rrt-star" else make_planner(name)
-    t = time.perf_counter()
-    r = planner.plan(_impossible(), Budget(max_iterations=10_000_000), np.random.default_rng(2))
-    assert time.perf_counter() - t <= 0.1 + MARGIN
+    r = _within(lambda: planner.plan(_impossible(), Budget(max_iterations=10_000_000), np.random.default_rng(2)),
+                0.1 + MARGIN)
     assert r.status.value == "time budget exhausted"
 
 
@@ -155,9 +170,7 @@ def test_the_budget_bounds_shortcutting_too():
     query = motion_query(world, np.zeros(2), (-2.0, 0.0))
     planner = make_planner("rrt", shortcut_attempts=100000, range=0.05)
     for seconds in (0.05, 0.2):
-        t = time.perf_counter()
-        r = planner.plan(query, Budget(max_seconds=seconds), np.random.default_rng(3))
-        assert time.perf_counter() - t <= seconds + MARGIN
+        r = _within(lambda: planner.plan(query, Budget(max_seconds=seconds), np.random.default_rng(3)), seconds + MARGIN)
         if r:  # solved in time: the path is still valid
             assert world.first_invalid(r.path) == -1
 
