@@ -45,3 +45,23 @@ def test_run_and_its_recording_events_keep_the_exact_cost(files, tmp_path, capsy
     assert f"b-cheaper()   [cost {EXACT}]" in out and f"Total cost: {EXACT}" in out
     costly = [e for e in events if "cost" in e]
     assert costly and all(EXACT in e and "e+15" not in e for e in costly), costly
+
+
+def test_a_scene_plan_with_costs_beyond_2_53_refines_and_checks_exactly(tmp_path, capsys):
+    """The solution's costs are ints through the refinement's independent check and ``tamp check``."""
+    import json
+    from tests.conftest import DOMAINS, PROBLEMS
+    river = (DOMAINS / "river.yaml").read_text().replace(
+        "    skill: transfer(?x, ?from, ?to)", "    cost: 2000000000000001\n    skill: transfer(?x, ?from, ?to)")
+    domain, out = tmp_path / "big.yaml", tmp_path / "sol.json"
+    domain.write_text(river)
+    problem = str(PROBLEMS / "default.yaml")
+    assert main(["run", str(domain), problem, "--rerun", "off", "--out", str(out)]) == 0  # exit 3 before
+    sol = json.loads(out.read_text())
+    assert sol["cost"] == 5 * 2000000000000001 + 2 and isinstance(sol["cost"], int)
+    assert main(["check", str(domain), problem, str(out)]) == 0
+    sol["cost"] += 1  # off by one, which a float cannot tell at this size
+    out.write_text(json.dumps(sol))
+    capsys.readouterr()
+    assert main(["check", str(domain), problem, str(out)]) == 1
+    assert "not the claimed 10000000000000008" in capsys.readouterr().out

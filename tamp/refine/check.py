@@ -159,8 +159,8 @@ class SolutionData:
     status: str
     domain: str
     problem: str
-    plan: list[tuple[str, list, float | None]]
-    cost: float
+    plan: list[tuple[str, list, int | None]]
+    cost: int
     resolution: float
     start: np.ndarray
     initial: list[InitialEntry]
@@ -201,6 +201,14 @@ class _Shape:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             raise self.fail(f"{ctx} must be a finite number, got {_kind(v)}")
         return float(v)
+
+    def cost(self, v: Any, ctx: str) -> int:
+        """A cost: a whole number >= 0, kept as an int (a float above 2**53 is not exact: costs are compared exactly)."""
+        if isinstance(v, float) and math.isfinite(v) and v.is_integer() and abs(v) <= 2 ** 53:
+            v = int(v)
+        if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+            raise self.fail(f"{ctx} must be a whole number >= 0, got {_kind(v)}")
+        return v
 
     def integer(self, v: Any, ctx: str) -> int:
         if isinstance(v, bool) or not isinstance(v, int):
@@ -259,7 +267,7 @@ def parse_solution(data: Any, file: str = "", dof: int | None = None) -> Solutio
     for i, entry in enumerate(sh.seq(sh.get(top, "plan", "the solution"), "'plan'"), 1):
         ctx = f"plan step {i}"
         entry = sh.mapping(entry, ctx)
-        cost = sh.number(entry["cost"], f"{ctx}: 'cost'") if "cost" in entry else None
+        cost = sh.cost(entry["cost"], f"{ctx}: 'cost'") if "cost" in entry else None
         plan.append((sh.text(sh.get(entry, "action", ctx), f"{ctx}: 'action'"),
                      sh.args(sh.get(entry, "args", ctx), f"{ctx}: 'args'"), cost))
     resolution = sh.number(sh.get(top, "resolution", "the solution"), "'resolution'")
@@ -270,7 +278,7 @@ def parse_solution(data: Any, file: str = "", dof: int | None = None) -> Solutio
     motions = [_motion(sh, m, i, joints) for i, m in enumerate(sh.seq(sh.get(top, "motions", "the solution"),
                                                                        "'motions'"), 1)]
     return SolutionData(
-        status=status, domain=domain, problem=problem, plan=plan, cost=sh.number(sh.get(top, "cost", "the solution"), "'cost'"), resolution=resolution,
+        status=status, domain=domain, problem=problem, plan=plan, cost=sh.cost(sh.get(top, "cost", "the solution"), "'cost'"), resolution=resolution,
         start=start, initial=initial, motions=motions)
 
 
