@@ -75,7 +75,7 @@ class JointSpace:
 
     def norm(self, d: np.ndarray) -> float:
         """Length of one difference vector in the space's metric."""
-        require_finite("JointSpace.norm", d=d)
+        self._require("JointSpace.norm", d=d)
         return self._norm(d)
 
     def _norm(self, d: np.ndarray) -> float:
@@ -83,11 +83,22 @@ class JointSpace:
 
     def norms(self, d: np.ndarray) -> np.ndarray:
         """Length of every row of differences."""
-        require_finite("JointSpace.norms", d=d)
+        self._require("JointSpace.norms", d=d)
         return self._norms(d)
 
     def _norms(self, d: np.ndarray) -> np.ndarray:
         return np.abs(d).sum(axis=1) if self.l1 else np.sqrt(np.einsum("ij,ij->i", d, d))
+
+    def _require(self, where: str, t: object = None, **values: object) -> None:
+        """Finite numbers (``require_finite``), and configurations with one value per joint: numpy would
+        broadcast a 3-vector against a 2-joint space and answer for a space that is not this one."""
+        require_finite(where, t=t, **values)
+        n = self.low.size
+        for name, value in values.items():
+            shape = np.shape(value)
+            if not shape or shape[-1] != n:
+                raise InputError(f"{where}: {name} must have {n} joint values (one per joint), got shape {shape}",
+                                 f"this space has {n} joints")
 
     @property
     def dim(self) -> int:
@@ -115,7 +126,7 @@ class JointSpace:
 
     def wrap(self, q: np.ndarray) -> np.ndarray:
         """Continuous joints to [-pi, pi); bounded joints untouched."""
-        require_finite("JointSpace.wrap", q=q)
+        self._require("JointSpace.wrap", q=q)
         return self._wrap(q)
 
     def _wrap(self, q: np.ndarray) -> np.ndarray:
@@ -129,7 +140,7 @@ class JointSpace:
 
     def difference(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """b - a, the short way round on continuous joints (broadcasts)."""
-        require_finite("JointSpace.difference", a=a, b=b)
+        self._require("JointSpace.difference", a=a, b=b)
         return self._difference(a, b)
 
     def _difference(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -142,12 +153,12 @@ class JointSpace:
         return np.where(self.continuous, wrapped, d)
 
     def distance(self, a: np.ndarray, b: np.ndarray) -> float:
-        require_finite("JointSpace.distance", a=a, b=b)
+        self._require("JointSpace.distance", a=a, b=b)
         return self._norm(self._difference(a, b))
 
     def distances(self, a: np.ndarray, qs: np.ndarray) -> np.ndarray:
         """Distance from a to every row of qs."""
-        require_finite("JointSpace.distances", a=a, qs=qs)
+        self._require("JointSpace.distances", a=a, qs=qs)
         return self._distances(a, qs)
 
     def _distances(self, a: np.ndarray, qs: np.ndarray) -> np.ndarray:
@@ -155,7 +166,7 @@ class JointSpace:
 
     def interpolate(self, a: np.ndarray, b: np.ndarray, t: float | np.ndarray) -> np.ndarray:
         """Point(s) a fraction t of the way from a to b along the short way."""
-        require_finite("JointSpace.interpolate", a=a, b=b, t=t)
+        self._require("JointSpace.interpolate", a=a, b=b, t=t)
         return self._interpolate(a, b, t)
 
     def _interpolate(self, a: np.ndarray, b: np.ndarray, t: float | np.ndarray) -> np.ndarray:
@@ -167,7 +178,7 @@ class JointSpace:
 
     def steer(self, a: np.ndarray, b: np.ndarray, step: float) -> tuple[np.ndarray, bool]:
         """Move from a towards b by at most ``step`` (>= 0; infinite: all the way); also say whether b was reached."""
-        require_finite("JointSpace.steer", a=a, b=b)
+        self._require("JointSpace.steer", a=a, b=b)
         require_step("JointSpace.steer", step)
         return self._steer(a, b, step)
 
@@ -189,7 +200,7 @@ class JointSpace:
 
     def contains(self, q: np.ndarray) -> bool:
         """Within the limits of every bounded joint (continuous joints always are)."""
-        require_finite("JointSpace.contains", q=q)
+        self._require("JointSpace.contains", q=q)
         return self._contains(q)
 
     def _contains(self, q: np.ndarray) -> bool:
@@ -200,7 +211,7 @@ class JointSpace:
         return bool(np.all(inside | self.continuous))
 
     def path_length(self, path: np.ndarray) -> float:
-        require_finite("JointSpace.path_length", path=path)
+        self._require("JointSpace.path_length", path=path)
         return self._path_length(path)
 
     def _path_length(self, path: np.ndarray) -> float:

@@ -54,9 +54,7 @@ class SpaceInfo:
     """Space + checker + motion validator. ``first_invalid`` on the checker is optional."""
 
     def __init__(self, space: JointSpace, checker: Checker, resolution: float = DEFAULT_RESOLUTION) -> None:
-        if not 0 < resolution < math.inf:
-            raise InputError(f"collision checking resolution must be a positive finite number (rad), got {resolution}",
-                             f"the default is {DEFAULT_RESOLUTION}")
+        require_resolution("SpaceInfo", resolution)
         self.space = space
         self.checker = checker
         self.resolution = float(resolution)
@@ -85,18 +83,18 @@ class SpaceInfo:
         return self.space.dim
 
     def distance(self, a: np.ndarray, b: np.ndarray) -> float:
-        require_finite("SpaceInfo.distance", a=a, b=b)
+        self.space._require("SpaceInfo.distance", a=a, b=b)
         return self.space._norm(self.space._difference(a, b))
 
     def interpolate(self, a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
-        require_finite("SpaceInfo.interpolate", a=a, b=b, t=t)
+        self.space._require("SpaceInfo.interpolate", a=a, b=b, t=t)
         return self.space._interpolate(a, b, t)
 
     def sample(self, rng: np.random.Generator) -> np.ndarray:
         return self.space.sample(rng)
 
     def steer(self, a: np.ndarray, b: np.ndarray, step: float) -> tuple[np.ndarray, bool]:
-        require_finite("SpaceInfo.steer", a=a, b=b)
+        self.space._require("SpaceInfo.steer", a=a, b=b)
         require_step("SpaceInfo.steer", step)
         return self.space._steer(a, b, step)
 
@@ -124,6 +122,8 @@ class SpaceInfo:
 
     def steps(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> int:
         """Number of segments so consecutive checked configurations are within resolution."""
+        if resolution is not None:
+            require_resolution("SpaceInfo.steps", resolution)
         return self._steps(self.space._difference(a, b), resolution, "SpaceInfo.steps", a=a, b=b)
 
     def _steps(self, d: np.ndarray, resolution: float | None = None, where: str = "SpaceInfo", **args) -> int:
@@ -149,6 +149,8 @@ class SpaceInfo:
         checker that offers ``uncertified`` first proves stretches of the
         motion free, and only the configurations outside them are checked.
         """
+        if resolution is not None:
+            require_resolution("SpaceInfo.check_motion", resolution)
         a = np.asarray(a, dtype=float)
         d = self.space._difference(a, b)
         n = self._steps(d, resolution, "SpaceInfo.check_motion", a=a, b=b)
@@ -492,6 +494,8 @@ class SpaceInfo:
         the whole path goes through two batched calls.
         """
         require_finite("SpaceInfo.check_path", path=path)
+        if resolution is not None:
+            require_resolution("SpaceInfo.check_path", resolution)
         path = np.asarray(path, dtype=float)
         if len(path) < 2:
             return -1
@@ -502,6 +506,14 @@ class SpaceInfo:
                     return i
             return -1
         return self._fine_segments(path[:-1], self.space._difference(path[:-1], path[1:]), 1.0 / resolution)
+
+
+def require_resolution(where: str, resolution: float) -> None:
+    """A resolution is a positive finite number of radians: NaN, 0, inf or a string would check nothing or fail late."""
+    ok = isinstance(resolution, (int, float, np.floating)) and not isinstance(resolution, bool)
+    if not (ok and 0 < resolution < math.inf):
+        raise InputError(f"{where}: resolution must be a positive finite number (rad), got {resolution!r}",
+                         f"the default is {DEFAULT_RESOLUTION}")
 
 
 def _refuse(where: str, **args) -> None:

@@ -216,3 +216,30 @@ def test_arm_lengths_must_be_numbers_not_strings(bad):
 def test_arm_limits_must_be_pairs(bad):
     with pytest.raises(InputError, match="limit"):
         ArmSpec((1.0, 1.0), limits=bad)
+
+
+@pytest.mark.parametrize("call", [
+    lambda: _js().distance([0.0, 0.0, 3.0], [0.0, 0.0, 0.0]),
+    lambda: _js().interpolate(np.zeros(3), np.ones(3), 0.5),
+    lambda: _js().wrap([0.0, 0.0, 7.0]),
+    lambda: _js().contains([0.0, 0.0, 99.0]),
+    lambda: _js().distances(Z, np.zeros((4, 3))),
+    lambda: _si().distance(np.zeros(3), np.zeros(3)),
+    lambda: _si().steer(np.zeros(3), np.ones(3), 0.1),
+])
+def test_a_configuration_of_another_dimension_is_refused(call):
+    """numpy broadcasts a 3-vector against a 2-joint space; the space refuses it (as World.is_valid does)."""
+    with pytest.raises(InputError, match="must have 2 joint values"):
+        call()
+
+
+@pytest.mark.parametrize("resolution", [math.nan, 0.0, -0.01, math.inf, "1", True])
+@pytest.mark.parametrize("call", [
+    lambda si, r: si.steps(Z, np.ones(2), r),
+    lambda si, r: si.check_motion(np.array([1.0, 0.0]), np.array([2.2, 0.0]), r),
+    lambda si, r: si.check_path(np.array([[1.0, 0.0], [2.2, 0.0]]), r),
+])
+def test_a_resolution_argument_is_a_positive_finite_number(call, resolution):
+    """inf checked only the ends (a motion through a box came out valid); NaN, 0 and '1' were bare numpy errors."""
+    with pytest.raises(InputError, match="resolution must be a positive finite number"):
+        call(_si(), resolution)
