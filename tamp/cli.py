@@ -738,6 +738,16 @@ def _refuse_two_stdins(args) -> None:
         raise TampError("only one of the files can be '-' (standard input)", "give the others as paths")
 
 
+def _unwritable(e: OSError) -> int:
+    """One line for output that could not be written (stdout or a file being written), exit 2."""
+    with contextlib.suppress(OSError, ValueError):
+        print(f"tamp: error: cannot write the output: {e.strerror or e} (check the disk or where the output goes)",
+              file=sys.stderr)
+    with contextlib.suppress(OSError, ValueError):  # what is left in the buffer would fail again at exit
+        sys.stdout = open(os.devnull, "w")
+    return 2
+
+
 def _is_internal(e: Exception) -> bool:
     """A plan that failed the validator or the checker: a bug in tamp, not in the user's files."""
     solve = sys.modules.get("tamp.task.solve")  # imported by then if it raised
@@ -1144,7 +1154,20 @@ def main(argv: list[str] | None = None) -> int:
     if argv is None:
         std_streams()  # a stream closed at start (>&-, 2>&-) is /dev/null: no traceback, the exit status kept
         _one_blas_thread()
-    code = _main(argv)
+    try:
+        code = _main(argv)
+    except SystemExit as e:  # argparse's --version, --help and usage errors: flushed and ended as the rest
+        if argv is not None:
+            raise
+        code = e.code if isinstance(e.code, int) else 0 if e.code is None else 2
+    except OSError as e:  # stderr itself unwritable while an error was being said
+        code = _unwritable(e)
+    try:  # the output still buffered: a write that fails now fails the command, not silently at exit
+        sys.stdout.flush()
+    except BrokenPipeError:  # the reader has gone (piped into head): nothing left to keep
+        pass
+    except OSError as e:
+        code = _unwritable(e)
     late = signal.getsignal(signal.SIGINT)
     if isinstance(late, _LateInterrupt):
         late.code = code
@@ -1257,6 +1280,10 @@ def _main(argv: list[str] | None) -> int:
     except BrokenPipeError:  # e.g. piped into head: the reader has gone
         sys.stderr.close()
         return 0
+    except OSError as e:  # not a file read (those are TampErrors): writing the output failed (a full disk, /dev/full)
+        if _SigintSeen.seen:
+            return _SigintSeen.say(_Parser.json_errors)
+        return _unwritable(e)
     except Exception as e:
         if _SigintSeen.seen:
             return _SigintSeen.say(_Parser.json_errors)

@@ -72,3 +72,23 @@ def test_dash_with_standard_input_closed_is_bad_input(tamp, argv):
     proc = closed(tamp, (0,), *argv)
     assert (proc.returncode, proc.stdout) == (2, "")
     assert proc.stderr.startswith("tamp: error: <stdin>: standard input is closed") and proc.stderr.count("\n") == 1
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="/dev/full is Linux's")
+@pytest.mark.parametrize("argv", [["run", *HANOI, "--rerun", "off"], ["run", *HANOI, "--rerun", "off", "--json"],
+                                  ["validate", *RIVER]])
+def test_output_that_cannot_be_written_is_one_line_and_exit_2(argv):
+    """stdout on a full disk (/dev/full): it was a traceback ending in 'No space left on device', exit 1."""
+    with open("/dev/full", "w") as full:
+        proc = subprocess.run([str(SCRIPT), *argv], cwd=ROOT, stdout=full, stderr=subprocess.PIPE, text=True,
+                              timeout=120)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert "tamp: error: cannot write the output: No space left on device" in proc.stderr
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="/dev/full is Linux's")
+def test_an_error_that_cannot_be_said_keeps_exit_2():
+    with open("/dev/full", "w") as full:
+        proc = subprocess.run([str(SCRIPT), "validate", "nope.yaml"], cwd=ROOT, stdout=subprocess.PIPE, stderr=full,
+                              text=True, timeout=120)
+    assert proc.returncode == 2 and proc.stdout == ""
