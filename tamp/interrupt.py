@@ -90,7 +90,7 @@ def _write(stream, text: str) -> None:
     try:
         stream.write(text)
         stream.flush()
-    except (OSError, ValueError):
+    except (OSError, ValueError):  # a stream that cannot take the line (full, closed): the exit status still says it
         pass
 
 
@@ -130,5 +130,5 @@ def std_streams() -> None:
         if getattr(sys, name) is None:  # a /dev/null of its own: descriptor 1 or 2 may not be the one above
             try:
                 setattr(sys, name, open(os.devnull, "w", encoding="utf-8"))
-            except OSError:
+            except OSError:  # no /dev/null to be had: the stream stays None, as Python left it
                 pass

@@ -163,7 +163,7 @@ def release(path: Path) -> None:
     try:
         if path.is_file() and not path.is_symlink() and path.stat().st_size == 0:
             path.unlink()
-    except OSError:
+    except OSError:  # best effort: an empty placeholder left behind is harmless
         pass
 
 

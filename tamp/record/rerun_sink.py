@@ -244,7 +244,7 @@ class FileSink:
         if self.part is not None:
             try:
                 self.part.unlink(missing_ok=True)
-            except OSError:
+            except OSError:  # best effort: the partial file is not the recording, and the failure is said elsewhere
                 pass
 
 

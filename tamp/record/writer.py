@@ -81,7 +81,7 @@ class RecordingWriter:
         finally:
             try:
                 pipe.close()
-            except OSError:
+            except OSError:  # the pipe is broken already: self.failed says why
                 pass
 
     def finished(self) -> str | None:
@@ -89,7 +89,7 @@ class RecordingWriter:
         if self.failed:  # the pipe broke: the child's own words say why, when it left any
             try:
                 self._proc.wait(timeout=5.0)
-            except subprocess.TimeoutExpired:
+            except subprocess.TimeoutExpired:  # a child that does not end: its words so far are read below
                 pass
             self._errors.seek(0)
             said = [ln.removeprefix("tamp recording: ") for ln in
