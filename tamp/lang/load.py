@@ -296,6 +296,17 @@ def _not_a_puzzle(y: Y, kind: str, keys: set[str]) -> tuple[str, str]:
             "is this the right file?")
 
 
+def _refuse_solution(reader: "_Reader", y: Y, kind: str) -> None:
+    """A saved solution (``tamp run --out``'s JSON, which has 'domain' and 'problem' keys too) given as a puzzle
+    file: one error that says what it is, not one line per key it has."""
+    fmt = y.value.get("format") if y.is_map else None
+    if fmt is not None and isinstance(fmt.value, str) and fmt.value.startswith("tamp-solution"):
+        reader.err(f"this is a tamp solution file ({fmt.value}), given where the {kind} belongs",
+                   "a solution (what 'tamp run --out FILE' writes) comes after the two puzzle files: "
+                   "tamp check DOMAIN PROBLEM SOLUTION", y.keys["format"])
+        reader.finish()
+
+
 _PUZZLE_LINE = re.compile(r"^(?:domain|problem)\s*:", re.M)
 
 
@@ -370,6 +381,7 @@ class _DomainReader(_Reader):
             self.err(msg, hint, loc)
 
     def read(self, y: Y) -> Domain:
+        _refuse_solution(self, y, "domain")
         if not y.is_map or not set(y.value) & DOMAIN_KEYS:
             self.err(*_not_a_puzzle(y, "domain", DOMAIN_KEYS), y.loc)
             self.finish()
@@ -871,6 +883,7 @@ class _ProblemReader(_Reader):
 
     def read(self, y: Y) -> Problem:
         d = self.domain
+        _refuse_solution(self, y, "problem")
         if not y.is_map or not set(y.value) & (PROBLEM_KEYS | DOMAIN_KEYS):
             self.err(*_not_a_puzzle(y, "problem", PROBLEM_KEYS), y.loc)
             self.finish()
