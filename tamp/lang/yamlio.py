@@ -81,12 +81,14 @@ class Limits:
         The alias limit is capped at ``MAX_ALIAS_NODES_CAP``: every value an alias copies becomes an object
         in memory, so a larger limit only turns the clear refusal into a MemoryError (or hours of copying)."""
         return cls(int(_env_number("TAMP_MAX_FILE_MB", cls.max_bytes / 1e6, smallest=1e-6) * 1_000_000),
-                   int(_env_number("TAMP_MAX_ALIAS_NODES", cls.max_alias_nodes, largest=MAX_ALIAS_NODES_CAP)))
+                   int(_env_number("TAMP_MAX_ALIAS_NODES", cls.max_alias_nodes, largest=MAX_ALIAS_NODES_CAP,
+                                   whole=True)))
 
 
-def _env_number(name: str, default: float, smallest: float = 0.0, largest: float = float("inf")) -> float:
+def _env_number(name: str, default: float, smallest: float = 0.0, largest: float = float("inf"),
+                whole: bool = False) -> float:
     """A limit from the environment; refused, naming the variable, unless a finite number in
-    ``[smallest, largest]``.
+    ``[smallest, largest]`` (``whole``: a whole number, a count, so 5.5 is not silently 5).
 
     A file limit below one byte (0, say) would refuse every file, the user's mistake and not a limit."""
     text = os.environ.get(name, "").strip()
@@ -96,9 +98,9 @@ def _env_number(name: str, default: float, smallest: float = 0.0, largest: float
         v = float(text)
     except ValueError:
         v = -1.0
-    if not smallest <= v <= largest or v == float("inf"):
+    if not smallest <= v <= largest or v == float("inf") or (whole and not v.is_integer()):
         if largest != float("inf"):
-            want = f"a number from {smallest:,.0f} to {largest:,.0f} (the maximum)"
+            want = f"a {'whole ' if whole else ''}number from {smallest:,.0f} to {largest:,.0f} (the maximum)"
         elif smallest == 0:
             want = "a number >= 0"
         else:

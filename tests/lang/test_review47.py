@@ -54,12 +54,12 @@ def _errors(domain: str, problem: str | None = None) -> list[str]:
 # ------------------------------------------------------------------ 5. the alias limit and memory
 
 
-@pytest.mark.parametrize("value", ["99999999999999999999", "1e30", str(MAX_ALIAS_NODES_CAP + 1), "inf", "-1"])
+@pytest.mark.parametrize("value", ["99999999999999999999", "1e30", str(MAX_ALIAS_NODES_CAP + 1), "inf", "-1", "5.5"])
 def test_an_alias_limit_beyond_the_cap_is_refused_naming_the_maximum(tmp_path, value):
     f = tmp_path / "lol.yaml"
     f.write_text(laughs())
     line = _one_error(_tamp("validate", str(f), env={"TAMP_MAX_ALIAS_NODES": value}, timeout=20))
-    assert f"TAMP_MAX_ALIAS_NODES={value!r} is not a number from 0 to {MAX_ALIAS_NODES_CAP:,}" in line
+    assert f"TAMP_MAX_ALIAS_NODES={value!r} is not a whole number from 0 to {MAX_ALIAS_NODES_CAP:,}" in line
 
 
 def test_the_cap_itself_is_accepted(monkeypatch):
