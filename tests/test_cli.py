@@ -198,7 +198,8 @@ def test_vv_shows_debug_messages_of_every_stage_with_counts(capsys, tmp_path):
     for pattern in want:
         assert any(re.search(pattern, ln) for ln in debug), pattern
     # the task level's stages at info (shown with -vv too): grounding, the graph, the search
-    for pattern in (r"debug: tamp\.task\.ground: grounding: 8 bindings tried, 8 grounded actions kept",
+    for pattern in (r"debug: tamp\.task\.ground: grounding: 19 candidate bindings enumerated, 8 bindings tried, "
+                    r"8 grounded actions kept",
                     r"debug: tamp\.task\.solve: search: 7 steps; [\d.]+ s searching",
                     r"tamp\.task\.ground: grounded 8 actions", r"tamp\.task\.graph: state graph", r"tamp\.task\.solve: "
                     r"dijkstra: solved, cost 7"):

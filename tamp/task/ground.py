@@ -374,6 +374,7 @@ class _Grounder:
         universe: dict[tuple, None] = dict.fromkeys(sorted_atoms(self.fluent_init))
         clock.done("grounding: init split into %s and %s", plural(len(self.static_facts), "static fact"),
                    plural(len(universe), "fluent fact"))
+        enumerated = 0
         for action in self.d.actions.values():
             with _located(action.loc):
                 before, self.tried = len(raw), 0
@@ -383,6 +384,7 @@ class _Grounder:
                     raw.append((action, env, decided))
                     for a in adds:
                         universe.setdefault(a)
+            enumerated += self.tried
             clock.done("grounding: '%s': %s enumerated, %s kept", action.name, plural(self.tried, "candidate binding"),
                        f"{len(raw) - before:,}")
         self.facts = {f: i for i, f in enumerate(universe)}
@@ -390,7 +392,8 @@ class _Grounder:
         for action, env, decided in raw:
             with _located(action.loc):
                 actions.extend(self.ground_variants(action, env, len(actions), decided))
-        clock.done("grounding: %s tried, %s kept%s; %s in the universe", plural(len(raw), "binding"),
+        clock.done("grounding: %s enumerated, %s tried, %s kept%s; %s in the universe",
+                   plural(enumerated, "candidate binding"), plural(len(raw), "binding"),
                    plural(len(actions), "grounded action"),
                    " (conditional effects make one per case)" if len(actions) > len(raw) else "",
                    plural(len(self.facts), "fluent fact"))
