@@ -20,6 +20,19 @@ def _chain_tree():
     return tree
 
 
+def _clutter3_plan(name: str, seed: int):
+    """``name`` on clutter-3 from ``seed`` (no shortcutting, 6,000 iterations): the result and its SpaceInfo."""
+    scene = SCENES["clutter-3"]()
+    params = {"range": 0.2 * math.pi * scene.links, "shortcut": False}
+    if name == "rrt-star":
+        params.update(stop_at_first=True, max_iterations=6000)
+    si = SpaceInfo(JointSpace.for_arm(scene.world.arm, "l1"), scene.world)
+    res = make_planner(name, **params).plan(MotionQuery(si, scene.start, scene.goal),
+                                            Budget(max_iterations=6000, max_seconds=math.inf),
+                                            np.random.default_rng(seed))
+    return res, si
+
+
 def test_subtree_follows_parents_in_any_order():
     tree = _chain_tree()
     assert np.flatnonzero(tree.subtree(1)).tolist() == [1, 2, 3, 5]
@@ -49,8 +62,6 @@ def test_repair_parent_skips_the_subtree_the_old_parent_and_refused_motions():
 @pytest.mark.parametrize("name", ["rrt", "goal-bias-rrt", "rrt-star"])
 def test_planners_repair_bad_edges_and_return_certified_paths(name, monkeypatch):
     """Over clutter-3 seeds where certification rejects tree edges, some are repaired, and every path is certified."""
-    scene = SCENES["clutter-3"]()
-    space = JointSpace.for_arm(scene.world.arm, "l1")
     repaired = []
     original = Tree.repair_parent
 
@@ -60,19 +71,11 @@ def test_planners_repair_bad_edges_and_return_certified_paths(name, monkeypatch)
         return j
 
     monkeypatch.setattr(Tree, "repair_parent", spy)
-    params = {"range": 0.2 * math.pi * scene.links, "shortcut": False}
-    if name == "rrt-star":
-        params.update(stop_at_first=True, max_iterations=6000)
     for seed in range(12):
-        si = SpaceInfo(space, scene.world)
-        res = make_planner(name, **params).plan(MotionQuery(si, scene.start, scene.goal),
-                                                Budget(max_iterations=6000, max_seconds=math.inf),
-                                                np.random.default_rng(seed))
+        res, si = _clutter3_plan(name, seed)
         assert res, (name, seed)
         assert si.certify_path(res.path) == -1
-        again = make_planner(name, **params).plan(MotionQuery(SpaceInfo(space, scene.world), scene.start, scene.goal),
-                                                  Budget(max_iterations=6000, max_seconds=math.inf),
-                                                  np.random.default_rng(seed))
+        again, _ = _clutter3_plan(name, seed)
         assert np.array_equal(again.path, res.path) and again.nodes == res.nodes  # the same seed, the same result
     assert any(j >= 0 for j in repaired)  # repairs were made (and possibly refused: then the subtree died)
 
@@ -112,16 +115,10 @@ def test_bad_edges_get_detours_whose_two_motions_are_certified(name, monkeypatch
 
     monkeypatch.setattr(rrt, "detour", spy)
     monkeypatch.setattr(rrt_star, "detour", spy)
-    params = {"range": 0.2 * math.pi * scene.links, "shortcut": False}
-    if name == "rrt-star":
-        params.update(stop_at_first=True, max_iterations=6000)
     for seed in (0, 4, 10):  # seeds whose first candidate's rejected edge no nearby node could replace
         paths = []
         for _ in range(2):
-            si = SpaceInfo(space, scene.world)
-            res = make_planner(name, **params).plan(MotionQuery(si, scene.start, scene.goal),
-                                                    Budget(max_iterations=6000, max_seconds=math.inf),
-                                                    np.random.default_rng(seed))
+            res, si = _clutter3_plan(name, seed)
             assert res, (name, seed)
             assert si.certify_path(res.path) == -1
             paths.append(res.path)
