@@ -76,8 +76,9 @@ def test_with_json_an_early_signal_is_the_interrupted_object():
 def test_sigint_to_the_console_script_at_any_moment_of_start_up_is_one_line_and_130():
     """Real SIGINTs at several delays after the start. Whatever lands once tamp's code runs is one line and
     130 (or, after the work, the command's own status); a traceback through tamp's files fails. What lands
-    before (a death by SIGINT, Python's 'Fatal Python error: init_import_site', a traceback in pip's script
-    at its 'import re' or while Python finds and compiles tamp.entry, before its first statement) is Python's
+    before (a death by SIGINT, Python's 'Fatal Python error: init_import_site', a traceback in frozen importlib
+    before the script's first line, as 'Failed checking if argv[0] is an import path entry', a traceback in
+    pip's script at its 'import re' or while Python finds and compiles tamp.entry) is Python's
     start-up, counted but allowed; the old script's traceback at 'from tamp.cli import main' is not."""
     outcomes: dict[float, str] = {}
     for delay in (0.005, 0.01, 0.015, 0.02, 0.025, 0.03, 0.035, 0.04, 0.05, 0.07, 0.1, 0.15, 0.25):
@@ -90,7 +91,8 @@ def test_sigint_to_the_console_script_at_any_moment_of_start_up_is_one_line_and_
         if "Traceback" in err and "Fatal Python error" not in err:  # only in pip's lines before tamp.entry runs
             lines = err.splitlines()
             where = [lines[i + 1].strip() for i, ln in enumerate(lines[:-1]) if ln.strip().startswith(f'File "{SCRIPT}"')]
-            assert where and re.fullmatch(r"import \w+|from tamp\.entry import main", where[-1]), (delay, err)
+            # no frame of the script at all: Python's own start-up (site, a path hook checking argv[0]) was hit
+            assert not where or re.fullmatch(r"import \w+|from tamp\.entry import main", where[-1]), (delay, err)
         if proc.returncode == -signal.SIGINT or "Fatal Python error" in err or "Traceback" in err:
             outcomes[delay] = "python"  # the interpreter was still starting: none of tamp had run
             continue
