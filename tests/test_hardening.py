@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -487,6 +488,8 @@ def test_sigint_at_any_moment_of_start_up_is_one_line_and_130():
         out, err = proc.communicate(timeout=120)
         if proc.returncode == -signal.SIGINT or err.startswith(b"Fatal Python error: init_import_site"):
             continue  # the interpreter was still starting: before any of tamp ran
+        if b"Traceback" in err and not re.search(rb'File "[^"]*/tamp/[^"]*\.py"', err):
+            continue  # Python's start-up or runpy before tamp.cli's first line (a slow machine's 0.05 s): not tamp's
         assert b"Traceback" not in err, err.decode()
         if proc.returncode in (0, 1):
             continue  # finished before the signal came
