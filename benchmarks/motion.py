@@ -212,12 +212,18 @@ def certify_vs_fine(si: SpaceInfo, path: np.ndarray, repeats: int = 5) -> dict:
 
 # --- OMPL ----------------------------------------------------------------------
 
+def ompl_seed(seed: int) -> int:
+    """OMPL's seed for the benchmark's seed: OMPL ignores 0 (the generator stays where it was, and seed 0's
+    run came out as seed 1's), so seeds 0..N-1 go to OMPL as 1..N, all distinct and all taken."""
+    return seed + 1
+
+
 def run_ompl(scene: Scene, name: str, seed: int, step: float, budget_s: float, audit: float | None,
              bias: float | None = None) -> Record:
     """One OMPL solve (``bias``: the goal bias set on RRT / RRTstar); every OMPL object lives and dies here."""
     from ompl import base as ob, geometric as og, util as ou
 
-    ou.RNG.setSeed(seed)
+    ou.RNG.setSeed(ompl_seed(seed))
     world = scene.world
     n = scene.links
     space = ob.CompoundStateSpace()
@@ -442,7 +448,7 @@ def main(argv: list[str] | None = None) -> int:
             have_ompl, note = False, "ompl is not installed: running tamp's planners only (pip install 'tamp[bench]')"
             print(note, file=sys.stderr)
         else:
-            ou.setLogLevel(ou.LogLevel.LOG_NONE)  # reseeding logs an error each time, though it does reseed
+            ou.setLogLevel(ou.LogLevel.LOG_NONE)  # reseeding logs an error each time, though it does reseed (a seed > 0)
     kd_tree_class()  # scipy.spatial's one-time import (~0.25 s) outside the timed solves, as OMPL's own import is
     runs = ompl_runs(args.ompl_planners, args.planners) if have_ompl else []
     records: list[Record] = []

@@ -484,3 +484,23 @@ def test_an_earlier_json_output_is_overwritten(tmp_path):
     proc = script("nn.py", "--dims", "1", "--sizes", "2", "--repeats", "1", "--json", str(out))
     assert proc.returncode == 0, proc.stderr
     assert "rows" in json.loads(out.read_text())
+
+
+def test_every_seed_of_the_motion_benchmark_seeds_ompl():
+    """OMPL ignores seed 0 (its generator stays where it was): seed 0's OMPL run came out as seed 1's, so the
+    medians counted one run twice. Every benchmark seed is an OMPL seed of its own: runs 0, 1, 2 differ, and a
+    seed repeated gives the same run."""
+    code = ("import sys; sys.path.insert(0, 'benchmarks'); import motion\n"
+            "from ompl import util as ou; ou.setLogLevel(ou.LogLevel.LOG_NONE)\n"
+            "from tamp.motion.scenes import SCENES\n"
+            "scene = SCENES['narrow']()\n"
+            "step = motion.default_step(scene)\n"
+            "for seed in (0, 1, 2, 1, 0):\n"
+            "    r = motion.run_ompl(scene, 'RRTConnect', seed, step, 5.0, None)\n"
+            "    print(r.solved, r.nodes, r.checks)\n")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    runs = proc.stdout.splitlines()
+    assert len(runs) == 5 and all(r.startswith("True ") for r in runs), runs
+    assert len(set(runs[:3])) == 3, runs  # three seeds, three runs
+    assert runs[3] == runs[1] and runs[4] == runs[0], runs  # the same seed, the same run
