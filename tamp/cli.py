@@ -191,6 +191,15 @@ class _Parser(argparse.ArgumentParser):
         self.print_usage(sys.stderr)
         self.exit(2, f"tamp: error: {error.render()}\n")
 
+    def _print_message(self, message: str, file=None) -> None:
+        """argparse's, without dropping a write that fails: --help or --version into a full disk exited 0.
+        The error goes to main, which says it as any unwritable output; a reader that has gone is let go."""
+        if message:
+            try:
+                (file or sys.stderr).write(message)
+            except BrokenPipeError:  # piped into head: the reader has what it wanted
+                pass
+
     def _sub_command_parser(self) -> "argparse.ArgumentParser | None":
         if self._subparsers is None or _Parser.command not in COMMANDS:
             return None

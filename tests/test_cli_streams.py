@@ -76,9 +76,10 @@ def test_dash_with_standard_input_closed_is_bad_input(tamp, argv):
 
 @pytest.mark.skipif(not os.path.exists("/dev/full"), reason="/dev/full is Linux's")
 @pytest.mark.parametrize("argv", [["run", *HANOI, "--rerun", "off"], ["run", *HANOI, "--rerun", "off", "--json"],
-                                  ["validate", *RIVER]])
+                                  ["validate", *RIVER], ["--version"], ["--help"], ["run", "--help"]])
 def test_output_that_cannot_be_written_is_one_line_and_exit_2(argv):
-    """stdout on a full disk (/dev/full): it was a traceback ending in 'No space left on device', exit 1."""
+    """stdout on a full disk (/dev/full): it was a traceback ending in 'No space left on device', exit 1
+    (--version and --help: exit 0, argparse dropped the failed write)."""
     with open("/dev/full", "w") as full:
         proc = subprocess.run([str(SCRIPT), *argv], cwd=ROOT, stdout=full, stderr=subprocess.PIPE, text=True,
                               timeout=120)
