@@ -78,6 +78,25 @@ class Fixed:
         return abs(self.s) * self.hx + abs(self.c) * self.hy
 
 
+def _grown_rects_overlap(dx, dy, c, s, hx, hy, cb, sb, hxb, hyb, grow):
+    """``rects_overlap`` for rectangles a and b grown by discs of radii summing to ``grow`` (arrays).
+
+    A rectangle grown by a disc of radius g projects onto any axis as the
+    rectangle does, widened by g on each side, so each of the four
+    edge-normal tests gains ``grow`` on its right-hand side. A separation on
+    any of them proves the grown shapes disjoint; these four axes need not
+    find every separation of rounded shapes, which only errs towards overlap.
+    Growing each rectangle's half extents by g instead (a square) contains
+    the disc and widens the projections by up to g (|cos| + |sin|) >= g.
+    """
+    rc = abs(c * cb + s * sb)
+    rs = abs(c * sb - s * cb)
+    return ((abs(dx * c + dy * s) <= hx + hxb * rc + hyb * rs + EPS + grow)
+            & (abs(dy * c - dx * s) <= hy + hxb * rs + hyb * rc + EPS + grow)
+            & (abs(dx * cb + dy * sb) <= hxb + hx * rc + hy * rs + EPS + grow)
+            & (abs(dy * cb - dx * sb) <= hyb + hx * rs + hy * rc + EPS + grow))
+
+
 def _fcl_box(hx: float, hy: float) -> fcl.CollisionObject:
     return fcl.CollisionObject(fcl.Box(2 * hx, 2 * hy, _Z), fcl.Transform())
 
@@ -398,21 +417,17 @@ class Collider:
         room = np.abs(rot) @ self._room
         room += EPS
         if grow is not None:
-            room += grow @ self._room_grow
+            pair_grow = grow @ self._room_grow  # g_i + g_o of every pair (twice: the x and y bounds)
+            room += pair_grow
         over = np.abs(gap) <= room
         over = over[:, :q] & over[:, q:]
         if not over.any():
             return hit
         r, e = np.nonzero(over)
         i, o = self._pa[e], self._pb[e]
-        hx_i, hy_i, hx_o, hy_o = self._half_x[i], self._half_y[i], self._half_x[o], self._half_y[o]
-        if grow is not None:
-            m = len(self.parts)
-            g_i = grow[r, i]
-            g_o = np.where(o < m, grow[r, np.minimum(o, m - 1)], 0.0)
-            hx_i, hy_i, hx_o, hy_o = hx_i + g_i, hy_i + g_i, hx_o + g_o, hy_o + g_o
-        over = rects_overlap(gap[r, e], gap[r, q + e], rot[r, i], rot[r, b + i], hx_i, hy_i,
-                             rot[r, o], rot[r, b + o], hx_o, hy_o)
+        args = (gap[r, e], gap[r, q + e], rot[r, i], rot[r, b + i], self._half_x[i], self._half_y[i],
+                rot[r, o], rot[r, b + o], self._half_x[o], self._half_y[o])
+        over = rects_overlap(*args) if grow is None else _grown_rects_overlap(*args, pair_grow[r, e])
         hit[r[over]] = True
         return hit
 
