@@ -27,6 +27,7 @@ _PROBES, _PROBE_DEN = (4, 2, 6), 8  # the middle, then the quarters (OMPL's bise
 FINE_FACTOR = 4  # without a certifying checker, "certified" means checked at resolution / FINE_FACTOR
 _TWO_PI = 2.0 * math.pi
 _CERT_SPLIT = 8  # an unproven interval is cut into this many: fewer rounds of batched calls than halving
+_CERT_SPLIT_FIRST = 8  # the same, for the intervals of the first round
 _CERT_FLOOR = 1e-7  # rad: an interval this short (per joint) that still cannot be proven free is refused
 
 
@@ -452,36 +453,50 @@ class SpaceInfo:
                 if not self.check_motion(a, a + d, self.resolution / FINE_FACTOR):
                     return i
             return -1
-        span = np.abs(diffs).max(axis=1)
+        absd = np.abs(diffs)
+        span = absd.max(axis=1)
         n0 = np.maximum(1, np.ceil(span / self.resolution - 1e-9)).astype(np.int64)
         seg = np.repeat(np.arange(len(starts)), n0)
         k = np.arange(seg.size) - np.concatenate(([0], np.cumsum(n0)[:-1]))[seg]
         half = 0.5 / n0[seg]
         tc = (2 * k + 1) * half  # interval centers; [tc - half, tc + half] tile [0, 1]
         first_bad = len(starts)
-        before = math.inf  # unproven intervals in the previous round
+        split = _CERT_SPLIT_FIRST
+        exact = None  # (segments, rows): the previous round's unproven centers, checked in this round's call
         while seg.size:  # (seg, tc) stay sorted along the path: filtering and splitting keep the order
             rows = self._along(starts, diffs, seg, tc)
-            self.checks += seg.size
-            unproven = self._uncertified(rows, 2.0 * half[:, None] * np.abs(diffs[seg]))
-            seg, tc, half, rows = seg[unproven], tc[unproven], half[unproven], rows[unproven]
-            if not seg.size:
-                break
-            # The exact check at the centers only rejects early (it never proves anything), so it is
-            # made only when the unproven set stops shrinking, as it does over a collision; a graze
-            # that shrinks is left to the bound. Each round costs a batched call or two either way.
-            if seg.size >= before:
-                self.checks += seg.size
-                bad = self._first_invalid(rows)
-                if bad >= 0:
-                    first_bad = min(first_bad, int(seg[bad]))
-            before = seg.size
-            floor = half * span[seg] <= _CERT_FLOOR
+            widths = (2.0 * half)[:, None] * absd[seg]
+            n = seg.size
+            self.checks += n
+            if exact is None:
+                unproven = self._uncertified(rows, widths)
+            else:  # a box of width 0 is its center, proven free when it is free: one batched call, not two
+                e_seg, e_rows = exact
+                self.checks += e_seg.size
+                unproven = self._uncertified(np.concatenate((rows, e_rows)),
+                                             np.concatenate((widths, np.zeros_like(e_rows))))
+                hit = unproven[n:]
+                if hit.any():  # a collision, confirmed by the exact check (in order along the path)
+                    bad = self._first_invalid(e_rows[hit])
+                    if bad >= 0:
+                        first_bad = min(first_bad, int(e_seg[hit][bad]))
+                unproven = unproven[:n]
+                exact = None
+            floor = unproven & (half * span[seg] <= _CERT_FLOOR)
             if floor.any():
                 first_bad = min(first_bad, int(seg[floor].min()))
-            keep = seg < first_bad
-            k = _CERT_SPLIT
-            seg, tc, half = seg[keep], tc[keep], half[keep] * (1.0 / k)
+            if first_bad < len(starts):
+                unproven &= seg < first_bad
+            seg, tc, half = seg[unproven], tc[unproven], half[unproven]
+            if not seg.size:
+                break
+            # The exact check at the unproven centers only rejects early (it never proves anything): it
+            # rides in the next round's batched call, a row per unproven interval, so that a collision
+            # is found a round after it is first suspected, at no batched call of its own.
+            exact = (seg, rows[unproven])
+            k = split
+            split = _CERT_SPLIT
+            half = half * (1.0 / k)
             # k pieces [tc - k h + 2 i h, tc - k h + 2 (i + 1) h] with centers tc + (2 i + 1 - k) h
             tc = (tc[:, None] + half[:, None] * (2.0 * np.arange(k) + 1.0 - k)).ravel()
             seg, half = np.repeat(seg, k), np.repeat(half, k)
