@@ -11,8 +11,12 @@ and tests.
 
 Certificates: a part moved by joint changes of at most ``delta[j]`` moves
 by at most ``sum_j delta[j] x lever[j, part]``, where ``lever[j, part]`` is
-the farthest any point of the part can be from joint j. The same exact test
-on boxes grown by that amount proves a whole box of configurations free.
+the farthest any point of the part can be from joint j. The separating-axis
+test on parts grown by discs of that radius (each edge-normal projection
+widened by it) proves a whole box of configurations free. Along a straight
+piece of motion the links' absolute angles change together, so the bound
+can use their changes instead (``sweep_straight``): less where joints turn
+opposite ways.
 """
 
 from __future__ import annotations
@@ -143,6 +147,8 @@ class Collider:
         self.parts: tuple[Part, ...] = tuple(parts)
         self.fixed: tuple[Fixed, ...] = tuple(Fixed.of(label, box) for label, box in fixed)
         self.levers = self._levers()
+        self.turn_levers = self._turn_levers()
+        self._half_turn = 0.5 * self.turn_levers  # ``sweep_straight`` of half a piece's changes, in one product
         skip = frozenset(ignore)
         reach = self.levers[0]  # farthest each part can get from joint 0
         bx, by = arm.base[0], arm.base[1]
@@ -175,6 +181,25 @@ class Collider:
         for p, part in enumerate(self.parts):
             for j in range(min(part.frame, self._n - 1) + 1):
                 out[j, p] = sum(lengths[j:part.frame]) + part.radius
+        return out
+
+    def _turn_levers(self) -> np.ndarray:
+        """(cumulative angles x parts): ``levers`` per turn of each link's absolute angle.
+
+        Part p on frame f is base + sum_{i<f} L_i (cos, sin)(theta_i) + R(theta_r) x with
+        theta_i the cumulative angles and r = min(f, N-1): turning theta_i by a moves
+        each term's end at most |a| times its length, so changes a of the cumulative
+        angles move any point of the part at most |a| @ turn_levers (L_i for i < f, and the
+        part's radius at r). ``levers`` is this summed over the joints each angle adds up,
+        ``cumulate @ turn_levers``: per joint, it cannot use that joints turning opposite
+        ways cancel.
+        """
+        lengths = self.arm.lengths
+        out = np.zeros((self._n, len(self.parts)))
+        for p, part in enumerate(self.parts):
+            for i in range(min(part.frame, self._n)):
+                out[i, p] += lengths[i]
+            out[min(part.frame, self._n - 1), p] += part.radius
         return out
 
     def _compile_scalar(self) -> None:
@@ -450,15 +475,33 @@ class Collider:
         """How far each part can move (rows x parts) for joint changes of at most ``delta`` (rows x joints)."""
         return np.abs(delta) @ self.levers
 
+    def sweep_straight(self, delta: np.ndarray) -> np.ndarray:
+        """How far each part can move (rows x parts) along the straight motions t delta, |t| <= 1 (rows x joints).
+
+        The cumulative angles change by t (delta @ cumulate), so this is at most ``sweep(delta)``
+        and less where joints turn opposite ways (the outer links turn less than their joints).
+        """
+        return np.abs(delta @ self._cumulate) @ self.turn_levers
+
     def uncertified(self, qs: np.ndarray, spacing: float | np.ndarray) -> np.ndarray:
         """Mask of the rows around which freedom could not be proven.
 
         An unmasked row's whole box of configurations, each joint j within
-        spacing[j] / 2 of the row, is collision-free: every part grown by how
-        far it can move there (``sweep``) overlaps nothing, exactly tested.
-        ``spacing`` is one number, one per row, or rows x joints.
+        spacing[j] / 2 of the row, is collision-free: every part, grown by a
+        disc of how far it can move there (``sweep``), is separated from
+        everything on one of the pair's four edge normals. A spacing of 0 is
+        the exact check of the row. ``spacing`` is one number, one per row,
+        or rows x joints.
+
+        A spacing that carries ``changes`` (rows x joints, signed: ``tamp.motion.spaceinfo.Pieces``,
+        whose values are their absolute values) asks for less: only each row's straight piece of
+        motion, from row - changes / 2 to row + changes / 2, is proven free (``sweep_straight``),
+        not the whole box around it.
         """
         qs = np.asarray(qs, dtype=float)
+        changes = getattr(spacing, "changes", None)
+        if changes is not None:
+            return self._hit_rows(qs, np.abs(np.asarray(changes, dtype=float) @ self._cumulate) @ self._half_turn)
         half = np.asarray(spacing, dtype=float) * 0.5
         if half.ndim < 2:
             half = np.broadcast_to(half.reshape(-1, 1) if half.ndim == 1 else half, qs.shape)

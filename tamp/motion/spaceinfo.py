@@ -16,7 +16,7 @@ from tamp.errors import InputError
 from tamp.motion.finite import require_finite, require_finite_q
 from tamp.motion.space import JointSpace, require_step
 
-__all__ = ["Checker", "BatchChecker", "CertifyingChecker", "SpaceInfo", "DEFAULT_RESOLUTION", "FINE_FACTOR"]
+__all__ = ["Checker", "BatchChecker", "CertifyingChecker", "Pieces", "SpaceInfo", "DEFAULT_RESOLUTION", "FINE_FACTOR"]
 
 DEFAULT_RESOLUTION = 0.02  # rad, max-norm over joints between checked configurations
 _CHUNK = 64  # batched checks stop at the first chunk holding a collision
@@ -26,8 +26,9 @@ _PROBES, _PROBE_DEN = (4, 2, 6), 8  # the middle, then the quarters (OMPL's bise
 
 FINE_FACTOR = 4  # without a certifying checker, "certified" means checked at resolution / FINE_FACTOR
 _TWO_PI = 2.0 * math.pi
-_CERT_SPLIT = 8  # an unproven interval is cut into this many: fewer rounds of batched calls than halving
-_CERT_SPLIT_FIRST = 8  # the same, for the intervals of the first round
+_CERT_SPLIT = 4  # an unproven interval is cut into at least this many: fewer rounds of batched calls than halving
+_CERT_ROWS = 128  # ... or into more, up to this many pieces in all: a batched call costs about 300 rows
+_CERT_SPLIT_MAX = 64  # ... but into no more than this many
 _CERT_FLOOR = 1e-7  # rad: an interval this short (per joint) that still cannot be proven free is refused
 
 
@@ -49,6 +50,25 @@ class CertifyingChecker(BatchChecker, Protocol):
     """A checker that proves boxes of configurations free (``spacing``: one number, per row, or rows x joints)."""
 
     def uncertified(self, qs: np.ndarray, spacing: float | np.ndarray) -> np.ndarray: ...
+
+
+class Pieces(np.ndarray):
+    """A spacing for ``uncertified`` that asks only for straight pieces of motion, not boxes.
+
+    Its values are box widths, |changes| per row and joint, so a checker that proves boxes
+    proves each row's box, which contains its piece; ``changes`` (rows x joints, signed) are
+    the joint changes across each piece, which runs from row - changes / 2 to row + changes / 2,
+    for a checker that can prove just the piece (``Collider.uncertified``: less room, where
+    joints turn opposite ways). Make one with ``Pieces.of``; its ``changes`` must be finite.
+    """
+
+    changes: np.ndarray
+
+    @classmethod
+    def of(cls, changes: np.ndarray) -> "Pieces":
+        out = np.abs(changes).view(cls)
+        out.changes = changes
+        return out
 
 
 class SpaceInfo:
@@ -430,12 +450,15 @@ class SpaceInfo:
         """Index of the first segment of path not proven collision-free, or -1.
 
         Each segment is cut into intervals of at most ``resolution`` per
-        joint. An interval with center q and per-joint half-widths h is
-        proven free when every part, grown by how far joint changes h can
-        move it (the checker's levers), overlaps nothing; intervals that are
-        not are checked exactly at their center (a collision fails the
-        segment) and halved, down to ``_CERT_FLOOR`` rad, below which the
-        segment is refused. A checker that cannot certify gets a sampled
+        joint. An interval is proven free when every part, grown by how far
+        it can move along that piece of the straight motion (the checker's
+        levers on the changes of the links' absolute angles, ``Pieces``),
+        overlaps nothing. Intervals that are not are cut into at least
+        ``_CERT_SPLIT`` pieces (more when few are left, up to ``_CERT_ROWS``
+        in all: a batched call costs more than its rows), and their centers
+        are checked exactly in the same batched call as the pieces (a
+        collision fails the segment), down to ``_CERT_FLOOR`` rad, below which
+        the segment is refused. A checker that cannot certify gets a sampled
         check at resolution / 4 instead.
         """
         require_finite("SpaceInfo.certify_path", path=path)
@@ -453,38 +476,41 @@ class SpaceInfo:
                 if not self.check_motion(a, a + d, self.resolution / FINE_FACTOR):
                     return i
             return -1
-        absd = np.abs(diffs)
-        span = absd.max(axis=1)
+        span = np.abs(diffs).max(axis=1)
         n0 = np.maximum(1, np.ceil(span / self.resolution - 1e-9)).astype(np.int64)
         seg = np.repeat(np.arange(len(starts)), n0)
-        k = np.arange(seg.size) - np.concatenate(([0], np.cumsum(n0)[:-1]))[seg]
+        k = np.arange(seg.size) - np.repeat(np.cumsum(n0) - n0, n0)
         half = 0.5 / n0[seg]
         tc = (2 * k + 1) * half  # interval centers; [tc - half, tc + half] tile [0, 1]
+        low = float((span * (0.5 / n0)).min())  # no interval is shorter (per joint, rad): the floor is far
         first_bad = len(starts)
-        split = _CERT_SPLIT_FIRST
-        exact = None  # (segments, rows): the previous round's unproven centers, checked in this round's call
+        e_seg = e_rows = None  # the previous round's unproven centers, checked exactly in this round's call
         while seg.size:  # (seg, tc) stay sorted along the path: filtering and splitting keep the order
-            rows = self._along(starts, diffs, seg, tc)
-            widths = (2.0 * half)[:, None] * absd[seg]
             n = seg.size
-            self.checks += n
-            if exact is None:
-                unproven = self._uncertified(rows, widths)
-            else:  # a box of width 0 is its center, proven free when it is free: one batched call, not two
-                e_seg, e_rows = exact
-                self.checks += e_seg.size
-                unproven = self._uncertified(np.concatenate((rows, e_rows)),
-                                             np.concatenate((widths, np.zeros_like(e_rows))))
+            m = 0 if e_seg is None else e_seg.size
+            d = diffs[seg]
+            rows = np.empty((n + m, d.shape[1]))
+            np.multiply(tc[:, None], d, out=rows[:n])
+            rows[:n] += starts[seg]
+            if not self._periodic:
+                rows[:n] = self.space._wrap(rows[:n])
+            changes = np.zeros_like(rows)  # across each interval: only that piece of the motion is to be proven
+            np.multiply((2.0 * half)[:, None], d, out=changes[:n])
+            if m:  # a piece of length 0 is its center, proven free when it is free: one batched call, not two
+                rows[n:] = e_rows
+            self.checks += n + m
+            unproven = self._uncertified(rows, Pieces.of(changes))
+            if m:
                 hit = unproven[n:]
                 if hit.any():  # a collision, confirmed by the exact check (in order along the path)
                     bad = self._first_invalid(e_rows[hit])
                     if bad >= 0:
                         first_bad = min(first_bad, int(e_seg[hit][bad]))
                 unproven = unproven[:n]
-                exact = None
-            floor = unproven & (half * span[seg] <= _CERT_FLOOR)
-            if floor.any():
-                first_bad = min(first_bad, int(seg[floor].min()))
+            if low <= _CERT_FLOOR:
+                floor = unproven & (half * span[seg] <= _CERT_FLOOR)
+                if floor.any():
+                    first_bad = min(first_bad, int(seg[floor].min()))
             if first_bad < len(starts):
                 unproven &= seg < first_bad
             seg, tc, half = seg[unproven], tc[unproven], half[unproven]
@@ -493,10 +519,10 @@ class SpaceInfo:
             # The exact check at the unproven centers only rejects early (it never proves anything): it
             # rides in the next round's batched call, a row per unproven interval, so that a collision
             # is found a round after it is first suspected, at no batched call of its own.
-            exact = (seg, rows[unproven])
-            k = split
-            split = _CERT_SPLIT
+            e_seg, e_rows = seg, rows[:n][unproven]
+            k = min(_CERT_SPLIT_MAX, max(_CERT_SPLIT, -(-_CERT_ROWS // seg.size)))
             half = half * (1.0 / k)
+            low *= 1.0 / k
             # k pieces [tc - k h + 2 i h, tc - k h + 2 (i + 1) h] with centers tc + (2 i + 1 - k) h
             tc = (tc[:, None] + half[:, None] * (2.0 * np.arange(k) + 1.0 - k)).ravel()
             seg, half = np.repeat(seg, k), np.repeat(half, k)
