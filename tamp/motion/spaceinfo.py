@@ -26,9 +26,10 @@ _PROBES, _PROBE_DEN = (4, 2, 6), 8  # the middle, then the quarters (OMPL's bise
 
 FINE_FACTOR = 4  # without a certifying checker, "certified" means checked at resolution / FINE_FACTOR
 _TWO_PI = 2.0 * math.pi
-_CERT_SPLIT = 4  # an unproven interval is cut into at least this many: fewer rounds of batched calls than halving
-_CERT_ROWS = 128  # ... or into more, up to this many pieces in all: a batched call costs about 300 rows
-_CERT_SPLIT_MAX = 64  # ... but into no more than this many
+_CERT_FIRST = 2.0  # certification's first intervals: at most this many resolutions per joint (most are proven)
+_CERT_SPLIT = 12  # an unproven interval is cut into at least this many: fewer rounds of batched calls than halving
+_CERT_ROWS = 96  # ... or into more, up to about this many pieces in all: a batched call costs about 300 rows,
+_CERT_SPLIT_MAX = 48  # ... so a few intervals left are cut finer, in one call, but into no more than this many
 _CERT_FLOOR = 1e-7  # rad: an interval this short (per joint) that still cannot be proven free is refused
 
 
@@ -449,17 +450,17 @@ class SpaceInfo:
     def certify_path(self, path: np.ndarray) -> int:
         """Index of the first segment of path not proven collision-free, or -1.
 
-        Each segment is cut into intervals of at most ``resolution`` per
-        joint. An interval is proven free when every part, grown by how far
-        it can move along that piece of the straight motion (the checker's
-        levers on the changes of the links' absolute angles, ``Pieces``),
-        overlaps nothing. Intervals that are not are cut into at least
-        ``_CERT_SPLIT`` pieces (more when few are left, up to ``_CERT_ROWS``
-        in all: a batched call costs more than its rows), and their centers
-        are checked exactly in the same batched call as the pieces (a
-        collision fails the segment), down to ``_CERT_FLOOR`` rad, below which
-        the segment is refused. A checker that cannot certify gets a sampled
-        check at resolution / 4 instead.
+        Each segment is cut into intervals of at most ``_CERT_FIRST`` x
+        ``resolution`` per joint. An interval is proven free when every
+        part, grown by how far it can move along that piece of the straight
+        motion (the checker's levers on the changes of the links' absolute
+        angles: ``Pieces``), overlaps nothing. Intervals that are not are cut
+        into at least ``_CERT_SPLIT`` pieces (more when few are left, about
+        ``_CERT_ROWS`` in all: a batched call costs more than its rows), and
+        their centers are checked exactly in the same batched call as the
+        pieces (a collision fails the segment), down to ``_CERT_FLOOR`` rad,
+        below which the segment is refused. A checker that cannot certify
+        gets a sampled check at resolution / 4 instead.
         """
         require_finite("SpaceInfo.certify_path", path=path)
         path = np.asarray(path, dtype=float)
@@ -477,7 +478,7 @@ class SpaceInfo:
                     return i
             return -1
         span = np.abs(diffs).max(axis=1)
-        n0 = np.maximum(1, np.ceil(span / self.resolution - 1e-9)).astype(np.int64)
+        n0 = np.maximum(1, np.ceil(span / (self.resolution * _CERT_FIRST) - 1e-9)).astype(np.int64)
         seg = np.repeat(np.arange(len(starts)), n0)
         k = np.arange(seg.size) - np.repeat(np.cumsum(n0) - n0, n0)
         half = 0.5 / n0[seg]
