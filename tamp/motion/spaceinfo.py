@@ -26,10 +26,10 @@ _PROBES, _PROBE_DEN = (4, 2, 6), 8  # the middle, then the quarters (OMPL's bise
 
 FINE_FACTOR = 4  # without a certifying checker, "certified" means checked at resolution / FINE_FACTOR
 _TWO_PI = 2.0 * math.pi
-_CERT_FIRST = 2.0  # certification's first intervals: at most this many resolutions per joint (most are proven)
-_CERT_SPLIT = 12  # an unproven interval is cut into at least this many: fewer rounds of batched calls than halving
-_CERT_ROWS = 96  # ... or into more, up to about this many pieces in all: a batched call costs about 300 rows,
-_CERT_SPLIT_MAX = 48  # ... so a few intervals left are cut finer, in one call, but into no more than this many
+_CERT_FIRST = 1.5  # certification's first intervals: at most this many resolutions per joint (most are proven)
+_CERT_SPLIT = 9  # an unproven interval is cut into at least this many: fewer rounds of batched calls than halving
+_CERT_ROWS = 64  # ... or into more, up to about this many pieces in all: a batched call costs about 300 rows,
+_CERT_SPLIT_MAX = 32  # ... so a few intervals left are cut finer, in one call, but into no more than this many
 _CERT_FLOOR = 1e-7  # rad: an interval this short (per joint) that still cannot be proven free is refused
 
 
