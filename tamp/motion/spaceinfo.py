@@ -16,7 +16,7 @@ from tamp.errors import InputError
 from tamp.motion.finite import require_finite, require_finite_q
 from tamp.motion.space import JointSpace, require_step
 
-__all__ = ["Checker", "BatchChecker", "CertifyingChecker", "SpaceInfo", "DEFAULT_RESOLUTION", "FINE_FACTOR"]
+__all__ = ["Checker", "BatchChecker", "CertifyingChecker", "Pieces", "SpaceInfo", "DEFAULT_RESOLUTION", "FINE_FACTOR"]
 
 DEFAULT_RESOLUTION = 0.02  # rad, max-norm over joints between checked configurations
 _CHUNK = 64  # batched checks stop at the first chunk holding a collision
@@ -26,7 +26,10 @@ _PROBES, _PROBE_DEN = (4, 2, 6), 8  # the middle, then the quarters (OMPL's bise
 
 FINE_FACTOR = 4  # without a certifying checker, "certified" means checked at resolution / FINE_FACTOR
 _TWO_PI = 2.0 * math.pi
-_CERT_SPLIT = 8  # an unproven interval is cut into this many: fewer rounds of batched calls than halving
+_CERT_FIRST = 1.5  # certification's first intervals: at most this many resolutions per joint (most are proven)
+_CERT_SPLIT = 9  # an unproven interval is cut into at least this many: fewer rounds of batched calls than halving
+_CERT_ROWS = 64  # ... or into more, up to about this many pieces in all: a batched call costs about 300 rows,
+_CERT_SPLIT_MAX = 32  # ... so a few intervals left are cut finer, in one call, but into no more than this many
 _CERT_FLOOR = 1e-7  # rad: an interval this short (per joint) that still cannot be proven free is refused
 
 
@@ -48,6 +51,25 @@ class CertifyingChecker(BatchChecker, Protocol):
     """A checker that proves boxes of configurations free (``spacing``: one number, per row, or rows x joints)."""
 
     def uncertified(self, qs: np.ndarray, spacing: float | np.ndarray) -> np.ndarray: ...
+
+
+class Pieces(np.ndarray):
+    """A spacing for ``uncertified`` that asks only for straight pieces of motion, not boxes.
+
+    Its values are box widths, |changes| per row and joint, so a checker that proves boxes
+    proves each row's box, which contains its piece; ``changes`` (rows x joints, signed) are
+    the joint changes across each piece, which runs from row - changes / 2 to row + changes / 2,
+    for a checker that can prove just the piece (``Collider.uncertified``: less room, where
+    joints turn opposite ways). Make one with ``Pieces.of``; its ``changes`` must be finite.
+    """
+
+    changes: np.ndarray
+
+    @classmethod
+    def of(cls, changes: np.ndarray) -> "Pieces":
+        out = np.abs(changes).view(cls)
+        out.changes = changes
+        return out
 
 
 class SpaceInfo:
@@ -428,14 +450,17 @@ class SpaceInfo:
     def certify_path(self, path: np.ndarray) -> int:
         """Index of the first segment of path not proven collision-free, or -1.
 
-        Each segment is cut into intervals of at most ``resolution`` per
-        joint. An interval with center q and per-joint half-widths h is
-        proven free when every part, grown by how far joint changes h can
-        move it (the checker's levers), overlaps nothing; intervals that are
-        not are checked exactly at their center (a collision fails the
-        segment) and halved, down to ``_CERT_FLOOR`` rad, below which the
-        segment is refused. A checker that cannot certify gets a sampled
-        check at resolution / 4 instead.
+        Each segment is cut into intervals of at most ``_CERT_FIRST`` x
+        ``resolution`` per joint. An interval is proven free when every
+        part, grown by how far it can move along that piece of the straight
+        motion (the checker's levers on the changes of the links' absolute
+        angles: ``Pieces``), overlaps nothing. Intervals that are not are cut
+        into at least ``_CERT_SPLIT`` pieces (more when few are left, about
+        ``_CERT_ROWS`` in all: a batched call costs more than its rows), and
+        their centers are checked exactly in the same batched call as the
+        pieces (a collision fails the segment), down to ``_CERT_FLOOR`` rad,
+        below which the segment is refused. A checker that cannot certify
+        gets a sampled check at resolution / 4 instead.
         """
         require_finite("SpaceInfo.certify_path", path=path)
         path = np.asarray(path, dtype=float)
@@ -453,35 +478,52 @@ class SpaceInfo:
                     return i
             return -1
         span = np.abs(diffs).max(axis=1)
-        n0 = np.maximum(1, np.ceil(span / self.resolution - 1e-9)).astype(np.int64)
+        n0 = np.maximum(1, np.ceil(span / (self.resolution * _CERT_FIRST) - 1e-9)).astype(np.int64)
         seg = np.repeat(np.arange(len(starts)), n0)
-        k = np.arange(seg.size) - np.concatenate(([0], np.cumsum(n0)[:-1]))[seg]
+        k = np.arange(seg.size) - np.repeat(np.cumsum(n0) - n0, n0)
         half = 0.5 / n0[seg]
         tc = (2 * k + 1) * half  # interval centers; [tc - half, tc + half] tile [0, 1]
+        low = float((span * (0.5 / n0)).min())  # no interval is shorter (per joint, rad): the floor is far
         first_bad = len(starts)
-        before = math.inf  # unproven intervals in the previous round
+        e_seg = e_rows = None  # the previous round's unproven centers, checked exactly in this round's call
         while seg.size:  # (seg, tc) stay sorted along the path: filtering and splitting keep the order
-            rows = self._along(starts, diffs, seg, tc)
-            self.checks += seg.size
-            unproven = self._uncertified(rows, 2.0 * half[:, None] * np.abs(diffs[seg]))
-            seg, tc, half, rows = seg[unproven], tc[unproven], half[unproven], rows[unproven]
+            n = seg.size
+            m = 0 if e_seg is None else e_seg.size
+            d = diffs[seg]
+            rows = np.empty((n + m, d.shape[1]))
+            np.multiply(tc[:, None], d, out=rows[:n])
+            rows[:n] += starts[seg]
+            if not self._periodic:
+                rows[:n] = self.space._wrap(rows[:n])
+            changes = np.zeros_like(rows)  # across each interval: only that piece of the motion is to be proven
+            np.multiply((2.0 * half)[:, None], d, out=changes[:n])
+            if m:  # a piece of length 0 is its center, proven free when it is free: one batched call, not two
+                rows[n:] = e_rows
+            self.checks += n + m
+            unproven = self._uncertified(rows, Pieces.of(changes))
+            if m:
+                hit = unproven[n:]
+                if hit.any():  # a collision, confirmed by the exact check (in order along the path)
+                    bad = self._first_invalid(e_rows[hit])
+                    if bad >= 0:
+                        first_bad = min(first_bad, int(e_seg[hit][bad]))
+                unproven = unproven[:n]
+            if low <= _CERT_FLOOR:
+                floor = unproven & (half * span[seg] <= _CERT_FLOOR)
+                if floor.any():
+                    first_bad = min(first_bad, int(seg[floor].min()))
+            if first_bad < len(starts):
+                unproven &= seg < first_bad
+            seg, tc, half = seg[unproven], tc[unproven], half[unproven]
             if not seg.size:
                 break
-            # The exact check at the centers only rejects early (it never proves anything), so it is
-            # made only when the unproven set stops shrinking, as it does over a collision; a graze
-            # that shrinks is left to the bound. Each round costs a batched call or two either way.
-            if seg.size >= before:
-                self.checks += seg.size
-                bad = self._first_invalid(rows)
-                if bad >= 0:
-                    first_bad = min(first_bad, int(seg[bad]))
-            before = seg.size
-            floor = half * span[seg] <= _CERT_FLOOR
-            if floor.any():
-                first_bad = min(first_bad, int(seg[floor].min()))
-            keep = seg < first_bad
-            k = _CERT_SPLIT
-            seg, tc, half = seg[keep], tc[keep], half[keep] * (1.0 / k)
+            # The exact check at the unproven centers only rejects early (it never proves anything): it
+            # rides in the next round's batched call, a row per unproven interval, so that a collision
+            # is found a round after it is first suspected, at no batched call of its own.
+            e_seg, e_rows = seg, rows[:n][unproven]
+            k = min(_CERT_SPLIT_MAX, max(_CERT_SPLIT, -(-_CERT_ROWS // seg.size)))
+            half = half * (1.0 / k)
+            low *= 1.0 / k
             # k pieces [tc - k h + 2 i h, tc - k h + 2 (i + 1) h] with centers tc + (2 i + 1 - k) h
             tc = (tc[:, None] + half[:, None] * (2.0 * np.arange(k) + 1.0 - k)).ravel()
             seg, half = np.repeat(seg, k), np.repeat(half, k)
