@@ -17,7 +17,7 @@ from pathlib import Path
 
 import lark
 from lark import Lark, Token, Transformer_NonRecursive, Tree, v_args
-from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
 
 GRAMMAR = r"""
 start_formula: formula
@@ -382,6 +382,9 @@ class _ToAst(Transformer_NonRecursive):  # a chain of 10,000 'and's is long, not
         return Negate(a, pos=max(a.pos - 1, 0))
 
     def int_(self, tok):
+        if len(tok) > MAX_DIGITS:  # int() refuses past 4,300 digits (a ValueError), and no count needs them
+            raise ExprSyntaxError(f"a number of {len(tok):,} digits is far beyond any tamp takes", _pos(tok),
+                                  "numbers are at most 2**62, 19 digits")
         return Int(int(tok), pos=_pos(tok))
 
     def var(self, tok):
@@ -551,10 +554,15 @@ def parse(text: str, kind: str = "formula") -> Expr:
                               "simplify the expression")
     try:
         return _ToAst().transform(_balance(tree))
+    except VisitError as e:  # lark wraps what a transformer callback raises
+        if isinstance(e.orig_exc, ExprSyntaxError):
+            raise e.orig_exc from None
+        raise
     except RecursionError:  # pragma: no cover - guarded by the depth check
         raise ExprSyntaxError(f"the {kind} is nested too deeply", 0, "simplify the expression") from None
 
 
+MAX_DIGITS = 4000  # digits of a number: beyond 2**62 already, and below Python's int() limit of 4,300
 MAX_DEPTH = 100  # later stages walk expressions recursively: keep far below Python's recursion limit
 
 

@@ -779,7 +779,7 @@ def static_int(e: E.Expr, numbers: dict[str, int]) -> int | None:
     return None
 
 
-_FACT = re.compile(r"\s*(" + _NAME + r")\s*\(([^()]*)\)\s*(?:=\s*(-?[0-9]+)\s*)?$")
+_FACT = re.compile(r"\s*(" + _NAME + r")\s*\(([^()]*)\)\s*(?:=\s*(-?[0-9]{1,19})\s*)?$")  # longer: the parser's
 
 
 class _FastInit:

@@ -110,6 +110,9 @@ def _env_number(name: str, default: float, smallest: float = 0.0, largest: float
     return v
 
 _STR_TAG = "tag:yaml.org,2002:str"
+_INT_TAG = "tag:yaml.org,2002:int"
+_TIME_TAG = "tag:yaml.org,2002:timestamp"
+MAX_DIGITS = 4000  # digits of a YAML integer: beyond 2**62 already, and below Python's int() limit of 4,300
 _SCALAR = yaml.ScalarNode
 _SAFE_TAGS = {
     "tag:yaml.org,2002:str": str,
@@ -264,8 +267,16 @@ class _Converter:
                 _mark_flow([("", item) for item in items], "[")
             return Y(items, loc)
         if node.tag not in _SAFE_TAGS:
+            if node.tag == _TIME_TAG and not self._tagged(node):  # a date-like word: text, as written
+                return Y(node.value, loc, node.style)
             self._tag_error(node, loc)
             return Y(str(node.value), loc, node.style)
+        if node.tag == _INT_TAG:
+            refused = self._int_form(node)
+            if refused is not None:
+                end = (node.end_mark.line + 1, node.end_mark.column + 1)
+                self.errors.append(TagError(*refused, loc, end))  # covers the value: its uses say nothing more
+                return Y(str(node.value), loc, node.style)
         try:
             value = self._constructor.construct_object(node)
         except yaml.YAMLError:  # e.g. a malformed timestamp-like scalar
@@ -311,6 +322,37 @@ class _Converter:
             if end > start:
                 out.append((i + 1, start + 1, end - start))
         return out or None
+
+    def _tagged(self, node: yaml.Node) -> bool:
+        """Whether the scalar was given a tag in the text (``!!timestamp ...``), not resolved from its look."""
+        mark = node.start_mark
+        line = self.lines[mark.line] if mark.line < len(self.lines) else ""
+        return line[mark.column:mark.column + 1] == "!"
+
+    def _int_form(self, node: yaml.ScalarNode) -> tuple[str, str] | None:
+        """(message, hint) for an integer that is not plain decimal, or None.
+
+        YAML 1.1 reads 010 as octal 8, 1:30 as 90 (base 60) and 0b11 as 3: a puzzle
+        number means what it shows, so these are refused, as '1e3' and '0o10' are.
+        A decimal beyond ``MAX_DIGITS`` is refused too (int() raises past 4,300).
+        """
+        text = node.value
+        digits = text.replace("_", "").lstrip("+-")
+        if digits.isdigit() and (digits == "0" or digits[0] != "0"):
+            if len(digits) <= MAX_DIGITS:
+                return None
+            return (f"a number of {len(digits):,} digits is far beyond any tamp takes",
+                    "numbers are at most 2**62, 19 digits")
+        form = ("binary" if digits[:2] in ("0b", "0B") else "hexadecimal" if digits[:2] in ("0x", "0X")
+                else "base-60" if ":" in digits else "octal")
+        try:
+            value = self._constructor.construct_object(node)
+        except (ValueError, yaml.YAMLError):  # too long to read: no value to show
+            return f"'{text[:20]}...' is a YAML 1.1 {form} number: tamp reads numbers in decimal", "write it in decimal"
+        shown = f"{value}" if len(str(value)) <= 30 else "it in decimal"
+        return (f"'{text}' is YAML 1.1's {form} notation for {value if len(str(value)) <= 30 else 'a number'}: "
+                "tamp reads numbers as written, in decimal",
+                f"write {shown}, or quote '{text}' if it is a name or text")
 
     def _tag_error(self, node: yaml.Node, loc: Location) -> None:
         end = (node.end_mark.line + 1, node.end_mark.column + 1)

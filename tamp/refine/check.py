@@ -329,6 +329,20 @@ def _edit(sh: _Shape, e: Any, ctx: str) -> Edit:
                 sh.integer(sh.get(e, "slot", ctx), f"{ctx}: 'slot'"), tuple(pose.tolist()))
 
 
+
+class _LongNumber(ValueError):
+    """An integer in a solution file too long to read (int() refuses past 4,300 digits)."""
+
+    def __init__(self, digits: int):
+        super().__init__(digits)
+        self.digits = digits
+
+
+def _json_int(text: str) -> int:
+    if len(text.lstrip("-")) > 4000:
+        raise _LongNumber(len(text.lstrip("-")))
+    return int(text)
+
 def load_solution(path: str | Path) -> dict:
     """Read a solution file; raises InputError (file:line:col for bad JSON) on unreadable or ill-shaped input.
 
@@ -341,7 +355,10 @@ def load_solution(path: str | Path) -> dict:
     except InputError as e:  # read_text's hints name puzzle files: this one is a solution
         raise _solution_read_error(e, path) from None
     try:
-        data = json.loads(text)
+        data = json.loads(text, parse_int=_json_int)
+    except _LongNumber as e:
+        raise InputError(f"the solution holds a number of {e.digits:,} digits: no solution has one",
+                         hint=f"a {FORMAT} file is what `tamp run --out FILE` writes", location=Location(name)) from None
     except json.JSONDecodeError as e:
         raise InputError(f"the solution is not valid JSON: {e.msg}",
                          hint=f"a {FORMAT} file is what `tamp run --out FILE` writes",
