@@ -224,6 +224,7 @@ class _Converter:
         self.file = file
         self.lines = text.splitlines()
         self.errors: list[InputError] = []
+        self._depth = 0  # lists and mappings around the node being converted
         self._constructor = yaml.SafeLoader("")
 
     def convert(self, node: yaml.Node) -> Y:
@@ -231,6 +232,17 @@ class _Converter:
         if node.tag == _STR_TAG and node.__class__ is _SCALAR and start.line == node.end_mark.line:
             return Y(node.value, Location(self.file, start.line + 1, start.column + 1), node.style)  # the common case
         loc = _loc(self.file, start)
+        if not isinstance(node, _SCALAR):  # a level more: libyaml composed it without the limit (large files)
+            self._depth += 1
+            try:
+                if self._depth > MAX_YAML_DEPTH:
+                    raise _TooDeep(start)
+                return self._collection(node, loc)
+            finally:
+                self._depth -= 1
+        return self._scalar(node, loc)
+
+    def _collection(self, node: yaml.Node, loc: Location) -> Y:
         if isinstance(node, yaml.MappingNode):
             if node.tag != "tag:yaml.org,2002:map":
                 self._tag_error(node, loc)
@@ -266,6 +278,9 @@ class _Converter:
             if node.flow_style:
                 _mark_flow([("", item) for item in items], "[")
             return Y(items, loc)
+        return self._scalar(node, loc)  # pragma: no cover - a node is a mapping, a list or a scalar
+
+    def _scalar(self, node: yaml.Node, loc: Location) -> Y:
         if node.tag not in _SAFE_TAGS:
             if node.tag == _TIME_TAG and not self._tagged(node):  # a date-like word: text, as written
                 return Y(node.value, loc, node.style)
@@ -477,6 +492,54 @@ def _os_words(e: OSError) -> tuple[str, str]:
     return f"cannot read the file: {e.strerror or e.__class__.__name__}", "check the path and the file"
 
 
+MAX_YAML_DEPTH = 200  # levels of nested lists and mappings: puzzle files need a few; far below the recursion limit
+
+
+class _TooDeep(Exception):
+    """Composing went deeper than ``MAX_YAML_DEPTH``, at ``mark``."""
+
+    def __init__(self, mark):
+        super().__init__(mark)
+        self.mark = mark
+
+
+class _DepthLoader(yaml.SafeLoader):
+    """PyYAML's safe loader with the nesting limit checked as it composes: located, no RecursionError."""
+
+    _depth = 0
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.ScalarEvent, yaml.AliasEvent):  # a leaf: lists and mappings are the levels
+            return super().compose_node(parent, index)
+        self._depth += 1
+        try:
+            if self._depth > MAX_YAML_DEPTH:
+                raise _TooDeep(self.peek_event().start_mark)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+
+def _too_deep(file: str, text: str, mark=None) -> InputError:
+    """The nesting error, at ``mark`` or where libyaml's events first go past the limit."""
+    if mark is None:
+        depth = 0
+        try:
+            for event in yaml.parse(text, Loader=_FAST_LOADER):
+                if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+                    depth += 1
+                    if depth > MAX_YAML_DEPTH:
+                        mark = event.start_mark
+                        break
+                elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+                    depth -= 1
+        except yaml.YAMLError:  # pragma: no cover - the text composed already
+            pass
+    return InputError(f"the YAML is nested more than {MAX_YAML_DEPTH} levels deep",
+                      "puzzle files need only a few levels: a bracket opened again and again?",
+                      _loc(file, mark) if mark is not None else Location(file))
+
+
 def _compose(text: str) -> yaml.Node | None:
     """The node tree; libyaml's composer for a large file, PyYAML's for the rest.
 
@@ -490,7 +553,7 @@ def _compose(text: str) -> yaml.Node | None:
                 return yaml.compose(text, Loader=_FAST_LOADER)
             except yaml.YAMLError:  # the pure-Python loader below says where, with the same message as always
                 pass
-        return yaml.compose(text, Loader=yaml.SafeLoader)
+        return yaml.compose(text, Loader=_DepthLoader)
 
 
 def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, list[InputError]]:
@@ -502,6 +565,8 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
     start = time.perf_counter()
     try:
         node = _compose(text)
+    except _TooDeep as e:
+        raise _too_deep(file, text, e.mark) from None
     except yaml.MarkedYAMLError as e:
         raise _syntax_error(e, file, text) from None
     except yaml.reader.ReaderError as e:
@@ -512,8 +577,7 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
     except yaml.YAMLError as e:
         raise InputError(f"YAML error: {e}", "", Location(file)) from None
     except RecursionError:
-        raise InputError("the YAML is nested too deeply", "puzzle files need only a few levels",
-                         Location(file)) from None
+        raise _too_deep(file, text) from None
     if node is None:
         raise InputError("the file is empty", "expected a YAML mapping", Location(file, 1, 1))
     if "*" in text and "&" in text:  # no anchor or no alias: nothing shared, skip the walk
@@ -527,9 +591,10 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
             log.debug("%s: YAML composed in %.3f s, its nodes turned into located values in %.3f s", file,
                       composed - start, time.perf_counter() - composed)
         return y, conv.errors
+    except _TooDeep as e:
+        raise _too_deep(file, text, e.mark) from None
     except RecursionError:
-        raise InputError("the YAML is nested too deeply", "puzzle files need only a few levels",
-                         Location(file)) from None
+        raise _too_deep(file, text) from None
     except MemoryError:  # aliases within the limit that still do not fit (a limit raised near its cap, a small ulimit)
         conv = node = None
         raise InputError("the file does not fit in memory once its YAML aliases are expanded",
