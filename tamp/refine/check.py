@@ -530,7 +530,8 @@ class _Checker:
     def _start(self) -> None:
         q = self.q
         given = np.asarray(self.scene.start, dtype=float)
-        if given.shape == q.shape and np.any(np.abs(q - given) > CONTINUITY_TOL):
+        if given.shape == q.shape and np.any(np.where(self.continuous, np.abs(wrap(q - given)), np.abs(q - given))
+                                             > CONTINUITY_TOL):
             raise self.stop("continuity", f"the solution starts at {_fmt_q(q, 10)}, but the problem's arm starts "
                                           f"at {_fmt_q(given, 10)}", configuration=q.tolist())
         bad = self._out_of_limits(q[None])
@@ -589,6 +590,7 @@ class _Checker:
         where = dict(step=m.step, motion=m.index)
         first = m.path[0]
         diff = np.abs(first - self.q)
+        diff = np.where(self.continuous, np.abs(wrap(diff)), diff)  # a continuous joint 2 pi round is where it was
         if np.any(diff > CONTINUITY_TOL):
             before = f"motion {m.index - 1} ended at" if m.index > 1 else "the start configuration is"
             j = int(np.argmax(diff))
@@ -803,6 +805,10 @@ def check_solution(domain: Domain, problem: Problem, scene: Scene, solution: dic
         checker.plan()
         checker.initial()
         checker.motions()
+    except InputError as e:  # found while checking (a motion too long to re-check): the file's, said so
+        if e.location is None or not e.location.file:
+            raise InputError(e.message, e.hint, Location(file or "<solution>")) from None
+        raise
     except _Stop as stop:
         checker.report.ok = False
         checker.report.violation = stop.violation
