@@ -219,6 +219,8 @@ class _Reader:
                 if n in into:
                     prev = locs[n]
                     self.err(f"duplicate object '{n}'", f"first declared at {prev}", item.loc)
+                    if into[n] != tname:  # under two types: which one is meant is unknown, so its uses are not
+                        into[n] = None  # checked against either (reported once, here, not at every fact)
                     continue
                 into[n] = tname
                 locs[n] = item.loc
