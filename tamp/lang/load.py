@@ -40,6 +40,7 @@ ACTION_KEYS = {"parameters", "precondition", "effect", "cost", "skill", "descrip
 _log = logging.getLogger("tamp.lang")
 _NAME = r"[A-Za-z_][A-Za-z0-9_]*(?:-[A-Za-z0-9_]+)*"
 NUMBER_LIMIT = 2**62  # tamp.task.vec.SAFE_LIMIT (a test keeps them equal): a number beyond it overflows any use
+VALUE_LIMIT = 2**31 - 1  # tamp.task.vec.VALUE_LIMIT (a test keeps them equal): the range of a numeric state variable
 PROBLEM_KEYS = {"problem", "domain", "description", "objects", "numbers", "init", "goal", "scene"}
 
 
@@ -759,6 +760,11 @@ class _DomainReader(_Reader):
 # ----------------------------------------------------------------- problem
 
 
+def ground_name(key: tuple) -> str:
+    """'at(wolf, left)' for ('at', 'wolf', 'left'); a 0-ary atom is its bare name (as tamp.task.ground.fmt_atom)."""
+    return f"{key[0]}({', '.join(str(a) for a in key[1:])})" if len(key) > 1 else str(key[0])
+
+
 def static_int(e: E.Expr, numbers: dict[str, int]) -> int | None:
     """Value of an expression made of integers and problem numbers, else None."""
     if isinstance(e, E.Int):
@@ -846,7 +852,7 @@ class _FastInit:
                 add((name, *args))
                 continue
             key = (name, *args)
-            if ok and values.get(key, int(value)) == int(value):
+            if ok and values.get(key, int(value)) == int(value) and -VALUE_LIMIT <= int(value) <= VALUE_LIMIT:
                 values[key] = int(value)
             else:
                 rest.append(item)
@@ -964,6 +970,8 @@ class _ProblemReader(_Reader):
         facts: set[tuple] = set()
         values: dict[tuple, int] = {}
         items = self.seq(y, "init", allow_scalar=True)  # one fact may be written bare, as a goal may
+        fluent = {eff.target.func for a in self.domain.actions.values() for eff in a.effects
+                  if eff.kind not in ("add", "del")}  # numeric state variables: limited to +-VALUE_LIMIT
         progress = _Progress("init", len(items))
         for item in _FastInit(sig, objects, self.domain).take(items, facts, values, progress):
             if self.mentions_refused(item):
@@ -1013,6 +1021,10 @@ class _ProblemReader(_Reader):
                     if key in values and values[key] != v:
                         self.err(f"'{E.unparse(term)}' is given two values", "keep one", item.loc)
                     values[key] = v
+                    if abs(v) > VALUE_LIMIT and key[0] in fluent:  # here, at its entry: grounding knows only 'init:'
+                        self.err(f"the initial value of '{ground_name(key)}' is {v:,}, beyond +-{VALUE_LIMIT:,}",
+                                 "numeric state variables are limited to 32-bit integers: give a smaller value",
+                                 item.offset_loc(value.pos))
         progress.done(len(facts), len(values))
         return facts, values
 

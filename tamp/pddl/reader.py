@@ -18,6 +18,7 @@ from fractions import Fraction
 from tamp.errors import ErrorList, InputError
 from tamp.lang import expr as E
 from tamp.lang.check import Resolver, located_reporter, located_warner, order_hint, suggest
+from tamp.lang.load import VALUE_LIMIT, ground_name
 from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Parameter, Problem, Signature
 from tamp.pddl.sexp import Source, SList, Sym, parse
 from tamp.words import plural
@@ -915,6 +916,20 @@ class _ProblemReader(_Reader):
         if key in values and values[key] != int(num):
             self.err(f"'{f[0]}' is given two values", "keep one", x)
         values[key] = int(num)
+        if abs(int(num)) > VALUE_LIMIT and key[0] in self.fluent:  # here, at its entry: grounding knows only ':init'
+            self.err(f"the initial value of '{ground_name(key)}' is {int(num):,}, beyond "
+                     f"+-{VALUE_LIMIT:,}", "numeric state variables are limited to 32-bit integers: give a smaller "
+                     "value", v)
+
+    @property
+    def fluent(self) -> set[str]:
+        """The functions an action changes: numeric state variables."""
+        if self._fluent is None:
+            self._fluent = {eff.target.func for a in self.d.actions.values() for eff in a.effects
+                            if eff.kind not in ("add", "del")}
+        return self._fluent
+
+    _fluent: set[str] | None = None
 
 
 def read_domain(text: str, file: str) -> Domain:

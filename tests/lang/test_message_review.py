@@ -57,3 +57,43 @@ def test_an_object_twice_under_one_type_keeps_its_type():
     assert errors[0] == "problem.yaml:3:51: duplicate object 'left' (first declared at problem.yaml:3:38)"
     # 'goat' is an item still: its uses as a bank are mistakes of their own
     assert len(errors) == 6 and all("type mismatch" in e and "'goat'" in e for e in errors[1:]), errors
+
+
+# ------------------------------------------------------------------ 2. an initial value beyond 32 bits
+
+
+MISSIONARIES = (DOMAINS / "missionaries.yaml").read_text()
+M33 = (PROBLEMS / "missionaries-3-3.yaml").read_text()
+
+
+@pytest.mark.parametrize("value, shown", [("1180591620717411303424", "1,180,591,620,717,411,303,424"),
+                                          ("capacity * 2000000000", "4,000,000,000"),
+                                          ("-2147483648", "-2,147,483,648")])
+def test_an_initial_value_beyond_32_bits_is_located_at_its_entry(value, shown):
+    problem = M33.replace("missionaries(left) = 3", f"missionaries(left) = {value}")
+    assert problem != M33
+    # it was located at the 'init:' key (8:1), however long the init list
+    assert _errors(MISSIONARIES, problem) == [
+        f"problem.yaml:12:26: the initial value of 'missionaries(left)' is {shown}, beyond +-2,147,483,647 "
+        "(numeric state variables are limited to 32-bit integers: give a smaller value)"]
+
+
+def test_the_largest_initial_value_loads_and_the_limits_agree():
+    from tamp.lang.load import VALUE_LIMIT
+    from tamp.task.vec import VALUE_LIMIT as BUILDER_LIMIT
+
+    assert VALUE_LIMIT == BUILDER_LIMIT
+    load_texts(MISSIONARIES, "d.yaml", M33.replace("missionaries(left) = 3", "missionaries(left) = 2147483647"),
+               "p.yaml")
+
+
+def test_a_pddl_initial_value_beyond_32_bits_is_located_at_its_number():
+    from tests.conftest import ROOT
+
+    pddl = ROOT / "tests" / "pddl"
+    problem = (pddl / "fuel-1.pddl").read_text().replace("(= (fuel) 3)", "(= (fuel) 3000000000)")
+    with pytest.raises(ErrorList) as e:
+        load_texts((pddl / "fuel-domain.pddl").read_text(), "fuel-domain.pddl", problem, "fuel-1.pddl")
+    assert [x.render() for x in e.value.errors] == [
+        "fuel-1.pddl:6:47: the initial value of 'fuel' is 3,000,000,000, beyond +-2,147,483,647 "
+        "(numeric state variables are limited to 32-bit integers: give a smaller value)"]

@@ -1,8 +1,10 @@
 """Grounding and the state graph on tiny hand-written tasks."""
 
+import dataclasses
+
 import pytest
 
-from tamp.errors import InputError, LimitExceeded
+from tamp.errors import ErrorList, InputError, LimitExceeded
 from tamp.task.graph import GOAL, build_graph
 from tamp.task.ground import ground
 from tests.conftest import load_text, solve_text
@@ -272,9 +274,12 @@ def test_numeric_state_never_wraps_around():
 
 
 def test_large_initial_values_and_overflowing_expressions_are_refused():
-    d, p = load_text(SQUARE, "problem: p\ninit: [x = 4294967296]\ngoal: done\n")
-    with pytest.raises(InputError, match="beyond"):
-        ground(d, p)
+    with pytest.raises(ErrorList, match="beyond") as e:  # by the loader, at its entry
+        load_text(SQUARE, "problem: p\ninit: [x = 4294967296]\ngoal: done\n")
+    assert [str(x.location) for x in e.value.errors] == ["problem.yaml:2:12"]
+    d, p = load_text(SQUARE, "problem: p\ninit: [x = 4]\ngoal: done\n")
+    with pytest.raises(InputError, match="beyond"):  # a problem made without the loader: grounding refuses it
+        ground(d, dataclasses.replace(p, init_values={("x",): 4294967296}))
     d, p = load_text(SQUARE.replace("x * 46341", "x * 4611686018427387904"), "problem: p\ninit: [x = 2]\ngoal: done\n")
     with pytest.raises(InputError, match="may exceed 64-bit"):
         ground(d, p)
