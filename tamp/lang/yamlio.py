@@ -234,6 +234,7 @@ class _Converter:
             out: dict[str, Y] = {}
             keys: dict[str, Location] = {}
             dups: list[DuplicateKey] = []
+            entries: list[tuple[str, Y]] = []  # in the file's order, the keys given twice included
             for knode, vnode in node.value:
                 kloc = _loc(self.file, knode.start_mark)
                 if knode.tag == "tag:yaml.org,2002:merge":
@@ -246,12 +247,17 @@ class _Converter:
                 if key in out:
                     dups.append(DuplicateKey(f"duplicate key '{key}'", f"first given at line {keys[key].line}",
                                              kloc, key, self.convert(vnode)))
+                    entries.append((key, dups[-1].value))
                     continue
                 keys[key] = kloc
                 out[key] = self.convert(vnode)
+                entries.append((key, out[key]))
             y = Y(out, loc, keys=keys)
             if node.flow_style:
-                _mark_flow(list(out.items()), "{")
+                _mark_flow(entries, "{")
+                # 'l)' of '{effect: at(w, l), precondition: at(w, l)}' twice: the tail of a value YAML cut at a
+                # comma, whose error says why; that it comes twice is no second mistake
+                dups = [d for d in dups if not (d.value.in_flow == "{+" and d.value.value is None)]
             for d in dups:
                 d.mapping = y
             self.errors.extend(dups)

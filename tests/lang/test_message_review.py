@@ -97,3 +97,28 @@ def test_a_pddl_initial_value_beyond_32_bits_is_located_at_its_number():
     assert [x.render() for x in e.value.errors] == [
         "fuel-1.pddl:6:47: the initial value of 'fuel' is 3,000,000,000, beyond +-2,147,483,647 "
         "(numeric state variables are limited to 32-bit integers: give a smaller value)"]
+
+
+# ------------------------------------------------------------------ 3. the tail of a cut value, twice
+
+
+def test_the_tails_of_two_cut_values_in_a_flow_mapping_are_no_duplicate_key():
+    domain = """domain: d
+types: [item, place]
+predicates:
+  at: [item, place]
+actions:
+  go: {effect: at(w, l), precondition: at(w,
+       l)}
+"""
+    # YAML cut both values at their comma: two keys 'l)', and the second was a 'duplicate key' line too
+    assert _errors(domain) == [
+        "domain.yaml:6:20: unexpected end of expression in effect (YAML splits a '{a: b, c: d}' mapping at every "
+        "comma: write one 'key: value' line per entry, or quote the value)",
+        "domain.yaml:6:44: unexpected end of expression in formula (YAML splits a '{a: b, c: d}' mapping at every "
+        "comma: write one 'key: value' line per entry, or quote the value)"]
+
+
+def test_a_key_given_twice_in_a_flow_mapping_is_still_reported():
+    domain = "domain: d\npredicates: {p: [], p: []}\nactions:\n  go: {effect: p}\n"
+    assert _errors(domain) == ["domain.yaml:2:21: duplicate key 'p' (first given at line 2)"]
