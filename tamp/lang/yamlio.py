@@ -243,6 +243,8 @@ class _Converter:
                 if not isinstance(knode, yaml.ScalarNode):
                     self.errors.append(InputError("a mapping key must be a plain name", "", kloc))
                     continue
+                if knode.tag not in _SAFE_TAGS:  # '!!python/object:os.system x: 1': as refused as on a value
+                    self._tag_error(knode, kloc)
                 key = str(knode.value)
                 if key in out:
                     dups.append(DuplicateKey(f"duplicate key '{key}'", f"first given at line {keys[key].line}",

@@ -122,3 +122,16 @@ actions:
 def test_a_key_given_twice_in_a_flow_mapping_is_still_reported():
     domain = "domain: d\npredicates: {p: [], p: []}\nactions:\n  go: {effect: p}\n"
     assert _errors(domain) == ["domain.yaml:2:21: duplicate key 'p' (first given at line 2)"]
+
+
+# ------------------------------------------------------------------ 4. a tag on a mapping key
+
+
+def test_a_tag_on_a_mapping_key_is_refused_as_on_a_value():
+    domain = ("domain: d\npredicates:\n  !!python/object:os.system p: []\nactions:\n  !foo go: {effect: p}\n"
+              "  !!str ok: {effect: p}\n")
+    # both keys were read silently, their tags dropped
+    assert _errors(domain) == [
+        "domain.yaml:3:3: YAML tag 'tag:yaml.org,2002:python/object:os.system' is not allowed "
+        "(puzzle files are plain data: remove the tag)",
+        "domain.yaml:5:3: YAML tag '!foo' is not allowed (puzzle files are plain data: remove the tag)"]
