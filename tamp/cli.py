@@ -281,10 +281,14 @@ def _max_bindings(p: argparse.ArgumentParser) -> None:
 
 def _load(args):
     """Domain, problem and scene, with the skills checked: every error of the files at once."""
-    from tamp.lang.load import load
+    from tamp.errors import ErrorList
+    from tamp.lang.load import load, with_scene_errors
     from tamp.refine.scene import load_with_scene
 
-    domain, problem = load(args.domain, args.problem, command=args.command)
+    try:
+        domain, problem = load(args.domain, args.problem, command=args.command)
+    except ErrorList as e:
+        raise with_scene_errors(e) from None
     return domain, problem, load_with_scene(domain, problem)
 
 

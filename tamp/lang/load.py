@@ -888,6 +888,7 @@ class _ProblemReader(_Reader):
     def __init__(self, file: str, domain: Domain):
         super().__init__(file)
         self.domain = domain
+        self.init_failed: list[Y] = []  # init entries refused (or the init itself): their facts are missing
 
     def read(self, y: Y) -> Problem:
         d = self.domain
@@ -935,9 +936,18 @@ class _ProblemReader(_Reader):
         elif scene is not None and scene.value is None:
             self.err("the scene is empty", "describe the arm, locations and objects under it, or remove 'scene:' "
                      "to plan at the task level only", y.keys["scene"])
-        self.finish()
         iy = y.get("init")
         init_loc = y.keys.get("init", iy.loc) if iy is not None else Location(self.file, 1, 1)
+        oy = y.get("objects")
+        try:
+            self.finish()
+        except ErrorList as e:
+            if scene is not None and scene.is_map and (oy is None or not oy.is_scalar or oy.value is None):
+                # the scene is read against what the file declares, so its errors come with these ones
+                declared = {**{n: None for n in self.refused}, **objects}  # refused names: not 'no such object'
+                e.partial = PartialProblem(d, Problem(name or "unnamed", d.name, declared, numbers, frozenset(facts),
+                                                      values, goal, scene, self.file, init_loc), self.init_failed)
+            raise
         return Problem(name or "unnamed", d.name, objects, numbers, frozenset(facts), values, goal,
                        scene if scene is not None and scene.value is not None else None, self.file, init_loc)
 
@@ -969,64 +979,73 @@ class _ProblemReader(_Reader):
     def init(self, y: Y | None, sig, objects, numbers):
         facts: set[tuple] = set()
         values: dict[tuple, int] = {}
+        before = len(self.errors)
         items = self.seq(y, "init", allow_scalar=True)  # one fact may be written bare, as a goal may
+        if len(self.errors) > before:
+            self.init_failed.append(y)  # no fact read: the whole init failed
         fluent = {eff.target.func for a in self.domain.actions.values() for eff in a.effects
                   if eff.kind not in ("add", "del")}  # numeric state variables: limited to +-VALUE_LIMIT
         progress = _Progress("init", len(items))
         for item in _FastInit(sig, objects, self.domain).take(items, facts, values, progress):
-            if self.mentions_refused(item):
-                continue
-            if isinstance(item.value, str) and item.value.split("(")[0].split()[:1] == ["not"]:
-                self.err("init lists only the facts that are true: leave out 'not ...'",
-                         "a fact that init does not list is false", item.loc)
-                continue
-            parsed = self.expression(item, "init")
-            if parsed is None:
-                continue
-            res = self.resolver(item, sig, objects)
-            free = E.free_vars(parsed)
-            if free:
-                self.err(f"init entries are ground: '?{sorted(free)[0]}' is a variable", "use object names",
-                         item.offset_loc(parsed.pos))
-                continue
-            if parsed.value is None and parsed.target.name in sig["functions"]:
-                self.err(f"'{E.unparse(parsed.target)}' is a numeric function: give it a value",
-                         f"e.g. '{E.unparse(parsed.target)} = 0'", item.loc)
-                continue
-            if parsed.value is None:
-                atom = res.formula(parsed.target, {})
-                if not isinstance(atom, E.Atom):
-                    if res.ok and not _untyped_object(parsed.target, objects):  # else the type was reported
-                        self.err("an init fact must be a predicate atom", "such as 'at(wolf, left)'", item.loc)
-                    continue
-                key = self.ground(atom, numbers, item)
-                if key is not None:
-                    facts.add(key)
-            else:
-                term = res.term(parsed.target, {})
-                value = res.term(parsed.value, {})
-                if not res.ok:
-                    continue
-                if not isinstance(term, E.FTerm):
-                    self.err("only a function can be given a value in init", "such as 'missionaries(left) = 3'",
-                             item.loc)
-                    continue
-                key = self.ground(term, numbers, item)
-                v = static_int(value, numbers)
-                if v is None:
-                    self.err(f"the value of '{E.unparse(term)}' must be a constant integer",
-                             "use numbers and integers only", item.offset_loc(value.pos))
-                    continue
-                if key is not None:
-                    if key in values and values[key] != v:
-                        self.err(f"'{E.unparse(term)}' is given two values", "keep one", item.loc)
-                    values[key] = v
-                    if abs(v) > VALUE_LIMIT and key[0] in fluent:  # here, at its entry: grounding knows only 'init:'
-                        self.err(f"the initial value of '{ground_name(key)}' is {v:,}, beyond +-{VALUE_LIMIT:,}",
-                                 "numeric state variables are limited to 32-bit integers: give a smaller value",
-                                 item.offset_loc(value.pos))
+            before = len(self.errors)
+            if self.mentions_refused(item) or not self.init_entry(item, sig, objects, numbers, facts, values,
+                                                                  fluent) or len(self.errors) > before:
+                self.init_failed.append(item)
         progress.done(len(facts), len(values))
         return facts, values
+
+    def init_entry(self, item: Y, sig, objects, numbers, facts: set, values: dict, fluent: set[str]) -> bool:
+        """Read one init entry the fast path left (see ``init``); False when it is refused."""
+        if isinstance(item.value, str) and item.value.split("(")[0].split()[:1] == ["not"]:
+            self.err("init lists only the facts that are true: leave out 'not ...'",
+                     "a fact that init does not list is false", item.loc)
+            return False
+        parsed = self.expression(item, "init")
+        if parsed is None:
+            return False
+        res = self.resolver(item, sig, objects)
+        free = E.free_vars(parsed)
+        if free:
+            self.err(f"init entries are ground: '?{sorted(free)[0]}' is a variable", "use object names",
+                     item.offset_loc(parsed.pos))
+            return False
+        if parsed.value is None and parsed.target.name in sig["functions"]:
+            self.err(f"'{E.unparse(parsed.target)}' is a numeric function: give it a value",
+                     f"e.g. '{E.unparse(parsed.target)} = 0'", item.loc)
+            return False
+        if parsed.value is None:
+            atom = res.formula(parsed.target, {})
+            if not isinstance(atom, E.Atom):
+                if res.ok and not _untyped_object(parsed.target, objects):  # else the type was reported
+                    self.err("an init fact must be a predicate atom", "such as 'at(wolf, left)'", item.loc)
+                return False
+            key = self.ground(atom, numbers, item)
+            if key is not None:
+                facts.add(key)
+        else:
+            term = res.term(parsed.target, {})
+            value = res.term(parsed.value, {})
+            if not res.ok:
+                return False
+            if not isinstance(term, E.FTerm):
+                self.err("only a function can be given a value in init", "such as 'missionaries(left) = 3'",
+                         item.loc)
+                return False
+            key = self.ground(term, numbers, item)
+            v = static_int(value, numbers)
+            if v is None:
+                self.err(f"the value of '{E.unparse(term)}' must be a constant integer",
+                         "use numbers and integers only", item.offset_loc(value.pos))
+                return False
+            if key is not None:
+                if key in values and values[key] != v:
+                    self.err(f"'{E.unparse(term)}' is given two values", "keep one", item.loc)
+                values[key] = v
+                if abs(v) > VALUE_LIMIT and key[0] in fluent:  # here, at its entry: grounding knows only 'init:'
+                    self.err(f"the initial value of '{ground_name(key)}' is {v:,}, beyond +-{VALUE_LIMIT:,}",
+                             "numeric state variables are limited to 32-bit integers: give a smaller value",
+                             item.offset_loc(value.pos))
+        return True
 
     def ground(self, e: E.Atom | E.FTerm, numbers, item: Y) -> tuple | None:
         args = []
@@ -1042,6 +1061,53 @@ class _ProblemReader(_Reader):
             args.append(v)
         name = e.pred if isinstance(e, E.Atom) else e.func
         return (name, *args)
+
+
+_INIT_CAUSED = re.compile(r"no init fact places '(.+)': where")  # tamp.refine.scene's words (a test pins them)
+_PLACED = ("no init fact places a scene object", "where it starts", "where they start", "the arm's start configuration")
+
+
+@dataclasses.dataclass
+class PartialProblem:
+    """What a problem file with errors declares (its refused init entries left out), for its scene's checks."""
+
+    domain: Domain
+    problem: Problem
+    init_failed: list[Y]
+
+    def caused(self, e: InputError) -> bool:
+        """Whether a scene error may follow from a refused init entry: an object it places without a place,
+        or one it placed elsewhere (a slot taken by another, a collision where it starts)."""
+        if not self.init_failed:
+            return False
+        m = _INIT_CAUSED.match(e.message)
+        if m is not None:
+            word = re.compile(rf"(?<![\w-]){re.escape(m.group(1))}(?![\w-])")
+            return any(not isinstance(y.value, str) or word.search(y.value) for y in self.init_failed)
+        return any(p in e.message for p in _PLACED)
+
+
+def with_scene_errors(e: ErrorList) -> ErrorList:
+    """A problem file's errors and, when it has a scene, those of the scene and of the domain's skill calls
+    against it (read against what the file declares), but for those its refused init entries cause: every
+    independent error of the files at once, not only the first file's."""
+    partial = getattr(e, "partial", None)
+    if partial is None:
+        return e
+    from tamp.refine.scene import load_with_scene  # numpy and the motion code: only for a scene
+
+    try:
+        load_with_scene(partial.domain, partial.problem)
+    except ErrorList as scene:
+        more = scene.errors
+    except InputError as one:
+        more = [one]
+    except Exception:  # noqa: BLE001 - the scene of a refused file is read as well as it can be: never a crash
+        _log.debug("the scene of %s could not be checked beside its errors", partial.problem.file, exc_info=True)
+        more = []
+    else:
+        more = []
+    return ErrorList(e.errors + [x for x in more if not partial.caused(x)])
 
 
 def read_domain(y: Y, file: str, yaml_errors: list[InputError] = ()) -> Domain:
@@ -1149,7 +1215,10 @@ def load_texts_costs(domain_text: str, domain_file: str, problem_text: str,
     checks them (``load_with_scene``), so that convert never writes a scene that every other command refuses.
     """
     with for_command(command):
-        domain, problem, dropped = _load_texts_costs(domain_text, domain_file, problem_text, problem_file)
+        try:
+            domain, problem, dropped = _load_texts_costs(domain_text, domain_file, problem_text, problem_file)
+        except ErrorList as e:
+            raise (with_scene_errors(e) if scene else e) from None
     if scene:
         from tamp.refine.scene import load_with_scene  # numpy and the motion code: only when a scene is wanted
 

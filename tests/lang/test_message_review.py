@@ -135,3 +135,56 @@ def test_a_tag_on_a_mapping_key_is_refused_as_on_a_value():
         "domain.yaml:3:3: YAML tag 'tag:yaml.org,2002:python/object:os.system' is not allowed "
         "(puzzle files are plain data: remove the tag)",
         "domain.yaml:5:3: YAML tag '!foo' is not allowed (puzzle files are plain data: remove the tag)"]
+
+
+# ------------------------------------------------------------------ 5. init and goal errors with the scene's
+
+
+def _validate(tmp_path, capsys, domain: str, problem: str) -> list[str]:
+    """The error lines of 'tamp validate' on the two texts, written as d.yaml and p.yaml."""
+    from tamp.cli import main
+
+    (tmp_path / "d.yaml").write_text(domain)
+    (tmp_path / "p.yaml").write_text(problem)
+    code = main(["validate", str(tmp_path / "d.yaml"), str(tmp_path / "p.yaml")])
+    err = capsys.readouterr().err.replace(str(tmp_path) + "/", "")
+    assert code == 2 and "Traceback" not in err, err
+    return [line.removeprefix("tamp: error: ") for line in err.strip().splitlines()]
+
+
+BAD_SIZE = ("cabbage: {size: [0.5, 0.5]}", "cabbage: {size: [0.5, -0.5]}")
+SIZE_ERROR = "p.yaml:36:27: the size of 'cabbage' must be positive (got -0.5)"
+
+
+def test_an_init_error_and_a_scene_error_are_both_reported(tmp_path, capsys):
+    problem = DEFAULT.replace(*BAD_SIZE).replace("  - at(wolf, left)\n", "  - at(wolf, lft)\n")
+    # only the init's error was reported; and wolf's missing place is no second error ('no init fact places')
+    assert _validate(tmp_path, capsys, RIVER, problem) == [
+        "p.yaml:9:14: unknown name 'lft' (did you mean 'left'?)", SIZE_ERROR]
+
+
+def test_a_goal_error_the_scene_s_and_the_skill_arity_error_are_all_reported(tmp_path, capsys):
+    domain = RIVER.replace("skill: transfer(?x, ?from, ?to)", "skill: transfer(?x, ?from)")
+    problem = DEFAULT.replace(*BAD_SIZE).replace("  - at(cabbage, right)\n", "  - at(cabbage, rigth)\n")
+    assert _validate(tmp_path, capsys, domain, problem) == [
+        "p.yaml:19:17: unknown name 'rigth' (did you mean 'right'?)", SIZE_ERROR,
+        "d.yaml:22:12: action 'carry': skill 'transfer' takes 3 arguments (object, from, to), got 2 "
+        "(write transfer(object, from, to))"]
+
+
+def test_an_init_error_elsewhere_leaves_an_unplaced_object_reported(tmp_path, capsys):
+    problem = DEFAULT.replace("  - opposite(left, right)\n", "  - opposite(left, rght)\n") \
+        .replace("  - at(goat, left)\n", "")
+    assert _validate(tmp_path, capsys, RIVER, problem) == [
+        "p.yaml:11:20: unknown name 'rght' (did you mean 'right'?)",
+        "p.yaml:34:5: no init fact places 'goat': where does it start? (add e.g. 'at(goat, left)' to init)"]
+
+
+def test_convert_reports_the_scene_errors_with_the_init_errors():
+    from tamp.lang.load import load_texts_costs
+
+    problem = DEFAULT.replace(*BAD_SIZE).replace("  - at(wolf, left)\n", "  - at(wolf, lft)\n")
+    with pytest.raises(ErrorList) as e:
+        load_texts_costs(RIVER, "d.yaml", problem, "p.yaml")
+    assert [x.render() for x in e.value.errors] == [
+        "p.yaml:9:14: unknown name 'lft' (did you mean 'left'?)", SIZE_ERROR]
