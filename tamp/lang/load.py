@@ -594,10 +594,11 @@ class _DomainReader(_Reader):
                 if parsed.name not in SKILL_NAMES:  # with the file's other errors, not only once they are fixed
                     self.err(f"action '{name}' binds the unknown skill '{parsed.name}'",
                              suggest(parsed.name, SKILL_NAMES), sy.loc)
+        # read with the action's other errors: a bad group is a mistake of its own, reported beside them
+        groups = {key: self.param_groups(y.get(key), key, name, params, scope) for key in ("distinct", "unordered")}
         if len(self.errors) > n_errors:
             return None
         action = Action(name, tuple(params), precondition, tuple(effects), cost, skill, loc)
-        groups = {key: self.param_groups(y.get(key), key, name, params) for key in ("distinct", "unordered")}
         for group, gy in groups["unordered"]:
             for a, b in zip(group, group[1:]):
                 change = symmetric_in(action, a, b)
@@ -609,8 +610,10 @@ class _DomainReader(_Reader):
         return dataclasses.replace(action, distinct=tuple(g for g, _ in groups["distinct"]),
                                    unordered=tuple(g for g, _ in groups["unordered"]))
 
-    def param_groups(self, y: Y | None, key: str, action: str, params: list[Parameter]) -> list[tuple]:
-        """``[a, b, c]`` (one group) or ``[[a, b], [c, d]]``: names of parameters of one type each."""
+    def param_groups(self, y: Y | None, key: str, action: str, params: list[Parameter],
+                     scope: dict | None = None) -> list[tuple]:
+        """``[a, b, c]`` (one group) or ``[[a, b], [c, d]]``: names of parameters of one type each; a parameter
+        whose type was refused (None in ``scope``) is compared with none."""
         if y is None or y.value is None:
             return []
         items = self.seq(y, f"'{key}' of '{action}'")
@@ -629,6 +632,8 @@ class _DomainReader(_Reader):
                 n = n[1:] if n and n.startswith("?") else n
                 if n is None:
                     continue
+                if n not in types and scope is not None and n in scope:
+                    continue  # a parameter refused where it is declared (a bad range, no type): reported there
                 if n not in types:
                     self.err(f"'{key}' of '{action}' names '{n}', which is not one of its parameters",
                              suggest(n, types) or f"its parameters: {', '.join(types) or 'none'}", item.loc)
@@ -639,7 +644,7 @@ class _DomainReader(_Reader):
             if len(names) < 2 and len(group) >= 1 and len(names) == len(group):
                 self.err(f"a group in '{key}' of '{action}' needs at least two parameters",
                          f"write '{key}: [a, b]'", y.loc)
-            elif len({str(types[n]) for n in names}) > 1:
+            elif len({str(types[n]) for n in names if scope is None or scope.get(n, True) is not None}) > 1:
                 self.err(f"the parameters in '{key}' of '{action}' have different types",
                          ", ".join(f"?{n}: {E.unparse(types[n]) if isinstance(types[n], E.TypeRange) else types[n]}"
                                    for n in names), y.loc)

@@ -188,3 +188,48 @@ def test_convert_reports_the_scene_errors_with_the_init_errors():
         load_texts_costs(RIVER, "d.yaml", problem, "p.yaml")
     assert [x.render() for x in e.value.errors] == [
         "p.yaml:9:14: unknown name 'lft' (did you mean 'left'?)", SIZE_ERROR]
+
+
+# ------------------------------------------------------------------ 6. a 'distinct' error beside another
+
+
+GO = """domain: d
+types: [item, place]
+predicates:
+  at: [item, place]
+actions:
+  go:
+    parameters:
+      x: item
+      y: place
+      k: 0..3
+    distinct: [x, y]
+    precondition: at(?x, ?z)
+    effect: at(?x, ?y)
+"""
+
+
+def test_a_distinct_type_error_is_reported_beside_the_actions_other_errors():
+    # the unbound '?z' hid it
+    assert _errors(GO) == [
+        "domain.yaml:11:15: the parameters in 'distinct' of 'go' have different types (?x: item, ?y: place)",
+        "domain.yaml:12:26: unbound variable '?z' (declare it as an action parameter or with exists/forall)"]
+
+
+@pytest.mark.parametrize("old, new, first", [
+    ("y: place", "y: plce", "domain.yaml:9:10: unknown type 'plce' for parameter 'y' (did you mean 'place'?)"),
+    ("[x, y]", "[x, k]\n    unordered: [x, k]", None),
+    ("k: 0..3\n    distinct: [x, y]", "k: 0..?y\n    distinct: [y, k]",
+     "domain.yaml:10:13: the range of 'k' uses the parameter '?y': a range may use only integers and problem "
+     "numbers (give a fixed range and bound it in the precondition, e.g. '?k <= ?y')"),
+])
+def test_a_group_with_a_parameter_refused_where_declared_is_no_second_error(old, new, first):
+    domain = GO.replace(old, new)
+    assert domain != GO
+    errors = _errors(domain)
+    if first is None:  # an integer and an object in one group, twice: two errors of their own
+        assert len(errors) == 3 and "'distinct' of 'go' have different types" in errors[0] \
+            and "'unordered' of 'go' have different types" in errors[1], errors
+    else:
+        assert errors == [first, "domain.yaml:12:26: unbound variable '?z' (declare it as an action parameter or "
+                                 "with exists/forall)"]
