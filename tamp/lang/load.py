@@ -953,8 +953,11 @@ class _ProblemReader(_Reader):
                 e.partial = PartialProblem(d, Problem(name or "unnamed", d.name, declared, numbers, frozenset(facts),
                                                       values, goal, scene, self.file, init_loc), self.init_failed)
             raise
+        ny = y.get("numbers")
+        number_locs = {n: v.loc for n, v in ny.value.items() if n in numbers} if ny is not None and ny.is_map else {}
         return Problem(name or "unnamed", d.name, objects, numbers, frozenset(facts), values, goal,
-                       scene if scene is not None and scene.value is not None else None, self.file, init_loc)
+                       scene if scene is not None and scene.value is not None else None, self.file, init_loc,
+                       number_locs)
 
     def numbers(self, y: Y | None) -> dict[str, int]:
         d = self.domain

@@ -129,6 +129,7 @@ class Problem:
     scene: Any = None  # raw mapping; interpreted by the scene loader
     file: str = ""
     init_loc: Location | None = field(default=None, compare=False)  # where 'init' is, for grounding errors
+    number_locs: dict[str, Location] = field(default_factory=dict, compare=False)  # where each number is given
 
     def objects_of(self, domain: Domain, type_name: str) -> list[str]:
         """Objects of a type (subtypes included), in declaration order."""

@@ -131,6 +131,7 @@ class _Grounder:
     def __init__(self, domain: Domain, problem: Problem, max_bindings: int = DEFAULT_MAX_BINDINGS,
                  join: bool = True):
         self.d, self.p = domain, problem
+        self.numbers = problem.numbers  # what a problem number is in simp (``fits`` tries smaller ones)
         self.max_bindings = max_bindings
         self.join = join  # bind parameters through static facts first (False: enumerate whole domains, for tests)
         self._static_by_pred: dict[str, list[tuple]] | None = None
@@ -187,7 +188,7 @@ class _Grounder:
         if isinstance(e, E.Obj):
             return e.name
         if isinstance(e, E.Num):
-            return self.p.numbers[e.name]
+            return self.numbers[e.name]
         if isinstance(e, E.Atom):
             key = (e.pred, *self.ground_args(e, env))
             if e.pred not in self.fluent_preds:
@@ -398,11 +399,11 @@ class _Grounder:
                    " (conditional effects make one per case)" if len(actions) > len(raw) else "",
                    plural(len(self.facts), "fluent fact"))
         with _located(Location(self.p.file)):
-            goal = self.fits(self.simp(self.p.goal, {}), "the goal")
+            goal = self.fits(self.simp(self.p.goal, {}), "the goal", (self.p.goal, {}))
         constraints = []
         for name, c in self.d.constraints.items():
             with _located(c.loc):
-                f = self.fits(self.simp(c.formula, {}), f"the constraint '{name}'")
+                f = self.fits(self.simp(c.formula, {}), f"the constraint '{name}'", (c.formula, {}))
             constraints.append((name, f if c.mode == "forbid" else V.g_not(f)))
         init_facts = tuple(self.facts[f] for f in self.fluent_init)
         init_values = tuple(self.p.init_values[k] for k in self.variables)
@@ -414,14 +415,51 @@ class _Grounder:
         return Task(self.d, self.p, list(self.facts), list(self.variables), tuple(sorted(init_facts)),
                     init_values, actions, goal, constraints, dict(self.facts), dict(self.variables))
 
-    def fits(self, g: V.GExpr, what: str) -> V.GExpr:
-        """Refuse expressions that could overflow the graph builder's int64 arithmetic."""
+    def fits(self, g: V.GExpr, what: str, source: tuple[E.Expr, dict] | None = None) -> V.GExpr:
+        """Refuse expressions that could overflow the graph builder's int64 arithmetic.
+
+        ``source``, the expression and the binding ``g`` was grounded from, lets the refusal blame a number
+        the problem gives when the expression fits with that number at 1: the problem's line, not the domain's."""
         bad = V.too_large(g)
         if bad is not None:
-            raise InputError(f"{what} may exceed 64-bit integers",
-                             f"state values are limited to +-{V.VALUE_LIMIT:,} and constants must keep "
-                             "products below 2**62")
+            limits = f"state values are limited to +-{V.VALUE_LIMIT:,} and constants must keep products below 2**62"
+            blamed = self.blamed_numbers(*source) if source is not None else []
+            if blamed:
+                given = " and ".join(f"'{m}' = {self.p.numbers[m]:,}" for m in blamed)
+                which = f"number{'s' * (len(blamed) > 1)} {given} may make"
+                raise InputError(f"the problem's {which} {what} exceed 64-bit integers",
+                                 f"give a smaller value: {limits}", self.p.number_locs[blamed[0]])
+            raise InputError(f"{what} may exceed 64-bit integers", limits)
         return g
+
+    def blamed_numbers(self, e: E.Expr, env: dict, ok=None) -> list[str]:
+        """The numbers given in the problem without which ``e`` fits (``ok`` of its grounding: within 64 bits by
+        default): one of them set to 1, else all of them."""
+        used, stack = set(), [e]
+        while stack:
+            x = stack.pop()
+            if isinstance(x, E.Num) and x.name in self.p.number_locs:
+                used.add(x.name)
+            stack.extend(E.children(x))
+        given = sorted(used, key=lambda n: (-abs(self.p.numbers[n]), n))
+        ok = ok or (lambda g: V.too_large(g) is None)
+        if not given or self._fits_with(e, env, [], ok):  # 'e' alone does not overflow (a condition added to it did)
+            return []
+        for names in [[n] for n in given] + ([given] if len(given) > 1 else []):
+            if self._fits_with(e, env, names, ok):
+                return names
+        return []
+
+    def _fits_with(self, e: E.Expr, env: dict, ones: list[str], ok) -> bool:
+        """Whether ``e`` grounds to what ``ok`` accepts with the numbers ``ones`` set to 1."""
+        saved = self.numbers
+        self.numbers = {**saved, **dict.fromkeys(ones, 1)}
+        try:
+            return bool(ok(self.simp(e, env)))
+        except Exception:  # noqa: BLE001 - only a question asked for a message: no answer, no blame
+            return False
+        finally:
+            self.numbers = saved
 
     def effect_instances(self, action: Action, env: dict) -> list[tuple[E.Effect, dict, V.GExpr]]:
         """Each effect once per binding of its ``forall`` variables, with its condition grounded (True if none).
@@ -507,7 +545,7 @@ class _Grounder:
             chosen = [(eff, e2) for eff, e2, c in self.effect_instances(action, env) if c is True]
         args = tuple(env[p.name] for p in action.parameters)
         label = f"{action.name}({', '.join(map(str, args))})"
-        self.fits(pre, f"the precondition of {label}")
+        self.fits(pre, f"the precondition of {label}", (action.precondition, env))
         pos, neg, rest = V.literals(pre)
         if set(pos) & set(neg):
             return None
@@ -521,10 +559,17 @@ class _Grounder:
                 continue
             target = self.simp(eff.target, eenv)
             value = self.simp(eff.value, eenv)
-            self.fits(value, f"an effect of {label}")
+            self.fits(value, f"an effect of {label}", (eff.value, eenv))
             if V.is_const(value) and abs(value) > V.VALUE_LIMIT:
-                raise InputError(f"an effect of {label} uses {value}, beyond +-{V.VALUE_LIMIT:,}",
-                                 "numeric state variables are limited to 32-bit integers")
+                limit = "numeric state variables are limited to 32-bit integers"
+                blamed = self.blamed_numbers(eff.value, eenv, lambda g: not V.is_const(g) or abs(g) <= V.VALUE_LIMIT)
+                if blamed:  # the problem's line: the domain's effect is fine with a smaller number
+                    given = " and ".join(f"'{m}' = {self.p.numbers[m]:,}" for m in blamed)
+                    which = f"number {given} makes" if len(blamed) == 1 else f"numbers {given} make"
+                    raise InputError(f"the problem's {which} an effect of {label} use {value:,}, beyond "
+                                     f"+-{V.VALUE_LIMIT:,}",
+                                     f"give a smaller value: {limit}", self.p.number_locs[blamed[0]])
+                raise InputError(f"an effect of {label} uses {value}, beyond +-{V.VALUE_LIMIT:,}", limit)
             j = target.index
             term = fmt_atom(next(k for k, i in self.variables.items() if i == j))
             if eff.kind == "assign":
@@ -541,7 +586,7 @@ class _Grounder:
                                      "an action may assign a variable, or increase/decrease it, not both")
                 delta = value if eff.kind == "increase" else V.g_arith("neg", (value,))
                 change[j] = delta if j not in change else V.g_arith("+", (change[j], delta))
-        cost = self.fits(self.simp(action.cost, env), f"the cost of {label}")
+        cost = self.fits(self.simp(action.cost, env), f"the cost of {label}", (action.cost, env))
         if V.is_const(cost) and cost < 0:
             raise InputError(f"{label} has a negative cost ({cost})", "costs must be >= 0")
         skill = None

@@ -233,3 +233,59 @@ def test_a_group_with_a_parameter_refused_where_declared_is_no_second_error(old,
     else:
         assert errors == [first, "domain.yaml:12:26: unbound variable '?z' (declare it as an action parameter or "
                                  "with exists/forall)"]
+
+
+# ------------------------------------------------------------------ 7. an overflow only a problem number causes
+
+
+TRUCK = """domain: d
+types: [truck]
+numbers: [capacity]
+functions:
+  load: [truck]
+predicates:
+  done: []
+actions:
+  fill:
+    parameters: {t: truck}
+    precondition: load(?t) < 3
+    effect: load(?t) += 1
+  finish:
+    effect: done
+constraints:
+  heavy: "forbid exists ?t - truck: load(?t) * capacity > 100"
+"""
+TRUCK_PROBLEM = "problem: p\nobjects: {truck: [t1]}\nnumbers:\n  capacity: 4000000000\ninit: [load(t1) = 0]\ngoal: done\n"
+
+
+def _grounding_error(domain: str, problem: str) -> str:
+    from tamp.task.ground import ground
+
+    d, p = load_texts(domain, "domain.yaml", problem, "problem.yaml")
+    with pytest.raises(InputError) as e:
+        ground(d, p)
+    return e.value.render()
+
+
+def test_an_overflow_that_only_the_problems_number_causes_is_located_at_the_number():
+    # it was 'domain.yaml:16:3: the constraint 'heavy' may exceed 64-bit integers', at the domain's constraint
+    assert _grounding_error(TRUCK, TRUCK_PROBLEM) == (
+        "problem.yaml:4:13: the problem's number 'capacity' = 4,000,000,000 may make the constraint 'heavy' exceed "
+        "64-bit integers (give a smaller value: state values are limited to +-2,147,483,647 and constants must keep "
+        "products below 2**62)")
+
+
+def test_an_effect_value_that_only_the_problems_number_makes_too_large_is_located_at_the_number():
+    domain = TRUCK.replace("load(?t) += 1", "load(?t) := capacity + 1")
+    assert _grounding_error(domain, TRUCK_PROBLEM).startswith(
+        "problem.yaml:4:13: the problem's number 'capacity' = 4,000,000,000 makes an effect of fill(t1) use "
+        "4,000,000,001, beyond +-2,147,483,647 (give a smaller value")
+
+
+def test_an_overflow_of_the_domains_own_is_still_the_domains():
+    domain = TRUCK.replace("load(?t) * capacity", "load(?t) * load(?t) * load(?t) * capacity")
+    assert _grounding_error(domain, TRUCK_PROBLEM.replace("4000000000", "4")).startswith(
+        "domain.yaml:16:3: the constraint 'heavy' may exceed 64-bit integers")
+    # a number that makes it worse, but without which it overflows anyway, is not blamed either
+    assert _grounding_error(domain, TRUCK_PROBLEM).startswith(
+        "domain.yaml:16:3: the constraint 'heavy' may exceed 64-bit integers")
