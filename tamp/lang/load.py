@@ -277,6 +277,9 @@ def _unsupported_effect(y: Y) -> tuple[str, str] | None:
     word = head.strip().split("(")[0].split(" ")[0]
     if word not in _UNSUPPORTED_EFFECTS:
         return None
+    nested = _nested_effect(head, body)
+    if nested is not None:
+        return nested
     rest = head.strip()[len(word):].strip() or ("COND" if word == "when" else "?x - TYPE")
     body = body.strip() or "EFFECT"
     cond = ", with 'when: COND' beside 'forall:' if it is conditional" if word == "forall" else ""
@@ -284,6 +287,38 @@ def _unsupported_effect(y: Y) -> tuple[str, str] | None:
             f"write the block '- {word}: {rest}', then 'then:' on the next line and below it one '- {body}' line "
             f"per effect{cond}; 'then:' takes a block list, not 'then: [...]', which '?' and commas break; "
             "see docs/language.md, 'Conditional effects'")
+
+
+def _nested_effect(head: str, body: str) -> tuple[str, str] | None:
+    """'forall ?y - item: when at(?y, ?p): at(?y, ?q)' and the like, block words inside block words: the one block
+    with both keys (or the variables, or the conditions, together), which the docs show; None for one word alone."""
+    words: list[str] = []
+    variables: list[str] = []
+    conditions: list[str] = []
+    text = f"{head}: {body}" if body.strip() else head
+    while True:
+        first, sep, rest = text.partition(": ")
+        word = first.strip().split("(")[0].split(" ")[0]
+        if word not in _UNSUPPORTED_EFFECTS:
+            break  # 'text' is the effect
+        words.append(word)
+        (variables if word == "forall" else conditions).append(first.strip()[len(word):].strip())
+        text = rest if sep else ""
+    if len(words) < 2:
+        return None
+    keys = []
+    if variables:
+        keys.append(f"'- forall: {', '.join(v or '?x - TYPE' for v in variables)}'")
+    if conditions:
+        def group(c: str) -> str:
+            return f"({c})" if len(conditions) > 1 and any(op in c for op in (" or ", " implies ", ": ")) else c
+        keys.append(f"'{'' if variables else '- '}when: {' and '.join(group(c) or 'COND' for c in conditions)}'")
+    what = "a conditional effect-level 'forall'" if variables and conditions else \
+        "an effect-level 'forall' over several variables" if variables else "a conditional effect of several conditions"
+    return (f"{what} is written as one block, not as nested '{' ... '.join(words)} ...' text",
+            f"write the block {' with '.join(keys)}{' below it' if len(keys) > 1 else ''}, then 'then:' on the next "
+            f"line and below it one '- {text.strip() or 'EFFECT'}' line per effect; 'then:' takes a block list, not "
+            "'then: [...]', which '?' and commas break; see docs/language.md, 'Conditional effects'")
 
 
 def _not_a_puzzle(y: Y, kind: str, keys: set[str]) -> tuple[str, str]:

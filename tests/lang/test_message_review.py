@@ -289,3 +289,44 @@ def test_an_overflow_of_the_domains_own_is_still_the_domains():
     # a number that makes it worse, but without which it overflows anyway, is not blamed either
     assert _grounding_error(domain, TRUCK_PROBLEM).startswith(
         "domain.yaml:16:3: the constraint 'heavy' may exceed 64-bit integers")
+
+
+# ------------------------------------------------------------------ 8. nested 'forall ... when ...' effect text
+
+
+MOVE = """domain: d
+types: [item, place]
+predicates:
+  at: [item, place]
+  here: [place]
+actions:
+  go:
+    parameters: {from: place, to: place}
+    precondition: here(?from)
+    effect:
+      - EFFECT
+"""
+THEN = ("then 'then:' on the next line and below it one '- {}' line per effect; 'then:' takes a block list, not "
+        "'then: [...]', which '?' and commas break; see docs/language.md, 'Conditional effects')")
+
+
+@pytest.mark.parametrize("effect, message, hint", [
+    # the hint was: write '- forall: ?y - item' with one '- when at(?y, ?from): at(?y, ?to)' line below 'then:'
+    ('"forall ?y - item: when at(?y, ?from): at(?y, ?to)"',
+     "a conditional effect-level 'forall' is written as one block, not as nested 'forall ... when ...' text",
+     "write the block '- forall: ?y - item' with 'when: at(?y, ?from)' below it, " + THEN.format("at(?y, ?to)")),
+    ('"when here(?from): forall ?y - item: at(?y, ?to)"',
+     "a conditional effect-level 'forall' is written as one block, not as nested 'when ... forall ...' text",
+     "write the block '- forall: ?y - item' with 'when: here(?from)' below it, " + THEN.format("at(?y, ?to)")),
+    ("forall ?y - item: when at(?y, ?from)",
+     "a conditional effect-level 'forall' is written as one block, not as nested 'forall ... when ...' text",
+     "write the block '- forall: ?y - item' with 'when: at(?y, ?from)' below it, " + THEN.format("EFFECT")),
+    ('"forall ?y - item: forall ?z - place: at(?y, ?z)"',
+     "an effect-level 'forall' over several variables is written as one block, not as nested 'forall ... forall "
+     "...' text", "write the block '- forall: ?y - item, ?z - place', " + THEN.format("at(?y, ?z)")),
+    ('"when here(?from): when here(?to): not here(?from)"',
+     "a conditional effect of several conditions is written as one block, not as nested 'when ... when ...' text",
+     "write the block '- when: here(?from) and here(?to)', " + THEN.format("not here(?from)")),
+])
+def test_nested_block_words_in_effect_text_get_the_one_block_as_hint(effect, message, hint):
+    assert _errors(MOVE.replace("EFFECT", effect)) == [f"domain.yaml:11:9: {message} ({hint}"]
