@@ -17,7 +17,7 @@ from pathlib import Path
 
 import lark
 from lark import Lark, Token, Transformer_NonRecursive, Tree, v_args
-from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedInput, UnexpectedToken, VisitError
 
 GRAMMAR = r"""
 start_formula: formula
@@ -382,6 +382,9 @@ class _ToAst(Transformer_NonRecursive):  # a chain of 10,000 'and's is long, not
         return Negate(a, pos=max(a.pos - 1, 0))
 
     def int_(self, tok):
+        if len(tok) > MAX_DIGITS:  # Python refuses to read one of more than 4,300 digits (a ValueError)
+            raise ExprSyntaxError(f"the number {tok[:8]}... has {len(tok):,} digits, more than {MAX_DIGITS:,}",
+                                  _pos(tok), "tamp computes with 64-bit integers: give a smaller number")
         return Int(int(tok), pos=_pos(tok))
 
     def var(self, tok):
@@ -489,7 +492,8 @@ def _exponent(text: str, at: int) -> tuple[str, int, str] | None:
                                                            or text[digits.start() - 1] in "_-")):
         return None
     literal = digits.group() + m.group()
-    value = int(digits.group()) * 10 ** int(m.group()[1:]) if int(m.group()[1:]) >= 0 else None
+    exponent = int(m.group()[1:]) if len(m.group()) <= 6 else -1  # '1e99999999' is not computed (a hang)
+    value = int(digits.group()) * 10 ** exponent if 0 <= exponent <= 20 and len(digits.group()) <= 20 else None
     hint = f"write {value}" if value is not None and len(str(value)) <= 20 else "write the integer out"
     return f"'{literal}' is not a number here: numbers are integers written out, no exponent", digits.start(), hint
 
@@ -551,10 +555,15 @@ def parse(text: str, kind: str = "formula") -> Expr:
                               "simplify the expression")
     try:
         return _ToAst().transform(_balance(tree))
+    except VisitError as e:
+        if isinstance(e.orig_exc, ExprSyntaxError):
+            raise e.orig_exc from None
+        raise
     except RecursionError:  # pragma: no cover - guarded by the depth check
         raise ExprSyntaxError(f"the {kind} is nested too deeply", 0, "simplify the expression") from None
 
 
+MAX_DIGITS = 1000  # of a number: far beyond the 64-bit integers tamp computes with, below Python's 4,300
 MAX_DEPTH = 100  # later stages walk expressions recursively: keep far below Python's recursion limit
 
 

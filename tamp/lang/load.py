@@ -892,7 +892,8 @@ class _FastInit:
                 add((name, *args))
                 continue
             key = (name, *args)
-            if ok and values.get(key, int(value)) == int(value) and -VALUE_LIMIT <= int(value) <= VALUE_LIMIT:
+            if ok and len(value) <= 11 and values.get(key, int(value)) == int(value) \
+                    and -VALUE_LIMIT <= int(value) <= VALUE_LIMIT:  # longer: the general path says what is wrong
                 values[key] = int(value)
             else:
                 rest.append(item)

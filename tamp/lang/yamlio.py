@@ -199,6 +199,11 @@ class TagError(InputError):
             (loc.line, loc.col) <= (where.line, where.col) < self.end
 
 
+class UnreadableNumber(TagError):
+    """An integer of more digits than Python reads (4,300): like a refused tag it covers its value, read as
+    text, so that what is said about that text ('must be an integer') does not repeat it."""
+
+
 class DuplicateKey(InputError):
     """A key given twice in one mapping: the error, and the value given the second time.
 
@@ -278,6 +283,13 @@ class _Converter:
             value = self._constructor.construct_object(node)
         except yaml.YAMLError:  # e.g. a malformed timestamp-like scalar
             value = str(node.value)
+        except ValueError:  # an integer of more than 4,300 digits, which Python refuses to read
+            digits = sum(c.isdigit() for c in str(node.value))
+            end = (node.end_mark.line + 1, node.end_mark.column + 1)
+            self.errors.append(UnreadableNumber(f"the number {str(node.value)[:8]}... has {digits:,} digits, more "
+                                                f"than Python reads ({sys.get_int_max_str_digits():,})",
+                                                "tamp computes with 64-bit integers: give a smaller number", loc, end))
+            return Y(str(node.value)[:8] + "...", loc, node.style)
         if node.style in ("|", ">"):
             segments = self._block_segments(node)
         elif node.start_mark.line != node.end_mark.line:

@@ -330,3 +330,41 @@ THEN = ("then 'then:' on the next line and below it one '- {}' line per effect; 
 ])
 def test_nested_block_words_in_effect_text_get_the_one_block_as_hint(effect, message, hint):
     assert _errors(MOVE.replace("EFFECT", effect)) == [f"domain.yaml:11:9: {message} ({hint}"]
+
+
+# ------------------------------------------------------------------ found on the way: huge numbers
+
+
+def test_a_huge_exponent_in_an_expression_is_refused_at_once():
+    import subprocess
+    import sys
+
+    from tamp.lang import expr as E
+    from tests.conftest import ROOT
+
+    # the hint computed 10**99999999 first: minutes of CPU (in a child, so that a regression fails, not hangs)
+    code = "from tamp.lang import expr as E\ntry:\n    E.parse('x > 1e99999999', 'formula')\n" \
+           "except E.ExprSyntaxError as e:\n    print(e.message, '|', e.hint)\n"
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=30).stdout
+    assert out.strip() == "'1e99999999' is not a number here: numbers are integers written out, no exponent | " \
+                          "write the integer out"
+    with pytest.raises(E.ExprSyntaxError) as e:
+        E.parse("x > 1e3", "formula")
+    assert e.value.hint == "write 1000"
+
+
+@pytest.mark.parametrize("old, new, where", [
+    ("missionaries(left) = 3", "missionaries(left) = " + "1" * 5000, "12:26"),  # the fast init path
+    ("missionaries(left) = 3", "missionaries(left) = 3 + " + "1" * 5000, "12:30"),  # the expression parser
+])
+def test_a_number_of_thousands_of_digits_in_an_expression_is_an_error_not_a_traceback(old, new, where):
+    # Python refuses int() of more than 4,300 digits: a ValueError's traceback
+    assert _errors(MISSIONARIES, M33.replace(old, new)) == [
+        f"problem.yaml:{where}: the number 11111111... has 5,000 digits, more than 1,000 (tamp computes with "
+        "64-bit integers: give a smaller number)"]
+
+
+def test_a_yaml_number_of_thousands_of_digits_is_one_error_not_a_traceback():
+    assert _errors(MISSIONARIES, M33.replace("capacity: 2", "capacity: " + "1" * 5000)) == [
+        "problem.yaml:7:13: the number 11111111... has 5,000 digits, more than Python reads (4,300) (tamp computes "
+        "with 64-bit integers: give a smaller number)"]
