@@ -40,6 +40,7 @@ ACTION_KEYS = {"parameters", "precondition", "effect", "cost", "skill", "descrip
 _log = logging.getLogger("tamp.lang")
 _NAME = r"[A-Za-z_][A-Za-z0-9_]*(?:-[A-Za-z0-9_]+)*"
 NUMBER_LIMIT = 2**62  # tamp.task.vec.SAFE_LIMIT (a test keeps them equal): a number beyond it overflows any use
+VALUE_LIMIT = 2**31 - 1  # tamp.task.vec.VALUE_LIMIT (a test keeps them equal): the range of a numeric state variable
 PROBLEM_KEYS = {"problem", "domain", "description", "objects", "numbers", "init", "goal", "scene"}
 
 
@@ -219,6 +220,8 @@ class _Reader:
                 if n in into:
                     prev = locs[n]
                     self.err(f"duplicate object '{n}'", f"first declared at {prev}", item.loc)
+                    if into[n] != tname:  # under two types: which one is meant is unknown, so its uses are not
+                        into[n] = None  # checked against either (reported once, here, not at every fact)
                     continue
                 into[n] = tname
                 locs[n] = item.loc
@@ -274,6 +277,9 @@ def _unsupported_effect(y: Y) -> tuple[str, str] | None:
     word = head.strip().split("(")[0].split(" ")[0]
     if word not in _UNSUPPORTED_EFFECTS:
         return None
+    nested = _nested_effect(head, body)
+    if nested is not None:
+        return nested
     rest = head.strip()[len(word):].strip() or ("COND" if word == "when" else "?x - TYPE")
     body = body.strip() or "EFFECT"
     cond = ", with 'when: COND' beside 'forall:' if it is conditional" if word == "forall" else ""
@@ -281,6 +287,38 @@ def _unsupported_effect(y: Y) -> tuple[str, str] | None:
             f"write the block '- {word}: {rest}', then 'then:' on the next line and below it one '- {body}' line "
             f"per effect{cond}; 'then:' takes a block list, not 'then: [...]', which '?' and commas break; "
             "see docs/language.md, 'Conditional effects'")
+
+
+def _nested_effect(head: str, body: str) -> tuple[str, str] | None:
+    """'forall ?y - item: when at(?y, ?p): at(?y, ?q)' and the like, block words inside block words: the one block
+    with both keys (or the variables, or the conditions, together), which the docs show; None for one word alone."""
+    words: list[str] = []
+    variables: list[str] = []
+    conditions: list[str] = []
+    text = f"{head}: {body}" if body.strip() else head
+    while True:
+        first, sep, rest = text.partition(": ")
+        word = first.strip().split("(")[0].split(" ")[0]
+        if word not in _UNSUPPORTED_EFFECTS:
+            break  # 'text' is the effect
+        words.append(word)
+        (variables if word == "forall" else conditions).append(first.strip()[len(word):].strip())
+        text = rest if sep else ""
+    if len(words) < 2:
+        return None
+    keys = []
+    if variables:
+        keys.append(f"'- forall: {', '.join(v or '?x - TYPE' for v in variables)}'")
+    if conditions:
+        def group(c: str) -> str:
+            return f"({c})" if len(conditions) > 1 and any(op in c for op in (" or ", " implies ", ": ")) else c
+        keys.append(f"'{'' if variables else '- '}when: {' and '.join(group(c) or 'COND' for c in conditions)}'")
+    what = "a conditional effect-level 'forall'" if variables and conditions else \
+        "an effect-level 'forall' over several variables" if variables else "a conditional effect of several conditions"
+    return (f"{what} is written as one block, not as nested '{' ... '.join(words)} ...' text",
+            f"write the block {' with '.join(keys)}{' below it' if len(keys) > 1 else ''}, then 'then:' on the next "
+            f"line and below it one '- {text.strip() or 'EFFECT'}' line per effect; 'then:' takes a block list, not "
+            "'then: [...]', which '?' and commas break; see docs/language.md, 'Conditional effects'")
 
 
 def _not_a_puzzle(y: Y, kind: str, keys: set[str]) -> tuple[str, str]:
@@ -591,10 +629,11 @@ class _DomainReader(_Reader):
                 if parsed.name not in SKILL_NAMES:  # with the file's other errors, not only once they are fixed
                     self.err(f"action '{name}' binds the unknown skill '{parsed.name}'",
                              suggest(parsed.name, SKILL_NAMES), sy.loc)
+        # read with the action's other errors: a bad group is a mistake of its own, reported beside them
+        groups = {key: self.param_groups(y.get(key), key, name, params, scope) for key in ("distinct", "unordered")}
         if len(self.errors) > n_errors:
             return None
         action = Action(name, tuple(params), precondition, tuple(effects), cost, skill, loc)
-        groups = {key: self.param_groups(y.get(key), key, name, params) for key in ("distinct", "unordered")}
         for group, gy in groups["unordered"]:
             for a, b in zip(group, group[1:]):
                 change = symmetric_in(action, a, b)
@@ -606,8 +645,10 @@ class _DomainReader(_Reader):
         return dataclasses.replace(action, distinct=tuple(g for g, _ in groups["distinct"]),
                                    unordered=tuple(g for g, _ in groups["unordered"]))
 
-    def param_groups(self, y: Y | None, key: str, action: str, params: list[Parameter]) -> list[tuple]:
-        """``[a, b, c]`` (one group) or ``[[a, b], [c, d]]``: names of parameters of one type each."""
+    def param_groups(self, y: Y | None, key: str, action: str, params: list[Parameter],
+                     scope: dict | None = None) -> list[tuple]:
+        """``[a, b, c]`` (one group) or ``[[a, b], [c, d]]``: names of parameters of one type each; a parameter
+        whose type was refused (None in ``scope``) is compared with none."""
         if y is None or y.value is None:
             return []
         items = self.seq(y, f"'{key}' of '{action}'")
@@ -626,6 +667,8 @@ class _DomainReader(_Reader):
                 n = n[1:] if n and n.startswith("?") else n
                 if n is None:
                     continue
+                if n not in types and scope is not None and n in scope:
+                    continue  # a parameter refused where it is declared (a bad range, no type): reported there
                 if n not in types:
                     self.err(f"'{key}' of '{action}' names '{n}', which is not one of its parameters",
                              suggest(n, types) or f"its parameters: {', '.join(types) or 'none'}", item.loc)
@@ -636,7 +679,7 @@ class _DomainReader(_Reader):
             if len(names) < 2 and len(group) >= 1 and len(names) == len(group):
                 self.err(f"a group in '{key}' of '{action}' needs at least two parameters",
                          f"write '{key}: [a, b]'", y.loc)
-            elif len({str(types[n]) for n in names}) > 1:
+            elif len({str(types[n]) for n in names if scope is None or scope.get(n, True) is not None}) > 1:
                 self.err(f"the parameters in '{key}' of '{action}' have different types",
                          ", ".join(f"?{n}: {E.unparse(types[n]) if isinstance(types[n], E.TypeRange) else types[n]}"
                                    for n in names), y.loc)
@@ -757,6 +800,11 @@ class _DomainReader(_Reader):
 # ----------------------------------------------------------------- problem
 
 
+def ground_name(key: tuple) -> str:
+    """'at(wolf, left)' for ('at', 'wolf', 'left'); a 0-ary atom is its bare name (as tamp.task.ground.fmt_atom)."""
+    return f"{key[0]}({', '.join(str(a) for a in key[1:])})" if len(key) > 1 else str(key[0])
+
+
 def static_int(e: E.Expr, numbers: dict[str, int]) -> int | None:
     """Value of an expression made of integers and problem numbers, else None."""
     if isinstance(e, E.Int):
@@ -844,7 +892,8 @@ class _FastInit:
                 add((name, *args))
                 continue
             key = (name, *args)
-            if ok and values.get(key, int(value)) == int(value):
+            if ok and len(value) <= 11 and values.get(key, int(value)) == int(value) \
+                    and -VALUE_LIMIT <= int(value) <= VALUE_LIMIT:  # longer: the general path says what is wrong
                 values[key] = int(value)
             else:
                 rest.append(item)
@@ -880,6 +929,7 @@ class _ProblemReader(_Reader):
     def __init__(self, file: str, domain: Domain):
         super().__init__(file)
         self.domain = domain
+        self.init_failed: list[Y] = []  # init entries refused (or the init itself): their facts are missing
 
     def read(self, y: Y) -> Problem:
         d = self.domain
@@ -927,11 +977,23 @@ class _ProblemReader(_Reader):
         elif scene is not None and scene.value is None:
             self.err("the scene is empty", "describe the arm, locations and objects under it, or remove 'scene:' "
                      "to plan at the task level only", y.keys["scene"])
-        self.finish()
         iy = y.get("init")
         init_loc = y.keys.get("init", iy.loc) if iy is not None else Location(self.file, 1, 1)
+        oy = y.get("objects")
+        try:
+            self.finish()
+        except ErrorList as e:
+            if scene is not None and scene.is_map and (oy is None or not oy.is_scalar or oy.value is None):
+                # the scene is read against what the file declares, so its errors come with these ones
+                declared = {**{n: None for n in self.refused}, **objects}  # refused names: not 'no such object'
+                e.partial = PartialProblem(d, Problem(name or "unnamed", d.name, declared, numbers, frozenset(facts),
+                                                      values, goal, scene, self.file, init_loc), self.init_failed)
+            raise
+        ny = y.get("numbers")
+        number_locs = {n: v.loc for n, v in ny.value.items() if n in numbers} if ny is not None and ny.is_map else {}
         return Problem(name or "unnamed", d.name, objects, numbers, frozenset(facts), values, goal,
-                       scene if scene is not None and scene.value is not None else None, self.file, init_loc)
+                       scene if scene is not None and scene.value is not None else None, self.file, init_loc,
+                       number_locs)
 
     def numbers(self, y: Y | None) -> dict[str, int]:
         d = self.domain
@@ -961,58 +1023,73 @@ class _ProblemReader(_Reader):
     def init(self, y: Y | None, sig, objects, numbers):
         facts: set[tuple] = set()
         values: dict[tuple, int] = {}
+        before = len(self.errors)
         items = self.seq(y, "init", allow_scalar=True)  # one fact may be written bare, as a goal may
+        if len(self.errors) > before:
+            self.init_failed.append(y)  # no fact read: the whole init failed
+        fluent = {eff.target.func for a in self.domain.actions.values() for eff in a.effects
+                  if eff.kind not in ("add", "del")}  # numeric state variables: limited to +-VALUE_LIMIT
         progress = _Progress("init", len(items))
         for item in _FastInit(sig, objects, self.domain).take(items, facts, values, progress):
-            if self.mentions_refused(item):
-                continue
-            if isinstance(item.value, str) and item.value.split("(")[0].split()[:1] == ["not"]:
-                self.err("init lists only the facts that are true: leave out 'not ...'",
-                         "a fact that init does not list is false", item.loc)
-                continue
-            parsed = self.expression(item, "init")
-            if parsed is None:
-                continue
-            res = self.resolver(item, sig, objects)
-            free = E.free_vars(parsed)
-            if free:
-                self.err(f"init entries are ground: '?{sorted(free)[0]}' is a variable", "use object names",
-                         item.offset_loc(parsed.pos))
-                continue
-            if parsed.value is None and parsed.target.name in sig["functions"]:
-                self.err(f"'{E.unparse(parsed.target)}' is a numeric function: give it a value",
-                         f"e.g. '{E.unparse(parsed.target)} = 0'", item.loc)
-                continue
-            if parsed.value is None:
-                atom = res.formula(parsed.target, {})
-                if not isinstance(atom, E.Atom):
-                    if res.ok and not _untyped_object(parsed.target, objects):  # else the type was reported
-                        self.err("an init fact must be a predicate atom", "such as 'at(wolf, left)'", item.loc)
-                    continue
-                key = self.ground(atom, numbers, item)
-                if key is not None:
-                    facts.add(key)
-            else:
-                term = res.term(parsed.target, {})
-                value = res.term(parsed.value, {})
-                if not res.ok:
-                    continue
-                if not isinstance(term, E.FTerm):
-                    self.err("only a function can be given a value in init", "such as 'missionaries(left) = 3'",
-                             item.loc)
-                    continue
-                key = self.ground(term, numbers, item)
-                v = static_int(value, numbers)
-                if v is None:
-                    self.err(f"the value of '{E.unparse(term)}' must be a constant integer",
-                             "use numbers and integers only", item.offset_loc(value.pos))
-                    continue
-                if key is not None:
-                    if key in values and values[key] != v:
-                        self.err(f"'{E.unparse(term)}' is given two values", "keep one", item.loc)
-                    values[key] = v
+            before = len(self.errors)
+            if self.mentions_refused(item) or not self.init_entry(item, sig, objects, numbers, facts, values,
+                                                                  fluent) or len(self.errors) > before:
+                self.init_failed.append(item)
         progress.done(len(facts), len(values))
         return facts, values
+
+    def init_entry(self, item: Y, sig, objects, numbers, facts: set, values: dict, fluent: set[str]) -> bool:
+        """Read one init entry the fast path left (see ``init``); False when it is refused."""
+        if isinstance(item.value, str) and item.value.split("(")[0].split()[:1] == ["not"]:
+            self.err("init lists only the facts that are true: leave out 'not ...'",
+                     "a fact that init does not list is false", item.loc)
+            return False
+        parsed = self.expression(item, "init")
+        if parsed is None:
+            return False
+        res = self.resolver(item, sig, objects)
+        free = E.free_vars(parsed)
+        if free:
+            self.err(f"init entries are ground: '?{sorted(free)[0]}' is a variable", "use object names",
+                     item.offset_loc(parsed.pos))
+            return False
+        if parsed.value is None and parsed.target.name in sig["functions"]:
+            self.err(f"'{E.unparse(parsed.target)}' is a numeric function: give it a value",
+                     f"e.g. '{E.unparse(parsed.target)} = 0'", item.loc)
+            return False
+        if parsed.value is None:
+            atom = res.formula(parsed.target, {})
+            if not isinstance(atom, E.Atom):
+                if res.ok and not _untyped_object(parsed.target, objects):  # else the type was reported
+                    self.err("an init fact must be a predicate atom", "such as 'at(wolf, left)'", item.loc)
+                return False
+            key = self.ground(atom, numbers, item)
+            if key is not None:
+                facts.add(key)
+        else:
+            term = res.term(parsed.target, {})
+            value = res.term(parsed.value, {})
+            if not res.ok:
+                return False
+            if not isinstance(term, E.FTerm):
+                self.err("only a function can be given a value in init", "such as 'missionaries(left) = 3'",
+                         item.loc)
+                return False
+            key = self.ground(term, numbers, item)
+            v = static_int(value, numbers)
+            if v is None:
+                self.err(f"the value of '{E.unparse(term)}' must be a constant integer",
+                         "use numbers and integers only", item.offset_loc(value.pos))
+                return False
+            if key is not None:
+                if key in values and values[key] != v:
+                    self.err(f"'{E.unparse(term)}' is given two values", "keep one", item.loc)
+                values[key] = v
+                if abs(v) > VALUE_LIMIT and key[0] in fluent:  # here, at its entry: grounding knows only 'init:'
+                    self.err(f"the initial value of '{ground_name(key)}' is {v:,}, beyond +-{VALUE_LIMIT:,}",
+                             "numeric state variables are limited to 32-bit integers: give a smaller value",
+                             item.offset_loc(value.pos))
+        return True
 
     def ground(self, e: E.Atom | E.FTerm, numbers, item: Y) -> tuple | None:
         args = []
@@ -1028,6 +1105,54 @@ class _ProblemReader(_Reader):
             args.append(v)
         name = e.pred if isinstance(e, E.Atom) else e.func
         return (name, *args)
+
+
+_INIT_CAUSED = re.compile(r"no init fact places '(.+)': where")  # tamp.refine.scene's words (a test pins them)
+_PLACED = ("no init fact places a scene object", "where it starts", "where they start", "the arm's start configuration")
+
+
+@dataclasses.dataclass
+class PartialProblem:
+    """What a problem file with errors declares (its refused init entries left out), for its scene's checks."""
+
+    domain: Domain
+    problem: Problem
+    init_failed: list[Y]
+
+    def caused(self, e: InputError) -> bool:
+        """Whether a scene error may follow from a refused init entry: an object it places without a place,
+        or one it placed elsewhere (a slot taken by another, a collision where it starts)."""
+        if not self.init_failed:
+            return False
+        m = _INIT_CAUSED.match(e.message)
+        if m is not None:
+            word = re.compile(rf"(?<![\w-]){re.escape(m.group(1))}(?![\w-])")
+            return any(not isinstance(y.value, str) or word.search(y.value) for y in self.init_failed)
+        return any(p in e.message for p in _PLACED)
+
+
+def with_scene_errors(e: ErrorList) -> ErrorList:
+    """A problem file's errors and, when it has a scene, those of the scene and of the domain's skill calls
+    against it (read against what the file declares), but for those its refused init entries cause: every
+    independent error of the files at once, not only the first file's."""
+    partial = getattr(e, "partial", None)
+    if partial is None:
+        return e
+    from tamp.refine.scene import load_with_scene  # numpy and the motion code: only for a scene
+
+    try:
+        load_with_scene(partial.domain, partial.problem)
+    except ErrorList as scene:
+        more = scene.errors
+    except InputError as one:
+        more = [one]
+    except Exception:  # noqa: BLE001 - the scene of a refused file is read as well as it can be: never a crash
+        _log.debug("the scene of %s could not be checked beside its errors", partial.problem.file, exc_info=True)
+        more = []
+    else:
+        more = []
+    tags = [t for t in e.errors if isinstance(t, TagError)]  # a refused value's uses are no second error here either
+    return ErrorList(e.errors + [x for x in more if not partial.caused(x) and not any(t.covers(x.location) for t in tags)])
 
 
 def read_domain(y: Y, file: str, yaml_errors: list[InputError] = ()) -> Domain:
@@ -1135,7 +1260,10 @@ def load_texts_costs(domain_text: str, domain_file: str, problem_text: str,
     checks them (``load_with_scene``), so that convert never writes a scene that every other command refuses.
     """
     with for_command(command):
-        domain, problem, dropped = _load_texts_costs(domain_text, domain_file, problem_text, problem_file)
+        try:
+            domain, problem, dropped = _load_texts_costs(domain_text, domain_file, problem_text, problem_file)
+        except ErrorList as e:
+            raise (with_scene_errors(e) if scene else e) from None
     if scene:
         from tamp.refine.scene import load_with_scene  # numpy and the motion code: only when a scene is wanted
 

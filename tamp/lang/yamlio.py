@@ -112,7 +112,6 @@ def _env_number(name: str, default: float, smallest: float = 0.0, largest: float
 _STR_TAG = "tag:yaml.org,2002:str"
 _INT_TAG = "tag:yaml.org,2002:int"
 _TIME_TAG = "tag:yaml.org,2002:timestamp"
-MAX_DIGITS = 4000  # digits of a YAML integer: beyond 2**62 already, and below Python's int() limit of 4,300
 _SCALAR = yaml.ScalarNode
 _SAFE_TAGS = {
     "tag:yaml.org,2002:str": str,
@@ -202,6 +201,11 @@ class TagError(InputError):
             (loc.line, loc.col) <= (where.line, where.col) < self.end
 
 
+class UnreadableNumber(TagError):
+    """An integer of more digits than Python reads (4,300): like a refused tag it covers its value, read as
+    text, so that what is said about that text ('must be an integer') does not repeat it."""
+
+
 class DuplicateKey(InputError):
     """A key given twice in one mapping: the error, and the value given the second time.
 
@@ -249,6 +253,7 @@ class _Converter:
             out: dict[str, Y] = {}
             keys: dict[str, Location] = {}
             dups: list[DuplicateKey] = []
+            entries: list[tuple[str, Y]] = []  # in the file's order, the keys given twice included
             for knode, vnode in node.value:
                 kloc = _loc(self.file, knode.start_mark)
                 if knode.tag == "tag:yaml.org,2002:merge":
@@ -257,16 +262,23 @@ class _Converter:
                 if not isinstance(knode, yaml.ScalarNode):
                     self.errors.append(InputError("a mapping key must be a plain name", "", kloc))
                     continue
+                if knode.tag not in _SAFE_TAGS:  # '!!python/object:os.system x: 1': as refused as on a value
+                    self._tag_error(knode, kloc)
                 key = str(knode.value)
                 if key in out:
                     dups.append(DuplicateKey(f"duplicate key '{key}'", f"first given at line {keys[key].line}",
                                              kloc, key, self.convert(vnode)))
+                    entries.append((key, dups[-1].value))
                     continue
                 keys[key] = kloc
                 out[key] = self.convert(vnode)
+                entries.append((key, out[key]))
             y = Y(out, loc, keys=keys)
             if node.flow_style:
-                _mark_flow(list(out.items()), "{")
+                _mark_flow(entries, "{")
+                # 'l)' of '{effect: at(w, l), precondition: at(w, l)}' twice: the tail of a value YAML cut at a
+                # comma, whose error says why; that it comes twice is no second mistake
+                dups = [d for d in dups if not (d.value.in_flow == "{+" and d.value.value is None)]
             for d in dups:
                 d.mapping = y
             self.errors.extend(dups)
@@ -296,6 +308,13 @@ class _Converter:
             value = self._constructor.construct_object(node)
         except yaml.YAMLError:  # e.g. a malformed timestamp-like scalar
             value = str(node.value)
+        except ValueError:  # an integer of more than 4,300 digits, which Python refuses to read
+            digits = sum(c.isdigit() for c in str(node.value))
+            end = (node.end_mark.line + 1, node.end_mark.column + 1)
+            self.errors.append(UnreadableNumber(f"the number {str(node.value)[:8]}... has {digits:,} digits, more "
+                                                f"than Python reads ({sys.get_int_max_str_digits():,})",
+                                                "tamp computes with 64-bit integers: give a smaller number", loc, end))
+            return Y(str(node.value)[:8] + "...", loc, node.style)
         if node.style in ("|", ">"):
             segments = self._block_segments(node)
         elif node.start_mark.line != node.end_mark.line:
@@ -349,15 +368,11 @@ class _Converter:
 
         YAML 1.1 reads 010 as octal 8, 1:30 as 90 (base 60) and 0b11 as 3: a puzzle
         number means what it shows, so these are refused, as '1e3' and '0o10' are.
-        A decimal beyond ``MAX_DIGITS`` is refused too (int() raises past 4,300).
         """
         text = node.value
         digits = text.replace("_", "").lstrip("+-")
         if digits.isdigit() and (digits == "0" or digits[0] != "0"):
-            if len(digits) <= MAX_DIGITS:
-                return None
-            return (f"a number of {len(digits):,} digits is far beyond any tamp takes",
-                    "numbers are at most 2**62, 19 digits")
+            return None  # decimal (one too long for int() is said where it is constructed)
         form = ("binary" if digits[:2] in ("0b", "0B") else "hexadecimal" if digits[:2] in ("0x", "0X")
                 else "base-60" if ":" in digits else "octal")
         try:

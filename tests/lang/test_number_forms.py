@@ -57,8 +57,9 @@ def test_decimal_integers_are_read_as_written(capsys, tmp_path, cost, want):
 def one_error(err: str, file, line: int) -> None:
     lines = err.splitlines()
     assert len(lines) == 1 and "Traceback" not in err, err
-    assert re.match(rf"tamp: error: {re.escape(str(file))}:{line}:\d+: a number of 5,000 digits is far beyond any "
-                    r"tamp takes \(numbers are at most 2\*\*62, 19 digits\)$", lines[0]), lines[0]
+    assert re.match(rf"tamp: error: {re.escape(str(file))}:{line}:\d+: the number 9{{8}}\.\.\. has 5,000 digits, "
+                    r"more than (1,000|Python reads \(4,300\)) \(tamp computes with 64-bit integers: give a smaller "
+                    r"number\)$", lines[0]), lines[0]
 
 
 def test_a_number_of_5000_digits_in_a_domain_is_one_error(capsys, tmp_path):
