@@ -90,9 +90,12 @@ def test_sigint_to_the_console_script_at_any_moment_of_start_up_is_one_line_and_
         assert not TAMP_FRAME.search(err), f"{delay} s: a traceback through tamp:\n{err}"
         if "Traceback" in err and "Fatal Python error" not in err:  # only in pip's lines before tamp.entry runs
             lines = err.splitlines()
-            where = [lines[i + 1].strip() for i, ln in enumerate(lines[:-1]) if ln.strip().startswith(f'File "{SCRIPT}"')]
-            # no frame of the script at all: Python's own start-up (site, a path hook checking argv[0]) was hit
-            assert not where or re.fullmatch(r"import \w+|from tamp\.entry import main", where[-1]), (delay, err)
+            frames = [(ln, lines[i + 1].strip()) for i, ln in enumerate(lines[:-1])
+                      if ln.strip().startswith(f'File "{SCRIPT}"')]
+            # no frame of the script at all: Python's own start-up (site, a path hook checking argv[0]) was hit;
+            # 'line 0': the script's code object had not run its first statement yet
+            assert not frames or ", line 0," in frames[-1][0] or \
+                re.fullmatch(r"import \w+|from tamp\.entry import main", frames[-1][1]), (delay, err)
         if proc.returncode == -signal.SIGINT or "Fatal Python error" in err or "Traceback" in err:
             outcomes[delay] = "python"  # the interpreter was still starting: none of tamp had run
             continue
