@@ -63,10 +63,25 @@ validator or checker: please report it), 130 interrupted (Ctrl-C), 143 terminate
 The language is documented in docs/language.md."""
 
 
+def _whole(text: str) -> int:
+    """An option's whole number; one too long to be a count or a seed is said in a line, not echoed whole."""
+    if len(text) > 40:
+        plain = text.replace("_", "").replace(",", "").lstrip("+-")
+        what = f"a number of {len(plain):,} digits" if plain.isdigit() else f"{len(text):,} characters"
+        raise argparse.ArgumentTypeError(f"expected a whole number of at most 40 characters, got {what} "
+                                         f"({text[:12]}...)")
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+
+
 def _positive(text: str) -> int:
     try:
-        v = int(text.replace("_", "").replace(",", ""))
-    except ValueError:
+        v = _whole(text.replace("_", "").replace(",", ""))
+    except argparse.ArgumentTypeError:
+        if len(text) > 40:
+            raise
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
     if v < 1:
         raise argparse.ArgumentTypeError("must be at least 1")
@@ -259,10 +274,7 @@ def _not_empty(text: str) -> str:
 
 
 def _seed(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    v = _whole(text)
     if v < 0:
         raise argparse.ArgumentTypeError("must be 0 or more")
     return v
@@ -1280,7 +1292,10 @@ def _main(argv: list[str] | None) -> int:
         root.propagate = False
         _refuse_two_stdins(args)
         _refuse_clashing_outputs(args)
-        code = COMMANDS[args.command](args)
+        from tamp.lang.check import for_command  # the language's: every command below reads puzzle files
+
+        with for_command(args.command):  # a file given in the wrong place: the hint names this command
+            code = COMMANDS[args.command](args)
         _SigintSeen.done = True  # first: a Ctrl-C from here on cannot make a finished command "interrupted"
         if _SigintSeen.seen and code != _SigintSeen.code():  # a Ctrl-C that a library swallowed (in an import's callback)
             print(_SigintSeen.line(), file=sys.stderr)

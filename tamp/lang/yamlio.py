@@ -105,7 +105,8 @@ def _env_number(name: str, default: float, smallest: float = 0.0, largest: float
             want = "a number >= 0"
         else:
             want = f"a number of at least {smallest:g} (one byte)"
-        raise InputError(f"the environment variable {name}={text!r} is not {want}",
+        shown = repr(text) if len(text) <= 40 else f"{text[:12]!r}... ({len(text):,} characters)"
+        raise InputError(f"the environment variable {name}={shown} is not {want}",
                          f"unset it to use the default, {default:g}", Location(name))
     return v
 
