@@ -39,3 +39,23 @@ def test_a_limit_of_5000_digits_in_the_environment_is_one_short_line(capsys, mon
     code, out, err = run(capsys, "validate", str(DOMAINS / "river.yaml"))
     assert code == 2 and len(err) < 300, err
     assert "TAMP_MAX_ALIAS_NODES='999999999999'... (5,000 characters) is not a whole number" in err
+
+
+@pytest.mark.parametrize("which, old, new, line, kind", [
+    ("problem", "- farmer-at(left)", "- farmer-\u0430t(left)", 8, "init"),
+    ("domain", "      - not farmer-at(?from)", "      - not farmer-\u0430t(?from)", 18, "effect"),
+])
+def test_a_look_alike_right_after_a_hyphen_is_named(capsys, tmp_path, which, old, new, line, kind):
+    """review 54, item 8: 'farmer-\u0430t' (a Cyrillic a) said "unexpected '-'"; the letter is the cause."""
+    domain, problem = DOMAINS / "river.yaml", PROBLEMS / "default.yaml"
+    src = problem if which == "problem" else domain
+    text = src.read_text()
+    assert old in text
+    f = tmp_path / src.name
+    f.write_text(text.replace(old, new, 1))
+    files = (str(domain), str(f)) if which == "problem" else (str(f), str(problem))
+    code, out, err = run(capsys, "validate", *files)
+    assert code == 2
+    first = err.splitlines()[0]
+    assert first.startswith(f"tamp: error: {f}:{line}:") and \
+        f"unexpected character '\u0430' (U+0430 CYRILLIC SMALL LETTER A) in {kind}" in first, err

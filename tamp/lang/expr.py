@@ -531,6 +531,12 @@ def parse(text: str, kind: str = "formula") -> Expr:
         exponent = _exponent(text, offset) if tok.type != "$END" else None
         if exponent is not None:
             raise ExprSyntaxError(*exponent) from None
+        # 'farmer-аt' with a Cyrillic 'а': the lexer took 'farmer' and '-', so the token is not the cause
+        near = re.search(r"[^\x00-\x7f]", text[offset:offset + len(str(tok)) + 1]) if tok.type != "$END" else None
+        if near is not None:
+            at = offset + near.start()
+            raise ExprSyntaxError(f"unexpected character {_char(text[at])} in {kind}", at,
+                                  _char_hint(text[at]) or f"expected {_HINTS[kind]}") from None
         msg = f"unexpected {_describe(tok)} in {kind}"
         raise ExprSyntaxError(msg, offset, f"expected {_HINTS[kind]}") from None
     except UnexpectedCharacters as e:
