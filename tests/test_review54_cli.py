@@ -59,3 +59,17 @@ def test_a_look_alike_right_after_a_hyphen_is_named(capsys, tmp_path, which, old
     first = err.splitlines()[0]
     assert first.startswith(f"tamp: error: {f}:{line}:") and \
         f"unexpected character '\u0430' (U+0430 CYRILLIC SMALL LETTER A) in {kind}" in first, err
+
+
+@pytest.mark.parametrize("ops, col", [("and or", 40), ("or and", 39), ("and and", 40)])
+def test_two_operators_in_a_row_point_at_the_second(capsys, tmp_path, ops, col):
+    """review 54, item 13: 'p and or q' said "unexpected 'q'" (the 'or' read as an atom)."""
+    text = (DOMAINS / "river.yaml").read_text()
+    old = "precondition: farmer-at(?from) and opposite(?from, ?to)"
+    assert old in text
+    f = tmp_path / "d.yaml"
+    f.write_text(text.replace(old, f"precondition: farmer-at(?from) {ops} opposite(?from, ?to)"))
+    code, out, err = run(capsys, "validate", str(f))
+    first, second = ops.split()
+    assert (code, err) == (2, f"tamp: error: {f}:25:{col}: '{second}' right after '{first}' in formula (two "
+                              "operators in a row: remove one, or put a formula between them)\n")

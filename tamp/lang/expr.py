@@ -531,6 +531,11 @@ def parse(text: str, kind: str = "formula") -> Expr:
         exponent = _exponent(text, offset) if tok.type != "$END" else None
         if exponent is not None:
             raise ExprSyntaxError(*exponent) from None
+        # 'p and or q': 'or' read as an atom, so the parser stops at 'q'; the stray operator is the cause
+        twice = re.search(r"(?<![\w?-])(and|or|not)\s+(and|or)\s*$", text[:offset]) if tok.type != "$END" else None
+        if twice is not None:
+            raise ExprSyntaxError(f"'{twice.group(2)}' right after '{twice.group(1)}' in {kind}", twice.start(2),
+                                  "two operators in a row: remove one, or put a formula between them") from None
         # 'farmer-аt' with a Cyrillic 'а': the lexer took 'farmer' and '-', so the token is not the cause
         near = re.search(r"[^\x00-\x7f]", text[offset:offset + len(str(tok)) + 1]) if tok.type != "$END" else None
         if near is not None:
