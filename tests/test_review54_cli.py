@@ -73,3 +73,16 @@ def test_two_operators_in_a_row_point_at_the_second(capsys, tmp_path, ops, col):
     first, second = ops.split()
     assert (code, err) == (2, f"tamp: error: {f}:25:{col}: '{second}' right after '{first}' in formula (two "
                               "operators in a row: remove one, or put a formula between them)\n")
+
+
+def test_a_list_item_indented_deeper_than_the_one_above_says_so(capsys, tmp_path):
+    """review 54, item 10: YAML folds the deeper '- ' line into the item above; the '-' it then finds was
+    blamed with the generic hint."""
+    text = (PROBLEMS / "default.yaml").read_text()
+    assert "\n  - at(wolf, left)\n" in text
+    f = tmp_path / "p.yaml"
+    f.write_text(text.replace("\n  - at(wolf, left)\n", "\n    - at(wolf, left)\n", 1))
+    code, out, err = run(capsys, "validate", str(DOMAINS / "river.yaml"), str(f))
+    assert (code, err) == (2, f"tamp: error: {f}:9:5: unexpected '-' in init (this '- ' line is indented deeper "
+                              "than the item above, so YAML read it as that item's next line: indent the '- ' "
+                              "lines of a list alike)\n")

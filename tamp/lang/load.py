@@ -177,6 +177,9 @@ class _Reader:
                        "entry, or quote the value"
             elif _looks_like_pddl(y.value):
                 hint = "tamp expressions are infix: 'a and not b', 'f(?x) < 3', 'p(?x, ?y)', not PDDL's prefix form"
+            elif _continued_item(y, e.offset):
+                hint = "this '- ' line is indented deeper than the item above, so YAML read it as that item's " \
+                       "next line: indent the '- ' lines of a list alike"
             self.err(e.message, hint, y.offset_loc(e.offset))
             return None
 
@@ -1129,6 +1132,19 @@ class PartialProblem:
             word = re.compile(rf"(?<![\w-]){re.escape(m.group(1))}(?![\w-])")
             return any(not isinstance(y.value, str) or word.search(y.value) for y in self.init_failed)
         return any(p in e.message for p in _PLACED)
+
+
+def _continued_item(y: Y, offset: int) -> bool:
+    """Whether ``offset`` is a '-' that begins a later line of a plain scalar YAML folded (a list item
+    indented deeper than the one above it becomes that item's next line)."""
+    if y.style is not None or not y.segments or len(y.segments) < 2:
+        return False
+    start = 0
+    for _, _, length in y.segments[:-1]:
+        start += length + 1
+        if offset == start and str(y.value)[offset:offset + 1] == "-":
+            return True
+    return False
 
 
 def with_scene_errors(e: ErrorList) -> ErrorList:
