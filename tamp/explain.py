@@ -449,7 +449,8 @@ def explanation_lines(ex: Explanation, dname: str, pname: str) -> list[str]:
         if ex.constraints == 0:
             lines.append("The domain has no safety constraints: none is to blame.")
         elif not ex.init_violations:
-            lines.append(f"Taking away up to {min(ex.bound, ex.constraints)} of the {plural(ex.constraints, 'constraint')} "
+            lines.append("Taking away the one constraint does not help." if ex.constraints == 1 else
+                         f"Taking away up to {min(ex.bound, ex.constraints)} of the {ex.constraints} constraints "
                          "does not help.")
         if ex.goal_sets:
             lines.append("Dropping these goal facts would give a plan (the smallest sets):")

@@ -159,3 +159,15 @@ def test_a_motion_budget_failure_is_not_called_infeasible(tmp_path):
     ex = explain(d, p, load_with_scene(d, p))
     assert len(ex.geometry) == 1 and "ran out of its motion budget" in ex.geometry[0]
     assert "scene.planner.budget" in ex.geometry[0]
+
+
+def test_one_constraint_that_does_not_help_is_said_in_the_singular():
+    """review 54: 'Taking away up to 1 of the 1 constraint does not help.'"""
+    from tamp.explain import explanation_lines
+
+    problem = TASK_ONLY.replace("  - at(cabbage, right)\n", "  - at(cabbage, right)\n  - eats(goat, wolf)\n")
+    ex = explain(*load_text(RIVER, problem))
+    assert not ex.solvable and ex.constraints == 1 and not ex.init_violations
+    lines = explanation_lines(ex, "river-crossing", "default")
+    assert "Taking away the one constraint does not help." in lines, lines
+    assert not any("1 of the 1" in ln for ln in lines)

@@ -567,7 +567,7 @@ def test_type_and_comparison_errors_of_the_reference(tmp_path):
     out = _errors(tmp_path, dom)
     assert "objects can only be compared with = and !=, not '<'" in out
     assert "cannot compare a formula with '='" in out
-    assert "expected a formula, got the number 'f(?x)'" in out
+    assert "expected a formula, got the numeric expression 'f(?x)'" in out
     assert "abs() takes 1 argument, got 2" in out
 
 

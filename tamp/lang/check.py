@@ -85,7 +85,8 @@ class Resolver:
     def formula(self, e: E.Expr, scope: Mapping[str, str | E.TypeRange]) -> E.Expr:
         out, kind = self._resolve(e, scope)
         if kind != BOOL and kind is not None:
-            self._err(f"expected a formula, got the {_kind_name(kind)} '{E.unparse(e)}'",
+            what = "numeric expression" if kind == INT_TYPE and not isinstance(e, E.Int) else _kind_name(kind)
+            self._err(f"expected a formula, got the {what} '{E.unparse(e)}'",
                       "compare it, e.g. 'f(?x) > 0'", e)
         return out
 
