@@ -20,6 +20,7 @@ import errno
 import gc
 import logging
 import os
+import re
 import stat
 import sys
 import time
@@ -638,6 +639,23 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
     unclosed = _unclosed_flow(e, text)
     if unclosed is not None:
         return unclosed(file)
+    if "quoted scalar" in context and "end of stream" in problem and e.context_mark is not None:
+        quote = text.split("\n")[e.context_mark.line][e.context_mark.column:][:1] if text else '"'
+        return InputError(f"YAML syntax error: the text opened with {quote} here is never closed",
+                          f"end it with {quote} (a {quote} inside it is written "
+                          + ("''" if quote == "'" else '\\"') + ")", _loc(file, e.context_mark))
+    if "<stream end>" in problem and "flow" in context:
+        opener = _last_unclosed(text)
+        if opener is not None:
+            line, col, ch = opener
+            what, closer = ("list", "]") if ch == "[" else ("mapping", "}")
+            return InputError(f"YAML syntax error: the '{ch}' of this {what} is never closed: the '{closer}' is "
+                              "missing", f"end the {what} with '{closer}'", Location(file, line + 1, col + 1))
+    wrong = re.match(r"expected ',' or '([\]}])', but got '([\]}])'", problem)
+    if wrong is not None and wrong.group(1) != wrong.group(2):
+        opener = "[" if wrong.group(1) == "]" else "{"
+        return InputError(f"YAML syntax error: a '{opener}' closed by '{wrong.group(2)}'",
+                          f"close a '{opener}' with '{wrong.group(1)}'", loc)
     if "flow sequence" in context:
         context += "; inside [...] YAML splits at every comma and '?' starts a key: " \
                    "write one '- item' line per expression, or quote each item"
@@ -648,6 +666,27 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
 
 
 _CLOSERS = {"flow mapping": ("{", "}", "mapping"), "flow sequence": ("[", "]", "list")}
+
+
+def _last_unclosed(text: str) -> tuple[int, int, str] | None:
+    """(line, column, bracket) of the innermost '[' or '{' still open at the end of the text, skipping quoted
+    text and comments (a sketch of YAML's rules, used only to place a message about the file's end)."""
+    stack: list[tuple[int, int, str]] = []
+    for n, line in enumerate(text.split("\n")):
+        quote = ""
+        for c, ch in enumerate(line):
+            if quote:
+                if ch == quote:
+                    quote = ""
+            elif ch in "'\"" and (c == 0 or line[c - 1] in " [{,:"):
+                quote = ch
+            elif ch == "#" and (c == 0 or line[c - 1] == " "):
+                break
+            elif ch in "[{":
+                stack.append((n, c, ch))
+            elif ch in "]}" and stack:
+                stack.pop()
+    return stack[-1] if stack else None
 
 
 def _unclosed_flow(e: yaml.MarkedYAMLError, text: str):

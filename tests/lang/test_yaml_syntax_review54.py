@@ -1,0 +1,25 @@
+"""YAML syntax errors at the end of a file (review 54, item 11): an unclosed '[' or quote is said where it
+opens, and a '[' closed by '}' is said so, instead of PyYAML's 'end of stream' words."""
+
+from __future__ import annotations
+
+import pytest
+
+from tamp.cli import main
+
+
+@pytest.mark.parametrize("text, where, says", [
+    ("domain: x\ntypes: [\n", "2:8", "the '[' of this list is never closed: the ']' is missing (end the list with ']')"),
+    ("domain: x\ntypes: {a: b,\n", "2:8",
+     "the '{' of this mapping is never closed: the '}' is missing (end the mapping with '}')"),
+    ('domain: x\ndescription: "abc\n', "2:14",
+     'the text opened with " here is never closed (end it with " (a " inside it is written \\"))'),
+    ("domain: x\ndescription: 'abc\ntypes: [a]\n", "2:14",
+     "the text opened with ' here is never closed (end it with ' (a ' inside it is written ''))"),
+    ("domain: x\ntypes: [wolf, goat}\n", "2:19", "a '[' closed by '}' (close a '[' with ']')"),
+])
+def test_the_file_ends_inside_something_said_where_it_opens(capsys, tmp_path, text, where, says):
+    f = tmp_path / "d.yaml"
+    f.write_text(text)
+    assert main(["validate", str(f)]) == 2
+    assert capsys.readouterr().err == f"tamp: error: {f}:{where}: YAML syntax error: {says}\n"
