@@ -86,3 +86,20 @@ def test_a_list_item_indented_deeper_than_the_one_above_says_so(capsys, tmp_path
     assert (code, err) == (2, f"tamp: error: {f}:9:5: unexpected '-' in init (this '- ' line is indented deeper "
                               "than the item above, so YAML read it as that item's next line: indent the '- ' "
                               "lines of a list alike)\n")
+
+
+RANGE_DOMAIN = ("domain: x\nnumbers: {cap: 3}\nfunctions: {f: []}\npredicates: {p: [int]}\nactions:\n  a:\n"
+                "    parameters: {n: RANGE}\n    effect: p(?n)\n")
+
+
+@pytest.mark.parametrize("rng, says", [
+    ('"1..(2"', "7:27: unexpected end of expression in range (expected an integer range such as '0..capacity')"),
+    ('"a..b"', "7:22: unknown name 'a' (a range's ends are integers or problem numbers; known: cap)"),
+])
+def test_range_hints_point_the_right_way(capsys, tmp_path, rng, says):
+    """review 54, item 12: a quoted range got the hint about YAML cutting a mapping at commas, and an
+    unknown name in a range offered functions, which ranges refuse."""
+    f = tmp_path / "d.yaml"
+    f.write_text(RANGE_DOMAIN.replace("RANGE", rng))
+    code, out, err = run(capsys, "validate", str(f))
+    assert code == 2 and err.splitlines()[0] == f"tamp: error: {f}:{says}", err

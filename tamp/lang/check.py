@@ -71,6 +71,7 @@ class Resolver:
         self.ok = True
         self.in_args = 0  # > 0 while resolving the arguments of an atom or function: only objects fit there
         self.in_term = 0  # > 0 while resolving a term: a number is wanted, never a predicate
+        self.in_range = 0  # > 0 while resolving a range's ends: integers and problem numbers only
         self.binds = binds  # how a variable gets bound where this resolver reads (a constraint has no parameters)
 
     # -- helpers
@@ -103,7 +104,11 @@ class Resolver:
         return out
 
     def type_range(self, r: E.TypeRange, scope) -> E.TypeRange:
-        return E.TypeRange(self.term(r.low, scope), self.term(r.high, scope), pos=r.pos)
+        self.in_range += 1
+        try:
+            return E.TypeRange(self.term(r.low, scope), self.term(r.high, scope), pos=r.pos)
+        finally:
+            self.in_range -= 1
 
     def check_type_name(self, name: str, e: E.Expr) -> bool:
         if name in self.types or name == ROOT_TYPE:
@@ -168,12 +173,14 @@ class Resolver:
         if self.in_args:  # an argument: suggest objects, numbers and the variables in scope, never a predicate
             known += [f"?{v}" for v in scope]
         elif self.in_term:  # a number ('cost: abc'): problem numbers, functions and integer variables
-            known = list(self.numbers) + list(self.functions) + \
+            known = list(self.numbers) if self.in_range else list(self.numbers) + list(self.functions) + \
                 [f"?{v}" for v, t in scope.items() if isinstance(t, E.TypeRange)]
             close = closest(n, known)
+            wanted = "a range's ends are integers or problem numbers" if self.in_range else \
+                "a number is wanted here: an integer, a problem number or a function"
             self._err(f"unknown name '{n}'", _minus_hint(n, set(known)) or (
-                f"did you mean '{close}'?" if close else "a number is wanted here: an integer, a problem number or "
-                "a function" + (f"; known: {', '.join(sorted(set(known)))}" if known else "")), e)
+                f"did you mean '{close}'?" if close else wanted
+                + (f"; known: {', '.join(sorted(set(known)))}" if known else "")), e)
             return e, None
         else:
             known += list(self.predicates)

@@ -170,9 +170,10 @@ class _Reader:
             return E.parse(y.value, kind)
         except E.ExprSyntaxError as e:
             hint = e.hint
-            if y.in_flow.startswith("[") and y.value.count("(") != y.value.count(")"):
+            cut = y.style not in ("'", '"') and y.value.count("(") != y.value.count(")")  # quoted: YAML cut nothing
+            if cut and y.in_flow.startswith("["):
                 hint = "YAML splits a '[a, b]' list at every comma: write one '- item' line per expression"
-            elif y.in_flow.startswith("{") and y.value.count("(") != y.value.count(")"):
+            elif cut and y.in_flow.startswith("{"):
                 hint = "YAML splits a '{a: b, c: d}' mapping at every comma: write one 'key: value' line per " \
                        "entry, or quote the value"
             elif _looks_like_pddl(y.value):
