@@ -105,6 +105,11 @@ class _Reader:
             self.err(f"'{n}' is a keyword and cannot be used as {what}", "choose another name", y.loc)
             return None
         if not E.is_plain_name(n):  # exactly the grammar's NAME token: '(wolf)' parses as a name but is not one
+            odd = next((c for c in n if not c.isascii()), None)
+            if odd is not None:  # 'wоlf' with a Cyrillic 'о': say which letter, as expressions do
+                self.err(f"'{n}' is not a valid {what}: it has the character {E._char(odd)}",
+                         E._char_hint(odd) or "names are ASCII", y.loc)
+                return None
             self.err(f"'{n}' is not a valid {what}", "use letters, digits, '_' and inner '-'", y.loc)
             return None
         return n

@@ -634,6 +634,9 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
     elif "mapping values are not allowed" in problem:
         context = ("a ': ' inside a value starts a mapping: quote the expression, or write it as a '>' block; "
                    "or a key is indented more than the keys beside it")
+    elif "another document" in problem:
+        problem = "a second YAML document ('---') in the file"
+        context = "a puzzle file is one document: put the domain and the problem in files of their own"
     elif "expected <block end>" in problem:
         context = "check the indentation: the keys of one mapping must line up"
     unclosed = _unclosed_flow(e, text)

@@ -23,3 +23,26 @@ def test_the_file_ends_inside_something_said_where_it_opens(capsys, tmp_path, te
     f.write_text(text)
     assert main(["validate", str(f)]) == 2
     assert capsys.readouterr().err == f"tamp: error: {f}:{where}: YAML syntax error: {says}\n"
+
+
+def test_a_second_document_is_said_in_words(capsys, tmp_path):
+    f = tmp_path / "d.yaml"
+    f.write_text("domain: x\n---\ndomain: y\n")
+    assert main(["validate", str(f)]) == 2
+    assert capsys.readouterr().err == (f"tamp: error: {f}:2:1: YAML syntax error: a second YAML document ('---') in "
+                                       "the file (a puzzle file is one document: put the domain and the problem in "
+                                       "files of their own)\n")
+
+
+@pytest.mark.parametrize("text, where, name, what, char", [
+    ("domain: x\ntypes: [\u04301]\n", "2:9", "\u04301", "type name", "'\u0430' (U+0430 CYRILLIC SMALL LETTER A)"),
+    ("domain: x\npredicates: {p\u043e: []}\n", "2:14", "p\u043e", "predicate name",
+     "'\u043e' (U+043E CYRILLIC SMALL LETTER O)"),
+])
+def test_a_look_alike_in_a_declared_name_is_named(capsys, tmp_path, text, where, name, what, char):
+    """review 54: a Cyrillic letter in a declared name got the generic 'not a valid name' hint."""
+    f = tmp_path / "d.yaml"
+    f.write_text(text)
+    assert main(["validate", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert f"{f}:{where}: '{name}' is not a valid {what}: it has the character {char}" in err, err
