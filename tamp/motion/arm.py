@@ -12,9 +12,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from tamp.errors import InputError, UnreachablePose
-from tamp.motion.finite import require_count, require_finite, require_finite_q, require_numbers
+from tamp.motion.finite import (describe, require_count, require_finite, require_finite_q, require_numbers,
+                                require_scalar)
 
 TWO_PI = 2.0 * math.pi
+MAX_EXTENT = 1e6  # the arm's reach (the sum of its lengths), a link's width and the base's |x|, |y| are at most this:
+# sums of larger finite numbers overflow to infinity (reach (0, inf), an end effector at inf, IK folded wrongly)
 
 __all__ = ["ArmSpec", "fk", "end_effector", "ik", "reach", "wrap_angles"]
 
@@ -84,6 +87,13 @@ class ArmSpec:
         base = tuple(float(v) for v in self.base)
         if len(base) != 3 or not all(math.isfinite(v) for v in base):
             raise InputError(f"the arm base is (x, y, theta), got {list(self.base)}")
+        if not sum(lengths) <= MAX_EXTENT:
+            raise InputError(f"ArmSpec: lengths must add up to at most {MAX_EXTENT:g} (the arm's reach), "
+                             f"got {sum(lengths):.4g}", "use units in which the arm is a few units long")
+        if not max(widths) <= MAX_EXTENT:
+            raise InputError(f"ArmSpec: widths must be at most {MAX_EXTENT:g}, got {max(widths):.4g}")
+        if not max(abs(base[0]), abs(base[1])) <= MAX_EXTENT:
+            raise InputError(f"ArmSpec: base x and y must be within +-{MAX_EXTENT:g}, got {list(base[:2])}")
         object.__setattr__(self, "lengths", lengths)
         object.__setattr__(self, "widths", widths)
         object.__setattr__(self, "limits", tuple(clean))
@@ -94,8 +104,16 @@ class ArmSpec:
         return len(self.lengths)
 
 
+def require_arm(where: str, spec: object, name: str = "spec") -> None:
+    """InputError unless spec is an ArmSpec."""
+    if not isinstance(spec, ArmSpec):
+        raise InputError(f"{where}: {name} must be an ArmSpec, got {describe(spec)}",
+                         "e.g. ArmSpec(lengths=(1.0, 1.0))")
+
+
 def reach(spec: ArmSpec) -> tuple[float, float]:
     """Min and max distance from the base that the end effector can reach."""
+    require_arm("reach", spec)
     total = sum(spec.lengths)
     longest = max(spec.lengths)
     return max(0.0, 2.0 * longest - total), total
@@ -107,10 +125,16 @@ def fk(spec: ArmSpec, q: np.ndarray) -> np.ndarray:
     Row i < N is the frame of link i (at its joint, x axis along the link);
     row N is the end-effector frame at the tip of the last link.
     """
-    require_finite_q("fk", q)
+    return _fk(spec, q, "fk")
+
+
+def _fk(spec: ArmSpec, q: np.ndarray, where: str) -> np.ndarray:
+    require_arm(where, spec)
+    require_finite_q(where, q)
     q = np.asarray(q, dtype=float)
     if q.shape != (spec.dof,):
-        raise InputError(f"configuration has {q.size} joints, the arm has {spec.dof}")
+        raise InputError(f"{where}: q must be {spec.dof} numbers (one angle per joint), got shape {q.shape}: "
+                         f"configuration has {q.size} joints, the arm has {spec.dof}")
     bx, by, bth = spec.base
     th = bth + np.cumsum(q)
     lengths = np.asarray(spec.lengths)
@@ -122,7 +146,7 @@ def fk(spec: ArmSpec, q: np.ndarray) -> np.ndarray:
 
 def end_effector(spec: ArmSpec, q: np.ndarray) -> np.ndarray:
     """End-effector pose (x, y, theta), theta wrapped to [-pi, pi)."""
-    pose = fk(spec, q)[-1].copy()
+    pose = _fk(spec, q, "end_effector")[-1].copy()
     pose[2] = float(wrap_angles(pose[2]))
     return pose
 
@@ -265,8 +289,16 @@ def ik(
     (three or more links only). Raises ``UnreachablePose`` when no solution
     exists, naming the pose and the arm's reach.
     """
-    require_finite("ik", x=x, y=y, theta=theta)
+    require_arm("ik", spec)
+    require_finite("ik", x=x, y=y)
+    require_scalar("ik", x=x, y=y)
+    if theta is not None:
+        require_finite("ik", theta=theta)
+        require_scalar("ik", theta=theta)
     require_count("ik", seeds=seeds)
+    if rng is not None and not hasattr(rng, "uniform"):
+        raise InputError(f"ik: rng must be a numpy Generator or None, got {describe(rng)}",
+                         "e.g. np.random.default_rng(0)")
     bx, by, bth = spec.base
     c, s = math.cos(bth), math.sin(bth)
     lx, ly = c * (x - bx) + s * (y - by), -s * (x - bx) + c * (y - by)

@@ -5,11 +5,19 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from tamp.errors import InputError
 from tamp.motion.arm import wrap_angles
-from tamp.motion.finite import require_finite
+from tamp.motion.finite import describe, require_finite, require_scalar
 
-__all__ = ["Box", "Contact", "compose", "relative"]
+__all__ = ["Box", "Contact", "compose", "relative", "require_box"]
+
+
+def require_box(where: str, name: str, box: object) -> None:
+    """InputError unless box is a Box (``name``: how the message calls it, e.g. "obstacle 'wall'")."""
+    if not isinstance(box, Box):
+        raise InputError(f"{where}: {name} must be a Box, got {describe(box)}", "Box(center=(x, y), size=(w, h))")
 
 
 @dataclass(frozen=True)
@@ -22,10 +30,13 @@ class Box:
 
     def __post_init__(self) -> None:
         require_finite("Box", center=self.center, size=self.size, angle=self.angle)
+        require_scalar("Box", angle=self.angle)
+        for name, value in (("center", self.center), ("size", self.size)):
+            if np.shape(value) != (2,):
+                raise InputError(f"Box: {name} must be 2 numbers, got {describe(value)}",
+                                 "Box(center=(x, y), size=(w, h))")
         center = tuple(float(v) for v in self.center)
         size = tuple(float(v) for v in self.size)
-        if len(center) != 2 or len(size) != 2:
-            raise InputError(f"a box needs center (x, y) and size (w, h), got {self}")
         if min(size) <= 0:
             raise InputError(f"box size must be positive, got {list(size)}")
         object.__setattr__(self, "center", center)

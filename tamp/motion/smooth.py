@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 from tamp.errors import InputError
-from tamp.motion.finite import require_count, require_finite
+from tamp.motion.finite import describe, require_count, require_finite
 from tamp.motion.spaceinfo import SpaceInfo
 
 __all__ = ["shortcut"]
@@ -37,6 +37,8 @@ def shortcut(
     At ``deadline`` (a ``time.perf_counter()`` value) it stops and keeps the
     rest of the path as it was.
     """
+    if not isinstance(si, SpaceInfo):
+        raise InputError(f"shortcut: si must be a SpaceInfo, got {describe(si)}", "e.g. space_info(world)")
     require_finite("shortcut", path=path)
     require_count("shortcut", attempts=attempts)
     if deadline is not None and (isinstance(deadline, bool) or not isinstance(deadline, (int, float))

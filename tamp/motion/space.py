@@ -14,14 +14,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from tamp.errors import InputError
-from tamp.motion.arm import ArmSpec
-from tamp.motion.finite import require_count, require_finite
+from tamp.motion.arm import ArmSpec, require_arm
+from tamp.motion.finite import describe, require_count, require_finite, require_real
 
 TWO_PI = 2.0 * math.pi
 
 __all__ = ["JointSpace", "METRICS", "require_step"]
 
 METRICS = ("euclidean", "l1")
+_UNSET = object()  # JointSpace._require: no t given
 
 
 @dataclass(frozen=True, eq=False)
@@ -34,8 +35,12 @@ class JointSpace:
     metric: str = "euclidean"
 
     def __post_init__(self) -> None:
-        if self.metric not in METRICS:
+        if not isinstance(self.metric, str) or self.metric not in METRICS:
             raise InputError(f"unknown joint-space metric {self.metric!r}", hint=f"choose one of {', '.join(METRICS)}")
+        require_real("JointSpace", low=self.low, high=self.high)
+        if np.asarray(self.continuous).dtype.kind not in "biu":
+            raise InputError(f"JointSpace: continuous must be booleans (one per joint), got {describe(self.continuous)}",
+                             "e.g. np.array([True, False])")
         low = np.asarray(self.low, dtype=float).copy()
         high = np.asarray(self.high, dtype=float).copy()
         cont = np.asarray(self.continuous, dtype=bool).copy()
@@ -55,6 +60,7 @@ class JointSpace:
 
     @classmethod
     def for_arm(cls, spec: ArmSpec, metric: str = "euclidean") -> "JointSpace":
+        require_arm("JointSpace.for_arm", spec)
         lows = [(-math.pi if lim is None else lim[0]) for lim in spec.limits]
         highs = [(math.pi if lim is None else lim[1]) for lim in spec.limits]
         return cls(np.array(lows), np.array(highs), np.array([lim is None for lim in spec.limits]), metric)
@@ -89,10 +95,10 @@ class JointSpace:
     def _norms(self, d: np.ndarray) -> np.ndarray:
         return np.abs(d).sum(axis=1) if self.l1 else np.sqrt(np.einsum("ij,ij->i", d, d))
 
-    def _require(self, where: str, t: object = None, **values: object) -> None:
+    def _require(self, where: str, t: object = _UNSET, **values: object) -> None:
         """Finite numbers (``require_finite``), and configurations with one value per joint: numpy would
         broadcast a 3-vector against a 2-joint space and answer for a space that is not this one."""
-        require_finite(where, t=t, **values)
+        require_finite(where, **values) if t is _UNSET else require_finite(where, t=t, **values)
         n = self.low.size
         for name, value in values.items():
             shape = np.shape(value)

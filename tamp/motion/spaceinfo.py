@@ -13,7 +13,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from tamp.errors import InputError
-from tamp.motion.finite import require_finite, require_finite_q
+from tamp.motion.finite import describe, require_finite, require_finite_q, require_real
 from tamp.motion.space import JointSpace, require_step
 
 __all__ = ["Checker", "BatchChecker", "CertifyingChecker", "Pieces", "SpaceInfo", "DEFAULT_RESOLUTION", "FINE_FACTOR"]
@@ -77,6 +77,11 @@ class SpaceInfo:
 
     def __init__(self, space: JointSpace, checker: Checker, resolution: float = DEFAULT_RESOLUTION) -> None:
         require_resolution("SpaceInfo", resolution)
+        if not isinstance(space, JointSpace):
+            raise InputError(f"SpaceInfo: space must be a JointSpace, got {describe(space)}",
+                             "e.g. JointSpace.for_arm(arm), or space_info(world)")
+        if not callable(getattr(checker, "is_valid", None)):
+            raise InputError(f"SpaceInfo: checker must have is_valid(q) (e.g. a World), got {describe(checker)}")
         self.space = space
         self.checker = checker
         self.resolution = float(resolution)
@@ -146,6 +151,7 @@ class SpaceInfo:
         """Number of segments so consecutive checked configurations are within resolution."""
         if resolution is not None:
             require_resolution("SpaceInfo.steps", resolution)
+        self.space._require("SpaceInfo.steps", a=a, b=b)
         return self._steps(self.space._difference(a, b), resolution, "SpaceInfo.steps", a=a, b=b)
 
     def _steps(self, d: np.ndarray, resolution: float | None = None, where: str = "SpaceInfo", **args) -> int:
@@ -173,9 +179,16 @@ class SpaceInfo:
         """
         if resolution is not None:
             require_resolution("SpaceInfo.check_motion", resolution)
-        a = np.asarray(a, dtype=float)
-        d = self.space._difference(a, b)
-        n = self._steps(d, resolution, "SpaceInfo.check_motion", a=a, b=b)
+        given = a  # as the caller wrote it: None became a NaN below, which the error must not name
+        if type(a) is not np.ndarray or a.dtype.kind != "f":  # complex would be cast with only a warning
+            require_real("SpaceInfo.check_motion", a=a)
+        try:
+            a = np.asarray(a, dtype=float)
+            d = self.space._difference(a, b)
+        except (TypeError, ValueError):  # not numbers: worded by name (no check on the way of numbers)
+            self.space._require("SpaceInfo.check_motion", a=given, b=b)
+            raise
+        n = self._steps(d, resolution, "SpaceInfo.check_motion", a=given, b=b)
         if resolution is not None and resolution < self.resolution:
             if self._uncertified is not None:
                 return self._check_fine(a, d, n)
@@ -191,6 +204,8 @@ class SpaceInfo:
         knows target is valid (a tree node), so a motion that reaches it skips that one check.
         """
         require_step("SpaceInfo.extend", step)
+        self.space._require("SpaceInfo.extend", a=a, target=target)
+        a, target = np.asarray(a, dtype=float), np.asarray(target, dtype=float)
         if self._periodic:
             b, reached, ok = self.extend_list(a.tolist(), target.tolist(), step, target_valid)
             return np.array(b), reached, ok
@@ -225,12 +240,17 @@ class SpaceInfo:
         an iteration's cost.
         """
         pi, two_pi = math.pi, _TWO_PI
-        d = [(y - x + pi) % two_pi - pi for x, y in zip(a, target)]
-        norm = sum(map(abs, d)) if self._l1 else math.sqrt(sum(v * v for v in d))
-        if not math.isfinite(norm) or not step >= 0.0:  # a NaN step makes a NaN configuration: the trusted entry
+        try:  # not numbers: worded by name below (a try costs nothing while nothing is raised)
+            d = [(y - x + pi) % two_pi - pi for x, y in zip(a, target)]
+            norm = sum(map(abs, d)) if self._l1 else math.sqrt(sum(v * v for v in d))
+            bad = not math.isfinite(norm) or not step >= 0.0
+        except (TypeError, ValueError):
+            bad = True
+        if bad:  # a NaN step makes a NaN configuration: the trusted entry
             # would pass it (an infinite step is a whole step to the target); a negative one steps away
             require_step("SpaceInfo.extend", step)
-            _refuse("SpaceInfo.extend", a=np.array(a), target=np.array(target), step=step)
+            self.space._require("SpaceInfo.extend", a=a, target=target)
+            _refuse("SpaceInfo.extend", a=a, target=target, step=step)
         if norm <= step:
             b, reached = list(target), True
         else:
@@ -249,14 +269,19 @@ class SpaceInfo:
         """``_extend_floats`` for two joints (the 2-link scenes), unrolled: the same operations in the
         same order, so the same floats, without the comprehensions, whose set-up was a fifth of a step."""
         pi, two_pi = math.pi, _TWO_PI
-        x0, x1 = a
-        t0, t1 = target
-        d0 = (t0 - x0 + pi) % two_pi - pi
-        d1 = (t1 - x1 + pi) % two_pi - pi
-        norm = abs(d0) + abs(d1) if self._l1 else math.sqrt(d0 * d0 + d1 * d1)
-        if not math.isfinite(norm) or not step >= 0.0:
+        try:  # not numbers (or not two): worded by name below (a try costs nothing while nothing is raised)
+            x0, x1 = a
+            t0, t1 = target
+            d0 = (t0 - x0 + pi) % two_pi - pi
+            d1 = (t1 - x1 + pi) % two_pi - pi
+            norm = abs(d0) + abs(d1) if self._l1 else math.sqrt(d0 * d0 + d1 * d1)
+            bad = not math.isfinite(norm) or not step >= 0.0
+        except (TypeError, ValueError):
+            bad = True
+        if bad:
             require_step("SpaceInfo.extend", step)
-            _refuse("SpaceInfo.extend", a=np.array(a), target=np.array(target), step=step)
+            self.space._require("SpaceInfo.extend", a=a, target=target)
+            _refuse("SpaceInfo.extend", a=a, target=target, step=step)
         if norm <= step:
             b, reached = [t0, t1], True
         else:
@@ -286,10 +311,15 @@ class SpaceInfo:
         if not self._periodic:
             return self.check_motion(np.array(a, dtype=float), np.array(b, dtype=float))
         pi, two_pi = math.pi, _TWO_PI
-        d = [(y - x + pi) % two_pi - pi for x, y in zip(a, b)]
-        span = max(map(abs, d))
-        if not math.isfinite(span + sum(d)):  # max() passes over a NaN that is not first; the sum does not
-            _refuse("SpaceInfo.check_motion", a=np.array(a), b=np.array(b))
+        try:  # not numbers: worded by name below (a try costs nothing while nothing is raised)
+            d = [(y - x + pi) % two_pi - pi for x, y in zip(a, b)]
+            span = max(map(abs, d))
+            bad = not math.isfinite(span + sum(d))  # max() passes over a NaN that is not first; the sum does not
+        except (TypeError, ValueError):
+            bad = True
+        if bad:
+            self.space._require("SpaceInfo.check_motion", a=a, b=b)
+            _refuse("SpaceInfo.check_motion", a=a, b=b)
         if not end_valid:
             self.checks += 1
             if not self._valid_floats(b):
@@ -559,7 +589,10 @@ def require_resolution(where: str, resolution: float) -> None:
 
 
 def _refuse(where: str, **args) -> None:
-    """Raise the finiteness error naming the bad argument (called once a NaN or infinity has shown up)."""
+    """Raise the error naming the bad argument (called once a NaN, an infinity or a non-number has shown up)."""
     require_finite(where, **args)
+    for name, value in args.items():
+        if name != "step" and np.ndim(value) != 1:
+            raise InputError(f"{where}: {name} must be a configuration (one angle per joint), got {describe(value)}")
     raise InputError(f"{where}: the motion's joint differences are not finite numbers",  # pragma: no cover
                      "NaN and infinity are not coordinates: check where the numbers come from")

@@ -16,10 +16,10 @@ from typing import Iterable, Mapping
 import numpy as np
 
 from tamp.errors import InputError
-from tamp.motion.arm import ArmSpec, end_effector, wrap_angles
+from tamp.motion.arm import ArmSpec, end_effector, require_arm, wrap_angles
 from tamp.motion.collide import Collider
-from tamp.motion.shapes import Box, Contact, compose, relative
-from tamp.motion.finite import require_configuration, require_configurations, require_finite
+from tamp.motion.shapes import Box, Contact, compose, relative, require_box
+from tamp.motion.finite import describe, require_configuration, require_configurations, require_finite
 
 __all__ = ["Box", "Contact", "HeldObject", "World", "WorldState"]
 
@@ -53,6 +53,10 @@ class World:
         *,
         self_collision: bool = True,
     ) -> None:
+        require_arm("World", arm, "arm")
+        if isinstance(obstacles, (str, bytes)) or not isinstance(obstacles, (Mapping, Iterable)):
+            raise InputError(f"World: obstacles must be {{name: Box}} or a list of Boxes, got {describe(obstacles)}",
+                             "e.g. {'wall': Box(center=(0, 1.7), size=(0.8, 1.0))}")
         self.arm = arm
         self.self_collision = self_collision
         self.obstacles: dict[str, Box] = {}
@@ -64,6 +68,7 @@ class World:
             (f"obstacle{i}", b) for i, b in enumerate(obstacles)
         )
         for name, box in items:
+            require_box("World", f"obstacle {name!r}", box)
             self._check_free_name(name)
             self.obstacles[name] = box
         self._compile()
@@ -77,6 +82,11 @@ class World:
 
     def restore(self, state: WorldState) -> None:
         """Undo every edit since ``state`` was taken (one rebuild of the checker)."""
+        if not isinstance(state, WorldState):
+            raise InputError(f"World.restore: state must be a WorldState, got {describe(state)}",
+                             "take one with world.snapshot()")
+        for name, box in (*state.obstacles, *state.resting):
+            require_box("World.restore", f"{name!r}", box)
         names = [n for n, _ in state.obstacles] + [n for n, _ in state.resting] + ([state.held[0]] if state.held else [])
         if len(set(names)) != len(names):
             raise InputError("a world state names one thing twice", hint=f"names: {sorted(names)}")
@@ -92,6 +102,9 @@ class World:
 
     @classmethod
     def from_state(cls, arm: ArmSpec, state: WorldState) -> "World":
+        if not isinstance(state, WorldState):
+            raise InputError(f"World.from_state: state must be a WorldState, got {describe(state)}",
+                             "take one with world.snapshot()")
         world = cls(arm, dict(state.obstacles), self_collision=state.self_collision)
         world.restore(state)
         return world
@@ -104,13 +117,15 @@ class World:
             raise InputError(f"the scene already has something named {name!r}")
 
     def add_obstacle(self, name: str, box: Box) -> None:
+        require_box("World.add_obstacle", "box", box)
         self._check_free_name(name)
         self.obstacles[name] = box
         self._compile()
 
     def place(self, name: str, box: Box) -> None:
         """Put an object at rest: an obstacle for the arm and what it holds."""
-        require_finite("World.place", box=(*box.center, *box.size, box.angle) if isinstance(box, Box) else None)
+        require_box("World.place", "box", box)
+        require_finite("World.place", box=(*box.center, *box.size, box.angle))
         self._check_free_name(name)
         self.resting[name] = box
         self._compile()
@@ -149,6 +164,11 @@ class World:
         if self.held is not None:
             raise InputError(f"the arm already holds {self.held[0]!r}", hint="detach it first")
         self._check_free_name(name)
+        if np.shape(grasp) != (3,):
+            raise InputError(f"World.attach: grasp must be 3 numbers (x, y, theta), got {describe(grasp)}",
+                             "the held object's pose in the end-effector frame, e.g. (0.0, 0.0, 0.0)")
+        if np.shape(size) != (2,):
+            raise InputError(f"World.attach: size must be 2 numbers (w, h), got {describe(size)}", "e.g. (0.5, 0.5)")
         size = tuple(float(v) for v in size)
         if len(size) != 2 or min(size) <= 0:
             raise InputError(f"held object {name!r}: size must be two positive numbers, got {list(size)}")
@@ -247,6 +267,9 @@ class World:
         """
         qs = require_configurations("World.uncertified", qs, self._dof)
         require_finite("World.uncertified", spacing=spacing)
+        if not np.all(np.asarray(spacing) >= 0):
+            raise InputError(f"World.uncertified: spacing must be finite numbers >= 0, got {describe(spacing)}",
+                             "a spacing is the width of the box around each row (per joint)")
         return self._collider.uncertified(qs, spacing)
 
     def trusted_uncertified(self, qs: np.ndarray, spacing: float | np.ndarray) -> np.ndarray:

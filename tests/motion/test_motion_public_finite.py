@@ -243,3 +243,166 @@ def test_a_resolution_argument_is_a_positive_finite_number(call, resolution):
     """inf checked only the ends (a motion through a box came out valid); NaN, 0 and '1' were bare numpy errors."""
     with pytest.raises(InputError, match="resolution must be a positive finite number"):
         call(_si(), resolution)
+
+
+# --- wrong types ------------------------------------------------------------------------------------------------
+# Every public name that takes numbers, a Box, an ArmSpec (or a World, a JointSpace, a SpaceInfo), called with a
+# string, None and objects of the wrong type there: an InputError naming the argument, never a bare numpy or
+# Python error (ValueError "could not convert string to float", AttributeError "'tuple' has no attribute
+# 'center'"), and never a NaN the caller did not write ([None, 0] was "got [nan, 0.0]").
+NUMBERS = ["ab", None, {"x": 1.0}, object(), 1j, [None, 0.0], ["a", 0.0], [1j, 0.0], np.array([1j, 0.0])]
+OBJECTS = ["ab", None, {"x": 1.0}, object(), (1.0, 2.0), 3.0]
+
+
+def _rng():
+    return np.random.default_rng(0)
+
+
+# name -> (call with the bad value, the argument the message must name, the bad values)
+TYPES: dict[str, tuple] = {
+    "ArmSpec lengths": (lambda v: ArmSpec(v), "lengths", NUMBERS),
+    "ArmSpec widths": (lambda v: ArmSpec((1.0, 1.0), widths=v), "widths", NUMBERS),
+    "ArmSpec base": (lambda v: ArmSpec((1.0, 1.0), base=v), "base", NUMBERS),
+    "ArmSpec limits": (lambda v: ArmSpec((1.0, 1.0), limits=(None, v)), "limit", NUMBERS[:1] + NUMBERS[2:]),
+    "Box center": (lambda v: Box(v, (1.0, 1.0)), "center", NUMBERS),
+    "Box size": (lambda v: Box((0.0, 0.0), v), "size", NUMBERS),
+    "Box angle": (lambda v: Box((0.0, 0.0), (1.0, 1.0), v), "angle", NUMBERS),
+    "Box.square": (lambda v: Box.square(v), "size", NUMBERS),
+    "JointSpace low": (lambda v: JointSpace(v, np.ones(2), np.zeros(2, bool)), "low", NUMBERS),
+    "JointSpace high": (lambda v: JointSpace(np.zeros(2), v, np.zeros(2, bool)), "high", NUMBERS),
+    "JointSpace.for_arm": (lambda v: JointSpace.for_arm(v), "spec", OBJECTS),
+    "JointSpace.torus": (lambda v: JointSpace.torus(v), "dim", NUMBERS),
+    "JointSpace.norm": (lambda v: _js().norm(v), "d", NUMBERS),
+    "JointSpace.norms": (lambda v: _js().norms(v), "d", NUMBERS),
+    "JointSpace.wrap": (lambda v: _js().wrap(v), "q", NUMBERS),
+    "JointSpace.difference": (lambda v: _js().difference(Z, v), "b", NUMBERS),
+    "JointSpace.distance": (lambda v: _js().distance(v, Z), "a", NUMBERS),
+    "JointSpace.distances": (lambda v: _js().distances(Z, v), "qs", NUMBERS),
+    "JointSpace.interpolate": (lambda v: _js().interpolate(Z, np.ones(2), v), "t", NUMBERS),
+    "JointSpace.steer": (lambda v: _js().steer(Z, v, 0.1), "b", NUMBERS),
+    "JointSpace.steer step": (lambda v: _js().steer(Z, np.ones(2), v), "step", NUMBERS),
+    "JointSpace.samples": (lambda v: _js().samples(_rng(), v), "k", NUMBERS),
+    "JointSpace.contains": (lambda v: _js().contains(v), "q", NUMBERS),
+    "JointSpace.path_length": (lambda v: _js().path_length(v), "path", NUMBERS),
+    "MotionQuery": (lambda v: MotionQuery(_si(), v, np.array([[0.5, 0.5]])), "start", NUMBERS),
+    "MotionQuery goals": (lambda v: MotionQuery(_si(), Z, v), "goals", NUMBERS),
+    "SpaceInfo": (lambda v: SpaceInfo(v, _world()), "space", OBJECTS),
+    "SpaceInfo checker": (lambda v: SpaceInfo(_js(), v), "checker", OBJECTS),
+    "SpaceInfo resolution": (lambda v: SpaceInfo(_js(), _world(), v), "resolution", NUMBERS),
+    "SpaceInfo.distance": (lambda v: _si().distance(Z, v), "b", NUMBERS),
+    "SpaceInfo.interpolate": (lambda v: _si().interpolate(v, Z, 0.5), "a", NUMBERS),
+    "SpaceInfo.steer": (lambda v: _si().steer(Z, v, 0.1), "b", NUMBERS),
+    "SpaceInfo.is_valid": (lambda v: _si().is_valid(v), "q", NUMBERS),
+    "SpaceInfo.why": (lambda v: _si().why(v), "q", NUMBERS),
+    "SpaceInfo.steps": (lambda v: _si().steps(Z, v), "b", NUMBERS),
+    "SpaceInfo.check_motion": (lambda v: _si().check_motion(v, Z), "a", NUMBERS),
+    "SpaceInfo.check_motion b": (lambda v: _si().check_motion(Z, v), "b", NUMBERS),
+    "SpaceInfo.extend": (lambda v: _si().extend(Z, v, 0.5), "target", NUMBERS),
+    "SpaceInfo.extend a": (lambda v: _si().extend(v, Z, 0.5), "a", NUMBERS),
+    "SpaceInfo.extend step": (lambda v: _si().extend(Z, np.ones(2), v), "step", NUMBERS),
+    "SpaceInfo.extend_list": (lambda v: _si().extend_list([0.0, 0.0], v, 0.5), "target", NUMBERS),
+    "SpaceInfo.extend_list a": (lambda v: _si().extend_list(v, [0.0, 0.0], 0.5), "a", NUMBERS),
+    "SpaceInfo.check_motion_list": (lambda v: _si().check_motion_list([0.0, 0.0], v), "b", NUMBERS),
+    "SpaceInfo.certify_motion": (lambda v: _si().certify_motion(Z, v), "b", NUMBERS),
+    "SpaceInfo.certify_path": (lambda v: _si().certify_path(v), "path", NUMBERS),
+    "SpaceInfo.check_path": (lambda v: _si().check_path(v), "path", NUMBERS),
+    "World": (lambda v: World(ARM, {"w": v}), "obstacle 'w'", OBJECTS),
+    "World arm": (lambda v: World(v, {}), "arm", OBJECTS),
+    "World obstacles": (lambda v: World(ARM, v), "obstacle", OBJECTS),
+    "World.add_obstacle": (lambda v: _world().add_obstacle("x", v), "box", OBJECTS),
+    "World.place": (lambda v: _world().place("x", v), "box", OBJECTS),
+    "World.attach": (lambda v: _world().attach("g", (0.5, 0.5), v), "grasp", NUMBERS),
+    "World.attach size": (lambda v: _world().attach("g", v), "size", NUMBERS),
+    "World.pick": (lambda v: _world().pick("b", v), "q", NUMBERS),
+    "World.release": (lambda v: _held().release(v), "q", NUMBERS),
+    "World.end_effector": (lambda v: _world().end_effector(v), "q", NUMBERS),
+    "World.held_box": (lambda v: _world().held_box(v), "q", NUMBERS),
+    "World.is_valid": (lambda v: _world().is_valid(v), "q", NUMBERS),
+    "World.first_invalid": (lambda v: _world().first_invalid(v), "qs", NUMBERS),
+    "World.uncertified": (lambda v: _world().uncertified(v, 0.1), "qs", NUMBERS),
+    "World.uncertified spacing": (lambda v: _world().uncertified(np.array([Z]), v), "spacing", NUMBERS),
+    "World.contacts": (lambda v: _world().contacts(v), "q", NUMBERS),
+    "World.first_contact": (lambda v: _world().first_contact(v), "q", NUMBERS),
+    "World.why": (lambda v: _world().why(v), "q", NUMBERS),
+    "World.restore": (lambda v: _world().restore(v), "state", OBJECTS),
+    "World.from_state": (lambda v: World.from_state(ARM, v), "state", OBJECTS),
+    "build_world": (lambda v: build_world(ARM, {"w": v}), "obstacle 'w'", OBJECTS),
+    "build_world arm": (lambda v: build_world(v, {}), "arm", OBJECTS),
+    "end_effector": (lambda v: end_effector(ARM, v), "q", NUMBERS),
+    "end_effector spec": (lambda v: end_effector(v, Z), "spec", OBJECTS),
+    "fk": (lambda v: fk(ARM, v), "q", NUMBERS),
+    "fk spec": (lambda v: fk(v, Z), "spec", OBJECTS),
+    "goal_configurations": (lambda v: goal_configurations(ARM, v), "pose", NUMBERS + [0.5, [[1.0, 0.5]]]),
+    "goal_configurations arm": (lambda v: goal_configurations(v, (1.0, 0.5)), "arm", OBJECTS),
+    "ik": (lambda v: ik(ARM, 1.0, v), "y", NUMBERS + [[0.5]]),
+    "ik x": (lambda v: ik(ARM, v, 0.5), "x", NUMBERS + [[1.0]]),
+    "ik spec": (lambda v: ik(v, 1.0, 0.5), "spec", OBJECTS),
+    "motion_query": (lambda v: motion_query(_world(), v, (1.0, 0.5)), "start", NUMBERS),
+    "motion_query pose": (lambda v: motion_query(_world(), Z, v), "pose", NUMBERS + [0.5]),
+    "motion_query world": (lambda v: motion_query(v, Z, (1.0, 0.5)), "world", OBJECTS),
+    "reach": (lambda v: motion.reach(v), "spec", OBJECTS),
+    "shortcut": (lambda v: shortcut(_si(), v, _rng()), "path", NUMBERS),
+    "shortcut si": (lambda v: shortcut(v, np.array([Z, [0.1, 0.0]]), _rng()), "si", OBJECTS),
+    "space_info": (lambda v: space_info(v), "world", OBJECTS),
+    "space_info resolution": (lambda v: space_info(_world(), v), "resolution", NUMBERS),
+}
+
+# Public names with no argument of these kinds (beyond those in NO_NUMBERS), each with the reason.
+NO_TYPES = {
+    "Budget": "tamp/motion/planners (its arguments are checked there: see the NaN table)",
+    "make_planner": "tamp/motion/planners (a name and declared parameters, checked there)",
+    "World.allow_contact": "a name", "World.forbid_contact": "a name", "World.remove": "a name",
+}
+
+
+def test_every_public_entry_point_is_called_with_wrong_types():
+    listed = {key.split(" ")[0] for key in TYPES} | set(NO_TYPES) | (set(NO_NUMBERS) - {"reach", "World.restore",
+                                                                                         "World.from_state"})
+    enums = {f"Status.{m}" for m in dir(motion.Status) if not m.startswith("_")}
+    assert _public() - enums - listed == set(), "public entry points without a wrong-type call in TYPES"
+    assert {key.split(" ")[0] for key in TYPES} <= _public(), "stale names in TYPES"
+
+
+@pytest.mark.filterwarnings("error::numpy.exceptions.ComplexWarning")  # an imaginary part is never dropped
+@pytest.mark.parametrize("key", sorted(TYPES))
+def test_wrong_types_are_refused_by_name(key):
+    call, arg, bad_values = TYPES[key]
+    for bad in bad_values:
+        with pytest.raises(InputError) as e:
+            call(bad)
+        message = e.value.message
+        assert arg in message and "must" in message, (bad, message)
+        assert "nan" not in message.lower() or "nan" in repr(bad).lower(), (bad, message)  # no NaN made up
+
+
+def test_none_in_a_configuration_is_named_not_a_nan():
+    with pytest.raises(InputError, match=r"start must be finite numbers, got None \(not a number\) in \[None, 0\]"):
+        motion_query(_world(), [None, 0], (1.0, 0.5))
+
+
+def test_a_box_where_one_is_wanted_says_how_to_make_one():
+    with pytest.raises(InputError) as e:
+        World(ARM, {"x": (1, 2)})
+    assert e.value.message == "World: obstacle 'x' must be a Box, got tuple (1, 2)"
+    assert "Box(center=(x, y), size=(w, h))" in e.value.hint
+
+
+@pytest.mark.parametrize("kwargs, arg", [
+    ({"lengths": (1e308, 1e308)}, r"lengths must add up to at most 1e\+06"),
+    ({"lengths": (6e5, 6e5)}, r"lengths must add up to at most 1e\+06"),
+    ({"lengths": (1.0, 1.0), "widths": (0.1, 1e308)}, r"widths must be at most 1e\+06"),
+    ({"lengths": (1.0, 1.0), "base": (1e308, 0.0, 0.0)}, "base x and y must be within"),
+])
+def test_an_arm_whose_sums_would_overflow_is_refused(kwargs, arg):
+    """(1e308, 1e308) had reach (0, inf), an end effector at [inf, 0, 0] and a wrong folded IK answer."""
+    with pytest.raises(InputError, match=arg):
+        ArmSpec(**kwargs)
+    ArmSpec((5e5, 5e5))  # the bound itself is fine
+
+
+def test_a_negative_spacing_is_refused():
+    with pytest.raises(InputError, match="World.uncertified: spacing must be finite numbers >= 0"):
+        _world().uncertified(np.array([Z]), -1.0)
+    with pytest.raises(InputError, match="spacing must be finite numbers >= 0"):
+        _world().uncertified(np.array([Z]), np.array([[0.1, -0.1]]))
+    assert _world().uncertified(np.array([Z]), 0.0).shape == (1,)
