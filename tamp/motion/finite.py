@@ -38,6 +38,11 @@ def require_finite(where: str, **values: Any) -> None:
         if isinstance(value, float):  # the common scalar case, without numpy
             if math.isfinite(value):
                 continue
+        elif type(value) is np.ndarray and value.dtype is _F64:  # the common array case, one sum (as _finite)
+            if math.isfinite(sum(value.tolist()) if value.ndim == 1 and value.size <= 64 else float(value.sum())):
+                continue
+            if _finite(value):  # a sum that overflowed
+                continue
         else:
             _refuse_type(where, name, value, "finite numbers")
             if _finite(value):
