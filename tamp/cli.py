@@ -37,6 +37,7 @@ except KeyboardInterrupt:  # imported by a caller of its own (tamp.entry says it
 
 DEFAULT_MAX_STATES = 1_000_000  # as tamp.task.graph's (a test checks): not imported, for start-up time
 DEFAULT_MAX_BINDINGS = 1_000_000  # as tamp.task.ground's
+DEFAULT_MAX_TRANSITIONS = 10_000_000  # as tamp.task.graph's
 
 if TYPE_CHECKING:  # the heavy modules are imported by the commands that need them (start-up time)
     from tamp.task.solve import TaskSolution
@@ -93,8 +94,8 @@ def build_parser(command: str | None = "*") -> argparse.ArgumentParser:
                                      "into arm motions (backtracking to other task plans when geometry says "
                                      "no), check the trajectory independently and print one line per motion.",
                          epilog="exit codes: 0 solved, 1 no plan exists or none could be refined into motions, "
-                                "2 bad input or a limit was hit (--max-states, the scene's time-limit), 3 internal "
-                                "error, 130 interrupted.",
+                                "2 bad input or a limit was hit (--max-states, --max-transitions, the scene's "
+                                "time-limit), 3 internal error, 130 interrupted.",
                          formatter_class=argparse.RawDescriptionHelpFormatter)
     _files(run)
     run.add_argument("--search", default="dijkstra", choices=list(SEARCHES),
@@ -276,6 +277,8 @@ def _files(p: argparse.ArgumentParser) -> None:
 def _max_states(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-states", type=_positive, default=DEFAULT_MAX_STATES, metavar="N",
                    help="stop with an error if the graph would exceed N states (default: %(default)s)")
+    p.add_argument("--max-transitions", type=_positive, default=DEFAULT_MAX_TRANSITIONS, metavar="N",
+                   help="stop with an error if the graph would exceed N transitions (default: %(default)s)")
     _max_bindings(p)
 
 
@@ -322,7 +325,8 @@ def _cmd_run_recorded(args, domain, problem, scene, recorder) -> int:
                 log.warning("--%s is ignored: %s%s", flag, "--task-only plans no motion" if scene is not None
                             else "the problem has no scene, so no motion is planned",
                             " (the task-level solution: --json)" if flag == "out" else "")
-        sol = solve_task(domain, problem, args.search, args.heuristic or "hmax", args.max_states, args.max_bindings)
+        sol = solve_task(domain, problem, args.search, args.heuristic or "hmax", args.max_states, args.max_bindings,
+                         args.max_transitions)
         recorder.task_solved(sol)
         if args.json:
             print(json.dumps(_solution_json(domain.name, problem.name, sol, args), indent=1))
@@ -348,7 +352,7 @@ def _run_scene(args, domain, problem, scene, recorder=None) -> int:
     if args.seed is not None:
         settings = replace(settings, seed=args.seed)
     tp = _timed_planner(TaskPlanner)(domain, problem, args.search, args.heuristic or "hmax", args.max_states,
-                                     args.max_bindings)
+                                     args.max_bindings, args.max_transitions)
     keeper = _tree_keeper(args)
     ref = Refiner(tp, scene, settings, _tee(recorder, keeper)).run()
     data = solution_json(domain, problem, scene, ref)
@@ -618,9 +622,11 @@ def _cmd_validate(args) -> int:
 
 def _cmd_explain(args) -> int:
     from tamp.explain import DEFAULT_MAX_LIFT, explain, explanation_lines
+    from tamp.task.graph import transition_limit
 
     domain, problem, scene = _load(args)
-    ex = explain(domain, problem, scene, args.max_lift or DEFAULT_MAX_LIFT, args.max_states)
+    with transition_limit(args.max_transitions):  # explain's graphs (tamp.explain passes --max-states only)
+        ex = explain(domain, problem, scene, args.max_lift or DEFAULT_MAX_LIFT, args.max_states)
     if args.json:
         print(json.dumps(ex.to_json(), indent=1))
     else:
@@ -636,7 +642,7 @@ def _cmd_graph(args) -> int:
     if args.output == "-":
         args.output = None  # '-' is stdout, as without -o
     domain, problem, _scene = _load(args)
-    sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states)
+    sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states, args.max_transitions)
     text = FORMATS[args.format](sg)
     if args.output:
         from tamp.outfiles import write_atomic
@@ -972,7 +978,8 @@ def _cmd_replay(args) -> int:
                         "give --rerun save=FILE.rrd, spawn or connect (or check the solution with 'tamp check')")
     domain, problem, scene = _load(args)
     data = _checked_solution(args, domain, problem, scene, "replay")
-    tp = TaskPlanner(domain, problem, max_states=args.max_states, max_bindings=args.max_bindings)
+    tp = TaskPlanner(domain, problem, max_states=args.max_states, max_bindings=args.max_bindings,
+                     max_transitions=args.max_transitions)
     steps = _plan_steps(tp.graph, data["plan"])
     with _recording(_open_recorder(args, domain, problem, scene, what="replay")) as recorder:
         recorder.replay(tp.graph, steps, data["cost"], data["motions"], args.solution)
@@ -1007,7 +1014,8 @@ def _cmd_plot(args) -> int:
         if args.seed is not None:
             settings = replace(settings, seed=args.seed)
         keeper = TreeKeeper()
-        ref = Refiner(TaskPlanner(domain, problem, max_states=args.max_states, max_bindings=args.max_bindings),
+        ref = Refiner(TaskPlanner(domain, problem, max_states=args.max_states, max_bindings=args.max_bindings,
+                                  max_transitions=args.max_transitions),
                       scene, settings, keeper).run()
         if not ref:
             print(f"No solution to draw: {ref.reason}.")

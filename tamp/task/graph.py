@@ -20,6 +20,8 @@ searches need a single target; exports leave the sink out.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import logging
 import time
 from collections import Counter
@@ -41,6 +43,24 @@ log = logging.getLogger(__name__)
 
 GOAL = -1  # the sink node every goal state points to
 DEFAULT_MAX_STATES = 1_000_000
+# Transitions cost 8 bytes each in the graph (target and action, int32; 16 when costs depend on the state),
+# up to 1.5x that with the arrays' growth room and 2.5x while one grows; a search adds its CSR arrays and
+# weights (about 20-30 bytes a transition). 10 million: about 120 MB built, well under 1 GB at the peak of a
+# search, the same order as the states' limit (about 120 bytes a state).
+DEFAULT_MAX_TRANSITIONS = 10_000_000
+_transitions_default: contextvars.ContextVar[int] = contextvars.ContextVar("max_transitions",
+                                                                            default=DEFAULT_MAX_TRANSITIONS)
+
+
+@contextlib.contextmanager
+def transition_limit(n: int | None):
+    """Graphs made inside (that are given no limit of their own) refuse more than ``n`` transitions:
+    ``--max-transitions`` for callers that build graphs where it cannot be passed down (``tamp explain``)."""
+    token = _transitions_default.set(DEFAULT_MAX_TRANSITIONS if n is None else n)
+    try:
+        yield
+    finally:
+        _transitions_default.reset(token)
 
 
 class _Column:
@@ -74,10 +94,11 @@ class StateGraph:
     states are its frontier.
     """
 
-    def __init__(self, task: Task, max_states: int = DEFAULT_MAX_STATES):
+    def __init__(self, task: Task, max_states: int = DEFAULT_MAX_STATES, max_transitions: int | None = None):
         t0 = time.perf_counter()
         self.task = task
         self.max_states = max_states
+        self.max_transitions = _transitions_default.get() if max_transitions is None else max_transitions
         self.pruned: Counter = Counter()  # unsafe transitions per constraint
         self._c = c = _Compiled(task)
         self.location = c.location
@@ -241,11 +262,13 @@ class StateGraph:
         self.seconds += time.perf_counter() - t0
         return self.num_states - before
 
-    def expand_next(self, limit: int, batches: int | None = None) -> int:
-        """Expand up to ``limit`` states in discovery (breadth-first) order, in at most ``batches`` batches."""
+    def expand_next(self, limit: int, batches: int | None = None, edges: int | None = None) -> int:
+        """Expand up to ``limit`` states in discovery (breadth-first) order, in at most ``batches`` batches,
+        stopping after the batch that takes the graph to ``edges`` transitions or more."""
         t0 = time.perf_counter()
         done = 0
-        while done < limit and self._head < self.num_states and (batches is None or batches > 0):
+        while done < limit and self._head < self.num_states and (batches is None or batches > 0) and (
+                edges is None or self.num_edges < edges):
             batches = None if batches is None else batches - 1
             hi = min(self.num_states, self._head + min(self._c.batch, limit - done))
             ids = np.arange(self._head, hi)
@@ -269,8 +292,26 @@ class StateGraph:
         return self
 
     def _expand_batch(self, ids: np.ndarray) -> None:
+        try:
+            self._grow(ids)
+        except MemoryError:  # numpy's _ArrayMemoryError too: one line, not a traceback
+            raise LimitExceeded(
+                f"out of memory while building the state graph ({plural(self.num_states, 'state')}, "
+                f"{plural(self.num_edges, 'transition')} so far)",
+                "lower --max-states or --max-transitions so that it stops sooner, or add constraints or "
+                "preconditions that rule states and transitions out", self.location) from None
+
+    def _grow(self, ids: np.ndarray) -> None:
         S = self._store.rows[ids]
         u, v, k, cost = _expand(self._c, S, self.pruned)
+        total = self.num_edges + len(u)
+        if total > self.max_transitions:  # before the edge arrays (and the states) grow
+            done = int(self._expanded.view().sum())
+            raise LimitExceeded(
+                f"the state graph has more than {plural(self.max_transitions, 'transition')} ({total:,} after "
+                f"expanding {done + len(ids):,} of {plural(self.num_states, 'state')} found so far)",
+                "raise --max-transitions, or add preconditions or constraints that rule transitions out",
+                self.location)
         self._expanded.data[ids] = True
         counts = np.bincount(u, minlength=len(ids))
         first = self.num_edges + np.cumsum(counts) - counts
@@ -299,23 +340,23 @@ class StateGraph:
         return ids
 
 
-EAGER_STATES, EAGER_BATCHES = 4096, 256
+EAGER_STATES, EAGER_BATCHES, EAGER_TRANSITIONS = 4096, 256, 1_000_000
 
 
-def start_graph(task: Task, max_states: int = DEFAULT_MAX_STATES) -> StateGraph:
+def start_graph(task: Task, max_states: int = DEFAULT_MAX_STATES, max_transitions: int | None = None) -> StateGraph:
     """The graph as a search starts from it: expanded breadth-first up to ``EAGER_STATES`` states
-    (in at most ``EAGER_BATCHES`` breadth-first batches), so small puzzles are complete and larger
-    ones grow only as far as their search needs."""
-    sg = StateGraph(task, max_states)
-    sg.expand_next(EAGER_STATES, EAGER_BATCHES)
+    (in at most ``EAGER_BATCHES`` breadth-first batches, stopping once it has ``EAGER_TRANSITIONS``
+    transitions), so small puzzles are complete and larger ones grow only as far as their search needs."""
+    sg = StateGraph(task, max_states, max_transitions)
+    sg.expand_next(EAGER_STATES, EAGER_BATCHES, EAGER_TRANSITIONS)
     log.info("state graph, first part: %s, %s%s", plural(sg.num_states, "state"), plural(sg.num_edges, "edge"),
              "" if sg.complete else " (more on demand)")
     return sg
 
 
-def build_graph(task: Task, max_states: int = DEFAULT_MAX_STATES) -> StateGraph:
+def build_graph(task: Task, max_states: int = DEFAULT_MAX_STATES, max_transitions: int | None = None) -> StateGraph:
     """Every reachable safe state, breadth-first from the initial state."""
-    sg = StateGraph(task, max_states).expand_all()
+    sg = StateGraph(task, max_states, max_transitions).expand_all()
     log.info("state graph: %s, %s, %s in %.3f s", plural(sg.num_states, "state"), plural(sg.num_edges, "edge"),
              plural(len(sg.goals), "goal state"), sg.seconds)
     return sg
@@ -406,7 +447,7 @@ class _Compiled:
         self.successors = SuccessorGenerator([a.pos for a in task.actions], self.pos, self.neg, len(task.facts))
         # batch size: keep the (state, candidate action) arrays of a batch around a few MB
         per_state = max(1, len(self.successors.always) + int(self.successors.count.max(initial=0)) * 4)
-        self.batch = int(max(64, min(8192, 4_000_000 // per_state)))
+        self.batch = int(max(1, min(8192, 2_000_000 // per_state)))
 
 
 def _expand(c: _Compiled, S: np.ndarray, pruned: Counter):

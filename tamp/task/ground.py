@@ -288,6 +288,11 @@ class _Grounder:
         if not ok(-1, {}):
             return
         self.tried = 0  # the limit is per action
+        sure = _sure_tries(domains, checks, joins, after, differ)
+        if sure > self.max_bindings:  # refused before any is made (it took seconds and GBs to count them)
+            raise LimitExceeded(f"grounding '{action.name}' would try more than "
+                                f"{plural(self.max_bindings, 'parameter binding')} ({sure:,})",
+                                "narrow the parameter types or ranges, or raise --max-bindings")
         values: list = [None] * len(params)
 
         def rec(i: int, env: dict):
@@ -578,6 +583,21 @@ def _located(loc: Location | None):
         if e.location is None:
             e.location = loc
         raise
+
+
+def _sure_tries(domains: list, checks: dict, joins: dict, after: dict, differ: dict) -> int:
+    """How many bindings grounding will certainly try (a lower bound, exact when nothing prunes): the
+    parameters' domains multiplied out up to the first position where a static join, a ``distinct`` or
+    ``unordered`` group or a precondition conjunct can leave values out."""
+    total, width = 0, 1
+    for i, dom in enumerate(domains):
+        if i in joins or i in after or i in differ:
+            break
+        width *= len(dom)
+        total += width
+        if checks.get(i):
+            break
+    return total
 
 
 def _group_rules(action: Action, order: list[str]) -> tuple[dict, dict]:

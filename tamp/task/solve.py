@@ -88,13 +88,14 @@ class TaskPlanner:
     """A grounded task and its state graph, searched again with edges hidden."""
 
     def __init__(self, domain: Domain, problem: Problem, search_name: str = "dijkstra", heuristic: str = "hmax",
-                 max_states: int = DEFAULT_MAX_STATES, max_bindings: int = DEFAULT_MAX_BINDINGS) -> None:
+                 max_states: int = DEFAULT_MAX_STATES, max_bindings: int = DEFAULT_MAX_BINDINGS,
+                 max_transitions: int | None = None) -> None:
         self.domain, self.problem = domain, problem
         self.search_name, self.heuristic = search_name, heuristic
         t0 = time.perf_counter()
         self.task = ground(domain, problem, max_bindings)
         t1 = time.perf_counter()
-        self.graph = start_graph(self.task, max_states)
+        self.graph = start_graph(self.task, max_states, max_transitions)
         self.seconds = {"ground": t1 - t0}
         self._heuristics: dict = {}  # built once, reused by every search
 
@@ -124,5 +125,6 @@ class TaskPlanner:
 
 
 def solve_task(domain: Domain, problem: Problem, search_name: str = "dijkstra", heuristic: str = "hmax",
-               max_states: int = DEFAULT_MAX_STATES, max_bindings: int = DEFAULT_MAX_BINDINGS) -> TaskSolution:
-    return TaskPlanner(domain, problem, search_name, heuristic, max_states, max_bindings).plan()
+               max_states: int = DEFAULT_MAX_STATES, max_bindings: int = DEFAULT_MAX_BINDINGS,
+               max_transitions: int | None = None) -> TaskSolution:
+    return TaskPlanner(domain, problem, search_name, heuristic, max_states, max_bindings, max_transitions).plan()
