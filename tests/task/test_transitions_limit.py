@@ -10,6 +10,7 @@ fails instead of taking the machine down.
 from __future__ import annotations
 
 import json
+import os
 import resource
 import subprocess
 import sys
@@ -53,8 +54,8 @@ def _tamp(tmp_path, *argv: str, timeout: float = 180) -> tuple[subprocess.Comple
     (tmp_path / "never.yaml").write_text(GOAL_NEVER)
     t0 = time.perf_counter()
     proc = subprocess.run([sys.executable, "-m", "tamp.cli", *argv], cwd=tmp_path, capture_output=True, text=True,
-                          timeout=timeout, preexec_fn=_limited, env={**__import__("os").environ,
-                                                                     "PYTHONPATH": str(ROOT), "TAMP_RERUN": "off"})
+                          timeout=timeout, preexec_fn=_limited,
+                          env={**os.environ, "PYTHONPATH": str(ROOT), "TAMP_RERUN": "off"})
     return proc, time.perf_counter() - t0
 
 
