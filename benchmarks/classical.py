@@ -224,7 +224,7 @@ def run_one(planner: Planner, inst: Instance, timeout: float, pddl: Exported) ->
             problem = _problem_file(inst, tmp)
             tamp = Path(sys.executable).parent / "tamp"
             argv = [str(tamp), "run", str(ROOT / "domains" / inst.domain), str(problem), *planner.args, "--json",
-                    "--task-only", "--max-states", "100000000"]
+                    "--task-only", "--max-states", "100000000", "--max-transitions", "1000000000"]  # hanoi-14: 14.3M
         else:
             if pddl.domain is None:
                 return Run(planner.name, inst.name, "skipped", note=pddl.note)
