@@ -991,3 +991,28 @@ def test_a_state_dependent_cost_alone_is_still_one_export_error():
                      "problem: cp\ndomain: c\ninit: [x() = 0]\ngoal: x() = 3\n")
     with pytest.raises(ExportError, match="the cost of action inc depends on the state"):
         export(d, p)
+
+
+def test_a_range_too_wide_by_itself_is_refused_before_the_states_are_explored(monkeypatch):
+    """review 54, item 3: 'parameters: {n: 0..100000}' made convert explore a graph of ~10^10 transitions
+    (1.27 GB in 25 s) before saying the range was too wide; what the domain says is enough."""
+    from tamp.pddl import writer
+
+    d, p = load_text("""
+domain: n
+functions: {x: []}
+actions:
+  b:
+    parameters: {n: 0..100000}
+    effect: x() := ?n
+""", """
+problem: p
+domain: n
+init: [x() = 0]
+goal: x() = 99999
+""")
+    monkeypatch.setattr(writer._Writer, "_reachable_values",
+                        lambda *a, **k: pytest.fail("the states were explored"), raising=True)
+    with pytest.raises(ExportError, match=r"number objects for 0\.\.100000 \(100001, more than its limit of 256\): "
+                                          r"the parameter \?n of action b ranges over 0\.\.100000"):
+        export(d, p)

@@ -576,6 +576,8 @@ class _Writer:
         sources = self._number_sources()
         if not sources and not self._needs_numbers():
             return range(0)
+        if sources:  # what the domain and problem give is already too wide: no need to explore the states
+            self._refuse_wide(sources)
         if self.fluent_funcs and task.variables:
             sources += self._reachable_values(task, sources)
         if not sources:
