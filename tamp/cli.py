@@ -958,7 +958,7 @@ def _checked_solution(args, domain, problem, scene, verb: str) -> dict:
         raise TampError(f"{args.problem}: the problem has no scene, so there is no trajectory to {verb}",
                         "use a problem with a 'scene:' section")
     data = load_solution(args.solution)
-    verdict = check_solution(domain, problem, scene, data)
+    verdict = check_solution(domain, problem, scene, data, args.solution)
     if not verdict:
         raise TampError(f"{args.solution}: refusing to {verb} a solution that fails the check: "
                         f"{verdict.violation.message}", f"'tamp check {args.domain} {args.problem} {args.solution}' "

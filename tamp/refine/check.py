@@ -339,7 +339,8 @@ class _LongNumber(ValueError):
 
 
 def _json_int(text: str) -> int:
-    if len(text.lstrip("-")) > 4000:
+    """A solution's integers are counts, steps and costs (at most 2**62): one beyond any float is no solution's."""
+    if len(text.lstrip("-")) > 300:
         raise _LongNumber(len(text.lstrip("-")))
     return int(text)
 
@@ -657,12 +658,13 @@ class _Checker:
         a = path[:-1]
         d = path[1:] - a
         d = np.where(self.continuous, wrap(d), d)  # the shorter way round on continuous joints
-        n = np.maximum(1, np.ceil(np.max(np.abs(d), axis=1) / self.spacing - 1e-12)).astype(int)
-        counts = n + 1
-        if int(counts.sum()) > MAX_SAMPLES_PER_MOTION:
-            raise InputError(f"a motion of the solution would need {int(counts.sum()):,} configurations checked at "
+        n = np.maximum(1, np.ceil(np.max(np.abs(d), axis=1) / self.spacing - 1e-12))  # floats: no int overflow
+        if float((n + 1).sum()) > MAX_SAMPLES_PER_MOTION:
+            raise InputError(f"a motion of the solution would need {float((n + 1).sum()):,.0f} configurations checked at "
                              f"{self.spacing:g} rad, more than {MAX_SAMPLES_PER_MOTION:,}",
                              "this is no trajectory tamp wrote; check the file")
+        n = n.astype(int)
+        counts = n + 1
         seg = np.repeat(np.arange(len(a)), counts)
         k = np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
         t = k / np.repeat(n, counts)

@@ -48,6 +48,8 @@ def _describe(y: Y) -> str:
         return "nothing (null)"
     if isinstance(v, float) and not math.isfinite(v):
         return str(v)
+    if isinstance(v, int) and abs(v) >= 10 ** 30:  # said in a line, not echoed whole
+        return f"a number of {len(str(abs(v))):,} digits, far too large"
     return repr(v) if isinstance(v, str) else f"{v}"
 
 
@@ -64,7 +66,12 @@ def _as_number(v):
 
 def _is_number(v) -> bool:
     v = _as_number(v)
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return False
+    try:
+        return math.isfinite(v)
+    except OverflowError:  # an integer beyond any float (309 digits or more): no scene's number
+        return False
 
 
 class _SceneReader:

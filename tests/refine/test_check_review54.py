@@ -53,3 +53,35 @@ def test_a_motion_too_long_to_recheck_is_an_error_of_the_file(capsys, tmp_path, 
     code, out, err = check(capsys, tmp_path, data)
     assert (code, out) == (2, "")
     assert err.startswith(f"tamp: error: {tmp_path / 'sol.json'}: a motion of the solution would need ")
+
+
+@pytest.mark.parametrize("value", ["9" * 400, "9" * 2000])
+def test_an_integer_beyond_any_float_in_a_scene_is_one_error(capsys, tmp_path, value):
+    """review 57, A1: 309 to 4,300 digits in a scene were an OverflowError traceback (int to float)."""
+    text = (PROBLEMS / "default.yaml").read_text()
+    assert "seed: 0}" in text
+    p = tmp_path / "p.yaml"
+    p.write_text(text.replace("seed: 0}", f"seed: {value}}}"))
+    code = main(["validate", RIVER[0], str(p)])
+    err = capsys.readouterr().err
+    assert code == 2 and err == (f"tamp: error: {p}:40:78: the planner's seed must be a whole number (got a number "
+                                 f"of {len(value):,} digits, far too large; write a number such as 0)\n")
+
+
+@pytest.mark.parametrize("command", ["check", "replay"])
+def test_an_integer_beyond_any_float_or_a_resolution_of_1e_20_in_a_solution_is_one_error(capsys, tmp_path,
+                                                                                          solution, command):
+    """review 57, A2 and A3: an OverflowError and numpy's 'negative dimensions' tracebacks; C7: replay named
+    '<solution>' instead of the file."""
+    f = tmp_path / "sol.json"
+    f.write_text(json.dumps(solution).replace('"resolution": 0.02', '"resolution": ' + "9" * 400, 1))
+    argv = [command, *RIVER, str(f)] + (["--rerun", f"save={tmp_path / 'r.rrd'}"] if command == "replay" else [])
+    assert main(argv) == 2
+    assert capsys.readouterr().err == (f"tamp: error: {f}: the solution holds a number of 400 digits: no solution "
+                                       "has one (a tamp-solution/1 file is what `tamp run --out FILE` writes)\n")
+    data = json.loads(json.dumps(solution))
+    data["resolution"] = 1e-20
+    f.write_text(json.dumps(data))
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"tamp: error: {f}: a motion of the solution would need ") and err.count("\n") == 1, err
