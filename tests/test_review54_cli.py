@@ -103,3 +103,13 @@ def test_range_hints_point_the_right_way(capsys, tmp_path, rng, says):
     f.write_text(RANGE_DOMAIN.replace("RANGE", rng))
     code, out, err = run(capsys, "validate", str(f))
     assert code == 2 and err.splitlines()[0] == f"tamp: error: {f}:{says}", err
+
+
+def test_a_list_where_an_init_value_names_its_function_is_an_error_not_a_traceback(capsys, tmp_path):
+    """Found by the PDDL fuzz test: '(= ((f)) 3)' in ':init' was 'unhashable type: SList'."""
+    d, p = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    d.write_text("(define (domain d) (:requirements :numeric-fluents) (:functions (f)) (:action a :parameters () "
+                 ":precondition (> (f) 0) :effect (increase (f) 1)))")
+    p.write_text("(define (problem p) (:domain d) (:init (= ((f)) 3)) (:goal (and)))")
+    code, out, err = run(capsys, "validate", str(d), str(p))
+    assert (code, err) == (2, f"tamp: error: {p}:1:40: expected '(= (FUNCTION ARGS) NUMBER)' in ':init'\n")

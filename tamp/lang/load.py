@@ -554,6 +554,7 @@ class _DomainReader(_Reader):
                 continue
             if v.value is not None and (not isinstance(v.value, int) or isinstance(v.value, bool)):
                 self.err(f"the default of number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
+                out[n] = None  # still declared (the file is refused): its uses raise nothing more
                 continue
             if v.value is not None and abs(v.value) > NUMBER_LIMIT:
                 self.err(f"the default of number '{n}' is {v.value:,}, beyond +-2**62 ({NUMBER_LIMIT:,})",

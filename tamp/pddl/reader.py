@@ -889,7 +889,8 @@ class _ProblemReader(_Reader):
         return True
 
     def init_value(self, x, objects, funcs, fits, values) -> None:
-        if len(x) != 3 or not isinstance(x[1], SList) or not x[1] or not isinstance(x[2], Sym):
+        if len(x) != 3 or not isinstance(x[1], SList) or not x[1] or not isinstance(x[1][0], Sym) \
+                or not isinstance(x[2], Sym):  # '(= ((f)) 3)': a list where the function's name belongs
             self.err("expected '(= (FUNCTION ARGS) NUMBER)' in ':init'", "", x)
             return
         f, v = x[1], x[2]

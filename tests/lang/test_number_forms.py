@@ -115,3 +115,17 @@ def test_a_date_like_word_is_text_and_a_written_timestamp_tag_is_still_refused(c
     d, p = files(tmp_path, FLUENT_DOMAIN.format(step=1), FLUENT_PROBLEM.format(extra=extra, start=1))
     code, out, err = run(capsys, "validate", d, p)
     assert code == 2 and "YAML tag 'tag:yaml.org,2002:timestamp' is not allowed" in err
+
+
+@pytest.mark.parametrize("value, says", [
+    ("010", "'010' is YAML 1.1's octal notation for 8"),
+    ("two", "the default of number 'capacity' must be an integer (got 'two')"),
+])
+def test_a_refused_number_default_is_the_one_error(capsys, tmp_path, value, says):
+    """review 57, B3: a refused default left the number undeclared, so each of its uses was 'unknown name'."""
+    text = (DOMAINS / "missionaries.yaml").read_text()
+    assert "  capacity: 2" in text and text.count("capacity") > 2
+    f = tmp_path / "m.yaml"
+    f.write_text(text.replace("  capacity: 2", f"  capacity: {value}", 1))
+    code, out, err = run(capsys, "validate", str(f))
+    assert code == 2 and err.count("\n") == 1 and f"{f}:13:13: {says}" in err, err
