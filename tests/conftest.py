@@ -68,3 +68,17 @@ def solve_text(domain_text: str, problem_text: str, search: str = "dijkstra", he
 @pytest.fixture
 def river():
     return load(DOMAINS / "river.yaml", PROBLEMS / "default.yaml")
+
+
+def text_errors(domain: str, problem: str | None = None) -> list[str]:
+    """The rendered errors of a domain (and problem) text, files named domain.yaml and problem.yaml."""
+    from tamp.errors import ErrorList, InputError
+    from tamp.lang.load import domain_from_text, load_texts
+
+    with pytest.raises((ErrorList, InputError)) as info:
+        if problem is None:
+            domain_from_text(domain, "domain.yaml")
+        else:
+            load_texts(domain, "domain.yaml", problem, "problem.yaml")
+    e = info.value
+    return [x.render() for x in (e.errors if isinstance(e, ErrorList) else [e])]

@@ -9,23 +9,13 @@ import pytest
 
 from tamp.errors import ErrorList, InputError
 from tamp.lang.load import load_texts
-from tests.conftest import DOMAINS, PROBLEMS
+from tests.conftest import DOMAINS, PROBLEMS, text_errors
 
 RIVER = (DOMAINS / "river.yaml").read_text()
 DEFAULT = (PROBLEMS / "default.yaml").read_text()
 
 
-def _errors(domain: str, problem: str | None = None) -> list[str]:
-    """The rendered errors of a domain (and problem) text, files named domain.yaml and problem.yaml."""
-    with pytest.raises((ErrorList, InputError)) as info:
-        if problem is None:
-            from tamp.lang.load import domain_from_text
-
-            domain_from_text(domain, "domain.yaml")
-        else:
-            load_texts(domain, "domain.yaml", problem, "problem.yaml")
-    e = info.value
-    return [x.render() for x in (e.errors if isinstance(e, ErrorList) else [e])]
+_errors = text_errors
 
 
 # ------------------------------------------------------------------ 1. an object declared under two types

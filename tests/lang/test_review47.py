@@ -12,11 +12,11 @@ import sys
 
 import pytest
 
-from tamp.errors import ErrorList, InputError
+from tamp.errors import InputError
 from tamp.lang import yamlio
 from tamp.lang.load import load_texts
 from tamp.lang.yamlio import MAX_ALIAS_NODES_CAP, Limits, parse_yaml
-from tests.conftest import DOMAINS, PROBLEMS, ROOT
+from tests.conftest import DOMAINS, PROBLEMS, ROOT, text_errors
 from tests.lang.test_limits import laughs
 
 
@@ -38,17 +38,7 @@ def _one_error(proc: subprocess.CompletedProcess) -> str:
     return lines[0]
 
 
-def _errors(domain: str, problem: str | None = None) -> list[str]:
-    """The rendered errors of a domain (and problem) text, files named domain.yaml and problem.yaml."""
-    with pytest.raises((ErrorList, InputError)) as info:
-        if problem is None:
-            from tamp.lang.load import domain_from_text
-
-            domain_from_text(domain, "domain.yaml")
-        else:
-            load_texts(domain, "domain.yaml", problem, "problem.yaml")
-    e = info.value
-    return [x.render() for x in (e.errors if isinstance(e, ErrorList) else [e])]
+_errors = text_errors
 
 
 # ------------------------------------------------------------------ 5. the alias limit and memory
