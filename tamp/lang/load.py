@@ -573,6 +573,12 @@ class _DomainReader(_Reader):
         py = y.get("parameters")
         for pname, ptype in self.mapping(py, f"the parameters of '{name}'").items():
             pn = pname[1:] if pname.startswith("?") else pname
+            if not E.is_plain_name(pn):  # 'frоm' with a Cyrillic 'о', 'fr!m': the declaration is the cause
+                odd = next((c for c in pn if not c.isascii()), None)
+                self.err(f"parameter '{pname}' of '{name}' is not a valid name"
+                         + (f": it has the character {E._char(odd)}" if odd else ""),
+                         (E._char_hint(odd) if odd else None) or "use letters, digits, '_' and inner '-'",
+                         py.keys[pname])
             if not isinstance(ptype.value, str):
                 self.err(f"parameter '{pname}' of '{name}' needs a type", "write 'x: item' or 'm: 0..capacity'",
                          ptype.loc)

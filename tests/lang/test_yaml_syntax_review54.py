@@ -46,3 +46,22 @@ def test_a_look_alike_in_a_declared_name_is_named(capsys, tmp_path, text, where,
     assert main(["validate", str(f)]) == 2
     err = capsys.readouterr().err
     assert f"{f}:{where}: '{name}' is not a valid {what}: it has the character {char}" in err, err
+
+
+@pytest.mark.parametrize("name, says", [
+    ("fr\u043em", "parameter 'fr\u043em' of 'carry' is not a valid name: it has the character '\u043e' (U+043E "
+                  "CYRILLIC SMALL LETTER O)"),
+    ("fr!m", "parameter 'fr!m' of 'carry' is not a valid name (use letters, digits, '_' and inner '-')"),
+])
+def test_a_parameter_name_that_is_no_name_is_said_at_its_declaration(capsys, tmp_path, name, says):
+    """review 57, B5: the declaration was never checked; only its uses said 'unbound variable'."""
+    from tests.conftest import DOMAINS
+
+    text = (DOMAINS / "river.yaml").read_text()
+    old = "parameters: {x: item, from: bank, to: bank}"
+    assert old in text
+    f = tmp_path / "d.yaml"
+    f.write_text(text.replace(old, f"parameters: {{x: item, {name}: bank, to: bank}}", 1))
+    assert main(["validate", str(f)]) == 2
+    first = capsys.readouterr().err.splitlines()[0]
+    assert first.startswith(f"tamp: error: {f}:12:27: {says}"), first
