@@ -64,26 +64,22 @@ validator or checker: please report it), 130 interrupted (Ctrl-C), 143 terminate
 The language is documented in docs/language.md."""
 
 
-def _whole(text: str) -> int:
-    """An option's whole number; one too long to be a count or a seed is said in a line, not echoed whole."""
+def _whole(text: str, plain: str | None = None) -> int:
+    """An option's whole number (``plain``: the text with separators taken out); one too long to be a count or
+    a seed is said in a line, not echoed whole."""
     if len(text) > 40:
-        plain = text.replace("_", "").replace(",", "").lstrip("+-")
-        what = f"a number of {len(plain):,} digits" if plain.isdigit() else f"{len(text):,} characters"
+        digits = (plain or text).lstrip("+-")
+        what = f"a number of {len(digits):,} digits" if digits.isdigit() else f"{len(text):,} characters"
         raise argparse.ArgumentTypeError(f"expected a whole number of at most 40 characters, got {what} "
                                          f"({text[:12]}...)")
     try:
-        return int(text)
+        return int(text if plain is None else plain)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
 
 
 def _positive(text: str) -> int:
-    try:
-        v = _whole(text.replace("_", "").replace(",", ""))
-    except argparse.ArgumentTypeError:
-        if len(text) > 40:
-            raise
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    v = _whole(text, text.replace("_", "").replace(",", ""))
     if v < 1:
         raise argparse.ArgumentTypeError("must be at least 1")
     return v

@@ -537,21 +537,9 @@ class _DepthLoader(yaml.SafeLoader):
             self._depth -= 1
 
 
-def _too_deep(file: str, text: str, mark=None) -> InputError:
-    """The nesting error, at ``mark`` or where libyaml's events first go past the limit."""
-    if mark is None:
-        depth = 0
-        try:
-            for event in yaml.parse(text, Loader=_FAST_LOADER):
-                if isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
-                    depth += 1
-                    if depth > MAX_YAML_DEPTH:
-                        mark = event.start_mark
-                        break
-                elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
-                    depth -= 1
-        except yaml.YAMLError:  # pragma: no cover - the text composed already
-            pass
+def _too_deep(file: str, mark=None) -> InputError:
+    """The nesting error, at ``mark`` (where composing or converting went past the limit). Without one, a
+    RecursionError came first, which the two depth checks leave no room for: the file is named."""
     return InputError(f"the YAML is nested more than {MAX_YAML_DEPTH} levels deep",
                       "puzzle files need only a few levels: a bracket opened again and again?",
                       _loc(file, mark) if mark is not None else Location(file))
@@ -583,7 +571,7 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
     try:
         node = _compose(text)
     except _TooDeep as e:
-        raise _too_deep(file, text, e.mark) from None
+        raise _too_deep(file, e.mark) from None
     except yaml.MarkedYAMLError as e:
         raise _syntax_error(e, file, text) from None
     except yaml.reader.ReaderError as e:
@@ -594,7 +582,7 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
     except yaml.YAMLError as e:
         raise InputError(f"YAML error: {e}", "", Location(file)) from None
     except RecursionError:
-        raise _too_deep(file, text) from None
+        raise _too_deep(file) from None
     if node is None:
         raise InputError("the file is empty", "expected a YAML mapping", Location(file, 1, 1))
     if "*" in text and "&" in text:  # no anchor or no alias: nothing shared, skip the walk
@@ -609,9 +597,9 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
                       composed - start, time.perf_counter() - composed)
         return y, conv.errors
     except _TooDeep as e:
-        raise _too_deep(file, text, e.mark) from None
+        raise _too_deep(file, e.mark) from None
     except RecursionError:
-        raise _too_deep(file, text) from None
+        raise _too_deep(file) from None
     except MemoryError:  # aliases within the limit that still do not fit (a limit raised near its cap, a small ulimit)
         conv = node = None
         raise InputError("the file does not fit in memory once its YAML aliases are expanded",

@@ -111,16 +111,21 @@ def test_compact_distances_are_exact_integers_beyond_2_53():
     assert dist[goal] == BIG + 1 + BIG + 3 and type(dist[goal]) is int
 
 
-def test_scaled_costs_give_the_same_plans_exactly():
-    """bridge-and-torch with every time multiplied by K = 2**50 + 1 (costs to ~2**53.3): the optimum is
-    17 K, exactly, for every optimal search, both forms, and every admissible heuristic."""
-    K = 2**50 + 1
+def _scaled_bridge(K: int):
+    """bridge-4 with every crossing time multiplied by K: its domain, problem and graph, and the plain graph."""
     text = (PROBLEMS / "bridge-4.yaml").read_text()
     for t in (1, 2, 5, 10):
         text = text.replace(f"= {t}\n", f"= {t * K}\n")
     d, p = load_texts((DOMAINS / "bridge.yaml").read_text(), "bridge.yaml", text, "bridge-big.yaml")
     d0, p0 = load(DOMAINS / "bridge.yaml", PROBLEMS / "bridge-4.yaml")
-    sg, sg0 = build_graph(ground(d, p)), build_graph(ground(d0, p0))
+    return d, p, build_graph(ground(d, p)), build_graph(ground(d0, p0))
+
+
+def test_scaled_costs_give_the_same_plans_exactly():
+    """bridge-and-torch with every time multiplied by K = 2**50 + 1 (costs to ~2**53.3): the optimum is
+    17 K, exactly, for every optimal search, both forms, and every admissible heuristic."""
+    K = 2**50 + 1
+    d, p, sg, sg0 = _scaled_bridge(K)
     for name in ("dijkstra", "astar"):
         for h in ("hmax", "blind"):
             for compact in _forms(name):
@@ -136,12 +141,7 @@ def test_heuristics_scale_exactly_with_the_costs(heuristic):
     """Multiplying every cost by K multiplies hmax, hadd, hFF and blind by K, exactly (integers), also
     where the values are beyond 2**53; hmax and blind stay below the true cost to go (admissible)."""
     K = 2**52 + 3
-    text = (PROBLEMS / "bridge-4.yaml").read_text()
-    for t in (1, 2, 5, 10):
-        text = text.replace(f"= {t}\n", f"= {t * K}\n")
-    d, p = load_texts((DOMAINS / "bridge.yaml").read_text(), "bridge.yaml", text, "bridge-big.yaml")
-    d0, p0 = load(DOMAINS / "bridge.yaml", PROBLEMS / "bridge-4.yaml")
-    sg, sg0 = build_graph(ground(d, p)), build_graph(ground(d0, p0))
+    d, p, sg, sg0 = _scaled_bridge(K)
     assert sg.num_states == sg0.num_states
     ids = np.arange(sg.num_states)
     big = HEURISTICS[heuristic].batch(sg)(ids)
