@@ -303,3 +303,18 @@ def test_near_goal_prefilter_never_drops_a_node_within_reach(metric):
                 assert not within
                 dropped += 1
     assert kept and dropped  # both answers occur
+
+
+@pytest.mark.parametrize("metric", ["l1", "euclidean"])
+def test_near_goal_prefilter_drops_a_node_within_the_box_but_beyond_the_step(metric):
+    """Each joint within the step of the goal is not enough: the distance itself decides (with a margin of
+    rounding), so most nodes near a goal across a wall skip the exact distances and the join attempt."""
+    from tamp.motion.planners.rrt import NearGoal
+    space = JointSpace(np.array([-math.pi, -math.pi]), np.array([math.pi, math.pi]), np.array([True, True]), metric)
+    si = SpaceInfo(space, type("Free", (), {"is_valid": lambda self, q: True})())
+    goal = [3.0, -3.0]  # near the wrap: the differences go the short way round
+    test = NearGoal(si, [goal], 1.0)
+    far = [goal[0] + 0.8, goal[1] - 0.8]  # each joint 0.8 away: L1 1.6, euclidean 1.13
+    assert float(space.distances(np.array(far), np.array([goal]))[0]) > 1.0 and not test(far)
+    edge = [goal[0] + 0.5, goal[1] - 0.5] if metric == "l1" else [goal[0] + 0.6, goal[1] - 0.8]  # at the step
+    assert test(edge)

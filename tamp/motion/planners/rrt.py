@@ -123,27 +123,33 @@ def detour(si: SpaceInfo, tree: Tree, verify: Verifier, c: int, cost: bool = Fal
 
 
 class NearGoal:
-    """Whether a new node may be within ``step`` of some goal: a per-joint test in plain floats.
+    """Whether a new node may be within ``step`` of some goal: its distance in plain floats, with a margin.
 
-    A distance (L1 or euclidean) is at least its largest joint difference,
-    so a node with a joint farther than ``step`` from every goal's is not
-    within reach; the exact distances are computed only for the rest.
+    The planner computes the exact distances (numpy's, which decide) only for a node that passes; a node far
+    from every goal costs a few float operations, and a joint farther than ``step`` from a goal's ends that
+    goal's sum early (a distance, L1 or euclidean, is at least its largest joint difference). The margin only
+    ever lets more nodes through: the float sums differ from numpy's by a few ulps at most.
     """
 
     def __init__(self, si: SpaceInfo, goal_rows: list[list[float]], step: float) -> None:
         self._goals = goal_rows
-        self._step = step * (1.0 + 1e-9)  # a margin for rounding: this only ever lets more nodes through
+        self._step = step * (1.0 + 1e-9)
         self._wraps = si.space.continuous.tolist()
+        self._l1 = si.space.l1
 
     def __call__(self, row: list[float]) -> bool:
-        pi, two_pi, step = math.pi, 2.0 * math.pi, self._step
+        pi, two_pi, step, l1 = math.pi, 2.0 * math.pi, self._step, self._l1
+        bound = step if l1 else step * step
         for goal in self._goals:
+            total = 0.0
             for x, y, wraps in zip(row, goal, self._wraps):
                 d = (y - x + pi) % two_pi - pi if wraps else y - x
                 if d > step or -d > step:
                     break
+                total += abs(d) if l1 else d * d
             else:
-                return True
+                if total <= bound:
+                    return True
         return False
 
 
