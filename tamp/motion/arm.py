@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tamp.errors import InputError, UnreachablePose
-from tamp.motion.finite import (describe, require_count, require_finite, require_finite_q, require_numbers,
+from tamp.motion.finite import (MAX_ANGLE, describe, require_count, require_finite, require_finite_q, require_numbers,
                                 require_scalar)
 
 TWO_PI = 2.0 * math.pi
@@ -83,6 +83,9 @@ class ArmSpec:
             lo, hi = (float(v) for v in lim)
             if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
                 raise InputError(f"joint {i}: limits [{lo}, {hi}] are empty")
+            if not max(abs(lo), abs(hi)) <= MAX_ANGLE:
+                raise InputError(f"joint {i}: limits must be within +-{MAX_ANGLE:g} rad, got [{lo:.4g}, {hi:.4g}]",
+                                 "a joint that turns without end is continuous: None")
             clean.append((lo, hi))
         base = tuple(float(v) for v in self.base)
         if len(base) != 3 or not all(math.isfinite(v) for v in base):
@@ -94,6 +97,9 @@ class ArmSpec:
             raise InputError(f"ArmSpec: widths must be at most {MAX_EXTENT:g}, got {max(widths):.4g}")
         if not max(abs(base[0]), abs(base[1])) <= MAX_EXTENT:
             raise InputError(f"ArmSpec: base x and y must be within +-{MAX_EXTENT:g}, got {list(base[:2])}")
+        if not abs(base[2]) <= MAX_ANGLE:
+            raise InputError(f"ArmSpec: the base's angle theta must be within +-{MAX_ANGLE:g} rad, got {base[2]:.4g}",
+                             "the same base 2 pi round: wrap it into [-pi, pi)")
         object.__setattr__(self, "lengths", lengths)
         object.__setattr__(self, "widths", widths)
         object.__setattr__(self, "limits", tuple(clean))

@@ -21,10 +21,14 @@ import numpy as np
 
 from tamp.errors import InputError
 
-__all__ = ["require_finite", "require_finite_q", "require_configuration", "require_configurations", "require_count",
+__all__ = ["MAX_ANGLE", "require_angles", "require_finite", "require_finite_q", "require_configuration", "require_configurations", "require_count",
            "require_numbers", "require_real", "require_scalar", "describe"]
 
 _F64 = np.dtype(np.float64)
+
+MAX_ANGLE = 1e6  # rad: a joint value (and a base's or a box's angle) is at most this in size. Past ~1e15 a motion's
+# intermediate configurations a + t d round to a itself (the ulp of 1e16 is 2), so a motion would be checked
+# and certified at its start only; at 1e6 the ulp is 1e-10 rad, far below any resolution.
 
 
 def require_finite(where: str, **values: Any) -> None:
@@ -49,6 +53,22 @@ def require_finite(where: str, **values: Any) -> None:
                 continue
         raise InputError(f"{where}: {name} must be finite numbers, got {_show(value)}",
                          "NaN and infinity are not coordinates: check where the numbers come from")
+
+
+def require_angles(where: str, **values: Any) -> None:
+    """Raise InputError unless each value (real, finite: ``require_finite`` passed it) is within +-``MAX_ANGLE``."""
+    for name, value in values.items():
+        if isinstance(value, float):
+            top = abs(value)
+        elif type(value) is np.ndarray and value.ndim == 1 and value.size <= 64:
+            top = max(map(abs, value.tolist()), default=0.0)
+        else:
+            top = float(np.max(np.abs(np.asarray(value, dtype=float)), initial=0.0))
+        if not top <= MAX_ANGLE:
+            raise InputError(f"{where}: {name} holds an angle of {top:.4g} rad; angles must be within "
+                             f"+-{MAX_ANGLE:g} rad (far past it a motion's configurations round to its ends)",
+                             "wrap continuous joints into [-pi, pi) first (tamp.motion.arm.wrap_angles): "
+                             "the same pose, 2 pi round")
 
 
 def require_real(where: str, expected: str = "finite numbers", hint: str = "", **values: Any) -> None:

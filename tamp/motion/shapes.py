@@ -8,8 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from tamp.errors import InputError
-from tamp.motion.arm import wrap_angles
-from tamp.motion.finite import describe, require_finite, require_scalar
+from tamp.motion.arm import MAX_EXTENT, wrap_angles
+from tamp.motion.finite import MAX_ANGLE, describe, require_finite, require_scalar
 
 __all__ = ["Box", "Contact", "compose", "relative", "require_box"]
 
@@ -39,6 +39,12 @@ class Box:
         size = tuple(float(v) for v in self.size)
         if min(size) <= 0:
             raise InputError(f"box size must be positive, got {list(size)}")
+        if not max(map(abs, center + size)) <= MAX_EXTENT:  # an overflow in the checkers' corners past it
+            raise InputError(f"Box: center and size must be within +-{MAX_EXTENT:g}, got center {list(center)}, "
+                             f"size {list(size)}", "use units in which the arm is a few units long")
+        if not abs(float(self.angle)) <= MAX_ANGLE:
+            raise InputError(f"Box: angle must be within +-{MAX_ANGLE:g} rad, got {float(self.angle):.4g}",
+                             "the same box 2 pi round: wrap it into [-pi, pi)")
         object.__setattr__(self, "center", center)
         object.__setattr__(self, "size", size)
         object.__setattr__(self, "angle", float(self.angle))

@@ -15,7 +15,7 @@ import numpy as np
 
 from tamp.errors import InputError
 from tamp.motion.arm import ArmSpec, require_arm
-from tamp.motion.finite import describe, require_count, require_finite, require_real
+from tamp.motion.finite import describe, require_angles, require_count, require_finite, require_real
 
 TWO_PI = 2.0 * math.pi
 
@@ -48,6 +48,7 @@ class JointSpace:
             raise InputError("joint space bounds must be 1-D arrays of equal length")
         bounded = ~cont
         require_finite("JointSpace", low=low[bounded], high=high[bounded])  # a continuous joint's are ignored
+        require_angles("JointSpace", low=low[bounded], high=high[bounded])
         low[cont], high[cont] = -math.pi, math.pi
         if np.any(low >= high):
             raise InputError(f"empty joint interval: low {low.tolist()} high {high.tolist()}")
@@ -99,6 +100,7 @@ class JointSpace:
         """Finite numbers (``require_finite``), and configurations with one value per joint: numpy would
         broadcast a 3-vector against a 2-joint space and answer for a space that is not this one."""
         require_finite(where, **values) if t is _UNSET else require_finite(where, t=t, **values)
+        require_angles(where, **values)
         n = self.low.size
         for name, value in values.items():
             shape = np.shape(value)

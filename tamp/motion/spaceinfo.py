@@ -13,7 +13,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from tamp.errors import InputError
-from tamp.motion.finite import describe, require_finite, require_finite_q, require_real
+from tamp.motion.finite import MAX_ANGLE, describe, require_angles, require_finite, require_finite_q, require_real
 from tamp.motion.space import JointSpace, require_step
 
 __all__ = ["Checker", "BatchChecker", "CertifyingChecker", "Pieces", "SpaceInfo", "DEFAULT_RESOLUTION", "FINE_FACTOR"]
@@ -189,6 +189,7 @@ class SpaceInfo:
             self.space._require("SpaceInfo.check_motion", a=given, b=b)
             raise
         n = self._steps(d, resolution, "SpaceInfo.check_motion", a=given, b=b)
+        require_angles("SpaceInfo.check_motion", a=a, b=b)
         if resolution is not None and resolution < self.resolution:
             if self._uncertified is not None:
                 return self._check_fine(a, d, n)
@@ -315,6 +316,8 @@ class SpaceInfo:
             d = [(y - x + pi) % two_pi - pi for x, y in zip(a, b)]
             span = max(map(abs, d))
             bad = not math.isfinite(span + sum(d))  # max() passes over a NaN that is not first; the sum does not
+            if not bad and not max(map(abs, a)) <= MAX_ANGLE:  # then b's differences, bounded, keep b near a
+                require_angles("SpaceInfo.check_motion", a=np.array(a, dtype=float))
         except (TypeError, ValueError):
             bad = True
         if bad:
@@ -474,6 +477,7 @@ class SpaceInfo:
     def certify_motion(self, a: np.ndarray, b: np.ndarray) -> bool:
         """Every configuration of the straight motion a -> b is collision-free (proven, see ``certify_path``)."""
         require_finite("SpaceInfo.certify_motion", a=a, b=b)
+        require_angles("SpaceInfo.certify_motion", a=a, b=b)
         a = np.asarray(a, dtype=float)
         return self._certified(a[None, :], self.space._difference(a, b)[None, :]) < 0
 
@@ -493,6 +497,7 @@ class SpaceInfo:
         gets a sampled check at resolution / 4 instead.
         """
         require_finite("SpaceInfo.certify_path", path=path)
+        require_angles("SpaceInfo.certify_path", path=path)
         path = np.asarray(path, dtype=float)
         if len(path) < 2:
             return -1

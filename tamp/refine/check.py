@@ -29,6 +29,7 @@ import numpy as np
 from tamp.errors import InputError, Location
 from tamp.lang.model import Domain, Problem
 from tamp.motion import Box
+from tamp.motion.finite import MAX_ANGLE
 from tamp.refine.checkgeom import (
     Fixed, Held, Hit, SceneGeometry, angle_close, boxes_overlap, compose, end_effector, relative, wrap,
 )
@@ -218,6 +219,10 @@ class _Shape:
     def vector(self, v: Any, ctx: str, size: int | None = None, what: str = "numbers") -> np.ndarray:
         items = self.seq(v, ctx)
         out = np.array([self.number(x, f"{ctx}[{i}]") for i, x in enumerate(items)], dtype=float)
+        big = np.flatnonzero(~(np.abs(out) <= MAX_ANGLE))
+        if big.size:  # no configuration or pose tamp writes is; far past it a motion would be checked at its ends only
+            raise self.fail(f"{ctx}[{int(big[0])}] is {out[big[0]]:.4g}, beyond +-{MAX_ANGLE:g}: no configuration "
+                            "or pose of a solution is")
         if size is not None and out.size != size:
             raise self.fail(f"{ctx} has {out.size} {what}, expected {size}")
         return out

@@ -20,11 +20,13 @@ from tamp.lang.model import Domain, Problem
 from tamp.lang.yamlio import Y
 from tamp.motion import PLANNERS, ArmSpec, Box, World, reach
 from tamp.motion.planners.base import MIN_RANGE
-from tamp.motion.arm import ik
+from tamp.motion.arm import MAX_EXTENT, ik
+from tamp.motion.finite import MAX_ANGLE
 from tamp.refine.model import MAX_ITERATIONS, MAX_RESOLUTION, MIN_RESOLUTION, Place, Placement, PlannerSettings, Pose, Scene, SceneObject
 from tamp.refine.shapes import overlap
 
 SCENE_KEYS = {"arm", "locations", "objects", "obstacles", "planner", "placement", "description"}
+GEOMETRY_BOUND = min(MAX_EXTENT, MAX_ANGLE)  # every coordinate, size and angle of a scene is at most this in size
 ARM_KEYS = {"base", "links", "start"}
 LINK_KEYS = {"length", "width", "limits"}
 PLACE_KEYS = {"slots", "rest"}
@@ -105,7 +107,8 @@ class _SceneReader:
         return all(k in y.value for k in required)
 
     def number(self, y: Y, what: str, positive: bool = False, integer: bool = False,
-               example: str | None = None) -> float | None:
+               example: str | None = None, bound: float | None = None) -> float | None:
+        """``bound``: a geometric number (a length, a coordinate, an angle) is at most this in size."""
         v = _as_number(y.value)
         if integer and isinstance(v, float) and math.isfinite(v) and v.is_integer() and abs(v) <= 2 ** 62:
             v = int(v)  # 5.0e3 is a whole number too
@@ -117,16 +120,21 @@ class _SceneReader:
         if positive and v <= 0:
             self.err(f"{what} must be positive", f"got {v}", y.loc)
             return None
+        if bound is not None and not abs(v) <= bound:
+            self.err(f"{what} must be within +-{bound:g}", f"got {v:.4g}; lengths are in units in which the arm is "
+                     "a few units long, angles in radians", y.loc)
+            return None
         return v
 
     def numbers(self, y: Y, counts: Sequence[int], what: str, positive: bool = False,
-                shape: str = "") -> tuple[float, ...] | None:
+                shape: str = "", bound: float = GEOMETRY_BOUND) -> tuple[float, ...] | None:
+        """A list of geometric numbers (coordinates, sizes, angles), each at most ``bound`` in size."""
         shape = shape or " or ".join(f"[{', '.join('x y theta'.split()[:n])}]" for n in counts)
         if not y.is_list or len(y.value) not in counts:
             self.err(f"{what} must be a list of {' or '.join(map(str, counts))} numbers",
                      f"got {_describe(y)}; write it as {shape}", y.loc)
             return None
-        out = [self.number(v, what, positive) for v in y.value]
+        out = [self.number(v, what, positive, bound=bound) for v in y.value]
         return None if any(v is None for v in out) else tuple(float(v) for v in out)
 
     def mapping(self, y: Y | None, what: str) -> dict[str, Y]:
@@ -179,8 +187,9 @@ class _SceneReader:
             if not self.keys(ly, LINK_KEYS, ("length",), f"link {i}"):
                 ok = False
                 continue
-            length = self.number(ly.get("length"), f"link {i}'s length", positive=True)
-            width = self.number(ly.get("width"), f"link {i}'s width", positive=True) if ly.get("width") else 0.1
+            length = self.number(ly.get("length"), f"link {i}'s length", positive=True, bound=GEOMETRY_BOUND)
+            width = (self.number(ly.get("width"), f"link {i}'s width", positive=True, bound=GEOMETRY_BOUND)
+                     if ly.get("width") else 0.1)
             lim = None
             ly_lim = ly.get("limits")
             if ly_lim is not None and ly_lim.value is not None:
@@ -199,6 +208,10 @@ class _SceneReader:
         if not ok:
             return None, ()
         if not base_ok:  # reported: without a base no reach is known, so no slot is said to be out of it
+            return None, ()
+        if not sum(lengths) <= MAX_EXTENT:
+            self.err(f"the arm's links add up to {sum(lengths):.4g}, more than the {MAX_EXTENT:g} an arm may reach",
+                     "use units in which the arm is a few units long", links.loc)
             return None, ()
         arm = ArmSpec(tuple(lengths), tuple(widths), base, tuple(limits))
         start = tuple(0.0 for _ in lengths)
@@ -224,7 +237,8 @@ class _SceneReader:
             center = self.numbers(oy.get("center"), (2,), f"the center of obstacle '{name}'")
             size = self.numbers(oy.get("size"), (2,), f"the size of obstacle '{name}'", positive=True,
                                 shape="[width, height]")
-            angle = self.number(oy.get("angle"), f"the angle of obstacle '{name}'") if oy.get("angle") else 0.0
+            angle = (self.number(oy.get("angle"), f"the angle of obstacle '{name}'", bound=GEOMETRY_BOUND)
+                     if oy.get("angle") else 0.0)
             if center and size and angle is not None:
                 out[name] = Box(center, size, angle)
         return out

@@ -275,6 +275,8 @@ def test_a_bad_seed_gets_an_example_seed(value, example):
     assert "the planner's seed must be a whole number" in err and example in err and "5000" not in err
 
 
-def test_a_refused_slot_is_the_one_error_not_a_slot_count_too():
-    errors = scene_errors(DEFAULT.replace("[1.9, 0.0]", "[1e308, 0.0]", 1))
-    assert len(errors) == 1 and "out of the arm's reach" in errors[0], errors
+@pytest.mark.parametrize("slot,says", [("[1e5, 0.0]", "out of the arm's reach"),
+                                       ("[1e308, 0.0]", "a slot of 'left' must be within +-1e+06")])
+def test_a_refused_slot_is_the_one_error_not_a_slot_count_too(slot, says):
+    errors = scene_errors(DEFAULT.replace("[1.9, 0.0]", slot, 1))
+    assert len(errors) == 1 and says in errors[0], errors

@@ -18,7 +18,7 @@ import numpy as np
 
 from tamp.errors import InputError
 from tamp.outcome import Status
-from tamp.motion.finite import require_finite
+from tamp.motion.finite import describe, require_angles, require_finite
 from tamp.motion.smooth import shortcut
 from tamp.motion.spaceinfo import FINE_FACTOR, SpaceInfo
 from tamp.words import plural
@@ -88,7 +88,9 @@ class Budget:
         return Budget(its, secs)
 
     def __repr__(self) -> str:
-        return f"Budget(max_iterations={self.max_iterations}, max_seconds={self.max_seconds}, used={self.iterations})"
+        # seconds to 6 digits: a default limit is set at the first plan() as its start time plus 10 s
+        secs = self.max_seconds if self.max_seconds is None else float(f"{self.max_seconds:.6g}")
+        return f"Budget(max_iterations={self.max_iterations}, max_seconds={secs}, used={self.iterations})"
 
 
 @dataclass
@@ -100,7 +102,11 @@ class MotionQuery:
     goals: np.ndarray
 
     def __post_init__(self) -> None:
+        if not isinstance(self.si, SpaceInfo):  # a World passed for it ended in "no attribute 'dim'"
+            raise InputError(f"MotionQuery: si must be a SpaceInfo, got {describe(self.si)}",
+                             "space_info(world) makes one: MotionQuery(space_info(world), start, goals)")
         require_finite("MotionQuery", start=self.start, goals=self.goals)
+        require_angles("MotionQuery", start=self.start, goals=self.goals)
         self.start = np.asarray(self.start, dtype=float)
         goals = np.asarray(self.goals, dtype=float)
         if goals.ndim == 1:
@@ -245,6 +251,9 @@ class Planner(abc.ABC):
         if not isinstance(budget, Budget):
             raise InputError(f"{self.NAME}: plan() needs a Budget, got {type(budget).__name__}",
                              "e.g. Budget(max_iterations=5000) or Budget(max_seconds=2.0)")
+        if not isinstance(query, MotionQuery):
+            raise InputError(f"{self.NAME}: plan() needs a MotionQuery, got {describe(query)}",
+                             "MotionQuery(space_info(world), start, goals)")
         si = query.si
         checks0 = si.checks
         t0 = time.perf_counter()
