@@ -647,28 +647,32 @@ def _cmd_explain(args) -> int:
 
 
 def _cmd_graph(args) -> int:
-    from tamp.task.export import FORMATS
-    from tamp.task.graph import build_graph
+    from tamp.task.export import export_text
+    from tamp.task.graph import build_graph, out_of_memory
     from tamp.task.ground import ground
 
     if args.output == "-":
         args.output = None  # '-' is stdout, as without -o
     domain, problem, _scene = _load(args)
     sg = build_graph(ground(domain, problem, args.max_bindings), args.max_states, args.max_transitions)
-    text = FORMATS[args.format](sg)
-    if args.output:
-        from tamp.outfiles import write_atomic
+    text = export_text(sg, args.format)
+    try:
+        if args.output:
+            from tamp.outfiles import write_atomic
 
-        try:
-            write_atomic(args.output, text)
-        except OSError as e:
-            print(f"tamp: error: {args.output}: cannot write: {e.strerror}", file=sys.stderr)
-            return 2
-        print(f"wrote {plural(sg.num_states, 'state')} and {plural(sg.num_edges, 'transition')} to {args.output}",
-              file=sys.stderr)
-    else:
-        sys.stdout.write(text)
-    return 0
+            try:
+                write_atomic(args.output, text)
+            except OSError as e:
+                print(f"tamp: error: {args.output}: cannot write: {e.strerror}", file=sys.stderr)
+                return 2
+            print(f"wrote {plural(sg.num_states, 'state')} and {plural(sg.num_edges, 'transition')} to "
+                  f"{args.output}", file=sys.stderr)
+        else:
+            sys.stdout.write(text)
+        return 0
+    except MemoryError:  # encoding the text as it is written (a copy as large as it)
+        text = None
+    raise out_of_memory(sg, f"writing the state graph as {args.format}")
 
 
 # ------------------------------------------------------------------ bench (tamp.bench)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 from typing import TYPE_CHECKING
 
-from tamp.task.graph import StateGraph
+from tamp.task.graph import StateGraph, out_of_memory
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -75,3 +75,13 @@ def to_json(sg: StateGraph) -> str:
 
 
 FORMATS = {"dot": to_dot, "graphml": to_graphml, "json": to_json}
+
+
+def export_text(sg: StateGraph, fmt: str) -> str:
+    """The graph in format ``fmt`` (a key of ``FORMATS``). Running out of memory on the way (networkx's copy
+    of a large graph, the text itself) is a LimitExceeded, one line naming the limits, not a traceback."""
+    try:
+        return FORMATS[fmt](sg)
+    except MemoryError:
+        pass  # raised below, once the frames holding the memory are freed
+    raise out_of_memory(sg, f"writing the state graph as {fmt}")

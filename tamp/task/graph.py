@@ -295,11 +295,7 @@ class StateGraph:
         try:
             self._grow(ids)
         except MemoryError:  # numpy's _ArrayMemoryError too: one line, not a traceback
-            raise LimitExceeded(
-                f"out of memory while building the state graph ({plural(self.num_states, 'state')}, "
-                f"{plural(self.num_edges, 'transition')} so far)",
-                "lower --max-states or --max-transitions so that it stops sooner, or add constraints or "
-                "preconditions that rule states and transitions out", self.location) from None
+            raise out_of_memory(self, "building the state graph", " so far") from None
 
     def _grow(self, ids: np.ndarray) -> None:
         S = self._store.rows[ids]
@@ -338,6 +334,17 @@ class StateGraph:
             w = self._c.w
             self._goal.data[before:n] = self._c.goal(fresh[:, :w], fresh[:, w:].view(np.int64))
         return ids
+
+
+def out_of_memory(sg: StateGraph, doing: str, so_far: str = "") -> LimitExceeded:
+    """The error for a MemoryError (numpy's _ArrayMemoryError too) while ``doing`` something with ``sg``
+    (building it, searching it, exporting it): one line naming the graph's size and the limits that make
+    it smaller, not a traceback. Raise it outside the ``except`` block where the memory can be: the
+    MemoryError's frames (and the arrays they hold) are freed only once that block is left."""
+    return LimitExceeded(
+        f"out of memory while {doing} ({plural(sg.num_states, 'state')}, {plural(sg.num_edges, 'transition')}"
+        f"{so_far})", "lower --max-states or --max-transitions so that it stops sooner, or add constraints or "
+        "preconditions that rule states and transitions out", sg.location)
 
 
 EAGER_STATES, EAGER_BATCHES, EAGER_TRANSITIONS = 4096, 256, 1_000_000

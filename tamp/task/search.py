@@ -24,7 +24,7 @@ from tamp.errors import InputError, LimitExceeded
 from tamp.outcome import Status
 from tamp.task import vec as V
 from tamp.task.compact import best_edge
-from tamp.task.graph import GOAL, StateGraph
+from tamp.task.graph import GOAL, StateGraph, out_of_memory
 from tamp.task.heuristics import HEURISTICS, BatchHeuristic
 from tamp.task.onthefly import NoPlan, frontier_search, greedy_search
 from tamp.words import plural
@@ -207,8 +207,9 @@ def search(sg: StateGraph, name: str = "dijkstra", heuristic: str = "hmax",
                             f"no goal state is reachable (the graph has {sg.num_states:,} safe "
                             f"state{'' if sg.num_states == 1 else 's'})")
     excluded = frozenset(excluded)
-    h = _heuristic(sg, hname, "node" if networkx else "batch", heuristics)
+    no_memory = False
     try:
+        h = _heuristic(sg, hname, "node" if networkx else "batch", heuristics)
         if networkx:
             import networkx as nx
 
@@ -220,6 +221,10 @@ def search(sg: StateGraph, name: str = "dijkstra", heuristic: str = "hmax",
             path = spec.compact(sg, excluded, h)
     except NoPlan as e:
         return SearchResult(Status.UNSOLVABLE, [], name, hname, time.perf_counter() - t0, str(e))
+    except MemoryError:  # the search's own arrays, heap or heuristic (the graph's growth says so itself)
+        no_memory = True  # raised below, once the frames holding the memory are freed
+    if no_memory:
+        raise out_of_memory(sg, f"searching the state graph with {name}")
     steps = []
     for u, v in zip(path[:-1], path[1:]):
         k, cost = best_edge(sg, u, v, excluded)
