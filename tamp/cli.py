@@ -634,11 +634,10 @@ def _cmd_validate(args) -> int:
 
 def _cmd_explain(args) -> int:
     from tamp.explain import DEFAULT_MAX_LIFT, explain, explanation_lines
-    from tamp.task.graph import transition_limit
 
     domain, problem, scene = _load(args)
-    with transition_limit(args.max_transitions):  # explain's graphs (tamp.explain passes --max-states only)
-        ex = explain(domain, problem, scene, args.max_lift or DEFAULT_MAX_LIFT, args.max_states)
+    ex = explain(domain, problem, scene, args.max_lift or DEFAULT_MAX_LIFT, args.max_states, args.max_transitions,
+                 args.max_bindings)
     if args.json:
         print(json.dumps(ex.to_json(), indent=1))
     else:

@@ -24,7 +24,8 @@ from tamp.lang import expr as E
 from tamp.lang.model import Domain, Problem
 from tamp.refine.records import json_number
 from tamp.task.ground import fmt_atom
-from tamp.task.graph import DEFAULT_MAX_STATES
+from tamp.task.graph import DEFAULT_MAX_STATES, GraphLimit
+from tamp.task.ground import DEFAULT_MAX_BINDINGS
 from tamp.task.solve import TaskPlanner, TaskSolution
 from tamp.task.validate import validate, witness
 from tamp.words import plural
@@ -74,7 +75,8 @@ class Explanation:
     never_applicable: list[str] = field(default_factory=list)  # the precondition holds in no reachable safe state
     always_forbidden: dict[str, list[str]] = field(default_factory=dict)  # applies, but every result is forbidden
     constraints: int = 0  # how many the domain has
-    not_tried: list[str] = field(default_factory=list)  # relaxations whose graph exceeded --max-states
+    not_tried: list[str] = field(default_factory=list)  # relaxations a limit stopped (--max-states, ...)
+    not_tried_why: dict[str, "NotTried"] = field(default_factory=dict)  # which limit stopped each
     refined_cost: int | None = None  # with a scene: the cost of the plan that refined
     init_violations: list[str] = field(default_factory=list)
     geometry: list[str] = field(default_factory=list)  # refinement failures by cause, with the scene entry to change
@@ -87,7 +89,9 @@ class Explanation:
         return {"domain": self.domain, "problem": self.problem, "solvable": self.solvable,
                 "refined_cost": None if self.refined_cost is None else json_number(self.refined_cost),
                 "constraints": self.constraints, "always_forbidden": self.always_forbidden,
-                "not_tried": self.not_tried, "cost": None if self.cost is None else json_number(self.cost), "states": self.states, "edges": self.edges,
+                "not_tried": self.not_tried,
+                "not_tried_why": {k: {"why": v.phrase(1), "option": v.option} for k, v in self.not_tried_why.items()},
+                "cost": None if self.cost is None else json_number(self.cost), "states": self.states, "edges": self.edges,
                 "init_violations": self.init_violations,
                 "goal_facts": [{"fact": g.text, "reachable": g.reachable, "why": g.why} for g in self.goal_facts],
                 "constraint_sets": [rel(r) for r in self.constraint_sets],
@@ -100,12 +104,45 @@ def _conjuncts(goal: E.Expr) -> list[E.Expr]:
     return list(goal.operands) if isinstance(goal, E.And) else [goal]
 
 
-def _solve(domain: Domain, problem: Problem, max_states: int) -> TaskSolution | None:
-    """The relaxed problem's plan; None when its graph would exceed ``max_states`` (that set is not tried)."""
+@dataclass(frozen=True)
+class NotTried:
+    """A relaxed problem a limit stopped, and which: ``kind`` "graph" (``option`` --max-states or
+    --max-transitions), "grounding" (--max-bindings), "memory", or "other" (``message`` says what)."""
+
+    kind: str
+    option: str | None = None
+    message: str = ""
+
+    def phrase(self, n: int) -> str:
+        """What stopped ``n`` relaxed problems: 'its graph exceeds --max-transitions', 'their graphs ...'."""
+        one = n == 1
+        if self.kind == "graph":
+            return f"{'its graph exceeds' if one else 'their graphs exceed'} {self.option}"
+        if self.kind == "grounding":
+            return f"{'its grounding exceeds' if one else 'their groundings exceed'} {self.option}"
+        if self.kind == "memory":
+            return "memory ran out"
+        return self.message
+
+
+def _not_tried(e: LimitExceeded) -> NotTried:
+    """Which limit ``e`` is: the graph's say so (GraphLimit.option); the grounding's name --max-bindings in
+    their hint ('... or raise --max-bindings'); the rest (a value or a plan's cost beyond 64 bits) are told."""
+    if isinstance(e, GraphLimit):
+        return NotTried("graph", e.option) if e.option else NotTried("memory")
+    m = re.search(r"raise (--max-bindings)\b", e.hint)
+    return NotTried("grounding", m.group(1)) if m else NotTried("other", message=e.message)
+
+
+Limits = dict  # the TaskPlanner's limits: max_states, max_transitions, max_bindings
+
+
+def _solve(domain: Domain, problem: Problem, limits: Limits) -> TaskSolution | NotTried:
+    """The relaxed problem's plan; what stopped it when a limit did (that set is not tried)."""
     try:
-        return TaskPlanner(domain, problem, max_states=max_states).plan()
-    except LimitExceeded:
-        return None
+        return TaskPlanner(domain, problem, **limits).plan()
+    except LimitExceeded as e:
+        return _not_tried(e)
 
 
 def _relaxation(removed: tuple[str, ...], sol: TaskSolution) -> Relaxation:
@@ -170,7 +207,7 @@ def _applicability(tp: TaskPlanner, actions) -> list[Applicability]:
 # --- goal facts ---------------------------------------------------------------------
 
 
-def _goal_facts(domain: Domain, problem: Problem, tp: TaskPlanner, max_states: int) -> list[GoalFact]:
+def _goal_facts(domain: Domain, problem: Problem, tp: TaskPlanner, limits: Limits) -> list[GoalFact]:
     """Each goal conjunct on its own: reachable or not, and for an atom that is not, why."""
     sg = tp.graph
     task = tp.task
@@ -182,9 +219,10 @@ def _goal_facts(domain: Domain, problem: Problem, tp: TaskPlanner, max_states: i
     out = []
     for c in _conjuncts(problem.goal):
         text = E.unparse(c)
-        sub = _solve(domain, replace(problem, goal=c), max_states)
-        if sub is None:
-            out.append(GoalFact(text, False, "not known: its graph exceeds --max-states"))
+        sub = _solve(domain, replace(problem, goal=c), limits)
+        if isinstance(sub, NotTried):
+            raise_it = f" (raise {sub.option} to know)" if sub.option else ""
+            out.append(GoalFact(text, False, f"not known: {sub.phrase(1)}{raise_it}"))
             continue
         if sub:
             out.append(GoalFact(text, True))
@@ -253,8 +291,8 @@ def _violation(domain: Domain, problem: Problem, rel: Relaxation, sol: TaskSolut
             f"{joined}")
 
 
-def _constraint_sets(domain: Domain, problem: Problem, bound: int, max_states: int,
-                     not_tried: list[str]) -> tuple[list[Relaxation], bool]:
+def _constraint_sets(domain: Domain, problem: Problem, bound: int, limits: Limits,
+                     not_tried: dict[str, NotTried]) -> tuple[list[Relaxation], bool]:
     names = list(domain.constraints)
     found: list[Relaxation] = []
     for k in range(1, min(bound, len(names)) + 1):
@@ -262,9 +300,9 @@ def _constraint_sets(domain: Domain, problem: Problem, bound: int, max_states: i
             if any(set(r.removed) <= set(combo) for r in found):
                 continue  # not minimal
             relaxed = replace(domain, constraints={n: c for n, c in domain.constraints.items() if n not in combo})
-            sol = _solve(relaxed, problem, max_states)
-            if sol is None:
-                not_tried.append("without " + " and ".join(combo))
+            sol = _solve(relaxed, problem, limits)
+            if isinstance(sol, NotTried):
+                not_tried["without " + " and ".join(combo)] = sol
             elif sol:
                 rel = _relaxation(combo, sol)
                 rel.violation = _violation(domain, problem, rel, sol)
@@ -274,8 +312,8 @@ def _constraint_sets(domain: Domain, problem: Problem, bound: int, max_states: i
     return found, len(names) > bound
 
 
-def _goal_sets(domain: Domain, problem: Problem, bound: int, max_states: int, unreachable: set[str],
-               not_tried: list[str]) -> tuple[list[Relaxation], bool]:
+def _goal_sets(domain: Domain, problem: Problem, bound: int, limits: Limits, unreachable: set[str],
+               not_tried: dict[str, NotTried]) -> tuple[list[Relaxation], bool]:
     """The smallest sets of goal facts to drop; each holds every fact that is unreachable on its own."""
     parts = _conjuncts(problem.goal)
     must = {i for i, p in enumerate(parts) if E.unparse(p) in unreachable}
@@ -288,9 +326,9 @@ def _goal_sets(domain: Domain, problem: Problem, bound: int, max_states: int, un
                 continue  # dropping nothing is the problem itself; dropping everything says nothing
             rest = [p for i, p in enumerate(parts) if i not in combo]
             goal = rest[0] if len(rest) == 1 else E.And(tuple(rest)) if rest else E.BoolConst(True)
-            sol = _solve(domain, replace(problem, goal=goal), max_states)
-            if sol is None:
-                not_tried.append("without the goal " + " and ".join(E.unparse(parts[i]) for i in combo))
+            sol = _solve(domain, replace(problem, goal=goal), limits)
+            if isinstance(sol, NotTried):
+                not_tried["without the goal " + " and ".join(E.unparse(parts[i]) for i in combo)] = sol
             elif sol:
                 found.append(_relaxation(tuple(E.unparse(parts[i]) for i in combo), sol))
         if found:
@@ -327,8 +365,12 @@ def _never_applicable(domain: Domain, tp: TaskPlanner) -> tuple[list[str], dict[
 
 
 def explain(domain: Domain, problem: Problem, scene=None, bound: int = DEFAULT_MAX_LIFT,
-            max_states: int = DEFAULT_MAX_STATES) -> Explanation:
-    tp = TaskPlanner(domain, problem, max_states=max_states)
+            max_states: int = DEFAULT_MAX_STATES, max_transitions: int | None = None,
+            max_bindings: int = DEFAULT_MAX_BINDINGS) -> Explanation:
+    """Why ``problem`` has no plan (see the module docstring); every graph, the relaxed problems' too, within
+    the limits given (``max_transitions`` None: ``graph.transition_limit``'s, by default 10,000,000)."""
+    limits = dict(max_states=max_states, max_transitions=max_transitions, max_bindings=max_bindings)
+    tp = TaskPlanner(domain, problem, **limits)
     sol = tp.plan()
     tp.graph.expand_all()
     sg = tp.graph
@@ -343,13 +385,14 @@ def explain(domain: Domain, problem: Problem, scene=None, bound: int = DEFAULT_M
         if scene is not None:
             ex.geometry, ex.refined_cost = geometry_causes(domain, problem, scene, tp)
         return ex
-    ex.goal_facts = _goal_facts(domain, problem, tp, max_states)
-    ex.constraint_sets, hit = _constraint_sets(domain, problem, bound, max_states, ex.not_tried)
+    ex.goal_facts = _goal_facts(domain, problem, tp, limits)
+    ex.constraint_sets, hit = _constraint_sets(domain, problem, bound, limits, ex.not_tried_why)
     if not ex.constraint_sets:
         unreachable = {g.text for g in ex.goal_facts if not g.reachable}
-        ex.goal_sets, hit2 = _goal_sets(domain, problem, bound, max_states, unreachable, ex.not_tried)
+        ex.goal_sets, hit2 = _goal_sets(domain, problem, bound, limits, unreachable, ex.not_tried_why)
         hit = hit or hit2
     ex.bound_hit = hit
+    ex.not_tried = list(ex.not_tried_why)
     return ex
 
 
@@ -463,7 +506,11 @@ def explanation_lines(ex: Explanation, dname: str, pname: str) -> list[str]:
             lines.append("Dropping goal facts does not help either (within the bound).")
     if ex.bound_hit:
         lines.append(f"(Only sets of up to {ex.bound} were tried: --max-lift N tries larger ones.)")
-    if ex.not_tried:
-        lines.append("Not tried, their graphs exceed --max-states: " + "; ".join(ex.not_tried[:6])
-                     + (f"; and {len(ex.not_tried) - 6} more" if len(ex.not_tried) > 6 else ""))
+    groups: dict[NotTried, list[str]] = {}
+    for label in ex.not_tried:  # by what stopped them, in the order they were tried
+        groups.setdefault(ex.not_tried_why.get(label, NotTried("graph", "--max-states")), []).append(label)
+    for why, labels in groups.items():
+        raise_it = f" (raise {why.option} to try {'it' if len(labels) == 1 else 'them'})" if why.option else ""
+        lines.append(f"Not tried, {why.phrase(len(labels))}{raise_it}: " + "; ".join(labels[:6])
+                     + (f"; and {len(labels) - 6} more" if len(labels) > 6 else ""))
     return lines + never

@@ -63,6 +63,15 @@ def transition_limit(n: int | None):
         _transitions_default.reset(token)
 
 
+class GraphLimit(LimitExceeded):
+    """A limit of the state graph was hit: ``option`` names it (``--max-states``, ``--max-transitions``), or
+    memory ran out (``option`` is None). For callers that report which (``tamp explain``'s relaxations)."""
+
+    def __init__(self, message: str, hint: str, location: Location | None, option: str | None = None):
+        super().__init__(message, hint, location)
+        self.option = option
+
+
 class _Column:
     """A growable 1-D array (amortised appends, 1.5x growth)."""
 
@@ -303,11 +312,11 @@ class StateGraph:
         total = self.num_edges + len(u)
         if total > self.max_transitions:  # before the edge arrays (and the states) grow
             done = int(self._expanded.view().sum())
-            raise LimitExceeded(
+            raise GraphLimit(
                 f"the state graph has more than {plural(self.max_transitions, 'transition')} ({total:,} after "
                 f"expanding {done + len(ids):,} of {plural(self.num_states, 'state')} found so far)",
                 "raise --max-transitions, or add preconditions or constraints that rule transitions out",
-                self.location)
+                self.location, "--max-transitions")
         self._expanded.data[ids] = True
         counts = np.bincount(u, minlength=len(ids))
         first = self.num_edges + np.cumsum(counts) - counts
@@ -324,9 +333,9 @@ class StateGraph:
         ids = self._store.insert(rows)
         n = self._store.n
         if n > self.max_states:
-            raise LimitExceeded(
+            raise GraphLimit(
                 f"the state graph has more than {plural(self.max_states, 'state')} (after expanding {expanded:,})",
-                "raise --max-states, or add constraints that rule states out", self.location)
+                "raise --max-states, or add constraints that rule states out", self.location, "--max-states")
         if n > before:
             for col in (self._expanded, self._goal, self._first, self._count):
                 col.resize(n)
@@ -341,7 +350,7 @@ def out_of_memory(sg: StateGraph, doing: str, so_far: str = "") -> LimitExceeded
     (building it, searching it, exporting it): one line naming the graph's size and the limits that make
     it smaller, not a traceback. Raise it outside the ``except`` block where the memory can be: the
     MemoryError's frames (and the arrays they hold) are freed only once that block is left."""
-    return LimitExceeded(
+    return GraphLimit(
         f"out of memory while {doing} ({plural(sg.num_states, 'state')}, {plural(sg.num_edges, 'transition')}"
         f"{so_far})", "lower --max-states or --max-transitions so that it stops sooner, or add constraints or "
         "preconditions that rule states and transitions out", sg.location)
