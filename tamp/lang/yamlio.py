@@ -627,6 +627,8 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
         context = "a puzzle file is one document: put the domain and the problem in files of their own"
     elif "expected <block end>" in problem:
         context = "check the indentation: the keys of one mapping must line up"
+    elif "expected '<document start>'" in problem and mark is not None:
+        return _after_document(file, text, mark)
     unclosed = _unclosed_flow(e, text)
     if unclosed is not None:
         return unclosed(file)
@@ -654,6 +656,25 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
         context += "; inside {...} YAML splits at every comma and '?' starts a key: " \
                    "write one 'key: value' line per entry, or quote each value"
     return InputError(f"YAML syntax error: {problem}", context, loc)
+
+
+_DOCUMENT_END = re.compile(r"\.\.\.(?=[ \t]|$)")  # '...' at the start of a line, then a blank, a comment or nothing
+
+
+def _after_document(file: str, text: str, mark) -> InputError:
+    """Text where the document is over: after a document-end marker '...' (YAML: the document ends there;
+    only comments, or a new document, may follow), or after a top level written as {...}, [...] or a
+    quoted text, which ends at its closing bracket or quote."""
+    loc = _loc(file, mark)
+    lines = text.split("\n")[: mark.line]
+    end = next((n for n in range(len(lines) - 1, -1, -1) if _DOCUMENT_END.match(lines[n])), None)
+    if end is not None:
+        return InputError(f"YAML syntax error: text after the document-end marker '...' of line {end + 1}",
+                          "'...' ends the YAML document, and a puzzle file is one document: remove the '...' "
+                          "line, or what follows it", loc)
+    return InputError("YAML syntax error: more text after the end of the file's top-level value",
+                      "a top level written as {...}, [...] or a quoted text ends at its closing bracket or quote: "
+                      "write the file as 'key: value' lines", loc)
 
 
 _CLOSERS = {"flow mapping": ("{", "}", "mapping"), "flow sequence": ("[", "]", "list")}
