@@ -63,3 +63,47 @@ def test_a_domain_with_text_after_its_end_marker_is_one_line_exit_2(capsys, tmp_
     assert code == 2
     (line,) = err
     assert f"d.yaml:{cut + 2}:1: YAML syntax error: text after the document-end marker '...' of line {cut + 1}" in line
+
+
+# --- defect 4: a quote left open in mid-file -------------------------------------------------------------
+
+
+def test_an_open_quote_in_mid_file_is_said_at_the_quote_not_at_the_next_apostrophe(capsys, tmp_path):
+    # the problem's name opened with ' on line 2; the next apostrophe is the comment's "report's" on line 20
+    problem = DEFAULT.replace("problem: default\n", "problem: 'default\n", 1)
+    assert problem.split("\n")[19].startswith("# The report's scene")
+    code, err = validate(capsys, tmp_path, RIVER, problem)
+    assert code == 2
+    (line,) = err
+    assert line.startswith(f"tamp: error: {tmp_path / 'p.yaml'}:2:10: YAML syntax error: the text opened with ' "
+                           "here runs on to line 20, where YAML fails (")
+    assert "at 20:14)" in line and "is its closing ' missing? end it with ' on this line" in line
+
+
+@pytest.mark.parametrize("text, where, runs_to, fails_at", [
+    # the rest of a flow list read as quoted text: the quote, not the '[', is the cause
+    ("domain: x\ntypes: ['item, bank]\npredicates:\n  at: [item, bank]\n# it's\n", "2:9", 5, "5:6"),
+    # a quoted key over lines: the scanner's 'while scanning a simple key'
+    ("domain: x\npredicates:\n  at: [a]\n  'p: [a]\n  q: [a]\n  r: [it's]\n", "4:3", 6, "6:10"),
+    # double quotes, closed by a later value's opening quote
+    ('domain: x\ndescription: "river\n  a\n  path: "a b"\n', "2:14", 4, "4:10"),
+    # inside the quoted text: a '---' line
+    ("domain: x\ndescription: 'river\n---\n  b'\n", "2:14", 3, "3:1"),
+])
+def test_runaway_quotes_are_said_where_they_open(text, where, runs_to, fails_at):
+    msg = syntax_error(text)
+    quote = text.split("\n")[int(where.split(":")[0]) - 1][int(where.split(":")[1]) - 1]
+    assert msg.startswith(f"f.yaml:{where}: YAML syntax error: the text opened with {quote} here runs on to line "
+                          f"{runs_to}, where YAML fails (")
+    assert f" at {fails_at})" in msg and f"is its closing {quote} missing?" in msg
+
+
+def test_a_quote_never_closed_at_the_end_of_the_file_is_said_as_before():
+    assert syntax_error("domain: x\ndescription: 'abc\ntypes: [a]\n") == (
+        "f.yaml:2:14: YAML syntax error: the text opened with ' here is never closed (end it with ' (a ' inside it "
+        "is written ''))")
+
+
+def test_a_quoted_text_over_lines_that_is_closed_is_fine():
+    y, errors = parse_yaml("domain: x\ndescription: 'a long\n  text'\ntypes: [a]\n", "f.yaml")
+    assert y.plain()["description"] == "a long text" and errors == []

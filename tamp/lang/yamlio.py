@@ -629,6 +629,15 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
         context = "check the indentation: the keys of one mapping must line up"
     elif "expected '<document start>'" in problem and mark is not None:
         return _after_document(file, text, mark)
+    runaway = _runaway_quote(e, text)
+    if runaway is not None:
+        start, end = runaway
+        quote = text.split("\n")[start.line][start.column]
+        return InputError(f"YAML syntax error: the text opened with {quote} here runs on to line {end.line + 1}, "
+                          f"where YAML fails ({problem} at {e.problem_mark.line + 1}:{e.problem_mark.column + 1})",
+                          f"is its closing {quote} missing? end it with {quote} on this line (a {quote} inside it "
+                          "is written " + ("''" if quote == "'" else '\\"') + "): a quoted text runs over lines "
+                          f"to the next {quote}", _loc(file, start))
     unclosed = _unclosed_flow(e, text)
     if unclosed is not None:
         return unclosed(file)
@@ -656,6 +665,36 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
         context += "; inside {...} YAML splits at every comma and '?' starts a key: " \
                    "write one 'key: value' line per entry, or quote each value"
     return InputError(f"YAML syntax error: {problem}", context, loc)
+
+
+def _runaway_quote(e: yaml.MarkedYAMLError, text: str):
+    """(start, end) marks of a quoted text over several lines that the error follows or is inside, or None.
+
+    A quote left open in mid-file ('name: 'river') goes on to the next apostrophe, perhaps a comment's
+    ("the report's scene") many lines down, and the error is there: the quote to close is where it opened.
+    Inside a quoted text (a bad escape, a '---' line) the error's context is the opening quote; after one,
+    the file is scanned again up to the error for the token just before it."""
+    pm, cm, context = e.problem_mark, e.context_mark, e.context or ""
+    if pm is None or not text or "end of stream" in (e.problem or ""):
+        return None  # the file ends inside the quote: said as never closed
+    if "quoted scalar" in context:
+        return (cm, pm) if cm is not None and cm.line < pm.line else None
+    scanner = yaml.SafeLoader(text)
+    last = None
+    try:
+        while scanner.check_token():
+            token = scanner.get_token()
+            if token.start_mark.index >= pm.index:
+                break
+            last = token
+    except yaml.YAMLError:  # the error itself (a scanner's), or a later one: the tokens before it are kept
+        pass
+    before = [t for t in (last, *scanner.tokens) if t is not None and t.end_mark.index <= pm.index]
+    token = before[-1] if before else None
+    if isinstance(token, yaml.ScalarToken) and token.style in ("'", '"') and \
+            token.start_mark.line < token.end_mark.line:
+        return token.start_mark, token.end_mark
+    return None
 
 
 _DOCUMENT_END = re.compile(r"\.\.\.(?=[ \t]|$)")  # '...' at the start of a line, then a blank, a comment or nothing
