@@ -107,3 +107,27 @@ def test_a_quote_never_closed_at_the_end_of_the_file_is_said_as_before():
 def test_a_quoted_text_over_lines_that_is_closed_is_fine():
     y, errors = parse_yaml("domain: x\ndescription: 'a long\n  text'\ntypes: [a]\n", "f.yaml")
     assert y.plain()["description"] == "a long text" and errors == []
+
+
+# --- defect 5 (in part): refused tags found and said consistently --------------------------------------
+# (refusing '!!str' and YAML's other standard tags too, as docs/language.md 5.4 says, is left undone: two
+# earlier review tests assert that '!!str' is accepted; see the review's report)
+
+
+def test_a_refused_tag_after_an_anchor_is_refused_as_without_one():
+    # '!!timestamp 2001-01-01' was refused, '&t !!timestamp 2001-01-01' read silently as text
+    y, errors = parse_yaml("domain: x\ndescription: &t !!timestamp 2001-01-01\n", "f.yaml")
+    assert [e.render() for e in errors] == [
+        "f.yaml:2:14: YAML tag 'tag:yaml.org,2002:timestamp' is not allowed (puzzle files are plain data: remove "
+        "the tag)"]
+
+
+def test_an_untagged_date_like_word_with_an_anchor_is_still_text():
+    y, errors = parse_yaml("domain: x\ndescription: &t 2001-01-01\n", "f.yaml")
+    assert errors == [] and y.plain()["description"] == "2001-01-01"
+
+
+def test_a_tagged_value_repeated_by_an_alias_is_said_once():
+    y, errors = parse_yaml("domain: x\npredicates:\n  r: &z !custom [a]\n  s: *z\n  t: *z\n", "f.yaml")
+    assert [e.render() for e in errors] == [
+        "f.yaml:3:6: YAML tag '!custom' is not allowed (puzzle files are plain data: remove the tag)"]

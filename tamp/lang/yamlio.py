@@ -124,6 +124,9 @@ _SAFE_TAGS = {
 }
 
 
+_WRITTEN_TAG = re.compile(r"(?:&\S+[ \t]+)?!")  # at a node's start: a tag, perhaps after the node's anchor
+
+
 _NO_KEYS: Mapping[str, Location] = MappingProxyType({})
 
 
@@ -232,6 +235,7 @@ class _Converter:
         self.errors: list[InputError] = []
         self._depth = 0  # lists and mappings around the node being converted
         self._constructor = yaml.SafeLoader("")
+        self._tags_said: set[Location] = set()
 
     def convert(self, node: yaml.Node) -> Y:
         start = node.start_mark
@@ -360,10 +364,11 @@ class _Converter:
         return out or None
 
     def _tagged(self, node: yaml.Node) -> bool:
-        """Whether the scalar was given a tag in the text (``!!timestamp ...``), not resolved from its look."""
+        """Whether the scalar was given a tag in the text (``!!timestamp ...``, ``&a !!timestamp ...``), not
+        resolved from its look: a node starts at its tag, or at its anchor before the tag."""
         mark = node.start_mark
         line = self.lines[mark.line] if mark.line < len(self.lines) else ""
-        return line[mark.column:mark.column + 1] == "!"
+        return _WRITTEN_TAG.match(line, mark.column) is not None
 
     def _int_form(self, node: yaml.ScalarNode) -> tuple[str, str] | None:
         """(message, hint) for an integer that is not plain decimal, or None.
@@ -387,6 +392,9 @@ class _Converter:
                 f"write {shown}, or quote '{text}' if it is a name or text")
 
     def _tag_error(self, node: yaml.Node, loc: Location) -> None:
+        if loc in self._tags_said:
+            return  # a value an alias repeats (*a of '&a !custom [...]'): said once, where it is written
+        self._tags_said.add(loc)
         end = (node.end_mark.line + 1, node.end_mark.column + 1)
         self.errors.append(TagError(f"YAML tag '{node.tag}' is not allowed",
                                     "puzzle files are plain data: remove the tag", loc, end))
