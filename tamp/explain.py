@@ -134,7 +134,7 @@ def _not_tried(e: LimitExceeded) -> NotTried:
     return NotTried("grounding", m.group(1)) if m else NotTried("other", message=e.message)
 
 
-Limits = dict  # the TaskPlanner's limits: max_states, max_transitions, max_bindings
+Limits = dict[str, Any]  # the TaskPlanner's limits: max_states, max_transitions, max_bindings
 
 
 def _solve(domain: Domain, problem: Problem, limits: Limits) -> TaskSolution | NotTried:
