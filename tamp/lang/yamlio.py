@@ -687,6 +687,8 @@ def _runaway_quote(e: yaml.MarkedYAMLError, text: str):
         return None  # the file ends inside the quote: said as never closed
     if "quoted scalar" in context:
         return (cm, pm) if cm is not None and cm.line < pm.line else None
+    if len(text) >= FAST_YAML_CHARS and text[max(pm.index - 4096, 0):pm.index].rstrip()[-1:] not in ("'", '"'):
+        return None  # a large file is scanned again only when a quote ends right before the error (or a comment)
     scanner = yaml.SafeLoader(text)
     last = None
     try:
