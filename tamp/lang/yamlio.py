@@ -124,6 +124,9 @@ _SAFE_TAGS = {
 }
 
 
+_WRITTEN_TAG = re.compile(r"(?:&\S+[ \t]+)?!")  # at a node's start: a tag, perhaps after the node's anchor
+
+
 _NO_KEYS: Mapping[str, Location] = MappingProxyType({})
 
 
@@ -232,6 +235,7 @@ class _Converter:
         self.errors: list[InputError] = []
         self._depth = 0  # lists and mappings around the node being converted
         self._constructor = yaml.SafeLoader("")
+        self._tags_said: set[Location] = set()
 
     def convert(self, node: yaml.Node) -> Y:
         start = node.start_mark
@@ -360,10 +364,11 @@ class _Converter:
         return out or None
 
     def _tagged(self, node: yaml.Node) -> bool:
-        """Whether the scalar was given a tag in the text (``!!timestamp ...``), not resolved from its look."""
+        """Whether the scalar was given a tag in the text (``!!timestamp ...``, ``&a !!timestamp ...``), not
+        resolved from its look: a node starts at its tag, or at its anchor before the tag."""
         mark = node.start_mark
         line = self.lines[mark.line] if mark.line < len(self.lines) else ""
-        return line[mark.column:mark.column + 1] == "!"
+        return _WRITTEN_TAG.match(line, mark.column) is not None
 
     def _int_form(self, node: yaml.ScalarNode) -> tuple[str, str] | None:
         """(message, hint) for an integer that is not plain decimal, or None.
@@ -387,6 +392,9 @@ class _Converter:
                 f"write {shown}, or quote '{text}' if it is a name or text")
 
     def _tag_error(self, node: yaml.Node, loc: Location) -> None:
+        if loc in self._tags_said:
+            return  # a value an alias repeats (*a of '&a !custom [...]'): said once, where it is written
+        self._tags_said.add(loc)
         end = (node.end_mark.line + 1, node.end_mark.column + 1)
         self.errors.append(TagError(f"YAML tag '{node.tag}' is not allowed",
                                     "puzzle files are plain data: remove the tag", loc, end))
@@ -627,6 +635,17 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
         context = "a puzzle file is one document: put the domain and the problem in files of their own"
     elif "expected <block end>" in problem:
         context = "check the indentation: the keys of one mapping must line up"
+    elif "expected '<document start>'" in problem and mark is not None:
+        return _after_document(file, text, mark)
+    runaway = _runaway_quote(e, text)
+    if runaway is not None:
+        start, end = runaway
+        quote = text.split("\n")[start.line][start.column]
+        return InputError(f"YAML syntax error: the text opened with {quote} here runs on to line {end.line + 1}, "
+                          f"where YAML fails ({problem} at {e.problem_mark.line + 1}:{e.problem_mark.column + 1})",
+                          f"is its closing {quote} missing? end it with {quote} on this line (a {quote} inside it "
+                          "is written " + ("''" if quote == "'" else '\\"') + "): a quoted text runs over lines "
+                          f"to the next {quote}", _loc(file, start))
     unclosed = _unclosed_flow(e, text)
     if unclosed is not None:
         return unclosed(file)
@@ -654,6 +673,57 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
         context += "; inside {...} YAML splits at every comma and '?' starts a key: " \
                    "write one 'key: value' line per entry, or quote each value"
     return InputError(f"YAML syntax error: {problem}", context, loc)
+
+
+def _runaway_quote(e: yaml.MarkedYAMLError, text: str):
+    """(start, end) marks of a quoted text over several lines that the error follows or is inside, or None.
+
+    A quote left open in mid-file ('name: 'river') goes on to the next apostrophe, perhaps a comment's
+    ("the report's scene") many lines down, and the error is there: the quote to close is where it opened.
+    Inside a quoted text (a bad escape, a '---' line) the error's context is the opening quote; after one,
+    the file is scanned again up to the error for the token just before it."""
+    pm, cm, context = e.problem_mark, e.context_mark, e.context or ""
+    if pm is None or not text or "end of stream" in (e.problem or ""):
+        return None  # the file ends inside the quote: said as never closed
+    if "quoted scalar" in context:
+        return (cm, pm) if cm is not None and cm.line < pm.line else None
+    if len(text) >= FAST_YAML_CHARS and text[max(pm.index - 4096, 0):pm.index].rstrip()[-1:] not in ("'", '"'):
+        return None  # a large file is scanned again only when a quote ends right before the error (or a comment)
+    scanner = yaml.SafeLoader(text)
+    last = None
+    try:
+        while scanner.check_token():
+            token = scanner.get_token()
+            if token.start_mark.index >= pm.index:
+                break
+            last = token
+    except yaml.YAMLError:  # the error itself (a scanner's), or a later one: the tokens before it are kept
+        pass
+    before = [t for t in (last, *scanner.tokens) if t is not None and t.end_mark.index <= pm.index]
+    token = before[-1] if before else None
+    if isinstance(token, yaml.ScalarToken) and token.style in ("'", '"') and \
+            token.start_mark.line < token.end_mark.line:
+        return token.start_mark, token.end_mark
+    return None
+
+
+_DOCUMENT_END = re.compile(r"\.\.\.(?=[ \t]|$)")  # '...' at the start of a line, then a blank, a comment or nothing
+
+
+def _after_document(file: str, text: str, mark) -> InputError:
+    """Text where the document is over: after a document-end marker '...' (YAML: the document ends there;
+    only comments, or a new document, may follow), or after a top level written as {...}, [...] or a
+    quoted text, which ends at its closing bracket or quote."""
+    loc = _loc(file, mark)
+    lines = text.split("\n")[: mark.line]
+    end = next((n for n in range(len(lines) - 1, -1, -1) if _DOCUMENT_END.match(lines[n])), None)
+    if end is not None:
+        return InputError(f"YAML syntax error: text after the document-end marker '...' of line {end + 1}",
+                          "'...' ends the YAML document, and a puzzle file is one document: remove the '...' "
+                          "line, or what follows it", loc)
+    return InputError("YAML syntax error: more text after the end of the file's top-level value",
+                      "a top level written as {...}, [...] or a quoted text ends at its closing bracket or quote: "
+                      "write the file as 'key: value' lines", loc)
 
 
 _CLOSERS = {"flow mapping": ("{", "}", "mapping"), "flow sequence": ("[", "]", "list")}
