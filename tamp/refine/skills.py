@@ -135,14 +135,16 @@ def _free_slots(g: Geometry, geo: GeoState, obj: str, location: str) -> list[int
     taken = geo.occupied(location)
     size = g.scene.objects[obj].size
     inner = min(size) / 2  # the object covers this disc around its center in every orientation
-    fits = [i for i, s in enumerate(place.slots)
-            if not any(_disc_hits_box(s[0], s[1], inner, box) for box in g.scene.obstacles.values())]
+    blocked = {i: next((name for name, box in g.scene.obstacles.items() if _disc_hits_box(s[0], s[1], inner, box)),
+                       None) for i, s in enumerate(place.slots)}
+    fits = [i for i in range(len(place.slots)) if blocked[i] is None]
     if not fits:
         raise Infeasible(f"'{obj}' does not fit on any slot of '{location}': in every orientation it would "
                          f"overlap an obstacle there", static=True)
     free = [i for i in fits if i not in taken]
-    if not free:
-        who = ", ".join(f"slot {i}: '{taken[i]}'" for i in sorted(taken))
+    if not free:  # every slot named: the ones taken by whom, the ones an obstacle covers for this object by which
+        who = ", ".join(f"slot {i}: '{taken[i]}'" if i in taken else f"slot {i}: blocked for it by obstacle "
+                        f"'{blocked[i]}'" for i in sorted(set(taken) | {i for i, b in blocked.items() if b}))
         raise Infeasible(f"no free slot at '{location}' for '{obj}' ({who})")
     return free
 

@@ -212,10 +212,11 @@ class Planner(abc.ABC):
                     raise InputError(f"planner {self.NAME!r}: {name} must be true or false, got {v!r}")
                 v = bool(v)
             else:
-                try:
-                    f = float(v)
-                except (TypeError, ValueError):
-                    raise InputError(f"planner {self.NAME!r}: {name} must be a number, got {v!r}") from None
+                # float() would take "1" and True; a scene's params refuse them, and so does the API
+                if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
+                    raise InputError(f"planner {self.NAME!r}: {name} must be a number, got {describe(v)}",
+                                     f"e.g. {name}={p.default!r}")
+                f = float(v)
                 if not math.isfinite(f):
                     raise InputError(f"planner {self.NAME!r}: {name} must be a finite number, got {v!r}")
                 if isinstance(p.default, int):

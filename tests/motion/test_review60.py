@@ -1,0 +1,39 @@
+"""Review 60's smaller findings on the motion level, each pinned."""
+
+from __future__ import annotations
+
+import pytest
+
+from tamp.errors import InputError
+from tamp.motion import make_planner
+
+
+@pytest.mark.parametrize("params", [{"range": "1"}, {"range": True}, {"shortcut_attempts": True},
+                                    {"goal_bias": "0.5"}, {"max_iterations": "50"}])
+def test_planner_numbers_are_numbers_not_strings_or_booleans(params):
+    """float() took "1" and True; a scene's params refuse them, and so does make_planner."""
+    name = "rrt-star" if "max_iterations" in params else "rrt"
+    (key, value), = params.items()
+    with pytest.raises(InputError, match=f"{key} must be a number, got {type(value).__name__}"):
+        make_planner(name, **params)
+
+
+@pytest.mark.parametrize("params", [{"range": 1}, {"range": 0.5}, {"goal_bias": 0}, {"shortcut_attempts": 3.0}])
+def test_planner_numbers_of_either_kind_are_taken(params):
+    make_planner("rrt", **params)
+
+
+def test_no_free_slot_names_the_slot_an_obstacle_blocks(capsys, tmp_path):
+    """All three slots of 'right' are accounted for: two taken, one under an obstacle (it was left out)."""
+    from tamp.cli import main
+    from tests.conftest import DOMAINS, PROBLEMS
+    text = (PROBLEMS / "default.yaml").read_text()
+    old = "top: {center: [0, 1.7], size: [1.2, 1.2]}"
+    assert old in text
+    problem = tmp_path / "p.yaml"
+    problem.write_text(text.replace(old, "top: {center: [-1.6, 0.9], size: [0.3, 0.3]}"))
+    assert main(["run", str(DOMAINS / "river.yaml"), str(problem), "--rerun", "off"]) == 1
+    out, err = capsys.readouterr()
+    err = out + err
+    assert ("no free slot at 'right' for 'goat' (slot 0: 'cabbage', slot 1: blocked for it by obstacle 'top', "
+            "slot 2: 'wolf')") in err, err
