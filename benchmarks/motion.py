@@ -477,7 +477,7 @@ def main(argv: list[str] | None = None) -> int:
                     f"World.first_invalid, certifies with World.uncertified and makes its single checks through "
                     f"World.trusted_is_valid, the same code without the input check); motions checked every {RESOLUTION} "
                     f"rad per joint by both; step (range) in {args.metric}, set on both: "
-                    + ", ".join(f"{s} {v:.4f}" for s, v in steps.items()) + f"; {seeds} interleaved per seed"
+                    + ", ".join(f"{s} {v:.4f}" for s, v in steps.items()) + f"; {seeds}, each run by every planner of both libraries in turn"
                     + bias_note(runs, args.planners))
     else:
         fairness = (f"tamp's planners only (no OMPL run); motions checked every {RESOLUTION} rad per joint; step "

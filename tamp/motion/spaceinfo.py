@@ -143,9 +143,18 @@ class SpaceInfo:
         """Why q is invalid, for failure messages ('' when the checker cannot say)."""
         require_finite_q("SpaceInfo.why", q)
         if not self.space._contains(q):
-            return f"configuration {np.round(q, 4).tolist()} is outside the joint limits"
+            return self._outside(np.asarray(q, dtype=float))
         explain = getattr(self.checker, "why", None)
         return explain(q) if explain is not None else ""
+
+    def _outside(self, q: np.ndarray) -> str:
+        """Which joints are outside their limits, with the limits (repr: 3.000000001 is not shown as 3.0)."""
+        sp = self.space
+        if q.shape != sp.low.shape:
+            return f"configuration {q.tolist()} has {q.size} joint values, the space {sp.dim}"
+        return "; ".join(f"joint {i} at {float(q[i])!r} is outside its limits [{sp.low[i]:g}, {sp.high[i]:g}]"
+                         for i in range(sp.dim)
+                         if not sp.continuous[i] and not sp.low[i] - 1e-12 <= q[i] <= sp.high[i] + 1e-12)
 
     def steps(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> int:
         """Number of segments so consecutive checked configurations are within resolution."""

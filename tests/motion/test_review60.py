@@ -37,3 +37,14 @@ def test_no_free_slot_names_the_slot_an_obstacle_blocks(capsys, tmp_path):
     err = out + err
     assert ("no free slot at 'right' for 'goat' (slot 0: 'cabbage', slot 1: blocked for it by obstacle 'top', "
             "slot 2: 'wolf')") in err, err
+
+
+def test_a_start_outside_the_limits_names_the_joint_its_value_and_the_limits():
+    import numpy as np
+    from tamp.motion import ArmSpec, Budget, MotionQuery, World
+    from tamp.motion.query import space_info
+    si = space_info(World(ArmSpec((1.0, 1.0), (0.1, 0.1), limits=(None, (-0.5, 3.0))), {}))
+    assert si.why(np.array([0.0, 3.0 + 1e-9])) == "joint 1 at 3.000000001 is outside its limits [-0.5, 3]"
+    res = make_planner("rrt").plan(MotionQuery(si, np.array([0.0, -0.6]), np.array([0.0, 0.0])),
+                                   Budget(max_iterations=10), np.random.default_rng(0))
+    assert "joint 1 at -0.6 is outside its limits [-0.5, 3]" in res.reason, res.reason
