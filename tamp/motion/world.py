@@ -188,9 +188,17 @@ class World:
             raise InputError(f"no resting object named {name!r}", hint=f"resting: {sorted(self.resting)}")
         if self.held is not None:
             raise InputError(f"the arm already holds {self.held[0]!r}", hint="release it first")
-        box = self.resting.pop(name)
-        self.allowed.discard(name)
+        box = self.resting[name]
         ee = self.end_effector(q)
+        x, y, _ = relative((box.center[0], box.center[1], box.angle), ee)  # the hand in the object's frame
+        w, h = box.size
+        if abs(x) > w / 2 + 1e-6 or abs(y) > h / 2 + 1e-6:  # a grasp is a hand inside the object (docs/motion.md)
+            raise InputError(f"World.pick: the hand at ({ee[0]:.4g}, {ee[1]:.4g}) is not on {name!r} (a "
+                             f"{w:g} x {h:g} box centered at ({box.center[0]:g}, {box.center[1]:g}))",
+                             "move the arm to the object first (ik), or attach(name, size, grasp) to hold it at "
+                             "an offset")
+        self.resting.pop(name)
+        self.allowed.discard(name)
         grasp = relative(ee, (box.center[0], box.center[1], box.angle))
         try:
             self.attach(name, box.size, grasp)

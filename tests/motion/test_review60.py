@@ -48,3 +48,16 @@ def test_a_start_outside_the_limits_names_the_joint_its_value_and_the_limits():
     res = make_planner("rrt").plan(MotionQuery(si, np.array([0.0, -0.6]), np.array([0.0, 0.0])),
                                    Budget(max_iterations=10), np.random.default_rng(0))
     assert "joint 1 at -0.6 is outside its limits [-0.5, 3]" in res.reason, res.reason
+
+
+def test_pick_refuses_an_object_the_hand_is_not_on_and_changes_nothing():
+    """A grasp is a hand inside the object (docs/motion.md): 2.8 away it was stored as a rigid offset."""
+    import numpy as np
+    from tamp.motion import ArmSpec, Box, World
+    world = World(ArmSpec((1.0, 1.0), (0.1, 0.1)))
+    world.place("g", Box.square(0.5, (0.0, 2.0)))
+    with pytest.raises(InputError, match=r"World.pick: the hand at \(2, 0\) is not on 'g'"):
+        world.pick("g", np.zeros(2))
+    assert world.held is None and "g" in world.resting
+    world.pick("g", np.array([np.pi / 2, 0.0]))  # the hand at (0, 2): on it
+    assert world.held[0] == "g"
