@@ -22,6 +22,7 @@ from tamp.lang.symmetry import symmetric_in
 from tamp.lang.model import (
     INT_TYPE,
     ROOT_TYPE,
+    LazyLocations,
     SKILL_NAMES,
     Action,
     Constraint,
@@ -30,6 +31,7 @@ from tamp.lang.model import (
     Problem,
     Signature,
     SkillCall,
+    show_int,
 )
 from tamp.lang.yamlio import DuplicateKey, TagError, Y, parse_yaml, paused_gc, read_text
 from tamp.pddl.sexp import is_pddl
@@ -557,7 +559,7 @@ class _DomainReader(_Reader):
                 out[n] = None  # still declared (the file is refused): its uses raise nothing more
                 continue
             if v.value is not None and abs(v.value) > NUMBER_LIMIT:
-                self.err(f"the default of number '{n}' is {v.value:,}, beyond +-2**62 ({NUMBER_LIMIT:,})",
+                self.err(f"the default of number '{n}' is {show_int(v.value)}, beyond +-2**62 ({NUMBER_LIMIT:,})",
                          "the graph builder computes in 64-bit integers: give a smaller value", v.loc)
             out[n] = v.value  # still declared and set (the file is refused): its uses raise nothing more
         return out
@@ -854,8 +856,9 @@ class _FastInit:
     and goes through the general path, which words the error.
     """
 
-    def __init__(self, sig: dict, objects: dict[str, str], domain: Domain):
+    def __init__(self, sig: dict, objects: dict[str, str], domain: Domain, where: dict | None = None):
         self.sig, self.objects, self.domain = sig, objects, domain
+        self.where = {} if where is None else where  # key -> (entry, offset of its value): where a value is written
         self.fit: dict[str, frozenset[str]] = {}  # type -> the objects of it or of a subtype (int: none)
         # name -> for each argument the objects that fit it (one set lookup per argument), filled on first use
         self.preds: dict[str, tuple[frozenset[str], ...]] = {}
@@ -877,10 +880,10 @@ class _FastInit:
         """Add every plain entry of ``items`` to facts or values; the others, in order, are returned.
 
         One tight loop (no call per entry beyond the regex): this is the part
-        of a million-fact file that is tamp's own.
+        of a million-fact file that is tamp's own; ``self.where`` gets (entry, offset) per value.
         """
         rest: list[Y] = []
-        match, preds, funcs, strip = _FACT.match, self.preds, self.funcs, str.strip
+        match, preds, funcs, strip, where = _FACT.match, self.preds, self.funcs, str.strip, self.where
         add = facts.add
         for i, item in enumerate(items):
             if not i & 0x3FFF:
@@ -911,6 +914,7 @@ class _FastInit:
             if ok and len(value) <= 11 and values.get(key, int(value)) == int(value) \
                     and -VALUE_LIMIT <= int(value) <= VALUE_LIMIT:  # longer: the general path says what is wrong
                 values[key] = int(value)
+                where[key] = (item, m.start(3))
             else:
                 rest.append(item)
         return rest
@@ -1009,7 +1013,7 @@ class _ProblemReader(_Reader):
         number_locs = {n: v.loc for n, v in ny.value.items() if n in numbers} if ny is not None and ny.is_map else {}
         return Problem(name or "unnamed", d.name, objects, numbers, frozenset(facts), values, goal,
                        scene if scene is not None and scene.value is not None else None, self.file, init_loc,
-                       number_locs)
+                       number_locs, LazyLocations(self.value_at, _value_loc))
 
     def numbers(self, y: Y | None) -> dict[str, int]:
         d = self.domain
@@ -1024,7 +1028,7 @@ class _ProblemReader(_Reader):
                 self.err(f"number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
                 continue
             if abs(v.value) > NUMBER_LIMIT:
-                self.err(f"number '{n}' is {v.value:,}, beyond +-2**62 ({NUMBER_LIMIT:,})",
+                self.err(f"number '{n}' is {show_int(v.value)}, beyond +-2**62 ({NUMBER_LIMIT:,})",
                          "the graph builder computes in 64-bit integers: give a smaller value", v.loc)
             out[n] = v.value  # still declared and set (the file is refused): its uses raise nothing more
         for n, default in d.numbers.items():
@@ -1039,6 +1043,7 @@ class _ProblemReader(_Reader):
     def init(self, y: Y | None, sig, objects, numbers):
         facts: set[tuple] = set()
         values: dict[tuple, int] = {}
+        self.value_at: dict[tuple, tuple[Y, int]] = {}  # where each value is written: (entry, offset)
         before = len(self.errors)
         items = self.seq(y, "init", allow_scalar=True)  # one fact may be written bare, as a goal may
         if len(self.errors) > before:
@@ -1046,7 +1051,7 @@ class _ProblemReader(_Reader):
         fluent = {eff.target.func for a in self.domain.actions.values() for eff in a.effects
                   if eff.kind not in ("add", "del")}  # numeric state variables: limited to +-VALUE_LIMIT
         progress = _Progress("init", len(items))
-        for item in _FastInit(sig, objects, self.domain).take(items, facts, values, progress):
+        for item in _FastInit(sig, objects, self.domain, self.value_at).take(items, facts, values, progress):
             before = len(self.errors)
             if self.mentions_refused(item) or not self.init_entry(item, sig, objects, numbers, facts, values,
                                                                   fluent) or len(self.errors) > before:
@@ -1101,8 +1106,9 @@ class _ProblemReader(_Reader):
                 if key in values and values[key] != v:
                     self.err(f"'{E.unparse(term)}' is given two values", "keep one", item.loc)
                 values[key] = v
+                self.value_at[key] = (item, value.pos)
                 if abs(v) > VALUE_LIMIT and key[0] in fluent:  # here, at its entry: grounding knows only 'init:'
-                    self.err(f"the initial value of '{ground_name(key)}' is {v:,}, beyond +-{VALUE_LIMIT:,}",
+                    self.err(f"the initial value of '{ground_name(key)}' is {show_int(v)}, beyond +-{VALUE_LIMIT:,}",
                              "numeric state variables are limited to 32-bit integers: give a smaller value",
                              item.offset_loc(value.pos))
         return True
@@ -1121,6 +1127,11 @@ class _ProblemReader(_Reader):
             args.append(v)
         name = e.pred if isinstance(e, E.Atom) else e.func
         return (name, *args)
+
+
+def _value_loc(at: tuple[Y, int]) -> Location:
+    """Where an init value is written, from (its entry, the value's offset in it)."""
+    return at[0].offset_loc(at[1])
 
 
 _INIT_CAUSED = re.compile(r"no init fact places '(.+)': where")  # tamp.refine.scene's words (a test pins them)

@@ -6,6 +6,7 @@ Everything here is immutable and fully checked by ``load.py``: later stages
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -20,6 +21,37 @@ INT_TYPE = "int"
 # The skills an action may bind (tamp/refine/skills.py's SKILLS, which a test keeps equal): named here so that
 # the domain reader reports an unknown one with the file's other errors, without importing the motion code.
 SKILL_NAMES = frozenset({"transfer", "move-empty", "pick", "place"})
+
+
+class LazyLocations(Mapping):
+    """Locations computed when asked for: ``raw`` maps a key to what ``locate`` turns into its Location.
+
+    A problem of a million init values keeps where each is written (an overflow it causes is located there)
+    without computing a million line numbers that are almost never read."""
+
+    def __init__(self, raw: dict, locate: Callable[[Any], Location]):
+        self.raw, self.locate = raw, locate
+
+    def __getitem__(self, key) -> Location:
+        return self.locate(self.raw[key])
+
+    def __iter__(self):
+        return iter(self.raw)
+
+    def __len__(self) -> int:
+        return len(self.raw)
+
+
+def show_int(v: int) -> str:
+    """An integer for a message: with thousands separators, or, past 30 digits, its first digits and its length
+    (a 2,000-digit number is not echoed whole)."""
+    try:
+        text = str(abs(v))
+    except ValueError:  # beyond the digits Python writes out
+        return "a number of more than 4,300 digits"
+    if len(text) <= 30:
+        return f"{v:,}"
+    return f"{'-' if v < 0 else ''}{text[:8]}... (a number of {len(text):,} digits)"
 
 
 def is_subtype(types: dict[str, str | None], sub: str, sup: str) -> bool:
@@ -130,6 +162,8 @@ class Problem:
     file: str = ""
     init_loc: Location | None = field(default=None, compare=False)  # where 'init' is, for grounding errors
     number_locs: dict[str, Location] = field(default_factory=dict, compare=False)  # where each number is given
+    # where each init value is given (key as in init_values), for grounding errors that a value causes
+    value_locs: Mapping[GroundAtom, Location] = field(default_factory=dict, compare=False)
 
     def objects_of(self, domain: Domain, type_name: str) -> list[str]:
         """Objects of a type (subtypes included), in declaration order."""

@@ -19,7 +19,7 @@ from tamp.errors import ErrorList, InputError
 from tamp.lang import expr as E
 from tamp.lang.check import Resolver, located_reporter, located_warner, order_hint, suggest
 from tamp.lang.load import VALUE_LIMIT, ground_name
-from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Parameter, Problem, Signature
+from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, LazyLocations, Parameter, Problem, Signature, show_int
 from tamp.pddl.sexp import Source, SList, Sym, parse
 from tamp.words import plural
 
@@ -225,7 +225,7 @@ class _Reader:
                 i += 2
                 continue
             if variables and not x.startswith("?"):
-                self.err(f"expected a variable such as '?x', got '{x}'", "variables start with '?'", x)
+                self.err(f"expected a variable such as '?x', got '{_echo(x)}'", "variables start with '?'", x)
             elif not variables and x.startswith("?"):
                 self.err(f"expected a name, got the variable '{x}'", "", x)
             pending.append(x)
@@ -238,10 +238,13 @@ class _Reader:
         if isinstance(x, Sym):
             if x.startswith("?"):
                 return E.Var(x[1:], pos=x.pos)
+            if _too_long(x):
+                self.err(*_long_number(x), x)
+                return None
             num = _number(x)
             if num is not None:
                 if num.denominator != 1:
-                    self.refuse(f"the real number {x} (real-valued fluents)", x,
+                    self.refuse(f"the real number {_echo(x)} (real-valued fluents)", x,
                                 "tamp's numeric state is integer: scale the quantities to integers")
                     return None
                 return E.Int(int(num), pos=x.pos)
@@ -279,7 +282,7 @@ class _Reader:
 
     def formula(self, x, where: str) -> E.Expr | None:
         if isinstance(x, Sym):
-            self.err(f"expected a formula in {where}, got '{x}'", "write an atom in parentheses: '(p ?x)'", x)
+            self.err(f"expected a formula in {where}, got '{_echo(x)}'", "write an atom in parentheses: '(p ?x)'", x)
             return None
         if not x:
             return E.BoolConst(True, pos=x.pos)
@@ -372,6 +375,33 @@ def _constant(e: E.Expr) -> int | None:
     if isinstance(e, E.Negate) and isinstance(e.operand, E.Int):
         return -e.operand.value
     return None
+
+
+def _echo(x) -> str:
+    """A symbol as a message shows it: whole, or past 40 characters its start and its length (a number of
+    2,000 digits is not echoed whole, as the YAML reader's messages do not)."""
+    text = str(x)
+    if len(text) <= 40:
+        return text
+    what = f"a number of {sum(c.isdigit() for c in text):,} digits" if _numeral(text) else f"{len(text):,} characters"
+    return f"{text[:12]}... ({what})"
+
+
+def _numeral(text: str) -> bool:
+    """Whether ``text`` is written as a number: digits, with a sign and one '.' at most."""
+    digits = text[1:] if text[:1] in "+-" else text
+    return digits.replace(".", "", 1).isdigit()
+
+
+def _long_number(x) -> tuple[str, str]:
+    """The error (message, hint) for a number too long to read, worded as the expression parser's."""
+    return (f"the number {str(x)[:8]}... has {sum(c.isdigit() for c in str(x)):,} digits, more than "
+            f"{E.MAX_DIGITS:,}", "tamp computes with 64-bit integers: give a smaller number")
+
+
+def _too_long(x) -> bool:
+    """A number of more digits than expressions take (Python cannot even read one past 4,300)."""
+    return len(x) > E.MAX_DIGITS and _numeral(str(x))
 
 
 def _sym(text: str, pos: int) -> Sym:
@@ -625,7 +655,7 @@ class _DomainReader(_Reader):
         for c in costs:
             v = _constant(c)
             if v is not None and v < 0:
-                self.err(f"action '{name}' has a negative cost ({v})", "costs must be >= 0", c)
+                self.err(f"action '{name}' has a negative cost ({show_int(v)})", "costs must be >= 0", c)
         seen: dict[E.Expr, E.Effect] = {}
         for e in effects:
             if e.kind not in ("assign", "increase", "decrease") or e.variables:
@@ -649,7 +679,7 @@ class _DomainReader(_Reader):
         if isinstance(x, Sym) or not x:
             if isinstance(x, SList):
                 return  # '()' is no effect
-            self.err(f"expected an effect, got '{x}'", "write an atom in parentheses: '(p ?x)'", x)
+            self.err(f"expected an effect, got '{_echo(x)}'", "write an atom in parentheses: '(p ?x)'", x)
             return
         head, rest = x[0], x[1:]
         if head == "and":
@@ -754,6 +784,7 @@ class _ProblemReader(_Reader):
     def __init__(self, text: str, file: str, domain: Domain):
         super().__init__(text, file)
         self.d = domain
+        self.value_pos: dict[tuple, int] = {}  # init value -> the offset of its number in the file
 
     def read(self) -> PddlProblem:
         d = self.d
@@ -812,7 +843,8 @@ class _ProblemReader(_Reader):
                     goal = res.formula(f, {})
         self.finish()
         init_loc = self.src.loc(init_forms[0].pos) if init_forms else self.src.loc(0)
-        p = Problem(str(name), d.name, objects, {}, frozenset(facts), values, goal, None, self.file, init_loc)
+        p = Problem(str(name), d.name, objects, {}, frozenset(facts), values, goal, None, self.file, init_loc,
+                    value_locs=LazyLocations(self.value_pos, self.src.loc))
         return PddlProblem(p, minimize)
 
     def metric(self, s: SList) -> bool:
@@ -902,13 +934,16 @@ class _ProblemReader(_Reader):
         if types is None:
             self.err(f"unknown function '{f[0]}' in ':init'", suggest(str(f[0]), funcs), f)
             return
+        if _too_long(v):
+            self.err(*_long_number(v), v)
+            return
         num = _number(v)
         if num is None:
-            self.refuse(f"the value '{v}' (object-valued functions, the requirement ':object-fluents')", v,
+            self.refuse(f"the value '{_echo(v)}' (object-valued functions, the requirement ':object-fluents')", v,
                         "function values must be integers")
             return
         if num.denominator != 1:
-            self.refuse(f"the real value {v} (real-valued fluents)", v,
+            self.refuse(f"the real value {_echo(v)} (real-valued fluents)", v,
                         "tamp's numeric state is integer: scale the quantities to integers")
             return
         if not self.args_fit(f, f[1:], types, objects, fits, "function"):
@@ -917,8 +952,9 @@ class _ProblemReader(_Reader):
         if key in values and values[key] != int(num):
             self.err(f"'{f[0]}' is given two values", "keep one", x)
         values[key] = int(num)
+        self.value_pos[key] = getattr(v, "pos", 0)  # where it is written: an overflow it causes is located there
         if abs(int(num)) > VALUE_LIMIT and key[0] in self.fluent:  # here, at its entry: grounding knows only ':init'
-            self.err(f"the initial value of '{ground_name(key)}' is {int(num):,}, beyond "
+            self.err(f"the initial value of '{ground_name(key)}' is {show_int(int(num))}, beyond "
                      f"+-{VALUE_LIMIT:,}", "numeric state variables are limited to 32-bit integers: give a smaller "
                      "value", v)
 

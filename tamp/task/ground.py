@@ -21,7 +21,7 @@ import numpy as np
 from tamp.errors import InputError, LimitExceeded, Location, TampError
 from tamp.lang import expr as E
 from tamp.lang.load import static_int
-from tamp.lang.model import Action, Domain, Problem
+from tamp.lang.model import Action, Domain, Problem, show_int
 from tamp.task import vec as V
 from tamp.words import plural
 
@@ -132,6 +132,7 @@ class _Grounder:
                  join: bool = True):
         self.d, self.p = domain, problem
         self.numbers = problem.numbers  # what a problem number is in simp (``fits`` tries smaller ones)
+        self.values = problem.init_values  # what a static function's value is in simp (likewise)
         self.max_bindings = max_bindings
         self.join = join  # bind parameters through static facts first (False: enumerate whole domains, for tests)
         self._static_by_pred: dict[str, list[tuple]] | None = None
@@ -200,10 +201,10 @@ class _Grounder:
         if isinstance(e, E.FTerm):
             key = (e.func, *self.ground_args(e, env))
             if e.func not in self.fluent_funcs:
-                if key not in self.p.init_values:
+                if key not in self.values:
                     raise InputError(f"'{fmt_atom(key)}' has no value", f"add '{fmt_atom(key)} = ...' to the problem's init",
                                      self.p.init_loc)
-                return self.p.init_values[key]
+                return self.values[key]
             if key not in self.variables:
                 raise InputError(f"'{fmt_atom(key)}' has no initial value",
                                  f"add '{fmt_atom(key)} = ...' to the problem's init", self.p.init_loc)
@@ -430,23 +431,29 @@ class _Grounder:
             limits = f"state values are limited to +-{V.VALUE_LIMIT:,} and constants must keep products below 2**62"
             blamed = self.blamed_numbers(*source) if source is not None else []
             if blamed:
-                given = " and ".join(f"'{m}' = {self.p.numbers[m]:,}" for m in blamed)
-                which = f"number{'s' * (len(blamed) > 1)} {given} may make"
-                raise InputError(f"the problem's {which} {what} exceed 64-bit integers",
-                                 f"give a smaller value: {limits}", self.p.number_locs[blamed[0]])
+                raise InputError(f"the problem's {self.given(blamed)} may make {what} exceed 64-bit integers",
+                                 f"give a smaller value: {limits}", self.blamed_loc(blamed[0]))
             raise InputError(f"{what} may exceed 64-bit integers", limits)
         return g
 
-    def blamed_numbers(self, e: E.Expr, env: dict, ok=None) -> list[str]:
-        """The numbers given in the problem without which ``e`` fits (``ok`` of its grounding: within 64 bits by
-        default): one of them set to 1, else all of them."""
+    def blamed_numbers(self, e: E.Expr, env: dict, ok=None) -> list[tuple]:
+        """What the problem gives without which ``e`` fits (``ok`` of its grounding: within 64 bits by default):
+        one of them set to 1, else all of them. Each is ('number', name) for a number of the problem's
+        'numbers:', or ('value', key) for an init value of a static function (``time(ann) = 10^19``)."""
         used, stack = set(), [e]
         while stack:
             x = stack.pop()
             if isinstance(x, E.Num) and x.name in self.p.number_locs:
-                used.add(x.name)
+                used.add(("number", x.name))
+            elif isinstance(x, E.FTerm) and x.func not in self.fluent_funcs:
+                try:
+                    key = (x.func, *self.ground_args(x, env))
+                except Exception:  # noqa: BLE001 - a quantified variable's argument: not one value to blame
+                    key = None
+                if key in self.p.value_locs and key in self.p.init_values:
+                    used.add(("value", key))
             stack.extend(E.children(x))
-        given = sorted(used, key=lambda n: (-abs(self.p.numbers[n]), n))
+        given = sorted(used, key=lambda b: (-abs(self.given_value(b)), b[0], str(b[1])))
         ok = ok or (lambda g: V.too_large(g) is None)
         if not given or self._fits_with(e, env, [], ok):  # 'e' alone does not overflow (a condition added to it did)
             return []
@@ -455,16 +462,38 @@ class _Grounder:
                 return names
         return []
 
-    def _fits_with(self, e: E.Expr, env: dict, ones: list[str], ok) -> bool:
-        """Whether ``e`` grounds to what ``ok`` accepts with the numbers ``ones`` set to 1."""
-        saved = self.numbers
-        self.numbers = {**saved, **dict.fromkeys(ones, 1)}
+    def given_value(self, blamed: tuple) -> int:
+        """The value the problem gives to a number or a static function term (see ``blamed_numbers``)."""
+        return self.p.numbers[blamed[1]] if blamed[0] == "number" else self.p.init_values[blamed[1]]
+
+    def blamed_loc(self, blamed: tuple) -> Location:
+        """Where the problem gives it."""
+        return self.p.number_locs[blamed[1]] if blamed[0] == "number" else self.p.value_locs[blamed[1]]
+
+    def given(self, blamed: list[tuple]) -> str:
+        """"number 'capacity' = 4,000,000,000", "numbers 'a' = 5 and 'b' = 7", "init value 'time(ann)' = ..."."""
+        def one(b: tuple) -> str:
+            return f"'{b[1] if b[0] == 'number' else fmt_atom(b[1])}' = {show_int(self.given_value(b))}"
+
+        kinds = {b[0] for b in blamed}
+        if len(kinds) == 1:
+            noun = "number" if kinds == {"number"} else "init value"
+            return f"{noun}{'s' * (len(blamed) > 1)} {' and '.join(one(b) for b in blamed)}"
+        return " and ".join(f"{'number' if b[0] == 'number' else 'init value'} {one(b)}" for b in blamed)
+
+    def _fits_with(self, e: E.Expr, env: dict, ones: list[tuple], ok) -> bool:
+        """Whether ``e`` grounds to what ``ok`` accepts with the numbers and init values ``ones`` set to 1."""
+        saved, saved_values = self.numbers, self.values
+        self.numbers = {**saved, **dict.fromkeys((b[1] for b in ones if b[0] == "number"), 1)}
+        values = [b[1] for b in ones if b[0] == "value"]
+        if values:
+            self.values = {**saved_values, **dict.fromkeys(values, 1)}
         try:
             return bool(ok(self.simp(e, env)))
         except Exception:  # noqa: BLE001 - only a question asked for a message: no answer, no blame
             return False
         finally:
-            self.numbers = saved
+            self.numbers, self.values = saved, saved_values
 
     def effect_instances(self, action: Action, env: dict) -> list[tuple[E.Effect, dict, V.GExpr]]:
         """Each effect once per binding of its ``forall`` variables, with its condition grounded (True if none).
@@ -569,11 +598,10 @@ class _Grounder:
                 limit = "numeric state variables are limited to 32-bit integers"
                 blamed = self.blamed_numbers(eff.value, eenv, lambda g: not V.is_const(g) or abs(g) <= V.VALUE_LIMIT)
                 if blamed:  # the problem's line: the domain's effect is fine with a smaller number
-                    given = " and ".join(f"'{m}' = {self.p.numbers[m]:,}" for m in blamed)
-                    which = f"number {given} makes" if len(blamed) == 1 else f"numbers {given} make"
+                    which = f"{self.given(blamed)} make{'s' * (len(blamed) == 1)}"
                     raise InputError(f"the problem's {which} an effect of {label} use {value:,}, beyond "
                                      f"+-{V.VALUE_LIMIT:,}",
-                                     f"give a smaller value: {limit}", self.p.number_locs[blamed[0]])
+                                     f"give a smaller value: {limit}", self.blamed_loc(blamed[0]))
                 raise InputError(f"an effect of {label} uses {value}, beyond +-{V.VALUE_LIMIT:,}", limit)
             j = target.index
             term = fmt_atom(next(k for k, i in self.variables.items() if i == j))
