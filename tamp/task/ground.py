@@ -166,6 +166,14 @@ class _Grounder:
                 raise InputError(f"the range {E.unparse(t)} in {where} is not constant",
                                  "bounds may use integers and problem numbers only")
             if hi - lo + 1 > self.max_bindings:
+                blamed = self.range_numbers([t], lambda sizes: sizes[0] <= self.max_bindings)
+                if blamed:  # the problem's line: the domain's range is fine with a smaller number
+                    at = f"; the range is the domain's, at {loc}" if loc is not None and loc.line > 0 else ""
+                    raise LimitExceeded(f"the problem's {self.given(blamed)} give{'s' * (len(blamed) == 1)} the range "
+                                        f"{E.unparse(t)} in {where} more than {plural(self.max_bindings, 'value')} "
+                                        f"({show_int(lo)}..{show_int(hi)})",
+                                        f"give a smaller value, or raise --max-bindings{at}",
+                                        self.blamed_loc(blamed[0]))
                 raise LimitExceeded(f"the range {lo}..{hi} in {where} has more than {plural(self.max_bindings, 'value')}",
                                     "narrow the range, or raise --max-bindings")
             if hi < lo and (where, lo, hi) not in self.warned:
@@ -292,6 +300,17 @@ class _Grounder:
         self.tried = 0  # the limit is per action
         sure = _sure_tries(domains, checks, joins, after, differ)
         if sure > self.max_bindings:  # refused before any is made (it took seconds and GBs to count them)
+            types = [p.type for p in params]
+            blamed = self.range_numbers(types, lambda sizes: _sure_tries(
+                [dom if s is None else range(s) for dom, s in zip(domains, sizes)], checks, joins, after, differ)
+                <= self.max_bindings)
+            if blamed:  # the problem's line: the domain's ranges are fine with a smaller number
+                ranges = ", ".join(f"?{p.name} - {E.unparse(p.type)}" for p in params if isinstance(p.type, E.TypeRange))
+                at = f" at {action.loc}" if action.loc is not None and action.loc.line > 0 else ""
+                raise LimitExceeded(f"the problem's {self.given(blamed)} make{'s' * (len(blamed) == 1)} grounding "
+                                    f"'{action.name}' try more than {plural(self.max_bindings, 'parameter binding')} "
+                                    f"({sure:,})", f"give a smaller value, or raise --max-bindings; the parameters "
+                                    f"of '{action.name}'{at} range over {ranges}", self.blamed_loc(blamed[0]))
             raise LimitExceeded(f"grounding '{action.name}' would try more than "
                                 f"{plural(self.max_bindings, 'parameter binding')} ({sure:,})",
                                 "narrow the parameter types or ranges, or raise --max-bindings")
@@ -459,6 +478,29 @@ class _Grounder:
             return []
         for names in [[n] for n in given] + ([given] if len(given) > 1 else []):
             if self._fits_with(e, env, names, ok):
+                return names
+        return []
+
+    def range_numbers(self, types: list, ok) -> list[tuple]:
+        """The numbers given in the problem that the integer ranges among ``types`` use, without which ``ok``
+        (of the ranges' sizes, None for a type name) holds: one of them set to 1, else all of them."""
+        used = sorted({("number", x.name) for t in types if isinstance(t, E.TypeRange) for x in _walk(t)
+                       if isinstance(x, E.Num) and x.name in self.p.number_locs},
+                      key=lambda b: (-abs(self.p.numbers[b[1]]), b[1]))
+
+        def sizes(ones: list[tuple]) -> list[int | None]:
+            numbers = {**self.p.numbers, **dict.fromkeys((b[1] for b in ones), 1)}
+            out: list[int | None] = []
+            for t in types:
+                lo = static_int(t.low, numbers) if isinstance(t, E.TypeRange) else None
+                hi = static_int(t.high, numbers) if isinstance(t, E.TypeRange) else None
+                out.append(None if lo is None or hi is None else max(hi - lo + 1, 0))
+            return out
+
+        if not used or ok(sizes([])):
+            return []
+        for names in [[n] for n in used] + ([used] if len(used) > 1 else []):
+            if ok(sizes(names)):
                 return names
         return []
 
@@ -689,6 +731,15 @@ def _group_rules(action: Action, order: list[str]) -> tuple[dict, dict]:
         for j, i in zip(idx, idx[1:]):
             after[i] = (j, (j, i) in distinct_pairs)
     return after, differ
+
+
+def _walk(e: E.Expr):
+    """Every sub-expression of ``e``, ``e`` included."""
+    stack = [e]
+    while stack:
+        x = stack.pop()
+        yield x
+        stack.extend(E.children(x))
 
 
 def _positive(c: V.GExpr) -> V.GExpr:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from tamp.cli import main
-from tamp.errors import ErrorList, InputError
+from tamp.errors import ErrorList, InputError, TampError
 from tamp.lang.load import load_texts
 from tests.conftest import DOMAINS, PROBLEMS, text_errors
 
@@ -124,3 +124,33 @@ def test_a_pddl_domain_number_of_5000_digits_is_not_echoed_whole():
     errors = text_errors(domain.replace("(length ?from ?to)))))", "9" * 5000 + "))))"))
     assert errors == ["domain.yaml:11:41: the number 99999999... has 5,000 digits, more than 1,000 (tamp computes "
                       "with 64-bit integers: give a smaller number)"]
+
+
+# ------------------------------------------------------------------ 2. a problem number too big for grounding
+
+
+@pytest.mark.parametrize("capacity, message", [
+    ("1_000", "the problem's number 'capacity' = 1,000 makes grounding 'cross' try more than 1,000,000 parameter "
+              "bindings (1,003,002) (give a smaller value, or raise --max-bindings; the parameters of 'cross' at "
+              "{domain}:15:3 range over ?m - 0..capacity, ?c - 0..capacity)"),
+    ("10000000", "the problem's number 'capacity' = 10,000,000 gives the range 0..capacity in parameter 'm' of "
+                 "'cross' more than 1,000,000 values (0..10,000,000) (give a smaller value, or raise --max-bindings; "
+                 "the range is the domain's, at {domain}:15:3)"),
+])
+def test_a_problem_number_too_big_for_grounding_is_located_at_the_number(capsys, tmp_path, capacity, message):
+    # it was 'domains/missionaries.yaml:15:3: grounding 'cross' would try more than ...', at the domain's action
+    f = tmp_path / "mc.yaml"
+    f.write_text((PROBLEMS / "missionaries-3-3.yaml").read_text().replace("capacity: 2", f"capacity: {capacity}"))
+    domain = DOMAINS / "missionaries.yaml"
+    code, err = run(capsys, "validate", str(domain), str(f))
+    assert code == 2 and "Traceback" not in err, err
+    assert err.splitlines() == [f"tamp: error: {f}:7:13: " + message.format(domain=domain)]
+
+
+def test_a_range_too_big_by_the_domains_own_numbers_is_still_the_domains():
+    domain = (DOMAINS / "missionaries.yaml").read_text().replace("m: 0..capacity", "m: 0..capacity * 10000000")
+    with pytest.raises(TampError) as e:  # LimitExceeded
+        from tamp.task.ground import ground
+
+        ground(*load_texts(domain, "domain.yaml", (PROBLEMS / "missionaries-3-3.yaml").read_text(), "problem.yaml"))
+    assert e.value.render().startswith("domain.yaml:15:3: the range 0..20000000 in parameter 'm' of 'cross' has more")
