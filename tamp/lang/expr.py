@@ -531,11 +531,11 @@ def parse(text: str, kind: str = "formula") -> Expr:
         exponent = _exponent(text, offset) if tok.type != "$END" else None
         if exponent is not None:
             raise ExprSyntaxError(*exponent) from None
-        # 'p and or q': 'or' read as an atom, so the parser stops at 'q'; the stray operator is the cause
-        twice = re.search(r"(?<![\w?-])(and|or|not)\s+(and|or)\s*$", text[:offset]) if tok.type != "$END" else None
-        if twice is not None:
-            raise ExprSyntaxError(f"'{twice.group(2)}' right after '{twice.group(1)}' in {kind}", twice.start(2),
-                                  "two operators in a row: remove one, or put a formula between them") from None
+        # 'p and or q', 'and p': the stray 'or' or 'and' read as an atom, so the parser stops at the next name
+        stray = re.search(r"(?<![\w?-])(and|or|implies)\s*$", text[:offset]) if tok.type != "$END" else None
+        stray = _stray_operator(text, stray.start(1), stray.group(1), kind) if stray is not None else None
+        if stray is not None:
+            raise stray from None
         # 'farmer-аt' with a Cyrillic 'а': the lexer took 'farmer' and '-', so the token is not the cause
         near = re.search(r"[^\x00-\x7f]", text[offset:offset + len(str(tok)) + 1]) if tok.type != "$END" else None
         if near is not None:
@@ -561,6 +561,11 @@ def parse(text: str, kind: str = "formula") -> Expr:
         raise ExprSyntaxError(f"malformed {kind}: {e}", 0, f"expected {_HINTS[kind]}") from None
     except RecursionError:
         raise ExprSyntaxError(f"the {kind} is nested too deeply", 0, "simplify the expression") from None
+    if _OPERATOR_WORD.search(text):  # 'and implies p' parses, 'and' read as a name: the operator is the mistake
+        for name, at in _keyword_names(tree):  # one last ('p and or') is left to the checker: 'a keyword here'
+            stray = _stray_operator(text, at, name, kind) if text[at + len(name):].strip() else None
+            if stray is not None:
+                raise stray
     if _depth(tree) > MAX_DEPTH:
         raise ExprSyntaxError(f"the {kind} is nested more than {MAX_DEPTH} levels deep", 0,
                               "simplify the expression")
@@ -572,6 +577,38 @@ def parse(text: str, kind: str = "formula") -> Expr:
         raise
     except RecursionError:  # pragma: no cover - guarded by the depth check
         raise ExprSyntaxError(f"the {kind} is nested too deeply", 0, "simplify the expression") from None
+
+
+_OPERATOR_WORD = re.compile(r"(?<![\w?-])(?:and|or|implies)(?![\w-])")
+
+
+def _keyword_names(tree: Tree):
+    """(word, offset) of each 'and', 'or' or 'implies' the parser took as a name (the lexer reads a keyword
+    where no operator fits as a NAME): never meant, since no name is a keyword."""
+    stack = [tree]
+    while stack:
+        node = stack.pop()
+        for c in node.children:
+            if isinstance(c, Tree):
+                stack.append(c)
+            elif isinstance(c, Token) and c.type == "NAME" and c in ("and", "or", "implies"):
+                yield str(c), c.start_pos or 0
+
+
+def _stray_operator(text: str, at: int, word: str, kind: str) -> ExprSyntaxError | None:
+    """The error for the operator ``word`` at ``at`` with no formula before it: right after another operator
+    ('p and implies q'), or first ('and p', '(or q)'); None when a formula comes before it."""
+    before = text[:at].rstrip()
+    prev = re.search(r"(?<![\w?-])(and|or|not|implies)$", before)
+    if prev is not None:
+        return ExprSyntaxError(f"'{word}' right after '{prev.group(1)}' in {kind}", at,
+                               "two operators in a row: remove one, or put a formula between them")
+    if not before or before[-1] in "(,:" or re.search(r"(?<![\w?-])(forbid|always)$", before):
+        example = "p implies q" if word == "implies" else f"p {word} q"
+        return ExprSyntaxError(f"'{word}' with no formula before it in {kind}", at,
+                               f"'{word}' joins two formulas ('{example}'): give the one before it, or remove "
+                               f"'{word}'")
+    return None
 
 
 MAX_DIGITS = 1000  # of a number: far beyond the 64-bit integers tamp computes with, below Python's 4,300
