@@ -82,7 +82,7 @@ init_entry: target                               -> init_fact
 
 VAR: /\?[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*/
 NAME: /[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*/
-INT: /[0-9]+/
+INT: /[0-9][0-9_]*/
 
 %import common.WS
 %ignore WS
@@ -382,10 +382,14 @@ class _ToAst(Transformer_NonRecursive):  # a chain of 10,000 'and's is long, not
         return Negate(a, pos=max(a.pos - 1, 0))
 
     def int_(self, tok):
-        if len(tok) > MAX_DIGITS:  # Python refuses to read one of more than 4,300 digits (a ValueError)
-            raise ExprSyntaxError(f"the number {tok[:8]}... has {len(tok):,} digits, more than {MAX_DIGITS:,}",
+        digits = tok.replace("_", "")  # '1_000' is 1000, as YAML 1.1 reads it
+        if len(digits) > MAX_DIGITS:  # Python refuses to read one of more than 4,300 digits (a ValueError)
+            raise ExprSyntaxError(f"the number {digits[:8]}... has {len(digits):,} digits, more than {MAX_DIGITS:,}",
                                   _pos(tok), "tamp computes with 64-bit integers: give a smaller number")
-        return Int(int(tok), pos=_pos(tok))
+        if digits[0] == "0" and len(digits) > 1 and set(digits) <= _OCTAL and int(digits, 8) != int(digits):
+            message, hint = _leading_zero(str(tok))
+            raise ExprSyntaxError(message, _pos(tok), hint)
+        return Int(int(digits), pos=_pos(tok))
 
     def var(self, tok):
         return Var(str(tok)[1:], pos=_pos(tok))
@@ -487,15 +491,29 @@ def _exponent(text: str, at: int) -> tuple[str, int, str] | None:
     """'1e3' read as the integer 1 and the name 'e3' (YAML 1.1 too reads 1e3 as a word, not a number): the
     error (message, offset, hint) saying that numbers are written out, or None."""
     m = re.match(r"[eE][+-]?[0-9]+\b", text[at:])
-    digits = re.search(r"[0-9]+$", text[:at])
+    digits = re.search(r"[0-9][0-9_]*$", text[:at])
     if m is None or digits is None or (digits.start() and (text[digits.start() - 1].isalnum()
                                                            or text[digits.start() - 1] in "_-")):
         return None
     literal = digits.group() + m.group()
     exponent = int(m.group()[1:]) if len(m.group()) <= 6 else -1  # '1e99999999' is not computed (a hang)
-    value = int(digits.group()) * 10 ** exponent if 0 <= exponent <= 20 and len(digits.group()) <= 20 else None
+    mantissa = digits.group().replace("_", "")
+    value = int(mantissa) * 10 ** exponent if 0 <= exponent <= 20 and len(mantissa) <= 20 else None
     hint = f"write {value}" if value is not None and len(str(value)) <= 20 else "write the integer out"
     return f"'{literal}' is not a number here: numbers are integers written out, no exponent", digits.start(), hint
+
+
+_OCTAL = frozenset("01234567_")
+
+
+def _leading_zero(literal: str) -> tuple[str, str]:
+    """(message, hint) for an integer that YAML 1.1 reads as octal, of another value than its decimal one ('010':
+    8, not 10): refused, with the YAML reader's words for a number written so, so that '010' is no number in an
+    expression either. One of the same value either way ('004', '00') or no octal ('09') is read as decimal."""
+    digits = literal.replace("_", "")
+    octal, decimal = int(digits, 8), digits.lstrip("0")
+    return (f"'{literal}' is YAML 1.1's octal notation for {octal}: tamp reads numbers as written, in decimal",
+            f"write {octal}, or {decimal} if that was meant: no leading zero")
 
 
 def _char(ch: str) -> str:
@@ -549,7 +567,7 @@ def parse(text: str, kind: str = "formula") -> Expr:
         ch = text[at] if at < len(text) else "?"
         fraction = re.match(r"[0-9]*\.[0-9]+", text[at:]) if ch == "." and at and text[at - 1].isdigit() else None
         if fraction:  # '1.5': the integer part is a token already
-            start = at - len(re.search(r"[0-9]+$", text[:at]).group())
+            start = at - len(re.search(r"[0-9][0-9_]*$", text[:at]).group())
             raise ExprSyntaxError(f"'{text[start:at]}{fraction.group()}' is a fraction: numbers are integers here",
                                   start, "scale the quantity to whole units, e.g. tenths or cents") from None
         raise ExprSyntaxError(f"unexpected character {_char(ch)} in {kind}", at,

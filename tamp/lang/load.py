@@ -845,7 +845,7 @@ def static_int(e: E.Expr, numbers: dict[str, int]) -> int | None:
     return None
 
 
-_FACT = re.compile(r"\s*(" + _NAME + r")\s*\(([^()]*)\)\s*(?:=\s*(-?[0-9]{1,19})\s*)?$")  # longer: the parser's
+_FACT = re.compile(r"\s*(" + _NAME + r")\s*\(([^()]*)\)\s*(?:=\s*(-?(?:0|[1-9][0-9]{0,18}))\s*)?$")  # longer, '010': the parser's
 
 
 class _FastInit:
