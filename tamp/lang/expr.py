@@ -526,6 +526,39 @@ def _char(ch: str) -> str:
     return f"{ch!r} (U+{ord(ch):04X} {unicodedata.name(ch, 'unnamed')})"
 
 
+# Letters of other alphabets that look like ASCII ones (Cyrillic, Greek): what a name typed or pasted with one
+# was surely meant to be. Accented letters and other compatibility forms are found by NFKD.
+_LOOK_ALIKES = str.maketrans(
+    "\u0430\u0435\u0456\u0458\u043a\u043e\u0440\u0441\u0443\u0445\u0455\u0501\u04bb"  # Cyrillic а е і ј к о р с у х ѕ ԁ һ
+    "\u0410\u0412\u0415\u0406\u0408\u041a\u041c\u041d\u041e\u0420\u0421\u0422\u0423\u0425\u0405"  # and capitals
+    "\u03b1\u03b9\u03ba\u03bd\u03bf\u03c1\u03c5\u03c7"  # Greek α ι κ ν ο ρ υ χ
+    "\u0391\u0392\u0395\u0396\u0397\u0399\u039a\u039c\u039d\u039f\u03a1\u03a4\u03a5\u03a7",  # and capitals
+    "aeijkopcyxsdh"
+    "ABEIJKMHOPCTYXS"
+    "aikvopux"
+    "ABEZHIKMNOPTYX")
+
+
+def ascii_twin(text: str) -> str | None:
+    """The plain ASCII name ``text`` looks like ('bank' for 'b\u0430nk' with a Cyrillic '\u0430'), or None: a name
+    with a look-alike letter is refused where it is declared, and its uses are surely written with the twin."""
+    import unicodedata  # an error's detail only
+
+    out = []
+    for ch in text:
+        if ch.isascii():
+            out.append(ch)
+            continue
+        plain = ch.translate(_LOOK_ALIKES)
+        if plain == ch:
+            plain = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode()
+        if len(plain) != 1:
+            return None
+        out.append(plain)
+    twin = "".join(out)
+    return twin if twin != text and is_plain_name(twin) else None
+
+
 def _char_hint(ch: str) -> str | None:
     """What a character beyond ASCII usually is: a look-alike of an ASCII one."""
     if ch.isascii():

@@ -98,7 +98,11 @@ class _Reader:
         self.err(f"{what} must be a list", hint, y.loc)
         return []
 
-    def name(self, y: Y, what: str) -> str | None:
+    def name(self, y: Y, what: str, twin: bool = False) -> str | None:
+        """The name ``y`` holds, or None (an error said). With ``twin``, a name refused for a look-alike letter
+        ('b\u0430nk', a Cyrillic '\u0430') leaves the ASCII name it looks like in ``last_twin``: the caller declares
+        that name instead, so that its uses, written in ASCII, are not reported one by one (the hint says so)."""
+        self.last_twin = None
         if not isinstance(y.value, str) or not y.value.strip():
             self.err(f"{what} must be a name", f"got {_describe(y)}{_bool_hint(y)}", y.loc)
             return None
@@ -109,27 +113,36 @@ class _Reader:
         if not E.is_plain_name(n):  # exactly the grammar's NAME token: '(wolf)' parses as a name but is not one
             odd = next((c for c in n if not c.isascii()), None)
             if odd is not None:  # 'wоlf' with a Cyrillic 'о': say which letter, as expressions do
+                self.last_twin = E.ascii_twin(n) if twin else None
                 self.err(f"'{n}' is not a valid {what}: it has the character {E._char(odd)}",
-                         E._char_hint(odd) or "names are ASCII", y.loc)
+                         _twin_hint(self.last_twin) if self.last_twin else E._char_hint(odd) or "names are ASCII",
+                         y.loc)
                 return None
             self.err(f"'{n}' is not a valid {what}", "use letters, digits, '_' and inner '-'", y.loc)
             return None
         return n
 
-    def key_name(self, n: str, loc: Location, what: str) -> bool:
-        """Check a name given as a mapping key (types, predicates, actions, ...)."""
-        return self.name(Y(n, loc), what) is not None
+    def key_name(self, n: str, loc: Location, what: str, twin: bool = False) -> bool:
+        """Check a name given as a mapping key (types, predicates, actions, ...); ``twin`` as in ``name``."""
+        return self.name(Y(n, loc), what, twin) is not None
 
-    def name_list(self, y: Y | None, what: str, refused: set[str] | None = None) -> list[tuple[str, Y]]:
-        """The valid names of a list; the text of each refused one goes into ``refused`` where given."""
+    def name_list(self, y: Y | None, what: str, refused: set[str] | None = None,
+                  twins: list[tuple[str, Y]] | None = None) -> list[tuple[str, Y]]:
+        """The valid names of a list; the text of each refused one goes into ``refused`` where given, and the
+        ASCII twin of each refused for a look-alike letter into ``twins`` (see ``name``) where given."""
         out = []
         for item in self.seq(y, f"the {what} list", allow_scalar=True):
-            n = self.name(item, what)
+            n = self.name(item, what, twins is not None)
             if n is not None:
                 out.append((n, item))
-            elif refused is not None and isinstance(item.value, str) and item.value.strip():
+                continue
+            if refused is not None and isinstance(item.value, str) and item.value.strip():
                 refused.add(item.value.strip())
+            if twins is not None and self.last_twin is not None:
+                twins.append((self.last_twin, item))
         return out
+
+    last_twin: str | None = None
 
     def mentions_refused(self, item: Y) -> bool:
         """Whether an entry uses an object refused where it was declared as an argument: that one error is its
@@ -225,7 +238,8 @@ class _Reader:
                 if not self.types_broken:
                     self.err(f"unknown type '{tname}' in {what}", suggest(tname, types), tloc)
                 tname = None  # still declare the objects, so that their uses raise no further errors
-            for n, item in self.name_list(items, "object name", self.refused):
+            twins: list[tuple[str, Y]] = []
+            for n, item in self.name_list(items, "object name", self.refused, twins):
                 if again and n in into:  # under a key given twice (reported): declared quietly, no new error
                     continue
                 if n in into:
@@ -236,6 +250,9 @@ class _Reader:
                     continue
                 into[n] = tname
                 locs[n] = item.loc
+            for n, item in twins:  # 'lеft' refused: 'left' declared in its place, its uses checked as usual
+                if n not in into:
+                    into[n], locs[n] = tname, item.loc
 
     def finish(self) -> None:
         tags = [e for e in self.errors if isinstance(e, TagError)]
@@ -244,6 +261,11 @@ class _Reader:
         if self.errors:
             self.errors.sort(key=lambda e: (e.location.line, e.location.col) if e.location else (0, 0))
             raise ErrorList(self.errors)
+
+
+def _twin_hint(twin: str, prefix: str = "") -> str:
+    """The hint for a declared name refused for a look-alike letter, declared as its ASCII twin instead."""
+    return f"names are ASCII: write '{twin}'; its uses, written '{prefix}{twin}', are not reported one by one"
 
 
 def _untyped_object(e: E.Expr, objects: dict[str, str]) -> bool:
@@ -490,7 +512,8 @@ class _DomainReader(_Reader):
             self.types_broken = True
             return types
         if not y.is_map:
-            for n, item in self.name_list(y, "type name"):
+            twins: list[tuple[str, Y]] = []
+            for n, item in self.name_list(y, "type name", twins=twins):
                 if n in types and n != ROOT_TYPE:
                     self.err(f"duplicate type '{n}'", "", item.loc)
                 if n == INT_TYPE:
@@ -498,21 +521,28 @@ class _DomainReader(_Reader):
                     continue
                 if n != ROOT_TYPE:
                     types[n] = ROOT_TYPE
+            for n, _ in twins:  # 'bаnk' refused: 'bank' declared in its place, so that its uses raise nothing more
+                if n not in types and n != INT_TYPE:
+                    types[n] = ROOT_TYPE
             return types
         declared = self.mapping(y, "types")
+        origin: dict[str, str] = {}  # the ASCII twin declared for a type refused for a look-alike -> its key
         for n, parent in declared.items():
             if n == INT_TYPE:
                 self.err("'int' is built in and cannot be declared", "use a range such as 0..capacity", y.keys[n])
                 continue
-            if not self.key_name(n, y.keys[n], "type name"):
-                continue
+            if not self.key_name(n, y.keys[n], "type name", twin=True):
+                if self.last_twin is None or self.last_twin in declared or self.last_twin == INT_TYPE:
+                    continue
+                origin[self.last_twin] = n
+                n = self.last_twin
             p = ROOT_TYPE if parent.value is None else self.name(parent, "parent type")
             if n != ROOT_TYPE:
                 types[n] = p or ROOT_TYPE
         for n, p in list(types.items()):
             if p is not None and p not in types:
                 self.err(f"unknown parent type '{p}' of '{n}'", suggest(p, [t for t in types if t != n]),
-                         declared[n].loc)
+                         declared[origin.get(n, n)].loc)
                 types[n] = ROOT_TYPE
         for n in list(types):  # cycles: report each once, naming the types on it
             path, t = [], n
@@ -522,7 +552,7 @@ class _DomainReader(_Reader):
             if t is not None:
                 cycle = path[path.index(t):]
                 self.err(f"the types {' -> '.join(cycle + [t])} form a cycle", "types must form a tree",
-                         declared[t].loc)
+                         declared[origin.get(t, t)].loc)
                 types[t] = ROOT_TYPE
         return types
 
@@ -533,8 +563,10 @@ class _DomainReader(_Reader):
             if n in E.KEYWORDS or n in E.BUILTINS:
                 self.err(f"'{n}' is reserved and cannot name a {what}", "choose another name", loc)
                 continue
-            if not self.key_name(n, loc, f"{what} name"):
-                continue
+            if not self.key_name(n, loc, f"{what} name", twin=True):
+                if self.last_twin is None or self.last_twin in y.value or self.last_twin in E.KEYWORDS:
+                    continue
+                n = self.last_twin  # declared in its place: its uses raise nothing more
             arg_types = []
             for tname, item in self.name_list(args, "argument type"):
                 if tname not in types and tname != INT_TYPE:
@@ -577,10 +609,14 @@ class _DomainReader(_Reader):
             pn = pname[1:] if pname.startswith("?") else pname
             if not E.is_plain_name(pn):  # 'frоm' with a Cyrillic 'о', 'fr!m': the declaration is the cause
                 odd = next((c for c in pn if not c.isascii()), None)
+                twin = E.ascii_twin(pn) if odd else None
+                twin = twin if twin is not None and twin not in {k.lstrip("?") for k in py.value} else None
                 self.err(f"parameter '{pname}' of '{name}' is not a valid name"
                          + (f": it has the character {E._char(odd)}" if odd else ""),
+                         _twin_hint(twin, "?") if twin else
                          (E._char_hint(odd) if odd else None) or "use letters, digits, '_' and inner '-'",
                          py.keys[pname])
+                pn = twin or pn  # bound under the name its uses are written with: no 'unbound variable' for each
             if not isinstance(ptype.value, str):
                 self.err(f"parameter '{pname}' of '{name}' needs a type", "write 'x: item' or 'm: 0..capacity'",
                          ptype.loc)
