@@ -529,7 +529,7 @@ def _char(ch: str) -> str:
 # Letters of other alphabets that look like ASCII ones (Cyrillic, Greek): what a name typed or pasted with one
 # was surely meant to be. Accented letters and other compatibility forms are found by NFKD.
 _LOOK_ALIKES = str.maketrans(
-    "\u0430\u0435\u0456\u0458\u043a\u043e\u0440\u0441\u0443\u0445\u0455\u0501\u04bb"  # Cyrillic а е і ј к о р с у х ѕ ԁ һ
+    "\u0430\u0435\u0456\u0458\u043a\u043e\u0440\u0441\u0443\u0445\u0455\u0501\u04bb"  # Cyrillic а е і ј к о р с у х ѕ
     "\u0410\u0412\u0415\u0406\u0408\u041a\u041c\u041d\u041e\u0420\u0421\u0422\u0423\u0425\u0405"  # and capitals
     "\u03b1\u03b9\u03ba\u03bd\u03bf\u03c1\u03c5\u03c7"  # Greek α ι κ ν ο ρ υ χ
     "\u0391\u0392\u0395\u0396\u0397\u0399\u039a\u039c\u039d\u039f\u03a1\u03a4\u03a5\u03a7",  # and capitals

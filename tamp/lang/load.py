@@ -881,7 +881,8 @@ def static_int(e: E.Expr, numbers: dict[str, int]) -> int | None:
     return None
 
 
-_FACT = re.compile(r"\s*(" + _NAME + r")\s*\(([^()]*)\)\s*(?:=\s*(-?(?:0|[1-9][0-9]{0,18}))\s*)?$")  # longer, '010': the parser's
+# a plain fact or value; a value longer than 19 digits, or with a leading zero ('010'), is the parser's to word
+_FACT = re.compile(r"\s*(" + _NAME + r")\s*\(([^()]*)\)\s*(?:=\s*(-?(?:0|[1-9][0-9]{0,18}))\s*)?$")
 
 
 class _FastInit:

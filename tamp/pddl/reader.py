@@ -67,6 +67,7 @@ class _Reader:
         self.errors: list[InputError] = []
         self.as_var: set[str] = set()  # parameters written without '?' in the action being read
         self.redeclared: set[str] = set()  # constants listed again among the objects
+        self.look_alikes: dict[str, tuple[Sym, str]] = {}  # ASCII twin -> (a look-alike name, 'the type ...')
 
     # -- errors
     def err(self, msg: str, hint: str, at) -> None:
@@ -85,6 +86,7 @@ class _Reader:
 
     def finish(self) -> None:
         if self.errors:
+            self.errors = fold_look_alikes(self.errors, self.look_alikes, _UNKNOWN, self.src)
             self.errors.sort(key=lambda e: (e.location.line, e.location.col))
             raise ErrorList(self.errors)
 
@@ -164,6 +166,7 @@ class _Reader:
                          "formulas reserve " + ", ".join(sorted(E.KEYWORDS)), n)
                 into[str(n)] = None  # its uses raise nothing more
                 continue
+            self.note_look_alike(n, what, into)
             if t not in types:
                 if t not in said:
                     self.err(f"unknown type '{t}' of {what} '{n}'", suggest(t, types), n)
@@ -182,6 +185,15 @@ class _Reader:
                 into[str(n)] = None  # as a reserved name: its uses as an argument raise nothing more
                 continue
             into[str(n)] = t
+
+    def note_look_alike(self, n: Sym, what: str, declared: Mapping) -> None:
+        """A name declared with a letter of another alphabet that looks like an ASCII one ('c\u0456ty' with a
+        Cyrillic '\u0456'): legal, but when its uses write the ASCII twin ('city'), those errors are one, said here
+        (``finish``)."""
+        if not n.isascii():
+            twin = E.ascii_twin(str(n))
+            if twin is not None and twin not in declared:
+                self.look_alikes.setdefault(twin, (n, f"the {what} '{n}'"))
 
     def requirements(self, s: SList) -> None:
         for r in s[1:]:
@@ -404,6 +416,32 @@ def _too_long(x) -> bool:
     return len(x) > E.MAX_DIGITS and _numeral(str(x))
 
 
+_UNKNOWN = re.compile(r"unknown (?:type|object|name) '([^']+)'")
+_UNBOUND = re.compile(r"unbound variable '\?([^']+)'")
+
+
+def fold_look_alikes(errors: list[InputError], twins: dict[str, tuple[Sym, str]], pattern: re.Pattern,
+                     src: Source, prefix: str = "") -> list[InputError]:
+    """``errors`` with those about a name in ``twins`` (``pattern`` matching the message, its group the name)
+    replaced by one error per name, at the declaration whose look-alike letter explains them."""
+    if not twins:
+        return errors
+    kept, uses = [], {}
+    for e in errors:
+        m = pattern.match(e.message)
+        if m is not None and m.group(1) in twins:
+            uses[m.group(1)] = uses.get(m.group(1), 0) + 1
+        else:
+            kept.append(e)
+    for twin, k in uses.items():
+        n, what = twins[twin]
+        odd = next(c for c in n if not c.isascii())
+        kept.append(src.error(f"{what} is declared with the character {E._char(odd)}, but "
+                              f"{'its use writes' if k == 1 else f'its {k:,} uses write'} '{prefix}{twin}'",
+                              f"names are ASCII: write '{prefix}{twin}' where it is declared", n.pos))
+    return kept
+
+
 def _sym(text: str, pos: int) -> Sym:
     s = Sym(text)
     s.pos = pos
@@ -499,6 +537,7 @@ class _DomainReader(_Reader):
                 continue
             self.type_decls[str(n)] = (n, parent)
             types[str(n)] = parent
+            self.note_look_alike(n, "type", types)
         for n, parent in declared:  # a parent used but not declared is a type below 'object', as planners read it
             if parent not in types:
                 types[parent] = ROOT_TYPE
@@ -626,6 +665,7 @@ class _DomainReader(_Reader):
                     params.append(Parameter(v[1:], t if known else ROOT_TYPE))
         res = Resolver(sig["types"], sig["predicates"], sig["functions"], (), constants, self.reporter(),
                        False, located_warner(self.src.loc))
+        n_errors = len(self.errors)  # the uses of a parameter declared with a look-alike: folded below
         precondition: E.Expr = E.BoolConst(True)
         pre = fields.get(":precondition")
         if pre is not None:
@@ -638,6 +678,13 @@ class _DomainReader(_Reader):
         if eff is not None:
             self.effect(eff, res, sig, scope, effects, costs, None, ())
             self.numeric_clashes(name, effects, costs)
+        twins: dict[str, tuple[Sym, str]] = {}
+        for p in (ps if isinstance(ps, SList) else ()):
+            twin = E.ascii_twin(p[1:]) if isinstance(p, Sym) and p.startswith("?") and not p.isascii() else None
+            if twin is not None and twin not in scope:
+                twins.setdefault(twin, (p, f"the parameter '{p}' of '{name}'"))
+        if twins:
+            self.errors[n_errors:] = fold_look_alikes(self.errors[n_errors:], twins, _UNBOUND, self.src, "?")
         if len(self.errors) > n_errors:
             return None
         if costs:

@@ -305,7 +305,8 @@ class _Grounder:
                 [dom if s is None else range(s) for dom, s in zip(domains, sizes)], checks, joins, after, differ)
                 <= self.max_bindings)
             if blamed:  # the problem's line: the domain's ranges are fine with a smaller number
-                ranges = ", ".join(f"?{p.name} - {E.unparse(p.type)}" for p in params if isinstance(p.type, E.TypeRange))
+                ranges = ", ".join(f"?{p.name} - {E.unparse(p.type)}" for p in params
+                                   if isinstance(p.type, E.TypeRange))
                 at = f" at {action.loc}" if action.loc is not None and action.loc.line > 0 else ""
                 raise LimitExceeded(f"the problem's {self.given(blamed)} make{'s' * (len(blamed) == 1)} grounding "
                                     f"'{action.name}' try more than {plural(self.max_bindings, 'parameter binding')} "

@@ -100,3 +100,59 @@ def test_a_look_alike_whose_twin_is_declared_too_is_still_an_error_and_nothing_i
 def test_a_name_with_no_ascii_twin_keeps_its_uses_reported(name):
     errors = text_errors(RIVER.replace("types: [item, bank]", f"types: [item, {name}]"))
     assert len(errors) == 10 and "unknown type 'bank'" in errors[1], errors
+
+
+# ------------------------------------------------------------------ the same in PDDL, where such a name is legal
+
+ROADS = (DOMAINS.parent / "tests/pddl/roads-domain.pddl").read_text()
+ROADS_1 = (DOMAINS.parent / "tests/pddl/roads-1.pddl").read_text()
+I = "\u0456"  # Cyrillic i
+
+
+def _pddl_errors(domain: str, problem: str | None = None) -> list[str]:
+    from tamp.errors import ErrorList, InputError
+    from tamp.lang.load import domain_from_text, load_texts
+
+    with pytest.raises((ErrorList, InputError)) as info:
+        if problem is None:
+            domain_from_text(domain, "domain.pddl")
+        else:
+            load_texts(domain, "domain.pddl", problem, "problem.pddl")
+    e = info.value
+    return [x.render() for x in (e.errors if isinstance(e, ErrorList) else [e])]
+
+
+def test_a_pddl_type_declared_with_a_look_alike_is_one_error():
+    # it was 8 lines "unknown type 'city' in predicate 'at' (did you mean 'c\u0456ty'?)", the two names alike on screen
+    assert _pddl_errors(ROADS.replace("(:types city)", f"(:types c{I}ty)")) == [
+        f"domain.pddl:4:11: the type 'c{I}ty' is declared with the character '{I}' (U+0456 CYRILLIC SMALL LETTER "
+        "BYELORUSSIAN-UKRAINIAN I), but its 8 uses write 'city' (names are ASCII: write 'city' where it is declared)"]
+
+
+def test_a_pddl_object_declared_with_a_look_alike_is_one_error():
+    errors = _pddl_errors(ROADS, ROADS_1.replace("(:objects a b c d e - city)", f"(:objects {A} b c d e - city)"))
+    assert errors == [f"problem.pddl:3:13: the object '{A}' is declared with the character {CYR_A}, but its 5 uses "
+                      "write 'a' (names are ASCII: write 'a' where it is declared)"]
+
+
+def test_a_pddl_parameter_declared_with_a_look_alike_is_one_error():
+    errors = _pddl_errors(ROADS.replace("?from ?to - city", f"?fr{O}m ?to - city"))
+    assert errors == [f"domain.pddl:8:18: the parameter '?fr{O}m' of 'drive' is declared with the character '{O}' "
+                      "(U+043E CYRILLIC SMALL LETTER O), but its 4 uses write '?from' (names are ASCII: write '?from' "
+                      "where it is declared)"]
+
+
+def test_a_pddl_look_alike_leaves_other_unknown_names_reported():
+    errors = _pddl_errors(ROADS, ROADS_1.replace("(:objects a b c d e - city)", f"(:objects {A} b c d e - city)")
+                          .replace("(road b d)", "(road b f)"))
+    assert len(errors) == 2 and "unknown object 'f'" in errors[1] and "its 5 uses write 'a'" in errors[0], errors
+
+
+def test_a_pddl_look_alike_used_as_written_is_still_legal():
+    from tamp.lang.load import load_texts
+
+    d, p = load_texts(ROADS, "domain.pddl", ROADS_1.replace(" a ", f" {A} ").replace("(at a)", f"(at {A})")
+                      .replace("(= (length a e) 20)", f"(= (length {A} e) 20)")
+                      .replace("(road a e)", f"(road {A} e)").replace("(road a b)", f"(road {A} b)")
+                      .replace("(= (length a b) 3)", f"(= (length {A} b) 3)"), "problem.pddl")
+    assert A in p.objects
