@@ -184,7 +184,7 @@ class _Reader:
         if isinstance(y.value, int):
             if kind == "term":
                 return E.Int(y.value)
-            self.err(f"expected {kind} text, got the number {y.value}", "", y.loc)
+            self.err(f"expected {kind} text, got the number {show_int(y.value)}", "", y.loc)
             return None
         try:
             return E.parse(y.value, kind)
@@ -438,7 +438,9 @@ def _describe(y: Y) -> str:
         return "nothing"
     if isinstance(v, bool):
         return f"the boolean {str(v).lower()}"
-    if isinstance(v, (int, float)):
+    if isinstance(v, int):
+        return f"the number {show_int(v)}"  # a 2,000-digit one is not echoed whole
+    if isinstance(v, float):
         return f"the number {v}"
     return f"'{v}'"
 

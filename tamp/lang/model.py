@@ -42,15 +42,15 @@ class LazyLocations(Mapping):
         return len(self.raw)
 
 
-def show_int(v: int) -> str:
-    """An integer for a message: with thousands separators, or, past 30 digits, its first digits and its length
-    (a 2,000-digit number is not echoed whole)."""
+def show_int(v: int, sep: bool = True) -> str:
+    """An integer for a message: with thousands separators (``sep``) or without, or, past 30 digits, its first
+    digits and its length (a 2,000-digit number is not echoed whole)."""
     try:
         text = str(abs(v))
     except ValueError:  # beyond the digits Python writes out
         return "a number of more than 4,300 digits"
     if len(text) <= 30:
-        return f"{v:,}"
+        return f"{v:,}" if sep else str(v)
     return f"{'-' if v < 0 else ''}{text[:8]}... (a number of {len(text):,} digits)"
 
 

@@ -174,11 +174,12 @@ class _Grounder:
                                         f"({show_int(lo)}..{show_int(hi)})",
                                         f"give a smaller value, or raise --max-bindings{at}",
                                         self.blamed_loc(blamed[0]))
-                raise LimitExceeded(f"the range {lo}..{hi} in {where} has more than {plural(self.max_bindings, 'value')}",
+                raise LimitExceeded(f"the range {show_int(lo, False)}..{show_int(hi, False)} in {where} has more than "
+                                    f"{plural(self.max_bindings, 'value')}",
                                     "narrow the range, or raise --max-bindings")
             if hi < lo and (where, lo, hi) not in self.warned:
                 self.warned.add((where, lo, hi))
-                text = f"the range {lo}..{hi} in {where} is empty"
+                text = f"the range {show_int(lo, False)}..{show_int(hi, False)} in {where} is empty"
                 log.warning("%s", InputError(text, "it takes no value, so nothing is grounded over it: check its "
                                              "bounds and the problem numbers they use", loc).render()
                             if loc is not None else text)
@@ -243,7 +244,7 @@ class _Grounder:
             for dom in domains:
                 size *= len(dom)
             if size > self.max_bindings:
-                raise LimitExceeded(f"'{e.kind}' over {size:,} combinations is too large to expand",
+                raise LimitExceeded(f"'{e.kind}' over {show_int(size)} combinations is too large to expand",
                                     "narrow the quantified types or ranges, or raise --max-bindings")
             parts = (self.simp(e.body, {**env, **dict(zip(names, combo))}) for combo in itertools.product(*domains))
             return V.g_or(parts) if e.kind == "exists" else V.g_and(parts)
@@ -310,10 +311,10 @@ class _Grounder:
                 at = f" at {action.loc}" if action.loc is not None and action.loc.line > 0 else ""
                 raise LimitExceeded(f"the problem's {self.given(blamed)} make{'s' * (len(blamed) == 1)} grounding "
                                     f"'{action.name}' try more than {plural(self.max_bindings, 'parameter binding')} "
-                                    f"({sure:,})", f"give a smaller value, or raise --max-bindings; the parameters "
+                                    f"({show_int(sure)})", f"give a smaller value, or raise --max-bindings; the parameters "
                                     f"of '{action.name}'{at} range over {ranges}", self.blamed_loc(blamed[0]))
             raise LimitExceeded(f"grounding '{action.name}' would try more than "
-                                f"{plural(self.max_bindings, 'parameter binding')} ({sure:,})",
+                                f"{plural(self.max_bindings, 'parameter binding')} ({show_int(sure)})",
                                 "narrow the parameter types or ranges, or raise --max-bindings")
         values: list = [None] * len(params)
 
@@ -645,7 +646,7 @@ class _Grounder:
                     raise InputError(f"the problem's {which} an effect of {label} use {value:,}, beyond "
                                      f"+-{V.VALUE_LIMIT:,}",
                                      f"give a smaller value: {limit}", self.blamed_loc(blamed[0]))
-                raise InputError(f"an effect of {label} uses {value}, beyond +-{V.VALUE_LIMIT:,}", limit)
+                raise InputError(f"an effect of {label} uses {show_int(value)}, beyond +-{V.VALUE_LIMIT:,}", limit)
             j = target.index
             term = fmt_atom(next(k for k, i in self.variables.items() if i == j))
             if eff.kind == "assign":
@@ -664,7 +665,7 @@ class _Grounder:
                 change[j] = delta if j not in change else V.g_arith("+", (change[j], delta))
         cost = self.fits(self.simp(action.cost, env), f"the cost of {label}", (action.cost, env))
         if V.is_const(cost) and cost < 0:
-            raise InputError(f"{label} has a negative cost ({cost})", "costs must be >= 0")
+            raise InputError(f"{label} has a negative cost ({show_int(cost)})", "costs must be >= 0")
         skill = None
         if action.skill is not None:
             skill = (action.skill.name, tuple(self.simp(a, env) for a in action.skill.args))

@@ -154,3 +154,23 @@ def test_a_range_too_big_by_the_domains_own_numbers_is_still_the_domains():
 
         ground(*load_texts(domain, "domain.yaml", (PROBLEMS / "missionaries-3-3.yaml").read_text(), "problem.yaml"))
     assert e.value.render().startswith("domain.yaml:15:3: the range 0..20000000 in parameter 'm' of 'cross' has more")
+
+
+def test_a_2000_digit_number_where_a_list_or_an_expression_belongs_is_not_echoed_whole():
+    huge = "9" * 2000
+    errors = text_errors(f"domain: d\ntypes: {huge}\npredicates:\n  p: []\nactions:\n  a:\n    effect: {huge}\n")
+    assert errors == [
+        "domain.yaml:2:8: types must be a list of names or a mapping from type to parent type (got the number "
+        "99999999... (a number of 2,000 digits); write 'types: [item, bank]')",
+        "domain.yaml:7:13: expected effect text, got the number 99999999... (a number of 2,000 digits)"]
+
+
+def test_a_range_of_a_55_digit_size_is_not_echoed_whole():
+    big = " * ".join(["1000000000000000000"] * 3)
+    domain = (DOMAINS / "missionaries.yaml").read_text().replace("m: 0..capacity", f"m: 0..capacity * {big}")
+    from tamp.task.ground import ground
+
+    with pytest.raises(TampError) as e:
+        ground(*load_texts(domain, "domain.yaml", (PROBLEMS / "missionaries-3-3.yaml").read_text(), "problem.yaml"))
+    assert e.value.render() == ("domain.yaml:15:3: the range 0..20000000... (a number of 55 digits) in parameter 'm' of "
+                                "'cross' has more than 1,000,000 values (narrow the range, or raise --max-bindings)")
