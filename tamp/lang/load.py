@@ -22,6 +22,7 @@ from tamp.lang.symmetry import symmetric_in
 from tamp.lang.model import (
     INT_TYPE,
     ROOT_TYPE,
+    LOCATED_VALUE,
     LazyLocations,
     SKILL_NAMES,
     Action,
@@ -953,7 +954,8 @@ class _FastInit:
             if ok and len(value) <= 11 and values.get(key, int(value)) == int(value) \
                     and -VALUE_LIMIT <= int(value) <= VALUE_LIMIT:  # longer: the general path says what is wrong
                 values[key] = int(value)
-                where[key] = (item, m.start(3))
+                if len(value) >= 5 and abs(values[key]) >= LOCATED_VALUE:  # the length first: cheap
+                    where[key] = (item, m.start(3))
             else:
                 rest.append(item)
         return rest
@@ -1145,7 +1147,8 @@ class _ProblemReader(_Reader):
                 if key in values and values[key] != v:
                     self.err(f"'{E.unparse(term)}' is given two values", "keep one", item.loc)
                 values[key] = v
-                self.value_at[key] = (item, value.pos)
+                if abs(v) >= LOCATED_VALUE:
+                    self.value_at[key] = (item, value.pos)
                 if abs(v) > VALUE_LIMIT and key[0] in fluent:  # here, at its entry: grounding knows only 'init:'
                     self.err(f"the initial value of '{ground_name(key)}' is {show_int(v)}, beyond +-{VALUE_LIMIT:,}",
                              "numeric state variables are limited to 32-bit integers: give a smaller value",

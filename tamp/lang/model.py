@@ -42,6 +42,11 @@ class LazyLocations(Mapping):
         return len(self.raw)
 
 
+# Where an init value is written is kept only for one of at least this magnitude (a million small values would
+# keep a million entries alive): a smaller one overflows nothing in a sum, nor in a product of fewer than four.
+LOCATED_VALUE = 2**16
+
+
 def show_int(v: int, sep: bool = True) -> str:
     """An integer for a message: with thousands separators (``sep``) or without, or, past 30 digits, its first
     digits and its length (a 2,000-digit number is not echoed whole)."""
@@ -162,7 +167,7 @@ class Problem:
     file: str = ""
     init_loc: Location | None = field(default=None, compare=False)  # where 'init' is, for grounding errors
     number_locs: dict[str, Location] = field(default_factory=dict, compare=False)  # where each number is given
-    # where each init value is given (key as in init_values), for grounding errors that a value causes
+    # where each init value of at least LOCATED_VALUE is given (key as in init_values), for grounding errors it causes
     value_locs: Mapping[GroundAtom, Location] = field(default_factory=dict, compare=False)
 
     def objects_of(self, domain: Domain, type_name: str) -> list[str]:

@@ -19,7 +19,8 @@ from tamp.errors import ErrorList, InputError
 from tamp.lang import expr as E
 from tamp.lang.check import Resolver, located_reporter, located_warner, order_hint, suggest
 from tamp.lang.load import VALUE_LIMIT, ground_name
-from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, LazyLocations, Parameter, Problem, Signature, show_int
+from tamp.lang.model import (INT_TYPE, LOCATED_VALUE, ROOT_TYPE, Action, Domain, LazyLocations, Parameter, Problem,
+                             Signature, show_int)
 from tamp.pddl.sexp import Source, SList, Sym, parse
 from tamp.words import plural
 
@@ -999,7 +1000,8 @@ class _ProblemReader(_Reader):
         if key in values and values[key] != int(num):
             self.err(f"'{f[0]}' is given two values", "keep one", x)
         values[key] = int(num)
-        self.value_pos[key] = getattr(v, "pos", 0)  # where it is written: an overflow it causes is located there
+        if abs(int(num)) >= LOCATED_VALUE:  # where it is written: an overflow it causes is located there
+            self.value_pos[key] = getattr(v, "pos", 0)
         if abs(int(num)) > VALUE_LIMIT and key[0] in self.fluent:  # here, at its entry: grounding knows only ':init'
             self.err(f"the initial value of '{ground_name(key)}' is {show_int(int(num))}, beyond "
                      f"+-{VALUE_LIMIT:,}", "numeric state variables are limited to 32-bit integers: give a smaller "

@@ -311,7 +311,8 @@ class _Grounder:
                 at = f" at {action.loc}" if action.loc is not None and action.loc.line > 0 else ""
                 raise LimitExceeded(f"the problem's {self.given(blamed)} make{'s' * (len(blamed) == 1)} grounding "
                                     f"'{action.name}' try more than {plural(self.max_bindings, 'parameter binding')} "
-                                    f"({show_int(sure)})", f"give a smaller value, or raise --max-bindings; the parameters "
+                                    f"({show_int(sure)})",
+                                    f"give a smaller value, or raise --max-bindings; the parameters "
                                     f"of '{action.name}'{at} range over {ranges}", self.blamed_loc(blamed[0]))
             raise LimitExceeded(f"grounding '{action.name}' would try more than "
                                 f"{plural(self.max_bindings, 'parameter binding')} ({show_int(sure)})",

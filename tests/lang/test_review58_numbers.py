@@ -174,3 +174,15 @@ def test_a_range_of_a_55_digit_size_is_not_echoed_whole():
         ground(*load_texts(domain, "domain.yaml", (PROBLEMS / "missionaries-3-3.yaml").read_text(), "problem.yaml"))
     assert e.value.render() == ("domain.yaml:15:3: the range 0..20000000... (a number of 55 digits) in parameter 'm' of "
                                 "'cross' has more than 1,000,000 values (narrow the range, or raise --max-bindings)")
+
+
+def test_an_init_value_of_2_16_is_located_and_a_small_one_is_not_kept():
+    # where a value is written is kept from 2**16 on (a million small values keep no million entries)
+    domain = (DOMAINS / "bridge.yaml").read_text().replace(
+        "cost: time(?a)\n", "cost: time(?a) * time(?a) * time(?a) * time(?a)\n")
+    problem = (PROBLEMS / "bridge-4.yaml").read_text().replace("time(ann) = 1\n", "time(ann) = 65536\n")
+    assert _grounding_error(domain, problem).startswith(
+        "problem.yaml:8:17: the problem's init value 'time(ann)' = 65,536 may make the cost of cross-alone(ann, near, "
+        "far) exceed 64-bit integers")
+    d, p = load_texts(domain, "domain.yaml", problem, "problem.yaml")
+    assert list(p.value_locs) == [("time", "ann")]
