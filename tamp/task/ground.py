@@ -244,6 +244,15 @@ class _Grounder:
             for dom in domains:
                 size *= len(dom)
             if size > self.max_bindings:
+                blamed = self.range_numbers([d.type for d in e.variables], lambda sizes: _product(
+                    len(dom) if s is None else s for s, dom in zip(sizes, domains)) <= self.max_bindings)
+                if blamed:  # the problem's line: the quantifier's ranges are fine with a smaller number
+                    decls = ", ".join(f"?{d.name} - {d.type if isinstance(d.type, str) else E.unparse(d.type)}"
+                                      for d in e.variables)
+                    raise LimitExceeded(f"the problem's {self.given(blamed)} make{'s' * (len(blamed) == 1)} "
+                                        f"'{e.kind}' over {show_int(size)} combinations too large to expand",
+                                        f"give a smaller value, or raise --max-bindings; the quantifier "
+                                        f"'{e.kind} {decls}' is the domain's", self.blamed_loc(blamed[0]))
                 raise LimitExceeded(f"'{e.kind}' over {show_int(size)} combinations is too large to expand",
                                     "narrow the quantified types or ranges, or raise --max-bindings")
             parts = (self.simp(e.body, {**env, **dict(zip(names, combo))}) for combo in itertools.product(*domains))
@@ -734,6 +743,13 @@ def _group_rules(action: Action, order: list[str]) -> tuple[dict, dict]:
         for j, i in zip(idx, idx[1:]):
             after[i] = (j, (j, i) in distinct_pairs)
     return after, differ
+
+
+def _product(sizes) -> int:
+    out = 1
+    for s in sizes:
+        out *= s
+    return out
 
 
 def _walk(e: E.Expr):

@@ -186,3 +186,32 @@ def test_an_init_value_of_2_16_is_located_and_a_small_one_is_not_kept():
         "far) exceed 64-bit integers")
     d, p = load_texts(domain, "domain.yaml", problem, "problem.yaml")
     assert list(p.value_locs) == [("time", "ann")]
+
+
+QUANTIFIED = """domain: d
+numbers: [capacity]
+predicates:
+  done: []
+actions:
+  finish:
+    effect: done
+constraints:
+  pairs: "forbid exists ?a ?b - 0..capacity: ?a + ?b > 2 * capacity + 1"
+"""
+
+
+def test_a_quantifier_too_big_by_a_problem_number_is_located_at_the_number():
+    # it was 'domain.yaml:9:3: 'exists' over 1,002,001 combinations is too large to expand', at the constraint
+    from tamp.task.ground import ground
+
+    problem = "problem: p\ndomain: d\nnumbers:\n  capacity: 1_000\ngoal: done\n"
+    with pytest.raises(TampError) as e:
+        ground(*load_texts(QUANTIFIED, "domain.yaml", problem, "problem.yaml"))
+    assert e.value.render() == (
+        "problem.yaml:4:13: the problem's number 'capacity' = 1,000 makes 'exists' over 1,002,001 combinations too "
+        "large to expand (give a smaller value, or raise --max-bindings; the quantifier 'exists ?a - 0..capacity, "
+        "?b - 0..capacity' is the domain's)")
+    domain = QUANTIFIED.replace("?a ?b - 0..capacity:", "?a ?b ?c - 0..capacity * 0 + 200:")  # the domain's own
+    with pytest.raises(TampError) as e:
+        ground(*load_texts(domain, "domain.yaml", problem, "problem.yaml"))
+    assert e.value.render().startswith("domain.yaml:9:3: 'exists' over 8,120,601 combinations is too large")
