@@ -82,7 +82,7 @@ init_entry: target                               -> init_fact
 
 VAR: /\?[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*/
 NAME: /[A-Za-z_][A-Za-z0-9_]*(-[A-Za-z0-9_]+)*/
-INT: /[0-9]+/
+INT: /[0-9][0-9_]*/
 
 %import common.WS
 %ignore WS
@@ -382,10 +382,14 @@ class _ToAst(Transformer_NonRecursive):  # a chain of 10,000 'and's is long, not
         return Negate(a, pos=max(a.pos - 1, 0))
 
     def int_(self, tok):
-        if len(tok) > MAX_DIGITS:  # Python refuses to read one of more than 4,300 digits (a ValueError)
-            raise ExprSyntaxError(f"the number {tok[:8]}... has {len(tok):,} digits, more than {MAX_DIGITS:,}",
+        digits = tok.replace("_", "")  # '1_000' is 1000, as YAML 1.1 reads it
+        if len(digits) > MAX_DIGITS:  # Python refuses to read one of more than 4,300 digits (a ValueError)
+            raise ExprSyntaxError(f"the number {digits[:8]}... has {len(digits):,} digits, more than {MAX_DIGITS:,}",
                                   _pos(tok), "tamp computes with 64-bit integers: give a smaller number")
-        return Int(int(tok), pos=_pos(tok))
+        if digits[0] == "0" and len(digits) > 1 and set(digits) <= _OCTAL and int(digits, 8) != int(digits):
+            message, hint = _leading_zero(str(tok))
+            raise ExprSyntaxError(message, _pos(tok), hint)
+        return Int(int(digits), pos=_pos(tok))
 
     def var(self, tok):
         return Var(str(tok)[1:], pos=_pos(tok))
@@ -487,15 +491,29 @@ def _exponent(text: str, at: int) -> tuple[str, int, str] | None:
     """'1e3' read as the integer 1 and the name 'e3' (YAML 1.1 too reads 1e3 as a word, not a number): the
     error (message, offset, hint) saying that numbers are written out, or None."""
     m = re.match(r"[eE][+-]?[0-9]+\b", text[at:])
-    digits = re.search(r"[0-9]+$", text[:at])
+    digits = re.search(r"[0-9][0-9_]*$", text[:at])
     if m is None or digits is None or (digits.start() and (text[digits.start() - 1].isalnum()
                                                            or text[digits.start() - 1] in "_-")):
         return None
     literal = digits.group() + m.group()
     exponent = int(m.group()[1:]) if len(m.group()) <= 6 else -1  # '1e99999999' is not computed (a hang)
-    value = int(digits.group()) * 10 ** exponent if 0 <= exponent <= 20 and len(digits.group()) <= 20 else None
+    mantissa = digits.group().replace("_", "")
+    value = int(mantissa) * 10 ** exponent if 0 <= exponent <= 20 and len(mantissa) <= 20 else None
     hint = f"write {value}" if value is not None and len(str(value)) <= 20 else "write the integer out"
     return f"'{literal}' is not a number here: numbers are integers written out, no exponent", digits.start(), hint
+
+
+_OCTAL = frozenset("01234567_")
+
+
+def _leading_zero(literal: str) -> tuple[str, str]:
+    """(message, hint) for an integer that YAML 1.1 reads as octal, of another value than its decimal one ('010':
+    8, not 10): refused, with the YAML reader's words for a number written so, so that '010' is no number in an
+    expression either. One of the same value either way ('004', '00') or no octal ('09') is read as decimal."""
+    digits = literal.replace("_", "")
+    octal, decimal = int(digits, 8), digits.lstrip("0")
+    return (f"'{literal}' is YAML 1.1's octal notation for {octal}: tamp reads numbers as written, in decimal",
+            f"write {octal}, or {decimal} if that was meant: no leading zero")
 
 
 def _char(ch: str) -> str:
@@ -506,6 +524,39 @@ def _char(ch: str) -> str:
     import unicodedata  # an error's detail only
 
     return f"{ch!r} (U+{ord(ch):04X} {unicodedata.name(ch, 'unnamed')})"
+
+
+# Letters of other alphabets that look like ASCII ones (Cyrillic, Greek): what a name typed or pasted with one
+# was surely meant to be. Accented letters and other compatibility forms are found by NFKD.
+_LOOK_ALIKES = str.maketrans(
+    "\u0430\u0435\u0456\u0458\u043a\u043e\u0440\u0441\u0443\u0445\u0455\u0501\u04bb"  # Cyrillic а е і ј к о р с у х ѕ
+    "\u0410\u0412\u0415\u0406\u0408\u041a\u041c\u041d\u041e\u0420\u0421\u0422\u0423\u0425\u0405"  # and capitals
+    "\u03b1\u03b9\u03ba\u03bd\u03bf\u03c1\u03c5\u03c7"  # Greek α ι κ ν ο ρ υ χ
+    "\u0391\u0392\u0395\u0396\u0397\u0399\u039a\u039c\u039d\u039f\u03a1\u03a4\u03a5\u03a7",  # and capitals
+    "aeijkopcyxsdh"
+    "ABEIJKMHOPCTYXS"
+    "aikvopux"
+    "ABEZHIKMNOPTYX")
+
+
+def ascii_twin(text: str) -> str | None:
+    """The plain ASCII name ``text`` looks like ('bank' for 'b\u0430nk' with a Cyrillic '\u0430'), or None: a name
+    with a look-alike letter is refused where it is declared, and its uses are surely written with the twin."""
+    import unicodedata  # an error's detail only
+
+    out = []
+    for ch in text:
+        if ch.isascii():
+            out.append(ch)
+            continue
+        plain = ch.translate(_LOOK_ALIKES)
+        if plain == ch:
+            plain = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode()
+        if len(plain) != 1:
+            return None
+        out.append(plain)
+    twin = "".join(out)
+    return twin if twin != text and is_plain_name(twin) else None
 
 
 def _char_hint(ch: str) -> str | None:
@@ -531,11 +582,11 @@ def parse(text: str, kind: str = "formula") -> Expr:
         exponent = _exponent(text, offset) if tok.type != "$END" else None
         if exponent is not None:
             raise ExprSyntaxError(*exponent) from None
-        # 'p and or q': 'or' read as an atom, so the parser stops at 'q'; the stray operator is the cause
-        twice = re.search(r"(?<![\w?-])(and|or|not)\s+(and|or)\s*$", text[:offset]) if tok.type != "$END" else None
-        if twice is not None:
-            raise ExprSyntaxError(f"'{twice.group(2)}' right after '{twice.group(1)}' in {kind}", twice.start(2),
-                                  "two operators in a row: remove one, or put a formula between them") from None
+        # 'p and or q', 'and p': the stray 'or' or 'and' read as an atom, so the parser stops at the next name
+        stray = re.search(r"(?<![\w?-])(and|or|implies)\s*$", text[:offset]) if tok.type != "$END" else None
+        stray = _stray_operator(text, stray.start(1), stray.group(1), kind) if stray is not None else None
+        if stray is not None:
+            raise stray from None
         # 'farmer-аt' with a Cyrillic 'а': the lexer took 'farmer' and '-', so the token is not the cause
         near = re.search(r"[^\x00-\x7f]", text[offset:offset + len(str(tok)) + 1]) if tok.type != "$END" else None
         if near is not None:
@@ -549,7 +600,7 @@ def parse(text: str, kind: str = "formula") -> Expr:
         ch = text[at] if at < len(text) else "?"
         fraction = re.match(r"[0-9]*\.[0-9]+", text[at:]) if ch == "." and at and text[at - 1].isdigit() else None
         if fraction:  # '1.5': the integer part is a token already
-            start = at - len(re.search(r"[0-9]+$", text[:at]).group())
+            start = at - len(re.search(r"[0-9][0-9_]*$", text[:at]).group())
             raise ExprSyntaxError(f"'{text[start:at]}{fraction.group()}' is a fraction: numbers are integers here",
                                   start, "scale the quantity to whole units, e.g. tenths or cents") from None
         raise ExprSyntaxError(f"unexpected character {_char(ch)} in {kind}", at,
@@ -561,6 +612,11 @@ def parse(text: str, kind: str = "formula") -> Expr:
         raise ExprSyntaxError(f"malformed {kind}: {e}", 0, f"expected {_HINTS[kind]}") from None
     except RecursionError:
         raise ExprSyntaxError(f"the {kind} is nested too deeply", 0, "simplify the expression") from None
+    if _OPERATOR_WORD.search(text):  # 'and implies p' parses, 'and' read as a name: the operator is the mistake
+        for name, at in _keyword_names(tree):  # one last ('p and or') is left to the checker: 'a keyword here'
+            stray = _stray_operator(text, at, name, kind) if text[at + len(name):].strip() else None
+            if stray is not None:
+                raise stray
     if _depth(tree) > MAX_DEPTH:
         raise ExprSyntaxError(f"the {kind} is nested more than {MAX_DEPTH} levels deep", 0,
                               "simplify the expression")
@@ -572,6 +628,38 @@ def parse(text: str, kind: str = "formula") -> Expr:
         raise
     except RecursionError:  # pragma: no cover - guarded by the depth check
         raise ExprSyntaxError(f"the {kind} is nested too deeply", 0, "simplify the expression") from None
+
+
+_OPERATOR_WORD = re.compile(r"(?<![\w?-])(?:and|or|implies)(?![\w-])")
+
+
+def _keyword_names(tree: Tree):
+    """(word, offset) of each 'and', 'or' or 'implies' the parser took as a name (the lexer reads a keyword
+    where no operator fits as a NAME): never meant, since no name is a keyword."""
+    stack = [tree]
+    while stack:
+        node = stack.pop()
+        for c in node.children:
+            if isinstance(c, Tree):
+                stack.append(c)
+            elif isinstance(c, Token) and c.type == "NAME" and c in ("and", "or", "implies"):
+                yield str(c), c.start_pos or 0
+
+
+def _stray_operator(text: str, at: int, word: str, kind: str) -> ExprSyntaxError | None:
+    """The error for the operator ``word`` at ``at`` with no formula before it: right after another operator
+    ('p and implies q'), or first ('and p', '(or q)'); None when a formula comes before it."""
+    before = text[:at].rstrip()
+    prev = re.search(r"(?<![\w?-])(and|or|not|implies)$", before)
+    if prev is not None:
+        return ExprSyntaxError(f"'{word}' right after '{prev.group(1)}' in {kind}", at,
+                               "two operators in a row: remove one, or put a formula between them")
+    if not before or before[-1] in "(,:" or re.search(r"(?<![\w?-])(forbid|always)$", before):
+        example = "p implies q" if word == "implies" else f"p {word} q"
+        return ExprSyntaxError(f"'{word}' with no formula before it in {kind}", at,
+                               f"'{word}' joins two formulas ('{example}'): give the one before it, or remove "
+                               f"'{word}'")
+    return None
 
 
 MAX_DIGITS = 1000  # of a number: far beyond the 64-bit integers tamp computes with, below Python's 4,300

@@ -22,6 +22,8 @@ from tamp.lang.symmetry import symmetric_in
 from tamp.lang.model import (
     INT_TYPE,
     ROOT_TYPE,
+    LOCATED_VALUE,
+    LazyLocations,
     SKILL_NAMES,
     Action,
     Constraint,
@@ -30,6 +32,7 @@ from tamp.lang.model import (
     Problem,
     Signature,
     SkillCall,
+    show_int,
 )
 from tamp.lang.yamlio import DuplicateKey, TagError, Y, parse_yaml, paused_gc, read_text
 from tamp.pddl.sexp import is_pddl
@@ -96,7 +99,11 @@ class _Reader:
         self.err(f"{what} must be a list", hint, y.loc)
         return []
 
-    def name(self, y: Y, what: str) -> str | None:
+    def name(self, y: Y, what: str, twin: bool = False) -> str | None:
+        """The name ``y`` holds, or None (an error said). With ``twin``, a name refused for a look-alike letter
+        ('b\u0430nk', a Cyrillic '\u0430') leaves the ASCII name it looks like in ``last_twin``: the caller declares
+        that name instead, so that its uses, written in ASCII, are not reported one by one (the hint says so)."""
+        self.last_twin = None
         if not isinstance(y.value, str) or not y.value.strip():
             self.err(f"{what} must be a name", f"got {_describe(y)}{_bool_hint(y)}", y.loc)
             return None
@@ -107,27 +114,36 @@ class _Reader:
         if not E.is_plain_name(n):  # exactly the grammar's NAME token: '(wolf)' parses as a name but is not one
             odd = next((c for c in n if not c.isascii()), None)
             if odd is not None:  # 'wоlf' with a Cyrillic 'о': say which letter, as expressions do
+                self.last_twin = E.ascii_twin(n) if twin else None
                 self.err(f"'{n}' is not a valid {what}: it has the character {E._char(odd)}",
-                         E._char_hint(odd) or "names are ASCII", y.loc)
+                         _twin_hint(self.last_twin) if self.last_twin else E._char_hint(odd) or "names are ASCII",
+                         y.loc)
                 return None
             self.err(f"'{n}' is not a valid {what}", "use letters, digits, '_' and inner '-'", y.loc)
             return None
         return n
 
-    def key_name(self, n: str, loc: Location, what: str) -> bool:
-        """Check a name given as a mapping key (types, predicates, actions, ...)."""
-        return self.name(Y(n, loc), what) is not None
+    def key_name(self, n: str, loc: Location, what: str, twin: bool = False) -> bool:
+        """Check a name given as a mapping key (types, predicates, actions, ...); ``twin`` as in ``name``."""
+        return self.name(Y(n, loc), what, twin) is not None
 
-    def name_list(self, y: Y | None, what: str, refused: set[str] | None = None) -> list[tuple[str, Y]]:
-        """The valid names of a list; the text of each refused one goes into ``refused`` where given."""
+    def name_list(self, y: Y | None, what: str, refused: set[str] | None = None,
+                  twins: list[tuple[str, Y]] | None = None) -> list[tuple[str, Y]]:
+        """The valid names of a list; the text of each refused one goes into ``refused`` where given, and the
+        ASCII twin of each refused for a look-alike letter into ``twins`` (see ``name``) where given."""
         out = []
         for item in self.seq(y, f"the {what} list", allow_scalar=True):
-            n = self.name(item, what)
+            n = self.name(item, what, twins is not None)
             if n is not None:
                 out.append((n, item))
-            elif refused is not None and isinstance(item.value, str) and item.value.strip():
+                continue
+            if refused is not None and isinstance(item.value, str) and item.value.strip():
                 refused.add(item.value.strip())
+            if twins is not None and self.last_twin is not None:
+                twins.append((self.last_twin, item))
         return out
+
+    last_twin: str | None = None
 
     def mentions_refused(self, item: Y) -> bool:
         """Whether an entry uses an object refused where it was declared as an argument: that one error is its
@@ -169,7 +185,7 @@ class _Reader:
         if isinstance(y.value, int):
             if kind == "term":
                 return E.Int(y.value)
-            self.err(f"expected {kind} text, got the number {y.value}", "", y.loc)
+            self.err(f"expected {kind} text, got the number {show_int(y.value)}", "", y.loc)
             return None
         try:
             return E.parse(y.value, kind)
@@ -223,7 +239,8 @@ class _Reader:
                 if not self.types_broken:
                     self.err(f"unknown type '{tname}' in {what}", suggest(tname, types), tloc)
                 tname = None  # still declare the objects, so that their uses raise no further errors
-            for n, item in self.name_list(items, "object name", self.refused):
+            twins: list[tuple[str, Y]] = []
+            for n, item in self.name_list(items, "object name", self.refused, twins):
                 if again and n in into:  # under a key given twice (reported): declared quietly, no new error
                     continue
                 if n in into:
@@ -234,6 +251,9 @@ class _Reader:
                     continue
                 into[n] = tname
                 locs[n] = item.loc
+            for n, item in twins:  # 'lеft' refused: 'left' declared in its place, its uses checked as usual
+                if n not in into:
+                    into[n], locs[n] = tname, item.loc
 
     def finish(self) -> None:
         tags = [e for e in self.errors if isinstance(e, TagError)]
@@ -242,6 +262,11 @@ class _Reader:
         if self.errors:
             self.errors.sort(key=lambda e: (e.location.line, e.location.col) if e.location else (0, 0))
             raise ErrorList(self.errors)
+
+
+def _twin_hint(twin: str, prefix: str = "") -> str:
+    """The hint for a declared name refused for a look-alike letter, declared as its ASCII twin instead."""
+    return f"names are ASCII: write '{twin}'; its uses, written '{prefix}{twin}', are not reported one by one"
 
 
 def _untyped_object(e: E.Expr, objects: dict[str, str]) -> bool:
@@ -414,7 +439,9 @@ def _describe(y: Y) -> str:
         return "nothing"
     if isinstance(v, bool):
         return f"the boolean {str(v).lower()}"
-    if isinstance(v, (int, float)):
+    if isinstance(v, int):
+        return f"the number {show_int(v)}"  # a 2,000-digit one is not echoed whole
+    if isinstance(v, float):
         return f"the number {v}"
     return f"'{v}'"
 
@@ -488,7 +515,8 @@ class _DomainReader(_Reader):
             self.types_broken = True
             return types
         if not y.is_map:
-            for n, item in self.name_list(y, "type name"):
+            twins: list[tuple[str, Y]] = []
+            for n, item in self.name_list(y, "type name", twins=twins):
                 if n in types and n != ROOT_TYPE:
                     self.err(f"duplicate type '{n}'", "", item.loc)
                 if n == INT_TYPE:
@@ -496,21 +524,28 @@ class _DomainReader(_Reader):
                     continue
                 if n != ROOT_TYPE:
                     types[n] = ROOT_TYPE
+            for n, _ in twins:  # 'bаnk' refused: 'bank' declared in its place, so that its uses raise nothing more
+                if n not in types and n != INT_TYPE:
+                    types[n] = ROOT_TYPE
             return types
         declared = self.mapping(y, "types")
+        origin: dict[str, str] = {}  # the ASCII twin declared for a type refused for a look-alike -> its key
         for n, parent in declared.items():
             if n == INT_TYPE:
                 self.err("'int' is built in and cannot be declared", "use a range such as 0..capacity", y.keys[n])
                 continue
-            if not self.key_name(n, y.keys[n], "type name"):
-                continue
+            if not self.key_name(n, y.keys[n], "type name", twin=True):
+                if self.last_twin is None or self.last_twin in declared or self.last_twin == INT_TYPE:
+                    continue
+                origin[self.last_twin] = n
+                n = self.last_twin
             p = ROOT_TYPE if parent.value is None else self.name(parent, "parent type")
             if n != ROOT_TYPE:
                 types[n] = p or ROOT_TYPE
         for n, p in list(types.items()):
             if p is not None and p not in types:
                 self.err(f"unknown parent type '{p}' of '{n}'", suggest(p, [t for t in types if t != n]),
-                         declared[n].loc)
+                         declared[origin.get(n, n)].loc)
                 types[n] = ROOT_TYPE
         for n in list(types):  # cycles: report each once, naming the types on it
             path, t = [], n
@@ -520,7 +555,7 @@ class _DomainReader(_Reader):
             if t is not None:
                 cycle = path[path.index(t):]
                 self.err(f"the types {' -> '.join(cycle + [t])} form a cycle", "types must form a tree",
-                         declared[t].loc)
+                         declared[origin.get(t, t)].loc)
                 types[t] = ROOT_TYPE
         return types
 
@@ -531,8 +566,10 @@ class _DomainReader(_Reader):
             if n in E.KEYWORDS or n in E.BUILTINS:
                 self.err(f"'{n}' is reserved and cannot name a {what}", "choose another name", loc)
                 continue
-            if not self.key_name(n, loc, f"{what} name"):
-                continue
+            if not self.key_name(n, loc, f"{what} name", twin=True):
+                if self.last_twin is None or self.last_twin in y.value or self.last_twin in E.KEYWORDS:
+                    continue
+                n = self.last_twin  # declared in its place: its uses raise nothing more
             arg_types = []
             for tname, item in self.name_list(args, "argument type"):
                 if tname not in types and tname != INT_TYPE:
@@ -557,7 +594,7 @@ class _DomainReader(_Reader):
                 out[n] = None  # still declared (the file is refused): its uses raise nothing more
                 continue
             if v.value is not None and abs(v.value) > NUMBER_LIMIT:
-                self.err(f"the default of number '{n}' is {v.value:,}, beyond +-2**62 ({NUMBER_LIMIT:,})",
+                self.err(f"the default of number '{n}' is {show_int(v.value)}, beyond +-2**62 ({NUMBER_LIMIT:,})",
                          "the graph builder computes in 64-bit integers: give a smaller value", v.loc)
             out[n] = v.value  # still declared and set (the file is refused): its uses raise nothing more
         return out
@@ -575,10 +612,14 @@ class _DomainReader(_Reader):
             pn = pname[1:] if pname.startswith("?") else pname
             if not E.is_plain_name(pn):  # 'frоm' with a Cyrillic 'о', 'fr!m': the declaration is the cause
                 odd = next((c for c in pn if not c.isascii()), None)
+                twin = E.ascii_twin(pn) if odd else None
+                twin = twin if twin is not None and twin not in {k.lstrip("?") for k in py.value} else None
                 self.err(f"parameter '{pname}' of '{name}' is not a valid name"
                          + (f": it has the character {E._char(odd)}" if odd else ""),
+                         _twin_hint(twin, "?") if twin else
                          (E._char_hint(odd) if odd else None) or "use letters, digits, '_' and inner '-'",
                          py.keys[pname])
+                pn = twin or pn  # bound under the name its uses are written with: no 'unbound variable' for each
             if not isinstance(ptype.value, str):
                 self.err(f"parameter '{pname}' of '{name}' needs a type", "write 'x: item' or 'm: 0..capacity'",
                          ptype.loc)
@@ -843,7 +884,8 @@ def static_int(e: E.Expr, numbers: dict[str, int]) -> int | None:
     return None
 
 
-_FACT = re.compile(r"\s*(" + _NAME + r")\s*\(([^()]*)\)\s*(?:=\s*(-?[0-9]{1,19})\s*)?$")  # longer: the parser's
+# a plain fact or value; a value longer than 19 digits, or with a leading zero ('010'), is the parser's to word
+_FACT = re.compile(r"\s*(" + _NAME + r")\s*\(([^()]*)\)\s*(?:=\s*(-?(?:0|[1-9][0-9]{0,18}))\s*)?$")
 
 
 class _FastInit:
@@ -854,8 +896,9 @@ class _FastInit:
     and goes through the general path, which words the error.
     """
 
-    def __init__(self, sig: dict, objects: dict[str, str], domain: Domain):
+    def __init__(self, sig: dict, objects: dict[str, str], domain: Domain, where: dict | None = None):
         self.sig, self.objects, self.domain = sig, objects, domain
+        self.where = {} if where is None else where  # key -> (entry, offset of its value): where a value is written
         self.fit: dict[str, frozenset[str]] = {}  # type -> the objects of it or of a subtype (int: none)
         # name -> for each argument the objects that fit it (one set lookup per argument), filled on first use
         self.preds: dict[str, tuple[frozenset[str], ...]] = {}
@@ -877,10 +920,10 @@ class _FastInit:
         """Add every plain entry of ``items`` to facts or values; the others, in order, are returned.
 
         One tight loop (no call per entry beyond the regex): this is the part
-        of a million-fact file that is tamp's own.
+        of a million-fact file that is tamp's own; ``self.where`` gets (entry, offset) per value.
         """
         rest: list[Y] = []
-        match, preds, funcs, strip = _FACT.match, self.preds, self.funcs, str.strip
+        match, preds, funcs, strip, where = _FACT.match, self.preds, self.funcs, str.strip, self.where
         add = facts.add
         for i, item in enumerate(items):
             if not i & 0x3FFF:
@@ -911,6 +954,8 @@ class _FastInit:
             if ok and len(value) <= 11 and values.get(key, int(value)) == int(value) \
                     and -VALUE_LIMIT <= int(value) <= VALUE_LIMIT:  # longer: the general path says what is wrong
                 values[key] = int(value)
+                if len(value) >= 5 and abs(values[key]) >= LOCATED_VALUE:  # the length first: cheap
+                    where[key] = (item, m.start(3))
             else:
                 rest.append(item)
         return rest
@@ -1009,7 +1054,7 @@ class _ProblemReader(_Reader):
         number_locs = {n: v.loc for n, v in ny.value.items() if n in numbers} if ny is not None and ny.is_map else {}
         return Problem(name or "unnamed", d.name, objects, numbers, frozenset(facts), values, goal,
                        scene if scene is not None and scene.value is not None else None, self.file, init_loc,
-                       number_locs)
+                       number_locs, LazyLocations(self.value_at, _value_loc))
 
     def numbers(self, y: Y | None) -> dict[str, int]:
         d = self.domain
@@ -1024,7 +1069,7 @@ class _ProblemReader(_Reader):
                 self.err(f"number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
                 continue
             if abs(v.value) > NUMBER_LIMIT:
-                self.err(f"number '{n}' is {v.value:,}, beyond +-2**62 ({NUMBER_LIMIT:,})",
+                self.err(f"number '{n}' is {show_int(v.value)}, beyond +-2**62 ({NUMBER_LIMIT:,})",
                          "the graph builder computes in 64-bit integers: give a smaller value", v.loc)
             out[n] = v.value  # still declared and set (the file is refused): its uses raise nothing more
         for n, default in d.numbers.items():
@@ -1039,6 +1084,7 @@ class _ProblemReader(_Reader):
     def init(self, y: Y | None, sig, objects, numbers):
         facts: set[tuple] = set()
         values: dict[tuple, int] = {}
+        self.value_at: dict[tuple, tuple[Y, int]] = {}  # where each value is written: (entry, offset)
         before = len(self.errors)
         items = self.seq(y, "init", allow_scalar=True)  # one fact may be written bare, as a goal may
         if len(self.errors) > before:
@@ -1046,7 +1092,7 @@ class _ProblemReader(_Reader):
         fluent = {eff.target.func for a in self.domain.actions.values() for eff in a.effects
                   if eff.kind not in ("add", "del")}  # numeric state variables: limited to +-VALUE_LIMIT
         progress = _Progress("init", len(items))
-        for item in _FastInit(sig, objects, self.domain).take(items, facts, values, progress):
+        for item in _FastInit(sig, objects, self.domain, self.value_at).take(items, facts, values, progress):
             before = len(self.errors)
             if self.mentions_refused(item) or not self.init_entry(item, sig, objects, numbers, facts, values,
                                                                   fluent) or len(self.errors) > before:
@@ -1101,8 +1147,10 @@ class _ProblemReader(_Reader):
                 if key in values and values[key] != v:
                     self.err(f"'{E.unparse(term)}' is given two values", "keep one", item.loc)
                 values[key] = v
+                if abs(v) >= LOCATED_VALUE:
+                    self.value_at[key] = (item, value.pos)
                 if abs(v) > VALUE_LIMIT and key[0] in fluent:  # here, at its entry: grounding knows only 'init:'
-                    self.err(f"the initial value of '{ground_name(key)}' is {v:,}, beyond +-{VALUE_LIMIT:,}",
+                    self.err(f"the initial value of '{ground_name(key)}' is {show_int(v)}, beyond +-{VALUE_LIMIT:,}",
                              "numeric state variables are limited to 32-bit integers: give a smaller value",
                              item.offset_loc(value.pos))
         return True
@@ -1121,6 +1169,11 @@ class _ProblemReader(_Reader):
             args.append(v)
         name = e.pred if isinstance(e, E.Atom) else e.func
         return (name, *args)
+
+
+def _value_loc(at: tuple[Y, int]) -> Location:
+    """Where an init value is written, from (its entry, the value's offset in it)."""
+    return at[0].offset_loc(at[1])
 
 
 _INIT_CAUSED = re.compile(r"no init fact places '(.+)': where")  # tamp.refine.scene's words (a test pins them)

@@ -19,7 +19,8 @@ from tamp.errors import ErrorList, InputError
 from tamp.lang import expr as E
 from tamp.lang.check import Resolver, located_reporter, located_warner, order_hint, suggest
 from tamp.lang.load import VALUE_LIMIT, ground_name
-from tamp.lang.model import INT_TYPE, ROOT_TYPE, Action, Domain, Parameter, Problem, Signature
+from tamp.lang.model import (INT_TYPE, LOCATED_VALUE, ROOT_TYPE, Action, Domain, LazyLocations, Parameter, Problem,
+                             Signature, show_int)
 from tamp.pddl.sexp import Source, SList, Sym, parse
 from tamp.words import plural
 
@@ -67,6 +68,7 @@ class _Reader:
         self.errors: list[InputError] = []
         self.as_var: set[str] = set()  # parameters written without '?' in the action being read
         self.redeclared: set[str] = set()  # constants listed again among the objects
+        self.look_alikes: dict[str, tuple[Sym, str]] = {}  # ASCII twin -> (a look-alike name, 'the type ...')
 
     # -- errors
     def err(self, msg: str, hint: str, at) -> None:
@@ -85,6 +87,7 @@ class _Reader:
 
     def finish(self) -> None:
         if self.errors:
+            self.errors = fold_look_alikes(self.errors, self.look_alikes, _UNKNOWN, self.src)
             self.errors.sort(key=lambda e: (e.location.line, e.location.col))
             raise ErrorList(self.errors)
 
@@ -164,6 +167,7 @@ class _Reader:
                          "formulas reserve " + ", ".join(sorted(E.KEYWORDS)), n)
                 into[str(n)] = None  # its uses raise nothing more
                 continue
+            self.note_look_alike(n, what, into)
             if t not in types:
                 if t not in said:
                     self.err(f"unknown type '{t}' of {what} '{n}'", suggest(t, types), n)
@@ -182,6 +186,15 @@ class _Reader:
                 into[str(n)] = None  # as a reserved name: its uses as an argument raise nothing more
                 continue
             into[str(n)] = t
+
+    def note_look_alike(self, n: Sym, what: str, declared: Mapping) -> None:
+        """A name declared with a letter of another alphabet that looks like an ASCII one ('c\u0456ty' with a
+        Cyrillic '\u0456'): legal, but when its uses write the ASCII twin ('city'), those errors are one, said here
+        (``finish``)."""
+        if not n.isascii():
+            twin = E.ascii_twin(str(n))
+            if twin is not None and twin not in declared:
+                self.look_alikes.setdefault(twin, (n, f"the {what} '{n}'"))
 
     def requirements(self, s: SList) -> None:
         for r in s[1:]:
@@ -225,7 +238,7 @@ class _Reader:
                 i += 2
                 continue
             if variables and not x.startswith("?"):
-                self.err(f"expected a variable such as '?x', got '{x}'", "variables start with '?'", x)
+                self.err(f"expected a variable such as '?x', got '{_echo(x)}'", "variables start with '?'", x)
             elif not variables and x.startswith("?"):
                 self.err(f"expected a name, got the variable '{x}'", "", x)
             pending.append(x)
@@ -238,10 +251,13 @@ class _Reader:
         if isinstance(x, Sym):
             if x.startswith("?"):
                 return E.Var(x[1:], pos=x.pos)
+            if _too_long(x):
+                self.err(*_long_number(x), x)
+                return None
             num = _number(x)
             if num is not None:
                 if num.denominator != 1:
-                    self.refuse(f"the real number {x} (real-valued fluents)", x,
+                    self.refuse(f"the real number {_echo(x)} (real-valued fluents)", x,
                                 "tamp's numeric state is integer: scale the quantities to integers")
                     return None
                 return E.Int(int(num), pos=x.pos)
@@ -279,7 +295,7 @@ class _Reader:
 
     def formula(self, x, where: str) -> E.Expr | None:
         if isinstance(x, Sym):
-            self.err(f"expected a formula in {where}, got '{x}'", "write an atom in parentheses: '(p ?x)'", x)
+            self.err(f"expected a formula in {where}, got '{_echo(x)}'", "write an atom in parentheses: '(p ?x)'", x)
             return None
         if not x:
             return E.BoolConst(True, pos=x.pos)
@@ -372,6 +388,59 @@ def _constant(e: E.Expr) -> int | None:
     if isinstance(e, E.Negate) and isinstance(e.operand, E.Int):
         return -e.operand.value
     return None
+
+
+def _echo(x) -> str:
+    """A symbol as a message shows it: whole, or past 40 characters its start and its length (a number of
+    2,000 digits is not echoed whole, as the YAML reader's messages do not)."""
+    text = str(x)
+    if len(text) <= 40:
+        return text
+    what = f"a number of {sum(c.isdigit() for c in text):,} digits" if _numeral(text) else f"{len(text):,} characters"
+    return f"{text[:12]}... ({what})"
+
+
+def _numeral(text: str) -> bool:
+    """Whether ``text`` is written as a number: digits, with a sign and one '.' at most."""
+    digits = text[1:] if text[:1] in "+-" else text
+    return digits.replace(".", "", 1).isdigit()
+
+
+def _long_number(x) -> tuple[str, str]:
+    """The error (message, hint) for a number too long to read, worded as the expression parser's."""
+    return (f"the number {str(x)[:8]}... has {sum(c.isdigit() for c in str(x)):,} digits, more than "
+            f"{E.MAX_DIGITS:,}", "tamp computes with 64-bit integers: give a smaller number")
+
+
+def _too_long(x) -> bool:
+    """A number of more digits than expressions take (Python cannot even read one past 4,300)."""
+    return len(x) > E.MAX_DIGITS and _numeral(str(x))
+
+
+_UNKNOWN = re.compile(r"unknown (?:type|object|name) '([^']+)'")
+_UNBOUND = re.compile(r"unbound variable '\?([^']+)'")
+
+
+def fold_look_alikes(errors: list[InputError], twins: dict[str, tuple[Sym, str]], pattern: re.Pattern,
+                     src: Source, prefix: str = "") -> list[InputError]:
+    """``errors`` with those about a name in ``twins`` (``pattern`` matching the message, its group the name)
+    replaced by one error per name, at the declaration whose look-alike letter explains them."""
+    if not twins:
+        return errors
+    kept, uses = [], {}
+    for e in errors:
+        m = pattern.match(e.message)
+        if m is not None and m.group(1) in twins:
+            uses[m.group(1)] = uses.get(m.group(1), 0) + 1
+        else:
+            kept.append(e)
+    for twin, k in uses.items():
+        n, what = twins[twin]
+        odd = next(c for c in n if not c.isascii())
+        kept.append(src.error(f"{what} is declared with the character {E._char(odd)}, but "
+                              f"{'its use writes' if k == 1 else f'its {k:,} uses write'} '{prefix}{twin}'",
+                              f"names are ASCII: write '{prefix}{twin}' where it is declared", n.pos))
+    return kept
 
 
 def _sym(text: str, pos: int) -> Sym:
@@ -469,6 +538,7 @@ class _DomainReader(_Reader):
                 continue
             self.type_decls[str(n)] = (n, parent)
             types[str(n)] = parent
+            self.note_look_alike(n, "type", types)
         for n, parent in declared:  # a parent used but not declared is a type below 'object', as planners read it
             if parent not in types:
                 types[parent] = ROOT_TYPE
@@ -596,6 +666,7 @@ class _DomainReader(_Reader):
                     params.append(Parameter(v[1:], t if known else ROOT_TYPE))
         res = Resolver(sig["types"], sig["predicates"], sig["functions"], (), constants, self.reporter(),
                        False, located_warner(self.src.loc))
+        n_errors = len(self.errors)  # the uses of a parameter declared with a look-alike: folded below
         precondition: E.Expr = E.BoolConst(True)
         pre = fields.get(":precondition")
         if pre is not None:
@@ -608,6 +679,13 @@ class _DomainReader(_Reader):
         if eff is not None:
             self.effect(eff, res, sig, scope, effects, costs, None, ())
             self.numeric_clashes(name, effects, costs)
+        twins: dict[str, tuple[Sym, str]] = {}
+        for p in (ps if isinstance(ps, SList) else ()):
+            twin = E.ascii_twin(p[1:]) if isinstance(p, Sym) and p.startswith("?") and not p.isascii() else None
+            if twin is not None and twin not in scope:
+                twins.setdefault(twin, (p, f"the parameter '{p}' of '{name}'"))
+        if twins:
+            self.errors[n_errors:] = fold_look_alikes(self.errors[n_errors:], twins, _UNBOUND, self.src, "?")
         if len(self.errors) > n_errors:
             return None
         if costs:
@@ -625,7 +703,7 @@ class _DomainReader(_Reader):
         for c in costs:
             v = _constant(c)
             if v is not None and v < 0:
-                self.err(f"action '{name}' has a negative cost ({v})", "costs must be >= 0", c)
+                self.err(f"action '{name}' has a negative cost ({show_int(v)})", "costs must be >= 0", c)
         seen: dict[E.Expr, E.Effect] = {}
         for e in effects:
             if e.kind not in ("assign", "increase", "decrease") or e.variables:
@@ -649,7 +727,7 @@ class _DomainReader(_Reader):
         if isinstance(x, Sym) or not x:
             if isinstance(x, SList):
                 return  # '()' is no effect
-            self.err(f"expected an effect, got '{x}'", "write an atom in parentheses: '(p ?x)'", x)
+            self.err(f"expected an effect, got '{_echo(x)}'", "write an atom in parentheses: '(p ?x)'", x)
             return
         head, rest = x[0], x[1:]
         if head == "and":
@@ -754,6 +832,7 @@ class _ProblemReader(_Reader):
     def __init__(self, text: str, file: str, domain: Domain):
         super().__init__(text, file)
         self.d = domain
+        self.value_pos: dict[tuple, int] = {}  # init value -> the offset of its number in the file
 
     def read(self) -> PddlProblem:
         d = self.d
@@ -812,7 +891,8 @@ class _ProblemReader(_Reader):
                     goal = res.formula(f, {})
         self.finish()
         init_loc = self.src.loc(init_forms[0].pos) if init_forms else self.src.loc(0)
-        p = Problem(str(name), d.name, objects, {}, frozenset(facts), values, goal, None, self.file, init_loc)
+        p = Problem(str(name), d.name, objects, {}, frozenset(facts), values, goal, None, self.file, init_loc,
+                    value_locs=LazyLocations(self.value_pos, self.src.loc))
         return PddlProblem(p, minimize)
 
     def metric(self, s: SList) -> bool:
@@ -902,13 +982,16 @@ class _ProblemReader(_Reader):
         if types is None:
             self.err(f"unknown function '{f[0]}' in ':init'", suggest(str(f[0]), funcs), f)
             return
+        if _too_long(v):
+            self.err(*_long_number(v), v)
+            return
         num = _number(v)
         if num is None:
-            self.refuse(f"the value '{v}' (object-valued functions, the requirement ':object-fluents')", v,
+            self.refuse(f"the value '{_echo(v)}' (object-valued functions, the requirement ':object-fluents')", v,
                         "function values must be integers")
             return
         if num.denominator != 1:
-            self.refuse(f"the real value {v} (real-valued fluents)", v,
+            self.refuse(f"the real value {_echo(v)} (real-valued fluents)", v,
                         "tamp's numeric state is integer: scale the quantities to integers")
             return
         if not self.args_fit(f, f[1:], types, objects, fits, "function"):
@@ -917,8 +1000,10 @@ class _ProblemReader(_Reader):
         if key in values and values[key] != int(num):
             self.err(f"'{f[0]}' is given two values", "keep one", x)
         values[key] = int(num)
+        if abs(int(num)) >= LOCATED_VALUE:  # where it is written: an overflow it causes is located there
+            self.value_pos[key] = getattr(v, "pos", 0)
         if abs(int(num)) > VALUE_LIMIT and key[0] in self.fluent:  # here, at its entry: grounding knows only ':init'
-            self.err(f"the initial value of '{ground_name(key)}' is {int(num):,}, beyond "
+            self.err(f"the initial value of '{ground_name(key)}' is {show_int(int(num))}, beyond "
                      f"+-{VALUE_LIMIT:,}", "numeric state variables are limited to 32-bit integers: give a smaller "
                      "value", v)
 

@@ -21,7 +21,7 @@ import numpy as np
 from tamp.errors import InputError, LimitExceeded, Location, TampError
 from tamp.lang import expr as E
 from tamp.lang.load import static_int
-from tamp.lang.model import Action, Domain, Problem
+from tamp.lang.model import Action, Domain, Problem, show_int
 from tamp.task import vec as V
 from tamp.words import plural
 
@@ -132,6 +132,7 @@ class _Grounder:
                  join: bool = True):
         self.d, self.p = domain, problem
         self.numbers = problem.numbers  # what a problem number is in simp (``fits`` tries smaller ones)
+        self.values = problem.init_values  # what a static function's value is in simp (likewise)
         self.max_bindings = max_bindings
         self.join = join  # bind parameters through static facts first (False: enumerate whole domains, for tests)
         self._static_by_pred: dict[str, list[tuple]] | None = None
@@ -165,11 +166,20 @@ class _Grounder:
                 raise InputError(f"the range {E.unparse(t)} in {where} is not constant",
                                  "bounds may use integers and problem numbers only")
             if hi - lo + 1 > self.max_bindings:
-                raise LimitExceeded(f"the range {lo}..{hi} in {where} has more than {plural(self.max_bindings, 'value')}",
+                blamed = self.range_numbers([t], lambda sizes: sizes[0] <= self.max_bindings)
+                if blamed:  # the problem's line: the domain's range is fine with a smaller number
+                    at = f"; the range is the domain's, at {loc}" if loc is not None and loc.line > 0 else ""
+                    raise LimitExceeded(f"the problem's {self.given(blamed)} give{'s' * (len(blamed) == 1)} the range "
+                                        f"{E.unparse(t)} in {where} more than {plural(self.max_bindings, 'value')} "
+                                        f"({show_int(lo)}..{show_int(hi)})",
+                                        f"give a smaller value, or raise --max-bindings{at}",
+                                        self.blamed_loc(blamed[0]))
+                raise LimitExceeded(f"the range {show_int(lo, False)}..{show_int(hi, False)} in {where} has more than "
+                                    f"{plural(self.max_bindings, 'value')}",
                                     "narrow the range, or raise --max-bindings")
             if hi < lo and (where, lo, hi) not in self.warned:
                 self.warned.add((where, lo, hi))
-                text = f"the range {lo}..{hi} in {where} is empty"
+                text = f"the range {show_int(lo, False)}..{show_int(hi, False)} in {where} is empty"
                 log.warning("%s", InputError(text, "it takes no value, so nothing is grounded over it: check its "
                                              "bounds and the problem numbers they use", loc).render()
                             if loc is not None else text)
@@ -200,10 +210,10 @@ class _Grounder:
         if isinstance(e, E.FTerm):
             key = (e.func, *self.ground_args(e, env))
             if e.func not in self.fluent_funcs:
-                if key not in self.p.init_values:
+                if key not in self.values:
                     raise InputError(f"'{fmt_atom(key)}' has no value", f"add '{fmt_atom(key)} = ...' to the problem's init",
                                      self.p.init_loc)
-                return self.p.init_values[key]
+                return self.values[key]
             if key not in self.variables:
                 raise InputError(f"'{fmt_atom(key)}' has no initial value",
                                  f"add '{fmt_atom(key)} = ...' to the problem's init", self.p.init_loc)
@@ -234,7 +244,16 @@ class _Grounder:
             for dom in domains:
                 size *= len(dom)
             if size > self.max_bindings:
-                raise LimitExceeded(f"'{e.kind}' over {size:,} combinations is too large to expand",
+                blamed = self.range_numbers([d.type for d in e.variables], lambda sizes: _product(
+                    len(dom) if s is None else s for s, dom in zip(sizes, domains)) <= self.max_bindings)
+                if blamed:  # the problem's line: the quantifier's ranges are fine with a smaller number
+                    decls = ", ".join(f"?{d.name} - {d.type if isinstance(d.type, str) else E.unparse(d.type)}"
+                                      for d in e.variables)
+                    raise LimitExceeded(f"the problem's {self.given(blamed)} make{'s' * (len(blamed) == 1)} "
+                                        f"'{e.kind}' over {show_int(size)} combinations too large to expand",
+                                        f"give a smaller value, or raise --max-bindings; the quantifier "
+                                        f"'{e.kind} {decls}' is the domain's", self.blamed_loc(blamed[0]))
+                raise LimitExceeded(f"'{e.kind}' over {show_int(size)} combinations is too large to expand",
                                     "narrow the quantified types or ranges, or raise --max-bindings")
             parts = (self.simp(e.body, {**env, **dict(zip(names, combo))}) for combo in itertools.product(*domains))
             return V.g_or(parts) if e.kind == "exists" else V.g_and(parts)
@@ -291,8 +310,21 @@ class _Grounder:
         self.tried = 0  # the limit is per action
         sure = _sure_tries(domains, checks, joins, after, differ)
         if sure > self.max_bindings:  # refused before any is made (it took seconds and GBs to count them)
+            types = [p.type for p in params]
+            blamed = self.range_numbers(types, lambda sizes: _sure_tries(
+                [dom if s is None else range(s) for dom, s in zip(domains, sizes)], checks, joins, after, differ)
+                <= self.max_bindings)
+            if blamed:  # the problem's line: the domain's ranges are fine with a smaller number
+                ranges = ", ".join(f"?{p.name} - {E.unparse(p.type)}" for p in params
+                                   if isinstance(p.type, E.TypeRange))
+                at = f" at {action.loc}" if action.loc is not None and action.loc.line > 0 else ""
+                raise LimitExceeded(f"the problem's {self.given(blamed)} make{'s' * (len(blamed) == 1)} grounding "
+                                    f"'{action.name}' try more than {plural(self.max_bindings, 'parameter binding')} "
+                                    f"({show_int(sure)})",
+                                    f"give a smaller value, or raise --max-bindings; the parameters "
+                                    f"of '{action.name}'{at} range over {ranges}", self.blamed_loc(blamed[0]))
             raise LimitExceeded(f"grounding '{action.name}' would try more than "
-                                f"{plural(self.max_bindings, 'parameter binding')} ({sure:,})",
+                                f"{plural(self.max_bindings, 'parameter binding')} ({show_int(sure)})",
                                 "narrow the parameter types or ranges, or raise --max-bindings")
         values: list = [None] * len(params)
 
@@ -430,23 +462,29 @@ class _Grounder:
             limits = f"state values are limited to +-{V.VALUE_LIMIT:,} and constants must keep products below 2**62"
             blamed = self.blamed_numbers(*source) if source is not None else []
             if blamed:
-                given = " and ".join(f"'{m}' = {self.p.numbers[m]:,}" for m in blamed)
-                which = f"number{'s' * (len(blamed) > 1)} {given} may make"
-                raise InputError(f"the problem's {which} {what} exceed 64-bit integers",
-                                 f"give a smaller value: {limits}", self.p.number_locs[blamed[0]])
+                raise InputError(f"the problem's {self.given(blamed)} may make {what} exceed 64-bit integers",
+                                 f"give a smaller value: {limits}", self.blamed_loc(blamed[0]))
             raise InputError(f"{what} may exceed 64-bit integers", limits)
         return g
 
-    def blamed_numbers(self, e: E.Expr, env: dict, ok=None) -> list[str]:
-        """The numbers given in the problem without which ``e`` fits (``ok`` of its grounding: within 64 bits by
-        default): one of them set to 1, else all of them."""
+    def blamed_numbers(self, e: E.Expr, env: dict, ok=None) -> list[tuple]:
+        """What the problem gives without which ``e`` fits (``ok`` of its grounding: within 64 bits by default):
+        one of them set to 1, else all of them. Each is ('number', name) for a number of the problem's
+        'numbers:', or ('value', key) for an init value of a static function (``time(ann) = 10^19``)."""
         used, stack = set(), [e]
         while stack:
             x = stack.pop()
             if isinstance(x, E.Num) and x.name in self.p.number_locs:
-                used.add(x.name)
+                used.add(("number", x.name))
+            elif isinstance(x, E.FTerm) and x.func not in self.fluent_funcs:
+                try:
+                    key = (x.func, *self.ground_args(x, env))
+                except Exception:  # noqa: BLE001 - a quantified variable's argument: not one value to blame
+                    key = None
+                if key in self.p.value_locs and key in self.p.init_values:
+                    used.add(("value", key))
             stack.extend(E.children(x))
-        given = sorted(used, key=lambda n: (-abs(self.p.numbers[n]), n))
+        given = sorted(used, key=lambda b: (-abs(self.given_value(b)), b[0], str(b[1])))
         ok = ok or (lambda g: V.too_large(g) is None)
         if not given or self._fits_with(e, env, [], ok):  # 'e' alone does not overflow (a condition added to it did)
             return []
@@ -455,16 +493,61 @@ class _Grounder:
                 return names
         return []
 
-    def _fits_with(self, e: E.Expr, env: dict, ones: list[str], ok) -> bool:
-        """Whether ``e`` grounds to what ``ok`` accepts with the numbers ``ones`` set to 1."""
-        saved = self.numbers
-        self.numbers = {**saved, **dict.fromkeys(ones, 1)}
+    def range_numbers(self, types: list, ok) -> list[tuple]:
+        """The numbers given in the problem that the integer ranges among ``types`` use, without which ``ok``
+        (of the ranges' sizes, None for a type name) holds: one of them set to 1, else all of them."""
+        used = sorted({("number", x.name) for t in types if isinstance(t, E.TypeRange) for x in _walk(t)
+                       if isinstance(x, E.Num) and x.name in self.p.number_locs},
+                      key=lambda b: (-abs(self.p.numbers[b[1]]), b[1]))
+
+        def sizes(ones: list[tuple]) -> list[int | None]:
+            numbers = {**self.p.numbers, **dict.fromkeys((b[1] for b in ones), 1)}
+            out: list[int | None] = []
+            for t in types:
+                lo = static_int(t.low, numbers) if isinstance(t, E.TypeRange) else None
+                hi = static_int(t.high, numbers) if isinstance(t, E.TypeRange) else None
+                out.append(None if lo is None or hi is None else max(hi - lo + 1, 0))
+            return out
+
+        if not used or ok(sizes([])):
+            return []
+        for names in [[n] for n in used] + ([used] if len(used) > 1 else []):
+            if ok(sizes(names)):
+                return names
+        return []
+
+    def given_value(self, blamed: tuple) -> int:
+        """The value the problem gives to a number or a static function term (see ``blamed_numbers``)."""
+        return self.p.numbers[blamed[1]] if blamed[0] == "number" else self.p.init_values[blamed[1]]
+
+    def blamed_loc(self, blamed: tuple) -> Location:
+        """Where the problem gives it."""
+        return self.p.number_locs[blamed[1]] if blamed[0] == "number" else self.p.value_locs[blamed[1]]
+
+    def given(self, blamed: list[tuple]) -> str:
+        """"number 'capacity' = 4,000,000,000", "numbers 'a' = 5 and 'b' = 7", "init value 'time(ann)' = ..."."""
+        def one(b: tuple) -> str:
+            return f"'{b[1] if b[0] == 'number' else fmt_atom(b[1])}' = {show_int(self.given_value(b))}"
+
+        kinds = {b[0] for b in blamed}
+        if len(kinds) == 1:
+            noun = "number" if kinds == {"number"} else "init value"
+            return f"{noun}{'s' * (len(blamed) > 1)} {' and '.join(one(b) for b in blamed)}"
+        return " and ".join(f"{'number' if b[0] == 'number' else 'init value'} {one(b)}" for b in blamed)
+
+    def _fits_with(self, e: E.Expr, env: dict, ones: list[tuple], ok) -> bool:
+        """Whether ``e`` grounds to what ``ok`` accepts with the numbers and init values ``ones`` set to 1."""
+        saved, saved_values = self.numbers, self.values
+        self.numbers = {**saved, **dict.fromkeys((b[1] for b in ones if b[0] == "number"), 1)}
+        values = [b[1] for b in ones if b[0] == "value"]
+        if values:
+            self.values = {**saved_values, **dict.fromkeys(values, 1)}
         try:
             return bool(ok(self.simp(e, env)))
         except Exception:  # noqa: BLE001 - only a question asked for a message: no answer, no blame
             return False
         finally:
-            self.numbers = saved
+            self.numbers, self.values = saved, saved_values
 
     def effect_instances(self, action: Action, env: dict) -> list[tuple[E.Effect, dict, V.GExpr]]:
         """Each effect once per binding of its ``forall`` variables, with its condition grounded (True if none).
@@ -569,12 +652,11 @@ class _Grounder:
                 limit = "numeric state variables are limited to 32-bit integers"
                 blamed = self.blamed_numbers(eff.value, eenv, lambda g: not V.is_const(g) or abs(g) <= V.VALUE_LIMIT)
                 if blamed:  # the problem's line: the domain's effect is fine with a smaller number
-                    given = " and ".join(f"'{m}' = {self.p.numbers[m]:,}" for m in blamed)
-                    which = f"number {given} makes" if len(blamed) == 1 else f"numbers {given} make"
+                    which = f"{self.given(blamed)} make{'s' * (len(blamed) == 1)}"
                     raise InputError(f"the problem's {which} an effect of {label} use {value:,}, beyond "
                                      f"+-{V.VALUE_LIMIT:,}",
-                                     f"give a smaller value: {limit}", self.p.number_locs[blamed[0]])
-                raise InputError(f"an effect of {label} uses {value}, beyond +-{V.VALUE_LIMIT:,}", limit)
+                                     f"give a smaller value: {limit}", self.blamed_loc(blamed[0]))
+                raise InputError(f"an effect of {label} uses {show_int(value)}, beyond +-{V.VALUE_LIMIT:,}", limit)
             j = target.index
             term = fmt_atom(next(k for k, i in self.variables.items() if i == j))
             if eff.kind == "assign":
@@ -593,7 +675,7 @@ class _Grounder:
                 change[j] = delta if j not in change else V.g_arith("+", (change[j], delta))
         cost = self.fits(self.simp(action.cost, env), f"the cost of {label}", (action.cost, env))
         if V.is_const(cost) and cost < 0:
-            raise InputError(f"{label} has a negative cost ({cost})", "costs must be >= 0")
+            raise InputError(f"{label} has a negative cost ({show_int(cost)})", "costs must be >= 0")
         skill = None
         if action.skill is not None:
             skill = (action.skill.name, tuple(self.simp(a, env) for a in action.skill.args))
@@ -661,6 +743,22 @@ def _group_rules(action: Action, order: list[str]) -> tuple[dict, dict]:
         for j, i in zip(idx, idx[1:]):
             after[i] = (j, (j, i) in distinct_pairs)
     return after, differ
+
+
+def _product(sizes) -> int:
+    out = 1
+    for s in sizes:
+        out *= s
+    return out
+
+
+def _walk(e: E.Expr):
+    """Every sub-expression of ``e``, ``e`` included."""
+    stack = [e]
+    while stack:
+        x = stack.pop()
+        yield x
+        stack.extend(E.children(x))
 
 
 def _positive(c: V.GExpr) -> V.GExpr:
