@@ -75,7 +75,12 @@ class _Reader:
                 if close is not None and close not in y.value:
                     misspelt.add(close)
                     y.value[close] = y.value[k]  # error recovery: the rest is checked against what was meant
-                self.err(f"unknown key '{k}' in {what}", suggest(k, allowed, limit=len(allowed)), kloc)
+                hint = suggest(k, allowed, limit=len(allowed))
+                odd = next((ch for ch in k if not ch.isascii()), None)
+                if odd is not None:  # 'prеcondition' with a Cyrillic 'е' shows as the key it is not
+                    hint += (("" if hint.endswith("?") else ";")
+                             + f" its {E._char(odd)} is a look-alike from another alphabet: retype it")
+                self.err(f"unknown key '{k}' in {what}", hint, kloc)
         for k in required:
             if k not in y.value and k not in misspelt:
                 self.err(f"missing field '{k}' in {what}", f"add '{k}: ...'", y.loc)

@@ -1,0 +1,26 @@
+"""A look-alike letter in a mapping key is named (review 59, defect 6): 'prеcondition' showed as 'precondition'."""
+
+from __future__ import annotations
+
+from tamp.cli import main
+from tests.conftest import DOMAINS, PROBLEMS
+
+
+def test_a_look_alike_letter_in_a_key_is_named(capsys, tmp_path):
+    text = (DOMAINS / "river.yaml").read_text()
+    assert "    precondition:" in text
+    bad = tmp_path / "d.yaml"
+    bad.write_text(text.replace("    precondition:", "    pr\u0435condition:", 1))
+    assert main(["validate", str(bad), str(PROBLEMS / "default.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert "unknown key 'pr\u0435condition'" in err and "(did you mean 'precondition'? its '\u0435' (U+0435 " \
+        "CYRILLIC SMALL LETTER IE) is a look-alike from another alphabet: retype it)" in err, err
+    assert err.count("\n") == 1, err
+
+
+def test_an_ascii_misspelt_key_has_no_look_alike_words(capsys, tmp_path):
+    bad = tmp_path / "d.yaml"
+    bad.write_text((DOMAINS / "river.yaml").read_text().replace("    precondition:", "    precondtion:", 1))
+    assert main(["validate", str(bad), str(PROBLEMS / "default.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert "did you mean 'precondition'?" in err and "look-alike" not in err, err
