@@ -70,15 +70,16 @@ def river():
     return load(DOMAINS / "river.yaml", PROBLEMS / "default.yaml")
 
 
-def text_errors(domain: str, problem: str | None = None) -> list[str]:
-    """The rendered errors of a domain (and problem) text, files named domain.yaml and problem.yaml."""
+def text_errors(domain: str, problem: str | None = None, syntax: str = "yaml") -> list[str]:
+    """The rendered errors of a domain (and problem) text, files named domain.yaml and problem.yaml
+    (``syntax="pddl"``: domain.pddl and problem.pddl, read as PDDL)."""
     from tamp.errors import ErrorList, InputError
     from tamp.lang.load import domain_from_text, load_texts
 
     with pytest.raises((ErrorList, InputError)) as info:
         if problem is None:
-            domain_from_text(domain, "domain.yaml")
+            domain_from_text(domain, f"domain.{syntax}")
         else:
-            load_texts(domain, "domain.yaml", problem, "problem.yaml")
+            load_texts(domain, f"domain.{syntax}", problem, f"problem.{syntax}")
     e = info.value
     return [x.render() for x in (e.errors if isinstance(e, ErrorList) else [e])]

@@ -771,6 +771,15 @@ def children(e: Expr) -> tuple[Expr, ...]:
     return ()
 
 
+def walk(e: Expr):
+    """Every sub-expression of ``e``, ``e`` included (depth first, no recursion: nesting may be deep)."""
+    stack = [e]
+    while stack:
+        x = stack.pop()
+        yield x
+        stack.extend(children(x))
+
+
 def unparse(e: Expr) -> str:
     """Readable text for an expression (used in messages and displays)."""
     if isinstance(e, Int):

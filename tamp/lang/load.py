@@ -276,22 +276,13 @@ def _twin_hint(twin: str, prefix: str = "") -> str:
 
 def _untyped_object(e: E.Expr, objects: dict[str, str]) -> bool:
     """Whether ``e`` names an object declared under an unknown type (reported once, where declared)."""
-    return any(isinstance(x, E.Name) and x.name in objects and objects[x.name] is None for x in _walk(e))
+    return any(isinstance(x, E.Name) and x.name in objects and objects[x.name] is None for x in E.walk(e))
 
 
 def _bare(e: E.Expr) -> str:
     """An expression's text without the outer parentheses that unparse puts around arithmetic."""
     text = E.unparse(e)
     return text[1:-1] if isinstance(e, E.Arith) else text
-
-
-def _walk(e: E.Expr):
-    """Every sub-expression of ``e``, ``e`` included."""
-    stack = [e]
-    while stack:
-        x = stack.pop()
-        yield x
-        stack.extend(E.children(x))
 
 
 _UNSUPPORTED_EFFECTS = {
@@ -751,7 +742,7 @@ class _DomainReader(_Reader):
 
     def static_range(self, r: E.TypeRange, y: Y, pname: str, params: set[str], sig: dict) -> bool:
         """A parameter range is fixed before grounding: integers and problem numbers only."""
-        for e in _walk(r):
+        for e in E.walk(r):
             if isinstance(e, E.Var):
                 what = f"the {'parameter' if e.name in params else 'variable'} '?{e.name}'"
                 if e.name == pname.lstrip("?"):  # '0..?k': the example '?k <= ?k' would say nothing

@@ -132,9 +132,7 @@ def _conjuncts(e: E.Expr) -> list[E.Expr]:
 
 
 def _names(e: E.Expr):
-    stack = [e]
-    while stack:
-        x = stack.pop()
+    for x in E.walk(e):
         if isinstance(x, (E.Atom, E.FTerm)):
             yield (x.pred if isinstance(x, E.Atom) else x.func), "predicate or function"
         elif isinstance(x, E.Obj):
@@ -144,7 +142,6 @@ def _names(e: E.Expr):
         elif isinstance(x, E.Quantified):
             for d in x.variables:
                 yield d.name, "variable"
-        stack.extend(E.children(x))
 
 
 def _expr(e: E.Expr) -> str:

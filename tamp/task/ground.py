@@ -471,9 +471,8 @@ class _Grounder:
         """What the problem gives without which ``e`` fits (``ok`` of its grounding: within 64 bits by default):
         one of them set to 1, else all of them. Each is ('number', name) for a number of the problem's
         'numbers:', or ('value', key) for an init value of a static function (``time(ann) = 10^19``)."""
-        used, stack = set(), [e]
-        while stack:
-            x = stack.pop()
+        used = set()
+        for x in E.walk(e):
             if isinstance(x, E.Num) and x.name in self.p.number_locs:
                 used.add(("number", x.name))
             elif isinstance(x, E.FTerm) and x.func not in self.fluent_funcs:
@@ -483,7 +482,6 @@ class _Grounder:
                     key = None
                 if key in self.p.value_locs and key in self.p.init_values:
                     used.add(("value", key))
-            stack.extend(E.children(x))
         given = sorted(used, key=lambda b: (-abs(self.given_value(b)), b[0], str(b[1])))
         ok = ok or (lambda g: V.too_large(g) is None)
         if not given or self._fits_with(e, env, [], ok):  # 'e' alone does not overflow (a condition added to it did)
@@ -496,7 +494,7 @@ class _Grounder:
     def range_numbers(self, types: list, ok) -> list[tuple]:
         """The numbers given in the problem that the integer ranges among ``types`` use, without which ``ok``
         (of the ranges' sizes, None for a type name) holds: one of them set to 1, else all of them."""
-        used = sorted({("number", x.name) for t in types if isinstance(t, E.TypeRange) for x in _walk(t)
+        used = sorted({("number", x.name) for t in types if isinstance(t, E.TypeRange) for x in E.walk(t)
                        if isinstance(x, E.Num) and x.name in self.p.number_locs},
                       key=lambda b: (-abs(self.p.numbers[b[1]]), b[1]))
 
@@ -750,15 +748,6 @@ def _product(sizes) -> int:
     for s in sizes:
         out *= s
     return out
-
-
-def _walk(e: E.Expr):
-    """Every sub-expression of ``e``, ``e`` included."""
-    stack = [e]
-    while stack:
-        x = stack.pop()
-        yield x
-        stack.extend(E.children(x))
 
 
 def _positive(c: V.GExpr) -> V.GExpr:

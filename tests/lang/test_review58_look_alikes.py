@@ -110,16 +110,7 @@ I = "\u0456"  # Cyrillic i
 
 
 def _pddl_errors(domain: str, problem: str | None = None) -> list[str]:
-    from tamp.errors import ErrorList, InputError
-    from tamp.lang.load import domain_from_text, load_texts
-
-    with pytest.raises((ErrorList, InputError)) as info:
-        if problem is None:
-            domain_from_text(domain, "domain.pddl")
-        else:
-            load_texts(domain, "domain.pddl", problem, "problem.pddl")
-    e = info.value
-    return [x.render() for x in (e.errors if isinstance(e, ErrorList) else [e])]
+    return text_errors(domain, problem, syntax="pddl")
 
 
 def test_a_pddl_type_declared_with_a_look_alike_is_one_error():
