@@ -21,8 +21,8 @@ import numpy as np
 
 from tamp.errors import InputError
 
-__all__ = ["MAX_ANGLE", "require_angles", "require_finite", "require_finite_q", "require_configuration", "require_configurations", "require_count",
-           "require_numbers", "require_real", "require_scalar", "describe"]
+__all__ = ["MAX_ANGLE", "describe", "require_angles", "require_configuration", "require_configurations",
+           "require_count", "require_finite", "require_finite_q", "require_numbers", "require_real", "require_scalar"]
 
 _F64 = np.dtype(np.float64)
 
