@@ -43,6 +43,7 @@ import math
 import statistics
 import sys
 import time
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -51,6 +52,7 @@ from tamp.motion import PLANNERS, Budget, JointSpace, MotionQuery, SpaceInfo, ma
 from tamp.motion.audit import path_touches
 from tamp.motion.planners.base import MIN_RANGE
 from tamp.motion.planners.neighbours import kd_tree_class
+from tamp.motion.planners.tree import Tree
 from tamp.motion.scenes import SCENES, Scene
 from tamp.motion.space import METRICS
 from tamp.words import plural
@@ -172,15 +174,19 @@ def bias_note(runs: list[tuple[str, float | None]], tamp_planners: list[str]) ->
 
 # --- tamp ----------------------------------------------------------------------
 
-def run_ours(scene: Scene, name: str, seed: int, step: float, metric: str, budget_s: float,
-             audit: float | None) -> Record:
-    world = scene.world
-    si = SpaceInfo(JointSpace.for_arm(world.arm, metric), world, RESOLUTION)
+def _plan(scene: Scene, name: str, seed: int, step: float, metric: str, budget: Budget):
+    si = SpaceInfo(JointSpace.for_arm(scene.world.arm, metric), scene.world, RESOLUTION)
     params = {"range": step}
     if name == "rrt-star":
         params.update(max_iterations=10_000_000, stop_at_first=True)
-    res = make_planner(name, **params).plan(MotionQuery(si, scene.start, scene.goal),
-                                            Budget(max_seconds=budget_s), np.random.default_rng(seed))
+    return si, make_planner(name, **params).plan(MotionQuery(si, scene.start, scene.goal), budget,
+                                                 np.random.default_rng(seed))
+
+
+def run_ours(scene: Scene, name: str, seed: int, step: float, metric: str, budget_s: float,
+             audit: float | None) -> Record:
+    world = scene.world
+    si, res = _plan(scene, name, seed, step, metric, Budget(max_seconds=budget_s))
     t = res.first_seconds if res else res.seconds
     rec = Record(scene.name, "tamp", name, seed, bool(res), t, res.nodes, res.checks,
                  res.length, res.length_raw,
@@ -191,6 +197,63 @@ def run_ours(scene: Scene, name: str, seed: int, step: float, metric: str, budge
         if audit:
             rec.touches = path_touches(world, res.path, audit)
     return rec
+
+
+FREE_NN = " (free NN)"  # the label's suffix of a run whose nearest-neighbour answers were replayed
+NN_CALLS = ("nearest", "nearest_of", "nearest_ahead", "near")  # a Tree's neighbour queries
+
+
+@contextmanager
+def _tree_queries(wrap):
+    """Tree's neighbour queries replaced by ``wrap(name, method)`` for the block, then put back."""
+    saved = {n: getattr(Tree, n) for n in NN_CALLS}
+    try:
+        for n, f in saved.items():
+            setattr(Tree, n, wrap(n, f))
+        yield
+    finally:
+        for n, f in saved.items():
+            setattr(Tree, n, f)
+
+
+def run_free_nn(scene: Scene, name: str, seed: int, step: float, metric: str, iterations: int) -> Record:
+    """The same solve with every nearest-neighbour answer replayed from a first run of it: what it would cost
+    with a neighbour structure that costs nothing, a bound on what any faster one could give (--free-nn).
+
+    Both runs are held to ``iterations``, the timed run's (``run_ours``), so they are that run: the first
+    records the answers of the outermost queries (one query may make another), untimed; the timed replay
+    must build the same tree (else this raises)."""
+    log: list = []
+    depth = [0]
+
+    def record(_name, f):
+        def query(self, *a, **k):
+            depth[0] += 1
+            try:
+                answer = f(self, *a, **k)
+            finally:
+                depth[0] -= 1
+            if not depth[0]:
+                log.append(answer)
+            return answer
+        return query
+
+    with _tree_queries(record):
+        _, first = _plan(scene, name, seed, step, metric, Budget(max_iterations=iterations, max_seconds=math.inf))
+    answers = iter(log)
+
+    def replay(_name, _f):
+        return lambda self, *a, **k: next(answers)
+
+    with _tree_queries(replay):
+        _, res = _plan(scene, name, seed, step, metric, Budget(max_iterations=first.iterations,
+                                                              max_seconds=math.inf))
+    if (res.iterations, res.nodes, bool(res)) != (first.iterations, first.nodes, bool(first)):
+        raise RuntimeError(f"{scene.name} {name} seed {seed}: the replayed run built another tree")
+    t = res.first_seconds if res else res.seconds
+    return Record(scene.name, "tamp", name + FREE_NN, seed, bool(res), t, res.nodes, res.checks, res.length,
+                  res.length_raw, extra={"plan_s": res.seconds, "iterations": res.iterations,
+                                         "queries_replayed": len(log)})
 
 
 def certify_vs_fine(si: SpaceInfo, path: np.ndarray, repeats: int = 5) -> dict:
@@ -327,11 +390,11 @@ def ratios(rows: list[dict]) -> dict[str, dict[str, dict]]:
     by = {(r["scene"], r["library"], r["planner"]): r for r in rows}
     out: dict[str, dict[str, dict]] = {}
     for scene in dict.fromkeys(r["scene"] for r in rows):
-        for ours, name in OURS_VS_OMPL.items():
+        for ours, name, label in ((o, n, o + tail) for o, n in OURS_VS_OMPL.items() for tail in ("", FREE_NN)):
             theirs = ompl_label(name, goal_bias(ours) if name in OMPL_GOAL_BIAS else None)
-            a, b = by.get((scene, "tamp", ours)), by.get((scene, "ompl", theirs))
+            a, b = by.get((scene, "tamp", label)), by.get((scene, "ompl", theirs))
             if a and b and b["median_time_s"]:
-                out.setdefault(scene, {})[f"{ours}/{theirs}"] = {
+                out.setdefault(scene, {})[f"{label}/{theirs}"] = {
                     "ratio": a["median_time_s"] / b["median_time_s"],
                     "solved": f"{a['solved']}/{a['runs']} vs {b['solved']}/{b['runs']}",
                     "meaningful": mostly_solved(a) or mostly_solved(b),
@@ -408,6 +471,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--no-ompl", action="store_true", help="run tamp's planners only")
     ap.add_argument("--audit", type=positive(float, "radians"), default=None, metavar="RES",
                     help="re-check every returned path at RES rad with the independent geometry (e.g. 0.001)")
+    ap.add_argument("--free-nn", action="store_true",
+                    help="also run each tamp planner again per seed with its nearest-neighbour answers replayed "
+                         "from a first run (rows 'NAME (free NN)'): the time with a neighbour structure that "
+                         "costs nothing, a bound on what a faster one could give")
     ap.add_argument("--json", metavar="FILE", help="write every run's record and the summary to FILE")
     args = ap.parse_args(argv)
     check_output(ap, "--json", args.json)
@@ -464,6 +531,9 @@ def main(argv: list[str] | None = None) -> int:
             for seed in range(args.runs):  # seeds outermost: load drifts over both libraries alike
                 for name in args.planners:
                     records.append(run_ours(scene, name, seed, step, args.metric, args.budget, args.audit))
+                    if args.free_nn:
+                        records.append(run_free_nn(scene, name, seed, step, args.metric,
+                                                   records[-1].extra["iterations"]))
                 for name, bias in runs:
                     records.append(run_ompl(scene, name, seed, step, args.budget, args.audit, bias))
     except KeyboardInterrupt:  # report what has run (a half-run scene's seeds are fewer: said below)
@@ -483,11 +553,12 @@ def main(argv: list[str] | None = None) -> int:
         fairness = (f"tamp's planners only (no OMPL run); motions checked every {RESOLUTION} rad per joint; step "
                     f"(range) in {args.metric}: " + ", ".join(f"{s} {v:.4f}" for s, v in steps.items())
                     + f"; {seeds}")
-    planned = len(args.scene) * args.runs * (len(args.planners) + len(runs))
+    planned = len(args.scene) * args.runs * (len(args.planners) * (2 if args.free_nn else 1) + len(runs))
     if interrupted:
         reached = {(r.scene, r.library, r.planner) for r in records}
         missing = [f"{s} {lib} {p}" for s in args.scene for lib, p in
-                   [("tamp", p) for p in args.planners] + [("ompl", ompl_label(n, b)) for n, b in runs]
+                   [("tamp", p + tail) for p in args.planners for tail in ("", FREE_NN)[:1 + args.free_nn]]
+                   + [("ompl", ompl_label(n, b)) for n, b in runs]
                    if (s, lib, p) not in reached]
         stopped = Stop.line(f": {len(records)} of {plural(planned, 'run')} finished; the figures printed cover "
                             "those (each row's 'solved' says of how many)"

@@ -504,3 +504,29 @@ def test_every_seed_of_the_motion_benchmark_seeds_ompl():
     assert len(runs) == 5 and all(r.startswith("True ") for r in runs), runs
     assert len(set(runs[:3])) == 3, runs  # three seeds, three runs
     assert runs[3] == runs[1] and runs[4] == runs[0], runs  # the same seed, the same run
+
+
+def test_free_nn_replays_the_same_runs_and_puts_the_nn_back(tmp_path):
+    """--free-nn: each tamp run again with its neighbour answers replayed builds the same tree (same nodes,
+    iterations, checks and path lengths), in its own rows beside the timed ones; Tree's queries are put back."""
+    out = tmp_path / "m.json"
+    proc = script("motion.py", "--scene", "report", "--runs", "2", "--no-ompl", "--planners", "rrt-connect",
+                  "goal-bias-rrt", "rrt-star", "--free-nn", "--json", str(out))
+    assert proc.returncode == 0, proc.stderr
+    recs = json.loads(out.read_text())["records"]
+    for name in ("rrt-connect", "goal-bias-rrt", "rrt-star"):
+        for seed in (0, 1):
+            a, = [r for r in recs if r["planner"] == name and r["seed"] == seed]
+            b, = [r for r in recs if r["planner"] == name + " (free NN)" and r["seed"] == seed]
+            assert (a["solved"], a["nodes"], a["checks"], a["length_raw"]) == \
+                (b["solved"], b["nodes"], b["checks"], b["length_raw"]), (a, b)
+            assert b["extra"]["queries_replayed"] > 0 and b["extra"]["iterations"] == a["extra"]["iterations"]
+    code = ("import sys; sys.path.insert(0, 'benchmarks'); import motion\n"
+            "from tamp.motion.planners.tree import Tree\n"
+            "before = {n: getattr(Tree, n) for n in motion.NN_CALLS}\n"
+            "from tamp.motion.scenes import SCENES\n"
+            "scene = SCENES['report']()\n"
+            "motion.run_free_nn(scene, 'rrt-connect', 0, motion.default_step(scene), 'l1', 300)\n"
+            "print(all(getattr(Tree, n) is f for n, f in before.items()))\n")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0 and proc.stdout.split() == ["True"], (proc.stdout, proc.stderr)
