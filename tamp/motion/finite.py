@@ -26,6 +26,7 @@ __all__ = ["MAX_ANGLE", "describe", "require_angles", "require_configuration", "
 
 _F64 = np.dtype(np.float64)
 
+MAX_COUNT = 10**9  # a count (joints, samples, seeds, attempts) is at most this: numpy refuses larger arrays anyway
 MAX_ANGLE = 1e6  # rad: a joint value (and a base's or a box's angle) is at most this in size. Past ~1e15 a motion's
 # intermediate configurations a + t d round to a itself (the ulp of 1e16 is 2), so a motion would be checked
 # and certified at its start only; at 1e6 the ulp is 1e-10 rad, far below any resolution.
@@ -155,7 +156,7 @@ def require_finite_q(where: str, q: Any) -> None:
     try:
         if math.isfinite(sum(q.tolist())):
             return
-    except (AttributeError, TypeError):  # not an array, or not 1-D
+    except (AttributeError, TypeError, OverflowError):  # not an array, or not 1-D; an int beyond any float
         pass
     require_finite(where, q=q)
 
@@ -165,7 +166,7 @@ def require_configuration(where: str, q: Any, dof: int) -> None:
     try:
         if math.isfinite(sum(q.tolist() if type(q) is np.ndarray else q)) and len(q) == dof:
             return
-    except TypeError:  # strings, None, a scalar, rows of rows: worded below
+    except (TypeError, OverflowError):  # strings, None, a scalar, rows of rows, an int beyond any float: worded below
         pass
     expected = f"{dof} finite numbers (a configuration: one angle per joint)"
     _refuse_type(where, "q", q, expected, "e.g. [0.0, 1.57] for a two-joint arm")
@@ -205,8 +206,11 @@ def require_numbers(where: str, **values: Any) -> None:
 def require_count(where: str, **values: Any) -> None:
     """Raise InputError unless each value is a whole number >= 0 (a count: seeds, attempts, samples)."""
     for name, value in values.items():
-        if isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= 0:
+        if isinstance(value, (int, np.integer)) and not isinstance(value, bool) and 0 <= value <= MAX_COUNT:
             continue
+        if isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value > MAX_COUNT:
+            raise InputError(f"{where}: {name} must be at most {MAX_COUNT:,}, got {describe(value)}",
+                             "a count of joints, samples or attempts beyond it is no arm's and no machine's")
         raise InputError(f"{where}: {name} must be a whole number >= 0, got {value!r}",
                          f"e.g. {name}=32")
 
@@ -245,7 +249,8 @@ def _finite(value: Any) -> bool:
 def _show(value: Any) -> str:
     try:
         a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError, OverflowError):
-        return repr(value)
+    except (TypeError, ValueError, OverflowError):  # an int beyond any float among them: not echoed whole
+        text = repr(value)
+        return text if len(text) <= 80 else text[:77] + "..."
     text = str(a.round(4).tolist())
     return text if len(text) <= 80 else text[:77] + "..."

@@ -41,8 +41,12 @@ class JointSpace:
         if np.asarray(self.continuous).dtype.kind not in "biu":
             raise InputError(f"JointSpace: continuous must be booleans (one per joint), got {describe(self.continuous)}",
                              "e.g. np.array([True, False])")
-        low = np.asarray(self.low, dtype=float).copy()
-        high = np.asarray(self.high, dtype=float).copy()
+        try:
+            low = np.asarray(self.low, dtype=float).copy()
+            high = np.asarray(self.high, dtype=float).copy()
+        except OverflowError:  # an int beyond any float
+            raise InputError(f"JointSpace: low and high must be finite numbers, got {describe(self.low)} and "
+                             f"{describe(self.high)}", "joint limits in radians, e.g. [-1.5, 1.5]") from None
         cont = np.asarray(self.continuous, dtype=bool).copy()
         if not (low.shape == high.shape == cont.shape and low.ndim == 1):
             raise InputError("joint space bounds must be 1-D arrays of equal length")
@@ -233,8 +237,8 @@ def require_step(where: str, step: float) -> None:
     """A step is a number >= 0 (infinity: the whole way); NaN or a negative one is refused by name."""
     try:
         ok = float(step) >= 0.0
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):  # an int beyond any float too
         ok = False
     if not ok or isinstance(step, bool):
-        raise InputError(f"{where}: step must be a number >= 0, got {step!r}",
+        raise InputError(f"{where}: step must be a number >= 0, got {describe(step)}",
                          "a step is how far to move towards the target (inf: all the way)")

@@ -72,6 +72,20 @@ class Pieces(np.ndarray):
         return out
 
 
+def _require_small(where: str, **values: list[float]) -> None:
+    """Joint values past MAX_ANGLE refused (``require_angles``); what is not finite numbers is left to the
+    caller's own checks, which word it."""
+    for name, value in values.items():
+        try:
+            top = max(map(abs, value))
+            if not math.isfinite(top):
+                continue
+        except (TypeError, ValueError, OverflowError):  # an int past any float: worded by the checks after
+            continue
+        if not top <= MAX_ANGLE:
+            require_angles(where, **{name: float(top)})
+
+
 class SpaceInfo:
     """Space + checker + motion validator. ``first_invalid`` on the checker is optional."""
 
@@ -96,8 +110,10 @@ class SpaceInfo:
         self._periodic = bool(getattr(checker, "periodic", False)) and not bool(np.any(~space.continuous))
         self._l1 = space.l1
         self._plans: dict[int, tuple[tuple[float, ...], tuple[float, ...]]] = {}  # see ``_plan``
-        if self._periodic:  # the planners' hot path straight to its float version (one call less per step)
-            self.extend_list = self._extend_floats2 if space.dim == 2 else self._extend_floats
+        # The planners' hot path (their rows are bounded by construction): straight to its float version on a
+        # torus (one call less per step); ``extend_list`` is the same with its inputs checked.
+        self._extend_list = ((self._extend_floats2 if space.dim == 2 else self._extend_floats) if self._periodic
+                             else self._extend_arrays)
 
     def _scalar_rows(self) -> int:
         """Rows below which a motion's configurations are checked one at a time (the checker's, if it says)."""
@@ -194,7 +210,7 @@ class SpaceInfo:
         try:
             a = np.asarray(a, dtype=float)
             d = self.space._difference(a, b)
-        except (TypeError, ValueError):  # not numbers: worded by name (no check on the way of numbers)
+        except (TypeError, ValueError, OverflowError):  # not numbers (or an int past any float): worded by name
             self.space._require("SpaceInfo.check_motion", a=given, b=b)
             raise
         n = self._steps(d, resolution, "SpaceInfo.check_motion", a=given, b=b)
@@ -217,7 +233,7 @@ class SpaceInfo:
         self.space._require("SpaceInfo.extend", a=a, target=target)
         a, target = np.asarray(a, dtype=float), np.asarray(target, dtype=float)
         if self._periodic:
-            b, reached, ok = self.extend_list(a.tolist(), target.tolist(), step, target_valid)
+            b, reached, ok = self._extend_list(a.tolist(), target.tolist(), step, target_valid)
             return np.array(b), reached, ok
         a = np.asarray(a, dtype=float)
         d = self.space._difference(a, target)
@@ -233,11 +249,14 @@ class SpaceInfo:
                     target_valid: bool = False) -> tuple[list[float], bool, bool]:
         """``extend`` from and to plain lists of floats (a tree's ``rows``), giving a list.
 
-        The planners' hot path: on a torus with a periodic checker no array
-        is made unless a motion is long enough for a batch.
+        The planners' hot path (``_extend_list``, the same without the angles' bound): on a torus with a
+        periodic checker no array is made unless a motion is long enough for a batch.
         """
-        if self._periodic:  # pragma: no cover - the instance attribute set in __init__ answers first
-            return self._extend_floats(a, target, step, target_valid)
+        _require_small("SpaceInfo.extend", a=a, target=target)
+        return self._extend_list(a, target, step, target_valid)
+
+    def _extend_arrays(self, a: list[float], target: list[float], step: float,
+                       target_valid: bool = False) -> tuple[list[float], bool, bool]:
         b, reached, ok = self.extend(np.array(a, dtype=float), np.array(target, dtype=float), step, target_valid)
         return b.tolist(), reached, ok
 
@@ -254,7 +273,7 @@ class SpaceInfo:
             d = [(y - x + pi) % two_pi - pi for x, y in zip(a, target)]
             norm = sum(map(abs, d)) if self._l1 else math.sqrt(sum(v * v for v in d))
             bad = not math.isfinite(norm) or not step >= 0.0
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):  # not numbers, or an int past any float
             bad = True
         if bad:  # a NaN step makes a NaN configuration: the trusted entry
             # would pass it (an infinite step is a whole step to the target); a negative one steps away
@@ -286,7 +305,7 @@ class SpaceInfo:
             d1 = (t1 - x1 + pi) % two_pi - pi
             norm = abs(d0) + abs(d1) if self._l1 else math.sqrt(d0 * d0 + d1 * d1)
             bad = not math.isfinite(norm) or not step >= 0.0
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):  # not numbers, or an int past any float
             bad = True
         if bad:
             require_step("SpaceInfo.extend", step)
@@ -318,6 +337,11 @@ class SpaceInfo:
         configurations as ``check_motion`` except a short motion's rest (``x + v (i / n)`` against the
         batch's ``x + v (i (1 / n))``), and fewer of them counted: the batch re-checks the probes.
         """
+        _require_small("SpaceInfo.check_motion", a=a, b=b)
+        return self._check_motion_list(a, b, end_valid)
+
+    def _check_motion_list(self, a: list[float], b: list[float], end_valid: bool = False) -> bool:
+        """``check_motion_list`` without the angles' bound: the planners' joins, from their bounded rows."""
         if not self._periodic:
             return self.check_motion(np.array(a, dtype=float), np.array(b, dtype=float))
         pi, two_pi = math.pi, _TWO_PI
@@ -325,9 +349,7 @@ class SpaceInfo:
             d = [(y - x + pi) % two_pi - pi for x, y in zip(a, b)]
             span = max(map(abs, d))
             bad = not math.isfinite(span + sum(d))  # max() passes over a NaN that is not first; the sum does not
-            if not bad and not max(map(abs, a)) <= MAX_ANGLE:  # then b's differences, bounded, keep b near a
-                require_angles("SpaceInfo.check_motion", a=np.array(a, dtype=float))
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):  # not numbers, or an int past any float
             bad = True
         if bad:
             self.space._require("SpaceInfo.check_motion", a=a, b=b)
@@ -597,8 +619,8 @@ class SpaceInfo:
 def require_resolution(where: str, resolution: float) -> None:
     """A resolution is a positive finite number of radians: NaN, 0, inf or a string would check nothing or fail late."""
     ok = isinstance(resolution, (int, float, np.floating)) and not isinstance(resolution, bool)
-    if not (ok and 0 < resolution < math.inf):
-        raise InputError(f"{where}: resolution must be a positive finite number (rad), got {resolution!r}",
+    if not (ok and 0 < resolution < math.inf and resolution < 1e300):  # an int past any float: float() overflows
+        raise InputError(f"{where}: resolution must be a positive finite number (rad), got {describe(resolution)}",
                          f"the default is {DEFAULT_RESOLUTION}")
 
 

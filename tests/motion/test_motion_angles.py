@@ -40,7 +40,8 @@ def test_the_motion_that_rounds_to_its_start_really_collides():
 
 
 @pytest.mark.parametrize("call", ["certify_motion", "check_motion", "interpolate", "check_motion_list",
-                                  "certify_path", "query", "steer"])
+                                  "certify_path", "query", "steer", "extend_list", "extend_list target",
+                                  "check_motion_list b"])
 def test_a_huge_joint_value_is_refused_by_every_motion_entry(call):
     si = space_info(walls())
     a, b = np.array([HUGE, 0.0]), np.array([math.pi - 0.2, 0.0])
@@ -52,9 +53,25 @@ def test_a_huge_joint_value_is_refused_by_every_motion_entry(call):
         "certify_path": lambda: si.certify_path(np.array([a, b])),
         "query": lambda: MotionQuery(si, a, b),
         "steer": lambda: si.steer(a, b, 0.1),
+        "extend_list": lambda: si.extend_list(a.tolist(), b.tolist(), 10.0),
+        "extend_list target": lambda: si.extend_list(b.tolist(), a.tolist(), 10.0),
+        "check_motion_list b": lambda: si.check_motion_list(b.tolist(), a.tolist()),
     }
     with pytest.raises(InputError, match=r"holds an angle of 1e\+17 rad; angles must be within \+-1e\+06"):
         calls[call]()
+
+
+def test_the_list_entries_refuse_a_huge_end_too():
+    """Review 61: extend_list had no bound, and check_motion_list bounded a only, though b - a loses b's
+    low digits past ~1e15: a motion through the post came back valid from both."""
+    si = space_info(World(ArmSpec((1.0, 1.0), (0.1, 0.1)), {"post": Box((1.5, 0.0), (0.4, 0.4))}))
+    big = 1.0000000000000078e16
+    start, end = math.remainder(big, 2 * math.pi), big + 2.0
+    assert not si.check_motion(np.array([start, 0.0]), np.array([math.remainder(end, 2 * math.pi), 0.0]))
+    for call in (lambda: si.extend_list([big, 0.0], [end, 0.0], 10.0), lambda: si.extend_list([start, 0.0], [end, 0.0], 10.0),
+                 lambda: si.check_motion_list([start, 0.0], [end, 0.0])):
+        with pytest.raises(InputError, match="holds an angle of 1e\\+16 rad"):
+            call()
 
 
 def test_joint_values_up_to_the_bound_still_plan_and_certify():

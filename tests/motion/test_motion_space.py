@@ -251,7 +251,7 @@ def test_two_joint_extend_is_the_general_one_bit_for_bit(metric):
     world = SCENES["narrow"]().world
     space = JointSpace.for_arm(world.arm, metric)
     unrolled, general = SpaceInfo(space, world), SpaceInfo(space, world)
-    assert unrolled.extend_list == unrolled._extend_floats2  # the 2-joint path is the one planners get
+    assert unrolled._extend_list == unrolled._extend_floats2  # the 2-joint path is the one planners get
     rng = np.random.default_rng(11)
     outcomes = set()
     for _ in range(2000):

@@ -61,3 +61,39 @@ def test_pick_refuses_an_object_the_hand_is_not_on_and_changes_nothing():
     assert world.held is None and "g" in world.resting
     world.pick("g", np.array([np.pi / 2, 0.0]))  # the hand at (0, 2): on it
     assert world.held[0] == "g"
+
+
+BIG = 10**400  # an int beyond any float: float() raises OverflowError
+
+
+def _big_cases():
+    import numpy as np
+    from tamp.motion import ArmSpec, Budget, JointSpace, MotionQuery, World
+    from tamp.motion.query import space_info
+    w = World(ArmSpec((1.0, 1.0), (0.1, 0.1)), {})
+    si = space_info(w)
+    a, b = np.zeros(2), np.ones(2)
+    return {
+        "range": lambda: make_planner("rrt", range=BIG),
+        "shortcut_attempts": lambda: make_planner("rrt", shortcut_attempts=BIG),
+        "Budget": lambda: Budget(max_seconds=BIG),
+        "is_valid": lambda: w.is_valid([BIG, 0]),
+        "steer": lambda: si.steer(a, b, BIG),
+        "extend": lambda: si.extend(a, b, BIG),
+        "space_info": lambda: space_info(w, resolution=BIG),
+        "JointSpace": lambda: JointSpace([-BIG, 0], [BIG, 1], [False, False]),
+        "torus": lambda: JointSpace.torus(BIG),
+        "samples": lambda: si.space.samples(np.random.default_rng(0), BIG),
+        "MotionQuery": lambda: MotionQuery(si, [BIG, 0], [0, 0]),
+        "check_motion": lambda: si.check_motion([BIG, 0], [0, 0]),
+        "check_motion_list": lambda: si.check_motion_list([BIG, 0], [0, 0]),
+        "ArmSpec": lambda: ArmSpec((BIG,)),
+    }
+
+
+@pytest.mark.parametrize("case", sorted(_big_cases()))
+def test_an_int_beyond_any_float_is_an_input_error_not_echoed_whole(case):
+    """Review 61: OverflowError or numpy's ValueError tracebacks; where refused, all 401 digits were echoed."""
+    with pytest.raises(InputError) as info:
+        _big_cases()[case]()
+    assert len(str(info.value)) < 300, str(info.value)

@@ -35,7 +35,9 @@ DEFAULT_MAX_SECONDS = 10.0  # a budget without max_seconds gets this from its fi
 
 
 def _seconds_ok(v: object) -> bool:
-    return not isinstance(v, bool) and isinstance(v, (int, float, np.integer, np.floating)) and v >= 0
+    """A number of seconds >= 0 (inf: no limit; an int beyond any float is refused: float() would overflow)."""
+    return (not isinstance(v, bool) and isinstance(v, (int, float, np.integer, np.floating)) and v >= 0
+            and (not isinstance(v, int) or v < 10**300))
 
 
 class Budget:
@@ -53,9 +55,9 @@ class Budget:
             raise InputError("a budget needs max_iterations or max_seconds", hint="e.g. Budget(max_iterations=5000)")
         if max_iterations is not None and (isinstance(max_iterations, bool) or not isinstance(max_iterations, int)
                                            or max_iterations < 0):
-            raise InputError(f"max_iterations must be a whole number >= 0, got {max_iterations!r}")
+            raise InputError(f"max_iterations must be a whole number >= 0, got {describe(max_iterations)}")
         if max_seconds is not None and not _seconds_ok(max_seconds):  # NaN compares false; inf: no limit
-            raise InputError(f"Budget: max_seconds must be a number of seconds >= 0, got {max_seconds!r}",
+            raise InputError(f"Budget: max_seconds must be a number of seconds >= 0, got {describe(max_seconds)}",
                              "math.inf for no time limit")
         self.max_iterations = max_iterations
         self.max_seconds = max_seconds
@@ -216,9 +218,12 @@ class Planner(abc.ABC):
                 if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
                     raise InputError(f"planner {self.NAME!r}: {name} must be a number, got {describe(v)}",
                                      f"e.g. {name}={p.default!r}")
-                f = float(v)
+                try:
+                    f = float(v)
+                except OverflowError:  # an int beyond any float
+                    f = math.inf
                 if not math.isfinite(f):
-                    raise InputError(f"planner {self.NAME!r}: {name} must be a finite number, got {v!r}")
+                    raise InputError(f"planner {self.NAME!r}: {name} must be a finite number, got {describe(v)}")
                 if isinstance(p.default, int):
                     if f != int(f):
                         raise InputError(f"planner {self.NAME!r}: {name} must be an integer, got {v}")

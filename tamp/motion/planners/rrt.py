@@ -38,7 +38,7 @@ class RRT(Planner):
 
         def certified(j: int, c: int) -> bool:
             """The motion from node j to node c is valid and certified (a repair's new edge)."""
-            return si.check_motion_list(tree.rows[j], tree.rows[c], end_valid=True) and \
+            return si._check_motion_list(tree.rows[j], tree.rows[c], end_valid=True) and \
                 verify.first_bad([tree.q[j], tree.q[c]]) < 0
         # Targets come in blocks (the same ones, in the same order, as one draw per iteration: see sampling.py),
         # so past the KD-tree's crossover the tree answers a block's nearest neighbours in one call.
@@ -48,7 +48,7 @@ class RRT(Planner):
                 row, target = samples.next()
                 k = samples.k
                 near = tree.nearest_of(samples.block, k, row) if k >= 0 else tree.nearest(target)
-                row_new, _, ok = si.extend_list(tree.rows[near], row, step)
+                row_new, _, ok = si._extend_list(tree.rows[near], row, step)
                 if not ok:
                     continue
                 i = tree.add(row_new, near)
@@ -59,7 +59,7 @@ class RRT(Planner):
                 # the goals are valid (plan() keeps only those) and so is the new node: neither end is checked again
                 killed = False
                 for g in np.flatnonzero(dg <= step)[np.argsort(dg[dg <= step], kind="stable")]:
-                    if dg[g] > 0.0 and not si.check_motion_list(row_new, goal_rows[g], end_valid=True):
+                    if dg[g] > 0.0 and not si._check_motion_list(row_new, goal_rows[g], end_valid=True):
                         continue
                     while True:
                         idx = tree.path_to_root(i)
@@ -116,7 +116,7 @@ def detour(si: SpaceInfo, tree: Tree, verify: Verifier, c: int, cost: bool = Fal
                 m[joint] += sign * offset
                 m = si.space.wrap(m)
                 row = m.tolist()
-                if (si.check_motion_list(tree.rows[u], row) and si.check_motion_list(row, tree.rows[c], end_valid=True)
+                if (si._check_motion_list(tree.rows[u], row) and si._check_motion_list(row, tree.rows[c], end_valid=True)
                         and verify.first_bad([a, m, b]) < 0):
                     return tree.add(row, u, float(tree.cost[u]) + si.distance(a, m) if cost else 0.0)
     return -1

@@ -37,7 +37,7 @@ def connect(si: SpaceInfo, tree: Tree, target: np.ndarray, step: float,
     row = target.tolist() if row is None else row
     status = Growth.TRAPPED
     while True:
-        q_new, reached, ok = si.extend_list(tree.rows[last], row, step, target_valid=True)
+        q_new, reached, ok = si._extend_list(tree.rows[last], row, step, target_valid=True)
         if not ok:
             return status, last
         last = tree.add(q_new, last)
@@ -60,7 +60,7 @@ class RRTConnect(Planner):
         for g in goals:
             goal_tree.add(g)
         a, b = start_tree, goal_tree
-        step_to = si.extend_list
+        step_to = si._extend_list
         with BlockSampler(si.space, rng) as samples:
             while (stop := budget.exhausted()) is None:
                 budget.iterations += 1

@@ -70,7 +70,7 @@ class RRTStar(Planner):
                 row, target = samples.next()
                 k = samples.k
                 nearest = tree.nearest_of(samples.block, k, row) if k >= 0 else tree.nearest(target)
-                row_new, _, ok = si.extend_list(tree.rows[nearest], row, step)
+                row_new, _, ok = si._extend_list(tree.rows[nearest], row, step)
                 if not ok:
                     continue
                 q_new = np.array(row_new)
@@ -87,7 +87,7 @@ class RRTStar(Planner):
                 # ends, which are not checked again (end_valid).
                 for o in order:  # cheapest valid parent; the nearest node's motion is known valid
                     j = int(near[o])
-                    ok = True if j == nearest else si.check_motion_list(tree.rows[j], row_new, end_valid=True)
+                    ok = True if j == nearest else si._check_motion_list(tree.rows[j], row_new, end_valid=True)
                     checked_ok[j] = ok
                     if ok:
                         parent, parent_cost = j, float(through[o])
@@ -98,7 +98,7 @@ class RRTStar(Planner):
                 self._rewire(si, tree, children, i, near, dists, checked_ok)
                 dg = space._distances(q_new, goals)
                 for g in np.flatnonzero(dg <= step):
-                    if dg[g] == 0.0 or si.check_motion_list(row_new, goal_rows[g], end_valid=True):
+                    if dg[g] == 0.0 or si._check_motion_list(row_new, goal_rows[g], end_valid=True):
                         links.append((i, int(g), float(dg[g])))
                 if first_cost is None and links:
                     if self.params["stop_at_first"]:
@@ -125,7 +125,7 @@ class RRTStar(Planner):
         ``radius`` (its subtree's costs updated), or the child dies with its subtree.
         """
         def certified(j: int, c: int) -> bool:
-            return si.check_motion_list(tree.rows[j], tree.rows[c], end_valid=True) and \
+            return si._check_motion_list(tree.rows[j], tree.rows[c], end_valid=True) and \
                 verify.first_bad([tree.q[j], tree.q[c]]) < 0
 
         while True:
@@ -192,7 +192,7 @@ class RRTStar(Planner):
                 continue
             ok = checked_ok.get(j)
             if ok is None:
-                ok = si.check_motion_list(tree.rows[i], tree.rows[j], end_valid=True)
+                ok = si._check_motion_list(tree.rows[i], tree.rows[j], end_valid=True)
             if not ok:
                 continue
             old = int(tree.parent[j])
