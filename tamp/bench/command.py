@@ -61,13 +61,23 @@ class Options:
                 if path]
 
 
-def whole_number(text: str | int, flag: str, least: int) -> int:
+MAX_RUNS = 100_000  # per planner: each a whole solve; a billion built a billion jobs first (a MemoryError)
+MAX_JOBS = 4096
+MAX_SEED = 2**63 - 1  # numpy's default_rng takes larger ones, but no seed needs them
+
+
+def whole_number(text: str | int, flag: str, least: int, most: int) -> int:
+    shown = str(text) if len(str(text)) <= 40 else f"{str(text)[:20]}... ({len(str(text)):,} characters)"
     try:
         v = int(str(text).replace("_", ""))
-    except ValueError:
-        raise InputError(f"{flag} expects a whole number, got {text!r}") from None
+    except ValueError:  # int() refuses past 4,300 digits too
+        if str(text).replace("_", "").isdigit():
+            raise InputError(f"{flag} must be at most {most:,}, got {shown}") from None
+        raise InputError(f"{flag} expects a whole number, got {shown!r}") from None
     if v < least:
-        raise InputError(f"{flag} must be at least {least}, got {v}")
+        raise InputError(f"{flag} must be at least {least}, got {shown}")
+    if v > most:
+        raise InputError(f"{flag} must be at most {most:,}, got {shown}")
     return v
 
 
@@ -87,11 +97,11 @@ def planner_list(text: str) -> tuple[str, ...]:
 
 def options(args) -> Options:
     """The parsed arguments, checked: bad values raise ``InputError`` (one line each)."""
-    workers = (os.cpu_count() or 1) if args.jobs is None else whole_number(args.jobs, "--jobs", 1)
-    runs = DEFAULT_RUNS if args.runs is None else whole_number(args.runs, "--runs", 1)
+    workers = (os.cpu_count() or 1) if args.jobs is None else whole_number(args.jobs, "--jobs", 1, MAX_JOBS)
+    runs = DEFAULT_RUNS if args.runs is None else whole_number(args.runs, "--runs", 1, MAX_RUNS)
     planners = tuple(PLANNERS) if args.planners is None else planner_list(args.planners)
     opts = Options(args.domain, args.problem, runs, planners,
-                   whole_number(args.seed, "--seed", 0), workers, args.cluster or None, args.motion_only,
+                   whole_number(args.seed, "--seed", 0, MAX_SEED), workers, args.cluster or None, args.motion_only,
                    args.compare_ompl, args.json_file, args.csv, args.plot, args.jobs is not None)
     if opts.compare_ompl and not opts.motion_only:
         raise InputError("--compare-ompl compares planners on one motion query", "add --motion-only")

@@ -97,3 +97,18 @@ def test_an_int_beyond_any_float_is_an_input_error_not_echoed_whole(case):
     with pytest.raises(InputError) as info:
         _big_cases()[case]()
     assert len(str(info.value)) < 300, str(info.value)
+
+
+@pytest.mark.parametrize("argv,says", [
+    (["--runs", "1000000000"], "--runs must be at most 100,000, got 1000000000"),
+    (["--runs", "9" * 5000], "--runs must be at most 100,000, got 99999999999999999999... (5,000 characters)"),
+    (["--jobs", "100000"], "--jobs must be at most 4,096"),
+    (["--seed", str(2**64)], "--seed must be at most"),
+])
+def test_bench_counts_are_bounded_before_any_job_is_made(capsys, argv, says):
+    """Review 61: --runs 1000000000 built a billion jobs first (a MemoryError traceback after 33 s)."""
+    from tamp.cli import main
+    from tests.conftest import DOMAINS, PROBLEMS
+    assert main(["bench", str(DOMAINS / "river.yaml"), str(PROBLEMS / "default.yaml"), *argv]) == 2
+    err = capsys.readouterr().err
+    assert says in err and err.count("\n") == 1 and len(err) < 200, err
