@@ -665,7 +665,9 @@ class _Checker:
         d = np.where(self.continuous, wrap(d), d)  # the shorter way round on continuous joints
         n = np.maximum(1, np.ceil(np.max(np.abs(d), axis=1) / self.spacing - 1e-12))  # floats: no int overflow
         if float((n + 1).sum()) > MAX_SAMPLES_PER_MOTION:
-            raise InputError(f"a motion of the solution would need {float((n + 1).sum()):,.0f} configurations checked at "
+            need = float((n + 1).sum())
+            count = f"{need:,.0f}" if need < 1e15 else f"{need:.3g}"  # not 300 digits for a resolution of 1e-300
+            raise InputError(f"a motion of the solution would need {count} configurations checked at "
                              f"{self.spacing:g} rad, more than {MAX_SAMPLES_PER_MOTION:,}",
                              "this is no trajectory tamp wrote; check the file")
         n = n.astype(int)

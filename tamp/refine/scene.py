@@ -26,6 +26,12 @@ from tamp.refine.model import MAX_ITERATIONS, MAX_RESOLUTION, MIN_RESOLUTION, Pl
 from tamp.refine.shapes import overlap
 
 SCENE_KEYS = {"arm", "locations", "objects", "obstacles", "planner", "placement", "description"}
+def _exact(v: float) -> str:
+    """A number as written when short (3.0000000001 is not 3, 1000000.5 not 1e+06), else to 6 digits."""
+    text = repr(float(v))
+    return text if len(text) <= 20 else f"{v:.6g}"
+
+
 GEOMETRY_BOUND = min(MAX_EXTENT, MAX_ANGLE)  # every coordinate, size and angle of a scene is at most this in size
 ARM_KEYS = {"base", "links", "start"}
 LINK_KEYS = {"length", "width", "limits"}
@@ -121,7 +127,7 @@ class _SceneReader:
             self.err(f"{what} must be positive", f"got {v}", y.loc)
             return None
         if bound is not None and not abs(v) <= bound:
-            self.err(f"{what} must be within +-{bound:g}", f"got {v:.4g}; lengths are in units in which the arm is "
+            self.err(f"{what} must be within +-{bound:g}", f"got {_exact(v)}; lengths are in units in which the arm is "
                      "a few units long, angles in radians", y.loc)
             return None
         return v
@@ -223,7 +229,7 @@ class _SceneReader:
                 return arm, start
             for i, (q, lim) in enumerate(zip(s, arm.limits)):
                 if lim is not None and not lim[0] <= q <= lim[1]:
-                    self.err(f"the start angle {q:g} of joint {i} is outside its limits [{lim[0]:g}, {lim[1]:g}]",
+                    self.err(f"the start angle {_exact(q)} of joint {i} is outside its limits [{lim[0]:g}, {lim[1]:g}]",
                              "change the start or the limits", sy.value[i].loc)
                     return arm, start
             start = s

@@ -112,3 +112,33 @@ def test_bench_counts_are_bounded_before_any_job_is_made(capsys, argv, says):
     assert main(["bench", str(DOMAINS / "river.yaml"), str(PROBLEMS / "default.yaml"), *argv]) == 2
     err = capsys.readouterr().err
     assert says in err and err.count("\n") == 1 and len(err) < 200, err
+
+
+def test_a_start_just_outside_its_limits_is_shown_as_written(capsys, tmp_path):
+    from tamp.cli import main
+    from tests.conftest import DOMAINS, PROBLEMS
+    text = (PROBLEMS / "default.yaml").read_text()
+    old_link, old_start = "- {length: 1.0, width: 0.1}       # a continuous joint", "start: [-0.72, 1.45]"
+    assert old_link in text and old_start in text
+    p = tmp_path / "p.yaml"
+    p.write_text(text.replace(old_link, "- {length: 1.0, width: 0.1, limits: [-0.5, 3]}  #", 1)
+                 .replace(old_start, "start: [3.0000000001, 1.45]"))
+    assert main(["validate", str(DOMAINS / "river.yaml"), str(p)]) == 2
+    err = capsys.readouterr().err
+    assert "the start angle 3.0000000001 of joint 0 is outside its limits [-0.5, 3]" in err, err
+
+
+def test_a_tiny_solution_resolution_does_not_print_a_300_digit_count(capsys, tmp_path):
+    import json
+    from tamp.cli import main
+    from tests.conftest import DOMAINS, PROBLEMS
+    out = tmp_path / "s.json"
+    args = [str(DOMAINS / "river.yaml"), str(PROBLEMS / "default.yaml")]
+    assert main(["run", *args, "--rerun", "off", "--out", str(out)]) == 0
+    data = json.loads(out.read_text())
+    data["resolution"] = 1e-300
+    out.write_text(json.dumps(data))
+    capsys.readouterr()
+    assert main(["check", *args, str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "configurations checked at" in err and len(err) < 400, err
