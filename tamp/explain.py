@@ -489,12 +489,18 @@ def explanation_lines(ex: Explanation, dname: str, pname: str) -> list[str]:
             lines.append(f"  without {' and '.join(r.removed)}: a plan of cost {r.cost} in {plural(r.steps, 'step')}; "
                          f"{r.violation or 'it breaks none of them'}")
     else:
+        # relaxations a limit stopped are not said not to help (they are listed under 'Not tried' below)
+        untried = [t for t in ex.not_tried if not t.startswith("without the goal ")]
+        untried_goals = len(untried) < len(ex.not_tried)
         if ex.constraints == 0:
             lines.append("The domain has no safety constraints: none is to blame.")
+        elif not ex.init_violations and ex.constraints == 1 and untried:
+            lines.append("Taking away the one constraint could not be tried (see 'Not tried' below).")
         elif not ex.init_violations:
-            lines.append("Taking away the one constraint does not help." if ex.constraints == 1 else
-                         f"Taking away up to {min(ex.bound, ex.constraints)} of the {ex.constraints} constraints "
-                         "does not help.")
+            lines.append(("Taking away the one constraint does not help." if ex.constraints == 1 else
+                          f"Taking away up to {min(ex.bound, ex.constraints)} of the {ex.constraints} constraints "
+                          "does not help") + (", where it could be tried (see 'Not tried' below)." if untried else
+                                              "." if ex.constraints > 1 else ""))
         if ex.goal_sets:
             lines.append("Dropping these goal facts would give a plan (the smallest sets):")
             for r in ex.goal_sets:
@@ -503,7 +509,8 @@ def explanation_lines(ex: Explanation, dname: str, pname: str) -> list[str]:
         elif len(ex.goal_facts) > 1 and all(not g.reachable for g in ex.goal_facts):
             lines.append("No goal fact is reachable on its own: only dropping every goal gives a plan.")
         else:
-            lines.append("Dropping goal facts does not help either (within the bound).")
+            lines.append("Dropping goal facts does not help either (within the bound"
+                         + (", where it could be tried)." if untried_goals else ")."))
     if ex.bound_hit:
         lines.append(f"(Only sets of up to {ex.bound} were tried: --max-lift N tries larger ones.)")
     groups: dict[NotTried, list[str]] = {}

@@ -87,3 +87,17 @@ def test_relaxations_out_of_memory_are_said_so(monkeypatch):
     assert line.startswith("Not tried, memory ran out: without lonely")
     assert "--max-states" not in line
     assert all(g.why == "not known: memory ran out" for g in ex.goal_facts if not g.reachable)
+
+
+def test_a_relaxation_that_was_not_tried_is_not_said_not_to_help(capsys, tmp_path):
+    """Review 61: with missionaries at capacity 1 and --max-states 2, explain said 'Taking away the one
+    constraint does not help.' and also 'Not tried ...: without outnumbered'."""
+    from tests.conftest import DOMAINS, PROBLEMS
+    text = (PROBLEMS / "missionaries-3-3.yaml").read_text()
+    assert "capacity: 2" in text
+    p = tmp_path / "m1.yaml"
+    p.write_text(text.replace("capacity: 2", "capacity: 1"))
+    code, out, err = run(capsys, "explain", str(DOMAINS / "missionaries.yaml"), str(p), "--max-states", "2")
+    assert "does not help" not in out.split("Dropping")[0], out
+    assert "could not be tried" in out or "where it could be tried" in out, out
+    assert not_tried_lines(out), out
