@@ -489,6 +489,11 @@ class _DomainReader(_Reader):
         constraints = {}
         cy = y.get("constraints")
         for cname, c in self.mapping(cy, "constraints").items():
+            odd = next((ch for ch in cname if not ch.isascii()), None)
+            if odd is not None:  # 'unаttended-meal' with a Cyrillic 'а': names are ASCII, as every other name
+                self.err(f"'{cname}' is not a valid constraint name: it has the character {E._char(odd)}",
+                         E._char_hint(odd) or "names are ASCII", cy.keys[cname])
+                continue
             parsed = self.expression(c, "constraint")
             if parsed is None:
                 continue

@@ -24,3 +24,15 @@ def test_an_ascii_misspelt_key_has_no_look_alike_words(capsys, tmp_path):
     assert main(["validate", str(bad), str(PROBLEMS / "default.yaml")]) == 2
     err = capsys.readouterr().err
     assert "did you mean 'precondition'?" in err and "look-alike" not in err, err
+
+
+def test_a_look_alike_letter_in_a_constraint_name_is_refused(capsys, tmp_path):
+    """Review 61, finding 13: 'unаttended-meal' (a Cyrillic 'а') was accepted, while such an action name is not."""
+    text = (DOMAINS / "river.yaml").read_text()
+    assert "  unattended-meal:" in text
+    bad = tmp_path / "d.yaml"
+    bad.write_text(text.replace("  unattended-meal:", "  un\u0430ttended-meal:", 1))
+    assert main(["validate", str(bad), str(PROBLEMS / "default.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert "is not a valid constraint name: it has the character '\u0430' (U+0430 CYRILLIC SMALL LETTER A)" in err
+    assert err.count("\n") == 1, err
