@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import itertools
 import logging
+import math
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -240,11 +241,9 @@ class _Grounder:
                                       E.TypeRange(_const_expr(self.simp(d.type.low, env)),
                                                   _const_expr(self.simp(d.type.high, env))),
                                       f"'{e.kind}'") for d in e.variables]
-            size = 1
-            for dom in domains:
-                size *= len(dom)
+            size = math.prod(len(dom) for dom in domains)
             if size > self.max_bindings:
-                blamed = self.range_numbers([d.type for d in e.variables], lambda sizes: _product(
+                blamed = self.range_numbers([d.type for d in e.variables], lambda sizes: math.prod(
                     len(dom) if s is None else s for s, dom in zip(sizes, domains)) <= self.max_bindings)
                 if blamed:  # the problem's line: the quantifier's ranges are fine with a smaller number
                     decls = ", ".join(f"?{d.name} - {d.type if isinstance(d.type, str) else E.unparse(d.type)}"
@@ -741,13 +740,6 @@ def _group_rules(action: Action, order: list[str]) -> tuple[dict, dict]:
         for j, i in zip(idx, idx[1:]):
             after[i] = (j, (j, i) in distinct_pairs)
     return after, differ
-
-
-def _product(sizes) -> int:
-    out = 1
-    for s in sizes:
-        out *= s
-    return out
 
 
 def _positive(c: V.GExpr) -> V.GExpr:

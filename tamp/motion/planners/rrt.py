@@ -136,10 +136,10 @@ class NearGoal:
         self._step = step * (1.0 + 1e-9)
         self._wraps = si.space.continuous.tolist()
         self._l1 = si.space.l1
+        self._bound = self._step if self._l1 else self._step * self._step  # the sum's bound: L1, or squared
 
     def __call__(self, row: list[float]) -> bool:
-        pi, two_pi, step, l1 = math.pi, 2.0 * math.pi, self._step, self._l1
-        bound = step if l1 else step * step
+        pi, two_pi, step, l1, bound = math.pi, 2.0 * math.pi, self._step, self._l1, self._bound
         for goal in self._goals:
             total = 0.0
             for x, y, wraps in zip(row, goal, self._wraps):
