@@ -22,7 +22,7 @@ def _grid_block(rng, size, dim=2):
 def test_ahead_is_the_scan_through_growth_and_ties(stride, window, grid, dim):
     space = JointSpace.torus(dim, "l1")
     rng = np.random.default_rng(11 + stride + window)
-    tree = Tree(space)
+    tree = Tree(space, compiled=False)
     tree.add(np.zeros(dim))
     ahead = Ahead(window)
     ties = 0
@@ -42,7 +42,7 @@ def test_ahead_is_the_scan_through_growth_and_ties(stride, window, grid, dim):
 def test_tree_falls_back_to_the_scan_after_a_kill():
     space = JointSpace.torus(2, "l1")
     rng = np.random.default_rng(5)
-    tree, plain = Tree(space), Tree(space, kd_from=10**9)
+    tree, plain = Tree(space, compiled=False), Tree(space, compiled=False, kd_from=10**9)
     for i in range(300):
         q = space.sample(rng)
         tree.add(q, i - 1)
@@ -62,7 +62,7 @@ def test_block_queries_skip_dead_nodes_through_kills_and_ties(dim):
     never a dead one, through kills in mid-window, growth, and duplicate nodes."""
     space = JointSpace.torus(dim, "l1")
     rng = np.random.default_rng(21 + dim)
-    tree = Tree(space, blocks=True)
+    tree = Tree(space, compiled=False, blocks=True)
     tree.add(np.zeros(dim))
     kills = asked = 0
     for block_no in range(12):
@@ -94,7 +94,7 @@ def test_three_joint_scores_are_the_keys_sum():
     """The 3-joint scan adds its rows left to right; its nearest is the keys' (BLAS's product) nearest."""
     space = JointSpace.torus(3, "l1")
     rng = np.random.default_rng(9)
-    tree = Tree(space, kd_from=10**9)
+    tree = Tree(space, compiled=False, kd_from=10**9)
     for _ in range(2000):
         tree.add(space.sample(rng))
     index = tree._index
@@ -107,7 +107,7 @@ def test_ahead_off_its_stride_still_answers_exactly():
     """A caller that skips off the stride (a turn missed) gets targets the window never scanned: rescanned."""
     space = JointSpace.torus(2, "l1")
     rng = np.random.default_rng(2)
-    tree = Tree(space)
+    tree = Tree(space, compiled=False)
     for _ in range(50):
         tree.add(space.sample(rng))
     ahead, block, k = Ahead(8), space.samples(rng, 200), 0

@@ -26,7 +26,7 @@ SPACES = {
 def test_kd_index_agrees_with_the_linear_scan(space_name, metric):
     space = SPACES[space_name](metric)
     rng = np.random.default_rng(3)
-    linear, kd = Tree(space, kd_from=10**9), Tree(space, kd_from=50)
+    linear, kd = Tree(space, compiled=False, kd_from=10**9), Tree(space, compiled=False, kd_from=50)
     for i in range(700):
         q = space.sample(rng)
         linear.add(q, max(0, i - 1))
@@ -44,7 +44,7 @@ def test_kd_index_agrees_with_the_linear_scan(space_name, metric):
 
 
 def test_nearest_wraps_around():
-    tree = Tree(JointSpace.torus(2), kd_from=1)
+    tree = Tree(JointSpace.torus(2), compiled=False, kd_from=1)
     tree.add(np.array([0.0, 0.0]))
     tree.add(np.array([3.1, 0.0]))
     assert tree.nearest(np.array([-3.1, 0.0])) == 1  # 0.08 away the short way round
@@ -82,9 +82,9 @@ def test_a_crossing_tree_imports_scipy_only_with_budget_to_spare(monkeypatch):
     monkeypatch.setattr(neighbours, "kd_tree_class", lambda: imports.append(1) or real())
     space = JointSpace.torus(2, "l1")
     rng = np.random.default_rng(0)
-    poor = Tree(space, kd_from=50, seconds_left=lambda: neighbours.IMPORT_HEADROOM / 2)
-    rich = Tree(space, kd_from=50, seconds_left=lambda: 10 * neighbours.IMPORT_HEADROOM)
-    linear = Tree(space, kd_from=10**9)
+    poor = Tree(space, compiled=False, kd_from=50, seconds_left=lambda: neighbours.IMPORT_HEADROOM / 2)
+    rich = Tree(space, compiled=False, kd_from=50, seconds_left=lambda: 10 * neighbours.IMPORT_HEADROOM)
+    linear = Tree(space, compiled=False, kd_from=10**9)
     for t in (poor, rich, linear):
         _grow(t, 300, np.random.default_rng(1))
     targets = [space.sample(rng) for _ in range(20)]
@@ -112,7 +112,7 @@ def test_a_budgeted_plan_charges_the_import_and_still_ends_in_time(monkeypatch):
 def test_tree_rows_mirror_the_arrays_through_growth():
     """``rows`` (lists the planners step from), ``q`` and ``cols`` hold the same nodes, past several doublings."""
     space = JointSpace.torus(3)
-    tree = Tree(space, capacity=4)
+    tree = Tree(space, compiled=False, capacity=4)
     rng = np.random.default_rng(5)
     for k in range(40):
         q = space.sample(rng)
@@ -130,7 +130,7 @@ def test_block_queries_answer_what_single_queries_answer(space_name, metric):
     insertions, KD rebuilds, dead subtrees and duplicate nodes (exact ties)."""
     space = SPACES[space_name](metric)
     rng = np.random.default_rng(5)
-    single, batched = Tree(space, kd_from=64), Tree(space, kd_from=64)
+    single, batched = Tree(space, compiled=False, kd_from=64), Tree(space, compiled=False, kd_from=64)
     root = space.sample(rng)
     single.add(root), batched.add(root)
     asked = 0

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 import sys
 from typing import Callable
 
@@ -32,7 +33,7 @@ import numpy as np
 from tamp.motion.planners.ahead import AHEAD_DIMS, Ahead
 from tamp.motion.space import JointSpace
 
-__all__ = ["Neighbours", "kd_from_dim", "IMPORT_HEADROOM"]
+__all__ = ["Neighbours", "kd_from_dim", "IMPORT_HEADROOM", "compiled_kdtree", "PURE_ENV"]
 
 IMPORT_HEADROOM = 1.0  # s of budget left for scipy.spatial's import (0.25 s idle, up to ~0.6 s on a loaded machine)
 
@@ -52,6 +53,26 @@ def kd_from_dim(dim: int, blocks: bool = False) -> int:
 
 TWO_PI = 2.0 * math.pi
 TAIL_SHARE = 8  # the KD-tree is rebuilt when the unindexed newest nodes outgrow 1/TAIL_SHARE of the indexed ones
+
+PURE_ENV = "TAMP_PURE_PYTHON"  # set to 1: trees use numpy's neighbours even where the compiled KD-tree is built
+
+
+def compiled_kdtree():
+    """The compiled exact KD-tree (``_nearest.c``), or None: not built (no C compiler at install), or
+    ``TAMP_PURE_PYTHON=1``. Its answers are this module's scan's; it only makes them cheap at any size."""
+    if os.environ.get(PURE_ENV, "") not in ("", "0"):
+        return None
+    return _compiled_kdtree()
+
+
+@functools.lru_cache(maxsize=1)
+def _compiled_kdtree():
+    try:
+        from tamp.motion.planners._nearest import KDTree
+    except ImportError:  # not built: setup.py's extension is optional
+        return None
+    return KDTree
+
 
 def kd_tree_loaded() -> bool:
     """Whether scipy.spatial is imported already (by us or anyone): then the KD-tree costs no import."""

@@ -1,10 +1,12 @@
 """A search tree over a preallocated, growing array, with wrap-aware neighbour queries.
 
-Neighbour queries go to ``Neighbours`` (a linear scan for small trees, a
-periodic KD-tree past ``kd_from_dim`` nodes: 4,000 to 64,000, by the dimension
-and whether targets are asked in blocks). Nodes can be marked dead (a lazily
-found bad edge): they stay in the arrays but are never returned by a query
-again.
+A nearest-neighbour query goes to the compiled KD-tree (``_nearest.c``, the
+same answers in about a microsecond at any size) where it is built, else to
+``Neighbours`` (a linear scan for small trees, a periodic KD-tree past
+``kd_from_dim`` nodes: 4,000 to 64,000, by the dimension and whether targets
+are asked in blocks). Radius queries (RRT*) always go to ``Neighbours``.
+Nodes can be marked dead (a lazily found bad edge): they stay in the arrays
+but are never returned by a query again.
 
 Each node is kept twice: in ``cols`` (joints x nodes, the scan's layout;
 ``q`` is the same memory seen as rows) and in ``rows`` as a list of Python
@@ -19,7 +21,7 @@ from typing import Callable
 import numpy as np
 
 from tamp.motion.planners.ahead import AHEAD_DIMS, Ahead
-from tamp.motion.planners.neighbours import Neighbours
+from tamp.motion.planners.neighbours import Neighbours, compiled_kdtree
 from tamp.motion.space import JointSpace
 
 __all__ = ["Tree"]
@@ -30,8 +32,10 @@ class Tree:
     """Nodes (configurations), parent links, and optional per-node cost."""
 
     def __init__(self, space: JointSpace, capacity: int = 256, kd_from: int | None = None,
-                 seconds_left: Callable[[], float] | None = None, blocks: bool = False) -> None:
-        """``blocks``: the caller asks its targets in blocks (``nearest_of``), so the KD-tree pays sooner."""
+                 seconds_left: Callable[[], float] | None = None, blocks: bool = False,
+                 compiled: bool = True) -> None:
+        """``blocks``: the caller asks its targets in blocks (``nearest_of``), so the KD-tree pays sooner.
+        ``compiled``: nearest neighbours from the compiled KD-tree where it is built (False: always numpy's)."""
         self.space = space
         self.cols = np.empty((space.dim, capacity))  # nodes as columns: the neighbour scan's layout
         self.q = self.cols.T  # the same memory as rows (one write per node)
@@ -43,6 +47,8 @@ class Tree:
         self._index = Neighbours(space, kd_from, seconds_left, blocks)
         # Targets known ahead, answered a window at a time, where that is exactly the scan (see ahead.py).
         self._ahead = Ahead() if space.dim in AHEAD_DIMS and space.l1 and bool(space.continuous.all()) else None
+        kd = compiled_kdtree() if compiled else None
+        self._exact = None if kd is None else kd(space.continuous.tolist(), space.l1)  # the compiled KD-tree
 
     def __len__(self) -> int:
         return self.n
@@ -70,7 +76,19 @@ class Tree:
         self.n += 1
         return i
 
+    @property
+    def compiled(self) -> bool:
+        """Whether nearest neighbours come from the compiled KD-tree."""
+        return self._exact is not None
+
+    def _exact_nearest(self, row: list[float]) -> int:
+        exact = self._exact
+        exact.sync(self.rows, self.n)
+        return exact.nearest(row)
+
     def nearest(self, q: np.ndarray) -> int:
+        if self._exact is not None:
+            return self._exact_nearest(q if type(q) is list else q.tolist())
         index = self._index
         if self._dead is None and self.n < index.kd_from:  # the common case: a small tree, one scan
             return index.scan_index(self.cols[:, :self.n], q)
@@ -80,6 +98,8 @@ class Tree:
         """``nearest(block[k])``, for a caller that asks for the rows of ``block`` in order (a sampler's block):
         past the KD-tree's crossover the whole rest of the block is answered in one call. Same answer.
         ``row``: ``block[k]`` as a list, if at hand."""
+        if self._exact is not None:
+            return self._exact_nearest(block[k].tolist() if row is None else row)
         index = self._index
         if self.n < index.kd_from:
             if self._ahead is not None:  # dead nodes too, scored -inf: the nearest live node, the first of ties
@@ -92,6 +112,8 @@ class Tree:
         """``nearest(block[k])`` for a caller that asks for every ``stride``-th row of ``block`` in order
         (rrt-connect's two trees take turns): a window of them answered at once where that is exact.
         ``row``: ``block[k]`` as a list, if at hand."""
+        if self._exact is not None:
+            return self._exact_nearest(block[k].tolist() if row is None else row)
         if self._ahead is not None and self._dead is None and self.n < self._index.kd_from:
             return self._ahead.nearest(self.cols, self.rows, self.n, block, k, stride, row)
         return self.nearest(block[k])
@@ -146,6 +168,7 @@ class Tree:
         if self._dead is None:
             self._dead = np.zeros(len(self.q), dtype=bool)
         dead = self._dead
+        before = dead[: self.n].copy()
         dead[i] = True
         changed = True
         parents = self.parent[: self.n]
@@ -154,6 +177,10 @@ class Tree:
             new = has_dead_parent & ~dead[: self.n]
             changed = bool(new.any())
             dead[: self.n] |= new
+        if self._exact is not None:
+            self._exact.sync(self.rows, self.n)
+            for j in np.flatnonzero(dead[: self.n] & ~before).tolist():
+                self._exact.kill(j)
         self._index.invalidate()
         if self._ahead is not None:
             self._ahead.reset()
