@@ -265,3 +265,14 @@ def test_plot_without_matplotlib_is_refused_before_any_run(tmp_path, capsys, mon
     assert code == 2 and out == ""  # no table: nothing ran
     assert err.count("\n") == 1 and "needs matplotlib" in err and "pip install 'tamp[plot]'" in err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_long_output_path_is_said_on_one_line(capsys, tmp_path):
+    """rich wrapped 'wrote PATH' at 80 columns: a path past that came out as 'wrote' and the path on the next
+    line (seen when pytest-xdist's longer temporary paths passed 80)."""
+    out = tmp_path / ("a-directory-with-a-long-name-" * 3) / "b.csv"
+    out.parent.mkdir()
+    code, _, err = bench(capsys, *RIVER, "--runs", "1", "--planners", "rrt-connect", "--jobs", "1",
+                         "--motion-only", "--csv", str(out))
+    assert code == 0 and len(f"wrote {out}") > 100
+    assert f"wrote {out}\n" in err

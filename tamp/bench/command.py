@@ -151,7 +151,7 @@ def bench(args, console: Console | None = None, errors: Console | None = None,
     if interrupted:
         line, code = stopped() if stopped is not None else ("tamp: interrupted", 130)
         errors.print(f"{line}: {len(records)} of {len(jobs)} runs finished; the table and files "
-                     "hold those", highlight=False)
+                     "hold those", highlight=False, soft_wrap=True)
         return code
     return 0
 
@@ -198,4 +198,4 @@ def _write(opts: Options, result: BenchResult, errors: Console) -> None:
         except OSError as e:  # the error may name the temporary file beside it: name the output asked for
             raise TampError(f"{flag} {path}: cannot write: {e.strerror or e}", "choose another path") from None
     for flag, path in opts.outputs:
-        errors.print(f"wrote {path}", highlight=False)
+        errors.print(f"wrote {path}", highlight=False, soft_wrap=True)  # a long path stays one line
