@@ -51,7 +51,7 @@ import numpy as np
 from tamp.motion import PLANNERS, Budget, JointSpace, MotionQuery, SpaceInfo, make_planner
 from tamp.motion.audit import path_touches
 from tamp.motion.planners.base import MIN_RANGE
-from tamp.motion.planners.neighbours import kd_tree_class
+from tamp.motion.planners.neighbours import backend, kd_tree_class
 from tamp.motion.planners.tree import Tree
 from tamp.motion.scenes import SCENES, Scene
 from tamp.motion.space import METRICS
@@ -506,6 +506,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     logging.basicConfig(level=logging.WARNING)
+    nn_backend = backend()
     have_ompl = not args.no_ompl and bool(args.ompl_planners)
     note = ""
     if have_ompl:
@@ -564,11 +565,13 @@ def main(argv: list[str] | None = None) -> int:
                             "those (each row's 'solved' says of how many)"
                             + (f"; never reached: {', '.join(missing)}" if missing else ""))
     print(fairness)
+    print(f"tamp's nearest neighbours: {nn_backend}")
     print_report(rows, ratio, costs, args.metric)
     if args.json:
         write_json(args.json, {"scenes": {s: SCENES[s]().about for s in args.scene}, "resolution": RESOLUTION,
                                "metric": args.metric, "steps": steps, "budget_s": args.budget, "runs": args.runs,
                                "ompl": have_ompl, "note": note, "fairness": fairness, "check_costs": costs,
+                               "nearest_neighbours": nn_backend,
                                "summary": rows, "ratios_tamp_over_ompl": ratio, "interrupted": interrupted,
                                "runs_planned": planned, "runs_finished": len(records),
                                "records": [asdict(r) for r in records]})

@@ -25,7 +25,7 @@ import time
 import numpy as np
 
 from tamp.motion import JointSpace
-from tamp.motion.planners.neighbours import compiled_kdtree, kd_tree_class
+from tamp.motion.planners.neighbours import backend, compiled_kdtree, kd_tree_class
 from tamp.motion.planners.sampling import BLOCK
 from tamp.motion.planners.tree import Tree
 from tamp.motion.space import METRICS
@@ -82,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
     built = compiled_kdtree() is not None
     rows = []
     print("dims | nodes | linear us | kd us | kd block us | compiled us | kd / linear | kd block / linear | "
-          "compiled / linear" + ("" if built else "   (the compiled KD-tree is not built: its columns are -)"))
+          "compiled / linear" + ("" if built else f"   (compiled: - ; trees use the {backend()})"))
     for d in args.dims:
         space = JointSpace.torus(d, args.metric)
         for n in args.sizes:
@@ -98,7 +98,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{d} | {n} | {lin:.1f} | {kd:.1f} | {kdb:.1f} | {shown[0]} | {kd / lin:.2f} | {kdb / lin:.2f} | "
                   f"{shown[1]}", flush=True)
     if args.json:
-        write_json(args.json, {"metric": args.metric, "rows": rows})
+        write_json(args.json, {"metric": args.metric, "nearest_neighbours": backend(), "rows": rows})
     return 0
 
 

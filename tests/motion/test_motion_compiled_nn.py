@@ -1,6 +1,8 @@
 """The compiled KD-tree (planners/_nearest.c) answers the numpy scan's nearest node, index for index."""
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -8,17 +10,24 @@ from hypothesis import given, settings, strategies as st
 
 from tamp.motion import Budget, JointSpace, MotionQuery, make_planner, space_info
 from tamp.motion.planners import neighbours
-from tamp.motion.planners.neighbours import Neighbours, compiled_kdtree
+from tamp.motion.planners.neighbours import Neighbours, backend, compiled_kdtree
 from tamp.motion.planners.tree import Tree
 from tamp.motion.scenes import REPORT_GOAL, REPORT_START, report_world
 
 KDTree = compiled_kdtree()
+NOT_BUILT = f"these tests need the compiled KD-tree; trees use the {backend()}"
+
+
+@pytest.fixture(scope="module", autouse=True)
+def kernel():
+    """Every test here fails with the reason when the kernel is not in use (not built, or TAMP_PURE_PYTHON)."""
+    assert KDTree is not None, NOT_BUILT
 
 
 def test_the_compiled_kd_tree_is_built():
     """pip install compiles it (setup.py); without it large trees are several times slower, silently."""
-    assert KDTree is not None, ("tamp/motion/planners/_nearest.c is not built: `pip install -e .` compiles it "
-                                "(it needs a C compiler and Python's headers)")
+    assert KDTree is not None, NOT_BUILT
+    assert backend().startswith("compiled KD-tree")
 
 
 def _space(dim: int, kinds: list[bool], metric: str) -> JointSpace:
@@ -178,3 +187,132 @@ def test_a_planner_plans_the_same_without_the_kernel(name, monkeypatch):
     slow = plan()
     assert fast.status == slow.status and fast.nodes == slow.nodes
     assert np.array_equal(fast.path, slow.path)
+
+
+def _run(code: str) -> subprocess.CompletedProcess:
+    """In a child: the bugs these pin were a hang that Ctrl-C could not stop, and segfaults."""
+    return subprocess.run([sys.executable, "-c", "from tamp.motion.planners._nearest import KDTree\n" + code],
+                          capture_output=True, text=True, timeout=60)
+
+
+def test_a_huge_angle_is_answered_at_once():
+    """Review 62, finding 1: a joint of 1e17 rad looped in the bound's reduction, for ever (1e10: 20 s)."""
+    proc = _run("k = KDTree([True], False); k.sync([[0.0], [1.0]], 2)\n"
+                "print(k.nearest([1e17]), k.nearest([-1e300]), k.nearest([1e10]))")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.split() == [str(i) for i in _wrapped_nearest([[0.0], [1.0]], [[1e17], [-1e300], [1e10]])]
+
+
+def _wrapped_nearest(pts: list[list[float]], queries: list[list[float]]) -> list[int]:
+    """A brute force of its own on one continuous joint: the angle difference taken modulo 2 pi."""
+    def dist(a, b):
+        d = math.fmod(abs(a - b), 2 * math.pi)
+        return min(d, 2 * math.pi - d)
+    return [min(range(len(pts)), key=lambda i: (dist(pts[i][0], q[0]), i)) for q in queries]
+
+
+@pytest.mark.parametrize("call", ["nearest([0.0])", "sync([[0.0]], 1)", "kill(0)", "depth"])
+def test_a_kd_tree_never_initialised_refuses_every_call(call):
+    """Review 62, finding 2: nearest() before __init__ was a segfault, sync() a SIGFPE."""
+    proc = _run(f"k = KDTree.__new__(KDTree)\ntry:\n    print(k.{call})\nexcept TypeError as e:\n    print(e)")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() in ("KDTree.__init__ was not called", "0")
+
+
+def test_unwrapped_queries_beside_bounded_joints_get_the_nearest():
+    """Review 62, finding 3: in a mixed space a query of 12.6 rad (4 pi + 0.03) had a cell pruned that
+    held the nearest node: 2 instead of 3."""
+    kd = KDTree([True, False], False)
+    pts = [[3.1, 0.8], [-2.2, 0.2], [1.2, -0.7], [-1.2, 0.4]]
+    kd.sync(pts, 4)
+    space = JointSpace(np.array([-math.pi, -1.0]), np.array([math.pi, 1.0]), np.array([True, False]))
+    rng = np.random.default_rng(0)
+    for q in [[12.6, 0.0], [12.6 - 4 * math.pi, 0.0]] + rng.uniform(-40, 40, (300, 2)).tolist():
+        want = _scan(space, np.array(pts), space.wrap(np.array(q)))
+        assert kd.nearest(q) == want
+
+
+def test_a_row_that_changes_the_rows_while_read_does_no_harm():
+    """Review 62, finding 4: a __float__ that shortened the list being read, or synced the same tree again,
+    crashed the interpreter."""
+    proc = _run(
+        "k = KDTree([True], False)\n"
+        "class Shrink:\n"
+        "    def __float__(self):\n"
+        "        del rows[1:]\n"
+        "        return 0.3\n"
+        "rows = [[Shrink()]] + [[float(i % 6)] for i in range(1000)]\n"
+        "k.sync(rows, 1001)\n"
+        "print(len(k), k.nearest([5.0]))\n"
+        "k2 = KDTree([True], False)\n"
+        "class Again:\n"
+        "    def __float__(self):\n"
+        "        k2.sync(rows2, 2002)\n"
+        "        return 0.3\n"
+        "rows2 = [[0.0]] + [[Again()]] + [[float(i % 6)] for i in range(2000)]\n"
+        "k2.sync(rows2, 1)\n"
+        "try:\n"
+        "    k2.sync(rows2, 2002)\n"
+        "except RuntimeError as e:\n"
+        "    print(e)\n"
+        "print(len(k2), k2.nearest([0.2]))\n")
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert lines[0] == "1001 6" and "inside its own sync" in lines[1] and lines[2] == "1 0"
+
+
+def test_many_sorted_rows_at_once_make_a_shallow_tree():
+    """Review 62, finding 9: one sync of many sorted rows built one long chain first (40,000 rows: 2.5 s);
+    now they are read and built balanced at once, and later single rows keep every path short."""
+    rng = np.random.default_rng(3)
+    pts = np.sort(rng.uniform(-math.pi, math.pi, (40000, 1)), axis=0)
+    kd = KDTree([True], True)
+    kd.sync(pts.tolist(), 30000)
+    assert kd.depth <= math.ceil(math.log2(30001)) + 1
+    rows = pts.tolist()
+    for i in range(30001, 40001):
+        kd.sync(rows, i)
+    assert kd.depth <= math.log(40001) / math.log(1 / 0.7) + 3
+    space = JointSpace.torus(1, "l1")
+    for q in space.samples(rng, 200):
+        assert kd.nearest(q.tolist()) == _scan(space, pts, q)
+
+
+def test_the_kernel_checks_its_arguments():
+    """Review 62, finding 10."""
+    for bad in (([True], "no"), (["yes", ""], True), ([1, 0], True)):
+        with pytest.raises(TypeError):
+            KDTree(*bad)
+    kd = KDTree([True], True)
+    with pytest.raises(ValueError, match="n must be 0 to len"):
+        kd.sync([[0.0]], -5)
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_a_tree_takes_any_sequence_and_says_when_no_node_is_left(compiled):
+    """Review 62, findings 6 and 10: with every node dead the kernel said -1, numpy's scan a dead node, its
+    KD-tree an IndexError; a tuple was an AttributeError with the kernel, a list a TypeError without it."""
+    space = JointSpace.torus(2, "l1")
+    for kd_from in (10**9, 10):
+        tree = Tree(space, compiled=compiled, kd_from=kd_from)
+        with pytest.raises(ValueError, match="the tree is empty"):
+            tree.nearest([0.0, 0.0])
+        for i in range(50):
+            tree.add(np.array([0.01 * i, 0.0]), i - 1)
+        assert tree.nearest((0.1, 0.0)) == tree.nearest([0.1, 0.0]) == tree.nearest(np.array([0.1, 0.0])) == 10
+        tree.kill_subtree(0)
+        assert tree.alive == 0
+        for ask in (lambda: tree.nearest([0.0, 0.0]), lambda: tree.nearest_of(np.zeros((4, 2)), 1)):
+            with pytest.raises(ValueError, match="every one of the tree's 50 nodes is dead"):
+                ask()
+
+
+@pytest.mark.parametrize("value, pure", [("1", True), ("yes", True), ("TRUE", True), ("", False), ("0", False),
+                                         ("off", False), ("false", False), ("No", False)])
+def test_tamp_pure_python_reads_as_a_switch(value, pure, monkeypatch):
+    monkeypatch.setenv(neighbours.PURE_ENV, value)
+    assert neighbours.pure_python() is pure
+    assert (compiled_kdtree() is None) is pure
+    assert backend().startswith("numpy" if pure else "compiled")
+    if pure:
+        assert f"TAMP_PURE_PYTHON={value}" in backend()

@@ -10,10 +10,15 @@
  * Neighbours._torus_l1_scores, summed joint by joint, and ties go to the lowest index. A cell is
  * skipped only when a lower bound on its distance exceeds the best by a margin far above rounding.
  *
- * Each node is a point and a split: point i splits its cell on joint dim[i]; a point below the split
+ * Each node is a point and a split: point i splits its cell on joint split[i]; a point below the split
  * goes left, any other right. Cells are closed intervals, so either side may hold a point on the
- * split. Inserted in a tree's order, the KD-tree is rebuilt balanced (median splits) when a path grows
- * past 3 log2(n) + 8, which bounds the search's recursion.
+ * split. Insertion keeps the KD-tree a scapegoat tree (alpha = 0.7): when a new node lands deeper than
+ * log(n) / log(1 / alpha) + 2, the lowest ancestor whose one side holds more than alpha of it is rebuilt
+ * balanced (median splits). Every path stays O(log n), whatever the order of insertion (a tree growing
+ * down a corridor inserts nearly sorted), and insertion is amortised O(log^2 n).
+ *
+ * Continuous joints are wrapped into [-pi, pi) as they are read (points and queries), so any finite
+ * angle is answered as its wrapped twin; the scan wraps the same way before it is asked.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -41,11 +46,15 @@ typedef struct {
     unsigned char *split;
     unsigned char *dead;
     Py_ssize_t ndead;
+    int32_t *size;      /* nodes in each node's subtree (itself included) */
     int32_t root;
-    int max_depth;      /* deepest insertion path since the last (re)build */
     double lo[MAX_DIM], hi[MAX_DIM];  /* the points' range per joint: the root cell */
     Py_ssize_t rebuilds;
+    int busy;           /* inside sync: a row's __float__ calling back into this tree is refused */
 } Tree;
+
+#define ALPHA 0.7
+#define MAX_PATH 256    /* deeper than any scapegoat tree of 2**31 nodes (~62 levels) */
 
 /* --- per-joint arithmetic: the scan's ------------------------------------------------------- */
 
@@ -94,9 +103,9 @@ static inline double gap(const Tree *t, int k, double lo, double hi, double q) {
         if (hi - lo >= TWO_PI) return 0.0;
         if ((q >= lo && q <= hi) || (q + TWO_PI >= lo && q + TWO_PI <= hi) || (q - TWO_PI >= lo && q - TWO_PI <= hi))
             return 0.0;
-        double a = fabs(q - lo), b = fabs(q - hi);
-        while (a > TWO_PI) a -= TWO_PI;  /* rare: joints are wrapped, so these are below 4 pi */
-        while (b > TWO_PI) b -= TWO_PI;
+        double a = fabs(q - lo), b = fabs(q - hi);  /* at most 2 pi: points and queries are wrapped */
+        if (a > TWO_PI) a = fmod(a, TWO_PI);
+        if (b > TWO_PI) b = fmod(b, TWO_PI);
         if (a > PI) a = TWO_PI - a;
         if (b > PI) b = TWO_PI - b;
         return a < b ? a : b;
@@ -190,7 +199,7 @@ static int32_t nearest_of(const Tree *t, const double *q) {
     return s.best_i;
 }
 
-/* --- insertion and balanced rebuild ------------------------------------------------------------ */
+/* --- insertion: a scapegoat KD-tree -------------------------------------------------------------- */
 
 static int grow(Tree *t, Py_ssize_t need) {
     if (need <= t->cap) return 0;
@@ -205,6 +214,9 @@ static int grow(Tree *t, Py_ssize_t need) {
     int32_t *r = PyMem_Realloc(t->right, (size_t)cap * sizeof(int32_t));
     if (!r) return -1;
     t->right = r;
+    int32_t *z = PyMem_Realloc(t->size, (size_t)cap * sizeof(int32_t));
+    if (!z) return -1;
+    t->size = z;
     unsigned char *sp = PyMem_Realloc(t->split, (size_t)cap);
     if (!sp) return -1;
     t->split = sp;
@@ -218,9 +230,10 @@ static int grow(Tree *t, Py_ssize_t need) {
     return 0;
 }
 
-static int log2_ceil(Py_ssize_t n) { int d = 0; while (((Py_ssize_t)1 << d) < n) d++; return d; }
+/* The deepest level a node may be inserted at before a subtree is rebuilt: log(n) / log(1 / alpha) + 2. */
+static int depth_limit(Py_ssize_t n) { return (int)(log((double)n + 1.0) / log(1.0 / ALPHA)) + 2; }
 
-/* Median split of idx[0..m) on joint k (quickselect), the median's index first returned. */
+/* Median split of idx[0..m) on joint k (quickselect): idx[want] is the median, smaller ones before it. */
 static void select_k(const Tree *t, int32_t *idx, Py_ssize_t m, Py_ssize_t want, int k) {
     Py_ssize_t lo = 0, hi = m - 1;
     while (lo < hi) {
@@ -237,6 +250,7 @@ static void select_k(const Tree *t, int32_t *idx, Py_ssize_t m, Py_ssize_t want,
     }
 }
 
+/* A balanced subtree of idx[0..m), splitting on joint depth % dim; its root. Recursion: log2(m) deep. */
 static int32_t build(Tree *t, int32_t *idx, Py_ssize_t m, int depth) {
     if (m <= 0) return -1;
     int k = depth % t->dim;
@@ -244,69 +258,140 @@ static int32_t build(Tree *t, int32_t *idx, Py_ssize_t m, int depth) {
     select_k(t, idx, m, mid, k);
     int32_t node = idx[mid];
     t->split[node] = (unsigned char)k;
-    if (depth + 1 > t->max_depth) t->max_depth = depth + 1;
+    t->size[node] = (int32_t)m;
     /* closed cells: points equal to the split may sit on either side, the search allows for it */
     t->left[node] = build(t, idx, mid, depth + 1);
     t->right[node] = build(t, idx + mid + 1, m - mid - 1, depth + 1);
     return node;
 }
 
-static int rebuild(Tree *t) {
-    int32_t *idx = PyMem_Malloc((size_t)(t->n ? t->n : 1) * sizeof(int32_t));
+/* Rebuild the subtree under node (at the given depth) balanced; its new root. */
+static int rebuild_subtree(Tree *t, int32_t node, int depth, int32_t *out) {
+    Py_ssize_t m = t->size[node];
+    int32_t *idx = PyMem_Malloc((size_t)m * sizeof(int32_t));
+    if (!idx) return -1;
+    Py_ssize_t head = 0, tail = 0;
+    idx[tail++] = node;
+    while (head < tail) {  /* the subtree's nodes, breadth first, in the buffer that then holds them */
+        int32_t v = idx[head++];
+        if (t->left[v] >= 0) idx[tail++] = t->left[v];
+        if (t->right[v] >= 0) idx[tail++] = t->right[v];
+    }
+    *out = build(t, idx, m, depth);
+    PyMem_Free(idx);
+    t->rebuilds++;
+    return 0;
+}
+
+static int rebuild_all(Tree *t) {
+    if (t->n == 0) return 0;
+    int32_t *idx = PyMem_Malloc((size_t)t->n * sizeof(int32_t));
     if (!idx) return -1;
     for (Py_ssize_t i = 0; i < t->n; i++) idx[i] = (int32_t)i;
-    t->max_depth = 0;
     t->root = build(t, idx, t->n, 0);
     PyMem_Free(idx);
     t->rebuilds++;
     return 0;
 }
 
-static void insert(Tree *t, Py_ssize_t i) {
+static void widen(Tree *t, Py_ssize_t i) {
     const double *p = t->x + i * t->dim;
-    t->left[i] = t->right[i] = -1;
     for (int k = 0; k < t->dim; k++) {
         if (i == 0 || p[k] < t->lo[k]) t->lo[k] = p[k];
         if (i == 0 || p[k] > t->hi[k]) t->hi[k] = p[k];
     }
-    if (t->root < 0) { t->root = (int32_t)i; t->split[i] = 0; t->max_depth = 1; return; }
+}
+
+/* Insert point i (t->n is i + 1): down to a leaf, then a scapegoat rebuild if it landed too deep. */
+static int insert(Tree *t, Py_ssize_t i) {
+    const double *p = t->x + i * t->dim;
+    t->left[i] = t->right[i] = -1;
+    t->size[i] = 1;
+    widen(t, i);
+    if (t->root < 0) { t->root = (int32_t)i; t->split[i] = 0; return 0; }
+    int32_t path[MAX_PATH];
+    int len = 0;
     int32_t node = t->root;
-    int depth = 1;
     for (;;) {
+        path[len++] = node;
+        t->size[node]++;
         int k = t->split[node];
         int32_t *side = p[k] < t->x[(Py_ssize_t)node * t->dim + k] ? &t->left[node] : &t->right[node];
-        depth++;
         if (*side < 0) {
             *side = (int32_t)i;
             t->split[i] = (unsigned char)((k + 1) % t->dim);
             break;
         }
         node = *side;
+        if (len == MAX_PATH) return -2;  /* cannot happen: rebuilds keep every path under depth_limit */
     }
-    if (depth > t->max_depth) t->max_depth = depth;
+    if (len + 1 <= depth_limit(t->n)) return 0;
+    /* the lowest ancestor one of whose sides holds more than alpha of it (one exists: the path is too long) */
+    int32_t child = (int32_t)i;
+    for (int j = len - 1; j >= 0; j--) {
+        int32_t a = path[j];
+        if (t->size[child] > ALPHA * t->size[a]) {
+            int32_t top;
+            if (rebuild_subtree(t, a, j, &top) < 0) return -1;
+            if (j == 0) t->root = top;
+            else if (t->left[path[j - 1]] == a) t->left[path[j - 1]] = top;
+            else t->right[path[j - 1]] = top;
+            return 0;
+        }
+        child = a;
+    }
+    return rebuild_all(t);  /* not reached for a consistent tree; rebuilding everything is always right */
+}
+
+static int height_of(const Tree *t, int32_t node) {
+    if (node < 0) return 0;
+    int l = height_of(t, t->left[node]), r = height_of(t, t->right[node]);
+    return 1 + (l > r ? l : r);
 }
 
 /* --- Python type ------------------------------------------------------------------------------ */
 
+static int ready(const Tree *t) {
+    if (t->dim == 0) {
+        PyErr_SetString(PyExc_TypeError, "KDTree.__init__ was not called");
+        return 0;
+    }
+    if (t->busy) {
+        PyErr_SetString(PyExc_RuntimeError, "KDTree used from inside its own sync (a row's __float__)");
+        return 0;
+    }
+    return 1;
+}
+
+/* A point's joints as doubles, continuous ones wrapped into [-pi, pi). Each item is fetched again after
+ * the previous one's conversion, which may run Python code (a __float__) that changes the sequence. */
 static int read_point(const Tree *t, PyObject *obj, double *out) {
     PyObject *seq = PySequence_Fast(obj, "a point must be a sequence of floats");
     if (!seq) return -1;
-    if (PySequence_Fast_GET_SIZE(seq) != t->dim) {
-        PyErr_Format(PyExc_ValueError, "a point must have %d joints, got %zd", t->dim, PySequence_Fast_GET_SIZE(seq));
-        Py_DECREF(seq);
-        return -1;
-    }
-    PyObject **items = PySequence_Fast_ITEMS(seq);
     for (int k = 0; k < t->dim; k++) {
-        PyObject *v = items[k];
+        if (PySequence_Fast_GET_SIZE(seq) != t->dim) {
+            PyErr_Format(PyExc_ValueError, "a point must have %d joints, got %zd", t->dim,
+                         PySequence_Fast_GET_SIZE(seq));
+            Py_DECREF(seq);
+            return -1;
+        }
+        PyObject *v = PySequence_Fast_GET_ITEM(seq, k);
+        Py_INCREF(v);
         double d = PyFloat_CheckExact(v) ? PyFloat_AS_DOUBLE(v) : PyFloat_AsDouble(v);
+        Py_DECREF(v);
         if (d == -1.0 && PyErr_Occurred()) { Py_DECREF(seq); return -1; }
         if (!isfinite(d)) {
             PyErr_SetString(PyExc_ValueError, "a point's joints must be finite");
             Py_DECREF(seq);
             return -1;
         }
+        if (t->mode != MODE_NONE && t->cont[k] && (d > PI || d < -PI)) d = py_mod(d + PI, TWO_PI) - PI;
         out[k] = d;
+    }
+    if (PySequence_Fast_GET_SIZE(seq) != t->dim) {
+        PyErr_Format(PyExc_ValueError, "a point must have %d joints, got %zd", t->dim, PySequence_Fast_GET_SIZE(seq));
+        Py_DECREF(seq);
+        return -1;
     }
     Py_DECREF(seq);
     return 0;
@@ -314,11 +399,14 @@ static int read_point(const Tree *t, PyObject *obj, double *out) {
 
 static int Tree_init(Tree *self, PyObject *args, PyObject *kwds) {
     static char *kwlist[] = {"continuous", "l1", NULL};
-    PyObject *cont;
-    int l1;
-    if (!PyArg_ParseTupleAndKeywords(args, kwds, "Op", kwlist, &cont, &l1)) return -1;
+    PyObject *cont, *l1;
+    if (!PyArg_ParseTupleAndKeywords(args, kwds, "OO", kwlist, &cont, &l1)) return -1;
     if (self->dim) {
         PyErr_SetString(PyExc_TypeError, "a KDTree is made once");
+        return -1;
+    }
+    if (!PyBool_Check(l1)) {
+        PyErr_SetString(PyExc_TypeError, "l1 must be True or False");
         return -1;
     }
     PyObject *seq = PySequence_Fast(cont, "continuous must be a sequence of booleans, one per joint");
@@ -330,25 +418,30 @@ static int Tree_init(Tree *self, PyObject *args, PyObject *kwds) {
         return -1;
     }
     int all = 1, any = 0;
+    unsigned char kinds[MAX_DIM];
     for (Py_ssize_t k = 0; k < dim; k++) {
-        int c = PyObject_IsTrue(PySequence_Fast_GET_ITEM(seq, k));
-        if (c < 0) { Py_DECREF(seq); return -1; }
-        self->cont[k] = (unsigned char)c;
-        all &= c; any |= c;
+        PyObject *v = PySequence_Fast_GET_ITEM(seq, k);
+        if (!PyBool_Check(v)) {
+            PyErr_SetString(PyExc_TypeError, "continuous must be booleans (True or False), one per joint");
+            Py_DECREF(seq);
+            return -1;
+        }
+        kinds[k] = (unsigned char)(v == Py_True);
+        all &= kinds[k]; any |= kinds[k];
     }
     Py_DECREF(seq);
-    self->dim = (int)dim;
-    self->l1 = l1;
+    memcpy(self->cont, kinds, (size_t)dim);
+    self->l1 = l1 == Py_True;
     self->mode = all ? MODE_ALL : any ? MODE_MIXED : MODE_NONE;
     self->n = 0;
     self->root = -1;
-    self->max_depth = 0;
     self->ndead = 0;
+    self->dim = (int)dim;  /* last: a tree is ready once dim is set */
     return 0;
 }
 
 static void Tree_dealloc(Tree *self) {
-    PyMem_Free(self->x); PyMem_Free(self->left); PyMem_Free(self->right);
+    PyMem_Free(self->x); PyMem_Free(self->left); PyMem_Free(self->right); PyMem_Free(self->size);
     PyMem_Free(self->split); PyMem_Free(self->dead);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
@@ -357,29 +450,60 @@ static PyObject *Tree_sync(Tree *self, PyObject *args) {
     PyObject *rows;
     Py_ssize_t n;
     if (!PyArg_ParseTuple(args, "O!n", &PyList_Type, &rows, &n)) return NULL;
-    if (n > PyList_GET_SIZE(rows) || n > INT32_MAX) {
-        PyErr_SetString(PyExc_ValueError, "n is past the rows given");
+    if (!ready(self)) return NULL;
+    if (n < 0 || n > PyList_GET_SIZE(rows) || n > INT32_MAX) {
+        PyErr_Format(PyExc_ValueError, "n must be 0 to len(rows) (%zd), got %zd", PyList_GET_SIZE(rows), n);
         return NULL;
     }
     if (n <= self->n) Py_RETURN_NONE;
-    if (grow(self, n) < 0) return PyErr_NoMemory();
-    for (Py_ssize_t i = self->n; i < n; i++) {
-        if (read_point(self, PyList_GET_ITEM(rows, i), self->x + i * self->dim) < 0) return NULL;
+    Py_ssize_t first = self->n;
+    PyObject *snap = PyList_GetSlice(rows, first, n);  /* the rows held: a __float__ cannot pull them away */
+    if (!snap) return NULL;
+    if (grow(self, n) < 0) { Py_DECREF(snap); return PyErr_NoMemory(); }
+    /* many rows at once (a first sync, or one that doubles the tree): read them all, then build once */
+    int bulk = n - first >= first && n - first > 1;
+    self->busy = 1;
+    for (Py_ssize_t i = first; i < n; i++) {
+        if (read_point(self, PyList_GET_ITEM(snap, i - first), self->x + i * self->dim) < 0) {
+            self->busy = 0;
+            Py_DECREF(snap);
+            if (bulk) self->n = first;  /* nothing of this sync is in the tree */
+            return NULL;
+        }
         if (self->dead) self->dead[i] = 0;
-        insert(self, i);
-        self->n = i + 1;
+        if (!bulk) {
+            self->n = i + 1;
+            int rc = insert(self, i);
+            if (rc < 0) {
+                self->busy = 0;
+                Py_DECREF(snap);
+                if (rc == -2) {
+                    PyErr_SetString(PyExc_RuntimeError, "KDTree: a path past its bound (a bug: please report it)");
+                    return NULL;
+                }
+                return PyErr_NoMemory();
+            }
+        }
     }
-    if (self->max_depth > 3 * log2_ceil(self->n + 1) + 8 && rebuild(self) < 0) return PyErr_NoMemory();
+    self->busy = 0;
+    Py_DECREF(snap);
+    if (bulk) {
+        for (Py_ssize_t i = first; i < n; i++) widen(self, i);
+        self->n = n;
+        if (rebuild_all(self) < 0) { self->n = first; return PyErr_NoMemory(); }
+    }
     Py_RETURN_NONE;
 }
 
 static PyObject *Tree_nearest(Tree *self, PyObject *q) {
     double p[MAX_DIM];
+    if (!ready(self)) return NULL;
     if (read_point(self, q, p) < 0) return NULL;
     return PyLong_FromLong((long)nearest_of(self, p));
 }
 
 static PyObject *Tree_kill(Tree *self, PyObject *arg) {
+    if (!ready(self)) return NULL;
     Py_ssize_t i = PyNumber_AsSsize_t(arg, PyExc_IndexError);
     if (i == -1 && PyErr_Occurred()) return NULL;
     if (i < 0 || i >= self->n) { PyErr_SetString(PyExc_IndexError, "no such node"); return NULL; }
@@ -393,7 +517,9 @@ static PyObject *Tree_kill(Tree *self, PyObject *arg) {
 
 static Py_ssize_t Tree_len(Tree *self) { return self->n; }
 
-static PyObject *Tree_get_depth(Tree *self, void *Py_UNUSED(closure)) { return PyLong_FromLong(self->max_depth); }
+static PyObject *Tree_get_depth(Tree *self, void *Py_UNUSED(closure)) {
+    return PyLong_FromLong(self->dim ? height_of(self, self->root) : 0);
+}
 static PyObject *Tree_get_rebuilds(Tree *self, void *Py_UNUSED(closure)) { return PyLong_FromSsize_t(self->rebuilds); }
 
 static PyMethodDef Tree_methods[] = {
@@ -406,8 +532,8 @@ static PyMethodDef Tree_methods[] = {
 };
 
 static PyGetSetDef Tree_getset[] = {
-    {"depth", (getter)Tree_get_depth, NULL, "the deepest path since the last balanced build", NULL},
-    {"rebuilds", (getter)Tree_get_rebuilds, NULL, "balanced rebuilds so far", NULL},
+    {"depth", (getter)Tree_get_depth, NULL, "the KD-tree's height (its longest path, in nodes)", NULL},
+    {"rebuilds", (getter)Tree_get_rebuilds, NULL, "balanced rebuilds so far (subtrees and whole)", NULL},
     {NULL, NULL, NULL, NULL, NULL},
 };
 

@@ -1,5 +1,9 @@
 """Nearest neighbours on the joint space: a linear scan for small trees, a periodic KD-tree past a crossover.
 
+Where the compiled exact KD-tree (``_nearest.c``) is built, trees ask it for every nearest node instead
+(``Tree.compiled``), and this module answers their radius queries only; without it (no C compiler at
+install, or ``TAMP_PURE_PYTHON=1``) it answers everything, the same nodes, more slowly on large trees.
+
 A linear scan over a preallocated joints x nodes array costs one vectorised
 pass per query and nothing per insertion; it wins up to about ten thousand
 nodes (far more than most queries grow). Past
@@ -33,7 +37,7 @@ import numpy as np
 from tamp.motion.planners.ahead import AHEAD_DIMS, Ahead
 from tamp.motion.space import JointSpace
 
-__all__ = ["Neighbours", "kd_from_dim", "IMPORT_HEADROOM", "compiled_kdtree", "PURE_ENV"]
+__all__ = ["Neighbours", "kd_from_dim", "IMPORT_HEADROOM", "compiled_kdtree", "backend", "pure_python", "PURE_ENV"]
 
 IMPORT_HEADROOM = 1.0  # s of budget left for scipy.spatial's import (0.25 s idle, up to ~0.6 s on a loaded machine)
 
@@ -54,13 +58,19 @@ def kd_from_dim(dim: int, blocks: bool = False) -> int:
 TWO_PI = 2.0 * math.pi
 TAIL_SHARE = 8  # the KD-tree is rebuilt when the unindexed newest nodes outgrow 1/TAIL_SHARE of the indexed ones
 
-PURE_ENV = "TAMP_PURE_PYTHON"  # set to 1: trees use numpy's neighbours even where the compiled KD-tree is built
+PURE_ENV = "TAMP_PURE_PYTHON"  # set (1, yes, true, on): trees use numpy's neighbours even where the kernel is built
+_UNSET = ("", "0", "no", "false", "off")  # values of TAMP_PURE_PYTHON that leave the compiled kernel on
+
+
+def pure_python() -> bool:
+    """Whether ``TAMP_PURE_PYTHON`` asks for numpy's neighbours (any value but empty, 0, no, false, off)."""
+    return os.environ.get(PURE_ENV, "").strip().lower() not in _UNSET
 
 
 def compiled_kdtree():
     """The compiled exact KD-tree (``_nearest.c``), or None: not built (no C compiler at install), or
     ``TAMP_PURE_PYTHON=1``. Its answers are this module's scan's; it only makes them cheap at any size."""
-    if os.environ.get(PURE_ENV, "") not in ("", "0"):
+    if pure_python():
         return None
     return _compiled_kdtree()
 
@@ -72,6 +82,15 @@ def _compiled_kdtree():
     except ImportError:  # not built: setup.py's extension is optional
         return None
     return KDTree
+
+
+def backend() -> str:
+    """Which nearest-neighbour code new trees use, and why: for benchmark headers and test messages."""
+    if compiled_kdtree() is not None:
+        return "compiled KD-tree (tamp/motion/planners/_nearest.c)"
+    why = f"{PURE_ENV}={os.environ.get(PURE_ENV)}" if pure_python() else \
+        "the compiled KD-tree is not built: pip install compiles it, with a C compiler and Python's headers"
+    return f"numpy scan and scipy's KD-tree ({why})"
 
 
 def kd_tree_loaded() -> bool:

@@ -44,6 +44,7 @@ class Tree:
         self.cost = np.zeros(capacity)
         self.n = 0
         self._dead: np.ndarray | None = None
+        self._ndead = 0  # dead nodes (kill_subtree)
         self._index = Neighbours(space, kd_from, seconds_left, blocks)
         # Targets known ahead, answered a window at a time, where that is exactly the scan (see ahead.py).
         self._ahead = Ahead() if space.dim in AHEAD_DIMS and space.l1 and bool(space.continuous.all()) else None
@@ -55,7 +56,7 @@ class Tree:
 
     @property
     def alive(self) -> int:
-        return self.n if self._dead is None else int(self.n - self._dead[: self.n].sum())
+        return self.n - self._ndead
 
     def add(self, q: np.ndarray | list[float], parent: int = -1, cost: float = 0.0) -> int:
         """Append a node (an array, or a list of floats that the tree then keeps as its row) and return its index."""
@@ -84,11 +85,23 @@ class Tree:
     def _exact_nearest(self, row: list[float]) -> int:
         exact = self._exact
         exact.sync(self.rows, self.n)
-        return exact.nearest(row)
+        i = exact.nearest(row)
+        if i < 0:
+            self._no_live_node()
+        return i
 
-    def nearest(self, q: np.ndarray) -> int:
+    def _no_live_node(self) -> None:
+        raise ValueError(f"no nearest node: every one of the tree's {self.n} nodes is dead" if self.n else
+                         "no nearest node: the tree is empty")
+
+    def nearest(self, q: np.ndarray | list[float]) -> int:
+        """The nearest live node to q (an array, a list or a tuple of joint values)."""
         if self._exact is not None:
-            return self._exact_nearest(q if type(q) is list else q.tolist())
+            return self._exact_nearest(q if type(q) is list else np.asarray(q, dtype=float).tolist())
+        if type(q) is not np.ndarray:
+            q = np.asarray(q, dtype=float)
+        if self._dead is not None and self._ndead >= self.n or not self.n:
+            self._no_live_node()
         index = self._index
         if self._dead is None and self.n < index.kd_from:  # the common case: a small tree, one scan
             return index.scan_index(self.cols[:, :self.n], q)
@@ -100,6 +113,8 @@ class Tree:
         ``row``: ``block[k]`` as a list, if at hand."""
         if self._exact is not None:
             return self._exact_nearest(block[k].tolist() if row is None else row)
+        if self._dead is not None and self._ndead >= self.n or not self.n:
+            self._no_live_node()
         index = self._index
         if self.n < index.kd_from:
             if self._ahead is not None:  # dead nodes too, scored -inf: the nearest live node, the first of ties
@@ -114,6 +129,8 @@ class Tree:
         ``row``: ``block[k]`` as a list, if at hand."""
         if self._exact is not None:
             return self._exact_nearest(block[k].tolist() if row is None else row)
+        if not self.n:
+            self._no_live_node()
         if self._ahead is not None and self._dead is None and self.n < self._index.kd_from:
             return self._ahead.nearest(self.cols, self.rows, self.n, block, k, stride, row)
         return self.nearest(block[k])
@@ -177,6 +194,7 @@ class Tree:
             new = has_dead_parent & ~dead[: self.n]
             changed = bool(new.any())
             dead[: self.n] |= new
+        self._ndead = int(dead[: self.n].sum())
         if self._exact is not None:
             self._exact.sync(self.rows, self.n)
             for j in np.flatnonzero(dead[: self.n] & ~before).tolist():
