@@ -33,9 +33,17 @@ def closest(name: str, candidates: Iterable[str]) -> str | None:
     return close[0] if close else None
 
 
-def suggest(name: str, candidates: Iterable[str], limit: int = 8) -> str:
-    """A 'did you mean' hint, or a list of what is known (the first ``limit``)."""
+def suggest(name: str, candidates: Iterable[str], limit: int = 8, look_alike: bool = True) -> str:
+    """A 'did you mean' hint, or a list of what is known (the first ``limit``); with ``look_alike``, a name and a
+    candidate alike on screen but for a look-alike letter ('b\u0430nk', 'bank') get the letter named instead."""
     cands = sorted(set(candidates))
+    alike = E.look_alike_hint(name, cands) if look_alike else None
+    if alike is not None:  # 'b\u0430nk' for 'bank': "did you mean 'bank'?" would show the same word twice
+        return alike
+    twin = next((c for c in cands if not c.isascii() and E.ascii_look(c) == name), None) \
+        if look_alike and name.isascii() else None
+    if twin is not None:  # 'bank' for a declared 'b\u0430nk'
+        return f"did you mean the declared '{twin}'? in it {E.look_alike_note(twin)}: write '{name}' where it is declared"
     close = closest(name, cands)
     if close:
         return f"did you mean '{close}'?"

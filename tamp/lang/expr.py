@@ -539,33 +539,56 @@ _LOOK_ALIKES = str.maketrans(
     "ABEZHIKMNOPTYX")
 
 
+def _plain_letter(ch: str) -> str:
+    """The ASCII letter ``ch`` looks like ('a' for a Cyrillic '\u0430'), '' if none, ``ch`` itself if ASCII."""
+    if ch.isascii():
+        return ch
+    import unicodedata  # an error's detail only
+
+    plain = ch.translate(_LOOK_ALIKES)
+    if plain == ch:
+        plain = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode()
+    return plain if len(plain) == 1 else ""
+
+
+def ascii_look(text: str) -> str | None:
+    """The ASCII text ``text`` looks like (':typing' for ':typ\u0456ng'), None if a character has no ASCII
+    look-alike or ``text`` is ASCII already."""
+    out = [_plain_letter(ch) for ch in text]
+    twin = "".join(out)
+    return twin if all(out) and twin != text else None
+
+
 def ascii_twin(text: str) -> str | None:
     """The plain ASCII name ``text`` looks like ('bank' for 'b\u0430nk' with a Cyrillic '\u0430'), or None: a name
     with a look-alike letter is refused where it is declared, and its uses are surely written with the twin."""
-    import unicodedata  # an error's detail only
+    twin = ascii_look(text)
+    return twin if twin is not None and is_plain_name(twin) else None
 
-    out = []
-    for ch in text:
-        if ch.isascii():
-            out.append(ch)
-            continue
-        plain = ch.translate(_LOOK_ALIKES)
-        if plain == ch:
-            plain = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode()
-        if len(plain) != 1:
-            return None
-        out.append(plain)
-    twin = "".join(out)
-    return twin if twin != text and is_plain_name(twin) else None
+
+def look_alike_note(text: str) -> str:
+    """"'\u0430' (U+0430 CYRILLIC SMALL LETTER A) looks like 'a'" for each letter of ``text`` beyond ASCII that has
+    an ASCII look-alike: what a hint says, so that two names alike on screen are told apart."""
+    odd = dict.fromkeys(ch for ch in text if not ch.isascii() and _plain_letter(ch))
+    return ", ".join(f"{_char(ch)} looks like '{_plain_letter(ch)}'" for ch in odd)
+
+
+def look_alike_hint(text: str, candidates) -> str | None:
+    """A hint for ``text`` written with a look-alike letter whose ASCII twin is among ``candidates`` (':typ\u0456ng'
+    for ':typing'): the letter named and the word to write; None otherwise."""
+    twin = ascii_look(text) if not text.isascii() else None
+    if twin is None or twin not in candidates:
+        return None
+    return f"{look_alike_note(text)}: write '{twin}'"
 
 
 def _char_hint(ch: str) -> str | None:
     """What a character beyond ASCII usually is: a look-alike of an ASCII one."""
     if ch.isascii():
         return None
-    import unicodedata
-
-    plain = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode()
+    if ch.translate(_LOOK_ALIKES) != ch:  # a Cyrillic or Greek letter that shows as the Latin one
+        return f"names and operators are ASCII: it looks like '{_plain_letter(ch)}'; retype it"
+    plain = _plain_letter(ch)
     return f"names and operators are ASCII: did you mean '{plain}'?" if plain else \
         "names and operators are ASCII; a look-alike from another alphabet? retype it"
 

@@ -55,6 +55,9 @@ class _Reader:
         self.errors: list[InputError] = []
         self.types_broken = False  # after a malformed 'types', unknown types are not reported again
         self.refused: set[str] = set()  # object names refused where declared: their uses are not reported again
+        # a declared name refused for a look-alike letter ('b\u0430nk') -> the ASCII twin declared in its place:
+        # its uses written with the same letter are read as the twin, the one error said at the declaration
+        self.look_alikes: dict[str, str] = {}
 
     def err(self, msg: str, hint: str, loc: Location) -> None:
         self.errors.append(InputError(msg, hint, loc))
@@ -75,7 +78,7 @@ class _Reader:
                 if close is not None and close not in y.value:
                     misspelt.add(close)
                     y.value[close] = y.value[k]  # error recovery: the rest is checked against what was meant
-                hint = suggest(k, allowed, limit=len(allowed))
+                hint = suggest(k, allowed, limit=len(allowed), look_alike=False)  # the letter is named below
                 odd = next((ch for ch in k if not ch.isascii()), None)
                 if odd is not None:  # 'prеcondition' with a Cyrillic 'е' shows as the key it is not
                     hint += (("" if hint.endswith("?") else ";")
@@ -119,10 +122,15 @@ class _Reader:
         if not E.is_plain_name(n):  # exactly the grammar's NAME token: '(wolf)' parses as a name but is not one
             odd = next((c for c in n if not c.isascii()), None)
             if odd is not None:  # 'wоlf' with a Cyrillic 'о': say which letter, as expressions do
-                self.last_twin = E.ascii_twin(n) if twin else None
+                if not twin and n in self.look_alikes:  # a use spelt as a declaration refused for it: said there
+                    return self.look_alikes[n]
+                plain = E.ascii_twin(n)
+                self.last_twin = plain if twin else None
+                if self.last_twin is not None:
+                    self.look_alikes.setdefault(n, self.last_twin)
                 self.err(f"'{n}' is not a valid {what}: it has the character {E._char(odd)}",
-                         _twin_hint(self.last_twin) if self.last_twin else E._char_hint(odd) or "names are ASCII",
-                         y.loc)
+                         _twin_hint(self.last_twin) if self.last_twin else f"names are ASCII: write '{plain}'"
+                         if plain else E._char_hint(odd) or "names are ASCII", y.loc)
                 return None
             self.err(f"'{n}' is not a valid {what}", "use letters, digits, '_' and inner '-'", y.loc)
             return None
@@ -193,7 +201,7 @@ class _Reader:
             self.err(f"expected {kind} text, got the number {show_int(y.value)}", "", y.loc)
             return None
         try:
-            return E.parse(y.value, kind)
+            return E.parse(self.ascii_uses(y.value), kind)
         except E.ExprSyntaxError as e:
             hint = e.hint
             cut = y.style not in ("'", '"') and y.value.count("(") != y.value.count(")")  # quoted: YAML cut nothing
@@ -209,6 +217,14 @@ class _Reader:
                        "next line: indent the '- ' lines of a list alike"
             self.err(e.message, hint, y.offset_loc(e.offset))
             return None
+
+    def ascii_uses(self, text: str) -> str:
+        """``text`` with each name refused for a look-alike letter where declared, and written so here too, read as
+        the ASCII twin declared in its place (the same length: every offset stays): said once, at the declaration."""
+        if not self.look_alikes or text.isascii():
+            return text
+        names = "|".join(re.escape(n) for n in sorted(self.look_alikes, key=len, reverse=True))
+        return re.sub(rf"(?<![\w-])(?:{names})(?![\w-])", lambda m: self.look_alikes[m.group()], text)
 
     def resolver(self, y: Y, domain_like: dict, objects: dict[str, str], where: str = "") -> Resolver:
         """A resolver reporting at ``y``; ``where`` ('a constraint', 'the goal') names a place without parameters,
@@ -232,6 +248,7 @@ class _Reader:
         entries += [(d.key, d.value, d.location, True) for d in self.errors  # 'bank:' twice: declare both lists
                     if isinstance(d, DuplicateKey) and d.mapping is y]
         for tname, items, tloc, again in entries:
+            tname = self.look_alikes.get(tname, tname)  # a type refused for a look-alike, spelt so: said there
             if tname not in types and tname != ROOT_TYPE:
                 swapped = items is not None and items.is_scalar and isinstance(items.value, str) \
                     and (items.value in types or items.value == ROOT_TYPE)
@@ -572,7 +589,11 @@ class _DomainReader(_Reader):
                     continue
                 n = self.last_twin  # declared in its place: its uses raise nothing more
             arg_types = []
-            for tname, item in self.name_list(args, "argument type"):
+            for item in self.seq(args, "the argument type list", allow_scalar=True):
+                tname = self.name(item, "argument type")
+                if tname is None:  # reported: the argument is kept, so that its uses raise no 'wrong arity'
+                    arg_types.append(ROOT_TYPE)
+                    continue
                 if tname not in types and tname != INT_TYPE:
                     self.unknown_type(f"unknown type '{tname}' in {what} '{n}'",
                                       suggest(tname, list(types) + [INT_TYPE]), item.loc)
@@ -588,8 +609,10 @@ class _DomainReader(_Reader):
             return {n: None for n, _ in self.name_list(y, "number name")}
         out: dict[str, int | None] = {}
         for n, v in self.mapping(y, "numbers").items():
-            if not self.key_name(n, y.keys[n], "number name"):
-                continue
+            if not self.key_name(n, y.keys[n], "number name", twin=True):
+                if self.last_twin is None or self.last_twin in y.value:
+                    continue
+                n = self.last_twin  # declared in its place: its uses raise nothing more
             if v.value is not None and (not isinstance(v.value, int) or isinstance(v.value, bool)):
                 self.err(f"the default of number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
                 out[n] = None  # still declared (the file is refused): its uses raise nothing more
@@ -620,6 +643,8 @@ class _DomainReader(_Reader):
                          _twin_hint(twin, "?") if twin else
                          (E._char_hint(odd) if odd else None) or "use letters, digits, '_' and inner '-'",
                          py.keys[pname])
+                if twin:
+                    self.look_alikes.setdefault(pn, twin)
                 pn = twin or pn  # bound under the name its uses are written with: no 'unbound variable' for each
             if not isinstance(ptype.value, str):
                 self.err(f"parameter '{pname}' of '{name}' needs a type", "write 'x: item' or 'm: 0..capacity'",
@@ -637,6 +662,7 @@ class _DomainReader(_Reader):
                 t: str | E.TypeRange = self.resolver(ptype, sig, constants).type_range(r, {})
             else:
                 t = ptype.value.strip()
+                t = self.look_alikes.get(t, t)  # a type refused for a look-alike, spelt so: said where declared
                 if t == INT_TYPE:
                     self.err(f"parameter '{pname}' of '{name}' needs a range, not 'int'",
                              "integer parameters range over a finite interval such as 0..capacity", ptype.loc)
@@ -812,7 +838,7 @@ class _DomainReader(_Reader):
             return None
         prefix = "forall "
         try:
-            q = E.parse(prefix + y.value + ": true", "formula")
+            q = E.parse(prefix + self.ascii_uses(y.value) + ": true", "formula")
         except E.ExprSyntaxError as e:
             self.err(e.message, "write variables such as '?x - item, ?b - bank'",
                      y.offset_loc(max(e.offset - len(prefix), 0)))

@@ -357,7 +357,7 @@ def test_a_look_alike_character_is_named_with_its_code_point():
     errors = _errors(LAMP.replace("    effect: lit\n", "    precondition: not \u0430\n    effect: lit\n")
                      .replace("    cost: COST\n", ""))
     assert errors == ["domain.yaml:9:23: unexpected character '\u0430' (U+0430 CYRILLIC SMALL LETTER A) in formula "
-                      "(names and operators are ASCII; a look-alike from another alphabet? retype it)"]
+                      "(names and operators are ASCII: it looks like 'a'; retype it)"]
 
 
 def test_an_unbound_variable_in_a_constraint_or_goal_is_not_told_to_be_a_parameter():
