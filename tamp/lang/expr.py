@@ -620,6 +620,8 @@ def parse(text: str, kind: str = "formula") -> Expr:
         raise ExprSyntaxError(msg, offset, f"expected {_HINTS[kind]}") from None
     except UnexpectedCharacters as e:
         at = e.pos_in_stream
+        if text[at:at + 1] == "?" and not text[at + 1:at + 2].isascii():  # '?\u0430': the letter, not the '?'
+            at += 1
         ch = text[at] if at < len(text) else "?"
         fraction = re.match(r"[0-9]*\.[0-9]+", text[at:]) if ch == "." and at and text[at - 1].isdigit() else None
         if fraction:  # '1.5': the integer part is a token already

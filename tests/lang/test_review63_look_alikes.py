@@ -75,3 +75,18 @@ def test_a_look_alike_type_of_problem_objects_names_the_letter():
     problem = DEFAULT.replace("  bank: [left, right]", f"  b{A}nk: [left, right]")
     errors = text_errors(RIVER, problem)
     assert errors == [f"problem.yaml:6:3: unknown type 'b{A}nk' in objects ({CYR_A} looks like 'a': write 'bank')"]
+
+
+def test_a_look_alike_quantified_variable_names_the_letter():
+    # it was "unexpected character '?' in constraint (expected 'forbid <formula>' or 'always <formula>')"
+    errors = text_errors(RIVER.replace("forbid exists ?a ?b", f"forbid exists ?{A} ?b"))
+    assert errors == [f"domain.yaml:32:20: unexpected character {CYR_A} in constraint (names and operators are "
+                      "ASCII: it looks like 'a'; retype it)"]
+
+
+def test_a_look_alike_problem_number_names_the_letter():
+    # it was "unknown number 'c\u0430pacity' (declare it under 'numbers' in the domain; did you mean 'capacity'?)"
+    problem = (PROBLEMS / "missionaries-3-3.yaml").read_text().replace("capacity: 2", f"c{A}pacity: 2")
+    errors = text_errors(MISSIONARIES, problem)
+    assert errors == [f"problem.yaml:7:3: unknown number 'c{A}pacity' (declare it under 'numbers' in the domain; "
+                      f"{CYR_A} looks like 'a': write 'capacity')"]
