@@ -19,6 +19,8 @@ from tamp.lang.model import INT_TYPE, ROOT_TYPE, Signature, is_subtype
 from tamp.words import plural
 
 BOOL = "bool"
+# PDDL's connectives and effect words, which a PDDL head written with a look-alike letter was surely meant to be
+_PDDL_WORDS = ("and", "or", "not", "imply", "exists", "forall", "when", "increase", "decrease", "assign")
 
 
 def closest(name: str, candidates: Iterable[str]) -> str | None:
@@ -213,6 +215,8 @@ class Resolver:
 
         close = difflib.get_close_matches(e.name, known + list(E.BUILTINS), n=1)
         hint = f"did you mean '{close[0]}'?" if close else suggest(e.name, known)  # built-ins suggested, never listed
+        # '(\u0430nd ...)' with a Cyrillic '\u0430' in PDDL: the connective, named with the letter
+        hint = E.look_alike_hint(e.name, [*known, *E.BUILTINS, *_PDDL_WORDS]) or hint
         self._err(f"unknown predicate or function '{e.name}'", hint, e)
         for a in e.args:  # still report errors inside the arguments
             self._resolve(a, scope)

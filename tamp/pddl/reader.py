@@ -69,6 +69,10 @@ class _Reader:
         self.as_var: set[str] = set()  # parameters written without '?' in the action being read
         self.redeclared: set[str] = set()  # constants listed again among the objects
         self.look_alikes: dict[str, tuple[Sym, str]] = {}  # ASCII twin -> (a look-alike name, 'the type ...')
+        self.var_twins: dict[str, tuple[Sym, str]] = {}  # the same for the quantified variables of a formula
+        # "not a standard PDDL name" for a name with a look-alike letter: said at the end unless its uses make
+        # it an error (``finish``), which says more, so that one name gets one message
+        self.deferred: list[tuple[Sym, str, str]] = []
 
     # -- errors
     def err(self, msg: str, hint: str, at) -> None:
@@ -86,6 +90,12 @@ class _Reader:
                   f"the first is at {self._at(first)}; standard PDDL has each section once: join them", s)
 
     def finish(self) -> None:
+        used = {m.group(1) for e in self.errors for m in [_UNKNOWN.match(e.message)] if m} & set(self.look_alikes)
+        folded = {id(self.look_alikes[t][0]) for t in used}
+        for n, msg, hint in self.deferred:
+            if id(n) not in folded:
+                self.warn(msg, hint, n)
+        self.deferred = []
         if self.errors:
             self.errors = fold_look_alikes(self.errors, self.look_alikes, _UNKNOWN, self.src)
             self.errors.sort(key=lambda e: (e.location.line, e.location.col))
@@ -122,7 +132,8 @@ class _Reader:
                 order = order_hint("give the domain first" if kind == "domain" else "give the problem second")
                 self.fatal(f"this is a {other} file, given where the {kind} belongs", order, head)
             self.fatal(f"expected '({kind} NAME)', got '({head[0]} ...)'", "", head)
-        self.name(head[1], kind)
+        if self.name(head[1], kind) and not head[1].isascii() and E.ascii_twin(str(head[1])) is not None:
+            self.refuse_look_alike(head[1], f"{kind} name")  # it names the puzzle in every output: as in YAML
         sections = []
         for s in d[2:]:
             if not isinstance(s, SList) or not s or not isinstance(s[0], Sym) or not s[0].startswith(":"):
@@ -139,7 +150,7 @@ class _Reader:
             return key
         close = difflib.get_close_matches(key, known, n=1)
         if close and close[0] in DOMAIN_SECTIONS + PROBLEM_SECTIONS:
-            self.err(f"unknown section '{key}'", f"did you mean '{close[0]}'?", s)
+            self.err(f"unknown section '{key}'", E.look_alike_hint(key, close) or f"did you mean '{close[0]}'?", s)
             return close[0]
         return key
 
@@ -149,9 +160,22 @@ class _Reader:
             self.err(f"the {what} name {n} holds '\"'", "PDDL names are words, not quoted strings: drop the quotes", n)
             return False
         if not PDDL_NAME.match(n) and not n.startswith("?"):
-            self.warn(f"'{n}' is not a standard PDDL name", "PDDL names are a letter, then letters, digits, '-' "
-                      "and '_'; other planners may refuse it", n)
+            msg, hint = (f"'{n}' is not a standard PDDL name", "PDDL names are a letter, then letters, digits, '-' "
+                         "and '_'; other planners may refuse it")
+            if not n.isascii() and E.ascii_twin(str(n)) is not None:
+                self.deferred.append((n, msg, hint))
+            else:
+                self.warn(msg, hint, n)
         return True
+
+    def refuse_look_alike(self, n: Sym, what: str) -> None:
+        """A name with a look-alike letter that no use in the files checks ('dr\u0456ve', a Cyrillic '\u0456'): it
+        is shown in plans and messages as the ASCII name it is not, so it is refused, the letter named (as the
+        YAML reader refuses every declared name with one)."""
+        odd = next(c for c in n if not c.isascii())
+        self.deferred = [d for d in self.deferred if d[0] is not n]
+        self.err(f"'{n}' is not a valid {what}: it has the character {E._char(odd)}",
+                 f"names are ASCII: write '{E.ascii_twin(str(n))}'", n)
 
     def declare_objects(self, s: SList, types: dict, into: dict, what: str, clash: dict,
                         constants: Mapping[str, str] = {}) -> None:
@@ -204,8 +228,8 @@ class _Reader:
                 self.refuse(f"the requirement '{r}' ({REFUSED[r]})", r)
             elif r not in SUPPORTED:
                 close = difflib.get_close_matches(str(r), SUPPORTED + tuple(REFUSED), n=1)
-                self.err(f"unknown requirement '{r}'",
-                         f"did you mean '{close[0]}'?" if close else f"tamp reads {SUPPORTED_TEXT}", r)
+                self.err(f"unknown requirement '{r}'", E.look_alike_hint(str(r), SUPPORTED + tuple(REFUSED)) or
+                         (f"did you mean '{close[0]}'?" if close else f"tamp reads {SUPPORTED_TEXT}"), r)
 
     # -- typed lists: a b - t c ?x - u
     def typed_list(self, items: list, what: str, variables: bool = False) -> list[tuple[Sym, str]]:
@@ -360,6 +384,10 @@ class _Reader:
         if not decls:
             self.err(f"'{kind}' declares no variable", "", x)
             return None
+        for v, _ in decls:  # '?\u043ek' with a Cyrillic '\u043e': its uses written '?ok' are one error (``fold_vars``)
+            twin = E.ascii_twin(str(v)[1:]) if not v.isascii() and v.startswith("?") else None
+            if twin is not None:
+                self.var_twins.setdefault(twin, (v, f"the variable '{v}'"))
         return tuple(E.VarDecl(v[1:], t, pos=v.pos) for v, t in decls)
 
 
@@ -417,7 +445,7 @@ def _too_long(x) -> bool:
     return len(x) > E.MAX_DIGITS and _numeral(str(x))
 
 
-_UNKNOWN = re.compile(r"unknown (?:type|object|name) '([^']+)'")
+_UNKNOWN = re.compile(r"unknown (?:type|object|name|predicate or function|predicate|function) '([^']+)'")
 _UNBOUND = re.compile(r"unbound variable '\?([^']+)'")
 
 
@@ -577,6 +605,7 @@ class _DomainReader(_Reader):
                 t = ROOT_TYPE
             arg_types.append(t)
         into[n] = Signature(n, tuple(arg_types), self.src.loc(p.pos))
+        self.note_look_alike(p[0], what, into)
 
     def functions(self, s: SList, types: dict, into: dict) -> None:
         items = list(s[1:])
@@ -613,6 +642,7 @@ class _DomainReader(_Reader):
     def action(self, s: SList, sig: dict, constants: dict) -> Action | None:
         n_errors = len(self.errors)
         self.as_var = set()
+        self.var_twins = {}
         if len(s) < 2 or not isinstance(s[1], Sym):
             self.err("expected '(:action NAME :parameters (...) :precondition ... :effect ...)'", "", s)
             return None
@@ -620,6 +650,8 @@ class _DomainReader(_Reader):
             self.err("the action has no name", f"write '(:action NAME {s[1]} ...)'", s[1])
             return None
         name = str(s[1])
+        if not name.isascii() and E.ascii_twin(name) is not None:
+            self.refuse_look_alike(s[1], "action name")  # 'dr\u0456ve' in a plan reads as 'drive'
         fields: dict[str, object] = {}
         keys: dict[str, Sym] = {}
         i = 2
@@ -631,6 +663,7 @@ class _DomainReader(_Reader):
                 continue
             if k not in (":parameters", ":precondition", ":effect"):
                 hint = "durative actions are not supported" if k in (":duration", ":condition") else \
+                    E.look_alike_hint(str(k), (":parameters", ":precondition", ":effect")) or \
                     "an action has :parameters, :precondition and :effect"
                 self.err(f"unknown key '{k}' in action '{name}'", hint, k)
                 i += 2
@@ -684,6 +717,9 @@ class _DomainReader(_Reader):
             twin = E.ascii_twin(p[1:]) if isinstance(p, Sym) and p.startswith("?") and not p.isascii() else None
             if twin is not None and twin not in scope:
                 twins.setdefault(twin, (p, f"the parameter '{p}' of '{name}'"))
+        for twin, decl in self.var_twins.items():  # an 'exists' or 'forall' variable declared with one
+            if twin not in scope:
+                twins.setdefault(twin, decl)
         if twins:
             self.errors[n_errors:] = fold_look_alikes(self.errors[n_errors:], twins, _UNBOUND, self.src, "?")
         if len(self.errors) > n_errors:
@@ -884,11 +920,15 @@ class _ProblemReader(_Reader):
             if len(goal_form) != 2:
                 self.err("'(:goal ...)' holds one formula", "join several with '(and ...)'", goal_form)
             else:
+                n_errors = len(self.errors)
                 f = self.formula(goal_form[1], "the goal")
                 if f is not None:
                     res = Resolver(d.types, d.predicates, d.functions, (), objects, self.reporter(), False,
                                    located_warner(self.src.loc))
                     goal = res.formula(f, {})
+                if self.var_twins:  # the uses of a quantified variable declared with a look-alike: one error
+                    self.errors[n_errors:] = fold_look_alikes(self.errors[n_errors:], self.var_twins, _UNBOUND,
+                                                              self.src, "?")
         self.finish()
         init_loc = self.src.loc(init_forms[0].pos) if init_forms else self.src.loc(0)
         p = Problem(str(name), d.name, objects, {}, frozenset(facts), values, goal, None, self.file, init_loc,
