@@ -503,6 +503,23 @@ def _exponent(text: str, at: int) -> tuple[str, int, str] | None:
     return f"'{literal}' is not a number here: numbers are integers written out, no exponent", digits.start(), hint
 
 
+_RADIX = {"x": ("hexadecimal", 16), "b": ("binary", 2), "o": ("octal", 8)}
+
+
+def _radix(text: str, at: int) -> tuple[str, int, str] | None:
+    """'0x10' read as the integer 0 and the name 'x10' (as '0b11', '0o10'): the error (message, offset, hint) saying
+    that numbers are decimal, in the YAML reader's words for a YAML value written so, or None."""
+    m = re.match(r"([xX][0-9a-fA-F_]+|[bB][01_]+|[oO][0-7_]+)(?![\w-])", text[at:])
+    if m is None or at == 0 or text[at - 1] != "0" or (at >= 2 and (text[at - 2].isalnum() or text[at - 2] in "_.")):
+        return None
+    literal = "0" + m.group()
+    form, base = _RADIX[m.group()[0].lower()]
+    digits = m.group()[1:].replace("_", "")
+    value = int(digits, base) if digits and len(digits) <= 16 else None
+    return (f"'{literal}' is {form} notation for {value if value is not None else 'a number'}: tamp reads numbers "
+            "as written, in decimal", at - 1, f"write {value}" if value is not None else "write it in decimal")
+
+
 _OCTAL = frozenset("01234567_")
 
 
@@ -605,6 +622,9 @@ def parse(text: str, kind: str = "formula") -> Expr:
         exponent = _exponent(text, offset) if tok.type != "$END" else None
         if exponent is not None:
             raise ExprSyntaxError(*exponent) from None
+        radix = _radix(text, offset) if tok.type != "$END" else None
+        if radix is not None:
+            raise ExprSyntaxError(*radix) from None
         # 'p and or q', 'and p': the stray 'or' or 'and' read as an atom, so the parser stops at the next name
         stray = re.search(r"(?<![\w?-])(and|or|implies)\s*$", text[:offset]) if tok.type != "$END" else None
         stray = _stray_operator(text, stray.start(1), stray.group(1), kind) if stray is not None else None

@@ -442,6 +442,16 @@ def _bool_hint(y: Y) -> str:
     return ""
 
 
+def _zero_hint(y: Y) -> str:
+    """YAML 1.1 reads a number with a leading zero as octal, and one with an 8 or 9 in it ('09', '008') as text:
+    say so, and the number meant, where a number was expected (the expressions read '09' as 9)."""
+    v = y.value
+    if y.style is None and isinstance(v, str) and re.fullmatch(r"[+-]?0[0-9_]+", v) and re.search(r"[89]", v):
+        return (f"; YAML 1.1 reads a leading zero as octal, and '{v}', which has an 8 or a 9, as text: write "
+                f"{int(v.replace('_', ''))}, no leading zero")
+    return ""
+
+
 def _describe(y: Y) -> str:
     v = y.value
     if y.is_map:
@@ -614,7 +624,8 @@ class _DomainReader(_Reader):
                     continue
                 n = self.last_twin  # declared in its place: its uses raise nothing more
             if v.value is not None and (not isinstance(v.value, int) or isinstance(v.value, bool)):
-                self.err(f"the default of number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
+                self.err(f"the default of number '{n}' must be an integer", f"got {_describe(v)}{_zero_hint(v)}",
+                         v.loc)
                 out[n] = None  # still declared (the file is refused): its uses raise nothing more
                 continue
             if v.value is not None and abs(v.value) > NUMBER_LIMIT:
@@ -1093,7 +1104,7 @@ class _ProblemReader(_Reader):
                          y.keys[n])
                 continue
             if not isinstance(v.value, int) or isinstance(v.value, bool):
-                self.err(f"number '{n}' must be an integer", f"got {_describe(v)}", v.loc)
+                self.err(f"number '{n}' must be an integer", f"got {_describe(v)}{_zero_hint(v)}", v.loc)
                 continue
             if abs(v.value) > NUMBER_LIMIT:
                 self.err(f"number '{n}' is {show_int(v.value)}, beyond +-2**62 ({NUMBER_LIMIT:,})",
