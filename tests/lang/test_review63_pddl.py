@@ -110,3 +110,9 @@ def test_an_object_with_a_look_alike_used_as_written_is_still_legal_and_warned_o
     code, err = _cli(capsys, tmp_path, ROADS, problem)
     assert code == 0 and err == [f"tamp: warning: p.pddl:3:21: '{E_}' is not a standard PDDL name (PDDL names are a "
                                  "letter, then letters, digits, '-' and '_'; other planners may refuse it)"], err
+
+
+def test_a_problem_name_with_a_look_alike_is_refused_too():
+    assert _errors(ROADS, ROADS_1.replace("(problem roads-1)", f"(problem r{O}ads-1)")) == [
+        f"problem.pddl:1:18: 'r{O}ads-1' is not a valid problem name: it has the character {CYR_O} (names are ASCII: "
+        "write 'roads-1')"]
