@@ -67,19 +67,21 @@ def _why_not(n: str) -> str:
     if n in E.KEYWORDS:
         return f"'{n}' is a keyword of tamp's formulas ({', '.join(sorted(E.KEYWORDS))})"
     if not (n[:1].isascii() and (n[:1].isalpha() or n[:1] == "_")):
-        return f"it starts with '{n[:1]}'"
+        return f"it starts with {E._char(n[:1])}"  # beyond ASCII its code point: 'а' shows as 'a' otherwise
     if "--" in n:
         return "it has '--'"
     if n.endswith("-"):
         return "it ends with '-'"
     bad = next((c for c in n if not (c.isascii() and (c.isalnum() or c in "_-"))), "?")
-    return f"it holds '{bad}'"
+    return f"it holds {E._char(bad)}"
 
 
 def _check_name(n: str, what: str) -> str:
     """``n``, checked: tamp's parser must read it as this one name."""
     if not _NAME.match(n) or n in E.KEYWORDS:
+        twin = E.ascii_twin(n) if not n.isascii() else None  # 'l\u0435ft': the letter named, the name it looks like
         raise NotExpressible(f"the {what} '{n}' cannot be written in tamp's YAML syntax: {_why_not(n)}",
+                             f"names are ASCII: rename it '{twin}' in the PDDL file" if twin else
                              f"{NAME_RULE}: rename it in the PDDL file", n)
     return n
 

@@ -116,3 +116,18 @@ def test_a_problem_name_with_a_look_alike_is_refused_too():
     assert _errors(ROADS, ROADS_1.replace("(problem roads-1)", f"(problem r{O}ads-1)")) == [
         f"problem.pddl:1:18: 'r{O}ads-1' is not a valid problem name: it has the character {CYR_O} (names are ASCII: "
         "write 'roads-1')"]
+
+
+def test_converting_an_object_with_a_look_alike_names_the_letter(capsys, tmp_path):
+    # it was "... cannot be written in tamp's YAML syntax: it holds '\u0435'" (NAME_RULE as the hint), the letter
+    # indistinguishable from the ASCII 'e'
+    problem = ROADS_1.replace("(:objects a b c d e", f"(:objects a b c d l{E_}ft").replace(" e)", f" l{E_}ft)") \
+        .replace("(road a e)", f"(road a l{E_}ft)").replace("(road d e)", f"(road d l{E_}ft)")
+    d, p = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    d.write_text(ROADS)
+    p.write_text(problem)
+    code = main(["convert", "-o", str(tmp_path / "out"), str(d), str(p)])
+    err = capsys.readouterr().err
+    assert code == 2 and "Traceback" not in err
+    assert f"tamp: error: {p}:3:21: the object 'l{E_}ft' cannot be written in tamp's YAML syntax: it holds {CYR_E} " \
+           "(names are ASCII: rename it 'left' in the PDDL file)" in err.splitlines(), err
