@@ -19,6 +19,8 @@ from tamp.lang.model import INT_TYPE, ROOT_TYPE, Signature, is_subtype
 from tamp.words import plural
 
 BOOL = "bool"
+# PDDL's connectives and effect words, which a PDDL head written with a look-alike letter was surely meant to be
+_PDDL_WORDS = ("and", "or", "not", "imply", "exists", "forall", "when", "increase", "decrease", "assign")
 
 
 def closest(name: str, candidates: Iterable[str]) -> str | None:
@@ -33,9 +35,17 @@ def closest(name: str, candidates: Iterable[str]) -> str | None:
     return close[0] if close else None
 
 
-def suggest(name: str, candidates: Iterable[str], limit: int = 8) -> str:
-    """A 'did you mean' hint, or a list of what is known (the first ``limit``)."""
+def suggest(name: str, candidates: Iterable[str], limit: int = 8, look_alike: bool = True) -> str:
+    """A 'did you mean' hint, or a list of what is known (the first ``limit``); with ``look_alike``, a name and a
+    candidate alike on screen but for a look-alike letter ('b\u0430nk', 'bank') get the letter named instead."""
     cands = sorted(set(candidates))
+    alike = E.look_alike_hint(name, cands) if look_alike else None
+    if alike is not None:  # 'b\u0430nk' for 'bank': "did you mean 'bank'?" would show the same word twice
+        return alike
+    twin = next((c for c in cands if not c.isascii() and E.ascii_look(c) == name), None) \
+        if look_alike and name.isascii() else None
+    if twin is not None:  # 'bank' for a declared 'b\u0430nk'
+        return f"did you mean the declared '{twin}'? in it {E.look_alike_note(twin)}: write '{name}' where it is declared"
     close = closest(name, cands)
     if close:
         return f"did you mean '{close}'?"
@@ -205,6 +215,8 @@ class Resolver:
 
         close = difflib.get_close_matches(e.name, known + list(E.BUILTINS), n=1)
         hint = f"did you mean '{close[0]}'?" if close else suggest(e.name, known)  # built-ins suggested, never listed
+        # '(\u0430nd ...)' with a Cyrillic '\u0430' in PDDL: the connective, named with the letter
+        hint = E.look_alike_hint(e.name, [*known, *E.BUILTINS, *_PDDL_WORDS]) or hint
         self._err(f"unknown predicate or function '{e.name}'", hint, e)
         for a in e.args:  # still report errors inside the arguments
             self._resolve(a, scope)

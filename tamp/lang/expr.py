@@ -503,6 +503,23 @@ def _exponent(text: str, at: int) -> tuple[str, int, str] | None:
     return f"'{literal}' is not a number here: numbers are integers written out, no exponent", digits.start(), hint
 
 
+_RADIX = {"x": ("hexadecimal", 16), "b": ("binary", 2), "o": ("octal", 8)}
+
+
+def _radix(text: str, at: int) -> tuple[str, int, str] | None:
+    """'0x10' read as the integer 0 and the name 'x10' (as '0b11', '0o10'): the error (message, offset, hint) saying
+    that numbers are decimal, in the YAML reader's words for a YAML value written so, or None."""
+    m = re.match(r"([xX][0-9a-fA-F_]+|[bB][01_]+|[oO][0-7_]+)(?![\w-])", text[at:])
+    if m is None or at == 0 or text[at - 1] != "0" or (at >= 2 and (text[at - 2].isalnum() or text[at - 2] in "_.")):
+        return None
+    literal = "0" + m.group()
+    form, base = _RADIX[m.group()[0].lower()]
+    digits = m.group()[1:].replace("_", "")
+    value = int(digits, base) if digits and len(digits) <= 16 else None
+    return (f"'{literal}' is {form} notation for {value if value is not None else 'a number'}: tamp reads numbers "
+            "as written, in decimal", at - 1, f"write {value}" if value is not None else "write it in decimal")
+
+
 _OCTAL = frozenset("01234567_")
 
 
@@ -539,33 +556,56 @@ _LOOK_ALIKES = str.maketrans(
     "ABEZHIKMNOPTYX")
 
 
+def _plain_letter(ch: str) -> str:
+    """The ASCII letter ``ch`` looks like ('a' for a Cyrillic '\u0430'), '' if none, ``ch`` itself if ASCII."""
+    if ch.isascii():
+        return ch
+    import unicodedata  # an error's detail only
+
+    plain = ch.translate(_LOOK_ALIKES)
+    if plain == ch:
+        plain = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode()
+    return plain if len(plain) == 1 else ""
+
+
+def ascii_look(text: str) -> str | None:
+    """The ASCII text ``text`` looks like (':typing' for ':typ\u0456ng'), None if a character has no ASCII
+    look-alike or ``text`` is ASCII already."""
+    out = [_plain_letter(ch) for ch in text]
+    twin = "".join(out)
+    return twin if all(out) and twin != text else None
+
+
 def ascii_twin(text: str) -> str | None:
     """The plain ASCII name ``text`` looks like ('bank' for 'b\u0430nk' with a Cyrillic '\u0430'), or None: a name
     with a look-alike letter is refused where it is declared, and its uses are surely written with the twin."""
-    import unicodedata  # an error's detail only
+    twin = ascii_look(text)
+    return twin if twin is not None and is_plain_name(twin) else None
 
-    out = []
-    for ch in text:
-        if ch.isascii():
-            out.append(ch)
-            continue
-        plain = ch.translate(_LOOK_ALIKES)
-        if plain == ch:
-            plain = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode()
-        if len(plain) != 1:
-            return None
-        out.append(plain)
-    twin = "".join(out)
-    return twin if twin != text and is_plain_name(twin) else None
+
+def look_alike_note(text: str) -> str:
+    """"'\u0430' (U+0430 CYRILLIC SMALL LETTER A) looks like 'a'" for each letter of ``text`` beyond ASCII that has
+    an ASCII look-alike: what a hint says, so that two names alike on screen are told apart."""
+    odd = dict.fromkeys(ch for ch in text if not ch.isascii() and _plain_letter(ch))
+    return ", ".join(f"{_char(ch)} looks like '{_plain_letter(ch)}'" for ch in odd)
+
+
+def look_alike_hint(text: str, candidates) -> str | None:
+    """A hint for ``text`` written with a look-alike letter whose ASCII twin is among ``candidates`` (':typ\u0456ng'
+    for ':typing'): the letter named and the word to write; None otherwise."""
+    twin = ascii_look(text) if not text.isascii() else None
+    if twin is None or twin not in candidates:
+        return None
+    return f"{look_alike_note(text)}: write '{twin}'"
 
 
 def _char_hint(ch: str) -> str | None:
     """What a character beyond ASCII usually is: a look-alike of an ASCII one."""
     if ch.isascii():
         return None
-    import unicodedata
-
-    plain = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode()
+    if ch.translate(_LOOK_ALIKES) != ch:  # a Cyrillic or Greek letter that shows as the Latin one
+        return f"names and operators are ASCII: it looks like '{_plain_letter(ch)}'; retype it"
+    plain = _plain_letter(ch)
     return f"names and operators are ASCII: did you mean '{plain}'?" if plain else \
         "names and operators are ASCII; a look-alike from another alphabet? retype it"
 
@@ -582,6 +622,9 @@ def parse(text: str, kind: str = "formula") -> Expr:
         exponent = _exponent(text, offset) if tok.type != "$END" else None
         if exponent is not None:
             raise ExprSyntaxError(*exponent) from None
+        radix = _radix(text, offset) if tok.type != "$END" else None
+        if radix is not None:
+            raise ExprSyntaxError(*radix) from None
         # 'p and or q', 'and p': the stray 'or' or 'and' read as an atom, so the parser stops at the next name
         stray = re.search(r"(?<![\w?-])(and|or|implies)\s*$", text[:offset]) if tok.type != "$END" else None
         stray = _stray_operator(text, stray.start(1), stray.group(1), kind) if stray is not None else None
@@ -597,6 +640,8 @@ def parse(text: str, kind: str = "formula") -> Expr:
         raise ExprSyntaxError(msg, offset, f"expected {_HINTS[kind]}") from None
     except UnexpectedCharacters as e:
         at = e.pos_in_stream
+        if text[at:at + 1] == "?" and not text[at + 1:at + 2].isascii():  # '?\u0430': the letter, not the '?'
+            at += 1
         ch = text[at] if at < len(text) else "?"
         fraction = re.match(r"[0-9]*\.[0-9]+", text[at:]) if ch == "." and at and text[at - 1].isdigit() else None
         if fraction:  # '1.5': the integer part is a token already
