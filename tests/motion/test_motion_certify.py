@@ -27,17 +27,27 @@ def test_audit_geometry_agrees_with_the_checker(scene):
 
 @pytest.mark.parametrize("name", ALL)
 def test_200_returned_paths_per_planner_never_touch_at_0001_rad(name):
-    """100 seeds, raw and shortcut: 200 paths per planner, none touching at 0.001 rad (independent geometry)."""
+    """100 seeds, raw and shortcut: 200 paths per planner, none touching at 0.001 rad (independent geometry).
+
+    One plan per seed gives both: ``raw_path`` is the path a plan without shortcutting returns (the shortcut
+    draws only after it), checked here for the first seeds."""
     sc = SCENES["report"]()
     touching, solved = [], 0
+
+    def plan(seed: int, shortcut: bool):
+        query = MotionQuery(space_info(sc.world), sc.start, sc.goal)
+        return make_planner(name, shortcut=shortcut, **QUICK.get(name, {})).plan(
+            query, Budget(max_iterations=20_000), np.random.default_rng(seed))
+
     for seed in range(100):
-        for shortcut in (False, True):
-            query = MotionQuery(space_info(sc.world), sc.start, sc.goal)
-            res = make_planner(name, shortcut=shortcut, **QUICK.get(name, {})).plan(
-                query, Budget(max_iterations=20_000), np.random.default_rng(seed))
-            if res:
-                solved += 1
-                if path_touches(sc.world, res.path, 0.001):
+        res = plan(seed, True)
+        if seed < 5:
+            plain = plan(seed, False)
+            assert bool(plain) == bool(res) and (not res or np.array_equal(plain.path, res.raw_path))
+        if res:
+            solved += 2
+            for shortcut, path in ((False, res.raw_path), (True, res.path)):
+                if path_touches(sc.world, path, 0.001):
                     touching.append((seed, shortcut))
     assert solved >= 190
     assert touching == []

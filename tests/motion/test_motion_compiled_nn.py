@@ -149,7 +149,7 @@ def test_a_tree_answers_alike_with_and_without_the_kernel(kinds, metric):
     the kernel as from numpy's scan, KD-tree and windows."""
     space = _space(len(kinds), kinds, metric)
     rng = np.random.default_rng(2)
-    fast, slow = Tree(space, blocks=True), Tree(space, blocks=True, compiled=False, kd_from=300)
+    fast, slow = Tree(space, blocks=True, compiled=True), Tree(space, blocks=True, compiled=False, kd_from=300)
     assert fast.compiled and not slow.compiled
     for tree in (fast, slow):
         tree.add(space.sample(np.random.default_rng(0)))
@@ -170,6 +170,14 @@ def test_a_tree_answers_alike_with_and_without_the_kernel(kinds, metric):
         if round_no == 12:
             fast.kill_subtree(40), slow.kill_subtree(40)
             assert all(not fast.is_dead(fast.nearest(q)) for q in space.samples(rng, 20))
+
+
+def test_trees_use_the_kernel_up_to_four_joints():
+    """Where it pays (benchmarks/nn.py): from 5 joints on a KD-tree prunes little, and numpy's scan won."""
+    assert neighbours.COMPILED_MAX_DIM == 4
+    for dim in range(1, 8):
+        assert Tree(JointSpace.torus(dim)).compiled is (dim <= 4)
+        assert Tree(JointSpace.torus(dim), compiled=True).compiled and not Tree(JointSpace.torus(dim), compiled=False).compiled
 
 
 @pytest.mark.parametrize("name", ["rrt", "goal-bias-rrt", "rrt-connect", "rrt-star"])

@@ -1,7 +1,7 @@
 """Nearest neighbours on the joint space: a linear scan for small trees, a periodic KD-tree past a crossover.
 
-Where the compiled exact KD-tree (``_nearest.c``) is built, trees ask it for every nearest node instead
-(``Tree.compiled``), and this module answers their radius queries only; without it (no C compiler at
+Where the compiled exact KD-tree (``_nearest.c``) is built, trees of up to ``COMPILED_MAX_DIM`` joints ask it
+for every nearest node instead (``Tree.compiled``), and this module answers their radius queries only; without it (no C compiler at
 install, or ``TAMP_PURE_PYTHON=1``) it answers everything, the same nodes, more slowly on large trees.
 
 A linear scan over a preallocated joints x nodes array costs one vectorised
@@ -37,7 +37,8 @@ import numpy as np
 from tamp.motion.planners.ahead import AHEAD_DIMS, Ahead
 from tamp.motion.space import JointSpace
 
-__all__ = ["Neighbours", "kd_from_dim", "IMPORT_HEADROOM", "compiled_kdtree", "backend", "pure_python", "PURE_ENV"]
+__all__ = ["Neighbours", "kd_from_dim", "IMPORT_HEADROOM", "compiled_kdtree", "backend", "pure_python", "PURE_ENV",
+           "COMPILED_MAX_DIM"]
 
 IMPORT_HEADROOM = 1.0  # s of budget left for scipy.spatial's import (0.25 s idle, up to ~0.6 s on a loaded machine)
 
@@ -58,6 +59,11 @@ def kd_from_dim(dim: int, blocks: bool = False) -> int:
 TWO_PI = 2.0 * math.pi
 TAIL_SHARE = 8  # the KD-tree is rebuilt when the unindexed newest nodes outgrow 1/TAIL_SHARE of the indexed ones
 
+# Joints up to which trees use the compiled KD-tree (benchmarks/nn.py, uniform nodes, one query and one insertion
+# a round): at 2-4 joints 0.06-0.66 of the scan's time at every size from 100 to 32,000 nodes; at 5 it lost at
+# 250-1,000 nodes (1.04-1.19x), at 6 between 500 and 4,000 (up to 1.16x) and at 10 from 250 on (3.4x at
+# 4,000-8,000: a KD-tree prunes little in many dimensions).
+COMPILED_MAX_DIM = 4
 PURE_ENV = "TAMP_PURE_PYTHON"  # set (1, yes, true, on): trees use numpy's neighbours even where the kernel is built
 _UNSET = ("", "0", "no", "false", "off")  # values of TAMP_PURE_PYTHON that leave the compiled kernel on
 
@@ -87,7 +93,8 @@ def _compiled_kdtree():
 def backend() -> str:
     """Which nearest-neighbour code new trees use, and why: for benchmark headers and test messages."""
     if compiled_kdtree() is not None:
-        return "compiled KD-tree (tamp/motion/planners/_nearest.c)"
+        return (f"compiled KD-tree (tamp/motion/planners/_nearest.c) up to {COMPILED_MAX_DIM} joints; "
+                "numpy's scan and scipy's KD-tree beyond")
     why = f"{PURE_ENV}={os.environ.get(PURE_ENV)}" if pure_python() else \
         "the compiled KD-tree is not built: pip install compiles it, with a C compiler and Python's headers"
     return f"numpy scan and scipy's KD-tree ({why})"

@@ -1,7 +1,8 @@
 """A search tree over a preallocated, growing array, with wrap-aware neighbour queries.
 
 A nearest-neighbour query goes to the compiled KD-tree (``_nearest.c``, the
-same answers in about a microsecond at any size) where it is built, else to
+same answers in about a microsecond at any size) where it is built and the
+space has at most ``COMPILED_MAX_DIM`` joints, else to
 ``Neighbours`` (a linear scan for small trees, a periodic KD-tree past
 ``kd_from_dim`` nodes: 4,000 to 64,000, by the dimension and whether targets
 are asked in blocks). Radius queries (RRT*) always go to ``Neighbours``.
@@ -21,7 +22,7 @@ from typing import Callable
 import numpy as np
 
 from tamp.motion.planners.ahead import AHEAD_DIMS, Ahead
-from tamp.motion.planners.neighbours import Neighbours, compiled_kdtree
+from tamp.motion.planners.neighbours import COMPILED_MAX_DIM, Neighbours, compiled_kdtree
 from tamp.motion.space import JointSpace
 
 __all__ = ["Tree"]
@@ -33,9 +34,10 @@ class Tree:
 
     def __init__(self, space: JointSpace, capacity: int = 256, kd_from: int | None = None,
                  seconds_left: Callable[[], float] | None = None, blocks: bool = False,
-                 compiled: bool = True) -> None:
+                 compiled: bool | None = None) -> None:
         """``blocks``: the caller asks its targets in blocks (``nearest_of``), so the KD-tree pays sooner.
-        ``compiled``: nearest neighbours from the compiled KD-tree where it is built (False: always numpy's)."""
+        ``compiled``: nearest neighbours from the compiled KD-tree where it is built: None, with at most
+        ``COMPILED_MAX_DIM`` joints (where it pays); True, with any number (benchmarks/nn.py); False, never."""
         self.space = space
         self.cols = np.empty((space.dim, capacity))  # nodes as columns: the neighbour scan's layout
         self.q = self.cols.T  # the same memory as rows (one write per node)
@@ -48,7 +50,8 @@ class Tree:
         self._index = Neighbours(space, kd_from, seconds_left, blocks)
         # Targets known ahead, answered a window at a time, where that is exactly the scan (see ahead.py).
         self._ahead = Ahead() if space.dim in AHEAD_DIMS and space.l1 and bool(space.continuous.all()) else None
-        kd = compiled_kdtree() if compiled else None
+        use = space.dim <= COMPILED_MAX_DIM if compiled is None else compiled
+        kd = compiled_kdtree() if use else None
         self._exact = None if kd is None else kd(space.continuous.tolist(), space.l1)  # the compiled KD-tree
 
     def __len__(self) -> int:
