@@ -3,18 +3,15 @@ root, and the look-alike letter named where a name is used, not only where it is
 
 from __future__ import annotations
 
+import pytest
+
 from tamp.cli import main
 from tests.conftest import DOMAINS, PROBLEMS, text_errors
+from tests.lang.test_review58_look_alikes import A, CYR_A, DEFAULT, E_, O, RIVER, _hint
 
-RIVER, DEFAULT = (DOMAINS / "river.yaml").read_text(), (PROBLEMS / "default.yaml").read_text()
 MISSIONARIES = (DOMAINS / "missionaries.yaml").read_text()
-A, O, E_, I = "\u0430", "\u043e", "\u0435", "\u0456"  # Cyrillic a, o, ie, i
-CYR_A = f"'{A}' (U+0430 CYRILLIC SMALL LETTER A)"
+I = "\u0456"  # Cyrillic i
 CYR_I = f"'{I}' (U+0456 CYRILLIC SMALL LETTER BYELORUSSIAN-UKRAINIAN I)"
-
-
-def _hint(twin: str) -> str:
-    return f"(names are ASCII: write '{twin}'; its uses, written '{twin}', are not reported one by one)"
 
 
 # ------------------------------------------------------------------ item 1: one error at the root (YAML)
@@ -37,19 +34,17 @@ def test_a_look_alike_in_a_domain_number_is_one_error():
                       f"{_hint('capacity')}"]
 
 
-def test_a_look_alike_type_spelt_so_at_every_use_is_one_error():
+@pytest.mark.parametrize("name, what, at", [
     # it was 26 lines: the declaration, 'not a valid argument type' at each signature, 'unknown type' at each
     # parameter, then 'wrong arity' at every atom and an 'unexpected character' in the constraint
-    errors = text_errors(RIVER.replace("bank", f"b{A}nk"))
-    assert errors == [f"domain.yaml:4:15: 'b{A}nk' is not a valid type name: it has the character {CYR_A} "
-                      f"{_hint('bank')}"]
-
-
-def test_a_look_alike_predicate_spelt_so_at_every_use_is_one_error():
+    ("bank", "type name", "4:15"),
     # it was 8 lines: the declaration, then 'unexpected character' in each expression that uses it
-    errors = text_errors(RIVER.replace("farmer-at", f"f{A}rmer-at"))
-    assert errors == [f"domain.yaml:7:3: 'f{A}rmer-at' is not a valid predicate name: it has the character {CYR_A} "
-                      f"{_hint('farmer-at')}"]
+    ("farmer-at", "predicate name", "7:3"),
+])
+def test_a_look_alike_spelt_so_at_every_use_is_one_error(name, what, at):
+    odd = name.replace("a", A, 1)
+    errors = text_errors(RIVER.replace(name, odd))
+    assert errors == [f"domain.yaml:{at}: '{odd}' is not a valid {what}: it has the character {CYR_A} {_hint(name)}"]
 
 
 def test_a_look_alike_parameter_and_object_spelt_so_at_every_use_are_one_error_each():
