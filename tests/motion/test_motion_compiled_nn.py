@@ -176,8 +176,9 @@ def test_trees_use_the_kernel_up_to_four_joints():
     """Where it pays (benchmarks/nn.py): from 5 joints on a KD-tree prunes little, and numpy's scan won."""
     assert neighbours.COMPILED_MAX_DIM == 4
     for dim in range(1, 8):
-        assert Tree(JointSpace.torus(dim)).compiled is (dim <= 4)
-        assert Tree(JointSpace.torus(dim), compiled=True).compiled and not Tree(JointSpace.torus(dim), compiled=False).compiled
+        space = JointSpace.torus(dim)
+        assert Tree(space).compiled is (dim <= 4)
+        assert Tree(space, compiled=True).compiled and not Tree(space, compiled=False).compiled
 
 
 @pytest.mark.parametrize("name", ["rrt", "goal-bias-rrt", "rrt-connect", "rrt-star"])

@@ -1,8 +1,9 @@
 """Nearest neighbours on the joint space: a linear scan for small trees, a periodic KD-tree past a crossover.
 
-Where the compiled exact KD-tree (``_nearest.c``) is built, trees of up to ``COMPILED_MAX_DIM`` joints ask it
-for every nearest node instead (``Tree.compiled``), and this module answers their radius queries only; without it (no C compiler at
-install, or ``TAMP_PURE_PYTHON=1``) it answers everything, the same nodes, more slowly on large trees.
+Where the compiled exact KD-tree (``_nearest.c``) is built, trees of up to ``COMPILED_MAX_DIM`` joints ask
+it for every nearest node instead (``Tree.compiled``), and this module answers their radius queries only;
+without it (no C compiler at install, or ``TAMP_PURE_PYTHON=1``), and beyond that many joints, it answers
+everything: the same nodes, more slowly on large trees.
 
 A linear scan over a preallocated joints x nodes array costs one vectorised
 pass per query and nothing per insertion; it wins up to about ten thousand
