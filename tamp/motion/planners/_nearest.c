@@ -115,12 +115,6 @@ static inline double gap(const Tree *t, int k, double lo, double hi, double q) {
     return 0.0;
 }
 
-/* A joint's gap's share of the bound (the bound is the sum of the shares). */
-static inline double share(const Tree *t, double g) {
-    if (t->mode == MODE_ALL && t->l1) return g - PI;
-    return t->l1 ? g : g * g;
-}
-
 /* A lower bound on any key in the cell, from its per-joint gaps. */
 static inline double bound_of(const Tree *t, const double *gaps) {
     double s = 0.0;
@@ -142,7 +136,6 @@ typedef struct {
     const Tree *t;
     const double *q;
     double lo[MAX_DIM], hi[MAX_DIM], gaps[MAX_DIM];
-    double bound;  /* bound_of(gaps), kept as a running sum (its rounding is far inside the margin) */
     double best;
     int32_t best_i;
     double margin;
@@ -163,7 +156,7 @@ static void visit(Search *s, int32_t node) {
     }
     int k = t->split[node];
     double v = p[k];
-    double old_lo = s->lo[k], old_hi = s->hi[k], old_gap = s->gaps[k], old_bound = s->bound;
+    double old_lo = s->lo[k], old_hi = s->hi[k], old_gap = s->gaps[k];
     double gl = gap(t, k, old_lo, v, s->q[k]);  /* left: [lo, v] */
     double gr = gap(t, k, v, old_hi, s->q[k]);  /* right: [v, hi] */
     int left_first = gl <= gr;
@@ -171,17 +164,14 @@ static void visit(Search *s, int32_t node) {
         int left = side == 0 ? left_first : !left_first;
         int32_t child = left ? t->left[node] : t->right[node];
         if (child < 0) continue;
-        double g = left ? gl : gr;
-        double b = old_bound - share(t, old_gap) + share(t, g);
-        if (b > s->best + s->margin) continue;
-        s->gaps[k] = g;
-        s->bound = b;
+        s->gaps[k] = left ? gl : gr;
+        double b = bound_of(t, s->gaps);  /* summed afresh: a running sum would drift with long bounded joints */
+        if (b > s->best + s->margin + 1e-12 * fabs(b)) continue;
         if (left) s->hi[k] = v; else s->lo[k] = v;
         visit(s, child);
         s->lo[k] = old_lo; s->hi[k] = old_hi;
     }
     s->gaps[k] = old_gap;
-    s->bound = old_bound;
 }
 
 static int32_t nearest_of(const Tree *t, const double *q) {
@@ -192,8 +182,7 @@ static int32_t nearest_of(const Tree *t, const double *q) {
         s.lo[k] = t->lo[k]; s.hi[k] = t->hi[k];
         s.gaps[k] = gap(t, k, t->lo[k], t->hi[k], q[k]);
     }
-    /* far above the few ulps by which a bound and a key can round apart */
-    s.bound = bound_of(t, s.gaps);
+    /* with 1e-12 of the bound itself, far above the few ulps by which a bound and a key can round apart */
     s.margin = 1e-9 * (1.0 + t->dim * PI * (t->l1 ? 1.0 : t->dim * PI));
     if (t->root >= 0) visit(&s, t->root);
     return s.best_i;
