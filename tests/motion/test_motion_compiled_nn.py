@@ -325,3 +325,16 @@ def test_tamp_pure_python_reads_as_a_switch(value, pure, monkeypatch):
     assert backend().startswith("numpy" if pure else "compiled")
     if pure:
         assert f"TAMP_PURE_PYTHON={value}" in backend()
+
+
+@pytest.mark.parametrize("metric", ["euclidean", "l1"])
+def test_long_bounded_joints_get_the_scans_answer(metric):
+    """Bounded joints up to 1e6 rad long: keys of 1e12, whose rounding a fixed margin alone would not cover."""
+    space = JointSpace(np.array([-1e6, -3.0]), np.array([1e6, 3.0]), np.array([False, True]), metric)
+    rng = np.random.default_rng(11)
+    pts = space.samples(rng, 3000)
+    pts[::7, 0] = np.round(pts[::7, 0], -5)  # many equal first joints: ties and near-ties of large keys
+    kd = KDTree([False, True], metric == "l1")
+    kd.sync(pts.tolist(), len(pts))
+    for q in space.samples(rng, 300):
+        assert kd.nearest(q.tolist()) == _scan(space, pts, q)
