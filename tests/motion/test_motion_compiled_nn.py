@@ -12,10 +12,11 @@ from tamp.motion import Budget, JointSpace, MotionQuery, make_planner, space_inf
 from tamp.motion.planners import neighbours
 from tamp.motion.planners.neighbours import Neighbours, backend, compiled_kdtree
 from tamp.motion.planners.tree import Tree
-from tamp.motion.scenes import REPORT_GOAL, REPORT_START, report_world
+from tamp.motion.scenes import REPORT_GOAL, REPORT_START, SCENES, report_world
 
 KDTree = compiled_kdtree()
-NOT_BUILT = f"these tests need the compiled KD-tree; trees use the {backend()}"
+NOT_BUILT = (f"these tests need the compiled KD-tree; trees use the {backend()}"
+             + (f" (unset {neighbours.PURE_ENV} to test it)" if neighbours.pure_python() else ""))
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -338,3 +339,64 @@ def test_long_bounded_joints_get_the_scans_answer(metric):
     kd.sync(pts.tolist(), len(pts))
     for q in space.samples(rng, 300):
         assert kd.nearest(q.tolist()) == _scan(space, pts, q)
+
+
+def test_init_called_again_from_its_own_sequence_is_refused():
+    """Review 64, finding 2: a 'continuous' generator that called __init__ meanwhile left a tree of 64 joints
+    on buffers sized for 1: a heap overflow at the next sync."""
+    proc = _run("k = KDTree.__new__(KDTree)\n"
+                "def kinds():\n"
+                "    k.__init__([True], True)\n"
+                "    k.sync([[0.0]], 1)\n"
+                "    yield from [True] * 64\n"
+                "try:\n"
+                "    k.__init__(kinds(), True)\n"
+                "except TypeError as e:\n"
+                "    print(e)\n"
+                "k.sync([[0.5] for _ in range(256)], 256)\n"
+                "print(len(k), k.nearest([0.4]))\n")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines() == ["a KDTree is made once", "256 1"]
+
+
+@pytest.mark.parametrize("name", ["rrt", "goal-bias-rrt", "rrt-connect", "rrt-star"])
+@pytest.mark.parametrize("turns", [2, -3, 100000])
+def test_a_start_turns_away_plans_as_the_same_start(name, turns, monkeypatch):
+    """Review 64, finding 1: a start of 4 pi + q (MotionQuery allows up to 1e6 rad) was the nearest node of
+    every target for the numpy scan (pi - ||d| - pi| holds for |d| <= 2 pi only): rrt grew 1,304 nodes from it
+    and failed, where the same start within a turn solves in 59. Now plan() wraps it for the trees, and the
+    path still begins at the start as given."""
+    sc = SCENES["report"]()
+
+    def plan(start):
+        q = MotionQuery(space_info(sc.world), start, sc.goal)
+        return make_planner(name).plan(q, Budget(max_iterations=1500), np.random.default_rng(3))
+
+    far = sc.start + 2 * math.pi * turns
+    near = plan(sc.start)
+    results = []
+    for pure in ("", "1"):
+        monkeypatch.setenv(neighbours.PURE_ENV, pure)
+        results.append(plan(far))
+    kernel, numpy_only = results
+    for res in results:
+        assert res.status == near.status and abs(res.nodes - near.nodes) <= near.nodes // 2
+        assert np.array_equal(res.path[0], far) and np.array_equal(res.path[-1], near.path[-1])
+    assert kernel.nodes == numpy_only.nodes and np.array_equal(kernel.path, numpy_only.path)
+
+
+def test_a_tree_with_the_kernel_copies_and_pickles():
+    """Review 64, finding 3: copy.deepcopy and pickle refused the compiled KD-tree inside a Tree."""
+    import copy
+    import pickle
+    space = JointSpace.torus(2, "l1")
+    rng = np.random.default_rng(6)
+    tree = Tree(space)
+    for i, q in enumerate(space.samples(rng, 300)):
+        tree.add(q, i - 1)
+    tree.kill_subtree(200)
+    targets = space.samples(rng, 50)
+    want = [tree.nearest(q) for q in targets]
+    for other in (copy.deepcopy(tree), pickle.loads(pickle.dumps(tree))):
+        assert other.compiled and [other.nearest(q) for q in targets] == want
+        assert not any(other.is_dead(i) for i in want)

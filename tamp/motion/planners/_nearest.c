@@ -419,6 +419,10 @@ static int Tree_init(Tree *self, PyObject *args, PyObject *kwds) {
         all &= kinds[k]; any |= kinds[k];
     }
     Py_DECREF(seq);
+    if (self->dim) {  /* made meanwhile, by the sequence's own code calling __init__ (review 64) */
+        PyErr_SetString(PyExc_TypeError, "a KDTree is made once");
+        return -1;
+    }
     memcpy(self->cont, kinds, (size_t)dim);
     self->l1 = l1 == Py_True;
     self->mode = all ? MODE_ALL : any ? MODE_MIXED : MODE_NONE;

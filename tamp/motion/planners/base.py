@@ -290,7 +290,14 @@ class Planner(abc.ABC):
                           first_seconds=time.perf_counter() - t0, length_raw=0.0, length=0.0, first_cost=0.0,
                           final_cost=0.0, goal_index=at_goal[0])
         its0 = budget.iterations
-        sol = self._solve(si, query.start, query.goals[valid], budget, rng)
+        start, goals = _in_turn(si, query.start), _in_turn(si, query.goals[valid])
+        sol = self._solve(si, start, goals, budget, rng)
+        if sol.path is not None and len(sol.path) and (start is not query.start or goals is not query.goals):
+            # the path ends where it was asked to: the query's own start and goal (the same configurations)
+            sol.path = np.array(sol.path, dtype=float)
+            sol.path[0] = query.start
+            if sol.goal_index is not None:
+                sol.path[-1] = query.goals[valid][sol.goal_index]
         seconds = time.perf_counter() - t0
         iterations = budget.iterations - its0
         if sol.status is not Status.SOLVED or sol.path is None:
@@ -323,6 +330,21 @@ class Planner(abc.ABC):
     def _solve(self, si: SpaceInfo, start: np.ndarray, goals: np.ndarray, budget: Budget,
                rng: np.random.Generator) -> Solution:
         """Grow trees until a path is found or the budget runs out."""
+
+
+def _in_turn(si: SpaceInfo, q: np.ndarray) -> np.ndarray:
+    """``q`` (a configuration or rows of them) with continuous joints past +-pi wrapped into [-pi, pi); ``q``
+    itself when none is. A query may start at 4 pi + 0.1 (MotionQuery allows up to MAX_ANGLE), but the trees'
+    numpy neighbour scan measures a wrapped difference as pi - ||d| - pi|, true only for |d| <= 2 pi (review 64:
+    its nearest node was the start itself, for ever); the same configuration within a turn plans alike."""
+    cont = si.space.continuous
+    if not cont.any():
+        return q
+    out = np.abs(q) > math.pi
+    out &= cont
+    if not out.any():
+        return q
+    return np.where(out, si.space._wrap(q), q)
 
 
 def tree_segments(trees: tuple[tuple[np.ndarray, np.ndarray], ...]) -> tuple[np.ndarray, ...]:

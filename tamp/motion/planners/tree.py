@@ -54,6 +54,21 @@ class Tree:
         kd = compiled_kdtree() if use else None
         self._exact = None if kd is None else kd(space.continuous.tolist(), space.l1)  # the compiled KD-tree
 
+    def __getstate__(self) -> dict:
+        """For copy and pickle: the compiled KD-tree is left out and built again from ``rows`` (and the dead)."""
+        state = self.__dict__.copy()
+        state["_exact"] = self._exact is not None
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        kd = compiled_kdtree() if state["_exact"] else None
+        self._exact = None if kd is None else kd(self.space.continuous.tolist(), self.space.l1)
+        if self._exact is not None and self._dead is not None:
+            self._exact.sync(self.rows, self.n)
+            for j in np.flatnonzero(self._dead[: self.n]).tolist():
+                self._exact.kill(j)
+
     def __len__(self) -> int:
         return self.n
 
