@@ -627,6 +627,8 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
         else:  # 'goal:<TAB>at(b)', 'at(a)<TAB># note': the tab separates two tokens, which PyYAML refuses
             problem = "a tab character between two parts of the line"
             context = "replace the tab with a space: YAML does not accept a tab here"
+    elif (early := _early_closed_quote(e, text)) is not None:
+        return early(file)
     elif "mapping values are not allowed" in problem:
         context = ("a ': ' inside a value starts a mapping: quote the expression, or write it as a '>' block; "
                    "or a key is indented more than the keys beside it")
@@ -673,6 +675,39 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
         context += "; inside {...} YAML splits at every comma and '?' starts a key: " \
                    "write one 'key: value' line per entry, or quote each value"
     return InputError(f"YAML syntax error: {problem}", context, loc)
+
+
+def _early_closed_quote(e: yaml.MarkedYAMLError, text: str):
+    """A quoted text closed too early by a quote meant to be inside it ('the farmer's boat' ends after
+    'farmer'), if that is what the error is: more text follows the closing quote with no blank between, where
+    YAML wants the line to end. Returns a function of the file name making the error, located at that quote."""
+    pm = e.problem_mark
+    if pm is None or not text or not 0 < pm.index < len(text) or text[pm.index - 1] not in "'\"" \
+            or text[pm.index] in " \t\r\n,]}#":
+        return None
+    if len(text) >= FAST_YAML_CHARS and text[pm.index - 1] != "'":
+        return None
+    scanner = yaml.SafeLoader(text[: pm.index])  # the tokens up to the error: the last one ends at the quote
+    last = None
+    try:
+        while scanner.check_token():
+            token = scanner.get_token()
+            if not isinstance(token, (yaml.BlockEndToken, yaml.StreamEndToken)):  # the text's end closes blocks
+                last = token
+    except yaml.YAMLError:
+        return None
+    if not (isinstance(last, yaml.ScalarToken) and last.style == text[pm.index - 1]
+            and last.end_mark.index == pm.index and last.start_mark.line == last.end_mark.line == pm.line):
+        return None
+    quote = last.style
+    inside = "''" if quote == "'" else '\\"'
+    other = '"' if quote == "'" else "'"
+    at = pm.index - 1 - (text.rfind("\n", 0, pm.index - 1) + 1)
+    return lambda file: InputError(
+        f"YAML syntax error: the text opened with {quote} at column {last.start_mark.column + 1} ends at this "
+        f"{quote}, and more text follows it", f"a {quote} inside a {quote}-quoted text is written {inside}"
+        + (" (doubled)" if quote == "'" else "") + f", or quote the text with {other} instead",
+        Location(file, pm.line + 1, at + 1))
 
 
 def _runaway_quote(e: yaml.MarkedYAMLError, text: str):

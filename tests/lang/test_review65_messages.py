@@ -1,0 +1,35 @@
+"""Review 65: message-quality leftovers. Bad input is said at the right file and place, with a hint."""
+
+from __future__ import annotations
+
+import pytest
+
+from tamp.cli import main
+from tests.conftest import DOMAINS, PROBLEMS
+
+
+def _err(capsys, *files) -> str:
+    assert main(["validate", *map(str, files)]) == 2
+    return capsys.readouterr().err
+
+
+@pytest.mark.parametrize("line, where, quote, opened, hint", [
+    ("problem: 'the farmer's boat'", "2:21", "'", 10,
+     "a ' inside a '-quoted text is written '' (doubled), or quote the text with \" instead"),
+    ('problem: "say "hi" now"', "2:15", '"', 10, "a \" inside a \"-quoted text is written \\\", or quote the text "
+                                                "with ' instead"),
+])
+def test_a_quote_closed_early_is_said_at_the_quote(capsys, tmp_path, line, where, quote, opened, hint):
+    """review 65, 1: 'the farmer's boat' (closed after 'farmer') was said as an indentation problem."""
+    text = (PROBLEMS / "default.yaml").read_text().replace("problem: default", line)
+    f = tmp_path / "p.yaml"
+    f.write_text(text)
+    err = _err(capsys, DOMAINS / "river.yaml", f)
+    assert err == (f"tamp: error: {f}:{where}: YAML syntax error: the text opened with {quote} at column {opened} "
+                   f"ends at this {quote}, and more text follows it ({hint})\n")
+
+
+def test_a_quote_closed_early_in_a_list(capsys, tmp_path):
+    f = tmp_path / "d.yaml"
+    f.write_text("domain: x\ntypes: ['farmer's', bank]\n")
+    assert "d.yaml:2:16: YAML syntax error: the text opened with ' at column 9 ends at this '" in _err(capsys, f)
