@@ -750,6 +750,11 @@ def _after_document(file: str, text: str, mark) -> InputError:
     only comments, or a new document, may follow), or after a top level written as {...}, [...] or a
     quoted text, which ends at its closing bracket or quote."""
     loc = _loc(file, mark)
+    here = text.split("\n")[mark.line] if text.count("\n") >= mark.line else ""
+    if mark.column >= 3 and _DOCUMENT_END.match(here) and not here[3:mark.column].strip():  # '...   more'
+        return InputError("YAML syntax error: text after the document-end marker '...' on its line",
+                          "'...' ends the YAML document, and only a comment ('# ...') may follow it on its line: "
+                          "remove the text, or the '...'", loc)
     lines = text.split("\n")[: mark.line]
     end = next((n for n in range(len(lines) - 1, -1, -1) if _DOCUMENT_END.match(lines[n])), None)
     if end is not None:

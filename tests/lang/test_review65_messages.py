@@ -33,3 +33,21 @@ def test_a_quote_closed_early_in_a_list(capsys, tmp_path):
     f = tmp_path / "d.yaml"
     f.write_text("domain: x\ntypes: ['farmer's', bank]\n")
     assert "d.yaml:2:16: YAML syntax error: the text opened with ' at column 9 ends at this '" in _err(capsys, f)
+
+
+@pytest.mark.parametrize("end", ["...   more", "... more # note"])
+def test_text_after_the_document_end_on_its_line_is_said_so(capsys, tmp_path, end):
+    """review 65, 2: '...   more' got the wording for text after a top level written as {...} or [...]."""
+    f = tmp_path / "p.yaml"
+    f.write_text((PROBLEMS / "default.yaml").read_text() + end + "\n")
+    lines = f.read_text().count("\n")
+    err = _err(capsys, DOMAINS / "river.yaml", f)
+    assert err == (f"tamp: error: {f}:{lines}:{end.index('more') + 1}: YAML syntax error: text after the "
+                   "document-end marker '...' on its line ('...' ends the YAML document, and only a comment "
+                   "('# ...') may follow it on its line: remove the text, or the '...')\n")
+
+
+def test_text_on_a_line_after_the_document_end_keeps_its_message(capsys, tmp_path):
+    f = tmp_path / "p.yaml"
+    f.write_text("domain: x\n...\nmore\n")
+    assert "p.yaml:3:1: YAML syntax error: text after the document-end marker '...' of line 2" in _err(capsys, f)
