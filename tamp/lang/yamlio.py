@@ -229,8 +229,10 @@ def _loc(file: str, mark) -> Location:
 
 
 class _Converter:
-    def __init__(self, file: str, text: str = ""):
+    def __init__(self, file: str, text: str = "", alias_keys: dict | None = None):
         self.file = file
+        self.alias_keys = alias_keys or {}  # see _compose
+        self._dups_said: set[int] = set()  # keys given twice in a mapping an alias repeats: said once
         self.lines = text.splitlines()
         self.errors: list[InputError] = []
         self._depth = 0  # lists and mappings around the node being converted
@@ -260,8 +262,11 @@ class _Converter:
             keys: dict[str, Location] = {}
             dups: list[DuplicateKey] = []
             entries: list[tuple[str, Y]] = []  # in the file's order, the keys given twice included
-            for knode, vnode in node.value:
+            for index, (knode, vnode) in enumerate(node.value):
                 kloc = _loc(self.file, knode.start_mark)
+                alias = self.alias_keys.get((id(node), index)) if self.alias_keys else None
+                if alias is not None:  # '*k : x': the key is where the alias is, its text where the anchor is
+                    anchor, kloc = kloc, _loc(self.file, alias[0])
                 if knode.tag == "tag:yaml.org,2002:merge":
                     self.errors.append(InputError("YAML merge keys ('<<') are not supported", "write the keys out", kloc))
                     continue
@@ -272,8 +277,15 @@ class _Converter:
                     self._tag_error(knode, kloc)
                 key = str(knode.value)
                 if key in out:
-                    dups.append(DuplicateKey(f"duplicate key '{key}'", f"first given at line {keys[key].line}",
-                                             kloc, key, self.convert(vnode)))
+                    hint = f"first given at line {keys[key].line}"
+                    if alias is not None:
+                        hint += f"; the alias *{alias[1]} repeats the key anchored at line {anchor.line}"
+                    value = self.convert(vnode)
+                    if id(knode) in self._dups_said and alias is None:  # a mapping an alias repeats: said once
+                        entries.append((key, value))
+                        continue
+                    self._dups_said.add(id(knode))
+                    dups.append(DuplicateKey(f"duplicate key '{key}'", hint, kloc, key, value))
                     entries.append((key, dups[-1].value))
                     continue
                 keys[key] = kloc
@@ -534,6 +546,11 @@ class _DepthLoader(yaml.SafeLoader):
     _depth = 0
 
     def compose_node(self, parent, index):
+        if index is None and isinstance(parent, yaml.MappingNode) and self.check_event(yaml.AliasEvent):
+            # a key written as an alias ('*k : x'): its node is the anchored one, with the anchor's place; where
+            # the alias is is kept, by the mapping and the key's index in it, for a duplicate key it makes
+            event = self.peek_event()
+            self.alias_keys[(id(parent), len(parent.value))] = (event.start_mark, event.anchor)
         if self.check_event(yaml.ScalarEvent, yaml.AliasEvent):  # a leaf: lists and mappings are the levels
             return super().compose_node(parent, index)
         self._depth += 1
@@ -553,12 +570,14 @@ def _too_deep(file: str, mark=None) -> InputError:
                       _loc(file, mark) if mark is not None else Location(file))
 
 
-def _compose(text: str) -> yaml.Node | None:
+def _compose(text: str, alias_keys: dict | None = None) -> yaml.Node | None:
     """The node tree; libyaml's composer for a large file, PyYAML's for the rest.
 
     The two differ at the edges (libyaml accepts ``[p(?x)]``, PyYAML calls it
     a syntax error, and its messages are clearer), so PyYAML reads every
     hand-written file and runs again for the message when libyaml refuses one.
+    PyYAML's composer fills ``alias_keys`` with the keys written as aliases: (mapping id, index) -> (mark of
+    the alias, its name); libyaml's leaves it empty (a duplicate key such an alias makes is said at the anchor).
     """
     with paused_gc():
         if len(text) >= FAST_YAML_CHARS and _FAST_LOADER is not yaml.SafeLoader:
@@ -566,7 +585,12 @@ def _compose(text: str) -> yaml.Node | None:
                 return yaml.compose(text, Loader=_FAST_LOADER)
             except yaml.YAMLError:  # the pure-Python loader below says where, with the same message as always
                 pass
-        return yaml.compose(text, Loader=_DepthLoader)
+        loader = _DepthLoader(text)
+        loader.alias_keys = alias_keys if alias_keys is not None else {}
+        try:
+            return loader.get_single_node()
+        finally:
+            loader.dispose()
 
 
 def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, list[InputError]]:
@@ -577,7 +601,8 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
         log.info("%s: composing the YAML (%.1f MB)", file, len(text) / 1e6)
     start = time.perf_counter()
     try:
-        node = _compose(text)
+        alias_keys: dict = {}
+        node = _compose(text, alias_keys)
     except _TooDeep as e:
         raise _too_deep(file, e.mark) from None
     except yaml.MarkedYAMLError as e:
@@ -596,7 +621,7 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
     if "*" in text and "&" in text:  # no anchor or no alias: nothing shared, skip the walk
         check_aliases(node, file, limits.max_alias_nodes)
     composed = time.perf_counter()
-    conv = _Converter(file, text)
+    conv = _Converter(file, text, alias_keys)
     try:
         with paused_gc():
             y = conv.convert(node)

@@ -51,3 +51,29 @@ def test_text_on_a_line_after_the_document_end_keeps_its_message(capsys, tmp_pat
     f = tmp_path / "p.yaml"
     f.write_text("domain: x\n...\nmore\n")
     assert "p.yaml:3:1: YAML syntax error: text after the document-end marker '...' of line 2" in _err(capsys, f)
+
+
+@pytest.mark.parametrize("text, where, says", [
+    ("&k domain: river-crossing\ntypes: [item]\n*k : other\n", "3:1",
+     "duplicate key 'domain' (first given at line 1; the alias *k repeats the key anchored at line 1)"),
+    ("domain: x\npredicates:\n  &p at: [item]\n  holds: []\n  *p : [item, item]\n", "5:3",
+     "duplicate key 'at' (first given at line 3; the alias *p repeats the key anchored at line 3)"),
+])
+def test_a_duplicate_key_an_alias_makes_is_said_at_the_alias(capsys, tmp_path, text, where, says):
+    """review 65, 3: the duplicate was located at the anchor, where nothing is written twice."""
+    f = tmp_path / "d.yaml"
+    f.write_text(text)
+    assert f"{f}:{where}: {says}\n" in _err(capsys, f)
+
+
+def test_a_duplicate_key_in_a_mapping_an_alias_repeats_is_said_once(capsys, tmp_path):
+    f = tmp_path / "d.yaml"
+    f.write_text("domain: x\ntypes: [item]\npredicates: &p\n  at: [item]\n  at: [item, item]\nx-copy: *p\n")
+    assert _err(capsys, f).count("duplicate key") == 1
+
+
+def test_a_merge_key_is_refused_at_its_line(capsys, tmp_path):
+    """review 65, 3: '<<: *base' is not read, so it makes no duplicate: it is refused where it is written."""
+    f = tmp_path / "p.yaml"
+    f.write_text("x-base: &b {wolf: item}\nproblem: p\ndomain: river-crossing\nobjects:\n  <<: *b\n  wolf: item\n")
+    assert f"{f}:5:3: YAML merge keys ('<<') are not supported (write the keys out)\n" in _err(capsys, f)
