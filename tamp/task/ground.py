@@ -470,6 +470,17 @@ class _Grounder:
         """What the problem gives without which ``e`` fits (``ok`` of its grounding: within 64 bits by default):
         one of them set to 1, else all of them. Each is ('number', name) for a number of the problem's
         'numbers:', or ('value', key) for an init value of a static function (``time(ann) = 10^19``)."""
+        given = sorted(self._given_in(e, env), key=lambda b: (-abs(self.given_value(b)), b[0], str(b[1])))
+        ok = ok or (lambda g: V.too_large(g) is None)
+        if not given or self._fits_with(e, env, [], ok):  # 'e' alone does not overflow (a condition added to it did)
+            return []
+        for names in [[n] for n in given] + ([given] if len(given) > 1 else []):
+            if self._fits_with(e, env, names, ok):
+                return names
+        return []
+
+    def _given_in(self, e: E.Expr, env: dict) -> set[tuple]:
+        """The problem's numbers and located init values of static functions that ``e`` uses (bound by ``env``)."""
         used = set()
         for x in E.walk(e):
             if isinstance(x, E.Num) and x.name in self.p.number_locs:
@@ -481,12 +492,31 @@ class _Grounder:
                     key = None
                 if key in self.p.value_locs and key in self.p.init_values:
                     used.add(("value", key))
-        given = sorted(used, key=lambda b: (-abs(self.given_value(b)), b[0], str(b[1])))
-        ok = ok or (lambda g: V.too_large(g) is None)
-        if not given or self._fits_with(e, env, [], ok):  # 'e' alone does not overflow (a condition added to it did)
+        return used
+
+    def blamed_total(self, costs: list[tuple[E.Expr, dict]], ok) -> list[tuple]:
+        """What the problem gives without which the sum of the static ``costs`` (expression, binding; a plan's
+        steps) is what ``ok`` accepts: one of them set to 1, else all of them (see ``blamed_numbers``). Nothing
+        when a cost depends on the state: the problem's values then are not all it is made of."""
+        given = sorted(set().union(*(self._given_in(e, env) for e, env in costs)),
+                       key=lambda b: (-abs(self.given_value(b)), b[0], str(b[1])))
+
+        def fits(ones: list[tuple]) -> bool:
+            saved, saved_values = self.numbers, self.values
+            self.numbers = {**saved, **dict.fromkeys((b[1] for b in ones if b[0] == "number"), 1)}
+            self.values = {**saved_values, **dict.fromkeys((b[1] for b in ones if b[0] == "value"), 1)}
+            try:
+                parts = [self.simp(e, env) for e, env in costs]
+                return all(V.is_const(g) for g in parts) and bool(ok(sum(int(g) for g in parts)))
+            except Exception:  # noqa: BLE001 - only a question asked for a message: no answer, no blame
+                return False
+            finally:
+                self.numbers, self.values = saved, saved_values
+
+        if not given or fits([]):
             return []
         for names in [[n] for n in given] + ([given] if len(given) > 1 else []):
-            if self._fits_with(e, env, names, ok):
+            if fits(names):
                 return names
         return []
 

@@ -239,10 +239,35 @@ def _check_total(sg: StateGraph, steps: list[Step]) -> None:
     if total > V.SAFE_LIMIT:
         dearest = max(steps, key=lambda s: s.cost)
         a = sg.action(dearest.index)
+        blamed, grounder = _blamed_total(sg, steps)
+        if blamed:  # the problem's line: the domain's costs are fine with a smaller number
+            raise LimitExceeded(f"the problem's {grounder.given(blamed)} make{'s' * (len(blamed) == 1)} the plan "
+                                f"found cost {total:,} in total ({plural(len(steps), 'step')}; {a.label} costs "
+                                f"{dearest.cost:,}), beyond the limit of 2**62 = {V.SAFE_LIMIT:,}",
+                                "give a smaller value: costs and plan totals are integers kept exact in 64 bits",
+                                grounder.blamed_loc(blamed[0]))
         raise LimitExceeded(f"the plan found costs {total:,} in total ({plural(len(steps), 'step')}; {a.label} costs "
                             f"{dearest.cost:,}), beyond the limit of 2**62 = {V.SAFE_LIMIT:,}",
                             "costs and plan totals are integers kept exact in 64 bits: scale the costs down",
                             sg.task.domain.actions[a.name].loc or sg.location)
+
+
+def _blamed_total(sg: StateGraph, steps: list[Step]):
+    """The problem's numbers or init values the plan's total is beyond 2**62 by (see ``blamed_total``), and
+    the grounder that tells them; ([], None) when the domain's costs are past it whatever the problem gives."""
+    from tamp.task.ground import _Grounder  # a refusal's message only: the grounder is not needed otherwise
+
+    task = sg.task
+    try:
+        grounder = _Grounder(task.domain, task.problem)
+        costs = []
+        for s in steps:
+            a = sg.action(s.index)
+            schema = task.domain.actions[a.name]
+            costs.append((schema.cost, dict(zip((p.name for p in schema.parameters), a.args))))
+        return grounder.blamed_total(costs, lambda t: t <= V.SAFE_LIMIT), grounder
+    except Exception:  # noqa: BLE001 - only a question asked for a message: no answer, the domain's line
+        return [], None
 
 
 def _heuristic(sg: StateGraph, hname: str | None, form: str, cache: dict | None):

@@ -77,3 +77,33 @@ def test_a_merge_key_is_refused_at_its_line(capsys, tmp_path):
     f = tmp_path / "p.yaml"
     f.write_text("x-base: &b {wolf: item}\nproblem: p\ndomain: river-crossing\nobjects:\n  <<: *b\n  wolf: item\n")
     assert f"{f}:5:3: YAML merge keys ('<<') are not supported (write the keys out)\n" in _err(capsys, f)
+
+
+def _run(capsys, *files) -> str:
+    assert main(["run", "--task-only", *map(str, files)]) == 2
+    return capsys.readouterr().err
+
+
+def test_a_plan_total_past_2_62_that_an_init_value_causes_blames_the_problem(capsys, tmp_path, monkeypatch):
+    """review 65, 4: the total was blamed on the domain's action, whose cost is fine with a smaller time."""
+    monkeypatch.chdir(tmp_path)
+    text = (PROBLEMS / "bridge-4.yaml").read_text()
+    f = tmp_path / "p.yaml"
+    f.write_text(text.replace("time(dan) = 10", "time(dan) = 4611686018427387900"))
+    line = next(n for n, s in enumerate(f.read_text().split("\n"), 1) if "time(dan)" in s)
+    err = _run(capsys, DOMAINS / "bridge.yaml", f)
+    assert err.startswith(f"tamp: error: {f}:{line}:"), err
+    assert ("the problem's init value 'time(dan)' = 4,611,686,018,427,387,900 makes the plan found cost "
+            "4,611,686,018,427,387,907 in total (5 steps; cross-together(cat, dan, near, far) costs "
+            "4,611,686,018,427,387,900), beyond the limit of 2**62 = 4,611,686,018,427,387,904 (give a smaller "
+            "value: costs and plan totals are integers kept exact in 64 bits)\n") in err, err
+
+
+def test_a_plan_total_past_2_62_of_the_domain_s_costs_still_blames_the_domain(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    d = tmp_path / "d.yaml"
+    d.write_text((DOMAINS / "bridge.yaml").read_text().replace("cost: time(?a)\n", "cost: 3000000000000000000\n"))
+    f = tmp_path / "p.yaml"
+    f.write_text((PROBLEMS / "bridge-4.yaml").read_text().replace("time(dan) = 10", "time(dan) = 3000000000000000000"))
+    err = _run(capsys, d, f)
+    assert f"{d}:" in err and "the plan found costs" in err, err
