@@ -314,14 +314,7 @@ class _Grounder:
                 [dom if s is None else range(s) for dom, s in zip(domains, sizes)], checks, joins, after, differ)
                 <= self.max_bindings)
             if blamed:  # the problem's line: the domain's ranges are fine with a smaller number
-                ranges = ", ".join(f"?{p.name} - {E.unparse(p.type)}" for p in params
-                                   if isinstance(p.type, E.TypeRange))
-                at = f" at {action.loc}" if action.loc is not None and action.loc.line > 0 else ""
-                raise LimitExceeded(f"the problem's {self.given(blamed)} make{'s' * (len(blamed) == 1)} grounding "
-                                    f"'{action.name}' try more than {plural(self.max_bindings, 'parameter binding')} "
-                                    f"({show_int(sure)})",
-                                    f"give a smaller value, or raise --max-bindings; the parameters "
-                                    f"of '{action.name}'{at} range over {ranges}", self.blamed_loc(blamed[0]))
+                raise self._bindings_blamed(action, blamed, f" ({show_int(sure)})")
             raise LimitExceeded(f"grounding '{action.name}' would try more than "
                                 f"{plural(self.max_bindings, 'parameter binding')} ({show_int(sure)})",
                                 "narrow the parameter types or ranges, or raise --max-bindings")
@@ -343,6 +336,12 @@ class _Grounder:
                     continue
                 self.tried += 1
                 if self.tried > self.max_bindings:
+                    # past the estimate above: the problem's number is to blame if, set to 1, even every
+                    # binding of the parameters' whole domains (no pruning) is within the limit
+                    blamed = self.range_numbers([p.type for p in params], lambda sizes: _all_tries(
+                        [len(dom) if s is None else s for dom, s in zip(domains, sizes)]) <= self.max_bindings)
+                    if blamed:
+                        raise self._bindings_blamed(action, blamed, "")
                     raise LimitExceeded(f"grounding '{action.name}' tried more than "
                                         f"{plural(self.max_bindings, 'parameter binding')}", "narrow the parameter types or ranges, "
                                         "or raise --max-bindings")
@@ -353,6 +352,16 @@ class _Grounder:
             env.pop(params[i].name, None)
 
         yield from rec(0, {})
+
+    def _bindings_blamed(self, action: Action, blamed: list[tuple], tries: str) -> LimitExceeded:
+        """The bindings limit, blamed on the problem's numbers ``blamed`` (see ``range_numbers``)."""
+        ranges = ", ".join(f"?{p.name} - {E.unparse(p.type)}" for p in action.parameters
+                           if isinstance(p.type, E.TypeRange))
+        at = f" at {action.loc}" if action.loc is not None and action.loc.line > 0 else ""
+        return LimitExceeded(f"the problem's {self.given(blamed)} make{'s' * (len(blamed) == 1)} grounding "
+                             f"'{action.name}' try more than {plural(self.max_bindings, 'parameter binding')}{tries}",
+                             f"give a smaller value, or raise --max-bindings; the parameters "
+                             f"of '{action.name}'{at} range over {ranges}", self.blamed_loc(blamed[0]))
 
     def static_joins(self, params, conj, order: list[str], rank: list[dict]) -> dict[int, list[tuple[list, dict]]]:
         """Per parameter position i, for each positive static atom of the precondition bound last by parameter
@@ -751,6 +760,15 @@ def _sure_tries(domains: list, checks: dict, joins: dict, after: dict, differ: d
         total += width
         if checks.get(i):
             break
+    return total
+
+
+def _all_tries(sizes: list[int]) -> int:
+    """How many bindings grounding tries at most, nothing pruned: the domains' sizes multiplied out."""
+    total, width = 0, 1
+    for n in sizes:
+        width *= n
+        total += width
     return total
 
 

@@ -107,3 +107,27 @@ def test_a_plan_total_past_2_62_of_the_domain_s_costs_still_blames_the_domain(ca
     f.write_text((PROBLEMS / "bridge-4.yaml").read_text().replace("time(dan) = 10", "time(dan) = 3000000000000000000"))
     err = _run(capsys, d, f)
     assert f"{d}:" in err and "the plan found costs" in err, err
+
+
+def test_a_bindings_limit_past_the_estimate_that_a_problem_number_causes_blames_the_problem(capsys, tmp_path):
+    """review 65, 5: 'capacity: 90' in the problem passes the estimate before grounding (the precondition may
+    prune), then grounding tries more than the limit: that was blamed on the domain's action."""
+    f = tmp_path / "p.yaml"
+    f.write_text((PROBLEMS / "missionaries-3-3.yaml").read_text().replace("capacity: 2", "capacity: 90"))
+    line = next(n for n, s in enumerate(f.read_text().split("\n"), 1) if "capacity: 90" in s)
+    assert main(["validate", "--max-bindings", "10000", str(DOMAINS / "missionaries.yaml"), str(f)]) == 2
+    err = capsys.readouterr().err
+    assert err == (f"tamp: error: {f}:{line}:13: the problem's number 'capacity' = 90 makes grounding 'cross' try "
+                   "more than 10,000 parameter bindings (give a smaller value, or raise --max-bindings; the "
+                   f"parameters of 'cross' at {DOMAINS / 'missionaries.yaml'}:15:3 range over ?m - 0..capacity, "
+                   "?c - 0..capacity)\n"), err
+
+
+def test_a_bindings_limit_past_the_estimate_of_the_domain_s_ranges_still_blames_the_domain(capsys, tmp_path):
+    d = tmp_path / "d.yaml"
+    d.write_text((DOMAINS / "missionaries.yaml").read_text().replace("0..capacity", "0..90"))
+    f = tmp_path / "p.yaml"
+    f.write_text((PROBLEMS / "missionaries-3-3.yaml").read_text().replace("capacity: 2", "capacity: 90"))
+    assert main(["validate", "--max-bindings", "10000", str(d), str(f)]) == 2
+    err = capsys.readouterr().err
+    assert f"{d}:" in err and "grounding 'cross' tried more than 10,000 parameter bindings" in err, err
