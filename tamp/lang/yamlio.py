@@ -710,8 +710,6 @@ def _early_closed_quote(e: yaml.MarkedYAMLError, text: str):
     if pm is None or not text or not 0 < pm.index < len(text) or text[pm.index - 1] not in "'\"" \
             or text[pm.index] in " \t\r\n,]}#":
         return None
-    if len(text) >= FAST_YAML_CHARS and text[pm.index - 1] != "'":
-        return None
     scanner = yaml.SafeLoader(text[: pm.index])  # the tokens up to the error: the last one ends at the quote
     last = None
     try:
