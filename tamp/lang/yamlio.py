@@ -229,8 +229,10 @@ def _loc(file: str, mark) -> Location:
 
 
 class _Converter:
-    def __init__(self, file: str, text: str = ""):
+    def __init__(self, file: str, text: str = "", alias_keys: dict | None = None):
         self.file = file
+        self.alias_keys = alias_keys or {}  # see _compose
+        self._dups_said: set[int] = set()  # keys given twice in a mapping an alias repeats: said once
         self.lines = text.splitlines()
         self.errors: list[InputError] = []
         self._depth = 0  # lists and mappings around the node being converted
@@ -260,8 +262,11 @@ class _Converter:
             keys: dict[str, Location] = {}
             dups: list[DuplicateKey] = []
             entries: list[tuple[str, Y]] = []  # in the file's order, the keys given twice included
-            for knode, vnode in node.value:
+            for index, (knode, vnode) in enumerate(node.value):
                 kloc = _loc(self.file, knode.start_mark)
+                alias = self.alias_keys.get((id(node), index)) if self.alias_keys else None
+                if alias is not None:  # '*k : x': the key is where the alias is, its text where the anchor is
+                    anchor, kloc = kloc, _loc(self.file, alias[0])
                 if knode.tag == "tag:yaml.org,2002:merge":
                     self.errors.append(InputError("YAML merge keys ('<<') are not supported", "write the keys out", kloc))
                     continue
@@ -272,8 +277,15 @@ class _Converter:
                     self._tag_error(knode, kloc)
                 key = str(knode.value)
                 if key in out:
-                    dups.append(DuplicateKey(f"duplicate key '{key}'", f"first given at line {keys[key].line}",
-                                             kloc, key, self.convert(vnode)))
+                    hint = f"first given at line {keys[key].line}"
+                    if alias is not None:
+                        hint += f"; the alias *{alias[1]} repeats the key anchored at line {anchor.line}"
+                    value = self.convert(vnode)
+                    if id(knode) in self._dups_said and alias is None:  # a mapping an alias repeats: said once
+                        entries.append((key, value))
+                        continue
+                    self._dups_said.add(id(knode))
+                    dups.append(DuplicateKey(f"duplicate key '{key}'", hint, kloc, key, value))
                     entries.append((key, dups[-1].value))
                     continue
                 keys[key] = kloc
@@ -534,6 +546,11 @@ class _DepthLoader(yaml.SafeLoader):
     _depth = 0
 
     def compose_node(self, parent, index):
+        if index is None and isinstance(parent, yaml.MappingNode) and self.check_event(yaml.AliasEvent):
+            # a key written as an alias ('*k : x'): its node is the anchored one, with the anchor's place; where
+            # the alias is is kept, by the mapping and the key's index in it, for a duplicate key it makes
+            event = self.peek_event()
+            self.alias_keys[(id(parent), len(parent.value))] = (event.start_mark, event.anchor)
         if self.check_event(yaml.ScalarEvent, yaml.AliasEvent):  # a leaf: lists and mappings are the levels
             return super().compose_node(parent, index)
         self._depth += 1
@@ -553,12 +570,14 @@ def _too_deep(file: str, mark=None) -> InputError:
                       _loc(file, mark) if mark is not None else Location(file))
 
 
-def _compose(text: str) -> yaml.Node | None:
+def _compose(text: str, alias_keys: dict | None = None) -> yaml.Node | None:
     """The node tree; libyaml's composer for a large file, PyYAML's for the rest.
 
     The two differ at the edges (libyaml accepts ``[p(?x)]``, PyYAML calls it
     a syntax error, and its messages are clearer), so PyYAML reads every
     hand-written file and runs again for the message when libyaml refuses one.
+    PyYAML's composer fills ``alias_keys`` with the keys written as aliases: (mapping id, index) -> (mark of
+    the alias, its name); libyaml's leaves it empty (a duplicate key such an alias makes is said at the anchor).
     """
     with paused_gc():
         if len(text) >= FAST_YAML_CHARS and _FAST_LOADER is not yaml.SafeLoader:
@@ -566,7 +585,12 @@ def _compose(text: str) -> yaml.Node | None:
                 return yaml.compose(text, Loader=_FAST_LOADER)
             except yaml.YAMLError:  # the pure-Python loader below says where, with the same message as always
                 pass
-        return yaml.compose(text, Loader=_DepthLoader)
+        loader = _DepthLoader(text)
+        loader.alias_keys = alias_keys if alias_keys is not None else {}
+        try:
+            return loader.get_single_node()
+        finally:
+            loader.dispose()
 
 
 def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, list[InputError]]:
@@ -577,7 +601,8 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
         log.info("%s: composing the YAML (%.1f MB)", file, len(text) / 1e6)
     start = time.perf_counter()
     try:
-        node = _compose(text)
+        alias_keys: dict = {}
+        node = _compose(text, alias_keys)
     except _TooDeep as e:
         raise _too_deep(file, e.mark) from None
     except yaml.MarkedYAMLError as e:
@@ -596,7 +621,7 @@ def parse_yaml(text: str, file: str, limits: Limits | None = None) -> tuple[Y, l
     if "*" in text and "&" in text:  # no anchor or no alias: nothing shared, skip the walk
         check_aliases(node, file, limits.max_alias_nodes)
     composed = time.perf_counter()
-    conv = _Converter(file, text)
+    conv = _Converter(file, text, alias_keys)
     try:
         with paused_gc():
             y = conv.convert(node)
@@ -627,6 +652,8 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
         else:  # 'goal:<TAB>at(b)', 'at(a)<TAB># note': the tab separates two tokens, which PyYAML refuses
             problem = "a tab character between two parts of the line"
             context = "replace the tab with a space: YAML does not accept a tab here"
+    elif (early := _early_closed_quote(e, text)) is not None:
+        return early(file)
     elif "mapping values are not allowed" in problem:
         context = ("a ': ' inside a value starts a mapping: quote the expression, or write it as a '>' block; "
                    "or a key is indented more than the keys beside it")
@@ -675,6 +702,37 @@ def _syntax_error(e: yaml.MarkedYAMLError, file: str, text: str = "") -> InputEr
     return InputError(f"YAML syntax error: {problem}", context, loc)
 
 
+def _early_closed_quote(e: yaml.MarkedYAMLError, text: str):
+    """A quoted text closed too early by a quote meant to be inside it ('the farmer's boat' ends after
+    'farmer'), if that is what the error is: more text follows the closing quote with no blank between, where
+    YAML wants the line to end. Returns a function of the file name making the error, located at that quote."""
+    pm = e.problem_mark
+    if pm is None or not text or not 0 < pm.index < len(text) or text[pm.index - 1] not in "'\"" \
+            or text[pm.index] in " \t\r\n,]}#":
+        return None
+    scanner = yaml.SafeLoader(text[: pm.index])  # the tokens up to the error: the last one ends at the quote
+    last = None
+    try:
+        while scanner.check_token():
+            token = scanner.get_token()
+            if not isinstance(token, (yaml.BlockEndToken, yaml.StreamEndToken)):  # the text's end closes blocks
+                last = token
+    except yaml.YAMLError:
+        return None
+    if not (isinstance(last, yaml.ScalarToken) and last.style == text[pm.index - 1]
+            and last.end_mark.index == pm.index and last.start_mark.line == last.end_mark.line == pm.line):
+        return None
+    quote = last.style
+    inside = "''" if quote == "'" else '\\"'
+    other = '"' if quote == "'" else "'"
+    at = pm.index - 1 - (text.rfind("\n", 0, pm.index - 1) + 1)
+    return lambda file: InputError(
+        f"YAML syntax error: the text opened with {quote} at column {last.start_mark.column + 1} ends at this "
+        f"{quote}, and more text follows it", f"a {quote} inside a {quote}-quoted text is written {inside}"
+        + (" (doubled)" if quote == "'" else "") + f", or quote the text with {other} instead",
+        Location(file, pm.line + 1, at + 1))
+
+
 def _runaway_quote(e: yaml.MarkedYAMLError, text: str):
     """(start, end) marks of a quoted text over several lines that the error follows or is inside, or None.
 
@@ -715,6 +773,11 @@ def _after_document(file: str, text: str, mark) -> InputError:
     only comments, or a new document, may follow), or after a top level written as {...}, [...] or a
     quoted text, which ends at its closing bracket or quote."""
     loc = _loc(file, mark)
+    here = text.split("\n")[mark.line] if text.count("\n") >= mark.line else ""
+    if mark.column >= 3 and _DOCUMENT_END.match(here) and not here[3:mark.column].strip():  # '...   more'
+        return InputError("YAML syntax error: text after the document-end marker '...' on its line",
+                          "'...' ends the YAML document, and only a comment ('# ...') may follow it on its line: "
+                          "remove the text, or the '...'", loc)
     lines = text.split("\n")[: mark.line]
     end = next((n for n in range(len(lines) - 1, -1, -1) if _DOCUMENT_END.match(lines[n])), None)
     if end is not None:

@@ -314,14 +314,7 @@ class _Grounder:
                 [dom if s is None else range(s) for dom, s in zip(domains, sizes)], checks, joins, after, differ)
                 <= self.max_bindings)
             if blamed:  # the problem's line: the domain's ranges are fine with a smaller number
-                ranges = ", ".join(f"?{p.name} - {E.unparse(p.type)}" for p in params
-                                   if isinstance(p.type, E.TypeRange))
-                at = f" at {action.loc}" if action.loc is not None and action.loc.line > 0 else ""
-                raise LimitExceeded(f"the problem's {self.given(blamed)} make{'s' * (len(blamed) == 1)} grounding "
-                                    f"'{action.name}' try more than {plural(self.max_bindings, 'parameter binding')} "
-                                    f"({show_int(sure)})",
-                                    f"give a smaller value, or raise --max-bindings; the parameters "
-                                    f"of '{action.name}'{at} range over {ranges}", self.blamed_loc(blamed[0]))
+                raise self._bindings_blamed(action, blamed, f" ({show_int(sure)})")
             raise LimitExceeded(f"grounding '{action.name}' would try more than "
                                 f"{plural(self.max_bindings, 'parameter binding')} ({show_int(sure)})",
                                 "narrow the parameter types or ranges, or raise --max-bindings")
@@ -343,6 +336,12 @@ class _Grounder:
                     continue
                 self.tried += 1
                 if self.tried > self.max_bindings:
+                    # past the estimate above: the problem's number is to blame if, set to 1, even every
+                    # binding of the parameters' whole domains (no pruning) is within the limit
+                    blamed = self.range_numbers([p.type for p in params], lambda sizes: _all_tries(
+                        [len(dom) if s is None else s for dom, s in zip(domains, sizes)]) <= self.max_bindings)
+                    if blamed:
+                        raise self._bindings_blamed(action, blamed, "")
                     raise LimitExceeded(f"grounding '{action.name}' tried more than "
                                         f"{plural(self.max_bindings, 'parameter binding')}", "narrow the parameter types or ranges, "
                                         "or raise --max-bindings")
@@ -353,6 +352,16 @@ class _Grounder:
             env.pop(params[i].name, None)
 
         yield from rec(0, {})
+
+    def _bindings_blamed(self, action: Action, blamed: list[tuple], tries: str) -> LimitExceeded:
+        """The bindings limit, blamed on the problem's numbers ``blamed`` (see ``range_numbers``)."""
+        ranges = ", ".join(f"?{p.name} - {E.unparse(p.type)}" for p in action.parameters
+                           if isinstance(p.type, E.TypeRange))
+        at = f" at {action.loc}" if action.loc is not None and action.loc.line > 0 else ""
+        return LimitExceeded(f"the problem's {self.given(blamed)} make{'s' * (len(blamed) == 1)} grounding "
+                             f"'{action.name}' try more than {plural(self.max_bindings, 'parameter binding')}{tries}",
+                             f"give a smaller value, or raise --max-bindings; the parameters "
+                             f"of '{action.name}'{at} range over {ranges}", self.blamed_loc(blamed[0]))
 
     def static_joins(self, params, conj, order: list[str], rank: list[dict]) -> dict[int, list[tuple[list, dict]]]:
         """Per parameter position i, for each positive static atom of the precondition bound last by parameter
@@ -470,6 +479,17 @@ class _Grounder:
         """What the problem gives without which ``e`` fits (``ok`` of its grounding: within 64 bits by default):
         one of them set to 1, else all of them. Each is ('number', name) for a number of the problem's
         'numbers:', or ('value', key) for an init value of a static function (``time(ann) = 10^19``)."""
+        given = sorted(self._given_in(e, env), key=lambda b: (-abs(self.given_value(b)), b[0], str(b[1])))
+        ok = ok or (lambda g: V.too_large(g) is None)
+        if not given or self._fits_with(e, env, [], ok):  # 'e' alone does not overflow (a condition added to it did)
+            return []
+        for names in [[n] for n in given] + ([given] if len(given) > 1 else []):
+            if self._fits_with(e, env, names, ok):
+                return names
+        return []
+
+    def _given_in(self, e: E.Expr, env: dict) -> set[tuple]:
+        """The problem's numbers and located init values of static functions that ``e`` uses (bound by ``env``)."""
         used = set()
         for x in E.walk(e):
             if isinstance(x, E.Num) and x.name in self.p.number_locs:
@@ -481,12 +501,31 @@ class _Grounder:
                     key = None
                 if key in self.p.value_locs and key in self.p.init_values:
                     used.add(("value", key))
-        given = sorted(used, key=lambda b: (-abs(self.given_value(b)), b[0], str(b[1])))
-        ok = ok or (lambda g: V.too_large(g) is None)
-        if not given or self._fits_with(e, env, [], ok):  # 'e' alone does not overflow (a condition added to it did)
+        return used
+
+    def blamed_total(self, costs: list[tuple[E.Expr, dict]], ok) -> list[tuple]:
+        """What the problem gives without which the sum of the static ``costs`` (expression, binding; a plan's
+        steps) is what ``ok`` accepts: one of them set to 1, else all of them (see ``blamed_numbers``). Nothing
+        when a cost depends on the state: the problem's values then are not all it is made of."""
+        given = sorted(set().union(*(self._given_in(e, env) for e, env in costs)),
+                       key=lambda b: (-abs(self.given_value(b)), b[0], str(b[1])))
+
+        def fits(ones: list[tuple]) -> bool:
+            saved, saved_values = self.numbers, self.values
+            self.numbers = {**saved, **dict.fromkeys((b[1] for b in ones if b[0] == "number"), 1)}
+            self.values = {**saved_values, **dict.fromkeys((b[1] for b in ones if b[0] == "value"), 1)}
+            try:
+                parts = [self.simp(e, env) for e, env in costs]
+                return all(V.is_const(g) for g in parts) and bool(ok(sum(int(g) for g in parts)))
+            except Exception:  # noqa: BLE001 - only a question asked for a message: no answer, no blame
+                return False
+            finally:
+                self.numbers, self.values = saved, saved_values
+
+        if not given or fits([]):
             return []
         for names in [[n] for n in given] + ([given] if len(given) > 1 else []):
-            if self._fits_with(e, env, names, ok):
+            if fits(names):
                 return names
         return []
 
@@ -721,6 +760,15 @@ def _sure_tries(domains: list, checks: dict, joins: dict, after: dict, differ: d
         total += width
         if checks.get(i):
             break
+    return total
+
+
+def _all_tries(sizes: list[int]) -> int:
+    """How many bindings grounding tries at most, nothing pruned: the domains' sizes multiplied out."""
+    total, width = 0, 1
+    for n in sizes:
+        width *= n
+        total += width
     return total
 
 
