@@ -357,13 +357,14 @@ static int ready(const Tree *t) {
 static int read_point(const Tree *t, PyObject *obj, double *out) {
     PyObject *seq = PySequence_Fast(obj, "a point must be a sequence of floats");
     if (!seq) return -1;
-    for (int k = 0; k < t->dim; k++) {
+    for (int k = 0; k <= t->dim; k++) {  /* the length checked again after each conversion, and at the end */
         if (PySequence_Fast_GET_SIZE(seq) != t->dim) {
             PyErr_Format(PyExc_ValueError, "a point must have %d joints, got %zd", t->dim,
                          PySequence_Fast_GET_SIZE(seq));
             Py_DECREF(seq);
             return -1;
         }
+        if (k == t->dim) break;
         PyObject *v = PySequence_Fast_GET_ITEM(seq, k);
         Py_INCREF(v);
         double d = PyFloat_CheckExact(v) ? PyFloat_AS_DOUBLE(v) : PyFloat_AsDouble(v);
@@ -376,11 +377,6 @@ static int read_point(const Tree *t, PyObject *obj, double *out) {
         }
         if (t->mode != MODE_NONE && t->cont[k] && (d > PI || d < -PI)) d = py_mod(d + PI, TWO_PI) - PI;
         out[k] = d;
-    }
-    if (PySequence_Fast_GET_SIZE(seq) != t->dim) {
-        PyErr_Format(PyExc_ValueError, "a point must have %d joints, got %zd", t->dim, PySequence_Fast_GET_SIZE(seq));
-        Py_DECREF(seq);
-        return -1;
     }
     Py_DECREF(seq);
     return 0;

@@ -290,14 +290,15 @@ class Planner(abc.ABC):
                           first_seconds=time.perf_counter() - t0, length_raw=0.0, length=0.0, first_cost=0.0,
                           final_cost=0.0, goal_index=at_goal[0])
         its0 = budget.iterations
-        start, goals = _in_turn(si, query.start), _in_turn(si, query.goals[valid])
+        asked = query.goals[valid]
+        start, goals = _in_turn(si, query.start), _in_turn(si, asked)
         sol = self._solve(si, start, goals, budget, rng)
-        if sol.path is not None and len(sol.path) and (start is not query.start or goals is not query.goals):
+        if sol.path is not None and len(sol.path) and (start is not query.start or goals is not asked):
             # the path ends where it was asked to: the query's own start and goal (the same configurations)
             sol.path = np.array(sol.path, dtype=float)
             sol.path[0] = query.start
             if sol.goal_index is not None:
-                sol.path[-1] = query.goals[valid][sol.goal_index]
+                sol.path[-1] = asked[sol.goal_index]
         seconds = time.perf_counter() - t0
         iterations = budget.iterations - its0
         if sol.status is not Status.SOLVED or sol.path is None:

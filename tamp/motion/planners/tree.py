@@ -50,9 +50,18 @@ class Tree:
         self._index = Neighbours(space, kd_from, seconds_left, blocks)
         # Targets known ahead, answered a window at a time, where that is exactly the scan (see ahead.py).
         self._ahead = Ahead() if space.dim in AHEAD_DIMS and space.l1 and bool(space.continuous.all()) else None
-        use = space.dim <= COMPILED_MAX_DIM if compiled is None else compiled
+        self._exact = self._new_exact(space.dim <= COMPILED_MAX_DIM if compiled is None else compiled)
+
+    def _new_exact(self, use: bool):
+        """An empty compiled KD-tree for this space if ``use`` and it is built, else None."""
         kd = compiled_kdtree() if use else None
-        self._exact = None if kd is None else kd(space.continuous.tolist(), space.l1)  # the compiled KD-tree
+        return None if kd is None else kd(self.space.continuous.tolist(), self.space.l1)
+
+    def _exact_kill(self, dead: np.ndarray) -> None:
+        """The compiled KD-tree, synced, never answers the nodes of the mask ``dead`` (over the first n)."""
+        self._exact.sync(self.rows, self.n)
+        for j in np.flatnonzero(dead).tolist():
+            self._exact.kill(j)
 
     def __getstate__(self) -> dict:
         """For copy and pickle: the compiled KD-tree is left out and built again from ``rows`` (and the dead)."""
@@ -62,12 +71,9 @@ class Tree:
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
-        kd = compiled_kdtree() if state["_exact"] else None
-        self._exact = None if kd is None else kd(self.space.continuous.tolist(), self.space.l1)
+        self._exact = self._new_exact(state["_exact"])
         if self._exact is not None and self._dead is not None:
-            self._exact.sync(self.rows, self.n)
-            for j in np.flatnonzero(self._dead[: self.n]).tolist():
-                self._exact.kill(j)
+            self._exact_kill(self._dead[: self.n])
 
     def __len__(self) -> int:
         return self.n
@@ -108,6 +114,11 @@ class Tree:
             self._no_live_node()
         return i
 
+    def _require_live(self) -> None:
+        """numpy's paths: a query of a tree with no live node is an error, as the kernel's -1 is."""
+        if not self.n or self._dead is not None and self._ndead >= self.n:
+            self._no_live_node()
+
     def _no_live_node(self) -> None:
         raise ValueError(f"no nearest node: every one of the tree's {self.n} nodes is dead" if self.n else
                          "no nearest node: the tree is empty")
@@ -118,8 +129,7 @@ class Tree:
             return self._exact_nearest(q if type(q) is list else np.asarray(q, dtype=float).tolist())
         if type(q) is not np.ndarray:
             q = np.asarray(q, dtype=float)
-        if self._dead is not None and self._ndead >= self.n or not self.n:
-            self._no_live_node()
+        self._require_live()
         index = self._index
         if self._dead is None and self.n < index.kd_from:  # the common case: a small tree, one scan
             return index.scan_index(self.cols[:, :self.n], q)
@@ -131,8 +141,7 @@ class Tree:
         ``row``: ``block[k]`` as a list, if at hand."""
         if self._exact is not None:
             return self._exact_nearest(block[k].tolist() if row is None else row)
-        if self._dead is not None and self._ndead >= self.n or not self.n:
-            self._no_live_node()
+        self._require_live()
         index = self._index
         if self.n < index.kd_from:
             if self._ahead is not None:  # dead nodes too, scored -inf: the nearest live node, the first of ties
@@ -147,8 +156,7 @@ class Tree:
         ``row``: ``block[k]`` as a list, if at hand."""
         if self._exact is not None:
             return self._exact_nearest(block[k].tolist() if row is None else row)
-        if not self.n:
-            self._no_live_node()
+        self._require_live()
         if self._ahead is not None and self._dead is None and self.n < self._index.kd_from:
             return self._ahead.nearest(self.cols, self.rows, self.n, block, k, stride, row)
         return self.nearest(block[k])
@@ -214,9 +222,7 @@ class Tree:
             dead[: self.n] |= new
         self._ndead = int(dead[: self.n].sum())
         if self._exact is not None:
-            self._exact.sync(self.rows, self.n)
-            for j in np.flatnonzero(dead[: self.n] & ~before).tolist():
-                self._exact.kill(j)
+            self._exact_kill(dead[: self.n] & ~before)
         self._index.invalidate()
         if self._ahead is not None:
             self._ahead.reset()
